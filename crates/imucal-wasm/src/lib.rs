@@ -1,0 +1,1 @@
+//! (adapter, to be written)
