@@ -1,1 +1,1 @@
-//! (adapter, to be written)
+pub mod plot;

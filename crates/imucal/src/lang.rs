@@ -19,3 +19,28 @@ pub fn localized(message: &dyn Bilingual, lang: &str) -> String {
         message.to_string()
     }
 }
+
+/// A message in both languages, as plain data for reports, JSON and the page.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Message {
+    pub en: String,
+    pub zh: String,
+}
+
+impl Message {
+    /// A message from its two texts.
+    pub fn new(en: impl Into<String>, zh: impl Into<String>) -> Self {
+        Message { en: en.into(), zh: zh.into() }
+    }
+
+    /// The message carried by any bilingual value (an error used as a warning).
+    pub fn from_bilingual(m: &dyn Bilingual) -> Self {
+        Message { en: m.to_string(), zh: m.zh() }
+    }
+}
+
+impl std::fmt::Display for Message {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.en)
+    }
+}

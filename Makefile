@@ -1,0 +1,77 @@
+# The lab's two front doors: `make serve` (set up, build, serve on 127.0.0.1) and
+# `make test` (the whole suite). Everything missing is installed from the registries.
+
+SHELL := bash
+.SHELLFLAGS := -euo pipefail -c
+PORT ?= 8080
+WASM_TARGET := wasm32-unknown-unknown
+# Any RUSTFLAGS in the environment would replace .cargo/config.toml's rustflags
+# (and with them the Web Serial bindings), so it never reaches cargo.
+unexport RUSTFLAGS
+# The wasm-bindgen command must match the library version pinned in Cargo.lock exactly.
+WASM_BINDGEN_VERSION = $(shell sed -n '/^name = "wasm-bindgen"$$/{n;s/version = "\(.*\)"/\1/p}' Cargo.lock)
+WASM_OPT := node_modules/.bin/wasm-opt
+PKG := web/pkg
+
+.PHONY: serve build test tools tools-test wasm cli check test-native test-node test-e2e bench fixtures clean
+
+serve: build
+	@echo "Serving the lab on http://127.0.0.1:$(PORT)/ (Ctrl-C stops)"
+	python3 -m http.server --bind 127.0.0.1 $(PORT)
+
+build: tools wasm cli
+
+## --- set-up -----------------------------------------------------------------------------
+tools:
+	@rustup target list --installed | grep -qx $(WASM_TARGET) || rustup target add $(WASM_TARGET)
+	@if [ "$$(wasm-bindgen --version 2>/dev/null | cut -d' ' -f2)" != "$(WASM_BINDGEN_VERSION)" ]; then \
+	  echo "Installing wasm-bindgen-cli $(WASM_BINDGEN_VERSION) (takes several minutes once)"; \
+	  cargo install wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION); fi
+	@[ -x $(WASM_OPT) ] && [ -d node_modules/playwright-core ] || npm ci --no-fund --no-audit
+
+# Debian's Chromium for the end-to-end tests (never Debian's binaryen: its wasm-opt corrupts the output).
+tools-test: tools
+	@command -v chromium >/dev/null || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; }
+
+## --- build ------------------------------------------------------------------------------
+wasm:
+	cargo build -p imucal-wasm --target $(WASM_TARGET) --release
+	wasm-bindgen --target web --no-typescript --out-dir $(PKG) target/$(WASM_TARGET)/release/imucal_wasm.wasm
+	$(WASM_OPT) -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types $(PKG)/imucal_wasm_bg.wasm -o $(PKG)/imucal_wasm_bg.wasm
+	@ls -l $(PKG)/*.wasm $(PKG)/*.js | awk '{print $$5, $$9}'
+
+cli:
+	cargo build -p imucal-cli --release
+	@echo "calib: target/release/calib"
+
+## --- tests ------------------------------------------------------------------------------
+test: tools-test check test-native test-node wasm test-e2e
+
+check:
+	cargo fmt --all --check
+	cargo clippy --workspace --all-targets -- -D warnings
+	@# The core stays pure: no wasm-bindgen, web-sys or js-sys among its dependencies.
+	@if cargo tree -p imucal -e normal --prefix none | grep -E '^(wasm-bindgen|web-sys|js-sys) '; then \
+	  echo "imucal must not depend on wasm-bindgen/web-sys/js-sys"; exit 1; fi
+	cargo build -p imucal --target $(WASM_TARGET)
+
+test-native:
+	cargo test --workspace
+
+test-node:
+	cargo test -p imucal-wasm --target $(WASM_TARGET)
+
+test-e2e:
+	node tests/e2e/run.mjs
+
+bench: build
+	bash benches/run.sh
+
+# Regenerates the committed reference fixtures (needs scipy, numpy, pymavlink from PyPI).
+fixtures:
+	python3 crates/imucal/tests/fixtures/gen_minpack.py
+	python3 crates/imucal/tests/fixtures/gen_mavlink.py
+
+clean:
+	cargo clean
+	rm -rf $(PKG)
