@@ -1,0 +1,578 @@
+//! The handful of MAVLink `common` messages the calibration lab uses, with their wire
+//! layout. On the wire a payload holds the base fields sorted by type size (8-byte types
+//! first, stable within a size), then the MAVLink 2 extension fields in XML order, all
+//! little-endian (<https://mavlink.io/en/guide/serialization.html#field_reordering>).
+//! CRC_EXTRA is derived from the base fields' names and types; the values below are
+//! pymavlink's (`pymavlink.dialects.v20.common`), and `tests/mavlink.rs` checks them, the
+//! full lengths and the MAVLink 1 lengths against the table `gen_mavlink.py` writes.
+
+use serde::Serialize;
+
+/// What the core knows about a message id.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct MessageInfo {
+    /// Message id.
+    pub id: u32,
+    /// Name as in the MAVLink XML (`"HIGHRES_IMU"`).
+    pub name: &'static str,
+    /// The CRC_EXTRA seed byte.
+    pub crc_extra: u8,
+    /// Full payload length with all extension fields.
+    pub len: usize,
+    /// Payload length without extensions (what MAVLink 1 carries).
+    pub v1_len: usize,
+}
+
+/// The known messages, by id.
+pub const MESSAGES: [MessageInfo; 8] = [
+    MessageInfo {
+        id: 0,
+        name: "HEARTBEAT",
+        crc_extra: 50,
+        len: 9,
+        v1_len: 9,
+    },
+    MessageInfo {
+        id: 26,
+        name: "SCALED_IMU",
+        crc_extra: 170,
+        len: 24,
+        v1_len: 22,
+    },
+    MessageInfo {
+        id: 27,
+        name: "RAW_IMU",
+        crc_extra: 144,
+        len: 29,
+        v1_len: 26,
+    },
+    MessageInfo {
+        id: 76,
+        name: "COMMAND_LONG",
+        crc_extra: 152,
+        len: 33,
+        v1_len: 33,
+    },
+    MessageInfo {
+        id: 77,
+        name: "COMMAND_ACK",
+        crc_extra: 143,
+        len: 10,
+        v1_len: 3,
+    },
+    MessageInfo {
+        id: 105,
+        name: "HIGHRES_IMU",
+        crc_extra: 93,
+        len: 63,
+        v1_len: 62,
+    },
+    MessageInfo {
+        id: 116,
+        name: "SCALED_IMU2",
+        crc_extra: 76,
+        len: 24,
+        v1_len: 22,
+    },
+    MessageInfo {
+        id: 129,
+        name: "SCALED_IMU3",
+        crc_extra: 46,
+        len: 24,
+        v1_len: 22,
+    },
+];
+
+/// The entry for `id`, or `None` for a message the core does not know.
+pub fn message_info(id: u32) -> Option<&'static MessageInfo> {
+    MESSAGES.iter().find(|m| m.id == id)
+}
+
+/// MAV_CMD_SET_MESSAGE_INTERVAL: param1 message id, param2 interval in µs (−1 stops the
+/// stream, 0 restores the default rate).
+pub const MAV_CMD_SET_MESSAGE_INTERVAL: u16 = 511;
+/// MAV_TYPE_GCS.
+pub const MAV_TYPE_GCS: u8 = 6;
+/// MAV_AUTOPILOT_INVALID: the sender is not a flight controller.
+pub const MAV_AUTOPILOT_INVALID: u8 = 8;
+/// MAV_STATE_ACTIVE.
+pub const MAV_STATE_ACTIVE: u8 = 4;
+
+/// HEARTBEAT (0).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Heartbeat {
+    /// Autopilot-specific mode.
+    pub custom_mode: u32,
+    /// MAV_TYPE (`type` in the XML).
+    #[serde(rename = "type")]
+    pub mav_type: u8,
+    /// MAV_AUTOPILOT.
+    pub autopilot: u8,
+    /// MAV_MODE_FLAG bits.
+    pub base_mode: u8,
+    /// MAV_STATE.
+    pub system_status: u8,
+    /// MAVLink version the sender speaks (3 for 1.0 and 2.0).
+    pub mavlink_version: u8,
+}
+
+impl Heartbeat {
+    /// The heartbeat a ground station sends so that the autopilot streams to it:
+    /// MAV_TYPE_GCS, MAV_AUTOPILOT_INVALID, MAV_STATE_ACTIVE.
+    pub const fn ground_station() -> Self {
+        Heartbeat {
+            custom_mode: 0,
+            mav_type: MAV_TYPE_GCS,
+            autopilot: MAV_AUTOPILOT_INVALID,
+            base_mode: 0,
+            system_status: MAV_STATE_ACTIVE,
+            mavlink_version: 3,
+        }
+    }
+}
+
+/// HIGHRES_IMU (105): SI units; on PX4 accelerometer, gyro and magnetometer are all
+/// calibrated and rotated into the body frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HighresImu {
+    /// µs (since boot or Unix epoch).
+    pub time_usec: u64,
+    /// m/s².
+    pub xacc: f32,
+    /// m/s².
+    pub yacc: f32,
+    /// m/s².
+    pub zacc: f32,
+    /// rad/s.
+    pub xgyro: f32,
+    /// rad/s.
+    pub ygyro: f32,
+    /// rad/s.
+    pub zgyro: f32,
+    /// gauss.
+    pub xmag: f32,
+    /// gauss.
+    pub ymag: f32,
+    /// gauss.
+    pub zmag: f32,
+    /// hPa.
+    pub abs_pressure: f32,
+    /// hPa.
+    pub diff_pressure: f32,
+    /// m.
+    pub pressure_alt: f32,
+    /// °C.
+    pub temperature: f32,
+    /// Bitmask of the fields updated since the last message.
+    pub fields_updated: u16,
+    /// Sensor instance (extension).
+    pub id: u8,
+}
+
+/// SCALED_IMU (26), SCALED_IMU2 (116), SCALED_IMU3 (129): one layout, three instances.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ScaledImu {
+    /// ms since boot.
+    pub time_boot_ms: u32,
+    /// mG.
+    pub xacc: i16,
+    /// mG.
+    pub yacc: i16,
+    /// mG.
+    pub zacc: i16,
+    /// mrad/s.
+    pub xgyro: i16,
+    /// mrad/s.
+    pub ygyro: i16,
+    /// mrad/s.
+    pub zgyro: i16,
+    /// mgauss.
+    pub xmag: i16,
+    /// mgauss.
+    pub ymag: i16,
+    /// mgauss.
+    pub zmag: i16,
+    /// c°C (extension; 0 means not sent).
+    pub temperature: i16,
+}
+
+/// RAW_IMU (27): the sensors' raw readings, no scaling.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RawImu {
+    /// µs.
+    pub time_usec: u64,
+    /// Raw accelerometer x.
+    pub xacc: i16,
+    /// Raw accelerometer y.
+    pub yacc: i16,
+    /// Raw accelerometer z.
+    pub zacc: i16,
+    /// Raw gyro x.
+    pub xgyro: i16,
+    /// Raw gyro y.
+    pub ygyro: i16,
+    /// Raw gyro z.
+    pub zgyro: i16,
+    /// Raw magnetometer x.
+    pub xmag: i16,
+    /// Raw magnetometer y.
+    pub ymag: i16,
+    /// Raw magnetometer z.
+    pub zmag: i16,
+    /// Sensor instance (extension).
+    pub id: u8,
+    /// c°C (extension).
+    pub temperature: i16,
+}
+
+/// COMMAND_LONG (76).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CommandLong {
+    /// Parameter 1.
+    pub param1: f32,
+    /// Parameter 2.
+    pub param2: f32,
+    /// Parameter 3.
+    pub param3: f32,
+    /// Parameter 4.
+    pub param4: f32,
+    /// Parameter 5.
+    pub param5: f32,
+    /// Parameter 6.
+    pub param6: f32,
+    /// Parameter 7.
+    pub param7: f32,
+    /// MAV_CMD.
+    pub command: u16,
+    /// System that should execute the command.
+    pub target_system: u8,
+    /// Component that should execute the command (0 for all).
+    pub target_component: u8,
+    /// 0 for the first transmission, then incremented on each retry.
+    pub confirmation: u8,
+}
+
+/// COMMAND_ACK (77).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CommandAck {
+    /// MAV_CMD being acknowledged.
+    pub command: u16,
+    /// MAV_RESULT (0 accepted).
+    pub result: u8,
+    /// Progress in percent (extension).
+    pub progress: u8,
+    /// Additional result (extension).
+    pub result_param2: i32,
+    /// System that sent the command (extension).
+    pub target_system: u8,
+    /// Component that sent the command (extension).
+    pub target_component: u8,
+}
+
+/// A decoded message. Serialises as `{"name": "HIGHRES_IMU", "fields": {…}}` with the
+/// XML's field names.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "name", content = "fields")]
+pub enum Message {
+    /// HEARTBEAT (0).
+    #[serde(rename = "HEARTBEAT")]
+    Heartbeat(Heartbeat),
+    /// SCALED_IMU (26).
+    #[serde(rename = "SCALED_IMU")]
+    ScaledImu(ScaledImu),
+    /// RAW_IMU (27).
+    #[serde(rename = "RAW_IMU")]
+    RawImu(RawImu),
+    /// COMMAND_LONG (76).
+    #[serde(rename = "COMMAND_LONG")]
+    CommandLong(CommandLong),
+    /// COMMAND_ACK (77).
+    #[serde(rename = "COMMAND_ACK")]
+    CommandAck(CommandAck),
+    /// HIGHRES_IMU (105).
+    #[serde(rename = "HIGHRES_IMU")]
+    HighresImu(HighresImu),
+    /// SCALED_IMU2 (116).
+    #[serde(rename = "SCALED_IMU2")]
+    ScaledImu2(ScaledImu),
+    /// SCALED_IMU3 (129).
+    #[serde(rename = "SCALED_IMU3")]
+    ScaledImu3(ScaledImu),
+}
+
+/// Reads little-endian fields one after another; past the end it reads zeros, which is
+/// exactly MAVLink 2's rule for a payload whose trailing zeros were cut off.
+struct Reader<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+}
+
+impl Reader<'_> {
+    fn take<const N: usize>(&mut self) -> [u8; N] {
+        let mut out = [0u8; N];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.bytes.get(self.pos + i).copied().unwrap_or(0);
+        }
+        self.pos += N;
+        out
+    }
+    fn u8(&mut self) -> u8 {
+        self.take::<1>()[0]
+    }
+    fn u16(&mut self) -> u16 {
+        u16::from_le_bytes(self.take())
+    }
+    fn i16(&mut self) -> i16 {
+        i16::from_le_bytes(self.take())
+    }
+    fn u32(&mut self) -> u32 {
+        u32::from_le_bytes(self.take())
+    }
+    fn i32(&mut self) -> i32 {
+        i32::from_le_bytes(self.take())
+    }
+    fn u64(&mut self) -> u64 {
+        u64::from_le_bytes(self.take())
+    }
+    fn f32(&mut self) -> f32 {
+        f32::from_le_bytes(self.take())
+    }
+}
+
+fn scaled_imu(r: &mut Reader<'_>) -> ScaledImu {
+    ScaledImu {
+        time_boot_ms: r.u32(),
+        xacc: r.i16(),
+        yacc: r.i16(),
+        zacc: r.i16(),
+        xgyro: r.i16(),
+        ygyro: r.i16(),
+        zgyro: r.i16(),
+        xmag: r.i16(),
+        ymag: r.i16(),
+        zmag: r.i16(),
+        temperature: r.i16(),
+    }
+}
+
+fn put_scaled_imu(w: &mut Vec<u8>, m: &ScaledImu) {
+    w.extend(m.time_boot_ms.to_le_bytes());
+    for v in [
+        m.xacc, m.yacc, m.zacc, m.xgyro, m.ygyro, m.zgyro, m.xmag, m.ymag, m.zmag,
+    ] {
+        w.extend(v.to_le_bytes());
+    }
+    w.extend(m.temperature.to_le_bytes());
+}
+
+impl Message {
+    /// Decodes the payload of message `id`; bytes missing at the end read as zero (MAVLink 2
+    /// truncation, or MAVLink 1 without extensions), bytes beyond the known fields (a newer
+    /// dialect's extensions) are ignored. `None` for an id the core does not know.
+    pub fn decode(id: u32, payload: &[u8]) -> Option<Message> {
+        let r = &mut Reader {
+            bytes: payload,
+            pos: 0,
+        };
+        Some(match id {
+            0 => Message::Heartbeat(Heartbeat {
+                custom_mode: r.u32(),
+                mav_type: r.u8(),
+                autopilot: r.u8(),
+                base_mode: r.u8(),
+                system_status: r.u8(),
+                mavlink_version: r.u8(),
+            }),
+            26 => Message::ScaledImu(scaled_imu(r)),
+            27 => Message::RawImu(RawImu {
+                time_usec: r.u64(),
+                xacc: r.i16(),
+                yacc: r.i16(),
+                zacc: r.i16(),
+                xgyro: r.i16(),
+                ygyro: r.i16(),
+                zgyro: r.i16(),
+                xmag: r.i16(),
+                ymag: r.i16(),
+                zmag: r.i16(),
+                id: r.u8(),
+                temperature: r.i16(),
+            }),
+            76 => Message::CommandLong(CommandLong {
+                param1: r.f32(),
+                param2: r.f32(),
+                param3: r.f32(),
+                param4: r.f32(),
+                param5: r.f32(),
+                param6: r.f32(),
+                param7: r.f32(),
+                command: r.u16(),
+                target_system: r.u8(),
+                target_component: r.u8(),
+                confirmation: r.u8(),
+            }),
+            77 => Message::CommandAck(CommandAck {
+                command: r.u16(),
+                result: r.u8(),
+                progress: r.u8(),
+                result_param2: r.i32(),
+                target_system: r.u8(),
+                target_component: r.u8(),
+            }),
+            105 => Message::HighresImu(HighresImu {
+                time_usec: r.u64(),
+                xacc: r.f32(),
+                yacc: r.f32(),
+                zacc: r.f32(),
+                xgyro: r.f32(),
+                ygyro: r.f32(),
+                zgyro: r.f32(),
+                xmag: r.f32(),
+                ymag: r.f32(),
+                zmag: r.f32(),
+                abs_pressure: r.f32(),
+                diff_pressure: r.f32(),
+                pressure_alt: r.f32(),
+                temperature: r.f32(),
+                fields_updated: r.u16(),
+                id: r.u8(),
+            }),
+            116 => Message::ScaledImu2(scaled_imu(r)),
+            129 => Message::ScaledImu3(scaled_imu(r)),
+            _ => return None,
+        })
+    }
+
+    /// The message id.
+    pub fn id(&self) -> u32 {
+        match self {
+            Message::Heartbeat(_) => 0,
+            Message::ScaledImu(_) => 26,
+            Message::RawImu(_) => 27,
+            Message::CommandLong(_) => 76,
+            Message::CommandAck(_) => 77,
+            Message::HighresImu(_) => 105,
+            Message::ScaledImu2(_) => 116,
+            Message::ScaledImu3(_) => 129,
+        }
+    }
+
+    /// The table entry (name, CRC_EXTRA, lengths).
+    pub fn info(&self) -> &'static MessageInfo {
+        // Every variant has an entry; the fallback only keeps this total.
+        message_info(self.id()).unwrap_or(&MESSAGES[0])
+    }
+
+    /// The XML name (`"SCALED_IMU2"`).
+    pub fn name(&self) -> &'static str {
+        self.info().name
+    }
+
+    /// The full payload (all extension fields, no truncation).
+    pub fn payload(&self) -> Vec<u8> {
+        let mut w = Vec::with_capacity(self.info().len);
+        match self {
+            Message::Heartbeat(m) => {
+                w.extend(m.custom_mode.to_le_bytes());
+                w.extend([m.mav_type, m.autopilot, m.base_mode, m.system_status]);
+                w.push(m.mavlink_version);
+            }
+            Message::ScaledImu(m) | Message::ScaledImu2(m) | Message::ScaledImu3(m) => {
+                put_scaled_imu(&mut w, m)
+            }
+            Message::RawImu(m) => {
+                w.extend(m.time_usec.to_le_bytes());
+                for v in [
+                    m.xacc, m.yacc, m.zacc, m.xgyro, m.ygyro, m.zgyro, m.xmag, m.ymag, m.zmag,
+                ] {
+                    w.extend(v.to_le_bytes());
+                }
+                w.push(m.id);
+                w.extend(m.temperature.to_le_bytes());
+            }
+            Message::CommandLong(m) => {
+                for p in [
+                    m.param1, m.param2, m.param3, m.param4, m.param5, m.param6, m.param7,
+                ] {
+                    w.extend(p.to_le_bytes());
+                }
+                w.extend(m.command.to_le_bytes());
+                w.extend([m.target_system, m.target_component, m.confirmation]);
+            }
+            Message::CommandAck(m) => {
+                w.extend(m.command.to_le_bytes());
+                w.extend([m.result, m.progress]);
+                w.extend(m.result_param2.to_le_bytes());
+                w.extend([m.target_system, m.target_component]);
+            }
+            Message::HighresImu(m) => {
+                w.extend(m.time_usec.to_le_bytes());
+                for v in [
+                    m.xacc,
+                    m.yacc,
+                    m.zacc,
+                    m.xgyro,
+                    m.ygyro,
+                    m.zgyro,
+                    m.xmag,
+                    m.ymag,
+                    m.zmag,
+                    m.abs_pressure,
+                    m.diff_pressure,
+                    m.pressure_alt,
+                    m.temperature,
+                ] {
+                    w.extend(v.to_le_bytes());
+                }
+                w.extend(m.fields_updated.to_le_bytes());
+                w.push(m.id);
+            }
+        }
+        w
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn payload_lengths_match_the_table_and_round_trip() {
+        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = || {
+            seed = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = seed;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            (z ^ (z >> 31)) as u8
+        };
+        for info in MESSAGES {
+            let bytes: Vec<u8> = (0..info.len).map(|_| next()).collect();
+            let m = Message::decode(info.id, &bytes).expect("known id");
+            assert_eq!(m.id(), info.id);
+            assert_eq!(m.name(), info.name);
+            let p = m.payload();
+            assert_eq!(p.len(), info.len, "{}", info.name);
+            // Floats with NaN bit patterns still round-trip bit for bit through to/from_le_bytes.
+            assert_eq!(p, bytes, "{}", info.name);
+        }
+        assert!(Message::decode(30, &[0; 28]).is_none());
+    }
+
+    #[test]
+    fn missing_trailing_bytes_read_as_zero() {
+        let full = Message::CommandAck(CommandAck {
+            command: 511,
+            result: 0,
+            progress: 0,
+            result_param2: 0,
+            target_system: 0,
+            target_component: 0,
+        });
+        assert_eq!(Message::decode(77, &[0xFF, 0x01]), Some(full));
+        assert_eq!(
+            Message::decode(77, &[]).map(|m| m.payload()),
+            Some(vec![0; 10])
+        );
+    }
+}

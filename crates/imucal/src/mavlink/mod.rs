@@ -1,0 +1,108 @@
+//! MAVLink 1 and 2 for live capture: a push-style frame decoder, the IMU messages as typed
+//! structs, and the two frames a ground station sends to get them streamed.
+//!
+//! # Frames (<https://mavlink.io/en/guide/serialization.html>)
+//!
+//! ```text
+//! v1: FE len seq sys comp id                      payload[len] crc_lo crc_hi
+//! v2: FD len incompat compat seq sys comp id0 id1 id2 payload[len] crc_lo crc_hi [signature 13]
+//! ```
+//!
+//! The checksum is CRC-16/MCRF4XX ([`crc`]) over everything after the start byte up to
+//! the end of the payload, then over the message's CRC_EXTRA byte, so a receiver can only
+//! check a message it knows. MAVLink 2 drops trailing zero bytes of the payload (never the
+//! first byte); the receiver zero-fills it back to the full length. Incompatibility flag
+//! 0x01 means a 13-byte signature follows the checksum; a frame with any other
+//! incompatibility flag must be dropped.
+//!
+//! # Decoding
+//!
+//! [`FrameDecoder`] scans for a start byte, reads the header, checks the flags, the message
+//! id and the checksum, and emits a [`Frame`]. Anything that fails is not an error: it is
+//! counted in [`DecoderStats`] and scanning resumes at the byte after the failed start
+//! byte, so a frame embedded in a bad candidate is never lost (the approach of
+//! rust-mavlink's `mavlink-core` and of pymavlink's parser).
+//!
+//! # Why not the `mavlink` crate
+//!
+//! The crates.io `mavlink` crate (0.21) generates every message of a dialect; the lab needs
+//! eight from `common`. Its `common` dialect is 1.7 MB of generated Rust that a build script
+//! produces (pulling an XML parser and a code generator into every build), and a wasm32
+//! release build (`opt-level = "s"`, LTO) of nothing but a match over its parsed
+//! IMU messages is 116 KB, against a few KB for this module. So the framer and the eight
+//! messages are written here, with CRC_EXTRA values from pymavlink's `common` dialect, which
+//! `tests/fixtures/gen_mavlink.py` writes out and `tests/mavlink.rs` checks.
+
+pub mod crc;
+mod decoder;
+mod encoder;
+mod imu;
+mod messages;
+
+pub use decoder::{
+    decode_all, DecoderStats, Frame, FrameDecoder, Version, CRC_LEN, HEADER_V1, HEADER_V2,
+    IFLAG_SIGNED, MAGIC_V1, MAGIC_V2, MAX_FRAME, SIGNATURE_LEN,
+};
+pub use encoder::{Encoder, MAX_MESSAGE_ID, MAX_PAYLOAD};
+pub use imu::{Calibration, ImuSample, STANDARD_GRAVITY};
+pub use messages::{
+    message_info, CommandAck, CommandLong, Heartbeat, HighresImu, Message, MessageInfo, RawImu,
+    ScaledImu, MAV_AUTOPILOT_INVALID, MAV_CMD_SET_MESSAGE_INTERVAL, MAV_STATE_ACTIVE, MAV_TYPE_GCS,
+    MESSAGES,
+};
+
+use crate::lang::Bilingual;
+
+/// What the encoder refuses. Decoding never fails: bad bytes are counted in
+/// [`DecoderStats`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum MavlinkError {
+    /// The payload is longer than a frame can carry.
+    #[error("a MAVLink payload holds at most {max} bytes, this one has {len}: split the data or send a shorter message")]
+    PayloadTooLong {
+        /// Bytes given.
+        len: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// The message id needs more than 24 bits.
+    #[error("message id {id} does not fit MAVLink 2's 24 bits: check the id")]
+    MessageIdOutOfRange {
+        /// The id given.
+        id: u32,
+    },
+    /// No CRC_EXTRA is known for this id.
+    #[error("message id {id} is not one this program knows, so its CRC_EXTRA is unknown: pass the CRC_EXTRA from the dialect's XML")]
+    UnknownMessage {
+        /// The id given.
+        id: u32,
+    },
+}
+
+impl Bilingual for MavlinkError {
+    fn zh(&self) -> String {
+        match self {
+            MavlinkError::PayloadTooLong { len, max } => {
+                format!(
+                    "MAVLink 载荷最多 {max} 字节，此载荷有 {len} 字节：请拆分数据或发送更短的消息"
+                )
+            }
+            MavlinkError::MessageIdOutOfRange { id } => {
+                format!("消息 ID {id} 超出 MAVLink 2 的 24 位范围：请检查 ID")
+            }
+            MavlinkError::UnknownMessage { id } => {
+                format!(
+                    "本程序不认识消息 ID {id}，不知道它的 CRC_EXTRA：请从方言 XML 中给出 CRC_EXTRA"
+                )
+            }
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            MavlinkError::PayloadTooLong { .. } => "mavlink.payload_too_long",
+            MavlinkError::MessageIdOutOfRange { .. } => "mavlink.message_id_out_of_range",
+            MavlinkError::UnknownMessage { .. } => "mavlink.unknown_message",
+        }
+    }
+}
