@@ -18,8 +18,8 @@ use serde::Serialize;
 
 use crate::lang::Bilingual;
 use crate::mavlink::{
-    decode_all, DecoderStats, Frame, FrameDecoder, CRC_LEN, HEADER_V1, HEADER_V2, IFLAG_SIGNED,
-    MAGIC_V1, MAGIC_V2, SIGNATURE_LEN,
+    decode_all, DecoderStats, Frame, FrameDecoder, CRC_LEN, HEADER_V1, HEADER_V2, IFLAG_SIGNED, MAGIC_V1,
+    MAGIC_V2, SIGNATURE_LEN,
 };
 
 /// Length of a record's timestamp.
@@ -136,10 +136,7 @@ fn declared_frame_len(bytes: &[u8], at: usize) -> Option<usize> {
 /// A plausible record starts at `at`: a timestamp in 2000–2100 followed by a start byte.
 fn record_start(bytes: &[u8], at: usize) -> bool {
     timestamp_at(bytes, at).is_some_and(plausible)
-        && matches!(
-            bytes.get(at + TIMESTAMP_LEN),
-            Some(&MAGIC_V1) | Some(&MAGIC_V2)
-        )
+        && matches!(bytes.get(at + TIMESTAMP_LEN), Some(&MAGIC_V1) | Some(&MAGIC_V2))
 }
 
 /// True when `bytes` look like a tlog: a record starts at 0 and, if the file goes on past
@@ -164,8 +161,7 @@ pub fn read(bytes: &[u8]) -> TlogRead {
     while at < bytes.len() {
         let time = timestamp_at(bytes, at).filter(|&t| plausible(t));
         let frame_at = at + TIMESTAMP_LEN;
-        let Some(time) =
-            time.filter(|_| matches!(bytes.get(frame_at), Some(&MAGIC_V1) | Some(&MAGIC_V2)))
+        let Some(time) = time.filter(|_| matches!(bytes.get(frame_at), Some(&MAGIC_V1) | Some(&MAGIC_V2)))
         else {
             if bytes.len() - at < TIMESTAMP_LEN + 1 {
                 warnings.push(TlogWarning::Truncated {
@@ -178,26 +174,18 @@ pub fn read(bytes: &[u8]) -> TlogRead {
             // Damage: look for the next place where a record plausibly starts.
             let next = (at + 1..bytes.len()).find(|&p| {
                 record_start(bytes, p)
-                    && timestamp_at(bytes, p).is_some_and(|t| {
-                        last_time.is_none_or(|l| t.abs_diff(l) <= RESYNC_WINDOW_US)
-                    })
+                    && timestamp_at(bytes, p)
+                        .is_some_and(|t| last_time.is_none_or(|l| t.abs_diff(l) <= RESYNC_WINDOW_US))
             });
             let end = next.unwrap_or(bytes.len());
-            warnings.push(TlogWarning::Skipped {
-                offset: at,
-                skipped: end - at,
-            });
+            warnings.push(TlogWarning::Skipped { offset: at, skipped: end - at });
             at = end;
             continue;
         };
-        let needed = declared_frame_len(bytes, frame_at)
-            .map_or(TIMESTAMP_LEN + HEADER_V2, |n| TIMESTAMP_LEN + n);
+        let needed =
+            declared_frame_len(bytes, frame_at).map_or(TIMESTAMP_LEN + HEADER_V2, |n| TIMESTAMP_LEN + n);
         let Some(record) = bytes.get(frame_at..at + needed) else {
-            warnings.push(TlogWarning::Truncated {
-                offset: at,
-                needed,
-                available: bytes.len() - at,
-            });
+            warnings.push(TlogWarning::Truncated { offset: at, needed, available: bytes.len() - at });
             break;
         };
         // Each record is its own section: a damaged frame cannot swallow the next record's
@@ -205,20 +193,12 @@ pub fn read(bytes: &[u8]) -> TlogRead {
         decoder.push(record);
         decoder.finish();
         while let Some(frame) = decoder.next_frame() {
-            frames.push(TimedFrame {
-                timestamp_us: Some(time),
-                frame,
-            });
+            frames.push(TimedFrame { timestamp_us: Some(time), frame });
         }
         last_time = Some(time);
         at += needed;
     }
-    TlogRead {
-        kind: LogKind::Tlog,
-        frames,
-        stats: decoder.stats().clone(),
-        warnings,
-    }
+    TlogRead { kind: LogKind::Tlog, frames, stats: decoder.stats().clone(), warnings }
 }
 
 /// Reads a tlog or a raw MAVLink dump, whichever `bytes` is ([`looks_like_tlog`]).
@@ -229,13 +209,7 @@ pub fn decode(bytes: &[u8]) -> TlogRead {
     let (frames, stats) = decode_all(bytes);
     TlogRead {
         kind: LogKind::Raw,
-        frames: frames
-            .into_iter()
-            .map(|frame| TimedFrame {
-                timestamp_us: None,
-                frame,
-            })
-            .collect(),
+        frames: frames.into_iter().map(|frame| TimedFrame { timestamp_us: None, frame }).collect(),
         stats,
         warnings: Vec::new(),
     }
@@ -260,51 +234,26 @@ mod tests {
 
     #[test]
     fn reads_records_with_their_times() {
-        let times = [
-            1_700_000_000_000_000,
-            1_700_000_000_020_000,
-            1_700_000_000_040_000,
-        ];
+        let times = [1_700_000_000_000_000, 1_700_000_000_020_000, 1_700_000_000_040_000];
         let (bytes, _) = tlog(&times);
         assert!(looks_like_tlog(&bytes));
         let r = decode(&bytes);
         assert_eq!(r.kind, LogKind::Tlog);
         assert!(r.warnings.is_empty());
-        let got: Vec<_> = r
-            .frames
-            .iter()
-            .map(|f| (f.timestamp_us, f.frame.seq))
-            .collect();
-        assert_eq!(
-            got,
-            [
-                (Some(times[0]), 0),
-                (Some(times[1]), 1),
-                (Some(times[2]), 2)
-            ]
-        );
+        let got: Vec<_> = r.frames.iter().map(|f| (f.timestamp_us, f.frame.seq)).collect();
+        assert_eq!(got, [(Some(times[0]), 0), (Some(times[1]), 1), (Some(times[2]), 2)]);
     }
 
     #[test]
     fn damage_is_skipped_and_reported() {
-        let times = [
-            1_700_000_000_000_000,
-            1_700_000_000_020_000,
-            1_700_000_000_040_000,
-        ];
+        let times = [1_700_000_000_000_000, 1_700_000_000_020_000, 1_700_000_000_040_000];
         let (mut bytes, starts) = tlog(&times);
         // Garbage inserted before the second record.
         let junk = [0x11u8; 5];
         bytes.splice(starts[1]..starts[1], junk);
         let r = read(&bytes);
         assert_eq!(r.frames.len(), 3);
-        assert_eq!(
-            r.warnings,
-            [TlogWarning::Skipped {
-                offset: starts[1],
-                skipped: 5
-            }]
-        );
+        assert_eq!(r.warnings, [TlogWarning::Skipped { offset: starts[1], skipped: 5 }]);
     }
 
     #[test]

@@ -68,18 +68,12 @@ mod tests {
             for &b in bytes {
                 crc ^= u16::from(b);
                 for _ in 0..8 {
-                    crc = if crc & 1 != 0 {
-                        (crc >> 1) ^ 0x8408
-                    } else {
-                        crc >> 1
-                    };
+                    crc = if crc & 1 != 0 { (crc >> 1) ^ 0x8408 } else { crc >> 1 };
                 }
             }
             crc
         }
-        let data: Vec<u8> = (0u32..300)
-            .map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
-            .collect();
+        let data: Vec<u8> = (0u32..300).map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8).collect();
         for n in 0..data.len() {
             assert_eq!(crc16_mcrf4xx(&data[..n]), bitwise(&data[..n]), "length {n}");
         }

@@ -232,23 +232,9 @@ impl FrameDecoder {
         }
         let (incompat, compat, seq, sysid, compid, msgid) = if v2 {
             let id = u32::from_le_bytes([at(V2_MSGID), at(V2_MSGID + 1), at(V2_MSGID + 2), 0]);
-            (
-                at(V2_INCOMPAT),
-                at(V2_COMPAT),
-                at(V2_SEQ),
-                at(V2_SYSID),
-                at(V2_COMPID),
-                id,
-            )
+            (at(V2_INCOMPAT), at(V2_COMPAT), at(V2_SEQ), at(V2_SYSID), at(V2_COMPID), id)
         } else {
-            (
-                0,
-                0,
-                at(V1_SEQ),
-                at(V1_SYSID),
-                at(V1_COMPID),
-                u32::from(at(V1_MSGID)),
-            )
+            (0, 0, at(V1_SEQ), at(V1_SYSID), at(V1_COMPID), u32::from(at(V1_MSGID)))
         };
         if incompat & !IFLAG_SIGNED != 0 {
             self.stats.unknown_incompat += 1;
@@ -262,8 +248,7 @@ impl FrameDecoder {
         let signed = incompat & IFLAG_SIGNED != 0;
         let body = header + usize::from(payload_len);
         let len = body + CRC_LEN + if signed { SIGNATURE_LEN } else { 0 };
-        let (Some(crc_input), Some(crc_bytes)) = (b.get(1..body), b.get(body..body + CRC_LEN))
-        else {
+        let (Some(crc_input), Some(crc_bytes)) = (b.get(1..body), b.get(body..body + CRC_LEN)) else {
             return Candidate::NeedMore;
         };
         if b.len() < len {
@@ -318,11 +303,7 @@ mod tests {
     use crate::mavlink::messages::Heartbeat;
 
     fn heartbeat_frame(seq: u8) -> Vec<u8> {
-        let mut e = Encoder {
-            seq,
-            sysid: 1,
-            compid: 1,
-        };
+        let mut e = Encoder { seq, sysid: 1, compid: 1 };
         e.encode(&Message::Heartbeat(Heartbeat::ground_station()))
     }
 

@@ -3,9 +3,7 @@
 
 use super::crc::Crc16;
 use super::decoder::{HEADER_V2, MAGIC_V2};
-use super::messages::{
-    message_info, CommandLong, Heartbeat, Message, MAV_CMD_SET_MESSAGE_INTERVAL,
-};
+use super::messages::{message_info, CommandLong, Heartbeat, Message, MAV_CMD_SET_MESSAGE_INTERVAL};
 use super::MavlinkError;
 
 /// The largest message id MAVLink 2 can carry (24 bits).
@@ -32,11 +30,7 @@ impl Encoder {
 
     /// A ground station's sender (sysid 255, compid 190), starting at sequence 0.
     pub const fn ground_station() -> Self {
-        Encoder {
-            seq: 0,
-            sysid: Self::GCS_SYSID,
-            compid: Self::GCS_COMPID,
-        }
+        Encoder { seq: 0, sysid: Self::GCS_SYSID, compid: Self::GCS_COMPID }
     }
 
     /// Encodes `message` as one MAVLink 2 frame and advances the sequence.
@@ -57,10 +51,7 @@ impl Encoder {
             return Err(MavlinkError::MessageIdOutOfRange { id });
         }
         if payload.len() > MAX_PAYLOAD {
-            return Err(MavlinkError::PayloadTooLong {
-                len: payload.len(),
-                max: MAX_PAYLOAD,
-            });
+            return Err(MavlinkError::PayloadTooLong { len: payload.len(), max: MAX_PAYLOAD });
         }
         Ok(self.frame(id, crc_extra, payload))
     }
@@ -111,11 +102,7 @@ impl Encoder {
         message_id: u32,
         hz: f64,
     ) -> Vec<u8> {
-        let interval = if hz.is_finite() && hz > 0.0 {
-            (1e6 / hz) as f32
-        } else {
-            -1.0
-        };
+        let interval = if hz.is_finite() && hz > 0.0 { (1e6 / hz) as f32 } else { -1.0 };
         self.set_message_interval(target_system, target_component, message_id, interval)
     }
 
@@ -149,38 +136,22 @@ mod tests {
     #[test]
     fn truncates_trailing_zeros_but_keeps_one_byte() {
         let mut e = Encoder::ground_station();
-        let f = e
-            .encode_payload(1000, 7, &[0, 0, 0])
-            .expect("small payload");
+        let f = e.encode_payload(1000, 7, &[0, 0, 0]).expect("small payload");
         assert_eq!(f[1], 1);
         assert_eq!(f.len(), HEADER_V2 + 1 + 2);
-        let g = e
-            .encode_payload(1000, 7, &[5, 0, 9, 0, 0])
-            .expect("small payload");
+        let g = e.encode_payload(1000, 7, &[5, 0, 9, 0, 0]).expect("small payload");
         assert_eq!(g[1], 3);
         assert_eq!((f[4], g[4], e.seq), (0, 1, 2));
     }
 
     #[test]
     fn decoder_reads_what_the_encoder_writes() {
-        let mut e = Encoder {
-            seq: 254,
-            sysid: 7,
-            compid: 9,
-        };
-        let bytes = [
-            e.heartbeat(),
-            e.set_message_interval(1, 1, 105, 4000.0),
-            e.heartbeat(),
-        ]
-        .concat();
+        let mut e = Encoder { seq: 254, sysid: 7, compid: 9 };
+        let bytes = [e.heartbeat(), e.set_message_interval(1, 1, 105, 4000.0), e.heartbeat()].concat();
         let (frames, stats) = decode_all(&bytes);
         assert_eq!(frames.len(), 3);
         assert_eq!(stats.dropped_bytes, 0);
-        assert_eq!(
-            frames.iter().map(|f| f.seq).collect::<Vec<_>>(),
-            [254, 255, 0]
-        );
+        assert_eq!(frames.iter().map(|f| f.seq).collect::<Vec<_>>(), [254, 255, 0]);
         let m = frames[1].message;
         assert!(
             matches!(m, Message::CommandLong(c) if (c.command, c.param1, c.param2) == (511, 105.0, 4000.0)),
@@ -199,10 +170,7 @@ mod tests {
             e.encode_payload(1 << 24, 0, &[1]),
             Err(MavlinkError::MessageIdOutOfRange { id: 1 << 24 })
         );
-        assert_eq!(
-            e.encode_known(30, &[1]),
-            Err(MavlinkError::UnknownMessage { id: 30 })
-        );
+        assert_eq!(e.encode_known(30, &[1]), Err(MavlinkError::UnknownMessage { id: 30 }));
         assert_eq!(e.seq, 0, "a refused frame uses no sequence number");
         assert_eq!(e.request_rate(1, 1, 26, 50.0), e_rate(20000.0));
         assert_eq!(e.request_rate(1, 1, 26, 0.0), e_rate_seq(1, -1.0));
@@ -213,10 +181,6 @@ mod tests {
     }
 
     fn e_rate_seq(seq: u8, interval: f32) -> Vec<u8> {
-        Encoder {
-            seq,
-            ..Encoder::ground_station()
-        }
-        .set_message_interval(1, 1, 26, interval)
+        Encoder { seq, ..Encoder::ground_station() }.set_message_interval(1, 1, 26, interval)
     }
 }

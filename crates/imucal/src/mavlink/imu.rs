@@ -79,9 +79,7 @@ impl ImuSample {
     }
 
     fn from_scaled(m: &ScaledImu, instance: u8) -> Self {
-        let milli = |x: i16, y: i16, z: i16| {
-            Vector3::new(f64::from(x), f64::from(y), f64::from(z)) / 1000.0
-        };
+        let milli = |x: i16, y: i16, z: i16| Vector3::new(f64::from(x), f64::from(y), f64::from(z)) / 1000.0;
         ImuSample {
             time_us: u64::from(m.time_boot_ms) * 1000,
             instance,
@@ -132,8 +130,6 @@ mod tests {
         assert_eq!(s.gyro, Vector3::new(0.5, 0.0, -0.25));
         assert!((s.mag - Vector3::new(0.21, -0.05, 0.4)).norm() < 1e-15);
         assert_eq!(s.calibrated, Calibration::MagUncalibrated);
-        assert!(
-            ImuSample::from_message(&Message::Heartbeat(Heartbeat::ground_station())).is_none()
-        );
+        assert!(ImuSample::from_message(&Message::Heartbeat(Heartbeat::ground_station())).is_none());
     }
 }

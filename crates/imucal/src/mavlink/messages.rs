@@ -25,62 +25,14 @@ pub struct MessageInfo {
 
 /// The known messages, by id.
 pub const MESSAGES: [MessageInfo; 8] = [
-    MessageInfo {
-        id: 0,
-        name: "HEARTBEAT",
-        crc_extra: 50,
-        len: 9,
-        v1_len: 9,
-    },
-    MessageInfo {
-        id: 26,
-        name: "SCALED_IMU",
-        crc_extra: 170,
-        len: 24,
-        v1_len: 22,
-    },
-    MessageInfo {
-        id: 27,
-        name: "RAW_IMU",
-        crc_extra: 144,
-        len: 29,
-        v1_len: 26,
-    },
-    MessageInfo {
-        id: 76,
-        name: "COMMAND_LONG",
-        crc_extra: 152,
-        len: 33,
-        v1_len: 33,
-    },
-    MessageInfo {
-        id: 77,
-        name: "COMMAND_ACK",
-        crc_extra: 143,
-        len: 10,
-        v1_len: 3,
-    },
-    MessageInfo {
-        id: 105,
-        name: "HIGHRES_IMU",
-        crc_extra: 93,
-        len: 63,
-        v1_len: 62,
-    },
-    MessageInfo {
-        id: 116,
-        name: "SCALED_IMU2",
-        crc_extra: 76,
-        len: 24,
-        v1_len: 22,
-    },
-    MessageInfo {
-        id: 129,
-        name: "SCALED_IMU3",
-        crc_extra: 46,
-        len: 24,
-        v1_len: 22,
-    },
+    MessageInfo { id: 0, name: "HEARTBEAT", crc_extra: 50, len: 9, v1_len: 9 },
+    MessageInfo { id: 26, name: "SCALED_IMU", crc_extra: 170, len: 24, v1_len: 22 },
+    MessageInfo { id: 27, name: "RAW_IMU", crc_extra: 144, len: 29, v1_len: 26 },
+    MessageInfo { id: 76, name: "COMMAND_LONG", crc_extra: 152, len: 33, v1_len: 33 },
+    MessageInfo { id: 77, name: "COMMAND_ACK", crc_extra: 143, len: 10, v1_len: 3 },
+    MessageInfo { id: 105, name: "HIGHRES_IMU", crc_extra: 93, len: 63, v1_len: 62 },
+    MessageInfo { id: 116, name: "SCALED_IMU2", crc_extra: 76, len: 24, v1_len: 22 },
+    MessageInfo { id: 129, name: "SCALED_IMU3", crc_extra: 46, len: 24, v1_len: 22 },
 ];
 
 /// The entry for `id`, or `None` for a message the core does not know.
@@ -357,9 +309,7 @@ fn scaled_imu(r: &mut Reader<'_>) -> ScaledImu {
 
 fn put_scaled_imu(w: &mut Vec<u8>, m: &ScaledImu) {
     w.extend(m.time_boot_ms.to_le_bytes());
-    for v in [
-        m.xacc, m.yacc, m.zacc, m.xgyro, m.ygyro, m.zgyro, m.xmag, m.ymag, m.zmag,
-    ] {
+    for v in [m.xacc, m.yacc, m.zacc, m.xgyro, m.ygyro, m.zgyro, m.xmag, m.ymag, m.zmag] {
         w.extend(v.to_le_bytes());
     }
     w.extend(m.temperature.to_le_bytes());
@@ -370,10 +320,7 @@ impl Message {
     /// truncation, or MAVLink 1 without extensions), bytes beyond the known fields (a newer
     /// dialect's extensions) are ignored. `None` for an id the core does not know.
     pub fn decode(id: u32, payload: &[u8]) -> Option<Message> {
-        let r = &mut Reader {
-            bytes: payload,
-            pos: 0,
-        };
+        let r = &mut Reader { bytes: payload, pos: 0 };
         Some(match id {
             0 => Message::Heartbeat(Heartbeat {
                 custom_mode: r.u32(),
@@ -482,18 +429,14 @@ impl Message {
             }
             Message::RawImu(m) => {
                 w.extend(m.time_usec.to_le_bytes());
-                for v in [
-                    m.xacc, m.yacc, m.zacc, m.xgyro, m.ygyro, m.zgyro, m.xmag, m.ymag, m.zmag,
-                ] {
+                for v in [m.xacc, m.yacc, m.zacc, m.xgyro, m.ygyro, m.zgyro, m.xmag, m.ymag, m.zmag] {
                     w.extend(v.to_le_bytes());
                 }
                 w.push(m.id);
                 w.extend(m.temperature.to_le_bytes());
             }
             Message::CommandLong(m) => {
-                for p in [
-                    m.param1, m.param2, m.param3, m.param4, m.param5, m.param6, m.param7,
-                ] {
+                for p in [m.param1, m.param2, m.param3, m.param4, m.param5, m.param6, m.param7] {
                     w.extend(p.to_le_bytes());
                 }
                 w.extend(m.command.to_le_bytes());
@@ -570,9 +513,6 @@ mod tests {
             target_component: 0,
         });
         assert_eq!(Message::decode(77, &[0xFF, 0x01]), Some(full));
-        assert_eq!(
-            Message::decode(77, &[]).map(|m| m.payload()),
-            Some(vec![0; 10])
-        );
+        assert_eq!(Message::decode(77, &[]).map(|m| m.payload()), Some(vec![0; 10]));
     }
 }

@@ -40,15 +40,14 @@ mod imu;
 mod messages;
 
 pub use decoder::{
-    decode_all, DecoderStats, Frame, FrameDecoder, Version, CRC_LEN, HEADER_V1, HEADER_V2,
-    IFLAG_SIGNED, MAGIC_V1, MAGIC_V2, MAX_FRAME, SIGNATURE_LEN,
+    decode_all, DecoderStats, Frame, FrameDecoder, Version, CRC_LEN, HEADER_V1, HEADER_V2, IFLAG_SIGNED,
+    MAGIC_V1, MAGIC_V2, MAX_FRAME, SIGNATURE_LEN,
 };
 pub use encoder::{Encoder, MAX_MESSAGE_ID, MAX_PAYLOAD};
 pub use imu::{Calibration, ImuSample, STANDARD_GRAVITY};
 pub use messages::{
-    message_info, CommandAck, CommandLong, Heartbeat, HighresImu, Message, MessageInfo, RawImu,
-    ScaledImu, MAV_AUTOPILOT_INVALID, MAV_CMD_SET_MESSAGE_INTERVAL, MAV_STATE_ACTIVE, MAV_TYPE_GCS,
-    MESSAGES,
+    message_info, CommandAck, CommandLong, Heartbeat, HighresImu, Message, MessageInfo, RawImu, ScaledImu,
+    MAV_AUTOPILOT_INVALID, MAV_CMD_SET_MESSAGE_INTERVAL, MAV_STATE_ACTIVE, MAV_TYPE_GCS, MESSAGES,
 };
 
 use crate::lang::Bilingual;
@@ -83,17 +82,13 @@ impl Bilingual for MavlinkError {
     fn zh(&self) -> String {
         match self {
             MavlinkError::PayloadTooLong { len, max } => {
-                format!(
-                    "MAVLink 载荷最多 {max} 字节，此载荷有 {len} 字节：请拆分数据或发送更短的消息"
-                )
+                format!("MAVLink 载荷最多 {max} 字节，此载荷有 {len} 字节：请拆分数据或发送更短的消息")
             }
             MavlinkError::MessageIdOutOfRange { id } => {
                 format!("消息 ID {id} 超出 MAVLink 2 的 24 位范围：请检查 ID")
             }
             MavlinkError::UnknownMessage { id } => {
-                format!(
-                    "本程序不认识消息 ID {id}，不知道它的 CRC_EXTRA：请从方言 XML 中给出 CRC_EXTRA"
-                )
+                format!("本程序不认识消息 ID {id}，不知道它的 CRC_EXTRA：请从方言 XML 中给出 CRC_EXTRA")
             }
         }
     }
