@@ -20,18 +20,40 @@
 //! [`FrameDecoder`] scans for a start byte, reads the header, checks the flags, the message
 //! id and the checksum, and emits a [`Frame`]. Anything that fails is not an error: it is
 //! counted in [`DecoderStats`] and scanning resumes at the byte after the failed start
-//! byte, so a frame embedded in a bad candidate is never lost (the approach of
-//! rust-mavlink's `mavlink-core` and of pymavlink's parser).
+//! byte, so a frame embedded in a bad candidate is never lost (as rust-mavlink's
+//! `mavlink-core` frame decoder does).
+//!
+//! ```
+//! use imucal::mavlink::{Encoder, FrameDecoder, Message};
+//!
+//! // What the page sends to the autopilot: a heartbeat, then "HIGHRES_IMU at 200 Hz".
+//! let mut gcs = Encoder::ground_station();
+//! let bytes = [gcs.heartbeat(), gcs.request_rate(1, 1, 105, 200.0)].concat();
+//!
+//! // Decoded in two arbitrary chunks, with garbage in front.
+//! let mut decoder = FrameDecoder::new();
+//! decoder.push(&[0x00, 0xFD, 0x42]);
+//! decoder.push(&bytes[..7]);
+//! assert!(decoder.next_frame().is_none()); // the heartbeat is not complete yet
+//! decoder.push(&bytes[7..]);
+//! let heartbeat = decoder.next_frame().expect("a heartbeat");
+//! assert_eq!((heartbeat.sysid, heartbeat.compid), (255, 190));
+//! let Some(frame) = decoder.next_frame() else { unreachable!() };
+//! let Message::CommandLong(cmd) = frame.message else { unreachable!() };
+//! assert_eq!((cmd.command, cmd.param1, cmd.param2), (511, 105.0, 5000.0));
+//! assert_eq!(decoder.stats().dropped_bytes, 3);
+//! ```
 //!
 //! # Why not the `mavlink` crate
 //!
 //! The crates.io `mavlink` crate (0.21) generates every message of a dialect; the lab needs
-//! eight from `common`. Its `common` dialect is 1.7 MB of generated Rust that a build script
-//! produces (pulling an XML parser and a code generator into every build), and a wasm32
-//! release build (`opt-level = "s"`, LTO) of nothing but a match over its parsed
-//! IMU messages is 116 KB, against a few KB for this module. So the framer and the eight
-//! messages are written here, with CRC_EXTRA values from pymavlink's `common` dialect, which
-//! `tests/fixtures/gen_mavlink.py` writes out and `tests/mavlink.rs` checks.
+//! eight from `common`. Its `common` dialect is 1.7 MB of Rust that a build script
+//! generates (an XML parser and a code generator in every build), and a wasm32 release
+//! build (`opt-level = "s"`, LTO) of nothing but its `MavMessage::parse` matched on the IMU
+//! messages is 116 KB. The same build of this module's whole path (framer, counters, IMU
+//! conversion) is 27 KB. So the framer and the eight messages are written here, with the
+//! CRC_EXTRA values of pymavlink's `common` dialect, which `tests/fixtures/gen_mavlink.py`
+//! writes out and `tests/mavlink.rs` checks.
 
 pub mod crc;
 mod decoder;
