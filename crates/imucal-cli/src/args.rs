@@ -1,0 +1,152 @@
+//! The command line of `calib`: a stable contract, since teachers script it.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// Calibrate a Pixhawk's accelerometer and magnetometer from the course's logs.
+#[derive(Debug, Parser)]
+#[command(name = "calib", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Describe a file: format, fields, type, records, timestamps, feature points, warnings.
+    Info {
+        file: PathBuf,
+        /// One JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Fit the error model h = T K (x + b) to a log.
+    Fit {
+        #[command(subcommand)]
+        sensor: FitSensor,
+    },
+    /// Pitch and roll of every sample, with the calibration K (x + b).
+    Attitude {
+        file: PathBuf,
+        /// K, the diagonal scale: X,Y,Z.
+        #[arg(long, value_parser = triple, allow_hyphen_values = true)]
+        scale: [f64; 3],
+        /// b, the bias: X,Y,Z.
+        #[arg(long, value_parser = triple, allow_hyphen_values = true)]
+        bias: [f64; 3],
+        /// Apply the bias as the course's attitude script does, K (x − b).
+        #[arg(long)]
+        course_sign: bool,
+        /// CSV (index,pitch_rad,roll_rad) instead of a table.
+        #[arg(long)]
+        csv: bool,
+    },
+    /// Write a synthetic Pixhawk log with known truth, in the course logger's layout.
+    Simulate {
+        sensor: SensorArg,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[arg(long)]
+        out: PathBuf,
+        /// Also write the truth as JSON here.
+        #[arg(long)]
+        truth: Option<PathBuf>,
+    },
+    /// Run the capture state machine over a MAVLink recording (.tlog or raw bytes).
+    Capture {
+        sensor: SensorArg,
+        recording: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Print a JSON summary.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum SensorArg {
+    Acc,
+    Mag,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum FitSensor {
+    /// The accelerometer: static feature points, target ‖h‖ = g.
+    Acc {
+        #[command(flatten)]
+        fit: FitArgs,
+        /// The target norm g (m/s², or 1 for the analysis experiment).
+        #[arg(long, default_value_t = 9.8)]
+        g: f64,
+    },
+    /// The magnetometer: normalised by the mean norm, target ‖h‖ = 1.
+    Mag {
+        #[command(flatten)]
+        fit: FitArgs,
+        /// CAL_MAG0_XODIAG,YODIAG,ZODIAG.
+        #[arg(long, value_parser = triple, allow_hyphen_values = true)]
+        cal_odiag: Option<[f64; 3]>,
+    },
+}
+
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    pub file: PathBuf,
+    /// PX4's CAL_*_XOFF,YOFF,ZOFF that the log was calibrated with.
+    #[arg(long, value_parser = triple, allow_hyphen_values = true)]
+    pub cal_off: Option<[f64; 3]>,
+    /// PX4's CAL_*_XSCALE,YSCALE,ZSCALE.
+    #[arg(long, value_parser = triple, allow_hyphen_values = true)]
+    pub cal_scale: Option<[f64; 3]>,
+    /// A QGroundControl .params file to read the CAL_* values from.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+    /// How to undo PX4's calibration: the course scripts' (x + OFF) ./ SCALE, or PX4's exact inverse.
+    #[arg(long, value_enum, default_value_t = UndoArg::Course)]
+    pub undo: UndoArg,
+    /// diag (T = I), seed (small-angle T), sym (PX4's symmetric matrix).
+    #[arg(long, value_enum, default_value_t = ModelArg::Diag)]
+    pub model: ModelArg,
+    /// Initial parameters, comma-separated, in the model's order.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub init: Option<Vec<f64>>,
+    /// Start LM from the closed-form ellipsoid fit instead of the identity.
+    #[arg(long)]
+    pub closed_form: bool,
+    /// The input already is a set of points (like AccRaw.mat): fit it as it is.
+    #[arg(long)]
+    pub points: bool,
+    /// Iteration limit.
+    #[arg(long)]
+    pub max_iterations: Option<usize>,
+    /// One JSON object instead of tables.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum UndoArg {
+    Course,
+    Px4,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ModelArg {
+    Diag,
+    Seed,
+    Sym,
+}
+
+/// `X,Y,Z` as three finite numbers.
+fn triple(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [x, y, z] = parts.as_slice() else {
+        return Err(format!("expected three comma-separated numbers X,Y,Z, got {s:?}"));
+    };
+    let num = |p: &str| -> Result<f64, String> {
+        p.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("{p:?} is not a finite number"))
+    };
+    Ok([num(x)?, num(y)?, num(z)?])
+}
