@@ -1,1 +1,271 @@
-//! (to be written)
+//! One entry point for a file of samples: the format is recognised from the content, never
+//! from the file name (students rename files, browsers drop extensions).
+//!
+//! | first bytes | format |
+//! |---|---|
+//! | `MWLOGV01` | [`mwlog`] old layout |
+//! | `MWLOG` | [`mwlog`] timestamped layout |
+//! | `MATLAB 5.0 MAT-file` | [`matfile`]: the first numeric variable with 3 or 6 rows or columns |
+//! | text (no control bytes) | [`csv`] |
+//!
+//! Anything else is refused with the list of accepted formats.
+
+use crate::lang::Bilingual;
+use crate::samples::Samples;
+use crate::{csv, matfile, mwlog};
+use serde::Serialize;
+use std::fmt;
+
+/// How many leading bytes decide whether a file is text.
+const TEXT_PROBE: usize = 4096;
+/// How many leading bytes an "unrecognised" message shows.
+const SHOWN_BYTES: usize = 16;
+
+/// The format a file was read as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Format {
+    /// Binary logger, `MWLOGV01` layout.
+    #[serde(rename = "MWLOGV01")]
+    MwlogV01,
+    /// Binary logger, timestamped `MWLOG` layout.
+    #[serde(rename = "MWLOG")]
+    MwlogTimestamped,
+    /// MATLAB v5 MAT-file.
+    #[serde(rename = "MAT")]
+    Mat,
+    /// Text table.
+    #[serde(rename = "CSV")]
+    Csv,
+}
+
+impl fmt::Display for Format {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Format::MwlogV01 => "MWLOGV01",
+            Format::MwlogTimestamped => "MWLOG",
+            Format::Mat => "MAT",
+            Format::Csv => "CSV",
+        })
+    }
+}
+
+/// A message in both languages with its stable code, as plain data for the page and the
+/// command line (which cannot call [`Bilingual`] methods on a trait object they receive).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct Note {
+    /// Stable code, e.g. `"mwlog.truncated_record"`.
+    pub code: &'static str,
+    /// English.
+    pub en: String,
+    /// Simplified Chinese.
+    pub zh: String,
+}
+
+impl Note {
+    /// The note for a message.
+    pub fn of(message: &dyn Bilingual) -> Note {
+        Note { code: message.code(), en: message.to_string(), zh: message.zh() }
+    }
+}
+
+impl fmt::Display for Note {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.en)
+    }
+}
+
+/// A file of samples, read.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Loaded {
+    /// The format recognised.
+    pub format: Format,
+    /// The samples.
+    pub samples: Samples,
+    /// The log header, for MWLOG files.
+    pub header: Option<mwlog::Header>,
+    /// The variable used, for MAT-files.
+    pub variable: Option<String>,
+    /// What the reader noticed but worked around.
+    pub warnings: Vec<Note>,
+}
+
+/// Shape of a MAT-file variable, for the message when none fits.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct VariableShape {
+    /// Name.
+    pub name: String,
+    /// Rows.
+    pub rows: usize,
+    /// Columns.
+    pub cols: usize,
+}
+
+/// Why a file of samples cannot be loaded.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LoadError {
+    /// The binary logger's reader failed.
+    #[error(transparent)]
+    Mwlog(#[from] mwlog::MwlogError),
+    /// The MAT-file reader failed.
+    #[error(transparent)]
+    Mat(#[from] matfile::MatError),
+    /// The text reader failed.
+    #[error(transparent)]
+    Csv(#[from] csv::CsvError),
+    /// Zero bytes.
+    #[error("the file is empty (0 bytes): choose the log file again, or copy it from the SD card again")]
+    Empty,
+    /// Binary, but none of the accepted formats.
+    #[error(
+        "the file's format is not recognised (it starts with {first_bytes}); accepted are the \
+         Pixhawk binary logger's .bin (MWLOGV01 or MWLOG), MATLAB .mat (v5/v7) and text \
+         tables (.csv, .txt) with 3 or 6 columns"
+    )]
+    Unrecognised {
+        /// The first bytes in hex.
+        first_bytes: String,
+    },
+    /// A MAT-file whose numeric variables are none 3×N, 6×N, N×3 or N×6.
+    #[error(
+        "the .mat file has no variable with 3 or 6 rows or columns ({}): save the samples as a 3×N matrix",
+        variables.iter().map(|v| format!("{} is {}×{}", v.name, v.rows, v.cols)).collect::<Vec<_>>().join(", ")
+    )]
+    NoVectorVariable {
+        /// The numeric variables found.
+        variables: Vec<VariableShape>,
+    },
+}
+
+impl Bilingual for LoadError {
+    fn zh(&self) -> String {
+        match self {
+            LoadError::Mwlog(e) => e.zh(),
+            LoadError::Mat(e) => e.zh(),
+            LoadError::Csv(e) => e.zh(),
+            LoadError::Empty => "文件为空（0 字节）：请重新选择日志文件，或从 SD 卡重新复制".to_string(),
+            LoadError::Unrecognised { first_bytes } => format!(
+                "无法识别文件格式（开头为 {first_bytes}）；支持的格式有 Pixhawk 二进制记录器的 .bin\
+                 （MWLOGV01 或 MWLOG）、MATLAB .mat（v5/v7）以及 3 列或 6 列的文本表格（.csv, .txt）"
+            ),
+            LoadError::NoVectorVariable { variables } => format!(
+                ".mat 文件中没有 3 行/列或 6 行/列的变量（{}）：请将样本保存为 3×N 矩阵",
+                variables
+                    .iter()
+                    .map(|v| format!("{} 为 {}×{}", v.name, v.rows, v.cols))
+                    .collect::<Vec<_>>()
+                    .join("，")
+            ),
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            LoadError::Mwlog(e) => e.code(),
+            LoadError::Mat(e) => e.code(),
+            LoadError::Csv(e) => e.code(),
+            LoadError::Empty => "input.empty",
+            LoadError::Unrecognised { .. } => "input.unrecognised",
+            LoadError::NoVectorVariable { .. } => "input.no_vector_variable",
+        }
+    }
+}
+
+/// True when the start of the file looks like text: no control bytes other than tab,
+/// line breaks and form feed (bytes ≥ 0x80 are allowed: UTF-8 or a local code page).
+fn looks_like_text(bytes: &[u8]) -> bool {
+    bytes.iter().take(TEXT_PROBE).all(|&b| b >= 0x20 || matches!(b, b'\t' | b'\n' | b'\r' | 0x0c))
+}
+
+/// Reads a file of samples in any accepted format.
+pub fn load(bytes: &[u8]) -> Result<Loaded, LoadError> {
+    if bytes.is_empty() {
+        return Err(LoadError::Empty);
+    }
+    if mwlog::looks_like(bytes) {
+        let log = mwlog::read(bytes)?;
+        let format = match log.header.layout {
+            mwlog::Layout::V01 => Format::MwlogV01,
+            mwlog::Layout::Timestamped => Format::MwlogTimestamped,
+        };
+        return Ok(Loaded {
+            format,
+            samples: log.samples,
+            header: Some(log.header),
+            variable: None,
+            warnings: log.warnings.iter().map(|w| Note::of(w)).collect(),
+        });
+    }
+    if matfile::looks_like(bytes) {
+        let file = matfile::read(bytes)?;
+        let warnings = file.skipped.iter().map(|s| Note::of(s)).collect();
+        let Some(m) = file.matrices.iter().find(|m| m.is_vector_table()) else {
+            let variables = file
+                .matrices
+                .iter()
+                .map(|m| VariableShape { name: m.name.clone(), rows: m.rows, cols: m.cols })
+                .collect();
+            return Err(LoadError::NoVectorVariable { variables });
+        };
+        return Ok(Loaded {
+            format: Format::Mat,
+            samples: m.to_samples(),
+            header: None,
+            variable: Some(m.name.clone()),
+            warnings,
+        });
+    }
+    if looks_like_text(bytes) {
+        return Ok(Loaded {
+            format: Format::Csv,
+            samples: csv::read(bytes)?,
+            header: None,
+            variable: None,
+            warnings: Vec::new(),
+        });
+    }
+    let first_bytes =
+        bytes.iter().take(SHOWN_BYTES).map(|b| format!("{b:02x}")).collect::<Vec<_>>().join(" ");
+    Err(LoadError::Unrecognised { first_bytes })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn detects_by_content_and_delegates_errors() {
+        assert_eq!(load(b""), Err(LoadError::Empty));
+        let e = load(b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR").expect_err("png");
+        assert_eq!(e.code(), "input.unrecognised");
+        assert!(e.to_string().contains("89 50 4e 47"), "{e}");
+        assert!(e.to_string().contains(".mat"), "{e}");
+        let csv = load(b"1 2 3\n4 5 6\n").expect("text");
+        assert_eq!((csv.format, csv.samples.len()), (Format::Csv, 2));
+        let bad = load(b"1 2 3\n4 x 6\n").expect_err("bad text");
+        assert_eq!(bad.code(), "csv.not_a_number");
+        assert_eq!(bad.zh(), csv::read(b"1 2 3\n4 x 6\n").expect_err("same").zh());
+        assert_eq!(load(b"MWLOGV01\x01").expect_err("short").code(), "mwlog.truncated");
+        assert_eq!(Format::MwlogV01.to_string(), "MWLOGV01");
+    }
+
+    #[test]
+    fn a_mat_file_without_vectors_names_its_variables() {
+        use crate::matfile::tests::{header, matrix};
+        let mut f = header(b"IM");
+        f.extend(matrix("k", 6, &[1, 2], Some((9, &[0; 16]))));
+        let e = load(&f).expect_err("1×2 only");
+        assert_eq!(
+            e,
+            LoadError::NoVectorVariable {
+                variables: vec![VariableShape { name: "k".into(), rows: 1, cols: 2 }]
+            }
+        );
+        f.extend(matrix("st", 2, &[1, 1], None));
+        f.extend(matrix("acc", 6, &[3, 1], Some((9, &[0; 24]))));
+        let l = load(&f).expect("acc is 3×1");
+        assert_eq!((l.format, l.variable.as_deref(), l.samples.fields), (Format::Mat, Some("acc"), 3));
+        assert_eq!(l.warnings.len(), 1);
+        assert_eq!(l.warnings[0].code, "mat.skipped_not_numeric");
+        assert!(l.warnings[0].zh.contains("st"));
+    }
+}

@@ -1,1 +1,364 @@
-//! (to be written)
+//! PX4 parameter files: where the calibration PX4 already applied comes from, and where a
+//! new calibration goes.
+//!
+//! Accepted lines (one parameter per line; blank lines and `#` comments ignored):
+//!
+//! - QGroundControl `.params`: `vehicle_id<TAB>component_id<TAB>NAME<TAB>value<TAB>type`,
+//!   where type is MAVLink's `MAV_PARAM_TYPE` (6 = INT32, 9 = REAL32; 1–10 accepted).
+//! - PX4 shell `param show`: `x + NAME [12,34] : value` (its `Symbols:` and
+//!   `N/M parameters used.` lines and the `nsh>` prompt are skipped).
+//! - Plain `NAME value` (MAVProxy) and `NAME,value` (Mission Planner, CSV with an optional
+//!   `Name,Value` header).
+//!
+//! A line without a type gets INT32 when its value is written as an integer and REAL32
+//! otherwise (PX4's `param show` prints floats with decimals, integers without), so that
+//! [`write`] does not turn an integer parameter into a float one, which PX4 would refuse.
+
+use crate::lang::Bilingual;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// `MAV_PARAM_TYPE_INT32`.
+pub const MAV_PARAM_TYPE_INT32: u8 = 6;
+/// `MAV_PARAM_TYPE_REAL32`.
+pub const MAV_PARAM_TYPE_REAL32: u8 = 9;
+/// Largest `MAV_PARAM_TYPE` (REAL64).
+const MAV_PARAM_TYPE_MAX: u8 = 10;
+/// MAVLink's `param_id` holds at most 16 characters.
+const NAME_MAX: usize = 16;
+
+/// One parameter value with its MAVLink type.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Param {
+    /// The value.
+    pub value: f64,
+    /// `MAV_PARAM_TYPE` (1–8 integers, 9 REAL32, 10 REAL64).
+    pub mav_type: u8,
+}
+
+impl Param {
+    /// True for the integer types (1–8).
+    pub fn is_integer(&self) -> bool {
+        self.mav_type < MAV_PARAM_TYPE_REAL32
+    }
+}
+
+/// Parameters by name, sorted.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct ParamSet(pub BTreeMap<String, Param>);
+
+impl ParamSet {
+    /// An empty set.
+    pub fn new() -> Self {
+        ParamSet::default()
+    }
+
+    /// The value of `name`.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.0.get(name).map(|p| p.value)
+    }
+
+    /// The value and type of `name`.
+    pub fn param(&self, name: &str) -> Option<&Param> {
+        self.0.get(name)
+    }
+
+    /// Sets a float (REAL32) parameter, as every `CAL_*OFF`/`*SCALE`/`*ODIAG` is.
+    pub fn insert(&mut self, name: &str, value: f64) {
+        self.0.insert(name.to_string(), Param { value, mav_type: MAV_PARAM_TYPE_REAL32 });
+    }
+
+    /// Sets a parameter with an explicit `MAV_PARAM_TYPE`.
+    pub fn insert_typed(&mut self, name: &str, value: f64, mav_type: u8) {
+        self.0.insert(name.to_string(), Param { value, mav_type });
+    }
+
+    /// Number of parameters.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    /// True when there are none.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+impl From<BTreeMap<String, f64>> for ParamSet {
+    /// All values as REAL32.
+    fn from(map: BTreeMap<String, f64>) -> Self {
+        ParamSet(
+            map.into_iter().map(|(k, value)| (k, Param { value, mav_type: MAV_PARAM_TYPE_REAL32 })).collect(),
+        )
+    }
+}
+
+/// Why a parameter file cannot be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParamsError {
+    /// No parameter in the file.
+    #[error(
+        "the parameter file holds no parameters: save it from QGroundControl \
+         (Parameters → Tools → Save to file) or paste the output of `param show CAL_*`"
+    )]
+    Empty,
+    /// A line in none of the accepted layouts.
+    #[error(
+        "line {line} is not a parameter line ({text:?}); expected \
+         `1<TAB>1<TAB>NAME<TAB>value<TAB>type` (QGroundControl), `NAME value` or `NAME,value`"
+    )]
+    Malformed {
+        /// 1-based line.
+        line: usize,
+        /// The line, shortened to 60 characters.
+        text: String,
+    },
+    /// A name that cannot be a parameter name.
+    #[error(
+        "line {line}: {name:?} is not a parameter name (1–16 letters, digits or _, starting with a letter)"
+    )]
+    BadName {
+        /// 1-based line.
+        line: usize,
+        /// The name as written.
+        name: String,
+    },
+    /// A value that is not a finite number, or a fraction for an integer type.
+    #[error("line {line}: the value {text:?} of {name} is not a valid number for its type")]
+    BadValue {
+        /// 1-based line.
+        line: usize,
+        /// The parameter.
+        name: String,
+        /// The value as written.
+        text: String,
+    },
+    /// A `MAV_PARAM_TYPE` outside 1–10, or an id that is not a number.
+    #[error(
+        "line {line}: {text:?} is not a valid vehicle id, component id or MAVLink parameter type (1–10)"
+    )]
+    BadType {
+        /// 1-based line.
+        line: usize,
+        /// The field as written.
+        text: String,
+    },
+    /// The same parameter twice with different values.
+    #[error("line {line}: {name} was already set to another value on line {first_line}; keep one of them")]
+    Duplicate {
+        /// 1-based line of the second one.
+        line: usize,
+        /// The parameter.
+        name: String,
+        /// 1-based line of the first one.
+        first_line: usize,
+    },
+}
+
+impl Bilingual for ParamsError {
+    fn zh(&self) -> String {
+        match self {
+            ParamsError::Empty => {
+                "参数文件中没有参数：请在 QGroundControl 中保存（参数 → 工具 → 保存到文件），\
+                                   或粘贴 `param show CAL_*` 的输出"
+                    .to_string()
+            }
+            ParamsError::Malformed { line, text } => format!(
+                "第 {line} 行不是参数行（{text:?}）；应为 `1<TAB>1<TAB>名称<TAB>值<TAB>类型`\
+                 （QGroundControl）、`名称 值` 或 `名称,值`"
+            ),
+            ParamsError::BadName { line, name } => {
+                format!("第 {line} 行：{name:?} 不是参数名（1–16 个字母、数字或 _，以字母开头）")
+            }
+            ParamsError::BadValue { line, name, text } => {
+                format!("第 {line} 行：{name} 的值 {text:?} 不是该类型的有效数值")
+            }
+            ParamsError::BadType { line, text } => {
+                format!("第 {line} 行：{text:?} 不是有效的飞行器编号、组件编号或 MAVLink 参数类型（1–10）")
+            }
+            ParamsError::Duplicate { line, name, first_line } => {
+                format!("第 {line} 行：{name} 已在第 {first_line} 行设为另一个值；请只保留一个")
+            }
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            ParamsError::Empty => "params.empty",
+            ParamsError::Malformed { .. } => "params.malformed",
+            ParamsError::BadName { .. } => "params.bad_name",
+            ParamsError::BadValue { .. } => "params.bad_value",
+            ParamsError::BadType { .. } => "params.bad_type",
+            ParamsError::Duplicate { .. } => "params.duplicate",
+        }
+    }
+}
+
+fn valid_name(name: &str) -> bool {
+    name.len() <= NAME_MAX
+        && name.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// Name, value text and type (when the line gives one).
+type Line<'a> = (&'a str, &'a str, Option<u8>);
+
+/// What one line says: `None` for lines to skip.
+fn parse_line(line_no: usize, line: &str) -> Result<Option<Line<'_>>, ParamsError> {
+    let malformed = || ParamsError::Malformed { line: line_no, text: line.chars().take(60).collect() };
+    let t = line.trim();
+    if t.is_empty() || t.starts_with('#') || t.starts_with("nsh>") || t.starts_with("Symbols:") {
+        return Ok(None);
+    }
+    // `param show` footer: "723/1252 parameters used."
+    if t.ends_with("parameters used.") && t.split('/').next().is_some_and(|n| n.trim().parse::<u32>().is_ok())
+    {
+        return Ok(None);
+    }
+    let cells: Vec<&str> = t.split('\t').map(str::trim).collect();
+    if cells.len() == 5 {
+        let bad = |text: &str| ParamsError::BadType { line: line_no, text: text.to_string() };
+        cells[0].parse::<u32>().map_err(|_| bad(cells[0]))?;
+        cells[1].parse::<u32>().map_err(|_| bad(cells[1]))?;
+        let ty = cells[4]
+            .parse::<u8>()
+            .ok()
+            .filter(|t| (1..=MAV_PARAM_TYPE_MAX).contains(t))
+            .ok_or_else(|| bad(cells[4]))?;
+        return Ok(Some((cells[2], cells[3], Some(ty))));
+    }
+    if let Some((left, value)) = t.split_once(" : ") {
+        // `param show`: flags (x, +, *), the name, then "[index,used]".
+        let names: Vec<&str> = left
+            .split_whitespace()
+            .filter(|w| !matches!(*w, "x" | "+" | "*") && !w.starts_with('['))
+            .collect();
+        return match names.as_slice() {
+            [name] => Ok(Some((name, value.trim(), None))),
+            _ => Err(malformed()),
+        };
+    }
+    let parts: Vec<&str> =
+        if t.contains(',') { t.split(',').map(str::trim).collect() } else { t.split_whitespace().collect() };
+    match parts.as_slice() {
+        [name, value] => Ok(Some((name, value, None))),
+        _ => Err(malformed()),
+    }
+}
+
+/// Reads a parameter file in any of the accepted layouts (they may even be mixed).
+pub fn read(bytes: &[u8]) -> Result<ParamSet, ParamsError> {
+    let text = String::from_utf8_lossy(bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes));
+    let mut set = ParamSet::new();
+    let mut lines: BTreeMap<String, usize> = BTreeMap::new();
+    let mut first = true;
+    for (i, line) in text.lines().enumerate() {
+        let line_no = i + 1;
+        let Some((name, value_text, ty)) = parse_line(line_no, line)? else {
+            continue;
+        };
+        let was_first = std::mem::replace(&mut first, false);
+        if was_first && name.eq_ignore_ascii_case("name") {
+            continue; // a CSV header "Name,Value"
+        }
+        if !valid_name(name) {
+            return Err(ParamsError::BadName { line: line_no, name: name.to_string() });
+        }
+        let bad_value =
+            || ParamsError::BadValue { line: line_no, name: name.to_string(), text: value_text.to_string() };
+        let value = value_text.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(bad_value)?;
+        let mav_type = ty.unwrap_or(if value_text.parse::<i64>().is_ok() {
+            MAV_PARAM_TYPE_INT32
+        } else {
+            MAV_PARAM_TYPE_REAL32
+        });
+        let param = Param { value, mav_type };
+        if param.is_integer() && value.fract() != 0.0 {
+            return Err(bad_value());
+        }
+        if let Some(old) = set.0.get(name) {
+            if old.value != value {
+                let first_line = lines.get(name).copied().unwrap_or(0);
+                return Err(ParamsError::Duplicate { line: line_no, name: name.to_string(), first_line });
+            }
+        }
+        lines.entry(name.to_string()).or_insert(line_no);
+        set.0.insert(name.to_string(), param);
+    }
+    if set.is_empty() {
+        return Err(ParamsError::Empty);
+    }
+    Ok(set)
+}
+
+/// Writes a QGroundControl `.params` file for vehicle 1, component 1. Floats are written in
+/// the shortest form that reads back to the same `f64`, integers without decimals.
+pub fn write(set: &ParamSet) -> String {
+    let mut out =
+        String::from("# Onboard parameters for Vehicle 1\n#\n# Vehicle-Id Component-Id Name Value Type\n");
+    for (name, p) in &set.0 {
+        let value = if p.is_integer() { format!("{}", p.value as i64) } else { format!("{:?}", p.value) };
+        out.push_str(&format!("1\t1\t{name}\t{value}\t{}\n", p.mav_type));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_qgc_param_show_and_plain_lines() {
+        let text = "# Onboard parameters for Vehicle 1\n\
+                    #\n\
+                    1\t1\tCAL_ACC0_XOFF\t-0.006\t9\n\
+                    1\t1\tCAL_ACC0_ID\t1310988\t6\n\
+                    nsh> param show CAL_MAG0*\n\
+                    Symbols: x = used, + = saved, * = unsaved\n\
+                    x + CAL_MAG0_XOFF [412,180] : 0.0640\n\
+                    x   CAL_MAG0_ROT [420,188] : 0\n\
+                    \x20723/1252 parameters used.\n\
+                    CAL_MAG0_YOFF 0.014\n\
+                    CAL_MAG0_ZOFF,-0.053\n";
+        let p = read(text.as_bytes()).expect("valid");
+        assert_eq!(p.len(), 6);
+        assert_eq!(p.get("CAL_ACC0_XOFF"), Some(-0.006));
+        assert_eq!(p.param("CAL_ACC0_ID").map(|p| p.mav_type), Some(MAV_PARAM_TYPE_INT32));
+        assert_eq!(p.param("CAL_MAG0_XOFF"), Some(&Param { value: 0.064, mav_type: MAV_PARAM_TYPE_REAL32 }));
+        assert_eq!(p.param("CAL_MAG0_ROT").map(|p| p.mav_type), Some(MAV_PARAM_TYPE_INT32));
+        assert_eq!(p.get("CAL_MAG0_YOFF"), Some(0.014));
+        assert_eq!(p.get("CAL_MAG0_ZOFF"), Some(-0.053));
+        assert_eq!(p.get("CAL_MAG0_XSCALE"), None);
+        let csv = read(b"Name,Value\nCAL_ACC0_XSCALE,0.992\n").expect("csv with header");
+        assert_eq!(csv.get("CAL_ACC0_XSCALE"), Some(0.992));
+    }
+
+    #[test]
+    fn malformed_lines_are_errors_with_their_number() {
+        let e = |t: &str| read(t.as_bytes()).expect_err(t);
+        assert_eq!(e(""), ParamsError::Empty);
+        assert_eq!(e("# only comments\n\n"), ParamsError::Empty);
+        assert!(matches!(e("A 1\nB 2 3\n"), ParamsError::Malformed { line: 2, .. }));
+        assert!(matches!(e("A 1\n1\t1\tB\t2\t99\n"), ParamsError::BadType { line: 2, .. }));
+        assert!(matches!(e("x\t1\tB\t2\t9\n"), ParamsError::BadType { line: 1, .. }));
+        assert!(matches!(e("A 1\nB x\n"), ParamsError::BadValue { line: 2, .. }));
+        assert!(matches!(e("B nan\n"), ParamsError::BadValue { line: 1, .. }));
+        assert!(matches!(e("1\t1\tB\t2.5\t6\n"), ParamsError::BadValue { line: 1, .. }));
+        assert!(matches!(e("A 1\n9LIVES 2\n"), ParamsError::BadName { line: 2, .. }));
+        assert!(matches!(e("A_VERY_LONG_NAME_X 2\n"), ParamsError::BadName { line: 1, .. }));
+        assert_eq!(e("A 1\n\nA 2\n"), ParamsError::Duplicate { line: 3, name: "A".into(), first_line: 1 });
+        assert_eq!(read(b"A 1\nA 1.0\n").map(|p| p.get("A")), Ok(Some(1.0)));
+    }
+
+    #[test]
+    fn write_keeps_types_and_reads_back() {
+        let mut p = ParamSet::new();
+        p.insert("CAL_ACC0_XSCALE", 0.992);
+        p.insert("CAL_ACC0_YOFF", 1.0);
+        p.insert_typed("CAL_ACC0_ID", 1310988.0, MAV_PARAM_TYPE_INT32);
+        let text = write(&p);
+        assert!(text.contains("1\t1\tCAL_ACC0_ID\t1310988\t6\n"), "{text}");
+        assert!(text.contains("1\t1\tCAL_ACC0_YOFF\t1.0\t9\n"), "{text}");
+        assert_eq!(read(text.as_bytes()), Ok(p));
+    }
+}
