@@ -177,6 +177,15 @@ fn looks_like_text(bytes: &[u8]) -> bool {
 }
 
 /// Reads a file of samples in any accepted format.
+///
+/// ```
+/// use imucal::input::{load, Format};
+///
+/// let loaded = load(b"ax,ay,az\n0.1,-0.2,9.8\n0.0,9.8,0.3\n")?;
+/// assert_eq!(loaded.format, Format::Csv);
+/// assert_eq!(loaded.samples.vectors(0)[1].y, 9.8);
+/// # Ok::<(), imucal::input::LoadError>(())
+/// ```
 pub fn load(bytes: &[u8]) -> Result<Loaded, LoadError> {
     if bytes.is_empty() {
         return Err(LoadError::Empty);

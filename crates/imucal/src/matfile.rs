@@ -815,6 +815,30 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn mutated_uncompressed_files_never_panic() {
+        // Inside a compressed stream the checksum catches mutations; here they reach the parser.
+        let mut f = header(b"IM");
+        f.extend(matrix("acc", 6, &[3, 2], Some((MI_DOUBLE, &[0x40; 48]))));
+        f.extend(matrix("st", 2, &[1, 1], None));
+        f.extend(matrix("i", 12, &[1, 3], Some((MI_INT16, &[1, 0, 2, 0, 3, 0]))));
+        let mut state = 0x1234_5678_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for _ in 0..20_000 {
+            let mut g = f.clone();
+            let at = HEADER_LEN + (next() as usize) % (g.len() - HEADER_LEN);
+            g[at] = next() as u8;
+            let _ = read(&g);
+            let cut = (next() as usize) % g.len();
+            let _ = read(&g[..cut]);
+        }
+    }
+
+    #[test]
     fn to_samples_takes_columns_of_3xn_and_rows_of_nx3() {
         let m = |rows, cols| Matrix {
             name: "m".into(),

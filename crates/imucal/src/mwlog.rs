@@ -478,6 +478,19 @@ pub fn looks_like(bytes: &[u8]) -> bool {
 }
 
 /// Reads a log of either layout.
+///
+/// ```
+/// use imucal::mwlog::{self, Layout, ValueType};
+/// use imucal::Samples;
+///
+/// let s = Samples { fields: 3, values: vec![0.25, -0.5, 9.75], timestamps_us: Some(vec![4000]) };
+/// let bytes = mwlog::write(Layout::Timestamped, 0, ValueType::Single, &s)?;
+/// assert_eq!(bytes.len(), 13 + 3 * 4 + 8);
+/// let log = mwlog::read(&bytes)?;
+/// assert_eq!(log.header.layout, Layout::Timestamped);
+/// assert_eq!(log.samples, s);
+/// # Ok::<(), mwlog::MwlogError>(())
+/// ```
 pub fn read(bytes: &[u8]) -> Result<MwLog, MwlogError> {
     if !bytes.starts_with(MAGIC) {
         return Err(MwlogError::BadMagic { found: printable(bytes.get(..8).unwrap_or(bytes)) });

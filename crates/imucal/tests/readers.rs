@@ -462,3 +462,54 @@ fn hand_built_mat_with_huge_dimensions_is_refused() {
     assert!(matches!(&e, matfile::MatError::DataLength { name, found: 8, .. } if name == "huge"), "{e:?}");
     assert_eq!(input::load(&f).expect_err("huge").code(), "mat.data_length");
 }
+
+// ---------------------------------------------------------------- robustness
+
+/// Every reader on cut and mutated copies of real and synthetic files: any answer is fine,
+/// a panic (index out of range, overflow in debug builds) fails the test.
+#[test]
+fn readers_never_panic_on_damaged_bytes() {
+    let mut files = vec![
+        fixture("mwlog-timestamped-double-2fields.bin"),
+        fixture("mwlog-v01-int16-3fields-cut.bin"),
+        csv::write(
+            &Samples { fields: 3, values: vec![1.0, -2.5, 1e-300], timestamps_us: None },
+            Some(&["x", "y", "z"]),
+        )
+        .into_bytes(),
+        params::write(&params::ParamSet::from(std::collections::BTreeMap::from([(
+            "CAL_ACC0_XOFF".to_string(),
+            0.1,
+        )])))
+        .into_bytes(),
+    ];
+    for name in ["AccRaw.mat", "MagRaw.mat", "e3_m_A.bin"] {
+        files.extend(common::course_file(name));
+    }
+    let all = |b: &[u8]| {
+        let _ = mwlog::read(b);
+        let _ = matfile::read(b);
+        let _ = csv::read(b);
+        let _ = params::read(b);
+        let _ = input::load(b);
+    };
+    let mut rng = Rng(7);
+    for f in &files {
+        for cut in 0..f.len().min(4000) {
+            all(&f[..cut]);
+        }
+        for _ in 0..2000 {
+            let mut g = f.clone();
+            for _ in 0..rng.int(1, 4) {
+                let at = rng.int(0, g.len() as i64 - 1) as usize;
+                g[at] = rng.next() as u8;
+            }
+            all(&g);
+        }
+    }
+    for _ in 0..500 {
+        let n = rng.int(0, 300) as usize;
+        let noise: Vec<u8> = (0..n).map(|_| rng.next() as u8).collect();
+        all(&noise);
+    }
+}
