@@ -7,6 +7,7 @@
 //! | `MWLOG` | [`mwlog`] timestamped layout |
 //! | `MATLAB 5.0 MAT-file` | [`matfile`]: the first numeric variable with 3 or 6 rows or columns |
 //! | text (no control bytes) | [`csv`] |
+//! | UTF-16 byte-order mark | refused: save as CSV UTF-8 |
 //!
 //! Anything else is refused with the list of accepted formats.
 
@@ -125,6 +126,9 @@ pub enum LoadError {
         /// The first bytes in hex.
         first_bytes: String,
     },
+    /// UTF-16 text (Excel's "Unicode text"), recognised by its byte-order mark.
+    #[error("the file is UTF-16 text (Excel's \"Unicode text\"); save it as \"CSV UTF-8\" or plain CSV and load that")]
+    Utf16Text,
     /// A MAT-file whose numeric variables are none 3×N, 6×N, N×3 or N×6.
     #[error(
         "the .mat file has no variable with 3 or 6 rows or columns ({}): save the samples as a 3×N matrix",
@@ -147,6 +151,10 @@ impl Bilingual for LoadError {
                 "无法识别文件格式（开头为 {first_bytes}）；支持的格式有 Pixhawk 二进制记录器的 .bin\
                  （MWLOGV01 或 MWLOG）、MATLAB .mat（v5/v7）以及 3 列或 6 列的文本表格（.csv, .txt）"
             ),
+            LoadError::Utf16Text => {
+                "文件是 UTF-16 文本（Excel 的“Unicode 文本”）；请另存为“CSV UTF-8”或普通 CSV 后再载入"
+                    .to_string()
+            }
             LoadError::NoVectorVariable { variables } => format!(
                 ".mat 文件中没有 3 行/列或 6 行/列的变量（{}）：请将样本保存为 3×N 矩阵",
                 variables
@@ -165,6 +173,7 @@ impl Bilingual for LoadError {
             LoadError::Csv(e) => e.code(),
             LoadError::Empty => "input.empty",
             LoadError::Unrecognised { .. } => "input.unrecognised",
+            LoadError::Utf16Text => "input.utf16_text",
             LoadError::NoVectorVariable { .. } => "input.no_vector_variable",
         }
     }
@@ -223,6 +232,9 @@ pub fn load(bytes: &[u8]) -> Result<Loaded, LoadError> {
             warnings,
         });
     }
+    if bytes.starts_with(b"\xff\xfe") || bytes.starts_with(b"\xfe\xff") {
+        return Err(LoadError::Utf16Text);
+    }
     if looks_like_text(bytes) {
         return Ok(Loaded {
             format: Format::Csv,
@@ -253,6 +265,7 @@ mod tests {
         let bad = load(b"1 2 3\n4 x 6\n").expect_err("bad text");
         assert_eq!(bad.code(), "csv.not_a_number");
         assert_eq!(bad.zh(), csv::read(b"1 2 3\n4 x 6\n").expect_err("same").zh());
+        assert_eq!(load(b"\xff\xfe1\x00,\x00"), Err(LoadError::Utf16Text));
         assert_eq!(load(b"MWLOGV01\x01").expect_err("short").code(), "mwlog.truncated");
         assert_eq!(Format::MwlogV01.to_string(), "MWLOGV01");
     }
