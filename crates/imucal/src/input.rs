@@ -11,6 +11,7 @@
 //!
 //! Anything else is refused with the list of accepted formats.
 
+pub use crate::lang::Note;
 use crate::lang::Bilingual;
 use crate::samples::Samples;
 use crate::{csv, matfile, mwlog};
@@ -47,31 +48,6 @@ impl fmt::Display for Format {
             Format::Mat => "MAT",
             Format::Csv => "CSV",
         })
-    }
-}
-
-/// A message in both languages with its stable code, as plain data for the page and the
-/// command line (which cannot call [`Bilingual`] methods on a trait object they receive).
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
-pub struct Note {
-    /// Stable code, e.g. `"mwlog.truncated_record"`.
-    pub code: &'static str,
-    /// English.
-    pub en: String,
-    /// Simplified Chinese.
-    pub zh: String,
-}
-
-impl Note {
-    /// The note for a message.
-    pub fn of(message: &dyn Bilingual) -> Note {
-        Note { code: message.code(), en: message.to_string(), zh: message.zh() }
-    }
-}
-
-impl fmt::Display for Note {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.en)
     }
 }
 

@@ -20,26 +20,31 @@ pub fn localized(message: &dyn Bilingual, lang: &str) -> String {
     }
 }
 
-/// A message in both languages, as plain data for reports, JSON and the page.
-#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub struct Message {
+/// A message in both languages with its stable code, as plain data for reports, JSON and
+/// the page (which cannot call [`Bilingual`] methods on a value they receive).
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct Note {
+    /// Stable code, e.g. `"mwlog.truncated_record"`.
+    pub code: &'static str,
+    /// English.
     pub en: String,
+    /// Simplified Chinese.
     pub zh: String,
 }
 
-impl Message {
-    /// A message from its two texts.
-    pub fn new(en: impl Into<String>, zh: impl Into<String>) -> Self {
-        Message { en: en.into(), zh: zh.into() }
+impl Note {
+    /// The note for a message.
+    pub fn of(message: &dyn Bilingual) -> Note {
+        Note { code: message.code(), en: message.to_string(), zh: message.zh() }
     }
 
-    /// The message carried by any bilingual value (an error used as a warning).
-    pub fn from_bilingual(m: &dyn Bilingual) -> Self {
-        Message { en: m.to_string(), zh: m.zh() }
+    /// A note from its code and two texts.
+    pub fn new(code: &'static str, en: impl Into<String>, zh: impl Into<String>) -> Note {
+        Note { code, en: en.into(), zh: zh.into() }
     }
 }
 
-impl std::fmt::Display for Message {
+impl std::fmt::Display for Note {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(&self.en)
     }

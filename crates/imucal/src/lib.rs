@@ -36,4 +36,5 @@ pub mod simulate;
 pub mod tlog;
 
 pub use lang::Bilingual;
+pub use lang::Note;
 pub use samples::Samples;
