@@ -1,1 +1,552 @@
-//! (to be written)
+//! PX4's accelerometer and magnetometer calibration parameters, undoing them, and
+//! exporting a fitted model back to them.
+//!
+//! # What PX4 applies
+//! PX4 (`src/lib/sensor_calibration/Accelerometer.cpp`, `Magnetometer.cpp`) corrects a raw
+//! sensor vector before the board rotation as
+//!
+//! ```text
+//! accelerometer:  corrected = (raw − OFF) ∘ SCALE            (m/s²)
+//! magnetometer:   corrected = S (raw − OFF)                  (gauss)
+//!                 S = [ XSCALE  XODIAG  YODIAG ]
+//!                     [ XODIAG  YSCALE  ZODIAG ]
+//!                     [ YODIAG  ZODIAG  ZSCALE ]
+//! ```
+//!
+//! with `OFF = CAL_ACC0_{X,Y,Z}OFF`, `SCALE = CAL_ACC0_{X,Y,Z}SCALE` (and `CAL_MAG0_*`,
+//! plus `CAL_MAG0_{X,Y,Z}ODIAG` for the off-diagonals of the symmetric `S`).
+//!
+//! # Undoing it: two conventions ([`Undo`])
+//! * [`Undo::Px4`], the exact inverse: `raw = corrected ⊘ SCALE + OFF` and
+//!   `raw = S⁻¹ corrected + OFF`.
+//! * [`Undo::Course`], what the course scripts do: `raw = (corrected + OFF) ⊘ SCALE` for
+//!   both sensors; the scripts know no `ODIAG`, so this convention ignores it.
+//!
+//! The two differ by `OFF ∘ (1 − 1/SCALE)`: with the course's `CAL_ACC_OFF` and
+//! `CAL_ACC_SCALE` that is below 1e-3 m/s², the fourth decimal of the fitted bias. The
+//! course's `AccRaw.mat` is the course convention applied to the feature points of
+//! `e_acc1_A.bin`.
+//!
+//! # Exporting a fit
+//! The fit's model is `h = K (x + b)`; PX4's is `(raw − OFF) ∘ SCALE`, so `OFF = −b` and
+//! `SCALE = diag K`; for a symmetric gain `S`, `SCALE = diag S` and `ODIAG` its
+//! off-diagonals ([`AccCal::from_fit`], [`MagCal::from_fit`], [`MagCal::from_fit_symmetric`]).
+//! [`params_snippet`] writes QGroundControl `.params` lines, [`matlab_snippet`] the course
+//! script's `Ka = diag([...]); ba = [...];`.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::str::FromStr;
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::lang::Bilingual;
+
+/// MAVLink `MAV_PARAM_TYPE_REAL32`: PX4 stores its calibration as 32-bit floats.
+const PARAM_TYPE_REAL32: u8 = 9;
+/// Vehicle and component id written in `.params` snippets (a single Pixhawk).
+const VEHICLE_ID: u8 = 1;
+const COMPONENT_ID: u8 = 1;
+/// Relative tolerance for accepting a "symmetric" gain: fitted matrices are symmetric to
+/// rounding only.
+const SYMMETRY_TOLERANCE: f64 = 1e-9;
+
+/// Errors reading or using PX4 calibration parameters.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum Px4Error {
+    /// None of the instance's parameters is in the set.
+    #[error("no {prefix}* parameters in the parameter set; load the vehicle's .params file or enter the calibration by hand")]
+    NoParameters { prefix: String },
+    /// Some of the instance's parameters are present, this one is not.
+    #[error("parameter {name} is missing while other calibration parameters are present; add it (a parameter file from QGroundControl has all of them)")]
+    Missing { name: String },
+    /// A parameter is NaN or infinite.
+    #[error("parameter {name} is not a finite number ({value}); correct it in the parameter file")]
+    NotFinite { name: String, value: f64 },
+    /// A scale is zero, so the calibration cannot be undone.
+    #[error("scale {name} is zero, so PX4's calibration cannot be undone; check the parameter")]
+    ZeroScale { name: String },
+    /// The magnetometer matrix S (SCALE diagonal, ODIAG off-diagonals) has no inverse.
+    #[error("the magnetometer matrix from CAL_MAG*_SCALE and *_ODIAG is singular (determinant {determinant:e}); check those parameters")]
+    SingularScale { determinant: f64 },
+    /// A fitted gain passed for export is not symmetric; PX4 can store only symmetric ones.
+    #[error("the gain matrix is not symmetric (entries [{row}][{col}] differ); PX4 stores only a symmetric matrix, fit the symmetric model")]
+    NotSymmetric { row: usize, col: usize },
+    /// An undo convention other than `course` or `px4`.
+    #[error("unknown convention {found:?} for undoing PX4's calibration; use \"course\" or \"px4\"")]
+    UnknownUndo { found: String },
+}
+
+impl Bilingual for Px4Error {
+    fn zh(&self) -> String {
+        match self {
+            Px4Error::NoParameters { prefix } => {
+                format!("参数集中没有 {prefix}* 参数；请加载飞控的 .params 文件或手动输入校准参数")
+            }
+            Px4Error::Missing { name } => {
+                format!("缺少参数 {name}，而其他校准参数存在；请补上（QGroundControl 导出的参数文件包含全部参数）")
+            }
+            Px4Error::NotFinite { name, value } => {
+                format!("参数 {name} 不是有限数（{value}）；请在参数文件中改正")
+            }
+            Px4Error::ZeroScale { name } => {
+                format!("比例参数 {name} 为零，无法撤销 PX4 的校准；请检查该参数")
+            }
+            Px4Error::SingularScale { determinant } => format!(
+                "由 CAL_MAG*_SCALE 和 *_ODIAG 组成的磁力计矩阵奇异（行列式 {determinant:e}）；请检查这些参数"
+            ),
+            Px4Error::NotSymmetric { row, col } => {
+                format!("增益矩阵不对称（第 [{row}][{col}] 项不相等）；PX4 只能存储对称矩阵，请拟合对称模型")
+            }
+            Px4Error::UnknownUndo { found } => {
+                format!("未知的撤销校准方式 {found:?}；请使用 \"course\" 或 \"px4\"")
+            }
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            Px4Error::NoParameters { .. } => "px4.no_parameters",
+            Px4Error::Missing { .. } => "px4.missing",
+            Px4Error::NotFinite { .. } => "px4.not_finite",
+            Px4Error::ZeroScale { .. } => "px4.zero_scale",
+            Px4Error::SingularScale { .. } => "px4.singular_scale",
+            Px4Error::NotSymmetric { .. } => "px4.not_symmetric",
+            Px4Error::UnknownUndo { .. } => "px4.unknown_undo",
+        }
+    }
+}
+
+/// How to undo PX4's calibration (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Undo {
+    /// The course scripts: `raw = (corrected + OFF) ⊘ SCALE`.
+    #[default]
+    Course,
+    /// PX4's exact inverse: `raw = corrected ⊘ SCALE + OFF`, `raw = S⁻¹ corrected + OFF`.
+    Px4,
+}
+
+impl FromStr for Undo {
+    type Err = Px4Error;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "course" => Ok(Undo::Course),
+            "px4" => Ok(Undo::Px4),
+            _ => Err(Px4Error::UnknownUndo { found: s.to_owned() }),
+        }
+    }
+}
+
+const AXES: [char; 3] = ['X', 'Y', 'Z'];
+
+/// `CAL_ACC{instance}_XOFF, YOFF, ZOFF, XSCALE, YSCALE, ZSCALE`, in that order.
+pub fn acc_param_names(instance: u8) -> [String; 6] {
+    names("ACC", instance, &["OFF", "SCALE"])
+}
+
+/// `CAL_MAG{instance}_XOFF.., XSCALE.., XODIAG, YODIAG, ZODIAG`, in that order.
+pub fn mag_param_names(instance: u8) -> [String; 9] {
+    names("MAG", instance, &["OFF", "SCALE", "ODIAG"])
+}
+
+fn names<const N: usize>(sensor: &str, instance: u8, kinds: &[&str]) -> [String; N] {
+    let mut all = kinds
+        .iter()
+        .flat_map(|kind| AXES.iter().map(move |axis| format!("CAL_{sensor}{instance}_{axis}{kind}")));
+    std::array::from_fn(|_| all.next().unwrap_or_default())
+}
+
+/// Looks up all `names`: all present → values; none present → `NoParameters`; some → `Missing`.
+fn lookup<const N: usize>(
+    map: &BTreeMap<String, f64>,
+    names: &[String; N],
+    prefix: String,
+) -> Result<[f64; N], Px4Error> {
+    if names.iter().all(|n| !map.contains_key(n)) {
+        return Err(Px4Error::NoParameters { prefix });
+    }
+    let mut values = [0.0; N];
+    for (value, name) in values.iter_mut().zip(names) {
+        let v = *map.get(name).ok_or_else(|| Px4Error::Missing { name: name.clone() })?;
+        if !v.is_finite() {
+            return Err(Px4Error::NotFinite { name: name.clone(), value: v });
+        }
+        *value = v;
+    }
+    Ok(values)
+}
+
+fn triple(values: &[f64], start: usize) -> [f64; 3] {
+    std::array::from_fn(|i| values.get(start + i).copied().unwrap_or(0.0))
+}
+
+/// The accelerometer calibration of one instance (`CAL_ACC0_*`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AccCal {
+    /// `CAL_ACC0_XOFF, YOFF, ZOFF` (m/s²).
+    pub off: [f64; 3],
+    /// `CAL_ACC0_XSCALE, YSCALE, ZSCALE`.
+    pub scale: [f64; 3],
+}
+
+impl Default for AccCal {
+    /// PX4's defaults: no offset, unit scale.
+    fn default() -> Self {
+        AccCal { off: [0.0; 3], scale: [1.0; 3] }
+    }
+}
+
+impl AccCal {
+    /// Reads `CAL_ACC{instance}_*` from a parameter set. Either all six are present, or none
+    /// ([`Px4Error::NoParameters`]); a partial set is an error naming the first missing one,
+    /// since silently using a default for it would mis-undo the data.
+    pub fn from_params(map: &BTreeMap<String, f64>, instance: u8) -> Result<Self, Px4Error> {
+        let v = lookup(map, &acc_param_names(instance), format!("CAL_ACC{instance}_"))?;
+        Ok(AccCal { off: triple(&v, 0), scale: triple(&v, 3) })
+    }
+
+    /// The six parameters, named as in [`acc_param_names`].
+    pub fn to_params(&self, instance: u8) -> Vec<(String, f64)> {
+        acc_param_names(instance).into_iter().zip(self.off.iter().chain(&self.scale).copied()).collect()
+    }
+
+    /// PX4's parameters for a fitted `h = K (x + b)` with diagonal `K = diag(scale)`:
+    /// `OFF = −b`, `SCALE = diag K`.
+    pub fn from_fit(scale: [f64; 3], bias: [f64; 3]) -> Self {
+        AccCal { off: bias.map(|b| -b), scale }
+    }
+
+    fn check_scale(&self, instance: u8) -> Result<(), Px4Error> {
+        check_scale(&self.scale, &acc_param_names(instance)[3..])
+    }
+}
+
+/// The magnetometer calibration of one instance (`CAL_MAG0_*`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MagCal {
+    /// `CAL_MAG0_XOFF, YOFF, ZOFF` (gauss).
+    pub off: [f64; 3],
+    /// `CAL_MAG0_XSCALE, YSCALE, ZSCALE`: the diagonal of `S`.
+    pub scale: [f64; 3],
+    /// `CAL_MAG0_XODIAG = S[0][1]`, `YODIAG = S[0][2]`, `ZODIAG = S[1][2]`.
+    pub odiag: [f64; 3],
+}
+
+impl Default for MagCal {
+    /// PX4's defaults: no offset, `S = I`.
+    fn default() -> Self {
+        MagCal { off: [0.0; 3], scale: [1.0; 3], odiag: [0.0; 3] }
+    }
+}
+
+impl MagCal {
+    /// Reads `CAL_MAG{instance}_*` (all nine, or none: see [`AccCal::from_params`]).
+    pub fn from_params(map: &BTreeMap<String, f64>, instance: u8) -> Result<Self, Px4Error> {
+        let v = lookup(map, &mag_param_names(instance), format!("CAL_MAG{instance}_"))?;
+        Ok(MagCal { off: triple(&v, 0), scale: triple(&v, 3), odiag: triple(&v, 6) })
+    }
+
+    /// The nine parameters, named as in [`mag_param_names`].
+    pub fn to_params(&self, instance: u8) -> Vec<(String, f64)> {
+        let values = self.off.iter().chain(&self.scale).chain(&self.odiag).copied();
+        mag_param_names(instance).into_iter().zip(values).collect()
+    }
+
+    /// The symmetric matrix `S` PX4 multiplies by.
+    pub fn matrix(&self) -> Matrix3<f64> {
+        let [sx, sy, sz] = self.scale;
+        let [xo, yo, zo] = self.odiag;
+        Matrix3::new(sx, xo, yo, xo, sy, zo, yo, zo, sz)
+    }
+
+    /// PX4's parameters for a fitted `h = K (x + b)` with diagonal `K = diag(scale)`.
+    pub fn from_fit(scale: [f64; 3], bias: [f64; 3]) -> Self {
+        MagCal { off: bias.map(|b| -b), scale, odiag: [0.0; 3] }
+    }
+
+    /// PX4's parameters for a fitted `h = S (x + b)` with a symmetric `S` (`gain[row][col]`):
+    /// `SCALE = diag S`, `ODIAG = (S[0][1], S[0][2], S[1][2])`. A gain that is not symmetric
+    /// (beyond rounding) is refused: PX4 cannot store it.
+    pub fn from_fit_symmetric(gain: [[f64; 3]; 3], bias: [f64; 3]) -> Result<Self, Px4Error> {
+        for (row, col) in [(0, 1), (0, 2), (1, 2)] {
+            let (a, b) = (gain[row][col], gain[col][row]);
+            if (a - b).abs() > SYMMETRY_TOLERANCE * a.abs().max(b.abs()).max(1.0) {
+                return Err(Px4Error::NotSymmetric { row, col });
+            }
+        }
+        Ok(MagCal {
+            off: bias.map(|b| -b),
+            scale: [gain[0][0], gain[1][1], gain[2][2]],
+            odiag: [gain[0][1], gain[0][2], gain[1][2]],
+        })
+    }
+}
+
+fn check_scale(scale: &[f64; 3], names: &[String]) -> Result<(), Px4Error> {
+    for (s, name) in scale.iter().zip(names) {
+        if *s == 0.0 {
+            return Err(Px4Error::ZeroScale { name: name.clone() });
+        }
+    }
+    Ok(())
+}
+
+/// Undoes PX4's accelerometer calibration (see [`Undo`]). A zero scale gives infinities;
+/// use [`try_undo_acc`] to have it refused.
+pub fn undo_acc(points: &[Vector3<f64>], cal: &AccCal, undo: Undo) -> Vec<Vector3<f64>> {
+    let off = Vector3::from(cal.off);
+    let scale = Vector3::from(cal.scale);
+    points
+        .iter()
+        .map(|c| match undo {
+            Undo::Course => (c + off).component_div(&scale),
+            Undo::Px4 => c.component_div(&scale) + off,
+        })
+        .collect()
+}
+
+/// [`undo_acc`], refusing a zero scale.
+pub fn try_undo_acc(
+    points: &[Vector3<f64>],
+    cal: &AccCal,
+    undo: Undo,
+) -> Result<Vec<Vector3<f64>>, Px4Error> {
+    cal.check_scale(0)?;
+    Ok(undo_acc(points, cal, undo))
+}
+
+/// PX4's accelerometer correction, `(raw − OFF) ∘ SCALE`.
+pub fn apply_acc(raw: &[Vector3<f64>], cal: &AccCal) -> Vec<Vector3<f64>> {
+    let off = Vector3::from(cal.off);
+    let scale = Vector3::from(cal.scale);
+    raw.iter().map(|x| (x - off).component_mul(&scale)).collect()
+}
+
+/// Undoes PX4's magnetometer calibration. [`Undo::Px4`] inverts `S` (singular → error);
+/// [`Undo::Course`] divides by `SCALE` and ignores `ODIAG`, as the course scripts do
+/// (zero scale → error).
+pub fn undo_mag(points: &[Vector3<f64>], cal: &MagCal, undo: Undo) -> Result<Vec<Vector3<f64>>, Px4Error> {
+    let off = Vector3::from(cal.off);
+    match undo {
+        Undo::Course => {
+            check_scale(&cal.scale, &mag_param_names(0)[3..6])?;
+            let scale = Vector3::from(cal.scale);
+            Ok(points.iter().map(|c| (c + off).component_div(&scale)).collect())
+        }
+        Undo::Px4 => {
+            let s = cal.matrix();
+            let determinant = s.determinant();
+            // Relative to the scale of S, so a tiny but well-conditioned S is still accepted.
+            let size = s.norm().max(f64::MIN_POSITIVE);
+            let inverse = s.try_inverse().filter(|_| determinant.abs() > 1e-12 * size.powi(3));
+            let inverse = inverse.ok_or(Px4Error::SingularScale { determinant })?;
+            Ok(points.iter().map(|c| inverse * c + off).collect())
+        }
+    }
+}
+
+/// PX4's magnetometer correction, `S (raw − OFF)`.
+pub fn apply_mag(raw: &[Vector3<f64>], cal: &MagCal) -> Vec<Vector3<f64>> {
+    let off = Vector3::from(cal.off);
+    let s = cal.matrix();
+    raw.iter().map(|x| s * (x - off)).collect()
+}
+
+/// QGroundControl `.params` lines (`vehicle  component  name  value  type`, tab-separated,
+/// type 9 = float32) for `params`, e.g. from [`AccCal::to_params`]. Values are written as
+/// the float32 PX4 will store, in the shortest form that reads back to it.
+pub fn params_snippet(params: &[(String, f64)]) -> String {
+    let mut out =
+        String::from("# Onboard parameters for Vehicle 1\n# Vehicle-Id\tComponent-Id\tName\tValue\tType\n");
+    for (name, value) in params {
+        // Writing to a String cannot fail.
+        let _ = writeln!(out, "{VEHICLE_ID}\t{COMPONENT_ID}\t{name}\t{}\t{PARAM_TYPE_REAL32}", *value as f32);
+    }
+    out
+}
+
+/// The course script's form of a fitted model, `K{suffix} = diag([...]); b{suffix} = [...];`
+/// (`b` a column)
+/// (`suffix` "a" for the accelerometer, "m" for the magnetometer). With `gain`, a full
+/// matrix is written instead of `diag(...)`. The bias is the fit's `b` in `K (x + b)`.
+pub fn matlab_snippet(suffix: &str, scale: [f64; 3], bias: [f64; 3], gain: Option<[[f64; 3]; 3]>) -> String {
+    let list = |v: &[f64]| v.iter().map(|x| format!("{x:.6}")).collect::<Vec<_>>().join(" ");
+    let k = match gain {
+        None => format!("diag([{}])", list(&scale)),
+        Some(m) => format!("[{}]", m.iter().map(|row| list(row)).collect::<Vec<_>>().join("; ")),
+    };
+    let column = bias.iter().map(|x| format!("{x:.6}")).collect::<Vec<_>>().join("; ");
+    format!("K{suffix} = {k};\nb{suffix} = [{column}];\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The course's values for `e_acc1_A.bin` (course-data README).
+    fn course_acc() -> AccCal {
+        AccCal { off: [-0.006, -0.265, -0.136], scale: [0.992, 0.999, 0.994] }
+    }
+
+    fn spread_points() -> Vec<Vector3<f64>> {
+        vec![
+            Vector3::new(0.07, -0.04, -9.76),
+            Vector3::new(9.72, -0.07, -1.2),
+            Vector3::new(-6.0, 0.25, -7.7),
+        ]
+    }
+
+    fn close(a: &[Vector3<f64>], b: &[Vector3<f64>], tol: f64) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).amax() <= tol)
+    }
+
+    #[test]
+    fn px4_undo_inverts_px4_apply() {
+        let raw = spread_points();
+        let cal = course_acc();
+        assert!(close(&undo_acc(&apply_acc(&raw, &cal), &cal, Undo::Px4), &raw, 1e-12));
+        let mag = MagCal { off: [0.06, 0.01, -0.05], scale: [1.02, 0.97, 1.01], odiag: [0.02, -0.01, 0.03] };
+        let raw: Vec<_> = raw.iter().map(|v| v * 0.05).collect();
+        assert!(close(&undo_mag(&apply_mag(&raw, &mag), &mag, Undo::Px4).unwrap_or_default(), &raw, 1e-14));
+    }
+
+    #[test]
+    fn course_undo_inverts_its_own_forward_model() {
+        // The course formula is the exact inverse of corrected = raw ∘ SCALE − OFF.
+        let cal = course_acc();
+        let raw = spread_points();
+        let forward: Vec<_> =
+            raw.iter().map(|x| x.component_mul(&Vector3::from(cal.scale)) - Vector3::from(cal.off)).collect();
+        assert!(close(&undo_acc(&forward, &cal, Undo::Course), &raw, 1e-12));
+    }
+
+    #[test]
+    fn conventions_differ_by_off_times_one_minus_inverse_scale() {
+        let cal = course_acc();
+        let p = spread_points();
+        let course = undo_acc(&p, &cal, Undo::Course);
+        let exact = undo_acc(&p, &cal, Undo::Px4);
+        for (c, e) in course.iter().zip(&exact) {
+            for i in 0..3 {
+                let expected = cal.off[i] * (1.0 - 1.0 / cal.scale[i]);
+                assert!((e[i] - c[i] - expected).abs() < 1e-12);
+                // README: the difference is in the fourth decimal, below 1e-3 m/s².
+                assert!((e[i] - c[i]).abs() < 1e-3);
+            }
+        }
+        // The z axis (OFF −0.136, SCALE 0.994) differs by 8.2e-4.
+        assert!(((exact[0].z - course[0].z) - 8.209e-4).abs() < 1e-6);
+    }
+
+    #[test]
+    fn mag_course_convention_ignores_odiag_and_matches_px4_without_it() {
+        let p: Vec<_> = spread_points().iter().map(|v| v * 0.05).collect();
+        let plain = MagCal { off: [0.064, 0.014, -0.053], ..MagCal::default() };
+        let course = undo_mag(&p, &plain, Undo::Course).unwrap_or_default();
+        let exact = undo_mag(&p, &plain, Undo::Px4).unwrap_or_default();
+        assert!(close(&course, &exact, 1e-15));
+        let skew = MagCal { odiag: [0.1, 0.0, 0.0], ..plain };
+        assert_eq!(undo_mag(&p, &skew, Undo::Course), Ok(course));
+    }
+
+    #[test]
+    fn singular_and_zero_scales_are_errors() {
+        let flat = MagCal { scale: [1.0, 1.0, 0.0], ..MagCal::default() };
+        let p = spread_points();
+        assert!(matches!(undo_mag(&p, &flat, Undo::Px4), Err(Px4Error::SingularScale { .. })));
+        assert!(matches!(undo_mag(&p, &flat, Undo::Course), Err(Px4Error::ZeroScale { .. })));
+        // Rank 2 through the off-diagonals: rows (1,1,0), (1,1,0), (0,0,1).
+        let rank2 = MagCal { scale: [1.0, 1.0, 1.0], odiag: [1.0, 0.0, 0.0], ..MagCal::default() };
+        assert!(matches!(undo_mag(&p, &rank2, Undo::Px4), Err(Px4Error::SingularScale { .. })));
+        let zero = AccCal { scale: [1.0, 0.0, 1.0], ..AccCal::default() };
+        let err = try_undo_acc(&p, &zero, Undo::Px4).err();
+        assert_eq!(err.as_ref().map(|e| e.code()), Some("px4.zero_scale"));
+        assert!(err.map(|e| e.to_string().contains("CAL_ACC0_YSCALE")).unwrap_or(false));
+    }
+
+    #[test]
+    fn params_round_trip_and_partial_sets_are_refused() {
+        let cal =
+            MagCal { off: [0.064, 0.014, -0.053], scale: [0.98, 1.02, 1.0], odiag: [0.01, -0.02, 0.03] };
+        let map: BTreeMap<String, f64> = cal.to_params(1).into_iter().collect();
+        assert_eq!(map.get("CAL_MAG1_ZODIAG"), Some(&0.03));
+        assert_eq!(map.get("CAL_MAG1_YSCALE"), Some(&1.02));
+        assert_eq!(MagCal::from_params(&map, 1), Ok(cal));
+        assert_eq!(MagCal::from_params(&map, 0), Err(Px4Error::NoParameters { prefix: "CAL_MAG0_".into() }));
+        let mut partial = map.clone();
+        partial.remove("CAL_MAG1_YOFF");
+        assert_eq!(MagCal::from_params(&partial, 1), Err(Px4Error::Missing { name: "CAL_MAG1_YOFF".into() }));
+        partial.insert("CAL_MAG1_YOFF".into(), f64::NAN);
+        assert_eq!(MagCal::from_params(&partial, 1).err().map(|e| e.code()), Some("px4.not_finite"));
+
+        let acc: BTreeMap<String, f64> = course_acc().to_params(0).into_iter().collect();
+        assert_eq!(AccCal::from_params(&acc, 0), Ok(course_acc()));
+        assert_eq!(acc_param_names(2)[4], "CAL_ACC2_YSCALE");
+    }
+
+    #[test]
+    fn export_negates_the_bias_and_undoes_what_the_fit_applies() {
+        // A fit h = K (x + b) exported to PX4 must make PX4's correction equal h.
+        let (k, b) = ([0.9912, 0.9974, 0.9947], [0.0168, 0.2691, 0.1253]);
+        let cal = AccCal::from_fit(k, b);
+        let raw = spread_points();
+        let h: Vec<_> =
+            raw.iter().map(|x| Matrix3::from_diagonal(&Vector3::from(k)) * (x + Vector3::from(b))).collect();
+        assert!(close(&apply_acc(&raw, &cal), &h, 1e-12));
+
+        let s = [[1.01, 0.02, -0.01], [0.02, 0.98, 0.03], [-0.01, 0.03, 1.0]];
+        let mag = MagCal::from_fit_symmetric(s, [-0.14, -0.03, 0.09]).unwrap_or_default();
+        assert_eq!(mag.odiag, [0.02, -0.01, 0.03]);
+        let raw: Vec<_> = raw.iter().map(|v| v * 0.05).collect();
+        let m = Matrix3::from_fn(|r, c| s[r][c]);
+        let h: Vec<_> = raw.iter().map(|x| m * (x + Vector3::new(-0.14, -0.03, 0.09))).collect();
+        assert!(close(&apply_mag(&raw, &mag), &h, 1e-12));
+        let mut bad = s;
+        bad[2][1] = 0.5;
+        assert_eq!(MagCal::from_fit_symmetric(bad, [0.0; 3]), Err(Px4Error::NotSymmetric { row: 1, col: 2 }));
+    }
+
+    #[test]
+    fn snippets_have_the_qgc_and_matlab_forms() {
+        let cal = AccCal::from_fit([0.9912, 0.9974, 0.9947], [0.0168, 0.2691, 0.1253]);
+        let text = params_snippet(&cal.to_params(0));
+        let lines: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+        assert_eq!(lines.len(), 6);
+        assert_eq!(lines[0], "1\t1\tCAL_ACC0_XOFF\t-0.0168\t9");
+        assert_eq!(lines[5], "1\t1\tCAL_ACC0_ZSCALE\t0.9947\t9");
+        // Reading the snippet back gives the calibration to float32 precision.
+        let map: BTreeMap<String, f64> = lines
+            .iter()
+            .filter_map(|l| {
+                let f: Vec<&str> = l.split('\t').collect();
+                Some((f.get(2)?.to_string(), f.get(3)?.parse().ok()?))
+            })
+            .collect();
+        let back = AccCal::from_params(&map, 0).unwrap_or_default();
+        for i in 0..3 {
+            assert!((back.off[i] - cal.off[i]).abs() < 1e-7 && (back.scale[i] - cal.scale[i]).abs() < 1e-7);
+        }
+        let m = matlab_snippet("a", [0.9912, 0.9974, 0.9947], [0.0168, 0.2691, 0.1253], None);
+        assert_eq!(m, "Ka = diag([0.991200 0.997400 0.994700]);\nba = [0.016800; 0.269100; 0.125300];\n");
+        let full = matlab_snippet(
+            "m",
+            [1.0; 3],
+            [0.0; 3],
+            Some([[1.0, 0.5, 0.0], [0.5, 1.0, 0.0], [0.0, 0.0, 1.0]]),
+        );
+        assert!(full.starts_with("Km = [1.000000 0.500000 0.000000; 0.500000 1.000000"));
+    }
+
+    #[test]
+    fn undo_parses_and_serialises_lowercase() {
+        assert_eq!("px4".parse::<Undo>(), Ok(Undo::Px4));
+        assert_eq!(" Course ".parse::<Undo>(), Ok(Undo::Course));
+        assert_eq!("matlab".parse::<Undo>().err().map(|e| e.code()), Some("px4.unknown_undo"));
+        assert_eq!(serde_json::to_string(&Undo::Px4).ok().as_deref(), Some("\"px4\""));
+    }
+}
