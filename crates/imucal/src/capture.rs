@@ -1,1 +1,736 @@
-//! (to be written)
+//! The course logger's capture state machines, fed one sample at a time. The page (from a
+//! serial stream), `calib capture` and the tests all drive these same machines, and
+//! [`crate::features::detect`] runs [`AccCapture`] over a recorded stream.
+//!
+//! # Accelerometer ([`AccCapture`])
+//! The rule is the logger's, documented in [`crate::features`]: still (gyro, or the
+//! accelerometer's tilt rate) for more than 1 s, then 100 samples whose norms have a
+//! standard deviation below 0.005 g, at least 0.1 g from every earlier point, 10 points.
+//!
+//! ```text
+//!            still                  still for > still_seconds        window samples
+//! Moving ──────────► Settling ───────────────────────────► Averaging ─────────────► evaluate
+//!   ▲   ◄── not still ──┘  ▲                                  │ not still → Moving
+//!   │                      └────────── not steady ────────────┤
+//!   └── not still ── AwaitingMove ◄── captured / too close ───┘     (max_points → Done)
+//! ```
+//!
+//! [`AccCapture::new`] keeps every pushed sample so that [`AccCapture::log`] can write the
+//! course logger's 6-field layout (24 bytes a sample); [`AccCapture::without_log`] keeps
+//! only the machine's state.
+//!
+//! # Magnetometer ([`MagCapture`])
+//! Each sample is filed under the face the board lies on: the axis whose accelerometer
+//! reading exceeds 0.8 g in magnitude, sign included (+x, −x, +y, −y, +z, −z). A sample is
+//! accepted while its face has fewer than 40 and it is at least 0.04 gauss from every
+//! sample accepted before (any face); done when all six faces are full. The check is a scan
+//! over at most 240 accepted samples.
+//!
+//! The course's `e3_m_A.bin` has many samples only 0.035 gauss from an earlier one: the
+//! logger that recorded it evidently used 0.035 gauss, not the 0.04 the course text gives.
+//! [`MagCaptureOptions::min_distance`] is adjustable; the default follows the text.
+
+use std::collections::VecDeque;
+
+use nalgebra::Vector3;
+use serde::Serialize;
+use thiserror::Error;
+
+use crate::features::{DetectorOptions, FeaturePoint, LOGGED_POINT_FIELD};
+use crate::lang::Bilingual;
+use crate::samples::Samples;
+
+/// Upper bound on sample counts derived from options, so a typo cannot allocate gigabytes.
+const MAX_WINDOW_SAMPLES: usize = 1_000_000;
+/// Fields of the course accelerometer log: the stream, then the captured point.
+const ACC_LOG_FIELDS: usize = LOGGED_POINT_FIELD + 3;
+
+/// A capture option that cannot work.
+#[derive(Debug, Clone, PartialEq, Error, Serialize)]
+pub enum CaptureError {
+    /// An option is out of its range.
+    #[error("capture option {name} = {value} is invalid; it must be {expected}")]
+    InvalidOption { name: &'static str, value: f64, expected: &'static str },
+}
+
+impl Bilingual for CaptureError {
+    fn zh(&self) -> String {
+        match self {
+            CaptureError::InvalidOption { name, value, expected } => {
+                format!("采集选项 {name} = {value} 无效；应为 {}", expected_zh(expected))
+            }
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            CaptureError::InvalidOption { .. } => "capture.invalid_option",
+        }
+    }
+}
+
+fn expected_zh(expected: &str) -> &'static str {
+    match expected {
+        POSITIVE => "有限的正数",
+        NON_NEGATIVE => "有限的非负数",
+        _ => "在允许范围内的整数",
+    }
+}
+
+const POSITIVE: &str = "a finite positive number";
+const NON_NEGATIVE: &str = "a finite number ≥ 0";
+const COUNT: &str = "a whole number from 1 to 1000000";
+
+fn positive(name: &'static str, value: f64) -> Result<f64, CaptureError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(CaptureError::InvalidOption { name, value, expected: POSITIVE })
+    }
+}
+
+fn non_negative(name: &'static str, value: f64) -> Result<f64, CaptureError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(CaptureError::InvalidOption { name, value, expected: NON_NEGATIVE })
+    }
+}
+
+fn count(name: &'static str, value: f64, min: usize) -> Result<usize, CaptureError> {
+    if value.is_finite() && value >= min as f64 && value <= MAX_WINDOW_SAMPLES as f64 {
+        Ok(value as usize)
+    } else {
+        Err(CaptureError::InvalidOption { name, value, expected: COUNT })
+    }
+}
+
+/// Why an attempt at a point was not kept.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum RejectReason {
+    /// The mean is closer than the minimum distance to point `nearest` (0-based).
+    TooClose { nearest: usize, distance: f64, limit: f64 },
+    /// The norms in the window scatter too much (vibration, a hand on the board).
+    NotSteady { norm_std: f64, limit: f64 },
+}
+
+impl std::fmt::Display for RejectReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RejectReason::TooClose { nearest, distance, limit } => write!(
+                f,
+                "only {distance:.3} from point {} (needs {limit:.3}); turn the board to a new pose",
+                nearest + 1
+            ),
+            RejectReason::NotSteady { norm_std, limit } => write!(
+                f,
+                "the readings scatter by {norm_std:.4} (limit {limit:.4}); put the board down and let go"
+            ),
+        }
+    }
+}
+
+impl Bilingual for RejectReason {
+    fn zh(&self) -> String {
+        match self {
+            RejectReason::TooClose { nearest, distance, limit } => format!(
+                "与第 {} 个点仅相距 {distance:.3}（至少需要 {limit:.3}）；请把板子转到新的姿态",
+                nearest + 1
+            ),
+            RejectReason::NotSteady { norm_std, limit } => {
+                format!("读数波动 {norm_std:.4}（上限 {limit:.4}）；请把板子放稳后松手")
+            }
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            RejectReason::TooClose { .. } => "capture.too_close",
+            RejectReason::NotSteady { .. } => "capture.not_steady",
+        }
+    }
+}
+
+/// What one accelerometer sample caused.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum CaptureEvent {
+    /// Point `index` (0-based) was captured at `sample` with the window mean `value`.
+    PointCaptured { index: usize, value: Vector3<f64>, sample: usize },
+    /// The attempt ending at `sample` (window mean `value`) was rejected.
+    Rejected { reason: RejectReason, value: Vector3<f64>, sample: usize },
+    /// All points are captured. Reported once, on the sample after the last capture.
+    Done,
+}
+
+/// Where the accelerometer machine is, for a progress display.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "state", rename_all = "snake_case")]
+pub enum CaptureState {
+    /// Waiting for the board to be still.
+    Moving,
+    /// A point was just captured (or the pose was too close): move to the next pose.
+    AwaitingMove,
+    /// Still; `progress` runs from 0 to 1 over the still period.
+    Settling { progress: f64 },
+    /// Averaging; `n` samples of the window so far.
+    Averaging { n: usize },
+    /// All points captured.
+    Done,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Phase {
+    Moving,
+    AwaitingMove,
+    Settling(usize),
+    Averaging,
+}
+
+/// The accelerometer capture machine (see the module docs).
+#[derive(Debug, Clone)]
+pub struct AccCapture {
+    options: DetectorOptions,
+    /// Still samples needed before averaging: more than `still_seconds`.
+    settle_needed: usize,
+    window_len: usize,
+    tilt_len: usize,
+    /// The last `tilt_len` samples, for the gyro-free stillness rule.
+    tilt: VecDeque<Vector3<f64>>,
+    phase: Phase,
+    window: Vec<Vector3<f64>>,
+    points: Vec<FeaturePoint>,
+    /// Every pushed sample, when logging.
+    stream: Option<Vec<Vector3<f64>>>,
+    pushed: usize,
+    done_reported: bool,
+}
+
+impl AccCapture {
+    /// A machine that also keeps the stream, for [`AccCapture::log`].
+    pub fn new(options: DetectorOptions) -> Result<Self, CaptureError> {
+        let mut c = Self::without_log(options)?;
+        c.stream = Some(Vec::new());
+        Ok(c)
+    }
+
+    /// A machine that keeps only its state (what [`crate::features::detect`] uses).
+    pub fn without_log(options: DetectorOptions) -> Result<Self, CaptureError> {
+        let rate = positive("rate_hz", options.rate_hz)?;
+        positive("gyro_threshold", options.gyro_threshold)?;
+        let still = non_negative("still_seconds", options.still_seconds)?;
+        positive("norm_std_factor", options.norm_std_factor)?;
+        non_negative("min_distance_factor", options.min_distance_factor)?;
+        positive("g", options.g)?;
+        let tilt = positive("tilt_seconds", options.tilt_seconds)?;
+        let settle_needed = count("still_seconds", (rate * still).floor() + 1.0, 1)?;
+        // Two halves of at least one sample each.
+        let tilt_len = count("tilt_seconds", ((rate * tilt / 2.0).round() * 2.0).max(2.0), 2)?;
+        let window_len = count("window", options.window as f64, 2)?;
+        count("max_points", options.max_points as f64, 1)?;
+        Ok(AccCapture {
+            options,
+            settle_needed,
+            window_len,
+            tilt_len,
+            tilt: VecDeque::with_capacity(tilt_len),
+            phase: Phase::Moving,
+            window: Vec::with_capacity(window_len),
+            points: Vec::new(),
+            stream: None,
+            pushed: 0,
+            done_reported: false,
+        })
+    }
+
+    /// The options in use.
+    pub fn options(&self) -> &DetectorOptions {
+        &self.options
+    }
+
+    /// Feeds one accelerometer sample and, if there is one, the gyro (rad/s) at the same
+    /// instant. Without a gyro, stillness comes from the tilt rate (see [`crate::features`]).
+    pub fn push(&mut self, acc: Vector3<f64>, gyro: Option<Vector3<f64>>) -> Option<CaptureEvent> {
+        let sample = self.pushed;
+        self.pushed += 1;
+        if let Some(stream) = &mut self.stream {
+            stream.push(acc);
+        }
+        if self.tilt.len() == self.tilt_len {
+            self.tilt.pop_front();
+        }
+        self.tilt.push_back(acc);
+
+        if self.is_done() {
+            if self.done_reported {
+                return None;
+            }
+            self.done_reported = true;
+            return Some(CaptureEvent::Done);
+        }
+        let still = acc.iter().all(|x| x.is_finite())
+            && match gyro {
+                // NaN compares false: a broken gyro sample counts as moving.
+                Some(w) => w.norm() < self.options.gyro_threshold,
+                None => self.tilt_rate().is_some_and(|r| r < self.options.gyro_threshold),
+            };
+
+        match self.phase {
+            Phase::AwaitingMove => {
+                if !still {
+                    self.phase = Phase::Moving;
+                }
+                None
+            }
+            Phase::Moving | Phase::Settling(_) if !still => {
+                self.phase = Phase::Moving;
+                None
+            }
+            Phase::Moving | Phase::Settling(_) => {
+                let n = match self.phase {
+                    Phase::Settling(n) => n + 1,
+                    _ => 1,
+                };
+                self.phase = if n >= self.settle_needed { Phase::Averaging } else { Phase::Settling(n) };
+                self.window.clear();
+                None
+            }
+            Phase::Averaging if !still => {
+                self.phase = Phase::Moving;
+                None
+            }
+            Phase::Averaging => {
+                self.window.push(acc);
+                if self.window.len() < self.window_len {
+                    return None;
+                }
+                Some(self.evaluate(sample))
+            }
+        }
+    }
+
+    /// Judges a full window.
+    fn evaluate(&mut self, sample: usize) -> CaptureEvent {
+        let n = self.window.len() as f64;
+        let mean = self.window.iter().sum::<Vector3<f64>>() / n;
+        let norms = self.window.iter().map(|v| v.norm());
+        let norm_mean = norms.clone().sum::<f64>() / n;
+        let norm_std = (norms.map(|x| (x - norm_mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        self.window.clear();
+
+        let limit = self.options.norm_std_factor * self.options.g;
+        if norm_std.is_nan() || norm_std >= limit {
+            self.phase = Phase::Settling(0);
+            let reason = RejectReason::NotSteady { norm_std, limit };
+            return CaptureEvent::Rejected { reason, value: mean, sample };
+        }
+        let limit = self.options.min_distance_factor * self.options.g;
+        let nearest = self
+            .points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (i, (p.value - mean).norm()))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((nearest, distance)) = nearest.filter(|(_, d)| *d < limit) {
+            self.phase = Phase::AwaitingMove;
+            let reason = RejectReason::TooClose { nearest, distance, limit };
+            return CaptureEvent::Rejected { reason, value: mean, sample };
+        }
+        self.points.push(FeaturePoint { index: sample, value: mean });
+        self.phase = Phase::AwaitingMove;
+        CaptureEvent::PointCaptured { index: self.points.len() - 1, value: mean, sample }
+    }
+
+    /// Angular speed of the gravity direction over the tilt window, once it is full.
+    fn tilt_rate(&self) -> Option<f64> {
+        if self.tilt.len() < self.tilt_len {
+            return None;
+        }
+        let half = self.tilt_len / 2;
+        let early = self.tilt.iter().take(half).sum::<Vector3<f64>>() / half as f64;
+        let late = self.tilt.iter().skip(half).sum::<Vector3<f64>>() / (self.tilt_len - half) as f64;
+        let norm = ((early + late) / 2.0).norm();
+        let dt = half as f64 / self.options.rate_hz;
+        (norm > 0.0).then(|| (late - early).norm() / (norm * dt))
+    }
+
+    /// The points captured so far, in order.
+    pub fn points(&self) -> &[FeaturePoint] {
+        &self.points
+    }
+
+    /// True once `max_points` points are captured.
+    pub fn is_done(&self) -> bool {
+        self.points.len() >= self.options.max_points
+    }
+
+    /// Samples pushed so far.
+    pub fn samples_seen(&self) -> usize {
+        self.pushed
+    }
+
+    /// Drops point `index` (0-based) so the student can redo that pose; the machine starts
+    /// afresh from `Moving` (a board still held in place is captured again). Returns the
+    /// dropped point, or `None` if there is no such point.
+    pub fn redo(&mut self, index: usize) -> Option<FeaturePoint> {
+        if index >= self.points.len() {
+            return None;
+        }
+        let dropped = self.points.remove(index);
+        self.phase = Phase::Moving;
+        self.window.clear();
+        self.done_reported = false;
+        Some(dropped)
+    }
+
+    /// Where the machine is, for a progress display.
+    pub fn state(&self) -> CaptureState {
+        if self.is_done() {
+            return CaptureState::Done;
+        }
+        match self.phase {
+            Phase::Moving => CaptureState::Moving,
+            Phase::AwaitingMove => CaptureState::AwaitingMove,
+            Phase::Settling(n) => CaptureState::Settling { progress: n as f64 / self.settle_needed as f64 },
+            Phase::Averaging => CaptureState::Averaging { n: self.window.len() },
+        }
+    }
+
+    /// The course logger's layout: 6 fields per pushed sample, the sample in fields 0..3,
+    /// fields 3..6 zero except at the record where a (kept) point was captured, which holds
+    /// its mean. Empty for a machine made with [`AccCapture::without_log`].
+    pub fn log(&self) -> Samples {
+        let mut out = Samples::new(ACC_LOG_FIELDS);
+        let Some(stream) = &self.stream else { return out };
+        out.values = stream.iter().flat_map(|a| [a.x, a.y, a.z, 0.0, 0.0, 0.0]).collect();
+        for p in &self.points {
+            let start = p.index * ACC_LOG_FIELDS + LOGGED_POINT_FIELD;
+            if let Some(slot) = out.values.get_mut(start..start + 3) {
+                slot.copy_from_slice(p.value.as_slice());
+            }
+        }
+        out
+    }
+}
+
+/// A face of the board: the body axis pointing along gravity's reaction, sign included.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+pub enum Face {
+    #[serde(rename = "+x")]
+    PlusX,
+    #[serde(rename = "-x")]
+    MinusX,
+    #[serde(rename = "+y")]
+    PlusY,
+    #[serde(rename = "-y")]
+    MinusY,
+    #[serde(rename = "+z")]
+    PlusZ,
+    #[serde(rename = "-z")]
+    MinusZ,
+}
+
+impl Face {
+    /// All six, in the order of [`MagCapture::counts`].
+    pub const ALL: [Face; 6] =
+        [Face::PlusX, Face::MinusX, Face::PlusY, Face::MinusY, Face::PlusZ, Face::MinusZ];
+
+    /// Position in [`Face::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The face for accelerometer reading `acc`: the axis of largest magnitude, if that
+    /// magnitude exceeds `threshold` (0.8 g in the course).
+    pub fn from_acc(acc: Vector3<f64>, threshold: f64) -> Option<Face> {
+        let axis = acc.iamax();
+        let a = acc[axis];
+        if a.is_nan() || a.abs() <= threshold {
+            return None;
+        }
+        Face::ALL.get(2 * axis + usize::from(a < 0.0)).copied()
+    }
+}
+
+impl std::fmt::Display for Face {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let name = ["+x", "-x", "+y", "-y", "+z", "-z"];
+        f.write_str(name.get(self.index()).copied().unwrap_or("?"))
+    }
+}
+
+/// The magnetometer capture rule; `Default` is the course's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MagCaptureOptions {
+    /// Gravity in the accelerometer's unit: 9.8.
+    pub g: f64,
+    /// A face is the axis with `|a| >` this times `g`: 0.8.
+    pub face_factor: f64,
+    /// Samples per face: 40.
+    pub per_face: usize,
+    /// Minimum distance from every earlier accepted sample (gauss): 0.04.
+    pub min_distance: f64,
+}
+
+impl Default for MagCaptureOptions {
+    fn default() -> Self {
+        MagCaptureOptions { g: 9.8, face_factor: 0.8, per_face: 40, min_distance: 0.04 }
+    }
+}
+
+/// One accepted magnetometer sample.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MagSample {
+    /// The face the board lay on.
+    pub face: Face,
+    /// Index of the pushed sample.
+    pub sample: usize,
+    /// The magnetometer vector (gauss).
+    pub value: Vector3<f64>,
+}
+
+/// What one magnetometer sample caused.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum MagEvent {
+    /// Accepted for `face`, which now holds `face_count`; `total` accepted over all faces.
+    Accepted { face: Face, sample: usize, value: Vector3<f64>, face_count: usize, total: usize },
+    /// All faces are full. Reported once, on the sample after the last acceptance.
+    Done,
+}
+
+/// The magnetometer capture machine (see the module docs).
+#[derive(Debug, Clone)]
+pub struct MagCapture {
+    options: MagCaptureOptions,
+    threshold: f64,
+    accepted: Vec<MagSample>,
+    counts: [usize; 6],
+    pushed: usize,
+    done_reported: bool,
+}
+
+impl MagCapture {
+    /// A machine with the given rule.
+    pub fn new(options: MagCaptureOptions) -> Result<Self, CaptureError> {
+        let g = positive("g", options.g)?;
+        let factor = positive("face_factor", options.face_factor)?;
+        non_negative("min_distance", options.min_distance)?;
+        // Six faces of at most this many: keeps the scan and the buffer small.
+        count("per_face", options.per_face as f64, 1)?;
+        Ok(MagCapture {
+            options,
+            threshold: factor * g,
+            accepted: Vec::new(),
+            counts: [0; 6],
+            pushed: 0,
+            done_reported: false,
+        })
+    }
+
+    /// Feeds one magnetometer sample (gauss) and the accelerometer at the same instant.
+    /// Samples off every face, on a full face, or too close to an accepted one give `None`.
+    pub fn push(&mut self, mag: Vector3<f64>, acc: Vector3<f64>) -> Option<MagEvent> {
+        let sample = self.pushed;
+        self.pushed += 1;
+        if self.is_done() {
+            if self.done_reported {
+                return None;
+            }
+            self.done_reported = true;
+            return Some(MagEvent::Done);
+        }
+        if !mag.iter().all(|x| x.is_finite()) {
+            return None;
+        }
+        let face = Face::from_acc(acc, self.threshold)?;
+        let slot = self.counts.get_mut(face.index())?;
+        if *slot >= self.options.per_face {
+            return None;
+        }
+        let limit = self.options.min_distance;
+        if self.accepted.iter().any(|s| (s.value - mag).norm() < limit) {
+            return None;
+        }
+        *slot += 1;
+        let face_count = *slot;
+        self.accepted.push(MagSample { face, sample, value: mag });
+        Some(MagEvent::Accepted { face, sample, value: mag, face_count, total: self.accepted.len() })
+    }
+
+    /// Accepted samples per face, in the order of [`Face::ALL`].
+    pub fn counts(&self) -> [usize; 6] {
+        self.counts
+    }
+
+    /// The accepted samples, in order of acceptance.
+    pub fn samples(&self) -> &[MagSample] {
+        &self.accepted
+    }
+
+    /// True when every face holds `per_face` samples.
+    pub fn is_done(&self) -> bool {
+        self.counts.iter().all(|&c| c >= self.options.per_face)
+    }
+
+    /// The course logger's layout: 3 fields, one record per accepted sample (gauss).
+    pub fn log(&self) -> Samples {
+        let values: Vec<Vector3<f64>> = self.accepted.iter().map(|s| s.value).collect();
+        Samples::from_vectors(&values)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(capture: &mut AccCapture, a: Vector3<f64>, w: Vector3<f64>, n: usize) -> Vec<CaptureEvent> {
+        (0..n).filter_map(|_| capture.push(a, Some(w))).collect()
+    }
+
+    #[test]
+    fn states_progress_through_settling_and_averaging() {
+        let mut c = AccCapture::new(DetectorOptions { max_points: 1, ..DetectorOptions::default() })
+            .expect("valid options");
+        let (a, still) = (Vector3::new(0.0, 0.0, -9.75), Vector3::zeros());
+        assert_eq!(c.state(), CaptureState::Moving);
+        run(&mut c, a, still, 125);
+        assert!(
+            matches!(c.state(), CaptureState::Settling { progress } if (progress - 125.0 / 251.0).abs() < 1e-12)
+        );
+        run(&mut c, a, still, 126 + 40);
+        assert_eq!(c.state(), CaptureState::Averaging { n: 40 });
+        let events = run(&mut c, a, still, 60);
+        assert_eq!(events, vec![CaptureEvent::PointCaptured { index: 0, value: a, sample: 350 }]);
+        assert_eq!(c.state(), CaptureState::Done);
+        assert_eq!(run(&mut c, a, still, 5), vec![CaptureEvent::Done]);
+        assert_eq!(c.log().len(), 356);
+        assert_eq!(c.log().record(350), Some(&[0.0, 0.0, -9.75, 0.0, 0.0, -9.75][..]));
+        assert_eq!(c.log().record(349), Some(&[0.0, 0.0, -9.75, 0.0, 0.0, 0.0][..]));
+    }
+
+    #[test]
+    fn motion_during_averaging_abandons_the_attempt() {
+        let mut c = AccCapture::new(DetectorOptions::default()).expect("valid options");
+        let a = Vector3::new(0.0, 0.0, -9.75);
+        run(&mut c, a, Vector3::zeros(), 300);
+        assert!(run(&mut c, a, Vector3::new(0.2, 0.0, 0.0), 1).is_empty());
+        assert_eq!(c.state(), CaptureState::Moving);
+        // A full new still period and window are needed: 351 more samples, not 51.
+        assert!(run(&mut c, a, Vector3::zeros(), 350).is_empty());
+        assert_eq!(run(&mut c, a, Vector3::zeros(), 1).len(), 1);
+    }
+
+    #[test]
+    fn scattered_norms_are_not_steady() {
+        let mut c = AccCapture::new(DetectorOptions::default()).expect("valid options");
+        let mut events = Vec::new();
+        for k in 0..351 {
+            // Norm alternating 9.8 ± 0.1: std ≈ 0.1 > 0.049.
+            let a = Vector3::new(0.0, 0.0, if k % 2 == 0 { -9.7 } else { -9.9 });
+            events.extend(c.push(a, Some(Vector3::zeros())));
+        }
+        assert_eq!(events.len(), 1, "{events:?}");
+        let rejected = events.iter().find_map(|e| match e {
+            CaptureEvent::Rejected {
+                reason: RejectReason::NotSteady { norm_std, limit }, sample, ..
+            } => Some((*norm_std, *limit, *sample)),
+            _ => None,
+        });
+        let (norm_std, limit, sample) = rejected.expect("a not-steady rejection");
+        assert_eq!(sample, 350);
+        // Sample std (n − 1) of 100 alternating ±0.1 values.
+        assert!((norm_std - 0.1 * (100.0f64 / 99.0).sqrt()).abs() < 1e-9);
+        assert!((limit - 0.049).abs() < 1e-12);
+        assert_eq!(c.state(), CaptureState::Settling { progress: 0.0 });
+    }
+
+    #[test]
+    fn redo_drops_a_point_and_captures_again() {
+        let mut c = AccCapture::new(DetectorOptions { max_points: 2, ..DetectorOptions::default() })
+            .expect("valid options");
+        let up = Vector3::new(0.0, 0.0, -9.75);
+        let side = Vector3::new(0.0, 9.75, 0.0);
+        run(&mut c, up, Vector3::zeros(), 400);
+        run(&mut c, up, Vector3::new(1.0, 0.0, 0.0), 10);
+        run(&mut c, side, Vector3::zeros(), 400);
+        assert!(c.is_done());
+        assert_eq!(c.redo(0).map(|p| p.value), Some(up));
+        assert_eq!(c.redo(5), None);
+        assert!(!c.is_done());
+        assert_eq!(c.points().len(), 1);
+        // The dropped point's record no longer carries it.
+        assert_eq!(crate::features::logged_points(&c.log()).len(), 1);
+        // Still held on the side: the same pose is too close to the kept point.
+        let events = run(&mut c, side, Vector3::zeros(), 351);
+        assert!(matches!(
+            events.as_slice(),
+            [CaptureEvent::Rejected { reason: RejectReason::TooClose { .. }, .. }]
+        ));
+        assert_eq!(c.state(), CaptureState::AwaitingMove);
+    }
+
+    #[test]
+    fn tilt_rate_measures_the_turning_speed_of_gravity() {
+        let mut c = AccCapture::without_log(DetectorOptions::default()).expect("valid options");
+        // Gravity turning at 0.3 rad/s about x, sampled at 250 Hz.
+        for k in 0..60 {
+            let t = k as f64 / 250.0;
+            c.push(Vector3::new(0.0, 9.8 * (0.3 * t).sin(), -9.8 * (0.3 * t).cos()), None);
+        }
+        // The chord of two half-window means is shorter than the arc by under 1e-4.
+        assert!(c.tilt_rate().is_some_and(|r| (r - 0.3).abs() < 1e-4), "{:?}", c.tilt_rate());
+    }
+
+    #[test]
+    fn invalid_options_are_refused() {
+        let bad = DetectorOptions { rate_hz: f64::NAN, ..DetectorOptions::default() };
+        assert_eq!(AccCapture::new(bad).err().map(|e| e.code()), Some("capture.invalid_option"));
+        let huge = DetectorOptions { window: usize::MAX, ..DetectorOptions::default() };
+        assert!(AccCapture::new(huge).is_err());
+        let long = DetectorOptions { still_seconds: 1e12, ..DetectorOptions::default() };
+        assert!(AccCapture::new(long).is_err());
+        assert!(MagCapture::new(MagCaptureOptions { per_face: 0, ..MagCaptureOptions::default() }).is_err());
+    }
+
+    #[test]
+    fn faces_follow_the_dominant_axis_with_its_sign() {
+        let t = 0.8 * 9.8;
+        assert_eq!(Face::from_acc(Vector3::new(0.3, -9.7, 1.0), t), Some(Face::MinusY));
+        assert_eq!(Face::from_acc(Vector3::new(0.0, 0.0, 9.8), t), Some(Face::PlusZ));
+        // 45° between two axes: neither exceeds 0.8 g.
+        assert_eq!(Face::from_acc(Vector3::new(6.93, 0.0, -6.93), t), None);
+        assert_eq!(Face::from_acc(Vector3::new(f64::NAN, 0.0, 0.0), t), None);
+        assert_eq!(Face::MinusZ.to_string(), "-z");
+    }
+
+    #[test]
+    fn mag_capture_spaces_samples_and_fills_faces() {
+        let options = MagCaptureOptions { per_face: 2, ..MagCaptureOptions::default() };
+        let mut c = MagCapture::new(options).expect("valid options");
+        let down = Vector3::new(0.0, 0.0, -9.75);
+        let m = Vector3::new(0.2, 0.0, 0.4);
+        assert!(c.push(m, down).is_some());
+        // 0.03 gauss away: too close.
+        assert_eq!(c.push(m + Vector3::new(0.03, 0.0, 0.0), down), None);
+        assert!(c.push(m + Vector3::new(0.05, 0.0, 0.0), down).is_some());
+        // The face is full.
+        assert_eq!(c.push(m + Vector3::new(0.2, 0.0, 0.0), down), None);
+        assert_eq!(c.counts(), [0, 0, 0, 0, 0, 2]);
+        let mut k = 0.0;
+        for face in 0..5 {
+            let mut a = Vector3::zeros();
+            a[face / 2] = if face % 2 == 0 { 9.8 } else { -9.8 };
+            for _ in 0..2 {
+                k += 1.0;
+                c.push(Vector3::new(-0.5, 0.1 * k, 0.0), a);
+            }
+        }
+        assert!(c.is_done());
+        assert_eq!(c.counts(), [2; 6]);
+        assert_eq!(c.push(m, down), Some(MagEvent::Done));
+        assert_eq!(c.push(m, down), None);
+        assert_eq!(c.log().len(), 12);
+    }
+}
