@@ -10,9 +10,10 @@
 //! ```text
 //!            still                  still for > still_seconds        window samples
 //! Moving ──────────► Settling ───────────────────────────► Averaging ─────────────► evaluate
-//!   ▲   ◄── not still ──┘  ▲                                  │ not still → Moving
-//!   │                      └────────── not steady ────────────┤
-//!   └── not still ── AwaitingMove ◄── captured / too close ───┘     (max_points → Done)
+//!   ▲   ◄── not still ──┘                                   ▲  │ not still → Moving     │
+//!   │                                                       └──┴─ not steady: slide ◄───┤
+//!   └── not still ── AwaitingMove ◄──────────── captured / too close ───────────────────┘
+//!                                                                   (max_points → Done)
 //! ```
 //!
 //! [`AccCapture::new`] keeps every pushed sample so that [`AccCapture::log`] can write the
@@ -317,14 +318,15 @@ impl AccCapture {
         let norms = self.window.iter().map(|v| v.norm());
         let norm_mean = norms.clone().sum::<f64>() / n;
         let norm_std = (norms.map(|x| (x - norm_mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-        self.window.clear();
 
         let limit = self.options.norm_std_factor * self.options.g;
         if norm_std.is_nan() || norm_std >= limit {
-            self.phase = Phase::Settling(0);
+            // Still, but noisy: slide the window by half and judge again.
+            self.window.drain(..self.window_len / 2);
             let reason = RejectReason::NotSteady { norm_std, limit };
             return CaptureEvent::Rejected { reason, value: mean, sample };
         }
+        self.window.clear();
         let limit = self.options.min_distance_factor * self.options.g;
         let nearest = self
             .points
@@ -643,7 +645,11 @@ mod tests {
         // Sample std (n − 1) of 100 alternating ±0.1 values.
         assert!((norm_std - 0.1 * (100.0f64 / 99.0).sqrt()).abs() < 1e-9);
         assert!((limit - 0.049).abs() < 1e-12);
-        assert_eq!(c.state(), CaptureState::Settling { progress: 0.0 });
+        // Still, so it tries again half a window later.
+        assert_eq!(c.state(), CaptureState::Averaging { n: 50 });
+        let again: Vec<_> =
+            (0..50).filter_map(|_| c.push(Vector3::new(0.0, 0.0, -9.8), Some(Vector3::zeros()))).collect();
+        assert!(matches!(again.as_slice(), [CaptureEvent::Rejected { sample: 400, .. }]), "{again:?}");
     }
 
     #[test]

@@ -19,8 +19,10 @@
 //!    samples).
 //! 2. *Averaging*: the next `window` (100) samples, still throughout, are averaged. The
 //!    standard deviation of their norms (MATLAB's `std`, `n − 1`) must be below
-//!    `norm_std_factor · g` (0.005 g), else the attempt is rejected as not steady and
-//!    settling starts again.
+//!    `norm_std_factor · g` (0.005 g), else the attempt is rejected as not steady and, while
+//!    the board stays still, judged again half a window (50 samples) later on a window
+//!    slid by half. (The capture records of `e_acc1_A.bin` all fall on one 50-sample grid,
+//!    372 + 50 k, which suggests the logger also decides every 50 samples.)
 //! 3. *Distance*: the mean must be at least `min_distance_factor · g` (0.1 g) from every
 //!    earlier point, else it is rejected as too close.
 //! 4. After a capture or a too-close rejection the board must move (one sample not still)
@@ -39,8 +41,9 @@
 //! # The course file against the rule
 //! In `e_acc1_A.bin` points 2 and 7 (1-based) are 0.925 m/s² apart, less than 0.1 g =
 //! 0.98 m/s²: the logger that recorded it did not enforce the distance rule against every
-//! earlier point as the course describes it. With the defaults, detection on that file
-//! rejects the second of those poses as too close.
+//! earlier point as the course describes it. Detection with the defaults still finds all
+//! ten poses in that file (without a gyro; the file has none), because its windows fall
+//! elsewhere in the same still periods: its points 2 and 7 come out 0.998 m/s² apart.
 
 use nalgebra::Vector3;
 use serde::Serialize;
