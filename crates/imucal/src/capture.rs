@@ -613,6 +613,15 @@ mod tests {
     }
 
     #[test]
+    fn events_serialise_for_the_page() {
+        let e = CaptureEvent::PointCaptured { index: 2, value: Vector3::new(1.0, 2.0, 3.0), sample: 9 };
+        let json = serde_json::to_string(&e).unwrap_or_default();
+        assert_eq!(json, r#"{"kind":"point_captured","index":2,"value":[1.0,2.0,3.0],"sample":9}"#);
+        let face = serde_json::to_string(&Face::MinusY).unwrap_or_default();
+        assert_eq!(face, r#""-y""#);
+    }
+
+    #[test]
     fn motion_during_averaging_abandons_the_attempt() {
         let mut c = AccCapture::new(DetectorOptions::default()).expect("valid options");
         let a = Vector3::new(0.0, 0.0, -9.75);
