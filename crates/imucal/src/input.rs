@@ -11,8 +11,8 @@
 //!
 //! Anything else is refused with the list of accepted formats.
 
-pub use crate::lang::Note;
 use crate::lang::Bilingual;
+pub use crate::lang::Note;
 use crate::samples::Samples;
 use crate::{csv, matfile, mwlog};
 use serde::Serialize;
