@@ -1,1 +1,909 @@
-//! (to be written)
+//! The calibration fit: the error model ([`crate::model`]) minimised by Levenberg–Marquardt
+//! ([`crate::lm`]), with σ, correlations, identifiability, sphere coverage and a verdict.
+//!
+//! Cost `F(θ) = Σₖ (‖h(θ, xₖ)‖ − g)²`, `h = T K (x + b)`; `g` is 9.8 m/s² (or any value:
+//! scaling `g` by α scales the matrix by α and leaves `b` unchanged) or 1 for a normalised
+//! magnetometer. One pass over the points accumulates `F`, `JᵀJ` and `Jᵀr` in fixed-size
+//! matrices; the Jacobian is analytic, or forward differences with `lm.m`'s step
+//! `dp·p` (`dp` where `p = 0`) on request.
+//!
+//! # Start and bounds
+//! [`Start::Given`] starts from `init` (default the identity: `K = I`, `b = 0`, like the
+//! course); [`Start::ClosedForm`] from the algebraic ellipsoid fit ([`crate::ellipsoid`]),
+//! falling back to `init` with a warning when the points admit no ellipsoid.
+//!
+//! Default bounds follow `lm.m`'s `±100·|p_init|`, except that a zero start would pin a
+//! parameter at zero, so each bound is `±100·max(|p_initⱼ|, uⱼ)` with the unit `uⱼ` of the
+//! parameter: `g / mean‖x‖` for matrix entries (the size of a scale that maps the data onto
+//! the sphere), `mean‖x‖` for biases (the data's own scale), 1 rad for angles.
+//!
+//! # Uncertainty and identifiability
+//! With `s² = F/(N − p)`, `σⱼ = √((JᵀJ)⁻¹ⱼⱼ s²)` and the correlation matrix comes from the
+//! same inverse (a Gauss–Newton covariance, e.g. Gavin 2020 §4.1). Identifiability is
+//! judged on the unit-diagonal form `C = D⁻½ JᵀJ D⁻½`, `D = diag(JᵀJ)`, which does not
+//! depend on the parameters' units: an eigenvalue below `1e-10·max` is a direction the data
+//! do not determine, and the parameters loading on it (squared component ≥ 0.1) are named.
+//! σ and correlations are computed for the remaining parameters only. The seed model's
+//! angles are always reported unidentifiable (the norm cost sees them only at second order,
+//! see [`crate::model`]); points in one plane or on one face leave scales and biases
+//! undetermined, which the coverage of the sphere shows and the report explains, with the
+//! poses to add.
+
+use nalgebra::{DMatrix, SMatrix, SVector, SymmetricEigen, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::ellipsoid::{fit_ellipsoid, Quadric};
+use crate::lang::Bilingual;
+use crate::lm::{self, Bounds, LeastSquares, LmError, LmOptions, Normal, OptionProblem, Termination};
+use crate::model::{ErrorModel, Evaluator, ModelKind, MAX_PARAMS};
+
+/// How the Jacobian is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JacobianKind {
+    /// The analytic derivatives of [`crate::model`] (default).
+    Analytic,
+    /// Forward differences with step `dp·p` (`dp` where `p = 0`), as the course's `lm.m`.
+    FiniteDifference {
+        /// Relative step; negative for a backward difference (`lm.m`'s default is −0.001).
+        dp: f64,
+    },
+}
+
+/// Where LM starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Start {
+    /// From `init` (the identity unless given), as the course does.
+    Given,
+    /// From the closed-form ellipsoid fit.
+    ClosedForm,
+}
+
+/// Options of [`fit`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FitOptions {
+    /// The error model.
+    pub model: ModelKind,
+    /// The norm the corrected vectors should have (g, or 1 for a normalised magnetometer).
+    pub target: f64,
+    /// Initial parameters (default: the identity).
+    pub init: Option<Vec<f64>>,
+    /// Lower bounds (default: see the module docs).
+    pub p_min: Option<Vec<f64>>,
+    /// Upper bounds (default: see the module docs).
+    pub p_max: Option<Vec<f64>>,
+    /// Analytic or finite-difference Jacobian.
+    pub jacobian: JacobianKind,
+    /// Solver options.
+    pub lm: LmOptions,
+    /// Starting point.
+    pub start: Start,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        FitOptions {
+            model: ModelKind::Diag,
+            target: 9.8,
+            init: None,
+            p_min: None,
+            p_max: None,
+            jacobian: JacobianKind::Analytic,
+            lm: LmOptions::default(),
+            start: Start::Given,
+        }
+    }
+}
+
+impl FitOptions {
+    /// Default options for `model` and `target`.
+    pub fn new(model: ModelKind, target: f64) -> Self {
+        FitOptions { model, target, ..FitOptions::default() }
+    }
+}
+
+/// Why a fit could not start. Poor geometry is not an error: it is in the report.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FitError {
+    /// Fewer points than parameters.
+    #[error("{points} points cannot determine {params} parameters: collect at least {params} points (6 faces, several per face, is better)")]
+    TooFewPoints {
+        /// Points given.
+        points: usize,
+        /// Parameters of the model.
+        params: usize,
+    },
+    /// A point has a NaN or infinite coordinate.
+    #[error("point {index} is not a finite number: remove it or fix the log")]
+    NotFinite {
+        /// Index of the first bad point.
+        index: usize,
+    },
+    /// The target norm is not a positive finite number.
+    #[error("target norm {target} is not a positive number: use g (e.g. 9.8) or 1 for normalised data")]
+    BadTarget {
+        /// The value given.
+        target: f64,
+    },
+    /// An option is unusable.
+    #[error("option {option} {}", problem.en())]
+    BadOptions {
+        /// The option's name.
+        option: &'static str,
+        /// What is wrong.
+        problem: OptionProblem,
+    },
+}
+
+impl From<LmError> for FitError {
+    fn from(e: LmError) -> Self {
+        match e {
+            LmError::BadOption { option, problem } => FitError::BadOptions { option, problem },
+        }
+    }
+}
+
+impl Bilingual for FitError {
+    fn zh(&self) -> String {
+        match self {
+            FitError::TooFewPoints { points, params } => {
+                format!("{points} 个点无法确定 {params} 个参数：请至少采集 {params} 个点（最好六个面、每面多个点）")
+            }
+            FitError::NotFinite { index } => format!("第 {index} 个点不是有限数：请删除该点或修正日志"),
+            FitError::BadTarget { target } => {
+                format!("目标模长 {target} 不是正数：请使用 g（如 9.8），归一化数据用 1")
+            }
+            FitError::BadOptions { option, problem } => format!("选项 {option} {}", problem.zh()),
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            FitError::TooFewPoints { .. } => "fit.too_few_points",
+            FitError::NotFinite { .. } => "fit.not_finite",
+            FitError::BadTarget { .. } => "fit.bad_target",
+            FitError::BadOptions { .. } => "fit.bad_options",
+        }
+    }
+}
+
+/// A group of parameters the data (or the model) cannot determine.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Unidentifiable {
+    /// The parameters' names.
+    pub parameters: Vec<String>,
+    /// Smallest relative eigenvalue of the unit-diagonal `JᵀJ` in these directions.
+    pub relative_eigenvalue: f64,
+    /// Why, and what to do, in English.
+    pub reason_en: String,
+    /// The same in Chinese.
+    pub reason_zh: String,
+}
+
+/// How the points cover the sphere of directions.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Coverage {
+    /// Eigenvalues (ascending) of `mean(d dᵀ)` for the unit directions `d` of `x + b`;
+    /// they sum to 1 and are each 1/3 for an even cover.
+    pub scatter_eigenvalues: [f64; 3],
+    /// Length of the mean direction: 0 for an even cover, near 1 when all point one way.
+    pub mean_direction: f64,
+    /// `√(λmin/λmax)` of the covariance of the points themselves: 0 when they lie in a plane.
+    pub flatness: f64,
+    /// Points per face `+x, −x, +y, −y, +z, −z` (the face of a direction is its largest
+    /// component).
+    pub faces: [usize; 6],
+    /// Faces with no point, named `"+x"`, `"-z"`, ….
+    pub missing_faces: Vec<String>,
+}
+
+/// A remark on the fit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Warning {
+    /// Stable code (`fit.missing_faces`, …).
+    pub code: &'static str,
+    /// English.
+    pub en: String,
+    /// Chinese.
+    pub zh: String,
+}
+
+/// Overall judgement.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Level {
+    /// Use the calibration.
+    Pass,
+    /// Usable, read the warnings.
+    Warn,
+    /// Do not use it; collect better data.
+    Fail,
+}
+
+/// The verdict with its reason.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Verdict {
+    /// Pass, warn or fail.
+    pub level: Level,
+    /// Why, in English.
+    pub reason_en: String,
+    /// Why, in Chinese.
+    pub reason_zh: String,
+}
+
+/// Everything a fit found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FitReport {
+    /// The model fitted.
+    pub model: ModelKind,
+    /// Target norm.
+    pub target: f64,
+    /// Fitted parameters.
+    pub params: Vec<f64>,
+    /// Their names.
+    pub param_names: Vec<String>,
+    /// Parameters before calibration (`init`, default identity): `cost_before` is there.
+    pub init_params: Vec<f64>,
+    /// Where LM started (`init`, or the closed-form fit).
+    pub start_params: Vec<f64>,
+    /// Whether the closed-form start was used.
+    pub closed_form_start: bool,
+    /// Diagonal scale (`K`, or `S`'s diagonal).
+    pub scale: [f64; 3],
+    /// Bias `b`, added before the matrix.
+    pub bias: [f64; 3],
+    /// The matrix applied to `x + b`, row by row.
+    pub matrix: [[f64; 3]; 3],
+    /// Seed angles `(Δφ, Δθ, Δψ)`, only when determined (never for a norm cost, in practice).
+    pub misalignment: Option<[f64; 3]>,
+    /// Standard deviation per parameter (`None` where undetermined or without degrees of freedom).
+    pub sigma: Vec<Option<f64>>,
+    /// Correlation matrix (`None` where undetermined).
+    pub correlation: Vec<Vec<Option<f64>>>,
+    /// Cost at `init_params`.
+    pub cost_before: f64,
+    /// Cost at `start_params`.
+    pub cost_start: f64,
+    /// Cost at `params`.
+    pub cost_after: f64,
+    /// LM iterations.
+    pub iterations: usize,
+    /// Why LM stopped.
+    pub termination: Termination,
+    /// Cost and λ per iteration.
+    pub history: Vec<lm::Iteration>,
+    /// Number of points.
+    pub points: usize,
+    /// `‖h‖ − g` per point at `init_params`.
+    pub residuals_before: Vec<f64>,
+    /// `‖h‖ − g` per point at `params`.
+    pub residuals_after: Vec<f64>,
+    /// RMS of `residuals_before`, in the target's units.
+    pub rms_before: f64,
+    /// RMS of `residuals_after`.
+    pub rms_after: f64,
+    /// The bounds used.
+    pub p_min: Vec<f64>,
+    /// The bounds used.
+    pub p_max: Vec<f64>,
+    /// What could not be determined.
+    pub unidentifiable: Vec<Unidentifiable>,
+    /// How the points cover the sphere.
+    pub coverage: Coverage,
+    /// Remarks.
+    pub warnings: Vec<Warning>,
+    /// Overall judgement.
+    pub verdict: Verdict,
+}
+
+impl FitReport {
+    /// The fitted model.
+    pub fn error_model(&self) -> ErrorModel {
+        ErrorModel::new(self.model, self.params.clone()).unwrap_or_else(|_| ErrorModel::identity(self.model))
+    }
+}
+
+/// The fit as a [`LeastSquares`] problem over borrowed points.
+#[derive(Debug, Clone, Copy)]
+struct Problem<'a> {
+    points: &'a [Vector3<f64>],
+    kind: ModelKind,
+    target: f64,
+    jacobian: JacobianKind,
+}
+
+impl Problem<'_> {
+    fn evaluator(&self, p: &[f64]) -> Evaluator {
+        let model =
+            ErrorModel::new(self.kind, p.to_vec()).unwrap_or_else(|_| ErrorModel::identity(self.kind));
+        Evaluator::new(&model)
+    }
+
+    /// The one pass: cost, and `JᵀJ`, `Jᵀr` in fixed-size matrices (no allocation per point).
+    fn pass<const P: usize>(&self, p: &[f64], want: bool) -> Normal {
+        let ev = self.evaluator(p);
+        let g = self.target;
+        if !want {
+            return Normal::cost_only(self.points.iter().map(|x| ev.residual(x, g).powi(2)).sum());
+        }
+        let mut jtj = SMatrix::<f64, P, P>::zeros();
+        let mut jtr = SVector::<f64, P>::zeros();
+        let mut cost = 0.0;
+        match self.jacobian {
+            JacobianKind::Analytic => {
+                let mut row = [0.0; MAX_PARAMS];
+                for x in self.points {
+                    let r = ev.residual_gradient(x, g, &mut row);
+                    let j = SVector::<f64, P>::from_fn(|i, _| row[i]);
+                    cost += r * r;
+                    jtr += j * r;
+                    jtj += j * j.transpose();
+                }
+            }
+            JacobianKind::FiniteDifference { dp } => {
+                let steps: [f64; P] =
+                    std::array::from_fn(|i| lm::difference_step(p.get(i).copied().unwrap_or(0.0), dp));
+                let shifted: [Evaluator; P] = std::array::from_fn(|i| {
+                    let mut q = p.to_vec();
+                    if let Some(v) = q.get_mut(i) {
+                        *v += steps[i];
+                    }
+                    self.evaluator(&q)
+                });
+                for x in self.points {
+                    let r = ev.residual(x, g);
+                    let j = SVector::<f64, P>::from_fn(|i, _| (shifted[i].residual(x, g) - r) / steps[i]);
+                    cost += r * r;
+                    jtr += j * r;
+                    jtj += j * j.transpose();
+                }
+            }
+        }
+        Normal {
+            cost,
+            jtj: DMatrix::from_fn(P, P, |a, b| jtj[(a, b)]),
+            jtr: nalgebra::DVector::from_fn(P, |a, _| jtr[a]),
+        }
+    }
+}
+
+impl LeastSquares for Problem<'_> {
+    fn params(&self) -> usize {
+        self.kind.param_count()
+    }
+
+    fn residual_count(&self) -> usize {
+        self.points.len()
+    }
+
+    fn accumulate(&self, p: &[f64], want_jacobian: bool) -> Normal {
+        match self.kind.param_count() {
+            6 => self.pass::<6>(p, want_jacobian),
+            _ => self.pass::<9>(p, want_jacobian),
+        }
+    }
+}
+
+/// `‖h(xₖ)‖ − target` for every point.
+pub fn residuals(points: &[Vector3<f64>], model: &ErrorModel, target: f64) -> Vec<f64> {
+    let ev = Evaluator::new(model);
+    points.iter().map(|x| ev.residual(x, target)).collect()
+}
+
+fn rms(r: &[f64]) -> f64 {
+    if r.is_empty() {
+        return 0.0;
+    }
+    (r.iter().map(|v| v * v).sum::<f64>() / r.len() as f64).sqrt()
+}
+
+/// The unit of each parameter, for the default bounds (module docs).
+fn units(kind: ModelKind, target: f64, data_scale: f64) -> Vec<f64> {
+    let matrix_unit = if data_scale > 0.0 { target / data_scale } else { 1.0 };
+    let bias_unit = if data_scale > 0.0 { data_scale } else { 1.0 };
+    let b = kind.bias_index();
+    (0..kind.param_count())
+        .map(|j| {
+            if (b..b + 3).contains(&j) {
+                bias_unit
+            } else if kind == ModelKind::Seed && j >= 6 {
+                1.0
+            } else {
+                matrix_unit
+            }
+        })
+        .collect()
+}
+
+fn check_vector(
+    option: &'static str,
+    v: &Option<Vec<f64>>,
+    n: usize,
+    allow_inf: bool,
+) -> Result<(), FitError> {
+    if let Some(v) = v {
+        if v.len() != n {
+            return Err(FitError::BadOptions {
+                option,
+                problem: OptionProblem::WrongLength { expected: n, found: v.len() },
+            });
+        }
+        if v.iter().any(|x| x.is_nan() || (!allow_inf && x.is_infinite())) {
+            return Err(FitError::BadOptions { option, problem: OptionProblem::NotFinite });
+        }
+    }
+    Ok(())
+}
+
+/// Fits the error model to the points.
+pub fn fit(points: &[Vector3<f64>], options: &FitOptions) -> Result<FitReport, FitError> {
+    let kind = options.model;
+    let np = kind.param_count();
+    let target = options.target;
+    if !(target.is_finite() && target > 0.0) {
+        return Err(FitError::BadTarget { target });
+    }
+    if let Some(index) = points.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+        return Err(FitError::NotFinite { index });
+    }
+    if points.len() < np {
+        return Err(FitError::TooFewPoints { points: points.len(), params: np });
+    }
+    check_vector("init", &options.init, np, false)?;
+    check_vector("p_min", &options.p_min, np, true)?;
+    check_vector("p_max", &options.p_max, np, true)?;
+    if let JacobianKind::FiniteDifference { dp } = options.jacobian {
+        if !dp.is_finite() {
+            return Err(FitError::BadOptions { option: "dp", problem: OptionProblem::NotFinite });
+        }
+        if dp == 0.0 {
+            return Err(FitError::BadOptions { option: "dp", problem: OptionProblem::Zero });
+        }
+    }
+
+    let mut warnings = Vec::new();
+    let init = options.init.clone().unwrap_or_else(|| ErrorModel::identity_params(kind));
+    let data_scale = points.iter().map(|p| p.norm()).sum::<f64>() / points.len() as f64;
+    let unit = units(kind, target, data_scale);
+    let half: Vec<f64> = init.iter().zip(&unit).map(|(p, u)| 100.0 * p.abs().max(*u)).collect();
+    let bounds = Bounds {
+        min: options.p_min.clone().unwrap_or_else(|| half.iter().map(|h| -h).collect()),
+        max: options.p_max.clone().unwrap_or_else(|| half.clone()),
+    };
+
+    let mut start = init.clone();
+    let mut closed_form_start = false;
+    if options.start == Start::ClosedForm {
+        let quadric = if kind == ModelKind::Sym { Quadric::General } else { Quadric::AxisAligned };
+        match fit_ellipsoid(points, quadric) {
+            Some(e) => {
+                start = e.model(kind, target).params().to_vec();
+                closed_form_start = true;
+            }
+            None => warnings.push(Warning {
+                code: "fit.no_closed_form",
+                en: "the points admit no ellipsoid (too flat, too few or too noisy): LM started from the initial parameters instead".into(),
+                zh: "这些点拟合不出椭球（太扁、太少或噪声太大）：LM 改为从初始参数开始".into(),
+            }),
+        }
+    }
+
+    let problem = Problem { points, kind, target, jacobian: options.jacobian };
+    let run = lm::minimize(&problem, &start, Some(&bounds), &options.lm)?;
+    let model = ErrorModel::new(kind, run.params.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
+    let init_model = ErrorModel::new(kind, init.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
+    let residuals_before = residuals(points, &init_model, target);
+    let residuals_after = residuals(points, &model, target);
+    let cost_before = residuals_before.iter().map(|r| r * r).sum();
+    let cost_after = run.cost;
+
+    // σ and identifiability from the exact Jacobian, whatever LM used.
+    let analytic = Problem { jacobian: JacobianKind::Analytic, ..problem };
+    let normal = analytic.accumulate(&run.params, true);
+    let names: Vec<String> = kind.param_names().iter().map(|s| s.to_string()).collect();
+    let coverage = coverage(points, &model.bias());
+    let mut unidentifiable = null_directions(&normal.jtj, &names, &coverage);
+    if kind == ModelKind::Seed {
+        unidentifiable.retain(|u| !u.parameters.iter().all(|p| p.starts_with('d')));
+        unidentifiable.push(seed_angles(&normal.jtj));
+    }
+    let undetermined: Vec<bool> =
+        (0..np).map(|j| unidentifiable.iter().any(|u| u.parameters.iter().any(|n| *n == names[j]))).collect();
+    let dof = points.len() - np;
+    let (sigma, correlation) = uncertainty(&normal.jtj, &undetermined, cost_after, dof);
+    if dof == 0 {
+        warnings.push(Warning {
+            code: "fit.no_dof",
+            en: format!("{} points for {np} parameters: the fit passes through every point and σ is unknown; collect more points", points.len()),
+            zh: format!("{} 个点对应 {np} 个参数：拟合穿过每个点，无法估计 σ；请采集更多点", points.len()),
+        });
+    }
+    coverage_warnings(&coverage, &mut warnings);
+    if run.termination == Termination::MaxIterations {
+        warnings.push(Warning {
+            code: "fit.max_iterations",
+            en: format!("LM stopped after {} iterations without converging: raise max_iterations or use the closed-form start", run.iterations),
+            zh: format!("LM 迭代 {} 次后仍未收敛：请增大 max_iterations 或使用闭式初值", run.iterations),
+        });
+    }
+    let misalignment = if unidentifiable.iter().any(|u| u.parameters.iter().any(|p| p == "dphi")) {
+        None
+    } else {
+        model.misalignment()
+    };
+    let verdict =
+        verdict(&run, &unidentifiable, &coverage, rms(&residuals_after), target, kind, &start, &run.params);
+    let m = model.matrix();
+    Ok(FitReport {
+        model: kind,
+        target,
+        params: run.params.clone(),
+        param_names: names,
+        init_params: init,
+        start_params: start,
+        closed_form_start,
+        scale: model.scale().into(),
+        bias: model.bias().into(),
+        matrix: [
+            [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+            [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+            [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+        ],
+        misalignment,
+        sigma,
+        correlation,
+        cost_before,
+        cost_start: run.initial_cost,
+        cost_after,
+        iterations: run.iterations,
+        termination: run.termination,
+        history: run.history,
+        points: points.len(),
+        rms_before: rms(&residuals_before),
+        rms_after: rms(&residuals_after),
+        residuals_before,
+        residuals_after,
+        p_min: bounds.min,
+        p_max: bounds.max,
+        unidentifiable,
+        coverage,
+        warnings,
+        verdict,
+    })
+}
+
+/// Relative eigenvalue below which a direction counts as undetermined.
+const NULL_THRESHOLD: f64 = 1e-10;
+/// Squared eigenvector component from which a parameter is named as loading on it.
+const LOADING: f64 = 0.1;
+
+/// Unit-diagonal form of `JᵀJ` and its eigen-decomposition; zero columns stay zero.
+fn normalised_eigen(jtj: &DMatrix<f64>) -> SymmetricEigen<f64, nalgebra::Dyn> {
+    let n = jtj.nrows();
+    let d: Vec<f64> =
+        (0..n).map(|j| jtj[(j, j)]).map(|a| if a > 0.0 { 1.0 / a.sqrt() } else { 0.0 }).collect();
+    SymmetricEigen::new(DMatrix::from_fn(n, n, |a, b| jtj[(a, b)] * d[a] * d[b]))
+}
+
+fn null_directions(jtj: &DMatrix<f64>, names: &[String], coverage: &Coverage) -> Vec<Unidentifiable> {
+    let eig = normalised_eigen(jtj);
+    let max = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(*v));
+    let mut out: Vec<Unidentifiable> = Vec::new();
+    for (k, &l) in eig.eigenvalues.iter().enumerate() {
+        let rel = if max > 0.0 { l / max } else { 0.0 };
+        if rel >= NULL_THRESHOLD {
+            continue;
+        }
+        let v = eig.eigenvectors.column(k);
+        let mut params: Vec<String> = names
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| v[*j] * v[*j] >= LOADING)
+            .map(|(_, n)| n.clone())
+            .collect();
+        // A zero column gives an exact unit eigenvector; keep one entry per parameter set.
+        params.sort();
+        if let Some(u) =
+            out.iter_mut().find(|u| u.parameters == params || params.iter().all(|p| u.parameters.contains(p)))
+        {
+            u.relative_eigenvalue = u.relative_eigenvalue.min(rel);
+            continue;
+        }
+        if let Some(u) = out.iter_mut().find(|u| u.parameters.iter().any(|p| params.contains(p))) {
+            for p in params {
+                if !u.parameters.contains(&p) {
+                    u.parameters.push(p);
+                }
+            }
+            u.parameters.sort();
+            u.relative_eigenvalue = u.relative_eigenvalue.min(rel);
+            continue;
+        }
+        out.push(Unidentifiable {
+            parameters: params,
+            relative_eigenvalue: rel,
+            reason_en: String::new(),
+            reason_zh: String::new(),
+        });
+    }
+    for u in &mut out {
+        let list = u.parameters.join(", ");
+        let (hint_en, hint_zh) = pose_hint(coverage);
+        u.reason_en = format!(
+            "the points do not determine {list} (relative eigenvalue of JᵀJ {:.1e}): {hint_en}",
+            u.relative_eigenvalue
+        );
+        u.reason_zh =
+            format!("这些点无法确定 {list}（JᵀJ 的相对特征值 {:.1e}）：{hint_zh}", u.relative_eigenvalue);
+    }
+    out
+}
+
+fn seed_angles(jtj: &DMatrix<f64>) -> Unidentifiable {
+    // Evidence: the smallest relative eigenvalue among directions loading on the angles.
+    let eig = normalised_eigen(jtj);
+    let max = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(*v));
+    let mut rel = f64::INFINITY;
+    for (k, &l) in eig.eigenvalues.iter().enumerate() {
+        let v = eig.eigenvectors.column(k);
+        if (6..9).map(|j| v[j] * v[j]).sum::<f64>() >= LOADING {
+            rel = rel.min(if max > 0.0 { l / max } else { 0.0 });
+        }
+    }
+    let rel = if rel.is_finite() { rel } else { 0.0 };
+    Unidentifiable {
+        parameters: vec!["dphi".into(), "dtheta".into(), "dpsi".into()],
+        relative_eigenvalue: rel,
+        reason_en: format!(
+            "misalignment Δφ/Δθ/Δψ: to first order T is a rotation, and a rotation does not change the norm ‖h‖ that the cost compares with g, so the angles enter the cost only at second order (relative eigenvalue of JᵀJ {rel:.1e}); their values mean nothing. Use the sym model to see non-orthogonal axes, or a reference attitude to find the rotation"
+        ),
+        reason_zh: format!(
+            "安装误差角 Δφ/Δθ/Δψ：一阶近似下 T 是旋转，旋转不改变与 g 比较的模长 ‖h‖，所以这些角只以二阶量进入代价函数（JᵀJ 的相对特征值 {rel:.1e}），其数值没有意义。要看轴的非正交性请用 sym 模型，要求旋转需参考姿态"
+        ),
+    }
+}
+
+fn uncertainty(
+    jtj: &DMatrix<f64>,
+    undetermined: &[bool],
+    cost: f64,
+    dof: usize,
+) -> (Vec<Option<f64>>, Vec<Vec<Option<f64>>>) {
+    let n = jtj.nrows();
+    let keep: Vec<usize> = (0..n).filter(|&j| !undetermined.get(j).copied().unwrap_or(true)).collect();
+    let sub = DMatrix::from_fn(keep.len(), keep.len(), |a, b| jtj[(keep[a], keep[b])]);
+    let inv = sub.cholesky().map(|c| c.inverse());
+    let mut sigma = vec![None; n];
+    let mut corr = vec![vec![None; n]; n];
+    let Some(inv) = inv else {
+        return (sigma, corr);
+    };
+    let s2 = if dof > 0 { Some(cost / dof as f64) } else { None };
+    for (a, &ja) in keep.iter().enumerate() {
+        if let Some(s2) = s2 {
+            sigma[ja] = Some((inv[(a, a)] * s2).sqrt());
+        }
+        for (b, &jb) in keep.iter().enumerate() {
+            corr[ja][jb] = Some(inv[(a, b)] / (inv[(a, a)] * inv[(b, b)]).sqrt());
+        }
+    }
+    (sigma, corr)
+}
+
+const FACE_NAMES: [&str; 6] = ["+x", "-x", "+y", "-y", "+z", "-z"];
+
+/// Coverage of the sphere by the directions of `x + b`.
+pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
+    let n = points.len().max(1) as f64;
+    let mut scatter = nalgebra::Matrix3::<f64>::zeros();
+    let mut mean_dir = Vector3::zeros();
+    let mut faces = [0usize; 6];
+    for p in points {
+        let y = p + bias;
+        let norm = y.norm();
+        if norm == 0.0 {
+            continue;
+        }
+        let d = y / norm;
+        scatter += d * d.transpose();
+        mean_dir += d;
+        let axis = d.iamax();
+        let face = 2 * axis + usize::from(d[axis] < 0.0);
+        if let Some(c) = faces.get_mut(face) {
+            *c += 1;
+        }
+    }
+    let mut ev: Vec<f64> = SymmetricEigen::new(scatter / n).eigenvalues.iter().copied().collect();
+    ev.sort_by(f64::total_cmp);
+    let mean = points.iter().fold(Vector3::zeros(), |a, p| a + p) / n;
+    let cov =
+        points.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - mean) * (p - mean).transpose()) / n;
+    let cev = SymmetricEigen::new(cov).eigenvalues;
+    let (lo, hi) = (cev.min(), cev.max());
+    Coverage {
+        scatter_eigenvalues: [ev[0], ev[1], ev[2]],
+        mean_direction: (mean_dir / n).norm(),
+        flatness: if hi > 0.0 { (lo.max(0.0) / hi).sqrt() } else { 0.0 },
+        faces,
+        missing_faces: faces
+            .iter()
+            .zip(FACE_NAMES)
+            .filter(|(c, _)| **c == 0)
+            .map(|(_, f)| f.to_string())
+            .collect(),
+    }
+}
+
+/// Below this flatness the points count as one plane.
+const FLAT: f64 = 1e-3;
+
+fn pose_hint(c: &Coverage) -> (String, String) {
+    if c.flatness < FLAT {
+        return (
+            "the points lie in one plane; add poses that tilt the board out of that plane (every axis pointing up and down)".into(),
+            "这些点位于同一平面内；请增加让板子离开该平面的姿态（各轴分别朝上、朝下）".into(),
+        );
+    }
+    if !c.missing_faces.is_empty() {
+        let f = c.missing_faces.join(", ");
+        return (
+            format!("no points on the faces {f}; add poses with the measured vector along {f} (for the accelerometer: each of these axes pointing up and down)"),
+            format!("{f} 这些面上没有点；请增加测量向量沿 {f} 的姿态（加速度计：让这些轴分别朝上、朝下）"),
+        );
+    }
+    (
+        "spread the poses over all six faces and the directions in between".into(),
+        "请让姿态覆盖全部六个面以及面与面之间的方向".into(),
+    )
+}
+
+fn coverage_warnings(c: &Coverage, warnings: &mut Vec<Warning>) {
+    if c.flatness < FLAT {
+        let (en, zh) = pose_hint(c);
+        warnings.push(Warning { code: "fit.planar", en, zh });
+    } else if !c.missing_faces.is_empty() {
+        let (en, zh) = pose_hint(c);
+        warnings.push(Warning { code: "fit.missing_faces", en, zh });
+    }
+    if c.mean_direction > 0.8 {
+        warnings.push(Warning {
+            code: "fit.one_sided",
+            en: format!("the directions all point one way (mean direction length {:.2}); scale and bias are then confounded: add the opposite poses", c.mean_direction),
+            zh: format!("方向几乎都朝同一侧（平均方向长度 {:.2}）；此时比例因子与零偏相互混淆：请增加相反的姿态", c.mean_direction),
+        });
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn verdict(
+    run: &lm::LmReport,
+    unidentifiable: &[Unidentifiable],
+    coverage: &Coverage,
+    rms_after: f64,
+    target: f64,
+    kind: ModelKind,
+    start: &[f64],
+    params: &[f64],
+) -> Verdict {
+    let fail = |en: String, zh: String| Verdict { level: Level::Fail, reason_en: en, reason_zh: zh };
+    let rel = rms_after / target;
+    if run.termination == Termination::NotFinite {
+        return fail(
+            "the cost is not finite at the start: check the data's units and the initial parameters".into(),
+            "初始代价不是有限数：请检查数据单位和初始参数".into(),
+        );
+    }
+    let geometric: Vec<&Unidentifiable> =
+        unidentifiable.iter().filter(|u| !u.parameters.iter().all(|p| p.starts_with('d'))).collect();
+    if let Some(u) = geometric.first() {
+        return fail(u.reason_en.clone(), u.reason_zh.clone());
+    }
+    if coverage.flatness < FLAT {
+        let (en, zh) = pose_hint(coverage);
+        return fail(en, zh);
+    }
+    // Unchanged parameters are right for data that already fit; otherwise the solver stalled.
+    let moved = start.iter().zip(params).any(|(a, b)| a != b);
+    if !moved && rel > 0.02 {
+        return fail(
+            "the parameters did not move from their initial values: the solver made no progress; check the data and options".into(),
+            "参数没有离开初始值：求解器没有进展；请检查数据和选项".into(),
+        );
+    }
+    if rel > 0.1 {
+        return fail(
+            format!("residual RMS is {:.1}% of the target: the data do not fit the model (wrong units, moving board, or magnetic disturbance)", 100.0 * rel),
+            format!("残差均方根为目标值的 {:.1}%：数据与模型不符（单位错误、板子在动或磁干扰）", 100.0 * rel),
+        );
+    }
+    let warn = |en: String, zh: String| Verdict { level: Level::Warn, reason_en: en, reason_zh: zh };
+    if run.termination == Termination::MaxIterations {
+        return warn(
+            "LM did not converge within the iteration limit".into(),
+            "LM 在迭代次数上限内没有收敛".into(),
+        );
+    }
+    if kind == ModelKind::Seed {
+        return warn(
+            "scale and bias are determined, the misalignment angles are not (see unidentifiable)".into(),
+            "比例因子和零偏已确定，安装误差角无法确定（见不可辨识项）".into(),
+        );
+    }
+    if !coverage.missing_faces.is_empty() {
+        let (en, zh) = pose_hint(coverage);
+        return warn(en, zh);
+    }
+    if rel > 0.02 {
+        return warn(
+            format!("residual RMS is {:.1}% of the target: usable, but check for disturbances or try the sym model", 100.0 * rel),
+            format!("残差均方根为目标值的 {:.1}%：可用，但请检查干扰或尝试 sym 模型", 100.0 * rel),
+        );
+    }
+    Verdict {
+        level: Level::Pass,
+        reason_en: format!("all parameters determined; residual RMS {:.3}% of the target", 100.0 * rel),
+        reason_zh: format!("所有参数均已确定；残差均方根为目标值的 {:.3}%", 100.0 * rel),
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    fn sphere(n: usize, g: f64) -> Vec<Vector3<f64>> {
+        (0..n)
+            .map(|i| {
+                let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+                let phi = i as f64 * 2.399_963_229_728_653;
+                let r = (1.0 - z * z).sqrt();
+                g * Vector3::new(r * phi.cos(), r * phi.sin(), z)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn default_bounds_follow_the_documented_rule() {
+        let pts = sphere(30, 9.8);
+        let r = fit(&pts, &FitOptions::new(ModelKind::Diag, 9.8)).unwrap();
+        // Matrix unit g/mean‖x‖ = 1, bias unit mean‖x‖ = 9.8.
+        assert!((r.p_max[0] - 100.0).abs() < 1e-9 && (r.p_max[3] - 980.0).abs() < 1e-9, "{:?}", r.p_max);
+        assert_eq!(r.p_min[3], -r.p_max[3]);
+    }
+
+    #[test]
+    fn already_calibrated_data_passes_at_once() {
+        let pts = sphere(30, 9.8);
+        let r = fit(&pts, &FitOptions::new(ModelKind::Diag, 9.8)).unwrap();
+        // Residuals are at rounding level, so the parameters must stay the identity.
+        assert!(r.params.iter().zip(&r.init_params).all(|(a, b)| (a - b).abs() < 1e-12), "{:?}", r.params);
+        assert!(r.rms_after < 1e-12);
+        assert_eq!(r.verdict.level, Level::Pass, "{:?}", r.verdict);
+        assert!(r.unidentifiable.is_empty());
+        assert_eq!(r.coverage.faces.iter().sum::<usize>(), 30);
+        assert!(r.coverage.missing_faces.is_empty());
+        assert!(r.coverage.scatter_eigenvalues.iter().all(|l| (l - 1.0 / 3.0).abs() < 0.05));
+    }
+
+    #[test]
+    fn errors_name_the_problem() {
+        let pts = sphere(30, 9.8);
+        let mut o = FitOptions::new(ModelKind::Sym, 9.8);
+        o.init = Some(vec![1.0; 6]);
+        let e = fit(&pts, &o).unwrap_err();
+        assert_eq!(
+            e,
+            FitError::BadOptions {
+                option: "init",
+                problem: OptionProblem::WrongLength { expected: 9, found: 6 }
+            }
+        );
+        assert!(e.to_string().starts_with("option init has 6 values"), "{e}");
+        assert!(e.zh().starts_with("选项 init 有 6 个值"), "{}", e.zh());
+        let o = FitOptions { jacobian: JacobianKind::FiniteDifference { dp: 0.0 }, ..FitOptions::default() };
+        assert_eq!(fit(&pts, &o).unwrap_err().code(), "fit.bad_options");
+        assert_eq!(fit(&pts, &FitOptions::new(ModelKind::Diag, -1.0)).unwrap_err().code(), "fit.bad_target");
+    }
+}

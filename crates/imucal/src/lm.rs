@@ -1,1 +1,733 @@
-//! (to be written)
+//! Levenberg–Marquardt for sums of squares that never store the Jacobian.
+//!
+//! Minimises `F(p) = Σₖ rₖ(p)²` over `p ∈ [p_min, p_max]`. A problem implements
+//! [`LeastSquares`]: in one pass over its data it returns the cost `F`, the normal matrix
+//! `A = JᵀJ` and the gradient `g = Jᵀr` ([`Normal`]). Memory is that of `A` (p×p), never
+//! the N×p Jacobian, so a million samples cost no more than the samples themselves.
+//!
+//! # Step
+//! Each iteration solves the damped normal equations (Levenberg 1944, Marquardt 1963)
+//!
+//! ```text
+//! (A + λ D) h = −g,    D = diag(A)  (Marquardt, default)   or   D = I  (Levenberg)
+//! ```
+//!
+//! by Cholesky, clamps `p + h` into the bounds (as the course's `lm.m` does) and accepts
+//! the step when the gain ratio `ρ = (F(p) − F(p + h)) / (−2hᵀg − hᵀAh)` exceeds
+//! `epsilon_4`; the denominator is the reduction the linear model predicts. Diagonal
+//! entries of `D` are floored at `1e-15·max diag(A)` so a parameter that the data do not
+//! see (a zero column) still gets damped instead of making the system singular.
+//!
+//! # Damping update ([`UpdateType`])
+//! - `Nielsen` (default; Nielsen 1999, Madsen–Nielsen–Tingleff 2004, §3.2): accept →
+//!   `λ ← λ·max(1/3, 1 − (2ρ − 1)³)`, `ν ← 2`; reject → `λ ← λν`, `ν ← 2ν`.
+//! - `LevenbergMarquardt` (`lm.m` Update_Type 1): accept → `λ ← max(λ/λ_dn, 1e-7)`;
+//!   reject → `λ ← min(λ·λ_up, 1e7)`.
+//! - `Quadratic` (`lm.m` Update_Type 2): a line search `α = gᵀh / ((F(p+h) − F(p))/2 + 2gᵀh)`
+//!   along `h` (with `g` pointing downhill); accept → `λ ← max(λ/(1 + α), 1e-7)`;
+//!   reject → `λ ← λ + |F(p+αh) − F(p)| / (2α)`.
+//!
+//! The initial damping is `λ₀ = lambda_0` with Marquardt's relative damping `D = diag(A)`,
+//! and `λ₀ = lambda_0 · max diag(A)` with `D = I`, the `τ·max Aᵢᵢ` rule of
+//! Madsen–Nielsen–Tingleff: both damp the largest diagonal entry by the factor `lambda_0`.
+//!
+//! # Termination ([`Termination`])
+//! Tests follow Gavin's `lm.m` (the course's solver), made scale-free where `lm.m`'s are not:
+//! - gradient (`epsilon_1`): `maxⱼ |gⱼ| / √(Aⱼⱼ F) ≤ ε₁`, the cosine between the residual
+//!   and each Jacobian column (MINPACK's `gtol`, Moré 1978); `lm.m` tests `max |gⱼ|`;
+//! - step (`epsilon_2`): `maxⱼ |hⱼ| / (|pⱼ| + 1e-12) ≤ ε₂`, as `lm.m`;
+//! - cost (`epsilon_3`): `F / (N − p) ≤ ε₃`, the reduced chi-squared, as `lm.m`;
+//! - `max_iterations`; a non-finite cost at the start stops with `NotFinite`.
+//!
+//! Non-convergence is an outcome, not an error: the report carries the reason, the cost and
+//! λ of every iteration, and the normal matrix at the returned parameters.
+//!
+//! References: K. Levenberg, Q. Appl. Math. 2 (1944) 164–168; D. W. Marquardt, J. SIAM 11
+//! (1963) 431–441; J. J. Moré, "The Levenberg–Marquardt algorithm: implementation and
+//! theory", LNM 630 (1978); H. B. Nielsen, "Damping parameter in Marquardt's method",
+//! IMM-REP-1999-05; K. Madsen, H. B. Nielsen, O. Tingleff, "Methods for non-linear least
+//! squares problems" (2004); H. P. Gavin, "The Levenberg–Marquardt algorithm for nonlinear
+//! least squares curve-fitting problems" (Duke University, 2013–2020, with `lm.m`).
+//!
+//! # Example
+//! Recover `a = 2.5, k = 0.7` of `y = a·exp(−k t)` from exact data:
+//!
+//! ```
+//! use imucal::lm::{minimize, LeastSquares, LmOptions, Normal, Termination};
+//!
+//! struct Decay { t: Vec<f64>, y: Vec<f64> }
+//!
+//! impl LeastSquares for Decay {
+//!     fn params(&self) -> usize { 2 }
+//!     fn residual_count(&self) -> usize { self.t.len() }
+//!     fn accumulate(&self, p: &[f64], want_jacobian: bool) -> Normal {
+//!         let mut n = Normal::zeros(2);
+//!         for (t, y) in self.t.iter().zip(&self.y) {
+//!             let e = (-p[1] * t).exp();
+//!             let r = p[0] * e - y;
+//!             n.cost += r * r;
+//!             if want_jacobian {
+//!                 n.add_row(&[e, -p[0] * t * e], r);
+//!             }
+//!         }
+//!         n
+//!     }
+//! }
+//!
+//! let t: Vec<f64> = (0..20).map(|i| i as f64 * 0.25).collect();
+//! let y = t.iter().map(|t| 2.5 * (-0.7 * t).exp()).collect();
+//! let report = minimize(&Decay { t, y }, &[1.0, 0.1], None, &LmOptions::default()).unwrap();
+//! assert!((report.params[0] - 2.5).abs() < 1e-9 && (report.params[1] - 0.7).abs() < 1e-9);
+//! assert_ne!(report.termination, Termination::MaxIterations);
+//! ```
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use crate::lang::Bilingual;
+
+/// Cost, `JᵀJ` and `Jᵀr` of one pass over the data.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Normal {
+    /// `Σ rₖ²`.
+    pub cost: f64,
+    /// `JᵀJ` (p×p; 0×0 when the Jacobian was not wanted).
+    pub jtj: DMatrix<f64>,
+    /// `Jᵀr` (p; empty when the Jacobian was not wanted).
+    pub jtr: DVector<f64>,
+}
+
+impl Normal {
+    /// Zero cost and zero `p×p` normal equations, ready to accumulate.
+    pub fn zeros(params: usize) -> Self {
+        Normal { cost: 0.0, jtj: DMatrix::zeros(params, params), jtr: DVector::zeros(params) }
+    }
+
+    /// Only a cost.
+    pub fn cost_only(cost: f64) -> Self {
+        Normal { cost, jtj: DMatrix::zeros(0, 0), jtr: DVector::zeros(0) }
+    }
+
+    /// Adds one Jacobian row `j` with residual `r` (the cost is not touched). Entries of
+    /// `j` beyond the matrix size are ignored. Convenient, not fast: hot loops accumulate
+    /// into fixed-size matrices and convert once.
+    pub fn add_row(&mut self, j: &[f64], r: f64) {
+        let p = self.jtr.len().min(j.len());
+        for a in 0..p {
+            self.jtr[a] += j[a] * r;
+            for b in 0..p {
+                self.jtj[(a, b)] += j[a] * j[b];
+            }
+        }
+    }
+
+    fn is_finite(&self) -> bool {
+        self.cost.is_finite()
+            && self.jtj.iter().all(|v| v.is_finite())
+            && self.jtr.iter().all(|v| v.is_finite())
+    }
+}
+
+/// A sum-of-squares problem that accumulates its normal equations in one pass.
+pub trait LeastSquares {
+    /// Number of parameters `p`.
+    fn params(&self) -> usize;
+
+    /// Number of residuals `N` (for the reduced chi-squared `F / (N − p)`).
+    fn residual_count(&self) -> usize;
+
+    /// Cost at `p`, and with `want_jacobian` also `JᵀJ` and `Jᵀr`, in one pass.
+    fn accumulate(&self, p: &[f64], want_jacobian: bool) -> Normal;
+}
+
+/// How λ changes after a step (`lm.m`'s `Update_Type`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum UpdateType {
+    /// 1: divide by `lambda_dn` on success, multiply by `lambda_up` on failure.
+    LevenbergMarquardt,
+    /// 2: quadratic line search along the step.
+    Quadratic,
+    /// 3: Nielsen's smooth update (default).
+    Nielsen,
+}
+
+/// The damping matrix `D` in `(A + λD) h = −g`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Damping {
+    /// `D = diag(JᵀJ)`: invariant to the parameters' units (default).
+    Marquardt,
+    /// `D = I`.
+    Levenberg,
+}
+
+/// Options, named after `lm.m`'s.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LmOptions {
+    /// Iteration limit (`lm.m`: 10·Npar).
+    pub max_iterations: usize,
+    /// Gradient tolerance, scale-free (see the module docs; `lm.m`: 1e-3, absolute).
+    pub epsilon_1: f64,
+    /// Relative step tolerance (`lm.m`: 1e-3).
+    pub epsilon_2: f64,
+    /// Reduced chi-squared tolerance `F/(N − p)` (`lm.m`: 1e-1 on its weighted χ²; here 0,
+    /// so only an exact fit stops this way, since the cost has the data's units).
+    pub epsilon_3: f64,
+    /// Minimum gain ratio ρ to accept a step (`lm.m`: 1e-1).
+    pub epsilon_4: f64,
+    /// Initial damping, relative to the largest diagonal of `JᵀJ` (`lm.m`: 1e-2).
+    pub lambda_0: f64,
+    /// λ factor after a rejected step, `LevenbergMarquardt` update (`lm.m`: 11).
+    pub lambda_up: f64,
+    /// λ divisor after an accepted step, `LevenbergMarquardt` update (`lm.m`: 9).
+    pub lambda_dn: f64,
+    /// The λ update rule.
+    pub update: UpdateType,
+    /// The damping matrix.
+    pub damping: Damping,
+}
+
+impl Default for LmOptions {
+    /// Tight tolerances, Marquardt damping, Nielsen's update, `λ₀ = 1e-5`.
+    fn default() -> Self {
+        LmOptions {
+            max_iterations: 200,
+            epsilon_1: 1e-10,
+            epsilon_2: 1e-10,
+            epsilon_3: 0.0,
+            epsilon_4: 1e-1,
+            lambda_0: 1e-5,
+            lambda_up: 11.0,
+            lambda_dn: 9.0,
+            update: UpdateType::Nielsen,
+            damping: Damping::Marquardt,
+        }
+    }
+}
+
+impl LmOptions {
+    /// The defaults of the course's `lm.m` with its Update_Type 1: loose tolerances
+    /// (1e-3), `λ₀ = 1e-2`, up 11, down 9, at most `10·params` iterations.
+    pub fn course(params: usize) -> Self {
+        LmOptions {
+            max_iterations: 10 * params,
+            epsilon_1: 1e-3,
+            epsilon_2: 1e-3,
+            epsilon_3: 0.0,
+            epsilon_4: 1e-1,
+            lambda_0: 1e-2,
+            lambda_up: 11.0,
+            lambda_dn: 9.0,
+            update: UpdateType::LevenbergMarquardt,
+            damping: Damping::Marquardt,
+        }
+    }
+
+    fn check(&self) -> Result<(), LmError> {
+        let non_negative = [
+            ("epsilon_1", self.epsilon_1),
+            ("epsilon_2", self.epsilon_2),
+            ("epsilon_3", self.epsilon_3),
+            ("epsilon_4", self.epsilon_4),
+        ];
+        for (option, v) in non_negative {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(LmError::BadOption { option, problem: OptionProblem::Negative });
+            }
+        }
+        let positive =
+            [("lambda_0", self.lambda_0), ("lambda_up", self.lambda_up), ("lambda_dn", self.lambda_dn)];
+        for (option, v) in positive {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(LmError::BadOption { option, problem: OptionProblem::NotPositive });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Box bounds `min ≤ p ≤ max`, one pair per parameter.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bounds {
+    /// Lower bounds.
+    pub min: Vec<f64>,
+    /// Upper bounds.
+    pub max: Vec<f64>,
+}
+
+impl Bounds {
+    fn check(&self, params: usize) -> Result<(), LmError> {
+        for (option, v) in [("p_min", &self.min), ("p_max", &self.max)] {
+            if v.len() != params {
+                let problem = OptionProblem::WrongLength { expected: params, found: v.len() };
+                return Err(LmError::BadOption { option, problem });
+            }
+            if v.iter().any(|x| x.is_nan()) {
+                return Err(LmError::BadOption { option, problem: OptionProblem::NotFinite });
+            }
+        }
+        if let Some(index) = self.min.iter().zip(&self.max).position(|(lo, hi)| lo > hi) {
+            return Err(LmError::BadOption { option: "p_min", problem: OptionProblem::EmptyRange { index } });
+        }
+        Ok(())
+    }
+
+    fn clamp(&self, p: &mut [f64]) {
+        for ((v, lo), hi) in p.iter_mut().zip(&self.min).zip(&self.max) {
+            *v = v.max(*lo).min(*hi);
+        }
+    }
+}
+
+/// What is wrong with an option.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum OptionProblem {
+    /// A vector option has the wrong length.
+    WrongLength {
+        /// One per parameter.
+        expected: usize,
+        /// Given.
+        found: usize,
+    },
+    /// A value is NaN or infinite where a number is needed.
+    NotFinite,
+    /// A tolerance is negative.
+    Negative,
+    /// A factor or step is zero or negative.
+    NotPositive,
+    /// A finite-difference step is zero.
+    Zero,
+    /// `p_min > p_max` for parameter `index`.
+    EmptyRange {
+        /// The parameter.
+        index: usize,
+    },
+}
+
+impl OptionProblem {
+    pub(crate) fn en(&self) -> String {
+        match self {
+            OptionProblem::WrongLength { expected, found } => {
+                format!("has {found} values but the model has {expected} parameters; give one per parameter")
+            }
+            OptionProblem::NotFinite => "contains NaN or infinity; give finite numbers".to_string(),
+            OptionProblem::Negative => "is negative; tolerances must be zero or positive".to_string(),
+            OptionProblem::NotPositive => "must be a positive number".to_string(),
+            OptionProblem::Zero => "is zero; give a small non-zero step such as -0.001".to_string(),
+            OptionProblem::EmptyRange { index } => {
+                format!("is above p_max for parameter {index}; make p_min ≤ p_max")
+            }
+        }
+    }
+
+    pub(crate) fn zh(&self) -> String {
+        match self {
+            OptionProblem::WrongLength { expected, found } => {
+                format!("有 {found} 个值，但模型有 {expected} 个参数：请每个参数给一个值")
+            }
+            OptionProblem::NotFinite => "含有 NaN 或无穷大：请给有限的数".to_string(),
+            OptionProblem::Negative => "为负数：容差必须为零或正数".to_string(),
+            OptionProblem::NotPositive => "必须是正数".to_string(),
+            OptionProblem::Zero => "为零：请给一个小的非零步长，例如 -0.001".to_string(),
+            OptionProblem::EmptyRange { index } => {
+                format!("在第 {index} 个参数上大于 p_max：请使 p_min ≤ p_max")
+            }
+        }
+    }
+}
+
+/// A problem with the solver's inputs (not with convergence, which is an outcome).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LmError {
+    /// An option or the initial vector is unusable.
+    #[error("option {option} {}", problem.en())]
+    BadOption {
+        /// The option's name (`p_init`, `p_min`, `epsilon_1`, …).
+        option: &'static str,
+        /// What is wrong.
+        problem: OptionProblem,
+    },
+}
+
+impl Bilingual for LmError {
+    fn zh(&self) -> String {
+        match self {
+            LmError::BadOption { option, problem } => format!("选项 {option} {}", problem.zh()),
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            LmError::BadOption { .. } => "lm.bad_option",
+        }
+    }
+}
+
+/// Why the iteration stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Termination {
+    /// The gradient test (`epsilon_1`) holds: a stationary point.
+    GradientSmall,
+    /// The step test (`epsilon_2`) holds: the parameters stopped moving.
+    StepSmall,
+    /// The reduced chi-squared test (`epsilon_3`) holds.
+    CostSmall,
+    /// `max_iterations` reached without meeting a test.
+    MaxIterations,
+    /// The cost or its derivatives at the initial parameters are not finite.
+    NotFinite,
+}
+
+/// One iteration's state after its step was accepted or rejected.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Iteration {
+    /// 0 for the initial point.
+    pub iteration: usize,
+    /// Cost at the current parameters.
+    pub cost: f64,
+    /// Damping for the next step.
+    pub lambda: f64,
+    /// Whether this iteration's step was accepted.
+    pub accepted: bool,
+}
+
+/// The outcome of [`minimize`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LmReport {
+    /// The best parameters found.
+    pub params: Vec<f64>,
+    /// Cost at the initial parameters (after clamping into the bounds).
+    pub initial_cost: f64,
+    /// Cost at `params`.
+    pub cost: f64,
+    /// Iterations run.
+    pub iterations: usize,
+    /// Steps accepted.
+    pub accepted_steps: usize,
+    /// Why it stopped.
+    pub termination: Termination,
+    /// Cost and λ per iteration, starting with iteration 0.
+    pub history: Vec<Iteration>,
+    /// `JᵀJ` and `Jᵀr` at `params` (for σ and identifiability).
+    #[serde(skip)]
+    pub normal: Normal,
+}
+
+/// The forward-difference step of `lm.m`: `dp·p`, or `dp` where `p = 0`. A negative `dp`
+/// gives a backward difference.
+pub fn difference_step(p: f64, dp: f64) -> f64 {
+    if p == 0.0 {
+        dp
+    } else {
+        dp * p
+    }
+}
+
+fn gradient_small(n: &Normal, eps: f64) -> bool {
+    if n.cost == 0.0 {
+        return true;
+    }
+    let mut worst: f64 = 0.0;
+    for (j, g) in n.jtr.iter().enumerate() {
+        let a = n.jtj[(j, j)];
+        if a > 0.0 {
+            worst = worst.max(g.abs() / (a * n.cost).sqrt());
+        }
+    }
+    worst <= eps
+}
+
+/// Minimises the problem from `p_init` within `bounds` (none: unbounded).
+pub fn minimize<P: LeastSquares + ?Sized>(
+    problem: &P,
+    p_init: &[f64],
+    bounds: Option<&Bounds>,
+    options: &LmOptions,
+) -> Result<LmReport, LmError> {
+    let np = problem.params();
+    if p_init.len() != np {
+        let problem = OptionProblem::WrongLength { expected: np, found: p_init.len() };
+        return Err(LmError::BadOption { option: "p_init", problem });
+    }
+    if p_init.iter().any(|v| !v.is_finite()) {
+        return Err(LmError::BadOption { option: "p_init", problem: OptionProblem::NotFinite });
+    }
+    options.check()?;
+    if let Some(b) = bounds {
+        b.check(np)?;
+    }
+    let clamp = |p: &mut [f64]| {
+        if let Some(b) = bounds {
+            b.clamp(p);
+        }
+    };
+
+    let mut p = p_init.to_vec();
+    clamp(&mut p);
+    let mut normal = problem.accumulate(&p, true);
+    let initial_cost = normal.cost;
+    let dof = problem.residual_count().saturating_sub(np).max(1) as f64;
+    let max_diag = (0..np).map(|j| normal.jtj[(j, j)]).fold(0.0, f64::max);
+    let mut lambda = match options.damping {
+        Damping::Marquardt => options.lambda_0,
+        Damping::Levenberg => options.lambda_0 * max_diag.max(f64::MIN_POSITIVE),
+    };
+    let mut nu = 2.0;
+    let mut history = vec![Iteration { iteration: 0, cost: normal.cost, lambda, accepted: false }];
+    let report = |p: Vec<f64>,
+                  normal: Normal,
+                  iterations: usize,
+                  accepted_steps: usize,
+                  termination: Termination,
+                  history: Vec<Iteration>| LmReport {
+        cost: normal.cost,
+        params: p,
+        initial_cost,
+        iterations,
+        accepted_steps,
+        termination,
+        history,
+        normal,
+    };
+
+    if !normal.is_finite() || normal.jtj.nrows() != np || normal.jtr.len() != np {
+        return Ok(report(p, normal, 0, 0, Termination::NotFinite, history));
+    }
+    if normal.cost <= options.epsilon_3 * dof {
+        return Ok(report(p, normal, 0, 0, Termination::CostSmall, history));
+    }
+    if gradient_small(&normal, options.epsilon_1) {
+        return Ok(report(p, normal, 0, 0, Termination::GradientSmall, history));
+    }
+
+    let mut accepted_steps = 0;
+    for iteration in 1..=options.max_iterations {
+        let a = &normal.jtj;
+        let g = &normal.jtr;
+        let max_diag = (0..np).map(|j| a[(j, j)]).fold(0.0, f64::max);
+        let floor = 1e-15 * max_diag.max(f64::MIN_POSITIVE);
+        let mut damped = a.clone();
+        for j in 0..np {
+            damped[(j, j)] += lambda
+                * match options.damping {
+                    Damping::Marquardt => a[(j, j)].max(floor),
+                    Damping::Levenberg => 1.0,
+                };
+        }
+        let step = damped.cholesky().map(|c| c.solve(&(-g)));
+        let mut accepted = false;
+        if let Some(h0) = step.filter(|h| h.iter().all(|v| v.is_finite())) {
+            let trial = |scale: f64| {
+                let mut t: Vec<f64> = p.iter().zip(h0.iter()).map(|(p, h)| p + scale * h).collect();
+                clamp(&mut t);
+                let h = DVector::from_iterator(np, t.iter().zip(&p).map(|(t, p)| t - p));
+                (t, h)
+            };
+            let (mut p_try, mut h) = trial(1.0);
+            if h.iter().zip(&p).all(|(h, p)| h.abs() / (p.abs() + 1e-12) <= options.epsilon_2) {
+                history.push(Iteration { iteration, cost: normal.cost, lambda, accepted: false });
+                return Ok(report(p, normal, iteration, accepted_steps, Termination::StepSmall, history));
+            }
+            let mut cost_try = problem.accumulate(&p_try, false).cost;
+            let mut alpha = 1.0;
+            if options.update == UpdateType::Quadratic && cost_try.is_finite() {
+                // lm.m's line search; `down` is the slope's magnitude along h.
+                let down = -g.dot(&h);
+                let denom = (cost_try - normal.cost) / 2.0 + 2.0 * down;
+                if denom > 0.0 && down > 0.0 {
+                    alpha = down / denom;
+                    (p_try, h) = trial(alpha);
+                    cost_try = problem.accumulate(&p_try, false).cost;
+                }
+            }
+            let predicted = -2.0 * g.dot(&h) - h.dot(&(a * &h));
+            let rho = if cost_try.is_finite() && predicted > 0.0 {
+                (normal.cost - cost_try) / predicted
+            } else {
+                f64::NEG_INFINITY
+            };
+            if rho > options.epsilon_4 {
+                let next = problem.accumulate(&p_try, true);
+                if next.is_finite() {
+                    accepted = true;
+                    accepted_steps += 1;
+                    p = p_try;
+                    normal = next;
+                    lambda = match options.update {
+                        UpdateType::LevenbergMarquardt => (lambda / options.lambda_dn).max(1e-7),
+                        UpdateType::Quadratic => (lambda / (1.0 + alpha)).max(1e-7),
+                        UpdateType::Nielsen => {
+                            nu = 2.0;
+                            lambda * (1.0 / 3.0f64).max(1.0 - (2.0 * rho - 1.0).powi(3))
+                        }
+                    };
+                }
+            }
+            if !accepted {
+                lambda = match options.update {
+                    UpdateType::LevenbergMarquardt => (lambda * options.lambda_up).min(1e7),
+                    UpdateType::Quadratic if cost_try.is_finite() => {
+                        lambda + ((cost_try - normal.cost) / (2.0 * alpha)).abs()
+                    }
+                    UpdateType::Quadratic => lambda * options.lambda_up,
+                    UpdateType::Nielsen => {
+                        let l = lambda * nu;
+                        nu *= 2.0;
+                        l
+                    }
+                };
+            }
+        } else {
+            // Not positive definite in floating point: damp harder.
+            lambda *= options.lambda_up;
+        }
+        history.push(Iteration { iteration, cost: normal.cost, lambda, accepted });
+        if accepted {
+            if normal.cost <= options.epsilon_3 * dof {
+                return Ok(report(p, normal, iteration, accepted_steps, Termination::CostSmall, history));
+            }
+            if gradient_small(&normal, options.epsilon_1) {
+                return Ok(report(p, normal, iteration, accepted_steps, Termination::GradientSmall, history));
+            }
+        }
+        if !lambda.is_finite() {
+            return Ok(report(p, normal, iteration, accepted_steps, Termination::StepSmall, history));
+        }
+    }
+    let iterations = options.max_iterations;
+    Ok(report(p, normal, iterations, accepted_steps, Termination::MaxIterations, history))
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    /// Rosenbrock as least squares: r = (10 (y − x²), 1 − x), minimum at (1, 1).
+    struct Rosenbrock;
+    impl LeastSquares for Rosenbrock {
+        fn params(&self) -> usize {
+            2
+        }
+        fn residual_count(&self) -> usize {
+            2
+        }
+        fn accumulate(&self, p: &[f64], want: bool) -> Normal {
+            let (x, y) = (p[0], p[1]);
+            let r = [10.0 * (y - x * x), 1.0 - x];
+            let mut n = if want { Normal::zeros(2) } else { Normal::cost_only(0.0) };
+            n.cost = r[0] * r[0] + r[1] * r[1];
+            if want {
+                n.add_row(&[-20.0 * x, 10.0], r[0]);
+                n.add_row(&[-1.0, 0.0], r[1]);
+            }
+            n
+        }
+    }
+
+    /// A linear problem r = M p − y with a known solution (solved by normal equations).
+    struct Linear {
+        m: Vec<[f64; 2]>,
+        y: Vec<f64>,
+    }
+    impl LeastSquares for Linear {
+        fn params(&self) -> usize {
+            2
+        }
+        fn residual_count(&self) -> usize {
+            self.y.len()
+        }
+        fn accumulate(&self, p: &[f64], want: bool) -> Normal {
+            let mut n = Normal::zeros(2);
+            for (row, y) in self.m.iter().zip(&self.y) {
+                let r = row[0] * p[0] + row[1] * p[1] - y;
+                n.cost += r * r;
+                if want {
+                    n.add_row(row, r);
+                }
+            }
+            n
+        }
+    }
+
+    #[test]
+    fn every_update_rule_solves_rosenbrock() {
+        for update in [UpdateType::Nielsen, UpdateType::LevenbergMarquardt, UpdateType::Quadratic] {
+            for damping in [Damping::Marquardt, Damping::Levenberg] {
+                let options = LmOptions { update, damping, max_iterations: 2000, ..LmOptions::default() };
+                let r = minimize(&Rosenbrock, &[-1.2, 1.0], None, &options).unwrap();
+                assert!(
+                    (r.params[0] - 1.0).abs() < 1e-6 && (r.params[1] - 1.0).abs() < 1e-6,
+                    "{update:?} {damping:?} {r:?}"
+                );
+                assert_ne!(r.termination, Termination::MaxIterations);
+                assert_eq!(r.history.len(), r.iterations + 1);
+                assert!(r.history.windows(2).all(|w| w[1].cost <= w[0].cost));
+            }
+        }
+    }
+
+    #[test]
+    fn linear_problem_matches_the_normal_equations() {
+        let m: Vec<[f64; 2]> = (0..7).map(|i| [1.0, i as f64]).collect();
+        let y = vec![0.1, 1.2, 1.9, 3.2, 3.9, 5.1, 6.0];
+        // Closed-form simple regression.
+        let n = 7.0;
+        let (sx, sy) = (21.0, y.iter().sum::<f64>());
+        let sxx = 91.0;
+        let sxy: f64 = y.iter().enumerate().map(|(i, y)| i as f64 * y).sum();
+        let slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+        let icpt = (sy - slope * sx) / n;
+        let r = minimize(&Linear { m, y }, &[0.0, 0.0], None, &LmOptions::default()).unwrap();
+        assert!((r.params[0] - icpt).abs() < 1e-10 && (r.params[1] - slope).abs() < 1e-10, "{r:?}");
+    }
+
+    #[test]
+    fn bounds_are_respected() {
+        let bounds = Bounds { min: vec![-2.0, -2.0], max: vec![0.5, 2.0] };
+        let r = minimize(&Rosenbrock, &[-1.2, 1.0], Some(&bounds), &LmOptions::default()).unwrap();
+        assert!(r.params[0] <= 0.5 && r.params[0] >= -2.0);
+        // On the boundary x = 0.5 the best y is x² = 0.25.
+        assert!((r.params[0] - 0.5).abs() < 1e-6 && (r.params[1] - 0.25).abs() < 1e-3, "{r:?}");
+    }
+
+    #[test]
+    fn bad_inputs_are_errors_and_non_finite_is_an_outcome() {
+        let o = LmOptions::default();
+        let e = minimize(&Rosenbrock, &[1.0], None, &o).unwrap_err();
+        assert_eq!(e.code(), "lm.bad_option");
+        assert!(e.to_string().contains("p_init"));
+        let e = minimize(&Rosenbrock, &[f64::NAN, 1.0], None, &o).unwrap_err();
+        assert_eq!(e, LmError::BadOption { option: "p_init", problem: OptionProblem::NotFinite });
+        let bad = Bounds { min: vec![1.0, 0.0], max: vec![0.0, 1.0] };
+        let e = minimize(&Rosenbrock, &[0.0, 0.0], Some(&bad), &o).unwrap_err();
+        assert_eq!(
+            e,
+            LmError::BadOption { option: "p_min", problem: OptionProblem::EmptyRange { index: 0 } }
+        );
+        let neg = LmOptions { epsilon_2: -1.0, ..o.clone() };
+        assert!(minimize(&Rosenbrock, &[0.0, 0.0], None, &neg).is_err());
+        let r = minimize(&Rosenbrock, &[1e200, 1.0], None, &o).unwrap();
+        assert_eq!(r.termination, Termination::NotFinite);
+        assert_eq!(r.iterations, 0);
+    }
+
+    #[test]
+    fn iteration_limit_is_an_outcome() {
+        let o = LmOptions { max_iterations: 2, ..LmOptions::default() };
+        let r = minimize(&Rosenbrock, &[-1.2, 1.0], None, &o).unwrap();
+        assert_eq!(r.termination, Termination::MaxIterations);
+        assert_eq!(r.iterations, 2);
+        assert_eq!(r.history.len(), 3);
+        assert!(r.cost <= r.initial_cost);
+    }
+
+    #[test]
+    fn difference_step_follows_lm_m() {
+        assert_eq!(difference_step(2.0, -0.001), -0.002);
+        assert_eq!(difference_step(0.0, -0.001), -0.001);
+    }
+}
