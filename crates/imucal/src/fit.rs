@@ -174,7 +174,8 @@ impl Bilingual for FitError {
 pub struct Unidentifiable {
     /// The parameters' names.
     pub parameters: Vec<String>,
-    /// Smallest relative eigenvalue of the unit-diagonal `JᵀJ` in these directions.
+    /// Smallest relative eigenvalue of the unit-diagonal `JᵀJ` in these directions (NaN,
+    /// serialised as null, for parameters flagged by their σ instead).
     pub relative_eigenvalue: f64,
     /// Why, and what to do, in English.
     pub reason_en: String,
@@ -504,15 +505,18 @@ pub fn fit(points: &[Vector3<f64>], options: &FitOptions) -> Result<FitReport, F
     let normal = analytic.accumulate(&run.params, true);
     let names: Vec<String> = kind.param_names().iter().map(|s| s.to_string()).collect();
     let coverage = coverage(points, &model.bias());
-    let mut unidentifiable = null_directions(&normal.jtj, &names, &coverage);
+    let mut unidentifiable = null_directions(&normal.jtj, &unit, &names, &coverage);
     if kind == ModelKind::Seed {
         unidentifiable.retain(|u| !u.parameters.iter().all(|p| p.starts_with('d')));
-        unidentifiable.push(seed_angles(&normal.jtj));
+        unidentifiable.push(seed_angles(&normal.jtj, &unit));
     }
     let undetermined: Vec<bool> =
         (0..np).map(|j| unidentifiable.iter().any(|u| u.parameters.iter().any(|n| *n == names[j]))).collect();
     let dof = points.len() - np;
     let (sigma, correlation) = uncertainty(&normal.jtj, &undetermined, cost_after, dof);
+    if let Some(weak) = weakly_determined(&sigma, &unit, &names, &coverage) {
+        unidentifiable.push(weak);
+    }
     if dof == 0 {
         warnings.push(Warning {
             code: "fit.no_dof",
@@ -579,16 +583,27 @@ const NULL_THRESHOLD: f64 = 1e-10;
 /// Squared eigenvector component from which a parameter is named as loading on it.
 const LOADING: f64 = 0.1;
 
-/// Unit-diagonal form of `JᵀJ` and its eigen-decomposition; zero columns stay zero.
-fn normalised_eigen(jtj: &DMatrix<f64>) -> SymmetricEigen<f64, nalgebra::Dyn> {
+/// Unit-diagonal form of `JᵀJ` and its eigen-decomposition. A column that is zero up to
+/// rounding (the seed's angle columns at zero angles) stays exactly zero: scaling it to
+/// unit length would turn rounding noise into a spurious direction. "Zero" is judged in
+/// the parameters' units: `Aⱼⱼ uⱼ² < 1e-20 · maxᵢ Aᵢᵢ uᵢ²`.
+fn normalised_eigen(jtj: &DMatrix<f64>, unit: &[f64]) -> SymmetricEigen<f64, nalgebra::Dyn> {
     let n = jtj.nrows();
-    let d: Vec<f64> =
-        (0..n).map(|j| jtj[(j, j)]).map(|a| if a > 0.0 { 1.0 / a.sqrt() } else { 0.0 }).collect();
+    let natural = |j: usize| jtj[(j, j)] * unit.get(j).map_or(1.0, |u| u * u);
+    let max = (0..n).map(natural).fold(0.0, f64::max);
+    let d: Vec<f64> = (0..n)
+        .map(|j| if jtj[(j, j)] > 0.0 && natural(j) >= 1e-20 * max { 1.0 / jtj[(j, j)].sqrt() } else { 0.0 })
+        .collect();
     SymmetricEigen::new(DMatrix::from_fn(n, n, |a, b| jtj[(a, b)] * d[a] * d[b]))
 }
 
-fn null_directions(jtj: &DMatrix<f64>, names: &[String], coverage: &Coverage) -> Vec<Unidentifiable> {
-    let eig = normalised_eigen(jtj);
+fn null_directions(
+    jtj: &DMatrix<f64>,
+    unit: &[f64],
+    names: &[String],
+    coverage: &Coverage,
+) -> Vec<Unidentifiable> {
+    let eig = normalised_eigen(jtj, unit);
     let max = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(*v));
     let mut out: Vec<Unidentifiable> = Vec::new();
     for (k, &l) in eig.eigenvalues.iter().enumerate() {
@@ -641,9 +656,44 @@ fn null_directions(jtj: &DMatrix<f64>, names: &[String], coverage: &Coverage) ->
     out
 }
 
-fn seed_angles(jtj: &DMatrix<f64>) -> Unidentifiable {
+/// σ above this fraction of a parameter's unit (module docs) counts as undetermined.
+const WEAK: f64 = 0.01;
+
+fn weakly_determined(
+    sigma: &[Option<f64>],
+    unit: &[f64],
+    names: &[String],
+    coverage: &Coverage,
+) -> Option<Unidentifiable> {
+    let weak: Vec<usize> = (0..names.len())
+        .filter(|&j| matches!((sigma.get(j), unit.get(j)), (Some(Some(s)), Some(u)) if *s > WEAK * u))
+        .collect();
+    if weak.is_empty() {
+        return None;
+    }
+    let list: Vec<String> = weak.iter().map(|&j| names[j].clone()).collect();
+    let worst = weak.iter().filter_map(|&j| Some(sigma[j]? / unit[j])).fold(0.0, f64::max);
+    let (hint_en, hint_zh) = pose_hint(coverage);
+    let joined = list.join(", ");
+    Some(Unidentifiable {
+        relative_eigenvalue: f64::NAN,
+        reason_en: format!(
+            "the points determine {joined} only poorly (σ up to {:.1}% of the parameter's scale, more than {:.0}%): {hint_en}",
+            100.0 * worst,
+            100.0 * WEAK
+        ),
+        reason_zh: format!(
+            "这些点对 {joined} 的约束很弱（σ 最大为参数量级的 {:.1}%，超过 {:.0}%）：{hint_zh}",
+            100.0 * worst,
+            100.0 * WEAK
+        ),
+        parameters: list,
+    })
+}
+
+fn seed_angles(jtj: &DMatrix<f64>, unit: &[f64]) -> Unidentifiable {
     // Evidence: the smallest relative eigenvalue among directions loading on the angles.
-    let eig = normalised_eigen(jtj);
+    let eig = normalised_eigen(jtj, unit);
     let max = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(*v));
     let mut rel = f64::INFINITY;
     for (k, &l) in eig.eigenvalues.iter().enumerate() {

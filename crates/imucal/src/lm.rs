@@ -14,9 +14,10 @@
 //!
 //! by Cholesky, clamps `p + h` into the bounds (as the course's `lm.m` does) and accepts
 //! the step when the gain ratio `ρ = (F(p) − F(p + h)) / (−2hᵀg − hᵀAh)` exceeds
-//! `epsilon_4`; the denominator is the reduction the linear model predicts. Diagonal
-//! entries of `D` are floored at `1e-15·max diag(A)` so a parameter that the data do not
-//! see (a zero column) still gets damped instead of making the system singular.
+//! `epsilon_4`; the denominator is the reduction the linear model predicts. A parameter
+//! whose column of `J` vanishes (`Aⱼⱼ ≤ 1e-20·max diag(A)`, e.g. the seed model's angles at
+//! zero) is held fixed for that step: the data say nothing about it and its gradient is
+//! rounding noise, which any damping relative to `Aⱼⱼ` would turn into a wild step.
 //!
 //! # Damping update ([`UpdateType`])
 //! - `Nielsen` (default; Nielsen 1999, Madsen–Nielsen–Tingleff 2004, §3.2): accept →
@@ -508,16 +509,25 @@ pub fn minimize<P: LeastSquares + ?Sized>(
         let a = &normal.jtj;
         let g = &normal.jtr;
         let max_diag = (0..np).map(|j| a[(j, j)]).fold(0.0, f64::max);
-        let floor = 1e-15 * max_diag.max(f64::MIN_POSITIVE);
+        let frozen: Vec<bool> = (0..np).map(|j| a[(j, j)] <= 1e-20 * max_diag).collect();
         let mut damped = a.clone();
+        let mut rhs = -g;
         for j in 0..np {
+            if frozen[j] {
+                // Decouple it: row and column of the identity, zero right-hand side.
+                damped.row_mut(j).fill(0.0);
+                damped.column_mut(j).fill(0.0);
+                damped[(j, j)] = 1.0;
+                rhs[j] = 0.0;
+                continue;
+            }
             damped[(j, j)] += lambda
                 * match options.damping {
-                    Damping::Marquardt => a[(j, j)].max(floor),
+                    Damping::Marquardt => a[(j, j)],
                     Damping::Levenberg => 1.0,
                 };
         }
-        let step = damped.cholesky().map(|c| c.solve(&(-g)));
+        let step = damped.cholesky().map(|c| c.solve(&rhs));
         let mut accepted = false;
         if let Some(h0) = step.filter(|h| h.iter().all(|v| v.is_finite())) {
             let trial = |scale: f64| {
