@@ -127,6 +127,11 @@ impl Normal {
             && self.jtj.iter().all(|v| v.is_finite())
             && self.jtr.iter().all(|v| v.is_finite())
     }
+
+    /// Finite and of the size `params` (a problem returning anything else is not trusted).
+    fn is_usable(&self, params: usize) -> bool {
+        self.is_finite() && self.jtj.shape() == (params, params) && self.jtr.len() == params
+    }
 }
 
 /// A sum-of-squares problem that accumulates its normal equations in one pass.
@@ -378,7 +383,8 @@ pub enum Termination {
     CostSmall,
     /// `max_iterations` reached without meeting a test.
     MaxIterations,
-    /// The cost or its derivatives at the initial parameters are not finite.
+    /// The cost or its derivatives at the initial parameters are not finite (or the problem
+    /// returned normal equations of the wrong size).
     NotFinite,
 }
 
@@ -494,7 +500,7 @@ pub fn minimize<P: LeastSquares + ?Sized>(
         normal,
     };
 
-    if !normal.is_finite() || normal.jtj.nrows() != np || normal.jtr.len() != np {
+    if !normal.is_usable(np) {
         return Ok(report(p, normal, 0, 0, Termination::NotFinite, history));
     }
     if normal.cost <= options.epsilon_3 * dof {
@@ -561,7 +567,7 @@ pub fn minimize<P: LeastSquares + ?Sized>(
             };
             if rho > options.epsilon_4 {
                 let next = problem.accumulate(&p_try, true);
-                if next.is_finite() {
+                if next.is_usable(np) {
                     accepted = true;
                     accepted_steps += 1;
                     p = p_try;
