@@ -29,6 +29,8 @@
 //! undetermined, which the coverage of the sphere shows and the report explains, with the
 //! poses to add.
 
+use std::ops::ControlFlow;
+
 use nalgebra::{DMatrix, SMatrix, SVector, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -440,6 +442,16 @@ fn check_vector(
 
 /// Fits the error model to the points.
 pub fn fit(points: &[Vector3<f64>], options: &FitOptions) -> Result<FitReport, FitError> {
+    fit_observed(points, options, &mut |_| ControlFlow::Continue(()))
+}
+
+/// [`fit`], showing each LM iteration to `observer` (progress; `Break` cancels, and the
+/// report's termination says so).
+pub fn fit_observed(
+    points: &[Vector3<f64>],
+    options: &FitOptions,
+    observer: &mut dyn FnMut(&lm::Iteration) -> ControlFlow<()>,
+) -> Result<FitReport, FitError> {
     let kind = options.model;
     let np = kind.param_count();
     let target = options.target;
@@ -492,7 +504,7 @@ pub fn fit(points: &[Vector3<f64>], options: &FitOptions) -> Result<FitReport, F
     }
 
     let problem = Problem { points, kind, target, jacobian: options.jacobian };
-    let run = lm::minimize(&problem, &start, Some(&bounds), &options.lm)?;
+    let run = lm::minimize_observed(&problem, &start, Some(&bounds), &options.lm, observer)?;
     let model = ErrorModel::new(kind, run.params.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
     let init_model = ErrorModel::new(kind, init.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
     let residuals_before = residuals(points, &init_model, target);

@@ -20,6 +20,7 @@ pub mod attitude;
 pub mod capture;
 pub mod csv;
 pub mod ellipsoid;
+pub mod experiment;
 pub mod features;
 pub mod fit;
 pub mod input;

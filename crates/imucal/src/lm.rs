@@ -82,6 +82,8 @@
 //! assert_ne!(report.termination, Termination::MaxIterations);
 //! ```
 
+use std::ops::ControlFlow;
+
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
@@ -386,6 +388,8 @@ pub enum Termination {
     /// The cost or its derivatives at the initial parameters are not finite (or the problem
     /// returned normal equations of the wrong size).
     NotFinite,
+    /// The caller's observer asked to stop.
+    Cancelled,
 }
 
 /// One iteration's state after its step was accepted or rejected.
@@ -453,6 +457,18 @@ pub fn minimize<P: LeastSquares + ?Sized>(
     p_init: &[f64],
     bounds: Option<&Bounds>,
     options: &LmOptions,
+) -> Result<LmReport, LmError> {
+    minimize_observed(problem, p_init, bounds, options, &mut |_| ControlFlow::Continue(()))
+}
+
+/// [`minimize`], showing each iteration to `observer` as it ends (for progress bars); a
+/// `Break` stops the iteration with [`Termination::Cancelled`].
+pub fn minimize_observed<P: LeastSquares + ?Sized>(
+    problem: &P,
+    p_init: &[f64],
+    bounds: Option<&Bounds>,
+    options: &LmOptions,
+    observer: &mut dyn FnMut(&Iteration) -> ControlFlow<()>,
 ) -> Result<LmReport, LmError> {
     let np = problem.params();
     if p_init.len() != np {
@@ -600,7 +616,11 @@ pub fn minimize<P: LeastSquares + ?Sized>(
             // Not positive definite in floating point: damp harder.
             lambda *= options.lambda_up;
         }
-        history.push(Iteration { iteration, cost: normal.cost, lambda, accepted });
+        let latest = Iteration { iteration, cost: normal.cost, lambda, accepted };
+        history.push(latest);
+        if observer(&latest).is_break() {
+            return Ok(report(p, normal, iteration, accepted_steps, Termination::Cancelled, history));
+        }
         if accepted {
             if normal.cost <= options.epsilon_3 * dof {
                 return Ok(report(p, normal, iteration, accepted_steps, Termination::CostSmall, history));

@@ -245,10 +245,20 @@ impl Default for MagCal {
 }
 
 impl MagCal {
-    /// Reads `CAL_MAG{instance}_*` (all nine, or none: see [`AccCal::from_params`]).
+    /// Reads `CAL_MAG{instance}_*`: OFF and SCALE all six or none (see
+    /// [`AccCal::from_params`]); the three ODIAG all or none, none meaning 0, since older
+    /// PX4 versions and the course's parameter lists have no ODIAG.
     pub fn from_params(map: &BTreeMap<String, f64>, instance: u8) -> Result<Self, Px4Error> {
-        let v = lookup(map, &mag_param_names(instance), format!("CAL_MAG{instance}_"))?;
-        Ok(MagCal { off: triple(&v, 0), scale: triple(&v, 3), odiag: triple(&v, 6) })
+        let names = mag_param_names(instance);
+        let prefix = format!("CAL_MAG{instance}_");
+        let head: [String; 6] = std::array::from_fn(|i| names[i].clone());
+        let odiag: [String; 3] = std::array::from_fn(|i| names[6 + i].clone());
+        let v = lookup(map, &head, prefix.clone())?;
+        let odiag = match lookup(map, &odiag, prefix) {
+            Err(Px4Error::NoParameters { .. }) => [0.0; 3],
+            other => other?,
+        };
+        Ok(MagCal { off: triple(&v, 0), scale: triple(&v, 3), odiag })
     }
 
     /// The nine parameters, named as in [`mag_param_names`].
