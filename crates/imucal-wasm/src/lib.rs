@@ -1,12 +1,21 @@
 //! The lab's WebAssembly adapter: each export is one delegation to `imucal` plus error
 //! conversion, and the page's figures on a canvas. Errors reach JavaScript as `Error`
 //! objects whose `message` is English, with `zh` (Chinese) and `code` properties.
+//!
+//! Results are plain objects (maps become objects, numbers stay numbers), shaped exactly
+//! like the core's report types, which `calib --json` prints too.
 
 pub mod plot;
 
-use js_sys::{Array, Float64Array, Reflect};
+use std::ops::ControlFlow;
+
+use imucal::attitude::BiasSign;
+use imucal::experiment::{self, Request};
+use imucal::{input, params, px4, Bilingual};
+use js_sys::{Array, Float64Array, Function, Reflect, Uint8Array};
 use plotters::prelude::IntoDrawingArea;
 use plotters_canvas::CanvasBackend;
+use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
@@ -19,6 +28,189 @@ fn js_error(code: &str, en: &str, zh: &str) -> JsValue {
     let _ = Reflect::set(&error, &"zh".into(), &zh.into());
     let _ = Reflect::set(&error, &"code".into(), &code.into());
     error.into()
+}
+
+fn bilingual(e: &dyn Bilingual) -> JsValue {
+    js_error(e.code(), &e.to_string(), &e.zh())
+}
+
+fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
+    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| {
+        js_error("adapter.serialize", &format!("Internal error: {e}"), &format!("内部错误：{e}"))
+    })
+}
+
+fn from_js<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T, JsValue> {
+    serde_wasm_bindgen::from_value(value).map_err(|e| {
+        js_error("adapter.bad_argument", &format!("Bad {what}: {e}"), &format!("{what} 参数有误：{e}"))
+    })
+}
+
+fn request(value: JsValue) -> Result<Request, JsValue> {
+    if value.is_undefined() || value.is_null() {
+        return Ok(Request::default());
+    }
+    from_js(value, "request")
+}
+
+fn load(bytes: &[u8]) -> Result<input::Loaded, JsValue> {
+    input::load(bytes).map_err(|e| bilingual(&e))
+}
+
+/// Calls `on_progress({iteration, cost, lambda, accepted})` per LM iteration; a `false`
+/// return cancels the fit.
+fn progress(on_progress: Option<Function>) -> impl FnMut(&imucal::lm::Iteration) -> ControlFlow<()> {
+    move |it| {
+        let Some(f) = &on_progress else { return ControlFlow::Continue(()) };
+        let Ok(arg) = to_js(it) else { return ControlFlow::Continue(()) };
+        match f.call1(&JsValue::NULL, &arg) {
+            Ok(v) if v == JsValue::FALSE => ControlFlow::Break(()),
+            _ => ControlFlow::Continue(()),
+        }
+    }
+}
+
+/// The header panel of a file, with its first rows thinned to `max_points` for a plot.
+#[derive(Serialize)]
+struct Inspected {
+    #[serde(flatten)]
+    inspection: experiment::Inspection,
+    series: experiment::Decimated,
+    marks: Vec<usize>,
+}
+
+/// Describes a file: format, fields, type, records, feature points, warnings, and a
+/// thinned time series for plotting.
+#[wasm_bindgen]
+pub fn inspect(bytes: &[u8], max_points: Option<usize>) -> Result<JsValue, JsValue> {
+    let loaded = load(bytes)?;
+    let inspection = experiment::inspect_loaded(&loaded);
+    let marks = inspection.logged_points.iter().map(|p| p.index).collect();
+    let series = experiment::decimate(&loaded.samples, max_points.unwrap_or(4000));
+    to_js(&Inspected { inspection, series, marks })
+}
+
+/// The accelerometer experiment (basic).
+#[wasm_bindgen(js_name = fitAcc)]
+pub fn fit_acc(bytes: &[u8], request_js: JsValue, on_progress: Option<Function>) -> Result<JsValue, JsValue> {
+    let loaded = load(bytes)?;
+    let outcome =
+        experiment::calibrate_acc(&loaded.samples, &request(request_js)?, &mut progress(on_progress))
+            .map_err(|e| bilingual(&e))?;
+    to_js(&outcome)
+}
+
+/// The magnetometer experiment (design).
+#[wasm_bindgen(js_name = fitMag)]
+pub fn fit_mag(bytes: &[u8], request_js: JsValue, on_progress: Option<Function>) -> Result<JsValue, JsValue> {
+    let loaded = load(bytes)?;
+    let outcome =
+        experiment::calibrate_mag(&loaded.samples, &request(request_js)?, &mut progress(on_progress))
+            .map_err(|e| bilingual(&e))?;
+    to_js(&outcome)
+}
+
+/// The analysis experiment: g = 9.8 and g = 1 side by side.
+#[wasm_bindgen(js_name = compareG)]
+pub fn compare_g(bytes: &[u8], request_js: JsValue) -> Result<JsValue, JsValue> {
+    let loaded = load(bytes)?;
+    let comparison =
+        experiment::compare_g(&loaded.samples, &request(request_js)?).map_err(|e| bilingual(&e))?;
+    to_js(&comparison)
+}
+
+#[derive(Deserialize)]
+struct AttitudeArgs {
+    scale: [f64; 3],
+    bias: [f64; 3],
+    /// Apply the bias as the course's attitude script does, `K (x − b)`.
+    #[serde(default)]
+    course_sign: bool,
+}
+
+/// Pitch and roll (radians) of every record under the calibration `{scale, bias}`.
+#[wasm_bindgen]
+pub fn attitude(bytes: &[u8], calibration: JsValue) -> Result<JsValue, JsValue> {
+    let loaded = load(bytes)?;
+    let args: AttitudeArgs = from_js(calibration, "calibration")?;
+    let sign = if args.course_sign { BiasSign::CourseScript } else { BiasSign::Fit };
+    let series =
+        experiment::attitude(&loaded.samples, args.scale, args.bias, sign).map_err(|e| bilingual(&e))?;
+    to_js(&series)
+}
+
+#[derive(Serialize)]
+struct Simulated<'a> {
+    truth: &'a imucal::simulate::Truth,
+}
+
+/// A built-in recording (`"acc"` or `"mag"`) with known truth: `{bytes: Uint8Array, truth}`.
+#[wasm_bindgen]
+pub fn simulate(kind: &str, seed: u32) -> Result<JsValue, JsValue> {
+    let sample = experiment::sample(kind == "mag", u64::from(seed)).map_err(|e| bilingual(&e))?;
+    let out = to_js(&Simulated { truth: &sample.truth })?;
+    Reflect::set(&out, &"bytes".into(), &Uint8Array::from(sample.bytes.as_slice()))?;
+    Ok(out)
+}
+
+/// A QGroundControl `.params` file as `{NAME: value}`.
+#[wasm_bindgen(js_name = readParams)]
+pub fn read_params(bytes: &[u8]) -> Result<JsValue, JsValue> {
+    let set = params::read(bytes).map_err(|e| bilingual(&e))?;
+    let values: std::collections::BTreeMap<&str, f64> =
+        set.0.iter().map(|(k, p)| (k.as_str(), p.value)).collect();
+    to_js(&values)
+}
+
+#[derive(Deserialize)]
+struct Exported {
+    report: ExportedReport,
+    #[serde(default)]
+    px4_params: Vec<(String, f64)>,
+    #[serde(default)]
+    residuals_px4: Option<Vec<f64>>,
+}
+
+#[derive(Deserialize)]
+struct ExportedReport {
+    model: imucal::model::ModelKind,
+    scale: [f64; 3],
+    bias: [f64; 3],
+    matrix: [[f64; 3]; 3],
+    residuals_before: Vec<f64>,
+    residuals_after: Vec<f64>,
+}
+
+/// PX4's parameters for a result (`fitAcc`/`fitMag`'s object), as QGroundControl lines.
+#[wasm_bindgen(js_name = exportParams)]
+pub fn export_params(result: JsValue) -> Result<String, JsValue> {
+    let r: Exported = from_js(result, "result")?;
+    Ok(px4::params_snippet(&r.px4_params))
+}
+
+/// MATLAB lines for a result: `Ka = diag([...]); ba = [...];` (or the full matrix).
+#[wasm_bindgen(js_name = exportMatlab)]
+pub fn export_matlab(result: JsValue, suffix: Option<String>) -> Result<String, JsValue> {
+    let r: Exported = from_js(result, "result")?;
+    let full = (r.report.model != imucal::model::ModelKind::Diag).then_some(r.report.matrix);
+    Ok(px4::matlab_snippet(suffix.as_deref().unwrap_or("a"), r.report.scale, r.report.bias, full))
+}
+
+/// The residuals per point as CSV: `point,before,after[,px4]`.
+#[wasm_bindgen(js_name = exportCsv)]
+pub fn export_csv(result: JsValue) -> Result<String, JsValue> {
+    let r: Exported = from_js(result, "result")?;
+    let px4 = r.residuals_px4.unwrap_or_default();
+    let mut out =
+        String::from(if px4.is_empty() { "point,before,after\n" } else { "point,before,after,px4\n" });
+    for (k, (b, a)) in r.report.residuals_before.iter().zip(&r.report.residuals_after).enumerate() {
+        out.push_str(&format!("{},{b},{a}", k + 1));
+        if let Some(p) = px4.get(k) {
+            out.push_str(&format!(",{p}"));
+        }
+        out.push('\n');
+    }
+    Ok(out)
 }
 
 fn labels(value: JsValue) -> Result<Labels, JsValue> {

@@ -329,7 +329,8 @@ where
     Ok(())
 }
 
-#[cfg(test)]
+// SVG drawing is a native-only dev-dependency; the wasm tests cover the exported API.
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
 

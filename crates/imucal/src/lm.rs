@@ -560,7 +560,10 @@ pub fn minimize_observed<P: LeastSquares + ?Sized>(
             };
             let (mut p_try, mut h) = trial(1.0);
             if h.iter().zip(&p).all(|(h, p)| h.abs() / (p.abs() + 1e-12) <= options.epsilon_2) {
-                history.push(Iteration { iteration, cost: normal.cost, lambda, accepted: false });
+                let latest = Iteration { iteration, cost: normal.cost, lambda, accepted: false };
+                history.push(latest);
+                // The last iteration is shown too; stopping is what it does anyway.
+                let _ = observer(&latest);
                 return Ok(report(p, normal, iteration, accepted_steps, Termination::StepSmall, history));
             }
             let mut cost_try = problem.accumulate(&p_try, false).cost;
