@@ -52,6 +52,10 @@ pub enum Command {
         /// Also write the truth as JSON here.
         #[arg(long)]
         truth: Option<PathBuf>,
+        /// Write a MAVLink capture session (.tlog of HIGHRES_IMU at 250 Hz) instead of the
+        /// logger's .bin: the input of `calib capture acc` (accelerometer only).
+        #[arg(long)]
+        tlog: bool,
     },
     /// Run the capture state machine over a MAVLink recording (.tlog or raw bytes).
     Capture {

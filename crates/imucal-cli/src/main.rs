@@ -1,1 +1,223 @@
-fn main() {}
+//! `calib`: the IMU calibration lab on the command line, for teachers who batch a class's
+//! files. Every number comes from the same core functions the page calls.
+//!
+//! Exit codes: 0 success, 1 the input could not be used (one plain sentence on stderr,
+//! in Chinese when `LANG` starts with `zh`), 2 a usage error.
+
+mod args;
+mod report;
+
+use std::collections::BTreeMap;
+use std::ops::ControlFlow;
+use std::path::Path;
+use std::process::ExitCode;
+
+use clap::Parser;
+use imucal::attitude::BiasSign;
+use imucal::experiment::{self, PointSource, Request};
+use imucal::fit::Start;
+use imucal::lang::{Bilingual, Note};
+use imucal::model::ModelKind;
+use imucal::px4::Undo;
+use imucal::{input, params};
+
+use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UndoArg};
+
+/// A failure to report: the message in both languages.
+#[derive(Debug)]
+struct Failure(Note);
+
+impl<E: Bilingual> From<E> for Failure {
+    fn from(e: E) -> Self {
+        Failure(Note::of(&e))
+    }
+}
+
+fn io_failure(path: &Path, e: std::io::Error, writing: bool) -> Failure {
+    let p = path.display();
+    Failure(if writing {
+        Note::new("cli.write", format!("cannot write {p}: {e}"), format!("无法写入 {p}：{e}"))
+    } else {
+        Note::new("cli.read", format!("cannot read {p}: {e}"), format!("无法读取 {p}：{e}"))
+    })
+}
+
+fn read(path: &Path) -> Result<Vec<u8>, Failure> {
+    std::fs::read(path).map_err(|e| io_failure(path, e, false))
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    std::fs::write(path, bytes).map_err(|e| io_failure(path, e, true))
+}
+
+fn chinese() -> bool {
+    ["LC_ALL", "LC_MESSAGES", "LANG"]
+        .iter()
+        .find_map(|k| std::env::var(k).ok().filter(|v| !v.is_empty()))
+        .is_some_and(|v| v.to_ascii_lowercase().starts_with("zh"))
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure(note)) => {
+            let text = if chinese() { note.zh } else { note.en };
+            eprintln!("calib: {text}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn json(value: &impl serde::Serialize) -> Result<(), Failure> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| {
+        Failure(Note::new("cli.json", format!("internal error: {e}"), format!("内部错误：{e}")))
+    })?;
+    println!("{text}");
+    Ok(())
+}
+
+fn run(command: Command) -> Result<(), Failure> {
+    match command {
+        Command::Info { file, json: as_json } => info(&file, as_json),
+        Command::Fit { sensor } => fit(sensor),
+        Command::Attitude { file, scale, bias, course_sign, csv } => {
+            let loaded = input::load(&read(&file)?)?;
+            let sign = if course_sign { BiasSign::CourseScript } else { BiasSign::Fit };
+            let series = experiment::attitude(&loaded.samples, scale, bias, sign)?;
+            report::attitude(&series, csv);
+            Ok(())
+        }
+        Command::Simulate { sensor, seed, out, truth, tlog } => {
+            let (bytes, known) = match (sensor, tlog) {
+                (SensorArg::Acc, true) => experiment::session_tlog(seed)?,
+                (SensorArg::Mag, true) => return Err(Failure(Note::new(
+                    "cli.tlog_mag",
+                    "--tlog simulates the accelerometer session only; drop --tlog for the magnetometer log",
+                    "--tlog 只能模拟加速度计采集过程；磁力计日志请去掉 --tlog",
+                ))),
+                (sensor, false) => {
+                    let sample = experiment::sample(matches!(sensor, SensorArg::Mag), seed)?;
+                    (sample.bytes, sample.truth)
+                }
+            };
+            write(&out, &bytes)?;
+            if let Some(path) = truth {
+                let text = serde_json::to_string_pretty(&known).unwrap_or_default();
+                write(&path, text.as_bytes())?;
+            }
+            eprintln!("wrote {} ({} bytes)", out.display(), bytes.len());
+            Ok(())
+        }
+        Command::Capture { sensor, recording, out, json: as_json } => {
+            let summary =
+                experiment::capture_recording(&read(&recording)?, matches!(sensor, SensorArg::Mag))?;
+            write(&out, &experiment::capture_bytes(&summary)?)?;
+            if as_json {
+                json(&summary)
+            } else {
+                report::capture(&summary, &out);
+                Ok(())
+            }
+        }
+    }
+}
+
+fn info(file: &Path, as_json: bool) -> Result<(), Failure> {
+    let bytes = read(file)?;
+    match input::load(&bytes) {
+        Ok(loaded) => {
+            let inspection = experiment::inspect_loaded(&loaded);
+            if as_json {
+                json(&inspection)
+            } else {
+                report::inspection(file, &inspection);
+                Ok(())
+            }
+        }
+        // Not a log: perhaps a MAVLink recording.
+        Err(e @ input::LoadError::Unrecognised { .. }) => {
+            let recording = experiment::read_recording(&bytes);
+            if recording.stats.good_frames == 0 {
+                return Err(e.into());
+            }
+            if as_json {
+                json(&recording)
+            } else {
+                report::recording(file, &recording);
+                Ok(())
+            }
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
+fn cal_map(args: &FitArgs, mag: bool, odiag: Option<[f64; 3]>) -> Result<BTreeMap<String, f64>, Failure> {
+    let mut cal = BTreeMap::new();
+    if let Some(path) = &args.params {
+        let set = params::read(&read(path)?)?;
+        cal.extend(set.0.into_iter().map(|(name, p)| (name, p.value)));
+    }
+    let prefix = if mag { "CAL_MAG0_" } else { "CAL_ACC0_" };
+    let mut put = |kind: &str, values: Option<[f64; 3]>, default: f64| {
+        if values.is_some() || !cal.keys().any(|k| k.starts_with(prefix) && k.ends_with(kind)) {
+            let v = values.unwrap_or([default; 3]);
+            for (axis, value) in ["X", "Y", "Z"].iter().zip(v) {
+                cal.insert(format!("{prefix}{axis}{kind}"), value);
+            }
+        }
+    };
+    if args.cal_off.is_some() || args.cal_scale.is_some() || odiag.is_some() {
+        put("OFF", args.cal_off, 0.0);
+        put("SCALE", args.cal_scale, 1.0);
+        if mag {
+            put("ODIAG", odiag, 0.0);
+        }
+    }
+    Ok(cal)
+}
+
+fn request(args: &FitArgs, g: f64, cal: BTreeMap<String, f64>) -> Request {
+    Request {
+        g,
+        cal,
+        undo: match args.undo {
+            UndoArg::Course => Undo::Course,
+            UndoArg::Px4 => Undo::Px4,
+        },
+        model: match args.model {
+            ModelArg::Diag => ModelKind::Diag,
+            ModelArg::Seed => ModelKind::Seed,
+            ModelArg::Sym => ModelKind::Sym,
+        },
+        start: if args.closed_form { Start::ClosedForm } else { Start::Given },
+        init: args.init.clone(),
+        max_iterations: args.max_iterations,
+        points: if args.points { PointSource::AsIs } else { PointSource::Auto },
+        ..Request::default()
+    }
+}
+
+fn fit(sensor: FitSensor) -> Result<(), Failure> {
+    let no_progress = &mut |_: &imucal::lm::Iteration| ControlFlow::Continue(());
+    let (args, outcome, mag) = match sensor {
+        FitSensor::Acc { fit, g } => {
+            let loaded = input::load(&read(&fit.file)?)?;
+            let req = request(&fit, g, cal_map(&fit, false, None)?);
+            let outcome = experiment::calibrate_acc(&loaded.samples, &req, no_progress)?;
+            (fit, outcome, false)
+        }
+        FitSensor::Mag { fit, cal_odiag } => {
+            let loaded = input::load(&read(&fit.file)?)?;
+            let req = request(&fit, 1.0, cal_map(&fit, true, cal_odiag)?);
+            let outcome = experiment::calibrate_mag(&loaded.samples, &req, no_progress)?;
+            (fit, outcome, true)
+        }
+    };
+    if args.json {
+        json(&report::fit_json(&outcome))
+    } else {
+        report::fit(&args.file, &outcome, mag);
+        Ok(())
+    }
+}

@@ -629,3 +629,46 @@ pub fn capture_recording(bytes: &[u8], mag: bool) -> Result<CaptureSummary, Expe
 pub fn capture_bytes(summary: &CaptureSummary) -> Result<Vec<u8>, ExperimentError> {
     Ok(mwlog::write(Layout::V01, UNSET_CLOCK_S, ValueType::Single, &summary.log)?)
 }
+
+/// The autopilot's side of a simulated capture session: a QGroundControl `.tlog` of
+/// HIGHRES_IMU at 250 Hz (PX4-calibrated accelerometer and gyro, as PX4 streams them) while
+/// the board is moved through the course's 10 poses, with a HEARTBEAT each second. It
+/// drives `calib capture` and the page's serial stand-in in tests.
+pub fn session_tlog(seed: u64) -> Result<(Vec<u8>, Truth), ExperimentError> {
+    use crate::mavlink::{Encoder, HighresImu, Message};
+    let simulated = simulate::simulate_acc(seed, &simulate::AccSimOptions::default())?;
+    let acc = simulated.samples.vectors(0);
+    let mut autopilot = Encoder { seq: 0, sysid: 1, compid: 1 };
+    // 2026-01-01T00:00:00Z, in µs: tlog stamps are Unix time.
+    let start_us: u64 = 1_767_225_600_000_000;
+    let period_us = 4_000;
+    let mut out = Vec::with_capacity(acc.len() * 64);
+    for (k, (a, w)) in acc.iter().zip(&simulated.gyro).enumerate() {
+        let t = start_us + k as u64 * period_us;
+        if k % 250 == 0 {
+            out.extend_from_slice(&t.to_be_bytes());
+            out.extend(autopilot.encode(&Message::Heartbeat(crate::mavlink::Heartbeat {
+                custom_mode: 0,
+                mav_type: 2,
+                autopilot: 12,
+                base_mode: 0,
+                system_status: 4,
+                mavlink_version: 3,
+            })));
+        }
+        let imu = HighresImu {
+            time_usec: k as u64 * period_us,
+            xacc: a.x as f32,
+            yacc: a.y as f32,
+            zacc: a.z as f32,
+            xgyro: w.x as f32,
+            ygyro: w.y as f32,
+            zgyro: w.z as f32,
+            fields_updated: 0x3f,
+            ..HighresImu::default()
+        };
+        out.extend_from_slice(&t.to_be_bytes());
+        out.extend(autopilot.encode(&Message::HighresImu(imu)));
+    }
+    Ok((out, simulated.truth))
+}

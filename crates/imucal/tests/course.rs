@@ -2,7 +2,7 @@
 //! through the same pipeline the page and `calib` use. Two independent references: the
 //! README's table (4 decimals) and SciPy's MINPACK results in `minpack-course.json`
 //! (written by `fixtures/gen_minpack.py` from the same files; results only, never data).
-#![allow(clippy::unwrap_used, clippy::panic)]
+#![allow(clippy::unwrap_used, clippy::panic, clippy::needless_range_loop)]
 
 mod common;
 

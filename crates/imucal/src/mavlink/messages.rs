@@ -85,7 +85,7 @@ impl Heartbeat {
 
 /// HIGHRES_IMU (105): SI units; on PX4 accelerometer, gyro and magnetometer are all
 /// calibrated and rotated into the body frame.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct HighresImu {
     /// µs (since boot or Unix epoch).
     pub time_usec: u64,

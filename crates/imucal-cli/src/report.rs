@@ -1,0 +1,189 @@
+//! What `calib` prints: readable tables, and the JSON contract of `fit --json`.
+
+use std::path::Path;
+
+use imucal::experiment::{AttitudeSeries, CaptureSummary, Inspection, Outcome, PointSource, Recording};
+use serde_json::{json, Value};
+
+/// The `fit --json` object: the report's fields at the top level (scale, bias, matrix,
+/// misalignment, sigma, cost_before, cost_after, iterations, termination, points, history,
+/// unidentifiable, warnings, verdict, …), plus the experiment's own (source, mean_norm,
+/// bias_gauss, cost_px4, px4_params). Warnings of both are in one list.
+pub fn fit_json(outcome: &Outcome) -> Value {
+    let mut object = serde_json::to_value(&outcome.report).unwrap_or_else(|_| json!({}));
+    let Some(map) = object.as_object_mut() else { return object };
+    let mut warnings: Vec<Value> =
+        outcome.warnings.iter().map(|n| json!({"code": n.code, "en": n.en, "zh": n.zh})).collect();
+    if let Some(Value::Array(more)) = map.remove("warnings") {
+        warnings.extend(more);
+    }
+    map.insert("warnings".into(), Value::Array(warnings));
+    map.insert("source".into(), json!(outcome.source));
+    map.insert("mean_norm".into(), json!(outcome.mean_norm));
+    if let Some(b) = outcome.bias_gauss {
+        map.insert("bias_gauss".into(), json!(b));
+    }
+    if let Some(c) = outcome.cost_px4 {
+        map.insert("cost_px4".into(), json!(c));
+    }
+    let params: serde_json::Map<String, Value> =
+        outcome.px4_params.iter().map(|(k, v)| (k.clone(), json!(v))).collect();
+    map.insert("px4_params".into(), Value::Object(params));
+    object
+}
+
+fn sigma(s: Option<f64>) -> String {
+    s.map_or_else(|| "—".to_string(), |v| format!("{v:.2e}"))
+}
+
+/// The readable fit report.
+pub fn fit(file: &Path, o: &Outcome, mag: bool) {
+    let r = &o.report;
+    let (unit, target) = if mag {
+        ("normalised", "1 (normalised)".to_string())
+    } else {
+        ("m/s²", format!("{} m/s²", r.target))
+    };
+    let source = match o.source {
+        PointSource::Logged => "feature points logged in rows 4–6",
+        PointSource::Detect => "feature points detected (still periods)",
+        PointSource::AsIs | PointSource::Auto => "each record taken as a point",
+    };
+    println!("{}: {} {}, model {}, target ‖h‖ = {target}", file.display(), r.points, source, r.model);
+    if let Some(m) = o.mean_norm {
+        println!("mean norm of the undone samples: {m:.5} gauss (the samples are divided by it)");
+    }
+    println!();
+    let b0 = r.model.bias_index();
+    println!("  axis   K            σ(K)       b ({unit})   σ(b)");
+    for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+        println!(
+            "  {axis}      {:<12.6} {:<10} {:<+13.6} {}",
+            r.scale[i],
+            sigma(r.sigma.get(i).copied().flatten()),
+            r.bias[i],
+            sigma(r.sigma.get(b0 + i).copied().flatten())
+        );
+    }
+    if let Some(g) = o.bias_gauss {
+        println!("  b in gauss: {:+.6}, {:+.6}, {:+.6}", g[0], g[1], g[2]);
+    }
+    if r.model != imucal::model::ModelKind::Diag {
+        println!("\n  matrix:");
+        for row in &r.matrix {
+            println!("    [{:>10.6} {:>10.6} {:>10.6}]", row[0], row[1], row[2]);
+        }
+    }
+    if let Some(m) = r.misalignment {
+        println!("  misalignment Δφ, Δθ, Δψ: {:+.6}, {:+.6}, {:+.6} rad", m[0], m[1], m[2]);
+    }
+    println!();
+    println!(
+        "cost  {:.6e} → {:.6e}   (RMS {:.5} → {:.5} {unit})",
+        r.cost_before, r.cost_after, r.rms_before, r.rms_after
+    );
+    if let Some(c) = o.cost_px4 {
+        println!("cost with PX4's own calibration: {c:.6e}");
+    }
+    println!("iterations {}, termination: {:?}", r.iterations, r.termination);
+    println!("verdict: {:?}: {}", r.verdict.level, r.verdict.reason_en);
+    for u in &r.unidentifiable {
+        println!("unidentifiable {}: {}", u.parameters.join(", "), u.reason_en);
+    }
+    for w in &o.warnings {
+        println!("warning: {}", w.en);
+    }
+    for w in &r.warnings {
+        println!("warning: {}", w.en);
+    }
+    println!("\nPX4 parameters (PX4's convention, corrected = (raw − OFF) ∘ SCALE):");
+    for (name, value) in &o.px4_params {
+        println!("  {name} = {value:.6}");
+    }
+}
+
+/// `calib info` as a table.
+pub fn inspection(file: &Path, i: &Inspection) {
+    println!("{}", file.display());
+    println!("  format        {}", i.format);
+    println!("  fields        {}", i.fields);
+    if let Some(t) = &i.value_type {
+        println!("  type          {t}");
+    }
+    println!("  records       {}", i.records);
+    if let Some(v) = &i.variable {
+        println!("  variable      {v}");
+    }
+    if let Some(c) = i.wall_clock_s {
+        println!("  board clock   {c} s since 1970");
+    }
+    if let (Some(a), Some(b)) = (i.first_timestamp_us, i.last_timestamp_us) {
+        println!("  timestamps    {a} … {b} µs");
+    }
+    println!("  mean norm     {:.5} (rows 1–3)", i.mean_norm);
+    println!("  looks like    {}", i.kind);
+    println!("  feature points in rows 4–6: {}", i.logged_points.len());
+    for p in &i.logged_points {
+        println!("    record {:>6}: {:>10.5} {:>10.5} {:>10.5}", p.index, p.value.x, p.value.y, p.value.z);
+    }
+    for w in &i.warnings {
+        println!("  warning: {}", w.en);
+    }
+}
+
+/// `calib info` on a MAVLink recording.
+pub fn recording(file: &Path, r: &Recording) {
+    let s = &r.stats;
+    println!("{}: MAVLink {:?} recording", file.display(), r.kind);
+    println!(
+        "  intact frames {} (v1 {}, v2 {}, signed {})",
+        s.good_frames, s.v1_frames, s.v2_frames, s.signed_frames
+    );
+    for (name, n) in &s.frames {
+        println!("    {name:<14} {n}");
+    }
+    println!("  CRC failures  {}", s.crc_errors);
+    println!("  unknown ids   {}", s.unknown_ids);
+    println!("  bytes skipped {}", s.dropped_bytes);
+    if let Some((name, cal)) = r.stream {
+        println!("  IMU stream    {name} ({cal:?})");
+    }
+    for w in &r.warnings {
+        println!("  warning: {}", w.en);
+    }
+}
+
+/// `calib capture` summary.
+pub fn capture(s: &CaptureSummary, out: &Path) {
+    let what = if s.faces.is_some() { "magnetometer samples" } else { "feature points" };
+    println!(
+        "{} {what} captured{}; wrote {}",
+        s.kept,
+        if s.done { " (complete)" } else { " (incomplete)" },
+        out.display()
+    );
+    if let Some(f) = s.faces {
+        println!("  per face +x {} −x {} +y {} −y {} +z {} −z {}", f[0], f[1], f[2], f[3], f[4], f[5]);
+    }
+    if let Some((name, cal)) = s.recording.stream {
+        println!("  from {name} ({cal:?})");
+    }
+}
+
+/// `calib attitude`: one line per record.
+pub fn attitude(a: &AttitudeSeries, csv: bool) {
+    if csv {
+        println!("index,pitch_rad,roll_rad");
+        for (k, (p, r)) in a.pitch.iter().zip(&a.roll).enumerate() {
+            println!("{k},{p},{r}");
+        }
+        return;
+    }
+    println!("  index   pitch (°)   roll (°)");
+    for (k, (p, r)) in a.pitch.iter().zip(&a.roll).enumerate() {
+        println!("  {k:>5}   {:>9.3}   {:>8.3}", p.to_degrees(), r.to_degrees());
+    }
+    if a.flagged > 0 {
+        println!("  {} record(s) had no gravity direction or were clamped", a.flagged);
+    }
+}

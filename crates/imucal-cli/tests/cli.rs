@@ -1,0 +1,283 @@
+//! `calib` as teachers script it: the real binary, real files, its JSON contract and exit
+//! codes. The course recordings come from `../shared/course-data` (loudly skipped when
+//! absent; a failure under CI).
+#![allow(clippy::unwrap_used, clippy::panic, clippy::needless_range_loop)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn calib(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_calib")).args(args).env_remove("LANG").output().unwrap()
+}
+
+fn course(name: &str) -> Option<PathBuf> {
+    let dir = std::env::var_os("COURSE_DATA")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/course-data"));
+    let path = dir.join(name);
+    if path.exists() {
+        return Some(path);
+    }
+    let msg = format!("COURSE DATA MISSING: {}; this test checked nothing", path.display());
+    if std::env::var_os("CI").is_some() {
+        panic!("{msg}");
+    }
+    eprintln!("\n*** {msg} ***\n");
+    None
+}
+
+fn json_of(out: &Output) -> Value {
+    assert!(out.status.success(), "calib failed: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn nums(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+fn close(found: &[f64], expected: &[f64], tol: f64, what: &str) {
+    for (f, e) in found.iter().zip(expected) {
+        assert!((f - e).abs() <= tol, "{what}: {found:?} vs {expected:?}");
+    }
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("calib-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn fit_acc_json_gives_the_courses_numbers() {
+    let Some(file) = course("e_acc1_A.bin") else { return };
+    let file = file.to_str().unwrap();
+    let out = calib(&[
+        "fit",
+        "acc",
+        file,
+        "--cal-off=-0.006,-0.265,-0.136",
+        "--cal-scale",
+        "0.992,0.999,0.994",
+        "--json",
+    ]);
+    let v = json_of(&out);
+    close(&nums(&v["scale"]), &[0.9912, 0.9974, 0.9947], 0.5e-4, "K");
+    close(&nums(&v["bias"]), &[0.0168, 0.2691, 0.1253], 0.5e-4, "b");
+    assert_eq!(v["points"], 10);
+    assert_eq!(v["source"], "logged");
+    for key in [
+        "matrix",
+        "sigma",
+        "cost_before",
+        "cost_after",
+        "iterations",
+        "termination",
+        "history",
+        "unidentifiable",
+        "warnings",
+        "verdict",
+    ] {
+        assert!(!v[key].is_null(), "missing {key}");
+    }
+    let history = v["history"].as_array().unwrap();
+    assert!(history
+        .iter()
+        .all(|h| h["cost"].is_number() && h["lambda"].is_number() && h["iteration"].is_number()));
+    assert!((v["px4_params"]["CAL_ACC0_XOFF"].as_f64().unwrap() + 0.0168).abs() < 1e-4);
+
+    let g1 = json_of(&calib(&[
+        "fit",
+        "acc",
+        file,
+        "--cal-off=-0.006,-0.265,-0.136",
+        "--cal-scale",
+        "0.992,0.999,0.994",
+        "--g",
+        "1",
+        "--json",
+    ]));
+    close(&nums(&g1["scale"]), &[0.1011, 0.1018, 0.1015], 0.5e-4, "K at g = 1");
+    close(&nums(&g1["bias"]), &nums(&v["bias"]), 1e-7, "b does not change with g");
+}
+
+#[test]
+fn params_file_gives_the_same_fit_as_the_flags() {
+    let Some(file) = course("e_acc1_A.bin") else { return };
+    let params = temp("course.params");
+    std::fs::write(
+        &params,
+        "# Onboard parameters for Vehicle 1\n1\t1\tCAL_ACC0_XOFF\t-0.006\t9\n1\t1\tCAL_ACC0_YOFF\t-0.265\t9\n1\t1\tCAL_ACC0_ZOFF\t-0.136\t9\n\
+         1\t1\tCAL_ACC0_XSCALE\t0.992\t9\n1\t1\tCAL_ACC0_YSCALE\t0.999\t9\n1\t1\tCAL_ACC0_ZSCALE\t0.994\t9\n",
+    )
+    .unwrap();
+    let v = json_of(&calib(&[
+        "fit",
+        "acc",
+        file.to_str().unwrap(),
+        "--params",
+        params.to_str().unwrap(),
+        "--json",
+    ]));
+    close(&nums(&v["scale"]), &[0.9912, 0.9974, 0.9947], 0.5e-4, "K from .params");
+}
+
+#[test]
+fn fit_mag_json_reports_normalised_and_gauss_bias() {
+    let Some(file) = course("e3_m_A.bin") else { return };
+    let v =
+        json_of(&calib(&["fit", "mag", file.to_str().unwrap(), "--cal-off", "0.064,0.014,-0.053", "--json"]));
+    close(&nums(&v["scale"]), &[0.9853, 1.0202, 1.0004], 0.5e-4, "K");
+    close(&nums(&v["bias"]), &[-0.1448, -0.0334, 0.0898], 0.5e-4, "b");
+    let m = v["mean_norm"].as_f64().unwrap();
+    assert!((m - 0.47174).abs() < 0.5e-5);
+    let gauss = nums(&v["bias_gauss"]);
+    close(&gauss, &nums(&v["bias"]).iter().map(|b| b * m).collect::<Vec<_>>(), 1e-12, "gauss");
+}
+
+#[test]
+fn seed_model_reports_the_angles_unidentifiable_not_as_results() {
+    let Some(file) = course("AccRaw.mat") else { return };
+    let v = json_of(&calib(&["fit", "acc", file.to_str().unwrap(), "--model", "seed", "--json"]));
+    assert!(v["misalignment"].is_null(), "angles printed as a result: {}", v["misalignment"]);
+    let names: Vec<String> = v["unidentifiable"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|u| u["parameters"].as_array().unwrap().iter().map(|p| p.as_str().unwrap().to_string()))
+        .collect();
+    for angle in ["dphi", "dtheta", "dpsi"] {
+        assert!(names.iter().any(|n| n == angle), "{angle} not flagged: {names:?}");
+    }
+}
+
+#[test]
+fn info_json_describes_the_log() {
+    let Some(file) = course("e_acc1_A.bin") else { return };
+    let v = json_of(&calib(&["info", file.to_str().unwrap(), "--json"]));
+    assert_eq!(v["format"], "MWLOGV01");
+    assert_eq!(v["fields"], 6);
+    assert_eq!(v["value_type"], "single");
+    assert_eq!(v["records"], 18353);
+    assert_eq!(v["logged_points"].as_array().unwrap().len(), 10);
+}
+
+#[test]
+fn simulated_logs_fit_back_to_their_truth() {
+    for sensor in ["acc", "mag"] {
+        let (bin, truth) = (temp(&format!("{sensor}.bin")), temp(&format!("{sensor}.json")));
+        let out = calib(&[
+            "simulate",
+            sensor,
+            "--seed",
+            "4",
+            "--out",
+            bin.to_str().unwrap(),
+            "--truth",
+            truth.to_str().unwrap(),
+        ]);
+        assert!(out.status.success());
+        let t: Value = serde_json::from_slice(&std::fs::read(&truth).unwrap()).unwrap();
+        let cal = &t["cal"];
+        let triple = |v: &Value| nums(v).iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+        let off = format!("--cal-off={}", triple(&cal["off"]));
+        let scale = format!("--cal-scale={}", triple(&cal["scale"]));
+        let v = json_of(&calib(&["fit", sensor, bin.to_str().unwrap(), &off, &scale, "--json"]));
+        let (k, b, sigma) = (nums(&v["scale"]), nums(&v["bias"]), nums(&v["sigma"]));
+        let gauss = if sensor == "mag" { nums(&v["bias_gauss"]) } else { b.clone() };
+        let unit = if sensor == "mag" { v["mean_norm"].as_f64().unwrap() } else { 1.0 };
+        // Normalised by the mean norm m instead of the true field F, the fitted K is K·m/F.
+        let k_unit = if sensor == "mag" { unit / t["magnitude"].as_f64().unwrap() } else { 1.0 };
+        for i in 0..3 {
+            let tk = t["scale"][i].as_f64().unwrap() * k_unit;
+            let tb = t["bias"][i].as_f64().unwrap();
+            assert!((k[i] - tk).abs() < 4.0 * sigma[i] + 1e-4, "{sensor} K[{i}] {} vs {tk}", k[i]);
+            assert!(
+                (gauss[i] - tb).abs() < 4.0 * sigma[3 + i] * unit + 1e-3,
+                "{sensor} b[{i}] {} vs {tb}",
+                gauss[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn a_capture_session_tlog_becomes_a_course_log_that_fits_to_the_truth() {
+    let (tlog, truth, bin) = (temp("session.tlog"), temp("session.json"), temp("captured.bin"));
+    assert!(calib(&[
+        "simulate",
+        "acc",
+        "--tlog",
+        "--seed",
+        "9",
+        "--out",
+        tlog.to_str().unwrap(),
+        "--truth",
+        truth.to_str().unwrap()
+    ])
+    .status
+    .success());
+    let info = json_of(&calib(&["info", tlog.to_str().unwrap(), "--json"]));
+    assert!(info["stats"]["frames"]["HIGHRES_IMU"].as_u64().unwrap() > 1000);
+    assert_eq!(info["stats"]["crc_errors"], 0);
+    let summary = json_of(&calib(&[
+        "capture",
+        "acc",
+        tlog.to_str().unwrap(),
+        "--out",
+        bin.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(summary["kept"], 10);
+    assert_eq!(summary["done"], true);
+    // The course logger's layout: MWLOGV01, 6 float32 fields, 24-byte records.
+    let bytes = std::fs::read(&bin).unwrap();
+    assert_eq!(&bytes[..8], b"MWLOGV01");
+    assert_eq!((bytes[12], bytes[13], u16::from_le_bytes([bytes[14], bytes[15]])), (6, 2, 24));
+    assert_eq!((bytes.len() - 16) % 24, 0);
+    let t: Value = serde_json::from_slice(&std::fs::read(&truth).unwrap()).unwrap();
+    let triple = |v: &Value| nums(v).iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+    let off = format!("--cal-off={}", triple(&t["cal"]["off"]));
+    let scale = format!("--cal-scale={}", triple(&t["cal"]["scale"]));
+    let v = json_of(&calib(&["fit", "acc", bin.to_str().unwrap(), &off, &scale, "--json"]));
+    let (k, sigma) = (nums(&v["scale"]), nums(&v["sigma"]));
+    for i in 0..3 {
+        let tk = t["scale"][i].as_f64().unwrap();
+        assert!((k[i] - tk).abs() < 4.0 * sigma[i] + 1e-4, "K[{i}] {} vs {tk}", k[i]);
+    }
+}
+
+#[test]
+fn bad_input_is_one_plain_sentence_and_exit_code_1() {
+    let bad = temp("bad.bin");
+    std::fs::write(&bad, b"MWLOGV01\x00\x00\x00\x00\x03\x0a\x0c\x00").unwrap();
+    let missing = temp("does-not-exist.bin");
+    for args in [
+        vec!["fit", "acc", bad.to_str().unwrap()],
+        vec!["info", missing.to_str().unwrap()],
+        vec!["fit", "mag", bad.to_str().unwrap(), "--json"],
+    ] {
+        let out = calib(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(
+            err.starts_with("calib: ") && !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
+            "{err}"
+        );
+        assert!(out.stdout.is_empty());
+    }
+    // Fixed-point logs are refused with the reason.
+    let err = String::from_utf8_lossy(&calib(&["info", bad.to_str().unwrap()]).stderr).to_string();
+    assert!(err.to_lowercase().contains("fixed"), "{err}");
+    // In Chinese when LANG says so.
+    let out = Command::new(env!("CARGO_BIN_EXE_calib"))
+        .args(["info", bad.to_str().unwrap()])
+        .env("LANG", "zh_CN.UTF-8")
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).chars().any(|c| ('\u{4e00}'..='\u{9fff}').contains(&c)));
+    // Usage errors are clap's exit code 2.
+    assert_eq!(calib(&["fit", "acc"]).status.code(), Some(2));
+}
