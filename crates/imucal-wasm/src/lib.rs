@@ -213,6 +213,74 @@ pub fn export_csv(result: JsValue) -> Result<String, JsValue> {
     Ok(out)
 }
 
+/// A live capture from a Pixhawk: the page pushes the serial port's bytes, sends what
+/// `heartbeat` and `requestStream` return, and shows `status`. Replaying the same bytes
+/// into a new session restores it (the page keeps them in IndexedDB).
+#[wasm_bindgen]
+pub struct LiveCapture(imucal::live::LiveSession);
+
+#[wasm_bindgen]
+impl LiveCapture {
+    /// A session for `"acc"` (10 poses) or `"mag"` (6 faces).
+    #[wasm_bindgen(constructor)]
+    pub fn new(sensor: &str) -> Result<LiveCapture, JsValue> {
+        let sensor = if sensor == "mag" { imucal::live::Sensor::Mag } else { imucal::live::Sensor::Acc };
+        imucal::live::LiveSession::new(sensor).map(LiveCapture).map_err(|e| bilingual(&e))
+    }
+
+    /// Feeds received bytes; returns the events they caused.
+    pub fn push(&mut self, bytes: &[u8]) -> Result<JsValue, JsValue> {
+        to_js(&self.0.push(bytes))
+    }
+
+    /// The ground station's HEARTBEAT bytes (send once a second).
+    pub fn heartbeat(&mut self) -> Vec<u8> {
+        self.0.heartbeat()
+    }
+
+    /// SET_MESSAGE_INTERVAL bytes asking for HIGHRES_IMU at `hz`.
+    #[wasm_bindgen(js_name = requestStream)]
+    pub fn request_stream(&mut self, hz: f64) -> Vec<u8> {
+        self.0.request_stream(hz)
+    }
+
+    /// Drops point `index` so the pose can be redone.
+    pub fn redo(&mut self, index: usize) -> Result<JsValue, JsValue> {
+        to_js(&self.0.redo(index))
+    }
+
+    /// Stream, link health, rate, points or face counts.
+    pub fn status(&self) -> Result<JsValue, JsValue> {
+        to_js(&self.0.status())
+    }
+
+    /// The capture as the course logger's `.bin` (float32 MWLOGV01).
+    pub fn log(&self) -> Result<Vec<u8>, JsValue> {
+        imucal::mwlog::write(imucal::mwlog::Layout::V01, 0, imucal::mwlog::ValueType::Single, &self.0.log())
+            .map_err(|e| bilingual(&e))
+    }
+
+    /// The capture as CSV.
+    pub fn csv(&self) -> String {
+        imucal::csv::write(&self.0.log(), None)
+    }
+}
+
+/// A simulated capture session as a `.tlog` (HIGHRES_IMU at 250 Hz through the course's
+/// 10 poses): what a stand-in serial port replays in tests and demonstrations.
+#[wasm_bindgen(js_name = simulateSession)]
+pub fn simulate_session(seed: u32) -> Result<Vec<u8>, JsValue> {
+    experiment::session_tlog(u64::from(seed)).map(|(bytes, _)| bytes).map_err(|e| bilingual(&e))
+}
+
+/// A recording's frames with the tlog stamps removed: the bytes a serial port would carry.
+#[wasm_bindgen(js_name = recordingStream)]
+pub fn recording_stream(bytes: &[u8]) -> Vec<u8> {
+    let read = imucal::tlog::decode(bytes);
+    let mut encoder = imucal::mavlink::Encoder { seq: 0, sysid: 1, compid: 1 };
+    read.frames.iter().flat_map(|f| encoder.encode(&f.frame.message)).collect()
+}
+
 fn labels(value: JsValue) -> Result<Labels, JsValue> {
     if value.is_undefined() || value.is_null() {
         return Ok(Labels::default());

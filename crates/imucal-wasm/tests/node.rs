@@ -144,3 +144,30 @@ fn params_files_become_plain_objects() {
     assert!((num(&obj, "CAL_ACC0_XOFF") + 0.006).abs() < 1e-12);
     assert!(read_params(b"").is_err());
 }
+
+#[wasm_bindgen_test]
+fn a_live_capture_of_a_replayed_session_captures_ten_points_in_any_chunking() {
+    use imucal_wasm::{recording_stream, simulate_session, LiveCapture};
+    let stream = recording_stream(&simulate_session(3).unwrap());
+    let mut whole = LiveCapture::new("acc").unwrap();
+    let events = Array::from(&whole.push(&stream).unwrap());
+    assert_eq!(get(&events.get(0), "kind").as_string().unwrap(), "autopilot");
+    let status = whole.status().unwrap();
+    assert_eq!(Array::from(&get(&status, "points")).length(), 10);
+    assert_eq!(get(&status, "done"), JsValue::TRUE);
+    assert_eq!(get(&status, "stream.0").as_string().unwrap(), "HIGHRES_IMU");
+
+    let mut pieces = LiveCapture::new("acc").unwrap();
+    for chunk in stream.chunks(61) {
+        pieces.push(chunk).unwrap();
+    }
+    assert_eq!(pieces.log().unwrap(), whole.log().unwrap());
+    let log = whole.log().unwrap();
+    assert_eq!(&log[..8], b"MWLOGV01");
+    // The log fits like the course's own file.
+    let fitted = fit_acc(&log, JsValue::UNDEFINED, None).unwrap();
+    assert_eq!(num(&fitted, "report.points"), 10.0);
+    // The ground station speaks MAVLink 2 from system 255.
+    let hb = whole.heartbeat();
+    assert_eq!((hb[0], hb[5]), (0xFD, 255));
+}

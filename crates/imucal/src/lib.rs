@@ -25,6 +25,7 @@ pub mod features;
 pub mod fit;
 pub mod input;
 pub mod lang;
+pub mod live;
 pub mod lm;
 pub mod matfile;
 pub mod mavlink;

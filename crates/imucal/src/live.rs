@@ -1,0 +1,299 @@
+//! A live capture session: bytes from the serial port in, the course's feature points or
+//! magnetometer samples out. One [`LiveSession`] joins the MAVLink [`FrameDecoder`], the
+//! choice of IMU stream and the capture state machine of [`crate::capture`], so the page's
+//! "Connect Pixhawk" and `calib capture` over a recording run the same code.
+//!
+//! The session is a pure function of the bytes pushed so far: replaying the same bytes
+//! into a fresh session restores the same state. The page relies on that to survive a
+//! reload or a pulled cable: it keeps the raw bytes in IndexedDB and replays them.
+//!
+//! Stream choice: the first IMU message seen fixes the stream, except that HIGHRES_IMU,
+//! once seen, replaces any other (on PX4 it is fully calibrated and the highest rate).
+//! Only instance 0 is used.
+
+use nalgebra::Vector3;
+use serde::Serialize;
+
+use crate::capture::{
+    AccCapture, CaptureError, CaptureEvent, CaptureState, MagCapture, MagCaptureOptions, MagEvent,
+};
+use crate::features::{DetectorOptions, FeaturePoint};
+use crate::mavlink::{Calibration, DecoderStats, Encoder, FrameDecoder, ImuSample, Message};
+use crate::samples::Samples;
+
+/// Which sensor the session captures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Sensor {
+    /// The course's 10 static poses.
+    Acc,
+    /// 40 samples on each of 6 faces.
+    Mag,
+}
+
+/// HIGHRES_IMU's message id, the stream the session asks for.
+const HIGHRES_IMU: u32 = 105;
+
+/// Something the student should see.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum LiveEvent {
+    /// The autopilot answered (first HEARTBEAT from it).
+    Autopilot { sysid: u8, compid: u8, autopilot: u8 },
+    /// The IMU stream in use changed.
+    Stream { name: &'static str, calibration: Calibration },
+    /// The accelerometer machine's event.
+    Acc(CaptureEvent),
+    /// The magnetometer machine's event.
+    Mag(MagEvent),
+}
+
+/// Where the session is, for the page's panel.
+#[derive(Debug, Clone, Serialize)]
+pub struct LiveStatus {
+    pub sensor: Sensor,
+    /// The IMU message in use and what the autopilot applied to it.
+    pub stream: Option<(&'static str, Calibration)>,
+    pub autopilot: Option<(u8, u8)>,
+    /// IMU samples fed to the machine.
+    pub samples: usize,
+    /// Message rate of the stream, from the messages' own clocks (Hz).
+    pub rate_hz: Option<f64>,
+    /// Frames, CRC errors and bytes skipped: the link's health.
+    pub link: DecoderStats,
+    /// Accelerometer: where the machine is.
+    pub state: Option<CaptureState>,
+    /// Accelerometer: the points so far.
+    pub points: Vec<FeaturePoint>,
+    /// Magnetometer: accepted samples per face (+x, −x, +y, −y, +z, −z).
+    pub faces: Option<[usize; 6]>,
+    /// Magnetometer: the accepted samples (gauss).
+    pub mag_samples: Vec<[f64; 3]>,
+    /// The latest accelerometer reading (m/s²).
+    pub latest_acc: Option<[f64; 3]>,
+    pub done: bool,
+}
+
+/// A capture over a MAVLink byte stream.
+#[derive(Debug, Clone)]
+pub struct LiveSession {
+    sensor: Sensor,
+    decoder: FrameDecoder,
+    ground_station: Encoder,
+    autopilot: Option<(u8, u8)>,
+    stream: Option<(&'static str, Calibration)>,
+    acc: AccCapture,
+    mag: MagCapture,
+    samples: usize,
+    /// Message times of the last samples, µs, for the rate.
+    recent_us: Vec<u64>,
+    latest_acc: Option<Vector3<f64>>,
+}
+
+/// Timestamps kept for the rate estimate.
+const RATE_WINDOW: usize = 64;
+
+impl LiveSession {
+    /// A session with the course's capture rules.
+    pub fn new(sensor: Sensor) -> Result<Self, CaptureError> {
+        Ok(LiveSession {
+            sensor,
+            decoder: FrameDecoder::new(),
+            ground_station: Encoder::ground_station(),
+            autopilot: None,
+            stream: None,
+            acc: AccCapture::new(DetectorOptions::default())?,
+            mag: MagCapture::new(MagCaptureOptions::default())?,
+            samples: 0,
+            recent_us: Vec::with_capacity(RATE_WINDOW),
+            latest_acc: None,
+        })
+    }
+
+    /// Feeds bytes as they arrive (any chunking) and returns what happened.
+    pub fn push(&mut self, bytes: &[u8]) -> Vec<LiveEvent> {
+        self.decoder.push(bytes);
+        let mut events = Vec::new();
+        while let Some(frame) = self.decoder.next_frame() {
+            if let Message::Heartbeat(h) = &frame.message {
+                if self.autopilot.is_none() && h.mav_type != crate::mavlink::MAV_TYPE_GCS {
+                    self.autopilot = Some((frame.sysid, frame.compid));
+                    events.push(LiveEvent::Autopilot {
+                        sysid: frame.sysid,
+                        compid: frame.compid,
+                        autopilot: h.autopilot,
+                    });
+                }
+                continue;
+            }
+            let Some(sample) = ImuSample::from_message(&frame.message) else { continue };
+            if sample.instance != 0 {
+                continue;
+            }
+            let name = frame.message.name();
+            match self.stream {
+                Some((current, _)) if current == name => {}
+                Some(_) if name != "HIGHRES_IMU" => continue,
+                _ => {
+                    self.stream = Some((name, sample.calibrated));
+                    self.recent_us.clear();
+                    events.push(LiveEvent::Stream { name, calibration: sample.calibrated });
+                }
+            }
+            self.feed(&sample, &mut events);
+        }
+        events
+    }
+
+    fn feed(&mut self, s: &ImuSample, events: &mut Vec<LiveEvent>) {
+        self.samples += 1;
+        self.latest_acc = Some(s.acc);
+        if self.recent_us.len() == RATE_WINDOW {
+            self.recent_us.remove(0);
+        }
+        self.recent_us.push(s.time_us);
+        match self.sensor {
+            Sensor::Acc => {
+                if let Some(e) = self.acc.push(s.acc, Some(s.gyro)) {
+                    events.push(LiveEvent::Acc(e));
+                }
+            }
+            Sensor::Mag => {
+                if let Some(e) = self.mag.push(s.mag, s.acc) {
+                    events.push(LiveEvent::Mag(e));
+                }
+            }
+        }
+    }
+
+    /// The ground station's HEARTBEAT, to send once a second.
+    pub fn heartbeat(&mut self) -> Vec<u8> {
+        self.ground_station.heartbeat()
+    }
+
+    /// SET_MESSAGE_INTERVAL asking the autopilot (or system 1 before it has answered) for
+    /// HIGHRES_IMU at `hz`.
+    pub fn request_stream(&mut self, hz: f64) -> Vec<u8> {
+        let (sysid, compid) = self.autopilot.unwrap_or((1, 1));
+        self.ground_station.request_rate(sysid, compid, HIGHRES_IMU, hz)
+    }
+
+    /// Drops accelerometer point `index` so the student can redo that pose.
+    pub fn redo(&mut self, index: usize) -> Option<FeaturePoint> {
+        self.acc.redo(index)
+    }
+
+    /// The session's state.
+    pub fn status(&self) -> LiveStatus {
+        let rate_hz = match (self.recent_us.first(), self.recent_us.last()) {
+            (Some(&a), Some(&b)) if b > a => Some((self.recent_us.len() - 1) as f64 * 1e6 / (b - a) as f64),
+            _ => None,
+        };
+        let acc = self.sensor == Sensor::Acc;
+        LiveStatus {
+            sensor: self.sensor,
+            stream: self.stream,
+            autopilot: self.autopilot,
+            samples: self.samples,
+            rate_hz,
+            link: self.decoder.stats().clone(),
+            state: acc.then(|| self.acc.state()),
+            points: if acc { self.acc.points().to_vec() } else { Vec::new() },
+            faces: (!acc).then(|| self.mag.counts()),
+            mag_samples: if acc {
+                Vec::new()
+            } else {
+                self.mag.samples().iter().map(|s| [s.value.x, s.value.y, s.value.z]).collect()
+            },
+            latest_acc: self.latest_acc.map(|v| [v.x, v.y, v.z]),
+            done: if acc { self.acc.is_done() } else { self.mag.is_done() },
+        }
+    }
+
+    /// The capture in the course logger's layout: 6 fields with the points in rows 4–6
+    /// (accelerometer), or one 3-field record per accepted sample (magnetometer).
+    pub fn log(&self) -> Samples {
+        match self.sensor {
+            Sensor::Acc => self.acc.log(),
+            Sensor::Mag => self.mag.log(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_session_replayed_in_any_chunking_captures_the_same_points() {
+        let Ok((tlog, _)) = crate::experiment::session_tlog(2) else { panic!("simulation failed") };
+        let raw = crate::tlog::read(&tlog);
+        assert!(raw.frames.len() > 1000);
+        // Live bytes have no tlog stamps: strip them to the plain stream.
+        let mut stream = Vec::new();
+        let mut e = Encoder { seq: 0, sysid: 1, compid: 1 };
+        for f in &raw.frames {
+            stream.extend(e.encode(&f.frame.message));
+        }
+        let mut whole = LiveSession::new(Sensor::Acc).unwrap_or_else(|_| panic!("options"));
+        let events = whole.push(&stream);
+        assert!(matches!(events.first(), Some(LiveEvent::Autopilot { sysid: 1, .. })));
+        assert!(events.iter().any(|e| matches!(e, LiveEvent::Stream { name: "HIGHRES_IMU", .. })));
+        let status = whole.status();
+        assert_eq!(status.points.len(), 10);
+        assert!(status.done);
+        assert!((status.rate_hz.unwrap_or(0.0) - 250.0).abs() < 1.0, "{:?}", status.rate_hz);
+
+        for chunk in [1, 7, 64, 1000] {
+            let mut s = LiveSession::new(Sensor::Acc).unwrap_or_else(|_| panic!("options"));
+            for c in stream.chunks(chunk) {
+                s.push(c);
+            }
+            assert_eq!(s.status().points, status.points, "chunk {chunk}");
+            assert_eq!(s.log(), whole.log());
+        }
+    }
+
+    #[test]
+    fn garbage_and_a_cut_stream_lose_nothing_already_captured() {
+        let Ok((tlog, _)) = crate::experiment::session_tlog(5) else { panic!("simulation failed") };
+        let raw = crate::tlog::read(&tlog);
+        let mut e = Encoder { seq: 0, sysid: 1, compid: 1 };
+        let mut s = LiveSession::new(Sensor::Acc).unwrap_or_else(|_| panic!("options"));
+        let half = raw.frames.len() / 2;
+        for (k, f) in raw.frames[..half].iter().enumerate() {
+            s.push(&e.encode(&f.frame.message));
+            if k % 97 == 0 {
+                s.push(b"\xfe\x09garbage\xfd\xff");
+            }
+        }
+        let before = s.status().points;
+        assert!(!before.is_empty() && before.len() < 10);
+        // The cable is pulled mid-frame: the partial frame is simply pending.
+        let next = e.encode(&raw.frames[half].frame.message);
+        s.push(&next[..next.len() / 2]);
+        assert_eq!(s.status().points, before);
+        assert!(s.status().link.dropped_bytes > 0);
+    }
+
+    #[test]
+    fn requests_go_to_the_autopilot_that_answered() {
+        let mut s = LiveSession::new(Sensor::Mag).unwrap_or_else(|_| panic!("options"));
+        let mut autopilot = Encoder { seq: 0, sysid: 7, compid: 1 };
+        let hb = crate::mavlink::Heartbeat {
+            custom_mode: 0,
+            mav_type: 2,
+            autopilot: 12,
+            base_mode: 0,
+            system_status: 4,
+            mavlink_version: 3,
+        };
+        s.push(&autopilot.encode(&Message::Heartbeat(hb)));
+        let (frames, _) = crate::mavlink::decode_all(&s.request_stream(100.0));
+        let Some(Message::CommandLong(c)) = frames.first().map(|f| f.message.clone()) else {
+            panic!("no COMMAND_LONG")
+        };
+        assert_eq!((c.target_system, c.command, c.param1, c.param2), (7, 511, 105.0, 10_000.0));
+        assert_eq!(frames[0].sysid, 255);
+    }
+}
