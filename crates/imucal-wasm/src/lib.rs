@@ -217,6 +217,7 @@ pub fn export_csv(result: JsValue) -> Result<String, JsValue> {
 /// `heartbeat` and `requestStream` return, and shows `status`. Replaying the same bytes
 /// into a new session restores it (the page keeps them in IndexedDB).
 #[wasm_bindgen]
+#[derive(Debug)]
 pub struct LiveCapture(imucal::live::LiveSession);
 
 #[wasm_bindgen]

@@ -226,7 +226,7 @@ mod tests {
 
     #[test]
     fn a_session_replayed_in_any_chunking_captures_the_same_points() {
-        let Ok((tlog, _)) = crate::experiment::session_tlog(2) else { panic!("simulation failed") };
+        let (tlog, _) = crate::experiment::session_tlog(2).unwrap();
         let raw = crate::tlog::read(&tlog);
         assert!(raw.frames.len() > 1000);
         // Live bytes have no tlog stamps: strip them to the plain stream.
@@ -235,7 +235,7 @@ mod tests {
         for f in &raw.frames {
             stream.extend(e.encode(&f.frame.message));
         }
-        let mut whole = LiveSession::new(Sensor::Acc).unwrap_or_else(|_| panic!("options"));
+        let mut whole = LiveSession::new(Sensor::Acc).unwrap();
         let events = whole.push(&stream);
         assert!(matches!(events.first(), Some(LiveEvent::Autopilot { sysid: 1, .. })));
         assert!(events.iter().any(|e| matches!(e, LiveEvent::Stream { name: "HIGHRES_IMU", .. })));
@@ -245,7 +245,7 @@ mod tests {
         assert!((status.rate_hz.unwrap_or(0.0) - 250.0).abs() < 1.0, "{:?}", status.rate_hz);
 
         for chunk in [1, 7, 64, 1000] {
-            let mut s = LiveSession::new(Sensor::Acc).unwrap_or_else(|_| panic!("options"));
+            let mut s = LiveSession::new(Sensor::Acc).unwrap();
             for c in stream.chunks(chunk) {
                 s.push(c);
             }
@@ -256,10 +256,10 @@ mod tests {
 
     #[test]
     fn garbage_and_a_cut_stream_lose_nothing_already_captured() {
-        let Ok((tlog, _)) = crate::experiment::session_tlog(5) else { panic!("simulation failed") };
+        let (tlog, _) = crate::experiment::session_tlog(5).unwrap();
         let raw = crate::tlog::read(&tlog);
         let mut e = Encoder { seq: 0, sysid: 1, compid: 1 };
-        let mut s = LiveSession::new(Sensor::Acc).unwrap_or_else(|_| panic!("options"));
+        let mut s = LiveSession::new(Sensor::Acc).unwrap();
         let half = raw.frames.len() / 2;
         for (k, f) in raw.frames[..half].iter().enumerate() {
             s.push(&e.encode(&f.frame.message));
@@ -278,7 +278,7 @@ mod tests {
 
     #[test]
     fn requests_go_to_the_autopilot_that_answered() {
-        let mut s = LiveSession::new(Sensor::Mag).unwrap_or_else(|_| panic!("options"));
+        let mut s = LiveSession::new(Sensor::Mag).unwrap();
         let mut autopilot = Encoder { seq: 0, sysid: 7, compid: 1 };
         let hb = crate::mavlink::Heartbeat {
             custom_mode: 0,
@@ -290,7 +290,7 @@ mod tests {
         };
         s.push(&autopilot.encode(&Message::Heartbeat(hb)));
         let (frames, _) = crate::mavlink::decode_all(&s.request_stream(100.0));
-        let Some(Message::CommandLong(c)) = frames.first().map(|f| f.message.clone()) else {
+        let Some(Message::CommandLong(c)) = frames.first().map(|f| f.message) else {
             panic!("no COMMAND_LONG")
         };
         assert_eq!((c.target_system, c.command, c.param1, c.param2), (7, 511, 105.0, 10_000.0));
