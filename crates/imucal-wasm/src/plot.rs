@@ -5,6 +5,7 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::RelativeSize;
 use serde::Deserialize;
 
@@ -214,17 +215,14 @@ where
         labels.series.first().cloned().unwrap_or_default(),
         labels.series.get(1).cloned().unwrap_or_default(),
     ];
-    bars.configure_mesh()
-        .disable_y_mesh()
-        .disable_y_axis()
-        .x_labels(2)
-        .x_label_formatter(&|v| if *v < 1.0 { names[0].clone() } else { names[1].clone() })
-        .label_style(("sans-serif", px(dpr, 11.0)))
-        .light_line_style(WHITE.mix(0.0))
-        .draw()?;
+    bars.configure_mesh().disable_mesh().disable_y_axis().x_labels(0).draw()?;
+    let font = ("sans-serif", px(dpr, 11.0)).into_font();
     for (i, v) in [before, after].into_iter().enumerate() {
         let x = i as f64;
         bars.draw_series([Rectangle::new([(x + 0.15, lo), (x + 0.85, v)], colour(i * 2).filled())])?;
+        // The name and value above each bar, centred on it.
+        let style = TextStyle::from(font.clone()).pos(Pos::new(HPos::Center, VPos::Bottom));
+        bars.draw_series([Text::new(format!("{}: {v:.2e}", names[i]), (x + 0.5, v * 1.15), style)])?;
     }
     root.present()?;
     Ok(())
