@@ -1,0 +1,304 @@
+// The lab's computing worker: loads the calibration module and runs every heavy call
+// (reading logs, fits, the g comparison, attitude, the simulator) off the main thread.
+//
+// Message protocol (all messages are plain objects).
+//
+// main → worker
+//   {op: 'file', slot, bytes: ArrayBuffer}      keep a file for later calls; bytes are TRANSFERRED.
+//                                                slot is 'acc' | 'att' | 'mag'. No reply.
+//   {op: 'drop', slot}                           forget a file. No reply.
+//   {id, op: 'inspect', slot}                    → result: the lab.inspect() summary, with
+//                                                  series {rows, index, marks} as Float64Arrays and
+//                                                  logged_points as a count.
+//   {id, op: 'fitAcc', slot, request}            → progress per LM iteration, then result
+//                                                  {result, plot, full, jobId}.
+//   {id, op: 'fitMag', slot, request}            → same, for the magnetometer.
+//   {id, op: 'compareG', slot, request}          → result {g98, g1, scale_ratio, bias_difference, full}.
+//   {id, op: 'attitude', slot, cals: [{scale, bias}, {scale, bias}]}
+//                                                → result {series: [pitch98, roll98, pitch1, roll1] (degrees,
+//                                                  decimated to ≤ 4000 samples), index, n, maxDiff: [pitch, roll]}.
+//   {id, op: 'simulate', kind: 'acc'|'mag', seed}
+//                                                → result {bytes: ArrayBuffer (transferred), truth} with
+//                                                  truth.cal as PX4 names ({CAL_ACC0_XOFF: …}).
+//   {id, op: 'export', exp: 'acc'|'mag', of: jobId, format: 'params'|'matlab'|'json'|'csv'}
+//                                                → result: the text, made from the full result of fit job
+//                                                  `of` if it is still the last one kept here (otherwise
+//                                                  an error with code 'worker.no_result').
+//
+// worker → main
+//   {type: 'ready'}                              the module is loaded; calls can be sent.
+//   {type: 'fatal', error}                       the module could not be loaded.
+//   {id, type: 'progress', iteration, cost, lambda}
+//   {id, type: 'result', result}                 typed arrays inside `result` are transferred.
+//   {id, type: 'error', error: {message, zh, code}}
+//
+// Large results: per-point arrays (points, residuals) are turned into Float64Arrays in `plot`
+// and decimated for drawing; when a fit has more than FULL_LIMIT points, `result` is sent
+// without its per-point arrays (`full: false`) and exports come from the copy kept here.
+
+import init, * as lab from './pkg/imucal_wasm.js';
+
+const FULL_LIMIT = 20000; // points; above this the main thread gets a slim result
+const PLOT_POINTS = 5000; // residual samples drawn per series
+const SPHERE_POINTS = 3000; // points drawn on the sphere
+const SERIES_POINTS = 4000; // attitude samples drawn per curve
+
+const files = new Map();
+const lastFull = new Map();
+
+function errorOf(e) {
+  if (e && typeof e === 'object') {
+    return {
+      message: String(e.message ?? e),
+      zh: e.zh ? String(e.zh) : undefined,
+      code: e.code ? String(e.code) : e.name === 'RangeError' ? 'worker.range' : 'worker.exception',
+    };
+  }
+  return { message: String(e), code: 'worker.exception' };
+}
+
+function noFile(slot) {
+  const err = new Error(`No file is loaded for "${slot}". Load a log first.`);
+  err.zh = `尚未为“${slot}”载入文件，请先载入日志。`;
+  err.code = 'worker.no_file';
+  return err;
+}
+
+function bytesOf(slot) {
+  const b = files.get(slot);
+  if (!b) throw noFile(slot);
+  return b;
+}
+
+/** Every ArrayBuffer under `value`, for the transfer list. */
+function transferables(value, out = new Set(), depth = 0) {
+  if (value == null || depth > 6) return out;
+  if (ArrayBuffer.isView(value)) {
+    if (value.buffer instanceof ArrayBuffer && value.byteLength === value.buffer.byteLength) out.add(value.buffer);
+  } else if (value instanceof ArrayBuffer) {
+    out.add(value);
+  } else if (Array.isArray(value)) {
+    if (value.length < 64) for (const v of value) transferables(v, out, depth + 1);
+  } else if (typeof value === 'object') {
+    for (const k of Object.keys(value)) transferables(value[k], out, depth + 1);
+  }
+  return out;
+}
+
+/** Every k-th element so that at most `max` remain; returns [values, originalIndex]. */
+function decimate(arr, max) {
+  const n = arr ? arr.length : 0;
+  const step = Math.max(1, Math.ceil(n / max));
+  const m = Math.ceil(n / step);
+  const v = new Float64Array(m);
+  const idx = new Float64Array(m);
+  for (let i = 0, j = 0; i < n; i += step, j++) {
+    v[j] = arr[i];
+    idx[j] = i;
+  }
+  return [v, idx];
+}
+
+function flatPoints(points, max) {
+  const n = points ? points.length : 0;
+  const step = Math.max(1, Math.ceil(n / max));
+  const out = new Float64Array(Math.ceil(n / step) * 3);
+  for (let i = 0, j = 0; i < n; i += step, j += 3) {
+    const p = points[i];
+    out[j] = p[0];
+    out[j + 1] = p[1];
+    out[j + 2] = p[2];
+  }
+  return out;
+}
+
+/** Plot data for a fit result plus, for large fits, the result without per-point arrays. */
+function shapeFit(result, jobId) {
+  const r = result.report;
+  const n = r.points ?? (r.residuals_after ? r.residuals_after.length : 0);
+  const [before, idx] = decimate(r.residuals_before, PLOT_POINTS);
+  const [after] = decimate(r.residuals_after, PLOT_POINTS);
+  const plot = {
+    residualsBefore: before,
+    residualsAfter: after,
+    residualIndex: idx,
+    costs: Float64Array.from((r.history ?? []).map((h) => h.cost)),
+  };
+  if (result.residuals_px4) plot.residualsPx4 = decimate(result.residuals_px4, PLOT_POINTS)[0];
+  if (result.points) {
+    plot.pointsBefore = flatPoints(result.points, SPHERE_POINTS);
+    // The magnetometer's raw points may be in gauss: scale them to a mean norm of 1 so both
+    // clouds sit around the unit sphere.
+    if (result.mean_norm != null) {
+      const b = plot.pointsBefore;
+      let sum = 0;
+      for (let i = 0; i < b.length; i += 3) sum += Math.hypot(b[i], b[i + 1], b[i + 2]);
+      const mean = sum / Math.max(1, b.length / 3);
+      if (mean > 0) for (let i = 0; i < b.length; i++) b[i] /= mean;
+    }
+  }
+  if (result.calibrated) plot.pointsAfter = flatPoints(result.calibrated, SPHERE_POINTS);
+  plot.decimated = n > PLOT_POINTS;
+  const full = n <= FULL_LIMIT;
+  let sent = result;
+  if (!full) {
+    sent = { ...result, points: undefined, calibrated: undefined, residuals_px4: undefined };
+    sent.report = { ...r, residuals_before: undefined, residuals_after: undefined };
+  }
+  return { result: sent, plot, full, jobId };
+}
+
+function toDegrees(a) {
+  const out = new Float64Array(a.length);
+  for (let i = 0; i < a.length; i++) out[i] = (a[i] * 180) / Math.PI;
+  return out;
+}
+
+function maxAbsDiff(a, b) {
+  let m = 0;
+  for (let i = 0; i < a.length; i++) {
+    const d = Math.abs(a[i] - b[i]);
+    if (d > m) m = d;
+  }
+  return m;
+}
+
+/** Truth.cal as PX4 names: {sensor, off, scale, odiag} → {CAL_ACC0_XOFF: …}. */
+function calFields(cal) {
+  if (!cal || !Array.isArray(cal.off)) return cal;
+  const prefix = cal.sensor === 'mag' ? 'CAL_MAG0_' : 'CAL_ACC0_';
+  const out = {};
+  ['X', 'Y', 'Z'].forEach((a, i) => {
+    out[`${prefix}${a}OFF`] = cal.off[i];
+    out[`${prefix}${a}SCALE`] = cal.scale[i];
+    if (cal.odiag) out[`${prefix}${a}ODIAG`] = cal.odiag[i];
+  });
+  return out;
+}
+
+const ops = {
+  inspect(msg) {
+    const info = lab.inspect(bytesOf(msg.slot), SERIES_POINTS);
+    const s = info.series ?? {};
+    const logged = Array.isArray(info.logged_points) ? info.logged_points : null;
+    const marks = info.marks ?? s.marks ?? (logged ? logged.map((p) => p.index) : []);
+    info.series = {
+      rows: (s.rows ?? []).map((r) => Float64Array.from(r)),
+      index: Float64Array.from(s.index ?? []),
+      marks: Float64Array.from(marks),
+    };
+    delete info.marks;
+    if (logged) info.logged_points = logged.length;
+    if (info.has_timestamps == null) info.has_timestamps = info.first_timestamp_us != null;
+    return info;
+  },
+  fitAcc(msg, progress) {
+    const res = lab.fitAcc(bytesOf(msg.slot), msg.request, progress);
+    lastFull.set('acc', { id: msg.id, res });
+    return shapeFit(res, msg.id);
+  },
+  fitMag(msg, progress) {
+    const res = lab.fitMag(bytesOf(msg.slot), msg.request, progress);
+    lastFull.set('mag', { id: msg.id, res });
+    return shapeFit(res, msg.id);
+  },
+  compareG(msg) {
+    const res = lab.compareG(bytesOf(msg.slot), msg.request);
+    const a = shapeFit(res.g98);
+    const b = shapeFit(res.g1);
+    return {
+      g98: a.result,
+      g1: b.result,
+      plot98: a.plot,
+      plot1: b.plot,
+      scale_ratio: res.scale_ratio,
+      bias_difference: res.bias_difference,
+      full: a.full && b.full,
+    };
+  },
+  attitude(msg) {
+    const bytes = bytesOf(msg.slot);
+    const [c98, c1] = msg.cals;
+    const a = lab.attitude(bytes, c98);
+    const b = lab.attitude(bytes, c1);
+    const p98 = toDegrees(a.pitch);
+    const r98 = toDegrees(a.roll);
+    const p1 = toDegrees(b.pitch);
+    const r1 = toDegrees(b.roll);
+    const [dp98, index] = decimate(p98, SERIES_POINTS);
+    return {
+      series: [dp98, decimate(r98, SERIES_POINTS)[0], decimate(p1, SERIES_POINTS)[0], decimate(r1, SERIES_POINTS)[0]],
+      index,
+      n: p98.length,
+      maxDiff: [maxAbsDiff(p98, p1), maxAbsDiff(r98, r1)],
+    };
+  },
+  simulate(msg) {
+    const sim = lab.simulate(msg.kind, msg.seed);
+    const bytes = sim.bytes instanceof Uint8Array ? sim.bytes : new Uint8Array(sim.bytes);
+    const buf = bytes.byteOffset === 0 && bytes.byteLength === bytes.buffer.byteLength ? bytes.buffer : bytes.slice().buffer;
+    const truth = { ...sim.truth, cal: calFields(sim.truth.cal) };
+    return { bytes: buf, truth };
+  },
+  export(msg) {
+    const kept = lastFull.get(msg.exp);
+    const res = kept && kept.id === msg.of ? kept.res : null;
+    if (!res) {
+      const err = new Error('There is no full result to export; run the fit again.');
+      err.zh = '没有可导出的完整结果，请重新运行拟合。';
+      err.code = 'worker.no_result';
+      throw err;
+    }
+    switch (msg.format) {
+      case 'params':
+        return lab.exportParams(res);
+      case 'matlab':
+        return lab.exportMatlab(res, msg.exp === 'mag' ? 'm' : 'a');
+      case 'csv':
+        return lab.exportCsv(res);
+      default:
+        return JSON.stringify(res, (k, v) => (ArrayBuffer.isView(v) ? Array.from(v) : v), 1);
+    }
+  },
+};
+
+function handle(msg) {
+  if (msg.op === 'file') {
+    files.set(msg.slot, new Uint8Array(msg.bytes));
+    return;
+  }
+  if (msg.op === 'drop') {
+    files.delete(msg.slot);
+    return;
+  }
+  const { id } = msg;
+  const fn = ops[msg.op];
+  try {
+    if (!fn) throw Object.assign(new Error(`Unknown operation ${msg.op}`), { code: 'worker.unknown_op' });
+    const progress = (p) => {
+      self.postMessage({ id, type: 'progress', iteration: p.iteration, cost: p.cost, lambda: p.lambda });
+    };
+    const result = fn(msg, progress);
+    self.postMessage({ id, type: 'result', result }, [...transferables(result)]);
+  } catch (e) {
+    self.postMessage({ id, type: 'error', error: errorOf(e) });
+  }
+}
+
+// Messages that arrive while the module loads wait here.
+const early = [];
+let ready = false;
+self.onmessage = (ev) => {
+  if (ready) handle(ev.data);
+  else early.push(ev.data);
+};
+
+init()
+  .then(() => {
+    ready = true;
+    self.postMessage({ type: 'ready' });
+    for (const m of early.splice(0)) handle(m);
+  })
+  .catch((e) => {
+    self.postMessage({ type: 'fatal', error: errorOf(e) });
+  });
