@@ -53,6 +53,15 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// Axis labels for counts (record, point, iteration): whole numbers only.
+fn whole(v: &f64) -> String {
+    if v.fract().abs() < 1e-9 {
+        format!("{v:.0}")
+    } else {
+        String::new()
+    }
+}
+
 fn legend_entry(c: RGBColor, dpr: f64) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
     let w = px(dpr, 16.0) as i32;
     let stroke = px(dpr, 2.0);
@@ -83,6 +92,7 @@ where
     chart
         .configure_mesh()
         .x_desc(&labels.x)
+        .x_label_formatter(&whole)
         .y_desc(&labels.y)
         .label_style(("sans-serif", px(dpr, 11.0)))
         .axis_desc_style(("sans-serif", px(dpr, 12.0)))
@@ -135,6 +145,7 @@ where
     chart
         .configure_mesh()
         .x_desc(&labels.x)
+        .x_label_formatter(&whole)
         .y_desc(&labels.y)
         .label_style(("sans-serif", px(dpr, 11.0)))
         .axis_desc_style(("sans-serif", px(dpr, 12.0)))
@@ -191,6 +202,7 @@ where
     chart
         .configure_mesh()
         .x_desc(&labels.x)
+        .x_label_formatter(&whole)
         .y_desc(&labels.y)
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .label_style(("sans-serif", px(dpr, 11.0)))
