@@ -305,6 +305,10 @@ fn rows(value: &Array) -> Vec<Vec<f64>> {
     value.iter().map(|row| Float64Array::new(&row).to_vec()).collect()
 }
 
+fn slices(rows: &[Vec<f64>]) -> Vec<&[f64]> {
+    rows.iter().map(Vec::as_slice).collect()
+}
+
 /// The residual figure: one series per array (before, after, and PX4 for the magnetometer).
 #[wasm_bindgen(js_name = plotResiduals)]
 pub fn plot_residuals(
@@ -315,8 +319,7 @@ pub fn plot_residuals(
 ) -> Result<(), JsValue> {
     let labels = labels(labels_js)?;
     let series = rows(&series);
-    let refs: Vec<&[f64]> = series.iter().map(Vec::as_slice).collect();
-    draw(canvas, |root| plot::residuals(root, &refs, &labels, dpr))
+    draw(canvas, |root| plot::residuals(root, &slices(&series), &labels, dpr))
 }
 
 /// The index figure: cost per iteration on a log scale, and the before/after bar.
@@ -343,8 +346,7 @@ pub fn plot_series(
 ) -> Result<(), JsValue> {
     let labels = labels(labels_js)?;
     let series = rows(&series);
-    let refs: Vec<&[f64]> = series.iter().map(Vec::as_slice).collect();
-    draw(canvas, |root| plot::series(root, &refs, &index.to_vec(), &marks.to_vec(), &labels, dpr))
+    draw(canvas, |root| plot::series(root, &slices(&series), &index.to_vec(), &marks.to_vec(), &labels, dpr))
 }
 
 /// Pitch and roll curves (degrees) for several calibrations.
@@ -357,8 +359,7 @@ pub fn plot_attitude(
 ) -> Result<(), JsValue> {
     let labels = labels(labels_js)?;
     let series = rows(&series);
-    let refs: Vec<&[f64]> = series.iter().map(Vec::as_slice).collect();
-    draw(canvas, |root| plot::attitude(root, &refs, &labels, dpr))
+    draw(canvas, |root| plot::attitude(root, &slices(&series), &labels, dpr))
 }
 
 /// Samples before and after calibration in 3D (flat xyz), seen from `yaw`, `pitch`.

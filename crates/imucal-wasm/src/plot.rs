@@ -3,6 +3,7 @@
 //! wrappers in `lib.rs` only make the canvas backend. Sizes are in CSS pixels times `dpr`,
 //! so the figures stay crisp on high-DPI screens and projectors.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -68,6 +69,55 @@ fn legend_entry(c: RGBColor, dpr: f64) -> impl Fn((i32, i32)) -> PathElement<(i3
     move |(x, y)| PathElement::new(vec![(x, y), (x + w, y)], c.stroke_width(stroke))
 }
 
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A white area with the title, axes, their labels and light grid lines: every 2D figure's frame.
+fn chart<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    labels: &Labels,
+    dpr: f64,
+) -> Result<Chart<'a, DB>, Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(root)
+        .caption(&labels.title, ("sans-serif", px(dpr, 15.0)))
+        .margin(px(dpr, 8.0))
+        .x_label_area_size(px(dpr, 36.0))
+        .y_label_area_size(px(dpr, 64.0))
+        .build_cartesian_2d(x, y)?;
+    chart
+        .configure_mesh()
+        .x_desc(&labels.x)
+        .x_label_formatter(&whole)
+        .y_desc(&labels.y)
+        .label_style(("sans-serif", px(dpr, 11.0)))
+        .axis_desc_style(("sans-serif", px(dpr, 12.0)))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    Ok(chart)
+}
+
+/// The legend box, when any series has a name.
+fn legend<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>, labels: &Labels, dpr: f64) -> PlotResult
+where
+    DB::ErrorType: 'static,
+{
+    if !labels.series.is_empty() {
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", px(dpr, 11.0)))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()?;
+    }
+    Ok(())
+}
+
 /// Line series over a common x axis, with a legend; `marks` draws vertical rules.
 fn lines<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -80,24 +130,9 @@ fn lines<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE)?;
     let (x0, x1) = range(xs.iter().copied());
     let (y0, y1) = range(series.iter().flat_map(|s| s.iter().copied()));
-    let mut chart = ChartBuilder::on(root)
-        .caption(&labels.title, ("sans-serif", px(dpr, 15.0)))
-        .margin(px(dpr, 8.0))
-        .x_label_area_size(px(dpr, 36.0))
-        .y_label_area_size(px(dpr, 60.0))
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(&labels.x)
-        .x_label_formatter(&whole)
-        .y_desc(&labels.y)
-        .label_style(("sans-serif", px(dpr, 11.0)))
-        .axis_desc_style(("sans-serif", px(dpr, 12.0)))
-        .light_line_style(WHITE.mix(0.0))
-        .draw()?;
+    let mut chart = chart(root, x0..x1, y0..y1, labels, dpr)?;
     for &m in marks {
         chart.draw_series(LineSeries::new([(m, y0), (m, y1)], BLACK.mix(0.25).stroke_width(px(dpr, 1.0))))?;
     }
@@ -109,15 +144,7 @@ where
             drawn.label(name).legend(legend_entry(c, dpr));
         }
     }
-    if !labels.series.is_empty() {
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", px(dpr, 11.0)))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()?;
-    }
+    legend(&mut chart, labels, dpr)?;
     root.present()?;
     Ok(())
 }
@@ -133,24 +160,9 @@ pub fn residuals<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE)?;
     let n = series.iter().map(|s| s.len()).max().unwrap_or(0);
     let (y0, y1) = range(series.iter().flat_map(|s| s.iter().copied()).chain([0.0]));
-    let mut chart = ChartBuilder::on(root)
-        .caption(&labels.title, ("sans-serif", px(dpr, 15.0)))
-        .margin(px(dpr, 8.0))
-        .x_label_area_size(px(dpr, 36.0))
-        .y_label_area_size(px(dpr, 64.0))
-        .build_cartesian_2d(0.5f64..(n as f64 + 0.5), y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(&labels.x)
-        .x_label_formatter(&whole)
-        .y_desc(&labels.y)
-        .label_style(("sans-serif", px(dpr, 11.0)))
-        .axis_desc_style(("sans-serif", px(dpr, 12.0)))
-        .light_line_style(WHITE.mix(0.0))
-        .draw()?;
+    let mut chart = chart(root, 0.5..(n as f64 + 0.5), y0..y1, labels, dpr)?;
     chart.draw_series(LineSeries::new([(0.5, 0.0), (n as f64 + 0.5, 0.0)], BLACK.mix(0.4)))?;
     let radius = px(dpr, if n > 400 { 1.5 } else { 3.0 });
     for (i, s) in series.iter().enumerate() {
@@ -165,12 +177,7 @@ where
             drawn.label(name).legend(legend_entry(c, dpr));
         }
     }
-    chart
-        .configure_series_labels()
-        .label_font(("sans-serif", px(dpr, 11.0)))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .draw()?;
+    legend(&mut chart, labels, dpr)?;
     root.present()?;
     Ok(())
 }

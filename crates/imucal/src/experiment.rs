@@ -647,14 +647,7 @@ pub fn session_tlog(seed: u64) -> Result<(Vec<u8>, Truth), ExperimentError> {
         let t = start_us + k as u64 * period_us;
         if k % 250 == 0 {
             out.extend_from_slice(&t.to_be_bytes());
-            out.extend(autopilot.encode(&Message::Heartbeat(crate::mavlink::Heartbeat {
-                custom_mode: 0,
-                mav_type: 2,
-                autopilot: 12,
-                base_mode: 0,
-                system_status: 4,
-                mavlink_version: 3,
-            })));
+            out.extend(autopilot.encode(&Message::Heartbeat(crate::mavlink::Heartbeat::px4_quadrotor())));
         }
         let imu = HighresImu {
             time_usec: k as u64 * period_us,

@@ -280,14 +280,7 @@ mod tests {
     fn requests_go_to_the_autopilot_that_answered() {
         let mut s = LiveSession::new(Sensor::Mag).unwrap();
         let mut autopilot = Encoder { seq: 0, sysid: 7, compid: 1 };
-        let hb = crate::mavlink::Heartbeat {
-            custom_mode: 0,
-            mav_type: 2,
-            autopilot: 12,
-            base_mode: 0,
-            system_status: 4,
-            mavlink_version: 3,
-        };
+        let hb = crate::mavlink::Heartbeat::px4_quadrotor();
         s.push(&autopilot.encode(&Message::Heartbeat(hb)));
         let (frames, _) = crate::mavlink::decode_all(&s.request_stream(100.0));
         let Some(Message::CommandLong(c)) = frames.first().map(|f| f.message) else {

@@ -81,6 +81,19 @@ impl Heartbeat {
             mavlink_version: 3,
         }
     }
+
+    /// The heartbeat of a PX4 quadrotor on the bench (MAV_TYPE_QUADROTOR = 2,
+    /// MAV_AUTOPILOT_PX4 = 12, MAV_STATE_ACTIVE): what simulated sessions send.
+    pub const fn px4_quadrotor() -> Self {
+        Heartbeat {
+            custom_mode: 0,
+            mav_type: 2,
+            autopilot: 12,
+            base_mode: 0,
+            system_status: MAV_STATE_ACTIVE,
+            mavlink_version: 3,
+        }
+    }
 }
 
 /// HIGHRES_IMU (105): SI units; on PX4 accelerometer, gyro and magnetometer are all
