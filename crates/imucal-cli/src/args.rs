@@ -125,6 +125,12 @@ pub struct FitArgs {
     /// Iteration limit.
     #[arg(long)]
     pub max_iterations: Option<usize>,
+    /// Sample rate of the log for detecting still periods (Hz).
+    #[arg(long, default_value_t = 250.0)]
+    pub rate: f64,
+    /// Stop detection after this many feature points.
+    #[arg(long, default_value_t = 10)]
+    pub max_points: usize,
     /// One JSON object instead of tables.
     #[arg(long)]
     pub json: bool,

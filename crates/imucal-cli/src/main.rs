@@ -15,6 +15,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use imucal::attitude::BiasSign;
 use imucal::experiment::{self, PointSource, Request};
+use imucal::features::DetectorOptions;
 use imucal::fit::Start;
 use imucal::lang::{Bilingual, Note};
 use imucal::model::ModelKind;
@@ -194,6 +195,11 @@ fn request(args: &FitArgs, g: f64, cal: BTreeMap<String, f64>) -> Request {
         init: args.init.clone(),
         max_iterations: args.max_iterations,
         points: if args.points { PointSource::AsIs } else { PointSource::Auto },
+        detector: DetectorOptions {
+            rate_hz: args.rate,
+            max_points: args.max_points,
+            ..DetectorOptions::default()
+        },
         ..Request::default()
     }
 }

@@ -281,3 +281,45 @@ fn bad_input_is_one_plain_sentence_and_exit_code_1() {
     // Usage errors are clap's exit code 2.
     assert_eq!(calib(&["fit", "acc"]).status.code(), Some(2));
 }
+
+#[test]
+fn a_stream_without_logged_points_is_searched_for_still_periods() {
+    let (bin, truth) = (temp("stream.bin"), temp("stream.json"));
+    assert!(calib(&[
+        "simulate",
+        "acc",
+        "--seed",
+        "6",
+        "--out",
+        bin.to_str().unwrap(),
+        "--truth",
+        truth.to_str().unwrap()
+    ])
+    .status
+    .success());
+    // Rows 1–3 only, as CSV: what a student exports from another logger.
+    let log = imucal::mwlog::read(&std::fs::read(&bin).unwrap()).unwrap();
+    let rows = imucal::Samples {
+        fields: 3,
+        values: log.samples.vectors(0).iter().flat_map(|v| [v.x, v.y, v.z]).collect(),
+        timestamps_us: None,
+    };
+    let csv = temp("stream.csv");
+    std::fs::write(&csv, imucal::csv::write(&rows, Some(&["ax", "ay", "az"]))).unwrap();
+    let t: Value = serde_json::from_slice(&std::fs::read(&truth).unwrap()).unwrap();
+    let triple = |v: &Value| nums(v).iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+    let off = format!("--cal-off={}", triple(&t["cal"]["off"]));
+    let scale = format!("--cal-scale={}", triple(&t["cal"]["scale"]));
+    let v = json_of(&calib(&["fit", "acc", csv.to_str().unwrap(), &off, &scale, "--json"]));
+    assert_eq!(v["source"], "detect");
+    assert_eq!(v["points"], 10);
+    let (k, sigma) = (nums(&v["scale"]), nums(&v["sigma"]));
+    for i in 0..3 {
+        let tk = t["scale"][i].as_f64().unwrap();
+        assert!((k[i] - tk).abs() < 4.0 * sigma[i] + 1e-4, "K[{i}] {} vs {tk}", k[i]);
+    }
+    // Asking for fewer points stops the detector early.
+    let v =
+        json_of(&calib(&["fit", "acc", csv.to_str().unwrap(), &off, &scale, "--max-points", "8", "--json"]));
+    assert_eq!(v["points"], 8);
+}

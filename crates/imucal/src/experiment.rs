@@ -81,6 +81,8 @@ pub struct Request {
     /// Step tolerance (`lm.m`'s `epsilon_2`).
     pub tol_step: Option<f64>,
     pub points: PointSource,
+    /// The logger's capture rule, for detection in a stream (the course's by default).
+    pub detector: DetectorOptions,
 }
 
 impl Default for Request {
@@ -100,6 +102,7 @@ impl Default for Request {
             tol_gradient: None,
             tol_step: None,
             points: PointSource::Auto,
+            detector: DetectorOptions::default(),
         }
     }
 }
@@ -266,6 +269,7 @@ fn mag_cal(cal: &BTreeMap<String, f64>) -> Result<MagCal, Px4Error> {
 fn acc_points(
     samples: &Samples,
     source: PointSource,
+    detector: &DetectorOptions,
     warnings: &mut Vec<Note>,
 ) -> Result<(Vec<FeaturePoint>, PointSource), ExperimentError> {
     let as_is = |samples: &Samples| -> Result<Vec<FeaturePoint>, ExperimentError> {
@@ -285,7 +289,7 @@ fn acc_points(
             Ok((points, PointSource::Logged))
         }
         PointSource::Detect => {
-            let detection = features::detect(&vectors(samples)?, None, &DetectorOptions::default())?;
+            let detection = features::detect(&vectors(samples)?, None, detector)?;
             warnings.extend(detection.warnings.iter().map(|w| Note::of(w)));
             Ok((detection.points, PointSource::Detect))
         }
@@ -304,7 +308,7 @@ fn acc_points(
                 ));
                 Ok((as_is(samples)?, PointSource::AsIs))
             } else {
-                acc_points(samples, PointSource::Detect, warnings)
+                acc_points(samples, PointSource::Detect, detector, warnings)
             }
         }
     }
@@ -343,7 +347,7 @@ pub fn calibrate_acc(
 ) -> Result<Outcome, ExperimentError> {
     let mut warnings = Vec::new();
     let cal = acc_cal(&request.cal)?;
-    let (found, source) = acc_points(samples, request.points, &mut warnings)?;
+    let (found, source) = acc_points(samples, request.points, &request.detector, &mut warnings)?;
     let logged: Vec<Vector3<f64>> = found.iter().map(|p| p.value).collect();
     let raw = px4::try_undo_acc(&logged, &cal, request.undo)?;
     let report = fit_points(&raw, &request.fit_options(request.g), progress)?;

@@ -82,7 +82,8 @@ pub fn logged_points(samples: &Samples) -> Vec<FeaturePoint> {
 }
 
 /// The thresholds of the capture rule (see the module docs); `Default` is the course's.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct DetectorOptions {
     /// Sample rate (Hz): 250 for the course logger.
     pub rate_hz: f64,
