@@ -31,6 +31,8 @@ use crate::samples::Samples;
 use crate::simulate::{self, SimulateError, Truth};
 use crate::tlog;
 
+mod checks;
+
 /// Where the accelerometer's points come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -353,7 +355,7 @@ pub fn calibrate_acc(
             .unwrap_or_default(),
         _ => AccCal::from_fit(report.scale, report.bias).to_params(0),
     };
-    Ok(Outcome {
+    let mut outcome = Outcome {
         calibrated: calibrated(&report, &raw),
         points: raw.iter().map(triple).collect(),
         indices: found.iter().map(|p| p.index).collect(),
@@ -365,7 +367,9 @@ pub fn calibrate_acc(
         cost_px4: None,
         px4_params,
         report,
-    })
+    };
+    checks::acc(&mut outcome, &raw, request.g);
+    Ok(outcome)
 }
 
 /// PX4's accelerometer has no ODIAG parameters: a symmetric fit exports its diagonal and
@@ -416,7 +420,7 @@ pub fn calibrate_mag(
         }
         _ => MagCal::from_fit(report.scale, bias_gauss).to_params(0),
     };
-    Ok(Outcome {
+    let mut outcome = Outcome {
         calibrated: calibrated(&report, &normalised),
         points: normalised.iter().map(triple).collect(),
         indices: (0..normalised.len()).collect(),
@@ -428,7 +432,9 @@ pub fn calibrate_mag(
         cost_px4: Some(cost_px4),
         px4_params,
         report,
-    })
+    };
+    checks::mag(&mut outcome, &normalised, mean_norm);
+    Ok(outcome)
 }
 
 /// Pitch and roll (radians) of every record under the calibration `K (x ± b)`.

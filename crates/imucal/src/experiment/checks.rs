@@ -1,0 +1,342 @@
+//! Sensor-level checks of a finished fit, in the sensor's own units, like the autopilots'
+//! acceptance tests. They only add notes to [`Outcome::warnings`] and make the verdict
+//! stricter, never milder.
+//!
+//! Magnetometer (gauss; `m` the field's radius: the mean norm of the undone samples divided
+//! by the mean fitted scale):
+//! - RMS residual in mGauss, `rms_after · m · 1000`: fail above 16 mGauss, ArduPilot's
+//!   default compass fitness limit (`COMPASS_CAL_FIT`, `AP_COMPASS_CALIBRATION_FITNESS_DEFAULT`).
+//! - Offsets `|m bᵢ|`: warn above 0.6 gauss (more than the Earth's field itself, which is
+//!   0.25–0.65 gauss), fail above 1.3 gauss, PX4's `MAG_MAX_OFFSET_LEN`: with a ~1.9 gauss
+//!   range such an offset saturates the sensor in some directions.
+//! - Field size: `m` outside ArduPilot's accepted radius 150–950 mGauss means the data are
+//!   not in gauss (µT, mGauss or raw counts): the normalised fit works, the gauss numbers
+//!   (offsets, PX4 parameters) do not.
+//!
+//! Accelerometer: the mean norm against `g`. More than 20 g (or less than g/20) is not a
+//! calibration error but the wrong units: raw ADC counts or mg read as m/s². A factor of
+//! about 9.8 is the course's analysis experiment (m/s² fitted to g = 1) and passes.
+//!
+//! Both: points that repeat a pose (within 2% of the mean norm) add no information; only
+//! the distinct poses count, and fewer distinct poses than parameters cannot determine them.
+
+use nalgebra::Vector3;
+
+use super::Outcome;
+use crate::fit::{Level, Verdict};
+use crate::lang::Note;
+
+/// ArduPilot's default `COMPASS_CAL_FIT`, mGauss RMS.
+pub(crate) const MAG_FIT_MAX_MGAUSS: f64 = 16.0;
+/// An offset larger than the Earth's field, gauss.
+pub(crate) const MAG_OFFSET_WARN_GAUSS: f64 = 0.6;
+/// PX4's `MAG_MAX_OFFSET_LEN`, gauss.
+pub(crate) const MAG_OFFSET_MAX_GAUSS: f64 = 1.3;
+/// ArduPilot's accepted field radius, gauss (`FIELD_RADIUS_MIN`/`MAX`, 150/950 mGauss).
+pub(crate) const MAG_FIELD_GAUSS: (f64, f64) = (0.15, 0.95);
+/// Mean norm over target beyond which the accelerometer's units are wrong.
+pub(crate) const ACC_UNITS_FACTOR: f64 = 20.0;
+/// Points closer than this fraction of the mean norm are one pose.
+pub(crate) const SAME_POSE: f64 = 0.02;
+
+fn rank(level: Level) -> u8 {
+    match level {
+        Level::Pass => 0,
+        Level::Warn => 1,
+        Level::Fail => 2,
+    }
+}
+
+/// Adds the note and makes the verdict at least `level` (the first reason of the worst level
+/// stays the reason).
+fn judge(outcome: &mut Outcome, level: Level, note: Note) {
+    if rank(level) > rank(outcome.report.verdict.level) {
+        outcome.report.verdict = Verdict { level, reason_en: note.en.clone(), reason_zh: note.zh.clone() };
+    }
+    outcome.warnings.push(note);
+}
+
+fn mean_norm(points: &[Vector3<f64>]) -> f64 {
+    let norms: Vec<f64> = points.iter().map(|p| p.norm()).filter(|n| n.is_finite()).collect();
+    if norms.is_empty() {
+        return f64::NAN;
+    }
+    norms.iter().sum::<f64>() / norms.len() as f64
+}
+
+/// Number of distinct poses: greedy clusters of radius `SAME_POSE · mean‖x‖`.
+pub(crate) fn distinct_poses(points: &[Vector3<f64>]) -> usize {
+    let radius = SAME_POSE * mean_norm(points);
+    let mut centres: Vec<Vector3<f64>> = Vec::new();
+    for p in points {
+        // A zero mean norm (all points at the origin) makes every point the same pose.
+        if !centres.iter().any(|c| (p - c).norm() <= radius) {
+            centres.push(*p);
+        }
+    }
+    centres.len()
+}
+
+fn duplicates(outcome: &mut Outcome, points: &[Vector3<f64>]) {
+    let n = points.len();
+    let k = distinct_poses(points);
+    if k >= n {
+        return;
+    }
+    let params = outcome.report.model.param_count();
+    if k < params {
+        judge(
+            outcome,
+            Level::Fail,
+            Note::new(
+                "check.too_few_poses",
+                format!("only {k} distinct poses among {n} points, fewer than the {params} parameters: repeating a pose adds no information; record {params} or more different orientations (all six faces)"),
+                format!("{n} 个点中只有 {k} 个不同姿态，少于 {params} 个参数：重复同一姿态不增加信息；请记录至少 {params} 个不同朝向（六个面都要有）"),
+            ),
+        );
+    } else {
+        judge(
+            outcome,
+            Level::Warn,
+            Note::new(
+                "check.duplicate_points",
+                format!("only {k} distinct poses among {n} points (within {:.0}% of the mean norm): repeated poses weigh more in the fit without adding information; remove the repeats or add new orientations", 100.0 * SAME_POSE),
+                format!("{n} 个点中只有 {k} 个不同姿态（相距小于平均模长的 {:.0}%）：重复姿态在拟合中权重更大却不增加信息；请删除重复点或增加新的朝向", 100.0 * SAME_POSE),
+            ),
+        );
+    }
+}
+
+/// The accelerometer's checks; `raw` are the fitted points in m/s².
+pub(crate) fn acc(outcome: &mut Outcome, raw: &[Vector3<f64>], g: f64) {
+    let m = mean_norm(raw);
+    let factor = m / g;
+    if factor.is_finite() && factor > ACC_UNITS_FACTOR {
+        judge(
+            outcome,
+            Level::Fail,
+            Note::new(
+                "check.acc_raw_counts",
+                format!("the mean norm of the points is {m:.4e}, {factor:.0} times g = {g}: the values look like raw sensor counts (or mg), not m/s²; convert them to m/s² (counts × 9.80665 / counts-per-g) before fitting"),
+                format!("这些点的平均模长为 {m:.4e}，是 g = {g} 的 {factor:.0} 倍：数值看起来是传感器原始计数（或 mg），而不是 m/s²；请先换算成 m/s²（计数 × 9.80665 / 每 g 计数）再拟合"),
+            ),
+        );
+    } else if factor.is_finite() && factor > 0.0 && factor < 1.0 / ACC_UNITS_FACTOR {
+        judge(
+            outcome,
+            Level::Fail,
+            Note::new(
+                "check.acc_too_small",
+                format!("the mean norm of the points is {m:.4e}, only 1/{:.0} of g = {g}: the values are not in m/s² (perhaps in units of g, or km/s²); convert them or set g to their unit", 1.0 / factor),
+                format!("这些点的平均模长为 {m:.4e}，只有 g = {g} 的 1/{:.0}：数值不是 m/s²（可能以 g 为单位）；请换算，或把 g 设为相应单位", 1.0 / factor),
+            ),
+        );
+    }
+    duplicates(outcome, raw);
+}
+
+/// The magnetometer's checks; `normalised` are the fitted points, `m` the mean norm (gauss).
+pub(crate) fn mag(outcome: &mut Outcome, normalised: &[Vector3<f64>], mean_norm: f64) {
+    // The field's size in gauss: the fit maps ‖x/m + b‖ ≈ 1/k onto 1, so the sphere of the raw
+    // samples has radius m/k (k the mean scale). With a large offset the mean norm m itself
+    // is not the field.
+    let k = outcome.report.scale.iter().map(|s| s.abs()).sum::<f64>() / 3.0;
+    let m = if k > 0.0 { mean_norm / k } else { f64::NAN };
+    if m.is_finite() && m > 0.0 {
+        let (lo, hi) = MAG_FIELD_GAUSS;
+        if m < lo || m > hi {
+            let hint_en = if m > 100.0 {
+                "mGauss or raw counts"
+            } else if m > hi {
+                "µT (1 µT = 0.01 gauss)"
+            } else {
+                "tesla, or a disturbed sensor"
+            };
+            let hint_zh = if m > 100.0 {
+                "毫高斯或原始计数"
+            } else if m > hi {
+                "微特斯拉（1 µT = 0.01 高斯）"
+            } else {
+                "特斯拉，或传感器受到干扰"
+            };
+            judge(
+                outcome,
+                Level::Fail,
+                Note::new(
+                    "check.mag_units",
+                    format!("the mean field is {m:.4} \"gauss\", outside the Earth's range accepted by ArduPilot ({lo}–{hi} gauss): the data look like {hint_en}; the normalised fit is valid but its offsets in gauss and the PX4 parameters are not; convert the log to gauss"),
+                    format!("平均磁场为 {m:.4} “高斯”，超出 ArduPilot 接受的地磁范围（{lo}–{hi} 高斯）：数据看起来是{hint_zh}；归一化拟合有效，但以高斯为单位的零偏和 PX4 参数无效；请把日志换算成高斯"),
+                ),
+            );
+        } else {
+            let rms_mg = outcome.report.rms_after * m * 1000.0;
+            if rms_mg > MAG_FIT_MAX_MGAUSS {
+                judge(
+                    outcome,
+                    Level::Fail,
+                    Note::new(
+                        "check.mag_rms",
+                        format!("residual RMS {rms_mg:.1} mGauss is above {MAG_FIT_MAX_MGAUSS} mGauss, ArduPilot's limit for a compass calibration (COMPASS_CAL_FIT): calibrate again away from steel and cables, rotate slowly through all orientations, or try the sym model"),
+                        format!("残差均方根 {rms_mg:.1} 毫高斯，超过 ArduPilot 罗盘校准的上限 {MAG_FIT_MAX_MGAUSS} 毫高斯（COMPASS_CAL_FIT）：请远离钢铁和电缆重新校准，缓慢转过所有朝向，或尝试 sym 模型"),
+                    ),
+                );
+            }
+            let offset = outcome.bias_gauss.map_or(0.0, |b| b.iter().fold(0.0f64, |a, v| a.max(v.abs())));
+            if offset > MAG_OFFSET_MAX_GAUSS {
+                judge(
+                    outcome,
+                    Level::Fail,
+                    Note::new(
+                        "check.mag_offset_max",
+                        format!("an offset of {offset:.3} gauss is above {MAG_OFFSET_MAX_GAUSS} gauss (PX4's MAG_MAX_OFFSET_LEN): the sensor saturates in some directions; move the magnetometer away from magnets, motors and power cables"),
+                        format!("零偏 {offset:.3} 高斯超过 {MAG_OFFSET_MAX_GAUSS} 高斯（PX4 的 MAG_MAX_OFFSET_LEN）：传感器在某些方向会饱和；请让磁力计远离磁铁、电机和电源线"),
+                    ),
+                );
+            } else if offset > MAG_OFFSET_WARN_GAUSS {
+                judge(
+                    outcome,
+                    Level::Warn,
+                    Note::new(
+                        "check.mag_offset_large",
+                        format!("an offset of {offset:.3} gauss is larger than the Earth's field ({MAG_OFFSET_WARN_GAUSS} gauss at most): usable, but look for a magnet or current near the sensor"),
+                        format!("零偏 {offset:.3} 高斯大于地磁场本身（最多 {MAG_OFFSET_WARN_GAUSS} 高斯）：可以使用，但请检查传感器附近是否有磁铁或电流"),
+                    ),
+                );
+            }
+        }
+    }
+    duplicates(outcome, normalised);
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use std::ops::ControlFlow;
+
+    use super::*;
+    use crate::experiment::{calibrate_acc, calibrate_mag, PointSource, Request};
+    use crate::fit::Start;
+    use crate::samples::Samples;
+
+    /// splitmix64 → uniform → Box–Muller.
+    struct Rng(u64);
+    impl Rng {
+        fn u(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn n(&mut self) -> f64 {
+            let (a, b) = (self.u().max(1e-300), self.u());
+            (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
+        }
+    }
+
+    /// `n` points on a sphere of radius `r` through `K (x + b)` undone, with noise σ.
+    fn sphere(n: usize, r: f64, k: [f64; 3], b: [f64; 3], sigma: f64, seed: u64) -> Vec<Vector3<f64>> {
+        let mut rng = Rng(seed);
+        (0..n)
+            .map(|i| {
+                let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+                let phi = i as f64 * 2.399_963_229_728_653;
+                let s = (1.0 - z * z).sqrt();
+                let h = r * Vector3::new(s * phi.cos(), s * phi.sin(), z);
+                Vector3::from_fn(|a, _| h[a] / k[a] - b[a] + sigma * rng.n())
+            })
+            .collect()
+    }
+
+    fn as_points(request: &Request) -> Request {
+        Request { points: PointSource::AsIs, ..request.clone() }
+    }
+
+    fn acc_outcome(points: &[Vector3<f64>], g: f64) -> Outcome {
+        let req = as_points(&Request { g, ..Request::default() });
+        calibrate_acc(&Samples::from_vectors(points), &req, &mut |_| ControlFlow::Continue(())).unwrap()
+    }
+
+    fn mag_outcome(points: &[Vector3<f64>]) -> Outcome {
+        // The closed-form start: from the identity, LM can run off to a huge sphere when the
+        // offset is larger than the field.
+        let req = Request { start: Start::ClosedForm, ..Request::default() };
+        calibrate_mag(&Samples::from_vectors(points), &req, &mut |_| ControlFlow::Continue(())).unwrap()
+    }
+
+    fn codes(o: &Outcome) -> Vec<&str> {
+        o.warnings.iter().map(|n| n.code).collect()
+    }
+
+    #[test]
+    fn a_good_magnetometer_passes_and_noise_above_16_mgauss_fails() {
+        // 0.5 gauss field; noise σ per axis gives a radial RMS of about σ.
+        let b = [0.1, -0.05, 0.2];
+        let quiet = mag_outcome(&sphere(120, 0.5, [1.02, 0.98, 1.0], b, 0.002, 1));
+        assert_eq!(quiet.report.verdict.level, Level::Pass, "{:?} {:?}", quiet.report.verdict, codes(&quiet));
+        // The RMS in mGauss is the radial noise, ≈ 2 mGauss here: well inside 16.
+        let rms_mg = quiet.report.rms_after * quiet.mean_norm.unwrap() * 1000.0;
+        assert!((1.0..3.0).contains(&rms_mg), "{rms_mg}");
+        let noisy = mag_outcome(&sphere(120, 0.5, [1.02, 0.98, 1.0], b, 0.03, 2));
+        assert_eq!(noisy.report.verdict.level, Level::Fail);
+        assert!(codes(&noisy).contains(&"check.mag_rms"), "{:?}", codes(&noisy));
+        let note = noisy.warnings.iter().find(|n| n.code == "check.mag_rms").unwrap();
+        assert!(note.en.contains("mGauss") && note.zh.contains("毫高斯"));
+    }
+
+    #[test]
+    fn magnetometer_offsets_are_bounded_like_px4() {
+        let warn = mag_outcome(&sphere(120, 0.5, [1.0; 3], [0.8, 0.0, 0.0], 0.001, 3));
+        assert!(
+            codes(&warn).contains(&"check.mag_offset_large"),
+            "{:?} {:?} {:?}",
+            codes(&warn),
+            warn.bias_gauss,
+            warn.mean_norm
+        );
+        assert_eq!(warn.report.verdict.level, Level::Warn);
+        let fail = mag_outcome(&sphere(120, 0.5, [1.0; 3], [0.0, -1.5, 0.0], 0.001, 4));
+        assert!(codes(&fail).contains(&"check.mag_offset_max"), "{:?} {:?}", codes(&fail), fail.bias_gauss);
+        assert_eq!(fail.report.verdict.level, Level::Fail);
+    }
+
+    #[test]
+    fn magnetometer_in_microtesla_or_counts_is_named() {
+        // 50 µT written as if it were gauss.
+        let ut = mag_outcome(&sphere(120, 50.0, [1.0; 3], [1.0, 2.0, -1.0], 0.1, 5));
+        assert!(codes(&ut).contains(&"check.mag_units"));
+        assert!(ut.report.verdict.reason_en.contains("µT"), "{}", ut.report.verdict.reason_en);
+        let counts = mag_outcome(&sphere(120, 600.0, [1.0; 3], [10.0, 0.0, 0.0], 1.0, 6));
+        assert!(counts.report.verdict.reason_en.contains("raw counts"));
+    }
+
+    #[test]
+    fn raw_counts_are_not_m_per_s2() {
+        // An MPU6000 at ±8 g: 4096 counts per g.
+        let pts = sphere(30, 4096.0, [1.0; 3], [20.0, -10.0, 5.0], 2.0, 7);
+        let o = acc_outcome(&pts, 9.8);
+        assert_eq!(o.report.verdict.level, Level::Fail);
+        assert!(codes(&o).contains(&"check.acc_raw_counts"), "{:?}", codes(&o));
+        // The analysis experiment (m/s² fitted to g = 1) is not a units error.
+        let g1 = acc_outcome(&sphere(30, 9.8, [1.0; 3], [0.1, 0.0, 0.0], 0.005, 8), 1.0);
+        assert!(!codes(&g1).iter().any(|c| c.starts_with("check.acc")), "{:?}", codes(&g1));
+    }
+
+    #[test]
+    fn repeated_poses_are_counted() {
+        let base = sphere(12, 9.8, [1.0; 3], [0.1, 0.2, -0.1], 0.003, 9);
+        assert_eq!(distinct_poses(&base), 12);
+        let mut doubled = base.clone();
+        doubled.extend(base.iter().take(4).map(|p| p + Vector3::new(0.01, 0.0, 0.0)));
+        assert_eq!(distinct_poses(&doubled), 12);
+        let o = acc_outcome(&doubled, 9.8);
+        assert!(codes(&o).contains(&"check.duplicate_points"), "{:?}", codes(&o));
+        assert_ne!(o.report.verdict.level, Level::Pass);
+        // Four poses repeated three times: fewer poses than the diag model's 6 parameters.
+        let few: Vec<Vector3<f64>> = base.iter().take(4).cycle().take(12).copied().collect();
+        assert_eq!(distinct_poses(&few), 4);
+        let o = acc_outcome(&few, 9.8);
+        assert_eq!(o.report.verdict.level, Level::Fail);
+        assert!(codes(&o).contains(&"check.too_few_poses"), "{:?}", codes(&o));
+    }
+}
