@@ -587,10 +587,12 @@ pub fn read_recording(bytes: &[u8]) -> Recording {
     let preference = ["HIGHRES_IMU", "SCALED_IMU", "SCALED_IMU2", "SCALED_IMU3", "RAW_IMU"];
     let chosen = preference.iter().find_map(|name| by_name.remove_entry(name));
     let stream = chosen.as_ref().and_then(|(name, s)| s.first().map(|f| (*name, f.calibrated)));
+    let mut warnings: Vec<Note> = read.warnings.iter().map(|w| Note::of(w)).collect();
+    warnings.extend(checks::link(&read.stats));
     Recording {
         kind: read.kind,
         stats: read.stats,
-        warnings: read.warnings.iter().map(|w| Note::of(w)).collect(),
+        warnings,
         stream,
         imu: chosen.map(|(_, s)| s).unwrap_or_default(),
     }

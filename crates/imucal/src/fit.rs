@@ -529,6 +529,9 @@ pub fn fit_observed(
     if let Some(weak) = weakly_determined(&sigma, &unit, &names, &coverage) {
         unidentifiable.push(weak);
     }
+    if let Some(face) = one_face(kind, &names, &coverage, &unidentifiable) {
+        unidentifiable.push(face);
+    }
     if dof == 0 {
         warnings.push(Warning {
             code: "fit.no_dof",
@@ -700,6 +703,33 @@ fn weakly_determined(
             100.0 * WEAK
         ),
         parameters: list,
+    })
+}
+
+/// All directions on one face: along that axis a longer scale and a shorter bias give the
+/// same norms to first order, so the two cannot be separated. With exact data σ is ~0 and
+/// `JᵀJ` is merely ill-conditioned, so neither test above sees it; the geometry does.
+fn one_face(
+    kind: ModelKind,
+    names: &[String],
+    coverage: &Coverage,
+    found: &[Unidentifiable],
+) -> Option<Unidentifiable> {
+    let occupied: Vec<usize> = (0..6).filter(|&f| coverage.faces[f] > 0).collect();
+    let [face] = occupied.as_slice() else { return None };
+    let axis = face / 2;
+    let pair = [names.get(axis)?.clone(), names.get(kind.bias_index() + axis)?.clone()];
+    if found.iter().any(|u| pair.iter().all(|p| u.parameters.contains(p))) {
+        return None;
+    }
+    let (hint_en, hint_zh) = pose_hint(coverage);
+    let (k, b) = (&pair[0], &pair[1]);
+    let f = FACE_NAMES[*face];
+    Some(Unidentifiable {
+        parameters: pair.to_vec(),
+        relative_eigenvalue: f64::NAN,
+        reason_en: format!("all points are on the {f} face: along that axis a larger {k} with a smaller {b} fits them equally well, so {k} and {b} cannot be separated: {hint_en}"),
+        reason_zh: format!("所有点都在 {f} 面上：沿该轴增大 {k} 并减小 {b} 拟合得同样好，因此无法区分 {k} 和 {b}：{hint_zh}"),
     })
 }
 
@@ -933,6 +963,24 @@ mod tests {
         // Matrix unit g/mean‖x‖ = 1, bias unit mean‖x‖ = 9.8.
         assert!((r.p_max[0] - 100.0).abs() < 1e-9 && (r.p_max[3] - 980.0).abs() < 1e-9, "{:?}", r.p_max);
         assert_eq!(r.p_min[3], -r.p_max[3]);
+    }
+
+    #[test]
+    fn exact_points_on_one_face_fail_with_the_axis_named() {
+        // Noise-free: σ is ~0, so only the geometry can tell.
+        let truth = ErrorModel::new(ModelKind::Diag, vec![1.01, 0.99, 1.02, 0.1, -0.2, 0.3]).unwrap();
+        let m = truth.matrix().try_inverse().unwrap();
+        let pts: Vec<Vector3<f64>> =
+            sphere(200, 9.8).into_iter().filter(|d| d.z > 0.8 * 9.8).map(|h| m * h - truth.bias()).collect();
+        assert!(pts.len() >= 10);
+        let r = fit(&pts, &FitOptions::new(ModelKind::Diag, 9.8)).unwrap();
+        assert_eq!(r.verdict.level, Level::Fail, "{:?}", r.verdict);
+        assert!(r.unidentifiable.iter().any(|u| u.parameters == ["kz", "bz"]), "{:?}", r.unidentifiable);
+        assert!(
+            r.verdict.reason_en.contains("+z face") || r.verdict.reason_en.contains("kz"),
+            "{}",
+            r.verdict.reason_en
+        );
     }
 
     #[test]

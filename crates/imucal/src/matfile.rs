@@ -237,6 +237,30 @@ pub struct SkippedVariable {
     pub reason: SkipReason,
 }
 
+impl SkippedVariable {
+    // A complex or N-dimensional double must not be described as just "double": the
+    // student would look for nothing wrong.
+    fn what_en(&self) -> String {
+        let (name, class) = (&self.name, &self.class);
+        match &self.reason {
+            SkipReason::Complex => format!("'{name}' is complex {class}: save real({name})"),
+            SkipReason::NDimensional { dims } => {
+                format!("'{name}' is {class} with {} dimensions", dims.len())
+            }
+            SkipReason::NotNumeric | SkipReason::Unnamed => format!("'{name}' is {class}"),
+        }
+    }
+
+    fn what_zh(&self) -> String {
+        let (name, class) = (&self.name, &self.class);
+        match &self.reason {
+            SkipReason::Complex => format!("'{name}' 是复数 {class}：请保存 real({name})"),
+            SkipReason::NDimensional { dims } => format!("'{name}' 是 {} 维的 {class}", dims.len()),
+            SkipReason::NotNumeric | SkipReason::Unnamed => format!("'{name}' 是 {class}"),
+        }
+    }
+}
+
 impl fmt::Display for SkippedVariable {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let (name, class) = (&self.name, self.class);
@@ -395,7 +419,7 @@ pub enum MatError {
     /// Variables, but none numeric.
     #[error(
         "the .mat file holds no numeric matrix ({}); save the samples as a 3×N or 6×N double",
-        skipped.iter().map(|s| format!("'{}' is {}", s.name, s.class)).collect::<Vec<_>>().join(", ")
+        skipped.iter().map(SkippedVariable::what_en).collect::<Vec<_>>().join(", ")
     )]
     NoNumericVariable {
         /// What was found instead.
@@ -436,7 +460,7 @@ impl Bilingual for MatError {
             }
             MatError::NoNumericVariable { skipped } => format!(
                 ".mat 文件中没有数值矩阵（{}）；请将样本保存为 3×N 或 6×N 的 double 矩阵",
-                skipped.iter().map(|s| format!("'{}' 是 {}", s.name, s.class)).collect::<Vec<_>>().join("，")
+                skipped.iter().map(SkippedVariable::what_zh).collect::<Vec<_>>().join("，")
             ),
         }
     }

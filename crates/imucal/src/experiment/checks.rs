@@ -17,6 +17,9 @@
 //! calibration error but the wrong units: raw ADC counts or mg read as m/s². A factor of
 //! about 9.8 is the course's analysis experiment (m/s² fitted to g = 1) and passes.
 //!
+//! MAVLink links: frames that failed their CRC and bytes that were not frames are counted
+//! by the decoder; they are named, with the number of intact frames that are used.
+//!
 //! Both: points that repeat a pose (within 2% of the mean norm) add no information; only
 //! the distinct poses count, and fewer distinct poses than parameters cannot determine them.
 
@@ -25,6 +28,7 @@ use nalgebra::Vector3;
 use super::Outcome;
 use crate::fit::{Level, Verdict};
 use crate::lang::Note;
+use crate::mavlink::DecoderStats;
 
 /// ArduPilot's default `COMPASS_CAL_FIT`, mGauss RMS.
 pub(crate) const MAG_FIT_MAX_MGAUSS: f64 = 16.0;
@@ -206,6 +210,29 @@ pub(crate) fn mag(outcome: &mut Outcome, normalised: &[Vector3<f64>], mean_norm:
         }
     }
     duplicates(outcome, normalised);
+}
+
+/// Damage on a MAVLink link: frames that failed their CRC, bytes that were not frames.
+pub(crate) fn link(stats: &DecoderStats) -> Vec<Note> {
+    let mut out = Vec::new();
+    let good = stats.good_frames;
+    if stats.crc_errors > 0 {
+        let n = stats.crc_errors;
+        out.push(Note::new(
+            "mavlink.crc_errors",
+            format!("{n} frame(s) failed their CRC check and were skipped (a noisy serial link, a wrong baud rate, or a dialect mismatch); the {good} intact frame(s) are used"),
+            format!("{n} 个帧未通过 CRC 校验，已跳过（串口噪声、波特率错误或方言不匹配）；使用其余 {good} 个完整帧"),
+        ));
+    }
+    if stats.dropped_bytes > 0 {
+        let n = stats.dropped_bytes;
+        out.push(Note::new(
+            "mavlink.skipped_bytes",
+            format!("{n} byte(s) that were not part of an intact frame were skipped (line noise, or other traffic on the port); the {good} intact frame(s) are used"),
+            format!("跳过了 {n} 个不属于完整帧的字节（线路噪声或端口上的其他数据）；使用其余 {good} 个完整帧"),
+        ));
+    }
+    out
 }
 
 #[cfg(test)]
