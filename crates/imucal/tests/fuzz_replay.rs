@@ -1,0 +1,111 @@
+//! Replays every file in `tests/fixtures/fuzz/` (fuzzer findings and hand-made hostile
+//! inputs, see `gen_fuzz_fixtures.py` there) through every reader and the fit, as the fuzz
+//! targets in `fuzz/` do; the named ones must also give their particular answer.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use imucal::fit::{fit, FitOptions, Start};
+use imucal::matfile::{self, MatError};
+use imucal::mavlink::{decode_all, FrameDecoder};
+use imucal::model::ModelKind;
+use imucal::{csv, input, mwlog, params, tlog};
+use nalgebra::Vector3;
+
+fn dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/fuzz")
+}
+
+fn fixture(name: &str) -> Vec<u8> {
+    std::fs::read(dir().join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// What each fuzz target does with its input (the fit target's decoding included).
+fn every_target(bytes: &[u8]) {
+    let _ = input::load(bytes);
+    let _ = mwlog::read(bytes);
+    if let Ok(file) = matfile::read(bytes) {
+        for m in &file.matrices {
+            let _ = m.to_samples();
+        }
+    }
+    if let Ok(s) = csv::read(bytes) {
+        let _ = csv::read(csv::write(&s, None).as_bytes());
+    }
+    if let Ok(set) = params::read(bytes) {
+        let _ = params::read(params::write(&set).as_bytes());
+    }
+    let _ = tlog::read(bytes);
+    let _ = tlog::decode(bytes);
+    let (whole, _) = decode_all(bytes);
+    for chunk in [1, 7, 64] {
+        let mut d = FrameDecoder::new();
+        let mut n = 0;
+        for c in bytes.chunks(chunk) {
+            d.push(c);
+            while d.next_frame().is_some() {
+                n += 1;
+            }
+        }
+        d.finish();
+        while d.next_frame().is_some() {
+            n += 1;
+        }
+        assert_eq!(n, whole.len(), "chunks of {chunk} found other frames");
+    }
+    let points: Vec<Vector3<f64>> = bytes
+        .chunks_exact(6)
+        .take(48)
+        .map(|c| {
+            let v = |i: usize| f64::from(i16::from_le_bytes([c[i], c[i + 1]])) / 1000.0;
+            Vector3::new(v(0), v(2), v(4))
+        })
+        .collect();
+    for model in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym] {
+        for start in [Start::Given, Start::ClosedForm] {
+            let mut options = FitOptions::new(model, 9.8);
+            options.start = start;
+            options.lm.max_iterations = 60;
+            if let Ok(r) = fit(&points, &options) {
+                assert!(r.params.iter().all(|p| p.is_finite()), "{model:?}: {:?}", r.params);
+            }
+        }
+    }
+}
+
+#[test]
+fn every_fuzz_fixture_is_answered_quickly() {
+    let mut names: Vec<String> = std::fs::read_dir(dir())
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| !n.ends_with(".py"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 6, "{names:?}");
+    for name in &names {
+        let start = Instant::now();
+        every_target(&fixture(name));
+        // Debug build, shared machine: generous, but a hang or a quadratic blow-up fails.
+        assert!(start.elapsed() < Duration::from_secs(20), "{name} took {:?}", start.elapsed());
+    }
+}
+
+#[test]
+fn headers_claiming_huge_sizes_are_refused_not_allocated() {
+    // 320 GB claimed, 16 bytes present: refused from the sizes alone.
+    let e = matfile::read(&fixture("matfile-claims-320-gb.mat")).unwrap_err();
+    assert!(matches!(e, MatError::Truncated { .. } | MatError::DataLength { .. }), "{e:?}");
+    // A compressed element claiming 4 GiB: refused as cut short, with the bytes missing.
+    let e = matfile::read(&fixture("matfile-compressed-claims-4-gib.mat")).unwrap_err();
+    let missing = 128 + 8 + 0xFFFF_FFF0usize - 247;
+    assert_eq!(e, MatError::Truncated { offset: 128, needed: missing }, "{e:?}");
+    let e = matfile::read(&fixture("matfile-inflated-dims-overflow.mat")).unwrap_err();
+    assert!(matches!(e, MatError::DataLength { .. } | MatError::Truncated { .. }), "{e:?}");
+    let log = mwlog::read(&fixture("mwlog-largest-record-no-body.bin")).unwrap();
+    assert_eq!((log.header.fields, log.samples.len()), (255, 0));
+    let (frames, stats) = decode_all(&fixture("mavlink-start-bytes-only.bin"));
+    assert!(frames.is_empty());
+    assert_eq!(stats.good_frames, 0);
+    let read = tlog::read(&fixture("tlog-every-frame-claims-255.tlog"));
+    assert!(read.frames.is_empty());
+}
