@@ -1,6 +1,7 @@
 //! Replays every file in `tests/fixtures/fuzz/` (fuzzer findings and hand-made hostile
 //! inputs, see `gen_fuzz_fixtures.py` there) through every reader and the fit, as the fuzz
 //! targets in `fuzz/` do; the named ones must also give their particular answer.
+#![allow(clippy::unwrap_used, clippy::panic)]
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
