@@ -6,6 +6,7 @@ import { t, pick, both, translate, setLang, lang, initialLang } from './i18n.js'
 import * as plots from './plots.js';
 import { Engine } from './engine.js';
 import * as store from './store.js';
+import * as capture from './capture.js';
 
 const $ = (id) => document.getElementById(id);
 const AXES = ['x', 'y', 'z'];
@@ -30,6 +31,7 @@ const state = {
 };
 let engine = null;
 let nextSeed = 1;
+let captureReady = false;
 
 // ---------------------------------------------------------------- messages
 
@@ -250,7 +252,7 @@ function applySettings(s) {
 
 // ---------------------------------------------------------------- tabs, language, type size
 
-const TABS = ['acc', 'g', 'mag'];
+const TABS = ['acc', 'g', 'mag', 'live'];
 
 function selectTab(name, focus = false) {
   if (!TABS.includes(name)) name = 'acc';
@@ -263,6 +265,8 @@ function selectTab(name, focus = false) {
     $(`panel-${tab}`).hidden = !on;
     if (on && focus) b.focus();
   }
+  // The fit options concern the three experiments, not the live capture.
+  $('options').hidden = name === 'live';
   plots.redrawAll($(`panel-${name}`));
   saveSoon();
 }
@@ -304,6 +308,7 @@ function renderAll() {
   renderG();
   renderAtt();
   for (const exp of ['acc', 'g', 'mag']) renderStatus(exp);
+  if (captureReady) capture.render();
   plots.redrawAll();
 }
 
@@ -994,7 +999,7 @@ function wire() {
   const main = $('main');
   main.addEventListener('input', (e) => {
     const input = e.target;
-    if (!input.name || input.type === 'file') return;
+    if (!input.name || input.type === 'file' || input.closest('#panel-live')) return;
     saveSoon();
     if (input.dataset.exp === 'acc') scheduleFit('acc');
     else if (input.dataset.exp === 'mag') scheduleFit('mag');
@@ -1005,6 +1010,10 @@ function wire() {
   });
   main.addEventListener('change', (e) => {
     const input = e.target;
+    if (input.closest('#panel-live')) {
+      saveSoon();
+      return;
+    }
     if (input.tagName === 'SELECT' || input.type === 'radio') {
       saveSoon();
       scheduleFit('acc');
@@ -1024,6 +1033,34 @@ function wire() {
     resizeFrame = requestAnimationFrame(() => plots.redrawAll($(`panel-${state.tab}`)));
   });
   for (const c of document.querySelectorAll('canvas')) ro.observe(c);
+}
+
+// ---------------------------------------------------------------- live capture
+
+const IDENTITY_MAG = { XOFF: 0, YOFF: 0, ZOFF: 0, XSCALE: 1, YSCALE: 1, ZSCALE: 1, XODIAG: 0, YODIAG: 0, ZODIAG: 0 };
+
+/**
+ * A finished live capture arrives here as the course logger's .bin, and is loaded into its
+ * tab exactly as a dropped file would be. The tab says which stream it came from and what
+ * that means for its CAL fields.
+ */
+function deliverCapture(sensor, name, buf, { stream }) {
+  const slot = sensor === 'mag' ? 'mag' : 'acc';
+  const [streamName, calibration] = stream ?? ['?', 'calibrated'];
+  let note;
+  if (slot === 'mag' && calibration === 'mag_uncalibrated') {
+    for (const [k, v] of Object.entries(IDENTITY_MAG)) document.querySelector(`[name="CAL_MAG0_${k}"]`).value = String(v);
+    saveSoon();
+    note = both('live.cal_mag_identity', { stream: streamName });
+  } else if (calibration === 'calibrated') {
+    note = both(slot === 'mag' ? 'live.cal_mag' : 'live.cal_acc', { stream: streamName });
+  } else {
+    note = both('live.stream_raw');
+  }
+  loadBytes(slot, name, buf, { persist: true });
+  state.warnings[slot].push(note);
+  renderFile(slot);
+  selectTab(slot);
 }
 
 function registerServiceWorker() {
@@ -1065,6 +1102,12 @@ async function main() {
   engine.onFatal = (e) => banner(both('err.wasm', { detail: e.message }));
   engine.onCrash = (e) => banner(both('err.worker', { detail: e.message }));
   engine.onActivity = () => setTimeout(refreshBusy, 0);
+  capture
+    .init({ lab, deliver: deliverCapture })
+    .then(() => {
+      captureReady = true;
+    })
+    .catch((e) => banner(both('err.unknown', { detail: e.message })));
 
   const restored = await restoreFiles();
   if (!restored) {

@@ -2,17 +2,22 @@
 // playwright-core). Starts its own static server on 127.0.0.1, drives the real page like a
 // student would, and checks what a person sees: numbers, plots, messages, screenshots.
 //
-//   node tests/e2e/run.mjs           (env: COURSE_DATA=dir, CHROMIUM=path, LAB_ROOT=dir)
+//   node tests/e2e/run.mjs           (env: COURSE_DATA=dir, CHROMIUM=path, LAB_ROOT=dir,
+//                                    E2E_ONLY=regex to run only the matching tests)
 //
 // The course recordings are read from ../shared/course-data beside the repository (or
 // $COURSE_DATA). Without them the suite uses the page's simulated sample and says so.
 // Screenshots go to tests/artifacts/ and one to web/screenshot.png. Exit status is non-zero
 // on any failure; the last line reads "N passed, M failed".
+//
+// Live capture: headless Chromium has navigator.serial but its chooser never answers, so
+// those tests install a stand-in navigator.serial (installFakeSerial, in their own browser
+// context only) whose port replays the MAVLink bytes of a simulated session.
 
 import { chromium } from 'playwright-core';
 import { existsSync, mkdirSync, readdirSync, readFileSync, rmSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { fileURLToPath, pathToFileURL } from 'node:url';
 import { serve } from './server.mjs';
 
 const repo = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
@@ -24,6 +29,7 @@ for (const f of readdirSync(artifacts)) if (f.startsWith('failure-')) rmSync(joi
 const COURSE_FILES = ['e_acc1_A.bin', 'accdata.mat', 'e3_m_A.bin'];
 const haveCourse = COURSE_FILES.every((f) => existsSync(join(courseDir, f)));
 const course = (f) => readFileSync(join(courseDir, f));
+let lab = null; // the calibration module in Node: the live tests' stand-in port replays its simulated session
 
 const ACC_CAL = { CAL_ACC0_XOFF: '-0.006', CAL_ACC0_YOFF: '-0.265', CAL_ACC0_ZOFF: '-0.136', CAL_ACC0_XSCALE: '0.992', CAL_ACC0_YSCALE: '0.999', CAL_ACC0_ZSCALE: '0.994' };
 const MAG_CAL = { CAL_MAG0_XOFF: 0.064, CAL_MAG0_YOFF: 0.014, CAL_MAG0_ZOFF: -0.053, CAL_MAG0_XSCALE: 1, CAL_MAG0_YSCALE: 1, CAL_MAG0_ZSCALE: 1, CAL_MAG0_XODIAG: 0, CAL_MAG0_YODIAG: 0, CAL_MAG0_ZODIAG: 0 };
@@ -186,6 +192,135 @@ function chooseBig(page, selector) {
     input.files = dt.files;
     input.dispatchEvent(new Event('change', { bubbles: true }));
   }, selector);
+}
+
+
+// ------------------------------------------------------------------ live capture helpers
+
+const LIVE_SEED = 7;
+const AUTOPILOT_VIDS = [0x26ac, 0x3185, 0x3162, 0x2dae, 0x3163, 0x1209, 0x0483];
+
+/**
+ * Runs in the page before its scripts (page.addInitScript): replaces navigator.serial with
+ * a stand-in whose requestPort() resolves a port that replays `b64` (raw MAVLink bytes) in
+ * `chunk`-byte pieces every `delayMs`. What the page does is recorded in window.__serial:
+ * the chooser's options, open()'s options, every write. Before clicking Connect a test may
+ * set window.__serialPlan = {from, to, end: 'hold' | 'lost'}: replay bytes [from, to), then
+ * keep the port open ('hold') or fail the stream as a pulled cable does ('lost').
+ */
+function installFakeSerial({ b64, chunk, delayMs, vendor }) {
+  const raw = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+  const log = (window.__serial = { requests: [], opens: [], writes: [], closes: 0, finished: false });
+  const serial = new EventTarget();
+  class FakePort extends EventTarget {
+    constructor(plan) {
+      super();
+      this.plan = plan;
+      this.readable = null;
+      this.writable = null;
+    }
+    getInfo() {
+      return { usbVendorId: vendor, usbProductId: 0x0011 };
+    }
+    async open(options) {
+      log.opens.push(options);
+      if (!options || !Number.isFinite(options.baudRate)) throw new TypeError("Failed to execute 'open' on 'SerialPort': required member baudRate is undefined.");
+      if (this.readable) throw new DOMException('The port is already open.', 'InvalidStateError');
+      this.readable = new ReadableStream({
+        start: (c) => {
+          this.ctrl = c;
+          this.pump();
+        },
+        cancel: () => {
+          this.cancelled = true;
+        },
+      });
+      this.writable = new WritableStream({
+        write: (bytes) => {
+          if (this.lost) throw new DOMException('The device has been lost.', 'NetworkError');
+          log.writes.push(Array.from(bytes));
+        },
+      });
+    }
+    async pump() {
+      const { from, to, end } = this.plan;
+      for (let o = from; o < to; o += chunk) {
+        await new Promise((r) => setTimeout(r, delayMs));
+        if (this.cancelled) return;
+        this.ctrl.enqueue(raw.slice(o, Math.min(o + chunk, to)));
+      }
+      log.finished = true;
+      if (end === 'lost') {
+        this.lost = true;
+        this.ctrl.error(new DOMException('The device has been lost.', 'NetworkError'));
+        this.readable = null;
+      }
+    }
+    async close() {
+      log.closes++;
+      this.readable = null;
+      this.writable = null;
+    }
+  }
+  serial.requestPort = async (options) => {
+    log.requests.push(JSON.parse(JSON.stringify(options ?? {})));
+    const plan = { from: 0, to: raw.length, end: 'hold', ...(window.__serialPlan || {}) };
+    return new FakePort(plan);
+  };
+  serial.getPorts = async () => [];
+  Object.defineProperty(Navigator.prototype, 'serial', { configurable: true, get: () => serial });
+}
+
+/** A fresh browser context (its own storage), its requests recorded in ctx.allRequests. */
+async function newContext(options = {}) {
+  const context = await ctx.browser.browser().newContext({ viewport: { width: 1280, height: 900 }, acceptDownloads: true, locale: 'en-US', ...options });
+  context.on('request', (r) => ctx.allRequests.push(r.url()));
+  return context;
+}
+
+/** MAVLink v2 frames in a byte array: [{msgid, sysid, compid}]. */
+function mavlinkFrames(bytes) {
+  const out = [];
+  for (let i = 0; i + 12 <= bytes.length; ) {
+    if (bytes[i] !== 0xfd) {
+      i++;
+      continue;
+    }
+    const len = bytes[i + 1];
+    const signed = bytes[i + 2] & 1;
+    out.push({ msgid: bytes[i + 7] | (bytes[i + 8] << 8) | (bytes[i + 9] << 16), sysid: bytes[i + 5], compid: bytes[i + 6] });
+    i += 12 + len + (signed ? 13 : 0);
+  }
+  return out;
+}
+
+/** The simulator's true CAL_ACC0_* and K, b for a seed (the session replays the same simulation). */
+function liveTruth(seed) {
+  const truth = lab.simulate('acc', seed).truth;
+  const c = truth.cal;
+  const cal = {};
+  ['X', 'Y', 'Z'].forEach((a, i) => {
+    cal[`CAL_ACC0_${a}OFF`] = c.off[i];
+    cal[`CAL_ACC0_${a}SCALE`] = c.scale[i];
+  });
+  return { cal, scale: truth.scale, bias: truth.bias };
+}
+
+const liveCount = (page) => page.$eval('#live-count', (e) => Number(e.dataset.n || 0));
+const waitLiveCount = (page, n, timeout = 60000) => page.waitForFunction((n) => Number(document.getElementById('live-count').dataset.n || 0) === n, n, { timeout, polling: 50 });
+
+/** Checks the fit of tab 1 against the simulator's truth for LIVE_SEED. */
+async function checkLiveFit(page, name) {
+  await waitFit(page, 'acc', name);
+  assert((await text(page, '#npoints-acc')) === '10', 'the fit uses the 10 captured points');
+  assert((await text(page, '#res-acc [data-q="points"]')) === '10', 'ten points fitted');
+  const truth = liveTruth(LIVE_SEED);
+  const r = await kb(page, '#res-acc');
+  for (let i = 0; i < 3; i++) {
+    near(r[`K${i}`], truth.scale[i], 0.005, `live capture: K${i} vs the simulator's truth`);
+    near(r[`b${i}`], truth.bias[i], 0.05, `live capture: b${i} vs the simulator's truth`);
+  }
+  assert(/HIGHRES_IMU/.test(await text(page, '#warn-acc-file')), 'tab 1 says the capture came from HIGHRES_IMU and what that means for CAL');
 }
 
 // ------------------------------------------------------------------ the suite
@@ -552,6 +687,232 @@ test('keyboard and layout: tabs with the arrow keys, a label on every input, rea
   await page.click('#large-toggle');
 });
 
+test('live capture: without Web Serial the tab explains why and offers the file route', async () => {
+  const context = await newContext();
+  try {
+    await context.addInitScript(() => {
+      delete Navigator.prototype.serial;
+    });
+    const page = watch(await context.newPage(), 'no-serial');
+    await page.goto(ctx.url, { waitUntil: 'load' });
+    await waitReady(page);
+    await page.click('#tab-live');
+    await page.waitForFunction(() => !document.getElementById('live-unsupported').hidden, null, { timeout: 15000 });
+    const msg = await text(page, '#live-unsupported');
+    assert(/Web Serial/.test(msg) && /Firefox/.test(msg) && /e_acc1_A\.bin/.test(msg) && /tab 1/.test(msg), `the explanation names the reason and the file route: ${msg}`);
+    assert(await page.$eval('#live-connect', (b) => b.disabled), 'Connect is disabled without Web Serial');
+    assert(await page.$eval('#options', (e) => e.hidden), 'the fit options are hidden on the live tab');
+    await page.click('#lang-toggle');
+    assert(/Web Serial/.test(await text(page, '#live-unsupported')) && /[\u4e00-\u9fff]/.test(await text(page, '#live-unsupported')), 'the explanation in Chinese');
+    assert(/实时采集/.test(await text(page, '#tab-live')), 'tab 4 in Chinese');
+    await page.click('#lang-toggle');
+  } finally {
+    await context.close();
+  }
+});
+
+test('live capture: a stand-in Pixhawk streams a session; the 10 poses light up, HEARTBEAT and COMMAND_LONG go out, tab 1 fits the capture', async () => {
+  const stream = lab.recordingStream(lab.simulateSession(LIVE_SEED));
+  ctx.liveStream = stream;
+  const context = await newContext();
+  ctx.liveContext = context;
+  await context.addInitScript(installFakeSerial, { b64: Buffer.from(stream).toString('base64'), chunk: 4096, delayMs: 8, vendor: 0x26ac });
+  const page = watch(await context.newPage(), 'live');
+  ctx.livePage = page;
+  await page.goto(ctx.url, { waitUntil: 'load' });
+  await waitReady(page);
+  await idle(page);
+  await page.click('#tab-live');
+  await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
+  assert(await page.$eval('#live-unsupported', (e) => e.hidden), 'no "unsupported" message where Web Serial exists');
+  await page.check('input[name="live-sensor"][value="mag"]');
+  await page.waitForFunction(() => document.querySelectorAll('#live-guide li.face progress').length === 6, null, { timeout: 5000 });
+  assert(/upside down/.test(await text(page, '#live-guide li.face[data-face="+z"]')), 'the magnetometer capture shows the six faces by name');
+  await page.check('input[name="live-sensor"][value="acc"]');
+  await page.waitForFunction(() => document.querySelectorAll('#live-guide li.pose').length === 10, null, { timeout: 5000 });
+  assert((await page.$$('#live-guide li.pose svg polygon')).length >= 20, 'each pose picture shows the board');
+  // The board's CAL_ACC0_* (HIGHRES_IMU is calibrated on PX4): the simulator's values.
+  const truth = liveTruth(LIVE_SEED);
+  await page.click('#tab-acc');
+  await fill(page, truth.cal);
+  await idle(page);
+  await page.click('#tab-live');
+
+  const seen = [];
+  await page.exposeFunction('__lit', (n) => seen.push(n));
+  await page.evaluate(() => {
+    new MutationObserver(() => window.__lit(document.querySelectorAll('#live-guide li.pose.lit').length)).observe(document.getElementById('live-guide'), { subtree: true, attributes: true, attributeFilter: ['class'] });
+  });
+  await page.click('#live-connect');
+  await page.waitForFunction(() => /HIGHRES_IMU/.test(document.getElementById('live-stream').textContent), null, { timeout: 15000 });
+  const note = await text(page, '#live-stream');
+  assert(/already calibrated/.test(note) && /CAL_ACC0_\*/.test(note), `the page says the stream is calibrated and CAL must be undone: ${note}`);
+  await page.waitForFunction(() => Number(document.getElementById('live-count').dataset.n || 0) >= 3, null, { timeout: 30000, polling: 50 });
+  assert(/Hz/.test(await text(page, '#live-link [data-q="rate"]')), 'the message rate is shown');
+  near(parseFloat(await text(page, '#live-link [data-q="rate"]')), 250, 2, 'message rate (Hz)');
+  assert((await text(page, '#live-link [data-q="crc_errors"]')) === '0', 'link health: no CRC errors');
+  assert(/PX4/.test(await text(page, '#live-link [data-q="device"]')), 'the device is named by its USB vendor id');
+  await notBlank(page, 'plot-live-sphere');
+  await page.screenshot({ path: join(artifacts, 'live-capturing.png'), fullPage: true });
+
+  // Done: the capture goes to tab 1 by itself and is fitted there.
+  await page.waitForFunction(() => document.getElementById('tab-acc').getAttribute('aria-selected') === 'true', null, { timeout: 60000 });
+  const name = await page.$eval('#name-acc', (o) => o.value);
+  assert(/^live-acc-\d{8}-\d{6}\.bin$/.test(name), `the capture is loaded in tab 1 as a .bin: ${name}`);
+  await checkLiveFit(page, name);
+  ctx.liveName = name;
+
+  await page.click('#tab-live');
+  assert((await liveCount(page)) === 10, '10 points captured');
+  assert((await page.$$('#live-guide li.pose.lit')).length === 10, 'all ten pose pictures lit');
+  assert(new Set(seen).size >= 5 && Math.max(...seen) === 10, `the pictures lit up one by one: ${[...new Set(seen)].join(', ')}`);
+  assert((await page.$$('#live-coverage .chip.on')).length === 6, 'coverage: all six axis directions reached');
+  assert((await page.$eval('#live-state', (e) => e.dataset.state)) === 'done', 'the state line says the capture is complete');
+
+  const log = await page.evaluate(() => window.__serial);
+  assert(log.requests.length === 1, 'one port request');
+  const vids = (log.requests[0].filters || []).map((f) => f.usbVendorId);
+  for (const v of AUTOPILOT_VIDS) assert(vids.includes(v), `the chooser filters for vendor 0x${v.toString(16)}: ${vids.map((x) => x.toString(16))}`);
+  assert(log.opens[0] && log.opens[0].baudRate === 115200, `open() with baudRate 115200: ${JSON.stringify(log.opens[0])}`);
+  const frames = log.writes.flatMap((w) => mavlinkFrames(w));
+  const heartbeats = frames.filter((f) => f.msgid === 0);
+  const commands = frames.filter((f) => f.msgid === 76);
+  assert(heartbeats.length >= 1 && log.writes.some((w) => w[0] === 0xfd && w[7] === 0 && w[8] === 0 && w[9] === 0), `the page sent a HEARTBEAT (0xFD frame, msgid 0): ${frames.map((f) => f.msgid)}`);
+  assert(commands.length >= 1, `the page sent a COMMAND_LONG (msgid 76): ${frames.map((f) => f.msgid)}`);
+  assert(heartbeats.every((f) => f.sysid === 255), 'the HEARTBEAT comes from a ground station id (255)');
+
+  // The downloads of the capture.
+  const bin = await download(page, () => page.click('#live-bin'));
+  assert(bin.bytes.subarray(0, 8).toString() === 'MWLOGV01' && bin.bytes[12] === 6, 'the .bin is the course logger layout with 6 fields');
+  const csv = await download(page, () => page.click('#live-csv'));
+  assert(csv.bytes.toString().trim().split(/\r?\n/).length >= 10000, 'the .csv has one line per sample');
+  await page.screenshot({ path: join(artifacts, 'live-done.png'), fullPage: true });
+  await page.setViewportSize({ width: 360, height: 780 });
+  await page.waitForTimeout(300);
+  const overflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+  assert(overflow <= 1, `the live tab scrolls sideways by ${overflow} px at 360 px`);
+  await page.screenshot({ path: join(artifacts, 'live-narrow-360.png'), fullPage: true });
+  await page.setViewportSize({ width: 1280, height: 900 });
+});
+
+test('live capture: redo a pose; the redo is kept across a reload and replayed', async () => {
+  const page = ctx.livePage;
+  assert(page, 'the previous live test left its page');
+  await page.click('#tab-live');
+  const tile = await page.$('#live-guide li.pose.lit[data-pose="3"]');
+  assert(tile, 'pose 4 (on its left side) is lit');
+  const point = Number(await tile.getAttribute('data-point'));
+  await page.click('#live-guide li.pose[data-pose="3"] button');
+  await waitLiveCount(page, 9, 5000);
+  assert(!(await page.$('#live-guide li.pose.lit[data-pose="3"]')), 'the redone pose is no longer lit');
+  await page.waitForFunction(() => /dropped/.test(document.getElementById('live-state').textContent), null, { timeout: 5000 });
+  await page.waitForTimeout(400); // one write to IndexedDB
+  await page.reload();
+  await waitReady(page);
+  await page.click('#tab-live');
+  await page.waitForFunction(() => document.querySelectorAll('#live-offers li').length > 0, null, { timeout: 15000 });
+  const offer = await page.$('#live-offers li[data-state="unfinished"]');
+  assert(offer, 'the capture with a redone pose is offered as unfinished');
+  assert(/9 points/.test(await offer.textContent()), `the offer counts 9 points: ${await offer.textContent()}`);
+  await offer.$eval('button[data-act="resume"]', (b) => b.click());
+  await waitLiveCount(page, 9, 15000);
+  assert(!(await page.$('#live-guide li.pose.lit[data-pose="3"]')), 'after the replay the redone pose is still open');
+  assert(Number.isInteger(point), 'had the point index');
+});
+
+test('live capture: a pulled cable is reported, the points survive a reload, and resuming completes the capture', async () => {
+  const page = ctx.livePage;
+  const stream = ctx.liveStream;
+  const cut = 280000;
+  await page.click('#tab-live');
+  await page.click('#live-new');
+  await waitLiveCount(page, 0, 5000);
+  assert((await page.$$('#live-guide li.pose.lit')).length === 0, 'a new capture starts with no pose lit');
+  await page.evaluate((cut) => {
+    window.__serialPlan = { from: 0, to: cut, end: 'lost' };
+  }, cut);
+  await page.click('#live-connect');
+  await page.waitForFunction(() => /disconnected|断开/.test(document.getElementById('live-msg').textContent) && document.getElementById('live-msg').classList.contains('error'), null, { timeout: 30000 });
+  const n = await liveCount(page);
+  assert(n >= 3 && n < 10, `some points before the cable was pulled: ${n}`);
+  const msg = await text(page, '#live-msg');
+  assert(new RegExp(`${n} points`).test(msg) && /kept/.test(msg), `the loss is reported with what was kept: ${msg}`);
+  assert(!(await page.$eval('#live-connect', (b) => b.disabled)), 'Connect is available again');
+  await page.waitForTimeout(400);
+
+  await page.reload();
+  await waitReady(page);
+  await page.click('#tab-live');
+  await page.waitForFunction(() => document.querySelector('#live-offers li[data-state="unfinished"]'), null, { timeout: 15000 });
+  const offers = await page.$$eval('#live-offers li[data-state="unfinished"]', (ls) => ls.map((l) => ({ sid: l.dataset.sid, text: l.textContent })));
+  const mine = offers.find((o) => new RegExp(`${n} points`).test(o.text));
+  assert(mine, `the interrupted capture is offered after the reload: ${JSON.stringify(offers)}`);
+  const bin = await download(page, () => page.click(`#live-offers li[data-sid="${mine.sid}"] button[data-act="bin"]`));
+  assert(bin.bytes.subarray(0, 8).toString() === 'MWLOGV01', 'the unfinished capture downloads as a .bin');
+  await page.click(`#live-offers li[data-sid="${mine.sid}"] button[data-act="resume"]`);
+  await waitLiveCount(page, n, 15000);
+  assert(/Resumed/.test(await text(page, '#live-msg')), 'the page says it resumed');
+
+  // The board is plugged in again and streams on from where the cable was pulled.
+  await page.evaluate((cut) => {
+    window.__serialPlan = { from: cut, end: 'hold' };
+  }, cut);
+  await page.click('#live-connect');
+  await page.waitForFunction(() => document.getElementById('tab-acc').getAttribute('aria-selected') === 'true', null, { timeout: 60000 });
+  const name = await page.$eval('#name-acc', (o) => o.value);
+  await checkLiveFit(page, name);
+  await page.click('#tab-live');
+  assert((await liveCount(page)) === 10, '10 points after resuming');
+  assert(stream.length > cut, 'the stream was cut inside');
+  await ctx.liveContext.close();
+});
+
+test('offline: after the first visit the page, its module and a fit work with no network', async () => {
+  const server = await serve(root);
+  const context = await newContext();
+  try {
+    const page = watch(await context.newPage(), 'offline');
+    await page.goto(server.url, { waitUntil: 'load' });
+    await waitReady(page);
+    await page.waitForFunction(() => document.getElementById('res-acc').dataset.file, null, { timeout: 60000 });
+    await page.evaluate(() => navigator.serviceWorker.ready.then(() => true));
+    await page.waitForFunction(() => navigator.serviceWorker.controller, null, { timeout: 15000 });
+    const script = await page.evaluate(() => navigator.serviceWorker.controller.scriptURL);
+    assert(script === new URL('sw.js', server.url).href, `the service worker beside index.html controls the page: ${script}`);
+    // Every file of the page is in the cache before the network goes.
+    await page.waitForFunction(async () => {
+      const keys = await caches.keys();
+      const c = keys.find((k) => k.startsWith('imucal-'));
+      if (!c) return false;
+      const cache = await caches.open(c);
+      const need = ['index.html', 'web/main.js', 'web/capture.js', 'web/serial.js', 'web/worker.js', 'web/pkg/imucal_wasm_bg.wasm'];
+      return (await Promise.all(need.map((p) => cache.match(new URL(p, location.href).href)))).every(Boolean);
+    }, null, { timeout: 15000, polling: 100 });
+    await context.setOffline(true);
+    await server.close();
+    await page.reload({ waitUntil: 'load' });
+    await waitReady(page);
+    await page.waitForFunction(() => document.getElementById('res-acc').dataset.file, null, { timeout: 60000 });
+    await page.click('#sample-acc');
+    await page.waitForFunction(() => /sample-acc-/.test(document.getElementById('res-acc').dataset.file), null, { timeout: 60000 });
+    await idle(page);
+    for (let i = 0; i < 3; i++) near(await num(page, `#res-acc [data-q="fK${i}"]`), await num(page, `#res-acc [data-q="tK${i}"]`), 0.01, `offline fit: K${i} vs its true value`);
+    await notBlank(page, 'plot-acc-resid');
+    await page.click('#tab-live');
+    assert((await page.$$('#live-guide li.pose')).length === 10, 'the live tab works offline too');
+  } finally {
+    await context.close();
+    await server.close().catch(() => {});
+  }
+});
+
+test('every request of every page went to 127.0.0.1', async () => {
+  const all = [...ctx.requests, ...ctx.allRequests];
+  const foreign = all.filter((u) => !u.startsWith('data:') && !u.startsWith('blob:') && new URL(u).hostname !== '127.0.0.1');
+  assert(all.length > 20, `requests were recorded (${all.length})`);
+  assert(!foreign.length, `requests to other hosts: ${[...new Set(foreign)].join(', ')}`);
+});
+
 test('no console errors and no Content-Security-Policy violations', async () => {
   const unique = [...new Set(consoleErrors)];
   assert(!unique.length, `${consoleErrors.length} console errors:\n  ${unique.slice(0, 12).map((e) => e.slice(0, 300)).join('\n  ')}`);
@@ -573,17 +934,22 @@ async function main() {
       'Put the recordings in ../shared/course-data or set COURSE_DATA=dir.',
     ]);
   }
+  lab = await import(pathToFileURL(join(root, 'web/pkg/imucal_wasm.js')).href);
+  lab.initSync({ module: readFileSync(join(root, 'web/pkg/imucal_wasm_bg.wasm')) });
   const server = await serve(root);
   const browser = await chromium.launch({ executablePath: process.env.CHROMIUM || '/usr/bin/chromium', headless: true, args: FLAGS });
   const context = await browser.newContext({ viewport: { width: 1280, height: 900 }, acceptDownloads: true, locale: 'en-US' });
   const page = watch(await context.newPage(), 'main');
   const requests = [];
   context.on('request', (r) => requests.push(r.url()));
-  Object.assign(ctx, { browser: context, page, url: server.url, requests });
+  Object.assign(ctx, { browser: context, page, url: server.url, requests, allRequests: [] });
 
   let passed = 0;
   let failed = 0;
+  // E2E_ONLY=regex runs only the matching tests (for working on one; the suite runs them all).
+  const only = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY) : null;
   for (const { name, fn } of tests) {
+    if (only && !only.test(name)) continue;
     const t0 = Date.now();
     currentTest = name;
     try {

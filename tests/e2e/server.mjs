@@ -50,7 +50,10 @@ export function serve(root) {
     server.once('error', fail);
     server.listen(0, '127.0.0.1', () => {
       const { port } = server.address();
-      ok({ url: `http://127.0.0.1:${port}/`, port, requests, close: () => new Promise((r) => server.close(r)) });
+      ok({ url: `http://127.0.0.1:${port}/`, port, requests, close: () => new Promise((r) => {
+        server.close(r);
+        server.closeAllConnections?.();
+      }) });
     });
   });
 }
