@@ -374,7 +374,8 @@ function onClose({ lost, error }) {
 
 function event(e) {
   const now = performance.now();
-  switch (e.kind) {
+  // `source` is autopilot, stream, acc or mag; the capture machines' events add `kind`.
+  switch (e.source === 'acc' || e.source === 'mag' ? e.kind : e.source) {
     case 'autopilot':
       if (S.link) setMsg(both('live.connected_ap', { sys: e.sysid, comp: e.compid }), 'info');
       // Ask again, now addressed to the autopilot that answered.

@@ -712,7 +712,7 @@ test('live capture: without Web Serial the tab explains why and offers the file 
 });
 
 test('live capture: a stand-in Pixhawk streams a session; the 10 poses light up, HEARTBEAT and COMMAND_LONG go out, tab 1 fits the capture', async () => {
-  const stream = lab.recordingStream(lab.simulateSession(LIVE_SEED));
+  const stream = lab.recordingStream(lab.simulateSession(LIVE_SEED).bytes);
   ctx.liveStream = stream;
   const context = await newContext();
   ctx.liveContext = context;
@@ -865,6 +865,49 @@ test('live capture: a pulled cable is reported, the points survive a reload, and
   assert((await liveCount(page)) === 10, '10 points after resuming');
   assert(stream.length > cut, 'the stream was cut inside');
   await ctx.liveContext.close();
+});
+
+test('live capture: a stand-in Pixhawk turned on its six faces fills the face bars, and tab 3 fits the capture', async () => {
+  const session = lab.simulateSession(LIVE_SEED, 'mag');
+  const stream = lab.recordingStream(session.bytes);
+  const context = await newContext();
+  await context.addInitScript(installFakeSerial, { b64: Buffer.from(stream).toString('base64'), chunk: 4096, delayMs: 4, vendor: 0x3162 });
+  const page = watch(await context.newPage(), 'live-mag');
+  await page.goto(ctx.url, { waitUntil: 'load' });
+  await waitReady(page);
+  await idle(page);
+  // The board's CAL_MAG0_* (HIGHRES_IMU is calibrated on PX4): the simulator's values.
+  const c = session.truth.cal;
+  const cal = {};
+  ['X', 'Y', 'Z'].forEach((a, i) => {
+    cal[`CAL_MAG0_${a}OFF`] = c.off[i];
+    cal[`CAL_MAG0_${a}SCALE`] = c.scale[i];
+  });
+  await page.click('#tab-mag');
+  await fill(page, cal);
+  await idle(page);
+  await page.click('#tab-live');
+  await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
+  await page.check('input[name="live-sensor"][value="mag"]');
+  await page.click('#live-connect');
+  // Done: the 240 samples go to tab 3 by themselves.
+  await page.waitForFunction(() => document.getElementById('tab-mag').getAttribute('aria-selected') === 'true', null, { timeout: 90000 });
+  const name = await page.$eval('#name-mag', (o) => o.value);
+  assert(/^live-mag-\d{8}-\d{6}\.bin$/.test(name), `the capture is loaded in tab 3 as a .bin: ${name}`);
+  await waitFit(page, 'mag', name);
+  const r = await kb(page, '#res-mag');
+  const m = await num(page, '#res-mag [data-q="mean_norm"]');
+  const F = session.truth.magnitude;
+  for (let i = 0; i < 3; i++) {
+    // Normalised by the mean norm m rather than the true field F: K·m/F and b/m.
+    near(r[`K${i}`], session.truth.scale[i] * (m / F), 0.01, `live magnetometer: K${i} vs the truth`);
+    near(r[`b${i}`], session.truth.bias[i] / m, 0.01, `live magnetometer: b${i} vs the truth`);
+  }
+  await page.click('#tab-live');
+  const bars = await page.$$eval('#live-guide li.face progress', (ps) => ps.map((p) => Number(p.value)));
+  assert(bars.length === 6 && bars.every((v) => v === 40), `all six face bars full: ${bars}`);
+  await page.screenshot({ path: join(artifacts, 'live-mag-done.png'), fullPage: true });
+  await context.close();
 });
 
 test('offline: after the first visit the page, its module and a fit work with no network', async () => {

@@ -53,7 +53,7 @@ pub enum Command {
         #[arg(long)]
         truth: Option<PathBuf>,
         /// Write a MAVLink capture session (.tlog of HIGHRES_IMU at 250 Hz) instead of the
-        /// logger's .bin: the input of `calib capture acc` (accelerometer only).
+        /// logger's .bin: the input of `calib capture`.
         #[arg(long)]
         tlog: bool,
     },

@@ -90,17 +90,12 @@ fn run(command: Command) -> Result<(), Failure> {
             Ok(())
         }
         Command::Simulate { sensor, seed, out, truth, tlog } => {
-            let (bytes, known) = match (sensor, tlog) {
-                (SensorArg::Acc, true) => experiment::session_tlog(seed)?,
-                (SensorArg::Mag, true) => return Err(Failure(Note::new(
-                    "cli.tlog_mag",
-                    "--tlog simulates the accelerometer session only; drop --tlog for the magnetometer log",
-                    "--tlog 只能模拟加速度计采集过程；磁力计日志请去掉 --tlog",
-                ))),
-                (sensor, false) => {
-                    let sample = experiment::sample(matches!(sensor, SensorArg::Mag), seed)?;
-                    (sample.bytes, sample.truth)
-                }
+            let mag = matches!(sensor, SensorArg::Mag);
+            let (bytes, known) = if tlog {
+                experiment::session_tlog(seed, mag)?
+            } else {
+                let sample = experiment::sample(mag, seed)?;
+                (sample.bytes, sample.truth)
             };
             write(&out, &bytes)?;
             if let Some(path) = truth {

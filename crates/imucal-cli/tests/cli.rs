@@ -323,3 +323,26 @@ fn a_stream_without_logged_points_is_searched_for_still_periods() {
         json_of(&calib(&["fit", "acc", csv.to_str().unwrap(), &off, &scale, "--max-points", "8", "--json"]));
     assert_eq!(v["points"], 8);
 }
+
+#[test]
+fn a_magnetometer_session_tlog_becomes_a_six_face_log() {
+    let (tlog, bin) = (temp("mag-session.tlog"), temp("mag-captured.bin"));
+    assert!(calib(&["simulate", "mag", "--tlog", "--seed", "2", "--out", tlog.to_str().unwrap()])
+        .status
+        .success());
+    let summary = json_of(&calib(&[
+        "capture",
+        "mag",
+        tlog.to_str().unwrap(),
+        "--out",
+        bin.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(summary["kept"], 240);
+    assert_eq!(summary["faces"], serde_json::json!([40, 40, 40, 40, 40, 40]));
+    let bytes = std::fs::read(&bin).unwrap();
+    // Like e3_m_A.bin: MWLOGV01, 3 float32 fields, 240 records.
+    assert_eq!((bytes[12], bytes[13], bytes.len()), (3, 2, 16 + 240 * 12));
+    let v = json_of(&calib(&["fit", "mag", bin.to_str().unwrap(), "--json"]));
+    assert!(v["cost_after"].as_f64().unwrap() < v["cost_before"].as_f64().unwrap());
+}

@@ -225,7 +225,15 @@ impl LiveCapture {
     /// A session for `"acc"` (10 poses) or `"mag"` (6 faces).
     #[wasm_bindgen(constructor)]
     pub fn new(sensor: &str) -> Result<LiveCapture, JsValue> {
-        let sensor = if sensor == "mag" { imucal::live::Sensor::Mag } else { imucal::live::Sensor::Acc };
+        let sensor = match sensor {
+            "acc" => imucal::live::Sensor::Acc,
+            "mag" => imucal::live::Sensor::Mag,
+            _ => {
+                let en = format!("unknown sensor {sensor:?}: choose \"acc\" or \"mag\"");
+                let zh = format!("未知的传感器 {sensor:?}：请选择 \"acc\" 或 \"mag\"");
+                return Err(js_error("live.unknown_sensor", &en, &zh));
+            }
+        };
         imucal::live::LiveSession::new(sensor).map(LiveCapture).map_err(|e| bilingual(&e))
     }
 
@@ -267,11 +275,16 @@ impl LiveCapture {
     }
 }
 
-/// A simulated capture session as a `.tlog` (HIGHRES_IMU at 250 Hz through the course's
-/// 10 poses): what a stand-in serial port replays in tests and demonstrations.
+/// A simulated capture session (`"acc"`: the course's 10 poses; `"mag"`: 6 faces) as a
+/// `.tlog` of HIGHRES_IMU at 250 Hz, with its truth: `{bytes: Uint8Array, truth}`. What a
+/// stand-in serial port replays in tests and demonstrations.
 #[wasm_bindgen(js_name = simulateSession)]
-pub fn simulate_session(seed: u32) -> Result<Vec<u8>, JsValue> {
-    experiment::session_tlog(u64::from(seed)).map(|(bytes, _)| bytes).map_err(|e| bilingual(&e))
+pub fn simulate_session(seed: u32, sensor: Option<String>) -> Result<JsValue, JsValue> {
+    let mag = sensor.as_deref() == Some("mag");
+    let (bytes, truth) = experiment::session_tlog(u64::from(seed), mag).map_err(|e| bilingual(&e))?;
+    let out = to_js(&Simulated { truth: &truth })?;
+    Reflect::set(&out, &"bytes".into(), &Uint8Array::from(bytes.as_slice()))?;
+    Ok(out)
 }
 
 /// A recording's frames with the tlog stamps removed: the bytes a serial port would carry.

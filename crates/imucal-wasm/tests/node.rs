@@ -148,10 +148,10 @@ fn params_files_become_plain_objects() {
 #[wasm_bindgen_test]
 fn a_live_capture_of_a_replayed_session_captures_ten_points_in_any_chunking() {
     use imucal_wasm::{recording_stream, simulate_session, LiveCapture};
-    let stream = recording_stream(&simulate_session(3).unwrap());
+    let stream = recording_stream(&bytes_of(&simulate_session(3, None).unwrap()));
     let mut whole = LiveCapture::new("acc").unwrap();
     let events = Array::from(&whole.push(&stream).unwrap());
-    assert_eq!(get(&events.get(0), "kind").as_string().unwrap(), "autopilot");
+    assert_eq!(get(&events.get(0), "source").as_string().unwrap(), "autopilot");
     let status = whole.status().unwrap();
     assert_eq!(Array::from(&get(&status, "points")).length(), 10);
     assert_eq!(get(&status, "done"), JsValue::TRUE);

@@ -643,23 +643,30 @@ pub fn capture_bytes(summary: &CaptureSummary) -> Result<Vec<u8>, ExperimentErro
 }
 
 /// The autopilot's side of a simulated capture session: a QGroundControl `.tlog` of
-/// HIGHRES_IMU at 250 Hz (PX4-calibrated accelerometer and gyro, as PX4 streams them) while
-/// the board is moved through the course's 10 poses, with a HEARTBEAT each second. It
-/// drives `calib capture` and the page's serial stand-in in tests.
-pub fn session_tlog(seed: u64) -> Result<(Vec<u8>, Truth), ExperimentError> {
-    use crate::mavlink::{Encoder, HighresImu, Message};
-    let simulated = simulate::simulate_acc(seed, &simulate::AccSimOptions::default())?;
-    let acc = simulated.samples.vectors(0);
+/// HIGHRES_IMU at 250 Hz (PX4-calibrated, as PX4 streams it), with a HEARTBEAT each second,
+/// while the board is moved through the course's 10 poses (`mag = false`) or turned on each
+/// of its 6 faces (`mag = true`). It drives `calib capture` and the page's serial stand-in.
+pub fn session_tlog(seed: u64, mag: bool) -> Result<(Vec<u8>, Truth), ExperimentError> {
+    use crate::mavlink::{Encoder, Heartbeat, HighresImu, Message};
+    let zero = Vector3::zeros();
+    let (readings, truth): (Vec<[Vector3<f64>; 3]>, Truth) = if mag {
+        let simulated = simulate::simulate_mag(seed, &simulate::MagSimOptions::default())?;
+        (simulated.stream.iter().map(|(a, m)| [*a, zero, *m]).collect(), simulated.truth)
+    } else {
+        let simulated = simulate::simulate_acc(seed, &simulate::AccSimOptions::default())?;
+        let acc = simulated.samples.vectors(0);
+        (acc.iter().zip(&simulated.gyro).map(|(a, w)| [*a, *w, zero]).collect(), simulated.truth)
+    };
     let mut autopilot = Encoder { seq: 0, sysid: 1, compid: 1 };
     // 2026-01-01T00:00:00Z, in µs: tlog stamps are Unix time.
     let start_us: u64 = 1_767_225_600_000_000;
     let period_us = 4_000;
-    let mut out = Vec::with_capacity(acc.len() * 64);
-    for (k, (a, w)) in acc.iter().zip(&simulated.gyro).enumerate() {
+    let mut out = Vec::with_capacity(readings.len() * 64);
+    for (k, [a, w, m]) in readings.iter().enumerate() {
         let t = start_us + k as u64 * period_us;
         if k % 250 == 0 {
             out.extend_from_slice(&t.to_be_bytes());
-            out.extend(autopilot.encode(&Message::Heartbeat(crate::mavlink::Heartbeat::px4_quadrotor())));
+            out.extend(autopilot.encode(&Message::Heartbeat(Heartbeat::px4_quadrotor())));
         }
         let imu = HighresImu {
             time_usec: k as u64 * period_us,
@@ -669,11 +676,14 @@ pub fn session_tlog(seed: u64) -> Result<(Vec<u8>, Truth), ExperimentError> {
             xgyro: w.x as f32,
             ygyro: w.y as f32,
             zgyro: w.z as f32,
-            fields_updated: 0x3f,
+            xmag: m.x as f32,
+            ymag: m.y as f32,
+            zmag: m.z as f32,
+            fields_updated: if mag { 0x1ff } else { 0x3f },
             ..HighresImu::default()
         };
         out.extend_from_slice(&t.to_be_bytes());
         out.extend(autopilot.encode(&Message::HighresImu(imu)));
     }
-    Ok((out, simulated.truth))
+    Ok((out, truth))
 }

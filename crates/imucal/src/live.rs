@@ -3,9 +3,10 @@
 //! choice of IMU stream and the capture state machine of [`crate::capture`], so the page's
 //! "Connect Pixhawk" and `calib capture` over a recording run the same code.
 //!
-//! The session is a pure function of the bytes pushed so far: replaying the same bytes
-//! into a fresh session restores the same state. The page relies on that to survive a
-//! reload or a pulled cable: it keeps the raw bytes in IndexedDB and replays them.
+//! The session is a pure function of what was done to it: the bytes pushed and the redos,
+//! in order. Replaying them into a fresh session restores the same state. The page relies
+//! on that to survive a reload or a pulled cable: it keeps the raw bytes and the redos in
+//! IndexedDB and replays them.
 //!
 //! Stream choice: the first IMU message seen fixes the stream, except that HIGHRES_IMU,
 //! once seen, replaces any other (on PX4 it is fully calibrated and the highest rate).
@@ -34,9 +35,10 @@ pub enum Sensor {
 /// HIGHRES_IMU's message id, the stream the session asks for.
 const HIGHRES_IMU: u32 = 105;
 
-/// Something the student should see.
+/// Something the student should see. In JSON `source` names the variant; the capture
+/// machines' events keep their own `kind` beside it (`{"source": "acc", "kind": "done"}`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(tag = "source", rename_all = "snake_case")]
 pub enum LiveEvent {
     /// The autopilot answered (first HEARTBEAT from it).
     Autopilot { sysid: u8, compid: u8, autopilot: u8 },
@@ -152,15 +154,27 @@ impl LiveSession {
             self.recent_us.remove(0);
         }
         self.recent_us.push(s.time_us);
+        // The machines report `Done` on the sample after the last capture, which may never
+        // come when the stream ends; the session reports it at once, exactly once.
         match self.sensor {
             Sensor::Acc => {
-                if let Some(e) = self.acc.push(s.acc, Some(s.gyro)) {
-                    events.push(LiveEvent::Acc(e));
+                let was_done = self.acc.is_done();
+                match self.acc.push(s.acc, Some(s.gyro)) {
+                    Some(CaptureEvent::Done) | None => {}
+                    Some(e) => events.push(LiveEvent::Acc(e)),
+                }
+                if !was_done && self.acc.is_done() {
+                    events.push(LiveEvent::Acc(CaptureEvent::Done));
                 }
             }
             Sensor::Mag => {
-                if let Some(e) = self.mag.push(s.mag, s.acc) {
-                    events.push(LiveEvent::Mag(e));
+                let was_done = self.mag.is_done();
+                match self.mag.push(s.mag, s.acc) {
+                    Some(MagEvent::Done) | None => {}
+                    Some(e) => events.push(LiveEvent::Mag(e)),
+                }
+                if !was_done && self.mag.is_done() {
+                    events.push(LiveEvent::Mag(MagEvent::Done));
                 }
             }
         }
@@ -226,7 +240,7 @@ mod tests {
 
     #[test]
     fn a_session_replayed_in_any_chunking_captures_the_same_points() {
-        let (tlog, _) = crate::experiment::session_tlog(2).unwrap();
+        let (tlog, _) = crate::experiment::session_tlog(2, false).unwrap();
         let raw = crate::tlog::read(&tlog);
         assert!(raw.frames.len() > 1000);
         // Live bytes have no tlog stamps: strip them to the plain stream.
@@ -256,7 +270,7 @@ mod tests {
 
     #[test]
     fn garbage_and_a_cut_stream_lose_nothing_already_captured() {
-        let (tlog, _) = crate::experiment::session_tlog(5).unwrap();
+        let (tlog, _) = crate::experiment::session_tlog(5, false).unwrap();
         let raw = crate::tlog::read(&tlog);
         let mut e = Encoder { seq: 0, sysid: 1, compid: 1 };
         let mut s = LiveSession::new(Sensor::Acc).unwrap();
@@ -274,6 +288,33 @@ mod tests {
         s.push(&next[..next.len() / 2]);
         assert_eq!(s.status().points, before);
         assert!(s.status().link.dropped_bytes > 0);
+    }
+
+    #[test]
+    fn a_magnetometer_session_fills_all_six_faces() {
+        let (tlog, _) = crate::experiment::session_tlog(4, true).unwrap();
+        let mut s = LiveSession::new(Sensor::Mag).unwrap();
+        let mut e = Encoder { seq: 0, sysid: 1, compid: 1 };
+        let mut events = Vec::new();
+        for f in &crate::tlog::read(&tlog).frames {
+            events.extend(s.push(&e.encode(&f.frame.message)));
+        }
+        // The stream ends on the last accepted sample: Done is still reported, once.
+        let done = events.iter().filter(|e| matches!(e, LiveEvent::Mag(MagEvent::Done))).count();
+        assert_eq!(done, 1);
+        let status = s.status();
+        assert_eq!(status.faces, Some([40; 6]));
+        assert_eq!(status.mag_samples.len(), 240);
+        assert!(status.done);
+        assert_eq!(s.log().len(), 240);
+    }
+
+    #[test]
+    fn events_name_their_source_beside_the_machines_kind() {
+        let json = serde_json::to_string(&LiveEvent::Acc(CaptureEvent::Done)).unwrap();
+        assert_eq!(json, r#"{"source":"acc","kind":"done"}"#);
+        let json = serde_json::to_string(&LiveEvent::Mag(MagEvent::Done)).unwrap();
+        assert_eq!(json, r#"{"source":"mag","kind":"done"}"#);
     }
 
     #[test]

@@ -178,6 +178,9 @@ pub struct Simulated {
     pub gyro: Vec<Vector3<f64>>,
     /// The feature points the capture kept (accelerometer); empty for the magnetometer.
     pub points: Vec<FeaturePoint>,
+    /// Magnetometer: every (accelerometer, magnetometer) pair the capture was fed, as PX4
+    /// would stream them (m/s², gauss); empty for the accelerometer.
+    pub stream: Vec<(Vector3<f64>, Vector3<f64>)>,
 }
 
 /// Options of [`simulate_acc`].
@@ -272,6 +275,7 @@ pub fn simulate_acc(seed: u64, options: &AccSimOptions) -> Result<Simulated, Sim
         truth_vectors,
         gyro,
         points: capture.points().to_vec(),
+        stream: Vec::new(),
     })
 }
 
@@ -356,6 +360,7 @@ pub fn simulate_mag(seed: u64, options: &MagSimOptions) -> Result<Simulated, Sim
     let field = Vector3::new(cos_i, 0.0, sin_i) * truth.magnitude;
     let up = Vector3::new(0.0, 0.0, -options.capture.g);
     let mut truth_vectors = Vec::new();
+    let mut stream = Vec::new();
 
     for (f, face) in crate::capture::Face::ALL.iter().enumerate() {
         let mut e = Vector3::zeros();
@@ -380,6 +385,7 @@ pub fn simulate_mag(seed: u64, options: &MagSimOptions) -> Result<Simulated, Sim
             let x = inverse * v - bias + rng.normal3() * truth.noise;
             let mag = to_f32(truth.px4(x));
             let acc = world_to_body * up + rng.normal3() * options.acc_noise;
+            stream.push((acc, mag));
             if let Some(crate::capture::MagEvent::Accepted { .. }) = capture.push(mag, acc) {
                 truth_vectors.push(v);
             }
@@ -391,6 +397,7 @@ pub fn simulate_mag(seed: u64, options: &MagSimOptions) -> Result<Simulated, Sim
         truth_vectors,
         gyro: Vec::new(),
         points: Vec::new(),
+        stream,
     })
 }
 
