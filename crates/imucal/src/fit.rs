@@ -31,7 +31,7 @@
 
 use std::ops::ControlFlow;
 
-use nalgebra::{DMatrix, SMatrix, SVector, SymmetricEigen, Vector3};
+use nalgebra::{DMatrix, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::ellipsoid::{fit_ellipsoid, Quadric};
@@ -331,18 +331,13 @@ impl Problem<'_> {
         if !want {
             return Normal::cost_only(self.points.iter().map(|x| ev.residual(x, g).powi(2)).sum());
         }
-        let mut jtj = SMatrix::<f64, P, P>::zeros();
-        let mut jtr = SVector::<f64, P>::zeros();
-        let mut cost = 0.0;
+        let mut sums = Sums::<P>::default();
         match self.jacobian {
             JacobianKind::Analytic => {
                 let mut row = [0.0; MAX_PARAMS];
                 for x in self.points {
                     let r = ev.residual_gradient(x, g, &mut row);
-                    let j = SVector::<f64, P>::from_fn(|i, _| row[i]);
-                    cost += r * r;
-                    jtr += j * r;
-                    jtj += j * j.transpose();
+                    sums.add(&row, r);
                 }
             }
             JacobianKind::FiniteDifference { dp } => {
@@ -355,19 +350,54 @@ impl Problem<'_> {
                     }
                     self.evaluator(&q)
                 });
+                let mut row = [0.0; MAX_PARAMS];
                 for x in self.points {
                     let r = ev.residual(x, g);
-                    let j = SVector::<f64, P>::from_fn(|i, _| (shifted[i].residual(x, g) - r) / steps[i]);
-                    cost += r * r;
-                    jtr += j * r;
-                    jtj += j * j.transpose();
+                    for (j, (shifted, step)) in row.iter_mut().zip(shifted.iter().zip(steps)) {
+                        *j = (shifted.residual(x, g) - r) / step;
+                    }
+                    sums.add(&row, r);
                 }
             }
         }
+        sums.into_normal()
+    }
+}
+
+/// `Σ r²`, `Jᵀr` and the upper triangle of `JᵀJ` for `P` parameters, in fixed-size
+/// storage: the per-point work is `P(P + 3)/2` multiply-adds and no allocation.
+struct Sums<const P: usize> {
+    cost: f64,
+    jtr: [f64; P],
+    /// Row `a`, columns `a..P` are summed; the lower triangle is mirrored once at the end.
+    jtj: [[f64; P]; P],
+}
+
+impl<const P: usize> Default for Sums<P> {
+    fn default() -> Self {
+        Sums { cost: 0.0, jtr: [0.0; P], jtj: [[0.0; P]; P] }
+    }
+}
+
+impl<const P: usize> Sums<P> {
+    /// Adds one point: its Jacobian row (the first `P` entries of `j`) and residual `r`.
+    #[inline(always)]
+    fn add(&mut self, j: &[f64; MAX_PARAMS], r: f64) {
+        self.cost += r * r;
+        for a in 0..P {
+            self.jtr[a] += j[a] * r;
+            for b in a..P {
+                self.jtj[a][b] += j[a] * j[b];
+            }
+        }
+    }
+
+    fn into_normal(self) -> Normal {
+        let upper = |a: usize, b: usize| if a <= b { self.jtj[a][b] } else { self.jtj[b][a] };
         Normal {
-            cost,
-            jtj: DMatrix::from_fn(P, P, |a, b| jtj[(a, b)]),
-            jtr: nalgebra::DVector::from_fn(P, |a, _| jtr[a]),
+            cost: self.cost,
+            jtj: DMatrix::from_fn(P, P, upper),
+            jtr: nalgebra::DVector::from_fn(P, |a, _| self.jtr[a]),
         }
     }
 }
@@ -512,9 +542,14 @@ pub fn fit_observed(
     let cost_before = residuals_before.iter().map(|r| r * r).sum();
     let cost_after = run.cost;
 
-    // σ and identifiability from the exact Jacobian, whatever LM used.
-    let analytic = Problem { jacobian: JacobianKind::Analytic, ..problem };
-    let normal = analytic.accumulate(&run.params, true);
+    // σ and identifiability from the exact Jacobian, whatever LM used (LM's own normal
+    // equations are at `run.params` already when it used the exact one).
+    let normal = match options.jacobian {
+        JacobianKind::Analytic => run.normal.clone(),
+        JacobianKind::FiniteDifference { .. } => {
+            Problem { jacobian: JacobianKind::Analytic, ..problem }.accumulate(&run.params, true)
+        }
+    };
     let names: Vec<String> = kind.param_names().iter().map(|s| s.to_string()).collect();
     let coverage = coverage(points, &model.bias());
     let mut unidentifiable = null_directions(&normal.jtj, &unit, &names, &coverage);
@@ -924,6 +959,41 @@ mod tests {
                 g * Vector3::new(r * phi.cos(), r * phi.sin(), z)
             })
             .collect()
+    }
+
+    #[test]
+    fn one_pass_sums_match_row_by_row_normal_equations() {
+        // Reference: the full outer product of every row, summed by Normal::add_row.
+        let pts: Vec<Vector3<f64>> = sphere(40, 9.8)
+            .iter()
+            .enumerate()
+            .map(|(i, p)| p.component_mul(&Vector3::new(1.02, 0.97, 1.01)) + Vector3::repeat(0.01 * i as f64))
+            .collect();
+        for kind in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym] {
+            let mut p = ErrorModel::identity_params(kind);
+            for (i, v) in p.iter_mut().enumerate() {
+                *v += 0.01 * (i as f64 + 1.0);
+            }
+            let model = ErrorModel::new(kind, p.clone()).unwrap();
+            let np = kind.param_count();
+            let mut want = Normal::zeros(np);
+            let mut row = vec![0.0; np];
+            for x in &pts {
+                let r = model.residual_gradient(x, 9.8, &mut row);
+                want.cost += r * r;
+                want.add_row(&row, r);
+            }
+            for jacobian in [JacobianKind::Analytic, JacobianKind::FiniteDifference { dp: 1e-7 }] {
+                let got = Problem { points: &pts, kind, target: 9.8, jacobian }.accumulate(&p, true);
+                // Exact up to summation order for the analytic rows; O(dp) for differences.
+                let tol = if jacobian == JacobianKind::Analytic { 1e-12 } else { 1e-4 };
+                let scale = want.jtj.abs().max();
+                assert!((got.jtj.clone() - got.jtj.transpose()).abs().max() == 0.0, "{kind}");
+                assert!((got.jtj - &want.jtj).abs().max() <= tol * scale, "{kind} {jacobian:?}");
+                assert!((got.jtr - &want.jtr).abs().max() <= tol * scale.sqrt() * want.cost.sqrt());
+                assert!((got.cost - want.cost).abs() <= 1e-12 * want.cost);
+            }
+        }
     }
 
     #[test]

@@ -19,6 +19,10 @@
 //! zero) is held fixed for that step: the data say nothing about it and its gradient is
 //! rounding noise, which any damping relative to `Aⱼⱼ` would turn into a wild step.
 //!
+//! Each trial point is evaluated with its Jacobian, so one pass over the data per iteration
+//! gives both `F(p + h)` for the test and, when the step is accepted (most are), the next
+//! `A` and `g`. The report's `normal` is always the one at the returned parameters.
+//!
 //! # Damping update ([`UpdateType`])
 //! - `Nielsen` (default; Nielsen 1999, Madsen–Nielsen–Tingleff 2004, §3.2): accept →
 //!   `λ ← λ·max(1/3, 1 − (2ρ − 1)³)`, `ν ← 2`; reject → `λ ← λν`, `ν ← 2ν`.
@@ -566,40 +570,40 @@ pub fn minimize_observed<P: LeastSquares + ?Sized>(
                 let _ = observer(&latest);
                 return Ok(report(p, normal, iteration, accepted_steps, Termination::StepSmall, history));
             }
-            let mut cost_try = problem.accumulate(&p_try, false).cost;
+            // One pass gives the trial's cost and the normal equations it needs if accepted:
+            // most steps are, and a rejected one costs a Jacobian pass instead of a cost pass.
+            let mut next = problem.accumulate(&p_try, true);
             let mut alpha = 1.0;
-            if options.update == UpdateType::Quadratic && cost_try.is_finite() {
+            if options.update == UpdateType::Quadratic && next.cost.is_finite() {
                 // lm.m's line search; `down` is the slope's magnitude along h.
                 let down = -g.dot(&h);
-                let denom = (cost_try - normal.cost) / 2.0 + 2.0 * down;
+                let denom = (next.cost - normal.cost) / 2.0 + 2.0 * down;
                 if denom > 0.0 && down > 0.0 {
                     alpha = down / denom;
                     (p_try, h) = trial(alpha);
-                    cost_try = problem.accumulate(&p_try, false).cost;
+                    next = problem.accumulate(&p_try, true);
                 }
             }
+            let cost_try = next.cost;
             let predicted = -2.0 * g.dot(&h) - h.dot(&(a * &h));
             let rho = if cost_try.is_finite() && predicted > 0.0 {
                 (normal.cost - cost_try) / predicted
             } else {
                 f64::NEG_INFINITY
             };
-            if rho > options.epsilon_4 {
-                let next = problem.accumulate(&p_try, true);
-                if next.is_usable(np) {
-                    accepted = true;
-                    accepted_steps += 1;
-                    p = p_try;
-                    normal = next;
-                    lambda = match options.update {
-                        UpdateType::LevenbergMarquardt => (lambda / options.lambda_dn).max(1e-7),
-                        UpdateType::Quadratic => (lambda / (1.0 + alpha)).max(1e-7),
-                        UpdateType::Nielsen => {
-                            nu = 2.0;
-                            lambda * (1.0 / 3.0f64).max(1.0 - (2.0 * rho - 1.0).powi(3))
-                        }
-                    };
-                }
+            if rho > options.epsilon_4 && next.is_usable(np) {
+                accepted = true;
+                accepted_steps += 1;
+                p = p_try;
+                normal = next;
+                lambda = match options.update {
+                    UpdateType::LevenbergMarquardt => (lambda / options.lambda_dn).max(1e-7),
+                    UpdateType::Quadratic => (lambda / (1.0 + alpha)).max(1e-7),
+                    UpdateType::Nielsen => {
+                        nu = 2.0;
+                        lambda * (1.0 / 3.0f64).max(1.0 - (2.0 * rho - 1.0).powi(3))
+                    }
+                };
             }
             if !accepted {
                 lambda = match options.update {
@@ -705,6 +709,8 @@ mod tests {
                 assert_ne!(r.termination, Termination::MaxIterations);
                 assert_eq!(r.history.len(), r.iterations + 1);
                 assert!(r.history.windows(2).all(|w| w[1].cost <= w[0].cost));
+                // The normal equations reported are those at the returned parameters.
+                assert_eq!(r.normal, Rosenbrock.accumulate(&r.params, true), "{update:?} {damping:?}");
             }
         }
     }
