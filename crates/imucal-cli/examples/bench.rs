@@ -3,6 +3,7 @@
 //! ```text
 //! bench gen-mag N SEED OUT         a synthetic magnetometer log (MWLOGV01, float32, 3 fields)
 //! bench read FILE REPEATS          MB/s of mwlog::read, median of REPEATS
+//! bench inspect FILE REPEATS       MB/s of load + inspect + decimate (the page's file drop)
 //! bench fit FILE MODEL REPEATS     calibrate_mag on FILE, as `calib fit mag` and fitMag do
 //! bench fit-memory N MODEL         peak memory of fit::fit over N points, beyond the points
 //! ```
@@ -94,6 +95,28 @@ fn read(file: &str, repeats: usize) -> Result<serde_json::Value, String> {
     )
 }
 
+/// What the page does when a file is dropped (the adapter's `inspect`): load, describe,
+/// thin the series for the plot.
+fn inspect(file: &str, repeats: usize) -> Result<serde_json::Value, String> {
+    let bytes = std::fs::read(file).map_err(|e| format!("{file}: {e}"))?;
+    let once = || -> Result<usize, String> {
+        let loaded = imucal::input::load(&bytes).map_err(|e| e.to_string())?;
+        let inspection = experiment::inspect_loaded(&loaded);
+        std::hint::black_box(experiment::decimate(&loaded.samples, 4000));
+        Ok(inspection.records)
+    };
+    let mut records = once()?;
+    let mut times = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let t0 = Instant::now();
+        records = once()?;
+        times.push(t0.elapsed().as_secs_f64());
+    }
+    let seconds = median(times);
+    let mb = bytes.len() as f64 / 1e6;
+    Ok(json!({ "file": file, "mb": mb, "records": records, "seconds": seconds, "mb_per_s": mb / seconds }))
+}
+
 /// One `calibrate_mag` run, split as the page sees it: loading, then until LM's last
 /// iteration is shown, then the rest (σ, identifiability, residuals, the outcome).
 fn fit_once(bytes: &[u8], request: &Request) -> Result<(f64, f64, f64, imucal::experiment::Outcome), String> {
@@ -125,7 +148,9 @@ fn fit_file(
         ..Request::default()
     };
     let (mut load, mut lm, mut total, mut cpu) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let mut last = None;
+    // One untimed run first, as the Node script does for V8's tiers: here it only warms
+    // the page cache and the allocator.
+    let mut last = Some(fit_once(&bytes, &request)?.3);
     for _ in 0..repeats.max(1) {
         let c0 = cpu_seconds();
         let (a, b, c, outcome) = fit_once(&bytes, &request)?;
@@ -193,13 +218,14 @@ fn fit_memory(n: usize, kind: ModelKind) -> Result<serde_json::Value, String> {
 }
 
 fn run(args: &[String]) -> Result<serde_json::Value, String> {
-    let usage = "usage: bench gen-mag N SEED OUT | read FILE REPEATS | fit FILE MODEL REPEATS [closed-form] | fit-memory N MODEL";
+    let usage = "usage: bench gen-mag N SEED OUT | read FILE REPEATS | inspect FILE REPEATS | fit FILE MODEL REPEATS [closed-form] | fit-memory N MODEL";
     match args.first().map(String::as_str) {
         Some("gen-mag") => {
             let out = args.get(3).ok_or(usage)?;
             gen_mag(number(args.get(1), "N")?, number(args.get(2), "SEED")?, out)
         }
         Some("read") => read(args.get(1).ok_or(usage)?, number(args.get(2), "REPEATS")?),
+        Some("inspect") => inspect(args.get(1).ok_or(usage)?, number(args.get(2), "REPEATS")?),
         Some("fit") => fit_file(
             args.get(1).ok_or(usage)?,
             model(args.get(2).ok_or(usage)?)?,

@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# The benchmark harness behind `make bench` (which builds web/pkg and calib first).
+#
+#   bash benches/run.sh            the whole table (several minutes, SciPy dominates)
+#   BENCH_SMOKE=1 bash benches/run.sh   a seconds-long run on 1000 samples, to check the harness
+#
+# Environment: BENCH_SIZES ("1000 10000 100000 1000000"), BENCH_REPEATS (3), BENCH_OUT
+# (target/bench), BENCH_READ_MB (100). Every measurement is repeated and its median kept;
+# the machine and its load are recorded with the results, since other work on the machine
+# moves absolute times; the ratios come from the same run.
+#
+# Results: $BENCH_OUT/results.jsonl (one JSON object per measurement) and
+# $BENCH_OUT/results.md (the table, as in BENCHMARKS.md).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+OUT=${BENCH_OUT:-target/bench}
+SIZES=${BENCH_SIZES:-"1000 10000 100000 1000000"}
+REPEATS=${BENCH_REPEATS:-3}
+READ_MB=${BENCH_READ_MB:-100}
+if [ -n "${BENCH_SMOKE:-}" ]; then SIZES=1000; REPEATS=1; READ_MB=1; fi
+MODELS="sym diag"
+CAL_OFF=0.064,0.014,-0.053 # the course's CAL_MAG0_*OFF, applied by the simulated autopilot
+PKG=web/pkg
+CALIB=target/release/calib
+BENCH=target/release/examples/bench
+RESULTS=$OUT/results.jsonl
+
+command -v /usr/bin/time >/dev/null || {
+  echo "benches/run.sh needs GNU time (/usr/bin/time) for peak memory: apt-get install time" >&2
+  exit 1
+}
+[ -f $PKG/imucal_wasm_bg.wasm ] || { echo "no $PKG: run 'make wasm' (make bench does)" >&2; exit 1; }
+mkdir -p "$OUT"
+: >"$RESULTS"
+
+# The same profile as the shipped wasm and `make cli`, so native and wasm compare like for like.
+cargo build -q -p imucal-cli --release --bin calib --example bench
+
+record() { echo "$1" >>"$RESULTS"; }
+
+# Runs a command REPEATS times; prints {"wall_s": median, "peak_kb": max} and leaves the
+# command's last stdout in $OUT/last.out.
+timed() { python3 benches/timed.py "$REPEATS" "$OUT/last.out" "$@"; }
+
+machine() {
+  python3 - "$@" <<'EOF'
+import json, os, platform, subprocess, sys
+def sh(*c):
+    try:
+        return subprocess.run(c, capture_output=True, text=True).stdout.strip()
+    except OSError:
+        return None
+cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), None)
+mem = next((int(l.split()[1]) // 1024 for l in open("/proc/meminfo") if l.startswith("MemTotal")), None)
+import scipy, numpy
+print(json.dumps({"kind": "machine", "when": sys.argv[1], "cpu": cpu, "cores": os.cpu_count(),
+    "mem_mb": mem, "kernel": platform.release(), "load": os.getloadavg(),
+    "rustc": sh("rustc", "--version"), "node": sh("node", "--version"),
+    "python": platform.python_version(), "scipy": scipy.__version__, "numpy": numpy.__version__}))
+EOF
+}
+
+record "$(machine start)"
+
+for n in $SIZES; do
+  log=$OUT/mag-$n.bin
+  [ -f "$log" ] || $BENCH gen-mag "$n" 1 "$log" >/dev/null
+  for model in $MODELS; do
+    echo "fit $model, $n samples" >&2
+    calib=$(timed $CALIB fit mag "$log" --cal-off $CAL_OFF --model "$model" --json)
+    calib_cost=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["cost_after"])' "$OUT/last.out")
+    core=$($BENCH fit "$log" "$model" "$REPEATS")
+    core_cf=$($BENCH fit "$log" "$model" "$REPEATS" closed-form)
+    node=$(node benches/wasm_fit.mjs fit "$log" "$model" "$REPEATS")
+    scipy_proc=$(timed python3 benches/scipy_fit.py "$log" "$model" 1)
+    scipy=$(cat "$OUT/last.out")
+    record "{\"kind\":\"fit\",\"n\":$n,\"model\":\"$model\",\"calib\":$calib,\"calib_cost\":$calib_cost,\"core\":$core,\"core_closed_form\":$core_cf,\"wasm\":$node,\"scipy_process\":$scipy_proc,\"scipy\":$scipy}"
+  done
+done
+
+n_mem=${SIZES##* }
+for model in $MODELS; do
+  record "{\"kind\":\"memory\",\"fit\":$($BENCH fit-memory "$n_mem" "$model")}"
+done
+
+echo "reading a ${READ_MB} MB log" >&2
+big=$OUT/mag-${READ_MB}MB.bin
+[ -f "$big" ] || $BENCH gen-mag $((READ_MB * 1000000 / 12)) 2 "$big" >/dev/null
+record "{\"kind\":\"read\",\"native_read\":$($BENCH read "$big" "$REPEATS"),\"native_inspect\":$($BENCH inspect "$big" "$REPEATS"),\"wasm_inspect\":$(node benches/wasm_fit.mjs inspect "$big" "$REPEATS")}"
+
+# Sizes: the module and its glue, raw and gzipped (-9, as a static server would precompress),
+# and every file the page loads.
+python3 - "$PKG" >>"$RESULTS" <<'EOF'
+import glob, gzip, json, os, sys
+pkg = sys.argv[1]
+def entry(path):
+    raw = open(path, "rb").read()
+    return {"file": path, "raw": len(raw), "gzip": len(gzip.compress(raw, 9))}
+files = [entry(p) for p in sorted(glob.glob(f"{pkg}/*.wasm") + glob.glob(f"{pkg}/*.js"))]
+page = ["index.html"] + sorted(p for p in glob.glob("web/**/*", recursive=True)
+                               if os.path.isfile(p) and not p.startswith(pkg + "/") and not p.endswith(".png"))
+page = [entry(p) for p in page if os.path.exists(p)] + files
+print(json.dumps({"kind": "size", "pkg": files, "page": page}))
+EOF
+
+if [ -f web/main.js ] && [ -d tests/e2e ]; then
+  page_note="web/main.js and tests/e2e exist; the page row is not scripted yet"
+else
+  page_note="web/main.js or tests/e2e is missing in this checkout"
+fi
+record "{\"kind\":\"page\",\"measured\":false,\"reason\":\"$page_note\"}"
+
+record "$(machine end)"
+python3 benches/report.py "$RESULTS" >"$OUT/results.md"
+cat "$OUT/results.md"
