@@ -918,7 +918,7 @@ async function exportResult(exp, format) {
     if (e.code !== 'worker.no_result' || !out.full) return setMsg(box, bilingual(e));
     try {
       const r = out.result;
-      text = format === 'params' ? lab.exportParams(r) : format === 'matlab' ? lab.exportMatlab(r) : format === 'csv' ? lab.exportCsv(r) : JSON.stringify(r, null, 1);
+      text = format === 'params' ? lab.exportParams(r) : format === 'matlab' ? lab.exportMatlab(r) : format === 'csv' ? lab.exportCsv(r) : JSON.stringify(r, (k, v) => (ArrayBuffer.isView(v) ? Array.from(v) : v), 1);
     } catch (e2) {
       return setMsg(box, bilingual(e2));
     }

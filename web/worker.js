@@ -29,7 +29,8 @@
 //   {type: 'ready'}                              the module is loaded; calls can be sent.
 //   {type: 'fatal', error}                       the module could not be loaded.
 //   {id, type: 'progress', iteration, cost, lambda}
-//   {id, type: 'result', result}                 typed arrays inside `result` are transferred.
+//   {id, type: 'result', result}                 typed arrays inside `result` are transferred, except
+//                                                a fit's (kept here for exports): only its `plot` moves.
 //   {id, type: 'error', error: {message, zh, code}}
 //
 // Large results: per-point arrays (points, residuals) are turned into Float64Arrays in `plot`
@@ -99,16 +100,12 @@ function decimate(arr, max) {
   return [v, idx];
 }
 
+/** Every step-th point of a flat x, y, z array, at most `max` points. */
 function flatPoints(points, max) {
-  const n = points ? points.length : 0;
+  const n = points ? Math.floor(points.length / 3) : 0;
   const step = Math.max(1, Math.ceil(n / max));
   const out = new Float64Array(Math.ceil(n / step) * 3);
-  for (let i = 0, j = 0; i < n; i += step, j += 3) {
-    const p = points[i];
-    out[j] = p[0];
-    out[j + 1] = p[1];
-    out[j + 2] = p[2];
-  }
+  for (let i = 0, j = 0; i < n; i += step, j += 3) out.set(points.subarray(3 * i, 3 * i + 3), j);
   return out;
 }
 
@@ -279,7 +276,9 @@ function handle(msg) {
       self.postMessage({ id, type: 'progress', iteration: p.iteration, cost: p.cost, lambda: p.lambda });
     };
     const result = fn(msg, progress);
-    self.postMessage({ id, type: 'result', result }, [...transferables(result)]);
+    // A fit's full result stays here for exports, so only its fresh plot arrays move.
+    const moved = result && result.plot ? result.plot : result;
+    self.postMessage({ id, type: 'result', result }, [...transferables(moved)]);
   } catch (e) {
     self.postMessage({ id, type: 'error', error: errorOf(e) });
   }

@@ -10,7 +10,7 @@ pub mod plot;
 use std::ops::ControlFlow;
 
 use imucal::attitude::BiasSign;
-use imucal::experiment::{self, Request};
+use imucal::experiment::{self, Outcome, Request};
 use imucal::{input, params, px4, Bilingual};
 use js_sys::{Array, Float64Array, Function, Reflect, Uint8Array};
 use plotters::prelude::IntoDrawingArea;
@@ -70,6 +70,32 @@ fn progress(on_progress: Option<Function>) -> impl FnMut(&imucal::lm::Iteration)
     }
 }
 
+fn flat(points: &[[f64; 3]]) -> Float64Array {
+    let values: Vec<f64> = points.iter().flatten().copied().collect();
+    Float64Array::from(values.as_slice())
+}
+
+/// An outcome as a plain object whose per-point data are typed arrays (`points` and
+/// `calibrated` flat x, y, z; the residuals one number per point): one JS allocation each
+/// instead of one per point, which is most of the time of a 1e6-point call otherwise.
+fn outcome_js(mut outcome: Outcome) -> Result<JsValue, JsValue> {
+    let points = flat(&std::mem::take(&mut outcome.points));
+    let calibrated = flat(&std::mem::take(&mut outcome.calibrated));
+    let before = std::mem::take(&mut outcome.report.residuals_before);
+    let after = std::mem::take(&mut outcome.report.residuals_after);
+    let px4 = outcome.residuals_px4.take();
+    let out = to_js(&outcome)?;
+    Reflect::set(&out, &"points".into(), &points)?;
+    Reflect::set(&out, &"calibrated".into(), &calibrated)?;
+    if let Some(px4) = px4 {
+        Reflect::set(&out, &"residuals_px4".into(), &Float64Array::from(px4.as_slice()))?;
+    }
+    let report = Reflect::get(&out, &"report".into())?;
+    Reflect::set(&report, &"residuals_before".into(), &Float64Array::from(before.as_slice()))?;
+    Reflect::set(&report, &"residuals_after".into(), &Float64Array::from(after.as_slice()))?;
+    Ok(out)
+}
+
 /// The header panel of a file, with its first rows thinned to `max_points` for a plot.
 #[derive(Serialize)]
 struct Inspected {
@@ -97,7 +123,7 @@ pub fn fit_acc(bytes: &[u8], request_js: JsValue, on_progress: Option<Function>)
     let outcome =
         experiment::calibrate_acc(&loaded.samples, &request(request_js)?, &mut progress(on_progress))
             .map_err(|e| bilingual(&e))?;
-    to_js(&outcome)
+    outcome_js(outcome)
 }
 
 /// The magnetometer experiment (design).
@@ -107,7 +133,7 @@ pub fn fit_mag(bytes: &[u8], request_js: JsValue, on_progress: Option<Function>)
     let outcome =
         experiment::calibrate_mag(&loaded.samples, &request(request_js)?, &mut progress(on_progress))
             .map_err(|e| bilingual(&e))?;
-    to_js(&outcome)
+    outcome_js(outcome)
 }
 
 /// The analysis experiment: g = 9.8 and g = 1 side by side.
@@ -116,7 +142,13 @@ pub fn compare_g(bytes: &[u8], request_js: JsValue) -> Result<JsValue, JsValue> 
     let loaded = load(bytes)?;
     let comparison =
         experiment::compare_g(&loaded.samples, &request(request_js)?).map_err(|e| bilingual(&e))?;
-    to_js(&comparison)
+    let experiment::Comparison { g98, g1, scale_ratio, bias_difference } = comparison;
+    let out = js_sys::Object::new();
+    Reflect::set(&out, &"g98".into(), &outcome_js(g98)?)?;
+    Reflect::set(&out, &"g1".into(), &outcome_js(g1)?)?;
+    Reflect::set(&out, &"scale_ratio".into(), &to_js(&scale_ratio)?)?;
+    Reflect::set(&out, &"bias_difference".into(), &to_js(&bias_difference)?)?;
+    Ok(out.into())
 }
 
 #[derive(Deserialize)]

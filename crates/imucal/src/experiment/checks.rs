@@ -68,22 +68,30 @@ fn mean_norm(points: &[Vector3<f64>]) -> f64 {
     norms.iter().sum::<f64>() / norms.len() as f64
 }
 
-/// Number of distinct poses: greedy clusters of radius `SAME_POSE · mean‖x‖`.
-pub(crate) fn distinct_poses(points: &[Vector3<f64>]) -> usize {
+/// Past this many distinct poses repeats do not matter (a stream repeats itself all the
+/// time), and counting stops: the count costs O(N · MANY_POSES), not O(N²).
+const MANY_POSES: usize = 64;
+
+/// Number of distinct poses: greedy clusters of radius `SAME_POSE · mean‖x‖`; `None` once
+/// there are more than [`MANY_POSES`].
+pub(crate) fn distinct_poses(points: &[Vector3<f64>]) -> Option<usize> {
     let radius = SAME_POSE * mean_norm(points);
     let mut centres: Vec<Vector3<f64>> = Vec::new();
     for p in points {
         // A zero mean norm (all points at the origin) makes every point the same pose.
         if !centres.iter().any(|c| (p - c).norm() <= radius) {
+            if centres.len() == MANY_POSES {
+                return None;
+            }
             centres.push(*p);
         }
     }
-    centres.len()
+    Some(centres.len())
 }
 
 fn duplicates(outcome: &mut Outcome, points: &[Vector3<f64>]) {
     let n = points.len();
-    let k = distinct_poses(points);
+    let Some(k) = distinct_poses(points) else { return };
     if k >= n {
         return;
     }
@@ -352,18 +360,20 @@ mod tests {
     #[test]
     fn repeated_poses_are_counted() {
         let base = sphere(12, 9.8, [1.0; 3], [0.1, 0.2, -0.1], 0.003, 9);
-        assert_eq!(distinct_poses(&base), 12);
+        assert_eq!(distinct_poses(&base), Some(12));
         let mut doubled = base.clone();
         doubled.extend(base.iter().take(4).map(|p| p + Vector3::new(0.01, 0.0, 0.0)));
-        assert_eq!(distinct_poses(&doubled), 12);
+        assert_eq!(distinct_poses(&doubled), Some(12));
         let o = acc_outcome(&doubled, 9.8);
         assert!(codes(&o).contains(&"check.duplicate_points"), "{:?}", codes(&o));
         assert_ne!(o.report.verdict.level, Level::Pass);
         // Four poses repeated three times: fewer poses than the diag model's 6 parameters.
         let few: Vec<Vector3<f64>> = base.iter().take(4).cycle().take(12).copied().collect();
-        assert_eq!(distinct_poses(&few), 4);
+        assert_eq!(distinct_poses(&few), Some(4));
         let o = acc_outcome(&few, 9.8);
         assert_eq!(o.report.verdict.level, Level::Fail);
         assert!(codes(&o).contains(&"check.too_few_poses"), "{:?}", codes(&o));
+        // A dense stream stops the count early instead of comparing every pair.
+        assert_eq!(distinct_poses(&sphere(5000, 9.8, [1.0; 3], [0.0; 3], 0.003, 10)), None);
     }
 }
