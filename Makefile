@@ -13,7 +13,7 @@ WASM_BINDGEN_VERSION = $(shell sed -n '/^name = "wasm-bindgen"$$/{n;s/version = 
 WASM_OPT := node_modules/.bin/wasm-opt
 PKG := web/pkg
 
-.PHONY: serve build test tools tools-test wasm cli check test-native test-node test-e2e bench fixtures clean
+.PHONY: serve build test tools tools-test wasm cli check test-native test-node test-e2e bench fuzz fixtures clean
 
 serve: build
 	@echo "Serving the lab on http://127.0.0.1:$(PORT)/ (Ctrl-C stops)"
@@ -67,10 +67,19 @@ test-e2e:
 bench: build
 	bash benches/run.sh
 
+# The fuzz targets, one at a time (FUZZING.md); needs the nightly toolchain.
+fuzz:
+	@command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz
+	bash fuzz/run.sh
+
 # Regenerates the committed reference fixtures (needs scipy, numpy, pymavlink from PyPI).
 fixtures:
 	python3 crates/imucal/tests/fixtures/gen_minpack.py
 	python3 crates/imucal/tests/fixtures/gen_mavlink.py
+	python3 crates/imucal/tests/fixtures/gen_mat_reference.py
+	python3 crates/imucal/tests/fixtures/gen_mwlog_fixtures.py
+	python3 crates/imucal/tests/fixtures/catalogue/gen_catalogue.py
+	python3 crates/imucal/tests/fixtures/fuzz/gen_fuzz_fixtures.py
 
 clean:
 	cargo clean
