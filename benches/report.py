@@ -111,7 +111,40 @@ def main():
         out.append(f"| whole page ({names}) | {raw / 1024:.1f} | {gz / 1024:.1f} |")
         out.append("")
     for r in by.get("page", []):
-        out.append(f"### The page\n\nNot measured yet: {r['reason']}.")
+        if not r.get("measured"):
+            out.append(f"### The page\n\nNot measured: {r['reason']}.")
+            continue
+        out.append(f"### The page (headless Chromium {r['chromium']})")
+        out.append("")
+        out.append(
+            "| course file | KB | drop → numbers painted ms | read the File ms | inspect (worker) ms | "
+            "fit (worker) ms | result → painted ms | figures painted ms | runs ms |"
+        )
+        out.append("|---|---:|---:|---:|---:|---:|---:|---:|---|")
+        for c in r["course"]:
+            if c.get("missing"):
+                out.append(f"| `{c['file']}` | — | not found | | | | | | |")
+                continue
+            m = c["median"]
+            out.append(
+                f"| `{c['file']}` | {c['bytes'] / 1024:.0f} | **{m['total_ms']:.0f}** | {m.get('read_ms', 0):.0f} | "
+                f"{m.get('inspect_ms', 0):.0f} | {m.get('fit_ms', 0):.0f} | {m.get('render_ms', 0):.0f} | "
+                f"{m['figures_ms']:.0f} | {', '.join(f'{x:.0f}' for x in c['runs_ms'])} |"
+            )
+        b = r["big"]
+        out.append("")
+        out.append(
+            "| large log | drop → numbers s | of which fitMag in the worker s | → figures s | long tasks (median) | longest long task ms (median) | "
+            "longest of all runs ms | longest frame gap ms (median) | per run: longest ms, count |"
+        )
+        out.append("|---|---:|---:|---:|---:|---:|---:|---:|---|")
+        fit_s = sorted(x.get("fit_ms", 0) for x in b["runs"])[len(b["runs"]) // 2] / 1e3
+        runs = "; ".join(f"{x['longest_ms']:.0f}, {x['longtasks']}" for x in b["runs"])
+        out.append(
+            f"| {b['samples']:,} samples, {b['bytes'] / 1e6:.0f} MB | {b['total_s']:.2f} | {fit_s:.2f} | {b['figures_s']:.2f} | "
+            f"{b['longtasks']:g} | **{b['longest_ms']:.0f}** | {b['longest_max_ms']:.0f} | {b.get('frame_gap_ms', 0):.0f} | {runs} |"
+        )
+        out.append("")
     print("\n".join(out))
 
 

@@ -5,7 +5,8 @@
 #   BENCH_SMOKE=1 bash benches/run.sh   a seconds-long run on 1000 samples, to check the harness
 #
 # Environment: BENCH_SIZES ("1000 10000 100000 1000000"), BENCH_REPEATS (3), BENCH_OUT
-# (target/bench), BENCH_READ_MB (100). Every measurement is repeated and its median kept;
+# (target/bench), BENCH_READ_MB (100), BENCH_PAGE_REPEATS (7 drops of each course file;
+# the large log for the page is the largest size, dropped BENCH_REPEATS times), CHROMIUM. Every measurement is repeated and its median kept;
 # the machine and its load are recorded with the results, since other work on the machine
 # moves absolute times; the ratios come from the same run.
 #
@@ -104,12 +105,20 @@ page = [entry(p) for p in page if os.path.exists(p)] + files
 print(json.dumps({"kind": "size", "pkg": files, "page": page}))
 EOF
 
-if [ -f web/main.js ] && [ -d tests/e2e ]; then
-  page_note="web/main.js and tests/e2e exist; the page row is not scripted yet"
+# The page in headless Chromium: a course file dropped → its numbers on screen, and the
+# main thread's long tasks while a 1e6-sample log is read, fitted and drawn.
+PAGE_REPEATS=${BENCH_PAGE_REPEATS:-7}
+PAGE_BIG_REPEATS=$REPEATS
+PAGE_BIG_N=${SIZES##* }
+if [ -n "${BENCH_SMOKE:-}" ]; then PAGE_REPEATS=1; PAGE_BIG_N=100000; fi
+if [ -x "${CHROMIUM:-/usr/bin/chromium}" ] && [ -d node_modules/playwright-core ]; then
+  echo "the page in headless Chromium" >&2
+  page=$(BIG_N=$PAGE_BIG_N node benches/page.mjs "$PAGE_REPEATS" "$PAGE_BIG_REPEATS") ||
+    page='{"kind":"page","measured":false,"reason":"benches/page.mjs failed (its messages are above)"}'
+  record "$page"
 else
-  page_note="web/main.js or tests/e2e is missing in this checkout"
+  record '{"kind":"page","measured":false,"reason":"no Chromium (/usr/bin/chromium or $CHROMIUM) or no node_modules/playwright-core"}'
 fi
-record "{\"kind\":\"page\",\"measured\":false,\"reason\":\"$page_note\"}"
 
 record "$(machine end)"
 python3 benches/report.py "$RESULTS" >"$OUT/results.md"

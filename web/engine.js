@@ -18,6 +18,9 @@ export class Engine {
 
   start() {
     this.ready = false;
+    // A restarted worker may not have finished keeping a file: its answer is unknown (null).
+    for (const resolve of this.keeping?.values() ?? []) resolve(null);
+    this.keeping = new Map(); // slot → resolve(kept) of the last file the worker stores
     const w = new Worker(this.url, { type: 'module' });
     this.worker = w;
     w.onmessage = (ev) => this.message(w, ev.data);
@@ -31,15 +34,23 @@ export class Engine {
     for (const [slot, buf] of this.files) this.postFile(slot, buf);
   }
 
-  postFile(slot, buf) {
+  postFile(slot, buf, keep = null) {
     const copy = buf.slice(0);
-    this.worker.postMessage({ op: 'file', slot, bytes: copy }, [copy]);
+    this.worker.postMessage({ op: 'file', slot, bytes: copy, keep }, [copy]);
   }
 
-  /** Keeps `buf` (ArrayBuffer) under `slot` and hands the worker a transferred copy. */
-  setFile(slot, buf) {
+  /**
+   * Keeps `buf` (ArrayBuffer) under `slot` and hands the worker a transferred copy. With
+   * `keep` ({name, truth}) the worker also stores the file for the next visit (IndexedDB),
+   * so the copy into storage of a large file never blocks this thread. Resolves to whether
+   * it was stored (false: too big), or null when that is unknown or not asked.
+   */
+  setFile(slot, buf, keep = null) {
     this.files.set(slot, buf);
-    this.postFile(slot, buf);
+    this.postFile(slot, buf, keep);
+    if (!keep) return Promise.resolve(null);
+    this.keeping.get(slot)?.(null);
+    return new Promise((resolve) => this.keeping.set(slot, resolve));
   }
 
   hasFile(slot) {
@@ -55,6 +66,12 @@ export class Engine {
     }
     if (msg.type === 'fatal') {
       this.onFatal?.(msg.error);
+      return;
+    }
+    if (msg.type === 'kept') {
+      const resolve = this.keeping.get(msg.slot);
+      this.keeping.delete(msg.slot);
+      resolve?.(msg.kept);
       return;
     }
     const job = this.running;

@@ -380,11 +380,13 @@ async function handleFile(slot, file) {
 async function loadBytes(slot, name, buf, { truth = null, persist = false } = {}) {
   state.files[slot] = { name, truth, info: null, bad: false, size: buf.byteLength };
   state.warnings[slot] = [];
-  engine.setFile(slot, buf);
+  // The worker stores the file for the next visit (a copy of a large file into IndexedDB
+  // blocked this thread for 60-120 ms).
+  const kept = engine.setFile(slot, buf, persist ? { name, truth } : null);
   setMsg(`err-${slot}-file`, null);
   if (persist) {
-    store.saveFile(slot, { name, bytes: buf, truth }).then((kept) => {
-      if (!kept) state.warnings[slot].push(both('file.too_big', { mb: store.MAX_KEPT_BYTES >> 20 }));
+    kept.then((ok) => {
+      if (ok === false) state.warnings[slot].push(both('file.too_big', { mb: store.MAX_KEPT_BYTES >> 20 }));
       renderFile(slot);
     });
   }

@@ -41,11 +41,38 @@ function show(canvas, draw, onError) {
     return true;
   };
   drawn.set(canvas, run);
-  run();
+  later(canvas);
+}
+
+// New figures are drawn one per task after the next frame, not in the task that renders the
+// numbers: a fit's three figures and the result's tables in one task blocked the thread for
+// 50-60 ms after a 1e6-sample fit. This way the numbers are painted first and each figure
+// is a short task of its own. Redraws (resize, language, rotation) stay immediate.
+const queue = new Set();
+let pumping = false;
+
+function later(canvas) {
+  queue.add(canvas);
+  if (pumping) return;
+  pumping = true;
+  requestAnimationFrame(() => setTimeout(pump, 0));
+}
+
+function pump() {
+  const [canvas] = queue;
+  if (!canvas) {
+    pumping = false;
+    return;
+  }
+  queue.delete(canvas);
+  drawn.get(canvas)?.();
+  if (queue.size) requestAnimationFrame(() => setTimeout(pump, 0));
+  else pumping = false;
 }
 
 export function clear(canvas) {
   drawn.delete(canvas);
+  queue.delete(canvas);
   const ctx = canvas.getContext('2d');
   ctx.clearRect(0, 0, canvas.width, canvas.height);
   canvas.dataset.drawn = '0';

@@ -4,8 +4,11 @@
 // Message protocol (all messages are plain objects).
 //
 // main → worker
-//   {op: 'file', slot, bytes: ArrayBuffer}      keep a file for later calls; bytes are TRANSFERRED.
-//                                                slot is 'acc' | 'att' | 'mag'. No reply.
+//   {op: 'file', slot, bytes: ArrayBuffer, keep} keep a file for later calls; bytes are TRANSFERRED.
+//                                                slot is 'acc' | 'att' | 'mag'. With keep
+//                                                ({name, truth}) the file is also stored for the
+//                                                next visit (store.saveFile) → {type: 'kept', slot,
+//                                                kept}; otherwise no reply.
 //   {op: 'drop', slot}                           forget a file. No reply.
 //   {id, op: 'inspect', slot}                    → result: the lab.inspect() summary, with
 //                                                  series {rows, index, marks} as Float64Arrays and
@@ -16,7 +19,7 @@
 //   {id, op: 'compareG', slot, request}          → result {g98, g1, scale_ratio, bias_difference, full}.
 //   {id, op: 'attitude', slot, cals: [{scale, bias}, {scale, bias}]}
 //                                                → result {series: [pitch98, roll98, pitch1, roll1] (degrees,
-//                                                  decimated to ≤ 4000 samples), index, n, maxDiff: [pitch, roll]}.
+//                                                  decimated to ≤ 1500 samples), index, n, maxDiff: [pitch, roll]}.
 //   {id, op: 'simulate', kind: 'acc'|'mag', seed}
 //                                                → result {bytes: ArrayBuffer (transferred), truth} with
 //                                                  truth.cal as PX4 names ({CAL_ACC0_XOFF: …}).
@@ -28,21 +31,28 @@
 // worker → main
 //   {type: 'ready'}                              the module is loaded; calls can be sent.
 //   {type: 'fatal', error}                       the module could not be loaded.
+//   {type: 'kept', slot, kept}                   a file sent with keep was stored (kept false: too big).
 //   {id, type: 'progress', iteration, cost, lambda}
 //   {id, type: 'result', result}                 typed arrays inside `result` are transferred, except
 //                                                a fit's (kept here for exports): only its `plot` moves.
 //   {id, type: 'error', error: {message, zh, code}}
 //
 // Large results: per-point arrays (points, residuals) are turned into Float64Arrays in `plot`
-// and decimated for drawing; when a fit has more than FULL_LIMIT points, `result` is sent
-// without its per-point arrays (`full: false`) and exports come from the copy kept here.
+// and thinned for drawing (residuals to their envelope); when a fit has more than
+// FULL_LIMIT points, `result` is sent without its per-point arrays (`full: false`) and
+// exports come from the copy kept here.
 
 import init, * as lab from './pkg/imucal_wasm.js';
+import * as store from './store.js';
 
+// What is drawn is thinned here, so that no drawing blocks the page's thread for long
+// (plotters draws every point as its own canvas path): with 4,000 samples per time-series
+// curve, 5,000 residuals per series and 3,000 sphere points per cloud, drawing a
+// 1e6-sample log's figures took tasks of 70-140 ms (time series) and 50-60 ms (the fit's).
 const FULL_LIMIT = 20000; // points; above this the main thread gets a slim result
-const PLOT_POINTS = 5000; // residual samples drawn per series
-const SPHERE_POINTS = 3000; // points drawn on the sphere
-const SERIES_POINTS = 4000; // attitude samples drawn per curve
+const PLOT_POINTS = 1500; // residuals drawn per series (the smallest and largest of each run)
+const SPHERE_POINTS = 1000; // points drawn per cloud on the sphere
+const SERIES_POINTS = 1500; // time-series and attitude samples drawn per curve
 
 const files = new Map();
 const lastFull = new Map();
@@ -100,6 +110,39 @@ function decimate(arr, max) {
   return [v, idx];
 }
 
+/**
+ * At most `max` values of a residual vector for drawing: when it is longer, its smallest and
+ * largest value per run of points, in their order, so the spread and every outlier stay
+ * visible; returns [values, originalIndex]. Non-finite values are skipped.
+ */
+function envelope(arr, max) {
+  const n = arr ? arr.length : 0;
+  if (n <= max) return decimate(arr, max);
+  const buckets = Math.max(1, Math.floor(max / 2));
+  const v = new Float64Array(2 * buckets);
+  const idx = new Float64Array(2 * buckets);
+  let j = 0;
+  for (let b = 0; b < buckets; b++) {
+    const from = Math.floor((b * n) / buckets);
+    const to = Math.floor(((b + 1) * n) / buckets);
+    let lo = -1;
+    let hi = -1;
+    for (let i = from; i < to; i++) {
+      const x = arr[i];
+      if (!Number.isFinite(x)) continue;
+      if (lo < 0 || x < arr[lo]) lo = i;
+      if (hi < 0 || x > arr[hi]) hi = i;
+    }
+    if (lo < 0) continue;
+    const [a, c] = lo <= hi ? [lo, hi] : [hi, lo];
+    v[j] = arr[a];
+    idx[j++] = a;
+    v[j] = arr[c];
+    idx[j++] = c;
+  }
+  return [v.subarray(0, j).slice(), idx.subarray(0, j).slice()];
+}
+
 /** Every step-th point of a flat x, y, z array, at most `max` points. */
 function flatPoints(points, max) {
   const n = points ? Math.floor(points.length / 3) : 0;
@@ -113,15 +156,15 @@ function flatPoints(points, max) {
 function shapeFit(result, jobId) {
   const r = result.report;
   const n = r.points ?? (r.residuals_after ? r.residuals_after.length : 0);
-  const [before, idx] = decimate(r.residuals_before, PLOT_POINTS);
-  const [after] = decimate(r.residuals_after, PLOT_POINTS);
+  const [before, idx] = envelope(r.residuals_before, PLOT_POINTS);
+  const [after] = envelope(r.residuals_after, PLOT_POINTS);
   const plot = {
     residualsBefore: before,
     residualsAfter: after,
     residualIndex: idx,
     costs: Float64Array.from((r.history ?? []).map((h) => h.cost)),
   };
-  if (result.residuals_px4) plot.residualsPx4 = decimate(result.residuals_px4, PLOT_POINTS)[0];
+  if (result.residuals_px4) plot.residualsPx4 = envelope(result.residuals_px4, PLOT_POINTS)[0];
   if (result.points) {
     plot.pointsBefore = flatPoints(result.points, SPHERE_POINTS);
     // The magnetometer's raw points may be in gauss: scale them to a mean norm of 1 so both
@@ -262,6 +305,12 @@ const ops = {
 function handle(msg) {
   if (msg.op === 'file') {
     files.set(msg.slot, new Uint8Array(msg.bytes));
+    if (msg.keep) {
+      const { slot } = msg;
+      store
+        .saveFile(slot, { name: msg.keep.name, bytes: msg.bytes, truth: msg.keep.truth ?? null })
+        .then((kept) => self.postMessage({ type: 'kept', slot, kept }), () => self.postMessage({ type: 'kept', slot, kept: null }));
+    }
     return;
   }
   if (msg.op === 'drop') {

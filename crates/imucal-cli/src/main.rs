@@ -8,6 +8,7 @@ mod args;
 mod report;
 
 use std::collections::BTreeMap;
+use std::io::Write as _;
 use std::ops::ControlFlow;
 use std::path::Path;
 use std::process::ExitCode;
@@ -216,7 +217,13 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
         }
     };
     if args.json {
-        json(&report::fit_json(&outcome))
+        let stdout = std::io::stdout();
+        let mut out = std::io::BufWriter::new(stdout.lock());
+        report::write_fit_json(&mut out, &outcome)
+            .and_then(|()| out.flush().map_err(serde_json::Error::io))
+            .map_err(|e| {
+                Failure(Note::new("cli.json", format!("internal error: {e}"), format!("内部错误：{e}")))
+            })
     } else {
         report::fit(&args.file, &outcome, mag);
         Ok(())
