@@ -385,8 +385,10 @@ async function loadBytes(slot, name, buf, { truth = null, persist = false } = {}
   const kept = engine.setFile(slot, buf, persist ? { name, truth } : null);
   setMsg(`err-${slot}-file`, null);
   if (persist) {
+    // Only a file too big to keep changes the panel; redrawing it otherwise costs a long task.
     kept.then((ok) => {
-      if (ok === false) state.warnings[slot].push(both('file.too_big', { mb: store.MAX_KEPT_BYTES >> 20 }));
+      if (ok !== false) return;
+      state.warnings[slot].push(both('file.too_big', { mb: store.MAX_KEPT_BYTES >> 20 }));
       renderFile(slot);
     });
   }
