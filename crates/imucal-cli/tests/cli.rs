@@ -43,6 +43,12 @@ fn close(found: &[f64], expected: &[f64], tol: f64, what: &str) {
     }
 }
 
+/// `--cal-off=X,Y,Z` and `--cal-scale=X,Y,Z` for a simulation's PX4 calibration.
+fn cal_flags(cal: &Value) -> [String; 2] {
+    let triple = |v: &Value| nums(v).iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+    [format!("--cal-off={}", triple(&cal["off"])), format!("--cal-scale={}", triple(&cal["scale"]))]
+}
+
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("calib-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -180,9 +186,7 @@ fn simulated_logs_fit_back_to_their_truth() {
         assert!(out.status.success());
         let t: Value = serde_json::from_slice(&std::fs::read(&truth).unwrap()).unwrap();
         let cal = &t["cal"];
-        let triple = |v: &Value| nums(v).iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
-        let off = format!("--cal-off={}", triple(&cal["off"]));
-        let scale = format!("--cal-scale={}", triple(&cal["scale"]));
+        let [off, scale] = cal_flags(cal);
         let v = json_of(&calib(&["fit", sensor, bin.to_str().unwrap(), &off, &scale, "--json"]));
         let (k, b, sigma) = (nums(&v["scale"]), nums(&v["bias"]), nums(&v["sigma"]));
         let gauss = if sensor == "mag" { nums(&v["bias_gauss"]) } else { b.clone() };
@@ -237,9 +241,7 @@ fn a_capture_session_tlog_becomes_a_course_log_that_fits_to_the_truth() {
     assert_eq!((bytes[12], bytes[13], u16::from_le_bytes([bytes[14], bytes[15]])), (6, 2, 24));
     assert_eq!((bytes.len() - 16) % 24, 0);
     let t: Value = serde_json::from_slice(&std::fs::read(&truth).unwrap()).unwrap();
-    let triple = |v: &Value| nums(v).iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
-    let off = format!("--cal-off={}", triple(&t["cal"]["off"]));
-    let scale = format!("--cal-scale={}", triple(&t["cal"]["scale"]));
+    let [off, scale] = cal_flags(&t["cal"]);
     let v = json_of(&calib(&["fit", "acc", bin.to_str().unwrap(), &off, &scale, "--json"]));
     let (k, sigma) = (nums(&v["scale"]), nums(&v["sigma"]));
     for i in 0..3 {
@@ -307,9 +309,7 @@ fn a_stream_without_logged_points_is_searched_for_still_periods() {
     let csv = temp("stream.csv");
     std::fs::write(&csv, imucal::csv::write(&rows, Some(&["ax", "ay", "az"]))).unwrap();
     let t: Value = serde_json::from_slice(&std::fs::read(&truth).unwrap()).unwrap();
-    let triple = |v: &Value| nums(v).iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
-    let off = format!("--cal-off={}", triple(&t["cal"]["off"]));
-    let scale = format!("--cal-scale={}", triple(&t["cal"]["scale"]));
+    let [off, scale] = cal_flags(&t["cal"]);
     let v = json_of(&calib(&["fit", "acc", csv.to_str().unwrap(), &off, &scale, "--json"]));
     assert_eq!(v["source"], "detect");
     assert_eq!(v["points"], 10);
