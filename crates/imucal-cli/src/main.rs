@@ -219,7 +219,7 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
     if args.json {
         let stdout = std::io::stdout();
         let mut out = std::io::BufWriter::new(stdout.lock());
-        report::write_fit_json(&mut out, &outcome)
+        report::write_fit_json(&mut out, outcome)
             .and_then(|()| out.flush().map_err(serde_json::Error::io))
             .map_err(|e| {
                 Failure(Note::new("cli.json", format!("internal error: {e}"), format!("内部错误：{e}")))

@@ -2,186 +2,42 @@
 
 use std::path::Path;
 
-use imucal::experiment::{AttitudeSeries, CaptureSummary, Inspection, Outcome, PointSource, Recording};
 use std::collections::BTreeMap;
 use std::io::Write;
 
-use serde::ser::{Error as _, Impossible, SerializeMap, SerializeStruct, Serializer};
+use imucal::experiment::{AttitudeSeries, CaptureSummary, Inspection, Outcome, PointSource, Recording};
+use imucal::fit::{FitReport, Warning};
 use serde::Serialize;
 
 /// The `fit --json` object: the report's fields at the top level (scale, bias, matrix,
 /// misalignment, sigma, cost_before, cost_after, iterations, termination, points, history,
 /// unidentifiable, warnings, verdict, …), plus the experiment's own (source, mean_norm,
 /// bias_gauss, cost_px4, px4_params). Warnings of both are in one list, the experiment's
-/// first. Serialised straight into the writer: the per-point residuals never become an
+/// first. Written straight into the writer: the per-point residuals never become an
 /// intermediate JSON tree.
-pub struct FitJson<'a>(pub &'a Outcome);
-
-impl Serialize for FitJson<'_> {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let o = self.0;
-        let mut map = serializer.serialize_map(None)?;
-        o.report.serialize(Fields { map: &mut map, skip: "warnings" })?;
-        map.serialize_entry("warnings", &Warnings(o))?;
-        map.serialize_entry("source", &o.source)?;
-        map.serialize_entry("mean_norm", &o.mean_norm)?;
-        if let Some(b) = &o.bias_gauss {
-            map.serialize_entry("bias_gauss", b)?;
-        }
-        if let Some(c) = &o.cost_px4 {
-            map.serialize_entry("cost_px4", c)?;
-        }
-        // An object, as before: sorted by name, the last value of a repeated name kept.
-        let params: BTreeMap<&str, f64> = o.px4_params.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-        map.serialize_entry("px4_params", &params)?;
-        map.end()
-    }
+#[derive(Serialize)]
+struct FitJson<'a> {
+    #[serde(flatten)]
+    report: FitReport,
+    source: PointSource,
+    mean_norm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bias_gauss: Option<[f64; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    cost_px4: Option<f64>,
+    /// An object: sorted by name, the last value of a repeated name kept.
+    px4_params: BTreeMap<&'a str, f64>,
 }
 
-/// Writes the `fit --json` object to `out` (compact, one line).
-pub fn write_fit_json(out: &mut impl Write, outcome: &Outcome) -> serde_json::Result<()> {
-    serde_json::to_writer(&mut *out, &FitJson(outcome))?;
+/// Writes the `fit --json` object for `outcome` to `out` (compact, one line).
+pub fn write_fit_json(out: &mut impl Write, outcome: Outcome) -> serde_json::Result<()> {
+    let Outcome { mut report, warnings, source, mean_norm, bias_gauss, cost_px4, px4_params, .. } = outcome;
+    let notes = warnings.into_iter().map(|n| Warning { code: n.code, en: n.en, zh: n.zh });
+    report.warnings = notes.chain(report.warnings).collect();
+    let px4_params = px4_params.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+    let json = FitJson { report, source, mean_norm, bias_gauss, cost_px4, px4_params };
+    serde_json::to_writer(&mut *out, &json)?;
     out.write_all(b"\n").map_err(serde_json::Error::io)
-}
-
-/// The experiment's warnings, then the report's, as `{code, en, zh}` objects.
-struct Warnings<'a>(&'a Outcome);
-
-impl Serialize for Warnings<'_> {
-    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        #[derive(Serialize)]
-        struct Entry<'a> {
-            code: &'a str,
-            en: &'a str,
-            zh: &'a str,
-        }
-        let o = self.0;
-        let notes = o.warnings.iter().map(|n| Entry { code: n.code, en: &n.en, zh: &n.zh });
-        let report = o.report.warnings.iter().map(|w| Entry { code: w.code, en: &w.en, zh: &w.zh });
-        serializer.collect_seq(notes.chain(report))
-    }
-}
-
-/// Receives a struct's fields and passes them on as entries of an open map, except `skip`
-/// (the struct's fields at the top level of another object, as `#[serde(flatten)]` would,
-/// with one field replaced).
-struct Fields<'m, M> {
-    map: &'m mut M,
-    skip: &'static str,
-}
-
-macro_rules! not_a_struct {
-    ($($method:ident($($arg:ty),*)),* $(,)?) => {
-        $(fn $method(self, $(_: $arg),*) -> Result<(), M::Error> {
-            Err(M::Error::custom("the fit report must serialise as a struct"))
-        })*
-    };
-}
-
-impl<M: SerializeMap> Serializer for Fields<'_, M> {
-    type Ok = ();
-    type Error = M::Error;
-    type SerializeSeq = Impossible<(), M::Error>;
-    type SerializeTuple = Impossible<(), M::Error>;
-    type SerializeTupleStruct = Impossible<(), M::Error>;
-    type SerializeTupleVariant = Impossible<(), M::Error>;
-    type SerializeMap = Impossible<(), M::Error>;
-    type SerializeStruct = Self;
-    type SerializeStructVariant = Impossible<(), M::Error>;
-
-    not_a_struct!(
-        serialize_bool(bool),
-        serialize_i8(i8),
-        serialize_i16(i16),
-        serialize_i32(i32),
-        serialize_i64(i64),
-        serialize_u8(u8),
-        serialize_u16(u16),
-        serialize_u32(u32),
-        serialize_u64(u64),
-        serialize_f32(f32),
-        serialize_f64(f64),
-        serialize_char(char),
-        serialize_str(&str),
-        serialize_bytes(&[u8]),
-        serialize_none(),
-        serialize_unit(),
-        serialize_unit_struct(&'static str),
-        serialize_unit_variant(&'static str, u32, &'static str),
-    );
-
-    fn serialize_some<T: ?Sized + Serialize>(self, _: &T) -> Result<(), M::Error> {
-        Err(M::Error::custom("the fit report must serialise as a struct"))
-    }
-    fn serialize_newtype_struct<T: ?Sized + Serialize>(self, _: &'static str, _: &T) -> Result<(), M::Error> {
-        Err(M::Error::custom("the fit report must serialise as a struct"))
-    }
-    fn serialize_newtype_variant<T: ?Sized + Serialize>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &T,
-    ) -> Result<(), M::Error> {
-        Err(M::Error::custom("the fit report must serialise as a struct"))
-    }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, M::Error> {
-        Err(M::Error::custom("the fit report must serialise as a struct"))
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, M::Error> {
-        Err(M::Error::custom("the fit report must serialise as a struct"))
-    }
-    fn serialize_tuple_struct(
-        self,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleStruct, M::Error> {
-        Err(M::Error::custom("the fit report must serialise as a struct"))
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, M::Error> {
-        Err(M::Error::custom("the fit report must serialise as a struct"))
-    }
-    fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, M::Error> {
-        Err(M::Error::custom("the fit report must serialise as a struct"))
-    }
-    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, M::Error> {
-        Ok(self)
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, M::Error> {
-        Err(M::Error::custom("the fit report must serialise as a struct"))
-    }
-}
-
-impl<M: SerializeMap> SerializeStruct for Fields<'_, M> {
-    type Ok = ();
-    type Error = M::Error;
-
-    fn serialize_field<T: ?Sized + Serialize>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), M::Error> {
-        if key == self.skip {
-            return Ok(());
-        }
-        self.map.serialize_entry(key, value)
-    }
-
-    fn end(self) -> Result<(), M::Error> {
-        Ok(())
-    }
 }
 
 fn sigma(s: Option<f64>) -> String {

@@ -322,9 +322,7 @@ pub fn simulate_session(seed: u32, sensor: Option<String>) -> Result<JsValue, Js
 /// A recording's frames with the tlog stamps removed: the bytes a serial port would carry.
 #[wasm_bindgen(js_name = recordingStream)]
 pub fn recording_stream(bytes: &[u8]) -> Vec<u8> {
-    let read = imucal::tlog::decode(bytes);
-    let mut encoder = imucal::mavlink::Encoder { seq: 0, sysid: 1, compid: 1 };
-    read.frames.iter().flat_map(|f| encoder.encode(&f.frame.message)).collect()
+    imucal::tlog::serial_bytes(&imucal::tlog::decode(bytes))
 }
 
 fn labels(value: JsValue) -> Result<Labels, JsValue> {

@@ -169,8 +169,7 @@ where
         let c = colour(i);
         let points = s.iter().enumerate().filter(|(_, r)| r.is_finite()).map(|(k, &r)| (k as f64 + 1.0, r));
         if n <= 60 {
-            let line = s.iter().enumerate().filter(|(_, r)| r.is_finite()).map(|(k, &r)| (k as f64 + 1.0, r));
-            chart.draw_series(LineSeries::new(line, c.mix(0.6).stroke_width(px(dpr, 1.0))))?;
+            chart.draw_series(LineSeries::new(points.clone(), c.mix(0.6).stroke_width(px(dpr, 1.0))))?;
         }
         let drawn = chart.draw_series(points.map(|p| Circle::new(p, radius, c.filled())))?;
         if let Some(name) = labels.series.get(i) {

@@ -354,8 +354,10 @@ pub fn calibrate_acc(
     let raw = px4::try_undo_acc(&logged, &cal, request.undo)?;
     let report = fit_points(&raw, &request.fit_options(request.g), progress)?;
     let px4_params = match report.model {
+        // PX4's accelerometer has no ODIAG parameters: a symmetric fit exports its diagonal
+        // and offsets only (the off-diagonals are in the report's matrix).
         ModelKind::Sym => MagCal::from_fit_symmetric(report.matrix, report.bias)
-            .map(|c| acc_like_params("CAL_ACC0_", &c))
+            .map(|c| AccCal { off: c.off, scale: c.scale }.to_params(0))
             .unwrap_or_default(),
         _ => AccCal::from_fit(report.scale, report.bias).to_params(0),
     };
@@ -374,16 +376,6 @@ pub fn calibrate_acc(
     };
     checks::acc(&mut outcome, &raw, request.g);
     Ok(outcome)
-}
-
-/// PX4's accelerometer has no ODIAG parameters: a symmetric fit exports its diagonal and
-/// offsets only (the off-diagonals are in the report's matrix).
-fn acc_like_params(prefix: &str, cal: &MagCal) -> Vec<(String, f64)> {
-    let axes = ["X", "Y", "Z"];
-    let mut out: Vec<(String, f64)> =
-        axes.iter().zip(cal.off).map(|(a, v)| (format!("{prefix}{a}OFF"), v)).collect();
-    out.extend(axes.iter().zip(cal.scale).map(|(a, v)| (format!("{prefix}{a}SCALE"), v)));
-    out
 }
 
 /// The analysis experiment: the same points with g = 9.8 and g = 1.

@@ -244,11 +244,7 @@ mod tests {
         let raw = crate::tlog::read(&tlog);
         assert!(raw.frames.len() > 1000);
         // Live bytes have no tlog stamps: strip them to the plain stream.
-        let mut stream = Vec::new();
-        let mut e = Encoder { seq: 0, sysid: 1, compid: 1 };
-        for f in &raw.frames {
-            stream.extend(e.encode(&f.frame.message));
-        }
+        let stream = crate::tlog::serial_bytes(&raw);
         let mut whole = LiveSession::new(Sensor::Acc).unwrap();
         let events = whole.push(&stream);
         assert!(matches!(events.first(), Some(LiveEvent::Autopilot { sysid: 1, .. })));

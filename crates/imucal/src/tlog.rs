@@ -215,6 +215,14 @@ pub fn decode(bytes: &[u8]) -> TlogRead {
     }
 }
 
+/// A recording's messages as the bytes a serial port would have carried: re-encoded back to
+/// back as MAVLink 2 from system 1, component 1, without tlog stamps. Replaying a recording
+/// into a live session (tests, demonstrations) starts here.
+pub fn serial_bytes(read: &TlogRead) -> Vec<u8> {
+    let mut autopilot = crate::mavlink::Encoder { seq: 0, sysid: 1, compid: 1 };
+    read.frames.iter().flat_map(|f| autopilot.encode(&f.frame.message)).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
