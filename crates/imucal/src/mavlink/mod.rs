@@ -50,8 +50,8 @@
 //! eight from `common`. Its `common` dialect is 1.7 MB of Rust that a build script
 //! generates (an XML parser and a code generator in every build), and a wasm32 release
 //! build (`opt-level = "s"`, LTO) of nothing but its `MavMessage::parse` matched on the IMU
-//! messages is 116 KB. The same build of this module's whole path (framer, counters, IMU
-//! conversion) is 27 KB. So the framer and the eight messages are written here, with the
+//! messages was 116 KB when measured once (a scratch crate, not kept). The same build of
+//! this module's whole path (framer, counters, IMU conversion) was 27 KB. So the framer and the eight messages are written here, with the
 //! CRC_EXTRA values of pymavlink's `common` dialect, which `tests/fixtures/gen_mavlink.py`
 //! writes out and `tests/mavlink.rs` checks.
 
