@@ -107,7 +107,7 @@ proptest! {
             } else {
                 Message::ScaledImu(ScaledImu {
                     time_boot_ms: *t as u32, xacc: *m, yacc: m.wrapping_neg(), zacc: 1000, xgyro: 0,
-                    ygyro: 0, zgyro: 0, xmag: *m / 2, ymag: 0, zmag: -*m / 3, temperature: 0,
+                    ygyro: 0, zgyro: 0, xmag: *m / 2, ymag: 0, zmag: -(*m / 3), temperature: 0,
                 })
             };
             stream.extend(enc.encode(&message));
