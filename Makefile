@@ -5,15 +5,12 @@ SHELL := bash
 .SHELLFLAGS := -euo pipefail -c
 PORT ?= 8080
 WASM_TARGET := wasm32-unknown-unknown
-# Any RUSTFLAGS in the environment would replace .cargo/config.toml's rustflags
-# (and with them the Web Serial bindings), so it never reaches cargo.
-unexport RUSTFLAGS
 # The wasm-bindgen command must match the library version pinned in Cargo.lock exactly.
 WASM_BINDGEN_VERSION = $(shell sed -n '/^name = "wasm-bindgen"$$/{n;s/version = "\(.*\)"/\1/p}' Cargo.lock)
 WASM_OPT := node_modules/.bin/wasm-opt
 PKG := web/pkg
 
-.PHONY: serve build test tools tools-test wasm cli check test-native test-node test-e2e bench fuzz fixtures clean
+.PHONY: serve build test tools tools-test wasm cli check test-native test-node test-js test-e2e bench fuzz fixtures clean
 
 serve: build
 	@echo "Serving the lab on http://127.0.0.1:$(PORT)/ (Ctrl-C stops)"
@@ -45,7 +42,7 @@ cli:
 	@echo "calib: target/release/calib"
 
 ## --- tests ------------------------------------------------------------------------------
-test: tools-test check test-native test-node wasm test-e2e
+test: tools-test check test-native test-node test-js wasm test-e2e
 
 check:
 	cargo fmt --all --check
@@ -60,6 +57,9 @@ test-native:
 
 test-node:
 	cargo test -p imucal-wasm --target $(WASM_TARGET)
+
+test-js:
+	node --test tests/js/
 
 test-e2e:
 	node tests/e2e/run.mjs

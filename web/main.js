@@ -1097,7 +1097,6 @@ async function main() {
 
   try {
     await init();
-    plots.setLab(lab);
   } catch (e) {
     banner(both('err.wasm', { detail: e.message }));
     return;

@@ -45,10 +45,8 @@
 import init, * as lab from './pkg/imucal_wasm.js';
 import * as store from './store.js';
 
-// What is drawn is thinned here, so that no drawing blocks the page's thread for long
-// (plotters draws every point as its own canvas path): with 4,000 samples per time-series
-// curve, 5,000 residuals per series and 3,000 sphere points per cloud, drawing a
-// 1e6-sample log's figures took tasks of 70-140 ms (time series) and 50-60 ms (the fit's).
+// What is drawn is thinned here, so that no drawing blocks the page's thread for long and
+// less crosses to it: a 1e6-sample log is drawn from at most these many values per curve.
 const FULL_LIMIT = 20000; // points; above this the main thread gets a slim result
 const PLOT_POINTS = 1500; // residuals drawn per series (the smallest and largest of each run)
 const SPHERE_POINTS = 1000; // points drawn per cloud on the sphere
