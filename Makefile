@@ -8,6 +8,9 @@ WASM_TARGET := wasm32-unknown-unknown
 # The wasm-bindgen command must match the library version pinned in Cargo.lock exactly.
 WASM_BINDGEN_VERSION = $(shell sed -n '/^name = "wasm-bindgen"$$/{n;s/version = "\(.*\)"/\1/p}' Cargo.lock)
 WASM_OPT := node_modules/.bin/wasm-opt
+# The gate runs the same property-test cases every time (a red CI must mean a change broke
+# something); `make test-native PROPTEST_RNG_SEED=N` explores others, and fuzzing explores more.
+export PROPTEST_RNG_SEED ?= 1
 PKG := web/pkg
 
 .PHONY: serve build test tools tools-test wasm cli check test-native test-node test-js test-e2e bench fuzz fixtures clean
