@@ -96,11 +96,17 @@ export function series(canvas, rows, idx, marks, labels, onError) {
   show(canvas, (ctx, size) => drawLines(ctx, size, idx, rows, marks, labels()), onError);
 }
 
-/** Pitch and roll curves (degrees) over the sample number. */
+/**
+ * Pitch and roll curves (degrees) over the sample number: the first half of `curves` (one
+ * calibration) wide, the second half dashed on top in a darker shade of the same colour, so
+ * curves that coincide both stay visible.
+ */
 export function attitude(canvas, curves, labels, onError) {
+  const half = curves.length / 2;
+  const styles = curves.map((_, i) => (i < half ? { width: 3 } : { dash: true, colour: DARK[(i - half) % DARK.length] }));
   show(canvas, (ctx, size) => {
     const n = Math.max(0, ...curves.map((c) => c.length));
-    drawLines(ctx, size, Float64Array.from({ length: n }, (_, k) => k), curves, [], labels());
+    drawLines(ctx, size, Float64Array.from({ length: n }, (_, k) => k), curves, [], labels(), styles);
   }, onError);
 }
 
@@ -177,6 +183,8 @@ export function download(blob, name) {
 /** Series colours, chosen to stay apart for colour-blind readers (Okabe–Ito). */
 const PALETTE = ['#e69f00', '#0072b2', '#009e73', '#cc79a7', '#56b4e9', '#d55e00'];
 const colour = (i) => PALETTE[i % PALETTE.length];
+/** The first two colours, darker: a second calibration drawn over the first. */
+const DARK = ['#8a5f00', '#003f63'];
 const INK = '#333';
 const GRID = '#e6e6e6';
 
@@ -347,7 +355,7 @@ function dots(ctx, points, radius) {
   ctx.fill();
 }
 
-/** The legend in the upper right of `area`: `entries` of { name, colour, dot }, unnamed ones left out. */
+/** The legend in the upper right of `area`: `entries` of { name, colour, dot, dash }, unnamed ones left out. */
 function legend(ctx, s, area, entries) {
   const shown = entries.filter((e) => e.name);
   if (!shown.length) return;
@@ -372,18 +380,23 @@ function legend(ctx, s, area, entries) {
     if (e.dot) dots(ctx, [[x + 14 * s, cy]], 3.5 * s);
     else {
       ctx.lineWidth = 2 * s;
+      ctx.setLineDash(e.dash ? [4 * s, 3 * s] : []);
       ctx.beginPath();
       ctx.moveTo(x + 6 * s, cy);
       ctx.lineTo(x + 22 * s, cy);
       ctx.stroke();
+      ctx.setLineDash([]);
     }
     ctx.fillStyle = INK;
     ctx.fillText(e.name, x + 28 * s, cy);
   });
 }
 
-/** Line series over a common x axis, with vertical rules at `marks` and a legend. */
-export function drawLines(ctx, size, xs, series, marks, labels) {
+/**
+ * Line series over a common x axis, with vertical rules at `marks` and a legend;
+ * `styles[i]` may give a series a `width` (CSS px, default 1.5), a `colour`, or make it `dash`ed.
+ */
+export function drawLines(ctx, size, xs, series, marks, labels, styles = []) {
   const s = scaleOf(size.dpr);
   clearTo(ctx, size);
   const yr = range(series);
@@ -399,14 +412,16 @@ export function drawLines(ctx, size, xs, series, marks, labels) {
       ctx.lineTo(f.X(m), f.area.b);
     }
     ctx.stroke();
-    ctx.lineWidth = 1.5 * s;
     ctx.lineJoin = 'round';
     series.forEach((ys, i) => {
-      ctx.strokeStyle = colour(i);
+      ctx.strokeStyle = styles[i]?.colour ?? colour(i);
+      ctx.lineWidth = (styles[i]?.width ?? 1.5) * s;
+      ctx.setLineDash(styles[i]?.dash ? [6 * s, 4 * s] : []);
       polyline(ctx, xs, ys, f.X, f.Y);
     });
+    ctx.setLineDash([]);
   });
-  legend(ctx, s, f.area, series.map((_, i) => ({ name: labels.series?.[i], colour: colour(i) })));
+  legend(ctx, s, f.area, series.map((_, i) => ({ name: labels.series?.[i], colour: styles[i]?.colour ?? colour(i), dash: styles[i]?.dash })));
 }
 
 /** The course's residual figure: ‖h‖ − g per point for each series (before/after, or raw/PX4/after). */

@@ -97,6 +97,16 @@ test('line series leave gaps at missing values and draw a rule per mark', () => 
   assertFinite(ctx);
 });
 
+test('a dashed series is drawn dashed, and so is its legend entry', () => {
+  const ctx = recorder();
+  const x = Float64Array.of(0, 1, 2);
+  const y = Float64Array.of(1, 2, 3);
+  drawLines(ctx, size, x, [y, y], [], { series: ['pitch, g = 9.8', 'pitch, g = 1'] }, [{ width: 3 }, { dash: true }]);
+  const dashes = ctx.calls.filter((c) => c.name === 'setLineDash' && c.args[0].length).length;
+  assert.equal(dashes, 2);
+  assert.ok(ctx.calls.some((c) => c.name === '=lineWidth' && c.args[0] === 3));
+});
+
 test('the sphere plots every finite sample and turns with the view', () => {
   const before = Float64Array.of(1, 0, 0, 0, 1.1, 0, NaN, 0, 0);
   const after = Float64Array.of(0, 0, 1);
