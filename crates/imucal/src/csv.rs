@@ -13,6 +13,7 @@
 //! A UTF-8 byte-order mark is skipped; other bytes that are not UTF-8 are allowed only in
 //! the header (a spreadsheet saved in a local code page).
 
+use crate::decimal::parse_f64;
 use crate::lang::Bilingual;
 use crate::samples::Samples;
 
@@ -155,14 +156,14 @@ fn cell(text: &str, sep: Separator) -> Cell {
     }
     let parsed = match sep {
         Separator::Semicolon if text.matches(',').count() == 1 && !text.contains('.') => {
-            text.replacen(',', ".", 1).parse::<f64>()
+            parse_f64(&text.replacen(',', ".", 1))
         }
-        _ => text.parse::<f64>(),
+        _ => parse_f64(text),
     };
     match parsed {
-        Ok(v) if v.is_finite() => Cell::Number(v),
-        Ok(_) => Cell::NotFinite,
-        Err(_) => Cell::Text,
+        Some(v) if v.is_finite() => Cell::Number(v),
+        Some(_) => Cell::NotFinite,
+        None => Cell::Text,
     }
 }
 
