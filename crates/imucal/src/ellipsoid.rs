@@ -21,7 +21,7 @@
 //! The algebraic fit is biased with noise and uneven coverage; it is a start, and LM then
 //! minimises the geometric cost.
 
-use nalgebra::{Matrix3, SMatrix, SVector, SymmetricEigen, Vector3};
+use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3, U3};
 use serde::Serialize;
 
 use crate::model::{ErrorModel, ModelKind};
@@ -87,7 +87,7 @@ pub fn fit_ellipsoid(points: &[Vector3<f64>], quadric: Quadric) -> Option<Ellips
     }
     // Restrict to the coefficients of this quadric.
     let m = used.len();
-    let mut sub = nalgebra::DMatrix::<f64>::zeros(m, m);
+    let mut sub = DMatrix::<f64>::zeros(m, m);
     for (i, &a) in used.iter().enumerate() {
         for (j, &b) in used.iter().enumerate() {
             sub[(i, j)] = dtd[(a, b)];
@@ -116,7 +116,7 @@ pub fn fit_ellipsoid(points: &[Vector3<f64>], quadric: Quadric) -> Option<Ellips
         return None;
     }
     let shape_z = a / rho;
-    let eig = SymmetricEigen::new(shape_z);
+    let eig = symmetric_eigen3(shape_z);
     let max = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if !(max.is_finite() && eig.eigenvalues.iter().all(|&l| l > 1e-12 * max)) {
         return None;
@@ -125,10 +125,21 @@ pub fn fit_ellipsoid(points: &[Vector3<f64>], quadric: Quadric) -> Option<Ellips
     Some(Ellipsoid { center: mean + spread * center, shape: shape_z / (spread * spread) })
 }
 
+/// `SymmetricEigen::new` of a 3×3 matrix through the dynamic-size instantiation that the
+/// fit's `JᵀJ` needs anyway: the same algorithm and the same numbers, and one copy of the
+/// solver in the wasm module instead of two (3.7 KB).
+pub(crate) fn symmetric_eigen3(m: Matrix3<f64>) -> SymmetricEigen<f64, U3> {
+    let eig = SymmetricEigen::new(DMatrix::from_column_slice(3, 3, m.as_slice()));
+    SymmetricEigen {
+        eigenvectors: Matrix3::from_column_slice(eig.eigenvectors.as_slice()),
+        eigenvalues: Vector3::from_column_slice(eig.eigenvalues.as_slice()),
+    }
+}
+
 impl Ellipsoid {
     /// The symmetric matrix `S` with `‖S (x − center)‖ = target` on the surface.
     pub fn matrix(&self, target: f64) -> Matrix3<f64> {
-        let eig = SymmetricEigen::new(self.shape);
+        let eig = symmetric_eigen3(self.shape);
         let root = eig.eigenvalues.map(|l| l.max(0.0).sqrt());
         target * eig.eigenvectors * Matrix3::from_diagonal(&root) * eig.eigenvectors.transpose()
     }
@@ -206,5 +217,21 @@ mod tests {
         let mut bad = exact_points(&Matrix3::identity(), &Vector3::zeros(), 1.0, 20);
         bad[3].y = f64::NAN;
         assert!(fit_ellipsoid(&bad, Quadric::General).is_none());
+    }
+
+    #[test]
+    fn eigen3_is_the_fixed_size_decomposition_bit_for_bit() {
+        let mut state = 7u64;
+        let mut next = || {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..500 {
+            let a = Matrix3::from_fn(|_, _| next());
+            let m = a + a.transpose() + Matrix3::identity() * next();
+            let (got, want) = (symmetric_eigen3(m), SymmetricEigen::new(m));
+            assert_eq!(got.eigenvalues, want.eigenvalues);
+            assert_eq!(got.eigenvectors, want.eigenvectors);
+        }
     }
 }

@@ -34,7 +34,7 @@ use std::ops::ControlFlow;
 use nalgebra::{DMatrix, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::ellipsoid::{fit_ellipsoid, Quadric};
+use crate::ellipsoid::{fit_ellipsoid, symmetric_eigen3, Quadric};
 use crate::lang::Bilingual;
 use crate::lm::{self, Bounds, LeastSquares, LmError, LmOptions, Normal, OptionProblem, Termination};
 use crate::model::{ErrorModel, Evaluator, ModelKind, MAX_PARAMS};
@@ -842,12 +842,12 @@ pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
             *c += 1;
         }
     }
-    let mut ev: Vec<f64> = SymmetricEigen::new(scatter / n).eigenvalues.iter().copied().collect();
+    let mut ev: Vec<f64> = symmetric_eigen3(scatter / n).eigenvalues.iter().copied().collect();
     ev.sort_by(f64::total_cmp);
     let mean = points.iter().fold(Vector3::zeros(), |a, p| a + p) / n;
     let cov =
         points.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - mean) * (p - mean).transpose()) / n;
-    let cev = SymmetricEigen::new(cov).eigenvalues;
+    let cev = symmetric_eigen3(cov).eigenvalues;
     let (lo, hi) = (cev.min(), cev.max());
     Coverage {
         scatter_eigenvalues: [ev[0], ev[1], ev[2]],
