@@ -24,6 +24,7 @@
 use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3, U3};
 use serde::Serialize;
 
+use crate::fit::sort_small;
 use crate::model::{ErrorModel, ModelKind};
 
 /// Which quadric to fit.
@@ -95,7 +96,7 @@ pub fn fit_ellipsoid(points: &[Vector3<f64>], quadric: Quadric) -> Option<Ellips
     }
     let eig = SymmetricEigen::new(sub);
     let mut order: Vec<usize> = (0..m).collect();
-    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+    sort_small(&mut order, |&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]).is_lt());
     let (k, second, largest) = (*order.first()?, *order.get(1)?, *order.last()?);
     // A second (near-)null direction means many quadrics pass through the points (all in a
     // plane, on a circle…): no unique ellipsoid.
