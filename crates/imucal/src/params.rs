@@ -247,21 +247,26 @@ fn parse_line(line_no: usize, line: &str) -> Result<Option<Line<'_>>, ParamsErro
     }
 }
 
+/// The parameter lines of `text` with their 1-based numbers; blank lines, comments,
+/// `param show`'s other lines and a CSV header (`Name,Value`) left out.
+fn entries(text: &str) -> impl Iterator<Item = Result<(usize, Line<'_>), ParamsError>> {
+    let mut first = true;
+    text.lines().enumerate().filter_map(move |(i, line)| match parse_line(i + 1, line) {
+        Err(e) => Some(Err(e)),
+        Ok(None) => None,
+        Ok(Some(entry)) => {
+            let was_first = std::mem::replace(&mut first, false);
+            (!(was_first && entry.0.eq_ignore_ascii_case("name"))).then_some(Ok((i + 1, entry)))
+        }
+    })
+}
+
 /// Reads a parameter file in any of the accepted layouts (they may even be mixed).
 pub fn read(bytes: &[u8]) -> Result<ParamSet, ParamsError> {
     let text = String::from_utf8_lossy(bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes));
     let mut set = ParamSet::new();
-    let mut lines: BTreeMap<String, usize> = BTreeMap::new();
-    let mut first = true;
-    for (i, line) in text.lines().enumerate() {
-        let line_no = i + 1;
-        let Some((name, value_text, ty)) = parse_line(line_no, line)? else {
-            continue;
-        };
-        let was_first = std::mem::replace(&mut first, false);
-        if was_first && name.eq_ignore_ascii_case("name") {
-            continue; // a CSV header "Name,Value"
-        }
+    for entry in entries(&text) {
+        let (line_no, (name, value_text, ty)) = entry?;
         if !valid_name(name) {
             return Err(ParamsError::BadName { line: line_no, name: name.to_string() });
         }
@@ -277,13 +282,13 @@ pub fn read(bytes: &[u8]) -> Result<ParamSet, ParamsError> {
         if param.is_integer() && value.fract() != 0.0 {
             return Err(bad_value());
         }
-        if let Some(old) = set.0.get(name) {
-            if old.value != value {
-                let first_line = lines.get(name).copied().unwrap_or(0);
-                return Err(ParamsError::Duplicate { line: line_no, name: name.to_string(), first_line });
-            }
+        if set.0.get(name).is_some_and(|old| old.value != value) {
+            // Found again rather than kept for every parameter: the error is rare.
+            let first_line = entries(&text)
+                .find_map(|e| e.ok().filter(|(_, (n, ..))| *n == name).map(|(l, _)| l))
+                .unwrap_or(0);
+            return Err(ParamsError::Duplicate { line: line_no, name: name.to_string(), first_line });
         }
-        lines.entry(name.to_string()).or_insert(line_no);
         set.0.insert(name.to_string(), param);
     }
     if set.is_empty() {
@@ -348,6 +353,10 @@ mod tests {
         assert!(matches!(e("A 1\n9LIVES 2\n"), ParamsError::BadName { line: 2, .. }));
         assert!(matches!(e("A_VERY_LONG_NAME_X 2\n"), ParamsError::BadName { line: 1, .. }));
         assert_eq!(e("A 1\n\nA 2\n"), ParamsError::Duplicate { line: 3, name: "A".into(), first_line: 1 });
+        assert_eq!(
+            e("Name,Value\nB,1\n# c\nA,1\nA,1\nA,2\n"),
+            ParamsError::Duplicate { line: 6, name: "A".into(), first_line: 4 }
+        );
         assert_eq!(read(b"A 1\nA 1.0\n").map(|p| p.get("A")), Ok(Some(1.0)));
     }
 
