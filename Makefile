@@ -69,7 +69,7 @@ test-node:
 test-js:
 	node --test tests/js/
 
-test-e2e:
+test-e2e: cli
 	node tests/e2e/run.mjs
 
 bench: build

@@ -15,7 +15,9 @@
 // context only) whose port replays the MAVLink bytes of a simulated session.
 
 import { chromium } from 'playwright-core';
-import { existsSync, mkdirSync, readdirSync, readFileSync, rmSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { serve } from './server.mjs';
@@ -198,6 +200,18 @@ function chooseBig(page, selector) {
 // ------------------------------------------------------------------ live capture helpers
 
 const LIVE_SEED = 7;
+// `calib` (make cli) simulates the sessions a stand-in Pixhawk streams.
+const CALIB = process.env.CALIB || join(repo, 'target/release/calib');
+
+/** A simulated capture session as the bytes a serial port carries, and its truth. */
+function simulatedSession(sensor) {
+  const dir = mkdtempSync(join(tmpdir(), 'imucal-session-'));
+  const [out, truth] = [join(dir, 'session.bin'), join(dir, 'truth.json')];
+  execFileSync(CALIB, ['simulate', sensor, '--serial', '--seed', String(LIVE_SEED), '--out', out, '--truth', truth], { stdio: 'pipe' });
+  const session = { stream: readFileSync(out), truth: JSON.parse(readFileSync(truth, 'utf8')) };
+  rmSync(dir, { recursive: true });
+  return session;
+}
 const AUTOPILOT_VIDS = [0x26ac, 0x3185, 0x3162, 0x2dae, 0x3163, 0x1209, 0x0483];
 
 /**
@@ -712,7 +726,7 @@ test('live capture: without Web Serial the tab explains why and offers the file 
 });
 
 test('live capture: a stand-in Pixhawk streams a session; the 10 poses light up, HEARTBEAT and COMMAND_LONG go out, tab 1 fits the capture', async () => {
-  const stream = lab.recordingStream(lab.simulateSession(LIVE_SEED).bytes);
+  const { stream } = simulatedSession('acc');
   ctx.liveStream = stream;
   const context = await newContext();
   ctx.liveContext = context;
@@ -868,8 +882,8 @@ test('live capture: a pulled cable is reported, the points survive a reload, and
 });
 
 test('live capture: a stand-in Pixhawk turned on its six faces fills the face bars, and tab 3 fits the capture', async () => {
-  const session = lab.simulateSession(LIVE_SEED, 'mag');
-  const stream = lab.recordingStream(session.bytes);
+  const session = simulatedSession('mag');
+  const { stream } = session;
   const context = await newContext();
   await context.addInitScript(installFakeSerial, { b64: Buffer.from(stream).toString('base64'), chunk: 4096, delayMs: 4, vendor: 0x3162 });
   const page = watch(await context.newPage(), 'live-mag');

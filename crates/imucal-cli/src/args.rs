@@ -56,6 +56,10 @@ pub enum Command {
         /// logger's .bin: the input of `calib capture`.
         #[arg(long)]
         tlog: bool,
+        /// The same session as the bytes a serial port carries (MAVLink frames back to back,
+        /// no tlog stamps): what a stand-in serial port replays.
+        #[arg(long, conflicts_with = "tlog")]
+        serial: bool,
     },
     /// Run the capture state machine over a MAVLink recording (.tlog or raw bytes).
     Capture {

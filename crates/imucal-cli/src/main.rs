@@ -90,10 +90,13 @@ fn run(command: Command) -> Result<(), Failure> {
             report::attitude(&series, csv);
             Ok(())
         }
-        Command::Simulate { sensor, seed, out, truth, tlog } => {
+        Command::Simulate { sensor, seed, out, truth, tlog, serial } => {
             let mag = matches!(sensor, SensorArg::Mag);
             let (bytes, known) = if tlog {
                 experiment::session_tlog(seed, mag)?
+            } else if serial {
+                let (recording, known) = experiment::session_tlog(seed, mag)?;
+                (imucal::tlog::serial_bytes(&imucal::tlog::decode(&recording)), known)
             } else {
                 let sample = experiment::sample(mag, seed)?;
                 (sample.bytes, sample.truth)

@@ -346,3 +346,32 @@ fn a_magnetometer_session_tlog_becomes_a_six_face_log() {
     let v = json_of(&calib(&["fit", "mag", bin.to_str().unwrap(), "--json"]));
     assert!(v["cost_after"].as_f64().unwrap() < v["cost_before"].as_f64().unwrap());
 }
+
+#[test]
+fn a_serial_session_is_the_tlog_without_its_stamps_and_captures_the_same_log() {
+    let (tlog, serial) = (temp("same-session.tlog"), temp("same-session.serial"));
+    let (from_tlog, from_serial) = (temp("from-tlog.bin"), temp("from-serial.bin"));
+    for (flag, out) in [("--tlog", &tlog), ("--serial", &serial)] {
+        assert!(calib(&["simulate", "acc", flag, "--seed", "4", "--out", out.to_str().unwrap()])
+            .status
+            .success());
+    }
+    let (stamped, raw) = (std::fs::read(&tlog).unwrap(), std::fs::read(&serial).unwrap());
+    // Each tlog packet is an 8-byte stamp and a frame; the serial bytes are the frames alone.
+    assert!(raw.len() < stamped.len() && raw.starts_with(&[0xFD]) && (stamped.len() - raw.len()) % 8 == 0);
+    for (recording, out) in [(&tlog, &from_tlog), (&serial, &from_serial)] {
+        let summary = json_of(&calib(&[
+            "capture",
+            "acc",
+            recording.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--json",
+        ]));
+        assert_eq!(summary["kept"], 10);
+    }
+    assert_eq!(std::fs::read(&from_tlog).unwrap(), std::fs::read(&from_serial).unwrap());
+    assert!(!calib(&["simulate", "acc", "--tlog", "--serial", "--out", serial.to_str().unwrap()])
+        .status
+        .success());
+}

@@ -307,21 +307,3 @@ impl LiveCapture {
         imucal::csv::write(&self.0.log(), None)
     }
 }
-
-/// A simulated capture session (`"acc"`: the course's 10 poses; `"mag"`: 6 faces) as a
-/// `.tlog` of HIGHRES_IMU at 250 Hz, with its truth: `{bytes: Uint8Array, truth}`. What a
-/// stand-in serial port replays in tests and demonstrations.
-#[wasm_bindgen(js_name = simulateSession)]
-pub fn simulate_session(seed: u32, sensor: Option<String>) -> Result<JsValue, JsValue> {
-    let mag = sensor.as_deref() == Some("mag");
-    let (bytes, truth) = experiment::session_tlog(u64::from(seed), mag).map_err(|e| bilingual(&e))?;
-    let out = to_js(&Simulated { truth: &truth })?;
-    Reflect::set(&out, &"bytes".into(), &Uint8Array::from(bytes.as_slice()))?;
-    Ok(out)
-}
-
-/// A recording's frames with the tlog stamps removed: the bytes a serial port would carry.
-#[wasm_bindgen(js_name = recordingStream)]
-pub fn recording_stream(bytes: &[u8]) -> Vec<u8> {
-    imucal::tlog::serial_bytes(&imucal::tlog::decode(bytes))
-}

@@ -147,8 +147,9 @@ fn params_files_become_plain_objects() {
 
 #[wasm_bindgen_test]
 fn a_live_capture_of_a_replayed_session_captures_ten_points_in_any_chunking() {
-    use imucal_wasm::{recording_stream, simulate_session, LiveCapture};
-    let stream = recording_stream(&bytes_of(&simulate_session(3, None).unwrap()));
+    use imucal_wasm::LiveCapture;
+    let (recording, _) = imucal::experiment::session_tlog(3, false).unwrap();
+    let stream = imucal::tlog::serial_bytes(&imucal::tlog::decode(&recording));
     let mut whole = LiveCapture::new("acc").unwrap();
     let events = Array::from(&whole.push(&stream).unwrap());
     assert_eq!(get(&events.get(0), "source").as_string().unwrap(), "autopilot");
