@@ -42,6 +42,10 @@
 //!   and each Jacobian column (MINPACK's `gtol`, Moré 1978); `lm.m` tests `max |gⱼ|`;
 //! - step (`epsilon_2`): `maxⱼ |hⱼ| / (|pⱼ| + 1e-12) ≤ ε₂`, as `lm.m`;
 //! - cost (`epsilon_3`): `F / (N − p) ≤ ε₃`, the reduced chi-squared, as `lm.m`;
+//! - rounding (as MINPACK's `info = 6`): a rejected step whose predicted reduction is at
+//!   most `ε F` (ε the machine epsilon) stops with `RoundingLimit`, since more damping
+//!   only shrinks the prediction; on a million samples the gradient's own sums carry more
+//!   rounding than `ε₁` allows, and without this test LM spent ten passes on noise;
 //! - `max_iterations`; a non-finite cost at the start stops with `NotFinite`.
 //!
 //! Non-convergence is an outcome, not an error: the report carries the reason, the cost and
@@ -387,6 +391,10 @@ pub enum Termination {
     StepSmall,
     /// The reduced chi-squared test (`epsilon_3`) holds.
     CostSmall,
+    /// A rejected step's predicted reduction is below the cost's rounding (`ε · F`): the
+    /// cost cannot decrease further in double precision. On large N this comes before the
+    /// gradient test, whose sums carry rounding of order `√N · ε`.
+    RoundingLimit,
     /// `max_iterations` reached without meeting a test.
     MaxIterations,
     /// The cost or its derivatives at the initial parameters are not finite (or the problem
@@ -605,6 +613,14 @@ pub fn minimize_observed<P: LeastSquares + ?Sized>(
                     }
                 };
             }
+            if !accepted && predicted.abs() <= f64::EPSILON * normal.cost {
+                // A rejected step whose predicted reduction is below the cost's rounding: more
+                // damping only shrinks the prediction, so nothing is left to gain.
+                let latest = Iteration { iteration, cost: normal.cost, lambda, accepted: false };
+                history.push(latest);
+                let _ = observer(&latest);
+                return Ok(report(p, normal, iteration, accepted_steps, Termination::RoundingLimit, history));
+            }
             if !accepted {
                 lambda = match options.update {
                     UpdateType::LevenbergMarquardt => (lambda * options.lambda_up).min(1e7),
@@ -694,6 +710,39 @@ mod tests {
             }
             n
         }
+    }
+
+    /// F = 100 + (p − 1)², whose gradient carries an error of ±1.2e-7 that flips with the
+    /// last bit of p, as a sum over a million samples carries rounding: too much for the
+    /// gradient test (cosine 1.2e-8 > 1e-8), yet its square is below ε·F.
+    struct Rounded;
+    impl LeastSquares for Rounded {
+        fn params(&self) -> usize {
+            1
+        }
+        fn residual_count(&self) -> usize {
+            1_000_000
+        }
+        fn accumulate(&self, p: &[f64], want: bool) -> Normal {
+            let mut n = Normal::zeros(1);
+            n.cost = 100.0 + (p[0] - 1.0).powi(2);
+            if want {
+                let noise = if p[0].to_bits() & 1 == 0 { 1.2e-7 } else { -1.2e-7 };
+                n.jtj[(0, 0)] = 1.0;
+                n.jtr[0] = p[0] - 1.0 + noise;
+            }
+            n
+        }
+    }
+
+    #[test]
+    fn a_gradient_lost_in_rounding_stops_at_the_rounding_limit() {
+        let r = minimize(&Rounded, &[0.0], None, &LmOptions::default()).unwrap();
+        assert_eq!(r.termination, Termination::RoundingLimit, "{:?}", r.history);
+        // The rejected steps grow λ until the predicted reduction falls below ε·F; without
+        // the test LM damps on until the step test stops it, at iteration 14 here.
+        assert!(r.iterations < 20, "{} iterations: {:?}", r.iterations, r.history);
+        assert!((r.params[0] - 1.0).abs() < 1e-6);
     }
 
     #[test]
