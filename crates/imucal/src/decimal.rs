@@ -28,7 +28,14 @@ const MAX_DIGITS: usize = 800;
 const EXPONENT_CAP: i64 = 1 << 40;
 
 /// The number `text` spells, or `None` where `text.parse::<f64>()` is an error.
-pub(crate) fn parse_f64(text: &str) -> Option<f64> {
+///
+/// ```
+/// use imucal::decimal::parse_f64;
+/// assert_eq!(parse_f64("-0.006"), Some(-0.006));
+/// assert_eq!(parse_f64("9.80665e0"), "9.80665".parse().ok());
+/// assert_eq!(parse_f64("1e"), None);
+/// ```
+pub fn parse_f64(text: &str) -> Option<f64> {
     let (negative, body) = match text.as_bytes().first() {
         Some(b'-') => (true, &text[1..]),
         Some(b'+') => (false, &text[1..]),

@@ -19,7 +19,7 @@
 pub mod attitude;
 pub mod capture;
 pub mod csv;
-mod decimal;
+pub mod decimal;
 pub mod ellipsoid;
 pub mod experiment;
 pub mod features;
