@@ -324,22 +324,26 @@ impl Problem<'_> {
         Evaluator::new(&model)
     }
 
-    /// The one pass: cost, and `JᵀJ`, `Jᵀr` in fixed-size matrices (no allocation per point).
+    /// The one pass: cost, and `JᵀJ`, `Jᵀr` in fixed-size matrices (no allocation per point),
+    /// summed per chunk of points (`by_chunks`).
     fn pass<const P: usize>(&self, p: &[f64], want: bool) -> Normal {
         let ev = self.evaluator(p);
         let g = self.target;
         if !want {
-            return Normal::cost_only(self.points.iter().map(|x| ev.residual(x, g).powi(2)).sum());
+            let costs =
+                by_chunks(self.points, |chunk| chunk.iter().map(|x| ev.residual(x, g).powi(2)).sum::<f64>());
+            return Normal::cost_only(costs.into_iter().sum());
         }
-        let mut sums = Sums::<P>::default();
-        match self.jacobian {
-            JacobianKind::Analytic => {
+        let partial = match self.jacobian {
+            JacobianKind::Analytic => by_chunks(self.points, |chunk| {
+                let mut sums = Sums::<P>::default();
                 let mut row = [0.0; MAX_PARAMS];
-                for x in self.points {
+                for x in chunk {
                     let r = ev.residual_gradient(x, g, &mut row);
                     sums.add(&row, r);
                 }
-            }
+                sums
+            }),
             JacobianKind::FiniteDifference { dp } => {
                 let steps: [f64; P] =
                     std::array::from_fn(|i| lm::difference_step(p.get(i).copied().unwrap_or(0.0), dp));
@@ -350,18 +354,59 @@ impl Problem<'_> {
                     }
                     self.evaluator(&q)
                 });
-                let mut row = [0.0; MAX_PARAMS];
-                for x in self.points {
-                    let r = ev.residual(x, g);
-                    for (j, (shifted, step)) in row.iter_mut().zip(shifted.iter().zip(steps)) {
-                        *j = (shifted.residual(x, g) - r) / step;
+                by_chunks(self.points, |chunk| {
+                    let mut sums = Sums::<P>::default();
+                    let mut row = [0.0; MAX_PARAMS];
+                    for x in chunk {
+                        let r = ev.residual(x, g);
+                        for (j, (shifted, step)) in row.iter_mut().zip(shifted.iter().zip(steps)) {
+                            *j = (shifted.residual(x, g) - r) / step;
+                        }
+                        sums.add(&row, r);
                     }
-                    sums.add(&row, r);
-                }
+                    sums
+                })
             }
+        };
+        let mut total = Sums::<P>::default();
+        for part in &partial {
+            total.merge(part);
         }
-        sums.into_normal()
+        total.into_normal()
     }
+}
+
+/// Points per partial sum in a pass.
+const CHUNK: usize = 1 << 15;
+
+/// `f` of every chunk of `CHUNK` points, in order. Native builds spread the chunks over the
+/// cores (a 1e6-sample pass is 31 chunks); the wasm module runs them one after another. The
+/// chunks and the order their sums are added in do not depend on the number of threads, so
+/// the page and `calib` get the same bits.
+fn by_chunks<T: Send>(points: &[Vector3<f64>], f: impl Fn(&[Vector3<f64>]) -> T + Sync) -> Vec<T> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let chunks: Vec<&[Vector3<f64>]> = points.chunks(CHUNK).collect();
+        if threads > 1 && chunks.len() > 1 {
+            let per_thread = chunks.len().div_ceil(threads);
+            let f = &f;
+            return std::thread::scope(|scope| {
+                let workers: Vec<_> = chunks
+                    .chunks(per_thread)
+                    .map(|group| scope.spawn(move || group.iter().map(|c| f(c)).collect::<Vec<T>>()))
+                    .collect();
+                workers
+                    .into_iter()
+                    .flat_map(|w| match w.join() {
+                        Ok(parts) => parts,
+                        Err(panic) => std::panic::resume_unwind(panic),
+                    })
+                    .collect()
+            });
+        }
+    }
+    points.chunks(CHUNK).map(f).collect()
 }
 
 /// `Σ r²`, `Jᵀr` and the upper triangle of `JᵀJ` for `P` parameters, in fixed-size
@@ -388,6 +433,16 @@ impl<const P: usize> Sums<P> {
             self.jtr[a] += j[a] * r;
             for b in a..P {
                 self.jtj[a][b] += j[a] * j[b];
+            }
+        }
+    }
+
+    fn merge(&mut self, other: &Sums<P>) {
+        self.cost += other.cost;
+        for a in 0..P {
+            self.jtr[a] += other.jtr[a];
+            for b in a..P {
+                self.jtj[a][b] += other.jtj[a][b];
             }
         }
     }
