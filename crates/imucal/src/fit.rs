@@ -1048,6 +1048,25 @@ fn verdict(
 mod tests {
     use super::*;
 
+    #[test]
+    fn chunks_come_back_in_order_whatever_the_threads() {
+        let points: Vec<Vector3<f64>> =
+            (0..3 * CHUNK + 5).map(|k| Vector3::new(k as f64, 0.0, 0.0)).collect();
+        let firsts = by_chunks(&points, |chunk| (chunk[0].x, chunk.len()));
+        let want: Vec<(f64, usize)> = points.chunks(CHUNK).map(|c| (c[0].x, c.len())).collect();
+        assert_eq!(firsts, want);
+        // A pass over them is the ordered sum of the chunks' sums, bit for bit.
+        let problem =
+            Problem { points: &points, kind: ModelKind::Diag, target: 1.0, jacobian: JacobianKind::Analytic };
+        let p = [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0];
+        let whole = problem.accumulate(&p, true);
+        let mut cost = 0.0;
+        for chunk in points.chunks(CHUNK) {
+            cost += Problem { points: chunk, ..problem }.accumulate(&p, true).cost;
+        }
+        assert_eq!(whole.cost.to_bits(), cost.to_bits());
+    }
+
     fn sphere(n: usize, g: f64) -> Vec<Vector3<f64>> {
         (0..n)
             .map(|i| {
