@@ -60,18 +60,18 @@ def main():
     out.append("### The same fit in wasm (Node, the page's module) against native")
     out.append("")
     out.append(
-        "| samples | model | native to last LM iteration s | wasm s | wasm ÷ native | "
-        "native whole call s | wasm fitMag s (incl. conversion to JS) | wasm ÷ native | wasm cold s | "
-        "closed-form start: iterations, s |"
+        "| samples | model | native, one core, to last LM iteration s | wasm s | wasm ÷ native | "
+        "native, one core, whole call s | wasm fitMag s (incl. conversion to JS) | wasm ÷ native | "
+        "native, all cores, to last LM iteration s | wasm cold s | closed-form start: iterations, s |"
     )
-    out.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|---|")
+    out.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     for r in by.get("fit", []):
-        core, w, cf = r["core"], r["wasm"], r["core_closed_form"]
+        core, w, cf = r.get("core_one_core", r["core"]), r["wasm"], r["core_closed_form"]
         out.append(
             f"| {r['n']:,} | {r['model']} | {s(core['until_last_iteration_s'])} | {s(w['until_last_iteration_s'])} | "
             f"**{ratio(w['until_last_iteration_s'], core['until_last_iteration_s'])}** | {s(core['total_s'])} | "
-            f"{s(w['total_s'])} | {ratio(w['total_s'], core['total_s'])} | {s(w['cold_total_s'])} | "
-            f"{cf['iterations']}, {s(cf['total_s'])} |"
+            f"{s(w['total_s'])} | {ratio(w['total_s'], core['total_s'])} | {s(r['core']['until_last_iteration_s'])} | "
+            f"{s(w['cold_total_s'])} | {cf['iterations']}, {s(cf['total_s'])} |"
         )
     out.append("")
     out.append("### Memory of the fit itself (`fit::fit` over points already in memory)")

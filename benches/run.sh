@@ -73,10 +73,12 @@ for n in $SIZES; do
     calib_cost=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["cost_after"])' "$OUT/last.out")
     core=$($BENCH fit "$log" "$model" "$REPEATS")
     core_cf=$($BENCH fit "$log" "$model" "$REPEATS" closed-form)
+    # One core, as the wasm module runs (the core sums its chunks on every core it is given).
+    core_one=$(taskset -c 0 $BENCH fit "$log" "$model" "$REPEATS")
     node=$(node benches/wasm_fit.mjs fit "$log" "$model" "$REPEATS")
     scipy_proc=$(timed python3 benches/scipy_fit.py "$log" "$model" 1)
     scipy=$(cat "$OUT/last.out")
-    record "{\"kind\":\"fit\",\"n\":$n,\"model\":\"$model\",\"calib\":$calib,\"calib_cost\":$calib_cost,\"core\":$core,\"core_closed_form\":$core_cf,\"wasm\":$node,\"scipy_process\":$scipy_proc,\"scipy\":$scipy}"
+    record "{\"kind\":\"fit\",\"n\":$n,\"model\":\"$model\",\"calib\":$calib,\"calib_cost\":$calib_cost,\"core\":$core,\"core_closed_form\":$core_cf,\"core_one_core\":$core_one,\"wasm\":$node,\"scipy_process\":$scipy_proc,\"scipy\":$scipy}"
   done
 done
 
