@@ -42,10 +42,12 @@
 //!   and each Jacobian column (MINPACK's `gtol`, Moré 1978); `lm.m` tests `max |gⱼ|`;
 //! - step (`epsilon_2`): `maxⱼ |hⱼ| / (|pⱼ| + 1e-12) ≤ ε₂`, as `lm.m`;
 //! - cost (`epsilon_3`): `F / (N − p) ≤ ε₃`, the reduced chi-squared, as `lm.m`;
-//! - rounding (as MINPACK's `info = 6`): a rejected step whose predicted reduction is at
-//!   most `ε F` (ε the machine epsilon) stops with `RoundingLimit`, since more damping
-//!   only shrinks the prediction; on a million samples the gradient's own sums carry more
-//!   rounding than `ε₁` allows, and without this test LM spent ten passes on noise;
+//! - rounding (after MINPACK's `info = 6`, which also asks the actual reduction to be below
+//!   ε, itself rounding noise on a million points): a rejected step whose predicted
+//!   reduction is at most `ε F` (ε the machine epsilon) stops with `RoundingLimit`, since
+//!   more damping only shrinks the prediction; on a million samples the gradient's own sums
+//!   carry more rounding than `ε₁` allows, and without this test LM spent nine passes on
+//!   noise;
 //! - `max_iterations`; a non-finite cost at the start stops with `NotFinite`.
 //!
 //! Non-convergence is an outcome, not an error: the report carries the reason, the cost and
