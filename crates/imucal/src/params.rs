@@ -12,7 +12,7 @@
 //!
 //! A line without a type gets INT32 when its value is written as an integer and REAL32
 //! otherwise (PX4's `param show` prints floats with decimals, integers without), so that
-//! [`write`] does not turn an integer parameter into a float one, which PX4 would refuse.
+//! [`write()`] does not turn an integer parameter into a float one, which PX4 would refuse.
 
 use crate::decimal::parse_f64;
 use crate::lang::Bilingual;
