@@ -6,7 +6,9 @@
 //   node benches/page.mjs [REPEATS] [BIG_REPEATS]      (defaults 7 and 3)
 //
 // env: COURSE_DATA=dir (default ../shared/course-data), CHROMIUM=path, BIG_N (1000000),
-// LAB_ROOT=dir (the page to serve; default this checkout).
+// LAB_ROOT=dir (the page to serve; default this checkout), TRACE=file (a Chrome trace of
+// the large drops, for chrome://tracing or Perfetto; each drop is marked "bench-drop"),
+// TRACE_CATEGORIES=a,b,… (the trace's categories; fewer weigh less on the timings).
 // Prints one JSON object ({"kind": "page", …}) on stdout; progress goes to stderr.
 //
 // "Dropped" is the moment the file input's input/change event fires (page.setInputFiles,
@@ -87,7 +89,10 @@ function instrument() {
     m.longtaskApi = false;
   }
   const onPick = (e) => {
-    if (e.target && e.target.type === 'file' && e.target.id !== 'bench-staging' && m.drop == null) m.drop = performance.now();
+    if (e.target && e.target.type === 'file' && e.target.id !== 'bench-staging' && m.drop == null) {
+      m.drop = performance.now();
+      performance.mark('bench-drop');
+    }
   };
   window.addEventListener('input', onPick, true);
   window.addEventListener('change', onPick, true);
@@ -245,10 +250,13 @@ async function course(page, exp, file) {
   return { file, bytes: bytes.length, repeats: REPEATS, median: med, runs_ms: runs.map((r) => r1(r.total_ms)), K0: runs[0].K0 };
 }
 
+const TRACE_CATEGORIES = process.env.TRACE_CATEGORIES?.split(',') ?? ['devtools.timeline', 'disabled-by-default-devtools.timeline', 'v8', 'v8.execute', 'v8.gc', 'disabled-by-default-v8.gc', 'blink', 'blink.user_timing', 'IndexedDB', 'toplevel'];
+
 async function big(page, buffer) {
   await page.click('#tab-mag');
   for (const [k, v] of Object.entries(MAG_CAL)) await page.fill(`[name="${k}"]`, String(v));
   await idle(page);
+  if (process.env.TRACE) await page.context().browser().startTracing(page, { path: process.env.TRACE, categories: TRACE_CATEGORIES });
   const runs = [];
   for (let i = 0; i < BIG_REPEATS; i++) {
     const name = `big-${i}.bin`;
@@ -275,6 +283,7 @@ async function big(page, buffer) {
     runs.push(run);
     await idle(page);
   }
+  if (process.env.TRACE) await page.context().browser().stopTracing();
   return {
     samples: BIG_N,
     bytes: buffer.length,

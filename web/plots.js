@@ -330,19 +330,44 @@ function clipped(ctx, { l, t, r, b }, draw) {
   ctx.restore();
 }
 
-/** One stroked path through the finite points; a gap where a value is missing. */
+// A long line is stroked in runs of at most this many points. Without a GPU, Chromium
+// rasterises a stroke on this thread, at the end of the task that drew it, and one path
+// through 1500 samples that jump across the plot at every point (a noisy magnetometer log)
+// took it 100-250 ms per figure; in runs of 64 points the same figure takes about 20 ms.
+const RUN = 64;
+
+/**
+ * A stroked line through the finite points; a gap where a value is missing. Each run of a
+ * long line starts one segment back, so every corner keeps its join, and with the dash
+ * pattern's phase where the run before left it.
+ */
 function polyline(ctx, xs, ys, X, Y) {
-  ctx.beginPath();
-  let pen = false;
   const n = Math.min(xs.length, ys.length);
+  let run = []; // [x, y] of the points of the run being built
+  let along = 0; // length of the line before the run's first point
+  const stroke = () => {
+    if (run.length < 2) return;
+    ctx.beginPath();
+    ctx.lineDashOffset = along;
+    run.forEach(([x, y], i) => (i ? ctx.lineTo(x, y) : ctx.moveTo(x, y)));
+    ctx.stroke();
+  };
   for (let k = 0; k < n; k++) {
-    if (Number.isFinite(xs[k]) && Number.isFinite(ys[k])) {
-      if (pen) ctx.lineTo(X(xs[k]), Y(ys[k]));
-      else ctx.moveTo(X(xs[k]), Y(ys[k]));
-      pen = true;
-    } else pen = false;
+    if (!Number.isFinite(xs[k]) || !Number.isFinite(ys[k])) {
+      stroke();
+      run = [];
+      along = 0;
+      continue;
+    }
+    if (run.length === RUN) {
+      stroke();
+      for (let i = 1; i < RUN - 1; i++) along += Math.hypot(run[i][0] - run[i - 1][0], run[i][1] - run[i - 1][1]);
+      run = run.slice(-2);
+    }
+    run.push([X(xs[k]), Y(ys[k])]);
   }
-  ctx.stroke();
+  stroke();
+  ctx.lineDashOffset = 0;
 }
 
 /** Filled dots, all in one path (one path per dot is what made large figures slow). */

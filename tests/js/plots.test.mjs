@@ -91,9 +91,37 @@ test('line series leave gaps at missing values and draw a rule per mark', () => 
     const to = ctx.calls.findIndex((c, k) => k > from && c.name === 'stroke');
     return ctx.calls.slice(from, to).map((c) => c.name).filter((n) => ['moveTo', 'lineTo'].includes(n));
   };
-  assert.deepEqual(path('#e69f00'), ['moveTo', 'lineTo', 'moveTo']);
+  // The two points before the gap are a line; the one after it alone draws nothing.
+  assert.deepEqual(path('#e69f00'), ['moveTo', 'lineTo']);
   assert.deepEqual(path('rgba(0, 0, 0, 0.25)'), ['moveTo', 'lineTo']);
   assert.ok(texts(ctx).includes('a_x'));
+  assertFinite(ctx);
+});
+
+test('a long line is stroked in runs that overlap by one segment and carry the dash phase on', () => {
+  const ctx = recorder();
+  const n = 200;
+  const x = Float64Array.from({ length: n }, (_, k) => k);
+  const y = Float64Array.from({ length: n }, (_, k) => (k % 2 ? 1 : -1));
+  drawLines(ctx, size, x, [y], [], {}, [{ dash: true }]);
+  const from = ctx.calls.findIndex((c) => c.name === '=strokeStyle' && c.args[0] === '#e69f00');
+  const runs = [];
+  for (const c of ctx.calls.slice(from)) {
+    if (c.name === 'beginPath') runs.push({ points: [], offset: null });
+    else if (c.name === '=lineDashOffset' && runs.at(-1)?.points.length === 0) runs.at(-1).offset = c.args[0];
+    else if (c.name === 'moveTo' || c.name === 'lineTo') runs.at(-1).points.push(c.args);
+    else if (c.name === 'restore') break;
+  }
+  assert.ok(runs.length > 1 && runs.every((r) => r.points.length <= 64), runs.map((r) => r.points.length).join(' '));
+  let along = 0;
+  for (let i = 1; i < runs.length; i++) {
+    const [prev, run] = [runs[i - 1].points, runs[i].points];
+    assert.deepEqual(run.slice(0, 2), prev.slice(-2)); // the join at the run's first corner is drawn
+    for (let k = 1; k < prev.length - 1; k++) along += Math.hypot(prev[k][0] - prev[k - 1][0], prev[k][1] - prev[k - 1][1]);
+    assert.ok(Math.abs(runs[i].offset - along) < 1e-6, `run ${i}: dash offset ${runs[i].offset}, line before it ${along}`);
+  }
+  // Every point is drawn, once in a run's inside or at its ends.
+  assert.equal(runs.reduce((a, r) => a + r.points.length, 0) - 2 * (runs.length - 1), n);
   assertFinite(ctx);
 });
 
