@@ -79,7 +79,9 @@ pub fn angles(a: Vector3<f64>) -> Attitude {
     }
     let (sin_pitch, clamped_pitch) = clamp(a.x / norm);
     let pitch = sin_pitch.asin();
-    let denominator = norm * pitch.cos();
+    // cos θ = √(1 − sin²θ) for θ = asin(·) ∈ [−π/2, π/2]: the same value to rounding, and
+    // the wasm module needs no cosine (3 KB gzipped of argument reduction).
+    let denominator = norm * ((1.0 - sin_pitch) * (1.0 + sin_pitch)).sqrt();
     let (sin_roll, clamped_roll) = if denominator > 0.0 { clamp(a.y / denominator) } else { (0.0, true) };
     let status = if clamped_pitch || clamped_roll { AttitudeStatus::Clamped } else { AttitudeStatus::Ok };
     Attitude { pitch, roll: -sin_roll.asin(), status }

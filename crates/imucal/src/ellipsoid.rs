@@ -22,6 +22,8 @@
 //! minimises the geometric cost.
 
 use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3, U3};
+
+use crate::eigen::symmetric_eigen;
 use serde::Serialize;
 
 use crate::fit::sort_small;
@@ -94,7 +96,7 @@ pub fn fit_ellipsoid(points: &[Vector3<f64>], quadric: Quadric) -> Option<Ellips
             sub[(i, j)] = dtd[(a, b)];
         }
     }
-    let eig = SymmetricEigen::new(sub);
+    let eig = symmetric_eigen(sub);
     let mut order: Vec<usize> = (0..m).collect();
     sort_small(&mut order, |&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]).is_lt());
     let (k, second, largest) = (*order.first()?, *order.get(1)?, *order.last()?);
@@ -126,11 +128,9 @@ pub fn fit_ellipsoid(points: &[Vector3<f64>], quadric: Quadric) -> Option<Ellips
     Some(Ellipsoid { center: mean + spread * center, shape: shape_z / (spread * spread) })
 }
 
-/// `SymmetricEigen::new` of a 3×3 matrix through the dynamic-size instantiation that the
-/// fit's `JᵀJ` needs anyway: the same algorithm and the same numbers, and one copy of the
-/// solver in the wasm module instead of two (3.7 KB).
+/// The eigen-decomposition of a 3×3 symmetric matrix ([`symmetric_eigen`]).
 pub(crate) fn symmetric_eigen3(m: Matrix3<f64>) -> SymmetricEigen<f64, U3> {
-    let eig = SymmetricEigen::new(DMatrix::from_column_slice(3, 3, m.as_slice()));
+    let eig = symmetric_eigen(DMatrix::from_column_slice(3, 3, m.as_slice()));
     SymmetricEigen {
         eigenvectors: Matrix3::from_column_slice(eig.eigenvectors.as_slice()),
         eigenvalues: Vector3::from_column_slice(eig.eigenvalues.as_slice()),
@@ -218,21 +218,5 @@ mod tests {
         let mut bad = exact_points(&Matrix3::identity(), &Vector3::zeros(), 1.0, 20);
         bad[3].y = f64::NAN;
         assert!(fit_ellipsoid(&bad, Quadric::General).is_none());
-    }
-
-    #[test]
-    fn eigen3_is_the_fixed_size_decomposition_bit_for_bit() {
-        let mut state = 7u64;
-        let mut next = || {
-            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
-        for _ in 0..500 {
-            let a = Matrix3::from_fn(|_, _| next());
-            let m = a + a.transpose() + Matrix3::identity() * next();
-            let (got, want) = (symmetric_eigen3(m), SymmetricEigen::new(m));
-            assert_eq!(got.eigenvalues, want.eigenvalues);
-            assert_eq!(got.eigenvectors, want.eigenvectors);
-        }
     }
 }

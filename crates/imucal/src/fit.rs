@@ -712,7 +712,7 @@ fn normalised_eigen(jtj: &DMatrix<f64>, unit: &[f64]) -> SymmetricEigen<f64, nal
     let d: Vec<f64> = (0..n)
         .map(|j| if jtj[(j, j)] > 0.0 && natural(j) >= 1e-20 * max { 1.0 / jtj[(j, j)].sqrt() } else { 0.0 })
         .collect();
-    SymmetricEigen::new(DMatrix::from_fn(n, n, |a, b| jtj[(a, b)] * d[a] * d[b]))
+    crate::eigen::symmetric_eigen(DMatrix::from_fn(n, n, |a, b| jtj[(a, b)] * d[a] * d[b]))
 }
 
 fn null_directions(
