@@ -11,6 +11,7 @@ unexport RUSTFLAGS
 # The wasm-bindgen command must match the library version pinned in Cargo.lock exactly.
 WASM_BINDGEN_VERSION = $(shell sed -n '/^name = "wasm-bindgen"$$/{n;s/version = "\(.*\)"/\1/p}' Cargo.lock)
 WASM_OPT := node_modules/.bin/wasm-opt
+TERSER := node_modules/.bin/terser
 # The gate runs the same property-test cases every time (a red CI must mean a change broke
 # something); `make test-native PROPTEST_RNG_SEED=N` explores others, and fuzzing explores more.
 export PROPTEST_RNG_SEED ?= 1
@@ -30,7 +31,7 @@ tools:
 	@if [ "$$(wasm-bindgen --version 2>/dev/null | cut -d' ' -f2)" != "$(WASM_BINDGEN_VERSION)" ]; then \
 	  echo "Installing wasm-bindgen-cli $(WASM_BINDGEN_VERSION) (takes several minutes once)"; \
 	  cargo install wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION); fi
-	@[ -x $(WASM_OPT) ] && [ -d node_modules/playwright-core ] || npm ci --no-fund --no-audit
+	@[ -x $(WASM_OPT) ] && [ -x $(TERSER) ] && [ -d node_modules/playwright-core ] || npm ci --no-fund --no-audit
 
 # Debian's Chromium for the end-to-end tests (never Debian's binaryen: its wasm-opt corrupts the output).
 tools-test: tools
@@ -38,10 +39,12 @@ tools-test: tools
 
 ## --- build ------------------------------------------------------------------------------
 # wasm-opt repeats -Oz until the module stops shrinking (0.4 KB gzipped, 7 s more) and drops
-# the producers and target_features sections, which only tools read.
+# the producers and target_features sections, which only tools read. The generated JS glue
+# is minified (6.5 → 4.0 KB gzipped); the page's own scripts are served as written.
 wasm:
 	cargo build -p imucal-wasm --target $(WASM_TARGET) --release
 	wasm-bindgen --target web --no-typescript --out-dir $(PKG) target/$(WASM_TARGET)/release/imucal_wasm.wasm
+	$(TERSER) $(PKG)/imucal_wasm.js --module --compress --mangle --output $(PKG)/imucal_wasm.js
 	$(WASM_OPT) -Oz --converge --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types $(PKG)/imucal_wasm_bg.wasm -o $(PKG)/imucal_wasm_bg.wasm
 	@ls -l $(PKG)/*.wasm $(PKG)/*.js | awk '{print $$5, $$9}'
 
