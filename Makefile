@@ -53,7 +53,7 @@ cli:
 	@echo "calib: target/release/calib"
 
 ## --- tests ------------------------------------------------------------------------------
-test: tools-test check test-native test-node test-js wasm test-e2e
+test: tools-test check test-native test-node wasm test-js test-e2e
 
 check:
 	cargo fmt --all --check

@@ -7,6 +7,7 @@ import * as plots from './plots.js';
 import { Engine } from './engine.js';
 import * as store from './store.js';
 import * as capture from './capture.js';
+import { exportText } from './exports.js';
 
 const $ = (id) => document.getElementById(id);
 const AXES = ['x', 'y', 'z'];
@@ -921,8 +922,7 @@ async function exportResult(exp, format) {
   } catch (e) {
     if (e.code !== 'worker.no_result' || !out.full) return setMsg(box, bilingual(e));
     try {
-      const r = out.result;
-      text = format === 'params' ? lab.exportParams(r) : format === 'matlab' ? lab.exportMatlab(r) : format === 'csv' ? lab.exportCsv(r) : JSON.stringify(r, (k, v) => (ArrayBuffer.isView(v) ? Array.from(v) : v), 1);
+      text = exportText(out.result, exp, format);
     } catch (e2) {
       return setMsg(box, bilingual(e2));
     }

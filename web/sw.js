@@ -6,7 +6,7 @@
 // sub-path. This file may be registered as web/sw.js, or loaded from a sw.js next to
 // index.html with importScripts('web/sw.js') (which lets it control the page itself).
 
-const VERSION = 'imucal-v2';
+const VERSION = 'imucal-v3';
 const ROOT = new URL(/\/web\/sw\.js$/.test(self.location.pathname) ? '../' : './', self.location.href);
 const SHELL = [
   './',
@@ -20,6 +20,7 @@ const SHELL = [
   'web/store.js',
   'web/serial.js',
   'web/capture.js',
+  'web/exports.js',
   'web/style.css',
   'web/pkg/imucal_wasm.js',
   'web/pkg/imucal_wasm_bg.wasm',

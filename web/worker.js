@@ -44,6 +44,7 @@
 
 import init, * as lab from './pkg/imucal_wasm.js';
 import * as store from './store.js';
+import { exportText } from './exports.js';
 
 // What is drawn is thinned here, so that no drawing blocks the page's thread for long and
 // less crosses to it: a 1e6-sample log is drawn from at most these many values per curve.
@@ -287,16 +288,7 @@ const ops = {
       err.code = 'worker.no_result';
       throw err;
     }
-    switch (msg.format) {
-      case 'params':
-        return lab.exportParams(res);
-      case 'matlab':
-        return lab.exportMatlab(res, msg.exp === 'mag' ? 'm' : 'a');
-      case 'csv':
-        return lab.exportCsv(res);
-      default:
-        return JSON.stringify(res, (k, v) => (ArrayBuffer.isView(v) ? Array.from(v) : v), 1);
-    }
+    return exportText(res, msg.exp, msg.format);
   },
 };
 

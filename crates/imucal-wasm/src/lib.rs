@@ -9,7 +9,7 @@ use std::ops::ControlFlow;
 
 use imucal::attitude::BiasSign;
 use imucal::experiment::{self, Outcome, Request};
-use imucal::{input, params, px4, Bilingual};
+use imucal::{input, params, Bilingual};
 use js_sys::{Float64Array, Function, Reflect, Uint8Array};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
@@ -198,57 +198,6 @@ impl Serialize for Values<'_> {
 pub fn read_params(bytes: &[u8]) -> Result<JsValue, JsValue> {
     let set = params::read(bytes).map_err(|e| bilingual(&e))?;
     to_js(&Values(&set))
-}
-
-#[derive(Deserialize)]
-struct Exported {
-    report: ExportedReport,
-    #[serde(default)]
-    px4_params: Vec<(String, f64)>,
-    #[serde(default)]
-    residuals_px4: Option<Vec<f64>>,
-}
-
-#[derive(Deserialize)]
-struct ExportedReport {
-    model: imucal::model::ModelKind,
-    scale: [f64; 3],
-    bias: [f64; 3],
-    matrix: [[f64; 3]; 3],
-    residuals_before: Vec<f64>,
-    residuals_after: Vec<f64>,
-}
-
-/// PX4's parameters for a result (`fitAcc`/`fitMag`'s object), as QGroundControl lines.
-#[wasm_bindgen(js_name = exportParams)]
-pub fn export_params(result: JsValue) -> Result<String, JsValue> {
-    let r: Exported = from_js(result, "result")?;
-    Ok(px4::params_snippet(&r.px4_params))
-}
-
-/// MATLAB lines for a result: `Ka = diag([...]); ba = [...];` (or the full matrix).
-#[wasm_bindgen(js_name = exportMatlab)]
-pub fn export_matlab(result: JsValue, suffix: Option<String>) -> Result<String, JsValue> {
-    let r: Exported = from_js(result, "result")?;
-    let full = (r.report.model != imucal::model::ModelKind::Diag).then_some(r.report.matrix);
-    Ok(px4::matlab_snippet(suffix.as_deref().unwrap_or("a"), r.report.scale, r.report.bias, full))
-}
-
-/// The residuals per point as CSV: `point,before,after[,px4]`.
-#[wasm_bindgen(js_name = exportCsv)]
-pub fn export_csv(result: JsValue) -> Result<String, JsValue> {
-    let r: Exported = from_js(result, "result")?;
-    let px4 = r.residuals_px4.unwrap_or_default();
-    let mut out =
-        String::from(if px4.is_empty() { "point,before,after\n" } else { "point,before,after,px4\n" });
-    for (k, (b, a)) in r.report.residuals_before.iter().zip(&r.report.residuals_after).enumerate() {
-        out.push_str(&format!("{},{b},{a}", k + 1));
-        if let Some(p) = px4.get(k) {
-            out.push_str(&format!(",{p}"));
-        }
-        out.push('\n');
-    }
-    Ok(out)
 }
 
 /// A live capture from a Pixhawk: the page pushes the serial port's bytes, sends what

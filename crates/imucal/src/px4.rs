@@ -31,11 +31,10 @@
 //! The fit's model is `h = K (x + b)`; PX4's is `(raw − OFF) ∘ SCALE`, so `OFF = −b` and
 //! `SCALE = diag K`; for a symmetric gain `S`, `SCALE = diag S` and `ODIAG` its
 //! off-diagonals ([`AccCal::from_fit`], [`MagCal::from_fit`], [`MagCal::from_fit_symmetric`]).
-//! [`params_snippet`] writes QGroundControl `.params` lines, [`matlab_snippet`] the course
-//! script's `Ka = diag([...]); ba = [...];`.
+//! [`AccCal::to_params`] and [`MagCal::to_params`] give the parameters by name; the page
+//! writes them as QGroundControl `.params` lines (`web/exports.js`).
 
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::str::FromStr;
 
 use nalgebra::{Matrix3, Vector3};
@@ -44,11 +43,6 @@ use thiserror::Error;
 
 use crate::lang::Bilingual;
 
-/// MAVLink `MAV_PARAM_TYPE_REAL32`: PX4 stores its calibration as 32-bit floats.
-const PARAM_TYPE_REAL32: u8 = 9;
-/// Vehicle and component id written in `.params` snippets (a single Pixhawk).
-const VEHICLE_ID: u8 = 1;
-const COMPONENT_ID: u8 = 1;
 /// Relative tolerance for accepting a "symmetric" gain: fitted matrices are symmetric to
 /// rounding only.
 const SYMMETRY_TOLERANCE: f64 = 1e-9;
@@ -367,33 +361,6 @@ pub fn apply_mag(raw: &[Vector3<f64>], cal: &MagCal) -> Vec<Vector3<f64>> {
     raw.iter().map(|x| s * (x - off)).collect()
 }
 
-/// QGroundControl `.params` lines (`vehicle  component  name  value  type`, tab-separated,
-/// type 9 = float32) for `params`, e.g. from [`AccCal::to_params`]. Values are written as
-/// the float32 PX4 will store, in the shortest form that reads back to it.
-pub fn params_snippet(params: &[(String, f64)]) -> String {
-    let mut out =
-        String::from("# Onboard parameters for Vehicle 1\n# Vehicle-Id\tComponent-Id\tName\tValue\tType\n");
-    for (name, value) in params {
-        // Writing to a String cannot fail.
-        let _ = writeln!(out, "{VEHICLE_ID}\t{COMPONENT_ID}\t{name}\t{}\t{PARAM_TYPE_REAL32}", *value as f32);
-    }
-    out
-}
-
-/// The course script's form of a fitted model, `K{suffix} = diag([...]); b{suffix} = [...];`
-/// (`b` a column)
-/// (`suffix` "a" for the accelerometer, "m" for the magnetometer). With `gain`, a full
-/// matrix is written instead of `diag(...)`. The bias is the fit's `b` in `K (x + b)`.
-pub fn matlab_snippet(suffix: &str, scale: [f64; 3], bias: [f64; 3], gain: Option<[[f64; 3]; 3]>) -> String {
-    let list = |v: &[f64]| v.iter().map(|x| format!("{x:.6}")).collect::<Vec<_>>().join(" ");
-    let k = match gain {
-        None => format!("diag([{}])", list(&scale)),
-        Some(m) => format!("[{}]", m.iter().map(|row| list(row)).collect::<Vec<_>>().join("; ")),
-    };
-    let column = bias.iter().map(|x| format!("{x:.6}")).collect::<Vec<_>>().join("; ");
-    format!("K{suffix} = {k};\nb{suffix} = [{column}];\n")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -519,37 +486,6 @@ mod tests {
         let mut bad = s;
         bad[2][1] = 0.5;
         assert_eq!(MagCal::from_fit_symmetric(bad, [0.0; 3]), Err(Px4Error::NotSymmetric { row: 1, col: 2 }));
-    }
-
-    #[test]
-    fn snippets_have_the_qgc_and_matlab_forms() {
-        let cal = AccCal::from_fit([0.9912, 0.9974, 0.9947], [0.0168, 0.2691, 0.1253]);
-        let text = params_snippet(&cal.to_params(0));
-        let lines: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
-        assert_eq!(lines.len(), 6);
-        assert_eq!(lines[0], "1\t1\tCAL_ACC0_XOFF\t-0.0168\t9");
-        assert_eq!(lines[5], "1\t1\tCAL_ACC0_ZSCALE\t0.9947\t9");
-        // Reading the snippet back gives the calibration to float32 precision.
-        let map: BTreeMap<String, f64> = lines
-            .iter()
-            .filter_map(|l| {
-                let f: Vec<&str> = l.split('\t').collect();
-                Some((f.get(2)?.to_string(), f.get(3)?.parse().ok()?))
-            })
-            .collect();
-        let back = AccCal::from_params(&map, 0).unwrap_or_default();
-        for i in 0..3 {
-            assert!((back.off[i] - cal.off[i]).abs() < 1e-7 && (back.scale[i] - cal.scale[i]).abs() < 1e-7);
-        }
-        let m = matlab_snippet("a", [0.9912, 0.9974, 0.9947], [0.0168, 0.2691, 0.1253], None);
-        assert_eq!(m, "Ka = diag([0.991200 0.997400 0.994700]);\nba = [0.016800; 0.269100; 0.125300];\n");
-        let full = matlab_snippet(
-            "m",
-            [1.0; 3],
-            [0.0; 3],
-            Some([[1.0, 0.5, 0.0], [0.5, 1.0, 0.0], [0.0, 0.0, 1.0]]),
-        );
-        assert!(full.starts_with("Km = [1.000000 0.500000 0.000000; 0.500000 1.000000"));
     }
 
     #[test]

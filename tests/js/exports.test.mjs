@@ -1,0 +1,110 @@
+// The download texts of a fit result (web/exports.js): their exact forms, and, with the
+// page's module built (web/pkg), that what is written reads back through the lab's own
+// .params reader to the float32 values PX4 would store, and that the MATLAB lines hold the
+// fitted numbers. Run with `node --test tests/js/` after `make wasm`.
+
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { existsSync, readFileSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { csvText, exportText, float32Text, matlabText, paramsText } from '../../web/exports.js';
+
+const repo = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+const pkg = join(repo, 'web/pkg');
+const courseDir = resolve(process.env.COURSE_DATA || join(repo, '../shared/course-data'));
+
+/** A result shaped like fitAcc's, for the course's published accelerometer calibration. */
+function courseResult(model = 'diag') {
+  const scale = [0.9912, 0.9974, 0.9947];
+  const bias = [0.0168, 0.2691, 0.1253];
+  const names = ['XOFF', 'YOFF', 'ZOFF', 'XSCALE', 'YSCALE', 'ZSCALE'].map((n) => `CAL_ACC0_${n}`);
+  return {
+    px4_params: names.map((n, i) => [n, i < 3 ? -bias[i] : scale[i - 3]]),
+    report: {
+      model,
+      scale,
+      bias,
+      matrix: [
+        [1, 0.5, 0],
+        [0.5, 1, 0],
+        [0, 0, 1],
+      ],
+      residuals_before: new Float64Array([0.25, -0.5, 1e-7]),
+      residuals_after: new Float64Array([0.001, -0.002, 0]),
+    },
+  };
+}
+
+test('float32 values are written in the shortest form that reads back to the same float32', () => {
+  let state = 12345;
+  const next = () => ((state = (Math.imul(state, 1103515245) + 12345) >>> 0) / 2 ** 32 - 0.5) * 10 ** ((state % 13) - 6);
+  for (let i = 0; i < 5000; i++) {
+    const v = next();
+    const text = float32Text(v);
+    assert.equal(Math.fround(Number(text)), Math.fround(v), `${v} → ${text}`);
+    const digits = Number(text).toExponential().replace(/e.*$/, '').replace(/[-.]/g, '').length;
+    if (digits > 1) {
+      const shorter = Math.fround(v).toPrecision(digits - 1);
+      assert.notEqual(Math.fround(Number(shorter)), Math.fround(v), `${text} is not the shortest (${shorter})`);
+    }
+  }
+  assert.equal(float32Text(0.9947), '0.9947');
+  assert.equal(float32Text(-0.0168), '-0.0168');
+  assert.equal(float32Text(0), '0');
+  assert.equal(float32Text(NaN), 'NaN');
+});
+
+test('.params lines have QGroundControl form: vehicle, component, name, value, type 9', () => {
+  const text = paramsText(courseResult());
+  const lines = text.split('\n');
+  assert.equal(lines[0], '# Onboard parameters for Vehicle 1');
+  assert.equal(lines[1], '# Vehicle-Id\tComponent-Id\tName\tValue\tType');
+  assert.equal(lines[2], '1\t1\tCAL_ACC0_XOFF\t-0.0168\t9');
+  assert.equal(lines[7], '1\t1\tCAL_ACC0_ZSCALE\t0.9947\t9');
+  assert.equal(lines.length, 9);
+  assert.equal(lines[8], '', 'the file ends with a newline');
+});
+
+test('MATLAB lines: diag(...) for the diag model, the full matrix otherwise, six decimals', () => {
+  assert.equal(matlabText(courseResult(), 'a'), 'Ka = diag([0.991200 0.997400 0.994700]);\nba = [0.016800; 0.269100; 0.125300];\n');
+  const full = matlabText(courseResult('sym'), 'm');
+  assert.ok(full.startsWith('Km = [1.000000 0.500000 0.000000; 0.500000 1.000000 0.000000; 0.000000 0.000000 1.000000];\n'), full);
+  assert.ok(full.endsWith('bm = [0.016800; 0.269100; 0.125300];\n'), full);
+  assert.equal(exportText(courseResult(), 'mag', 'matlab').slice(0, 2), 'Km');
+});
+
+test('CSV of the residuals, with a px4 column when the result has one', () => {
+  const r = courseResult();
+  assert.equal(csvText(r), 'point,before,after\n1,0.25,0.001\n2,-0.5,-0.002\n3,1e-7,0\n');
+  r.residuals_px4 = new Float64Array([0.1, 0.2, 0.3]);
+  assert.equal(csvText(r).split('\n')[0], 'point,before,after,px4');
+  assert.equal(csvText(r).split('\n')[2], '2,-0.5,-0.002,0.2');
+});
+
+test('JSON holds typed arrays as plain arrays', () => {
+  const back = JSON.parse(exportText(courseResult(), 'acc', 'json'));
+  assert.deepEqual(back.report.residuals_after, [0.001, -0.002, 0]);
+});
+
+const built = existsSync(join(pkg, 'imucal_wasm_bg.wasm'));
+const course = existsSync(join(courseDir, 'e_acc1_A.bin'));
+
+test('a fit of the course log exports .params that the lab reads back as PX4 float32s', { skip: !built && 'web/pkg is not built (make wasm)' }, async () => {
+  assert.ok(course, `the course data are needed: ${courseDir}`);
+  const lab = await import(join(pkg, 'imucal_wasm.js'));
+  lab.initSync({ module: readFileSync(join(pkg, 'imucal_wasm_bg.wasm')) });
+  const bytes = new Uint8Array(readFileSync(join(courseDir, 'e_acc1_A.bin')));
+  const cal = { CAL_ACC0_XOFF: -0.006, CAL_ACC0_YOFF: -0.265, CAL_ACC0_ZOFF: -0.136, CAL_ACC0_XSCALE: 0.992, CAL_ACC0_YSCALE: 0.999, CAL_ACC0_ZSCALE: 0.994 };
+  const result = lab.fitAcc(bytes, { g: 9.8, cal });
+  assert.equal(result.px4_params.length, 6);
+  const read = lab.readParams(new TextEncoder().encode(paramsText(result)));
+  const values = read instanceof Map ? Object.fromEntries(read) : read;
+  for (const [name, value] of result.px4_params) assert.equal(Math.fround(values[name]), Math.fround(value), name);
+  // The course's published K (to four decimals) in the MATLAB text.
+  const m = /Ka = diag\(\[([^\]]*)\]\);\nba = \[([^\]]*)\];/.exec(matlabText(result, 'a'));
+  assert.ok(m, 'MATLAB text has Ka and ba');
+  assert.deepEqual(m[1].split(' ').map((x) => Number(Number(x).toFixed(4))), [0.9912, 0.9974, 0.9947]);
+  const b = m[2].split('; ').map(Number);
+  result.report.bias.forEach((x, i) => assert.ok(Math.abs(b[i] - x) <= 5e-7, `b${i}`));
+});
