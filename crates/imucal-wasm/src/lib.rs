@@ -94,24 +94,20 @@ fn outcome_js(mut outcome: Outcome) -> Result<JsValue, JsValue> {
     Ok(out)
 }
 
-/// The header panel of a file, with its first rows thinned to `max_points` for a plot.
-#[derive(Serialize)]
-struct Inspected {
-    #[serde(flatten)]
-    inspection: experiment::Inspection,
-    series: experiment::Decimated,
-    marks: Vec<usize>,
-}
-
 /// Describes a file: format, fields, type, records, feature points, warnings, and a
-/// thinned time series for plotting.
+/// thinned time series for plotting (`series`, with the logged points' rows as `marks`).
 #[wasm_bindgen]
 pub fn inspect(bytes: &[u8], max_points: Option<usize>) -> Result<JsValue, JsValue> {
     let loaded = load(bytes)?;
     let inspection = experiment::inspect_loaded(&loaded);
-    let marks = inspection.logged_points.iter().map(|p| p.index).collect();
+    let marks: Vec<usize> = inspection.logged_points.iter().map(|p| p.index).collect();
     let series = experiment::decimate(&loaded.samples, max_points.unwrap_or(4000));
-    to_js(&Inspected { inspection, series, marks })
+    // Two properties set on the inspection's object rather than a `#[serde(flatten)]`
+    // wrapper, whose map serializer was 1 KB of the module.
+    let out = to_js(&inspection)?;
+    Reflect::set(&out, &"series".into(), &to_js(&series)?)?;
+    Reflect::set(&out, &"marks".into(), &to_js(&marks)?)?;
+    Ok(out)
 }
 
 /// The accelerometer experiment (basic).
