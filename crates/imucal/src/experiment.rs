@@ -10,7 +10,6 @@
 //!   the bias in normalised units and in gauss, and PX4's own calibration for comparison.
 //! - [`attitude`]: pitch and roll of a slow-rotation recording under a calibration.
 
-use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use nalgebra::Vector3;
@@ -29,6 +28,7 @@ use crate::mwlog::{self, Layout, MwlogError, ValueType};
 use crate::px4::{self, AccCal, MagCal, Px4Error, Undo};
 use crate::samples::Samples;
 use crate::simulate::{self, SimulateError, Truth};
+use crate::sorted_map::SortedMap;
 use crate::tlog;
 
 mod checks;
@@ -66,7 +66,7 @@ pub struct Request {
     pub g: f64,
     /// PX4's calibration parameters the log was recorded with (`CAL_ACC0_XOFF`, …,
     /// `CAL_MAG0_ZODIAG`); empty means none was applied.
-    pub cal: BTreeMap<String, f64>,
+    pub cal: SortedMap<String, f64>,
     /// How to undo them.
     pub undo: Undo,
     pub model: ModelKind,
@@ -91,7 +91,7 @@ impl Default for Request {
     fn default() -> Self {
         Request {
             g: 9.8,
-            cal: BTreeMap::new(),
+            cal: SortedMap::new(),
             undo: Undo::Course,
             model: ModelKind::Diag,
             start: Start::Given,
@@ -253,14 +253,14 @@ fn vectors(samples: &Samples) -> Result<Vec<Vector3<f64>>, ExperimentError> {
 }
 
 /// `Ok(None)` when no parameter of this sensor was given: the log was not calibrated.
-fn acc_cal(cal: &BTreeMap<String, f64>) -> Result<AccCal, Px4Error> {
+fn acc_cal(cal: &SortedMap<String, f64>) -> Result<AccCal, Px4Error> {
     match AccCal::from_params(cal, 0) {
         Err(Px4Error::NoParameters { .. }) => Ok(AccCal::default()),
         other => other,
     }
 }
 
-fn mag_cal(cal: &BTreeMap<String, f64>) -> Result<MagCal, Px4Error> {
+fn mag_cal(cal: &SortedMap<String, f64>) -> Result<MagCal, Px4Error> {
     match MagCal::from_params(cal, 0) {
         Err(Px4Error::NoParameters { .. }) => Ok(MagCal::default()),
         other => other,
@@ -573,15 +573,19 @@ pub struct Recording {
 /// Decodes a `.tlog` or raw MAVLink byte dump and picks its best IMU stream
 /// (HIGHRES_IMU, then SCALED_IMU, SCALED_IMU2/3, RAW_IMU).
 pub fn read_recording(bytes: &[u8]) -> Recording {
+    const PREFERENCE: [&str; 5] = ["HIGHRES_IMU", "SCALED_IMU", "SCALED_IMU2", "SCALED_IMU3", "RAW_IMU"];
     let read = tlog::decode(bytes);
-    let mut by_name: BTreeMap<&'static str, Vec<ImuSample>> = BTreeMap::new();
+    // The samples of each stream, in the order of PREFERENCE.
+    let mut by_stream: [Vec<ImuSample>; 5] = Default::default();
     for timed in &read.frames {
-        if let Some(sample) = ImuSample::from_message(&timed.frame.message) {
-            by_name.entry(timed.frame.message.name()).or_default().push(sample);
+        let message = &timed.frame.message;
+        if let Some(sample) = ImuSample::from_message(message) {
+            if let Some(i) = PREFERENCE.iter().position(|n| *n == message.name()) {
+                by_stream[i].push(sample);
+            }
         }
     }
-    let preference = ["HIGHRES_IMU", "SCALED_IMU", "SCALED_IMU2", "SCALED_IMU3", "RAW_IMU"];
-    let chosen = preference.iter().find_map(|name| by_name.remove_entry(name));
+    let chosen = PREFERENCE.into_iter().zip(by_stream).find(|(_, s)| !s.is_empty());
     let stream = chosen.as_ref().and_then(|(name, s)| s.first().map(|f| (*name, f.calibrated)));
     let mut warnings: Vec<Note> = read.warnings.iter().map(|w| Note::of(w)).collect();
     warnings.extend(checks::link(&read.stats));

@@ -16,8 +16,8 @@
 
 use crate::decimal::parse_f64;
 use crate::lang::Bilingual;
+use crate::sorted_map::SortedMap;
 use serde::Serialize;
-use std::collections::BTreeMap;
 
 /// `MAV_PARAM_TYPE_INT32`.
 pub const MAV_PARAM_TYPE_INT32: u8 = 6;
@@ -46,7 +46,7 @@ impl Param {
 
 /// Parameters by name, sorted.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct ParamSet(pub BTreeMap<String, Param>);
+pub struct ParamSet(pub SortedMap<String, Param>);
 
 impl ParamSet {
     /// An empty set.
@@ -85,9 +85,9 @@ impl ParamSet {
     }
 }
 
-impl From<BTreeMap<String, f64>> for ParamSet {
+impl From<SortedMap<String, f64>> for ParamSet {
     /// All values as REAL32.
-    fn from(map: BTreeMap<String, f64>) -> Self {
+    fn from(map: SortedMap<String, f64>) -> Self {
         ParamSet(
             map.into_iter().map(|(k, value)| (k, Param { value, mav_type: MAV_PARAM_TYPE_REAL32 })).collect(),
         )
