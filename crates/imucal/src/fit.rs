@@ -334,45 +334,46 @@ impl Problem<'_> {
                 by_chunks(self.points, |chunk| chunk.iter().map(|x| ev.residual(x, g).powi(2)).sum::<f64>());
             return Normal::cost_only(costs.into_iter().sum());
         }
-        let partial = match self.jacobian {
-            JacobianKind::Analytic => by_chunks(self.points, |chunk| {
-                let mut sums = Sums::<P>::default();
-                let mut row = [0.0; MAX_PARAMS];
-                for x in chunk {
-                    let r = ev.residual_gradient(x, g, &mut row);
-                    sums.add(&row, r);
-                }
-                sums
-            }),
-            JacobianKind::FiniteDifference { dp } => {
-                let steps: [f64; P] =
-                    std::array::from_fn(|i| lm::difference_step(p.get(i).copied().unwrap_or(0.0), dp));
-                let shifted: [Evaluator; P] = std::array::from_fn(|i| {
-                    let mut q = p.to_vec();
-                    if let Some(v) = q.get_mut(i) {
-                        *v += steps[i];
-                    }
-                    self.evaluator(&q)
-                });
-                by_chunks(self.points, |chunk| {
-                    let mut sums = Sums::<P>::default();
-                    let mut row = [0.0; MAX_PARAMS];
-                    for x in chunk {
-                        let r = ev.residual(x, g);
-                        for (j, (shifted, step)) in row.iter_mut().zip(shifted.iter().zip(steps)) {
-                            *j = (shifted.residual(x, g) - r) / step;
-                        }
-                        sums.add(&row, r);
-                    }
-                    sums
-                })
+        let partial = by_chunks(self.points, |chunk| {
+            let mut sums = Sums::<P>::default();
+            let mut row = [0.0; MAX_PARAMS];
+            for x in chunk {
+                let r = ev.residual_gradient(x, g, &mut row);
+                sums.add(&row, r);
             }
-        };
-        let mut total = Sums::<P>::default();
-        for part in &partial {
-            total.merge(part);
-        }
-        total.into_normal()
+            sums
+        });
+        Sums::total(&partial).into_normal(P)
+    }
+
+    /// A pass with lm.m's forward differences. One copy for every parameter count: the sums
+    /// are kept at the largest size, with the missing columns zero, and cut to the problem's
+    /// (the same bits as sums of its own size; it is the rare, slow option, `P + 1`
+    /// residuals per point, so a specialised copy per count is not worth its module size).
+    fn pass_differences(&self, p: &[f64], dp: f64) -> Normal {
+        let ev = self.evaluator(p);
+        let g = self.target;
+        let steps: Vec<f64> = p.iter().map(|&v| lm::difference_step(v, dp)).collect();
+        let shifted: Vec<Evaluator> = (0..p.len())
+            .map(|i| {
+                let mut q = p.to_vec();
+                q[i] += steps[i];
+                self.evaluator(&q)
+            })
+            .collect();
+        let partial = by_chunks(self.points, |chunk| {
+            let mut sums = Sums::<MAX_PARAMS>::default();
+            let mut row = [0.0; MAX_PARAMS];
+            for x in chunk {
+                let r = ev.residual(x, g);
+                for (j, (shifted, step)) in row.iter_mut().zip(shifted.iter().zip(&steps)) {
+                    *j = (shifted.residual(x, g) - r) / step;
+                }
+                sums.add(&row, r);
+            }
+            sums
+        });
+        Sums::total(&partial).into_normal(p.len())
     }
 }
 
@@ -447,12 +448,22 @@ impl<const P: usize> Sums<P> {
         }
     }
 
-    fn into_normal(self) -> Normal {
+    /// The partial sums added in order.
+    fn total(partial: &[Sums<P>]) -> Sums<P> {
+        let mut total = Sums::<P>::default();
+        for part in partial {
+            total.merge(part);
+        }
+        total
+    }
+
+    /// The normal equations of the first `n ≤ P` parameters.
+    fn into_normal(self, n: usize) -> Normal {
         let upper = |a: usize, b: usize| if a <= b { self.jtj[a][b] } else { self.jtj[b][a] };
         Normal {
             cost: self.cost,
-            jtj: DMatrix::from_fn(P, P, upper),
-            jtr: nalgebra::DVector::from_fn(P, |a, _| self.jtr[a]),
+            jtj: DMatrix::from_fn(n, n, upper),
+            jtr: nalgebra::DVector::from_fn(n, |a, _| self.jtr[a]),
         }
     }
 }
@@ -467,8 +478,9 @@ impl LeastSquares for Problem<'_> {
     }
 
     fn accumulate(&self, p: &[f64], want_jacobian: bool) -> Normal {
-        match self.kind.param_count() {
-            6 => self.pass::<6>(p, want_jacobian),
+        match (self.jacobian, self.kind.param_count()) {
+            (JacobianKind::FiniteDifference { dp }, _) if want_jacobian => self.pass_differences(p, dp),
+            (_, 6) => self.pass::<6>(p, want_jacobian),
             _ => self.pass::<9>(p, want_jacobian),
         }
     }
