@@ -326,7 +326,7 @@ impl Problem<'_> {
 
     /// The one pass: cost, and `JᵀJ`, `Jᵀr` in fixed-size matrices (no allocation per point),
     /// summed per chunk of points (`by_chunks`).
-    fn pass<const P: usize>(&self, p: &[f64], want: bool) -> Normal {
+    fn pass(&self, p: &[f64], want: bool) -> Normal {
         let ev = self.evaluator(p);
         let g = self.target;
         if !want {
@@ -335,7 +335,7 @@ impl Problem<'_> {
             return Normal::cost_only(costs.into_iter().sum());
         }
         let partial = by_chunks(self.points, |chunk| {
-            let mut sums = Sums::<P>::default();
+            let mut sums = Sums::default();
             let mut row = [0.0; MAX_PARAMS];
             for x in chunk {
                 let r = ev.residual_gradient(x, g, &mut row);
@@ -343,13 +343,10 @@ impl Problem<'_> {
             }
             sums
         });
-        Sums::total(&partial).into_normal(P)
+        Sums::total(&partial).into_normal(p.len())
     }
 
-    /// A pass with lm.m's forward differences. One copy for every parameter count: the sums
-    /// are kept at the largest size, with the missing columns zero, and cut to the problem's
-    /// (the same bits as sums of its own size; it is the rare, slow option, `P + 1`
-    /// residuals per point, so a specialised copy per count is not worth its module size).
+    /// A pass with lm.m's forward differences (`p.len() + 1` residuals per point).
     fn pass_differences(&self, p: &[f64], dp: f64) -> Normal {
         let ev = self.evaluator(p);
         let g = self.target;
@@ -362,7 +359,7 @@ impl Problem<'_> {
             })
             .collect();
         let partial = by_chunks(self.points, |chunk| {
-            let mut sums = Sums::<MAX_PARAMS>::default();
+            let mut sums = Sums::default();
             let mut row = [0.0; MAX_PARAMS];
             for x in chunk {
                 let r = ev.residual(x, g);
@@ -410,54 +407,60 @@ fn by_chunks<T: Send>(points: &[Vector3<f64>], f: impl Fn(&[Vector3<f64>]) -> T 
     points.chunks(CHUNK).map(f).collect()
 }
 
-/// `Σ r²`, `Jᵀr` and the upper triangle of `JᵀJ` for `P` parameters, in fixed-size
-/// storage: the per-point work is `P(P + 3)/2` multiply-adds and no allocation.
-struct Sums<const P: usize> {
+/// `Σ r²`, `Jᵀr` and the upper triangle of `JᵀJ` in fixed-size storage: the per-point work
+/// is `P(P + 3)/2` multiply-adds for `P = MAX_PARAMS` and no allocation.
+///
+/// Every model is summed at that size, a smaller one (the 6 parameters of `diag`) with its
+/// missing columns zero, and the normal equations are cut to its size: the same bits as
+/// sums of its own size, since the real entries see the same operations in the same
+/// order. One copy of the hot loop instead of one per parameter count is 1.4 KB less of
+/// the wasm module gzipped; it costs a 1e6-sample `diag` fit about a fifth more time.
+struct Sums {
     cost: f64,
-    jtr: [f64; P],
-    /// Row `a`, columns `a..P` are summed; the lower triangle is mirrored once at the end.
-    jtj: [[f64; P]; P],
+    jtr: [f64; MAX_PARAMS],
+    /// Row `a`, columns `a..` are summed; the lower triangle is mirrored once at the end.
+    jtj: [[f64; MAX_PARAMS]; MAX_PARAMS],
 }
 
-impl<const P: usize> Default for Sums<P> {
+impl Default for Sums {
     fn default() -> Self {
-        Sums { cost: 0.0, jtr: [0.0; P], jtj: [[0.0; P]; P] }
+        Sums { cost: 0.0, jtr: [0.0; MAX_PARAMS], jtj: [[0.0; MAX_PARAMS]; MAX_PARAMS] }
     }
 }
 
-impl<const P: usize> Sums<P> {
-    /// Adds one point: its Jacobian row (the first `P` entries of `j`) and residual `r`.
+impl Sums {
+    /// Adds one point: its Jacobian row `j` and residual `r`.
     #[inline(always)]
     fn add(&mut self, j: &[f64; MAX_PARAMS], r: f64) {
         self.cost += r * r;
-        for a in 0..P {
+        for a in 0..MAX_PARAMS {
             self.jtr[a] += j[a] * r;
-            for b in a..P {
+            for b in a..MAX_PARAMS {
                 self.jtj[a][b] += j[a] * j[b];
             }
         }
     }
 
-    fn merge(&mut self, other: &Sums<P>) {
+    fn merge(&mut self, other: &Sums) {
         self.cost += other.cost;
-        for a in 0..P {
+        for a in 0..MAX_PARAMS {
             self.jtr[a] += other.jtr[a];
-            for b in a..P {
+            for b in a..MAX_PARAMS {
                 self.jtj[a][b] += other.jtj[a][b];
             }
         }
     }
 
     /// The partial sums added in order.
-    fn total(partial: &[Sums<P>]) -> Sums<P> {
-        let mut total = Sums::<P>::default();
+    fn total(partial: &[Sums]) -> Sums {
+        let mut total = Sums::default();
         for part in partial {
             total.merge(part);
         }
         total
     }
 
-    /// The normal equations of the first `n ≤ P` parameters.
+    /// The normal equations of the first `n` parameters.
     fn into_normal(self, n: usize) -> Normal {
         let upper = |a: usize, b: usize| if a <= b { self.jtj[a][b] } else { self.jtj[b][a] };
         Normal {
@@ -478,10 +481,9 @@ impl LeastSquares for Problem<'_> {
     }
 
     fn accumulate(&self, p: &[f64], want_jacobian: bool) -> Normal {
-        match (self.jacobian, self.kind.param_count()) {
-            (JacobianKind::FiniteDifference { dp }, _) if want_jacobian => self.pass_differences(p, dp),
-            (_, 6) => self.pass::<6>(p, want_jacobian),
-            _ => self.pass::<9>(p, want_jacobian),
+        match self.jacobian {
+            JacobianKind::FiniteDifference { dp } if want_jacobian => self.pass_differences(p, dp),
+            _ => self.pass(p, want_jacobian),
         }
     }
 }
