@@ -3,9 +3,7 @@
 #![cfg(target_arch = "wasm32")]
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use imucal_wasm::{
-    compare_g, export_csv, export_matlab, export_params, fit_acc, fit_mag, inspect, read_params, simulate,
-};
+use imucal_wasm::{compare_g, fit_acc, fit_mag, inspect, read_params, simulate};
 use js_sys::{Array, Function, Reflect, Uint8Array};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -114,11 +112,15 @@ fn simulated_magnetometer_is_normalised_and_reports_gauss() {
     }
     assert!(num(&result, "report.cost_after") < num(&result, "report.cost_before"));
     assert_eq!(Array::from(&get(&result, "residuals_px4")).length(), 240);
-    // Exports speak PX4's names and MATLAB.
-    let params = export_params(result.clone()).unwrap();
-    assert!(params.contains("CAL_MAG0_XOFF") && params.contains("CAL_MAG0_ZSCALE"), "{params}");
-    assert!(export_matlab(result.clone(), None).unwrap().contains("Ka = diag(["));
-    assert_eq!(export_csv(result).unwrap().lines().count(), 241);
+    // PX4's names for the page's .params download (web/exports.js, tested in tests/js).
+    let names: Vec<String> = Array::from(&get(&result, "px4_params"))
+        .iter()
+        .map(|pair| Reflect::get_u32(&pair, 0).unwrap().as_string().unwrap())
+        .collect();
+    assert!(
+        names.iter().any(|n| n == "CAL_MAG0_XOFF") && names.iter().any(|n| n == "CAL_MAG0_ZSCALE"),
+        "{names:?}"
+    );
 }
 
 #[wasm_bindgen_test]
