@@ -16,7 +16,7 @@
 
 use crate::decimal::parse_f64;
 use crate::lang::Bilingual;
-use crate::sorted_map::SortedMap;
+use crate::sorted_map::{heap_sort, SortedMap};
 use serde::Serialize;
 
 /// `MAV_PARAM_TYPE_INT32`.
@@ -265,39 +265,76 @@ fn entries(text: &str) -> impl Iterator<Item = Result<(usize, Line<'_>), ParamsE
 }
 
 /// Reads a parameter file in any of the accepted layouts (they may even be mixed).
+///
+/// Errors are those of the first bad line; a parameter given again with another value is
+/// bad at the line that changes it. The entries are sorted once at the end rather than
+/// looked up line by line, so a huge file in any order takes O(n log n).
 pub fn read(bytes: &[u8]) -> Result<ParamSet, ParamsError> {
     let text = String::from_utf8_lossy(bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes));
-    let mut set = ParamSet::new();
+    let mut params: Vec<(&str, usize, Param)> = Vec::new();
+    let mut bad_line = None;
     for entry in entries(&text) {
-        let (line_no, (name, value_text, ty)) = entry?;
-        if !valid_name(name) {
-            return Err(ParamsError::BadName { line: line_no, name: name.to_string() });
+        match entry.and_then(|(line_no, line)| Ok((line_no, line, param(line_no, line)?))) {
+            Ok((line_no, (name, ..), param)) => params.push((name, line_no, param)),
+            Err(e) => {
+                bad_line = Some(e);
+                break;
+            }
         }
-        let bad_value =
-            || ParamsError::BadValue { line: line_no, name: name.to_string(), text: value_text.to_string() };
-        let value = parse_f64(value_text).filter(|v| v.is_finite()).ok_or_else(bad_value)?;
-        let mav_type = ty.unwrap_or(if value_text.parse::<i64>().is_ok() {
-            MAV_PARAM_TYPE_INT32
-        } else {
-            MAV_PARAM_TYPE_REAL32
-        });
-        let param = Param { value, mav_type };
-        if param.is_integer() && value.fract() != 0.0 {
-            return Err(bad_value());
-        }
-        if set.0.get(name).is_some_and(|old| old.value != value) {
-            // Found again rather than kept for every parameter: the error is rare.
-            let first_line = entries(&text)
-                .find_map(|e| e.ok().filter(|(_, (n, ..))| *n == name).map(|(l, _)| l))
-                .unwrap_or(0);
-            return Err(ParamsError::Duplicate { line: line_no, name: name.to_string(), first_line });
-        }
-        set.0.insert(name.to_string(), param);
     }
-    if set.is_empty() {
+    // By name, then in file order: a change of value is a neighbour with another value;
+    // the first such line in the file is the error, as if read line by line.
+    heap_sort(&mut params, |a, b| (a.0, a.1) < (b.0, b.1));
+    let changed = params
+        .windows(2)
+        .filter_map(|w| match w {
+            [a, b] if a.0 == b.0 && a.2.value != b.2.value => Some((b.0, b.1)),
+            _ => None,
+        })
+        .min_by_key(|&(_, line)| line);
+    if let Some((name, line)) = changed {
+        let first_line = params.iter().find(|p| p.0 == name).map_or(0, |p| p.1);
+        return Err(ParamsError::Duplicate { line, name: name.to_string(), first_line });
+    }
+    // Every changed value was before the first bad line, which is the error otherwise.
+    if let Some(e) = bad_line {
+        return Err(e);
+    }
+    // The last of each name (the same value as the others).
+    params.dedup_by(|later, kept| {
+        let same = later.0 == kept.0;
+        if same {
+            std::mem::swap(later, kept);
+        }
+        same
+    });
+    if params.is_empty() {
         return Err(ParamsError::Empty);
     }
-    Ok(set)
+    Ok(ParamSet(SortedMap::from_sorted(
+        params.into_iter().map(|(name, _, p)| (name.to_string(), p)).collect(),
+    )))
+}
+
+/// The parameter on a line, checked: a valid name, a finite value, an integer for the
+/// integer types.
+fn param(line_no: usize, (name, value_text, ty): Line<'_>) -> Result<Param, ParamsError> {
+    if !valid_name(name) {
+        return Err(ParamsError::BadName { line: line_no, name: name.to_string() });
+    }
+    let bad_value =
+        || ParamsError::BadValue { line: line_no, name: name.to_string(), text: value_text.to_string() };
+    let value = parse_f64(value_text).filter(|v| v.is_finite()).ok_or_else(bad_value)?;
+    let mav_type = ty.unwrap_or(if value_text.parse::<i64>().is_ok() {
+        MAV_PARAM_TYPE_INT32
+    } else {
+        MAV_PARAM_TYPE_REAL32
+    });
+    let param = Param { value, mav_type };
+    if param.is_integer() && value.fract() != 0.0 {
+        return Err(bad_value());
+    }
+    Ok(param)
 }
 
 /// Writes a QGroundControl `.params` file for vehicle 1, component 1. Floats are written in
@@ -361,6 +398,31 @@ mod tests {
             ParamsError::Duplicate { line: 6, name: "A".into(), first_line: 4 }
         );
         assert_eq!(read(b"A 1\nA 1.0\n").map(|p| p.get("A")), Ok(Some(1.0)));
+        // The first change in the file is the error, whichever name sorts first; a bad line
+        // after it does not hide it, one before it does.
+        assert_eq!(
+            e("B 1\nA 1\nB 2\nA 2\n"),
+            ParamsError::Duplicate { line: 3, name: "B".into(), first_line: 1 }
+        );
+        assert!(matches!(e("B 1\nB 2\nC x\n"), ParamsError::Duplicate { line: 2, .. }));
+        assert!(matches!(e("B 1\nC x\nB 2\n"), ParamsError::BadValue { line: 2, .. }));
+        // A repeat with the same value keeps the last line's type.
+        assert_eq!(
+            read(b"1\t1\tA\t1\t6\n1\t1\tA\t1\t9\n").map(|p| p.param("A").map(|q| q.mav_type)),
+            Ok(Some(9))
+        );
+    }
+
+    #[test]
+    fn a_huge_file_in_reverse_order_is_read_in_n_log_n() {
+        // 200,000 names in descending order: inserting each in a sorted vector would move
+        // 2·10¹⁰ entries (seconds); read sorts once.
+        let names: Vec<String> = (0..200_000).rev().map(|k| format!("P{k:07}")).collect();
+        let text: String = names.iter().map(|n| format!("{n} 1.5\n")).collect();
+        let set = read(text.as_bytes()).unwrap_or_default();
+        assert_eq!(set.len(), names.len());
+        assert_eq!(set.0.keys().next().map(String::as_str), Some("P0000000"));
+        assert_eq!(set.get("P0199999"), Some(1.5));
     }
 
     #[test]

@@ -1,8 +1,9 @@
 //! A map kept as a vector sorted by key, for the few small maps of the core (parameters by
 //! name, frames per message name). `BTreeMap` does the same job, but its node code, built
 //! once per key and value type, was about 10 KB of the WebAssembly module; this is about
-//! 1.5 KB. Lookups are binary searches; an insertion shifts the entries after it, which is
-//! cheap at these sizes (a whole vehicle's parameter file is ~1500 entries, listed sorted).
+//! 1.5 KB. Lookups are binary searches. Building one from many entries (`collect`,
+//! `extend`, deserialising) sorts them once, O(n log n) in any order; `insert` shifts the
+//! entries after the new one, for adding a few.
 //!
 //! It serialises as a map (a JSON object) in key order, as `BTreeMap` does, and
 //! deserialises from one; a repeated key keeps its last value, as in `BTreeMap`.
@@ -122,21 +123,59 @@ impl<K, V> SortedMap<K, V> {
     }
 }
 
+/// Sorts `v` by `less` in O(n log n) without allocating (heapsort; not stable, so callers
+/// that need an order among equal keys put it in `less`). The standard library's sorts
+/// are 4.8 KB of the wasm module gzipped, this is a few hundred bytes.
+pub(crate) fn heap_sort<T>(v: &mut [T], less: impl Fn(&T, &T) -> bool) {
+    // Moves `v[node]` down until neither child is greater.
+    let sift_down = |v: &mut [T], mut node: usize| loop {
+        let mut child = 2 * node + 1;
+        if child >= v.len() {
+            break;
+        }
+        if child + 1 < v.len() && less(&v[child], &v[child + 1]) {
+            child += 1;
+        }
+        if !less(&v[node], &v[child]) {
+            break;
+        }
+        v.swap(node, child);
+        node = child;
+    };
+    for node in (0..v.len() / 2).rev() {
+        sift_down(v, node);
+    }
+    for end in (1..v.len()).rev() {
+        v.swap(0, end);
+        sift_down(&mut v[..end], 0);
+    }
+}
+
+impl<K: Ord, V> SortedMap<K, V> {
+    /// From entries already sorted by key, each key once.
+    pub(crate) fn from_sorted(entries: Vec<(K, V)>) -> Self {
+        debug_assert!(entries.windows(2).all(|w| w[0].0 < w[1].0));
+        SortedMap(entries)
+    }
+}
+
 impl<K: Ord, V> FromIterator<(K, V)> for SortedMap<K, V> {
+    /// One sort, whatever the order; a repeated key keeps its last value.
     fn from_iter<I: IntoIterator<Item = (K, V)>>(iter: I) -> Self {
-        let mut map = SortedMap::new();
-        map.extend(iter);
-        map
+        let mut entries: Vec<(usize, K, V)> =
+            iter.into_iter().enumerate().map(|(i, (k, v))| (i, k, v)).collect();
+        // By key, the latest first within a key, so that dedup keeps it.
+        heap_sort(&mut entries, |a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)).is_lt());
+        entries.dedup_by(|later, kept| later.1 == kept.1);
+        SortedMap(entries.into_iter().map(|(_, k, v)| (k, v)).collect())
     }
 }
 
 impl<K: Ord, V> Extend<(K, V)> for SortedMap<K, V> {
-    /// One insertion each: no sort to compile in, and the usual input (a parameter file)
-    /// comes sorted already, so each one appends.
+    /// The new entries override old ones with the same key.
     fn extend<I: IntoIterator<Item = (K, V)>>(&mut self, iter: I) {
-        for (k, v) in iter {
-            self.insert(k, v);
-        }
+        let old = std::mem::take(&mut self.0);
+        *self = old.into_iter().chain(iter).collect();
     }
 }
 
@@ -183,11 +222,11 @@ impl<'de, K: Ord + Deserialize<'de>, V: Deserialize<'de>> Deserialize<'de> for S
             }
 
             fn visit_map<A: MapAccess<'de>>(self, mut access: A) -> Result<Self::Value, A::Error> {
-                let mut map = SortedMap::new();
-                while let Some((k, v)) = access.next_entry()? {
-                    map.insert(k, v);
+                let mut entries = Vec::new();
+                while let Some(entry) = access.next_entry()? {
+                    entries.push(entry);
                 }
-                Ok(map)
+                Ok(entries.into_iter().collect())
             }
         }
 
@@ -221,6 +260,37 @@ mod tests {
         assert!(!m.contains_key("a"));
         assert_eq!(m.keys().copied().collect::<Vec<_>>(), ["b", "c", "d", "e", "f"]);
         assert_eq!(m.len(), 5);
+    }
+
+    #[test]
+    fn heap_sort_sorts_as_the_standard_library_does() {
+        let mut state = 9u64;
+        for n in [0, 1, 2, 3, 10, 100, 1000, 4097] {
+            let v: Vec<(u32, usize)> = (0..n)
+                .map(|i| {
+                    state =
+                        state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+                    ((state >> 59) as u32, i)
+                })
+                .collect();
+            let (mut ours, mut theirs) = (v.clone(), v);
+            heap_sort(&mut ours, |a, b| a < b);
+            theirs.sort();
+            assert_eq!(ours, theirs, "n = {n}");
+        }
+    }
+
+    #[test]
+    fn a_large_map_in_reverse_order_is_built_in_n_log_n() {
+        // Inserting each at the front would move 2·10¹¹ entries; one sort takes milliseconds.
+        let n = 1_000_000u32;
+        let m: SortedMap<u32, u32> = (0..n).rev().map(|k| (k, k)).chain([(7, 70)]).collect();
+        assert_eq!(m.len(), n as usize);
+        assert!(m.keys().copied().eq(0..n));
+        assert_eq!(m.get(&7), Some(&70));
+        let mut e = m.clone();
+        e.extend([(7, 71), (n, n)]);
+        assert_eq!((e.get(&7), e.get(&n), e.len()), (Some(&71), Some(&n), n as usize + 1));
     }
 
     #[test]
