@@ -407,6 +407,34 @@ fn by_chunks<T: Send>(points: &[Vector3<f64>], f: impl Fn(&[Vector3<f64>]) -> T 
     points.chunks(CHUNK).map(f).collect()
 }
 
+/// `f` of every point, in order. Native builds fill the output on every core, in one
+/// contiguous run of points per thread; each value depends on its point alone, so the
+/// result does not depend on the number of threads. The per-point vectors of a fit
+/// (residuals, calibrated points) are most of its time after LM on a large log.
+pub(crate) fn map_points<T: Clone + Default + Send>(
+    points: &[Vector3<f64>],
+    f: impl Fn(&Vector3<f64>) -> T + Sync,
+) -> Vec<T> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        if threads > 1 && points.len() > CHUNK {
+            // Zero-filled numbers come from the allocator as untouched pages, so their page
+            // faults happen in the threads that write them.
+            let mut out = vec![T::default(); points.len()];
+            let per_thread = points.len().div_ceil(threads);
+            let f = &f;
+            std::thread::scope(|scope| {
+                for (out, points) in out.chunks_mut(per_thread).zip(points.chunks(per_thread)) {
+                    scope.spawn(move || out.iter_mut().zip(points).for_each(|(o, p)| *o = f(p)));
+                }
+            });
+            return out;
+        }
+    }
+    points.iter().map(f).collect()
+}
+
 /// `Σ r²`, `Jᵀr` and the upper triangle of `JᵀJ` in fixed-size storage: the per-point work
 /// is `P(P + 3)/2` multiply-adds for `P = MAX_PARAMS` and no allocation.
 ///
@@ -491,7 +519,7 @@ impl LeastSquares for Problem<'_> {
 /// `‖h(xₖ)‖ − target` for every point.
 pub fn residuals(points: &[Vector3<f64>], model: &ErrorModel, target: f64) -> Vec<f64> {
     let ev = Evaluator::new(model);
-    points.iter().map(|x| ev.residual(x, target)).collect()
+    map_points(points, |x| ev.residual(x, target))
 }
 
 fn rms(r: &[f64]) -> f64 {
@@ -1079,6 +1107,18 @@ mod tests {
             cost += Problem { points: chunk, ..problem }.accumulate(&p, true).cost;
         }
         assert_eq!(whole.cost.to_bits(), cost.to_bits());
+    }
+
+    #[test]
+    fn map_points_is_the_sequential_map_whatever_the_threads() {
+        let points: Vec<Vector3<f64>> =
+            (0..3 * CHUNK + 5).map(|k| Vector3::new(k as f64, 0.5, -(k as f64).sqrt())).collect();
+        let f = |x: &Vector3<f64>| x.norm() - 1.0;
+        let want: Vec<f64> = points.iter().map(f).collect();
+        let got = map_points(&points, f);
+        assert_eq!(got.len(), want.len());
+        assert!(got.iter().zip(&want).all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert!(map_points(&points[..0], f).is_empty());
     }
 
     fn sphere(n: usize, g: f64) -> Vec<Vector3<f64>> {
