@@ -937,7 +937,9 @@ pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
     let mut scatter = nalgebra::Matrix3::<f64>::zeros();
     let mut mean_dir = Vector3::zeros();
     let mut faces = [0usize; 6];
+    let mut sum = Vector3::zeros();
     for p in points {
+        sum += p;
         let y = p + bias;
         let norm = y.norm();
         if norm == 0.0 {
@@ -954,7 +956,7 @@ pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
     }
     let mut ev: Vec<f64> = symmetric_eigen3(scatter / n).eigenvalues.iter().copied().collect();
     sort_small(&mut ev, |a, b| a.total_cmp(b).is_lt());
-    let mean = points.iter().fold(Vector3::zeros(), |a, p| a + p) / n;
+    let mean = sum / n;
     let cov =
         points.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - mean) * (p - mean).transpose()) / n;
     let cev = symmetric_eigen3(cov).eigenvalues;

@@ -2,8 +2,9 @@
 //! name, frames per message name). `BTreeMap` does the same job, but its node code, built
 //! once per key and value type, was about 10 KB of the WebAssembly module; this is about
 //! 1.5 KB. Lookups are binary searches. Building one from many entries (`collect`,
-//! `extend`, deserialising) sorts them once, O(n log n) in any order; `insert` shifts the
-//! entries after the new one, for adding a few.
+//! `extend`) sorts them once, O(n log n) in any order; `insert` shifts the entries after
+//! the new one, for adding a few. Deserialising inserts (the objects it reads are a
+//! request's dozen `CAL_*` values; a sort there would be 0.4 KB more of the wasm module).
 //!
 //! It serialises as a map (a JSON object) in key order, as `BTreeMap` does, and
 //! deserialises from one; a repeated key keeps its last value, as in `BTreeMap`.
@@ -222,11 +223,11 @@ impl<'de, K: Ord + Deserialize<'de>, V: Deserialize<'de>> Deserialize<'de> for S
             }
 
             fn visit_map<A: MapAccess<'de>>(self, mut access: A) -> Result<Self::Value, A::Error> {
-                let mut entries = Vec::new();
-                while let Some(entry) = access.next_entry()? {
-                    entries.push(entry);
+                let mut map = SortedMap::new();
+                while let Some((k, v)) = access.next_entry()? {
+                    map.insert(k, v);
                 }
-                Ok(entries.into_iter().collect())
+                Ok(map)
             }
         }
 
