@@ -1,12 +1,12 @@
 //! Eigen-decomposition of the small symmetric matrices the lab needs (3×3 shapes, the
-//! 10×10 scatter of the ellipsoid fit, the unit-diagonal `JᵀJ` of at most 12 parameters)
+//! 10×10 scatter of the ellipsoid fit, the unit-diagonal `JᵀJ` of at most 9 parameters)
 //! by cyclic Jacobi rotations (Golub & Van Loan, *Matrix Computations*, 4th ed., §8.5).
 //!
 //! Jacobi is slower than the tridiagonal QR of `nalgebra::SymmetricEigen` for large
 //! matrices, but at these sizes it takes microseconds, it computes small eigenvalues to
 //! high relative accuracy (Demmel & Veselić 1992), which is what the identifiability test
 //! and the ellipsoid fit look at, and it is a few lines instead of nalgebra's solver in the
-//! wasm module (4 KB gzipped).
+//! wasm module (3 KB gzipped).
 
 use nalgebra::{DMatrix, DVector, Dyn, SymmetricEigen};
 
