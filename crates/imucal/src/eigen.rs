@@ -10,13 +10,17 @@
 
 use nalgebra::{DMatrix, DVector, Dyn, SymmetricEigen};
 
-/// Sweeps after which Jacobi stops even if the off-diagonal part has not vanished; a
-/// sweep squares the off-diagonal norm (quadratic convergence), so 5–10 sweeps suffice
-/// in practice.
+/// Sweeps after which Jacobi stops even if some rotation is still due; a sweep squares the
+/// off-diagonal part (quadratic convergence), so 5–10 sweeps suffice in practice.
 const MAX_SWEEPS: usize = 64;
 
 /// The eigenvalues (unordered) and orthonormal eigenvectors (as columns) of the symmetric
 /// matrix `a`; only its upper triangle is read.
+///
+/// An off-diagonal entry is rotated away unless it is negligible against its two diagonal
+/// entries, `|a_pq| ≤ ε √|a_pp| √|a_qq|`, the test that keeps small eigenvalues accurate to
+/// their own size (Demmel & Veselić); it never squares an entry, so it holds for matrices
+/// near the ends of the floating-point range too. The sweeps end when one rotates nothing.
 pub fn symmetric_eigen(mut a: DMatrix<f64>) -> SymmetricEigen<f64, Dyn> {
     let n = a.nrows();
     for i in 0..n {
@@ -24,30 +28,36 @@ pub fn symmetric_eigen(mut a: DMatrix<f64>) -> SymmetricEigen<f64, Dyn> {
             a[(i, j)] = a[(j, i)];
         }
     }
+    // Worked at unit size: far from 1, the rotations would pass through subnormal numbers,
+    // which are slow and imprecise. The eigenvectors do not change; the values scale back.
+    let size = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if size.is_finite() && size > 0.0 {
+        a /= size;
+    }
     let mut v = DMatrix::<f64>::identity(n, n);
-    let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     for _ in 0..MAX_SWEEPS {
-        let off: f64 = (0..n).flat_map(|i| (0..i).map(move |j| (i, j))).map(|(i, j)| a[(i, j)].powi(2)).sum();
-        // Done when the off-diagonal part is below rounding (or not a number).
-        let converged = off.sqrt().partial_cmp(&(f64::EPSILON * f64::EPSILON * scale));
-        if converged != Some(std::cmp::Ordering::Greater) {
-            break;
-        }
+        let mut rotated = false;
         for p in 0..n {
             for q in p + 1..n {
-                rotate(&mut a, &mut v, p, q);
+                let negligible = f64::EPSILON * a[(p, p)].abs().sqrt() * a[(q, q)].abs().sqrt();
+                // Not `<=`: a NaN entry is not negligible, and is left for the caller to see.
+                if a[(p, q)].abs() > negligible {
+                    rotate(&mut a, &mut v, p, q);
+                    rotated = true;
+                }
             }
         }
+        if !rotated {
+            break;
+        }
     }
-    SymmetricEigen { eigenvalues: DVector::from_fn(n, |i, _| a[(i, i)]), eigenvectors: v }
+    let unit = if size.is_finite() && size > 0.0 { size } else { 1.0 };
+    SymmetricEigen { eigenvalues: DVector::from_fn(n, |i, _| a[(i, i)] * unit), eigenvectors: v }
 }
 
 /// One Jacobi rotation in the (p, q) plane that zeroes `a[(p, q)]`: `A ← JᵀAJ`, `V ← VJ`.
 fn rotate(a: &mut DMatrix<f64>, v: &mut DMatrix<f64>, p: usize, q: usize) {
     let apq = a[(p, q)];
-    if apq == 0.0 {
-        return;
-    }
     // tan of the rotation angle, the smaller root of t² + 2θt − 1 = 0 (so |angle| ≤ π/4).
     let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
     let t = theta.signum() / (theta.abs() + theta.hypot(1.0));
@@ -127,6 +137,22 @@ mod tests {
         let want = (h[(5, 5)] - coupling[(0, 0)]) * d[5] * d[5];
         assert!(((got[0] - want) / want).abs() < 1e-3, "{} vs {want}", got[0]);
         assert!(got[0] > 0.0);
+    }
+
+    #[test]
+    fn matrices_near_the_ends_of_the_range_are_decomposed_too() {
+        // Their squared entries under- or overflow, and rotations at their size would pass
+        // through subnormal numbers.
+        let mut state = 11;
+        for scale in [1e-300, 1e-310, 1e300] {
+            let a = random_symmetric(6, &mut state);
+            let eig = symmetric_eigen(&a * scale);
+            let want = sorted(&symmetric_eigen(a.clone()).eigenvalues);
+            for (g, w) in sorted(&eig.eigenvalues).iter().zip(&want) {
+                let tol = if scale < 1e-305 { 1e-6 } else { 1e-13 };
+                assert!((g / scale - w).abs() <= tol * a.norm(), "scale {scale:e}: {g:e} vs {w}");
+            }
+        }
     }
 
     #[test]
