@@ -318,7 +318,7 @@ fn acc_points(
 
 fn calibrated(report: &FitReport, points: &[Vector3<f64>]) -> Vec<[f64; 3]> {
     match ErrorModel::new(report.model, report.params.clone()) {
-        Ok(model) => crate::fit::map_points(points, |p| triple(&model.apply(p))),
+        Ok(model) => fit::map_points(points, |p| triple(&model.apply(p))),
         Err(_) => Vec::new(),
     }
 }
@@ -403,10 +403,10 @@ pub fn calibrate_mag(
         raw.iter().map(|v| v.norm()).filter(|n| n.is_finite()).fold((0.0, 0), |(s, c), n| (s + n, c + 1));
     let mean_norm = if count == 0 { f64::NAN } else { sum / count as f64 };
     let unit = if mean_norm.is_finite() && mean_norm > 0.0 { mean_norm } else { 1.0 };
-    let normalised = crate::fit::map_points(&raw, |v| v / unit);
+    let normalised = fit::map_points(&raw, |v| v / unit);
     drop(raw);
     let report = fit_points(&normalised, &request.fit_options(1.0), progress)?;
-    let residuals_px4 = crate::fit::map_points(&logged, |v| (v / unit).norm() - 1.0);
+    let residuals_px4 = fit::map_points(&logged, |v| (v / unit).norm() - 1.0);
     let cost_px4 = residuals_px4.iter().map(|r| r * r).sum();
     let bias_gauss = report.bias.map(|b| b * unit);
     let px4_params = match report.model {
@@ -419,7 +419,7 @@ pub fn calibrate_mag(
     };
     let mut outcome = Outcome {
         calibrated: calibrated(&report, &normalised),
-        points: crate::fit::map_points(&normalised, triple),
+        points: fit::map_points(&normalised, triple),
         indices: (0..normalised.len()).collect(),
         source: PointSource::AsIs,
         warnings: Vec::new(),

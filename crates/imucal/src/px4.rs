@@ -40,6 +40,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::fit::map_points;
 use crate::lang::Bilingual;
 use crate::sorted_map::SortedMap;
 
@@ -340,7 +341,7 @@ pub fn undo_mag(points: &[Vector3<f64>], cal: &MagCal, undo: Undo) -> Result<Vec
         Undo::Course => {
             check_scale(&cal.scale, &mag_param_names(0)[3..6])?;
             let scale = Vector3::from(cal.scale);
-            Ok(crate::fit::map_points(points, |c| (c + off).component_div(&scale)))
+            Ok(map_points(points, |c| (c + off).component_div(&scale)))
         }
         Undo::Px4 => {
             let s = cal.matrix();
@@ -349,7 +350,7 @@ pub fn undo_mag(points: &[Vector3<f64>], cal: &MagCal, undo: Undo) -> Result<Vec
             let size = s.norm().max(f64::MIN_POSITIVE);
             let inverse = s.try_inverse().filter(|_| determinant.abs() > 1e-12 * size.powi(3));
             let inverse = inverse.ok_or(Px4Error::SingularScale { determinant })?;
-            Ok(crate::fit::map_points(points, |c| inverse * c + off))
+            Ok(map_points(points, |c| inverse * c + off))
         }
     }
 }
