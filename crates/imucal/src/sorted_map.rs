@@ -48,14 +48,6 @@ impl<K: Ord, V> SortedMap<K, V> {
         self.find(key).ok().and_then(|i| self.0.get(i)).map(|(_, v)| v)
     }
 
-    /// The value of `key`, to change it.
-    pub fn get_mut<Q: Ord + ?Sized>(&mut self, key: &Q) -> Option<&mut V>
-    where
-        K: Borrow<Q>,
-    {
-        self.find(key).ok().and_then(|i| self.0.get_mut(i)).map(|(_, v)| v)
-    }
-
     /// True when `key` is in the map.
     pub fn contains_key<Q: Ord + ?Sized>(&self, key: &Q) -> bool
     where
@@ -116,11 +108,6 @@ impl<K, V> SortedMap<K, V> {
     /// The keys in order.
     pub fn keys(&self) -> impl DoubleEndedIterator<Item = &K> + ExactSizeIterator {
         self.0.iter().map(|(k, _)| k)
-    }
-
-    /// The values in key order.
-    pub fn values(&self) -> impl DoubleEndedIterator<Item = &V> + ExactSizeIterator {
-        self.0.iter().map(|(_, v)| v)
     }
 }
 
