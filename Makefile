@@ -5,13 +5,11 @@ SHELL := bash
 .SHELLFLAGS := -euo pipefail -c
 PORT ?= 8080
 WASM_TARGET := wasm32-unknown-unknown
-# Any RUSTFLAGS in the environment would replace .cargo/config.toml's rustflags (the wasm's
-# inlining threshold), so it never reaches cargo.
+# Any RUSTFLAGS in the environment would replace .cargo/config.toml's, so it never reaches cargo.
 unexport RUSTFLAGS
 # The wasm-bindgen command must match the library version pinned in Cargo.lock exactly.
 WASM_BINDGEN_VERSION = $(shell sed -n '/^name = "wasm-bindgen"$$/{n;s/version = "\(.*\)"/\1/p}' Cargo.lock)
 WASM_OPT := node_modules/.bin/wasm-opt
-TERSER := node_modules/.bin/terser
 # The gate runs the same property-test cases every time (a red CI must mean a change broke
 # something); `make test-native PROPTEST_RNG_SEED=N` explores others, and fuzzing explores more.
 export PROPTEST_RNG_SEED ?= 1
@@ -31,21 +29,27 @@ tools:
 	@if [ "$$(wasm-bindgen --version 2>/dev/null | cut -d' ' -f2)" != "$(WASM_BINDGEN_VERSION)" ]; then \
 	  echo "Installing wasm-bindgen-cli $(WASM_BINDGEN_VERSION) (takes several minutes once)"; \
 	  cargo install wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION); fi
-	@[ -x $(WASM_OPT) ] && [ -x $(TERSER) ] && [ -d node_modules/playwright-core ] || npm ci --no-fund --no-audit
+	@command -v wasm-pack >/dev/null || { echo "Installing wasm-pack (takes a few minutes once)"; cargo install wasm-pack --locked; }
+	@[ -x $(WASM_OPT) ] && [ -d node_modules/playwright-core ] || npm ci --no-fund --no-audit
 
 # Debian's Chromium for the end-to-end tests (never Debian's binaryen: its wasm-opt corrupts the output).
 tools-test: tools
 	@command -v chromium >/dev/null || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; }
 
 ## --- build ------------------------------------------------------------------------------
-# wasm-opt repeats -Oz until the module stops shrinking (0.4 KB gzipped, 7 s more) and drops
-# the producers and target_features sections, which only tools read. The generated JS glue
-# is minified (6.5 → 4.0 KB gzipped); the page's own scripts are served as written.
+# wasm-pack builds the module with the wasm-bindgen on PATH (the version pinned in Cargo.lock)
+# and never downloads: its own wasm-opt step is off (crates/imucal-wasm/Cargo.toml) and npm's
+# binaryen runs after it (Debian's wasm-opt corrupts the output). Then web/pkg/build.js
+# names the build by a hash of every file the page loads, so the service worker caches one
+# build whole and switches to the next one whole.
 wasm:
-	cargo build -p imucal-wasm --target $(WASM_TARGET) --release
-	wasm-bindgen --target web --no-typescript --out-dir $(PKG) target/$(WASM_TARGET)/release/imucal_wasm.wasm
-	$(TERSER) $(PKG)/imucal_wasm.js --module --compress --mangle --output $(PKG)/imucal_wasm.js
-	$(WASM_OPT) -Oz --converge --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types $(PKG)/imucal_wasm_bg.wasm -o $(PKG)/imucal_wasm_bg.wasm
+	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG)
+	$(WASM_OPT) -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue $(PKG)/imucal_wasm_bg.wasm -o $(PKG)/imucal_wasm_bg.wasm
+	@files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js'); \
+	  id=$$(cat $$files | sha256sum | cut -c1-16); \
+	  { echo "// The build the service worker caches, written by make wasm."; \
+	    echo "self.BUILD = '$$id';"; \
+	    echo "self.FILES = ['./', $$(printf "'%s', " $$files)];"; } > $(PKG)/build.js
 	@ls -l $(PKG)/*.wasm $(PKG)/*.js | awk '{print $$5, $$9}'
 
 cli:

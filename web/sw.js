@@ -1,36 +1,25 @@
-// Offline support: keeps the page, its scripts and the calibration module in a cache, and
-// answers from the cache first (then refreshes the copy in the background), so the lab
-// opens without a network after the first visit. Bump VERSION to drop old copies.
+// Offline support: keeps every file of one build of the lab (the page, its scripts, the
+// calibration module) in a cache named after the build, and answers from it. `make wasm`
+// writes web/pkg/build.js with the build's hash and its file list; a new build is a new
+// service worker (the browser compares imported scripts byte for byte), which caches the
+// new build whole before it takes over and then deletes the old cache, so a page never
+// pairs new JavaScript glue with an old module.
 //
 // All paths are relative to the folder that holds index.html, so the lab works from any
-// sub-path. This file may be registered as web/sw.js, or loaded from a sw.js next to
-// index.html with importScripts('web/sw.js') (which lets it control the page itself).
+// sub-path. This file is loaded from the sw.js next to index.html with
+// importScripts('web/sw.js'), which lets it control the page itself.
 
-const VERSION = 'imucal-v3';
 const ROOT = new URL(/\/web\/sw\.js$/.test(self.location.pathname) ? '../' : './', self.location.href);
-const SHELL = [
-  './',
-  'index.html',
-  'sw.js',
-  'web/main.js',
-  'web/engine.js',
-  'web/worker.js',
-  'web/i18n.js',
-  'web/plots.js',
-  'web/store.js',
-  'web/serial.js',
-  'web/capture.js',
-  'web/exports.js',
-  'web/style.css',
-  'web/pkg/imucal_wasm.js',
-  'web/pkg/imucal_wasm_bg.wasm',
-].map((p) => new URL(p, ROOT).href);
+importScripts(new URL('web/pkg/build.js', ROOT).href);
+const CACHE = `imucal-${self.BUILD}`;
+const FILES = self.FILES.map((p) => new URL(p, ROOT).href);
 
 self.addEventListener('install', (event) => {
+  // All or nothing: a build that cannot be cached whole does not replace the one that works.
   event.waitUntil(
     caches
-      .open(VERSION)
-      .then((cache) => Promise.all(SHELL.map((url) => cache.add(new Request(url, { cache: 'reload' })).catch(() => {}))))
+      .open(CACHE)
+      .then((cache) => cache.addAll(FILES.map((url) => new Request(url, { cache: 'reload' }))))
       .then(() => self.skipWaiting()),
   );
 });
@@ -39,7 +28,7 @@ self.addEventListener('activate', (event) => {
   event.waitUntil(
     caches
       .keys()
-      .then((keys) => Promise.all(keys.filter((k) => k.startsWith('imucal-') && k !== VERSION).map((k) => caches.delete(k))))
+      .then((keys) => Promise.all(keys.filter((k) => k.startsWith('imucal-') && k !== CACHE).map((k) => caches.delete(k))))
       .then(() => self.clients.claim()),
   );
 });
@@ -52,19 +41,11 @@ self.addEventListener('fetch', (event) => {
   // The page itself with any query (?lang=zh) is the same cached index.html.
   const key = req.mode === 'navigate' ? new URL('index.html', ROOT).href : url.origin + url.pathname;
   event.respondWith(
-    caches.open(VERSION).then(async (cache) => {
+    caches.open(CACHE).then(async (cache) => {
       const cached = await cache.match(key);
-      const fresh = fetch(req)
-        .then((res) => {
-          if (res.ok && res.type === 'basic') cache.put(key, res.clone());
-          return res;
-        })
-        .catch(() => null);
-      if (cached) {
-        event.waitUntil(fresh);
-        return cached;
-      }
-      return (await fresh) || new Response('Offline and not cached yet.', { status: 503, statusText: 'Offline' });
+      if (cached) return cached;
+      // Files outside the build (a teacher's exercise beside the page) come from the network.
+      return fetch(req).catch(() => new Response('Offline and not cached.', { status: 503, statusText: 'Offline' }));
     }),
   );
 });
