@@ -5,8 +5,8 @@
 export const dict = {
   'app.title': { en: 'IMU calibration lab', zh: 'IMU 标定实验' },
   'app.subtitle': {
-    en: 'Lecture 7 · sensor calibration experiment: Levenberg–Marquardt fit of h = K (x + b)',
-    zh: '第 7 讲 · 传感器标定实验：用 Levenberg–Marquardt 方法拟合 h = K (x + b)',
+    en: 'Lecture 7 · sensor calibration experiment: Levenberg–Marquardt fit of h = T K (x + b)',
+    zh: '第 7 讲 · 传感器标定实验：用 Levenberg–Marquardt 方法拟合 h = T K (x + b)',
   },
   'app.footer': {
     en: 'Runs entirely in your browser: the files you load never leave this computer.',
@@ -40,6 +40,21 @@ export const dict = {
   'acc.g': { en: 'Local gravity g', zh: '当地重力加速度 g' },
   'acc.series_h': { en: 'Raw time series and feature points', zh: '原始时间序列与特征点' },
   'acc.points_h': { en: 'Feature points found', zh: '找到的特征点' },
+  'cal.from_sample': { en: 'Values from the simulated sample {file} (the CAL_* its board applied).', zh: '数值来自模拟样本 {file}（其飞控所用的 CAL_* 参数）。' },
+  'cal.from_params': { en: 'Values from {file}.', zh: '数值来自 {file}。' },
+  'cal.from_typed': { en: 'Values typed by you.', zh: '数值由你手动填写。' },
+  'cal.other_log': {
+    en: 'They were set for {other}: check that they are the values the board used for {log}.',
+    zh: '这些数值是为 {other} 设置的：请确认它们就是记录 {log} 时飞控使用的值。',
+  },
+  'cal.none': {
+    en: 'No {prefix}* values are known for {log}: the fit assumes PX4 applied none (OFF 0, SCALE 1). Enter the board\'s values, or load its .params file.',
+    zh: '{log} 没有已知的 {prefix}* 参数：拟合按 PX4 未做标定处理（OFF 为 0，SCALE 为 1）。请填入飞控上的参数值，或载入其 .params 文件。',
+  },
+  'cal.none_calibrated': {
+    en: '{log} was captured from {stream}, which PX4 had already calibrated, and the board\'s {prefix}* values are not known: until you enter them (QGroundControl → Parameters) the fit below is of PX4\'s calibrated data, not of the raw sensor.',
+    zh: '{log} 采集自 {stream}，PX4 已对其做过标定，但飞控的 {prefix}* 参数未知：在你填入这些参数（QGroundControl → 参数）之前，下面拟合的是 PX4 标定后的数据，而不是原始传感器数据。',
+  },
   'params.drop': { en: 'Fill from a QGroundControl .params file', zh: '从 QGroundControl 的 .params 文件填入' },
   'params.filled': { en: 'Filled {n} fields from {file}.', zh: '已从 {file} 填入 {n} 个参数。' },
   'params.none': {
@@ -135,7 +150,7 @@ export const dict = {
   },
   'g.source': { en: 'Points from:', zh: '点的来源：' },
   'g.quantity': { en: 'quantity', zh: '量' },
-  'g.ratio': { en: 'ratio g = 1 / g = 9.8', zh: '比值 g = 1 / g = 9.8' },
+  'g.ratio': { en: 'ratio K(g = 9.8) / K(g = 1)', zh: '比值 K(g = 9.8) / K(g = 1)' },
   'g.diff': { en: 'difference', zh: '差值' },
   'att.h': { en: 'Attitude from a slow rotation: pitch and roll with both calibrations', zh: '缓慢转动时的姿态：两种标定下的俯仰角与滚转角' },
   'att.file_hint': {
@@ -426,18 +441,6 @@ export const dict = {
   'live.offer_delivered': { en: 'sent to its tab', zh: '已送到标定页' },
   'live.resume': { en: 'Resume', zh: '恢复' },
   'live.discard': { en: 'Discard', zh: '删除' },
-  'live.cal_acc': {
-    en: 'Captured live from {stream}, which PX4 has already calibrated: the CAL_ACC0_* fields must hold the board\'s values (QGroundControl → Parameters) so the page can undo them.',
-    zh: '实时采集自 {stream}，PX4 已对其做过标定：CAL_ACC0_* 必须填入飞控上的参数值（QGroundControl → 参数），页面才能撤销该标定。',
-  },
-  'live.cal_mag': {
-    en: 'Captured live from {stream}, which PX4 has already calibrated: the CAL_MAG0_* fields must hold the board\'s values (QGroundControl → Parameters) so the page can undo them.',
-    zh: '实时采集自 {stream}，PX4 已对其做过标定：CAL_MAG0_* 必须填入飞控上的参数值（QGroundControl → 参数），页面才能撤销该标定。',
-  },
-  'live.cal_mag_identity': {
-    en: 'Captured live from {stream}, whose magnetometer is uncalibrated: the CAL_MAG0_* fields were set to the identity (OFF 0, SCALE 1, ODIAG 0).',
-    zh: '实时采集自 {stream}，其磁力计数据未经标定：CAL_MAG0_* 已设为单位变换（OFF 为 0，SCALE 为 1，ODIAG 为 0）。',
-  },
   'pose.0': { en: 'level, top up', zh: '水平放置，正面朝上' },
   'pose.1': { en: 'on its right side', zh: '右侧朝下' },
   'pose.2': { en: 'nose up', zh: '机头朝上' },

@@ -29,6 +29,10 @@ const state = {
   msgs: {}, // message box id → {msg: {en, zh}, kind}
   fitBox: {}, // experiment → the message box its last fit error went to
   warnings: { acc: [], mag: [], att: [] },
+  // Where each sensor's CAL_* values came from: {source: 'none' | 'sample' | 'typed' |
+  // 'params' | 'board', file (the sample or .params file), log (the log they were set for),
+  // stream (a live capture's IMU stream, when PX4 had calibrated it)}.
+  calFrom: { acc: { source: 'none' }, mag: { source: 'none' } },
 };
 let engine = null;
 let nextSeed = 1;
@@ -228,7 +232,7 @@ function collectSettings() {
       if (input.checked) fields[input.name] = input.value;
     } else fields[input.name] = input.value;
   }
-  return { lang: lang(), tab: state.tab, large: state.large, fields, seed: nextSeed };
+  return { lang: lang(), tab: state.tab, large: state.large, fields, seed: nextSeed, calFrom: state.calFrom };
 }
 
 let saveTimer = 0;
@@ -248,6 +252,7 @@ function applySettings(s) {
   }
   if (s.large) setLarge(true);
   if (s.seed) nextSeed = s.seed;
+  if (s.calFrom?.acc && s.calFrom?.mag) state.calFrom = s.calFrom;
   if (s.tab) state.tab = s.tab;
 }
 
@@ -304,6 +309,8 @@ function renderAll() {
   for (const id of Object.keys(state.msgs)) if (id === 'banner') banner(state.msgs.banner?.msg);
   else renderMsg(id);
   for (const slot of ['acc', 'att', 'mag']) renderFile(slot);
+  renderCalFrom('acc');
+  renderCalFrom('mag');
   renderFit('acc');
   renderFit('mag');
   renderG();
@@ -363,6 +370,56 @@ function setStale(exp, on) {
   card?.classList.toggle('is-stale', !!badge && !badge.hidden);
 }
 
+// ---------------------------------------------------------------- where the CAL values came from
+
+const IDENTITY = { OFF: 0, SCALE: 1, ODIAG: 0 };
+
+function calNames(sensor) {
+  return sensor === 'mag' ? MAG_CAL : ACC_CAL;
+}
+
+function setCalFrom(sensor, from) {
+  state.calFrom[sensor] = from;
+  renderCalFrom(sensor);
+  saveSoon();
+}
+
+/**
+ * A new log in the tab of `sensor`: values that belonged to another recording (a sample's
+ * truth, a board's parameters) go back to the identity, so nothing is undone that this log
+ * never had; typed values and a .params file stay, and the line beside the fields says
+ * which log they were set for.
+ */
+function calForNewLog(sensor, log, stream = null) {
+  const from = state.calFrom[sensor];
+  if (from.source === 'typed' || from.source === 'params') {
+    renderCalFrom(sensor);
+    return;
+  }
+  for (const name of calNames(sensor)) {
+    document.querySelector(`[name="${name}"]`).value = String(IDENTITY[name.replace(/^CAL_(ACC|MAG)0_[XYZ]/, '')]);
+  }
+  setCalFrom(sensor, { source: 'none', log, stream });
+}
+
+function renderCalFrom(sensor) {
+  const box = $(`cal-from-${sensor}`);
+  if (!box) return;
+  const from = state.calFrom[sensor];
+  const log = state.files[sensor]?.name ?? '–';
+  const prefix = sensor === 'mag' ? 'CAL_MAG0_' : 'CAL_ACC0_';
+  let text;
+  if (from.source === 'sample') text = t('cal.from_sample', { file: from.file });
+  else if (from.source === 'params') text = t('cal.from_params', { file: from.file });
+  else if (from.source === 'typed') text = t('cal.from_typed');
+  else if (from.stream) text = t('cal.none_calibrated', { log, stream: from.stream, prefix });
+  else text = t('cal.none', { log, prefix });
+  if ((from.source === 'typed' || from.source === 'params') && from.log && from.log !== log) text += ` ${t('cal.other_log', { other: from.log, log })}`;
+  box.textContent = text;
+  box.dataset.source = from.source;
+  box.classList.toggle('warn', from.source === 'none' && !!from.stream);
+}
+
 // ---------------------------------------------------------------- files
 
 async function handleFile(slot, file) {
@@ -375,6 +432,7 @@ async function handleFile(slot, file) {
     setMsg(`err-${slot}-file`, both('err.read', { detail: e.message }));
     return;
   }
+  if (slot !== 'att') calForNewLog(slot, file.name);
   await loadBytes(slot, file.name, buf, { persist: true });
 }
 
@@ -394,6 +452,7 @@ async function loadBytes(slot, name, buf, { truth = null, persist = false } = {}
     });
   }
   renderFile(slot);
+  if (slot !== 'att') renderCalFrom(slot);
   await inspect(slot);
 }
 
@@ -513,7 +572,10 @@ async function handleParams(exp, file) {
     }
   }
   const prefix = exp === 'mag' ? 'CAL_MAG0_' : 'CAL_ACC0_';
-  if (n) setMsg(box, both('params.filled', { n, file: file.name }), 'info');
+  if (n) {
+    setMsg(box, both('params.filled', { n, file: file.name }), 'info');
+    setCalFrom(exp, { source: 'params', file: file.name, log: state.files[exp]?.name });
+  }
   else setMsg(box, both('params.none', { prefix, file: file.name }));
   saveSoon();
   if (n) scheduleFit(exp);
@@ -525,15 +587,13 @@ async function loadSample(slot) {
   try {
     const sim = await engine.call('simulate', { kind: slot, seed }, { tag: `sample-${slot}` });
     const truth = sim.truth;
-    if (truth && truth.cal) {
-      const cal = truth.cal instanceof Map ? Object.fromEntries(truth.cal) : truth.cal;
-      for (const [name, value] of Object.entries(cal)) {
-        const input = document.querySelector(`input[name="${name}"]`);
-        if (input) input.value = String(value);
-      }
+    const name = `sample-${slot}-${seed}.bin`;
+    for (const [param, value] of Object.entries(truth.cal)) {
+      const input = document.querySelector(`input[name="${param}"]`);
+      if (input) input.value = String(value);
     }
-    saveSoon();
-    await loadBytes(slot, `sample-${slot}-${seed}.bin`, sim.bytes, { truth, persist: true });
+    setCalFrom(slot, { source: 'sample', file: name, log: name });
+    await loadBytes(slot, name, sim.bytes, { truth, persist: true });
   } catch (e) {
     if (e.code !== 'cancelled') setMsg(`err-${slot}-file`, bilingual(e));
   }
@@ -684,18 +744,6 @@ async function runAtt() {
 
 // ---------------------------------------------------------------- results
 
-/** σ of K_axis / b_axis, found by the parameter's name (falls back to the diag model's order). */
-function sigmaOf(report, what, i) {
-  const names = (report.param_names ?? []).map((n) => String(n).toLowerCase().replace(/[^a-z0-9]/g, ''));
-  const a = AXES[i];
-  const wanted = what === 'K' ? [`k${a}`, `k${i + 1}`, `k${i + 1}${i + 1}`, `s${a}`, `scale${a}`, `${a}scale`, `k${a}${a}`] : [`b${a}`, `b${i + 1}`, `bias${a}`, `${a}off`, `off${a}`];
-  const j = names.findIndex((n) => wanted.includes(n));
-  const sig = report.sigma ?? [];
-  if (j >= 0) return sig[j];
-  if (report.model === 'diag' && sig.length === 6) return sig[what === 'K' ? i : 3 + i];
-  return undefined;
-}
-
 function unitsFor(exp) {
   return exp === 'mag'
     ? { b: t('res.normalised'), resid: t('res.normalised'), cost: `${t('res.normalised')}²` }
@@ -719,7 +767,7 @@ function renderFit(exp) {
   if (r.verdict) {
     const v = r.verdict;
     const level = String(v.level).toLowerCase();
-    body.append(el('div', { class: `verdict level-${level}`, 'data-q': 'verdict', 'data-level': level }, el('strong', { text: `${t('res.verdict')}: ${t(`verdict.${level}`)}. ` }), pick({ en: v.reason_en ?? v.en, zh: v.reason_zh ?? v.zh })));
+    body.append(el('div', { class: `verdict level-${level}`, 'data-q': 'verdict', 'data-level': level }, el('strong', { text: `${t('res.verdict')}: ${t(`verdict.${level}`)}. ` }), pick(v.reason)));
   }
 
   // K and b with σ
@@ -733,9 +781,9 @@ function renderFit(exp) {
     const cells = [
       el('th', { scope: 'row', text: AXES[i] }),
       td(fmt(r.scale[i]), `K${i}`),
-      td(fmt(sigmaOf(r, 'K', i)), `sK${i}`, 'sigma'),
+      td(fmt(r.scale_sigma[i]), `sK${i}`, 'sigma'),
       td(fmt(r.bias[i]), `b${i}`),
-      td(fmt(sigmaOf(r, 'b', i)), `sb${i}`, 'sigma'),
+      td(fmt(r.bias_sigma[i]), `sb${i}`, 'sigma'),
     ];
     if (exp === 'mag' && res.bias_gauss) cells.push(td(fmt(res.bias_gauss[i]), `bg${i}`));
     tb.append(row(cells));
@@ -770,7 +818,7 @@ function renderFit(exp) {
   const un = el('div', { class: 'unident' }, el('h3', { text: t('res.unident_h') }));
   if (r.unidentifiable && r.unidentifiable.length) {
     const ul = el('ul', { 'data-q': 'unidentifiable' });
-    for (const u2 of r.unidentifiable) ul.append(el('li', {}, el('code', { text: (u2.parameters ?? []).join(', ') }), ': ', lang() === 'zh' ? u2.reason_zh : u2.reason_en));
+    for (const u2 of r.unidentifiable) ul.append(el('li', {}, el('code', { text: (u2.parameters ?? []).join(', ') }), ': ', pick(u2.reason)));
     un.append(ul);
   } else un.append(el('p', { 'data-q': 'unidentifiable', text: t('res.unident_none') }));
   body.append(un);
@@ -822,15 +870,20 @@ function termination(code) {
   return text === key ? String(code) : text;
 }
 
+/** The fitted points as the core gives them: flat x, y, z (after the undo) and their norms. */
 function renderPoints(res) {
   const table = $('points-acc');
   table.textContent = '';
+  $('npoints-acc').value = String(res.report.points);
   const pts = res.points;
-  $('npoints-acc').value = String(res.report.points ?? (pts ? pts.length : '–'));
   if (!pts) return;
   table.append(el('thead', {}, row(['#', 'x (m/s²)', 'y (m/s²)', 'z (m/s²)', '‖x‖ (m/s²)'], true)));
   const tb = el('tbody');
-  pts.slice(0, 200).forEach((p, i) => tb.append(row([String(i + 1), fmt(p[0], 4), fmt(p[1], 4), fmt(p[2], 4), fmt(Math.hypot(p[0], p[1], p[2]), 4)])));
+  const shown = Math.min(200, res.point_norms.length);
+  for (let i = 0; i < shown; i++) {
+    const cells = [String(i + 1), ...[0, 1, 2].map((a) => td(fmt(pts[3 * i + a], 4), `p${i}-${a}`)), td(fmt(res.point_norms[i], 4), `p${i}-norm`)];
+    tb.append(row(cells));
+  }
   table.append(tb);
 }
 
@@ -871,12 +924,10 @@ function renderG() {
   table.append(el('thead', {}, row([t('g.quantity'), 'g = 9.8', 'g = 1', t('g.ratio'), t('g.diff')], true)));
   const tb = el('tbody');
   for (let i = 0; i < 3; i++) {
-    const ratio = out.scale_ratio ? out.scale_ratio[i] : b.scale[i] / a.scale[i];
-    tb.append(row([el('th', { scope: 'row', text: `K_${AXES[i]}` }), td(fmt(a.scale[i]), `g98-K${i}`), td(fmt(b.scale[i]), `g1-K${i}`), td(fmt(ratio), `ratio-K${i}`), td('')]));
+    tb.append(row([el('th', { scope: 'row', text: `K_${AXES[i]}` }), td(fmt(a.scale[i]), `g98-K${i}`), td(fmt(b.scale[i]), `g1-K${i}`), td(fmt(out.scale_ratio[i]), `ratio-K${i}`), td('')]));
   }
   for (let i = 0; i < 3; i++) {
-    const diff = out.bias_difference ? out.bias_difference[i] : b.bias[i] - a.bias[i];
-    tb.append(row([el('th', { scope: 'row', text: `b_${AXES[i]} (m/s²)` }), td(fmt(a.bias[i]), `g98-b${i}`), td(fmt(b.bias[i]), `g1-b${i}`), td(''), td(Number(diff).toExponential(2), `diff-b${i}`)]));
+    tb.append(row([el('th', { scope: 'row', text: `b_${AXES[i]} (m/s²)` }), td(fmt(a.bias[i]), `g98-b${i}`), td(fmt(b.bias[i]), `g1-b${i}`), td(''), td(Number(out.bias_difference[i]).toExponential(2), `diff-b${i}`)]));
   }
   tb.append(row([el('th', { scope: 'row', text: t('res.cost_before') }), td(fmtCost(a.cost_before), 'g98-cost_before'), td(fmtCost(b.cost_before), 'g1-cost_before'), td(''), td('')]));
   tb.append(row([el('th', { scope: 'row', text: t('res.cost_after') }), td(fmtCost(a.cost_after), 'g98-cost_after'), td(fmtCost(b.cost_after), 'g1-cost_after'), td(''), td('')]));
@@ -1005,6 +1056,8 @@ function wire() {
     const input = e.target;
     if (!input.name || input.type === 'file' || input.closest('#panel-live')) return;
     saveSoon();
+    const sensor = /^CAL_ACC0_/.test(input.name) ? 'acc' : /^CAL_MAG0_/.test(input.name) ? 'mag' : null;
+    if (sensor) setCalFrom(sensor, { source: 'typed', log: state.files[sensor]?.name });
     if (input.dataset.exp === 'acc') scheduleFit('acc');
     else if (input.dataset.exp === 'mag') scheduleFit('mag');
     else if (OPTION_FIELDS.includes(input.name) || input.name === 'undo') {
@@ -1041,29 +1094,18 @@ function wire() {
 
 // ---------------------------------------------------------------- live capture
 
-const IDENTITY_MAG = { XOFF: 0, YOFF: 0, ZOFF: 0, XSCALE: 1, YSCALE: 1, ZSCALE: 1, XODIAG: 0, YODIAG: 0, ZODIAG: 0 };
-
 /**
  * A finished live capture arrives here as the course logger's .bin, and is loaded into its
- * tab exactly as a dropped file would be. The tab says which stream it came from and what
- * that means for its CAL fields.
+ * tab exactly as a dropped file would be. Its CAL fields never keep another recording's
+ * values: the line beside them says whether PX4 had calibrated the stream (and so which
+ * values the fit still needs) or that the stream was raw (identity, nothing to undo).
  */
 function deliverCapture(sensor, name, buf, { stream }) {
   const slot = sensor === 'mag' ? 'mag' : 'acc';
   const [streamName, calibration] = stream ?? ['?', 'calibrated'];
-  let note;
-  if (slot === 'mag' && calibration === 'mag_uncalibrated') {
-    for (const [k, v] of Object.entries(IDENTITY_MAG)) document.querySelector(`[name="CAL_MAG0_${k}"]`).value = String(v);
-    saveSoon();
-    note = both('live.cal_mag_identity', { stream: streamName });
-  } else if (calibration === 'calibrated') {
-    note = both(slot === 'mag' ? 'live.cal_mag' : 'live.cal_acc', { stream: streamName });
-  } else {
-    note = both('live.stream_raw');
-  }
+  const calibrated = calibration === 'calibrated' || (slot === 'acc' && calibration === 'mag_uncalibrated');
+  calForNewLog(slot, name, calibrated ? streamName : null);
   loadBytes(slot, name, buf, { persist: true });
-  state.warnings[slot].push(note);
-  renderFile(slot);
   selectTab(slot);
 }
 

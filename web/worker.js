@@ -21,8 +21,7 @@
 //                                                → result {series: [pitch98, roll98, pitch1, roll1] (degrees,
 //                                                  decimated to ≤ 1500 samples), index, n, maxDiff: [pitch, roll]}.
 //   {id, op: 'simulate', kind: 'acc'|'mag', seed}
-//                                                → result {bytes: ArrayBuffer (transferred), truth} with
-//                                                  truth.cal as PX4 names ({CAL_ACC0_XOFF: …}).
+//                                                → result {bytes: ArrayBuffer (transferred), truth}.
 //   {id, op: 'export', exp: 'acc'|'mag', of: jobId, format: 'params'|'matlab'|'json'|'csv'}
 //                                                → result: the text, made from the full result of fit job
 //                                                  `of` if it is still the last one kept here (otherwise
@@ -166,15 +165,6 @@ function shapeFit(result, jobId) {
   if (result.residuals_px4) plot.residualsPx4 = envelope(result.residuals_px4, PLOT_POINTS)[0];
   if (result.points) {
     plot.pointsBefore = flatPoints(result.points, SPHERE_POINTS);
-    // The magnetometer's raw points may be in gauss: scale them to a mean norm of 1 so both
-    // clouds sit around the unit sphere.
-    if (result.mean_norm != null) {
-      const b = plot.pointsBefore;
-      let sum = 0;
-      for (let i = 0; i < b.length; i += 3) sum += Math.hypot(b[i], b[i + 1], b[i + 2]);
-      const mean = sum / Math.max(1, b.length / 3);
-      if (mean > 0) for (let i = 0; i < b.length; i++) b[i] /= mean;
-    }
   }
   if (result.calibrated) plot.pointsAfter = flatPoints(result.calibrated, SPHERE_POINTS);
   plot.decimated = n > PLOT_POINTS;
@@ -202,19 +192,6 @@ function maxAbsDiff(a, b) {
   return m;
 }
 
-/** Truth.cal as PX4 names: {sensor, off, scale, odiag} → {CAL_ACC0_XOFF: …}. */
-function calFields(cal) {
-  if (!cal || !Array.isArray(cal.off)) return cal;
-  const prefix = cal.sensor === 'mag' ? 'CAL_MAG0_' : 'CAL_ACC0_';
-  const out = {};
-  ['X', 'Y', 'Z'].forEach((a, i) => {
-    out[`${prefix}${a}OFF`] = cal.off[i];
-    out[`${prefix}${a}SCALE`] = cal.scale[i];
-    if (cal.odiag) out[`${prefix}${a}ODIAG`] = cal.odiag[i];
-  });
-  return out;
-}
-
 const ops = {
   inspect(msg) {
     const info = lab.inspect(bytesOf(msg.slot), SERIES_POINTS);
@@ -228,7 +205,6 @@ const ops = {
     };
     delete info.marks;
     if (logged) info.logged_points = logged.length;
-    if (info.has_timestamps == null) info.has_timestamps = info.first_timestamp_us != null;
     return info;
   },
   fitAcc(msg, progress) {
@@ -276,8 +252,7 @@ const ops = {
     const sim = lab.simulate(msg.kind, msg.seed);
     const bytes = sim.bytes instanceof Uint8Array ? sim.bytes : new Uint8Array(sim.bytes);
     const buf = bytes.byteOffset === 0 && bytes.byteLength === bytes.buffer.byteLength ? bytes.buffer : bytes.slice().buffer;
-    const truth = { ...sim.truth, cal: calFields(sim.truth.cal) };
-    return { bytes: buf, truth };
+    return { bytes: buf, truth: sim.truth };
   },
   export(msg) {
     const kept = lastFull.get(msg.exp);
