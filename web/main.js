@@ -237,8 +237,13 @@ function collectSettings() {
 
 let saveTimer = 0;
 function saveSoon() {
-  clearTimeout(saveTimer);
-  saveTimer = setTimeout(() => store.saveSettings(collectSettings()), 150);
+  if (saveTimer) clearTimeout(saveTimer);
+  else store.pending(1);
+  saveTimer = setTimeout(() => {
+    saveTimer = 0;
+    store.saveSettings(collectSettings());
+    store.pending(-1);
+  }, 150);
 }
 
 function applySettings(s) {
@@ -444,8 +449,10 @@ async function loadBytes(slot, name, buf, { truth = null, persist = false } = {}
   const kept = engine.setFile(slot, buf, persist ? { name, truth } : null);
   setMsg(`err-${slot}-file`, null);
   if (persist) {
+    store.pending(1);
     // Only a file too big to keep changes the panel; redrawing it otherwise costs a long task.
     kept.then((ok) => {
+      store.pending(-1);
       if (ok !== false) return;
       state.warnings[slot].push(both('file.too_big', { mb: store.MAX_KEPT_BYTES >> 20 }));
       renderFile(slot);

@@ -32,6 +32,8 @@ function show(canvas, draw, onError) {
     try {
       draw(canvas.getContext('2d'), { w: canvas.width, h: canvas.height, dpr });
       canvas.dataset.drawn = '1';
+      // Counts the draws, so a test can wait for a redraw instead of sleeping.
+      canvas.dataset.draws = String((Number(canvas.dataset.draws) || 0) + 1);
     } catch (e) {
       canvas.dataset.drawn = '0';
       onError?.(e);
@@ -49,23 +51,29 @@ function show(canvas, draw, onError) {
 const queue = new Set();
 let pumping = false;
 
+// <html data-drawing="1"> while figures wait in the queue (the end-to-end tests wait on it).
+function setPumping(on) {
+  pumping = on;
+  document.documentElement.dataset.drawing = on ? '1' : '0';
+}
+
 function later(canvas) {
   queue.add(canvas);
   if (pumping) return;
-  pumping = true;
+  setPumping(true);
   requestAnimationFrame(() => setTimeout(pump, 0));
 }
 
 function pump() {
   const [canvas] = queue;
   if (!canvas) {
-    pumping = false;
+    setPumping(false);
     return;
   }
   queue.delete(canvas);
   drawn.get(canvas)?.();
   if (queue.size) requestAnimationFrame(() => setTimeout(pump, 0));
-  else pumping = false;
+  else setPumping(false);
 }
 
 export function clear(canvas) {

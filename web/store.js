@@ -15,6 +15,15 @@ const LIVE = 'live';
 const CHUNKS = 'live-chunks';
 export const MAX_KEPT_BYTES = 64 * 1024 * 1024;
 
+// <html data-saving="1"> while a write is pending on the page's thread (settings not yet
+// written, a transaction not yet complete, a file the worker is still keeping); the
+// end-to-end tests wait on it before a reload. No-op in the worker.
+let writes = 0;
+export function pending(delta) {
+  writes = Math.max(0, writes + delta);
+  if (typeof document !== 'undefined') document.documentElement.dataset.saving = writes ? '1' : '0';
+}
+
 export function loadSettings() {
   try {
     const s = localStorage.getItem(SETTINGS_KEY);
@@ -53,7 +62,13 @@ function db() {
   return dbPromise;
 }
 
-async function tx(mode, fn, stores = STORE) {
+function tx(mode, fn, stores = STORE) {
+  if (mode !== 'readwrite') return run(mode, fn, stores);
+  pending(1);
+  return run(mode, fn, stores).finally(() => pending(-1));
+}
+
+async function run(mode, fn, stores) {
   const d = await db();
   if (!d) return undefined;
   return new Promise((resolve) => {

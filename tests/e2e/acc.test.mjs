@@ -1,0 +1,154 @@
+// Tab 1, the accelerometer: the course log, its header, the CAL fields and the course
+// numbers; the exports; and what issue 10 says a student reads wrong here (#1 the feature
+// points, #2 σ for every model, #11 the wrong sensor), checked against `calib`.
+
+import { after, before } from 'node:test';
+import {
+  ACC_CAL, ACC_CAL_ARGS, assert, calibJson, calibRun, course, courseDataTest, coursePath, download, en, field, fill, firstSentence, fitCount, haveCourse,
+  idle, kb, labTest, near, newSample, notBlank, num, openLab, pageChecksTest, printed, refit, screenshot, setFile, text, waitFit,
+} from './helpers.mjs';
+
+let lab;
+before(async () => {
+  lab = await openLab();
+});
+after(() => lab?.close());
+
+courseDataTest();
+
+/** Tab 1 with e_acc1_A.bin and the course's CAL values (g = 9.8, the model `model`). */
+async function courseLog(page, model = 'diag') {
+  await page.click('#tab-acc');
+  const since = await fitCount(page, 'acc');
+  await setFile(page, '#file-acc', 'e_acc1_A.bin', course('e_acc1_A.bin'));
+  await fill(page, { ...ACC_CAL, g: '9.8' });
+  await page.selectOption('[name="model"]', model);
+  await waitFit(page, 'acc', 'e_acc1_A.bin', { since });
+}
+
+labTest('accelerometer: the course log, its header, the CAL fields and the course numbers', async () => {
+  const { page } = lab;
+  await page.click('#tab-acc');
+  if (haveCourse) {
+    await courseLog(page);
+    assert.equal(await text(page, '#hdr-acc [data-q="format"]'), 'MWLOGV01', 'header format');
+    assert.equal(await text(page, '#hdr-acc [data-q="fields"]'), '6', 'header fields');
+    assert.equal((await text(page, '#hdr-acc [data-q="records"]')).replace(/\D/g, ''), '18353', 'header records');
+    assert.match(await text(page, '#hdr-acc [data-q="value_type"]'), /single|float32/i, 'header value type');
+    const r = await kb(page, '#res-acc');
+    const want = { K0: 0.9912, K1: 0.9974, K2: 0.9947, b0: 0.0168, b1: 0.2691, b2: 0.1253 };
+    for (const [k, v] of Object.entries(want)) near(r[k], v, 6e-5, `accelerometer ${k}`);
+    near(await num(page, '#res-acc [data-q="cost_before"]'), 0.3376, 1e-4, 'cost before');
+    near(await num(page, '#res-acc [data-q="cost_after"]'), 0.001049, 2e-6, 'cost after');
+    assert.equal(await text(page, '#npoints-acc'), '10', 'ten feature points');
+    for (const q of ['sK0', 'sb0', 'iterations', 'termination']) assert.notEqual(await text(page, `#res-acc [data-q="${q}"]`), '—', `${q} shown`);
+  } else {
+    await newSample(page, 'acc');
+  }
+  for (const id of ['plot-acc-series', 'plot-acc-resid', 'plot-acc-index']) await notBlank(page, id);
+  await screenshot(page, 'tab-accelerometer.png');
+  // What the README shows: the accelerometer tab from the top down to the end of its
+  // result. Written into tests/artifacts/ only; web/screenshot.png is updated by hand.
+  const bottom = await page.$eval('#res-acc', (e) => e.getBoundingClientRect().bottom + window.scrollY + 8);
+  await screenshot(page, 'screenshot.png', { clip: { x: 0, y: 0, width: 1280, height: Math.ceil(bottom) } });
+});
+
+labTest('exports: PX4 .params, MATLAB, JSON, CSV of residuals, and a PNG of a plot', async () => {
+  const { page } = lab;
+  await page.click('#tab-acc');
+  await idle(page);
+  const params = await download(page, () => page.click('#res-acc [data-export="params"]'));
+  assert.match(params.bytes.toString(), /CAL_ACC0_XSCALE/, `the .params export names CAL_ACC0_XSCALE: ${params.bytes.toString().slice(0, 200)}`);
+  const m = await download(page, () => page.click('#res-acc [data-export="matlab"]'));
+  assert.ok(/Ka\s*=\s*diag\(\[/.test(m.bytes.toString()) && /ba\s*=\s*\[/.test(m.bytes.toString()), 'MATLAB lines Ka = diag([...]); ba = [...];');
+  const j = await download(page, () => page.click('#res-acc [data-export="json"]'));
+  const json = JSON.parse(j.bytes.toString());
+  assert.ok(json.report && Array.isArray(json.report.scale), 'JSON export holds the report');
+  if (haveCourse) near(json.report.scale[0], 0.9912, 6e-5, 'JSON K_x');
+  const csv = await download(page, () => page.click('#res-acc [data-export="csv"]'));
+  assert.ok(csv.bytes.toString().trim().split(/\r?\n/).length >= (haveCourse ? 11 : 7), 'CSV has a header and one line per point');
+  const png = await download(page, () => page.click('button.png[data-canvas="plot-acc-resid"]'));
+  assert.ok(png.bytes.subarray(1, 4).toString() === 'PNG' && png.name.endsWith('.png'), 'the PNG export is a PNG file');
+});
+
+// ------------------------------------------------------------------ issue 10
+
+/**
+ * calib's feature points after the undo: the fit's own `points` when it lists them,
+ * otherwise `calib info`'s logged points with the course's undo (x + OFF) ⊘ SCALE applied.
+ */
+function calibPoints(fit) {
+  const listed = [fit.points, fit.report?.points, fit.fitted_points, fit.points_undone].find((p) => Array.isArray(p) && p.length);
+  if (listed) return listed.map((p) => (Array.isArray(p) ? p : p.value ?? [p.x, p.y, p.z]));
+  const info = calibJson(['info', coursePath('e_acc1_A.bin')]);
+  const off = ACC_CAL_ARGS[0].split('=')[1].split(',').map(Number);
+  const scale = ACC_CAL_ARGS[2].split(',').map(Number);
+  return info.logged_points.map((p) => p.value.map((v, i) => (v + off[i]) / scale[i]));
+}
+
+labTest('#1 the feature-points table: 10 rows of x, y, z and ‖x‖ after the undo, as calib gives them', { skip: !haveCourse && 'needs the course data' }, async () => {
+  const { page } = lab;
+  await courseLog(page);
+  const fit = calibJson(['fit', 'acc', coursePath('e_acc1_A.bin'), ...ACC_CAL_ARGS]);
+  const want = calibPoints(fit);
+  assert.equal(want.length, 10, 'calib finds the 10 logged feature points');
+  assert.equal(await text(page, '#npoints-acc'), '10', '"Feature points found: 10"');
+  const rows = await page.$$eval('#points-acc tbody tr', (trs) => trs.length);
+  assert.equal(rows, 10, `the table has 10 rows, not ${rows}`);
+  for (let i = 0; i < 10; i++) {
+    for (let a = 0; a < 3; a++) printed(await text(page, `#points-acc [data-q="p${i}-${a}"]`), want[i][a], `point ${i + 1}, ${'xyz'[a]}`);
+    printed(await text(page, `#points-acc [data-q="p${i}-norm"]`), Math.hypot(...want[i]), `point ${i + 1}, ‖x‖`);
+  }
+});
+
+labTest('#2 σ(K) and σ(b) are shown for every model and equal calib\'s scale_sigma and bias_sigma', { skip: !haveCourse && 'needs the course data' }, async () => {
+  const { page } = lab;
+  try {
+    for (const model of ['diag', 'seed', 'sym']) {
+      await courseLog(page, model);
+      const fit = calibJson(['fit', 'acc', coursePath('e_acc1_A.bin'), ...ACC_CAL_ARGS, '--model', model]);
+      const sK = field(fit, 'scale_sigma');
+      const sb = field(fit, 'bias_sigma');
+      assert.ok(Array.isArray(sK) && Array.isArray(sb), `calib fit acc --model ${model} --json has scale_sigma and bias_sigma: ${Object.keys(fit).join(', ')}`);
+      for (let i = 0; i < 3; i++) {
+        const k = await text(page, `#res-acc [data-q="sK${i}"]`);
+        const b = await text(page, `#res-acc [data-q="sb${i}"]`);
+        assert.notEqual(k, '—', `${model}: σ(K${i}) is shown`);
+        assert.notEqual(b, '—', `${model}: σ(b${i}) is shown`);
+        printed(k, sK[i], `${model}: σ(K${i})`);
+        printed(b, sb[i], `${model}: σ(b${i})`);
+      }
+    }
+  } finally {
+    await refit(lab.page, 'acc', () => lab.page.selectOption('[name="model"]', 'diag'));
+  }
+});
+
+labTest('#11 MagRaw.mat in the accelerometer tab: the verdict first says these look like magnetometer data', { skip: !haveCourse && 'needs the course data' }, async () => {
+  const { page } = lab;
+  await page.click('#tab-acc');
+  const since = await fitCount(page, 'acc');
+  await setFile(page, '#file-acc', 'MagRaw.mat', course('MagRaw.mat'));
+  await page.waitForFunction((since) => {
+    const card = document.getElementById('res-acc');
+    const err = [...document.querySelectorAll('#panel-acc .msg.error')].some((e) => !e.hidden && e.textContent.trim());
+    return (card.dataset.file === 'MagRaw.mat' && Number(card.dataset.count || 0) > since) || err;
+  }, since, { timeout: 60000, polling: 20 });
+  await idle(page);
+  const shown = await page.$eval('#res-acc', (e) => e.dataset.file);
+  assert.equal(shown, 'MagRaw.mat', `MagRaw.mat is fitted and judged, not refused: ${await text(page, '#panel-acc')}`.slice(0, 600));
+  const verdict = await page.$eval('#res-acc [data-q="verdict"]', (v) => {
+    const strong = v.querySelector('strong')?.textContent ?? '';
+    return v.textContent.slice(strong.length).trim();
+  });
+  const first = firstSentence(verdict);
+  assert.match(first, /look like magnetometer data/i, `the verdict's first sentence names the likely cause: "${verdict}"`);
+  const r = calibRun(['fit', 'acc', coursePath('MagRaw.mat'), '--json']);
+  if (r.status === 0) {
+    const v = field(JSON.parse(r.stdout), 'verdict');
+    const ref = en(v?.reason) || en(v);
+    assert.match(firstSentence(ref), /look like magnetometer data/i, `calib fit acc MagRaw.mat says the same first: "${ref}"`);
+  }
+});
+
+pageChecksTest();

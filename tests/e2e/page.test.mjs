@@ -1,0 +1,189 @@
+// The page as a whole: the first visit, the language, a reload, the keyboard and narrow
+// screens, offline use, and that nothing leaves 127.0.0.1 or lands in the console.
+
+import { after, before } from 'node:test';
+import {
+  ACC_CAL, MAG_CAL, assert, course, courseDataTest, fill, firstVisit, fitCount, haveCourse, idle, labTest, near, notBlank, num, openLab,
+  newSample, overflow, pageChecksTest, resize, saved, screenshot, serve, setFile, text, waitFit, waitReady, root,
+} from './helpers.mjs';
+
+let lab;
+before(async () => {
+  lab = await openLab({ visit: false });
+});
+after(() => lab?.close());
+
+courseDataTest();
+
+labTest('the page loads with its module, makes no foreign request, and shows the sample on a first visit', async () => {
+  const { page } = lab;
+  await firstVisit(page, lab.url);
+  const foreign = lab.requests.filter((u) => !u.startsWith(lab.url) && !u.startsWith('data:') && !u.startsWith('blob:'));
+  assert.ok(!foreign.length, `requests outside the page's origin: ${foreign.join(', ')}`);
+  assert.ok(await page.$('#res-acc .truth-wrap'), 'the simulated sample shows no true values beside the fitted ones');
+  for (const exp of ['acc', 'mag']) {
+    for (let i = 0; i < 3; i++) {
+      near(await num(page, `#res-${exp} [data-q="fK${i}"]`), await num(page, `#res-${exp} [data-q="tK${i}"]`), 0.01, `${exp} sample: K${i} vs its true value`);
+      near(await num(page, `#res-${exp} [data-q="fb${i}"]`), await num(page, `#res-${exp} [data-q="tb${i}"]`), exp === 'acc' ? 0.05 : 0.01, `${exp} sample: b${i} vs its true value`);
+    }
+  }
+  await notBlank(page, 'plot-acc-series');
+  await notBlank(page, 'plot-acc-resid');
+});
+
+labTest('#5 the subtitle names the model the lab fits, h = T K (x + b), in both languages', async () => {
+  const { page } = lab;
+  const model = /h\s*=\s*T\s*K\s*\(x\s*\+\s*b\)/;
+  const enText = await text(page, '.subtitle');
+  assert.match(enText, model, `the English subtitle: ${enText}`);
+  const zhPage = lab.watch(await lab.context.newPage(), 'zh-subtitle');
+  try {
+    await zhPage.goto(`${lab.url}?lang=zh`);
+    await waitReady(zhPage);
+    const zh = await text(zhPage, '.subtitle');
+    assert.match(zh, /[\u4e00-\u9fff]/, `the subtitle under ?lang=zh is in Chinese: ${zh}`);
+    assert.match(zh, model, `the Chinese subtitle: ${zh}`);
+  } finally {
+    await zhPage.close();
+  }
+});
+
+labTest('language: the switch, ?lang=zh, and error messages in Chinese', async () => {
+  const { page } = lab;
+  await page.click('#lang-toggle');
+  await page.waitForFunction(() => document.documentElement.lang.startsWith('zh'));
+  assert.match(await text(page, '#tab-acc'), /加速度计/, 'tab 1 in Chinese');
+  assert.match(await text(page, '#tab-mag'), /磁力计/, 'tab 3 in Chinese');
+  assert.match(await text(page, '#res-acc'), /刻度因子|零偏/, 'result labels in Chinese');
+  await setFile(page, '#file-att', 'garbage.bin', Buffer.from([1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18]));
+  await page.waitForFunction(() => !document.getElementById('err-att-file').hidden, null, { timeout: 15000 });
+  const zh = await text(page, '#err-att-file');
+  assert.match(zh, /[\u4e00-\u9fff]/, `the error message is not in Chinese: ${zh}`);
+  await page.click('#lang-toggle');
+  await page.waitForFunction(() => document.documentElement.lang === 'en');
+  const enText = await text(page, '#err-att-file');
+  assert.ok(!/[\u4e00-\u9fff]/.test(enText) && enText.length > 5, `the same error in English: ${enText}`);
+  if (haveCourse) {
+    await setFile(page, '#file-att', 'accdata.mat', course('accdata.mat'));
+    await page.waitForFunction(() => document.getElementById('err-att-file').hidden, null, { timeout: 15000 });
+  }
+  const other = lab.watch(await lab.context.newPage(), 'zh');
+  await other.goto(`${lab.url}?lang=zh`);
+  await waitReady(other);
+  assert.match(await text(other, '#tab-acc'), /加速度计/, '?lang=zh opens in Chinese');
+  assert.equal(await other.$eval('#lang-toggle', (b) => b.textContent), 'English', 'the switch offers English');
+  await other.close();
+  await idle(page);
+});
+
+labTest('reload: form values, the chosen tab and the last loaded files come back', async () => {
+  const { page } = lab;
+  // The course files with their CAL values, as a student leaves the lab.
+  await page.click('#tab-acc');
+  if (haveCourse) {
+    const since = await fitCount(page, 'acc');
+    await setFile(page, '#file-acc', 'e_acc1_A.bin', course('e_acc1_A.bin'));
+    await fill(page, { ...ACC_CAL, g: '9.8' });
+    await waitFit(page, 'acc', 'e_acc1_A.bin', { since });
+  } else {
+    await fill(page, ACC_CAL);
+    await idle(page);
+  }
+  await page.click('#tab-mag');
+  if (haveCourse) {
+    const since = await fitCount(page, 'mag');
+    await setFile(page, '#file-mag', 'e3_m_A.bin', course('e3_m_A.bin'));
+    await fill(page, MAG_CAL);
+    await waitFit(page, 'mag', 'e3_m_A.bin', { since });
+  } else {
+    await fill(page, MAG_CAL);
+    await idle(page);
+  }
+  await page.selectOption('#opt-model', 'diag');
+  await idle(page);
+  await saved(page);
+  const kBefore = await num(page, '#res-acc [data-q="K0"]');
+  await page.reload();
+  await waitReady(page);
+  await idle(page);
+  assert.equal(await page.getAttribute('#tab-mag', 'aria-selected'), 'true', 'the magnetometer tab is selected again');
+  for (const [k, v] of Object.entries(ACC_CAL)) assert.equal(await page.inputValue(`[name="${k}"]`), v, `${k} kept`);
+  assert.equal(await page.inputValue('[name="CAL_MAG0_XOFF"]'), '0.064', 'CAL_MAG0_XOFF kept');
+  if (haveCourse) {
+    await page.waitForFunction((n) => document.getElementById('res-acc').dataset.file === n, 'e_acc1_A.bin', { timeout: 30000 });
+    assert.equal(await page.$eval('#name-mag', (o) => o.value), 'e3_m_A.bin', 'the magnetometer file is back');
+  }
+  await idle(page);
+  near(await num(page, '#res-acc [data-q="K0"]'), kBefore, 1e-12, 'the same result after the reload');
+});
+
+labTest('keyboard and layout: tabs with the arrow keys, a label on every input, readable at 360 px', async () => {
+  const { page } = lab;
+  await page.focus('#tab-mag');
+  await page.keyboard.press('ArrowLeft');
+  assert.equal(await page.getAttribute('#tab-g', 'aria-selected'), 'true', 'ArrowLeft selects the previous tab');
+  assert.ok(await page.evaluate(() => document.activeElement.id === 'tab-g'), 'and focuses it');
+  await page.keyboard.press('Home');
+  assert.equal(await page.getAttribute('#tab-acc', 'aria-selected'), 'true', 'Home selects the first tab');
+  const unlabelled = await page.evaluate(() =>
+    [...document.querySelectorAll('input, select, textarea')]
+      .filter((i) => !(i.labels && i.labels.length) && !i.getAttribute('aria-label') && !i.getAttribute('aria-labelledby'))
+      .map((i) => i.id || i.name),
+  );
+  assert.ok(!unlabelled.length, `inputs without a label: ${unlabelled.join(', ')}`);
+  await idle(page);
+  await resize(page, { width: 360, height: 780 }, 'plot-acc-resid');
+  const sideways = await overflow(page);
+  assert.ok(sideways <= 1, `the page scrolls sideways by ${sideways} px at 360 px`);
+  await notBlank(page, 'plot-acc-resid');
+  await screenshot(page, 'narrow-360.png');
+  await page.click('#large-toggle');
+  await resize(page, { width: 1280, height: 900 }, 'plot-acc-resid');
+  await screenshot(page, 'large-type.png', { fullPage: false });
+  await page.click('#large-toggle');
+  await idle(page);
+});
+
+labTest('offline: after the first visit the page, its module and a fit work with no network', async () => {
+  const server = await serve(root);
+  const context = await lab.newContext();
+  try {
+    const page = lab.watch(await context.newPage(), 'offline');
+    lab.shot = page;
+    await page.goto(server.url, { waitUntil: 'load' });
+    await waitReady(page);
+    await page.waitForFunction(() => document.getElementById('res-acc').dataset.file, null, { timeout: 60000 });
+    await page.evaluate(() => navigator.serviceWorker.ready.then(() => true));
+    await page.waitForFunction(() => navigator.serviceWorker.controller, null, { timeout: 15000 });
+    const script = await page.evaluate(() => navigator.serviceWorker.controller.scriptURL);
+    assert.equal(script, new URL('sw.js', server.url).href, `the service worker beside index.html controls the page: ${script}`);
+    // Every file of the page is in the cache before the network goes.
+    await page.waitForFunction(async () => {
+      const keys = await caches.keys();
+      const c = keys.find((k) => k.startsWith('imucal-'));
+      if (!c) return false;
+      const cache = await caches.open(c);
+      const need = ['index.html', 'web/main.js', 'web/capture.js', 'web/serial.js', 'web/worker.js', 'web/pkg/imucal_wasm_bg.wasm'];
+      return (await Promise.all(need.map((p) => cache.match(new URL(p, location.href).href)))).every(Boolean);
+    }, null, { timeout: 15000, polling: 100 });
+    await idle(page);
+    await saved(page);
+    await context.setOffline(true);
+    await server.close();
+    await page.reload({ waitUntil: 'load' });
+    await waitReady(page);
+    await page.waitForFunction(() => document.getElementById('res-acc').dataset.file, null, { timeout: 60000 });
+    await idle(page);
+    await newSample(page, 'acc');
+    for (let i = 0; i < 3; i++) near(await num(page, `#res-acc [data-q="fK${i}"]`), await num(page, `#res-acc [data-q="tK${i}"]`), 0.01, `offline fit: K${i} vs its true value`);
+    await notBlank(page, 'plot-acc-resid');
+    await page.click('#tab-live');
+    assert.equal((await page.$$('#live-guide li.pose')).length, 10, 'the live tab works offline too');
+  } finally {
+    lab.shot = null;
+    await context.close();
+    await server.close().catch(() => {});
+  }
+});
+
+pageChecksTest();
