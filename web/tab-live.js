@@ -13,6 +13,7 @@ import * as serial from './serial.js';
 import { t, both, pick } from './i18n.js';
 import * as plots from './plots.js';
 import * as store from './store.js';
+import { download } from './dom.js';
 
 const RENDER_MS = 100;
 const SPHERE_MS = 250;
@@ -491,7 +492,7 @@ function fileName(ext, meta = S.meta) {
 function save(cap, meta, ext) {
   try {
     const blob = ext === 'csv' ? new Blob([cap.csv()], { type: 'text/csv;charset=utf-8' }) : new Blob([cap.log()], { type: 'application/octet-stream' });
-    plots.download(blob, fileName(ext, meta));
+    download(blob, fileName(ext, meta));
   } catch (e) {
     setMsg(errText(e), 'error');
   }

@@ -1,0 +1,264 @@
+// The file panels of the three experiments: loading a log (file, sample, live capture or a
+// restored copy), its header as the core inspected it, the .params route into the CAL
+// fields, and where each CAL value came from.
+
+import * as lab from './pkg/imucal_wasm.js';
+import { t, both, pick } from './i18n.js';
+import * as plots from './plots.js';
+import * as store from './store.js';
+import { $, AXES, el, bilingual, setMsg } from './dom.js';
+import { state, saveSoon, ACC_CAL, MAG_CAL } from './state.js';
+import { scheduleFit, setStatus, setRunning, setStale } from './fits.js';
+import { selectTab } from './main.js';
+
+const IDENTITY = { OFF: 0, SCALE: 1, ODIAG: 0 };
+
+function calNames(sensor) {
+  return sensor === 'mag' ? MAG_CAL : ACC_CAL;
+}
+
+export function setCalFrom(sensor, from) {
+  state.calFrom[sensor] = from;
+  renderCalFrom(sensor);
+  saveSoon();
+}
+
+/**
+ * A new log in the tab of `sensor`: values that belonged to another recording (a sample's
+ * truth, a board's parameters) go back to the identity, so nothing is undone that this log
+ * never had; typed values and a .params file stay, and the line beside the fields says
+ * which log they were set for.
+ */
+function calForNewLog(sensor, log, stream = null) {
+  const from = state.calFrom[sensor];
+  if (from.source === 'typed' || from.source === 'params') {
+    renderCalFrom(sensor);
+    return;
+  }
+  for (const name of calNames(sensor)) {
+    document.querySelector(`[name="${name}"]`).value = String(IDENTITY[name.replace(/^CAL_(ACC|MAG)0_[XYZ]/, '')]);
+  }
+  setCalFrom(sensor, { source: 'none', log, stream });
+}
+
+export function renderCalFrom(sensor) {
+  const box = $(`cal-from-${sensor}`);
+  if (!box) return;
+  const from = state.calFrom[sensor];
+  const log = state.files[sensor]?.name ?? '–';
+  const prefix = sensor === 'mag' ? 'CAL_MAG0_' : 'CAL_ACC0_';
+  let text;
+  if (from.source === 'sample') text = t('cal.from_sample', { file: from.file });
+  else if (from.source === 'params') text = t('cal.from_params', { file: from.file });
+  else if (from.source === 'typed') text = t('cal.from_typed');
+  else if (from.stream) text = t('cal.none_calibrated', { log, stream: from.stream, prefix });
+  else text = t('cal.none', { log, prefix });
+  if ((from.source === 'typed' || from.source === 'params') && from.log && from.log !== log) text += ` ${t('cal.other_log', { other: from.log, log })}`;
+  box.textContent = text;
+  box.dataset.source = from.source;
+  box.classList.toggle('warn', from.source === 'none' && !!from.stream);
+}
+
+export async function handleFile(slot, file) {
+  if (!file) return;
+  if (/\.params$/i.test(file.name) && slot !== 'att') return handleParams(slot, file);
+  let buf;
+  try {
+    buf = await file.arrayBuffer();
+  } catch (e) {
+    setMsg(`err-${slot}-file`, both('err.read', { detail: e.message }));
+    return;
+  }
+  if (slot !== 'att') calForNewLog(slot, file.name);
+  await loadBytes(slot, file.name, buf, { persist: true });
+}
+
+export async function loadBytes(slot, name, buf, { truth = null, persist = false } = {}) {
+  state.files[slot] = { name, truth, info: null, bad: false, size: buf.byteLength };
+  state.warnings[slot] = [];
+  // The worker stores the file for the next visit (a copy of a large file into IndexedDB
+  // blocked this thread for 60-120 ms).
+  const kept = state.engine.setFile(slot, buf, persist ? { name, truth } : null);
+  setMsg(`err-${slot}-file`, null);
+  if (persist) {
+    // Only a file too big to keep changes the panel; redrawing it otherwise costs a long task.
+    kept.then((ok) => {
+      if (ok !== false) return;
+      state.warnings[slot].push(both('file.too_big', { mb: store.MAX_KEPT_BYTES >> 20 }));
+      renderFile(slot);
+    });
+  }
+  renderFile(slot);
+  if (slot !== 'att') renderCalFrom(slot);
+  await inspect(slot);
+}
+
+async function inspect(slot) {
+  const tag = `inspect-${slot}`;
+  const gen = ++state.gen[tag];
+  const exp = slot === 'att' ? 'g' : slot;
+  state.engine.cancel(tag, { gentle: true });
+  if (slot !== 'att') setStatus(exp, { key: 'file.reading' });
+  setRunning(exp, true);
+  try {
+    const info = await state.engine.call('inspect', { slot }, { tag });
+    if (gen !== state.gen[tag]) return;
+    state.files[slot].info = info;
+    renderFile(slot);
+  } catch (e) {
+    if (gen !== state.gen[tag] || e.code === 'cancelled') return;
+    state.files[slot].bad = true;
+    setMsg(`err-${slot}-file`, bilingual(e));
+    renderFile(slot);
+    setRunning(exp, false);
+    setStatus(exp, null);
+    if (slot === 'acc') {
+      setStale('acc', true);
+      setStale('g', true);
+      setStale('att', true);
+    } else setStale(slot, true);
+    return;
+  }
+  setRunning(exp, false);
+  if (slot === 'acc') scheduleFit('acc', 0);
+  else if (slot === 'mag') scheduleFit('mag', 0);
+  else scheduleFit('att', 0);
+}
+
+const EXPECTED = { acc: ['acc', 'points', 'stream'], mag: ['mag', 'points'], att: ['attitude', 'stream', 'acc', 'points'] };
+
+export function renderFile(slot) {
+  const f = state.files[slot];
+  $(`name-${slot}`).value = f ? (f.truth ? `${f.name} (${t('file.sample_name')})` : f.name) : '–';
+  const hdr = $(`hdr-${slot}`);
+  hdr.textContent = '';
+  const info = f && !f.bad ? f.info : null;
+  if (info) {
+    const add = (key, value, q) => hdr.append(el('dt', { text: t(key) }), el('dd', { 'data-q': q, text: value }));
+    add('hdr.format', info.format, 'format');
+    add('hdr.fields', String(info.fields), 'fields');
+    add('hdr.type', String(info.value_type), 'value_type');
+    add('hdr.records', Number(info.records).toLocaleString('en-US'), 'records');
+    if (info.variable) add('hdr.variable', info.variable, 'variable');
+    if (info.wall_clock_s != null) add('hdr.clock', new Date(info.wall_clock_s * 1000).toISOString().replace('T', ' ').slice(0, 19), 'clock');
+    add('hdr.timestamps', t(info.has_timestamps ? 'hdr.yes' : 'hdr.no'), 'timestamps');
+    if (info.logged_points != null) add('hdr.logged', String(info.logged_points), 'logged_points');
+    if (info.kind) add('hdr.kind', t(`kind.${info.kind}`), 'kind');
+  }
+  const warn = $(`warn-${slot}-file`);
+  if (warn) {
+    warn.textContent = '';
+    const list = [...(info?.warnings ?? []), ...(state.warnings[slot] ?? [])];
+    if (info && info.kind && !EXPECTED[slot].includes(info.kind)) {
+      list.push(both('kind.mismatch', { kind: t(`kind.${info.kind}`), expected: t(`kind.${slot}`) }));
+    }
+    for (const w of list) warn.append(el('li', { text: pick(w) }));
+  }
+  if (slot === 'att') {
+    renderAttSource();
+    return;
+  }
+  if (slot === 'acc') $('g-source').value = f ? f.name : '–';
+  const canvas = $(`plot-${slot}-series`);
+  if (info && info.series) {
+    const s = info.series;
+    const rows = s.rows.map((r) => (r instanceof Float64Array ? r : Float64Array.from(r)));
+    const index = s.index instanceof Float64Array ? s.index : Float64Array.from(s.index ?? []);
+    const marks = Float64Array.from(s.marks ?? []);
+    const labels = () => ({
+      title: t(slot === 'mag' ? 'plot.series_title_mag' : 'plot.series_title'),
+      x: t('plot.record'),
+      y: t(slot === 'mag' ? 'plot.mag_y' : 'plot.acc_y'),
+      series: AXES.map((a) => `${slot === 'mag' ? 'm' : 'a'}_${a}`),
+    });
+    plots.series(canvas, rows, index, marks, labels, plotError(slot));
+  } else if (!f || f.bad) {
+    if (!f) plots.clear(canvas);
+  }
+}
+
+export function renderAttSource() {
+  const f = state.files.att;
+  $('name-att').value = f ? f.name : `– ${t('att.using_acc')}`;
+}
+
+export function plotError(exp) {
+  return (e) => {
+    const box = exp === 'att' ? 'err-att-file' : exp === 'g' ? 'err-g-fit' : `err-${exp}-fit`;
+    setMsg(box, bilingual(e));
+  };
+}
+
+export async function handleParams(exp, file) {
+  const box = `err-${exp}-cal`;
+  let obj;
+  try {
+    const bytes = new Uint8Array(await file.arrayBuffer());
+    obj = lab.readParams(bytes);
+  } catch (e) {
+    setMsg(box, bilingual(e));
+    return;
+  }
+  const names = exp === 'mag' ? MAG_CAL : ACC_CAL;
+  const values = obj instanceof Map ? Object.fromEntries(obj) : obj;
+  let n = 0;
+  for (const name of names) {
+    if (values && values[name] != null && Number.isFinite(Number(values[name]))) {
+      document.querySelector(`[name="${name}"]`).value = String(values[name]);
+      n++;
+    }
+  }
+  const prefix = exp === 'mag' ? 'CAL_MAG0_' : 'CAL_ACC0_';
+  if (n) {
+    setMsg(box, both('params.filled', { n, file: file.name }), 'info');
+    setCalFrom(exp, { source: 'params', file: file.name, log: state.files[exp]?.name });
+  }
+  else setMsg(box, both('params.none', { prefix, file: file.name }));
+  saveSoon();
+  if (n) scheduleFit(exp);
+}
+
+export async function loadSample(slot) {
+  const seed = state.nextSeed++;
+  saveSoon();
+  try {
+    const sim = await state.engine.call('simulate', { kind: slot, seed }, { tag: `sample-${slot}` });
+    const truth = sim.truth;
+    const name = `sample-${slot}-${seed}.bin`;
+    for (const [param, value] of Object.entries(truth.cal)) {
+      const input = document.querySelector(`input[name="${param}"]`);
+      if (input) input.value = String(value);
+    }
+    setCalFrom(slot, { source: 'sample', file: name, log: name });
+    await loadBytes(slot, name, sim.bytes, { truth, persist: true });
+  } catch (e) {
+    if (e.code !== 'cancelled') setMsg(`err-${slot}-file`, bilingual(e));
+  }
+}
+
+/**
+ * A finished live capture arrives here as the course logger's .bin, and is loaded into its
+ * tab exactly as a dropped file would be. Its CAL fields never keep another recording's
+ * values: the line beside them says whether PX4 had calibrated the stream (and so which
+ * values the fit still needs) or that the stream was raw (identity, nothing to undo).
+ */
+export function deliverCapture(sensor, name, buf, { stream }) {
+  const slot = sensor === 'mag' ? 'mag' : 'acc';
+  const [streamName, calibration] = stream ?? ['?', 'calibrated'];
+  const calibrated = calibration === 'calibrated' || (slot === 'acc' && calibration === 'mag_uncalibrated');
+  calForNewLog(slot, name, calibrated ? streamName : null);
+  loadBytes(slot, name, buf, { persist: true });
+  selectTab(slot);
+}
+
+export async function restoreFiles() {
+  let any = false;
+  for (const slot of ['acc', 'att', 'mag']) {
+    const rec = await store.loadFile(slot);
+    if (rec && rec.bytes) {
+      any = true;
+      loadBytes(slot, rec.name, rec.bytes, { truth: rec.truth ?? null });
+    }
+  }
+  return any;
+}

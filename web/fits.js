@@ -1,0 +1,214 @@
+// Running the experiments: debounced fits in the worker, their progress, cancellation, stale
+// results, and where an error is shown. The tabs' scripts render what comes back.
+
+import { t } from './i18n.js';
+import { $, bilingual, setMsg, fmtCost } from './dom.js';
+import { state } from './state.js';
+import { fieldValue, requestOrShow } from './form.js';
+import { renderAcc } from './tab-acc.js';
+import { renderMag } from './tab-mag.js';
+import { renderG, renderAtt } from './tab-g.js';
+
+const DEBOUNCE_MS = 300;
+
+export function setStatus(exp, status) {
+  state.status[exp] = status;
+  renderStatus(exp);
+}
+
+export function renderStatus(exp) {
+  const prog = $(`prog-${exp}`);
+  const text = $(`prog-${exp}-text`);
+  if (!prog) return;
+  const s = state.status[exp];
+  const cancel = $(`cancel-${exp}`);
+  if (cancel) cancel.hidden = !state.running[exp];
+  $(`status-${exp}`).classList.toggle('running', state.running[exp]);
+  if (!s) {
+    prog.hidden = true;
+    text.textContent = '';
+    return;
+  }
+  prog.hidden = !state.running[exp] && !s.progress;
+  if (s.progress) {
+    const max = Math.max(1, Number(fieldValue('max_iterations')) || 100);
+    prog.max = max;
+    prog.value = Math.min(max, s.progress.iteration);
+    text.textContent = t('res.iter_progress', {
+      i: s.progress.iteration,
+      cost: fmtCost(s.progress.cost),
+      lambda: Number(s.progress.lambda).toExponential(1),
+    });
+    if (!state.running[exp]) prog.hidden = true;
+  } else {
+    if (state.running[exp]) prog.removeAttribute('value');
+    text.textContent = t(s.key, s.vars);
+  }
+}
+
+export function setRunning(exp, on) {
+  state.running[exp] = on;
+  renderStatus(exp);
+}
+
+export function setStale(exp, on) {
+  state.stale[exp] = on && !!state.res[exp];
+  const badge = $(`stale-${exp === 'att' ? 'g' : exp}`);
+  if (badge) badge.hidden = !(state.stale[exp] || (exp === 'g' && state.stale.att));
+  const card = exp === 'acc' ? $('res-acc') : exp === 'mag' ? $('res-mag') : $('panel-g');
+  card?.classList.toggle('is-stale', !!badge && !badge.hidden);
+}
+
+const timers = {};
+
+const pendingTimers = new Set();
+
+/** <html data-busy="1"> while a fit waits for its debounce or the worker is computing. */
+export function refreshBusy() {
+  const busy = pendingTimers.size > 0 || (state.engine && (state.engine.running || state.engine.queue.length));
+  document.documentElement.dataset.busy = busy ? '1' : '0';
+}
+
+export function scheduleFit(exp, delay = DEBOUNCE_MS) {
+  clearTimeout(timers[exp]);
+  pendingTimers.add(exp);
+  refreshBusy();
+  timers[exp] = setTimeout(() => {
+    pendingTimers.delete(exp);
+    refreshBusy();
+    if (exp === 'acc') runFit('acc');
+    else if (exp === 'mag') runFit('mag');
+    else if (exp === 'att') runAtt();
+  }, delay);
+}
+
+/** Where a fit error belongs: the file, the CAL fields, the options, or the result. */
+function errorBox(exp, e) {
+  const code = String(e.code || '');
+  const base = exp === 'g' ? 'acc' : exp;
+  if (/^(mwlog|mat|matfile|csv|input|file|samples|tlog)\b/.test(code)) return exp === 'att' ? 'err-att-file' : `err-${base}-file`;
+  if (/(^|\.)(cal|px4|undo|g)(\.|$)|cal_|gravity/.test(code)) return exp === 'att' ? 'err-att-file' : `err-${base}-cal`;
+  if (/^(request|options|lm)\b|init|p_min|p_max|bound|tolerance|iterations/.test(code)) return 'err-options';
+  if (exp === 'att') return 'err-att-file';
+  return `err-${exp}-fit`;
+}
+
+function clearFitError(exp) {
+  const box = state.fitBox[exp];
+  if (box) setMsg(box, null);
+  delete state.fitBox[exp];
+}
+
+function showFitError(exp, e) {
+  clearFitError(exp);
+  const box = errorBox(exp, e);
+  state.fitBox[exp] = box;
+  setMsg(box, bilingual(e));
+}
+
+async function runFit(exp) {
+  const gen = ++state.gen[exp];
+  const f = state.files[exp];
+  // The fields are checked even without a usable file, so a typo shows at once.
+  const request = requestOrShow(exp);
+  if (request && (!f || f.bad || !f.info)) return;
+  if (!request) {
+    state.engine.cancel(exp, { gentle: true });
+    setRunning(exp, false);
+    setStatus(exp, null);
+    setStale(exp, true);
+    if (exp === 'acc') {
+      setStale('g', true);
+      setStale('att', true);
+    }
+    return;
+  }
+  state.engine.cancel(exp, { gentle: true });
+  setRunning(exp, true);
+  setStatus(exp, { key: 'res.running' });
+  const t0 = performance.now();
+  try {
+    const out = await state.engine.call(exp === 'mag' ? 'fitMag' : 'fitAcc', { slot: exp, request }, {
+      tag: exp,
+      onProgress: (p) => {
+        if (gen === state.gen[exp]) setStatus(exp, { progress: p });
+      },
+    });
+    if (gen !== state.gen[exp]) return;
+    out.truth = f.truth;
+    out.fileName = f.name;
+    state.res[exp] = out;
+    clearFitError(exp);
+    setStale(exp, false);
+    setRunning(exp, false);
+    setStatus(exp, { key: 'res.done', vars: { ms: Math.round(performance.now() - t0) } });
+    if (exp === 'acc') renderAcc();
+    else renderMag();
+  } catch (e) {
+    if (gen !== state.gen[exp]) return;
+    setRunning(exp, false);
+    if (e.code === 'cancelled') {
+      setStatus(exp, { key: 'res.cancelled' });
+    } else {
+      setStatus(exp, null);
+      showFitError(exp, e);
+    }
+    setStale(exp, true);
+    if (exp === 'acc') {
+      setStale('g', true);
+      setStale('att', true);
+    }
+    return;
+  }
+  if (exp === 'acc') runG(request);
+}
+
+async function runG(request) {
+  const gen = ++state.gen.g;
+  state.engine.cancel('g', { gentle: true });
+  setRunning('g', true);
+  setStatus('g', { key: 'res.running' });
+  try {
+    const out = await state.engine.call('compareG', { slot: 'acc', request }, { tag: 'g' });
+    if (gen !== state.gen.g) return;
+    state.res.g = out;
+    clearFitError('g');
+    setStale('g', false);
+    setRunning('g', false);
+    setStatus('g', null);
+    renderG();
+  } catch (e) {
+    if (gen !== state.gen.g) return;
+    setRunning('g', false);
+    setStatus('g', e.code === 'cancelled' ? { key: 'res.cancelled' } : null);
+    if (e.code !== 'cancelled') showFitError('g', e);
+    setStale('g', true);
+    setStale('att', true);
+    return;
+  }
+  runAtt();
+}
+
+async function runAtt() {
+  const gen = ++state.gen.att;
+  const g = state.res.g;
+  if (!g || state.stale.g) return;
+  const att = state.files.att;
+  if (att && (att.bad || !att.info)) return;
+  const slot = att ? 'att' : 'acc';
+  const cal = (r) => ({ scale: Array.from(r.report.scale), bias: Array.from(r.report.bias) });
+  state.engine.cancel('att', { gentle: true });
+  try {
+    const out = await state.engine.call('attitude', { slot, cals: [cal(g.g98), cal(g.g1)] }, { tag: 'att' });
+    if (gen !== state.gen.att) return;
+    out.source = slot;
+    state.res.att = out;
+    clearFitError('att');
+    setStale('att', false);
+    renderAtt();
+  } catch (e) {
+    if (gen !== state.gen.att || e.code === 'cancelled') return;
+    showFitError('att', e);
+    setStale('att', true);
+  }
+}

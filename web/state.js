@@ -1,0 +1,66 @@
+// The page's one state object, and the settings that survive a reload (localStorage via
+// store.js): form fields, tab, language, type size, where the CAL values came from.
+
+import { lang } from './i18n.js';
+import * as store from './store.js';
+import { setLarge } from './dom.js';
+
+export const ACC_CAL = ['XOFF', 'YOFF', 'ZOFF', 'XSCALE', 'YSCALE', 'ZSCALE'].map((s) => `CAL_ACC0_${s}`);
+export const MAG_CAL = ['XOFF', 'YOFF', 'ZOFF', 'XSCALE', 'YSCALE', 'ZSCALE', 'XODIAG', 'YODIAG', 'ZODIAG'].map((s) => `CAL_MAG0_${s}`);
+
+export const state = {
+  tab: 'acc',
+  large: false,
+  files: { acc: null, att: null, mag: null }, // {name, info, truth, bad}
+  res: { acc: null, g: null, att: null, mag: null }, // the last good result of each
+  stale: { acc: false, g: false, att: false, mag: false },
+  status: { acc: null, g: null, att: null, mag: null }, // {key, vars} | {progress}
+  running: { acc: false, g: false, att: false, mag: false },
+  gen: { acc: 0, g: 0, att: 0, mag: 0, 'inspect-acc': 0, 'inspect-att': 0, 'inspect-mag': 0 },
+  msgs: {}, // message box id → {msg: {en, zh}, kind}
+  fitBox: {}, // experiment → the message box its last fit error went to
+  warnings: { acc: [], mag: [], att: [] },
+  // Where each sensor's CAL_* values came from: {source: 'none' | 'sample' | 'typed' |
+  // 'params' | 'board', file (the sample or .params file), log (the log they were set for),
+  // stream (a live capture's IMU stream, when PX4 had calibrated it)}.
+  calFrom: { acc: { source: 'none' }, mag: { source: 'none' } },
+  engine: null, // the worker's queue (engine.js)
+  nextSeed: 1, // the simulator's seed for the next sample
+  captureReady: false, // the live tab has loaded
+};
+
+export function allFormInputs() {
+  return [...document.querySelectorAll('main input[name]:not([type=file]), main select[name]')];
+}
+
+export function collectSettings() {
+  const fields = {};
+  for (const input of allFormInputs()) {
+    if (input.type === 'radio') {
+      if (input.checked) fields[input.name] = input.value;
+    } else fields[input.name] = input.value;
+  }
+  return { lang: lang(), tab: state.tab, large: state.large, fields, seed: state.nextSeed, calFrom: state.calFrom };
+}
+
+let saveTimer = 0;
+
+export function saveSoon() {
+  clearTimeout(saveTimer);
+  saveTimer = setTimeout(() => store.saveSettings(collectSettings()), 150);
+}
+
+export function applySettings(s) {
+  if (!s) return;
+  if (s.fields) {
+    for (const input of allFormInputs()) {
+      if (!(input.name in s.fields)) continue;
+      if (input.type === 'radio') input.checked = input.value === s.fields[input.name];
+      else input.value = s.fields[input.name];
+    }
+  }
+  if (s.large) setLarge(true);
+  if (s.seed) state.nextSeed = s.seed;
+  if (s.calFrom?.acc && s.calFrom?.mag) state.calFrom = s.calFrom;
+  if (s.tab) state.tab = s.tab;
+}
