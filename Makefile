@@ -76,8 +76,10 @@ test-node:
 test-js:
 	node --test tests/js/
 
+# One file at a time, each with its own browser (tests/e2e/helpers.mjs); node's closing
+# summary is what CI reads. One file: node --test tests/e2e/acc.test.mjs.
 test-e2e: cli
-	node tests/e2e/run.mjs
+	node --test --test-concurrency=1 tests/e2e/
 
 bench: build
 	bash benches/run.sh

@@ -163,7 +163,7 @@ labTest('offline: after the first visit the page, its module and a fit work with
       const c = keys.find((k) => k.startsWith('imucal-'));
       if (!c) return false;
       const cache = await caches.open(c);
-      const need = ['index.html', 'web/main.js', 'web/capture.js', 'web/serial.js', 'web/worker.js', 'web/pkg/imucal_wasm_bg.wasm'];
+      const need = ['index.html', 'web/main.js', 'web/tab-live.js', 'web/serial.js', 'web/worker.js', 'web/pkg/imucal_wasm_bg.wasm'];
       return (await Promise.all(need.map((p) => cache.match(new URL(p, location.href).href)))).every(Boolean);
     }, null, { timeout: 15000, polling: 100 });
     await idle(page);
