@@ -4,8 +4,8 @@
 
 import { after, before } from 'node:test';
 import {
-  ACC_CAL, ACC_CAL_ARGS, assert, calibRun, course, courseDataTest, coursePath, fill, fitCount, haveCourse, idle, labTest, near, notBlank,
-  num, openLab, pageChecksTest, printed, refit, screenshot, setFile, text, waitFit,
+  ACC_CAL, ACC_CAL_ARGS, assert, calibRun, course, courseDataTest, coursePath, draws, fill, fitCount, haveCourse, idle, labTest, near, notBlank,
+  num, openLab, pageChecksTest, refit, screenshot, setFile, text, waitFit,
 } from './helpers.mjs';
 
 let lab;
@@ -83,10 +83,14 @@ labTest('#4 the ratio column reads K(g = 9.8) / K(g = 1) and its cells are 9.8',
 labTest('#3 attitude after a sym fit: the fitted matrix, an x axis over the records, the record count in the text', { skip: !haveCourse && 'needs the course data' }, async () => {
   const { page } = lab;
   try {
-    await refit(page, 'acc', () => page.selectOption('[name="model"]', 'sym'));
     await page.click('#tab-g');
     await page.waitForFunction(() => document.getElementById('att-diff').dataset.source === 'accdata.mat', null, { timeout: 30000 });
     await idle(page);
+    const drawsBefore = await draws(page, 'plot-att');
+    await refit(page, 'acc', () => page.selectOption('[name="model"]', 'sym'));
+    await page.waitForFunction(() => document.getElementById('att-diff').dataset.source === 'accdata.mat', null, { timeout: 30000 });
+    await idle(page);
+    const drawsAfter = await draws(page, 'plot-att');
     const records = 1501; // accdata.mat: 3 × 1501
     const sentence = await text(page, '#att-diff');
     const counts = (sentence.match(/\d[\d,\u2009 ]*\d|\d/g) ?? []).map((s) => Number(s.replace(/[,\u2009 ]/g, '')));
@@ -94,21 +98,20 @@ labTest('#3 attitude after a sym fit: the fitted matrix, an x axis over the reco
     const xMax = await page.$eval('#plot-att', (c) => c.dataset.xMax);
     assert.ok(xMax != null, 'the attitude figure carries data-x-max (the end of its x axis)');
     assert.ok(Number(xMax) >= records - 1 && Number(xMax) <= records, `the attitude x axis ends at the record count ${records}, not ${xMax}`);
-    // The curves use the fitted matrix: calib's attitude of the same file with the same sym
-    // fit gives the numbers the page prints.
-    const fit = JSON.parse(calibRun(['fit', 'acc', coursePath('e_acc1_A.bin'), ...ACC_CAL_ARGS, '--model', 'sym', '--json']).stdout);
-    const help = calibRun(['attitude', '--help']).stdout;
-    assert.match(help, /--matrix|--fit|--model|--params|--json/, `calib attitude takes the fitted matrix (a sym fit), not only --scale and --bias:\n${help}`);
-    const args = ['attitude', coursePath('accdata.mat')];
-    if (/--matrix/.test(help)) args.push('--matrix', fit.matrix.flat().join(','), '--bias', fit.bias.join(','));
-    else if (/--fit/.test(help)) args.push('--fit', coursePath('e_acc1_A.bin'), ...ACC_CAL_ARGS, '--model', 'sym');
-    const att = calibRun([...args, '--json']);
-    assert.equal(att.status, 0, `calib ${args.join(' ')} --json: ${att.stderr}`);
-    const ref = JSON.parse(att.stdout);
-    const maxDiff = ref.max_difference_deg ?? ref.max_diff_deg ?? ref.max_difference ?? ref.maxDiff;
-    assert.ok(maxDiff != null, `calib's attitude JSON names the g = 9.8 vs g = 1 difference: ${Object.keys(ref).join(', ')}`);
-    const pageMax = await page.$eval('#att-diff', (e) => e.dataset.maxdiff);
-    printed(Number(pageMax).toExponential(2), Array.isArray(maxDiff) ? Math.max(...maxDiff) : maxDiff, 'max pitch/roll difference (degrees)');
+    // The curves use the fitted matrix: calib's comparison of the same sym fits applied to
+    // the same recording gives the records and the differences the page prints. (Both
+    // differences are rounding noise, ~1e-14°, so they agree to 1e-6° rather than digit by digit.)
+    const r = calibRun(['compare-g', coursePath('e_acc1_A.bin'), ...ACC_CAL_ARGS, '--model', 'sym', '--attitude', coursePath('accdata.mat'), '--json']);
+    assert.equal(r.status, 0, `calib compare-g … --model sym --attitude accdata.mat --json: ${r.stderr}`);
+    const att = JSON.parse(r.stdout).attitude;
+    assert.ok(att, 'calib compare-g --attitude --json gives the attitude comparison');
+    assert.equal(att.g98?.records ?? att.records, records, "calib's attitude covers the 1501 records");
+    const p = att.max_pitch_difference_deg;
+    const q = att.max_roll_difference_deg;
+    const pageMax = Number(await page.$eval('#att-diff', (e) => e.dataset.maxdiff));
+    near(pageMax, Math.max(p, q), 1e-6, 'the largest pitch/roll difference (degrees) vs calib compare-g');
+    // The figure was drawn again for the sym fit.
+    assert.ok(drawsAfter > drawsBefore, `the attitude figure was redrawn for the sym fit (${drawsBefore} → ${drawsAfter} draws)`);
   } finally {
     await refit(page, 'acc', () => page.selectOption('[name="model"]', 'diag'));
   }

@@ -138,16 +138,29 @@ export async function labModule() {
   return module;
 }
 
+/**
+ * A simulated truth's CAL values as {off, scale, odiag} and as PX4's names ({CAL_ACC0_XOFF: …}),
+ * whichever of the two shapes the simulator gives.
+ */
+export function truthCal(truth, sensor) {
+  const c = truth.cal ?? {};
+  const prefix = sensor === 'mag' ? 'CAL_MAG0_' : 'CAL_ACC0_';
+  const axis = (name, dflt) => ['X', 'Y', 'Z'].map((a) => Number(c[`${prefix}${a}${name}`] ?? dflt));
+  const off = c.off ?? axis('OFF', 0);
+  const scale = c.scale ?? axis('SCALE', 1);
+  const odiag = c.odiag ?? axis('ODIAG', 0);
+  const names = {};
+  ['X', 'Y', 'Z'].forEach((a, i) => {
+    names[`${prefix}${a}OFF`] = off[i];
+    names[`${prefix}${a}SCALE`] = scale[i];
+  });
+  return { off, scale, odiag, names };
+}
+
 /** The simulator's true CAL_ACC0_* and K, b for a seed (the session replays the same simulation). */
 export async function liveTruth(seed = LIVE_SEED) {
   const truth = (await labModule()).simulate('acc', seed).truth;
-  const c = truth.cal;
-  const cal = {};
-  ['X', 'Y', 'Z'].forEach((a, i) => {
-    cal[`CAL_ACC0_${a}OFF`] = c.off[i];
-    cal[`CAL_ACC0_${a}SCALE`] = c.scale[i];
-  });
-  return { cal, scale: truth.scale, bias: truth.bias };
+  return { cal: truthCal(truth, 'acc').names, scale: truth.scale, bias: truth.bias };
 }
 
 // ------------------------------------------------------------------ the browser
@@ -205,7 +218,8 @@ export async function firstVisit(page, url) {
  * A test of this file: on failure the page (or `lab.shot`, a page a test set) is saved to
  * tests/artifacts/failure-<file>-<test>.png.
  */
-export function labTest(name, fn, options = {}) {
+export function labTest(name, options, fn) {
+  if (typeof options === 'function') [options, fn] = [{}, options];
   return test(name, { timeout: 300000, ...options }, async (t) => {
     currentTest = name;
     try {

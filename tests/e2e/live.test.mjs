@@ -8,7 +8,7 @@ import { after, before } from 'node:test';
 import {
   AUTOPILOT_VIDS, LIVE_SEED, assert, calibJson, checkLiveFit, download, field, fill, firstVisit, idle, kb, labTest, liveCount, liveTruth,
   mavlinkFrames, near, notBlank, num, openLab, overflow, pageChecksTest, pixhawkContext, printed, resize, saved, screenshot, simulatedSession,
-  tempDir, text, waitFit, waitLiveCount, waitReady,
+  tempDir, text, truthCal, waitFit, waitLiveCount, waitReady,
 } from './helpers.mjs';
 import { join } from 'node:path';
 
@@ -218,14 +218,8 @@ labTest('live capture: a stand-in Pixhawk turned on its six faces fills the face
     lab.shot = page;
     await firstVisit(page, lab.url);
     // The board's CAL_MAG0_* (HIGHRES_IMU is calibrated on PX4): the simulator's values.
-    const c = session.truth.cal;
-    const cal = {};
-    ['X', 'Y', 'Z'].forEach((a, i) => {
-      cal[`CAL_MAG0_${a}OFF`] = c.off[i];
-      cal[`CAL_MAG0_${a}SCALE`] = c.scale[i];
-    });
     await page.click('#tab-mag');
-    await fill(page, cal);
+    await fill(page, truthCal(session.truth, 'mag').names);
     await idle(page);
     await page.click('#tab-live');
     await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
@@ -271,8 +265,8 @@ labTest('#8 the page\'s captured .bin is byte for byte calib capture\'s on the s
  * the simulator's K, b; PX4 streams c = (raw − OFF) ∘ SCALE (accelerometer) or S (raw − OFF)
  * (magnetometer, S diagonal here), so fitted to c as it is, b' = SCALE ∘ (OFF + b).
  */
-function streamedBias(truth) {
-  const { off, scale } = truth.cal;
+function streamedBias(truth, sensor) {
+  const { off, scale } = truthCal(truth, sensor);
   return truth.bias.map((b, i) => scale[i] * (off[i] + b));
 }
 
@@ -303,7 +297,7 @@ labTest('#12 a live accelerometer capture does not inherit the sample\'s CAL_ACC
     const cal = await page.$$eval('#panel-acc input[name^="CAL_ACC0_"]', (is) => is.map((i) => i.value));
     assert.notDeepEqual(cal, sampleCal, `the sample's CAL_ACC0_* are not kept for the capture: ${cal}`);
     const ref = calibOnSession('acc', session);
-    const want = streamedBias(session.truth);
+    const want = streamedBias(session.truth, 'acc');
     for (let i = 0; i < 3; i++) {
       const b = await text(page, `#res-acc [data-q="b${i}"]`);
       near(Number(b), want[i], 0.05, `b${i} vs the truth of the stream`);
@@ -336,7 +330,7 @@ labTest('#12 a live magnetometer capture does not inherit the sample\'s CAL_MAG0
     const cal = await page.$$eval('#panel-mag input[name^="CAL_MAG0_"]', (is) => is.map((i) => i.value));
     assert.notDeepEqual(cal, sampleCal, `the sample's CAL_MAG0_* are not kept for the capture: ${cal}`);
     const ref = calibOnSession('mag', session);
-    const want = streamedBias(session.truth);
+    const want = streamedBias(session.truth, 'mag');
     for (let i = 0; i < 3; i++) {
       const bg = await text(page, `#res-mag [data-q="bg${i}"]`);
       near(Number(bg), want[i], 0.01, `b${i} (gauss) vs the truth of the stream`);
