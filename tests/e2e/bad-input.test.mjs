@@ -121,13 +121,15 @@ async function refused(page, name, bytes) {
   await page.waitForFunction(({ name, since }) => {
     const card = document.getElementById('res-acc');
     const fitted = card.dataset.file === name && Number(card.dataset.count || 0) > since;
-    return fitted || !document.getElementById('err-acc-file').hidden;
+    const err = [...document.querySelectorAll('#panel-acc .msg.error')].some((e) => !e.hidden && e.textContent.trim());
+    return fitted || err;
   }, { name, since }, { timeout: 30000, polling: 20 });
   await idle(page);
   const shown = await page.$eval('#res-acc', (e) => e.dataset.file);
   const message = await page.$eval('#err-acc-file', (e) => (e.hidden ? '' : e.textContent.trim()));
+  const elsewhere = await page.$$eval('#panel-acc .msg.error', (es) => es.filter((e) => !e.hidden && e.id !== 'err-acc-file').map((e) => `${e.id}: ${e.textContent.trim()}`));
   assert.notEqual(shown, name, `${name} is shown as a fit (${await text(page, '#res-acc [data-q="verdict"]').catch(() => 'no verdict')}); message: "${message}"`);
-  assert.ok(message, `a message next to the file for ${name}`);
+  assert.ok(message, `a message next to the file for ${name} (elsewhere: ${JSON.stringify(elsewhere)})`);
   return message;
 }
 
