@@ -6,6 +6,7 @@ import { after, before } from 'node:test';
 import {
   ACC_CAL, ACC_CAL_ARGS, assert, calibJson, calibRun, course, courseDataTest, coursePath, download, en, field, fill, firstSentence, fitCount, haveCourse,
   idle, kb, labTest, near, newSample, notBlank, num, openLab, pageChecksTest, printed, refit, screenshot, setFile, text, waitFit,
+  COURSE_FILES, needs,
 } from './helpers.mjs';
 
 let lab;
@@ -86,7 +87,7 @@ function calibPoints(fit) {
   return info.logged_points.map((p) => p.value.map((v, i) => (v + off[i]) / scale[i]));
 }
 
-labTest('#1 the feature-points table: 10 rows of x, y, z and ‖x‖ after the undo, as calib gives them', { skip: !haveCourse && 'needs the course data' }, async () => {
+labTest('#1 the feature-points table: 10 rows of x, y, z and ‖x‖ after the undo, as calib gives them', needs(...COURSE_FILES), async () => {
   const { page } = lab;
   await courseLog(page);
   const fit = calibJson(['fit', 'acc', coursePath('e_acc1_A.bin'), ...ACC_CAL_ARGS]);
@@ -101,7 +102,7 @@ labTest('#1 the feature-points table: 10 rows of x, y, z and ‖x‖ after the u
   }
 });
 
-labTest('#2 σ(K) and σ(b) are shown for every model and equal calib\'s scale_sigma and bias_sigma', { skip: !haveCourse && 'needs the course data' }, async () => {
+labTest('#2 σ(K) and σ(b) are shown for every model and equal calib\'s scale_sigma and bias_sigma', needs(...COURSE_FILES), async () => {
   const { page } = lab;
   try {
     for (const model of ['diag', 'seed', 'sym']) {
@@ -124,7 +125,7 @@ labTest('#2 σ(K) and σ(b) are shown for every model and equal calib\'s scale_s
   }
 });
 
-labTest('#11 MagRaw.mat in the accelerometer tab: the verdict first says these look like magnetometer data', { skip: !haveCourse && 'needs the course data' }, async () => {
+labTest('#11 MagRaw.mat in the accelerometer tab: the verdict first says these look like magnetometer data', needs('e_acc1_A.bin', 'MagRaw.mat'), async () => {
   const { page } = lab;
   await page.click('#tab-acc');
   const since = await fitCount(page, 'acc');

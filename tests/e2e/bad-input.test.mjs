@@ -6,6 +6,7 @@ import { after, before } from 'node:test';
 import {
   ACC_CAL, assert, calibRun, course, courseDataTest, dropFile, fill, fitCount, haveCourse, idle, kb, labTest, mwlog, near, newSample, num,
   openLab, pageChecksTest, setFile, text, visible, waitFit, waitReady, artifact,
+  COURSE_FILES, needs,
 } from './helpers.mjs';
 
 let lab;
@@ -187,7 +188,7 @@ labTest('#6 a constant log is refused next to the file: "constant", in both lang
 // eslint-disable-next-line no-control-regex
 const CONTROL = /[\u0000-\u0008\u000b-\u001f\u007f-\u009f]/;
 
-labTest('#10 a .bin log dropped on the .params input is named as a binary log, without mojibake', { skip: !haveCourse && 'needs the course data' }, async () => {
+labTest('#10 a .bin log dropped on the .params input is named as a binary log, without mojibake', needs(...COURSE_FILES), async () => {
   const { page } = lab;
   await page.click('#tab-acc');
   await idle(page);

@@ -6,6 +6,7 @@ import { after, before } from 'node:test';
 import {
   ACC_CAL, ACC_CAL_ARGS, assert, calibRun, course, courseDataTest, coursePath, draws, fill, fitCount, haveCourse, idle, labTest, near, notBlank,
   num, openLab, pageChecksTest, refit, screenshot, setFile, text, waitFit,
+  COURSE_FILES, needs,
 } from './helpers.mjs';
 
 let lab;
@@ -80,7 +81,7 @@ labTest('#4 the ratio column reads K(g = 9.8) / K(g = 1) and its cells are 9.8',
   }
 });
 
-labTest('#3 attitude after a sym fit: the fitted matrix, an x axis over the records, the record count in the text', { skip: !haveCourse && 'needs the course data' }, async () => {
+labTest('#3 attitude after a sym fit: the fitted matrix, an x axis over the records, the record count in the text', needs(...COURSE_FILES), async () => {
   const { page } = lab;
   try {
     await page.click('#tab-g');

@@ -37,8 +37,13 @@ export const root = resolve(process.env.LAB_ROOT || repo);
 export const courseDir = resolve(process.env.COURSE_DATA || join(repo, '../shared/course-data'));
 export const artifacts = join(repo, 'tests/artifacts');
 export const CI = process.env.CI === 'true';
-export const COURSE_FILES = ['e_acc1_A.bin', 'accdata.mat', 'e3_m_A.bin', 'AccRaw.mat', 'MagRaw.mat'];
+export const COURSE_FILES = ['e_acc1_A.bin', 'accdata.mat', 'e3_m_A.bin'];
 export const haveCourse = COURSE_FILES.every((f) => existsSync(join(courseDir, f)));
+/** A test option: skipped (with the reason) when a course file is missing. */
+export const needs = (...files) => {
+  const missing = files.filter((f) => !existsSync(join(courseDir, f)));
+  return { skip: missing.length ? `needs the course's ${missing.join(', ')}` : false };
+};
 export const coursePath = (f) => join(courseDir, f);
 export const course = (f) => readFileSync(coursePath(f));
 // `calib` (make cli): simulates the sessions a stand-in Pixhawk streams, and is the reference.

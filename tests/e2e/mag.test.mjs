@@ -6,6 +6,7 @@ import { after, before } from 'node:test';
 import {
   MAG_CAL, MAG_CAL_ARGS, assert, calibJson, calibRun, course, courseDataTest, coursePath, draws, dropFile, en, field, firstSentence, fitCount,
   haveCourse, idle, kb, labTest, near, newSample, notBlank, num, openLab, pageChecksTest, pixels, printed, redrawn, screenshot, setFile, text, waitFit,
+  COURSE_FILES, needs,
 } from './helpers.mjs';
 
 let lab;
@@ -73,7 +74,7 @@ labTest('magnetometer: a .params file fills CAL_MAG0_*, e3_m_A.bin by drag and d
 
 // ------------------------------------------------------------------ issue 10
 
-labTest('#9 the magnetometer\'s b in gauss and the mean norm are calib\'s bias_gauss and mean_norm', { skip: !haveCourse && 'needs the course data' }, async () => {
+labTest('#9 the magnetometer\'s b in gauss and the mean norm are calib\'s bias_gauss and mean_norm', needs(...COURSE_FILES), async () => {
   const { page } = lab;
   await page.click('#tab-mag');
   if ((await page.$eval('#res-mag', (e) => e.dataset.file)) !== 'e3_m_A.bin' || (await page.inputValue('[name="CAL_MAG0_XOFF"]')) !== '0.064') {
@@ -95,7 +96,7 @@ labTest('#9 the magnetometer\'s b in gauss and the mean norm are calib\'s bias_g
   printed(await text(page, '#res-mag [data-q="mean_norm"]'), field(ref, 'mean_norm'), 'mean norm (gauss)');
 });
 
-labTest('#11 AccRaw.mat in the magnetometer tab: the verdict first says these look like accelerometer data', { skip: !haveCourse && 'needs the course data' }, async () => {
+labTest('#11 AccRaw.mat in the magnetometer tab: the verdict first says these look like accelerometer data', needs('AccRaw.mat'), async () => {
   const { page } = lab;
   await page.click('#tab-mag');
   const since = await fitCount(page, 'mag');
