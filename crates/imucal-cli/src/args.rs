@@ -138,6 +138,10 @@ pub struct FitArgs {
     /// One JSON object instead of tables.
     #[arg(long)]
     pub json: bool,
+    /// Also write the figures as SVG into this folder: residuals.svg, index.svg, and
+    /// sphere.svg (magnetometer), series.svg (a log with a series).
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]

@@ -5,6 +5,7 @@
 //! in Chinese when `LANG` starts with `zh`), 2 a usage error.
 
 mod args;
+mod plot;
 mod report;
 
 use std::io::Write as _;
@@ -204,20 +205,23 @@ fn request(args: &FitArgs, g: f64, cal: SortedMap<String, f64>) -> Request {
 
 fn fit(sensor: FitSensor) -> Result<(), Failure> {
     let no_progress = &mut |_: &imucal::lm::Iteration| ControlFlow::Continue(());
-    let (args, outcome, mag) = match sensor {
+    let (args, outcome, mag, loaded) = match sensor {
         FitSensor::Acc { fit, g } => {
             let loaded = input::load(&read(&fit.file)?)?;
             let req = request(&fit, g, cal_map(&fit, false, None)?);
             let outcome = experiment::calibrate_acc(&loaded.samples, &req, no_progress)?;
-            (fit, outcome, false)
+            (fit, outcome, false, loaded)
         }
         FitSensor::Mag { fit, cal_odiag } => {
             let loaded = input::load(&read(&fit.file)?)?;
             let req = request(&fit, 1.0, cal_map(&fit, true, cal_odiag)?);
             let outcome = experiment::calibrate_mag(&loaded.samples, &req, no_progress)?;
-            (fit, outcome, true)
+            (fit, outcome, true, loaded)
         }
     };
+    if let Some(dir) = &args.plot {
+        plot::write(dir, &outcome, &loaded.samples, mag, chinese())?;
+    }
     if args.json {
         let stdout = std::io::stdout();
         let mut out = std::io::BufWriter::new(stdout.lock());

@@ -70,7 +70,9 @@ pub(crate) const AFTER: RGBColor = RGBColor(33, 102, 172);
 pub(crate) const PX4: RGBColor = RGBColor(77, 146, 33);
 /// x, y, z (and pitch, roll).
 pub(crate) const AXES: [RGBColor; 3] = [RGBColor(202, 0, 32), RGBColor(26, 152, 80), RGBColor(5, 113, 176)];
-/// Grids, the sphere's wireframe, feature marks.
+/// The feature points' records on a series.
+pub(crate) const MARK: RGBColor = RGBColor(230, 150, 20);
+/// Grids, the sphere's wireframe.
 pub(crate) const FAINT: RGBColor = RGBColor(200, 200, 200);
 pub(crate) const TEXT: RGBColor = RGBColor(40, 40, 40);
 

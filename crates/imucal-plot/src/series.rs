@@ -6,7 +6,7 @@ use plotters::prelude::*;
 
 use crate::error::{same_length, PlotError};
 use crate::frame::{clear, legend, mesh, span};
-use crate::label::{record_index, Lang, Unit, AXES, FAINT};
+use crate::label::{record_index, Lang, Unit, AXES, MARK};
 use crate::thin::{decimate, MAX_CURVE};
 use crate::Area;
 
@@ -54,7 +54,7 @@ fn x_range(index: Option<&[f64]>, n: usize) -> std::ops::Range<f64> {
 }
 
 /// Draws `fig` on `area`: a line per row (decimated to at most [`MAX_CURVE`] points) and
-/// a faint vertical line at each feature point's record.
+/// an amber vertical line at each feature point's record.
 pub fn draw_series<DB: DrawingBackend>(
     area: &Area<DB>,
     fig: &Series<'_>,
@@ -76,7 +76,7 @@ pub fn draw_series<DB: DrawingBackend>(
         .y_label_area_size(64)
         .build_cartesian_2d(x_range(fig.index, n), lo..hi)?;
     mesh(&mut chart, record_index(lang), fig.unit.text(lang), 6)?;
-    let mark_style = FAINT.stroke_width(1);
+    let mark_style = MARK.mix(0.8).stroke_width(2);
     let marks = decimate(fig.marks.len(), MAX_CURVE);
     chart
         .draw_series(marks.iter().map(|&m| {

@@ -193,7 +193,7 @@ fn long_histories_and_series_are_decimated() {
     assert!(lines.iter().all(|&c| c <= thin::MAX_CURVE));
     let verticals = tags(&out, "polyline")
         .iter()
-        .filter(|t| attr(t, "stroke") == "#C8C8C8" && attr(t, "opacity") == "1")
+        .filter(|t| attr(t, "stroke") == "#E69614")
         .filter(|t| {
             let xs: Vec<&str> =
                 attr(t, "points").split_whitespace().map(|p| p.split(',').next().unwrap()).collect();

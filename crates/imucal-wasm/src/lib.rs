@@ -5,6 +5,8 @@
 //! Results are plain objects (maps become objects, numbers stay numbers), shaped exactly
 //! like the core's report types, which `calib --json` prints too.
 
+mod canvas;
+
 use std::ops::ControlFlow;
 
 use imucal::attitude::BiasSign;
@@ -256,4 +258,104 @@ impl LiveCapture {
     pub fn csv(&self) -> String {
         imucal::csv::write(&self.0.log(), None)
     }
+}
+
+// The figures (imucal-plot), drawn on the page's canvases: see `canvas.rs`. Each takes the
+// canvas, plain arrays (a typed array or an array of numbers; `undefined` or an empty array
+// for an optional one), a unit (`"m/s2"`, `"g"`, `"normalised"`, `"gauss"`), the language
+// (`"en"`, `"zh"`) and `devicePixelRatio`; it sizes the canvas to its CSS size × the ratio.
+
+/// `‖h‖ − target` per point before and after the fit, and with PX4's own calibration.
+#[wasm_bindgen(js_name = drawResiduals)]
+pub fn draw_residuals(
+    canvas: web_sys::HtmlCanvasElement,
+    before: &[f64],
+    after: &[f64],
+    px4: Option<Vec<f64>>,
+    unit: &str,
+    lang: &str,
+    pixel_ratio: f64,
+) -> Result<(), JsValue> {
+    canvas::residuals(canvas, before, after, px4, unit, lang, pixel_ratio)
+}
+
+/// The cost per LM iteration (log scale) and the before/after bars.
+#[wasm_bindgen(js_name = drawIndex)]
+#[allow(clippy::too_many_arguments)]
+pub fn draw_index(
+    canvas: web_sys::HtmlCanvasElement,
+    costs: &[f64],
+    before: f64,
+    after: f64,
+    px4: Option<f64>,
+    unit: &str,
+    lang: &str,
+    pixel_ratio: f64,
+) -> Result<(), JsValue> {
+    canvas::index(canvas, costs, before, after, px4, unit, lang, pixel_ratio)
+}
+
+/// The raw x, y, z rows over the record index, feature points' records marked.
+#[wasm_bindgen(js_name = drawSeries)]
+#[allow(clippy::too_many_arguments)]
+pub fn draw_series(
+    canvas: web_sys::HtmlCanvasElement,
+    x: &[f64],
+    y: &[f64],
+    z: &[f64],
+    index: Option<Vec<f64>>,
+    marks: &[f64],
+    unit: &str,
+    lang: &str,
+    pixel_ratio: f64,
+) -> Result<(), JsValue> {
+    canvas::series(canvas, x, y, z, index, marks, unit, lang, pixel_ratio)
+}
+
+/// The magnetometer's points (flat x, y, z) before and after on the unit sphere, seen
+/// from `yaw`, `pitch` (radians).
+#[wasm_bindgen(js_name = drawCloud)]
+pub fn draw_cloud(
+    canvas: web_sys::HtmlCanvasElement,
+    before: &[f64],
+    after: &[f64],
+    yaw: f64,
+    pitch: f64,
+    lang: &str,
+    pixel_ratio: f64,
+) -> Result<(), JsValue> {
+    canvas::cloud(canvas, before, after, yaw, pitch, lang, pixel_ratio)
+}
+
+/// Pitch and roll (radians in, degrees drawn): g = 9.8 solid, g = 1 dashed.
+#[wasm_bindgen(js_name = drawAttitude)]
+#[allow(clippy::too_many_arguments)]
+pub fn draw_attitude(
+    canvas: web_sys::HtmlCanvasElement,
+    pitch: &[f64],
+    roll: &[f64],
+    pitch_g1: Option<Vec<f64>>,
+    roll_g1: Option<Vec<f64>>,
+    index: Option<Vec<f64>>,
+    lang: &str,
+    pixel_ratio: f64,
+) -> Result<(), JsValue> {
+    canvas::attitude(canvas, pitch, roll, pitch_g1, roll_g1, index, lang, pixel_ratio)
+}
+
+/// Live capture: the poses (flat x, y, z) on the sphere, and the six face counts
+/// (+x, −x, +y, −y, +z, −z) against `target` when given.
+#[wasm_bindgen(js_name = drawCoverage)]
+#[allow(clippy::too_many_arguments)]
+pub fn draw_coverage(
+    canvas: web_sys::HtmlCanvasElement,
+    poses: &[f64],
+    faces: Option<Vec<u32>>,
+    target: u32,
+    yaw: f64,
+    pitch: f64,
+    lang: &str,
+    pixel_ratio: f64,
+) -> Result<(), JsValue> {
+    canvas::coverage(canvas, poses, faces, target, yaw, pitch, lang, pixel_ratio)
 }

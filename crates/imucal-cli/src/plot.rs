@@ -1,0 +1,106 @@
+//! `calib fit … --plot DIR`: the fit's figures as SVG files, drawn by the same
+//! `imucal_plot::draw_*` functions as the page's canvases.
+//!
+//! plotters-svg cannot measure text (the viewer lays it out), so the backend is wrapped in
+//! `imucal_plot::Measured` with `CharWidths`, an estimate from the characters and the font
+//! size that places tick labels and legends well enough; the text itself is written as SVG
+//! text.
+
+use std::path::{Path, PathBuf};
+
+use imucal::experiment::{Outcome, PointSource};
+use imucal::lang::Note;
+use imucal::Samples;
+use imucal_plot::{
+    draw_cloud, draw_index, draw_residuals, draw_series, Area, CharWidths, Cloud, CostHistory, Lang,
+    Measured, PlotError, Residuals, Series, Unit, View,
+};
+use plotters::drawing::IntoDrawingArea;
+use plotters_svg::SVGBackend;
+
+use crate::{io_failure, Failure};
+
+/// Every figure's size in pixels.
+const SIZE: (u32, u32) = (800, 500);
+
+fn svg(
+    path: &Path,
+    draw: impl FnOnce(&Area<Measured<SVGBackend<'_>, CharWidths>>) -> Result<(), PlotError>,
+) -> Result<(), Failure> {
+    let area = Measured::new(SVGBackend::new(path, SIZE), CharWidths).into_drawing_area();
+    draw(&area).map_err(|e| {
+        let p = path.display();
+        Failure(Note::new("cli.plot", format!("cannot draw {p}: {e}"), format!("无法绘制 {p}：{}", e.zh())))
+    })
+}
+
+/// Writes the figures of `outcome` (fitted from `samples`) into `dir`, creating it, and
+/// names each file on stderr.
+pub fn write(
+    dir: &Path,
+    outcome: &Outcome,
+    samples: &Samples,
+    mag: bool,
+    chinese: bool,
+) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir).map_err(|e| io_failure(dir, e, true))?;
+    let lang = if chinese { Lang::Zh } else { Lang::En };
+    let r = &outcome.report;
+    let unit = match (mag, r.target == 1.0) {
+        (true, _) => Unit::GaussNormalised,
+        (false, true) => Unit::StandardGravity,
+        (false, false) => Unit::MetresPerSecondSquared,
+    };
+    let mut written: Vec<PathBuf> = Vec::new();
+    let mut file = |name: &str| {
+        let path = dir.join(name);
+        written.push(path.clone());
+        path
+    };
+
+    let residuals = Residuals {
+        before: &r.residuals_before,
+        after: &r.residuals_after,
+        px4: outcome.residuals_px4.as_deref(),
+        unit,
+    };
+    svg(&file("residuals.svg"), |area| draw_residuals(area, &residuals, lang))?;
+
+    let costs: Vec<f64> = r.history.iter().map(|it| it.cost).collect();
+    let history = CostHistory {
+        costs: &costs,
+        before: r.cost_before,
+        after: r.cost_after,
+        px4: outcome.cost_px4,
+        unit,
+    };
+    svg(&file("index.svg"), |area| draw_index(area, &history, lang))?;
+
+    if mag {
+        let cloud = Cloud {
+            before: outcome.points.as_flattened(),
+            after: outcome.calibrated.as_flattened(),
+            view: View::default(),
+        };
+        svg(&file("sphere.svg"), |area| draw_cloud(area, &cloud, lang))?;
+    }
+
+    // A log with a series: the records the points were taken from (the magnetometer's
+    // records are its points, so nothing is marked).
+    if (outcome.source != PointSource::AsIs || mag) && samples.fields >= 3 && samples.len() > 1 {
+        let rows = [samples.row(0), samples.row(1), samples.row(2)];
+        let marks: Vec<f64> =
+            if mag { Vec::new() } else { outcome.indices.iter().map(|&i| i as f64).collect() };
+        let series = Series {
+            index: None,
+            rows: [&rows[0], &rows[1], &rows[2]],
+            marks: &marks,
+            unit: if mag { Unit::Gauss } else { Unit::MetresPerSecondSquared },
+        };
+        svg(&file("series.svg"), |area| draw_series(area, &series, lang))?;
+    }
+    for path in &written {
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
