@@ -1,11 +1,10 @@
 //! The index figure: the cost per LM iteration on a log scale, beside bars of the cost
 //! before and after the fit (and with PX4's own calibration).
 
-use plotters::chart::SeriesLabelPosition;
 use plotters::prelude::*;
 
 use crate::error::PlotError;
-use crate::frame::{clear, legend, log_span, mesh, swatch};
+use crate::frame::{clear, legend, log_span, mesh, Corner, Key};
 use crate::label::{normal, small, Lang, Unit, AFTER, BEFORE, FAINT, PX4, TEXT};
 use crate::thin::{decimate, MAX_CURVE};
 use crate::Area;
@@ -46,7 +45,7 @@ pub fn draw_index<DB: DrawingBackend>(
 
     clear(area)?;
     let (width, _) = area.dim_in_pixel();
-    let (left, right) = area.split_horizontally((width as f64 * 0.7) as i32);
+    let (left, right) = area.split_horizontally((width as f64 * 0.64) as i32);
 
     let last = fig.costs.len().saturating_sub(1).max(1) as f64;
     let mut chart = ChartBuilder::on(&left)
@@ -59,11 +58,9 @@ pub fn draw_index<DB: DrawingBackend>(
     let points: Vec<(f64, f64)> = kept.iter().map(|&k| (k as f64, floor(fig.costs[k]))).collect();
     chart.draw_series(LineSeries::new(points.iter().copied(), AFTER.stroke_width(1)))?;
     let radius = if points.len() > 100 { 2 } else { 3 };
-    chart
-        .draw_series(points.iter().map(|&p| Circle::new(p, radius, AFTER.filled())))?
-        .label(lang.pick("cost per iteration", "每次迭代的代价"))
-        .legend(swatch(AFTER.filled()));
-    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    chart.draw_series(points.iter().map(|&p| Circle::new(p, radius, AFTER.filled())))?;
+    let keys = [(lang.pick("cost per iteration", "每次迭代的代价"), Key::Square(AFTER.filled()))];
+    legend(&chart.plotting_area().strip_coord_spec(), Corner::UpperRight, &keys)?;
 
     let names: Vec<&str> = bars.iter().map(|b| b.0).collect();
     let mut chart = ChartBuilder::on(&right)

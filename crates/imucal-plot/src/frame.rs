@@ -1,9 +1,10 @@
 //! What the figures share: value ranges, the white background, the mesh's look, legends.
 
-use plotters::chart::{ChartContext, SeriesLabelPosition};
+use plotters::chart::ChartContext;
 use plotters::coord::cartesian::Cartesian2d;
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::PlotError;
 use crate::label::{normal, small, FAINT, TEXT};
@@ -84,24 +85,69 @@ where
     Ok(())
 }
 
-/// The legend box of the series that carry a label.
-pub(crate) fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
-    chart: &mut ChartContext<'a, DB, CT>,
-    position: SeriesLabelPosition,
-) -> Result<(), PlotError> {
-    chart
-        .configure_series_labels()
-        .position(position)
-        .label_font(small().color(&TEXT))
-        .background_style(WHITE.mix(0.85))
-        .border_style(FAINT)
-        .draw()?;
-    Ok(())
+/// How a legend entry shows its series.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Key {
+    /// A small square, filled or outlined as the style says (markers, bars).
+    Square(ShapeStyle),
+    /// A short horizontal line (curves); `dashed` draws it as two dashes.
+    Line(ShapeStyle, bool),
+    /// A short vertical line (marks across the plot).
+    Vertical(ShapeStyle),
 }
 
-/// A legend swatch: a small square, filled or outlined, at a legend entry's position.
-pub(crate) fn swatch(style: ShapeStyle) -> impl Fn((i32, i32)) -> Rectangle<(i32, i32)> {
-    move |(x, y)| Rectangle::new([(x + 4, y - 4), (x + 12, y + 4)], style)
+/// Where the legend box sits in the plotting area.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Corner {
+    UpperLeft,
+    UpperRight,
+}
+
+/// Draws a legend box of `entries` in a corner of `area` (a chart's plotting area).
+///
+/// plotters' own legend (`configure_series_labels`) measures its text with the font
+/// backend directly, not through the drawing backend: in the browser that is the styled
+/// `<span>` the page's CSP blocks. This one measures through the backend.
+pub(crate) fn legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    corner: Corner,
+    entries: &[(&str, Key)],
+) -> Result<(), PlotError> {
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let font = small().color(&TEXT);
+    let (pad, key_w, line_h) = (8, 22, 18);
+    let mut text_w = 0;
+    for (text, _) in entries {
+        text_w = text_w.max(area.estimate_text_size(text, &font)?.0 as i32);
+    }
+    let (w, h) = (pad * 2 + key_w + text_w, pad * 2 + line_h * entries.len() as i32 - 4);
+    let (area_w, _) = area.dim_in_pixel();
+    let x0 = match corner {
+        Corner::UpperLeft => pad,
+        Corner::UpperRight => area_w as i32 - w - pad,
+    };
+    let y0 = pad;
+    area.draw(&Rectangle::new([(x0, y0), (x0 + w, y0 + h)], WHITE.mix(0.85).filled()))?;
+    area.draw(&Rectangle::new([(x0, y0), (x0 + w, y0 + h)], FAINT.stroke_width(1)))?;
+    let text_style = font.pos(Pos::new(HPos::Left, VPos::Center));
+    for (k, (text, key)) in entries.iter().enumerate() {
+        let (x, y) = (x0 + pad, y0 + pad + 7 + line_h * k as i32);
+        match *key {
+            Key::Square(style) => area.draw(&Rectangle::new([(x + 5, y - 4), (x + 13, y + 4)], style))?,
+            Key::Line(style, false) => area.draw(&PathElement::new(vec![(x, y), (x + 18, y)], style))?,
+            Key::Line(style, true) => {
+                area.draw(&PathElement::new(vec![(x, y), (x + 7, y)], style))?;
+                area.draw(&PathElement::new(vec![(x + 11, y), (x + 18, y)], style))?;
+            }
+            Key::Vertical(style) => {
+                area.draw(&PathElement::new(vec![(x + 9, y - 6), (x + 9, y + 6)], style))?
+            }
+        }
+        area.draw(&Text::new(*text, (x + key_w, y), text_style.clone()))?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 use plotters::prelude::*;
 
 use crate::error::{same_length, PlotError};
-use crate::frame::{clear, legend, mesh, span, swatch};
+use crate::frame::{clear, legend, mesh, span, Corner, Key};
 use crate::label::{self, Lang, Unit, AFTER, BEFORE, FAINT, PX4};
 use crate::thin::{envelope, MAX_CURVE};
 use crate::Area;
@@ -53,23 +53,17 @@ pub fn draw_residuals<DB: DrawingBackend>(
 
     let at = |i: usize| i as f64 + 1.0;
     let hollow = BEFORE.stroke_width(1);
-    chart
-        .draw_series(before.iter().map(|&(i, v)| Circle::new((at(i), v), radius, hollow)))?
-        .label(label::before(lang))
-        .legend(swatch(hollow));
+    chart.draw_series(before.iter().map(|&(i, v)| Circle::new((at(i), v), radius, hollow)))?;
+    let mut keys = vec![(label::before(lang), Key::Square(hollow))];
     if let Some(px4) = &px4 {
         let style = PX4.filled();
-        chart
-            .draw_series(px4.iter().map(|&(i, v)| TriangleMarker::new((at(i), v), radius + 1, style)))?
-            .label(label::px4(lang))
-            .legend(swatch(style));
+        chart.draw_series(px4.iter().map(|&(i, v)| TriangleMarker::new((at(i), v), radius + 1, style)))?;
+        keys.push((label::px4(lang), Key::Square(style)));
     }
     let filled = AFTER.filled();
-    chart
-        .draw_series(after.iter().map(|&(i, v)| Circle::new((at(i), v), radius, filled)))?
-        .label(label::after(lang))
-        .legend(swatch(filled));
-    legend(&mut chart, plotters::chart::SeriesLabelPosition::UpperRight)?;
+    chart.draw_series(after.iter().map(|&(i, v)| Circle::new((at(i), v), radius, filled)))?;
+    keys.push((label::after(lang), Key::Square(filled)));
+    legend(&chart.plotting_area().strip_coord_spec(), Corner::UpperRight, &keys)?;
     area.present()?;
     Ok(())
 }

@@ -1,11 +1,10 @@
 //! Figures over the record index: the raw x, y, z rows with the feature points marked, and
 //! pitch and roll.
 
-use plotters::chart::SeriesLabelPosition;
 use plotters::prelude::*;
 
 use crate::error::{same_length, PlotError};
-use crate::frame::{clear, legend, mesh, span};
+use crate::frame::{clear, legend, mesh, span, Corner, Key};
 use crate::label::{record_index, Lang, Unit, AXES, MARK};
 use crate::thin::{decimate, MAX_CURVE};
 use crate::Area;
@@ -78,21 +77,17 @@ pub fn draw_series<DB: DrawingBackend>(
     mesh(&mut chart, record_index(lang), fig.unit.text(lang), 6)?;
     let mark_style = MARK.mix(0.8).stroke_width(2);
     let marks = decimate(fig.marks.len(), MAX_CURVE);
-    chart
-        .draw_series(marks.iter().map(|&m| {
-            let x = fig.marks[m];
-            PathElement::new(vec![(x, lo), (x, hi)], mark_style)
-        }))?
-        .label(lang.pick("feature point", "特征点"))
-        .legend(move |(x, y)| PathElement::new(vec![(x + 8, y - 6), (x + 8, y + 6)], mark_style));
+    chart.draw_series(marks.iter().map(|&m| {
+        let x = fig.marks[m];
+        PathElement::new(vec![(x, lo), (x, hi)], mark_style)
+    }))?;
+    let mut keys = vec![(lang.pick("feature point", "特征点"), Key::Vertical(mark_style))];
     for (row, (name, color)) in fig.rows.iter().zip(["x", "y", "z"].into_iter().zip(AXES)) {
         let line = kept.iter().map(|&k| (record(fig.index, k), row[k]));
-        chart
-            .draw_series(LineSeries::new(line, color.stroke_width(1)))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)));
+        chart.draw_series(LineSeries::new(line, color.stroke_width(1)))?;
+        keys.push((name, Key::Line(color.stroke_width(2), false)));
     }
-    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    legend(&chart.plotting_area().strip_coord_spec(), Corner::UpperRight, &keys)?;
     area.present()?;
     Ok(())
 }
@@ -136,21 +131,18 @@ pub fn draw_attitude<DB: DrawingBackend>(
         .y_label_area_size(64)
         .build_cartesian_2d(x_range(fig.index, n), lo..hi)?;
     mesh(&mut chart, record_index(lang), lang.pick("angle (degrees)", "角度（度）"), 6)?;
+    let mut keys = Vec::new();
     for (values, color, name, dashed) in &curves {
         let line = kept.iter().map(|&k| (record(fig.index, k), degrees(values[k])));
-        let (style, color) = (color.stroke_width(if *dashed { 2 } else { 1 }), *color);
-        let drawn = if *dashed {
-            chart.draw_series(DashedLineSeries::new(line, 6, 5, style))?
+        let style = color.stroke_width(if *dashed { 2 } else { 1 });
+        if *dashed {
+            chart.draw_series(DashedLineSeries::new(line, 6, 5, style))?;
         } else {
-            chart.draw_series(LineSeries::new(line, style))?
-        };
-        let dashed = *dashed;
-        drawn.label(name.as_str()).legend(move |(x, y)| {
-            let end = if dashed { x + 8 } else { x + 16 };
-            PathElement::new(vec![(x, y), (end, y)], color.stroke_width(2))
-        });
+            chart.draw_series(LineSeries::new(line, style))?;
+        }
+        keys.push((name.as_str(), Key::Line(color.stroke_width(2), *dashed)));
     }
-    legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    legend(&chart.plotting_area().strip_coord_spec(), Corner::UpperRight, &keys)?;
     area.present()?;
     Ok(())
 }

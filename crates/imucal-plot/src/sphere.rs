@@ -4,14 +4,13 @@
 //! The sensor's z axis points up on screen: a sensor point (x, y, z) is drawn at plotters'
 //! (x, z, −y), so the frame stays right-handed.
 
-use plotters::chart::SeriesLabelPosition;
 use plotters::coord::ranged3d::Cartesian3d;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{triples, PlotError};
-use crate::frame::{clear, legend, swatch};
+use crate::frame::{clear, legend, Corner, Key};
 use crate::label::{normal, small, Lang, Unit, AFTER, BEFORE, FAINT, PX4, TEXT};
 use crate::thin::{decimate, MAX_CLOUD};
 use crate::Area;
@@ -121,27 +120,24 @@ fn sphere<'a, DB: DrawingBackend>(
     Ok(chart)
 }
 
-/// At most [`MAX_CLOUD`] points of `flat` as filled circles, scaled by `scale(point)`.
+/// At most [`MAX_CLOUD`] points of `flat` as filled circles, scaled by `scale(point)`;
+/// the legend's key.
 fn cloud<DB: DrawingBackend>(
     chart: &mut Chart3d<'_, '_, DB>,
     flat: &[f64],
     color: RGBColor,
-    name: &str,
     scale: &dyn Fn([f64; 3]) -> f64,
-) -> Result<(), PlotError> {
+) -> Result<Key, PlotError> {
     let n = flat.len() / 3;
     let radius = if n > 500 { 1 } else { 2 };
     let style = color.mix(0.8).filled();
     let kept = decimate(n, MAX_CLOUD);
-    chart
-        .draw_series(kept.iter().map(|&k| {
-            let p = point(flat, k);
-            let s = scale(p);
-            Circle::new(screen(p.map(|v| v * s)), radius, style)
-        }))?
-        .label(name)
-        .legend(swatch(style));
-    Ok(())
+    chart.draw_series(kept.iter().map(|&k| {
+        let p = point(flat, k);
+        let s = scale(p);
+        Circle::new(screen(p.map(|v| v * s)), radius, style)
+    }))?;
+    Ok(Key::Square(style))
 }
 
 /// The largest coordinate, at least 1, with room.
@@ -160,9 +156,11 @@ pub fn draw_cloud<DB: DrawingBackend>(area: &Area<DB>, fig: &Cloud<'_>, lang: La
     clear(area)?;
     let caption = format!("{} ({})", lang.pick("unit sphere", "单位球"), Unit::GaussNormalised.text(lang));
     let mut chart = sphere(area, extent(&[before, after]), fig.view, &caption)?;
-    cloud(&mut chart, before, BEFORE, crate::label::before(lang), &|_| 1.0)?;
-    cloud(&mut chart, after, AFTER, crate::label::after(lang), &|_| 1.0)?;
-    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+    let keys = [
+        (crate::label::before(lang), cloud(&mut chart, before, BEFORE, &|_| 1.0)?),
+        (crate::label::after(lang), cloud(&mut chart, after, AFTER, &|_| 1.0)?),
+    ];
+    legend(area, Corner::UpperLeft, &keys)?;
     area.present()?;
     Ok(())
 }
@@ -194,7 +192,7 @@ pub fn draw_coverage<DB: DrawingBackend>(
         }
     };
     let mut chart = sphere(&left, 1.08, fig.view, lang.pick("poses captured", "已采集的姿态"))?;
-    cloud(&mut chart, poses, AFTER, lang.pick("pose", "姿态"), &direction)?;
+    cloud(&mut chart, poses, AFTER, &direction)?;
     if let (Some(faces), Some(right)) = (fig.faces, right) {
         draw_faces(&right, &faces, lang)?;
     }
