@@ -26,21 +26,42 @@ pub enum Command {
         #[command(subcommand)]
         sensor: FitSensor,
     },
-    /// Pitch and roll of every sample, with the calibration K (x + b).
+    /// Pitch and roll of every sample under a calibration: the diagonal K (x + b) from
+    /// --scale and --bias, or a fitted model's parameters (--model with --parameters, in the
+    /// order of `fit --json`'s param_names).
     Attitude {
         file: PathBuf,
         /// K, the diagonal scale: X,Y,Z.
-        #[arg(long, value_parser = triple, allow_hyphen_values = true)]
-        scale: [f64; 3],
+        #[arg(long, value_parser = triple, allow_hyphen_values = true, required_unless_present = "parameters", requires = "bias")]
+        scale: Option<[f64; 3]>,
         /// b, the bias: X,Y,Z.
-        #[arg(long, value_parser = triple, allow_hyphen_values = true)]
-        bias: [f64; 3],
-        /// Apply the bias as the course's attitude script does, K (x − b).
+        #[arg(long, value_parser = triple, allow_hyphen_values = true, requires = "scale")]
+        bias: Option<[f64; 3]>,
+        /// The fitted model's parameters, comma-separated (e.g. fit --json's params).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with_all = ["scale", "bias"])]
+        parameters: Option<Vec<f64>>,
+        /// The model the parameters belong to.
+        #[arg(long, value_enum, default_value_t = ModelArg::Diag)]
+        model: ModelArg,
+        /// Apply the bias as the course's attitude script does, M (x − b).
         #[arg(long)]
         course_sign: bool,
         /// CSV (index,pitch_rad,roll_rad) instead of a table.
         #[arg(long)]
         csv: bool,
+    },
+    /// The analysis experiment: the accelerometer's points fitted to g = 9.8 and to g = 1,
+    /// K(9.8)/K(1) (9.8 in theory) and b(9.8) − b(1) (0); with --attitude, both fits applied
+    /// to an attitude recording and the largest pitch and roll differences in degrees.
+    CompareG {
+        #[command(flatten)]
+        fit: FitArgs,
+        /// An attitude recording (e.g. accdata.mat) to apply both fits to.
+        #[arg(long)]
+        attitude: Option<PathBuf>,
+        /// Apply the bias to the attitude recording as the course's script does, M (x − b).
+        #[arg(long)]
+        course_sign: bool,
     },
     /// Write a synthetic Pixhawk log with known truth, in the course logger's layout.
     Simulate {

@@ -18,7 +18,7 @@ use imucal::experiment::{self, PointSource, Request};
 use imucal::features::DetectorOptions;
 use imucal::fit::Start;
 use imucal::lang::{Bilingual, Note};
-use imucal::model::ModelKind;
+use imucal::model::{ErrorModel, ModelKind};
 use imucal::px4::Undo;
 use imucal::{input, params, SortedMap};
 
@@ -82,13 +82,21 @@ fn run(command: Command) -> Result<(), Failure> {
     match command {
         Command::Info { file, json: as_json } => info(&file, as_json),
         Command::Fit { sensor } => fit(sensor),
-        Command::Attitude { file, scale, bias, course_sign, csv } => {
+        Command::Attitude { file, scale, bias, parameters, model, course_sign, csv } => {
             let loaded = input::load(&read(&file)?)?;
             let sign = if course_sign { BiasSign::CourseScript } else { BiasSign::Fit };
-            let series = experiment::attitude(&loaded.samples, scale, bias, sign)?;
+            let (kind, params) = match (scale, bias, parameters) {
+                (Some(k), Some(b), _) => (ModelKind::Diag, [k, b].concat()),
+                (_, _, Some(p)) => (model_kind(model), p),
+                // clap requires one of the two forms.
+                _ => (ModelKind::Diag, ErrorModel::identity_params(ModelKind::Diag)),
+            };
+            let model = ErrorModel::new(kind, params)?;
+            let series = experiment::attitude(&loaded.samples, &model, sign, None)?;
             report::attitude(&series, csv);
             Ok(())
         }
+        Command::CompareG { fit, attitude, course_sign } => compare_g(&fit, attitude.as_deref(), course_sign),
         Command::Simulate { sensor, seed, out, truth, tlog, serial } => {
             let mag = matches!(sensor, SensorArg::Mag);
             let (bytes, known) = if tlog {
@@ -184,11 +192,7 @@ fn request(args: &FitArgs, g: f64, cal: SortedMap<String, f64>) -> Request {
             UndoArg::Course => Undo::Course,
             UndoArg::Px4 => Undo::Px4,
         },
-        model: match args.model {
-            ModelArg::Diag => ModelKind::Diag,
-            ModelArg::Seed => ModelKind::Seed,
-            ModelArg::Sym => ModelKind::Sym,
-        },
+        model: model_kind(args.model),
         start: if args.closed_form { Start::ClosedForm } else { Start::Given },
         init: args.init.clone(),
         max_iterations: args.max_iterations,
@@ -199,6 +203,43 @@ fn request(args: &FitArgs, g: f64, cal: SortedMap<String, f64>) -> Request {
             ..DetectorOptions::default()
         },
         ..Request::default()
+    }
+}
+
+fn model_kind(model: ModelArg) -> ModelKind {
+    match model {
+        ModelArg::Diag => ModelKind::Diag,
+        ModelArg::Seed => ModelKind::Seed,
+        ModelArg::Sym => ModelKind::Sym,
+    }
+}
+
+fn json_failure(e: serde_json::Error) -> Failure {
+    Failure(Note::new("cli.json", format!("internal error: {e}"), format!("内部错误：{e}")))
+}
+
+fn compare_g(args: &FitArgs, attitude: Option<&Path>, course_sign: bool) -> Result<(), Failure> {
+    let loaded = input::load(&read(&args.file)?)?;
+    let req = request(args, 9.8, cal_map(args, false, None)?);
+    let comparison = experiment::compare_g(&loaded.samples, &req)?;
+    let sign = if course_sign { BiasSign::CourseScript } else { BiasSign::Fit };
+    let angles = match attitude {
+        Some(path) => {
+            let recording = input::load(&read(path)?)?;
+            // The figure's points: at most 4000 records, each with its record number.
+            Some(experiment::compare_attitude(&comparison, &recording.samples, sign, Some(4000))?)
+        }
+        None => None,
+    };
+    if args.json {
+        let stdout = std::io::stdout();
+        let mut out = std::io::BufWriter::new(stdout.lock());
+        report::write_compare_json(&mut out, comparison, angles.as_ref())
+            .and_then(|()| out.flush().map_err(serde_json::Error::io))
+            .map_err(json_failure)
+    } else {
+        report::compare(&args.file, &comparison, attitude.zip(angles.as_ref()));
+        Ok(())
     }
 }
 
@@ -223,9 +264,7 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
         let mut out = std::io::BufWriter::new(stdout.lock());
         report::write_fit_json(&mut out, outcome)
             .and_then(|()| out.flush().map_err(serde_json::Error::io))
-            .map_err(|e| {
-                Failure(Note::new("cli.json", format!("internal error: {e}"), format!("内部错误：{e}")))
-            })
+            .map_err(json_failure)
     } else {
         report::fit(&args.file, &outcome, mag);
         Ok(())

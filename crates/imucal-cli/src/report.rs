@@ -3,40 +3,133 @@
 use std::io::Write;
 use std::path::Path;
 
-use imucal::experiment::{AttitudeSeries, CaptureSummary, Inspection, Outcome, PointSource, Recording};
-use imucal::fit::{FitReport, Warning};
+use imucal::experiment::{
+    AttitudeComparison, AttitudeSeries, CaptureSummary, Comparison, Inspection, Outcome, PointSource,
+    Recording,
+};
+use imucal::fit::FitReport;
 use imucal::SortedMap;
 use serde::Serialize;
 
 /// The `fit --json` object: the report's fields at the top level (scale, bias, matrix,
-/// misalignment, sigma, cost_before, cost_after, iterations, termination, points, history,
-/// unidentifiable, warnings, verdict, …), plus the experiment's own (source, mean_norm,
-/// bias_gauss, cost_px4, px4_params). Warnings of both are in one list, the experiment's
-/// first. Written straight into the writer: the per-point residuals never become an
-/// intermediate JSON tree.
+/// misalignment, sigma, scale_sigma, bias_sigma, cost_before, cost_after, iterations,
+/// termination, points, history, unidentifiable, warnings, verdict, …), plus the
+/// experiment's own (source, point_values, point_norms, indices, mean_norm, bias_gauss,
+/// cost_px4, px4_params). Warnings of both are in one list, the experiment's first. Written
+/// straight into the writer: the per-point residuals never become an intermediate JSON tree.
 #[derive(Serialize)]
-struct FitJson<'a> {
+struct FitJson {
     #[serde(flatten)]
     report: FitReport,
     source: PointSource,
+    /// The fitted points (the outcome's `points`; `points` is their count here).
+    point_values: Vec<[f64; 3]>,
+    point_norms: Vec<f64>,
+    indices: Vec<usize>,
     mean_norm: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     bias_gauss: Option<[f64; 3]>,
     #[serde(skip_serializing_if = "Option::is_none")]
     cost_px4: Option<f64>,
     /// An object: sorted by name, the last value of a repeated name kept.
-    px4_params: SortedMap<&'a str, f64>,
+    px4_params: SortedMap<String, f64>,
 }
 
 /// Writes the `fit --json` object for `outcome` to `out` (compact, one line).
 pub fn write_fit_json(out: &mut impl Write, outcome: Outcome) -> serde_json::Result<()> {
-    let Outcome { mut report, warnings, source, mean_norm, bias_gauss, cost_px4, px4_params, .. } = outcome;
-    let notes = warnings.into_iter().map(|n| Warning { code: n.code, en: n.en, zh: n.zh });
-    report.warnings = notes.chain(report.warnings).collect();
-    let px4_params = px4_params.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-    let json = FitJson { report, source, mean_norm, bias_gauss, cost_px4, px4_params };
+    serde_json::to_writer(&mut *out, &FitJson::of(outcome))?;
+    out.write_all(b"\n").map_err(serde_json::Error::io)
+}
+
+impl FitJson {
+    fn of(outcome: Outcome) -> Self {
+        let Outcome {
+            mut report,
+            warnings,
+            source,
+            points,
+            point_norms,
+            indices,
+            mean_norm,
+            bias_gauss,
+            cost_px4,
+            px4_params,
+            ..
+        } = outcome;
+        report.warnings = warnings.into_iter().chain(report.warnings).collect();
+        let px4_params = px4_params.into_iter().collect();
+        FitJson {
+            report,
+            source,
+            point_values: points,
+            point_norms,
+            indices,
+            mean_norm,
+            bias_gauss,
+            cost_px4,
+            px4_params,
+        }
+    }
+}
+
+/// The `compare-g --json` object: both fits in the `fit --json` shape, the ratio and
+/// difference, and the attitude comparison when a recording was given.
+#[derive(Serialize)]
+struct CompareJson<'a> {
+    g98: FitJson,
+    g1: FitJson,
+    scale_ratio: [f64; 3],
+    bias_difference: [f64; 3],
+    attitude: Option<&'a AttitudeComparison>,
+}
+
+/// Writes the `compare-g --json` object.
+pub fn write_compare_json(
+    out: &mut impl Write,
+    c: Comparison,
+    attitude: Option<&AttitudeComparison>,
+) -> serde_json::Result<()> {
+    let json = CompareJson {
+        g98: FitJson::of(c.g98),
+        g1: FitJson::of(c.g1),
+        scale_ratio: c.scale_ratio,
+        bias_difference: c.bias_difference,
+        attitude,
+    };
     serde_json::to_writer(&mut *out, &json)?;
     out.write_all(b"\n").map_err(serde_json::Error::io)
+}
+
+/// `calib compare-g` as a table.
+pub fn compare(file: &Path, c: &Comparison, attitude: Option<(&Path, &AttitudeComparison)>) {
+    println!("{}: {} points fitted to g = 9.8 and to g = 1", file.display(), c.g98.report.points);
+    println!();
+    println!("  axis   K (g = 9.8)  K (g = 1)    K(9.8)/K(1)  b (g = 9.8)   b (g = 9.8) − b (g = 1)");
+    for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+        println!(
+            "  {axis}      {:<12.6} {:<12.6} {:<12.6} {:<+13.6} {:+.3e}",
+            c.g98.report.scale[i],
+            c.g1.report.scale[i],
+            c.scale_ratio[i],
+            c.g98.report.bias[i],
+            c.bias_difference[i]
+        );
+    }
+    println!(
+        "cost  g = 9.8: {:.6e} → {:.6e};  g = 1: {:.6e} → {:.6e}",
+        c.g98.report.cost_before, c.g98.report.cost_after, c.g1.report.cost_before, c.g1.report.cost_after
+    );
+    println!("verdict g = 9.8: {:?}: {}", c.g98.report.verdict.level, c.g98.report.verdict.reason.en);
+    println!("verdict g = 1:   {:?}: {}", c.g1.report.verdict.level, c.g1.report.verdict.reason.en);
+    if let Some((path, a)) = attitude {
+        println!();
+        println!("attitude of {} ({} records) under both fits:", path.display(), a.g98.records);
+        println!("  max |pitch(9.8) − pitch(1)| = {:.3e}°", a.max_pitch_difference_deg);
+        println!("  max |roll(9.8) − roll(1)|   = {:.3e}°", a.max_roll_difference_deg);
+        if a.g98.flagged > 0 {
+            println!("  {} record(s) had no gravity direction or were clamped", a.g98.flagged);
+        }
+    }
 }
 
 fn sigma(s: Option<f64>) -> String {
@@ -61,15 +154,14 @@ pub fn fit(file: &Path, o: &Outcome, mag: bool) {
         println!("mean norm of the undone samples: {m:.5} gauss (the samples are divided by it)");
     }
     println!();
-    let b0 = r.model.bias_index();
     println!("  axis   K            σ(K)       b ({unit})   σ(b)");
     for (i, axis) in ["x", "y", "z"].iter().enumerate() {
         println!(
             "  {axis}      {:<12.6} {:<10} {:<+13.6} {}",
             r.scale[i],
-            sigma(r.sigma.get(i).copied().flatten()),
+            sigma(r.scale_sigma[i]),
             r.bias[i],
-            sigma(r.sigma.get(b0 + i).copied().flatten())
+            sigma(r.bias_sigma[i])
         );
     }
     if let Some(g) = o.bias_gauss {
@@ -93,9 +185,9 @@ pub fn fit(file: &Path, o: &Outcome, mag: bool) {
         println!("cost with PX4's own calibration: {c:.6e}");
     }
     println!("iterations {}, termination: {:?}", r.iterations, r.termination);
-    println!("verdict: {:?}: {}", r.verdict.level, r.verdict.reason_en);
+    println!("verdict: {:?}: {}", r.verdict.level, r.verdict.reason.en);
     for u in &r.unidentifiable {
-        println!("unidentifiable {}: {}", u.parameters.join(", "), u.reason_en);
+        println!("unidentifiable {}: {}", u.parameters.join(", "), u.reason.en);
     }
     for w in &o.warnings {
         println!("warning: {}", w.en);
@@ -179,15 +271,16 @@ pub fn capture(s: &CaptureSummary, out: &Path) {
 
 /// `calib attitude`: one line per record.
 pub fn attitude(a: &AttitudeSeries, csv: bool) {
+    let rows = a.index.iter().zip(a.pitch.iter().zip(&a.roll));
     if csv {
         println!("index,pitch_rad,roll_rad");
-        for (k, (p, r)) in a.pitch.iter().zip(&a.roll).enumerate() {
+        for (k, (p, r)) in rows {
             println!("{k},{p},{r}");
         }
         return;
     }
     println!("  index   pitch (°)   roll (°)");
-    for (k, (p, r)) in a.pitch.iter().zip(&a.roll).enumerate() {
+    for (k, (p, r)) in rows {
         println!("  {k:>5}   {:>9.3}   {:>8.3}", p.to_degrees(), r.to_degrees());
     }
     if a.flagged > 0 {

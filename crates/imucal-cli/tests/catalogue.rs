@@ -75,7 +75,8 @@ fn check(case: &Value, out_path: &Path) {
         let code = s(case, "code");
         if let Some(level) = code.strip_prefix("verdict ") {
             assert_eq!(json["verdict"]["level"], level, "{name}");
-            assert_eq!(json["verdict"][format!("reason_{key}")], want, "{name} ({lang})");
+            assert_eq!(json["verdict"]["reason"][key], want, "{name} ({lang})");
+            assert!(json["verdict"]["reason"]["params"].is_object(), "{name}: a verdict is a note");
         } else {
             let mut found = Vec::new();
             notes(&json, &mut found);

@@ -45,8 +45,12 @@ fn close(found: &[f64], expected: &[f64], tol: f64, what: &str) {
 
 /// `--cal-off=X,Y,Z` and `--cal-scale=X,Y,Z` for a simulation's PX4 calibration.
 fn cal_flags(cal: &Value) -> [String; 2] {
-    let triple = |v: &Value| nums(v).iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
-    [format!("--cal-off={}", triple(&cal["off"])), format!("--cal-scale={}", triple(&cal["scale"]))]
+    // The truth names its values as PX4 does: {"CAL_ACC0_XOFF": …} or CAL_MAG0_*.
+    let prefix = if cal.get("CAL_MAG0_XOFF").is_some() { "CAL_MAG0_" } else { "CAL_ACC0_" };
+    let triple = |kind: &str| {
+        ["X", "Y", "Z"].map(|a| cal[format!("{prefix}{a}{kind}")].as_f64().unwrap().to_string()).join(",")
+    };
+    [format!("--cal-off={}", triple("OFF")), format!("--cal-scale={}", triple("SCALE"))]
 }
 
 fn temp(name: &str) -> PathBuf {

@@ -1,15 +1,99 @@
 //! The lab's WebAssembly adapter: each export is one delegation to `imucal` plus error
-//! conversion. Errors reach JavaScript as `Error`
-//! objects whose `message` is English, with `zh` (Chinese) and `code` properties.
+//! conversion. Results are plain objects shaped like the core's report types (the same
+//! fields `calib --json` prints); the per-point data are typed arrays. This is the contract
+//! the page reads (checked field by field by `tests/js/contract.test.mjs` on the course's
+//! files); the page reads nothing that is not listed here.
 //!
-//! Results are plain objects (maps become objects, numbers stay numbers), shaped exactly
-//! like the core's report types, which `calib --json` prints too.
+//! # Messages and errors
+//! Every message is a **Note** `{code: string, en: string, zh: string, params: {name:
+//! number | string | null}}` (`params` holds the values the sentence quotes; a non-finite
+//! number is `null`). A failed call throws a JS `Error` whose `message` is the English
+//! sentence, with the properties `en`, `zh`, `code` and `params` of the same Note.
+//!
+//! # Units
+//! Accelerometer m/s²; magnetometer gauss, and *normalised* (divided by `mean_norm`) in
+//! `points`, `calibrated` and the report's `bias`; angles radians unless a name ends in
+//! `_deg`. "Vec3" is `[x, y, z]`; a "flat Float64Array" of n vectors is `x0, y0, z0, x1, …`
+//! (length 3n).
+//!
+//! # `inspect(bytes: Uint8Array, maxPoints?: number) → Inspection`
+//! `format` ("MWLOGV01" | "MWLOG" | "MAT" | "CSV"), `fields`, `value_type` (string | null),
+//! `records`, `wall_clock_s` (number | null), `first_timestamp_us`, `last_timestamp_us`
+//! (number | null), `has_timestamps` (bool), `variable` (string | null), `logged_points`
+//! (`[{index, value: Vec3}]`, rows 4–6 as logged, before any undo), `kind` ("acc" | "mag" |
+//! "points" | "stream"), `mean_norm` (of rows 1–3), `warnings` (Note[]; an all-zero or
+//! constant log is `experiment.all_zero` / `experiment.constant` here), `series` (`{index:
+//! number[], rows: number[][]}`: at most `maxPoints` (default 4000) records of rows 1–3,
+//! with their record numbers) and `marks` (record numbers of the logged points).
+//!
+//! # `fitAcc(bytes, request?, onProgress?) → Outcome`, `fitMag(bytes, request?, onProgress?) → Outcome`
+//! `request` is the core's `Request` (`{g, cal: {CAL_ACC0_XOFF: …}, undo, model, start, init,
+//! p_min, p_max, jacobian, dp, max_iterations, tol_gradient, tol_step, points, detector}`, all
+//! optional). `onProgress({iteration, cost, lambda, accepted})` is called per LM iteration; a
+//! `false` return cancels (error `experiment.cancelled`). The **Outcome**:
+//! - `report`: the **FitReport** (below);
+//! - `points`: flat Float64Array (3n), the fitted points after PX4's calibration was undone
+//!   (normalised for the magnetometer: never normalise them again);
+//! - `point_norms`: Float64Array (n), ‖x‖ of each point;
+//! - `calibrated`: flat Float64Array (3n), the points through the fitted model;
+//! - `indices`: number[] (n), the record number of each point in the input;
+//! - `source`: "logged" | "detect" | "as_is";
+//! - `warnings`: Note[] (the experiment's checks; the report has its own);
+//! - `mean_norm`, `bias_gauss` (Vec3), `residuals_px4` (Float64Array, n), `cost_px4`:
+//!   magnetometer only, `null` for the accelerometer;
+//! - `px4_params`: `[name, value][]` in PX4's convention (`CAL_ACC0_XOFF`, …).
+//!
+//! **FitReport**: `model` ("diag" | "seed" | "sym"), `target` (g, or 1), `params`,
+//! `param_names` (string[], the same length), `init_params`, `start_params`,
+//! `closed_form_start` (bool), `scale` (Vec3: K's diagonal, or S's), `bias` (Vec3, added
+//! before the matrix), `matrix` (3×3, rows), `misalignment` (Vec3 | null), `sigma`
+//! ((number | null)[] per parameter), `scale_sigma` and `bias_sigma` ((number | null)[3]:
+//! σ of `scale` and `bias`, for every model), `correlation` ((number | null)[][]),
+//! `cost_before`, `cost_start`, `cost_after`, `iterations`, `termination` (string),
+//! `history` (`[{iteration, cost, lambda, accepted}]`), `points` (count n),
+//! `residuals_before`, `residuals_after` (Float64Array, n: ‖h‖ − target), `rms_before`,
+//! `rms_after`, `p_min`, `p_max`, `unidentifiable` (`[{parameters: string[], indices:
+//! number[], relative_eigenvalue: number | null, reason: Note}]`), `coverage`
+//! (`{scatter_eigenvalues: number[3], mean_direction, flatness, faces: number[6],
+//! missing_faces: string[]}`), `warnings` (Note[]), `verdict` (`{level: "pass" | "warn" |
+//! "fail", reason: Note}`).
+//!
+//! # `compareG(bytes, request?, attitudeBytes?, attitudeOptions?) → Comparison`
+//! `{g98: Outcome, g1: Outcome, scale_ratio: Vec3 (K(9.8)/K(1), ≈ 9.8), bias_difference:
+//! Vec3 (b(9.8) − b(1), ≈ 0), attitude: AttitudeComparison | null}`. With `attitudeBytes`
+//! (a recording such as accdata.mat) both fits are applied to it: **AttitudeComparison**
+//! `{g98: Attitude, g1: Attitude, max_pitch_difference_deg, max_roll_difference_deg}` (over
+//! every record). `attitudeOptions`: `{course_sign?: bool, max_points?: number}` (default
+//! 4000 points shown).
+//!
+//! # `attitude(bytes, {model, params, course_sign?, max_points?}) → Attitude`
+//! The fitted model (`report.model`, `report.params`) applied to every record, `M (x + b)`,
+//! or `M (x − b)` with `course_sign`. **Attitude**: `index` (Float64Array: record numbers,
+//! the figure's x axis), `records` (records in the input), `pitch`, `roll` (Float64Array
+//! radians, same length as `index`), `flagged` (records clamped or without gravity).
+//!
+//! # `simulate(kind: "acc" | "mag", seed) → {bytes: Uint8Array, truth}`
+//! `truth`: `{scale: Vec3, bias: Vec3, transform: 3×3 | null, cal: {CAL_ACC0_XOFF: …} (PX4
+//! names), magnitude, noise}`.
+//!
+//! # `readParams(bytes) → {NAME: value}`
+//! A `.params` file; a log given instead throws `params.binary_log`.
+//!
+//! # `new LiveCapture("acc" | "mag")`
+//! `push(bytes) → LiveEvent[]` (`{source: "autopilot", sysid, compid, autopilot}`, `{source:
+//! "stream", name, calibration}`, `{source: "acc" | "mag", kind, …}`), `heartbeat()` and
+//! `requestStream(hz)` → Uint8Array to send, `redo(index) → FeaturePoint | null`, `status() →
+//! {sensor, stream: [name, calibration] | null, autopilot: [sysid, compid] | null, samples,
+//! rate_hz, link, state, points: [{index, value}], faces, mag_samples: Vec3[], latest_acc,
+//! done}`, `log() → Uint8Array` (the `.bin`, byte for byte what `calib capture` writes),
+//! `csv() → string`.
 
 use std::ops::ControlFlow;
 
 use imucal::attitude::BiasSign;
-use imucal::experiment::{self, Outcome, Request};
-use imucal::{input, params, Bilingual};
+use imucal::experiment::{self, AttitudeSeries, Outcome, Request};
+use imucal::model::{ErrorModel, ModelKind};
+use imucal::{input, params, Bilingual, Note};
 use js_sys::{Float64Array, Function, Reflect, Uint8Array};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
@@ -19,17 +103,24 @@ use wasm_bindgen::prelude::*;
 #[global_allocator]
 static ALLOCATOR: rlsf::SmallGlobalTlsf = rlsf::SmallGlobalTlsf::new();
 
-/// A JavaScript `Error` carrying both languages and a stable code.
-fn js_error(code: &str, en: &str, zh: &str) -> JsValue {
-    let error = js_sys::Error::new(en);
+/// A JavaScript `Error` carrying the Note: `message` (English), `en`, `zh`, `code`, `params`.
+fn note_error(note: &Note) -> JsValue {
+    let error = js_sys::Error::new(&note.en);
+    let params = note.params.serialize(&serde_wasm_bindgen::Serializer::json_compatible());
     // Setting a property on a fresh Error cannot fail; ignore the impossible case.
-    let _ = Reflect::set(&error, &"zh".into(), &zh.into());
-    let _ = Reflect::set(&error, &"code".into(), &code.into());
+    let _ = Reflect::set(&error, &"en".into(), &note.en.as_str().into());
+    let _ = Reflect::set(&error, &"zh".into(), &note.zh.as_str().into());
+    let _ = Reflect::set(&error, &"code".into(), &note.code.into());
+    let _ = Reflect::set(&error, &"params".into(), &params.unwrap_or_else(|_| js_sys::Object::new().into()));
     error.into()
 }
 
+fn js_error(code: &'static str, en: &str, zh: &str) -> JsValue {
+    note_error(&Note::new(code, en, zh))
+}
+
 fn bilingual(e: &dyn Bilingual) -> JsValue {
-    js_error(e.code(), &e.to_string(), &e.zh())
+    note_error(&Note::of(e))
 }
 
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
@@ -78,12 +169,14 @@ fn flat(points: &[[f64; 3]]) -> Float64Array {
 /// instead of one per point, which is most of the time of a 1e6-point call otherwise.
 fn outcome_js(mut outcome: Outcome) -> Result<JsValue, JsValue> {
     let points = flat(&std::mem::take(&mut outcome.points));
+    let point_norms = Float64Array::from(std::mem::take(&mut outcome.point_norms).as_slice());
     let calibrated = flat(&std::mem::take(&mut outcome.calibrated));
     let before = std::mem::take(&mut outcome.report.residuals_before);
     let after = std::mem::take(&mut outcome.report.residuals_after);
     let px4 = outcome.residuals_px4.take();
     let out = to_js(&outcome)?;
     Reflect::set(&out, &"points".into(), &points)?;
+    Reflect::set(&out, &"point_norms".into(), &point_norms)?;
     Reflect::set(&out, &"calibrated".into(), &calibrated)?;
     if let Some(px4) = px4 {
         Reflect::set(&out, &"residuals_px4".into(), &Float64Array::from(px4.as_slice()))?;
@@ -130,39 +223,111 @@ pub fn fit_mag(bytes: &[u8], request_js: JsValue, on_progress: Option<Function>)
     outcome_js(outcome)
 }
 
-/// The analysis experiment: g = 9.8 and g = 1 side by side.
+/// Points shown of an attitude recording unless the caller says otherwise.
+const ATTITUDE_POINTS: usize = 4000;
+
+#[derive(Deserialize, Default)]
+struct AttitudeOptions {
+    /// Apply the bias as the course's attitude script does, `M (x − b)`.
+    #[serde(default)]
+    course_sign: bool,
+    max_points: Option<usize>,
+}
+
+impl AttitudeOptions {
+    fn sign(&self) -> BiasSign {
+        if self.course_sign {
+            BiasSign::CourseScript
+        } else {
+            BiasSign::Fit
+        }
+    }
+
+    fn max_points(&self) -> Option<usize> {
+        Some(self.max_points.unwrap_or(ATTITUDE_POINTS))
+    }
+}
+
+/// An attitude series with its numbers as typed arrays.
+fn attitude_js(series: AttitudeSeries) -> Result<JsValue, JsValue> {
+    let out = js_sys::Object::new();
+    let index: Vec<f64> = series.index.iter().map(|&k| k as f64).collect();
+    Reflect::set(&out, &"index".into(), &Float64Array::from(index.as_slice()))?;
+    Reflect::set(&out, &"records".into(), &(series.records as f64).into())?;
+    Reflect::set(&out, &"pitch".into(), &Float64Array::from(series.pitch.as_slice()))?;
+    Reflect::set(&out, &"roll".into(), &Float64Array::from(series.roll.as_slice()))?;
+    Reflect::set(&out, &"flagged".into(), &(series.flagged as f64).into())?;
+    Ok(out.into())
+}
+
+/// The analysis experiment: g = 9.8 and g = 1 side by side, and both applied to an
+/// attitude recording when one is given.
 #[wasm_bindgen(js_name = compareG)]
-pub fn compare_g(bytes: &[u8], request_js: JsValue) -> Result<JsValue, JsValue> {
+pub fn compare_g(
+    bytes: &[u8],
+    request_js: JsValue,
+    attitude_bytes: Option<Vec<u8>>,
+    attitude_options: JsValue,
+) -> Result<JsValue, JsValue> {
     let loaded = load(bytes)?;
     let comparison =
         experiment::compare_g(&loaded.samples, &request(request_js)?).map_err(|e| bilingual(&e))?;
+    let angles = match attitude_bytes {
+        Some(attitude_bytes) => {
+            let options: AttitudeOptions = if attitude_options.is_undefined() || attitude_options.is_null() {
+                AttitudeOptions::default()
+            } else {
+                from_js(attitude_options, "attitude options")?
+            };
+            let recording = load(&attitude_bytes)?;
+            let c = experiment::compare_attitude(
+                &comparison,
+                &recording.samples,
+                options.sign(),
+                options.max_points(),
+            )
+            .map_err(|e| bilingual(&e))?;
+            let out = js_sys::Object::new();
+            Reflect::set(&out, &"g98".into(), &attitude_js(c.g98)?)?;
+            Reflect::set(&out, &"g1".into(), &attitude_js(c.g1)?)?;
+            Reflect::set(&out, &"max_pitch_difference_deg".into(), &c.max_pitch_difference_deg.into())?;
+            Reflect::set(&out, &"max_roll_difference_deg".into(), &c.max_roll_difference_deg.into())?;
+            JsValue::from(out)
+        }
+        None => JsValue::NULL,
+    };
     let experiment::Comparison { g98, g1, scale_ratio, bias_difference } = comparison;
     let out = js_sys::Object::new();
     Reflect::set(&out, &"g98".into(), &outcome_js(g98)?)?;
     Reflect::set(&out, &"g1".into(), &outcome_js(g1)?)?;
     Reflect::set(&out, &"scale_ratio".into(), &to_js(&scale_ratio)?)?;
     Reflect::set(&out, &"bias_difference".into(), &to_js(&bias_difference)?)?;
+    Reflect::set(&out, &"attitude".into(), &angles)?;
     Ok(out.into())
 }
 
 #[derive(Deserialize)]
 struct AttitudeArgs {
-    scale: [f64; 3],
-    bias: [f64; 3],
-    /// Apply the bias as the course's attitude script does, `K (x − b)`.
+    /// The fitted model, `report.model`.
+    model: ModelKind,
+    /// Its parameters, `report.params`.
+    params: Vec<f64>,
+    // The options' fields spelled out: `#[serde(flatten)]`'s map serializer costs 1 KB.
     #[serde(default)]
     course_sign: bool,
+    max_points: Option<usize>,
 }
 
-/// Pitch and roll (radians) of every record under the calibration `{scale, bias}`.
+/// Pitch and roll (radians) of the records under a fitted model `{model, params}`.
 #[wasm_bindgen]
 pub fn attitude(bytes: &[u8], calibration: JsValue) -> Result<JsValue, JsValue> {
     let loaded = load(bytes)?;
     let args: AttitudeArgs = from_js(calibration, "calibration")?;
-    let sign = if args.course_sign { BiasSign::CourseScript } else { BiasSign::Fit };
-    let series =
-        experiment::attitude(&loaded.samples, args.scale, args.bias, sign).map_err(|e| bilingual(&e))?;
-    to_js(&series)
+    let model = ErrorModel::new(args.model, args.params).map_err(|e| bilingual(&e))?;
+    let options = AttitudeOptions { course_sign: args.course_sign, max_points: args.max_points };
+    let series = experiment::attitude(&loaded.samples, &model, options.sign(), options.max_points())
+        .map_err(|e| bilingual(&e))?;
+    attitude_js(series)
 }
 
 #[derive(Serialize)]
@@ -248,8 +413,7 @@ impl LiveCapture {
 
     /// The capture as the course logger's `.bin` (float32 MWLOGV01).
     pub fn log(&self) -> Result<Vec<u8>, JsValue> {
-        imucal::mwlog::write(imucal::mwlog::Layout::V01, 0, imucal::mwlog::ValueType::Single, &self.0.log())
-            .map_err(|e| bilingual(&e))
+        self.0.log_bytes().map_err(|e| bilingual(&e))
     }
 
     /// The capture as CSV.

@@ -34,15 +34,17 @@ fn request(pairs: &[(&str, f64)]) -> JsValue {
 }
 
 fn truth_cal(sample: &JsValue) -> Vec<(String, f64)> {
+    // The truth's CAL values come with PX4's names.
     let cal = get(sample, "truth.cal");
-    let (off, scale) = (get(&cal, "off"), get(&cal, "scale"));
-    let prefix = if get(&cal, "sensor").as_string().unwrap() == "mag" { "CAL_MAG0_" } else { "CAL_ACC0_" };
-    let mut out = Vec::new();
-    for (i, axis) in ["X", "Y", "Z"].iter().enumerate() {
-        out.push((format!("{prefix}{axis}OFF"), num(&off, &i.to_string())));
-        out.push((format!("{prefix}{axis}SCALE"), num(&scale, &i.to_string())));
-    }
-    out
+    js_sys::Object::entries(cal.unchecked_ref())
+        .iter()
+        .map(|pair| {
+            (
+                Reflect::get_u32(&pair, 0).unwrap().as_string().unwrap(),
+                Reflect::get_u32(&pair, 1).unwrap().as_f64().unwrap(),
+            )
+        })
+        .collect()
 }
 
 fn with_cal(sample: &JsValue) -> JsValue {
@@ -91,7 +93,7 @@ fn a_false_from_the_progress_callback_cancels() {
 #[wasm_bindgen_test]
 fn g_comparison_scales_k_by_9_8_and_keeps_b() {
     let sample = simulate("acc", 11).unwrap();
-    let cmp = compare_g(&bytes_of(&sample), with_cal(&sample)).unwrap();
+    let cmp = compare_g(&bytes_of(&sample), with_cal(&sample), None, JsValue::UNDEFINED).unwrap();
     for i in 0..3 {
         assert!((num(&cmp, &format!("scale_ratio.{i}")) - 9.8).abs() < 1e-6);
         assert!(num(&cmp, &format!("bias_difference.{i}")).abs() < 1e-6);
@@ -137,6 +139,47 @@ fn errors_carry_english_chinese_and_a_code() {
     cut.truncate(10);
     let err = fit_acc(&cut, JsValue::UNDEFINED, None).unwrap_err();
     assert!(get(&err, "code").as_string().unwrap().starts_with("mwlog."));
+    // The Note's fields, with the values the sentence quotes.
+    assert_eq!(get(&err, "en").as_string(), get(&err, "message").as_string());
+    assert_eq!(num(&err, "params.found"), 10.0);
+    // A log given as a parameter file is named, not quoted.
+    let err = read_params(&bytes_of(&simulate("acc", 1).unwrap())).unwrap_err();
+    assert_eq!(get(&err, "code").as_string().unwrap(), "params.binary_log");
+    assert_eq!(get(&err, "params.format").as_string().unwrap(), "MWLOGV01");
+}
+
+#[wasm_bindgen_test]
+fn sigma_attitude_and_point_norms_come_from_the_core() {
+    let sample = simulate("acc", 7).unwrap();
+    let bytes = bytes_of(&sample);
+    let req = with_cal(&sample);
+    Reflect::set(&req, &"model".into(), &"sym".into()).unwrap();
+    let result = fit_acc(&bytes, req, None).unwrap();
+    for i in 0..3 {
+        assert_eq!(
+            num(&result, &format!("report.scale_sigma.{i}")),
+            num(&result, &format!("report.sigma.{i}"))
+        );
+        assert_eq!(
+            num(&result, &format!("report.bias_sigma.{i}")),
+            num(&result, &format!("report.sigma.{}", 6 + i))
+        );
+    }
+    let norms = get(&result, "point_norms").dyn_into::<js_sys::Float64Array>().unwrap().to_vec();
+    let points = get(&result, "points").dyn_into::<js_sys::Float64Array>().unwrap().to_vec();
+    assert_eq!(points.len(), 3 * norms.len());
+    assert_eq!(norms[0], (points[0] * points[0] + points[1] * points[1] + points[2] * points[2]).sqrt());
+    assert_eq!(get(&result, "report.verdict.reason.code").as_string().is_some(), true);
+    // The attitude of the log under the sym fit, on the record-number axis.
+    let calibration = js_sys::Object::new();
+    Reflect::set(&calibration, &"model".into(), &get(&result, "report.model")).unwrap();
+    Reflect::set(&calibration, &"params".into(), &get(&result, "report.params")).unwrap();
+    Reflect::set(&calibration, &"max_points".into(), &100.into()).unwrap();
+    let a = imucal_wasm::attitude(&bytes, calibration.into()).unwrap();
+    let records = num(&a, "records");
+    let index = get(&a, "index").dyn_into::<js_sys::Float64Array>().unwrap().to_vec();
+    assert!(index.len() <= 100 && *index.last().unwrap() < records && records > 1000.0);
+    assert_eq!(get(&a, "pitch").dyn_into::<js_sys::Float64Array>().unwrap().length() as usize, index.len());
 }
 
 #[wasm_bindgen_test]
@@ -166,6 +209,9 @@ fn a_live_capture_of_a_replayed_session_captures_ten_points_in_any_chunking() {
     }
     assert_eq!(pieces.log().unwrap(), whole.log().unwrap());
     let log = whole.log().unwrap();
+    // Byte for byte what `calib capture` writes from the recording.
+    let summary = imucal::experiment::capture_recording(&recording, false).unwrap();
+    assert_eq!(log, imucal::experiment::capture_bytes(&summary).unwrap());
     assert_eq!(&log[..8], b"MWLOGV01");
     // The log fits like the course's own file.
     let fitted = fit_acc(&log, JsValue::UNDEFINED, None).unwrap();

@@ -13,14 +13,20 @@
 //! unchanged. The roll formula covers ±90° only: a board upside down (`a_z > 0`) gets the
 //! roll of its mirror pose, as in the course script.
 //!
+//! # Which calibration
+//! [`attitude`] applies the fitted [`ErrorModel`] whole: its matrix (`K`, `T K` or the
+//! symmetric `S`) and its bias, so a `sym` or `seed` fit is drawn with what was fitted.
+//!
 //! # Which bias sign ([`BiasSign`])
-//! The fit's model is `a = K (x + b)`; the course's attitude script applies
+//! The fit's model is `a = M (x + b)`; the course's attitude script applies
 //! `Ka * (acc − ba)`, the opposite sign, a known inconsistency of the course scripts.
 //! [`BiasSign::Fit`] applies what was fitted; [`BiasSign::CourseScript`] reproduces the
 //! script's numbers.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
+
+use crate::model::ErrorModel;
 
 /// How far past ±1 an `asin` argument may be from rounding alone before it is marked.
 const ROUNDING_SLACK: f64 = 1e-9;
@@ -60,15 +66,15 @@ pub struct Attitude {
     pub status: AttitudeStatus,
 }
 
-/// Calibrates every sample with `K = diag(scale)` and `bias` (applied with `sign`) and
-/// returns its pitch and roll.
-pub fn attitude(samples: &[Vector3<f64>], scale: [f64; 3], bias: [f64; 3], sign: BiasSign) -> Vec<Attitude> {
-    let k = Vector3::from(scale);
+/// Calibrates every sample with the model's matrix `M` and bias `b`, `M (x ± b)` with the
+/// sign `sign`, and returns its pitch and roll.
+pub fn attitude(samples: &[Vector3<f64>], model: &ErrorModel, sign: BiasSign) -> Vec<Attitude> {
+    let m = model.matrix();
     let b = match sign {
-        BiasSign::Fit => Vector3::from(bias),
-        BiasSign::CourseScript => -Vector3::from(bias),
+        BiasSign::Fit => model.bias(),
+        BiasSign::CourseScript => -model.bias(),
     };
-    samples.iter().map(|x| angles((x + b).component_mul(&k))).collect()
+    samples.iter().map(|x| angles(m * (x + b))).collect()
 }
 
 /// Pitch and roll of one calibrated vector.
@@ -117,6 +123,30 @@ mod tests {
         assert!((up.pitch - FRAC_PI_2).abs() < 1e-12 && up.roll.is_finite());
     }
 
+    fn diag(k: [f64; 3], b: [f64; 3]) -> ErrorModel {
+        ErrorModel::new(crate::model::ModelKind::Diag, [k, b].concat()).unwrap_or_else(|_| unreachable!())
+    }
+
+    #[test]
+    fn the_fitted_matrix_is_applied_whole() {
+        // A symmetric gain with off-diagonals: the angles follow S (x + b), not its diagonal.
+        let p = vec![1.0, 1.0, 1.0, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let sym = ErrorModel::new(crate::model::ModelKind::Sym, p).unwrap_or_else(|_| unreachable!());
+        let x = Vector3::new(0.0, 0.0, -9.8);
+        let got = attitude(&[x], &sym, BiasSign::Fit)[0];
+        assert_eq!(got, angles(sym.matrix() * x));
+        let diagonal_only = attitude(&[x], &diag([1.0; 3], [0.0; 3]), BiasSign::Fit)[0];
+        assert_eq!(diagonal_only.pitch, 0.0);
+        assert_eq!(got.pitch, 0.0);
+        // S maps (0, 0, −9.8) to (0, 0, −9.8) here; a tilted vector shows the off-diagonal.
+        let t = Vector3::new(3.0, 0.0, -9.0);
+        let (a, b) = (
+            attitude(&[t], &sym, BiasSign::Fit)[0],
+            attitude(&[t], &diag([1.0; 3], [0.0; 3]), BiasSign::Fit)[0],
+        );
+        assert!((a.roll - b.roll).abs() > 0.01, "{a:?} {b:?}");
+    }
+
     #[test]
     fn scaling_the_calibration_leaves_the_angles_unchanged() {
         // The course's published g = 9.8 fit, and the same with K/9.8 (the g = 1 fit).
@@ -129,8 +159,8 @@ mod tests {
             })
             .collect();
         for sign in [BiasSign::Fit, BiasSign::CourseScript] {
-            let a = attitude(&samples, k, b, sign);
-            let a1 = attitude(&samples, k1, b, sign);
+            let a = attitude(&samples, &diag(k, b), sign);
+            let a1 = attitude(&samples, &diag(k1, b), sign);
             for (p, q) in a.iter().zip(&a1) {
                 assert!((p.pitch - q.pitch).abs() < 1e-12 && (p.roll - q.roll).abs() < 1e-12);
             }
@@ -143,9 +173,9 @@ mod tests {
         // with the script's sign it is not.
         let (k, b) = ([1.0, 1.0, 1.0], [0.5, -0.3, 0.0]);
         let x = Vector3::new(-0.5, 0.3, -9.8);
-        let fit = attitude(&[x], k, b, BiasSign::Fit)[0];
+        let fit = attitude(&[x], &diag(k, b), BiasSign::Fit)[0];
         assert!(fit.pitch.abs() < 1e-15 && fit.roll.abs() < 1e-15);
-        let script = attitude(&[x], k, b, BiasSign::CourseScript)[0];
+        let script = attitude(&[x], &diag(k, b), BiasSign::CourseScript)[0];
         let expected = angles(Vector3::new(-1.0, 0.6, -9.8));
         assert_eq!(script, expected);
         assert!(script.pitch < -0.1);

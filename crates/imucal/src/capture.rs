@@ -63,6 +63,14 @@ impl Bilingual for CaptureError {
         }
     }
 
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            CaptureError::InvalidOption { name, value, .. } => {
+                crate::params! {"name" => *name, "value" => *value}
+            }
+        }
+    }
+
     fn code(&self) -> &'static str {
         match self {
             CaptureError::InvalidOption { .. } => "capture.invalid_option",
@@ -141,6 +149,17 @@ impl Bilingual for RejectReason {
             ),
             RejectReason::NotSteady { norm_std, limit } => {
                 format!("读数波动 {norm_std:.4}（上限 {limit:.4}）；请把板子放稳后松手")
+            }
+        }
+    }
+
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            RejectReason::TooClose { nearest, distance, limit } => {
+                crate::params! {"nearest" => nearest + 1, "distance" => *distance, "limit" => *limit}
+            }
+            RejectReason::NotSteady { norm_std, limit } => {
+                crate::params! {"norm_std" => *norm_std, "limit" => *limit}
             }
         }
     }

@@ -104,6 +104,22 @@ impl Bilingual for CsvError {
         }
     }
 
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            CsvError::NoData => crate::params! {},
+            CsvError::NotANumber { line, column, text } | CsvError::NotFinite { line, column, text } => {
+                crate::params! {"line" => *line, "column" => *column, "text" => text.as_str()}
+            }
+            CsvError::EmptyCell { line, column } => crate::params! {"line" => *line, "column" => *column},
+            CsvError::Ragged { line, expected, found } => {
+                crate::params! {"line" => *line, "expected" => *expected, "found" => *found}
+            }
+            CsvError::ColumnCount { line, columns } => {
+                crate::params! {"line" => *line, "columns" => *columns}
+            }
+        }
+    }
+
     fn code(&self) -> &'static str {
         match self {
             CsvError::NoData => "csv.no_data",
@@ -195,13 +211,17 @@ pub fn read(bytes: &[u8]) -> Result<Samples, CsvError> {
                 Cell::Number(_) => {}
                 Cell::Empty => return Err(CsvError::EmptyCell { line: line_no, column }),
                 Cell::NotFinite => {
-                    return Err(CsvError::NotFinite { line: line_no, column, text: cells[j].to_string() })
+                    return Err(CsvError::NotFinite {
+                        line: line_no,
+                        column,
+                        text: crate::lang::excerpt(cells[j], 40),
+                    })
                 }
                 Cell::Text => {
                     return Err(CsvError::NotANumber {
                         line: line_no,
                         column,
-                        text: cells[j].chars().take(40).collect(),
+                        text: crate::lang::excerpt(cells[j], 40),
                     })
                 }
             }

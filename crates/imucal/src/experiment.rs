@@ -8,7 +8,13 @@
 //!   K scales by 9.8, b does not change.
 //! - [`calibrate_mag`]: the design experiment. Undo, normalise by the mean norm, fit to 1;
 //!   the bias in normalised units and in gauss, and PX4's own calibration for comparison.
-//! - [`attitude`]: pitch and roll of a slow-rotation recording under a calibration.
+//! - [`attitude`]: pitch and roll of a slow-rotation recording under a fitted model;
+//!   [`compare_attitude`]: the g = 9.8 and g = 1 fits applied to it, and how far apart.
+//! - [`capture_recording`]: the live capture ([`crate::live::LiveSession`]) run over a
+//!   recorded `.tlog`, so `calib capture` and the page capture the same points.
+//!
+//! A log whose samples are all zero, or one repeated vector, is refused before anything is
+//! fitted ([`signal_problem`]); [`inspect_loaded`] reports the same as a warning.
 
 use std::ops::ControlFlow;
 
@@ -16,11 +22,12 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::attitude::{self as att, BiasSign};
-use crate::capture::{AccCapture, CaptureError, MagCapture, MagCaptureOptions};
+use crate::capture::CaptureError;
 use crate::features::{self, DetectorOptions, FeaturePoint};
 use crate::fit::{self, FitError, FitOptions, FitReport, JacobianKind, Start};
 use crate::input::{self, Format, LoadError};
 use crate::lang::{Bilingual, Note};
+use crate::live::{LiveSession, Sensor, StreamChoice, StreamStep};
 use crate::lm::{Iteration, LmOptions};
 use crate::mavlink::{Calibration, ImuSample};
 use crate::model::{ErrorModel, ModelKind};
@@ -160,6 +167,12 @@ pub enum ExperimentError {
     /// A MAVLink recording held no usable IMU message.
     #[error("the recording holds no IMU messages (HIGHRES_IMU, SCALED_IMU, RAW_IMU): {frames} intact frame(s) of other kinds; ask the autopilot for an IMU stream")]
     NoImuMessages { frames: u64 },
+    /// Every value of the log is zero: a sensor that was not logging.
+    #[error("every sample is zero: the sensor recorded nothing ({records} records of 0, 0, 0); check that the sensor is connected and logging, then record again")]
+    AllZero { records: usize },
+    /// Every record holds the same vector: a frozen or disconnected sensor.
+    #[error("every sample is the same vector ({}, {}, {}) in all {records} records: the sensor's reading never changed (frozen or disconnected); check the sensor and record again", value[0], value[1], value[2])]
+    Constant { records: usize, value: [f64; 3] },
     /// The computation was cancelled by its caller.
     #[error("the fit was cancelled")]
     Cancelled,
@@ -183,7 +196,32 @@ impl Bilingual for ExperimentError {
             ExperimentError::NoImuMessages { frames } => format!(
                 "记录中没有 IMU 消息（HIGHRES_IMU、SCALED_IMU、RAW_IMU），只有 {frames} 个其他类型的完整帧：请让飞控发送 IMU 数据流"
             ),
+            ExperimentError::AllZero { records } => format!(
+                "所有样本都是零：传感器什么也没有记录（{records} 条记录均为 0, 0, 0）；请检查传感器是否连接并在记录，然后重新记录"
+            ),
+            ExperimentError::Constant { records, value } => format!(
+                "全部 {records} 条记录都是同一个向量（{}, {}, {}）：传感器读数从未变化（冻结或断开）；请检查传感器后重新记录",
+                value[0], value[1], value[2]
+            ),
             ExperimentError::Cancelled => "拟合已取消".to_string(),
+        }
+    }
+
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            ExperimentError::Load(e) => e.params(),
+            ExperimentError::Px4(e) => e.params(),
+            ExperimentError::Fit(e) => e.params(),
+            ExperimentError::Capture(e) => e.params(),
+            ExperimentError::Mwlog(e) => e.params(),
+            ExperimentError::Simulate(e) => e.params(),
+            ExperimentError::TooFewFields { fields } => crate::params! {"fields" => *fields},
+            ExperimentError::NoImuMessages { frames } => crate::params! {"frames" => *frames},
+            ExperimentError::AllZero { records } => crate::params! {"records" => *records},
+            ExperimentError::Constant { records, value } => {
+                crate::params! {"records" => *records, "x" => value[0], "y" => value[1], "z" => value[2]}
+            }
+            ExperimentError::NoLoggedPoints | ExperimentError::Cancelled => crate::params! {},
         }
     }
 
@@ -198,6 +236,8 @@ impl Bilingual for ExperimentError {
             ExperimentError::TooFewFields { .. } => "experiment.too_few_fields",
             ExperimentError::NoLoggedPoints => "experiment.no_logged_points",
             ExperimentError::NoImuMessages { .. } => "experiment.no_imu_messages",
+            ExperimentError::AllZero { .. } => "experiment.all_zero",
+            ExperimentError::Constant { .. } => "experiment.constant",
             ExperimentError::Cancelled => "experiment.cancelled",
         }
     }
@@ -211,8 +251,11 @@ const SHORTEST_STREAM: usize = 350;
 #[derive(Debug, Clone, Serialize)]
 pub struct Outcome {
     pub report: FitReport,
-    /// The points fitted, after undoing PX4's calibration (normalised for the magnetometer).
+    /// The points fitted, after undoing PX4's calibration (normalised for the magnetometer:
+    /// already divided by `mean_norm`, never to be normalised again).
     pub points: Vec<[f64; 3]>,
+    /// `‖x‖` of each point of `points` (m/s², or normalised for the magnetometer).
+    pub point_norms: Vec<f64>,
     /// The same points through the fitted model.
     pub calibrated: Vec<[f64; 3]>,
     /// Record index of each point in the input.
@@ -250,6 +293,32 @@ fn vectors(samples: &Samples) -> Result<Vec<Vector3<f64>>, ExperimentError> {
         return Err(ExperimentError::TooFewFields { fields: samples.fields });
     }
     Ok(samples.vectors(0))
+}
+
+/// A log that holds no measurement: every value zero (a sensor that was not logging), or
+/// every record's vector (fields 1–3) the same (a frozen sensor). `None` for anything else,
+/// an empty log included (the readers report that).
+pub fn signal_problem(samples: &Samples) -> Option<ExperimentError> {
+    let records = samples.len();
+    if records == 0 {
+        return None;
+    }
+    if samples.values.iter().all(|v| *v == 0.0) {
+        return Some(ExperimentError::AllZero { records });
+    }
+    let first = samples.record(0)?.get(..3)?;
+    if records >= 2 && samples.records().all(|r| r.get(..3) == Some(first)) {
+        return Some(ExperimentError::Constant { records, value: [first[0], first[1], first[2]] });
+    }
+    None
+}
+
+fn check_signal(samples: &Samples) -> Result<(), ExperimentError> {
+    signal_problem(samples).map_or(Ok(()), Err)
+}
+
+fn norms(points: &[Vector3<f64>]) -> Vec<f64> {
+    fit::map_points(points, |p| p.norm())
 }
 
 /// `Ok(None)` when no parameter of this sensor was given: the log was not calibrated.
@@ -347,6 +416,7 @@ pub fn calibrate_acc(
     request: &Request,
     progress: &mut dyn FnMut(&Iteration) -> ControlFlow<()>,
 ) -> Result<Outcome, ExperimentError> {
+    check_signal(samples)?;
     let mut warnings = Vec::new();
     let cal = acc_cal(&request.cal)?;
     let (found, source) = acc_points(samples, request.points, &request.detector, &mut warnings)?;
@@ -364,6 +434,7 @@ pub fn calibrate_acc(
     let mut outcome = Outcome {
         calibrated: calibrated(&report, &raw),
         points: raw.iter().map(triple).collect(),
+        point_norms: norms(&raw),
         indices: found.iter().map(|p| p.index).collect(),
         source,
         warnings,
@@ -397,6 +468,7 @@ pub fn calibrate_mag(
     progress: &mut dyn FnMut(&Iteration) -> ControlFlow<()>,
 ) -> Result<Outcome, ExperimentError> {
     let logged = vectors(samples)?;
+    check_signal(samples)?;
     let cal = mag_cal(&request.cal)?;
     let raw = px4::undo_mag(&logged, &cal, request.undo)?;
     let (sum, count) =
@@ -420,6 +492,7 @@ pub fn calibrate_mag(
     let mut outcome = Outcome {
         calibrated: calibrated(&report, &normalised),
         points: fit::map_points(&normalised, triple),
+        point_norms: norms(&normalised),
         indices: (0..normalised.len()).collect(),
         source: PointSource::AsIs,
         warnings: Vec::new(),
@@ -434,27 +507,83 @@ pub fn calibrate_mag(
     Ok(outcome)
 }
 
-/// Pitch and roll (radians) of every record under the calibration `K (x ± b)`.
+/// Pitch and roll (radians) of the records of a recording under a fitted model.
 #[derive(Debug, Clone, Serialize)]
 pub struct AttitudeSeries {
+    /// Record number in the input of each value (0-based): the x axis of a figure.
+    pub index: Vec<usize>,
+    /// Records in the input (the last `index` is below it).
+    pub records: usize,
+    /// θ per value of `index`, radians.
     pub pitch: Vec<f64>,
+    /// φ per value of `index`, radians.
     pub roll: Vec<f64>,
-    /// Records whose vector was zero or whose arcsine argument had to be clamped.
+    /// Records (of all, not only those shown) whose vector was zero or whose arcsine
+    /// argument had to be clamped.
     pub flagged: usize,
 }
 
-/// The analysis experiment's attitude curves.
+/// Every `step`-th record for at most `max` records (all when `None`).
+fn thinned(n: usize, max: Option<usize>) -> Vec<usize> {
+    let step = max.map_or(1, |m| n.div_ceil(m.max(1)).max(1));
+    (0..n).step_by(step).collect()
+}
+
+fn series(angles: &[att::Attitude], index: Vec<usize>) -> AttitudeSeries {
+    AttitudeSeries {
+        pitch: index.iter().map(|&k| angles[k].pitch).collect(),
+        roll: index.iter().map(|&k| angles[k].roll).collect(),
+        records: angles.len(),
+        flagged: angles.iter().filter(|a| a.status != att::AttitudeStatus::Ok).count(),
+        index,
+    }
+}
+
+/// The analysis experiment's attitude curves: `model` (what was fitted, matrix and bias)
+/// applied to every record with `sign`; at most `max_points` records are returned (every
+/// k-th, with its record number in `index`).
 pub fn attitude(
     samples: &Samples,
-    scale: [f64; 3],
-    bias: [f64; 3],
+    model: &ErrorModel,
     sign: BiasSign,
+    max_points: Option<usize>,
 ) -> Result<AttitudeSeries, ExperimentError> {
-    let angles = att::attitude(&vectors(samples)?, scale, bias, sign);
-    Ok(AttitudeSeries {
-        pitch: angles.iter().map(|a| a.pitch).collect(),
-        roll: angles.iter().map(|a| a.roll).collect(),
-        flagged: angles.iter().filter(|a| a.status != att::AttitudeStatus::Ok).count(),
+    let angles = att::attitude(&vectors(samples)?, model, sign);
+    Ok(series(&angles, thinned(angles.len(), max_points)))
+}
+
+/// The g = 9.8 and g = 1 fits applied to one attitude recording.
+#[derive(Debug, Clone, Serialize)]
+pub struct AttitudeComparison {
+    /// Under the g = 9.8 fit.
+    pub g98: AttitudeSeries,
+    /// Under the g = 1 fit (the same `index`).
+    pub g1: AttitudeSeries,
+    /// max |θ(9.8) − θ(1)| over every record, degrees: ≈ 0, the angles use only directions.
+    pub max_pitch_difference_deg: f64,
+    /// max |φ(9.8) − φ(1)| over every record, degrees.
+    pub max_roll_difference_deg: f64,
+}
+
+/// Applies both fits of `comparison` to the recording `samples` (module docs).
+pub fn compare_attitude(
+    comparison: &Comparison,
+    samples: &Samples,
+    sign: BiasSign,
+    max_points: Option<usize>,
+) -> Result<AttitudeComparison, ExperimentError> {
+    let x = vectors(samples)?;
+    let a = att::attitude(&x, &comparison.g98.report.error_model(), sign);
+    let b = att::attitude(&x, &comparison.g1.report.error_model(), sign);
+    let worst = |f: fn(&att::Attitude) -> f64| {
+        a.iter().zip(&b).map(|(p, q)| (f(p) - f(q)).abs()).fold(0.0, f64::max).to_degrees()
+    };
+    let index = thinned(a.len(), max_points);
+    Ok(AttitudeComparison {
+        max_pitch_difference_deg: worst(|v| v.pitch),
+        max_roll_difference_deg: worst(|v| v.roll),
+        g98: series(&a, index.clone()),
+        g1: series(&b, index),
     })
 }
 
@@ -472,6 +601,8 @@ pub struct Inspection {
     pub last_timestamp_us: Option<u64>,
     /// The `.mat` variable read.
     pub variable: Option<String>,
+    /// Whether the format carries a timestamp per record (the timestamped MWLOG layout).
+    pub has_timestamps: bool,
     /// Feature points in rows 4–6.
     pub logged_points: Vec<FeaturePoint>,
     /// A guess of what the file is: `acc` (a log with points), `points`, `mag`, `stream`.
@@ -497,6 +628,9 @@ pub fn inspect_loaded(loaded: &input::Loaded) -> Inspection {
         "stream"
     };
     let stamps = samples.timestamps_us.as_deref().unwrap_or(&[]);
+    let mut warnings = loaded.warnings.clone();
+    // A fit of this log would be refused: say so beside the file already.
+    warnings.extend(signal_problem(samples).map(|e| Note::of(&e)));
     Inspection {
         format: loaded.format,
         fields: samples.fields,
@@ -506,10 +640,11 @@ pub fn inspect_loaded(loaded: &input::Loaded) -> Inspection {
         first_timestamp_us: stamps.first().copied(),
         last_timestamp_us: stamps.last().copied(),
         variable: loaded.variable.clone(),
+        has_timestamps: samples.timestamps_us.is_some(),
         logged_points,
         kind,
         mean_norm,
-        warnings: loaded.warnings.clone(),
+        warnings,
     }
 }
 
@@ -545,9 +680,6 @@ pub struct Sample {
     pub truth: Truth,
 }
 
-/// The board's unset clock, as in the course's files (2000-01-01T04:08:10Z).
-const UNSET_CLOCK_S: u32 = 946_699_690;
-
 /// Simulates the accelerometer (`mag = false`) or magnetometer log with seed `seed`.
 pub fn sample(mag: bool, seed: u64) -> Result<Sample, ExperimentError> {
     let simulated = if mag {
@@ -555,7 +687,7 @@ pub fn sample(mag: bool, seed: u64) -> Result<Sample, ExperimentError> {
     } else {
         simulate::simulate_acc(seed, &simulate::AccSimOptions::default())?
     };
-    let bytes = mwlog::write(Layout::V01, UNSET_CLOCK_S, ValueType::Single, &simulated.samples)?;
+    let bytes = mwlog::write(Layout::V01, mwlog::UNSET_CLOCK_S, ValueType::Single, &simulated.samples)?;
     Ok(Sample { bytes, truth: simulated.truth })
 }
 
@@ -571,32 +703,27 @@ pub struct Recording {
     pub imu: Vec<ImuSample>,
 }
 
-/// Decodes a `.tlog` or raw MAVLink byte dump and picks its best IMU stream
-/// (HIGHRES_IMU, then SCALED_IMU, SCALED_IMU2/3, RAW_IMU).
+/// Decodes a `.tlog` or raw MAVLink byte dump and picks its IMU stream by the live
+/// session's rule ([`StreamChoice`]: the first IMU message, replaced by HIGHRES_IMU once
+/// seen; instance 0), keeping the samples of the stream in use as they arrive.
 pub fn read_recording(bytes: &[u8]) -> Recording {
-    const PREFERENCE: [&str; 5] = ["HIGHRES_IMU", "SCALED_IMU", "SCALED_IMU2", "SCALED_IMU3", "RAW_IMU"];
-    let read = tlog::decode(bytes);
-    // The samples of each stream, in the order of PREFERENCE.
-    let mut by_stream: [Vec<ImuSample>; 5] = Default::default();
+    recording(&tlog::decode(bytes))
+}
+
+fn recording(read: &tlog::TlogRead) -> Recording {
+    let mut choice = StreamChoice::default();
+    let mut imu = Vec::new();
     for timed in &read.frames {
         let message = &timed.frame.message;
         if let Some(sample) = ImuSample::from_message(message) {
-            if let Some(i) = PREFERENCE.iter().position(|n| *n == message.name()) {
-                by_stream[i].push(sample);
+            if choice.accept(message.name(), &sample) != StreamStep::Skip {
+                imu.push(sample);
             }
         }
     }
-    let chosen = PREFERENCE.into_iter().zip(by_stream).find(|(_, s)| !s.is_empty());
-    let stream = chosen.as_ref().and_then(|(name, s)| s.first().map(|f| (*name, f.calibrated)));
     let mut warnings: Vec<Note> = read.warnings.iter().map(|w| Note::of(w)).collect();
     warnings.extend(checks::link(&read.stats));
-    Recording {
-        kind: read.kind,
-        stats: read.stats,
-        warnings,
-        stream,
-        imu: chosen.map(|(_, s)| s).unwrap_or_default(),
-    }
+    Recording { kind: read.kind, stats: read.stats.clone(), warnings, stream: choice.current(), imu }
 }
 
 /// What a capture over a recording kept.
@@ -612,31 +739,27 @@ pub struct CaptureSummary {
     pub log: Samples,
 }
 
-/// Runs the capture state machine over a recording, as the page does live.
+/// Runs the page's live session ([`LiveSession`]) over a recording's frames: the same
+/// stream choice, capture machine and log as a live capture of the same bytes.
 pub fn capture_recording(bytes: &[u8], mag: bool) -> Result<CaptureSummary, ExperimentError> {
-    let recording = read_recording(bytes);
-    if recording.imu.is_empty() {
+    let read = tlog::decode(bytes);
+    let recording = recording(&read);
+    let mut session = LiveSession::new(if mag { Sensor::Mag } else { Sensor::Acc })?;
+    for timed in &read.frames {
+        session.push_frame(&timed.frame);
+    }
+    let status = session.status();
+    if status.samples == 0 {
         return Err(ExperimentError::NoImuMessages { frames: recording.stats.good_frames });
     }
-    let (kept, done, faces, log) = if mag {
-        let mut machine = MagCapture::new(MagCaptureOptions::default())?;
-        for s in &recording.imu {
-            machine.push(s.mag, s.acc);
-        }
-        (machine.samples().len(), machine.is_done(), Some(machine.counts()), machine.log())
-    } else {
-        let mut machine = AccCapture::new(DetectorOptions::default())?;
-        for s in &recording.imu {
-            machine.push(s.acc, Some(s.gyro));
-        }
-        (machine.points().len(), machine.is_done(), None, machine.log())
-    };
-    Ok(CaptureSummary { recording, kept, done, faces, log })
+    let kept = if mag { status.mag_samples.len() } else { status.points.len() };
+    Ok(CaptureSummary { recording, kept, done: status.done, faces: status.faces, log: session.log() })
 }
 
-/// The capture's log as the course logger writes it (float32 `MWLOGV01`).
+/// The capture's log as the course logger writes it, by the live session's writer
+/// ([`crate::live::write_log`]).
 pub fn capture_bytes(summary: &CaptureSummary) -> Result<Vec<u8>, ExperimentError> {
-    Ok(mwlog::write(Layout::V01, UNSET_CLOCK_S, ValueType::Single, &summary.log)?)
+    Ok(crate::live::write_log(&summary.log)?)
 }
 
 /// The autopilot's side of a simulated capture session: a QGroundControl `.tlog` of

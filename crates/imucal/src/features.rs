@@ -155,6 +155,21 @@ impl Bilingual for DetectWarning {
         }
     }
 
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            DetectWarning::NoGyro => crate::params! {},
+            DetectWarning::GyroShort { acc, gyro } => crate::params! {"acc" => *acc, "gyro" => *gyro},
+            DetectWarning::FewPoints { found, wanted } => {
+                crate::params! {"found" => *found, "wanted" => *wanted}
+            }
+            DetectWarning::Rejected { sample, reason } => {
+                let mut p = reason.params();
+                p.insert("sample", (*sample).into());
+                p
+            }
+        }
+    }
+
     fn code(&self) -> &'static str {
         match self {
             DetectWarning::NoGyro => "features.no_gyro",

@@ -35,9 +35,10 @@ use nalgebra::{DMatrix, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::ellipsoid::{fit_ellipsoid, symmetric_eigen3, Quadric};
-use crate::lang::Bilingual;
+use crate::lang::{Bilingual, Note, Params};
 use crate::lm::{self, Bounds, LeastSquares, LmError, LmOptions, Normal, OptionProblem, Termination};
 use crate::model::{ErrorModel, Evaluator, ModelKind, MAX_PARAMS};
+use crate::params;
 
 /// How the Jacobian is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -161,6 +162,15 @@ impl Bilingual for FitError {
         }
     }
 
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            FitError::TooFewPoints { points, params } => params! {"points" => *points, "params" => *params},
+            FitError::NotFinite { index } => params! {"index" => *index},
+            FitError::BadTarget { target } => params! {"target" => *target},
+            FitError::BadOptions { option, .. } => params! {"option" => *option},
+        }
+    }
+
     fn code(&self) -> &'static str {
         match self {
             FitError::TooFewPoints { .. } => "fit.too_few_points",
@@ -174,15 +184,25 @@ impl Bilingual for FitError {
 /// A group of parameters the data (or the model) cannot determine.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Unidentifiable {
-    /// The parameters' names.
+    /// The parameters' names ([`ModelKind::param_names`]), for display.
     pub parameters: Vec<String>,
+    /// Their indices in [`FitReport::params`]: what code compares, never the names.
+    pub indices: Vec<usize>,
     /// Smallest relative eigenvalue of the unit-diagonal `JᵀJ` in these directions (NaN,
     /// serialised as null, for parameters flagged by their σ instead).
     pub relative_eigenvalue: f64,
-    /// Why, and what to do, in English.
-    pub reason_en: String,
-    /// The same in Chinese.
-    pub reason_zh: String,
+    /// Why, and what to do.
+    pub reason: Note,
+}
+
+impl Unidentifiable {
+    /// The group for the parameters `indices` (sorted) of `kind`.
+    fn new(kind: ModelKind, mut indices: Vec<usize>, relative_eigenvalue: f64, reason: Note) -> Self {
+        sort_small(&mut indices, |a, b| a < b);
+        let names = kind.param_names();
+        let parameters = indices.iter().filter_map(|&j| names.get(j)).map(|n| n.to_string()).collect();
+        Unidentifiable { parameters, indices, relative_eigenvalue, reason }
+    }
 }
 
 /// How the points cover the sphere of directions.
@@ -202,17 +222,6 @@ pub struct Coverage {
     pub missing_faces: Vec<String>,
 }
 
-/// A remark on the fit.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Warning {
-    /// Stable code (`fit.missing_faces`, …).
-    pub code: &'static str,
-    /// English.
-    pub en: String,
-    /// Chinese.
-    pub zh: String,
-}
-
 /// Overall judgement.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -230,10 +239,8 @@ pub enum Level {
 pub struct Verdict {
     /// Pass, warn or fail.
     pub level: Level,
-    /// Why, in English.
-    pub reason_en: String,
-    /// Why, in Chinese.
-    pub reason_zh: String,
+    /// Why.
+    pub reason: Note,
 }
 
 /// Everything a fit found.
@@ -263,6 +270,10 @@ pub struct FitReport {
     pub misalignment: Option<[f64; 3]>,
     /// Standard deviation per parameter (`None` where undetermined or without degrees of freedom).
     pub sigma: Vec<Option<f64>>,
+    /// σ of `scale`'s three entries (K's diagonal, or `S`'s for `sym`), from `sigma`.
+    pub scale_sigma: [Option<f64>; 3],
+    /// σ of `bias`'s three entries, from `sigma`.
+    pub bias_sigma: [Option<f64>; 3],
     /// Correlation matrix (`None` where undetermined).
     pub correlation: Vec<Vec<Option<f64>>>,
     /// Cost at `init_params`.
@@ -296,7 +307,7 @@ pub struct FitReport {
     /// How the points cover the sphere.
     pub coverage: Coverage,
     /// Remarks.
-    pub warnings: Vec<Warning>,
+    pub warnings: Vec<Note>,
     /// Overall judgement.
     pub verdict: Verdict,
 }
@@ -622,11 +633,11 @@ pub fn fit_observed(
                 start = e.model(kind, target).params().to_vec();
                 closed_form_start = true;
             }
-            None => warnings.push(Warning {
-                code: "fit.no_closed_form",
-                en: "the points admit no ellipsoid (too flat, too few or too noisy): LM started from the initial parameters instead".into(),
-                zh: "这些点拟合不出椭球（太扁、太少或噪声太大）：LM 改为从初始参数开始".into(),
-            }),
+            None => warnings.push(Note::new(
+                "fit.no_closed_form",
+                "the points admit no ellipsoid (too flat, too few or too noisy): LM started from the initial parameters instead",
+                "这些点拟合不出椭球（太扁、太少或噪声太大）：LM 改为从初始参数开始",
+            )),
         }
     }
 
@@ -649,41 +660,47 @@ pub fn fit_observed(
     };
     let names: Vec<String> = kind.param_names().iter().map(|s| s.to_string()).collect();
     let coverage = coverage(points, &model.bias());
-    let mut unidentifiable = null_directions(&normal.jtj, &unit, &names, &coverage);
+    let mut unidentifiable = null_directions(kind, &normal.jtj, &unit, &coverage);
     if kind == ModelKind::Seed {
-        unidentifiable.retain(|u| !u.parameters.iter().all(|p| p.starts_with('d')));
+        unidentifiable.retain(|u| !u.indices.iter().all(|&j| kind.is_angle(j)));
         unidentifiable.push(seed_angles(&normal.jtj, &unit));
     }
     let undetermined: Vec<bool> =
-        (0..np).map(|j| unidentifiable.iter().any(|u| u.parameters.iter().any(|n| *n == names[j]))).collect();
+        (0..np).map(|j| unidentifiable.iter().any(|u| u.indices.contains(&j))).collect();
     let dof = points.len() - np;
     let (sigma, correlation) = uncertainty(&normal.jtj, &undetermined, cost_after, dof);
-    if let Some(weak) = weakly_determined(&sigma, &unit, &names, &coverage) {
+    if let Some(weak) = weakly_determined(kind, &sigma, &unit, &coverage) {
         unidentifiable.push(weak);
     }
-    if let Some(face) = one_face(kind, &names, &coverage, &unidentifiable) {
+    if let Some(face) = one_face(kind, &coverage, &unidentifiable) {
         unidentifiable.push(face);
     }
     if dof == 0 {
-        warnings.push(Warning {
-            code: "fit.no_dof",
-            en: format!("{} points for {np} parameters: the fit passes through every point and σ is unknown; collect more points", points.len()),
-            zh: format!("{} 个点对应 {np} 个参数：拟合穿过每个点，无法估计 σ；请采集更多点", points.len()),
-        });
+        let n = points.len();
+        warnings.push(Note::new(
+            "fit.no_dof",
+            format!("{n} points for {np} parameters: the fit passes through every point and σ is unknown; collect more points"),
+            format!("{n} 个点对应 {np} 个参数：拟合穿过每个点，无法估计 σ；请采集更多点"),
+        ).with(params! {"points" => n, "params" => np}));
     }
     coverage_warnings(&coverage, &mut warnings);
     if run.termination == Termination::MaxIterations {
-        warnings.push(Warning {
-            code: "fit.max_iterations",
-            en: format!("LM stopped after {} iterations without converging: raise max_iterations or use the closed-form start", run.iterations),
-            zh: format!("LM 迭代 {} 次后仍未收敛：请增大 max_iterations 或使用闭式初值", run.iterations),
-        });
+        let n = run.iterations;
+        warnings.push(Note::new(
+            "fit.max_iterations",
+            format!("LM stopped after {n} iterations without converging: raise max_iterations or use the closed-form start"),
+            format!("LM 迭代 {n} 次后仍未收敛：请增大 max_iterations 或使用闭式初值"),
+        ).with(params! {"iterations" => n}));
     }
-    let misalignment = if unidentifiable.iter().any(|u| u.parameters.iter().any(|p| p == "dphi")) {
+    let misalignment = if unidentifiable.iter().any(|u| u.indices.iter().any(|&j| kind.is_angle(j))) {
         None
     } else {
         model.misalignment()
     };
+    let b0 = kind.bias_index();
+    let sigma_at = |j: usize| sigma.get(j).copied().flatten();
+    let scale_sigma = [0, 1, 2].map(sigma_at);
+    let bias_sigma = [b0, b0 + 1, b0 + 2].map(sigma_at);
     let verdict =
         verdict(&run, &unidentifiable, &coverage, rms(&residuals_after), target, kind, &start, &run.params);
     let m = model.matrix();
@@ -704,6 +721,8 @@ pub fn fit_observed(
         ],
         misalignment,
         sigma,
+        scale_sigma,
+        bias_sigma,
         correlation,
         cost_before,
         cost_start: run.initial_cost,
@@ -758,148 +777,144 @@ fn normalised_eigen(jtj: &DMatrix<f64>, unit: &[f64]) -> SymmetricEigen<f64, nal
 }
 
 fn null_directions(
+    kind: ModelKind,
     jtj: &DMatrix<f64>,
     unit: &[f64],
-    names: &[String],
     coverage: &Coverage,
 ) -> Vec<Unidentifiable> {
     let eig = normalised_eigen(jtj, unit);
     let max = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(*v));
-    let mut out: Vec<Unidentifiable> = Vec::new();
+    // Groups of parameter indices with their smallest relative eigenvalue.
+    let mut groups: Vec<(Vec<usize>, f64)> = Vec::new();
     for (k, &l) in eig.eigenvalues.iter().enumerate() {
         let rel = if max > 0.0 { l / max } else { 0.0 };
         if rel >= NULL_THRESHOLD {
             continue;
         }
         let v = eig.eigenvectors.column(k);
-        let mut params: Vec<String> = names
-            .iter()
-            .enumerate()
-            .filter(|(j, _)| v[*j] * v[*j] >= LOADING)
-            .map(|(_, n)| n.clone())
-            .collect();
-        // A zero column gives an exact unit eigenvector; keep one entry per parameter set.
-        sort_small(&mut params, |a, b| a < b);
-        if let Some(u) =
-            out.iter_mut().find(|u| u.parameters == params || params.iter().all(|p| u.parameters.contains(p)))
-        {
-            u.relative_eigenvalue = u.relative_eigenvalue.min(rel);
-            continue;
-        }
-        if let Some(u) = out.iter_mut().find(|u| u.parameters.iter().any(|p| params.contains(p))) {
-            for p in params {
-                if !u.parameters.contains(&p) {
-                    u.parameters.push(p);
+        let loading: Vec<usize> = (0..jtj.nrows()).filter(|&j| v[j] * v[j] >= LOADING).collect();
+        // A zero column gives an exact unit eigenvector; keep one entry per parameter set,
+        // and join sets that share a parameter.
+        let joins = |g: &Vec<usize>| loading.iter().any(|j| g.contains(j)) || loading.is_empty();
+        if let Some((group, r)) = groups.iter_mut().find(|(g, _)| joins(g)) {
+            for j in loading {
+                if !group.contains(&j) {
+                    group.push(j);
                 }
             }
-            sort_small(&mut u.parameters, |a, b| a < b);
-            u.relative_eigenvalue = u.relative_eigenvalue.min(rel);
+            *r = r.min(rel);
             continue;
         }
-        out.push(Unidentifiable {
-            parameters: params,
-            relative_eigenvalue: rel,
-            reason_en: String::new(),
-            reason_zh: String::new(),
-        });
+        groups.push((loading, rel));
     }
-    for u in &mut out {
-        let list = u.parameters.join(", ");
-        let (hint_en, hint_zh) = pose_hint(coverage);
-        u.reason_en = format!(
-            "the points do not determine {list} (relative eigenvalue of JᵀJ {:.1e}): {hint_en}",
-            u.relative_eigenvalue
-        );
-        u.reason_zh =
-            format!("这些点无法确定 {list}（JᵀJ 的相对特征值 {:.1e}）：{hint_zh}", u.relative_eigenvalue);
-    }
-    out
+    let hint = pose_hint(coverage);
+    groups
+        .into_iter()
+        .map(|(indices, rel)| {
+            let u = Unidentifiable::new(kind, indices, rel, hint.clone());
+            let list = u.parameters.join(", ");
+            let reason = Note::new(
+                "fit.undetermined",
+                format!(
+                    "the points do not determine {list} (relative eigenvalue of JᵀJ {rel:.1e}): {}",
+                    hint.en
+                ),
+                format!("这些点无法确定 {list}（JᵀJ 的相对特征值 {rel:.1e}）：{}", hint.zh),
+            )
+            .with(hint_params(&hint, params! {"parameters" => list.clone(), "relative_eigenvalue" => rel}));
+            Unidentifiable { reason, ..u }
+        })
+        .collect()
+}
+
+/// `extra` with the pose hint's own values.
+fn hint_params(hint: &Note, mut extra: Params) -> Params {
+    extra.extend(hint.params.iter().map(|(k, v)| (*k, v.clone())));
+    extra.insert("hint", hint.code.into());
+    extra
 }
 
 /// σ above this fraction of a parameter's unit (module docs) counts as undetermined.
 const WEAK: f64 = 0.01;
 
 fn weakly_determined(
+    kind: ModelKind,
     sigma: &[Option<f64>],
     unit: &[f64],
-    names: &[String],
     coverage: &Coverage,
 ) -> Option<Unidentifiable> {
-    let weak: Vec<usize> = (0..names.len())
+    let weak: Vec<usize> = (0..kind.param_count())
         .filter(|&j| matches!((sigma.get(j), unit.get(j)), (Some(Some(s)), Some(u)) if *s > WEAK * u))
         .collect();
     if weak.is_empty() {
         return None;
     }
-    let list: Vec<String> = weak.iter().map(|&j| names[j].clone()).collect();
-    let worst = weak.iter().filter_map(|&j| Some(sigma[j]? / unit[j])).fold(0.0, f64::max);
-    let (hint_en, hint_zh) = pose_hint(coverage);
-    let joined = list.join(", ");
-    Some(Unidentifiable {
-        relative_eigenvalue: f64::NAN,
-        reason_en: format!(
-            "the points determine {joined} only poorly (σ up to {:.1}% of the parameter's scale, more than {:.0}%): {hint_en}",
-            100.0 * worst,
-            100.0 * WEAK
+    let worst = 100.0 * weak.iter().filter_map(|&j| Some(sigma[j]? / unit[j])).fold(0.0, f64::max);
+    let hint = pose_hint(coverage);
+    let u = Unidentifiable::new(kind, weak, f64::NAN, hint.clone());
+    let joined = u.parameters.join(", ");
+    let limit = 100.0 * WEAK;
+    let reason = Note::new(
+        "fit.weakly_determined",
+        format!(
+            "the points determine {joined} only poorly (σ up to {worst:.1}% of the parameter's scale, more than {limit:.0}%): {}",
+            hint.en
         ),
-        reason_zh: format!(
-            "这些点对 {joined} 的约束很弱（σ 最大为参数量级的 {:.1}%，超过 {:.0}%）：{hint_zh}",
-            100.0 * worst,
-            100.0 * WEAK
-        ),
-        parameters: list,
-    })
+        format!("这些点对 {joined} 的约束很弱（σ 最大为参数量级的 {worst:.1}%，超过 {limit:.0}%）：{}", hint.zh),
+    )
+    .with(hint_params(&hint, params! {"parameters" => joined.clone(), "sigma_percent" => worst, "limit_percent" => limit}));
+    Some(Unidentifiable { reason, ..u })
 }
 
 /// All directions on one face: along that axis a longer scale and a shorter bias give the
 /// same norms to first order, so the two cannot be separated. With exact data σ is ~0 and
 /// `JᵀJ` is merely ill-conditioned, so neither test above sees it; the geometry does.
-fn one_face(
-    kind: ModelKind,
-    names: &[String],
-    coverage: &Coverage,
-    found: &[Unidentifiable],
-) -> Option<Unidentifiable> {
+fn one_face(kind: ModelKind, coverage: &Coverage, found: &[Unidentifiable]) -> Option<Unidentifiable> {
     let occupied: Vec<usize> = (0..6).filter(|&f| coverage.faces[f] > 0).collect();
     let [face] = occupied.as_slice() else { return None };
     let axis = face / 2;
-    let pair = [names.get(axis)?.clone(), names.get(kind.bias_index() + axis)?.clone()];
-    if found.iter().any(|u| pair.iter().all(|p| u.parameters.contains(p))) {
+    let pair = vec![axis, kind.bias_index() + axis];
+    if found.iter().any(|u| pair.iter().all(|j| u.indices.contains(j))) {
         return None;
     }
-    let (hint_en, hint_zh) = pose_hint(coverage);
-    let (k, b) = (&pair[0], &pair[1]);
+    let names = kind.param_names();
+    let (k, b) = (*names.get(axis)?, *names.get(kind.bias_index() + axis)?);
+    let hint = pose_hint(coverage);
     let f = FACE_NAMES[*face];
-    Some(Unidentifiable {
-        parameters: pair.to_vec(),
-        relative_eigenvalue: f64::NAN,
-        reason_en: format!("all points are on the {f} face: along that axis a larger {k} with a smaller {b} fits them equally well, so {k} and {b} cannot be separated: {hint_en}"),
-        reason_zh: format!("所有点都在 {f} 面上：沿该轴增大 {k} 并减小 {b} 拟合得同样好，因此无法区分 {k} 和 {b}：{hint_zh}"),
-    })
+    let reason = Note::new(
+        "fit.one_face",
+        format!("all points are on the {f} face: along that axis a larger {k} with a smaller {b} fits them equally well, so {k} and {b} cannot be separated: {}", hint.en),
+        format!("所有点都在 {f} 面上：沿该轴增大 {k} 并减小 {b} 拟合得同样好，因此无法区分 {k} 和 {b}：{}", hint.zh),
+    )
+    .with(hint_params(&hint, params! {"face" => f, "scale" => k, "bias" => b}));
+    Some(Unidentifiable::new(kind, pair, f64::NAN, reason))
 }
 
 fn seed_angles(jtj: &DMatrix<f64>, unit: &[f64]) -> Unidentifiable {
     // Evidence: the smallest relative eigenvalue among directions loading on the angles.
+    let kind = ModelKind::Seed;
+    let angles: Vec<usize> = (0..kind.param_count()).filter(|&j| kind.is_angle(j)).collect();
     let eig = normalised_eigen(jtj, unit);
     let max = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(*v));
     let mut rel = f64::INFINITY;
     for (k, &l) in eig.eigenvalues.iter().enumerate() {
         let v = eig.eigenvectors.column(k);
-        if (6..9).map(|j| v[j] * v[j]).sum::<f64>() >= LOADING {
+        if angles.iter().map(|&j| v[j] * v[j]).sum::<f64>() >= LOADING {
             rel = rel.min(if max > 0.0 { l / max } else { 0.0 });
         }
     }
     let rel = if rel.is_finite() { rel } else { 0.0 };
-    Unidentifiable {
-        parameters: vec!["dphi".into(), "dtheta".into(), "dpsi".into()],
-        relative_eigenvalue: rel,
-        reason_en: format!(
+    let reason = Note::new(
+        "fit.seed_angles",
+        format!(
             "misalignment Δφ/Δθ/Δψ: to first order T is a rotation, and a rotation does not change the norm ‖h‖ that the cost compares with g, so the angles enter the cost only at second order (relative eigenvalue of JᵀJ {rel:.1e}); their values mean nothing. Use the sym model to see non-orthogonal axes, or a reference attitude to find the rotation"
         ),
-        reason_zh: format!(
+        format!(
             "安装误差角 Δφ/Δθ/Δψ：一阶近似下 T 是旋转，旋转不改变与 g 比较的模长 ‖h‖，所以这些角只以二阶量进入代价函数（JᵀJ 的相对特征值 {rel:.1e}），其数值没有意义。要看轴的非正交性请用 sym 模型，要求旋转需参考姿态"
         ),
-    }
+    )
+    .with(params! {"relative_eigenvalue" => rel});
+    Unidentifiable::new(kind, angles, rel, reason)
 }
 
 fn uncertainty(
@@ -978,40 +993,46 @@ pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
 /// Below this flatness the points count as one plane.
 const FLAT: f64 = 1e-3;
 
-fn pose_hint(c: &Coverage) -> (String, String) {
+/// What poses to add, as a note (`fit.planar`, `fit.missing_faces`, `fit.spread_poses`).
+fn pose_hint(c: &Coverage) -> Note {
     if c.flatness < FLAT {
-        return (
-            "the points lie in one plane; add poses that tilt the board out of that plane (every axis pointing up and down)".into(),
-            "这些点位于同一平面内；请增加让板子离开该平面的姿态（各轴分别朝上、朝下）".into(),
-        );
+        return Note::new(
+            "fit.planar",
+            "the points lie in one plane; add poses that tilt the board out of that plane (every axis pointing up and down)",
+            "这些点位于同一平面内；请增加让板子离开该平面的姿态（各轴分别朝上、朝下）",
+        )
+        .with(params! {"flatness" => c.flatness});
     }
     if !c.missing_faces.is_empty() {
         let f = c.missing_faces.join(", ");
-        return (
+        return Note::new(
+            "fit.missing_faces",
             format!("no points on the faces {f}; add poses with the measured vector along {f} (for the accelerometer: each of these axes pointing up and down)"),
             format!("{f} 这些面上没有点；请增加测量向量沿 {f} 的姿态（加速度计：让这些轴分别朝上、朝下）"),
-        );
+        )
+        .with(params! {"faces" => f.clone()});
     }
-    (
-        "spread the poses over all six faces and the directions in between".into(),
-        "请让姿态覆盖全部六个面以及面与面之间的方向".into(),
+    Note::new(
+        "fit.spread_poses",
+        "spread the poses over all six faces and the directions in between",
+        "请让姿态覆盖全部六个面以及面与面之间的方向",
     )
 }
 
-fn coverage_warnings(c: &Coverage, warnings: &mut Vec<Warning>) {
-    if c.flatness < FLAT {
-        let (en, zh) = pose_hint(c);
-        warnings.push(Warning { code: "fit.planar", en, zh });
-    } else if !c.missing_faces.is_empty() {
-        let (en, zh) = pose_hint(c);
-        warnings.push(Warning { code: "fit.missing_faces", en, zh });
+fn coverage_warnings(c: &Coverage, warnings: &mut Vec<Note>) {
+    if c.flatness < FLAT || !c.missing_faces.is_empty() {
+        warnings.push(pose_hint(c));
     }
     if c.mean_direction > 0.8 {
-        warnings.push(Warning {
-            code: "fit.one_sided",
-            en: format!("the directions all point one way (mean direction length {:.2}); scale and bias are then confounded: add the opposite poses", c.mean_direction),
-            zh: format!("方向几乎都朝同一侧（平均方向长度 {:.2}）；此时比例因子与零偏相互混淆：请增加相反的姿态", c.mean_direction),
-        });
+        let d = c.mean_direction;
+        warnings.push(
+            Note::new(
+                "fit.one_sided",
+                format!("the directions all point one way (mean direction length {d:.2}); scale and bias are then confounded: add the opposite poses"),
+                format!("方向几乎都朝同一侧（平均方向长度 {d:.2}）；此时比例因子与零偏相互混淆：请增加相反的姿态"),
+            )
+            .with(params! {"mean_direction" => d}),
+        );
     }
 }
 
@@ -1026,64 +1047,76 @@ fn verdict(
     start: &[f64],
     params: &[f64],
 ) -> Verdict {
-    let fail = |en: String, zh: String| Verdict { level: Level::Fail, reason_en: en, reason_zh: zh };
+    let fail = |reason: Note| Verdict { level: Level::Fail, reason };
+    let warn = |reason: Note| Verdict { level: Level::Warn, reason };
     let rel = rms_after / target;
+    let percent = params! {"rms_percent" => 100.0 * rel};
     if run.termination == Termination::NotFinite {
-        return fail(
-            "the cost is not finite at the start: check the data's units and the initial parameters".into(),
-            "初始代价不是有限数：请检查数据单位和初始参数".into(),
-        );
+        return fail(Note::new(
+            "verdict.not_finite",
+            "the cost is not finite at the start: check the data's units and the initial parameters",
+            "初始代价不是有限数：请检查数据单位和初始参数",
+        ));
     }
-    let geometric: Vec<&Unidentifiable> =
-        unidentifiable.iter().filter(|u| !u.parameters.iter().all(|p| p.starts_with('d'))).collect();
-    if let Some(u) = geometric.first() {
-        return fail(u.reason_en.clone(), u.reason_zh.clone());
+    // The seed's angles are never determined; any other group makes the fit fail.
+    let geometric = unidentifiable.iter().find(|u| !u.indices.iter().all(|&j| kind.is_angle(j)));
+    if let Some(u) = geometric {
+        return fail(u.reason.clone());
     }
     if coverage.flatness < FLAT {
-        let (en, zh) = pose_hint(coverage);
-        return fail(en, zh);
+        return fail(pose_hint(coverage));
     }
     // Unchanged parameters are right for data that already fit; otherwise the solver stalled.
     let moved = start.iter().zip(params).any(|(a, b)| a != b);
     if !moved && rel > 0.02 {
-        return fail(
-            "the parameters did not move from their initial values: the solver made no progress; check the data and options".into(),
-            "参数没有离开初始值：求解器没有进展；请检查数据和选项".into(),
-        );
+        return fail(Note::new(
+            "verdict.no_progress",
+            "the parameters did not move from their initial values: the solver made no progress; check the data and options",
+            "参数没有离开初始值：求解器没有进展；请检查数据和选项",
+        ).with(percent));
     }
     if rel > 0.1 {
-        return fail(
-            format!("residual RMS is {:.1}% of the target: the data do not fit the model (wrong units, moving board, or magnetic disturbance)", 100.0 * rel),
-            format!("残差均方根为目标值的 {:.1}%：数据与模型不符（单位错误、板子在动或磁干扰）", 100.0 * rel),
-        );
+        let p = 100.0 * rel;
+        return fail(Note::new(
+            "verdict.poor_fit",
+            format!("residual RMS is {p:.1}% of the target: the data do not fit the model (wrong units, moving board, or magnetic disturbance)"),
+            format!("残差均方根为目标值的 {p:.1}%：数据与模型不符（单位错误、板子在动或磁干扰）"),
+        ).with(percent));
     }
-    let warn = |en: String, zh: String| Verdict { level: Level::Warn, reason_en: en, reason_zh: zh };
     if run.termination == Termination::MaxIterations {
-        return warn(
-            "LM did not converge within the iteration limit".into(),
-            "LM 在迭代次数上限内没有收敛".into(),
-        );
+        return warn(Note::new(
+            "verdict.max_iterations",
+            "LM did not converge within the iteration limit",
+            "LM 在迭代次数上限内没有收敛",
+        ));
     }
     if kind == ModelKind::Seed {
-        return warn(
-            "scale and bias are determined, the misalignment angles are not (see unidentifiable)".into(),
-            "比例因子和零偏已确定，安装误差角无法确定（见不可辨识项）".into(),
-        );
+        return warn(Note::new(
+            "verdict.seed_angles",
+            "scale and bias are determined, the misalignment angles are not (see unidentifiable)",
+            "比例因子和零偏已确定，安装误差角无法确定（见不可辨识项）",
+        ));
     }
     if !coverage.missing_faces.is_empty() {
-        let (en, zh) = pose_hint(coverage);
-        return warn(en, zh);
+        return warn(pose_hint(coverage));
     }
     if rel > 0.02 {
-        return warn(
-            format!("residual RMS is {:.1}% of the target: usable, but check for disturbances or try the sym model", 100.0 * rel),
-            format!("残差均方根为目标值的 {:.1}%：可用，但请检查干扰或尝试 sym 模型", 100.0 * rel),
-        );
+        let p = 100.0 * rel;
+        return warn(Note::new(
+            "verdict.rms_high",
+            format!("residual RMS is {p:.1}% of the target: usable, but check for disturbances or try the sym model"),
+            format!("残差均方根为目标值的 {p:.1}%：可用，但请检查干扰或尝试 sym 模型"),
+        ).with(percent));
     }
+    let p = 100.0 * rel;
     Verdict {
         level: Level::Pass,
-        reason_en: format!("all parameters determined; residual RMS {:.3}% of the target", 100.0 * rel),
-        reason_zh: format!("所有参数均已确定；残差均方根为目标值的 {:.3}%", 100.0 * rel),
+        reason: Note::new(
+            "verdict.pass",
+            format!("all parameters determined; residual RMS {p:.3}% of the target"),
+            format!("所有参数均已确定；残差均方根为目标值的 {p:.3}%"),
+        )
+        .with(percent),
     }
 }
 
@@ -1188,11 +1221,15 @@ mod tests {
         assert!(pts.len() >= 10);
         let r = fit(&pts, &FitOptions::new(ModelKind::Diag, 9.8)).unwrap();
         assert_eq!(r.verdict.level, Level::Fail, "{:?}", r.verdict);
-        assert!(r.unidentifiable.iter().any(|u| u.parameters == ["kz", "bz"]), "{:?}", r.unidentifiable);
         assert!(
-            r.verdict.reason_en.contains("+z face") || r.verdict.reason_en.contains("kz"),
+            r.unidentifiable.iter().any(|u| u.indices == [2, 5] && u.parameters == ["kz", "bz"]),
+            "{:?}",
+            r.unidentifiable
+        );
+        assert!(
+            r.verdict.reason.en.contains("+z face") || r.verdict.reason.en.contains("kz"),
             "{}",
-            r.verdict.reason_en
+            r.verdict.reason.en
         );
     }
 

@@ -142,6 +142,19 @@ impl Bilingual for LoadError {
         }
     }
 
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            LoadError::Mwlog(e) => e.params(),
+            LoadError::Mat(e) => e.params(),
+            LoadError::Csv(e) => e.params(),
+            LoadError::Unrecognised { first_bytes } => crate::params! {"first_bytes" => first_bytes.as_str()},
+            LoadError::NoVectorVariable { variables } => crate::params! {
+                "variables" => variables.iter().map(|v| format!("{} {}×{}", v.name, v.rows, v.cols)).collect::<Vec<_>>().join(", ")
+            },
+            LoadError::Empty | LoadError::Utf16Text => crate::params! {},
+        }
+    }
+
     fn code(&self) -> &'static str {
         match self {
             LoadError::Mwlog(e) => e.code(),

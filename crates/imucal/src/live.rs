@@ -8,9 +8,14 @@
 //! on that to survive a reload or a pulled cable: it keeps the raw bytes and the redos in
 //! IndexedDB and replays them.
 //!
-//! Stream choice: the first IMU message seen fixes the stream, except that HIGHRES_IMU,
+//! Stream choice ([`StreamChoice`], the one rule for the page, `calib capture` and
+//! `calib info`): the first IMU message seen fixes the stream, except that HIGHRES_IMU,
 //! once seen, replaces any other (on PX4 it is fully calibrated and the highest rate).
 //! Only instance 0 is used.
+//!
+//! The capture's `.bin` is written by one function, [`write_log`]: float32 `MWLOGV01` with
+//! the board's unset clock of the course's files ([`crate::mwlog::UNSET_CLOCK_S`]), so the
+//! page's download and `calib capture` of the same bytes are the same file.
 
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -19,8 +24,55 @@ use crate::capture::{
     AccCapture, CaptureError, CaptureEvent, CaptureState, MagCapture, MagCaptureOptions, MagEvent,
 };
 use crate::features::{DetectorOptions, FeaturePoint};
-use crate::mavlink::{Calibration, DecoderStats, Encoder, FrameDecoder, ImuSample, Message};
+use crate::mavlink::{Calibration, DecoderStats, Encoder, Frame, FrameDecoder, ImuSample, Message};
+use crate::mwlog::{self, Layout, MwlogError, ValueType};
 use crate::samples::Samples;
+
+/// What [`StreamChoice::accept`] did with a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StreamStep {
+    /// Not the stream in use (another message, or instance ≠ 0): ignore it.
+    Skip,
+    /// A sample of the stream in use.
+    Same,
+    /// The first sample of a new stream (the first IMU message, or HIGHRES_IMU replacing
+    /// another): use it.
+    Switched,
+}
+
+/// The IMU stream in use and the rule that picks it (module docs).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct StreamChoice {
+    current: Option<(&'static str, Calibration)>,
+}
+
+impl StreamChoice {
+    /// Decides on the IMU sample `sample` of the message `name`.
+    pub fn accept(&mut self, name: &'static str, sample: &ImuSample) -> StreamStep {
+        if sample.instance != 0 {
+            return StreamStep::Skip;
+        }
+        match self.current {
+            Some((current, _)) if current == name => StreamStep::Same,
+            Some(_) if name != "HIGHRES_IMU" => StreamStep::Skip,
+            _ => {
+                self.current = Some((name, sample.calibrated));
+                StreamStep::Switched
+            }
+        }
+    }
+
+    /// The stream in use: its message name and what the autopilot applied to it.
+    pub fn current(&self) -> Option<(&'static str, Calibration)> {
+        self.current
+    }
+}
+
+/// A capture's log as the course logger writes it: float32 `MWLOGV01` with the board's
+/// unset clock. The one writer of the page's live capture and `calib capture`.
+pub fn write_log(log: &Samples) -> Result<Vec<u8>, MwlogError> {
+    mwlog::write(Layout::V01, mwlog::UNSET_CLOCK_S, ValueType::Single, log)
+}
 
 /// Which sensor the session captures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -83,7 +135,7 @@ pub struct LiveSession {
     decoder: FrameDecoder,
     ground_station: Encoder,
     autopilot: Option<(u8, u8)>,
-    stream: Option<(&'static str, Calibration)>,
+    stream: StreamChoice,
     acc: AccCapture,
     mag: MagCapture,
     samples: usize,
@@ -103,7 +155,7 @@ impl LiveSession {
             decoder: FrameDecoder::new(),
             ground_station: Encoder::ground_station(),
             autopilot: None,
-            stream: None,
+            stream: StreamChoice::default(),
             acc: AccCapture::new(DetectorOptions::default())?,
             mag: MagCapture::new(MagCaptureOptions::default())?,
             samples: 0,
@@ -117,34 +169,42 @@ impl LiveSession {
         self.decoder.push(bytes);
         let mut events = Vec::new();
         while let Some(frame) = self.decoder.next_frame() {
-            if let Message::Heartbeat(h) = &frame.message {
-                if self.autopilot.is_none() && h.mav_type != crate::mavlink::MAV_TYPE_GCS {
-                    self.autopilot = Some((frame.sysid, frame.compid));
-                    events.push(LiveEvent::Autopilot {
-                        sysid: frame.sysid,
-                        compid: frame.compid,
-                        autopilot: h.autopilot,
-                    });
-                }
-                continue;
-            }
-            let Some(sample) = ImuSample::from_message(&frame.message) else { continue };
-            if sample.instance != 0 {
-                continue;
-            }
-            let name = frame.message.name();
-            match self.stream {
-                Some((current, _)) if current == name => {}
-                Some(_) if name != "HIGHRES_IMU" => continue,
-                _ => {
-                    self.stream = Some((name, sample.calibrated));
-                    self.recent_us.clear();
-                    events.push(LiveEvent::Stream { name, calibration: sample.calibrated });
-                }
-            }
-            self.feed(&sample, &mut events);
+            self.handle(&frame, &mut events);
         }
         events
+    }
+
+    /// Feeds one decoded frame (from a recording read by [`crate::tlog`]): what `push`
+    /// does with each frame it decodes.
+    pub fn push_frame(&mut self, frame: &Frame) -> Vec<LiveEvent> {
+        let mut events = Vec::new();
+        self.handle(frame, &mut events);
+        events
+    }
+
+    fn handle(&mut self, frame: &Frame, events: &mut Vec<LiveEvent>) {
+        if let Message::Heartbeat(h) = &frame.message {
+            if self.autopilot.is_none() && h.mav_type != crate::mavlink::MAV_TYPE_GCS {
+                self.autopilot = Some((frame.sysid, frame.compid));
+                events.push(LiveEvent::Autopilot {
+                    sysid: frame.sysid,
+                    compid: frame.compid,
+                    autopilot: h.autopilot,
+                });
+            }
+            return;
+        }
+        let Some(sample) = ImuSample::from_message(&frame.message) else { return };
+        let name = frame.message.name();
+        match self.stream.accept(name, &sample) {
+            StreamStep::Skip => return,
+            StreamStep::Same => {}
+            StreamStep::Switched => {
+                self.recent_us.clear();
+                events.push(LiveEvent::Stream { name, calibration: sample.calibrated });
+            }
+        }
+        self.feed(&sample, events);
     }
 
     fn feed(&mut self, s: &ImuSample, events: &mut Vec<LiveEvent>) {
@@ -206,7 +266,7 @@ impl LiveSession {
         let acc = self.sensor == Sensor::Acc;
         LiveStatus {
             sensor: self.sensor,
-            stream: self.stream,
+            stream: self.stream.current(),
             autopilot: self.autopilot,
             samples: self.samples,
             rate_hz,
@@ -231,6 +291,11 @@ impl LiveSession {
             Sensor::Acc => self.acc.log(),
             Sensor::Mag => self.mag.log(),
         }
+    }
+
+    /// [`LiveSession::log`] as the `.bin` file ([`write_log`]).
+    pub fn log_bytes(&self) -> Result<Vec<u8>, MwlogError> {
+        write_log(&self.log())
     }
 }
 

@@ -89,6 +89,12 @@ impl ModelKind {
         }
     }
 
+    /// Whether parameter `j` is one of the seed's misalignment angles (`dphi dtheta dpsi`),
+    /// which a norm cost cannot determine.
+    pub const fn is_angle(self, j: usize) -> bool {
+        matches!(self, ModelKind::Seed) && j >= 6 && j < 9
+    }
+
     /// The model's name as accepted by [`FromStr`].
     pub const fn name(self) -> &'static str {
         match self {
@@ -147,6 +153,15 @@ impl Bilingual for ModelError {
             }
             ModelError::WrongLength { kind, expected, found } => {
                 format!("模型 {kind} 需要 {expected} 个参数，但给出了 {found} 个：请为每个参数给一个值")
+            }
+        }
+    }
+
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            ModelError::UnknownModel { found } => crate::params! {"found" => found.as_str()},
+            ModelError::WrongLength { kind, expected, found } => {
+                crate::params! {"model" => kind.name(), "expected" => *expected, "found" => *found}
             }
         }
     }

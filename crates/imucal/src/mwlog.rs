@@ -311,6 +311,18 @@ impl Bilingual for MwlogWarning {
         }
     }
 
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            MwlogWarning::TruncatedRecord { offset, bytes, record_len } => {
+                crate::params! {"offset" => *offset, "bytes" => *bytes, "record_len" => *record_len}
+            }
+            MwlogWarning::NoRecords => crate::params! {},
+            MwlogWarning::TimestampBackwards { record, previous_us, found_us } => {
+                crate::params! {"record" => *record, "previous_us" => *previous_us, "found_us" => *found_us}
+            }
+        }
+    }
+
     fn code(&self) -> &'static str {
         match self {
             MwlogWarning::TruncatedRecord { .. } => "mwlog.truncated_record",
@@ -456,6 +468,31 @@ impl Bilingual for MwlogError {
         }
     }
 
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            MwlogError::Truncated { needed, found } => {
+                crate::params! {"needed" => *needed, "found" => *found}
+            }
+            MwlogError::BadMagic { found } => crate::params! {"found" => found.as_str()},
+            MwlogError::UnknownType { code } => crate::params! {"code" => *code},
+            MwlogError::RecordSizeMismatch { record_size, fields, value_type, expected } => crate::params! {
+                "record_size" => u32::from(*record_size), "fields" => *fields,
+                "value_type" => value_type.name(), "expected" => *expected
+            },
+            MwlogError::FieldCount { fields } => crate::params! {"fields" => *fields},
+            MwlogError::Ragged { values, fields } => {
+                crate::params! {"values" => *values, "fields" => *fields}
+            }
+            MwlogError::NotRepresentable { record, field, value, value_type } => crate::params! {
+                "record" => *record, "field" => *field, "value" => *value, "value_type" => value_type.name()
+            },
+            MwlogError::MissingTimestamps { records, timestamps } => {
+                crate::params! {"records" => *records, "timestamps" => *timestamps}
+            }
+            MwlogError::FixedPoint | MwlogError::ZeroFields => crate::params! {},
+        }
+    }
+
     fn code(&self) -> &'static str {
         match self {
             MwlogError::Truncated { .. } => "mwlog.truncated",
@@ -471,6 +508,10 @@ impl Bilingual for MwlogError {
         }
     }
 }
+
+/// The board's unset clock, as in the course's files (2000-01-01T04:08:10Z): the wall
+/// clock of every `.bin` the lab writes.
+pub const UNSET_CLOCK_S: u32 = 946_699_690;
 
 /// True when `bytes` start like a MWLOG file of either layout.
 pub fn looks_like(bytes: &[u8]) -> bool {

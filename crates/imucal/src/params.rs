@@ -97,6 +97,21 @@ impl From<SortedMap<String, f64>> for ParamSet {
 /// Why a parameter file cannot be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ParamsError {
+    /// A log (one of the formats the input readers recognise) given as a parameter file.
+    #[error(
+        "this is a binary log ({format}), not a .params file: drop it on the log input / pass it as FILE; \
+         the CAL_* values come from a QGroundControl .params file"
+    )]
+    BinaryLog {
+        /// `MWLOGV01`, `MWLOG`, `MAT` or `tlog`.
+        format: &'static str,
+    },
+    /// Binary data that is no log the lab knows either.
+    #[error(
+        "this is not a text file (it holds control bytes): a parameter file is text; save it from \
+         QGroundControl (Parameters → Tools → Save to file)"
+    )]
+    NotText,
     /// No parameter in the file.
     #[error(
         "the parameter file holds no parameters: save it from QGroundControl \
@@ -159,6 +174,15 @@ pub enum ParamsError {
 impl Bilingual for ParamsError {
     fn zh(&self) -> String {
         match self {
+            ParamsError::BinaryLog { format } => format!(
+                "这是二进制日志（{format}），不是 .params 文件：请把它放到日志输入处 / 作为 FILE 传入；\
+                 CAL_* 数值来自 QGroundControl 的 .params 文件"
+            ),
+            ParamsError::NotText => {
+                "这不是文本文件（含有控制字节）：参数文件是文本；请在 QGroundControl 中保存\
+                 （参数 → 工具 → 保存到文件）"
+                    .to_string()
+            }
             ParamsError::Empty => {
                 "参数文件中没有参数：请在 QGroundControl 中保存（参数 → 工具 → 保存到文件），\
                                    或粘贴 `param show CAL_*` 的输出"
@@ -183,8 +207,27 @@ impl Bilingual for ParamsError {
         }
     }
 
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            ParamsError::BinaryLog { format } => crate::params! {"format" => *format},
+            ParamsError::NotText | ParamsError::Empty => crate::params! {},
+            ParamsError::Malformed { line, text } | ParamsError::BadType { line, text } => {
+                crate::params! {"line" => *line, "text" => text.as_str()}
+            }
+            ParamsError::BadName { line, name } => crate::params! {"line" => *line, "name" => name.as_str()},
+            ParamsError::BadValue { line, name, text } => {
+                crate::params! {"line" => *line, "name" => name.as_str(), "text" => text.as_str()}
+            }
+            ParamsError::Duplicate { line, name, first_line } => {
+                crate::params! {"line" => *line, "name" => name.as_str(), "first_line" => *first_line}
+            }
+        }
+    }
+
     fn code(&self) -> &'static str {
         match self {
+            ParamsError::BinaryLog { .. } => "params.binary_log",
+            ParamsError::NotText => "params.not_text",
             ParamsError::Empty => "params.empty",
             ParamsError::Malformed { .. } => "params.malformed",
             ParamsError::BadName { .. } => "params.bad_name",
@@ -192,6 +235,19 @@ impl Bilingual for ParamsError {
             ParamsError::BadType { .. } => "params.bad_type",
             ParamsError::Duplicate { .. } => "params.duplicate",
         }
+    }
+}
+
+/// The log format of `bytes`, when they are one the input readers recognise.
+fn binary_format(bytes: &[u8]) -> Option<&'static str> {
+    if crate::mwlog::looks_like(bytes) {
+        Some(if bytes.get(5..8) == Some(b"V01") { "MWLOGV01" } else { "MWLOG" })
+    } else if crate::matfile::looks_like(bytes) {
+        Some("MAT")
+    } else if crate::tlog::looks_like_tlog(bytes) {
+        Some("tlog")
+    } else {
+        None
     }
 }
 
@@ -206,7 +262,7 @@ type Line<'a> = (&'a str, &'a str, Option<u8>);
 
 /// What one line says: `None` for lines to skip.
 fn parse_line(line_no: usize, line: &str) -> Result<Option<Line<'_>>, ParamsError> {
-    let malformed = || ParamsError::Malformed { line: line_no, text: line.chars().take(60).collect() };
+    let malformed = || ParamsError::Malformed { line: line_no, text: crate::lang::excerpt(line, 60) };
     let t = line.trim();
     if t.is_empty() || t.starts_with('#') || t.starts_with("nsh>") || t.starts_with("Symbols:") {
         return Ok(None);
@@ -218,7 +274,7 @@ fn parse_line(line_no: usize, line: &str) -> Result<Option<Line<'_>>, ParamsErro
     }
     let cells: Vec<&str> = t.split('\t').map(str::trim).collect();
     if cells.len() == 5 {
-        let bad = |text: &str| ParamsError::BadType { line: line_no, text: text.to_string() };
+        let bad = |text: &str| ParamsError::BadType { line: line_no, text: crate::lang::excerpt(text, 32) };
         cells[0].parse::<u32>().map_err(|_| bad(cells[0]))?;
         cells[1].parse::<u32>().map_err(|_| bad(cells[1]))?;
         let ty = cells[4]
@@ -270,6 +326,13 @@ fn entries(text: &str) -> impl Iterator<Item = Result<(usize, Line<'_>), ParamsE
 /// bad at the line that changes it. The entries are sorted once at the end rather than
 /// looked up line by line, so a huge file in any order takes O(n log n).
 pub fn read(bytes: &[u8]) -> Result<ParamSet, ParamsError> {
+    if let Some(format) = binary_format(bytes) {
+        return Err(ParamsError::BinaryLog { format });
+    }
+    // Text has no control bytes but tab, line breaks and form feed.
+    if bytes.iter().take(4096).any(|&b| b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r' | 0x0c)) {
+        return Err(ParamsError::NotText);
+    }
     let text = String::from_utf8_lossy(bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes));
     let mut params: Vec<(&str, usize, Param)> = Vec::new();
     let mut bad_line = None;
@@ -320,10 +383,13 @@ pub fn read(bytes: &[u8]) -> Result<ParamSet, ParamsError> {
 /// integer types.
 fn param(line_no: usize, (name, value_text, ty): Line<'_>) -> Result<Param, ParamsError> {
     if !valid_name(name) {
-        return Err(ParamsError::BadName { line: line_no, name: name.to_string() });
+        return Err(ParamsError::BadName { line: line_no, name: crate::lang::excerpt(name, 32) });
     }
-    let bad_value =
-        || ParamsError::BadValue { line: line_no, name: name.to_string(), text: value_text.to_string() };
+    let bad_value = || ParamsError::BadValue {
+        line: line_no,
+        name: crate::lang::excerpt(name, 32),
+        text: crate::lang::excerpt(value_text, 32),
+    };
     let value = parse_f64(value_text).filter(|v| v.is_finite()).ok_or_else(bad_value)?;
     let mav_type = ty.unwrap_or(if value_text.parse::<i64>().is_ok() {
         MAV_PARAM_TYPE_INT32

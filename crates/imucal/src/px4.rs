@@ -101,6 +101,21 @@ impl Bilingual for Px4Error {
         }
     }
 
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            Px4Error::NoParameters { prefix } => crate::params! {"prefix" => prefix.as_str()},
+            Px4Error::Missing { name } | Px4Error::ZeroScale { name } => {
+                crate::params! {"name" => name.as_str()}
+            }
+            Px4Error::NotFinite { name, value } => {
+                crate::params! {"name" => name.as_str(), "value" => *value}
+            }
+            Px4Error::SingularScale { determinant } => crate::params! {"determinant" => *determinant},
+            Px4Error::NotSymmetric { row, col } => crate::params! {"row" => *row, "col" => *col},
+            Px4Error::UnknownUndo { found } => crate::params! {"found" => found.as_str()},
+        }
+    }
+
     fn code(&self) -> &'static str {
         match self {
             Px4Error::NoParameters { .. } => "px4.no_parameters",

@@ -79,14 +79,31 @@ impl Bilingual for SimulateError {
     }
 }
 
-/// The PX4 calibration the simulated autopilot applied to the logged data.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(tag = "sensor", rename_all = "lowercase")]
+/// The PX4 calibration the simulated autopilot applied to the logged data. In JSON (and
+/// for the page) it is the parameters by their PX4 names, `{"CAL_ACC0_XOFF": …, …}`, as
+/// [`AccCal::to_params`] and [`MagCal::to_params`] give them.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Px4Cal {
     /// `CAL_ACC0_*`.
     Acc(AccCal),
     /// `CAL_MAG0_*`.
     Mag(MagCal),
+}
+
+impl Px4Cal {
+    /// The parameters of instance 0 by name.
+    pub fn to_params(&self) -> Vec<(String, f64)> {
+        match self {
+            Px4Cal::Acc(c) => c.to_params(0),
+            Px4Cal::Mag(c) => c.to_params(0),
+        }
+    }
+}
+
+impl Serialize for Px4Cal {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_map(self.to_params())
+    }
 }
 
 /// The known answer of a simulation.

@@ -88,6 +88,17 @@ impl Bilingual for TlogWarning {
         }
     }
 
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            TlogWarning::Truncated { offset, needed, available } => {
+                crate::params! {"offset" => *offset, "needed" => *needed, "available" => *available}
+            }
+            TlogWarning::Skipped { offset, skipped } => {
+                crate::params! {"offset" => *offset, "skipped" => *skipped}
+            }
+        }
+    }
+
     fn code(&self) -> &'static str {
         match self {
             TlogWarning::Truncated { .. } => "tlog.truncated",

@@ -171,8 +171,9 @@ fn attitude_is_the_same_with_the_g_9_8_and_g_1_calibrations() {
     let rotation = input::load(&acc).unwrap();
     assert_eq!(rotation.samples.len(), 1501);
     let sign = imucal::attitude::BiasSign::Fit;
-    let a = experiment::attitude(&rotation.samples, cmp.g98.report.scale, cmp.g98.report.bias, sign).unwrap();
-    let b = experiment::attitude(&rotation.samples, cmp.g1.report.scale, cmp.g1.report.bias, sign).unwrap();
+    let a = experiment::attitude(&rotation.samples, &cmp.g98.report.error_model(), sign, None).unwrap();
+    let b = experiment::attitude(&rotation.samples, &cmp.g1.report.error_model(), sign, None).unwrap();
+    assert_eq!((a.records, a.index.len(), a.index[1500]), (1501, 1501, 1500));
     let worst = a
         .pitch
         .iter()
@@ -182,6 +183,15 @@ fn attitude_is_the_same_with_the_g_9_8_and_g_1_calibrations() {
         .fold(0.0, f64::max);
     // The fits agree to ~1e-9 relative, so the angles do too.
     assert!(worst < 1e-7, "pitch/roll differ by {worst} rad");
+    // The core's comparison says the same, in degrees, and thins by record number.
+    let both = experiment::compare_attitude(&cmp, &rotation.samples, sign, Some(400)).unwrap();
+    assert!(
+        (both.max_pitch_difference_deg.max(both.max_roll_difference_deg) - worst.to_degrees()).abs() < 1e-12
+    );
+    assert_eq!(both.g98.records, 1501);
+    assert!(both.g98.index.len() <= 400 && both.g98.index.len() == both.g1.pitch.len());
+    assert_eq!(both.g98.index[1] - both.g98.index[0], 1501usize.div_ceil(400));
+    assert!((cmp.scale_ratio[0] - 9.8).abs() < 1e-6, "{:?}", cmp.scale_ratio);
     let span = a.pitch.iter().fold(0.0f64, |m, p| m.max(p.abs()));
     assert!(span > 0.2, "the recording rotates the board: max |pitch| {span}");
 }

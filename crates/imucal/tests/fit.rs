@@ -165,7 +165,7 @@ fn seed_angles_are_reported_unidentifiable() {
     let r = fit(&pts, &FitOptions::new(ModelKind::Seed, 9.8)).unwrap();
     let angles = r.unidentifiable.iter().find(|u| u.parameters.contains(&"dphi".to_string())).unwrap();
     assert_eq!(angles.parameters, ["dphi", "dtheta", "dpsi"]);
-    assert!(angles.reason_en.contains("misalignment Δφ/Δθ/Δψ") && angles.reason_en.contains("second order"));
+    assert!(angles.reason.en.contains("misalignment Δφ/Δθ/Δψ") && angles.reason.en.contains("second order"));
     assert!(angles.relative_eigenvalue < 1e-10, "{}", angles.relative_eigenvalue);
     assert_eq!(r.unidentifiable.len(), 1, "{:?}", r.unidentifiable);
     assert!(r.misalignment.is_none());
@@ -293,7 +293,7 @@ fn points_in_one_plane_are_reported() {
     assert!(!names.contains(&&"kx".to_string()));
     assert!(r.coverage.flatness < 1e-6);
     assert!(r.warnings.iter().any(|w| w.code == "fit.planar"));
-    assert!(r.verdict.reason_en.contains("one plane"));
+    assert!(r.verdict.reason.en.contains("one plane"));
 }
 
 #[test]
@@ -308,7 +308,7 @@ fn points_on_one_face_are_reported() {
     assert_eq!(r.coverage.missing_faces, ["+x", "-x", "+y", "-y", "-z"]);
     let weak: Vec<&String> = r.unidentifiable.iter().flat_map(|u| &u.parameters).collect();
     assert!(weak.contains(&&"kz".to_string()) && weak.contains(&&"bz".to_string()), "{weak:?}");
-    assert!(r.verdict.reason_en.contains("-z"));
+    assert!(r.verdict.reason.en.contains("-z"));
     assert!(r.warnings.iter().any(|w| w.code == "fit.one_sided"));
 }
 

@@ -9,6 +9,7 @@ mod common;
 use imucal::attitude::{attitude, BiasSign};
 use imucal::capture::{Face, MagCapture, MagCaptureOptions};
 use imucal::features::{detect, logged_points, DetectWarning, DetectorOptions};
+use imucal::model::{ErrorModel, ModelKind};
 use imucal::px4::{undo_acc, undo_mag, AccCal, MagCal, Undo};
 use imucal::simulate::{
     simulate_acc, simulate_mag, simulate_stream, AccSimOptions, MagSimOptions, Px4Cal, Simulated, Truth,
@@ -132,7 +133,8 @@ fn attitude_of_the_simulated_poses_is_the_poses_angles() {
     let cal = acc_cal(&sim.truth);
     let points: Vec<Vector3<f64>> = sim.points.iter().map(|p| p.value).collect();
     let raw = undo_acc(&points, &cal, Undo::Px4);
-    let angles = attitude(&raw, sim.truth.scale, sim.truth.bias, BiasSign::Fit);
+    let model = ErrorModel::new(ModelKind::Diag, [sim.truth.scale, sim.truth.bias].concat()).unwrap();
+    let angles = attitude(&raw, &model, BiasSign::Fit);
     // Pose 1 is level; pose 8 is (0.6, 0, −0.8): pitch asin 0.6; pose 7 (0, −0.6, −0.8):
     // roll asin 0.6. Noise of a 100-sample mean: 0.002/9.8 rad.
     let tol = 5.0 * 0.002 / 9.8;

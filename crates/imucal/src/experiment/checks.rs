@@ -13,6 +13,10 @@
 //!   not in gauss (µT, mGauss or raw counts): the normalised fit works, the gauss numbers
 //!   (offsets, PX4 parameters) do not.
 //!
+//! Wrong sensor, named before anything else: magnetometer data whose mean norm is ≈ g
+//! (5–15) are accelerometer data; accelerometer data fitted to g ≈ 9.8 whose mean norm is
+//! in the Earth's field range in gauss (0.15–0.95) are magnetometer data.
+//!
 //! Accelerometer: the mean norm against `g`. More than 20 g (or less than g/20) is not a
 //! calibration error but the wrong units: raw ADC counts or mg read as m/s². A factor of
 //! about 9.8 is the course's analysis experiment (m/s² fitted to g = 1) and passes.
@@ -29,6 +33,7 @@ use super::Outcome;
 use crate::fit::{Level, Verdict};
 use crate::lang::Note;
 use crate::mavlink::DecoderStats;
+use crate::params;
 
 /// ArduPilot's default `COMPASS_CAL_FIT`, mGauss RMS.
 pub(crate) const MAG_FIT_MAX_MGAUSS: f64 = 16.0;
@@ -40,6 +45,9 @@ pub(crate) const MAG_OFFSET_MAX_GAUSS: f64 = 1.3;
 pub(crate) const MAG_FIELD_GAUSS: (f64, f64) = (0.15, 0.95);
 /// Mean norm over target beyond which the accelerometer's units are wrong.
 pub(crate) const ACC_UNITS_FACTOR: f64 = 20.0;
+/// Mean norms (m/s²) that are an accelerometer at rest, ≈ g: magnetometer data of this
+/// size are accelerometer data, and a target g in this range expects m/s².
+pub(crate) const ACC_G_RANGE: (f64, f64) = (5.0, 15.0);
 /// Points closer than this fraction of the mean norm are one pose.
 pub(crate) const SAME_POSE: f64 = 0.02;
 
@@ -55,9 +63,16 @@ fn rank(level: Level) -> u8 {
 /// stays the reason).
 fn judge(outcome: &mut Outcome, level: Level, note: Note) {
     if rank(level) > rank(outcome.report.verdict.level) {
-        outcome.report.verdict = Verdict { level, reason_en: note.en.clone(), reason_zh: note.zh.clone() };
+        outcome.report.verdict = Verdict { level, reason: note.clone() };
     }
     outcome.warnings.push(note);
+}
+
+/// The likely cause, named first: the verdict fails with this reason whatever it was, and
+/// the note leads the warnings.
+fn blame(outcome: &mut Outcome, note: Note) {
+    outcome.report.verdict = Verdict { level: Level::Fail, reason: note.clone() };
+    outcome.warnings.insert(0, note);
 }
 
 fn mean_norm(points: &[Vector3<f64>]) -> f64 {
@@ -104,7 +119,8 @@ fn duplicates(outcome: &mut Outcome, points: &[Vector3<f64>]) {
                 "check.too_few_poses",
                 format!("only {k} distinct poses among {n} points, fewer than the {params} parameters: repeating a pose adds no information; record {params} or more different orientations (all six faces)"),
                 format!("{n} 个点中只有 {k} 个不同姿态，少于 {params} 个参数：重复同一姿态不增加信息；请记录至少 {params} 个不同朝向（六个面都要有）"),
-            ),
+            )
+            .with(params! {"poses" => k, "points" => n, "params" => params}),
         );
     } else {
         judge(
@@ -114,7 +130,8 @@ fn duplicates(outcome: &mut Outcome, points: &[Vector3<f64>]) {
                 "check.duplicate_points",
                 format!("only {k} distinct poses among {n} points (within {:.0}% of the mean norm): repeated poses weigh more in the fit without adding information; remove the repeats or add new orientations", 100.0 * SAME_POSE),
                 format!("{n} 个点中只有 {k} 个不同姿态（相距小于平均模长的 {:.0}%）：重复姿态在拟合中权重更大却不增加信息；请删除重复点或增加新的朝向", 100.0 * SAME_POSE),
-            ),
+            )
+            .with(params! {"poses" => k, "points" => n, "same_pose_percent" => 100.0 * SAME_POSE}),
         );
     }
 }
@@ -123,7 +140,18 @@ fn duplicates(outcome: &mut Outcome, points: &[Vector3<f64>]) {
 pub(crate) fn acc(outcome: &mut Outcome, raw: &[Vector3<f64>], g: f64) {
     let m = mean_norm(raw);
     let factor = m / g;
-    if factor.is_finite() && factor > ACC_UNITS_FACTOR {
+    let (lo, hi) = MAG_FIELD_GAUSS;
+    if (ACC_G_RANGE.0..=ACC_G_RANGE.1).contains(&g) && (lo..=hi).contains(&m) {
+        blame(
+            outcome,
+            Note::new(
+                "check.acc_looks_like_mag",
+                format!("these look like magnetometer data (mean norm {m:.3} ≈ the Earth's field in gauss, {lo}–{hi}), not accelerometer data (≈ g = {g} m/s²): use the magnetometer tab / `calib fit mag`"),
+                format!("这些数据看起来是磁力计数据（平均模长 {m:.3}，约为以高斯计的地磁场 {lo}–{hi}），而不是加速度计数据（约 g = {g} m/s²）：请使用磁力计标签页 / `calib fit mag`"),
+            )
+            .with(params! {"mean_norm" => m, "g" => g}),
+        );
+    } else if factor.is_finite() && factor > ACC_UNITS_FACTOR {
         judge(
             outcome,
             Level::Fail,
@@ -131,7 +159,8 @@ pub(crate) fn acc(outcome: &mut Outcome, raw: &[Vector3<f64>], g: f64) {
                 "check.acc_raw_counts",
                 format!("the mean norm of the points is {m:.4e}, {factor:.0} times g = {g}: the values look like raw sensor counts (or mg), not m/s²; convert them to m/s² (counts × 9.80665 / counts-per-g) before fitting"),
                 format!("这些点的平均模长为 {m:.4e}，是 g = {g} 的 {factor:.0} 倍：数值看起来是传感器原始计数（或 mg），而不是 m/s²；请先换算成 m/s²（计数 × 9.80665 / 每 g 计数）再拟合"),
-            ),
+            )
+            .with(params! {"mean_norm" => m, "g" => g, "factor" => factor}),
         );
     } else if factor.is_finite() && factor > 0.0 && factor < 1.0 / ACC_UNITS_FACTOR {
         judge(
@@ -141,7 +170,8 @@ pub(crate) fn acc(outcome: &mut Outcome, raw: &[Vector3<f64>], g: f64) {
                 "check.acc_too_small",
                 format!("the mean norm of the points is {m:.4e}, only 1/{:.0} of g = {g}: the values are not in m/s² (perhaps in units of g, or km/s²); convert them or set g to their unit", 1.0 / factor),
                 format!("这些点的平均模长为 {m:.4e}，只有 g = {g} 的 1/{:.0}：数值不是 m/s²（可能以 g 为单位）；请换算，或把 g 设为相应单位", 1.0 / factor),
-            ),
+            )
+            .with(params! {"mean_norm" => m, "g" => g, "factor" => factor}),
         );
     }
     duplicates(outcome, raw);
@@ -154,7 +184,20 @@ pub(crate) fn mag(outcome: &mut Outcome, normalised: &[Vector3<f64>], mean_norm:
     // is not the field.
     let k = outcome.report.scale.iter().map(|s| s.abs()).sum::<f64>() / 3.0;
     let m = if k > 0.0 { mean_norm / k } else { f64::NAN };
-    if m.is_finite() && m > 0.0 {
+    let (g_lo, g_hi) = ACC_G_RANGE;
+    if (g_lo..=g_hi).contains(&mean_norm) {
+        // Named before anything else: µT is a possible reading of a norm near 10 too, but
+        // a magnitude of g is the likelier cause on a course bench.
+        blame(
+            outcome,
+            Note::new(
+                "check.mag_looks_like_acc",
+                format!("these look like accelerometer data (mean norm {mean_norm:.2} m/s² ≈ g), not magnetometer data (0.15–0.95 gauss): use the accelerometer tab / `calib fit acc`"),
+                format!("这些数据看起来是加速度计数据（平均模长 {mean_norm:.2} m/s²，约等于 g），而不是磁力计数据（0.15–0.95 高斯）：请使用加速度计标签页 / `calib fit acc`"),
+            )
+            .with(params! {"mean_norm" => mean_norm}),
+        );
+    } else if m.is_finite() && m > 0.0 {
         let (lo, hi) = MAG_FIELD_GAUSS;
         if m < lo || m > hi {
             let hint_en = if m > 100.0 {
@@ -178,7 +221,8 @@ pub(crate) fn mag(outcome: &mut Outcome, normalised: &[Vector3<f64>], mean_norm:
                     "check.mag_units",
                     format!("the mean field is {m:.4} \"gauss\", outside the Earth's range accepted by ArduPilot ({lo}–{hi} gauss): the data look like {hint_en}; the normalised fit is valid but its offsets in gauss and the PX4 parameters are not; convert the log to gauss"),
                     format!("平均磁场为 {m:.4} “高斯”，超出 ArduPilot 接受的地磁范围（{lo}–{hi} 高斯）：数据看起来是{hint_zh}；归一化拟合有效，但以高斯为单位的零偏和 PX4 参数无效；请把日志换算成高斯"),
-                ),
+                )
+                .with(params! {"field_gauss" => m, "min_gauss" => lo, "max_gauss" => hi}),
             );
         } else {
             let rms_mg = outcome.report.rms_after * m * 1000.0;
@@ -190,7 +234,8 @@ pub(crate) fn mag(outcome: &mut Outcome, normalised: &[Vector3<f64>], mean_norm:
                         "check.mag_rms",
                         format!("residual RMS {rms_mg:.1} mGauss is above {MAG_FIT_MAX_MGAUSS} mGauss, ArduPilot's limit for a compass calibration (COMPASS_CAL_FIT): calibrate again away from steel and cables, rotate slowly through all orientations, or try the sym model"),
                         format!("残差均方根 {rms_mg:.1} 毫高斯，超过 ArduPilot 罗盘校准的上限 {MAG_FIT_MAX_MGAUSS} 毫高斯（COMPASS_CAL_FIT）：请远离钢铁和电缆重新校准，缓慢转过所有朝向，或尝试 sym 模型"),
-                    ),
+                    )
+                    .with(params! {"rms_mgauss" => rms_mg, "limit_mgauss" => MAG_FIT_MAX_MGAUSS}),
                 );
             }
             let offset = outcome.bias_gauss.map_or(0.0, |b| b.iter().fold(0.0f64, |a, v| a.max(v.abs())));
@@ -202,7 +247,8 @@ pub(crate) fn mag(outcome: &mut Outcome, normalised: &[Vector3<f64>], mean_norm:
                         "check.mag_offset_max",
                         format!("an offset of {offset:.3} gauss is above {MAG_OFFSET_MAX_GAUSS} gauss (PX4's MAG_MAX_OFFSET_LEN): the sensor saturates in some directions; move the magnetometer away from magnets, motors and power cables"),
                         format!("零偏 {offset:.3} 高斯超过 {MAG_OFFSET_MAX_GAUSS} 高斯（PX4 的 MAG_MAX_OFFSET_LEN）：传感器在某些方向会饱和；请让磁力计远离磁铁、电机和电源线"),
-                    ),
+                    )
+                    .with(params! {"offset_gauss" => offset, "limit_gauss" => MAG_OFFSET_MAX_GAUSS}),
                 );
             } else if offset > MAG_OFFSET_WARN_GAUSS {
                 judge(
@@ -212,7 +258,8 @@ pub(crate) fn mag(outcome: &mut Outcome, normalised: &[Vector3<f64>], mean_norm:
                         "check.mag_offset_large",
                         format!("an offset of {offset:.3} gauss is larger than the Earth's field ({MAG_OFFSET_WARN_GAUSS} gauss at most): usable, but look for a magnet or current near the sensor"),
                         format!("零偏 {offset:.3} 高斯大于地磁场本身（最多 {MAG_OFFSET_WARN_GAUSS} 高斯）：可以使用，但请检查传感器附近是否有磁铁或电流"),
-                    ),
+                    )
+                    .with(params! {"offset_gauss" => offset, "limit_gauss" => MAG_OFFSET_WARN_GAUSS}),
                 );
             }
         }
@@ -230,7 +277,7 @@ pub(crate) fn link(stats: &DecoderStats) -> Vec<Note> {
             "mavlink.crc_errors",
             format!("{n} frame(s) failed their CRC check and were skipped (a noisy serial link, a wrong baud rate, or a dialect mismatch); the {good} intact frame(s) are used"),
             format!("{n} 个帧未通过 CRC 校验，已跳过（串口噪声、波特率错误或方言不匹配）；使用其余 {good} 个完整帧"),
-        ));
+        ).with(params! {"crc_errors" => n, "good_frames" => good}));
     }
     if stats.dropped_bytes > 0 {
         let n = stats.dropped_bytes;
@@ -238,7 +285,7 @@ pub(crate) fn link(stats: &DecoderStats) -> Vec<Note> {
             "mavlink.skipped_bytes",
             format!("{n} byte(s) that were not part of an intact frame were skipped (line noise, or other traffic on the port); the {good} intact frame(s) are used"),
             format!("跳过了 {n} 个不属于完整帧的字节（线路噪声或端口上的其他数据）；使用其余 {good} 个完整帧"),
-        ));
+        ).with(params! {"skipped_bytes" => n, "good_frames" => good}));
     }
     out
 }
@@ -340,9 +387,9 @@ mod tests {
         // 50 µT written as if it were gauss.
         let ut = mag_outcome(&sphere(120, 50.0, [1.0; 3], [1.0, 2.0, -1.0], 0.1, 5));
         assert!(codes(&ut).contains(&"check.mag_units"));
-        assert!(ut.report.verdict.reason_en.contains("µT"), "{}", ut.report.verdict.reason_en);
+        assert!(ut.report.verdict.reason.en.contains("µT"), "{}", ut.report.verdict.reason.en);
         let counts = mag_outcome(&sphere(120, 600.0, [1.0; 3], [10.0, 0.0, 0.0], 1.0, 6));
-        assert!(counts.report.verdict.reason_en.contains("raw counts"));
+        assert!(counts.report.verdict.reason.en.contains("raw counts"));
     }
 
     #[test]
