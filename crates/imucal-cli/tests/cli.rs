@@ -379,3 +379,111 @@ fn a_serial_session_is_the_tlog_without_its_stamps_and_captures_the_same_log() {
         .status
         .success());
 }
+
+#[test]
+fn every_stderr_message_ends_with_one_newline() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../imucal/tests/fixtures/catalogue");
+    let csv = dir.join("acc-four-columns.csv");
+    let csv = csv.to_str().unwrap();
+    let out = temp("never-written.bin");
+    let out = out.to_str().unwrap();
+    for args in [
+        vec!["info", csv],
+        vec!["fit", "acc", csv, "--json"],
+        vec!["fit", "mag", csv],
+        vec!["compare-g", csv],
+        vec!["attitude", csv, "--scale", "1,1,1", "--bias", "0,0,0"],
+        vec!["capture", "acc", csv, "--out", out],
+        vec!["fit", "acc", "/nonexistent/file.bin"],
+    ] {
+        for lang in ["C.UTF-8", "zh_CN.UTF-8"] {
+            let o = Command::new(env!("CARGO_BIN_EXE_calib")).args(&args).env("LANG", lang).output().unwrap();
+            let stderr = String::from_utf8(o.stderr).unwrap();
+            assert_eq!(o.status.code(), Some(1), "{args:?}: {stderr}");
+            assert!(
+                stderr.ends_with('\n') && stderr.matches('\n').count() == 1,
+                "{args:?} ({lang}): {stderr:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn compare_g_gives_the_ratio_and_the_attitude_difference() {
+    let (Some(file), Some(rotation)) = (course("e_acc1_A.bin"), course("accdata.mat")) else { return };
+    let (file, rotation) = (file.to_str().unwrap(), rotation.to_str().unwrap());
+    let cal = ["--cal-off=-0.006,-0.265,-0.136", "--cal-scale", "0.992,0.999,0.994"];
+    let mut args = vec!["compare-g", file];
+    args.extend(cal);
+    args.extend(["--attitude", rotation, "--json"]);
+    let v = json_of(&calib(&args));
+    close(&nums(&v["scale_ratio"]), &[9.8; 3], 1e-6, "K(9.8)/K(1)");
+    close(&nums(&v["bias_difference"]), &[0.0; 3], 1e-6, "b(9.8) − b(1)");
+    close(&nums(&v["g98"]["scale"]), &[0.9912, 0.9974, 0.9947], 0.5e-4, "K");
+    let a = &v["attitude"];
+    assert_eq!(a["g98"]["records"], 1501);
+    let index = nums(&a["g98"]["index"]);
+    assert_eq!(index.len(), nums(&a["g1"]["pitch"]).len());
+    assert!(index[0] == 0.0 && *index.last().unwrap() <= 1500.0);
+    for key in ["max_pitch_difference_deg", "max_roll_difference_deg"] {
+        let d = a[key].as_f64().unwrap();
+        assert!((0.0..1e-5).contains(&d), "{key} = {d}");
+    }
+    // The table prints the same.
+    let mut args = vec!["compare-g", file];
+    args.extend(cal);
+    args.extend(["--attitude", rotation]);
+    let text = String::from_utf8(calib(&args).stdout).unwrap();
+    assert!(text.contains("K(9.8)/K(1)") && text.contains("max |pitch(9.8) − pitch(1)|"), "{text}");
+}
+
+#[test]
+fn fit_prints_sigma_of_k_for_the_sym_model() {
+    let Some(file) = course("e_acc1_A.bin") else { return };
+    let file = file.to_str().unwrap();
+    let args = [
+        "fit",
+        "acc",
+        file,
+        "--cal-off=-0.006,-0.265,-0.136",
+        "--cal-scale",
+        "0.992,0.999,0.994",
+        "--model",
+        "sym",
+    ];
+    let v = json_of(&calib(&[&args[..], &["--json"]].concat()));
+    assert!(nums(&v["scale_sigma"]).iter().all(|s| *s > 0.0), "{}", v["scale_sigma"]);
+    assert!(nums(&v["bias_sigma"]).iter().all(|s| *s > 0.0));
+    assert_eq!(nums(&v["point_norms"]).len(), 10);
+    let text = String::from_utf8(calib(&args).stdout).unwrap();
+    let row = text.lines().find(|l| l.trim_start().starts_with("x ")).unwrap();
+    assert!(!row.contains('—'), "σ(K) missing for sym: {row}");
+    // The sym fit's parameters drive calib attitude.
+    let Some(rotation) = course("accdata.mat") else { return };
+    let params: Vec<String> = nums(&v["params"]).iter().map(|p| p.to_string()).collect();
+    let out = calib(&[
+        "attitude",
+        rotation.to_str().unwrap(),
+        "--model",
+        "sym",
+        "--parameters",
+        &params.join(","),
+        "--csv",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(String::from_utf8(out.stdout).unwrap().lines().count(), 1502);
+}
+
+#[test]
+fn the_wrong_sensor_is_named_first() {
+    let (Some(acc), Some(mag)) = (course("AccRaw.mat"), course("MagRaw.mat")) else { return };
+    let v = json_of(&calib(&["fit", "mag", acc.to_str().unwrap(), "--json"]));
+    assert_eq!(v["verdict"]["level"], "fail");
+    assert_eq!(v["verdict"]["reason"]["code"], "check.mag_looks_like_acc");
+    let en = v["verdict"]["reason"]["en"].as_str().unwrap();
+    assert!(en.starts_with("these look like accelerometer data (mean norm 9.90 m/s² ≈ g)"), "{en}");
+    let v = json_of(&calib(&["fit", "acc", mag.to_str().unwrap(), "--points", "--json"]));
+    assert_eq!(v["verdict"]["reason"]["code"], "check.acc_looks_like_mag");
+    let text = String::from_utf8(calib(&["fit", "acc", mag.to_str().unwrap()]).stdout).unwrap();
+    assert!(text.contains("verdict: Fail: these look like magnetometer data"), "{text}");
+}
