@@ -1,0 +1,327 @@
+// The contract between the core and the page: every exported call of the built module
+// (web/pkg, `make wasm`) run on the course's own files, and every field of its result checked
+// against the shape documented in crates/imucal-wasm/src/lib.rs: types, lengths, units.
+// Run with `node --test tests/js/`. The course files are read from ../shared/course-data
+// beside the checkout (or $COURSE_DATA); without them, or without the module, the tests say
+// so loudly, and fail under CI.
+
+import test from 'node:test';
+import assert from 'node:assert/strict';
+import { existsSync, readFileSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const repo = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
+const pkg = join(repo, 'web/pkg');
+const courseDir = resolve(process.env.COURSE_DATA || join(repo, '../shared/course-data'));
+const built = existsSync(join(pkg, 'imucal_wasm_bg.wasm'));
+const haveCourse = existsSync(join(courseDir, 'e_acc1_A.bin'));
+
+function missing(what) {
+  const msg = `CONTRACT NOT CHECKED: ${what}`;
+  if (process.env.CI) throw new Error(msg);
+  console.error(`\n*** ${msg} ***\n`);
+}
+
+let lab = null;
+async function module() {
+  if (!lab) {
+    lab = await import(join(pkg, 'imucal_wasm.js'));
+    lab.initSync({ module: readFileSync(join(pkg, 'imucal_wasm_bg.wasm')) });
+  }
+  return lab;
+}
+
+const course = (name) => new Uint8Array(readFileSync(join(courseDir, name)));
+const ready = () => {
+  if (!built) missing('web/pkg is not built (make wasm)');
+  if (!haveCourse) missing(`the course data is missing in ${courseDir}`);
+  return built && haveCourse;
+};
+const skip = !(built && haveCourse) && 'module or course data missing (see stderr)';
+
+const ACC_CAL = {
+  CAL_ACC0_XOFF: -0.006, CAL_ACC0_YOFF: -0.265, CAL_ACC0_ZOFF: -0.136,
+  CAL_ACC0_XSCALE: 0.992, CAL_ACC0_YSCALE: 0.999, CAL_ACC0_ZSCALE: 0.994,
+};
+const MAG_CAL = {
+  CAL_MAG0_XOFF: 0.064, CAL_MAG0_YOFF: 0.014, CAL_MAG0_ZOFF: -0.053,
+  CAL_MAG0_XSCALE: 1, CAL_MAG0_YSCALE: 1, CAL_MAG0_ZSCALE: 1,
+};
+
+// --- the shapes -------------------------------------------------------------------------
+const isNum = (v) => typeof v === 'number';
+const numOrNull = (v) => v === null || isNum(v);
+function num(v, what, [lo, hi] = [-Infinity, Infinity]) {
+  assert.ok(isNum(v) && Number.isFinite(v), `${what} is not a finite number: ${v}`);
+  assert.ok(v >= lo && v <= hi, `${what} = ${v} outside [${lo}, ${hi}]`);
+}
+function vec3(v, what, range) {
+  assert.ok(Array.isArray(v) && v.length === 3, `${what} is not a Vec3: ${JSON.stringify(v)}`);
+  v.forEach((x, i) => num(x, `${what}[${i}]`, range));
+}
+function f64(v, what, length) {
+  assert.ok(v instanceof Float64Array, `${what} is not a Float64Array`);
+  if (length !== undefined) assert.equal(v.length, length, `${what}.length`);
+  assert.ok(v.every(Number.isFinite), `${what} holds a non-finite number`);
+}
+function note(n, what) {
+  assert.equal(typeof n, 'object', `${what} is not a Note`);
+  assert.equal(typeof n.code, 'string', `${what}.code`);
+  assert.match(n.code, /^[a-z0-9_]+\.[a-z0-9_]+$/, `${what}.code`);
+  assert.ok(typeof n.en === 'string' && n.en.length > 0, `${what}.en`);
+  assert.ok(typeof n.zh === 'string' && /[\u4e00-\u9fff]/.test(n.zh), `${what}.zh is not Chinese: ${n.zh}`);
+  assert.ok(n.params && typeof n.params === 'object' && !Array.isArray(n.params), `${what}.params`);
+  for (const [k, v] of Object.entries(n.params)) {
+    assert.ok(numOrNull(v) || typeof v === 'string', `${what}.params.${k}: ${v}`);
+  }
+  assert.deepEqual(Object.keys(n).sort(), ['code', 'en', 'params', 'zh'], `${what}: fields`);
+}
+function error(e, what) {
+  assert.ok(e instanceof Error, `${what} did not throw an Error`);
+  note({ code: e.code, en: e.en, zh: e.zh, params: e.params }, what);
+  assert.equal(e.message, e.en, `${what}: message is the English text`);
+}
+function throws(f, what) {
+  try {
+    f();
+  } catch (e) {
+    error(e, what);
+    return e;
+  }
+  assert.fail(`${what} did not throw`);
+}
+
+const PARAMS = { diag: 6, seed: 9, sym: 9 };
+
+function report(r, what, { target, n }) {
+  assert.ok(['diag', 'seed', 'sym'].includes(r.model), `${what}.model`);
+  const p = PARAMS[r.model];
+  assert.equal(r.target, target, `${what}.target`);
+  for (const key of ['params', 'init_params', 'start_params', 'p_min', 'p_max']) {
+    assert.equal(r[key].length, p, `${what}.${key}.length`);
+  }
+  assert.equal(r.param_names.length, p);
+  assert.ok(r.param_names.every((s) => typeof s === 'string'));
+  assert.equal(typeof r.closed_form_start, 'boolean');
+  vec3(r.scale, `${what}.scale`);
+  vec3(r.bias, `${what}.bias`);
+  assert.equal(r.matrix.length, 3);
+  r.matrix.forEach((row, i) => vec3(row, `${what}.matrix[${i}]`));
+  assert.ok(r.misalignment === null || r.misalignment.length === 3);
+  assert.equal(r.sigma.length, p);
+  assert.ok(r.sigma.every(numOrNull));
+  for (const key of ['scale_sigma', 'bias_sigma']) {
+    assert.equal(r[key].length, 3, `${what}.${key}.length`);
+    assert.ok(r[key].every(numOrNull), `${what}.${key}`);
+  }
+  assert.equal(r.correlation.length, p);
+  assert.ok(r.correlation.every((row) => row.length === p && row.every(numOrNull)));
+  for (const key of ['cost_before', 'cost_start', 'cost_after', 'rms_before', 'rms_after']) num(r[key], `${what}.${key}`, [0, Infinity]);
+  assert.ok(Number.isInteger(r.iterations) && r.iterations >= 0);
+  assert.equal(typeof r.termination, 'string');
+  assert.ok(Array.isArray(r.history));
+  for (const h of r.history) {
+    assert.ok(Number.isInteger(h.iteration) && isNum(h.cost) && isNum(h.lambda) && typeof h.accepted === 'boolean', `${what}.history`);
+  }
+  assert.equal(r.points, n, `${what}.points`);
+  f64(r.residuals_before, `${what}.residuals_before`, n);
+  f64(r.residuals_after, `${what}.residuals_after`, n);
+  for (const u of r.unidentifiable) {
+    assert.ok(u.parameters.every((s) => r.param_names.includes(s)));
+    assert.deepEqual(u.parameters, u.indices.map((j) => r.param_names[j]), `${what}: indices name the parameters`);
+    assert.ok(numOrNull(u.relative_eigenvalue));
+    note(u.reason, `${what}.unidentifiable.reason`);
+  }
+  const c = r.coverage;
+  assert.equal(c.scatter_eigenvalues.length, 3);
+  num(c.scatter_eigenvalues.reduce((a, b) => a + b, 0), `${what}.coverage eigenvalue sum`, [0.999, 1.001]);
+  num(c.mean_direction, 'mean_direction', [0, 1]);
+  num(c.flatness, 'flatness', [0, 1]);
+  assert.equal(c.faces.length, 6);
+  assert.equal(c.faces.reduce((a, b) => a + b, 0), n, `${what}: every point on a face`);
+  assert.ok(c.missing_faces.every((f) => /^[+-][xyz]$/.test(f)));
+  r.warnings.forEach((w, i) => note(w, `${what}.warnings[${i}]`));
+  assert.ok(['pass', 'warn', 'fail'].includes(r.verdict.level));
+  note(r.verdict.reason, `${what}.verdict.reason`);
+}
+
+function outcome(o, what, { target, n, mag }) {
+  report(o.report, `${what}.report`, { target, n });
+  f64(o.points, `${what}.points`, 3 * n);
+  f64(o.point_norms, `${what}.point_norms`, n);
+  f64(o.calibrated, `${what}.calibrated`, 3 * n);
+  for (let k = 0; k < n; k++) {
+    const [x, y, z] = o.points.subarray(3 * k, 3 * k + 3);
+    assert.ok(Math.abs(Math.hypot(x, y, z) - o.point_norms[k]) < 1e-12, `${what}.point_norms[${k}] is ‖x‖`);
+  }
+  assert.equal(o.indices.length, n);
+  assert.ok(o.indices.every((i, k) => Number.isInteger(i) && (k === 0 || i > o.indices[k - 1])), `${what}.indices`);
+  assert.ok(['logged', 'detect', 'as_is'].includes(o.source));
+  o.warnings.forEach((w, i) => note(w, `${what}.warnings[${i}]`));
+  assert.ok(Array.isArray(o.px4_params) && o.px4_params.length >= 6);
+  const prefix = mag ? 'CAL_MAG0_' : 'CAL_ACC0_';
+  for (const [name, v] of o.px4_params) {
+    assert.ok(name.startsWith(prefix), name);
+    num(v, name);
+  }
+  if (mag) {
+    num(o.mean_norm, `${what}.mean_norm (gauss)`, [0.15, 0.95]);
+    vec3(o.bias_gauss, `${what}.bias_gauss`, [-1.3, 1.3]);
+    f64(o.residuals_px4, `${what}.residuals_px4`, n);
+    num(o.cost_px4, `${what}.cost_px4`, [0, Infinity]);
+    // Normalised: the points' norms are ≈ 1, never to be divided again.
+    o.point_norms.forEach((v, k) => num(v, `${what}.point_norms[${k}]`, [0.5, 1.5]));
+  } else {
+    for (const key of ['mean_norm', 'bias_gauss', 'residuals_px4', 'cost_px4']) assert.equal(o[key], null, `${what}.${key}`);
+  }
+}
+
+function attitudeSeries(a, what, records) {
+  f64(a.index, `${what}.index`);
+  assert.equal(a.records, records, `${what}.records`);
+  assert.ok(a.index.length <= records && a.index[0] === 0 && a.index[a.index.length - 1] < records, `${what}.index runs over the records`);
+  assert.ok(a.index.every((k, i) => Number.isInteger(k) && (i === 0 || k > a.index[i - 1])));
+  f64(a.pitch, `${what}.pitch`, a.index.length);
+  f64(a.roll, `${what}.roll`, a.index.length);
+  assert.ok(a.pitch.every((v) => Math.abs(v) <= Math.PI / 2 + 1e-12), `${what}.pitch in radians`);
+  assert.ok(Number.isInteger(a.flagged) && a.flagged >= 0);
+}
+
+// --- the calls --------------------------------------------------------------------------
+test('inspect: the course log and an attitude recording', { skip }, async () => {
+  if (!ready()) return;
+  const { inspect } = await module();
+  const info = inspect(course('e_acc1_A.bin'), 1000);
+  assert.equal(info.format, 'MWLOGV01');
+  assert.equal(info.fields, 6);
+  assert.equal(info.value_type, 'single');
+  assert.equal(info.records, 18353);
+  assert.ok(isNum(info.wall_clock_s));
+  assert.equal(info.has_timestamps, false);
+  assert.equal(info.first_timestamp_us, null);
+  assert.equal(info.variable, null);
+  assert.equal(info.kind, 'acc');
+  num(info.mean_norm, 'mean_norm (m/s²)', [9.5, 10.1]);
+  assert.equal(info.logged_points.length, 10);
+  for (const p of info.logged_points) {
+    assert.ok(Number.isInteger(p.index));
+    vec3(p.value, 'logged point');
+  }
+  info.warnings.forEach((w, i) => note(w, `warnings[${i}]`));
+  assert.ok(info.series.index.length <= 1000 && info.series.rows.length === 3);
+  assert.ok(info.series.rows.every((r) => r.length === info.series.index.length));
+  assert.deepEqual(info.marks, info.logged_points.map((p) => p.index));
+  const mat = inspect(course('accdata.mat'));
+  assert.equal(mat.format, 'MAT');
+  assert.equal(mat.variable, 'acc');
+  assert.equal(mat.records, 1501);
+});
+
+test('fitAcc: the basic experiment, every model', { skip }, async () => {
+  if (!ready()) return;
+  const { fitAcc } = await module();
+  const seen = [];
+  const o = fitAcc(course('e_acc1_A.bin'), { cal: ACC_CAL }, (it) => seen.push(it) && true);
+  outcome(o, 'fitAcc', { target: 9.8, n: 10 });
+  assert.equal(seen.length, o.report.iterations);
+  vec3(o.report.scale, 'K', [0.98, 1.0]);
+  [0.991169, 0.997422, 0.994741].forEach((k, i) => assert.ok(Math.abs(o.report.scale[i] - k) < 1e-6));
+  o.report.scale_sigma.forEach((s, i) => num(s, `σ(K)[${i}]`, [0, 0.01]));
+  o.report.bias_sigma.forEach((s, i) => num(s, `σ(b)[${i}]`, [0, 0.1]));
+  assert.equal(o.source, 'logged');
+  o.point_norms.forEach((v) => num(v, '‖x‖ (m/s²)', [9.3, 10.3]));
+  for (const model of ['seed', 'sym']) {
+    const r = fitAcc(course('e_acc1_A.bin'), { cal: ACC_CAL, model });
+    outcome(r, `fitAcc ${model}`, { target: 9.8, n: 10 });
+    // σ(K) for every model that determines K (the issue's "—" for sym).
+    r.report.scale_sigma.forEach((s, i) => num(s, `${model} σ(K)[${i}]`, [0, 0.05]));
+  }
+  const g1 = fitAcc(course('AccRaw.mat'), { g: 1 });
+  outcome(g1, 'fitAcc AccRaw g = 1', { target: 1, n: 10 });
+  vec3(g1.report.scale, 'K at g = 1', [0.09, 0.11]);
+});
+
+test('fitMag: the design experiment, and the wrong sensor named', { skip }, async () => {
+  if (!ready()) return;
+  const { fitMag, fitAcc } = await module();
+  const o = fitMag(course('e3_m_A.bin'), { cal: MAG_CAL });
+  outcome(o, 'fitMag', { target: 1, n: 240, mag: true });
+  vec3(o.report.scale, 'K (mag)', [0.9, 1.1]);
+  const wrong = fitMag(course('AccRaw.mat'));
+  report(wrong.report, 'fitMag AccRaw', { target: 1, n: 10 });
+  assert.equal(wrong.report.verdict.level, 'fail');
+  assert.equal(wrong.report.verdict.reason.code, 'check.mag_looks_like_acc');
+  num(wrong.report.verdict.reason.params.mean_norm, 'mean_norm', [9.5, 10.1]);
+  const other = fitAcc(course('MagRaw.mat'), { points: 'as_is' });
+  assert.equal(other.report.verdict.reason.code, 'check.acc_looks_like_mag');
+});
+
+test('compareG and attitude: the analysis experiment on the record-number axis', { skip }, async () => {
+  if (!ready()) return;
+  const { compareG, attitude } = await module();
+  const rotation = course('accdata.mat');
+  const c = compareG(course('e_acc1_A.bin'), { cal: ACC_CAL }, rotation, { max_points: 500 });
+  outcome(c.g98, 'g98', { target: 9.8, n: 10 });
+  outcome(c.g1, 'g1', { target: 1, n: 10 });
+  vec3(c.scale_ratio, 'K(9.8)/K(1)', [9.8 - 1e-6, 9.8 + 1e-6]);
+  vec3(c.bias_difference, 'b(9.8) − b(1)', [-1e-6, 1e-6]);
+  attitudeSeries(c.attitude.g98, 'attitude.g98', 1501);
+  attitudeSeries(c.attitude.g1, 'attitude.g1', 1501);
+  assert.ok(c.attitude.g98.index.length <= 500);
+  num(c.attitude.max_pitch_difference_deg, 'max pitch difference (°)', [0, 1e-5]);
+  num(c.attitude.max_roll_difference_deg, 'max roll difference (°)', [0, 1e-5]);
+  assert.equal(compareG(course('e_acc1_A.bin'), { cal: ACC_CAL }).attitude, null);
+  // A sym fit applied whole to the recording.
+  const { report } = c.g98;
+  const a = attitude(rotation, { model: report.model, params: report.params });
+  attitudeSeries(a, 'attitude', 1501);
+  assert.equal(a.index.length, 1501);
+  const course_sign = attitude(rotation, { model: report.model, params: report.params, course_sign: true, max_points: 100 });
+  attitudeSeries(course_sign, 'attitude (course sign)', 1501);
+  throws(() => attitude(rotation, { model: 'sym', params: [1, 1, 1] }), 'attitude with 3 parameters for sym');
+});
+
+test('simulate, readParams and LiveCapture', { skip: !built && 'web/pkg is not built (make wasm)' }, async () => {
+  if (!built) return missing('web/pkg is not built (make wasm)');
+  const { simulate, readParams, LiveCapture, inspect } = await module();
+  for (const kind of ['acc', 'mag']) {
+    const s = simulate(kind, 1);
+    assert.ok(s.bytes instanceof Uint8Array && s.bytes.length > 16);
+    vec3(s.truth.scale, 'truth.scale', [0.9, 1.1]);
+    vec3(s.truth.bias, 'truth.bias');
+    const prefix = kind === 'mag' ? 'CAL_MAG0_' : 'CAL_ACC0_';
+    assert.ok(Object.keys(s.truth.cal).length >= 6);
+    for (const [name, v] of Object.entries(s.truth.cal)) {
+      assert.ok(name.startsWith(prefix), name);
+      num(v, name);
+    }
+    num(s.truth.magnitude, 'truth.magnitude', kind === 'mag' ? [0.2, 0.7] : [9.7, 9.9]);
+  }
+  const p = readParams(new TextEncoder().encode('1\t1\tCAL_ACC0_XOFF\t-0.006\t9\n'));
+  assert.deepEqual(Object.keys(p), ['CAL_ACC0_XOFF']);
+  const e = throws(() => readParams(simulate('acc', 1).bytes), 'readParams of a log');
+  assert.equal(e.code, 'params.binary_log');
+  assert.equal(e.params.format, 'MWLOGV01');
+  assert.ok(!/[\u0000-\u0008]/.test(e.en), 'no raw bytes quoted');
+  const bad = throws(() => inspect(new TextEncoder().encode('t,x,y,z\n0,1,2,3\n')), 'inspect of a 4-column CSV');
+  assert.equal(bad.params.columns, 4);
+  const zero = new Uint8Array(16 + 24 * 400);
+  zero.set(new TextEncoder().encode('MWLOGV01'));
+  zero.set([6, 2, 24, 0], 12);
+  assert.ok(inspect(zero).warnings.some((w) => w.code === 'experiment.all_zero'));
+
+  const live = new LiveCapture('acc');
+  assert.ok(Array.isArray(live.push(new Uint8Array(0))));
+  const st = live.status();
+  assert.equal(st.sensor, 'acc');
+  assert.equal(st.stream, null);
+  assert.ok(Array.isArray(st.points) && st.done === false && st.samples === 0);
+  assert.ok(live.heartbeat() instanceof Uint8Array && live.requestStream(100) instanceof Uint8Array);
+  const log = live.log();
+  assert.ok(log instanceof Uint8Array);
+  assert.equal(new TextDecoder().decode(log.subarray(0, 8)), 'MWLOGV01');
+  // The board's unset clock, as `calib capture` writes it (never 0).
+  assert.equal(new DataView(log.buffer, log.byteOffset).getUint32(8, true), 946699690);
+  throws(() => new LiveCapture('gyro'), 'LiveCapture of an unknown sensor');
+});
