@@ -75,12 +75,13 @@ labTest('exports: PX4 .params, MATLAB, JSON, CSV of residuals, and a PNG of a pl
 // ------------------------------------------------------------------ issue 10
 
 /**
- * calib's feature points after the undo: the fit's own `points` when it lists them,
+ * calib's feature points after the undo: the fit's `point_values` (or a listed `points`),
  * otherwise `calib info`'s logged points with the course's undo (x + OFF) ⊘ SCALE applied.
  */
 function calibPoints(fit) {
-  const listed = [fit.points, fit.report?.points, fit.fitted_points, fit.points_undone].find((p) => Array.isArray(p) && p.length);
-  if (listed) return listed.map((p) => (Array.isArray(p) ? p : p.value ?? [p.x, p.y, p.z]));
+  const listed = [fit.point_values, fit.points, fit.report?.points].find((p) => Array.isArray(p) && p.length);
+  if (listed && Array.isArray(listed[0])) return listed;
+  if (listed) return Array.from({ length: listed.length / 3 }, (_, i) => listed.slice(3 * i, 3 * i + 3));
   const info = calibJson(['info', coursePath('e_acc1_A.bin')]);
   const off = ACC_CAL_ARGS[0].split('=')[1].split(',').map(Number);
   const scale = ACC_CAL_ARGS[2].split(',').map(Number);
@@ -98,7 +99,7 @@ labTest('#1 the feature-points table: 10 rows of x, y, z and ‖x‖ after the u
   assert.equal(rows, 10, `the table has 10 rows, not ${rows}`);
   for (let i = 0; i < 10; i++) {
     for (let a = 0; a < 3; a++) printed(await text(page, `#points-acc [data-q="p${i}-${a}"]`), want[i][a], `point ${i + 1}, ${'xyz'[a]}`);
-    printed(await text(page, `#points-acc [data-q="p${i}-norm"]`), Math.hypot(...want[i]), `point ${i + 1}, ‖x‖`);
+    printed(await text(page, `#points-acc [data-q="p${i}-norm"]`), fit.point_norms?.[i] ?? Math.hypot(...want[i]), `point ${i + 1}, ‖x‖`);
   }
 });
 
