@@ -174,7 +174,8 @@ labTest('#6 a constant log is refused next to the file: "constant", in both lang
   const { page } = lab;
   try {
     const enText = await refused(page, 'constant.bin', constantLog());
-    assert.match(enText, /constant/i, `the message says the data are constant: "${enText}"`);
+    // The core's sentence: "every sample is the same vector (…) in all N records".
+    assert.match(enText, /constant|every sample is the same vector/i, `the message says the data are constant: "${enText}"`);
     const zh = await refusedZh('constant.bin', constantLog());
     assert.match(zh, /[\u4e00-\u9fff]/, `the message under ?lang=zh is Chinese: "${zh}"`);
     const ref = calibSays('constant.bin', constantLog(), 'zh_CN.UTF-8');
@@ -194,19 +195,26 @@ labTest('#10 a .bin log dropped on the .params input is named as a binary log, w
   await idle(page);
   const bin = course('e_acc1_A.bin');
   for (const how of ['drop', 'choose']) {
-    const before = { count: await fitCount(page, 'acc'), msg: await page.$eval('#err-acc-cal', (e) => (e.hidden ? '' : e.textContent)) };
+    const before = { count: await fitCount(page, 'acc') };
+    // Counts every rendering of the message box (the same sentence written again counts too).
+    await page.evaluate(() => {
+      const box = document.getElementById('err-acc-cal');
+      window.__calMsgs = 0;
+      window.__calObserver?.disconnect();
+      window.__calObserver = new MutationObserver(() => window.__calMsgs++);
+      window.__calObserver.observe(box, { childList: true, characterData: true, subtree: true, attributes: true, attributeFilter: ['hidden'] });
+    });
     if (how === 'drop') await dropFile(page, '#drop-params-acc', 'e_acc1_A.bin', bin);
     else await setFile(page, '#params-acc', 'e_acc1_A.bin', bin);
     await page.waitForFunction((b) => {
       const box = document.getElementById('err-acc-cal');
-      const msg = box.hidden ? '' : box.textContent;
       const card = document.getElementById('res-acc');
-      return (msg && msg !== b.msg) || Number(card.dataset.count || 0) > b.count;
+      return (window.__calMsgs > 0 && !box.hidden && box.textContent.trim()) || Number(card.dataset.count || 0) > b.count;
     }, before, { timeout: 15000, polling: 20 });
     await idle(page);
     const msg = await page.$eval('#err-acc-cal', (e) => (e.hidden ? '' : e.textContent.trim()));
     const routed = (await page.$eval('#res-acc', (e) => e.dataset.file)) === 'e_acc1_A.bin' && (await fitCount(page, 'acc')) > before.count;
-    if (msg && msg !== before.msg.trim()) {
+    if (msg) {
       assert.ok(!msg.includes('\uFFFD'), `${how}: the message holds no U+FFFD: "${msg}"`);
       assert.ok(!CONTROL.test(msg), `${how}: the message holds no control characters: ${JSON.stringify(msg)}`);
       assert.ok(msg.length < 400, `${how}: one short message, not the file's bytes (${msg.length} characters)`);

@@ -617,5 +617,7 @@ export async function checkLiveFit(page, name) {
     near(r[`K${i}`], truth.scale[i], 0.005, `live capture: K${i} vs the simulator's truth`);
     near(r[`b${i}`], truth.bias[i], 0.05, `live capture: b${i} vs the simulator's truth`);
   }
-  assert.match(await text(page, '#warn-acc-file'), /HIGHRES_IMU/, 'tab 1 says the capture came from HIGHRES_IMU and what that means for CAL');
+  // Beside the file or, since the page says where every CAL value came from, beside the fields.
+  const said = `${await text(page, '#warn-acc-file')} ${await text(page, '#cal-from-acc').catch(() => '')}`;
+  assert.match(said, /HIGHRES_IMU/, `tab 1 says the capture came from HIGHRES_IMU and what that means for CAL: "${said.trim()}"`);
 }

@@ -249,7 +249,26 @@ labTest('live capture: a stand-in Pixhawk turned on its six faces fills the face
 // ------------------------------------------------------------------ issue 10
 
 labTest('#8 the page\'s captured .bin is byte for byte calib capture\'s on the same recording', async () => {
-  assert.ok(live.bin && live.session, 'the accelerometer session above downloaded its .bin');
+  if (!live.bin) {
+    // The session above did not get as far as its download: capture one here.
+    const session = simulatedSession('acc');
+    const context = await pixhawkContext(lab, session.stream, { chunk: 4096, delayMs: 8, vendor: 0x26ac });
+    try {
+      const page = lab.watch(await context.newPage(), 'live-bin');
+      lab.shot = page;
+      await firstVisit(page, lab.url);
+      await page.click('#tab-live');
+      await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
+      await page.check('input[name="live-sensor"][value="acc"]');
+      await captureTo(page, 'acc');
+      await page.click('#tab-live');
+      await page.waitForFunction(() => !document.getElementById('live-bin').disabled, null, { timeout: 15000 });
+      Object.assign(live, { session, bin: (await download(page, () => page.click('#live-bin'))).bytes });
+    } finally {
+      lab.shot = null;
+      await context.close();
+    }
+  }
   const out = join(tempDir(), 'calib-capture.bin');
   calibJson(['capture', 'acc', live.session.file, '--out', out]);
   const { readFileSync } = await import('node:fs');
