@@ -7,10 +7,11 @@ import { state } from './state.js';
 export const $ = (id) => document.getElementById(id);
 export const AXES = ['x', 'y', 'z'];
 
+/** {en, zh} of a message in the page's one shape (a Note, or an error carrying its fields). */
 export function bilingual(e) {
-  if (e && typeof e === 'object' && 'en' in e && !('message' in e)) return { en: e.en, zh: e.zh || e.en };
-  const en = e && e.message ? String(e.message) : String(e);
-  return { en, zh: e && e.zh ? String(e.zh) : en };
+  if (e == null || typeof e !== 'object') return { en: String(e), zh: String(e) };
+  const en = String(e.en ?? e.message ?? e);
+  return { en, zh: e.zh ? String(e.zh) : en };
 }
 
 export function setMsg(id, msg, kind = 'error') {
@@ -88,4 +89,11 @@ export function download(blob, name) {
   a.click();
   a.remove();
   setTimeout(() => URL.revokeObjectURL(url), 10000);
+}
+
+/** Saves a canvas as a PNG file. */
+export function savePng(canvas, name) {
+  canvas.toBlob((blob) => {
+    if (blob) download(blob, name);
+  }, 'image/png');
 }

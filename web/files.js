@@ -4,9 +4,9 @@
 
 import * as lab from './pkg/imucal_wasm.js';
 import { t, both, pick } from './i18n.js';
-import * as plots from './plots.js';
+import * as figures from './figures.js';
 import * as store from './store.js';
-import { $, AXES, el, bilingual, setMsg } from './dom.js';
+import { $, el, bilingual, setMsg } from './dom.js';
 import { state, saveSoon, ACC_CAL, MAG_CAL } from './state.js';
 import { scheduleFit, setStatus, setRunning, setStale } from './fits.js';
 import { selectTab } from './main.js';
@@ -59,9 +59,9 @@ export function renderCalFrom(sensor) {
   box.classList.toggle('warn', from.source === 'none' && !!from.stream);
 }
 
-export async function handleFile(slot, file) {
+export async function handleFile(slot, file, { routed = false } = {}) {
   if (!file) return;
-  if (/\.params$/i.test(file.name) && slot !== 'att') return handleParams(slot, file);
+  if (!routed && /\.params$/i.test(file.name) && slot !== 'att') return handleParams(slot, file);
   let buf;
   try {
     buf = await file.arrayBuffer();
@@ -161,20 +161,8 @@ export function renderFile(slot) {
   if (slot === 'acc') $('g-source').value = f ? f.name : '–';
   const canvas = $(`plot-${slot}-series`);
   if (info && info.series) {
-    const s = info.series;
-    const rows = s.rows.map((r) => (r instanceof Float64Array ? r : Float64Array.from(r)));
-    const index = s.index instanceof Float64Array ? s.index : Float64Array.from(s.index ?? []);
-    const marks = Float64Array.from(s.marks ?? []);
-    const labels = () => ({
-      title: t(slot === 'mag' ? 'plot.series_title_mag' : 'plot.series_title'),
-      x: t('plot.record'),
-      y: t(slot === 'mag' ? 'plot.mag_y' : 'plot.acc_y'),
-      series: AXES.map((a) => `${slot === 'mag' ? 'm' : 'a'}_${a}`),
-    });
-    plots.series(canvas, rows, index, marks, labels, plotError(slot));
-  } else if (!f || f.bad) {
-    if (!f) plots.clear(canvas);
-  }
+    figures.series(canvas, { ...info.series, unit: slot === 'mag' ? 'gauss' : 'm/s2' }, plotError(slot));
+  } else if (!f) figures.clear(canvas);
 }
 
 export function renderAttSource() {
@@ -196,6 +184,11 @@ export async function handleParams(exp, file) {
     const bytes = new Uint8Array(await file.arrayBuffer());
     obj = lab.readParams(bytes);
   } catch (e) {
+    // A log dropped on the .params input goes where it belongs, and the page says so.
+    if (e.code === 'params.binary_log') {
+      setMsg(box, both('params.routed', { file: file.name, format: e.params?.format ?? '?' }), 'info');
+      return handleFile(exp, file, { routed: true });
+    }
     setMsg(box, bilingual(e));
     return;
   }

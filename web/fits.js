@@ -78,7 +78,7 @@ export function scheduleFit(exp, delay = DEBOUNCE_MS) {
     refreshBusy();
     if (exp === 'acc') runFit('acc');
     else if (exp === 'mag') runFit('mag');
-    else if (exp === 'att') runAtt();
+    else if (exp === 'att') runG();
   }, delay);
 }
 
@@ -163,52 +163,39 @@ async function runFit(exp) {
   if (exp === 'acc') runG(request);
 }
 
-async function runG(request) {
+/**
+ * The analysis experiment: the acc log's points fitted with g = 9.8 and g = 1, both applied
+ * to the attitude recording (tab 2's file, or the acc log itself when there is none).
+ */
+async function runG(request = state.lastAccRequest) {
+  if (!request) return;
+  state.lastAccRequest = request;
   const gen = ++state.gen.g;
+  const att = state.files.att;
+  if (att && !att.bad && !att.info) return; // still being read: its inspect schedules this again
+  const attSlot = att && !att.bad ? 'att' : 'acc';
   state.engine.cancel('g', { gentle: true });
   setRunning('g', true);
   setStatus('g', { key: 'res.running' });
   try {
-    const out = await state.engine.call('compareG', { slot: 'acc', request }, { tag: 'g' });
+    const out = await state.engine.call('compareG', { slot: 'acc', attSlot, request }, { tag: 'g' });
     if (gen !== state.gen.g) return;
+    out.attSource = attSlot;
     state.res.g = out;
     clearFitError('g');
+    clearFitError('att');
     setStale('g', false);
+    setStale('att', false);
     setRunning('g', false);
     setStatus('g', null);
     renderG();
+    renderAtt();
   } catch (e) {
     if (gen !== state.gen.g) return;
     setRunning('g', false);
     setStatus('g', e.code === 'cancelled' ? { key: 'res.cancelled' } : null);
-    if (e.code !== 'cancelled') showFitError('g', e);
+    if (e.code !== 'cancelled') showFitError(attSlot === 'att' && /^(mwlog|mat|csv|input|experiment\.(all_zero|constant))/.test(e.code) ? 'att' : 'g', e);
     setStale('g', true);
-    setStale('att', true);
-    return;
-  }
-  runAtt();
-}
-
-async function runAtt() {
-  const gen = ++state.gen.att;
-  const g = state.res.g;
-  if (!g || state.stale.g) return;
-  const att = state.files.att;
-  if (att && (att.bad || !att.info)) return;
-  const slot = att ? 'att' : 'acc';
-  const cal = (r) => ({ scale: Array.from(r.report.scale), bias: Array.from(r.report.bias) });
-  state.engine.cancel('att', { gentle: true });
-  try {
-    const out = await state.engine.call('attitude', { slot, cals: [cal(g.g98), cal(g.g1)] }, { tag: 'att' });
-    if (gen !== state.gen.att) return;
-    out.source = slot;
-    state.res.att = out;
-    clearFitError('att');
-    setStale('att', false);
-    renderAtt();
-  } catch (e) {
-    if (gen !== state.gen.att || e.code === 'cancelled') return;
-    showFitError('att', e);
     setStale('att', true);
   }
 }

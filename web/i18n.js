@@ -55,6 +55,10 @@ export const dict = {
     en: '{log} was captured from {stream}, which PX4 had already calibrated, and the board\'s {prefix}* values are not known: until you enter them (QGroundControl → Parameters) the fit below is of PX4\'s calibrated data, not of the raw sensor.',
     zh: '{log} 采集自 {stream}，PX4 已对其做过标定，但飞控的 {prefix}* 参数未知：在你填入这些参数（QGroundControl → 参数）之前，下面拟合的是 PX4 标定后的数据，而不是原始传感器数据。',
   },
+  'params.routed': {
+    en: '{file} is a binary log ({format}), not a .params file: it was loaded as the log instead.',
+    zh: '{file} 是二进制日志（{format}），不是 .params 文件：已改为作为日志载入。',
+  },
   'params.drop': { en: 'Fill from a QGroundControl .params file', zh: '从 QGroundControl 的 .params 文件填入' },
   'params.filled': { en: 'Filled {n} fields from {file}.', zh: '已从 {file} 填入 {n} 个参数。' },
   'params.none': {
@@ -162,12 +166,12 @@ export const dict = {
     zh: '俯仰角 = asin(a_x / ‖a‖)，滚转角 = −asin(a_y / (‖a‖ cos 俯仰角))，其中 a = K (x + b) 与拟合一致。课程的姿态脚本使用 Ka (acc − ba)，零偏符号与其拟合模型相反；本页使用拟合时的模型。',
   },
   'att.diff': {
-    en: 'Largest difference between the two calibrations: pitch {p}°, roll {r}° over {n} samples: the curves coincide.',
-    zh: '两种标定的最大差值：俯仰角 {p}°，滚转角 {r}°（共 {n} 个采样）：曲线重合。',
+    en: 'Largest difference between the two calibrations: pitch {p}°, roll {r}° over {n} records: the curves coincide.',
+    zh: '两种标定的最大差值：俯仰角 {p}°，滚转角 {r}°（共 {n} 条记录）：曲线重合。',
   },
   'att.diff_big': {
-    en: 'Largest difference between the two calibrations: pitch {p}°, roll {r}° over {n} samples.',
-    zh: '两种标定的最大差值：俯仰角 {p}°，滚转角 {r}°（共 {n} 个采样）。',
+    en: 'Largest difference between the two calibrations: pitch {p}°, roll {r}° over {n} records.',
+    zh: '两种标定的最大差值：俯仰角 {p}°，滚转角 {r}°（共 {n} 条记录）。',
   },
   'att.using_acc': { en: '(no attitude file: using the log of tab 1)', zh: '（未载入姿态文件：使用第 1 页的日志）' },
 

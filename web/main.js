@@ -5,11 +5,11 @@
 
 import init, * as lab from './pkg/imucal_wasm.js';
 import { t, both, translate, setLang, lang, initialLang } from './i18n.js';
-import * as plots from './plots.js';
+import * as figures from './figures.js';
 import { Engine } from './engine.js';
 import * as store from './store.js';
 import * as capture from './tab-live.js';
-import { $, banner, renderMsg, setLarge } from './dom.js';
+import { $, banner, renderMsg, setLarge, savePng } from './dom.js';
 import { state, saveSoon, applySettings } from './state.js';
 import { OPTION_FIELDS } from './form.js';
 import { renderFile, renderCalFrom, handleFile, handleParams, loadSample, deliverCapture, restoreFiles, setCalFrom } from './files.js';
@@ -34,7 +34,7 @@ export function selectTab(name, focus = false) {
   }
   // The fit options concern the three experiments, not the live capture.
   $('options').hidden = name === 'live';
-  plots.redrawAll($(`panel-${name}`));
+  figures.redrawAll($(`panel-${name}`));
   saveSoon();
 }
 
@@ -72,7 +72,7 @@ function renderAll() {
   renderAtt();
   for (const exp of ['acc', 'g', 'mag']) renderStatus(exp);
   if (state.captureReady) capture.render();
-  plots.redrawAll();
+  figures.redrawAll();
 }
 
 function wire() {
@@ -97,7 +97,7 @@ function wire() {
   $('large-toggle').addEventListener('click', () => {
     setLarge(!state.large);
     saveSoon();
-    requestAnimationFrame(() => plots.redrawAll());
+    requestAnimationFrame(() => figures.redrawAll());
   });
 
   for (const slot of ['acc', 'att', 'mag']) {
@@ -172,13 +172,13 @@ function wire() {
     b.addEventListener('click', () => exportResult(b.dataset.exp, b.dataset.export));
   }
   for (const b of document.querySelectorAll('button.png')) {
-    b.addEventListener('click', () => plots.savePng($(b.dataset.canvas), `imucal-${b.dataset.canvas.replace(/^plot-/, '')}.png`));
+    b.addEventListener('click', () => savePng($(b.dataset.canvas), `imucal-${b.dataset.canvas.replace(/^plot-/, '')}.png`));
   }
 
   let resizeFrame = 0;
   const ro = new ResizeObserver(() => {
     cancelAnimationFrame(resizeFrame);
-    resizeFrame = requestAnimationFrame(() => plots.redrawAll($(`panel-${state.tab}`)));
+    resizeFrame = requestAnimationFrame(() => figures.redrawAll($(`panel-${state.tab}`)));
   });
   for (const c of document.querySelectorAll('canvas')) ro.observe(c);
 }

@@ -4,7 +4,7 @@
 // are; this file only formats and lays them out.
 
 import { t, pick, both } from './i18n.js';
-import * as plots from './plots.js';
+import * as figures from './figures.js';
 import { $, AXES, el, row, td, fmt, fmtCost, bilingual, setMsg, download } from './dom.js';
 import { state } from './state.js';
 import { exportText } from './exports.js';
@@ -24,7 +24,7 @@ export function renderFit(exp) {
   const canvases = exp === 'mag' ? ['plot-mag-resid', 'plot-mag-index', 'plot-mag-sphere'] : ['plot-acc-resid', 'plot-acc-index'];
   if (!out) {
     body.append(el('p', { class: 'note', text: t('res.none') }));
-    for (const id of canvases) plots.clear($(id));
+    for (const id of canvases) figures.clear($(id));
     return null;
   }
   const r = out.result.report;
@@ -133,22 +133,12 @@ export function renderFit(exp) {
 
 /** The residual and index figures of a fit. */
 function drawFit(exp) {
-  const p = state.res[exp].plot;
+  const { result, plot } = state.res[exp];
+  const r = result.report;
   const onError = plotError(exp);
-  const mag = exp === 'mag';
-  const series = mag && p.residualsPx4 ? [p.residualsBefore, p.residualsPx4, p.residualsAfter] : [p.residualsBefore, p.residualsAfter];
-  plots.residuals($(`plot-${exp}-resid`), series, () => ({
-    title: t('plot.resid_title'),
-    x: t('plot.point'),
-    y: t(mag ? 'plot.resid_y_mag' : 'plot.resid_y_acc'),
-    series: mag && p.residualsPx4 ? [t('plot.raw'), t('plot.px4'), t('plot.after')] : [t(mag ? 'plot.raw' : 'plot.before'), t('plot.after')],
-  }), onError);
-  plots.index($(`plot-${exp}-index`), p.costs, () => ({
-    title: t('plot.index_title'),
-    x: t('plot.iteration'),
-    y: t('plot.cost'),
-    series: [t('res.before'), t('res.after')],
-  }), onError);
+  const unit = exp === 'mag' ? 'normalised' : r.target === 1 ? 'g' : 'm/s2';
+  figures.residuals($(`plot-${exp}-resid`), { before: plot.residualsBefore, after: plot.residualsAfter, px4: plot.residualsPx4, unit }, onError);
+  figures.index($(`plot-${exp}-index`), { costs: plot.costs, before: r.cost_before, after: r.cost_after, px4: result.cost_px4 ?? undefined, unit }, onError);
 }
 
 function termination(code) {

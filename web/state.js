@@ -25,6 +25,7 @@ export const state = {
   // stream (a live capture's IMU stream, when PX4 had calibrated it)}.
   calFrom: { acc: { source: 'none' }, mag: { source: 'none' } },
   engine: null, // the worker's queue (engine.js)
+  lastAccRequest: null, // the request of the last accelerometer fit, which tab 2 repeats
   nextSeed: 1, // the simulator's seed for the next sample
   captureReady: false, // the live tab has loaded
 };

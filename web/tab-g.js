@@ -2,7 +2,7 @@
 // side, and the attitude of a slow rotation under both calibrations.
 
 import { t } from './i18n.js';
-import * as plots from './plots.js';
+import * as figures from './figures.js';
 import { $, AXES, el, row, td, fmt, fmtCost } from './dom.js';
 import { state } from './state.js';
 import { renderAttSource, plotError } from './files.js';
@@ -29,24 +29,24 @@ export function renderG() {
   table.dataset.file = state.files.acc?.name ?? '';
 }
 
+/** Pitch and roll of the attitude recording under both fits, and how far apart they are. */
 export function renderAtt() {
   renderAttSource();
-  const out = state.res.att;
+  const out = state.res.g;
+  const att = out?.attitude;
   const canvas = $('plot-att');
   const diff = $('att-diff');
-  if (!out) {
-    plots.clear(canvas);
+  if (!att) {
+    figures.clear(canvas);
     diff.textContent = '';
     return;
   }
-  const [p, r] = out.maxDiff;
-  diff.textContent = t(Math.max(p, r) < 0.01 ? 'att.diff' : 'att.diff_big', { p: p.toExponential(2), r: r.toExponential(2), n: out.n });
+  const p = att.max_pitch_difference_deg;
+  const r = att.max_roll_difference_deg;
+  diff.textContent = t(Math.max(p, r) < 0.01 ? 'att.diff' : 'att.diff_big', { p: p.toExponential(2), r: r.toExponential(2), n: att.g98.records });
   diff.dataset.maxdiff = String(Math.max(p, r));
-  diff.dataset.source = out.source === 'att' ? state.files.att?.name ?? '' : state.files.acc?.name ?? '';
-  plots.attitude(canvas, out.series, () => ({
-    title: t('plot.att_title'),
-    x: t('plot.sample'),
-    y: t('plot.angle'),
-    series: [t('plot.pitch98'), t('plot.roll98'), t('plot.pitch1'), t('plot.roll1')],
-  }), plotError('att'));
+  diff.dataset.records = String(att.g98.records);
+  diff.dataset.source = out.attSource === 'att' ? state.files.att?.name ?? '' : state.files.acc?.name ?? '';
+  const { g98, g1 } = att;
+  figures.attitude(canvas, { pitch: g98.pitch, roll: g98.roll, pitchG1: g1.pitch, rollG1: g1.roll, index: g98.index }, plotError('att'));
 }

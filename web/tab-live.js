@@ -11,7 +11,7 @@
 
 import * as serial from './serial.js';
 import { t, both, pick } from './i18n.js';
-import * as plots from './plots.js';
+import * as figures from './figures.js';
 import * as store from './store.js';
 import { download } from './dom.js';
 
@@ -853,22 +853,17 @@ function renderSphere(st, force) {
     return;
   }
   S.lastSphere = now;
-  if (!st) return plots.clear(canvas);
-  let before;
-  let after;
-  let series;
+  if (!st) return figures.clear(canvas);
+  const onError = (e) => setMsg(errText(e), 'error');
   if (S.sensor === 'acc') {
-    before = Float64Array.from(S.trail.flat());
-    after = Float64Array.from(st.points.flatMap((p) => p.value.map((v) => v / G)));
-    series = [t('live.sphere_live'), t('live.sphere_points')];
+    // The live reading's trail and the captured points, in units of g.
+    const trail = Float64Array.from(S.trail.flat());
+    const points = Float64Array.from(st.points.flatMap((p) => p.value.map((v) => v / G)));
+    figures.sphere(canvas, trail, points, onError);
   } else {
-    const m = st.mag_samples;
-    const norm = m.length ? m.reduce((s, v) => s + Math.hypot(...v), 0) / m.length : 1;
-    before = new Float64Array(0);
-    after = Float64Array.from(m.flatMap((v) => v.map((x) => x / (norm || 1))));
-    series = ['', t('live.sphere_mag')];
+    const poses = Float64Array.from(st.mag_samples.flat());
+    figures.coverage(canvas, { poses, faces: Uint32Array.from(st.faces ?? [0, 0, 0, 0, 0, 0]), target: PER_FACE }, onError);
   }
-  plots.sphere(canvas, before, after, () => ({ title: t('live.sphere_title'), series }), (e) => setMsg(errText(e), 'error'));
 }
 
 function renderOffers() {

@@ -1,8 +1,7 @@
 // Tab 3, the magnetometer (design experiment): the fit card and the point cloud on the unit
 // sphere, before and after, which the student turns with the mouse, touch or arrow keys.
 
-import { t } from './i18n.js';
-import * as plots from './plots.js';
+import * as figures from './figures.js';
 import { $ } from './dom.js';
 import { renderFit } from './results.js';
 import { plotError } from './files.js';
@@ -11,8 +10,5 @@ export function renderMag() {
   const out = renderFit('mag');
   const p = out?.plot;
   if (!p || !p.pointsBefore || !p.pointsAfter) return;
-  plots.sphere($('plot-mag-sphere'), p.pointsBefore, p.pointsAfter, () => ({
-    title: t('plot.sphere_title'),
-    series: [t('plot.raw'), t('plot.after')],
-  }), plotError('mag'));
+  figures.sphere($('plot-mag-sphere'), p.pointsBefore, p.pointsAfter, plotError('mag'));
 }

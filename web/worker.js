@@ -16,10 +16,11 @@
 //   {id, op: 'fitAcc', slot, request}            → progress per LM iteration, then result
 //                                                  {result, plot, full, jobId}.
 //   {id, op: 'fitMag', slot, request}            → same, for the magnetometer.
-//   {id, op: 'compareG', slot, request}          → result {g98, g1, scale_ratio, bias_difference, full}.
-//   {id, op: 'attitude', slot, cals: [{scale, bias}, {scale, bias}]}
-//                                                → result {series: [pitch98, roll98, pitch1, roll1] (degrees,
-//                                                  decimated to ≤ 1500 samples), index, n, maxDiff: [pitch, roll]}.
+//   {id, op: 'compareG', slot, attSlot, request} → result {g98, g1, plot98, plot1, scale_ratio, bias_difference,
+//                                                  attitude, full}: the module's compareG with the file of
+//                                                  attSlot as the attitude recording (AttitudeComparison:
+//                                                  {g98, g1: {index, records, pitch, roll, flagged},
+//                                                  max_pitch_difference_deg, max_roll_difference_deg}).
 //   {id, op: 'simulate', kind: 'acc'|'mag', seed}
 //                                                → result {bytes: ArrayBuffer (transferred), truth}.
 //   {id, op: 'export', exp: 'acc'|'mag', of: jobId, format: 'params'|'matlab'|'json'|'csv'}
@@ -34,36 +35,37 @@
 //   {id, type: 'progress', iteration, cost, lambda}
 //   {id, type: 'result', result}                 typed arrays inside `result` are transferred, except
 //                                                a fit's (kept here for exports): only its `plot` moves.
-//   {id, type: 'error', error: {message, zh, code}}
+//   {id, type: 'error', error: {message, en, zh, code, params}}
 //
-// Large results: per-point arrays (points, residuals) are turned into Float64Arrays in `plot`
-// and thinned for drawing (residuals to their envelope); when a fit has more than
-// FULL_LIMIT points, `result` is sent without its per-point arrays (`full: false`) and
-// exports come from the copy kept here.
+// Large results: the figures' data (`plot`) are copies of the per-point arrays, moved to the
+// main thread, where the module thins them as it draws; point clouds are thinned here by the
+// module first. When a fit has more than FULL_LIMIT points, `result` is sent without its
+// per-point arrays (`full: false`) and exports come from the copy kept here.
 
 import init, * as lab from './pkg/imucal_wasm.js';
 import * as store from './store.js';
 import { exportText } from './exports.js';
 
-// What is drawn is thinned here, so that no drawing blocks the page's thread for long and
-// less crosses to it: a 1e6-sample log is drawn from at most these many values per curve.
 const FULL_LIMIT = 20000; // points; above this the main thread gets a slim result
-const PLOT_POINTS = 1500; // residuals drawn per series (the smallest and largest of each run)
-const SPHERE_POINTS = 1000; // points drawn per cloud on the sphere
-const SERIES_POINTS = 1500; // time-series and attitude samples drawn per curve
+const CLOUD_POINTS = 3000; // points per cloud on the sphere
+const SERIES_POINTS = 1500; // records of the raw series and the attitude curves
 
 const files = new Map();
 const lastFull = new Map();
 
+/** An error as the page's one message shape: the module's Note fields, or a plain Error's. */
 function errorOf(e) {
   if (e && typeof e === 'object') {
+    const message = String(e.message ?? e);
     return {
-      message: String(e.message ?? e),
-      zh: e.zh ? String(e.zh) : undefined,
+      message,
+      en: e.en ? String(e.en) : message,
+      zh: e.zh ? String(e.zh) : message,
       code: e.code ? String(e.code) : e.name === 'RangeError' ? 'worker.range' : 'worker.exception',
+      params: e.params ?? {},
     };
   }
-  return { message: String(e), code: 'worker.exception' };
+  return { message: String(e), en: String(e), zh: String(e), code: 'worker.exception', params: {} };
 }
 
 function noFile(slot) {
@@ -94,102 +96,25 @@ function transferables(value, out = new Set(), depth = 0) {
   return out;
 }
 
-/** Every k-th element so that at most `max` remain; returns [values, originalIndex]. */
-function decimate(arr, max) {
-  const n = arr ? arr.length : 0;
-  const step = Math.max(1, Math.ceil(n / max));
-  const m = Math.ceil(n / step);
-  const v = new Float64Array(m);
-  const idx = new Float64Array(m);
-  for (let i = 0, j = 0; i < n; i += step, j++) {
-    v[j] = arr[i];
-    idx[j] = i;
-  }
-  return [v, idx];
-}
-
-/**
- * At most `max` values of a residual vector for drawing: when it is longer, its smallest and
- * largest value per run of points, in their order, so the spread and every outlier stay
- * visible; returns [values, originalIndex]. Non-finite values are skipped.
- */
-function envelope(arr, max) {
-  const n = arr ? arr.length : 0;
-  if (n <= max) return decimate(arr, max);
-  const buckets = Math.max(1, Math.floor(max / 2));
-  const v = new Float64Array(2 * buckets);
-  const idx = new Float64Array(2 * buckets);
-  let j = 0;
-  for (let b = 0; b < buckets; b++) {
-    const from = Math.floor((b * n) / buckets);
-    const to = Math.floor(((b + 1) * n) / buckets);
-    let lo = -1;
-    let hi = -1;
-    for (let i = from; i < to; i++) {
-      const x = arr[i];
-      if (!Number.isFinite(x)) continue;
-      if (lo < 0 || x < arr[lo]) lo = i;
-      if (hi < 0 || x > arr[hi]) hi = i;
-    }
-    if (lo < 0) continue;
-    const [a, c] = lo <= hi ? [lo, hi] : [hi, lo];
-    v[j] = arr[a];
-    idx[j++] = a;
-    v[j] = arr[c];
-    idx[j++] = c;
-  }
-  return [v.subarray(0, j).slice(), idx.subarray(0, j).slice()];
-}
-
-/** Every step-th point of a flat x, y, z array, at most `max` points. */
-function flatPoints(points, max) {
-  const n = points ? Math.floor(points.length / 3) : 0;
-  const step = Math.max(1, Math.ceil(n / max));
-  const out = new Float64Array(Math.ceil(n / step) * 3);
-  for (let i = 0, j = 0; i < n; i += step, j += 3) out.set(points.subarray(3 * i, 3 * i + 3), j);
-  return out;
-}
-
 /** Plot data for a fit result plus, for large fits, the result without per-point arrays. */
 function shapeFit(result, jobId) {
   const r = result.report;
-  const n = r.points ?? (r.residuals_after ? r.residuals_after.length : 0);
-  const [before, idx] = envelope(r.residuals_before, PLOT_POINTS);
-  const [after] = envelope(r.residuals_after, PLOT_POINTS);
+  const copy = (a) => (a ? Float64Array.from(a) : undefined);
   const plot = {
-    residualsBefore: before,
-    residualsAfter: after,
-    residualIndex: idx,
-    costs: Float64Array.from((r.history ?? []).map((h) => h.cost)),
+    residualsBefore: copy(r.residuals_before),
+    residualsAfter: copy(r.residuals_after),
+    residualsPx4: copy(result.residuals_px4),
+    costs: Float64Array.from(r.history.map((h) => h.cost)),
+    pointsBefore: result.points ? lab.thinPoints(result.points, CLOUD_POINTS) : undefined,
+    pointsAfter: result.calibrated ? lab.thinPoints(result.calibrated, CLOUD_POINTS) : undefined,
   };
-  if (result.residuals_px4) plot.residualsPx4 = envelope(result.residuals_px4, PLOT_POINTS)[0];
-  if (result.points) {
-    plot.pointsBefore = flatPoints(result.points, SPHERE_POINTS);
-  }
-  if (result.calibrated) plot.pointsAfter = flatPoints(result.calibrated, SPHERE_POINTS);
-  plot.decimated = n > PLOT_POINTS;
-  const full = n <= FULL_LIMIT;
+  const full = r.points <= FULL_LIMIT;
   let sent = result;
   if (!full) {
-    sent = { ...result, points: undefined, calibrated: undefined, residuals_px4: undefined };
+    sent = { ...result, points: undefined, point_norms: undefined, calibrated: undefined, residuals_px4: undefined };
     sent.report = { ...r, residuals_before: undefined, residuals_after: undefined };
   }
   return { result: sent, plot, full, jobId };
-}
-
-function toDegrees(a) {
-  const out = new Float64Array(a.length);
-  for (let i = 0; i < a.length; i++) out[i] = (a[i] * 180) / Math.PI;
-  return out;
-}
-
-function maxAbsDiff(a, b) {
-  let m = 0;
-  for (let i = 0; i < a.length; i++) {
-    const d = Math.abs(a[i] - b[i]);
-    if (d > m) m = d;
-  }
-  return m;
 }
 
 const ops = {
@@ -218,7 +143,7 @@ const ops = {
     return shapeFit(res, msg.id);
   },
   compareG(msg) {
-    const res = lab.compareG(bytesOf(msg.slot), msg.request);
+    const res = lab.compareG(bytesOf(msg.slot), msg.request, bytesOf(msg.attSlot), { max_points: SERIES_POINTS });
     const a = shapeFit(res.g98);
     const b = shapeFit(res.g1);
     return {
@@ -228,24 +153,8 @@ const ops = {
       plot1: b.plot,
       scale_ratio: res.scale_ratio,
       bias_difference: res.bias_difference,
+      attitude: res.attitude,
       full: a.full && b.full,
-    };
-  },
-  attitude(msg) {
-    const bytes = bytesOf(msg.slot);
-    const [c98, c1] = msg.cals;
-    const a = lab.attitude(bytes, c98);
-    const b = lab.attitude(bytes, c1);
-    const p98 = toDegrees(a.pitch);
-    const r98 = toDegrees(a.roll);
-    const p1 = toDegrees(b.pitch);
-    const r1 = toDegrees(b.roll);
-    const [dp98, index] = decimate(p98, SERIES_POINTS);
-    return {
-      series: [dp98, decimate(r98, SERIES_POINTS)[0], decimate(p1, SERIES_POINTS)[0], decimate(r1, SERIES_POINTS)[0]],
-      index,
-      n: p98.length,
-      maxDiff: [maxAbsDiff(p98, p1), maxAbsDiff(r98, r1)],
     };
   },
   simulate(msg) {

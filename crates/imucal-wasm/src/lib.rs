@@ -424,6 +424,16 @@ impl LiveCapture {
     }
 }
 
+/// At most `max` of the flat x, y, z `points`, evenly spaced (the figures' own decimation),
+/// so that a long point cloud crosses from the worker to the page already thinned.
+#[wasm_bindgen(js_name = thinPoints)]
+pub fn thin_points(points: &[f64], max: usize) -> Vec<f64> {
+    imucal_plot::thin::decimate(points.len() / 3, max)
+        .into_iter()
+        .flat_map(|k| points[3 * k..3 * k + 3].iter().copied())
+        .collect()
+}
+
 // The figures (imucal-plot), drawn on the page's canvases: see `canvas.rs`. Each takes the
 // canvas, plain arrays (a typed array or an array of numbers; `undefined` or an empty array
 // for an optional one), a unit (`"m/s2"`, `"g"`, `"normalised"`, `"gauss"`), the language
