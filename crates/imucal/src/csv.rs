@@ -13,7 +13,6 @@
 //! A UTF-8 byte-order mark is skipped; other bytes that are not UTF-8 are allowed only in
 //! the header (a spreadsheet saved in a local code page).
 
-use crate::decimal::parse_f64;
 use crate::lang::Bilingual;
 use crate::samples::Samples;
 
@@ -156,9 +155,9 @@ fn cell(text: &str, sep: Separator) -> Cell {
     }
     let parsed = match sep {
         Separator::Semicolon if text.matches(',').count() == 1 && !text.contains('.') => {
-            parse_f64(&text.replacen(',', ".", 1))
+            text.replacen(',', ".", 1).parse::<f64>().ok()
         }
-        _ => parse_f64(text),
+        _ => text.parse::<f64>().ok(),
     };
     match parsed {
         Some(v) if v.is_finite() => Cell::Number(v),

@@ -14,7 +14,6 @@
 //! otherwise (PX4's `param show` prints floats with decimals, integers without), so that
 //! [`write()`] does not turn an integer parameter into a float one, which PX4 would refuse.
 
-use crate::decimal::parse_f64;
 use crate::lang::Bilingual;
 use crate::sorted_map::{heap_sort, SortedMap};
 use serde::Serialize;
@@ -324,7 +323,7 @@ fn param(line_no: usize, (name, value_text, ty): Line<'_>) -> Result<Param, Para
     }
     let bad_value =
         || ParamsError::BadValue { line: line_no, name: name.to_string(), text: value_text.to_string() };
-    let value = parse_f64(value_text).filter(|v| v.is_finite()).ok_or_else(bad_value)?;
+    let value = value_text.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(bad_value)?;
     let mav_type = ty.unwrap_or(if value_text.parse::<i64>().is_ok() {
         MAV_PARAM_TYPE_INT32
     } else {

@@ -36,12 +36,6 @@ fn every_target(bytes: &[u8]) {
     if let Ok(set) = params::read(bytes) {
         let _ = params::read(params::write(&set).as_bytes());
     }
-    if let Ok(text) = std::str::from_utf8(bytes) {
-        // The same bits, any NaN counting as one.
-        let bits = |v: f64| if v.is_nan() { f64::NAN.to_bits() } else { v.to_bits() };
-        let (ours, standard) = (imucal::decimal::parse_f64(text), text.parse::<f64>().ok());
-        assert_eq!(ours.map(bits), standard.map(bits), "{text:?}");
-    }
     let _ = tlog::read(bytes);
     let _ = tlog::decode(bytes);
     let (whole, _) = decode_all(bytes);
