@@ -13,6 +13,7 @@
 //! magnetometer (its published K and b, PX4's `CAL_MAG0_*OFF` applied before logging) and
 //! a slightly non-orthogonal gain, so `sym` has something to find.
 
+use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -23,7 +24,7 @@ use imucal::model::ModelKind;
 use imucal::mwlog::{self, Layout, ValueType};
 use imucal::px4::{apply_mag, MagCal};
 use imucal::simulate::{simulate_stream, Px4Cal, Truth};
-use imucal::{Samples, SortedMap};
+use imucal::Samples;
 use serde_json::json;
 
 /// The course's `CAL_MAG0_*OFF` (its `CAL_MAG_SCALE` is 1).
@@ -138,7 +139,7 @@ fn fit_file(
     closed_form: bool,
 ) -> Result<serde_json::Value, String> {
     let bytes = std::fs::read(file).map_err(|e| format!("{file}: {e}"))?;
-    let cal: SortedMap<String, f64> =
+    let cal: BTreeMap<String, f64> =
         MagCal { off: CAL_MAG_OFF, ..MagCal::default() }.to_params(0).into_iter().collect();
     let request = Request {
         model: kind,

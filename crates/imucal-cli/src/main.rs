@@ -7,6 +7,7 @@
 mod args;
 mod report;
 
+use std::collections::BTreeMap;
 use std::io::Write as _;
 use std::ops::ControlFlow;
 use std::path::Path;
@@ -20,7 +21,7 @@ use imucal::fit::Start;
 use imucal::lang::{Bilingual, Note};
 use imucal::model::ModelKind;
 use imucal::px4::Undo;
-use imucal::{input, params, SortedMap};
+use imucal::{input, params};
 
 use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UndoArg};
 
@@ -151,8 +152,8 @@ fn info(file: &Path, as_json: bool) -> Result<(), Failure> {
     }
 }
 
-fn cal_map(args: &FitArgs, mag: bool, odiag: Option<[f64; 3]>) -> Result<SortedMap<String, f64>, Failure> {
-    let mut cal = SortedMap::new();
+fn cal_map(args: &FitArgs, mag: bool, odiag: Option<[f64; 3]>) -> Result<BTreeMap<String, f64>, Failure> {
+    let mut cal = BTreeMap::new();
     if let Some(path) = &args.params {
         let set = params::read(&read(path)?)?;
         cal.extend(set.0.into_iter().map(|(name, p)| (name, p.value)));
@@ -176,7 +177,7 @@ fn cal_map(args: &FitArgs, mag: bool, odiag: Option<[f64; 3]>) -> Result<SortedM
     Ok(cal)
 }
 
-fn request(args: &FitArgs, g: f64, cal: SortedMap<String, f64>) -> Request {
+fn request(args: &FitArgs, g: f64, cal: BTreeMap<String, f64>) -> Request {
     Request {
         g,
         cal,

@@ -1,11 +1,11 @@
 //! What `calib` prints: readable tables, and the JSON contract of `fit --json`.
 
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
 
 use imucal::experiment::{AttitudeSeries, CaptureSummary, Inspection, Outcome, PointSource, Recording};
 use imucal::fit::{FitReport, Warning};
-use imucal::SortedMap;
 use serde::Serialize;
 
 /// The `fit --json` object: the report's fields at the top level (scale, bias, matrix,
@@ -25,7 +25,7 @@ struct FitJson<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     cost_px4: Option<f64>,
     /// An object: sorted by name, the last value of a repeated name kept.
-    px4_params: SortedMap<&'a str, f64>,
+    px4_params: BTreeMap<&'a str, f64>,
 }
 
 /// Writes the `fit --json` object for `outcome` to `out` (compact, one line).

@@ -5,6 +5,7 @@
 //! Results are plain objects (maps become objects, numbers stay numbers), shaped exactly
 //! like the core's report types, which `calib --json` prints too.
 
+use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use imucal::attitude::BiasSign;
@@ -179,21 +180,12 @@ pub fn simulate(kind: &str, seed: u32) -> Result<JsValue, JsValue> {
     Ok(out)
 }
 
-/// A parameter set as `{NAME: value}`, serialised straight from the set: collecting it
-/// into a new map first would add a sort and a second map to the module.
-struct Values<'a>(&'a params::ParamSet);
-
-impl Serialize for Values<'_> {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.collect_map(self.0 .0.iter().map(|(name, p)| (name, p.value)))
-    }
-}
-
 /// A QGroundControl `.params` file as `{NAME: value}`.
 #[wasm_bindgen(js_name = readParams)]
 pub fn read_params(bytes: &[u8]) -> Result<JsValue, JsValue> {
     let set = params::read(bytes).map_err(|e| bilingual(&e))?;
-    to_js(&Values(&set))
+    let values: BTreeMap<&str, f64> = set.0.iter().map(|(name, p)| (name.as_str(), p.value)).collect();
+    to_js(&values)
 }
 
 /// A live capture from a Pixhawk: the page pushes the serial port's bytes, sends what

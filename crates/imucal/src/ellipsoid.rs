@@ -26,7 +26,6 @@ use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3, U3};
 use crate::eigen::symmetric_eigen;
 use serde::Serialize;
 
-use crate::fit::sort_small;
 use crate::model::{ErrorModel, ModelKind};
 
 /// Which quadric to fit.
@@ -98,7 +97,7 @@ pub fn fit_ellipsoid(points: &[Vector3<f64>], quadric: Quadric) -> Option<Ellips
     }
     let eig = symmetric_eigen(sub);
     let mut order: Vec<usize> = (0..m).collect();
-    sort_small(&mut order, |&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]).is_lt());
+    order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
     let (k, second, largest) = (*order.first()?, *order.get(1)?, *order.last()?);
     // A second (near-)null direction means many quadrics pass through the points (all in a
     // plane, on a circle…): no unique ellipsoid.

@@ -10,6 +10,7 @@
 //!   the bias in normalised units and in gauss, and PX4's own calibration for comparison.
 //! - [`attitude`]: pitch and roll of a slow-rotation recording under a calibration.
 
+use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use nalgebra::Vector3;
@@ -28,7 +29,6 @@ use crate::mwlog::{self, Layout, MwlogError, ValueType};
 use crate::px4::{self, AccCal, MagCal, Px4Error, Undo};
 use crate::samples::Samples;
 use crate::simulate::{self, SimulateError, Truth};
-use crate::sorted_map::SortedMap;
 use crate::tlog;
 
 mod checks;
@@ -66,7 +66,7 @@ pub struct Request {
     pub g: f64,
     /// PX4's calibration parameters the log was recorded with (`CAL_ACC0_XOFF`, …,
     /// `CAL_MAG0_ZODIAG`); empty means none was applied.
-    pub cal: SortedMap<String, f64>,
+    pub cal: BTreeMap<String, f64>,
     /// How to undo them.
     pub undo: Undo,
     pub model: ModelKind,
@@ -91,7 +91,7 @@ impl Default for Request {
     fn default() -> Self {
         Request {
             g: 9.8,
-            cal: SortedMap::new(),
+            cal: BTreeMap::new(),
             undo: Undo::Course,
             model: ModelKind::Diag,
             start: Start::Given,
@@ -253,14 +253,14 @@ fn vectors(samples: &Samples) -> Result<Vec<Vector3<f64>>, ExperimentError> {
 }
 
 /// `Ok(None)` when no parameter of this sensor was given: the log was not calibrated.
-fn acc_cal(cal: &SortedMap<String, f64>) -> Result<AccCal, Px4Error> {
+fn acc_cal(cal: &BTreeMap<String, f64>) -> Result<AccCal, Px4Error> {
     match AccCal::from_params(cal, 0) {
         Err(Px4Error::NoParameters { .. }) => Ok(AccCal::default()),
         other => other,
     }
 }
 
-fn mag_cal(cal: &SortedMap<String, f64>) -> Result<MagCal, Px4Error> {
+fn mag_cal(cal: &BTreeMap<String, f64>) -> Result<MagCal, Px4Error> {
     match MagCal::from_params(cal, 0) {
         Err(Px4Error::NoParameters { .. }) => Ok(MagCal::default()),
         other => other,

@@ -725,19 +725,6 @@ pub fn fit_observed(
     })
 }
 
-/// A stable insertion sort by `less`, for the few eigenvalues and parameter names sorted
-/// here (at most 10): the standard library's stable sort would add about 4 KB of wasm for
-/// each element type.
-pub(crate) fn sort_small<T>(v: &mut [T], less: impl Fn(&T, &T) -> bool) {
-    for i in 1..v.len() {
-        let mut j = i;
-        while j > 0 && less(&v[j], &v[j - 1]) {
-            v.swap(j, j - 1);
-            j -= 1;
-        }
-    }
-}
-
 /// Relative eigenvalue below which a direction counts as undetermined.
 const NULL_THRESHOLD: f64 = 1e-10;
 /// Squared eigenvector component from which a parameter is named as loading on it.
@@ -779,7 +766,7 @@ fn null_directions(
             .map(|(_, n)| n.clone())
             .collect();
         // A zero column gives an exact unit eigenvector; keep one entry per parameter set.
-        sort_small(&mut params, |a, b| a < b);
+        params.sort();
         if let Some(u) =
             out.iter_mut().find(|u| u.parameters == params || params.iter().all(|p| u.parameters.contains(p)))
         {
@@ -792,7 +779,7 @@ fn null_directions(
                     u.parameters.push(p);
                 }
             }
-            sort_small(&mut u.parameters, |a, b| a < b);
+            u.parameters.sort();
             u.relative_eigenvalue = u.relative_eigenvalue.min(rel);
             continue;
         }
@@ -955,7 +942,7 @@ pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
         }
     }
     let mut ev: Vec<f64> = symmetric_eigen3(scatter / n).eigenvalues.iter().copied().collect();
-    sort_small(&mut ev, |a, b| a.total_cmp(b).is_lt());
+    ev.sort_by(f64::total_cmp);
     let mean = sum / n;
     let cov =
         points.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - mean) * (p - mean).transpose()) / n;

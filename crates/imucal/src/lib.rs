@@ -36,10 +36,8 @@ pub mod params;
 pub mod px4;
 pub mod samples;
 pub mod simulate;
-pub mod sorted_map;
 pub mod tlog;
 
 pub use lang::Bilingual;
 pub use lang::Note;
 pub use samples::Samples;
-pub use sorted_map::SortedMap;

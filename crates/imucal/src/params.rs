@@ -15,8 +15,8 @@
 //! [`write()`] does not turn an integer parameter into a float one, which PX4 would refuse.
 
 use crate::lang::Bilingual;
-use crate::sorted_map::{heap_sort, SortedMap};
 use serde::Serialize;
+use std::collections::BTreeMap;
 
 /// `MAV_PARAM_TYPE_INT32`.
 pub const MAV_PARAM_TYPE_INT32: u8 = 6;
@@ -45,7 +45,7 @@ impl Param {
 
 /// Parameters by name, sorted.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct ParamSet(pub SortedMap<String, Param>);
+pub struct ParamSet(pub BTreeMap<String, Param>);
 
 impl ParamSet {
     /// An empty set.
@@ -84,9 +84,9 @@ impl ParamSet {
     }
 }
 
-impl From<SortedMap<String, f64>> for ParamSet {
+impl From<BTreeMap<String, f64>> for ParamSet {
     /// All values as REAL32.
-    fn from(map: SortedMap<String, f64>) -> Self {
+    fn from(map: BTreeMap<String, f64>) -> Self {
         ParamSet(
             map.into_iter().map(|(k, value)| (k, Param { value, mav_type: MAV_PARAM_TYPE_REAL32 })).collect(),
         )
@@ -283,7 +283,7 @@ pub fn read(bytes: &[u8]) -> Result<ParamSet, ParamsError> {
     }
     // By name, then in file order: a change of value is a neighbour with another value;
     // the first such line in the file is the error, as if read line by line.
-    heap_sort(&mut params, |a, b| (a.0, a.1) < (b.0, b.1));
+    params.sort_unstable_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
     let changed = params
         .windows(2)
         .filter_map(|w| match w {
@@ -310,9 +310,7 @@ pub fn read(bytes: &[u8]) -> Result<ParamSet, ParamsError> {
     if params.is_empty() {
         return Err(ParamsError::Empty);
     }
-    Ok(ParamSet(SortedMap::from_sorted(
-        params.into_iter().map(|(name, _, p)| (name.to_string(), p)).collect(),
-    )))
+    Ok(ParamSet(params.into_iter().map(|(name, _, p)| (name.to_string(), p)).collect()))
 }
 
 /// The parameter on a line, checked: a valid name, a finite value, an integer for the

@@ -34,6 +34,7 @@
 //! [`AccCal::to_params`] and [`MagCal::to_params`] give the parameters by name; the page
 //! writes them as QGroundControl `.params` lines (`web/exports.js`).
 
+use std::collections::BTreeMap;
 use std::str::FromStr;
 
 use nalgebra::{Matrix3, Vector3};
@@ -42,7 +43,6 @@ use thiserror::Error;
 
 use crate::fit::map_points;
 use crate::lang::Bilingual;
-use crate::sorted_map::SortedMap;
 
 /// Relative tolerance for accepting a "symmetric" gain: fitted matrices are symmetric to
 /// rounding only.
@@ -158,7 +158,7 @@ fn names<const N: usize>(sensor: &str, instance: u8, kinds: &[&str]) -> [String;
 
 /// Looks up all `names`: all present → values; none present → `NoParameters`; some → `Missing`.
 fn lookup<const N: usize>(
-    map: &SortedMap<String, f64>,
+    map: &BTreeMap<String, f64>,
     names: &[String; N],
     prefix: String,
 ) -> Result<[f64; N], Px4Error> {
@@ -200,7 +200,7 @@ impl AccCal {
     /// Reads `CAL_ACC{instance}_*` from a parameter set. Either all six are present, or none
     /// ([`Px4Error::NoParameters`]); a partial set is an error naming the first missing one,
     /// since silently using a default for it would mis-undo the data.
-    pub fn from_params(map: &SortedMap<String, f64>, instance: u8) -> Result<Self, Px4Error> {
+    pub fn from_params(map: &BTreeMap<String, f64>, instance: u8) -> Result<Self, Px4Error> {
         let v = lookup(map, &acc_param_names(instance), format!("CAL_ACC{instance}_"))?;
         Ok(AccCal { off: triple(&v, 0), scale: triple(&v, 3) })
     }
@@ -243,7 +243,7 @@ impl MagCal {
     /// Reads `CAL_MAG{instance}_*`: OFF and SCALE all six or none (see
     /// [`AccCal::from_params`]); the three ODIAG all or none, none meaning 0, since older
     /// PX4 versions and the course's parameter lists have no ODIAG.
-    pub fn from_params(map: &SortedMap<String, f64>, instance: u8) -> Result<Self, Px4Error> {
+    pub fn from_params(map: &BTreeMap<String, f64>, instance: u8) -> Result<Self, Px4Error> {
         let names = mag_param_names(instance);
         let prefix = format!("CAL_MAG{instance}_");
         let head: [String; 6] = std::array::from_fn(|i| names[i].clone());
@@ -451,7 +451,7 @@ mod tests {
     fn params_round_trip_and_partial_sets_are_refused() {
         let cal =
             MagCal { off: [0.064, 0.014, -0.053], scale: [0.98, 1.02, 1.0], odiag: [0.01, -0.02, 0.03] };
-        let map: SortedMap<String, f64> = cal.to_params(1).into_iter().collect();
+        let map: BTreeMap<String, f64> = cal.to_params(1).into_iter().collect();
         assert_eq!(map.get("CAL_MAG1_ZODIAG"), Some(&0.03));
         assert_eq!(map.get("CAL_MAG1_YSCALE"), Some(&1.02));
         assert_eq!(MagCal::from_params(&map, 1), Ok(cal));
@@ -462,7 +462,7 @@ mod tests {
         partial.insert("CAL_MAG1_YOFF".into(), f64::NAN);
         assert_eq!(MagCal::from_params(&partial, 1).err().map(|e| e.code()), Some("px4.not_finite"));
 
-        let acc: SortedMap<String, f64> = course_acc().to_params(0).into_iter().collect();
+        let acc: BTreeMap<String, f64> = course_acc().to_params(0).into_iter().collect();
         assert_eq!(AccCal::from_params(&acc, 0), Ok(course_acc()));
         assert_eq!(acc_param_names(2)[4], "CAL_ACC2_YSCALE");
     }

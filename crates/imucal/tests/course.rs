@@ -6,10 +6,11 @@
 
 mod common;
 
+use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use imucal::experiment::{self, PointSource, Request};
-use imucal::{input, SortedMap};
+use imucal::input;
 use serde_json::Value;
 
 fn minpack() -> Value {
@@ -20,7 +21,7 @@ fn params_of(v: &Value) -> Vec<f64> {
     v["params"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 
-fn course_acc_cal() -> SortedMap<String, f64> {
+fn course_acc_cal() -> BTreeMap<String, f64> {
     [
         ("CAL_ACC0_XOFF", -0.006),
         ("CAL_ACC0_YOFF", -0.265),
@@ -34,7 +35,7 @@ fn course_acc_cal() -> SortedMap<String, f64> {
     .collect()
 }
 
-fn course_mag_cal() -> SortedMap<String, f64> {
+fn course_mag_cal() -> BTreeMap<String, f64> {
     [
         ("CAL_MAG0_XOFF", 0.064),
         ("CAL_MAG0_YOFF", 0.014),

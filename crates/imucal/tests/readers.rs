@@ -477,7 +477,7 @@ fn readers_never_panic_on_damaged_bytes() {
             Some(&["x", "y", "z"]),
         )
         .into_bytes(),
-        params::write(&params::ParamSet::from(imucal::SortedMap::from_iter([(
+        params::write(&params::ParamSet::from(std::collections::BTreeMap::from_iter([(
             "CAL_ACC0_XOFF".to_string(),
             0.1,
         )])))

@@ -1,10 +1,10 @@
 //! The push-style frame decoder: bytes in, checked frames out.
 
 use serde::Serialize;
+use std::collections::BTreeMap;
 
 use super::crc::Crc16;
 use super::messages::{message_info, Message};
-use crate::sorted_map::SortedMap;
 
 /// Start byte of a MAVLink 1 frame.
 pub const MAGIC_V1: u8 = 0xFE;
@@ -88,7 +88,7 @@ pub struct DecoderStats {
     /// Good frames.
     pub good_frames: u64,
     /// Good frames per message name.
-    pub frames: SortedMap<&'static str, u64>,
+    pub frames: BTreeMap<&'static str, u64>,
     /// Good MAVLink 1 frames.
     pub v1_frames: u64,
     /// Good MAVLink 2 frames.
@@ -212,7 +212,7 @@ impl FrameDecoder {
         let s = &mut self.stats;
         s.frame_bytes += f.len as u64;
         s.good_frames += 1;
-        *s.frames.or_insert(f.message.name(), 0) += 1;
+        *s.frames.entry(f.message.name()).or_insert(0) += 1;
         match f.version {
             Version::V1 => s.v1_frames += 1,
             Version::V2 => s.v2_frames += 1,
