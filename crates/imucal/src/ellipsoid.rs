@@ -21,9 +21,7 @@
 //! The algebraic fit is biased with noise and uneven coverage; it is a start, and LM then
 //! minimises the geometric cost.
 
-use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3, U3};
-
-use crate::eigen::symmetric_eigen;
+use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3};
 use serde::Serialize;
 
 use crate::model::{ErrorModel, ModelKind};
@@ -95,7 +93,7 @@ pub fn fit_ellipsoid(points: &[Vector3<f64>], quadric: Quadric) -> Option<Ellips
             sub[(i, j)] = dtd[(a, b)];
         }
     }
-    let eig = symmetric_eigen(sub);
+    let eig = SymmetricEigen::new(sub);
     let mut order: Vec<usize> = (0..m).collect();
     order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
     let (k, second, largest) = (*order.first()?, *order.get(1)?, *order.last()?);
@@ -118,7 +116,7 @@ pub fn fit_ellipsoid(points: &[Vector3<f64>], quadric: Quadric) -> Option<Ellips
         return None;
     }
     let shape_z = a / rho;
-    let eig = symmetric_eigen3(shape_z);
+    let eig = SymmetricEigen::new(shape_z);
     let max = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     if !(max.is_finite() && eig.eigenvalues.iter().all(|&l| l > 1e-12 * max)) {
         return None;
@@ -127,19 +125,10 @@ pub fn fit_ellipsoid(points: &[Vector3<f64>], quadric: Quadric) -> Option<Ellips
     Some(Ellipsoid { center: mean + spread * center, shape: shape_z / (spread * spread) })
 }
 
-/// The eigen-decomposition of a 3×3 symmetric matrix ([`symmetric_eigen`]).
-pub(crate) fn symmetric_eigen3(m: Matrix3<f64>) -> SymmetricEigen<f64, U3> {
-    let eig = symmetric_eigen(DMatrix::from_column_slice(3, 3, m.as_slice()));
-    SymmetricEigen {
-        eigenvectors: Matrix3::from_column_slice(eig.eigenvectors.as_slice()),
-        eigenvalues: Vector3::from_column_slice(eig.eigenvalues.as_slice()),
-    }
-}
-
 impl Ellipsoid {
     /// The symmetric matrix `S` with `‖S (x − center)‖ = target` on the surface.
     pub fn matrix(&self, target: f64) -> Matrix3<f64> {
-        let eig = symmetric_eigen3(self.shape);
+        let eig = SymmetricEigen::new(self.shape);
         let root = eig.eigenvalues.map(|l| l.max(0.0).sqrt());
         target * eig.eigenvectors * Matrix3::from_diagonal(&root) * eig.eigenvectors.transpose()
     }

@@ -34,7 +34,7 @@ use std::ops::ControlFlow;
 use nalgebra::{DMatrix, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::ellipsoid::{fit_ellipsoid, symmetric_eigen3, Quadric};
+use crate::ellipsoid::{fit_ellipsoid, Quadric};
 use crate::lang::Bilingual;
 use crate::lm::{self, Bounds, LeastSquares, LmError, LmOptions, Normal, OptionProblem, Termination};
 use crate::model::{ErrorModel, Evaluator, ModelKind, MAX_PARAMS};
@@ -741,7 +741,7 @@ fn normalised_eigen(jtj: &DMatrix<f64>, unit: &[f64]) -> SymmetricEigen<f64, nal
     let d: Vec<f64> = (0..n)
         .map(|j| if jtj[(j, j)] > 0.0 && natural(j) >= 1e-20 * max { 1.0 / jtj[(j, j)].sqrt() } else { 0.0 })
         .collect();
-    crate::eigen::symmetric_eigen(DMatrix::from_fn(n, n, |a, b| jtj[(a, b)] * d[a] * d[b]))
+    SymmetricEigen::new(DMatrix::from_fn(n, n, |a, b| jtj[(a, b)] * d[a] * d[b]))
 }
 
 fn null_directions(
@@ -941,12 +941,12 @@ pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
             *c += 1;
         }
     }
-    let mut ev: Vec<f64> = symmetric_eigen3(scatter / n).eigenvalues.iter().copied().collect();
+    let mut ev: Vec<f64> = SymmetricEigen::new(scatter / n).eigenvalues.iter().copied().collect();
     ev.sort_by(f64::total_cmp);
     let mean = sum / n;
     let cov =
         points.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - mean) * (p - mean).transpose()) / n;
-    let cev = symmetric_eigen3(cov).eigenvalues;
+    let cev = SymmetricEigen::new(cov).eigenvalues;
     let (lo, hi) = (cev.min(), cev.max());
     Coverage {
         scatter_eigenvalues: [ev[0], ev[1], ev[2]],

@@ -19,7 +19,6 @@
 pub mod attitude;
 pub mod capture;
 pub mod csv;
-pub mod eigen;
 pub mod ellipsoid;
 pub mod experiment;
 pub mod features;
