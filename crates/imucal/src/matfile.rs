@@ -845,13 +845,8 @@ pub(crate) mod tests {
         f.extend(matrix("acc", 6, &[3, 2], Some((MI_DOUBLE, &[0x40; 48]))));
         f.extend(matrix("st", 2, &[1, 1], None));
         f.extend(matrix("i", 12, &[1, 3], Some((MI_INT16, &[1, 0, 2, 0, 3, 0]))));
-        let mut state = 0x1234_5678_u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state
-        };
+        let mut rng = crate::simulate::Rng::new(0x1234_5678);
+        let mut next = || rng.next_u64();
         for _ in 0..20_000 {
             let mut g = f.clone();
             let at = HEADER_LEN + (next() as usize) % (g.len() - HEADER_LEN);

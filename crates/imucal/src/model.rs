@@ -346,19 +346,10 @@ impl Evaluator {
 mod tests {
     use super::*;
 
-    /// splitmix64: a tiny deterministic generator for test data.
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        }
-        fn uniform(&mut self, a: f64, b: f64) -> f64 {
-            a + (b - a) * self.next()
-        }
+    use crate::simulate::Rng;
+
+    fn uniform(rng: &mut Rng, a: f64, b: f64) -> f64 {
+        a + (b - a) * rng.uniform()
     }
 
     #[test]
@@ -397,18 +388,18 @@ mod tests {
 
     #[test]
     fn analytic_gradient_matches_central_differences() {
-        let mut rng = Rng(7);
+        let mut rng = Rng::new(7);
         for kind in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym] {
             for _ in 0..50 {
                 let mut p = ErrorModel::identity_params(kind);
                 for (i, v) in p.iter_mut().enumerate() {
                     let bias = (kind.bias_index()..kind.bias_index() + 3).contains(&i);
-                    *v += if bias { rng.uniform(-2.0, 2.0) } else { rng.uniform(-0.2, 0.2) };
+                    *v += if bias { uniform(&mut rng, -2.0, 2.0) } else { uniform(&mut rng, -0.2, 0.2) };
                 }
                 let x = Vector3::new(
-                    rng.uniform(-10.0, 10.0),
-                    rng.uniform(-10.0, 10.0),
-                    rng.uniform(-10.0, 10.0),
+                    uniform(&mut rng, -10.0, 10.0),
+                    uniform(&mut rng, -10.0, 10.0),
+                    uniform(&mut rng, -10.0, 10.0),
                 );
                 let model = ErrorModel::new(kind, p.clone()).unwrap();
                 let mut row = vec![0.0; kind.param_count()];

@@ -25,12 +25,15 @@
 //!
 //! # Determinism
 //! Everything is a function of the seed. The generator is SplitMix64 (Steele, Lea & Flood,
-//! "Fast splittable pseudorandom number generators", OOPSLA 2014), normals come from
-//! Box–Muller, and the few transcendental functions (`ln`, `sin`, `cos`) are computed here
-//! from `+ − × ÷ √` only, which IEEE 754 rounds exactly. So the output is bit-identical on
-//! wasm32 and native and does not change with a dependency or libm upgrade.
+//! "Fast splittable pseudorandom number generators", OOPSLA 2014) from `rand_xoshiro`,
+//! normals come from Box–Muller, and the few transcendental functions (`ln`, `sin`, `cos`)
+//! are computed here from `+ − × ÷ √` only, which IEEE 754 rounds exactly. So the output
+//! is bit-identical on wasm32 and native and does not change with a dependency or libm
+//! upgrade.
 
 use nalgebra::{Matrix3, Vector3};
+use rand_core::{Rng as _, SeedableRng};
+use rand_xoshiro::SplitMix64;
 use serde::Serialize;
 use thiserror::Error;
 
@@ -454,27 +457,23 @@ fn rot_axis(axis: Vector3<f64>, angle: f64) -> Matrix3<f64> {
     Matrix3::identity() + k * s + k * k * (1.0 - c)
 }
 
-/// SplitMix64 with Box–Muller normals. Self-contained so a seed means the same numbers
-/// forever and on every target.
+/// The one seeded generator of the crate and its tests: SplitMix64 (`rand_xoshiro`) with
+/// Box–Muller normals. A seed means the same numbers on every target.
 #[derive(Debug, Clone)]
 pub struct Rng {
-    state: u64,
+    bits: SplitMix64,
     spare: Option<f64>,
 }
 
 impl Rng {
-    /// A generator from `seed`.
+    /// A generator from `seed` (SplitMix64's state is the seed itself).
     pub fn new(seed: u64) -> Self {
-        Rng { state: seed, spare: None }
+        Rng { bits: SplitMix64::seed_from_u64(seed), spare: None }
     }
 
-    /// The next 64 random bits (SplitMix64).
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.bits.next_u64()
     }
 
     /// Uniform in (0, 1]: 53 random bits, never 0 (so its logarithm is finite).

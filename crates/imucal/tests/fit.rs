@@ -6,30 +6,14 @@ use imucal::ellipsoid::{fit_ellipsoid, Quadric};
 use imucal::fit::{fit, FitError, FitOptions, FitReport, JacobianKind, Level, Start};
 use imucal::lm::{LmOptions, Termination};
 use imucal::model::{ErrorModel, ModelKind};
+use imucal::simulate::Rng;
 use imucal::Bilingual;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde_json::Value;
 
-/// splitmix64 with Box–Muller: deterministic test data.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn normal(&mut self) -> f64 {
-        let u = self.uniform().max(1e-300);
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * self.uniform()).cos()
-    }
-
-    fn direction(&mut self) -> Vector3<f64> {
-        Vector3::new(self.normal(), self.normal(), self.normal()).normalize()
-    }
+/// A random direction, uniform on the sphere.
+fn direction(rng: &mut Rng) -> Vector3<f64> {
+    rng.normal3().normalize()
 }
 
 /// Raw readings of a sensor whose true calibration is `truth`: `x = M⁻¹(g d) − b + noise`,
@@ -45,7 +29,7 @@ fn readings(
     let inv = truth.matrix().try_inverse().unwrap();
     let mut out = Vec::with_capacity(n);
     while out.len() < n {
-        let d = rng.direction();
+        let d = direction(rng);
         if keep(&d) {
             let e = Vector3::new(rng.normal(), rng.normal(), rng.normal());
             out.push(inv * (g * d) - truth.bias() + noise * e);
@@ -114,7 +98,7 @@ fn assert_within_3_sigma(r: &FitReport, truth: &ErrorModel) {
 
 #[test]
 fn diag_truth_is_recovered_within_three_sigma() {
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let truth = ErrorModel::new(ModelKind::Diag, vec![1.03, 0.96, 1.01, 0.25, -0.15, 0.4]).unwrap();
     let noise = 0.02;
     let pts = readings(&truth, 9.8, 500, noise, &mut rng, |_| true);
@@ -135,7 +119,7 @@ fn diag_truth_is_recovered_within_three_sigma() {
 
 #[test]
 fn sym_truth_is_recovered_within_three_sigma() {
-    let mut rng = Rng(12);
+    let mut rng = Rng::new(12);
     let truth =
         ErrorModel::new(ModelKind::Sym, vec![1.02, 0.97, 1.04, 0.015, -0.02, 0.01, -0.1, 0.3, 0.2]).unwrap();
     let pts = readings(&truth, 9.8, 800, 0.02, &mut rng, |_| true);
@@ -148,7 +132,7 @@ fn sym_truth_is_recovered_within_three_sigma() {
 
 #[test]
 fn seed_angles_are_reported_unidentifiable() {
-    let mut rng = Rng(13);
+    let mut rng = Rng::new(13);
     // A sensor really misaligned by a few degrees: h = R K (x + b), R a rotation, so the
     // raw readings are x = K⁻¹ Rᵀ (g d) − b.
     let rot = Rotation3::from_euler_angles(0.03, -0.05, 0.04);
@@ -158,7 +142,7 @@ fn seed_angles_are_reported_unidentifiable() {
     let pts: Vec<_> = (0..400)
         .map(|_| {
             let e = Vector3::new(rng.normal(), rng.normal(), rng.normal());
-            kinv * (rot.inverse() * (9.8 * rng.direction())) - b + 0.01 * e
+            kinv * (rot.inverse() * (9.8 * direction(&mut rng))) - b + 0.01 * e
         })
         .collect();
 
@@ -192,7 +176,7 @@ fn seed_angles_are_reported_unidentifiable() {
 
 #[test]
 fn scaling_g_scales_k_and_keeps_b() {
-    let mut rng = Rng(14);
+    let mut rng = Rng::new(14);
     let truth = ErrorModel::new(ModelKind::Diag, vec![0.99, 1.0, 0.995, 0.02, 0.27, 0.12]).unwrap();
     let pts = readings(&truth, 9.8, 10, 0.01, &mut rng, |_| true);
     let a = fit(&pts, &FitOptions { lm: tight(), ..FitOptions::new(ModelKind::Diag, 9.8) }).unwrap();
@@ -207,7 +191,7 @@ fn scaling_g_scales_k_and_keeps_b() {
 
 #[test]
 fn finite_differences_reach_the_analytic_optimum() {
-    let mut rng = Rng(15);
+    let mut rng = Rng::new(15);
     let truth =
         ErrorModel::new(ModelKind::Sym, vec![1.02, 0.97, 1.04, 0.015, -0.02, 0.01, -0.1, 0.3, 0.2]).unwrap();
     let pts = readings(&truth, 9.8, 300, 0.02, &mut rng, |_| true);
@@ -228,7 +212,7 @@ fn finite_differences_reach_the_analytic_optimum() {
 
 #[test]
 fn closed_form_start_agrees_with_lm_and_helps() {
-    let mut rng = Rng(16);
+    let mut rng = Rng::new(16);
     let truth =
         ErrorModel::new(ModelKind::Sym, vec![1.02, 0.97, 1.04, 0.015, -0.02, 0.01, -0.1, 0.3, 0.2]).unwrap();
     let pts = readings(&truth, 9.8, 400, 0.005, &mut rng, |_| true);
@@ -256,7 +240,7 @@ fn closed_form_start_agrees_with_lm_and_helps() {
 
 #[test]
 fn poor_starts_converge() {
-    let mut rng = Rng(17);
+    let mut rng = Rng::new(17);
     let truth = ErrorModel::new(ModelKind::Diag, vec![1.03, 0.96, 1.01, 0.25, -0.15, 0.4]).unwrap();
     let pts = readings(&truth, 9.8, 200, 0.02, &mut rng, |_| true);
     let reference = fit(&pts, &FitOptions::new(ModelKind::Diag, 9.8)).unwrap();
@@ -275,7 +259,7 @@ fn poor_starts_converge() {
 
 #[test]
 fn points_in_one_plane_are_reported() {
-    let mut rng = Rng(18);
+    let mut rng = Rng::new(18);
     let truth = ErrorModel::new(ModelKind::Diag, vec![1.03, 0.96, 1.01, 0.25, -0.15, 0.4]).unwrap();
     // The board turned about its z axis only: the readings lie in the plane x_z = −b_z.
     let inv = truth.matrix().try_inverse().unwrap();
@@ -298,7 +282,7 @@ fn points_in_one_plane_are_reported() {
 
 #[test]
 fn points_on_one_face_are_reported() {
-    let mut rng = Rng(19);
+    let mut rng = Rng::new(19);
     let truth = ErrorModel::new(ModelKind::Diag, vec![1.03, 0.96, 1.01, 0.25, -0.15, 0.4]).unwrap();
     // Only tilts of less than 40° from +z.
     let cap = 40f64.to_radians().cos();
@@ -314,7 +298,7 @@ fn points_on_one_face_are_reported() {
 
 #[test]
 fn bad_inputs_are_errors() {
-    let mut rng = Rng(20);
+    let mut rng = Rng::new(20);
     let pts = readings(&ErrorModel::identity(ModelKind::Sym), 9.8, 8, 0.01, &mut rng, |_| true);
     let e = fit(&pts, &FitOptions::new(ModelKind::Sym, 9.8)).unwrap_err();
     assert_eq!(e, FitError::TooFewPoints { points: 8, params: 9 });
@@ -336,7 +320,7 @@ fn bad_inputs_are_errors() {
 
 #[test]
 fn a_hundred_thousand_points_fit() {
-    let mut rng = Rng(21);
+    let mut rng = Rng::new(21);
     let truth =
         ErrorModel::new(ModelKind::Sym, vec![1.02, 0.97, 1.04, 0.015, -0.02, 0.01, -0.1, 0.3, 0.2]).unwrap();
     let pts = readings(&truth, 9.8, 100_000, 0.05, &mut rng, |_| true);

@@ -202,14 +202,8 @@ fn noisy_stream_in_random_chunks() {
     let exp = expected();
     let bytes = fixture(name);
     let (_, whole) = decode_chunked(&bytes, bytes.len());
-    let mut state = 0x5EED_u64;
-    let mut next = move || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    };
+    let mut rng = imucal::simulate::Rng::new(0x5EED);
+    let mut next = move || rng.next_u64();
     for round in 0..50 {
         let mut d = FrameDecoder::new();
         let mut frames = Vec::new();

@@ -8,6 +8,7 @@ mod common;
 
 use imucal::input::{self, Format, LoadError};
 use imucal::mwlog::{self, Layout, MwlogError, MwlogWarning, ValueType};
+use imucal::simulate::Rng;
 use imucal::{csv, matfile, params, Bilingual, Samples};
 
 const REFERENCE: &str = include_str!("fixtures/mat_reference.json");
@@ -21,29 +22,15 @@ fn fixture(name: &str) -> Vec<u8> {
     std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
-/// splitmix64 (Steele, Lea, Flood 2014): tiny, seeded, good enough for test data.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    fn uniform(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
+/// Test data from the crate's one seeded generator.
+trait TestData {
     /// Uniform integer in [lo, hi].
+    fn int(&mut self, lo: i64, hi: i64) -> i64;
+}
+
+impl TestData for Rng {
     fn int(&mut self, lo: i64, hi: i64) -> i64 {
-        lo + (self.next() % ((hi - lo) as u64 + 1)) as i64
-    }
-    /// Standard normal (Box–Muller).
-    fn normal(&mut self) -> f64 {
-        let u = 1.0 - self.uniform();
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * self.uniform()).cos()
+        lo + (self.next_u64() % ((hi - lo) as u64 + 1)) as i64
     }
 }
 
@@ -283,13 +270,13 @@ fn damaged_headers_are_structured_errors() {
 #[test]
 fn every_type_and_layout_round_trips_over_many_seeds() {
     for seed in 0..300u64 {
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         let layout = if seed % 2 == 0 { Layout::V01 } else { Layout::Timestamped };
         let t = ValueType::ALL[(seed / 2) as usize % ValueType::ALL.len()];
         let fields = rng.int(1, 9) as usize;
         let records = rng.int(0, 40) as usize;
         let values = (0..fields * records).map(|_| value_for(t, &mut rng)).collect();
-        let mut now = rng.next() >> 20;
+        let mut now = rng.next_u64() >> 20;
         let timestamps = (layout == Layout::Timestamped).then(|| {
             (0..records)
                 .map(|_| {
@@ -299,7 +286,7 @@ fn every_type_and_layout_round_trips_over_many_seeds() {
                 .collect()
         });
         let samples = Samples { fields, values, timestamps_us: timestamps };
-        let clock = rng.next() as u32;
+        let clock = rng.next_u64() as u32;
         let bytes = mwlog::write(layout, clock, t, &samples).expect("representable values");
         assert_eq!(
             bytes.len(),
@@ -366,7 +353,7 @@ fn nan_in_a_float_log_is_read_as_nan() {
 #[test]
 fn csv_round_trips_over_many_seeds() {
     for seed in 0..100u64 {
-        let mut rng = Rng(seed ^ 0xc5c5);
+        let mut rng = Rng::new(seed ^ 0xc5c5);
         let fields = if seed % 2 == 0 { 3 } else { 6 };
         let records = rng.int(1, 30) as usize;
         let values = (0..fields * records).map(|_| value_for(ValueType::Double, &mut rng)).collect();
@@ -399,7 +386,7 @@ fn csv_errors_through_load_keep_their_codes() {
 #[test]
 fn params_round_trip_over_many_seeds() {
     for seed in 0..50u64 {
-        let mut rng = Rng(seed ^ 0x9a9a);
+        let mut rng = Rng::new(seed ^ 0x9a9a);
         let mut set = params::ParamSet::new();
         for k in 0..rng.int(1, 20) {
             let name = format!("CAL_ACC{}_{k}", rng.int(0, 3));
@@ -493,7 +480,7 @@ fn readers_never_panic_on_damaged_bytes() {
         let _ = params::read(b);
         let _ = input::load(b);
     };
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     for f in &files {
         for cut in 0..f.len().min(4000) {
             all(&f[..cut]);
@@ -502,14 +489,14 @@ fn readers_never_panic_on_damaged_bytes() {
             let mut g = f.clone();
             for _ in 0..rng.int(1, 4) {
                 let at = rng.int(0, g.len() as i64 - 1) as usize;
-                g[at] = rng.next() as u8;
+                g[at] = rng.next_u64() as u8;
             }
             all(&g);
         }
     }
     for _ in 0..500 {
         let n = rng.int(0, 300) as usize;
-        let noise: Vec<u8> = (0..n).map(|_| rng.next() as u8).collect();
+        let noise: Vec<u8> = (0..n).map(|_| rng.next_u64() as u8).collect();
         all(&noise);
     }
 }

@@ -253,32 +253,18 @@ mod tests {
     use crate::fit::Start;
     use crate::samples::Samples;
 
-    /// splitmix64 → uniform → Box–Muller.
-    struct Rng(u64);
-    impl Rng {
-        fn u(&mut self) -> f64 {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-        }
-        fn n(&mut self) -> f64 {
-            let (a, b) = (self.u().max(1e-300), self.u());
-            (-2.0 * a.ln()).sqrt() * (std::f64::consts::TAU * b).cos()
-        }
-    }
+    use crate::simulate::Rng;
 
     /// `n` points on a sphere of radius `r` through `K (x + b)` undone, with noise σ.
     fn sphere(n: usize, r: f64, k: [f64; 3], b: [f64; 3], sigma: f64, seed: u64) -> Vec<Vector3<f64>> {
-        let mut rng = Rng(seed);
+        let mut rng = Rng::new(seed);
         (0..n)
             .map(|i| {
                 let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
                 let phi = i as f64 * 2.399_963_229_728_653;
                 let s = (1.0 - z * z).sqrt();
                 let h = r * Vector3::new(s * phi.cos(), s * phi.sin(), z);
-                Vector3::from_fn(|a, _| h[a] / k[a] - b[a] + sigma * rng.n())
+                Vector3::from_fn(|a, _| h[a] / k[a] - b[a] + sigma * rng.normal())
             })
             .collect()
     }

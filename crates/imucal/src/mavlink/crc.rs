@@ -73,7 +73,8 @@ mod tests {
             }
             crc
         }
-        let data: Vec<u8> = (0u32..300).map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8).collect();
+        let mut rng = crate::simulate::Rng::new(300);
+        let data: Vec<u8> = (0..300).map(|_| rng.next_u64() as u8).collect();
         for n in 0..data.len() {
             assert_eq!(crc16_mcrf4xx(&data[..n]), bitwise(&data[..n]), "length {n}");
         }

@@ -494,16 +494,9 @@ mod tests {
 
     #[test]
     fn payload_lengths_match_the_table_and_round_trip() {
-        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
-        let mut next = || {
-            seed = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = seed;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            (z ^ (z >> 31)) as u8
-        };
+        let mut rng = crate::simulate::Rng::new(0x9E37_79B9_7F4A_7C15);
         for info in MESSAGES {
-            let bytes: Vec<u8> = (0..info.len).map(|_| next()).collect();
+            let bytes: Vec<u8> = (0..info.len).map(|_| rng.next_u64() as u8).collect();
             let m = Message::decode(info.id, &bytes).expect("known id");
             assert_eq!(m.id(), info.id);
             assert_eq!(m.name(), info.name);
