@@ -27,9 +27,10 @@
 //! Everything is a function of the seed. The generator is SplitMix64 (Steele, Lea & Flood,
 //! "Fast splittable pseudorandom number generators", OOPSLA 2014) from `rand_xoshiro`,
 //! normals come from Box–Muller, and the few transcendental functions (`ln`, `sin`, `cos`)
-//! are computed here from `+ − × ÷ √` only, which IEEE 754 rounds exactly. So the output
-//! is bit-identical on wasm32 and native and does not change with a dependency or libm
-//! upgrade.
+//! are the `libm` crate's, never the platform's maths library: pure Rust from `+ − × ÷ √`
+//! and bit operations, which IEEE 754 rounds exactly, so the output is bit-identical on
+//! wasm32 and native. `tests/simulator_bits.rs` pins it; a `libm` upgrade that moved a
+//! last bit would show there.
 
 use nalgebra::{Matrix3, Vector3};
 use rand_core::{Rng as _, SeedableRng};
@@ -358,7 +359,7 @@ pub fn simulate_mag(seed: u64, options: &MagSimOptions) -> Result<Simulated, Sim
     let bias = Vector3::from(truth.bias);
     let mut capture = MagCapture::new(options.capture)?;
     let mut rng = Rng::new(seed);
-    let (sin_i, cos_i) = sin_cos(inclination);
+    let (sin_i, cos_i) = libm::sincos(inclination);
     // NED: north and down.
     let field = Vector3::new(cos_i, 0.0, sin_i) * truth.magnitude;
     let up = Vector3::new(0.0, 0.0, -options.capture.g);
@@ -381,8 +382,8 @@ pub fn simulate_mag(seed: u64, options: &MagSimOptions) -> Result<Simulated, Sim
             // Yaw about the vertical at 0.6 rad/s while rocking up to 23° about a
             // horizontal axis that itself turns slowly: the field sweeps a band.
             let yaw = rot_z(0.6 * t);
-            let (sa, ca) = sin_cos(0.11 * t);
-            let rock = rot_axis(Vector3::new(ca, sa, 0.0), 0.4 * sin_cos(1.7 * t).0);
+            let (sa, ca) = libm::sincos(0.11 * t);
+            let rock = rot_axis(Vector3::new(ca, sa, 0.0), 0.4 * libm::sincos(1.7 * t).0);
             let world_to_body = r0t * (yaw * rock).transpose();
             let v = world_to_body * field;
             let x = inverse * v - bias + rng.normal3() * truth.noise;
@@ -450,9 +451,9 @@ fn rot_z(angle: f64) -> Matrix3<f64> {
     rot_axis(Vector3::z(), angle)
 }
 
-/// Rotation by `angle` about unit `axis` (Rodrigues), with the deterministic `sin_cos`.
+/// Rotation by `angle` about unit `axis` (Rodrigues).
 fn rot_axis(axis: Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = sin_cos(angle);
+    let (s, c) = libm::sincos(angle);
     let k = axis.cross_matrix();
     Matrix3::identity() + k * s + k * k * (1.0 - c)
 }
@@ -486,8 +487,8 @@ impl Rng {
         if let Some(z) = self.spare.take() {
             return z;
         }
-        let r = (-2.0 * ln(self.uniform())).sqrt();
-        let (s, c) = sin_cos(std::f64::consts::TAU * self.uniform());
+        let r = (-2.0 * libm::log(self.uniform())).sqrt();
+        let (s, c) = libm::sincos(std::f64::consts::TAU * self.uniform());
         self.spare = Some(r * s);
         r * c
     }
@@ -495,68 +496,6 @@ impl Rng {
     /// Three independent standard normals.
     pub fn normal3(&mut self) -> Vector3<f64> {
         Vector3::new(self.normal(), self.normal(), self.normal())
-    }
-}
-
-/// Natural logarithm of a positive finite `x` from exactly rounded operations: `x = m·2^e`
-/// with `m ∈ [√½, √2)`, then `ln m = 2 atanh s`, `s = (m − 1)/(m + 1)`, by its series
-/// (|s| ≤ 0.172, so 11 terms reach 1e-17). Non-positive input gives −∞ or NaN.
-fn ln(x: f64) -> f64 {
-    if x.is_nan() || x < 0.0 {
-        return f64::NAN;
-    }
-    if x == 0.0 {
-        return f64::NEG_INFINITY;
-    }
-    if x.is_infinite() {
-        return x;
-    }
-    // Subnormals: scale into the normal range first.
-    let (x, extra) = if x < f64::MIN_POSITIVE { (x * (1u64 << 54) as f64, -54) } else { (x, 0) };
-    let bits = x.to_bits();
-    let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023 + extra;
-    let mut m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
-    if m > std::f64::consts::SQRT_2 {
-        m /= 2.0;
-        e += 1;
-    }
-    let s = (m - 1.0) / (m + 1.0);
-    let s2 = s * s;
-    let mut term = s;
-    let mut sum = 0.0;
-    for k in 0..11 {
-        sum += term / (2 * k + 1) as f64;
-        term *= s2;
-    }
-    e as f64 * std::f64::consts::LN_2 + 2.0 * sum
-}
-
-/// `(sin x, cos x)` from exactly rounded operations: reduce by multiples of π/2 (two-part
-/// constant, accurate for |x| < 1e5), then Taylor series on |r| ≤ π/4 (error < 1e-16).
-fn sin_cos(x: f64) -> (f64, f64) {
-    if !x.is_finite() {
-        return (f64::NAN, f64::NAN);
-    }
-    // π/2 split so that k · PIO2_HI is exact for the k used here.
-    const PIO2_HI: f64 = 1.570_796_326_734_125_6;
-    const PIO2_LO: f64 = 6.077_100_506_506_192e-11;
-    let k = (x / std::f64::consts::FRAC_PI_2).round();
-    let r = (x - k * PIO2_HI) - k * PIO2_LO;
-    let r2 = r * r;
-    let (mut s, mut c) = (0.0, 0.0);
-    let (mut ts, mut tc) = (r, 1.0);
-    for n in 0..12 {
-        s += ts;
-        c += tc;
-        let a = (2 * n + 2) as f64;
-        ts *= -r2 / (a * (a + 1.0));
-        tc *= -r2 / ((a - 1.0) * a);
-    }
-    match (k.rem_euclid(4.0)) as u8 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
     }
 }
 
@@ -579,20 +518,6 @@ mod tests {
                 16408922859458223821
             ]
         );
-    }
-
-    #[test]
-    fn own_ln_and_sin_cos_agree_with_the_platform() {
-        for &x in &[1e-300f64, 1e-10, 0.001, 0.5, 0.7, 0.71, 1.0, 1.42, 1.5, 2.0, 3.0, 1e10, 5e-324] {
-            let want = x.ln();
-            assert!((ln(x) - want).abs() <= 4.0 * f64::EPSILON * want.abs().max(1.0), "ln {x}");
-        }
-        assert!(ln(0.0).is_infinite() && ln(-1.0).is_nan());
-        for i in -2000..2000 {
-            let x = i as f64 * 0.0537;
-            let (s, c) = sin_cos(x);
-            assert!((s - x.sin()).abs() < 1e-15 && (c - x.cos()).abs() < 1e-15, "sin_cos {x}");
-        }
     }
 
     #[test]

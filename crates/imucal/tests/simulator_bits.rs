@@ -26,11 +26,11 @@ fn normals_have_pinned_bits() {
     let mut rng = Rng::new(1);
     let got: Vec<u64> = (0..6).map(|_| rng.normal().to_bits()).collect();
     let want = [
-        0xbf9c_ed80_5e68_7296,
+        0xbf9c_ed80_5e68_7295,
         0xbff1_0cc5_175f_ade7,
         0xbfcd_2c77_886b_0faa,
         0x3fb5_45a8_d012_cafc,
-        0x3fba_642b_2a00_f746,
+        0x3fba_642b_2a00_f745,
         0xbff4_5089_24e7_5a31,
     ];
     assert_eq!(got, want, "{got:#018x?}");
@@ -59,7 +59,7 @@ fn the_magnetometer_simulation_before_float32_has_pinned_bits() {
     let acc = fnv1a_f64(sim.stream.iter().flat_map(|(a, _)| [a.x, a.y, a.z]));
     assert_eq!(
         (sim.stream.len(), truth, acc),
-        (11_106, 0x75f2_4e8c_a9f9_928c, 0x03f1_a28e_b32a_f79f),
+        (11_106, 0x7972_24c3_5c4b_170b, 0x9255_1258_0ea1_e1e0),
         "{truth:#018x} {acc:#018x}"
     );
 }
@@ -68,5 +68,5 @@ fn the_magnetometer_simulation_before_float32_has_pinned_bits() {
 fn a_benchmark_stream_has_pinned_bits() {
     let stream = simulate_stream(3, 1000, &Truth::course_mag());
     let h = fnv1a_f64(stream.iter().flat_map(|v| [v.x, v.y, v.z]));
-    assert_eq!(h, 0xd4cd_d3a7_2b19_4cd9, "{h:#018x}");
+    assert_eq!(h, 0x4d8a_dbe6_cad8_dcd5, "{h:#018x}");
 }
