@@ -79,9 +79,8 @@ pub fn angles(a: Vector3<f64>) -> Attitude {
     }
     let (sin_pitch, clamped_pitch) = clamp(a.x / norm);
     let pitch = sin_pitch.asin();
-    // cos θ = √(1 − sin²θ) for θ = asin(·) ∈ [−π/2, π/2]: the same value to rounding, and
-    // the wasm module needs no cosine (3 KB gzipped of argument reduction).
-    let denominator = norm * ((1.0 - sin_pitch) * (1.0 + sin_pitch)).sqrt();
+    // At the pole the roll is undefined; cos(asin(±1)) rounds to 6e-17, not to 0.
+    let denominator = if sin_pitch.abs() < 1.0 { norm * pitch.cos() } else { 0.0 };
     let (sin_roll, clamped_roll) = if denominator > 0.0 { clamp(a.y / denominator) } else { (0.0, true) };
     let status = if clamped_pitch || clamped_roll { AttitudeStatus::Clamped } else { AttitudeStatus::Ok };
     Attitude { pitch, roll: -sin_roll.asin(), status }
