@@ -15,11 +15,6 @@ use js_sys::{Float64Array, Function, Reflect, Uint8Array};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
-// TLSF instead of the default dlmalloc: 3.5 KB smaller gzipped, the fits as fast.
-#[cfg(target_arch = "wasm32")]
-#[global_allocator]
-static ALLOCATOR: rlsf::SmallGlobalTlsf = rlsf::SmallGlobalTlsf::new();
-
 /// A JavaScript `Error` carrying both languages and a stable code.
 fn js_error(code: &str, en: &str, zh: &str) -> JsValue {
     let error = js_sys::Error::new(en);
