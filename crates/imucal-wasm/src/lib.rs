@@ -98,12 +98,16 @@ pub fn inspect(bytes: &[u8], max_points: Option<usize>) -> Result<JsValue, JsVal
     let inspection = experiment::inspect_loaded(&loaded);
     let marks: Vec<usize> = inspection.logged_points.iter().map(|p| p.index).collect();
     let series = experiment::decimate(&loaded.samples, max_points.unwrap_or(4000));
-    // Two properties set on the inspection's object rather than a `#[serde(flatten)]`
-    // wrapper, whose map serializer was 1 KB of the module.
-    let out = to_js(&inspection)?;
-    Reflect::set(&out, &"series".into(), &to_js(&series)?)?;
-    Reflect::set(&out, &"marks".into(), &to_js(&marks)?)?;
-    Ok(out)
+    to_js(&Inspected { inspection: &inspection, series: &series, marks })
+}
+
+/// The inspection's fields with the thinned series and the logged points' rows beside them.
+#[derive(Serialize)]
+struct Inspected<'a> {
+    #[serde(flatten)]
+    inspection: &'a experiment::Inspection,
+    series: &'a experiment::Decimated,
+    marks: Vec<usize>,
 }
 
 /// The accelerometer experiment (basic).
