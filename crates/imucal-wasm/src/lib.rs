@@ -90,6 +90,7 @@
 
 mod canvas;
 
+use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use imucal::attitude::BiasSign;
@@ -99,11 +100,6 @@ use imucal::{input, params, Bilingual, Note};
 use js_sys::{Float64Array, Function, Reflect, Uint8Array};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
-
-// TLSF instead of the default dlmalloc: 3.5 KB smaller gzipped, the fits as fast.
-#[cfg(target_arch = "wasm32")]
-#[global_allocator]
-static ALLOCATOR: rlsf::SmallGlobalTlsf = rlsf::SmallGlobalTlsf::new();
 
 /// A JavaScript `Error` carrying the Note: `message` (English), `en`, `zh`, `code`, `params`.
 fn note_error(note: &Note) -> JsValue {
@@ -197,12 +193,16 @@ pub fn inspect(bytes: &[u8], max_points: Option<usize>) -> Result<JsValue, JsVal
     let inspection = experiment::inspect_loaded(&loaded);
     let marks: Vec<usize> = inspection.logged_points.iter().map(|p| p.index).collect();
     let series = experiment::decimate(&loaded.samples, max_points.unwrap_or(4000));
-    // Two properties set on the inspection's object rather than a `#[serde(flatten)]`
-    // wrapper, whose map serializer was 1 KB of the module.
-    let out = to_js(&inspection)?;
-    Reflect::set(&out, &"series".into(), &to_js(&series)?)?;
-    Reflect::set(&out, &"marks".into(), &to_js(&marks)?)?;
-    Ok(out)
+    to_js(&Inspected { inspection: &inspection, series: &series, marks })
+}
+
+/// The inspection's fields with the thinned series and the logged points' rows beside them.
+#[derive(Serialize)]
+struct Inspected<'a> {
+    #[serde(flatten)]
+    inspection: &'a experiment::Inspection,
+    series: &'a experiment::Decimated,
+    marks: Vec<usize>,
 }
 
 /// The accelerometer experiment (basic).
@@ -346,21 +346,12 @@ pub fn simulate(kind: &str, seed: u32) -> Result<JsValue, JsValue> {
     Ok(out)
 }
 
-/// A parameter set as `{NAME: value}`, serialised straight from the set: collecting it
-/// into a new map first would add a sort and a second map to the module.
-struct Values<'a>(&'a params::ParamSet);
-
-impl Serialize for Values<'_> {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        serializer.collect_map(self.0 .0.iter().map(|(name, p)| (name, p.value)))
-    }
-}
-
 /// A QGroundControl `.params` file as `{NAME: value}`.
 #[wasm_bindgen(js_name = readParams)]
 pub fn read_params(bytes: &[u8]) -> Result<JsValue, JsValue> {
     let set = params::read(bytes).map_err(|e| bilingual(&e))?;
-    to_js(&Values(&set))
+    let values: BTreeMap<&str, f64> = set.0.iter().map(|(name, p)| (name.as_str(), p.value)).collect();
+    to_js(&values)
 }
 
 /// A live capture from a Pixhawk: the page pushes the serial port's bytes, sends what

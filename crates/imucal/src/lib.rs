@@ -19,8 +19,6 @@
 pub mod attitude;
 pub mod capture;
 pub mod csv;
-pub mod decimal;
-pub mod eigen;
 pub mod ellipsoid;
 pub mod experiment;
 pub mod features;
@@ -37,10 +35,8 @@ pub mod params;
 pub mod px4;
 pub mod samples;
 pub mod simulate;
-pub mod sorted_map;
 pub mod tlog;
 
 pub use lang::Bilingual;
 pub use lang::Note;
 pub use samples::Samples;
-pub use sorted_map::SortedMap;

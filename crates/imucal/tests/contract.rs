@@ -19,8 +19,8 @@ fn no_progress() -> impl FnMut(&imucal::lm::Iteration) -> ControlFlow<()> {
     |_| ControlFlow::Continue(())
 }
 
-fn course_cal() -> imucal::SortedMap<String, f64> {
-    let mut cal = imucal::SortedMap::new();
+fn course_cal() -> std::collections::BTreeMap<String, f64> {
+    let mut cal = std::collections::BTreeMap::new();
     for (name, v) in [
         ("XOFF", -0.006),
         ("YOFF", -0.265),
