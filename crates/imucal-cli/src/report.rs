@@ -1,5 +1,6 @@
 //! What `calib` prints: readable tables, and the JSON contract of `fit --json`.
 
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
 
@@ -8,7 +9,6 @@ use imucal::experiment::{
     Recording,
 };
 use imucal::fit::FitReport;
-use imucal::SortedMap;
 use serde::Serialize;
 
 /// The `fit --json` object: the report's fields at the top level (scale, bias, matrix,
@@ -32,7 +32,7 @@ struct FitJson {
     #[serde(skip_serializing_if = "Option::is_none")]
     cost_px4: Option<f64>,
     /// An object: sorted by name, the last value of a repeated name kept.
-    px4_params: SortedMap<String, f64>,
+    px4_params: BTreeMap<String, f64>,
 }
 
 /// Writes the `fit --json` object for `outcome` to `out` (compact, one line).

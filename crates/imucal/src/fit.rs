@@ -34,7 +34,7 @@ use std::ops::ControlFlow;
 use nalgebra::{DMatrix, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::ellipsoid::{fit_ellipsoid, symmetric_eigen3, Quadric};
+use crate::ellipsoid::{fit_ellipsoid, Quadric};
 use crate::lang::{Bilingual, Note, Params};
 use crate::lm::{self, Bounds, LeastSquares, LmError, LmOptions, Normal, OptionProblem, Termination};
 use crate::model::{ErrorModel, Evaluator, ModelKind, MAX_PARAMS};
@@ -198,7 +198,7 @@ pub struct Unidentifiable {
 impl Unidentifiable {
     /// The group for the parameters `indices` (sorted) of `kind`.
     fn new(kind: ModelKind, mut indices: Vec<usize>, relative_eigenvalue: f64, reason: Note) -> Self {
-        sort_small(&mut indices, |a, b| a < b);
+        indices.sort_unstable();
         let names = kind.param_names();
         let parameters = indices.iter().filter_map(|&j| names.get(j)).map(|n| n.to_string()).collect();
         Unidentifiable { parameters, indices, relative_eigenvalue, reason }
@@ -744,19 +744,6 @@ pub fn fit_observed(
     })
 }
 
-/// A stable insertion sort by `less`, for the few eigenvalues and parameter names sorted
-/// here (at most 10): the standard library's stable sort would add about 4 KB of wasm for
-/// each element type.
-pub(crate) fn sort_small<T>(v: &mut [T], less: impl Fn(&T, &T) -> bool) {
-    for i in 1..v.len() {
-        let mut j = i;
-        while j > 0 && less(&v[j], &v[j - 1]) {
-            v.swap(j, j - 1);
-            j -= 1;
-        }
-    }
-}
-
 /// Relative eigenvalue below which a direction counts as undetermined.
 const NULL_THRESHOLD: f64 = 1e-10;
 /// Squared eigenvector component from which a parameter is named as loading on it.
@@ -773,7 +760,7 @@ fn normalised_eigen(jtj: &DMatrix<f64>, unit: &[f64]) -> SymmetricEigen<f64, nal
     let d: Vec<f64> = (0..n)
         .map(|j| if jtj[(j, j)] > 0.0 && natural(j) >= 1e-20 * max { 1.0 / jtj[(j, j)].sqrt() } else { 0.0 })
         .collect();
-    crate::eigen::symmetric_eigen(DMatrix::from_fn(n, n, |a, b| jtj[(a, b)] * d[a] * d[b]))
+    SymmetricEigen::new(DMatrix::from_fn(n, n, |a, b| jtj[(a, b)] * d[a] * d[b]))
 }
 
 fn null_directions(
@@ -969,12 +956,12 @@ pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
             *c += 1;
         }
     }
-    let mut ev: Vec<f64> = symmetric_eigen3(scatter / n).eigenvalues.iter().copied().collect();
-    sort_small(&mut ev, |a, b| a.total_cmp(b).is_lt());
+    let mut ev: Vec<f64> = SymmetricEigen::new(scatter / n).eigenvalues.iter().copied().collect();
+    ev.sort_by(f64::total_cmp);
     let mean = sum / n;
     let cov =
         points.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - mean) * (p - mean).transpose()) / n;
-    let cev = symmetric_eigen3(cov).eigenvalues;
+    let cev = SymmetricEigen::new(cov).eigenvalues;
     let (lo, hi) = (cev.min(), cev.max());
     Coverage {
         scatter_eigenvalues: [ev[0], ev[1], ev[2]],
