@@ -29,7 +29,7 @@ export function setCalFrom(sensor, from) {
  * never had; typed values and a .params file stay, and the line beside the fields says
  * which log they were set for.
  */
-function calForNewLog(sensor, log, stream = null) {
+function calForNewLog(sensor, log) {
   const from = state.calFrom[sensor];
   if (from.source === 'typed' || from.source === 'params') {
     renderCalFrom(sensor);
@@ -38,25 +38,28 @@ function calForNewLog(sensor, log, stream = null) {
   for (const name of calNames(sensor)) {
     document.querySelector(`[name="${name}"]`).value = String(IDENTITY[name.replace(/^CAL_(ACC|MAG)0_[XYZ]/, '')]);
   }
-  setCalFrom(sensor, { source: 'none', log, stream });
+  setCalFrom(sensor, { source: 'none', log });
 }
 
+/** The line beside the CAL fields: where their values came from, and what they must undo. */
 export function renderCalFrom(sensor) {
   const box = $(`cal-from-${sensor}`);
   if (!box) return;
   const from = state.calFrom[sensor];
-  const log = state.files[sensor]?.name ?? '–';
+  const f = state.files[sensor];
+  const log = f?.name ?? '–';
   const prefix = sensor === 'mag' ? 'CAL_MAG0_' : 'CAL_ACC0_';
-  let text;
-  if (from.source === 'sample') text = t('cal.from_sample', { file: from.file });
-  else if (from.source === 'params') text = t('cal.from_params', { file: from.file });
-  else if (from.source === 'typed') text = t('cal.from_typed');
-  else if (from.stream) text = t('cal.none_calibrated', { log, stream: from.stream, prefix });
-  else text = t('cal.none', { log, prefix });
-  if ((from.source === 'typed' || from.source === 'params') && from.log && from.log !== log) text += ` ${t('cal.other_log', { other: from.log, log })}`;
-  box.textContent = text;
+  const parts = [];
+  if (from.source === 'sample') parts.push(t('cal.from_sample', { file: from.file }));
+  else if (from.source === 'params') parts.push(t('cal.from_params', { file: from.file }));
+  else if (from.source === 'typed') parts.push(t('cal.from_typed'));
+  else if (f?.stream) parts.push(t('cal.none_calibrated', { log, stream: f.stream, prefix }));
+  else parts.push(t('cal.none', { log, prefix }));
+  if ((from.source === 'typed' || from.source === 'params') && from.log && from.log !== log) parts.push(t('cal.other_log', { other: from.log, log }));
+  if (from.source !== 'none' && f?.stream) parts.push(t('cal.board_values', { log, stream: f.stream, prefix }));
+  box.textContent = parts.join(' ');
   box.dataset.source = from.source;
-  box.classList.toggle('warn', from.source === 'none' && !!from.stream);
+  box.classList.toggle('warn', from.source === 'none' && !!f?.stream);
 }
 
 export async function handleFile(slot, file, { routed = false } = {}) {
@@ -73,12 +76,16 @@ export async function handleFile(slot, file, { routed = false } = {}) {
   await loadBytes(slot, file.name, buf, { persist: true });
 }
 
-export async function loadBytes(slot, name, buf, { truth = null, persist = false } = {}) {
-  state.files[slot] = { name, truth, info: null, bad: false, size: buf.byteLength };
+/**
+ * Loads a log into `slot`. `stream` is set for a live capture whose IMU stream PX4 had
+ * calibrated (its message name), so the CAL line can say what the values must undo.
+ */
+export async function loadBytes(slot, name, buf, { truth = null, persist = false, stream = null } = {}) {
+  state.files[slot] = { name, truth, stream, info: null, bad: false, size: buf.byteLength };
   state.warnings[slot] = [];
   // The worker stores the file for the next visit (a copy of a large file into IndexedDB
   // blocked this thread for 60-120 ms).
-  const kept = state.engine.setFile(slot, buf, persist ? { name, truth } : null);
+  const kept = state.engine.setFile(slot, buf, persist ? { name, truth, stream } : null);
   setMsg(`err-${slot}-file`, null);
   if (persist) {
     store.pending(1);
@@ -241,8 +248,8 @@ export function deliverCapture(sensor, name, buf, { stream }) {
   const slot = sensor === 'mag' ? 'mag' : 'acc';
   const [streamName, calibration] = stream ?? ['?', 'calibrated'];
   const calibrated = calibration === 'calibrated' || (slot === 'acc' && calibration === 'mag_uncalibrated');
-  calForNewLog(slot, name, calibrated ? streamName : null);
-  loadBytes(slot, name, buf, { persist: true });
+  calForNewLog(slot, name);
+  loadBytes(slot, name, buf, { persist: true, stream: calibrated ? streamName : null });
   selectTab(slot);
 }
 
@@ -252,7 +259,7 @@ export async function restoreFiles() {
     const rec = await store.loadFile(slot);
     if (rec && rec.bytes) {
       any = true;
-      loadBytes(slot, rec.name, rec.bytes, { truth: rec.truth ?? null });
+      loadBytes(slot, rec.name, rec.bytes, { truth: rec.truth ?? null, stream: rec.stream ?? null });
     }
   }
   return any;

@@ -86,7 +86,8 @@ export function scheduleFit(exp, delay = DEBOUNCE_MS) {
 function errorBox(exp, e) {
   const code = String(e.code || '');
   const base = exp === 'g' ? 'acc' : exp;
-  if (/^(mwlog|mat|matfile|csv|input|file|samples|tlog)\b/.test(code)) return exp === 'att' ? 'err-att-file' : `err-${base}-file`;
+  // Problems of the data themselves (unreadable, all zero, constant) belong next to the file.
+  if (/^(mwlog|mat|matfile|csv|input|file|samples|tlog)\b|^experiment\.(all_zero|constant|too_few_fields|no_logged_points)$/.test(code)) return exp === 'att' ? 'err-att-file' : `err-${base}-file`;
   if (/(^|\.)(cal|px4|undo|g)(\.|$)|cal_|gravity/.test(code)) return exp === 'att' ? 'err-att-file' : `err-${base}-cal`;
   if (/^(request|options|lm)\b|init|p_min|p_max|bound|tolerance|iterations/.test(code)) return 'err-options';
   if (exp === 'att') return 'err-att-file';

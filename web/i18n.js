@@ -47,6 +47,10 @@ export const dict = {
     en: 'They were set for {other}: check that they are the values the board used for {log}.',
     zh: '这些数值是为 {other} 设置的：请确认它们就是记录 {log} 时飞控使用的值。',
   },
+  'cal.board_values': {
+    en: '{log} was captured from {stream}, which PX4 had already calibrated: these must be the {prefix}* values the board used.',
+    zh: '{log} 采集自 {stream}，PX4 已对其做过标定：这些必须是飞控当时使用的 {prefix}* 参数值。',
+  },
   'cal.none': {
     en: 'No {prefix}* values are known for {log}: the fit assumes PX4 applied none (OFF 0, SCALE 1). Enter the board\'s values, or load its .params file.',
     zh: '{log} 没有已知的 {prefix}* 参数：拟合按 PX4 未做标定处理（OFF 为 0，SCALE 为 1）。请填入飞控上的参数值，或载入其 .params 文件。',

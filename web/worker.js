@@ -6,7 +6,7 @@
 // main → worker
 //   {op: 'file', slot, bytes: ArrayBuffer, keep} keep a file for later calls; bytes are TRANSFERRED.
 //                                                slot is 'acc' | 'att' | 'mag'. With keep
-//                                                ({name, truth}) the file is also stored for the
+//                                                ({name, truth, stream}) the file is also stored for the
 //                                                next visit (store.saveFile) → {type: 'kept', slot,
 //                                                kept}; otherwise no reply.
 //   {op: 'drop', slot}                           forget a file. No reply.
@@ -182,7 +182,7 @@ function handle(msg) {
     if (msg.keep) {
       const { slot } = msg;
       store
-        .saveFile(slot, { name: msg.keep.name, bytes: msg.bytes, truth: msg.keep.truth ?? null })
+        .saveFile(slot, { name: msg.keep.name, bytes: msg.bytes, truth: msg.keep.truth ?? null, stream: msg.keep.stream ?? null })
         .then((kept) => self.postMessage({ type: 'kept', slot, kept }), () => self.postMessage({ type: 'kept', slot, kept: null }));
     }
     return;
