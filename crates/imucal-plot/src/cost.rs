@@ -72,6 +72,7 @@ pub fn draw_index<DB: DrawingBackend>(
         .configure_mesh()
         .disable_x_mesh()
         .y_labels(0)
+        .y_label_formatter(&|_| String::new())
         .x_label_formatter(&|v| match v {
             SegmentValue::CenterOf(i) => names.get(*i).copied().unwrap_or_default().to_string(),
             _ => String::new(),

@@ -36,8 +36,13 @@ pub(crate) fn log_span(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
 }
 
 /// A tick label: at most 6 significant digits, no trailing zeros, exponent notation for
-/// very small and very large numbers (`0.25`, `1500`, `3e-5`).
-pub(crate) fn tick(v: &f64) -> String {
+/// very small and very large numbers (`0.25`, `1500`, `3e-5`), and values closer to zero
+/// than `zero` written as 0: plotters steps its ticks in floating point, so the tick at
+/// zero of an axis from −0.25 to 0.32 is 2.7e-17.
+fn tick_near_zero(v: &f64, zero: f64) -> String {
+    if v.abs() < zero {
+        return "0".to_string();
+    }
     let rounded: f64 = format!("{v:.5e}").parse().unwrap_or(*v);
     let a = rounded.abs();
     if a != 0.0 && !(1e-3..1e5).contains(&a) {
@@ -68,6 +73,10 @@ where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
+    // Only an axis that crosses zero can have a tick at zero (a log axis never does).
+    let zero =
+        |r: std::ops::Range<f64>| if r.start < 0.0 && r.end > 0.0 { (r.end - r.start) * 1e-9 } else { 0.0 };
+    let (x_zero, y_zero) = (zero(chart.x_range()), zero(chart.y_range()));
     chart
         .configure_mesh()
         .x_desc(x_desc)
@@ -79,8 +88,8 @@ where
         .max_light_lines(2)
         .x_labels(x_ticks)
         .y_labels(6)
-        .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
+        .x_label_formatter(&|v| tick_near_zero(v, x_zero))
+        .y_label_formatter(&|v| tick_near_zero(v, y_zero))
         .draw()?;
     Ok(())
 }
@@ -156,8 +165,14 @@ mod tests {
 
     #[test]
     fn ticks_are_short() {
-        let t = |v: f64| tick(&v);
+        let t = |v: f64| tick_near_zero(&v, 0.0);
         assert_eq!([t(0.1 * 3.0), t(20.0), t(-0.2), t(1500.0), t(0.0)], ["0.3", "20", "-0.2", "1500", "0"]);
         assert_eq!([t(1e-5), t(2.5e-7), t(3e6)], ["1e-5", "2.5e-7", "3e6"]);
+    }
+
+    #[test]
+    fn a_tick_at_zero_is_zero() {
+        assert_eq!(tick_near_zero(&2.7e-17, 0.57e-9), "0");
+        assert_eq!(tick_near_zero(&1e-20, 0.0), "1e-20");
     }
 }
