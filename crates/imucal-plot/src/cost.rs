@@ -67,7 +67,7 @@ pub fn draw_index<DB: DrawingBackend>(
         .margin(12)
         .x_label_area_size(42)
         .y_label_area_size(8)
-        .build_cartesian_2d((0..bars.len()).into_segmented(), (lo..hi).log_scale())?;
+        .build_cartesian_2d((0..bars.len() - 1).into_segmented(), (lo..hi).log_scale())?;
     chart
         .configure_mesh()
         .disable_x_mesh()
