@@ -1,5 +1,5 @@
-//! The exported API as JavaScript sees it, run in Node by wasm-bindgen-test-runner
-//! (`cargo test -p imucal-wasm --target wasm32-unknown-unknown`).
+//! The exported API as JavaScript sees it, run in Node by wasm-bindgen-test
+//! (`wasm-pack test --node crates/imucal-wasm`, in `make test-node`).
 #![cfg(target_arch = "wasm32")]
 #![allow(clippy::unwrap_used, clippy::panic)]
 

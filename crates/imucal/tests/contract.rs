@@ -2,6 +2,10 @@
 //! attitude from the fitted model, refused empty signals, one capture path, PX4 names.
 #![allow(clippy::unwrap_used, clippy::panic)]
 
+// Every #[test] also runs in wasm32, under wasm-bindgen-test in Node (`make test-node`).
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
 mod common;
 
 use std::ops::ControlFlow;

@@ -4,6 +4,10 @@
 //! (written by `fixtures/gen_minpack.py` from the same files; results only, never data).
 #![allow(clippy::unwrap_used, clippy::panic, clippy::needless_range_loop)]
 
+// Every #[test] also runs in wasm32, under wasm-bindgen-test in Node (`make test-node`).
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
 mod common;
 
 use std::collections::BTreeMap;

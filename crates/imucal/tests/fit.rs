@@ -2,6 +2,12 @@
 //! the reported σ, identifiability, g scaling, starts, errors and size.
 #![allow(clippy::unwrap_used, clippy::panic)]
 
+// Every #[test] also runs in wasm32, under wasm-bindgen-test in Node (`make test-node`).
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+mod common;
+
 use imucal::ellipsoid::{fit_ellipsoid, Quadric};
 use imucal::fit::{fit, FitError, FitOptions, FitReport, JacobianKind, Level, Start};
 use imucal::lm::{LmOptions, Termination};
@@ -43,8 +49,7 @@ fn tight() -> LmOptions {
 }
 
 fn fixture(name: &str) -> Value {
-    let path = format!("{}/tests/fixtures/minpack-{name}.json", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    serde_json::from_slice(&common::fixture(&format!("minpack-{name}.json"))).unwrap()
 }
 
 fn floats(v: &Value) -> Vec<f64> {

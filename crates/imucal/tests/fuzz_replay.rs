@@ -3,9 +3,15 @@
 //! targets in `fuzz/` do; the named ones must also give their particular answer.
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+// Every #[test] also runs in wasm32, under wasm-bindgen-test in Node (`make test-node`).
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
+mod common;
+
+use std::time::Duration;
+
+use common::Stopwatch;
 use imucal::fit::{fit, FitOptions, Start};
 use imucal::matfile::{self, MatError};
 use imucal::mavlink::{decode_all, FrameDecoder};
@@ -13,12 +19,8 @@ use imucal::model::ModelKind;
 use imucal::{csv, input, mwlog, params, tlog};
 use nalgebra::Vector3;
 
-fn dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/fuzz")
-}
-
 fn fixture(name: &str) -> Vec<u8> {
-    std::fs::read(dir().join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+    common::fixture(&format!("fuzz/{name}"))
 }
 
 /// What each fuzz target does with its input (the fit target's decoding included).
@@ -76,15 +78,11 @@ fn every_target(bytes: &[u8]) {
 
 #[test]
 fn every_fuzz_fixture_is_answered_quickly() {
-    let mut names: Vec<String> = std::fs::read_dir(dir())
-        .unwrap()
-        .filter_map(|e| e.ok()?.file_name().into_string().ok())
-        .filter(|n| !n.ends_with(".py"))
-        .collect();
-    names.sort();
+    let mut names = common::names_in(&common::fixtures_dir().join("fuzz"));
+    names.retain(|n| !n.ends_with(".py"));
     assert!(names.len() >= 6, "{names:?}");
     for name in &names {
-        let start = Instant::now();
+        let start = Stopwatch::start();
         every_target(&fixture(name));
         // Debug build, shared machine: generous, but a hang or a quadratic blow-up fails.
         assert!(start.elapsed() < Duration::from_secs(20), "{name} took {:?}", start.elapsed());
@@ -98,7 +96,10 @@ fn headers_claiming_huge_sizes_are_refused_not_allocated() {
     assert!(matches!(e, MatError::Truncated { .. } | MatError::DataLength { .. }), "{e:?}");
     // A compressed element claiming 4 GiB: refused as cut short, with the bytes missing.
     let e = matfile::read(&fixture("matfile-compressed-claims-4-gib.mat")).unwrap_err();
-    let missing = 128 + 8 + 0xFFFF_FFF0usize - 247;
+    // The element would end at 128 + 8 + 0xFFFF_FFF0; on 32-bit targets (wasm32) that passes
+    // usize::MAX, and the reader reports usize::MAX as the end.
+    let end = usize::try_from(128u64 + 8 + 0xFFFF_FFF0).unwrap_or(usize::MAX);
+    let missing = end - 247;
     assert_eq!(e, MatError::Truncated { offset: 128, needed: missing }, "{e:?}");
     let e = matfile::read(&fixture("matfile-inflated-dims-overflow.mat")).unwrap_err();
     assert!(matches!(e, MatError::DataLength { .. } | MatError::Truncated { .. }), "{e:?}");

@@ -3,7 +3,11 @@
 // A test reports a malformed fixture by failing, with the reason.
 #![allow(clippy::panic)]
 
-use std::path::PathBuf;
+// Every #[test] also runs in wasm32, under wasm-bindgen-test in Node (`make test-node`).
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+mod common;
 
 use imucal::mavlink::{
     crc::crc16_mcrf4xx, message_info, Calibration, DecoderStats, Encoder, Frame, FrameDecoder, ImuSample,
@@ -13,10 +17,7 @@ use imucal::tlog::{self, LogKind, TlogWarning};
 use imucal::Bilingual;
 use serde_json::Value;
 
-fn fixture(name: &str) -> Vec<u8> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures").join(name);
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
+use common::fixture;
 
 fn expected() -> Value {
     serde_json::from_slice(&fixture("mavlink-expected.json")).expect("valid JSON")

@@ -1,9 +1,13 @@
 //! The pipeline around the fit, through the public API: simulate → log layout → feature
 //! points (logged and detected) → undo PX4 → attitude; and the same steps on the course's
 //! real accelerometer log.
+// Clippy's test allowances (clippy.toml) do not see wasm32's #[wasm_bindgen_test] as a test.
+#![allow(clippy::unwrap_used, clippy::panic)]
 
-// The shared helper fails loudly under CI by design.
-#[allow(clippy::panic)]
+// Every #[test] also runs in wasm32, under wasm-bindgen-test in Node (`make test-node`).
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
 mod common;
 
 use imucal::attitude::{attitude, BiasSign};

@@ -1,6 +1,15 @@
 //! Round trips under random inputs: a log written and read back is the same log, a MAVLink
 //! stream decodes to the same frames however it is cut into chunks, and the CSV and
 //! `.params` writers produce what their readers read back.
+// A failing test panics with its context.
+#![allow(clippy::panic)]
+
+// Every #[test] also runs in wasm32, under wasm-bindgen-test in Node (`make test-node`).
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+#[cfg(target_arch = "wasm32")]
+mod common;
 
 use imucal::mavlink::{decode_all, Encoder, FrameDecoder, HighresImu, Message, ScaledImu};
 use imucal::mwlog::{self, Layout, ValueType};
@@ -48,8 +57,69 @@ fn log() -> impl Strategy<Value = (ValueType, Layout, u32, Samples)> {
     )
 }
 
+/// 512 cases. In wasm32 proptest cannot read `PROPTEST_RNG_SEED` (std::env) or the committed
+/// regressions (std::fs); both come through the tests' Node bridge instead, so Node runs the
+/// same cases as the native gate.
+fn config() -> ProptestConfig {
+    #[allow(unused_mut)]
+    let mut config = ProptestConfig { cases: 512, ..ProptestConfig::default() };
+    #[cfg(target_arch = "wasm32")]
+    {
+        if let Some(seed) = common::env("PROPTEST_RNG_SEED") {
+            config.rng_seed =
+                seed.parse().unwrap_or_else(|()| panic!("PROPTEST_RNG_SEED={seed} is not a u64"));
+        }
+        config.failure_persistence = Some(Box::new(wasm::Regressions));
+    }
+    config
+}
+
+#[cfg(target_arch = "wasm32")]
+mod wasm {
+    use std::any::Any;
+    use std::fmt::Debug;
+    use std::path::Path;
+
+    use proptest::test_runner::{FailurePersistence, PersistedSeed};
+
+    /// This file's committed regressions, read through the tests' file helper. Nothing is
+    /// saved: a failing case aborts the wasm instance (panics abort on wasm32), so a new
+    /// regression is found and saved by the native run.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Regressions;
+
+    impl FailurePersistence for Regressions {
+        fn load_persisted_failures2(&self, _source_file: Option<&'static str>) -> Vec<PersistedSeed> {
+            let path =
+                Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/proptest_roundtrip.proptest-regressions");
+            let bytes = super::common::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            String::from_utf8_lossy(&bytes)
+                .lines()
+                .filter_map(|line| line.split('#').next().map(str::trim).filter(|l| !l.is_empty()))
+                .map(|line| {
+                    line.parse().unwrap_or_else(|()| panic!("{}: bad seed line {line}", path.display()))
+                })
+                .collect()
+        }
+
+        fn save_persisted_failure2(&mut self, _: Option<&'static str>, _: PersistedSeed, _: &dyn Debug) {}
+
+        fn box_clone(&self) -> Box<dyn FailurePersistence> {
+            Box::new(*self)
+        }
+
+        fn eq(&self, other: &dyn FailurePersistence) -> bool {
+            other.as_any().is::<Self>()
+        }
+
+        fn as_any(&self) -> &dyn Any {
+            self
+        }
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+    #![proptest_config(config())]
 
     #[test]
     fn mwlog_write_then_read_gives_the_log_back((ty, layout, clock, samples) in log()) {

@@ -4,6 +4,10 @@
 //! write → read round trips over many seeds.
 #![allow(clippy::panic)] // a failing test panics with its context
 
+// Every #[test] also runs in wasm32, under wasm-bindgen-test in Node (`make test-node`).
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
 mod common;
 
 use imucal::input::{self, Format, LoadError};
@@ -17,10 +21,7 @@ fn reference() -> serde_json::Value {
     serde_json::from_str(REFERENCE).expect("mat_reference.json is valid JSON")
 }
 
-fn fixture(name: &str) -> Vec<u8> {
-    let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
+use common::fixture;
 
 /// Test data from the crate's one seeded generator.
 trait TestData {

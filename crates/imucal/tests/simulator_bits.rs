@@ -3,9 +3,13 @@
 //! generator's first normals, the page's built-in samples (seed 1, as its first visit
 //! shows them) and a benchmark stream.
 //!
-//! Each test is a plain function body, so that it can also carry
-//! `#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test::wasm_bindgen_test)]`.
+//! The same tests run natively and in wasm32 (`make test-node`), so the two builds are held
+//! to the same pinned values.
 #![allow(clippy::unwrap_used, clippy::panic)]
+
+// Every #[test] also runs in wasm32, under wasm-bindgen-test in Node (`make test-node`).
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use imucal::experiment::sample;
 use imucal::simulate::{simulate_mag, simulate_stream, MagSimOptions, Rng, Truth};
