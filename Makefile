@@ -62,6 +62,8 @@ test: tools-test check test-native test-node wasm test-js test-e2e
 check:
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets -- -D warnings
+	@# The core's tests are also built for wasm32 (make test-node); lint that build too.
+	cargo clippy -p imucal --tests --target $(WASM_TARGET) -- -D warnings
 	@# The core stays pure: no wasm-bindgen, web-sys or js-sys among its dependencies.
 	@if cargo tree -p imucal -e normal --prefix none | grep -E '^(wasm-bindgen|web-sys|js-sys) '; then \
 	  echo "imucal must not depend on wasm-bindgen/web-sys/js-sys"; exit 1; fi
@@ -70,8 +72,15 @@ check:
 test-native:
 	cargo test --workspace
 
+# The core's integration tests (crates/imucal/tests: readers, LM, the course's numbers, the
+# MINPACK fixtures, the simulator's bits, …) and the adapter's, under wasm-bindgen-test in
+# headless Node. Debug builds, measured on 2 shared cores for the core: build about 1 min,
+# tests about 1 min; --release runs them in 20 s but builds for 3.5 min (LTO for every test
+# binary), and debug keeps the overflow checks. Both crates from a fresh target: under 4 min.
+# wasm-pack runs no wasm-opt for tests and uses the wasm-bindgen on PATH (`tools`).
 test-node:
-	cargo test -p imucal-wasm --target $(WASM_TARGET)
+	wasm-pack test --node crates/imucal
+	wasm-pack test --node crates/imucal-wasm
 
 test-js:
 	node --test tests/js/
