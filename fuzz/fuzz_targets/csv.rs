@@ -1,6 +1,6 @@
 //! CSV reader; what it reads is written and read again.
 #![no_main]
-use imucal::csv;
+use imucal::io::csv;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

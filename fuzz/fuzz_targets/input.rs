@@ -1,6 +1,6 @@
 //! Content-based loader: whatever the bytes are, a reader is chosen and it answers.
 #![no_main]
-use imucal::input;
+use imucal::io::input;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

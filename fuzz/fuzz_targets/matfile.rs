@@ -1,6 +1,6 @@
 //! MAT v5 reader (level 5 headers, compressed and plain numeric matrices).
 #![no_main]
-use imucal::matfile;
+use imucal::io::matfile;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

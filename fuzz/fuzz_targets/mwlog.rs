@@ -1,7 +1,7 @@
 //! MWLOG reader, both layouts. The first byte picks a header to put in front of the rest, so
 //! the fuzzer spends its time behind a valid magic as well as on the magic itself.
 #![no_main]
-use imucal::mwlog;
+use imucal::io::mwlog;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -1,6 +1,6 @@
 //! PX4 / QGroundControl `.params` reader; what it reads is written and read again.
 #![no_main]
-use imucal::params;
+use imucal::io::params;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -1,6 +1,6 @@
 //! Telemetry log reader (timestamped records, and raw frame dumps).
 #![no_main]
-use imucal::tlog;
+use imucal::io::tlog;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -21,7 +21,7 @@ use std::time::Instant;
 use imucal::experiment::{self, Request};
 use imucal::fit::{self, FitOptions};
 use imucal::model::ModelKind;
-use imucal::mwlog::{self, Layout, ValueType};
+use imucal::io::mwlog::{self, Layout, ValueType};
 use imucal::px4::{apply_mag, MagCal};
 use imucal::simulate::{simulate_stream, Px4Cal, Truth};
 use imucal::Samples;
@@ -100,7 +100,7 @@ fn read(file: &str, repeats: usize) -> Result<serde_json::Value, String> {
 fn inspect(file: &str, repeats: usize) -> Result<serde_json::Value, String> {
     let bytes = std::fs::read(file).map_err(|e| format!("{file}: {e}"))?;
     let once = || -> Result<usize, String> {
-        let loaded = imucal::input::load(&bytes).map_err(|e| e.to_string())?;
+        let loaded = imucal::io::input::load(&bytes).map_err(|e| e.to_string())?;
         let inspection = experiment::inspect_loaded(&loaded);
         std::hint::black_box(experiment::decimate(&loaded.samples, 4000));
         Ok(inspection.records)
@@ -121,7 +121,7 @@ fn inspect(file: &str, repeats: usize) -> Result<serde_json::Value, String> {
 /// iteration is shown, then the rest (σ, identifiability, residuals, the outcome).
 fn fit_once(bytes: &[u8], request: &Request) -> Result<(f64, f64, f64, imucal::experiment::Outcome), String> {
     let t0 = Instant::now();
-    let loaded = imucal::input::load(bytes).map_err(|e| e.to_string())?;
+    let loaded = imucal::io::input::load(bytes).map_err(|e| e.to_string())?;
     let loaded_at = t0.elapsed().as_secs_f64();
     let mut last_iteration = loaded_at;
     let outcome = experiment::calibrate_mag(&loaded.samples, request, &mut |_| {

@@ -22,7 +22,7 @@ use imucal::fit::Start;
 use imucal::lang::{Bilingual, Note};
 use imucal::model::{ErrorModel, ModelKind};
 use imucal::px4::Undo;
-use imucal::{input, params};
+use imucal::io::{input, params};
 
 use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UndoArg};
 
@@ -105,7 +105,7 @@ fn run(command: Command) -> Result<(), Failure> {
                 experiment::session_tlog(seed, mag)?
             } else if serial {
                 let (recording, known) = experiment::session_tlog(seed, mag)?;
-                (imucal::tlog::serial_bytes(&imucal::tlog::decode(&recording)), known)
+                (imucal::io::tlog::serial_bytes(&imucal::io::tlog::decode(&recording)), known)
             } else {
                 let sample = experiment::sample(mag, seed)?;
                 (sample.bytes, sample.truth)

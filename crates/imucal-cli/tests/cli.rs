@@ -304,14 +304,14 @@ fn a_stream_without_logged_points_is_searched_for_still_periods() {
     .status
     .success());
     // Rows 1–3 only, as CSV: what a student exports from another logger.
-    let log = imucal::mwlog::read(&std::fs::read(&bin).unwrap()).unwrap();
+    let log = imucal::io::mwlog::read(&std::fs::read(&bin).unwrap()).unwrap();
     let rows = imucal::Samples {
         fields: 3,
         values: log.samples.vectors(0).iter().flat_map(|v| [v.x, v.y, v.z]).collect(),
         timestamps_us: None,
     };
     let csv = temp("stream.csv");
-    std::fs::write(&csv, imucal::csv::write(&rows, Some(&["ax", "ay", "az"]))).unwrap();
+    std::fs::write(&csv, imucal::io::csv::write(&rows, Some(&["ax", "ay", "az"]))).unwrap();
     let t: Value = serde_json::from_slice(&std::fs::read(&truth).unwrap()).unwrap();
     let [off, scale] = cal_flags(&t["cal"]);
     let v = json_of(&calib(&["fit", "acc", csv.to_str().unwrap(), &off, &scale, "--json"]));

@@ -96,7 +96,8 @@ use std::ops::ControlFlow;
 use imucal::attitude::BiasSign;
 use imucal::experiment::{self, AttitudeSeries, Outcome, Request};
 use imucal::model::{ErrorModel, ModelKind};
-use imucal::{input, params, Bilingual, Note};
+use imucal::io::{input, params};
+use imucal::{Bilingual, Note};
 use js_sys::{Float64Array, Function, Reflect, Uint8Array};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
@@ -411,7 +412,7 @@ impl LiveCapture {
 
     /// The capture as CSV.
     pub fn csv(&self) -> String {
-        imucal::csv::write(&self.0.log(), None)
+        imucal::io::csv::write(&self.0.log(), None)
     }
 }
 

@@ -194,7 +194,7 @@ fn params_files_become_plain_objects() {
 fn a_live_capture_of_a_replayed_session_captures_ten_points_in_any_chunking() {
     use imucal_wasm::LiveCapture;
     let (recording, _) = imucal::experiment::session_tlog(3, false).unwrap();
-    let stream = imucal::tlog::serial_bytes(&imucal::tlog::decode(&recording));
+    let stream = imucal::io::tlog::serial_bytes(&imucal::io::tlog::decode(&recording));
     let mut whole = LiveCapture::new("acc").unwrap();
     let events = Array::from(&whole.push(&stream).unwrap());
     assert_eq!(get(&events.get(0), "source").as_string().unwrap(), "autopilot");

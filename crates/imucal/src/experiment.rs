@@ -26,17 +26,17 @@ use crate::attitude::{self as att, BiasSign};
 use crate::capture::CaptureError;
 use crate::features::{self, DetectorOptions, FeaturePoint};
 use crate::fit::{self, FitError, FitOptions, FitReport, JacobianKind, Start};
-use crate::input::{self, Format, LoadError};
+use crate::io::input::{self, Format, LoadError};
+use crate::io::mwlog::{self, Layout, MwlogError, ValueType};
+use crate::io::tlog;
 use crate::lang::{Bilingual, Note};
 use crate::live::{LiveSession, Sensor, StreamChoice, StreamStep};
 use crate::lm::{Iteration, LmOptions};
 use crate::mavlink::{Calibration, ImuSample};
 use crate::model::{ErrorModel, ModelKind};
-use crate::mwlog::{self, Layout, MwlogError, ValueType};
 use crate::px4::{self, AccCal, MagCal, Px4Error, Undo};
 use crate::samples::Samples;
 use crate::simulate::{self, SimulateError, Truth};
-use crate::tlog;
 
 mod checks;
 

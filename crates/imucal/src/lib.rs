@@ -18,24 +18,19 @@
 
 pub mod attitude;
 pub mod capture;
-pub mod csv;
 pub mod ellipsoid;
 pub mod experiment;
 pub mod features;
 pub mod fit;
-pub mod input;
+pub mod io;
 pub mod lang;
 pub mod live;
 pub mod lm;
-pub mod matfile;
 pub mod mavlink;
 pub mod model;
-pub mod mwlog;
-pub mod params;
 pub mod px4;
 pub mod samples;
 pub mod simulate;
-pub mod tlog;
 
 pub use lang::Bilingual;
 pub use lang::Note;

@@ -14,7 +14,7 @@
 //! Only instance 0 is used.
 //!
 //! The capture's `.bin` is written by one function, [`write_log`]: float32 `MWLOGV01` with
-//! the board's unset clock of the course's files ([`crate::mwlog::UNSET_CLOCK_S`]), so the
+//! the board's unset clock of the course's files ([`crate::io::mwlog::UNSET_CLOCK_S`]), so the
 //! page's download and `calib capture` of the same bytes are the same file.
 
 use nalgebra::Vector3;
@@ -24,8 +24,8 @@ use crate::capture::{
     AccCapture, CaptureError, CaptureEvent, CaptureState, MagCapture, MagCaptureOptions, MagEvent,
 };
 use crate::features::{DetectorOptions, FeaturePoint};
+use crate::io::mwlog::{self, Layout, MwlogError, ValueType};
 use crate::mavlink::{Calibration, DecoderStats, Encoder, Frame, FrameDecoder, ImuSample, Message};
-use crate::mwlog::{self, Layout, MwlogError, ValueType};
 use crate::samples::Samples;
 
 /// What [`StreamChoice::accept`] did with a sample.
@@ -174,7 +174,7 @@ impl LiveSession {
         events
     }
 
-    /// Feeds one decoded frame (from a recording read by [`crate::tlog`]): what `push`
+    /// Feeds one decoded frame (from a recording read by [`crate::io::tlog`]): what `push`
     /// does with each frame it decodes.
     pub fn push_frame(&mut self, frame: &Frame) -> Vec<LiveEvent> {
         let mut events = Vec::new();
@@ -306,10 +306,10 @@ mod tests {
     #[test]
     fn a_session_replayed_in_any_chunking_captures_the_same_points() {
         let (tlog, _) = crate::experiment::session_tlog(2, false).unwrap();
-        let raw = crate::tlog::read(&tlog);
+        let raw = crate::io::tlog::read(&tlog);
         assert!(raw.frames.len() > 1000);
         // Live bytes have no tlog stamps: strip them to the plain stream.
-        let stream = crate::tlog::serial_bytes(&raw);
+        let stream = crate::io::tlog::serial_bytes(&raw);
         let mut whole = LiveSession::new(Sensor::Acc).unwrap();
         let events = whole.push(&stream);
         assert!(matches!(events.first(), Some(LiveEvent::Autopilot { sysid: 1, .. })));
@@ -332,7 +332,7 @@ mod tests {
     #[test]
     fn garbage_and_a_cut_stream_lose_nothing_already_captured() {
         let (tlog, _) = crate::experiment::session_tlog(5, false).unwrap();
-        let raw = crate::tlog::read(&tlog);
+        let raw = crate::io::tlog::read(&tlog);
         let mut e = Encoder { seq: 0, sysid: 1, compid: 1 };
         let mut s = LiveSession::new(Sensor::Acc).unwrap();
         let half = raw.frames.len() / 2;
@@ -357,7 +357,7 @@ mod tests {
         let mut s = LiveSession::new(Sensor::Mag).unwrap();
         let mut e = Encoder { seq: 0, sysid: 1, compid: 1 };
         let mut events = Vec::new();
-        for f in &crate::tlog::read(&tlog).frames {
+        for f in &crate::io::tlog::read(&tlog).frames {
             events.extend(s.push(&e.encode(&f.frame.message)));
         }
         // The stream ends on the last accepted sample: Done is still reported, once.

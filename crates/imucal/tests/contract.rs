@@ -8,11 +8,12 @@ use std::ops::ControlFlow;
 
 use imucal::experiment::{self, ExperimentError, Request};
 use imucal::fit::{fit, FitOptions, Level};
+use imucal::io::{input, params};
 use imucal::lang::{Bilingual, Value};
 use imucal::live::{LiveSession, Sensor};
 use imucal::mavlink::{Encoder, Message, ScaledImu};
 use imucal::model::ModelKind;
-use imucal::{input, params, Samples};
+use imucal::Samples;
 use nalgebra::Vector3;
 
 fn no_progress() -> impl FnMut(&imucal::lm::Iteration) -> ControlFlow<()> {
@@ -113,8 +114,13 @@ fn all_zero_and_constant_logs_are_refused_with_their_own_messages() {
     assert!(e.to_string().contains("(0.25, -0.5, 9.75)"), "{e}");
     assert!(e.zh().contains("（0.25, -0.5, 9.75）"), "{}", e.zh());
     // inspect reports the same as a warning, so the page shows it beside the file.
-    let bytes =
-        imucal::mwlog::write(imucal::mwlog::Layout::V01, 0, imucal::mwlog::ValueType::Single, &zero).unwrap();
+    let bytes = imucal::io::mwlog::write(
+        imucal::io::mwlog::Layout::V01,
+        0,
+        imucal::io::mwlog::ValueType::Single,
+        &zero,
+    )
+    .unwrap();
     let info = experiment::inspect_loaded(&input::load(&bytes).unwrap());
     assert!(info.warnings.iter().any(|n| n.code == "experiment.all_zero"), "{:?}", info.warnings);
     assert!(!info.has_timestamps);
@@ -150,7 +156,7 @@ fn the_simulators_truth_names_its_cal_values_as_px4_does() {
 /// choice matters.
 fn mixed_session() -> Vec<u8> {
     let (tlog, _) = experiment::session_tlog(3, false).unwrap();
-    let read = imucal::tlog::read(&tlog);
+    let read = imucal::io::tlog::read(&tlog);
     let mut autopilot = Encoder { seq: 0, sysid: 1, compid: 1 };
     let mut out = Vec::new();
     let mut n = 0;
@@ -189,14 +195,14 @@ fn live_capture_and_calib_capture_write_the_same_bin() {
     let summary = experiment::capture_recording(&tlog, false).unwrap();
     let from_recording = experiment::capture_bytes(&summary).unwrap();
     let mut live = LiveSession::new(Sensor::Acc).unwrap();
-    let serial = imucal::tlog::serial_bytes(&imucal::tlog::read(&tlog));
+    let serial = imucal::io::tlog::serial_bytes(&imucal::io::tlog::read(&tlog));
     for chunk in serial.chunks(977) {
         live.push(chunk);
     }
     assert_eq!(live.status().stream.map(|s| s.0), Some("HIGHRES_IMU"));
     assert!(summary.kept >= 1 && summary.kept == live.status().points.len());
     assert_eq!(live.log_bytes().unwrap(), from_recording);
-    assert_eq!(&from_recording[8..12], &imucal::mwlog::UNSET_CLOCK_S.to_le_bytes());
+    assert_eq!(&from_recording[8..12], &imucal::io::mwlog::UNSET_CLOCK_S.to_le_bytes());
     assert_eq!(summary.recording.stream.map(|s| s.0), Some("HIGHRES_IMU"));
 }
 

@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use imucal::experiment::{self, PointSource, Request};
-use imucal::input;
+use imucal::io::input;
 use serde_json::Value;
 
 fn minpack() -> Value {

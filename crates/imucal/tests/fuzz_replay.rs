@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use imucal::fit::{fit, FitOptions, Start};
-use imucal::matfile::{self, MatError};
+use imucal::io::matfile::{self, MatError};
+use imucal::io::{csv, input, mwlog, params, tlog};
 use imucal::mavlink::{decode_all, FrameDecoder};
 use imucal::model::ModelKind;
-use imucal::{csv, input, mwlog, params, tlog};
 use nalgebra::Vector3;
 
 fn dir() -> PathBuf {

@@ -5,11 +5,11 @@
 
 use std::path::PathBuf;
 
+use imucal::io::tlog::{self, LogKind, TlogWarning};
 use imucal::mavlink::{
     crc::crc16_mcrf4xx, message_info, Calibration, DecoderStats, Encoder, Frame, FrameDecoder, ImuSample,
     Message, Version, MESSAGES,
 };
-use imucal::tlog::{self, LogKind, TlogWarning};
 use imucal::Bilingual;
 use serde_json::Value;
 

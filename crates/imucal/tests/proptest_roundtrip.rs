@@ -2,10 +2,11 @@
 //! stream decodes to the same frames however it is cut into chunks, and the CSV and
 //! `.params` writers produce what their readers read back.
 
+use imucal::io::csv;
+use imucal::io::mwlog::{self, Layout, ValueType};
+use imucal::io::params::{self, ParamSet, MAV_PARAM_TYPE_INT32, MAV_PARAM_TYPE_REAL32};
 use imucal::mavlink::{decode_all, Encoder, FrameDecoder, HighresImu, Message, ScaledImu};
-use imucal::mwlog::{self, Layout, ValueType};
-use imucal::params::{self, ParamSet, MAV_PARAM_TYPE_INT32, MAV_PARAM_TYPE_REAL32};
-use imucal::{csv, Samples};
+use imucal::Samples;
 use proptest::prelude::*;
 
 /// A value the type stores exactly, so the round trip can be compared bit for bit.

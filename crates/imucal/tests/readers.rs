@@ -6,10 +6,11 @@
 
 mod common;
 
-use imucal::input::{self, Format, LoadError};
-use imucal::mwlog::{self, Layout, MwlogError, MwlogWarning, ValueType};
+use imucal::io::input::{self, Format, LoadError};
+use imucal::io::mwlog::{self, Layout, MwlogError, MwlogWarning, ValueType};
+use imucal::io::{csv, matfile, params};
 use imucal::simulate::Rng;
-use imucal::{csv, matfile, params, Bilingual, Samples};
+use imucal::{Bilingual, Samples};
 
 const REFERENCE: &str = include_str!("fixtures/mat_reference.json");
 

@@ -11,10 +11,10 @@
 //!
 //! Anything else is refused with the list of accepted formats.
 
+use crate::io::{csv, matfile, mwlog};
 use crate::lang::Bilingual;
 pub use crate::lang::Note;
 use crate::samples::Samples;
-use crate::{csv, matfile, mwlog};
 use serde::Serialize;
 use std::fmt;
 
@@ -177,12 +177,12 @@ fn looks_like_text(bytes: &[u8]) -> bool {
 /// Reads a file of samples in any accepted format.
 ///
 /// ```
-/// use imucal::input::{load, Format};
+/// use imucal::io::input::{load, Format};
 ///
 /// let loaded = load(b"ax,ay,az\n0.1,-0.2,9.8\n0.0,9.8,0.3\n")?;
 /// assert_eq!(loaded.format, Format::Csv);
 /// assert_eq!(loaded.samples.vectors(0)[1].y, 9.8);
-/// # Ok::<(), imucal::input::LoadError>(())
+/// # Ok::<(), imucal::io::input::LoadError>(())
 /// ```
 pub fn load(bytes: &[u8]) -> Result<Loaded, LoadError> {
     if bytes.is_empty() {
@@ -261,7 +261,7 @@ mod tests {
 
     #[test]
     fn a_mat_file_without_vectors_names_its_variables() {
-        use crate::matfile::tests::{header, matrix};
+        use crate::io::matfile::tests::{header, matrix};
         let mut f = header(b"IM");
         f.extend(matrix("k", 6, &[1, 2], Some((9, &[0; 16]))));
         let e = load(&f).expect_err("1×2 only");

@@ -521,7 +521,7 @@ pub fn looks_like(bytes: &[u8]) -> bool {
 /// Reads a log of either layout.
 ///
 /// ```
-/// use imucal::mwlog::{self, Layout, ValueType};
+/// use imucal::io::mwlog::{self, Layout, ValueType};
 /// use imucal::Samples;
 ///
 /// let s = Samples { fields: 3, values: vec![0.25, -0.5, 9.75], timestamps_us: Some(vec![4000]) };

@@ -239,11 +239,11 @@ impl Bilingual for ParamsError {
 
 /// The log format of `bytes`, when they are one the input readers recognise.
 fn binary_format(bytes: &[u8]) -> Option<&'static str> {
-    if crate::mwlog::looks_like(bytes) {
+    if crate::io::mwlog::looks_like(bytes) {
         Some(if bytes.get(5..8) == Some(b"V01") { "MWLOGV01" } else { "MWLOG" })
-    } else if crate::matfile::looks_like(bytes) {
+    } else if crate::io::matfile::looks_like(bytes) {
         Some("MAT")
-    } else if crate::tlog::looks_like_tlog(bytes) {
+    } else if crate::io::tlog::looks_like_tlog(bytes) {
         Some("tlog")
     } else {
         None

@@ -27,7 +27,7 @@
 //! only a generic parse error; this reader is small and says what it found.
 
 use crate::lang::Bilingual;
-use crate::mwlog::printable;
+use crate::io::mwlog::printable;
 use crate::samples::Samples;
 use serde::Serialize;
 use std::fmt;

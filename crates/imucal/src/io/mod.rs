@@ -1,0 +1,20 @@
+//! Bytes in, [`Samples`](crate::Samples) out: the readers of every file the lab accepts, and
+//! the writers of the files it produces.
+//!
+//! - [`mwlog`]: the course logger's `.bin` (both MWLOG layouts), read and written;
+//! - [`matfile`]: MATLAB `.mat` v5 (the course's `AccRaw.mat`, `MagRaw.mat`, `accdata.mat`);
+//! - [`csv`]: comma, semicolon, tab or space separated numbers, with or without a header;
+//! - [`params`]: QGroundControl `.params` files and PX4's `param show` output;
+//! - [`tlog`]: QGroundControl `.tlog` recordings and raw MAVLink dumps, framed by
+//!   [`crate::mavlink`];
+//! - [`input`]: which of the log formats some bytes are, and loading them.
+//!
+//! Every reader parses from `&[u8]` (browser files arrive as bytes) and returns its own
+//! small error enum; nothing here panics on input bytes.
+
+pub mod csv;
+pub mod input;
+pub mod matfile;
+pub mod mwlog;
+pub mod params;
+pub mod tlog;
