@@ -2,7 +2,7 @@
 //! and 60 iterations, so a run is bounded; it must return Ok or Err, never panic or hang.
 #![no_main]
 use imucal::fit::{fit, FitOptions, Start};
-use imucal::model::ModelKind;
+use imucal::fit::model::ModelKind;
 use libfuzzer_sys::fuzz_target;
 use nalgebra::Vector3;
 

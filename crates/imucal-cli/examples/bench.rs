@@ -19,8 +19,8 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use imucal::experiment::{self, Request};
+use imucal::fit::model::ModelKind;
 use imucal::fit::{self, FitOptions};
-use imucal::model::ModelKind;
 use imucal::io::mwlog::{self, Layout, ValueType};
 use imucal::px4::{apply_mag, MagCal};
 use imucal::simulate::{simulate_stream, Px4Cal, Truth};

@@ -18,11 +18,11 @@ use clap::Parser;
 use imucal::attitude::BiasSign;
 use imucal::experiment::{self, PointSource, Request};
 use imucal::features::DetectorOptions;
+use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::fit::Start;
-use imucal::lang::{Bilingual, Note};
-use imucal::model::{ErrorModel, ModelKind};
-use imucal::px4::Undo;
 use imucal::io::{input, params};
+use imucal::lang::{Bilingual, Note};
+use imucal::px4::Undo;
 
 use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UndoArg};
 
@@ -246,7 +246,7 @@ fn compare_g(args: &FitArgs, attitude: Option<&Path>, course_sign: bool) -> Resu
 }
 
 fn fit(sensor: FitSensor) -> Result<(), Failure> {
-    let no_progress = &mut |_: &imucal::lm::Iteration| ControlFlow::Continue(());
+    let no_progress = &mut |_: &imucal::fit::lm::Iteration| ControlFlow::Continue(());
     let (args, outcome, mag, loaded) = match sensor {
         FitSensor::Acc { fit, g } => {
             let loaded = input::load(&read(&fit.file)?)?;

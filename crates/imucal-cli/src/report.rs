@@ -167,7 +167,7 @@ pub fn fit(file: &Path, o: &Outcome, mag: bool) {
     if let Some(g) = o.bias_gauss {
         println!("  b in gauss: {:+.6}, {:+.6}, {:+.6}", g[0], g[1], g[2]);
     }
-    if r.model != imucal::model::ModelKind::Diag {
+    if r.model != imucal::fit::model::ModelKind::Diag {
         println!("\n  matrix:");
         for row in &r.matrix {
             println!("    [{:>10.6} {:>10.6} {:>10.6}]", row[0], row[1], row[2]);

@@ -95,7 +95,7 @@ use std::ops::ControlFlow;
 
 use imucal::attitude::BiasSign;
 use imucal::experiment::{self, AttitudeSeries, Outcome, Request};
-use imucal::model::{ErrorModel, ModelKind};
+use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::io::{input, params};
 use imucal::{Bilingual, Note};
 use js_sys::{Float64Array, Function, Reflect, Uint8Array};
@@ -147,7 +147,7 @@ fn load(bytes: &[u8]) -> Result<input::Loaded, JsValue> {
 
 /// Calls `on_progress({iteration, cost, lambda, accepted})` per LM iteration; a `false`
 /// return cancels the fit.
-fn progress(on_progress: Option<Function>) -> impl FnMut(&imucal::lm::Iteration) -> ControlFlow<()> {
+fn progress(on_progress: Option<Function>) -> impl FnMut(&imucal::fit::lm::Iteration) -> ControlFlow<()> {
     move |it| {
         let Some(f) = &on_progress else { return ControlFlow::Continue(()) };
         let Ok(arg) = to_js(it) else { return ControlFlow::Continue(()) };

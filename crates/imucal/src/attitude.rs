@@ -26,7 +26,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::model::ErrorModel;
+use crate::fit::model::ErrorModel;
 
 /// How far past ±1 an `asin` argument may be from rounding alone before it is marked.
 const ROUNDING_SLACK: f64 = 1e-9;
@@ -123,14 +123,15 @@ mod tests {
     }
 
     fn diag(k: [f64; 3], b: [f64; 3]) -> ErrorModel {
-        ErrorModel::new(crate::model::ModelKind::Diag, [k, b].concat()).unwrap_or_else(|_| unreachable!())
+        ErrorModel::new(crate::fit::model::ModelKind::Diag, [k, b].concat())
+            .unwrap_or_else(|_| unreachable!())
     }
 
     #[test]
     fn the_fitted_matrix_is_applied_whole() {
         // A symmetric gain with off-diagonals: the angles follow S (x + b), not its diagonal.
         let p = vec![1.0, 1.0, 1.0, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0];
-        let sym = ErrorModel::new(crate::model::ModelKind::Sym, p).unwrap_or_else(|_| unreachable!());
+        let sym = ErrorModel::new(crate::fit::model::ModelKind::Sym, p).unwrap_or_else(|_| unreachable!());
         let x = Vector3::new(0.0, 0.0, -9.8);
         let got = attitude(&[x], &sym, BiasSign::Fit)[0];
         assert_eq!(got, angles(sym.matrix() * x));

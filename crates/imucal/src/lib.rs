@@ -18,16 +18,13 @@
 
 pub mod attitude;
 pub mod capture;
-pub mod ellipsoid;
 pub mod experiment;
 pub mod features;
 pub mod fit;
 pub mod io;
 pub mod lang;
 pub mod live;
-pub mod lm;
 pub mod mavlink;
-pub mod model;
 pub mod px4;
 pub mod samples;
 pub mod simulate;

@@ -7,16 +7,16 @@ mod common;
 use std::ops::ControlFlow;
 
 use imucal::experiment::{self, ExperimentError, Request};
+use imucal::fit::model::ModelKind;
 use imucal::fit::{fit, FitOptions, Level};
 use imucal::io::{input, params};
 use imucal::lang::{Bilingual, Value};
 use imucal::live::{LiveSession, Sensor};
 use imucal::mavlink::{Encoder, Message, ScaledImu};
-use imucal::model::ModelKind;
 use imucal::Samples;
 use nalgebra::Vector3;
 
-fn no_progress() -> impl FnMut(&imucal::lm::Iteration) -> ControlFlow<()> {
+fn no_progress() -> impl FnMut(&imucal::fit::lm::Iteration) -> ControlFlow<()> {
     |_| ControlFlow::Continue(())
 }
 

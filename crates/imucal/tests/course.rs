@@ -61,7 +61,7 @@ fn assert_rel(found: &[f64], reference: &[f64], tol: f64, what: &str) {
     }
 }
 
-fn no_progress() -> impl FnMut(&imucal::lm::Iteration) -> ControlFlow<()> {
+fn no_progress() -> impl FnMut(&imucal::fit::lm::Iteration) -> ControlFlow<()> {
     |_| ControlFlow::Continue(())
 }
 

@@ -2,10 +2,10 @@
 //! the reported σ, identifiability, g scaling, starts, errors and size.
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use imucal::ellipsoid::{fit_ellipsoid, Quadric};
+use imucal::fit::ellipsoid::{fit_ellipsoid, Quadric};
+use imucal::fit::lm::{LmOptions, Termination};
+use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::fit::{fit, FitError, FitOptions, FitReport, JacobianKind, Level, Start};
-use imucal::lm::{LmOptions, Termination};
-use imucal::model::{ErrorModel, ModelKind};
 use imucal::simulate::Rng;
 use imucal::Bilingual;
 use nalgebra::{Matrix3, Rotation3, Vector3};

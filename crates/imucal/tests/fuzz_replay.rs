@@ -6,11 +6,11 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+use imucal::fit::model::ModelKind;
 use imucal::fit::{fit, FitOptions, Start};
 use imucal::io::matfile::{self, MatError};
 use imucal::io::{csv, input, mwlog, params, tlog};
 use imucal::mavlink::{decode_all, FrameDecoder};
-use imucal::model::ModelKind;
 use nalgebra::Vector3;
 
 fn dir() -> PathBuf {

@@ -9,7 +9,7 @@ mod common;
 use imucal::attitude::{attitude, BiasSign};
 use imucal::capture::{Face, MagCapture, MagCaptureOptions};
 use imucal::features::{detect, logged_points, DetectWarning, DetectorOptions};
-use imucal::model::{ErrorModel, ModelKind};
+use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::px4::{undo_acc, undo_mag, AccCal, MagCal, Undo};
 use imucal::simulate::{
     simulate_acc, simulate_mag, simulate_stream, AccSimOptions, MagSimOptions, Px4Cal, Simulated, Truth,

@@ -24,7 +24,7 @@
 use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3};
 use serde::Serialize;
 
-use crate::model::{ErrorModel, ModelKind};
+use crate::fit::model::{ErrorModel, ModelKind};
 
 /// Which quadric to fit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

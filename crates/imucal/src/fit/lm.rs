@@ -64,7 +64,7 @@
 //! Recover `a = 2.5, k = 0.7` of `y = a·exp(−k t)` from exact data:
 //!
 //! ```
-//! use imucal::lm::{minimize, LeastSquares, LmOptions, Normal, Termination};
+//! use imucal::fit::lm::{minimize, LeastSquares, LmOptions, Normal, Termination};
 //!
 //! struct Decay { t: Vec<f64>, y: Vec<f64> }
 //!

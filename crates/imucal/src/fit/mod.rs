@@ -1,5 +1,5 @@
-//! The calibration fit: the error model ([`crate::model`]) minimised by Levenberg–Marquardt
-//! ([`crate::lm`]), with σ, correlations, identifiability, sphere coverage and a verdict.
+//! The calibration fit: the error model ([`crate::fit::model`]) minimised by Levenberg–Marquardt
+//! ([`crate::fit::lm`]), with σ, correlations, identifiability, sphere coverage and a verdict.
 //!
 //! Cost `F(θ) = Σₖ (‖h(θ, xₖ)‖ − g)²`, `h = T K (x + b)`; `g` is 9.8 m/s² (or any value:
 //! scaling `g` by α scales the matrix by α and leaves `b` unchanged) or 1 for a normalised
@@ -9,7 +9,7 @@
 //!
 //! # Start and bounds
 //! [`Start::Given`] starts from `init` (default the identity: `K = I`, `b = 0`, like the
-//! course); [`Start::ClosedForm`] from the algebraic ellipsoid fit ([`crate::ellipsoid`]),
+//! course); [`Start::ClosedForm`] from the algebraic ellipsoid fit ([`crate::fit::ellipsoid`]),
 //! falling back to `init` with a warning when the points admit no ellipsoid.
 //!
 //! Default bounds follow `lm.m`'s `±100·|p_init|`, except that a zero start would pin a
@@ -25,7 +25,7 @@
 //! do not determine, and the parameters loading on it (squared component ≥ 0.1) are named.
 //! σ and correlations are computed for the remaining parameters only. The seed model's
 //! angles are always reported unidentifiable (the norm cost sees them only at second order,
-//! see [`crate::model`]); points in one plane or on one face leave scales and biases
+//! see [`crate::fit::model`]); points in one plane or on one face leave scales and biases
 //! undetermined, which the coverage of the sphere shows and the report explains, with the
 //! poses to add.
 
@@ -34,17 +34,21 @@ use std::ops::ControlFlow;
 use nalgebra::{DMatrix, SymmetricEigen, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::ellipsoid::{fit_ellipsoid, Quadric};
+pub mod ellipsoid;
+pub mod lm;
+pub mod model;
+
+use crate::fit::ellipsoid::{fit_ellipsoid, Quadric};
+use crate::fit::lm::{Bounds, LeastSquares, LmError, LmOptions, Normal, OptionProblem, Termination};
+use crate::fit::model::{ErrorModel, Evaluator, ModelKind, MAX_PARAMS};
 use crate::lang::{Bilingual, Note, Params};
-use crate::lm::{self, Bounds, LeastSquares, LmError, LmOptions, Normal, OptionProblem, Termination};
-use crate::model::{ErrorModel, Evaluator, ModelKind, MAX_PARAMS};
 use crate::params;
 
 /// How the Jacobian is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum JacobianKind {
-    /// The analytic derivatives of [`crate::model`] (default).
+    /// The analytic derivatives of [`crate::fit::model`] (default).
     Analytic,
     /// Forward differences with step `dp·p` (`dp` where `p = 0`), as the course's `lm.m`.
     FiniteDifference {
