@@ -16,8 +16,8 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use imucal::attitude::BiasSign;
+use imucal::capture::DetectorOptions;
 use imucal::experiment::{self, PointSource, Request};
-use imucal::features::DetectorOptions;
 use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::fit::Start;
 use imucal::io::{input, params};

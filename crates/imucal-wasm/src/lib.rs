@@ -360,7 +360,7 @@ pub fn read_params(bytes: &[u8]) -> Result<JsValue, JsValue> {
 /// into a new session restores it (the page keeps them in IndexedDB).
 #[wasm_bindgen]
 #[derive(Debug)]
-pub struct LiveCapture(imucal::live::LiveSession);
+pub struct LiveCapture(imucal::capture::LiveSession);
 
 #[wasm_bindgen]
 impl LiveCapture {
@@ -368,15 +368,15 @@ impl LiveCapture {
     #[wasm_bindgen(constructor)]
     pub fn new(sensor: &str) -> Result<LiveCapture, JsValue> {
         let sensor = match sensor {
-            "acc" => imucal::live::Sensor::Acc,
-            "mag" => imucal::live::Sensor::Mag,
+            "acc" => imucal::capture::Sensor::Acc,
+            "mag" => imucal::capture::Sensor::Mag,
             _ => {
                 let en = format!("unknown sensor {sensor:?}: choose \"acc\" or \"mag\"");
                 let zh = format!("未知的传感器 {sensor:?}：请选择 \"acc\" 或 \"mag\"");
                 return Err(js_error("live.unknown_sensor", &en, &zh));
             }
         };
-        imucal::live::LiveSession::new(sensor).map(LiveCapture).map_err(|e| bilingual(&e))
+        imucal::capture::LiveSession::new(sensor).map(LiveCapture).map_err(|e| bilingual(&e))
     }
 
     /// Feeds received bytes; returns the events they caused.

@@ -10,7 +10,7 @@
 //!   the bias in normalised units and in gauss, and PX4's own calibration for comparison.
 //! - [`attitude`]: pitch and roll of a slow-rotation recording under a fitted model;
 //!   [`compare_attitude`]: the g = 9.8 and g = 1 fits applied to it, and how far apart.
-//! - [`capture_recording`]: the live capture ([`crate::live::LiveSession`]) run over a
+//! - [`capture_recording`]: the live capture ([`crate::capture::LiveSession`]) run over a
 //!   recorded `.tlog`, so `calib capture` and the page capture the same points.
 //!
 //! A log whose samples are all zero, or one repeated vector, is refused before anything is
@@ -24,7 +24,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::attitude::{self as att, BiasSign};
 use crate::capture::CaptureError;
-use crate::features::{self, DetectorOptions, FeaturePoint};
+use crate::capture::{self, DetectorOptions, FeaturePoint};
+use crate::capture::{LiveSession, Sensor, StreamChoice, StreamStep};
 use crate::fit::lm::{Iteration, LmOptions};
 use crate::fit::model::{ErrorModel, ModelKind};
 use crate::fit::{self, FitError, FitOptions, FitReport, JacobianKind, Start};
@@ -32,7 +33,6 @@ use crate::io::input::{self, Format, LoadError};
 use crate::io::mwlog::{self, Layout, MwlogError, ValueType};
 use crate::io::tlog;
 use crate::lang::{Bilingual, Note};
-use crate::live::{LiveSession, Sensor, StreamChoice, StreamStep};
 use crate::mavlink::{Calibration, ImuSample};
 use crate::px4::{self, AccCal, MagCal, Px4Error, Undo};
 use crate::samples::Samples;
@@ -353,19 +353,19 @@ fn acc_points(
     match source {
         PointSource::AsIs => Ok((as_is(samples)?, PointSource::AsIs)),
         PointSource::Logged => {
-            let points = features::logged_points(samples);
+            let points = capture::logged_points(samples);
             if points.is_empty() {
                 return Err(ExperimentError::NoLoggedPoints);
             }
             Ok((points, PointSource::Logged))
         }
         PointSource::Detect => {
-            let detection = features::detect(&vectors(samples)?, None, detector)?;
+            let detection = capture::detect(&vectors(samples)?, None, detector)?;
             warnings.extend(detection.warnings.iter().map(|w| Note::of(w)));
             Ok((detection.points, PointSource::Detect))
         }
         PointSource::Auto => {
-            let logged = features::logged_points(samples);
+            let logged = capture::logged_points(samples);
             if !logged.is_empty() {
                 Ok((logged, PointSource::Logged))
             } else if samples.len() < SHORTEST_STREAM {
@@ -615,7 +615,7 @@ pub struct Inspection {
 /// Describes a loaded file.
 pub fn inspect_loaded(loaded: &input::Loaded) -> Inspection {
     let samples = &loaded.samples;
-    let logged_points = features::logged_points(samples);
+    let logged_points = capture::logged_points(samples);
     let norms: Vec<f64> = samples.vectors(0).iter().map(|v| v.norm()).filter(|n| n.is_finite()).collect();
     let mean_norm = if norms.is_empty() { f64::NAN } else { norms.iter().sum::<f64>() / norms.len() as f64 };
     let kind = if !logged_points.is_empty() {
@@ -757,9 +757,9 @@ pub fn capture_recording(bytes: &[u8], mag: bool) -> Result<CaptureSummary, Expe
 }
 
 /// The capture's log as the course logger writes it, by the live session's writer
-/// ([`crate::live::write_log`]).
+/// ([`crate::capture::write_log`]).
 pub fn capture_bytes(summary: &CaptureSummary) -> Result<Vec<u8>, ExperimentError> {
-    Ok(crate::live::write_log(&summary.log)?)
+    Ok(crate::capture::write_log(&summary.log)?)
 }
 
 /// The autopilot's side of a simulated capture session: a QGroundControl `.tlog` of

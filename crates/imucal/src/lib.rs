@@ -19,11 +19,9 @@
 pub mod attitude;
 pub mod capture;
 pub mod experiment;
-pub mod features;
 pub mod fit;
 pub mod io;
 pub mod lang;
-pub mod live;
 pub mod mavlink;
 pub mod px4;
 pub mod samples;

@@ -39,7 +39,7 @@ use serde::Serialize;
 use thiserror::Error;
 
 use crate::capture::{AccCapture, CaptureError, MagCapture, MagCaptureOptions};
-use crate::features::{DetectorOptions, FeaturePoint};
+use crate::capture::{DetectorOptions, FeaturePoint};
 use crate::lang::Bilingual;
 use crate::px4::{apply_acc, apply_mag, AccCal, MagCal};
 use crate::samples::Samples;

@@ -6,12 +6,12 @@ mod common;
 
 use std::ops::ControlFlow;
 
+use imucal::capture::{LiveSession, Sensor};
 use imucal::experiment::{self, ExperimentError, Request};
 use imucal::fit::model::ModelKind;
 use imucal::fit::{fit, FitOptions, Level};
 use imucal::io::{input, params};
 use imucal::lang::{Bilingual, Value};
-use imucal::live::{LiveSession, Sensor};
 use imucal::mavlink::{Encoder, Message, ScaledImu};
 use imucal::Samples;
 use nalgebra::Vector3;

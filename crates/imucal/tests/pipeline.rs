@@ -7,8 +7,8 @@
 mod common;
 
 use imucal::attitude::{attitude, BiasSign};
+use imucal::capture::{detect, logged_points, DetectWarning, DetectorOptions};
 use imucal::capture::{Face, MagCapture, MagCaptureOptions};
-use imucal::features::{detect, logged_points, DetectWarning, DetectorOptions};
 use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::px4::{undo_acc, undo_mag, AccCal, MagCal, Undo};
 use imucal::simulate::{

@@ -23,7 +23,7 @@ use serde::Serialize;
 use crate::capture::{
     AccCapture, CaptureError, CaptureEvent, CaptureState, MagCapture, MagCaptureOptions, MagEvent,
 };
-use crate::features::{DetectorOptions, FeaturePoint};
+use crate::capture::{DetectorOptions, FeaturePoint};
 use crate::io::mwlog::{self, Layout, MwlogError, ValueType};
 use crate::mavlink::{Calibration, DecoderStats, Encoder, Frame, FrameDecoder, ImuSample, Message};
 use crate::samples::Samples;

@@ -1,9 +1,9 @@
 //! The course logger's capture state machines, fed one sample at a time. The page (from a
 //! serial stream), `calib capture` and the tests all drive these same machines, and
-//! [`crate::features::detect`] runs [`AccCapture`] over a recorded stream.
+//! [`crate::capture::detect`] runs [`AccCapture`] over a recorded stream.
 //!
 //! # Accelerometer ([`AccCapture`])
-//! The rule is the logger's, documented in [`crate::features`]: still (gyro, or the
+//! The rule is the logger's, documented in [`crate::capture`]: still (gyro, or the
 //! accelerometer's tilt rate) for more than 1 s, then 100 samples whose norms have a
 //! standard deviation below 0.005 g, at least 0.1 g from every earlier point, 10 points.
 //!
@@ -37,7 +37,7 @@ use nalgebra::Vector3;
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::features::{DetectorOptions, FeaturePoint, LOGGED_POINT_FIELD};
+use crate::capture::{DetectorOptions, FeaturePoint, LOGGED_POINT_FIELD};
 use crate::lang::Bilingual;
 use crate::samples::Samples;
 
@@ -235,7 +235,7 @@ impl AccCapture {
         Ok(c)
     }
 
-    /// A machine that keeps only its state (what [`crate::features::detect`] uses).
+    /// A machine that keeps only its state (what [`crate::capture::detect`] uses).
     pub fn without_log(options: DetectorOptions) -> Result<Self, CaptureError> {
         let rate = positive("rate_hz", options.rate_hz)?;
         positive("gyro_threshold", options.gyro_threshold)?;
@@ -270,7 +270,7 @@ impl AccCapture {
     }
 
     /// Feeds one accelerometer sample and, if there is one, the gyro (rad/s) at the same
-    /// instant. Without a gyro, stillness comes from the tilt rate (see [`crate::features`]).
+    /// instant. Without a gyro, stillness comes from the tilt rate (see [`crate::capture`]).
     pub fn push(&mut self, acc: Vector3<f64>, gyro: Option<Vector3<f64>>) -> Option<CaptureEvent> {
         let sample = self.pushed;
         self.pushed += 1;
@@ -695,7 +695,7 @@ mod tests {
         assert!(!c.is_done());
         assert_eq!(c.points().len(), 1);
         // The dropped point's record no longer carries it.
-        assert_eq!(crate::features::logged_points(&c.log()).len(), 1);
+        assert_eq!(crate::capture::logged_points(&c.log()).len(), 1);
         // Still held on the side: the same pose is too close to the kept point.
         let events = run(&mut c, side, Vector3::zeros(), 351);
         assert!(matches!(
