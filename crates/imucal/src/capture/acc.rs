@@ -1,11 +1,10 @@
-//! The course logger's capture state machines, fed one sample at a time. The page (from a
-//! serial stream), `calib capture` and the tests all drive these same machines, and
-//! [`crate::capture::detect`] runs [`AccCapture`] over a recorded stream.
+//! The accelerometer's capture state machine ([`AccCapture`]), fed one sample at a time.
+//! The page (from a serial stream), `calib capture` and the tests all drive it, and
+//! [`detect`](super::detect()) runs it over a recorded stream.
 //!
-//! # Accelerometer ([`AccCapture`])
-//! The rule is the logger's, documented in [`crate::capture`]: still (gyro, or the
-//! accelerometer's tilt rate) for more than 1 s, then 100 samples whose norms have a
-//! standard deviation below 0.005 g, at least 0.1 g from every earlier point, 10 points.
+//! The rule is the course logger's (in full below): still (gyro, or the accelerometer's
+//! tilt rate) for more than 1 s, then 100 samples whose norms have a standard deviation
+//! below 0.005 g, at least 0.1 g from every earlier point, 10 points.
 //!
 //! ```text
 //!            still                  still for > still_seconds        window samples
@@ -20,97 +19,81 @@
 //! course logger's 6-field layout (24 bytes a sample); [`AccCapture::without_log`] keeps
 //! only the machine's state.
 //!
-//! # Magnetometer ([`MagCapture`])
-//! Each sample is filed under the face the board lies on: the axis whose accelerometer
-//! reading exceeds 0.8 g in magnitude, sign included (+x, −x, +y, −y, +z, −z). A sample is
-//! accepted while its face has fewer than 40 and it is at least 0.04 gauss from every
-//! sample accepted before (any face); done when all six faces are full. The check is a scan
-//! over at most 240 accepted samples.
+//! # The capture rule ([`DetectorOptions`], course defaults)
+//! 1. *Still*: with a gyro, the board is still while `‖ω‖ < gyro_threshold` (0.1 rad/s).
+//!    It must stay still for more than `still_seconds` (1 s, i.e. `⌊rate·still_seconds⌋ + 1`
+//!    samples).
+//! 2. *Averaging*: the next `window` (100) samples, still throughout, are averaged. The
+//!    standard deviation of their norms (MATLAB's `std`, `n − 1`) must be below
+//!    `norm_std_factor · g` (0.005 g), else the attempt is rejected as not steady and, while
+//!    the board stays still, judged again half a window (50 samples) later on a window
+//!    slid by half. (The capture records of `e_acc1_A.bin` all fall on one 50-sample grid,
+//!    372 + 50 k, which suggests the logger also decides every 50 samples.)
+//! 3. *Distance*: the mean must be at least `min_distance_factor · g` (0.1 g) from every
+//!    earlier point, else it is rejected as too close.
+//! 4. After a capture or a too-close rejection the board must move (one sample not still)
+//!    before the next attempt, so a board left lying does not produce a rejection every
+//!    second. Capture stops after `max_points` (10).
 //!
-//! The course's `e3_m_A.bin` has many samples only 0.035 gauss from an earlier one: the
-//! logger that recorded it evidently used 0.035 gauss, not the 0.04 the course text gives.
-//! [`MagCaptureOptions::min_distance`] is adjustable; the default follows the text.
+//! *Without a gyro* the rate is estimated from the accelerometer itself: over the last
+//! `tilt_seconds` (0.2 s) of samples, the tilt rate is
+//! `‖ā_late − ā_early‖ / (‖ā‖ · tilt_seconds / 2)` (rad/s), where `ā_early`, `ā_late` are the
+//! means of the two halves of the window and `ā` of all of it: the angular speed at which
+//! the gravity direction turns. It is compared with the same `gyro_threshold`. Rotation
+//! about the vertical is invisible to it, which does not matter here: a feature point only
+//! needs the gravity direction to be constant. With the course's noise (σ ≈ 0.03 m/s²) the
+//! estimate's own noise is about 0.01 rad/s, well below the threshold.
 
 use std::collections::VecDeque;
 
 use nalgebra::Vector3;
 use serde::Serialize;
-use thiserror::Error;
 
-use crate::capture::{DetectorOptions, FeaturePoint, LOGGED_POINT_FIELD};
+use crate::capture::error::{count, non_negative, positive, CaptureError};
+use crate::capture::points::{FeaturePoint, LOGGED_POINT_FIELD};
 use crate::lang::Bilingual;
 use crate::samples::Samples;
 
-/// Upper bound on sample counts derived from options, so a typo cannot allocate gigabytes.
-const MAX_WINDOW_SAMPLES: usize = 1_000_000;
 /// Fields of the course accelerometer log: the stream, then the captured point.
 const ACC_LOG_FIELDS: usize = LOGGED_POINT_FIELD + 3;
 
-/// A capture option that cannot work.
-#[derive(Debug, Clone, PartialEq, Error, Serialize)]
-pub enum CaptureError {
-    /// An option is out of its range.
-    #[error("capture option {name} = {value} is invalid; it must be {expected}")]
-    InvalidOption { name: &'static str, value: f64, expected: &'static str },
+/// The thresholds of the capture rule (see the module docs); `Default` is the course's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct DetectorOptions {
+    /// Sample rate (Hz): 250 for the course logger.
+    pub rate_hz: f64,
+    /// Angular rate below which the board is still (rad/s): 0.1.
+    pub gyro_threshold: f64,
+    /// The board must be still for more than this long before averaging (s): 1.
+    pub still_seconds: f64,
+    /// Samples averaged into one point: 100.
+    pub window: usize,
+    /// The norms in the window must have a standard deviation below this times `g`: 0.005.
+    pub norm_std_factor: f64,
+    /// A new point must be at least this times `g` from every earlier one: 0.1.
+    pub min_distance_factor: f64,
+    /// Capture stops after this many points: 10.
+    pub max_points: usize,
+    /// Gravity in the stream's unit: 9.8 (m/s²), or 1 for a stream in g.
+    pub g: f64,
+    /// Without a gyro: the window over which the tilt rate is estimated (s): 0.2.
+    pub tilt_seconds: f64,
 }
 
-impl Bilingual for CaptureError {
-    fn zh(&self) -> String {
-        match self {
-            CaptureError::InvalidOption { name, value, expected } => {
-                format!("采集选项 {name} = {value} 无效；应为 {}", expected_zh(expected))
-            }
+impl Default for DetectorOptions {
+    fn default() -> Self {
+        DetectorOptions {
+            rate_hz: 250.0,
+            gyro_threshold: 0.1,
+            still_seconds: 1.0,
+            window: 100,
+            norm_std_factor: 0.005,
+            min_distance_factor: 0.1,
+            max_points: 10,
+            g: 9.8,
+            tilt_seconds: 0.2,
         }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            CaptureError::InvalidOption { name, value, .. } => {
-                crate::params! {"name" => *name, "value" => *value}
-            }
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            CaptureError::InvalidOption { .. } => "capture.invalid_option",
-        }
-    }
-}
-
-fn expected_zh(expected: &str) -> &'static str {
-    match expected {
-        POSITIVE => "有限的正数",
-        NON_NEGATIVE => "有限的非负数",
-        _ => "在允许范围内的整数",
-    }
-}
-
-const POSITIVE: &str = "a finite positive number";
-const NON_NEGATIVE: &str = "a finite number ≥ 0";
-const COUNT: &str = "a whole number from 1 to 1000000";
-
-fn positive(name: &'static str, value: f64) -> Result<f64, CaptureError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(CaptureError::InvalidOption { name, value, expected: POSITIVE })
-    }
-}
-
-fn non_negative(name: &'static str, value: f64) -> Result<f64, CaptureError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(CaptureError::InvalidOption { name, value, expected: NON_NEGATIVE })
-    }
-}
-
-fn count(name: &'static str, value: f64, min: usize) -> Result<usize, CaptureError> {
-    if value.is_finite() && value >= min as f64 && value <= MAX_WINDOW_SAMPLES as f64 {
-        Ok(value as usize)
-    } else {
-        Err(CaptureError::InvalidOption { name, value, expected: COUNT })
     }
 }
 
@@ -435,176 +418,10 @@ impl AccCapture {
     }
 }
 
-/// A face of the board: the body axis pointing along gravity's reaction, sign included.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
-pub enum Face {
-    #[serde(rename = "+x")]
-    PlusX,
-    #[serde(rename = "-x")]
-    MinusX,
-    #[serde(rename = "+y")]
-    PlusY,
-    #[serde(rename = "-y")]
-    MinusY,
-    #[serde(rename = "+z")]
-    PlusZ,
-    #[serde(rename = "-z")]
-    MinusZ,
-}
-
-impl Face {
-    /// All six, in the order of [`MagCapture::counts`].
-    pub const ALL: [Face; 6] =
-        [Face::PlusX, Face::MinusX, Face::PlusY, Face::MinusY, Face::PlusZ, Face::MinusZ];
-
-    /// Position in [`Face::ALL`].
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    /// The face for accelerometer reading `acc`: the axis of largest magnitude, if that
-    /// magnitude exceeds `threshold` (0.8 g in the course).
-    pub fn from_acc(acc: Vector3<f64>, threshold: f64) -> Option<Face> {
-        let axis = acc.iamax();
-        let a = acc[axis];
-        if a.is_nan() || a.abs() <= threshold {
-            return None;
-        }
-        Face::ALL.get(2 * axis + usize::from(a < 0.0)).copied()
-    }
-}
-
-impl std::fmt::Display for Face {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let name = ["+x", "-x", "+y", "-y", "+z", "-z"];
-        f.write_str(name.get(self.index()).copied().unwrap_or("?"))
-    }
-}
-
-/// The magnetometer capture rule; `Default` is the course's.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct MagCaptureOptions {
-    /// Gravity in the accelerometer's unit: 9.8.
-    pub g: f64,
-    /// A face is the axis with `|a| >` this times `g`: 0.8.
-    pub face_factor: f64,
-    /// Samples per face: 40.
-    pub per_face: usize,
-    /// Minimum distance from every earlier accepted sample (gauss): 0.04.
-    pub min_distance: f64,
-}
-
-impl Default for MagCaptureOptions {
-    fn default() -> Self {
-        MagCaptureOptions { g: 9.8, face_factor: 0.8, per_face: 40, min_distance: 0.04 }
-    }
-}
-
-/// One accepted magnetometer sample.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct MagSample {
-    /// The face the board lay on.
-    pub face: Face,
-    /// Index of the pushed sample.
-    pub sample: usize,
-    /// The magnetometer vector (gauss).
-    pub value: Vector3<f64>,
-}
-
-/// What one magnetometer sample caused.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum MagEvent {
-    /// Accepted for `face`, which now holds `face_count`; `total` accepted over all faces.
-    Accepted { face: Face, sample: usize, value: Vector3<f64>, face_count: usize, total: usize },
-    /// All faces are full. Reported once, on the sample after the last acceptance.
-    Done,
-}
-
-/// The magnetometer capture machine (see the module docs).
-#[derive(Debug, Clone)]
-pub struct MagCapture {
-    options: MagCaptureOptions,
-    threshold: f64,
-    accepted: Vec<MagSample>,
-    counts: [usize; 6],
-    pushed: usize,
-    done_reported: bool,
-}
-
-impl MagCapture {
-    /// A machine with the given rule.
-    pub fn new(options: MagCaptureOptions) -> Result<Self, CaptureError> {
-        let g = positive("g", options.g)?;
-        let factor = positive("face_factor", options.face_factor)?;
-        non_negative("min_distance", options.min_distance)?;
-        // Six faces of at most this many: keeps the scan and the buffer small.
-        count("per_face", options.per_face as f64, 1)?;
-        Ok(MagCapture {
-            options,
-            threshold: factor * g,
-            accepted: Vec::new(),
-            counts: [0; 6],
-            pushed: 0,
-            done_reported: false,
-        })
-    }
-
-    /// Feeds one magnetometer sample (gauss) and the accelerometer at the same instant.
-    /// Samples off every face, on a full face, or too close to an accepted one give `None`.
-    pub fn push(&mut self, mag: Vector3<f64>, acc: Vector3<f64>) -> Option<MagEvent> {
-        let sample = self.pushed;
-        self.pushed += 1;
-        if self.is_done() {
-            if self.done_reported {
-                return None;
-            }
-            self.done_reported = true;
-            return Some(MagEvent::Done);
-        }
-        if !mag.iter().all(|x| x.is_finite()) {
-            return None;
-        }
-        let face = Face::from_acc(acc, self.threshold)?;
-        let slot = self.counts.get_mut(face.index())?;
-        if *slot >= self.options.per_face {
-            return None;
-        }
-        let limit = self.options.min_distance;
-        if self.accepted.iter().any(|s| (s.value - mag).norm() < limit) {
-            return None;
-        }
-        *slot += 1;
-        let face_count = *slot;
-        self.accepted.push(MagSample { face, sample, value: mag });
-        Some(MagEvent::Accepted { face, sample, value: mag, face_count, total: self.accepted.len() })
-    }
-
-    /// Accepted samples per face, in the order of [`Face::ALL`].
-    pub fn counts(&self) -> [usize; 6] {
-        self.counts
-    }
-
-    /// The accepted samples, in order of acceptance.
-    pub fn samples(&self) -> &[MagSample] {
-        &self.accepted
-    }
-
-    /// True when every face holds `per_face` samples.
-    pub fn is_done(&self) -> bool {
-        self.counts.iter().all(|&c| c >= self.options.per_face)
-    }
-
-    /// The course logger's layout: 3 fields, one record per accepted sample (gauss).
-    pub fn log(&self) -> Samples {
-        let values: Vec<Vector3<f64>> = self.accepted.iter().map(|s| s.value).collect();
-        Samples::from_vectors(&values)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::capture::mag::{Face, MagCapture, MagCaptureOptions};
 
     fn run(capture: &mut AccCapture, a: Vector3<f64>, w: Vector3<f64>, n: usize) -> Vec<CaptureEvent> {
         (0..n).filter_map(|_| capture.push(a, Some(w))).collect()
@@ -726,45 +543,5 @@ mod tests {
         let long = DetectorOptions { still_seconds: 1e12, ..DetectorOptions::default() };
         assert!(AccCapture::new(long).is_err());
         assert!(MagCapture::new(MagCaptureOptions { per_face: 0, ..MagCaptureOptions::default() }).is_err());
-    }
-
-    #[test]
-    fn faces_follow_the_dominant_axis_with_its_sign() {
-        let t = 0.8 * 9.8;
-        assert_eq!(Face::from_acc(Vector3::new(0.3, -9.7, 1.0), t), Some(Face::MinusY));
-        assert_eq!(Face::from_acc(Vector3::new(0.0, 0.0, 9.8), t), Some(Face::PlusZ));
-        // 45° between two axes: neither exceeds 0.8 g.
-        assert_eq!(Face::from_acc(Vector3::new(6.93, 0.0, -6.93), t), None);
-        assert_eq!(Face::from_acc(Vector3::new(f64::NAN, 0.0, 0.0), t), None);
-        assert_eq!(Face::MinusZ.to_string(), "-z");
-    }
-
-    #[test]
-    fn mag_capture_spaces_samples_and_fills_faces() {
-        let options = MagCaptureOptions { per_face: 2, ..MagCaptureOptions::default() };
-        let mut c = MagCapture::new(options).expect("valid options");
-        let down = Vector3::new(0.0, 0.0, -9.75);
-        let m = Vector3::new(0.2, 0.0, 0.4);
-        assert!(c.push(m, down).is_some());
-        // 0.03 gauss away: too close.
-        assert_eq!(c.push(m + Vector3::new(0.03, 0.0, 0.0), down), None);
-        assert!(c.push(m + Vector3::new(0.05, 0.0, 0.0), down).is_some());
-        // The face is full.
-        assert_eq!(c.push(m + Vector3::new(0.2, 0.0, 0.0), down), None);
-        assert_eq!(c.counts(), [0, 0, 0, 0, 0, 2]);
-        let mut k = 0.0;
-        for face in 0..5 {
-            let mut a = Vector3::zeros();
-            a[face / 2] = if face % 2 == 0 { 9.8 } else { -9.8 };
-            for _ in 0..2 {
-                k += 1.0;
-                c.push(Vector3::new(-0.5, 0.1 * k, 0.0), a);
-            }
-        }
-        assert!(c.is_done());
-        assert_eq!(c.counts(), [2; 6]);
-        assert_eq!(c.push(m, down), Some(MagEvent::Done));
-        assert_eq!(c.push(m, down), None);
-        assert_eq!(c.log().len(), 12);
     }
 }

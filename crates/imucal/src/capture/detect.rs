@@ -1,42 +1,7 @@
-//! Accelerometer feature points: the static poses the fit works on.
-//!
-//! A feature point is the mean of the accelerometer over a short still period; at rest the
-//! accelerometer measures only gravity, so the calibrated points should all have norm `g`.
-//! Two sources:
-//!
-//! * **Logged** ([`logged_points`]): the course logger writes them into the log itself. In
-//!   `e_acc1_A.bin` rows 4–6 (fields 3..6) are zero except at the 10 records where a point
-//!   was captured; there they hold the mean of the last 100 samples of rows 1–3, that record
-//!   included.
-//! * **Detected** ([`detect`]): found again in a raw 3-axis stream with the logger's rule,
-//!   by feeding the stream sample by sample through the same state machine the page and
-//!   `calib capture` use ([`crate::capture::AccCapture`]), so a detected point and a point
-//!   captured live are the same computation.
-//!
-//! # The capture rule ([`DetectorOptions`], course defaults)
-//! 1. *Still*: with a gyro, the board is still while `‖ω‖ < gyro_threshold` (0.1 rad/s).
-//!    It must stay still for more than `still_seconds` (1 s, i.e. `⌊rate·still_seconds⌋ + 1`
-//!    samples).
-//! 2. *Averaging*: the next `window` (100) samples, still throughout, are averaged. The
-//!    standard deviation of their norms (MATLAB's `std`, `n − 1`) must be below
-//!    `norm_std_factor · g` (0.005 g), else the attempt is rejected as not steady and, while
-//!    the board stays still, judged again half a window (50 samples) later on a window
-//!    slid by half. (The capture records of `e_acc1_A.bin` all fall on one 50-sample grid,
-//!    372 + 50 k, which suggests the logger also decides every 50 samples.)
-//! 3. *Distance*: the mean must be at least `min_distance_factor · g` (0.1 g) from every
-//!    earlier point, else it is rejected as too close.
-//! 4. After a capture or a too-close rejection the board must move (one sample not still)
-//!    before the next attempt, so a board left lying does not produce a rejection every
-//!    second. Capture stops after `max_points` (10).
-//!
-//! *Without a gyro* the rate is estimated from the accelerometer itself: over the last
-//! `tilt_seconds` (0.2 s) of samples, the tilt rate is
-//! `‖ā_late − ā_early‖ / (‖ā‖ · tilt_seconds / 2)` (rad/s), where `ā_early`, `ā_late` are the
-//! means of the two halves of the window and `ā` of all of it: the angular speed at which
-//! the gravity direction turns. It is compared with the same `gyro_threshold`. Rotation
-//! about the vertical is invisible to it, which does not matter here: a feature point only
-//! needs the gravity direction to be constant. With the course's noise (σ ≈ 0.03 m/s²) the
-//! estimate's own noise is about 0.01 rad/s, well below the threshold.
+//! Feature points found again in a raw accelerometer stream ([`detect`]): the stream fed,
+//! sample by sample, through the accelerometer's capture machine ([`AccCapture`], whose
+//! docs give the rule), so a detected point and a point captured live are the same
+//! computation.
 //!
 //! # The course file against the rule
 //! In `e_acc1_A.bin` points 2 and 7 (1-based) are 0.925 m/s² apart, less than 0.1 g =
@@ -49,77 +14,10 @@ use nalgebra::Vector3;
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::capture::{AccCapture, CaptureError, CaptureEvent, RejectReason};
+use crate::capture::acc::{AccCapture, CaptureEvent, DetectorOptions, RejectReason};
+use crate::capture::error::CaptureError;
+use crate::capture::points::FeaturePoint;
 use crate::lang::Bilingual;
-use crate::samples::Samples;
-
-/// First field (0-based) of the logged feature point: rows 4–6 of the course log.
-pub const LOGGED_POINT_FIELD: usize = 3;
-
-/// One feature point: the record (sample index) where it was captured and its value.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct FeaturePoint {
-    /// Record of the log (0-based) at which the point was captured: the last sample of its
-    /// averaging window.
-    pub index: usize,
-    /// The mean accelerometer vector over the window (m/s², or whatever unit the stream has).
-    pub value: Vector3<f64>,
-}
-
-/// The feature points a course log carries in rows 4–6: every record where one of those
-/// fields is non-zero. A table narrower than 6 fields has none.
-pub fn logged_points(samples: &Samples) -> Vec<FeaturePoint> {
-    if samples.fields < LOGGED_POINT_FIELD + 3 {
-        return Vec::new();
-    }
-    samples
-        .vectors(LOGGED_POINT_FIELD)
-        .into_iter()
-        .enumerate()
-        .filter(|(_, v)| v.iter().any(|x| *x != 0.0))
-        .map(|(index, value)| FeaturePoint { index, value })
-        .collect()
-}
-
-/// The thresholds of the capture rule (see the module docs); `Default` is the course's.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
-#[serde(default)]
-pub struct DetectorOptions {
-    /// Sample rate (Hz): 250 for the course logger.
-    pub rate_hz: f64,
-    /// Angular rate below which the board is still (rad/s): 0.1.
-    pub gyro_threshold: f64,
-    /// The board must be still for more than this long before averaging (s): 1.
-    pub still_seconds: f64,
-    /// Samples averaged into one point: 100.
-    pub window: usize,
-    /// The norms in the window must have a standard deviation below this times `g`: 0.005.
-    pub norm_std_factor: f64,
-    /// A new point must be at least this times `g` from every earlier one: 0.1.
-    pub min_distance_factor: f64,
-    /// Capture stops after this many points: 10.
-    pub max_points: usize,
-    /// Gravity in the stream's unit: 9.8 (m/s²), or 1 for a stream in g.
-    pub g: f64,
-    /// Without a gyro: the window over which the tilt rate is estimated (s): 0.2.
-    pub tilt_seconds: f64,
-}
-
-impl Default for DetectorOptions {
-    fn default() -> Self {
-        DetectorOptions {
-            rate_hz: 250.0,
-            gyro_threshold: 0.1,
-            still_seconds: 1.0,
-            window: 100,
-            norm_std_factor: 0.005,
-            min_distance_factor: 0.1,
-            max_points: 10,
-            g: 9.8,
-            tilt_seconds: 0.2,
-        }
-    }
-}
 
 /// Something the student should know about a detection; not an error.
 #[derive(Debug, Clone, PartialEq, Serialize, Error)]
@@ -226,18 +124,6 @@ pub fn detect(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn logged_points_are_the_nonzero_records_of_rows_4_to_6() {
-        let mut s = Samples::new(6);
-        for k in 0..5 {
-            let p = if k == 3 { [1.0, 0.0, -2.0] } else { [0.0; 3] };
-            s.values.extend_from_slice(&[k as f64, 0.5, 9.8]);
-            s.values.extend_from_slice(&p);
-        }
-        assert_eq!(logged_points(&s), vec![FeaturePoint { index: 3, value: Vector3::new(1.0, 0.0, -2.0) }]);
-        assert!(logged_points(&Samples::from_vectors(&[Vector3::new(1.0, 2.0, 3.0)])).is_empty());
-    }
 
     /// A still stretch `n` samples long at `a`, noise-free, with a still gyro.
     fn hold(a: Vector3<f64>, n: usize, acc: &mut Vec<Vector3<f64>>, gyro: &mut Vec<Vector3<f64>>) {

@@ -1,6 +1,6 @@
 //! A live capture session: bytes from the serial port in, the course's feature points or
 //! magnetometer samples out. One [`LiveSession`] joins the MAVLink [`FrameDecoder`], the
-//! choice of IMU stream and the capture state machine of [`crate::capture`], so the page's
+//! choice of IMU stream and the capture state machines ([`AccCapture`], [`MagCapture`]), so the page's
 //! "Connect Pixhawk" and `calib capture` over a recording run the same code.
 //!
 //! The session is a pure function of what was done to it: the bytes pushed and the redos,
@@ -8,71 +8,21 @@
 //! on that to survive a reload or a pulled cable: it keeps the raw bytes and the redos in
 //! IndexedDB and replays them.
 //!
-//! Stream choice ([`StreamChoice`], the one rule for the page, `calib capture` and
-//! `calib info`): the first IMU message seen fixes the stream, except that HIGHRES_IMU,
-//! once seen, replaces any other (on PX4 it is fully calibrated and the highest rate).
-//! Only instance 0 is used.
-//!
-//! The capture's `.bin` is written by one function, [`write_log`]: float32 `MWLOGV01` with
-//! the board's unset clock of the course's files ([`crate::io::mwlog::UNSET_CLOCK_S`]), so the
-//! page's download and `calib capture` of the same bytes are the same file.
+//! The IMU stream is chosen by [`StreamChoice`]; the session's `.bin` is written by
+//! [`write_log`], the one writer of the page's download and `calib capture`.
 
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use crate::capture::{
-    AccCapture, CaptureError, CaptureEvent, CaptureState, MagCapture, MagCaptureOptions, MagEvent,
-};
-use crate::capture::{DetectorOptions, FeaturePoint};
-use crate::io::mwlog::{self, Layout, MwlogError, ValueType};
+use crate::capture::acc::{AccCapture, CaptureEvent, CaptureState, DetectorOptions};
+use crate::capture::error::CaptureError;
+use crate::capture::mag::{MagCapture, MagCaptureOptions, MagEvent};
+use crate::capture::points::FeaturePoint;
+use crate::capture::stream::{StreamChoice, StreamStep};
+use crate::capture::write::write_log;
+use crate::io::mwlog::MwlogError;
 use crate::mavlink::{Calibration, DecoderStats, Encoder, Frame, FrameDecoder, ImuSample, Message};
 use crate::samples::Samples;
-
-/// What [`StreamChoice::accept`] did with a sample.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StreamStep {
-    /// Not the stream in use (another message, or instance ≠ 0): ignore it.
-    Skip,
-    /// A sample of the stream in use.
-    Same,
-    /// The first sample of a new stream (the first IMU message, or HIGHRES_IMU replacing
-    /// another): use it.
-    Switched,
-}
-
-/// The IMU stream in use and the rule that picks it (module docs).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct StreamChoice {
-    current: Option<(&'static str, Calibration)>,
-}
-
-impl StreamChoice {
-    /// Decides on the IMU sample `sample` of the message `name`.
-    pub fn accept(&mut self, name: &'static str, sample: &ImuSample) -> StreamStep {
-        if sample.instance != 0 {
-            return StreamStep::Skip;
-        }
-        match self.current {
-            Some((current, _)) if current == name => StreamStep::Same,
-            Some(_) if name != "HIGHRES_IMU" => StreamStep::Skip,
-            _ => {
-                self.current = Some((name, sample.calibrated));
-                StreamStep::Switched
-            }
-        }
-    }
-
-    /// The stream in use: its message name and what the autopilot applied to it.
-    pub fn current(&self) -> Option<(&'static str, Calibration)> {
-        self.current
-    }
-}
-
-/// A capture's log as the course logger writes it: float32 `MWLOGV01` with the board's
-/// unset clock. The one writer of the page's live capture and `calib capture`.
-pub fn write_log(log: &Samples) -> Result<Vec<u8>, MwlogError> {
-    mwlog::write(Layout::V01, mwlog::UNSET_CLOCK_S, ValueType::Single, log)
-}
 
 /// Which sensor the session captures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

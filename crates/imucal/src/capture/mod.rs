@@ -1,9 +1,33 @@
-//! Capture.
+//! From samples to feature points: the points a course log carries, the ones found again
+//! in a stream, and the live capture that makes them, fed one sample at a time. The page
+//! (from a serial stream), `calib capture` and the tests all drive the same machines.
+//!
+//! - [`points`](FeaturePoint): a feature point, and the ones logged in rows 4–6
+//!   ([`logged_points`]);
+//! - [`AccCapture`]: the accelerometer's capture machine and its rule ([`DetectorOptions`]);
+//! - [`detect`](detect()): the same machine run over a recorded stream;
+//! - [`MagCapture`]: the magnetometer's machine, samples filed by [`Face`];
+//! - [`StreamChoice`]: which IMU stream of a MAVLink link is used;
+//! - [`LiveSession`]: MAVLink bytes in, points out (framer, stream choice, machine);
+//! - [`write_log`]: the one writer of a capture's `.bin`.
+//!
+//! Inside the folder each file uses only those above it in this list (and `error`, the
+//! machines' one error type, which uses none).
 
 mod acc;
 mod detect;
+mod error;
 mod live;
+mod mag;
+mod points;
+mod stream;
+mod write;
 
-pub use acc::*;
-pub use detect::*;
-pub use live::*;
+pub use acc::{AccCapture, CaptureEvent, CaptureState, DetectorOptions, RejectReason};
+pub use detect::{detect, DetectWarning, Detection};
+pub use error::CaptureError;
+pub use live::{LiveEvent, LiveSession, LiveStatus, Sensor};
+pub use mag::{Face, MagCapture, MagCaptureOptions, MagEvent, MagSample};
+pub use points::{logged_points, FeaturePoint, LOGGED_POINT_FIELD};
+pub use stream::{StreamChoice, StreamStep};
+pub use write::write_log;
