@@ -23,6 +23,7 @@ use imucal::fit::Start;
 use imucal::io::{input, params};
 use imucal::lang::{Bilingual, Note};
 use imucal::px4::Undo;
+use imucal::simulate;
 
 use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UndoArg};
 
@@ -102,9 +103,9 @@ fn run(command: Command) -> Result<(), Failure> {
         Command::Simulate { sensor, seed, out, truth, tlog, serial } => {
             let mag = matches!(sensor, SensorArg::Mag);
             let (bytes, known) = if tlog {
-                experiment::session_tlog(seed, mag)?
+                simulate::session_tlog(seed, mag)?
             } else if serial {
-                let (recording, known) = experiment::session_tlog(seed, mag)?;
+                let (recording, known) = simulate::session_tlog(seed, mag)?;
                 (imucal::io::tlog::serial_bytes(&imucal::io::tlog::decode(&recording)), known)
             } else {
                 let sample = experiment::sample(mag, seed)?;

@@ -193,7 +193,7 @@ fn params_files_become_plain_objects() {
 #[wasm_bindgen_test]
 fn a_live_capture_of_a_replayed_session_captures_ten_points_in_any_chunking() {
     use imucal_wasm::LiveCapture;
-    let (recording, _) = imucal::experiment::session_tlog(3, false).unwrap();
+    let (recording, _) = imucal::simulate::session_tlog(3, false).unwrap();
     let stream = imucal::io::tlog::serial_bytes(&imucal::io::tlog::decode(&recording));
     let mut whole = LiveCapture::new("acc").unwrap();
     let events = Array::from(&whole.push(&stream).unwrap());

@@ -13,6 +13,7 @@ use imucal::fit::{fit, FitOptions, Level};
 use imucal::io::{input, params};
 use imucal::lang::{Bilingual, Value};
 use imucal::mavlink::{Encoder, Message, ScaledImu};
+use imucal::simulate;
 use imucal::Samples;
 use nalgebra::Vector3;
 
@@ -133,7 +134,7 @@ fn a_binary_log_given_as_parameters_is_named_not_quoted() {
     assert_eq!(e.code(), "params.binary_log");
     assert!(e.to_string().starts_with("this is a binary log (MWLOGV01)"), "{e}");
     assert!(e.zh().starts_with("这是二进制日志（MWLOGV01）"), "{}", e.zh());
-    let (tlog, _) = experiment::session_tlog(1, false).unwrap();
+    let (tlog, _) = simulate::session_tlog(1, false).unwrap();
     assert!(params::read(&tlog).unwrap_err().to_string().contains("(tlog)"));
     assert_eq!(params::read(b"\x00\x01\x02garbage").unwrap_err().code(), "params.not_text");
     // A malformed text line is quoted short and printable.
@@ -155,7 +156,7 @@ fn the_simulators_truth_names_its_cal_values_as_px4_does() {
 /// A session whose first `k` IMU messages are SCALED_IMU, then HIGHRES_IMU: the stream
 /// choice matters.
 fn mixed_session() -> Vec<u8> {
-    let (tlog, _) = experiment::session_tlog(3, false).unwrap();
+    let (tlog, _) = simulate::session_tlog(3, false).unwrap();
     let read = imucal::io::tlog::read(&tlog);
     let mut autopilot = Encoder { seq: 0, sysid: 1, compid: 1 };
     let mut out = Vec::new();

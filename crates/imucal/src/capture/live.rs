@@ -255,7 +255,7 @@ mod tests {
 
     #[test]
     fn a_session_replayed_in_any_chunking_captures_the_same_points() {
-        let (tlog, _) = crate::experiment::session_tlog(2, false).unwrap();
+        let (tlog, _) = crate::simulate::session_tlog(2, false).unwrap();
         let raw = crate::io::tlog::read(&tlog);
         assert!(raw.frames.len() > 1000);
         // Live bytes have no tlog stamps: strip them to the plain stream.
@@ -281,7 +281,7 @@ mod tests {
 
     #[test]
     fn garbage_and_a_cut_stream_lose_nothing_already_captured() {
-        let (tlog, _) = crate::experiment::session_tlog(5, false).unwrap();
+        let (tlog, _) = crate::simulate::session_tlog(5, false).unwrap();
         let raw = crate::io::tlog::read(&tlog);
         let mut e = Encoder { seq: 0, sysid: 1, compid: 1 };
         let mut s = LiveSession::new(Sensor::Acc).unwrap();
@@ -303,7 +303,7 @@ mod tests {
 
     #[test]
     fn a_magnetometer_session_fills_all_six_faces() {
-        let (tlog, _) = crate::experiment::session_tlog(4, true).unwrap();
+        let (tlog, _) = crate::simulate::session_tlog(4, true).unwrap();
         let mut s = LiveSession::new(Sensor::Mag).unwrap();
         let mut e = Encoder { seq: 0, sysid: 1, compid: 1 };
         let mut events = Vec::new();
