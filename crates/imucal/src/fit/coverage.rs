@@ -1,0 +1,116 @@
+//! How the points cover the sphere of directions ([`Coverage`]), and which poses to add.
+
+use nalgebra::{SymmetricEigen, Vector3};
+use serde::Serialize;
+
+use crate::lang::Note;
+use crate::params;
+
+/// How the points cover the sphere of directions.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Coverage {
+    /// Eigenvalues (ascending) of `mean(d dᵀ)` for the unit directions `d` of `x + b`;
+    /// they sum to 1 and are each 1/3 for an even cover.
+    pub scatter_eigenvalues: [f64; 3],
+    /// Length of the mean direction: 0 for an even cover, near 1 when all point one way.
+    pub mean_direction: f64,
+    /// `√(λmin/λmax)` of the covariance of the points themselves: 0 when they lie in a plane.
+    pub flatness: f64,
+    /// Points per face `+x, −x, +y, −y, +z, −z` (the face of a direction is its largest
+    /// component).
+    pub faces: [usize; 6],
+    /// Faces with no point, named `"+x"`, `"-z"`, ….
+    pub missing_faces: Vec<String>,
+}
+
+pub(super) const FACE_NAMES: [&str; 6] = ["+x", "-x", "+y", "-y", "+z", "-z"];
+
+/// Coverage of the sphere by the directions of `x + b`.
+pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
+    let n = points.len().max(1) as f64;
+    let mut scatter = nalgebra::Matrix3::<f64>::zeros();
+    let mut mean_dir = Vector3::zeros();
+    let mut faces = [0usize; 6];
+    let mut sum = Vector3::zeros();
+    for p in points {
+        sum += p;
+        let y = p + bias;
+        let norm = y.norm();
+        if norm == 0.0 {
+            continue;
+        }
+        let d = y / norm;
+        scatter += d * d.transpose();
+        mean_dir += d;
+        let axis = d.iamax();
+        let face = 2 * axis + usize::from(d[axis] < 0.0);
+        if let Some(c) = faces.get_mut(face) {
+            *c += 1;
+        }
+    }
+    let mut ev: Vec<f64> = SymmetricEigen::new(scatter / n).eigenvalues.iter().copied().collect();
+    ev.sort_by(f64::total_cmp);
+    let mean = sum / n;
+    let cov =
+        points.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - mean) * (p - mean).transpose()) / n;
+    let cev = SymmetricEigen::new(cov).eigenvalues;
+    let (lo, hi) = (cev.min(), cev.max());
+    Coverage {
+        scatter_eigenvalues: [ev[0], ev[1], ev[2]],
+        mean_direction: (mean_dir / n).norm(),
+        flatness: if hi > 0.0 { (lo.max(0.0) / hi).sqrt() } else { 0.0 },
+        faces,
+        missing_faces: faces
+            .iter()
+            .zip(FACE_NAMES)
+            .filter(|(c, _)| **c == 0)
+            .map(|(_, f)| f.to_string())
+            .collect(),
+    }
+}
+
+/// Below this flatness the points count as one plane.
+pub(super) const FLAT: f64 = 1e-3;
+
+/// What poses to add, as a note (`fit.planar`, `fit.missing_faces`, `fit.spread_poses`).
+pub(super) fn pose_hint(c: &Coverage) -> Note {
+    if c.flatness < FLAT {
+        return Note::new(
+            "fit.planar",
+            "the points lie in one plane; add poses that tilt the board out of that plane (every axis pointing up and down)",
+            "这些点位于同一平面内；请增加让板子离开该平面的姿态（各轴分别朝上、朝下）",
+        )
+        .with(params! {"flatness" => c.flatness});
+    }
+    if !c.missing_faces.is_empty() {
+        let f = c.missing_faces.join(", ");
+        return Note::new(
+            "fit.missing_faces",
+            format!("no points on the faces {f}; add poses with the measured vector along {f} (for the accelerometer: each of these axes pointing up and down)"),
+            format!("{f} 这些面上没有点；请增加测量向量沿 {f} 的姿态（加速度计：让这些轴分别朝上、朝下）"),
+        )
+        .with(params! {"faces" => f.clone()});
+    }
+    Note::new(
+        "fit.spread_poses",
+        "spread the poses over all six faces and the directions in between",
+        "请让姿态覆盖全部六个面以及面与面之间的方向",
+    )
+}
+
+pub(super) fn coverage_warnings(c: &Coverage, warnings: &mut Vec<Note>) {
+    if c.flatness < FLAT || !c.missing_faces.is_empty() {
+        warnings.push(pose_hint(c));
+    }
+    if c.mean_direction > 0.8 {
+        let d = c.mean_direction;
+        warnings.push(
+            Note::new(
+                "fit.one_sided",
+                format!("the directions all point one way (mean direction length {d:.2}); scale and bias are then confounded: add the opposite poses"),
+                format!("方向几乎都朝同一侧（平均方向长度 {d:.2}）；此时比例因子与零偏相互混淆：请增加相反的姿态"),
+            )
+            .with(params! {"mean_direction" => d}),
+        );
+    }
+}

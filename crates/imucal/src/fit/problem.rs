@@ -1,0 +1,223 @@
+//! The fit as a least-squares problem: one pass over the points accumulates the cost, `JᵀJ`
+//! and `Jᵀr` (analytic, or `lm.m`'s forward differences), chunked so native builds use
+//! every core and every target gets the same bits.
+
+use nalgebra::{DMatrix, Vector3};
+
+use crate::fit::lm::{self, LeastSquares, Normal};
+use crate::fit::model::{ErrorModel, Evaluator, ModelKind, MAX_PARAMS};
+use crate::fit::options::JacobianKind;
+
+/// The fit as a [`LeastSquares`] problem over borrowed points.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Problem<'a> {
+    pub(super) points: &'a [Vector3<f64>],
+    pub(super) kind: ModelKind,
+    pub(super) target: f64,
+    pub(super) jacobian: JacobianKind,
+}
+
+impl Problem<'_> {
+    fn evaluator(&self, p: &[f64]) -> Evaluator {
+        let model =
+            ErrorModel::new(self.kind, p.to_vec()).unwrap_or_else(|_| ErrorModel::identity(self.kind));
+        Evaluator::new(&model)
+    }
+
+    /// The one pass: cost, and `JᵀJ`, `Jᵀr` in fixed-size matrices (no allocation per point),
+    /// summed per chunk of points (`by_chunks`).
+    fn pass(&self, p: &[f64], want: bool) -> Normal {
+        let ev = self.evaluator(p);
+        let g = self.target;
+        if !want {
+            let costs =
+                by_chunks(self.points, |chunk| chunk.iter().map(|x| ev.residual(x, g).powi(2)).sum::<f64>());
+            return Normal::cost_only(costs.into_iter().sum());
+        }
+        let partial = by_chunks(self.points, |chunk| {
+            let mut sums = Sums::default();
+            let mut row = [0.0; MAX_PARAMS];
+            for x in chunk {
+                let r = ev.residual_gradient(x, g, &mut row);
+                sums.add(&row, r);
+            }
+            sums
+        });
+        Sums::total(&partial).into_normal(p.len())
+    }
+
+    /// A pass with lm.m's forward differences (`p.len() + 1` residuals per point).
+    fn pass_differences(&self, p: &[f64], dp: f64) -> Normal {
+        let ev = self.evaluator(p);
+        let g = self.target;
+        let steps: Vec<f64> = p.iter().map(|&v| lm::difference_step(v, dp)).collect();
+        let shifted: Vec<Evaluator> = (0..p.len())
+            .map(|i| {
+                let mut q = p.to_vec();
+                q[i] += steps[i];
+                self.evaluator(&q)
+            })
+            .collect();
+        let partial = by_chunks(self.points, |chunk| {
+            let mut sums = Sums::default();
+            let mut row = [0.0; MAX_PARAMS];
+            for x in chunk {
+                let r = ev.residual(x, g);
+                for (j, (shifted, step)) in row.iter_mut().zip(shifted.iter().zip(&steps)) {
+                    *j = (shifted.residual(x, g) - r) / step;
+                }
+                sums.add(&row, r);
+            }
+            sums
+        });
+        Sums::total(&partial).into_normal(p.len())
+    }
+}
+
+/// Points per partial sum in a pass.
+pub(super) const CHUNK: usize = 1 << 15;
+
+/// `f` of every chunk of `CHUNK` points, in order. Native builds spread the chunks over the
+/// cores (a 1e6-sample pass is 31 chunks); the wasm module runs them one after another. The
+/// chunks and the order their sums are added in do not depend on the number of threads, so
+/// the page and `calib` get the same bits.
+pub(super) fn by_chunks<T: Send>(points: &[Vector3<f64>], f: impl Fn(&[Vector3<f64>]) -> T + Sync) -> Vec<T> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let chunks: Vec<&[Vector3<f64>]> = points.chunks(CHUNK).collect();
+        if threads > 1 && chunks.len() > 1 {
+            let per_thread = chunks.len().div_ceil(threads);
+            let f = &f;
+            return std::thread::scope(|scope| {
+                let workers: Vec<_> = chunks
+                    .chunks(per_thread)
+                    .map(|group| scope.spawn(move || group.iter().map(|c| f(c)).collect::<Vec<T>>()))
+                    .collect();
+                workers
+                    .into_iter()
+                    .flat_map(|w| match w.join() {
+                        Ok(parts) => parts,
+                        Err(panic) => std::panic::resume_unwind(panic),
+                    })
+                    .collect()
+            });
+        }
+    }
+    points.chunks(CHUNK).map(f).collect()
+}
+
+/// `f` of every point, in order. Native builds fill the output on every core, in one
+/// contiguous run of points per thread; each value depends on its point alone, so the
+/// result does not depend on the number of threads. The per-point vectors of a fit
+/// (residuals, calibrated points) are most of its time after LM on a large log.
+pub(crate) fn map_points<T: Clone + Default + Send>(
+    points: &[Vector3<f64>],
+    f: impl Fn(&Vector3<f64>) -> T + Sync,
+) -> Vec<T> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        if threads > 1 && points.len() > CHUNK {
+            // Zero-filled numbers come from the allocator as untouched pages, so their page
+            // faults happen in the threads that write them.
+            let mut out = vec![T::default(); points.len()];
+            let per_thread = points.len().div_ceil(threads);
+            let f = &f;
+            std::thread::scope(|scope| {
+                for (out, points) in out.chunks_mut(per_thread).zip(points.chunks(per_thread)) {
+                    scope.spawn(move || out.iter_mut().zip(points).for_each(|(o, p)| *o = f(p)));
+                }
+            });
+            return out;
+        }
+    }
+    points.iter().map(f).collect()
+}
+
+/// `Σ r²`, `Jᵀr` and the upper triangle of `JᵀJ` in fixed-size storage: the per-point work
+/// is `P(P + 3)/2` multiply-adds for `P = MAX_PARAMS` and no allocation.
+///
+/// Every model is summed at that size, a smaller one (the 6 parameters of `diag`) with its
+/// missing columns zero, and the normal equations are cut to its size: the same bits as
+/// sums of its own size, since the real entries see the same operations in the same
+/// order. One copy of the hot loop instead of one per parameter count is 1.4 KB less of
+/// the wasm module gzipped; it costs a 1e6-sample `diag` fit about a fifth more time.
+struct Sums {
+    cost: f64,
+    jtr: [f64; MAX_PARAMS],
+    /// Row `a`, columns `a..` are summed; the lower triangle is mirrored once at the end.
+    jtj: [[f64; MAX_PARAMS]; MAX_PARAMS],
+}
+
+impl Default for Sums {
+    fn default() -> Self {
+        Sums { cost: 0.0, jtr: [0.0; MAX_PARAMS], jtj: [[0.0; MAX_PARAMS]; MAX_PARAMS] }
+    }
+}
+
+impl Sums {
+    /// Adds one point: its Jacobian row `j` and residual `r`.
+    #[inline(always)]
+    fn add(&mut self, j: &[f64; MAX_PARAMS], r: f64) {
+        self.cost += r * r;
+        for a in 0..MAX_PARAMS {
+            self.jtr[a] += j[a] * r;
+            for b in a..MAX_PARAMS {
+                self.jtj[a][b] += j[a] * j[b];
+            }
+        }
+    }
+
+    fn merge(&mut self, other: &Sums) {
+        self.cost += other.cost;
+        for a in 0..MAX_PARAMS {
+            self.jtr[a] += other.jtr[a];
+            for b in a..MAX_PARAMS {
+                self.jtj[a][b] += other.jtj[a][b];
+            }
+        }
+    }
+
+    /// The partial sums added in order.
+    fn total(partial: &[Sums]) -> Sums {
+        let mut total = Sums::default();
+        for part in partial {
+            total.merge(part);
+        }
+        total
+    }
+
+    /// The normal equations of the first `n` parameters.
+    fn into_normal(self, n: usize) -> Normal {
+        let upper = |a: usize, b: usize| if a <= b { self.jtj[a][b] } else { self.jtj[b][a] };
+        Normal {
+            cost: self.cost,
+            jtj: DMatrix::from_fn(n, n, upper),
+            jtr: nalgebra::DVector::from_fn(n, |a, _| self.jtr[a]),
+        }
+    }
+}
+
+impl LeastSquares for Problem<'_> {
+    fn params(&self) -> usize {
+        self.kind.param_count()
+    }
+
+    fn residual_count(&self) -> usize {
+        self.points.len()
+    }
+
+    fn accumulate(&self, p: &[f64], want_jacobian: bool) -> Normal {
+        match self.jacobian {
+            JacobianKind::FiniteDifference { dp } if want_jacobian => self.pass_differences(p, dp),
+            _ => self.pass(p, want_jacobian),
+        }
+    }
+}
+
+/// `‖h(xₖ)‖ − target` for every point.
+pub fn residuals(points: &[Vector3<f64>], model: &ErrorModel, target: f64) -> Vec<f64> {
+    let ev = Evaluator::new(model);
+    map_points(points, |x| ev.residual(x, target))
+}
