@@ -4,7 +4,7 @@
 use super::crc::Crc16;
 use super::decoder::{HEADER_V2, MAGIC_V2};
 use super::messages::{message_info, CommandLong, Heartbeat, Message, MAV_CMD_SET_MESSAGE_INTERVAL};
-use super::MavlinkError;
+use crate::lang::Bilingual;
 
 /// The largest message id MAVLink 2 can carry (24 bits).
 pub const MAX_MESSAGE_ID: u32 = 0x00FF_FFFF;
@@ -125,6 +125,56 @@ impl Encoder {
         out.extend(crc.value().to_le_bytes());
         self.seq = self.seq.wrapping_add(1);
         out
+    }
+}
+
+/// What the encoder refuses. Decoding never fails: bad bytes are counted in
+/// [`DecoderStats`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum MavlinkError {
+    /// The payload is longer than a frame can carry.
+    #[error("a MAVLink payload holds at most {max} bytes, this one has {len}: split the data or send a shorter message")]
+    PayloadTooLong {
+        /// Bytes given.
+        len: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// The message id needs more than 24 bits.
+    #[error("message id {id} does not fit MAVLink 2's 24 bits: check the id")]
+    MessageIdOutOfRange {
+        /// The id given.
+        id: u32,
+    },
+    /// No CRC_EXTRA is known for this id.
+    #[error("message id {id} is not one this program knows, so its CRC_EXTRA is unknown: pass the CRC_EXTRA from the dialect's XML")]
+    UnknownMessage {
+        /// The id given.
+        id: u32,
+    },
+}
+
+impl Bilingual for MavlinkError {
+    fn zh(&self) -> String {
+        match self {
+            MavlinkError::PayloadTooLong { len, max } => {
+                format!("MAVLink 载荷最多 {max} 字节，此载荷有 {len} 字节：请拆分数据或发送更短的消息")
+            }
+            MavlinkError::MessageIdOutOfRange { id } => {
+                format!("消息 ID {id} 超出 MAVLink 2 的 24 位范围：请检查 ID")
+            }
+            MavlinkError::UnknownMessage { id } => {
+                format!("本程序不认识消息 ID {id}，不知道它的 CRC_EXTRA：请从方言 XML 中给出 CRC_EXTRA")
+            }
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            MavlinkError::PayloadTooLong { .. } => "mavlink.payload_too_long",
+            MavlinkError::MessageIdOutOfRange { .. } => "mavlink.message_id_out_of_range",
+            MavlinkError::UnknownMessage { .. } => "mavlink.unknown_message",
+        }
     }
 }
 

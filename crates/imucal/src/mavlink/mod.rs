@@ -65,61 +65,9 @@ pub use decoder::{
     decode_all, DecoderStats, Frame, FrameDecoder, Version, CRC_LEN, HEADER_V1, HEADER_V2, IFLAG_SIGNED,
     MAGIC_V1, MAGIC_V2, MAX_FRAME, SIGNATURE_LEN,
 };
-pub use encoder::{Encoder, MAX_MESSAGE_ID, MAX_PAYLOAD};
+pub use encoder::{Encoder, MavlinkError, MAX_MESSAGE_ID, MAX_PAYLOAD};
 pub use imu::{Calibration, ImuSample, STANDARD_GRAVITY};
 pub use messages::{
     message_info, CommandAck, CommandLong, Heartbeat, HighresImu, Message, MessageInfo, RawImu, ScaledImu,
     MAV_AUTOPILOT_INVALID, MAV_CMD_SET_MESSAGE_INTERVAL, MAV_STATE_ACTIVE, MAV_TYPE_GCS, MESSAGES,
 };
-
-use crate::lang::Bilingual;
-
-/// What the encoder refuses. Decoding never fails: bad bytes are counted in
-/// [`DecoderStats`].
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum MavlinkError {
-    /// The payload is longer than a frame can carry.
-    #[error("a MAVLink payload holds at most {max} bytes, this one has {len}: split the data or send a shorter message")]
-    PayloadTooLong {
-        /// Bytes given.
-        len: usize,
-        /// The limit.
-        max: usize,
-    },
-    /// The message id needs more than 24 bits.
-    #[error("message id {id} does not fit MAVLink 2's 24 bits: check the id")]
-    MessageIdOutOfRange {
-        /// The id given.
-        id: u32,
-    },
-    /// No CRC_EXTRA is known for this id.
-    #[error("message id {id} is not one this program knows, so its CRC_EXTRA is unknown: pass the CRC_EXTRA from the dialect's XML")]
-    UnknownMessage {
-        /// The id given.
-        id: u32,
-    },
-}
-
-impl Bilingual for MavlinkError {
-    fn zh(&self) -> String {
-        match self {
-            MavlinkError::PayloadTooLong { len, max } => {
-                format!("MAVLink 载荷最多 {max} 字节，此载荷有 {len} 字节：请拆分数据或发送更短的消息")
-            }
-            MavlinkError::MessageIdOutOfRange { id } => {
-                format!("消息 ID {id} 超出 MAVLink 2 的 24 位范围：请检查 ID")
-            }
-            MavlinkError::UnknownMessage { id } => {
-                format!("本程序不认识消息 ID {id}，不知道它的 CRC_EXTRA：请从方言 XML 中给出 CRC_EXTRA")
-            }
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            MavlinkError::PayloadTooLong { .. } => "mavlink.payload_too_long",
-            MavlinkError::MessageIdOutOfRange { .. } => "mavlink.message_id_out_of_range",
-            MavlinkError::UnknownMessage { .. } => "mavlink.unknown_message",
-        }
-    }
-}
