@@ -1,0 +1,94 @@
+//! What a file holds ([`inspect_loaded`]), and a long log thinned for a plot ([`decimate`]).
+
+use serde::Serialize;
+
+use crate::capture::{self, FeaturePoint};
+use crate::experiment::outcome::{signal_problem, SHORTEST_STREAM};
+use crate::io::input::{self, Format};
+use crate::lang::Note;
+use crate::samples::Samples;
+
+/// What a file holds, for `calib info` and the page's header panel.
+#[derive(Debug, Clone, Serialize)]
+pub struct Inspection {
+    pub format: Format,
+    pub fields: usize,
+    /// The logger's element type (`single`, …) for `.bin` files.
+    pub value_type: Option<String>,
+    pub records: usize,
+    /// The board's wall clock in the `.bin` header (seconds; often 2000-01-01, unset).
+    pub wall_clock_s: Option<u32>,
+    pub first_timestamp_us: Option<u64>,
+    pub last_timestamp_us: Option<u64>,
+    /// The `.mat` variable read.
+    pub variable: Option<String>,
+    /// Whether the format carries a timestamp per record (the timestamped MWLOG layout).
+    pub has_timestamps: bool,
+    /// Feature points in rows 4–6.
+    pub logged_points: Vec<FeaturePoint>,
+    /// A guess of what the file is: `acc` (a log with points), `points`, `mag`, `stream`.
+    pub kind: &'static str,
+    /// Mean norm of rows 1–3 (m/s² or gauss).
+    pub mean_norm: f64,
+    pub warnings: Vec<Note>,
+}
+
+/// Describes a loaded file.
+pub fn inspect_loaded(loaded: &input::Loaded) -> Inspection {
+    let samples = &loaded.samples;
+    let logged_points = capture::logged_points(samples);
+    let norms: Vec<f64> = samples.vectors(0).iter().map(|v| v.norm()).filter(|n| n.is_finite()).collect();
+    let mean_norm = if norms.is_empty() { f64::NAN } else { norms.iter().sum::<f64>() / norms.len() as f64 };
+    let kind = if !logged_points.is_empty() {
+        "acc"
+    } else if mean_norm < 3.0 {
+        "mag"
+    } else if samples.len() < SHORTEST_STREAM {
+        "points"
+    } else {
+        "stream"
+    };
+    let stamps = samples.timestamps_us.as_deref().unwrap_or(&[]);
+    let mut warnings = loaded.warnings.clone();
+    // A fit of this log would be refused: say so beside the file already.
+    warnings.extend(signal_problem(samples).map(|e| Note::of(&e)));
+    Inspection {
+        format: loaded.format,
+        fields: samples.fields,
+        value_type: loaded.header.as_ref().map(|h| h.value_type.name().to_string()),
+        records: samples.len(),
+        wall_clock_s: loaded.header.as_ref().map(|h| h.wall_clock_s),
+        first_timestamp_us: stamps.first().copied(),
+        last_timestamp_us: stamps.last().copied(),
+        variable: loaded.variable.clone(),
+        has_timestamps: samples.timestamps_us.is_some(),
+        logged_points,
+        kind,
+        mean_norm,
+        warnings,
+    }
+}
+
+/// Every `step`-th record's first three rows, at most `max` records, for plotting.
+#[derive(Debug, Clone, Serialize)]
+pub struct Decimated {
+    pub index: Vec<f64>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+/// Thins a long log to at most `max` records for a time-series plot.
+pub fn decimate(samples: &Samples, max: usize) -> Decimated {
+    let n = samples.len();
+    let step = n.div_ceil(max.max(1)).max(1);
+    let rows_shown = samples.fields.min(3);
+    let mut out = Decimated { index: Vec::new(), rows: vec![Vec::new(); rows_shown] };
+    for k in (0..n).step_by(step) {
+        if let Some(record) = samples.record(k) {
+            out.index.push(k as f64);
+            for (row, value) in out.rows.iter_mut().zip(record) {
+                row.push(*value);
+            }
+        }
+    }
+    out
+}

@@ -1,0 +1,69 @@
+//! The design experiment ([`calibrate_mag`]): undo, normalise by the mean norm, fit to 1;
+//! the bias in normalised units and in gauss, and PX4's own calibration for comparison.
+
+use std::collections::BTreeMap;
+use std::ops::ControlFlow;
+
+use crate::experiment::checks;
+use crate::experiment::outcome::{
+    calibrated, check_signal, fit_points, norms, triple, vectors, ExperimentError, Outcome,
+};
+use crate::experiment::request::{PointSource, Request};
+use crate::fit::lm::Iteration;
+use crate::fit::model::ModelKind;
+use crate::fit::{self};
+use crate::px4::{self, MagCal, Px4Error};
+use crate::samples::Samples;
+
+fn mag_cal(cal: &BTreeMap<String, f64>) -> Result<MagCal, Px4Error> {
+    match MagCal::from_params(cal, 0) {
+        Err(Px4Error::NoParameters { .. }) => Ok(MagCal::default()),
+        other => other,
+    }
+}
+
+/// The design experiment: undo, normalise by the mean norm, fit to 1.
+pub fn calibrate_mag(
+    samples: &Samples,
+    request: &Request,
+    progress: &mut dyn FnMut(&Iteration) -> ControlFlow<()>,
+) -> Result<Outcome, ExperimentError> {
+    let logged = vectors(samples)?;
+    check_signal(samples)?;
+    let cal = mag_cal(&request.cal)?;
+    let raw = px4::undo_mag(&logged, &cal, request.undo)?;
+    let (sum, count) =
+        raw.iter().map(|v| v.norm()).filter(|n| n.is_finite()).fold((0.0, 0), |(s, c), n| (s + n, c + 1));
+    let mean_norm = if count == 0 { f64::NAN } else { sum / count as f64 };
+    let unit = if mean_norm.is_finite() && mean_norm > 0.0 { mean_norm } else { 1.0 };
+    let normalised = fit::map_points(&raw, |v| v / unit);
+    drop(raw);
+    let report = fit_points(&normalised, &request.fit_options(1.0), progress)?;
+    let residuals_px4 = fit::map_points(&logged, |v| (v / unit).norm() - 1.0);
+    let cost_px4 = residuals_px4.iter().map(|r| r * r).sum();
+    let bias_gauss = report.bias.map(|b| b * unit);
+    let px4_params = match report.model {
+        // h = S (x/m + b) = (S/m)(x + m b): in gauss the matrix is S/m and the offset −m b;
+        // PX4 keeps the field's size, so the matrix is exported as S (unit gain on ‖B‖ = m).
+        ModelKind::Sym => {
+            MagCal::from_fit_symmetric(report.matrix, bias_gauss).map(|c| c.to_params(0)).unwrap_or_default()
+        }
+        _ => MagCal::from_fit(report.scale, bias_gauss).to_params(0),
+    };
+    let mut outcome = Outcome {
+        calibrated: calibrated(&report, &normalised),
+        points: fit::map_points(&normalised, triple),
+        point_norms: norms(&normalised),
+        indices: (0..normalised.len()).collect(),
+        source: PointSource::AsIs,
+        warnings: Vec::new(),
+        mean_norm: Some(mean_norm),
+        bias_gauss: Some(bias_gauss),
+        residuals_px4: Some(residuals_px4),
+        cost_px4: Some(cost_px4),
+        px4_params,
+        report,
+    };
+    checks::mag(&mut outcome, &normalised, mean_norm);
+    Ok(outcome)
+}

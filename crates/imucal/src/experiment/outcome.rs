@@ -1,0 +1,213 @@
+//! What an experiment returns ([`Outcome`]) or why it refuses ([`ExperimentError`]), and
+//! the steps every experiment shares: the signal check, the fit with progress and
+//! cancelling, the calibrated points.
+
+use std::ops::ControlFlow;
+
+use nalgebra::Vector3;
+use serde::Serialize;
+
+use crate::capture::CaptureError;
+use crate::experiment::request::PointSource;
+use crate::fit::lm::Iteration;
+use crate::fit::model::ErrorModel;
+use crate::fit::{self, FitError, FitOptions, FitReport};
+use crate::io::input::LoadError;
+use crate::io::mwlog::MwlogError;
+use crate::lang::{Bilingual, Note};
+use crate::px4::Px4Error;
+use crate::samples::Samples;
+use crate::simulate::SimulateError;
+
+/// Why an experiment could not run. Poor data that can still be fitted is in the report.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExperimentError {
+    #[error("{0}")]
+    Load(#[from] LoadError),
+    #[error("{0}")]
+    Px4(#[from] Px4Error),
+    #[error("{0}")]
+    Fit(#[from] FitError),
+    #[error("{0}")]
+    Capture(#[from] CaptureError),
+    #[error("{0}")]
+    Mwlog(#[from] MwlogError),
+    #[error("{0}")]
+    Simulate(#[from] SimulateError),
+    /// Fewer than three numbers per record.
+    #[error("the file has {fields} field(s) per record, but a 3-axis sensor needs at least 3: load a log with x, y, z columns")]
+    TooFewFields { fields: usize },
+    /// `--points logged` on a log without rows 4–6 points.
+    #[error(
+        "the log has no feature points in rows 4–6: choose detection, or load the logger's 6-field file"
+    )]
+    NoLoggedPoints,
+    /// A MAVLink recording held no usable IMU message.
+    #[error("the recording holds no IMU messages (HIGHRES_IMU, SCALED_IMU, RAW_IMU): {frames} intact frame(s) of other kinds; ask the autopilot for an IMU stream")]
+    NoImuMessages { frames: u64 },
+    /// Every value of the log is zero: a sensor that was not logging.
+    #[error("every sample is zero: the sensor recorded nothing ({records} records of 0, 0, 0); check that the sensor is connected and logging, then record again")]
+    AllZero { records: usize },
+    /// Every record holds the same vector: a frozen or disconnected sensor.
+    #[error("every sample is the same vector ({}, {}, {}) in all {records} records: the sensor's reading never changed (frozen or disconnected); check the sensor and record again", value[0], value[1], value[2])]
+    Constant { records: usize, value: [f64; 3] },
+    /// The computation was cancelled by its caller.
+    #[error("the fit was cancelled")]
+    Cancelled,
+}
+
+impl Bilingual for ExperimentError {
+    fn zh(&self) -> String {
+        match self {
+            ExperimentError::Load(e) => e.zh(),
+            ExperimentError::Px4(e) => e.zh(),
+            ExperimentError::Fit(e) => e.zh(),
+            ExperimentError::Capture(e) => e.zh(),
+            ExperimentError::Mwlog(e) => e.zh(),
+            ExperimentError::Simulate(e) => e.zh(),
+            ExperimentError::TooFewFields { fields } => {
+                format!("文件每条记录只有 {fields} 个字段，三轴传感器至少需要 3 个：请载入含 x、y、z 三列的日志")
+            }
+            ExperimentError::NoLoggedPoints => {
+                "日志第 4–6 行没有特征点：请改用自动检测，或载入记录器的 6 字段文件".to_string()
+            }
+            ExperimentError::NoImuMessages { frames } => format!(
+                "记录中没有 IMU 消息（HIGHRES_IMU、SCALED_IMU、RAW_IMU），只有 {frames} 个其他类型的完整帧：请让飞控发送 IMU 数据流"
+            ),
+            ExperimentError::AllZero { records } => format!(
+                "所有样本都是零：传感器什么也没有记录（{records} 条记录均为 0, 0, 0）；请检查传感器是否连接并在记录，然后重新记录"
+            ),
+            ExperimentError::Constant { records, value } => format!(
+                "全部 {records} 条记录都是同一个向量（{}, {}, {}）：传感器读数从未变化（冻结或断开）；请检查传感器后重新记录",
+                value[0], value[1], value[2]
+            ),
+            ExperimentError::Cancelled => "拟合已取消".to_string(),
+        }
+    }
+
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            ExperimentError::Load(e) => e.params(),
+            ExperimentError::Px4(e) => e.params(),
+            ExperimentError::Fit(e) => e.params(),
+            ExperimentError::Capture(e) => e.params(),
+            ExperimentError::Mwlog(e) => e.params(),
+            ExperimentError::Simulate(e) => e.params(),
+            ExperimentError::TooFewFields { fields } => crate::params! {"fields" => *fields},
+            ExperimentError::NoImuMessages { frames } => crate::params! {"frames" => *frames},
+            ExperimentError::AllZero { records } => crate::params! {"records" => *records},
+            ExperimentError::Constant { records, value } => {
+                crate::params! {"records" => *records, "x" => value[0], "y" => value[1], "z" => value[2]}
+            }
+            ExperimentError::NoLoggedPoints | ExperimentError::Cancelled => crate::params! {},
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            ExperimentError::Load(e) => e.code(),
+            ExperimentError::Px4(e) => e.code(),
+            ExperimentError::Fit(e) => e.code(),
+            ExperimentError::Capture(e) => e.code(),
+            ExperimentError::Mwlog(e) => e.code(),
+            ExperimentError::Simulate(e) => e.code(),
+            ExperimentError::TooFewFields { .. } => "experiment.too_few_fields",
+            ExperimentError::NoLoggedPoints => "experiment.no_logged_points",
+            ExperimentError::NoImuMessages { .. } => "experiment.no_imu_messages",
+            ExperimentError::AllZero { .. } => "experiment.all_zero",
+            ExperimentError::Constant { .. } => "experiment.constant",
+            ExperimentError::Cancelled => "experiment.cancelled",
+        }
+    }
+}
+
+/// Records shorter than this cannot hold the logger's still period (1 s at 250 Hz plus a
+/// 100-sample window), so such an input is taken as a set of points.
+pub(super) const SHORTEST_STREAM: usize = 350;
+
+/// What a calibration found, with the data behind it for the plots.
+#[derive(Debug, Clone, Serialize)]
+pub struct Outcome {
+    pub report: FitReport,
+    /// The points fitted, after undoing PX4's calibration (normalised for the magnetometer:
+    /// already divided by `mean_norm`, never to be normalised again).
+    pub points: Vec<[f64; 3]>,
+    /// `‖x‖` of each point of `points` (m/s², or normalised for the magnetometer).
+    pub point_norms: Vec<f64>,
+    /// The same points through the fitted model.
+    pub calibrated: Vec<[f64; 3]>,
+    /// Record index of each point in the input.
+    pub indices: Vec<usize>,
+    pub source: PointSource,
+    pub warnings: Vec<Note>,
+    /// Magnetometer: the mean norm of the undone samples (gauss) that normalised them.
+    pub mean_norm: Option<f64>,
+    /// Magnetometer: the bias in gauss (normalised bias × mean norm).
+    pub bias_gauss: Option<[f64; 3]>,
+    /// Magnetometer: `‖x_PX4 / mean_norm‖ − 1` for the log as PX4 calibrated it.
+    pub residuals_px4: Option<Vec<f64>>,
+    pub cost_px4: Option<f64>,
+    /// PX4's parameters for this result, in PX4's convention.
+    pub px4_params: Vec<(String, f64)>,
+}
+
+pub(super) fn triple(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+pub(super) fn vectors(samples: &Samples) -> Result<Vec<Vector3<f64>>, ExperimentError> {
+    if samples.fields < 3 {
+        return Err(ExperimentError::TooFewFields { fields: samples.fields });
+    }
+    Ok(samples.vectors(0))
+}
+
+/// A log that holds no measurement: every value zero (a sensor that was not logging), or
+/// every record's vector (fields 1–3) the same (a frozen sensor). `None` for anything else,
+/// an empty log included (the readers report that).
+pub fn signal_problem(samples: &Samples) -> Option<ExperimentError> {
+    let records = samples.len();
+    if records == 0 {
+        return None;
+    }
+    if samples.values.iter().all(|v| *v == 0.0) {
+        return Some(ExperimentError::AllZero { records });
+    }
+    let first = samples.record(0)?.get(..3)?;
+    if records >= 2 && samples.records().all(|r| r.get(..3) == Some(first)) {
+        return Some(ExperimentError::Constant { records, value: [first[0], first[1], first[2]] });
+    }
+    None
+}
+
+pub(super) fn check_signal(samples: &Samples) -> Result<(), ExperimentError> {
+    signal_problem(samples).map_or(Ok(()), Err)
+}
+
+pub(super) fn norms(points: &[Vector3<f64>]) -> Vec<f64> {
+    fit::map_points(points, |p| p.norm())
+}
+
+pub(super) fn calibrated(report: &FitReport, points: &[Vector3<f64>]) -> Vec<[f64; 3]> {
+    match ErrorModel::new(report.model, report.params.clone()) {
+        Ok(model) => fit::map_points(points, |p| triple(&model.apply(p))),
+        Err(_) => Vec::new(),
+    }
+}
+
+pub(super) fn fit_points(
+    points: &[Vector3<f64>],
+    options: &FitOptions,
+    progress: &mut dyn FnMut(&Iteration) -> ControlFlow<()>,
+) -> Result<FitReport, ExperimentError> {
+    let mut cancelled = false;
+    let report = fit::fit_observed(points, options, &mut |it| {
+        let flow = progress(it);
+        cancelled |= flow.is_break();
+        flow
+    })?;
+    if cancelled {
+        return Err(ExperimentError::Cancelled);
+    }
+    Ok(report)
+}

@@ -1,0 +1,113 @@
+//! What an experiment is asked to do ([`Request`]): where the points come from, the
+//! calibration to undo, the model and the solver's options.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::capture::DetectorOptions;
+use crate::fit::lm::LmOptions;
+use crate::fit::model::ModelKind;
+use crate::fit::{FitOptions, JacobianKind, Start};
+use crate::px4::Undo;
+
+/// Where the accelerometer's points come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PointSource {
+    /// Logged rows 4–6 when the log has them; the input itself when it is too short to hold
+    /// a still period; otherwise detection.
+    #[default]
+    Auto,
+    /// Rows 4–6 of the log (as in `e_acc1_A.bin`).
+    Logged,
+    /// The logger's rule run over rows 1–3.
+    Detect,
+    /// Every record is a point (as in `AccRaw.mat`).
+    AsIs,
+}
+
+/// How the Jacobian is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JacobianChoice {
+    #[default]
+    Analytic,
+    FiniteDifference,
+}
+
+/// What the student set on the page, or the teacher on the command line.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Request {
+    /// Target norm for the accelerometer (m/s², or 1). The magnetometer always fits to 1.
+    pub g: f64,
+    /// PX4's calibration parameters the log was recorded with (`CAL_ACC0_XOFF`, …,
+    /// `CAL_MAG0_ZODIAG`); empty means none was applied.
+    pub cal: BTreeMap<String, f64>,
+    /// How to undo them.
+    pub undo: Undo,
+    pub model: ModelKind,
+    pub start: Start,
+    pub init: Option<Vec<f64>>,
+    pub p_min: Option<Vec<f64>>,
+    pub p_max: Option<Vec<f64>>,
+    pub jacobian: JacobianChoice,
+    /// Relative finite-difference step (`lm.m`'s `dp`).
+    pub dp: f64,
+    pub max_iterations: Option<usize>,
+    /// Gradient tolerance (`lm.m`'s `epsilon_1`).
+    pub tol_gradient: Option<f64>,
+    /// Step tolerance (`lm.m`'s `epsilon_2`).
+    pub tol_step: Option<f64>,
+    pub points: PointSource,
+    /// The logger's capture rule, for detection in a stream (the course's by default).
+    pub detector: DetectorOptions,
+}
+
+impl Default for Request {
+    fn default() -> Self {
+        Request {
+            g: 9.8,
+            cal: BTreeMap::new(),
+            undo: Undo::Course,
+            model: ModelKind::Diag,
+            start: Start::Given,
+            init: None,
+            p_min: None,
+            p_max: None,
+            jacobian: JacobianChoice::Analytic,
+            dp: -0.001,
+            max_iterations: None,
+            tol_gradient: None,
+            tol_step: None,
+            points: PointSource::Auto,
+            detector: DetectorOptions::default(),
+        }
+    }
+}
+
+impl Request {
+    pub(super) fn fit_options(&self, target: f64) -> FitOptions {
+        let defaults = LmOptions::default();
+        let lm = LmOptions {
+            max_iterations: self.max_iterations.unwrap_or(defaults.max_iterations),
+            epsilon_1: self.tol_gradient.unwrap_or(defaults.epsilon_1),
+            epsilon_2: self.tol_step.unwrap_or(defaults.epsilon_2),
+            ..defaults
+        };
+        FitOptions {
+            model: self.model,
+            target,
+            init: self.init.clone(),
+            p_min: self.p_min.clone(),
+            p_max: self.p_max.clone(),
+            jacobian: match self.jacobian {
+                JacobianChoice::Analytic => JacobianKind::Analytic,
+                JacobianChoice::FiniteDifference => JacobianKind::FiniteDifference { dp: self.dp },
+            },
+            lm,
+            start: self.start,
+        }
+    }
+}

@@ -1,0 +1,118 @@
+use std::ops::ControlFlow;
+
+use nalgebra::Vector3;
+
+use super::*;
+use crate::experiment::checks::distinct_poses;
+use crate::fit::{Level, Start};
+use crate::samples::Samples;
+
+use crate::simulate::Rng;
+
+/// `n` points on a sphere of radius `r` through `K (x + b)` undone, with noise σ.
+fn sphere(n: usize, r: f64, k: [f64; 3], b: [f64; 3], sigma: f64, seed: u64) -> Vec<Vector3<f64>> {
+    let mut rng = Rng::new(seed);
+    (0..n)
+        .map(|i| {
+            let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+            let phi = i as f64 * 2.399_963_229_728_653;
+            let s = (1.0 - z * z).sqrt();
+            let h = r * Vector3::new(s * phi.cos(), s * phi.sin(), z);
+            Vector3::from_fn(|a, _| h[a] / k[a] - b[a] + sigma * rng.normal())
+        })
+        .collect()
+}
+
+fn as_points(request: &Request) -> Request {
+    Request { points: PointSource::AsIs, ..request.clone() }
+}
+
+fn acc_outcome(points: &[Vector3<f64>], g: f64) -> Outcome {
+    let req = as_points(&Request { g, ..Request::default() });
+    calibrate_acc(&Samples::from_vectors(points), &req, &mut |_| ControlFlow::Continue(())).unwrap()
+}
+
+fn mag_outcome(points: &[Vector3<f64>]) -> Outcome {
+    // The closed-form start: from the identity, LM can run off to a huge sphere when the
+    // offset is larger than the field.
+    let req = Request { start: Start::ClosedForm, ..Request::default() };
+    calibrate_mag(&Samples::from_vectors(points), &req, &mut |_| ControlFlow::Continue(())).unwrap()
+}
+
+fn codes(o: &Outcome) -> Vec<&str> {
+    o.warnings.iter().map(|n| n.code).collect()
+}
+
+#[test]
+fn a_good_magnetometer_passes_and_noise_above_16_mgauss_fails() {
+    // 0.5 gauss field; noise σ per axis gives a radial RMS of about σ.
+    let b = [0.1, -0.05, 0.2];
+    let quiet = mag_outcome(&sphere(120, 0.5, [1.02, 0.98, 1.0], b, 0.002, 1));
+    assert_eq!(quiet.report.verdict.level, Level::Pass, "{:?} {:?}", quiet.report.verdict, codes(&quiet));
+    // The RMS in mGauss is the radial noise, ≈ 2 mGauss here: well inside 16.
+    let rms_mg = quiet.report.rms_after * quiet.mean_norm.unwrap() * 1000.0;
+    assert!((1.0..3.0).contains(&rms_mg), "{rms_mg}");
+    let noisy = mag_outcome(&sphere(120, 0.5, [1.02, 0.98, 1.0], b, 0.03, 2));
+    assert_eq!(noisy.report.verdict.level, Level::Fail);
+    assert!(codes(&noisy).contains(&"check.mag_rms"), "{:?}", codes(&noisy));
+    let note = noisy.warnings.iter().find(|n| n.code == "check.mag_rms").unwrap();
+    assert!(note.en.contains("mGauss") && note.zh.contains("毫高斯"));
+}
+
+#[test]
+fn magnetometer_offsets_are_bounded_like_px4() {
+    let warn = mag_outcome(&sphere(120, 0.5, [1.0; 3], [0.8, 0.0, 0.0], 0.001, 3));
+    assert!(
+        codes(&warn).contains(&"check.mag_offset_large"),
+        "{:?} {:?} {:?}",
+        codes(&warn),
+        warn.bias_gauss,
+        warn.mean_norm
+    );
+    assert_eq!(warn.report.verdict.level, Level::Warn);
+    let fail = mag_outcome(&sphere(120, 0.5, [1.0; 3], [0.0, -1.5, 0.0], 0.001, 4));
+    assert!(codes(&fail).contains(&"check.mag_offset_max"), "{:?} {:?}", codes(&fail), fail.bias_gauss);
+    assert_eq!(fail.report.verdict.level, Level::Fail);
+}
+
+#[test]
+fn magnetometer_in_microtesla_or_counts_is_named() {
+    // 50 µT written as if it were gauss.
+    let ut = mag_outcome(&sphere(120, 50.0, [1.0; 3], [1.0, 2.0, -1.0], 0.1, 5));
+    assert!(codes(&ut).contains(&"check.mag_units"));
+    assert!(ut.report.verdict.reason.en.contains("µT"), "{}", ut.report.verdict.reason.en);
+    let counts = mag_outcome(&sphere(120, 600.0, [1.0; 3], [10.0, 0.0, 0.0], 1.0, 6));
+    assert!(counts.report.verdict.reason.en.contains("raw counts"));
+}
+
+#[test]
+fn raw_counts_are_not_m_per_s2() {
+    // An MPU6000 at ±8 g: 4096 counts per g.
+    let pts = sphere(30, 4096.0, [1.0; 3], [20.0, -10.0, 5.0], 2.0, 7);
+    let o = acc_outcome(&pts, 9.8);
+    assert_eq!(o.report.verdict.level, Level::Fail);
+    assert!(codes(&o).contains(&"check.acc_raw_counts"), "{:?}", codes(&o));
+    // The analysis experiment (m/s² fitted to g = 1) is not a units error.
+    let g1 = acc_outcome(&sphere(30, 9.8, [1.0; 3], [0.1, 0.0, 0.0], 0.005, 8), 1.0);
+    assert!(!codes(&g1).iter().any(|c| c.starts_with("check.acc")), "{:?}", codes(&g1));
+}
+
+#[test]
+fn repeated_poses_are_counted() {
+    let base = sphere(12, 9.8, [1.0; 3], [0.1, 0.2, -0.1], 0.003, 9);
+    assert_eq!(distinct_poses(&base), Some(12));
+    let mut doubled = base.clone();
+    doubled.extend(base.iter().take(4).map(|p| p + Vector3::new(0.01, 0.0, 0.0)));
+    assert_eq!(distinct_poses(&doubled), Some(12));
+    let o = acc_outcome(&doubled, 9.8);
+    assert!(codes(&o).contains(&"check.duplicate_points"), "{:?}", codes(&o));
+    assert_ne!(o.report.verdict.level, Level::Pass);
+    // Four poses repeated three times: fewer poses than the diag model's 6 parameters.
+    let few: Vec<Vector3<f64>> = base.iter().take(4).cycle().take(12).copied().collect();
+    assert_eq!(distinct_poses(&few), Some(4));
+    let o = acc_outcome(&few, 9.8);
+    assert_eq!(o.report.verdict.level, Level::Fail);
+    assert!(codes(&o).contains(&"check.too_few_poses"), "{:?}", codes(&o));
+    // A dense stream stops the count early instead of comparing every pair.
+    assert_eq!(distinct_poses(&sphere(5000, 9.8, [1.0; 3], [0.0; 3], 0.003, 10)), None);
+}
