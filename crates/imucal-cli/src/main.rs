@@ -22,7 +22,7 @@ use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::fit::Start;
 use imucal::io::{input, params};
 use imucal::lang::{Bilingual, Note};
-use imucal::px4::Undo;
+use imucal::px4::{self, Undo};
 use imucal::simulate;
 
 use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UndoArg};
@@ -168,20 +168,22 @@ fn cal_map(args: &FitArgs, mag: bool, odiag: Option<[f64; 3]>) -> Result<BTreeMa
         let set = params::read(&read(path)?)?;
         cal.extend(set.0.into_iter().map(|(name, p)| (name, p.value)));
     }
-    let prefix = if mag { "CAL_MAG0_" } else { "CAL_ACC0_" };
-    let mut put = |kind: &str, values: Option<[f64; 3]>, default: f64| {
-        if values.is_some() || !cal.keys().any(|k| k.starts_with(prefix) && k.ends_with(kind)) {
-            let v = values.unwrap_or([default; 3]);
-            for (axis, value) in ["X", "Y", "Z"].iter().zip(v) {
-                cal.insert(format!("{prefix}{axis}{kind}"), value);
+    // PX4's names in their order: X, Y, Z of OFF, then SCALE, then (magnetometer) ODIAG.
+    let names: Vec<String> =
+        if mag { px4::mag_param_names(0).to_vec() } else { px4::acc_param_names(0).to_vec() };
+    let mut put = |group: usize, values: Option<[f64; 3]>, default: f64| {
+        let triple = &names[3 * group..3 * group + 3];
+        if values.is_some() || !triple.iter().any(|name| cal.contains_key(name)) {
+            for (name, value) in triple.iter().zip(values.unwrap_or([default; 3])) {
+                cal.insert(name.clone(), value);
             }
         }
     };
     if args.cal_off.is_some() || args.cal_scale.is_some() || odiag.is_some() {
-        put("OFF", args.cal_off, 0.0);
-        put("SCALE", args.cal_scale, 1.0);
+        put(0, args.cal_off, 0.0);
+        put(1, args.cal_scale, 1.0);
         if mag {
-            put("ODIAG", odiag, 0.0);
+            put(2, odiag, 0.0);
         }
     }
     Ok(cal)
