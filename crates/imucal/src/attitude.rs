@@ -102,6 +102,9 @@ mod tests {
     use super::*;
     use std::f64::consts::FRAC_PI_2;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     /// The specific force at rest for pitch θ and roll φ, independent of the inverse formula.
     fn at_rest(pitch: f64, roll: f64, g: f64) -> Vector3<f64> {
         g * Vector3::new(pitch.sin(), -pitch.cos() * roll.sin(), -pitch.cos() * roll.cos())

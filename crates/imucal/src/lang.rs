@@ -156,6 +156,9 @@ pub fn excerpt(text: &str, max: usize) -> String {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn excerpts_are_short_and_printable() {
         assert_eq!(excerpt("CAL_ACC0_XOFF", 60), "CAL_ACC0_XOFF");

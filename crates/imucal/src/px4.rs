@@ -381,6 +381,9 @@ pub fn apply_mag(raw: &[Vector3<f64>], cal: &MagCal) -> Vec<Vector3<f64>> {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     /// The course's values for `e_acc1_A.bin` (course-data README).
     fn course_acc() -> AccCal {
         AccCal { off: [-0.006, -0.265, -0.136], scale: [0.992, 0.999, 0.994] }

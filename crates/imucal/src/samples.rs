@@ -69,6 +69,9 @@ impl Samples {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn records_and_rows_follow_the_matlab_layout() {
         let s = Samples { fields: 3, values: vec![1., 2., 3., 4., 5., 6.], timestamps_us: None };

@@ -423,6 +423,9 @@ mod tests {
     use super::*;
     use crate::capture::mag::{Face, MagCapture, MagCaptureOptions};
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     fn run(capture: &mut AccCapture, a: Vector3<f64>, w: Vector3<f64>, n: usize) -> Vec<CaptureEvent> {
         (0..n).filter_map(|_| capture.push(a, Some(w))).collect()
     }

@@ -125,6 +125,9 @@ pub fn detect(
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     /// A still stretch `n` samples long at `a`, noise-free, with a still gyro.
     fn hold(a: Vector3<f64>, n: usize, acc: &mut Vec<Vector3<f64>>, gyro: &mut Vec<Vector3<f64>>) {
         acc.extend(std::iter::repeat_n(a, n));

@@ -253,6 +253,9 @@ impl LiveSession {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn a_session_replayed_in_any_chunking_captures_the_same_points() {
         let (tlog, _) = crate::simulate::session_tlog(2, false).unwrap();

@@ -187,6 +187,9 @@ impl MagCapture {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn faces_follow_the_dominant_axis_with_its_sign() {
         let t = 0.8 * 9.8;

@@ -50,6 +50,9 @@ pub fn logged_points(samples: &Samples) -> Vec<FeaturePoint> {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn logged_points_are_the_nonzero_records_of_rows_4_to_6() {
         let mut s = Samples::new(6);

@@ -1,5 +1,8 @@
 use std::ops::ControlFlow;
 
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
 use nalgebra::Vector3;
 
 use super::*;

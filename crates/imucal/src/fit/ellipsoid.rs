@@ -155,6 +155,9 @@ impl Ellipsoid {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     /// Points on the surface of a known sym model, by inverting it on a spiral of directions.
     fn exact_points(s: &Matrix3<f64>, b: &Vector3<f64>, g: f64, n: usize) -> Vec<Vector3<f64>> {
         let inv = s.try_inverse().unwrap();

@@ -361,6 +361,9 @@ impl Evaluator {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     use crate::simulate::Rng;
 
     fn uniform(rng: &mut Rng, a: f64, b: f64) -> f64 {

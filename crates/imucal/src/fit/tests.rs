@@ -3,6 +3,9 @@ use crate::fit::lm::Normal;
 use crate::fit::problem::{by_chunks, CHUNK};
 use crate::lang::Bilingual;
 
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
 #[test]
 fn chunks_come_back_in_order_whatever_the_threads() {
     let points: Vec<Vector3<f64>> = (0..3 * CHUNK + 5).map(|k| Vector3::new(k as f64, 0.0, 0.0)).collect();

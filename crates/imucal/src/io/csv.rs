@@ -264,6 +264,9 @@ pub fn write(samples: &Samples, header: Option<&[&str]>) -> String {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn separators_header_comments_and_decimal_commas() {
         let want = vec![1.0, -2.5, 3e-3, 4.0, 5.0, 6.0];

@@ -242,6 +242,9 @@ pub fn load(bytes: &[u8]) -> Result<Loaded, LoadError> {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn detects_by_content_and_delegates_errors() {
         assert_eq!(load(b""), Err(LoadError::Empty));

@@ -416,6 +416,9 @@ pub fn write(set: &ParamSet) -> String {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn reads_qgc_param_show_and_plain_lines() {
         let text = "# Onboard parameters for Vehicle 1\n\

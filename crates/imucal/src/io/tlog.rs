@@ -239,6 +239,9 @@ mod tests {
     use super::*;
     use crate::mavlink::Encoder;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     fn tlog(times: &[u64]) -> (Vec<u8>, Vec<usize>) {
         let mut e = Encoder::ground_station();
         let mut out = Vec::new();

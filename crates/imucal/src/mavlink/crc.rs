@@ -52,6 +52,9 @@ pub fn crc16_mcrf4xx(bytes: &[u8]) -> u16 {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn check_value_of_the_catalogue() {
         // The catalogue's check value (Greg Cook, "Catalogue of parametrised CRC algorithms",

@@ -301,6 +301,9 @@ mod tests {
     use crate::mavlink::encoder::Encoder;
     use crate::mavlink::messages::Heartbeat;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     fn heartbeat_frame(seq: u8) -> Vec<u8> {
         let mut e = Encoder { seq, sysid: 1, compid: 1 };
         e.encode(&Message::Heartbeat(Heartbeat::ground_station()))

@@ -183,6 +183,9 @@ mod tests {
     use super::*;
     use crate::mavlink::decoder::decode_all;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn truncates_trailing_zeros_but_keeps_one_byte() {
         let mut e = Encoder::ground_station();

@@ -108,6 +108,9 @@ mod tests {
     use super::*;
     use crate::mavlink::messages::Heartbeat;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn one_g_in_milli_g_is_standard_gravity() {
         let m = ScaledImu {

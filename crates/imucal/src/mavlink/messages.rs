@@ -492,6 +492,9 @@ impl Message {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn payload_lengths_match_the_table_and_round_trip() {
         let mut rng = crate::simulate::Rng::new(0x9E37_79B9_7F4A_7C15);

@@ -129,6 +129,9 @@ mod tests {
     use crate::lang::Bilingual;
     use crate::simulate::truth::{simulate_stream, Truth};
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn a_turn_moves_the_direction_at_the_reported_rate() {
         let (from, to) = (Vector3::new(0.0, 0.0, -1.0), Vector3::new(0.0, -1.0, 0.0));

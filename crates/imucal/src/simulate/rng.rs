@@ -50,6 +50,9 @@ impl Rng {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     #[test]
     fn splitmix64_matches_the_reference_vectors() {
         // The published test vectors for seed 1234567 (reference C implementation).

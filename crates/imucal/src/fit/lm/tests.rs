@@ -1,6 +1,9 @@
 use super::*;
 use crate::lang::Bilingual;
 
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
 /// Rosenbrock as least squares: r = (10 (y − x²), 1 − x), minimum at (1, 1).
 struct Rosenbrock;
 impl LeastSquares for Rosenbrock {

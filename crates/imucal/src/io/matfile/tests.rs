@@ -1,5 +1,8 @@
 use super::*;
 
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
 /// A data element with padding (the writer side of the format, for tests).
 pub(crate) fn el(ty: u32, data: &[u8]) -> Vec<u8> {
     let mut b = ty.to_le_bytes().to_vec();

@@ -223,6 +223,9 @@ pub(crate) fn printable(bytes: &[u8]) -> String {
 mod tests {
     use super::*;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     fn v01_header(fields: u8, code: u8, size: u16) -> Vec<u8> {
         let mut b = MAGIC_V01.to_vec();
         b.extend_from_slice(&946_684_800u32.to_le_bytes());
