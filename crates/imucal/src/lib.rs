@@ -5,28 +5,58 @@
 //! Data flows one way; every step is a function of plain data:
 //!
 //! ```text
-//! bytes → input::load (mwlog | matfile | csv)   → Samples
-//!       → px4::undo_*                           → raw vectors
-//!       → features / capture                    → points
-//!       → fit::fit (model + lm)                 → FitReport
-//!       → attitude, exports                     → plain data
+//! bytes → io::input::load (mwlog | matfile | csv)      → Samples
+//!       → px4::undo_acc / undo_mag                     → raw vectors
+//!       → capture (logged rows 4–6 | detect)           → FeaturePoints
+//!       → fit::fit (model + lm, ellipsoid start)       → FitReport
+//!       → attitude, px4 export                         → plain data
+//! experiment:: runs the whole chain for each of the course's experiments (bytes in,
+//! plain data out); the page and `calib` call those.
+//!
+//! serial bytes → capture::LiveSession (mavlink framer → StreamChoice → AccCapture |
+//!                MagCapture)                           → points, the .bin (capture::write_log)
 //! ```
+//!
+//! # Layout
+//! One folder per concept. Each uses only the ones listed before it ([`lang`] and
+//! [`samples`] are shared by all), and a type two of them need lives in the earlier one:
+//!
+//! | module | what |
+//! |---|---|
+//! | [`mavlink`] | the push framer, the eight messages, the encoder, CRC, IMU samples |
+//! | [`io`] | bytes → [`Samples`]: `mwlog`, `matfile`, `csv`, `params`, `tlog`, `input` (detection) |
+//! | [`capture`] | feature points (logged, detected), the acc and mag capture machines, the live session, the stream choice, the `.bin` writer |
+//! | [`fit`] | `model`, `lm`, `ellipsoid` (the closed-form start), the report, identifiability, coverage, verdict, the fit |
+//! | [`px4`], [`attitude`] | PX4's calibration (undo, export); pitch and roll under a fitted model |
+//! | [`simulate`] | synthetic logs and sessions with a known truth, and the one seeded [`Rng`](simulate::Rng) |
+//! | [`experiment`] | the course's experiments and their checks: bytes in, plain data out |
+//!
+//! `mavlink` comes before `io` because the `.tlog` reader frames MAVLink. Inside a folder
+//! `mod.rs` holds the docs, declares the files and re-exports the folder's public items;
+//! no file uses one that uses it. Unit tests may use [`simulate`]'s generator and
+//! synthetic sessions from any folder.
 //!
 //! The crate is pure: no I/O, no clock, no JavaScript. The wasm adapter and the `calib`
 //! command are thin layers over the same functions, so the page and the command print the
 //! same numbers for the same input.
 
-pub mod attitude;
-pub mod capture;
-pub mod experiment;
-pub mod fit;
-pub mod io;
 pub mod lang;
-pub mod mavlink;
-pub mod px4;
 pub mod samples;
+
+pub mod mavlink;
+
+pub mod io;
+
+pub mod capture;
+
+pub mod fit;
+
+pub mod attitude;
+pub mod px4;
+
 pub mod simulate;
 
-pub use lang::Bilingual;
-pub use lang::Note;
+pub mod experiment;
+
+pub use lang::{Bilingual, Note};
 pub use samples::Samples;

@@ -2,14 +2,15 @@
 //! in a stream, and the live capture that makes them, fed one sample at a time. The page
 //! (from a serial stream), `calib capture` and the tests all drive the same machines.
 //!
-//! - [`points`](FeaturePoint): a feature point, and the ones logged in rows 4–6
-//!   ([`logged_points`]);
-//! - [`AccCapture`]: the accelerometer's capture machine and its rule ([`DetectorOptions`]);
-//! - [`detect`](detect()): the same machine run over a recorded stream;
-//! - [`MagCapture`]: the magnetometer's machine, samples filed by [`Face`];
-//! - [`StreamChoice`]: which IMU stream of a MAVLink link is used;
-//! - [`LiveSession`]: MAVLink bytes in, points out (framer, stream choice, machine);
-//! - [`write_log`]: the one writer of a capture's `.bin`.
+//! - `points.rs`: a [`FeaturePoint`], and the ones logged in rows 4–6 ([`logged_points`]);
+//! - `acc.rs`: the accelerometer's capture machine [`AccCapture`] and its rule
+//!   ([`DetectorOptions`]);
+//! - `detect.rs`: the same machine run over a recorded stream ([`detect()`]);
+//! - `mag.rs`: the magnetometer's machine [`MagCapture`], samples filed by [`Face`];
+//! - `stream.rs`: which IMU stream of a MAVLink link is used ([`StreamChoice`]);
+//! - `write.rs`: the one writer of a capture's `.bin` ([`write_log`]);
+//! - `live.rs`: [`LiveSession`], MAVLink bytes in, points and the `.bin` out (framer,
+//!   stream choice, machine).
 //!
 //! Inside the folder each file uses only those above it in this list (and `error`, the
 //! machines' one error type, which uses none).

@@ -15,6 +15,13 @@
 //!
 //! A log whose samples are all zero, or one repeated vector, is refused before anything is
 //! fitted ([`signal_problem`]); [`inspect_loaded`] reports the same as a warning.
+//!
+//! # Files
+//! `request.rs` ([`Request`]), `outcome.rs` ([`Outcome`], [`ExperimentError`], the steps
+//! every experiment shares), `checks.rs` (the sanity checks behind the verdicts: units,
+//! noise, offsets, repeated poses, the link), `acc.rs`, `mag.rs`, `compare.rs` (g
+//! comparison and attitude), `inspect.rs`, `recording.rs` (built-in samples, MAVLink
+//! recordings, capture over one). Each file uses only those listed before it.
 
 mod acc;
 mod checks;

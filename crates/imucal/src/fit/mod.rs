@@ -28,6 +28,14 @@
 //! see [`crate::fit::model`]); points in one plane or on one face leave scales and biases
 //! undetermined, which the coverage of the sphere shows and the report explains, with the
 //! poses to add.
+//!
+//! # Files
+//! [`model`] (the error model and its Jacobian), [`lm`] (the solver), [`ellipsoid`] (the
+//! closed-form start); `options.rs` ([`FitOptions`], [`FitError`]), `problem.rs` (the one
+//! pass over the points), `coverage.rs` ([`Coverage`], the pose hints), `report.rs`
+//! ([`FitReport`] and its parts), `identifiability.rs` (null directions of `JᵀJ`, σ),
+//! `verdict.rs`; this file holds the default bounds and [`fit`] itself. Each file uses only
+//! those listed before it.
 
 use std::ops::ControlFlow;
 

@@ -30,7 +30,7 @@ pub enum Start {
     ClosedForm,
 }
 
-/// Options of [`fit`].
+/// Options of [`fit`](super::fit()).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct FitOptions {

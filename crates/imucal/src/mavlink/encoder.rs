@@ -129,7 +129,7 @@ impl Encoder {
 }
 
 /// What the encoder refuses. Decoding never fails: bad bytes are counted in
-/// [`DecoderStats`].
+/// [`DecoderStats`](super::DecoderStats).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum MavlinkError {
     /// The payload is longer than a frame can carry.

@@ -13,7 +13,7 @@ use crate::simulate::truth::{
 /// Options of [`simulate_acc`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AccSimOptions {
-    /// The truth; its `cal` must be [`Px4Cal::Acc`] (a `Mag` one is applied as given).
+    /// The truth; its `cal` must be [`Px4Cal::Acc`](super::Px4Cal::Acc) (a `Mag` one is applied as given).
     pub truth: Truth,
     /// The logger's capture rule; its `rate_hz` is the simulation's sample rate.
     pub detector: DetectorOptions,

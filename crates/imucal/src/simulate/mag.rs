@@ -14,7 +14,7 @@ use crate::simulate::truth::{
 /// Options of [`simulate_mag`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MagSimOptions {
-    /// The truth (field strength in `magnitude`); its `cal` should be [`Px4Cal::Mag`].
+    /// The truth (field strength in `magnitude`); its `cal` should be [`Px4Cal::Mag`](super::Px4Cal::Mag).
     pub truth: Truth,
     /// The logger's rule.
     pub capture: MagCaptureOptions,

@@ -17,10 +17,12 @@
 //! * [`simulate_acc`]: the basic experiment, like `e_acc1_A.bin`: 6 fields at 250 Hz, the
 //!   board held still for `hold_seconds` in each of the course's 10 poses and turned
 //!   smoothly (smoothstep along the great circle) in between, with a simulated gyro;
-//!   rows 4–6 come from [`AccCapture`] run on the stream, as the logger does.
+//!   rows 4–6 come from [`AccCapture`](crate::capture::AccCapture) run on the stream, as
+//!   the logger does.
 //! * [`simulate_mag`]: the design experiment, like `e3_m_A.bin`: the board lies on each of
-//!   its six faces in turn, yawing and rocking, and [`MagCapture`] keeps 40 samples per
-//!   face; 3 fields (gauss), one record per accepted sample.
+//!   its six faces in turn, yawing and rocking, and
+//!   [`MagCapture`](crate::capture::MagCapture) keeps 40 samples per face; 3 fields
+//!   (gauss), one record per accepted sample.
 //! * [`simulate_stream`]: `n` sensor vectors `x` in random orientations, for benchmarks.
 //!
 //! # Determinism

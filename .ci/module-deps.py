@@ -1,0 +1,298 @@
+#!/usr/bin/env python3
+"""The core's module graph: no import cycles, and folders used only in their order.
+
+    python3 .ci/module-deps.py [crates/imucal/src] [-v]
+
+Every `crate::…`, `super::…` and `child::…` path in the code (comments and doc comments
+stripped, `use a::{b, c}` expanded, `crate::params!` macros skipped) is resolved to the
+module that defines the item: a path through a folder's `mod.rs` that re-exports an item
+(`pub use acc::AccCapture;`) counts as a use of the file that defines it. Edges are kept
+per source file, production code apart from test code (a `#[cfg(test)]` item, or a
+`tests.rs` included by `#[cfg(test)] mod tests;`, which counts as its parent's).
+
+Fails (exit 1) on production code only:
+  - a cycle between files (strongly connected components, Tarjan);
+  - a cycle between the top-level folders;
+  - a folder using one listed after it in ORDER (`lang` and `samples` are shared).
+Test code is reported, not judged: its cycles and its uses of later folders (the seeded
+generator and synthetic sessions of `simulate`) are listed as notes.
+"""
+import os
+import re
+import sys
+from collections import defaultdict
+
+ROOT = next(
+    (a for a in sys.argv[1:] if not a.startswith("-")),
+    os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "crates", "imucal", "src"),
+)
+ORDER = ["lang", "samples", "mavlink", "io", "capture", "fit", "px4", "attitude", "simulate", "experiment"]
+SHARED = {"lang", "samples"}
+
+
+def module_of(path):
+    rel = os.path.relpath(path, ROOT)[:-3].split(os.sep)
+    if rel[-1] in ("mod", "lib"):
+        rel = rel[:-1]
+    return tuple(rel)
+
+
+files = {}
+for d, _, fs in os.walk(ROOT):
+    for f in fs:
+        if f.endswith(".rs"):
+            p = os.path.join(d, f)
+            files[module_of(p)] = p
+modules = set(files)
+reexports = {}
+
+
+def strip_comments(text):
+    text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+    out = []
+    for line in text.split("\n"):
+        # crude: drop `//` comments not inside a string
+        i, in_str = 0, False
+        while i < len(line):
+            c = line[i]
+            if c == '"' and (i == 0 or line[i - 1] != "\\"):
+                in_str = not in_str
+            if not in_str and line.startswith("//", i):
+                line = line[:i]
+                break
+            i += 1
+        out.append(line)
+    return "\n".join(out)
+
+
+def split_test(text):
+    """(production, test) text: a `#[cfg(test)]` item runs to its closing brace."""
+    prod, test = [], []
+    i = 0
+    while True:
+        j = text.find("#[cfg(test)]", i)
+        if j < 0:
+            prod.append(text[i:])
+            break
+        prod.append(text[i:j])
+        k = j + len("#[cfg(test)]")
+        semi, brace = text.find(";", k), text.find("{", k)
+        if brace < 0 or (0 <= semi < brace):
+            test.append(text[j:semi + 1])
+            i = semi + 1
+            continue
+        depth, m = 0, brace
+        while m < len(text):
+            if text[m] == "{":
+                depth += 1
+            elif text[m] == "}":
+                depth -= 1
+                if depth == 0:
+                    break
+            m += 1
+        test.append(text[j:m + 1])
+        i = m + 1
+    return "\n".join(prod), "\n".join(test)
+
+
+def expand_uses(text):
+    """`use a::{b, c::{d}}` → the full paths `a::b`, `a::c::d`; other paths as they are."""
+    paths = []
+
+    def expand(prefix, body):
+        depth, cur, parts = 0, "", []
+        for c in body:
+            if c == "{":
+                depth += 1
+            elif c == "}":
+                depth -= 1
+            if c == "," and depth == 0:
+                parts.append(cur)
+                cur = ""
+            else:
+                cur += c
+        parts.append(cur)
+        for part in parts:
+            part = part.strip()
+            if not part:
+                continue
+            m = re.match(r"^([\w:]*?)::\{(.*)\}$", part, re.S)
+            if m:
+                expand(prefix + m.group(1) + "::", m.group(2))
+            else:
+                paths.append(prefix + part.split(" as ")[0].strip())
+
+    for m in re.finditer(r"\buse\s+((?:crate|super|self|\w+)(?:::\w+)*)::\{", text):
+        start = m.end()
+        depth, k = 1, start
+        while depth:
+            if text[k] == "{":
+                depth += 1
+            elif text[k] == "}":
+                depth -= 1
+            k += 1
+        expand(m.group(1) + "::", text[start:k - 1])
+    for m in re.finditer(r"\b((?:crate|super)(?:::\w+)+)(::\{|!)?", text):
+        # `crate::params!` is a macro, not a module; `a::{…}` was expanded above
+        if not m.group(2):
+            paths.append(m.group(1))
+    return paths
+
+
+def resolve(current, path):
+    segs = path.split("::")
+    if segs[0] == "crate":
+        base, rest = (), segs[1:]
+    else:
+        # `super` from a file module's own scope is its parent; from inline `mod tests`
+        # inside it, `super` is the file module itself (handled by the caller).
+        base = current
+        rest = segs
+        while rest and rest[0] == "super":
+            base = base[:-1]
+            rest = rest[1:]
+    best = None
+    for n in range(len(rest), -1, -1):
+        cand = base + tuple(rest[:n])
+        if cand in modules:
+            best = cand
+            break
+    if best is None:
+        return None
+    seen = set()
+    while n < len(rest) and (best, rest[n]) in reexports and (best, rest[n]) not in seen:
+        seen.add((best, rest[n]))
+        best = reexports[(best, rest[n])]
+    return best
+
+
+def edges_of(mod, text, test_part):
+    out = set()
+    # a bare `child::…` path (a `mod.rs` re-exporting or calling its own submodule)
+    for m in re.finditer(r"(?<![:\w])(\w+)::", text):
+        if mod + (m.group(1),) in modules:
+            out.add(mod + (m.group(1),))
+    for path in expand_uses(text):
+        if path.startswith("super"):
+            # inside an inline `mod tests {}` the first `super` is the file module itself
+            if test_part and not files[mod].endswith("tests.rs"):
+                path = path.replace("super", "self", 1)
+                path = "::".join(["crate", *mod, *path.split("::")[1:]])
+        target = resolve(mod, path)
+        if target is not None and target != mod and target != ():
+            out.add(target)
+    return out
+
+
+# `pub use child::Item;` in a module: `module::Item` is defined (or re-exported again) in
+# `child`, so a path through the facade depends on `child`, not on the facade.
+for mod, path in sorted(files.items()):
+    text = split_test(strip_comments(open(path, encoding="utf-8").read()))[0]
+    for m in re.finditer(r"\bpub(?:\([\w ]+\))?\s+use\s+([^;]+);", text):
+        body = m.group(1).strip()
+        for full in expand_uses("use " + body + ";") if "{" in body else [body]:
+            full = full.split(" as ")[0].strip()
+            segs = full.split("::")
+            if segs[0] in ("crate", "super", "self"):
+                if segs[0] == "self":
+                    segs = ["crate", *mod, *segs[1:]]
+                target = resolve(mod, "::".join(segs))
+            else:
+                target = resolve(mod, "::".join(["crate", *mod, *segs]))
+            item = segs[-1]
+            if target is not None and target != mod and item != "*":
+                reexports[(mod, item)] = target
+
+prod_edges, test_edges = defaultdict(set), defaultdict(set)
+for mod, path in sorted(files.items()):
+    text = strip_comments(open(path, encoding="utf-8").read())
+    if mod and mod[-1] == "tests":
+        # a `tests.rs` file is its parent's test code
+        test_edges[mod[:-1]] |= edges_of(mod, text, False) - {mod[:-1]}
+        continue
+    p, t = split_test(text)
+    prod_edges[mod] |= edges_of(mod, p, False)
+    test_edges[mod] |= edges_of(mod, t, True) - {mod}
+
+
+def sccs(graph, nodes):
+    index, low, stack, on, out = {}, {}, [], set(), []
+    counter = [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in graph.get(v, ()):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(comp)
+
+    sys.setrecursionlimit(10000)
+    for v in nodes:
+        if v not in index:
+            visit(v)
+    return out
+
+
+def name(m):
+    return "::".join(m) or "crate"
+
+
+def top(m):
+    return m[0] if m else ""
+
+
+status = 0
+for label, graph in [("production", prod_edges),
+                     ("production + tests", {m: prod_edges[m] | test_edges[m] for m in files})]:
+    cyc = sccs(graph, sorted(m for m in files if not (m and m[-1] == "tests")))
+    print(f"file-level cycles, {label}: {len(cyc)}")
+    for c in cyc:
+        print("   ", " ↔ ".join(sorted(name(m) for m in c)))
+        if label == "production":
+            status = 1
+
+folder = defaultdict(set)
+for m, ts in prod_edges.items():
+    for t in ts:
+        if top(m) != top(t):
+            folder[top(m)].add(top(t))
+cyc = sccs(folder, sorted(folder))
+print(f"folder-level cycles, production: {len(cyc)}")
+for c in cyc:
+    print("   ", " ↔ ".join(sorted(c)))
+    status = 1
+
+violations = []
+for label, graph in [("production", prod_edges), ("tests", test_edges)]:
+    for m, ts in sorted(graph.items()):
+        for t in sorted(ts):
+            a, b = top(m), top(t)
+            if a == b or b in SHARED or a not in ORDER or b not in ORDER:
+                continue
+            if ORDER.index(b) > ORDER.index(a):
+                violations.append((label, name(m), name(t)))
+print("uses of a folder listed later (tests: notes only):")
+for label, a, b in violations:
+    print(f"    [{label}] {a} → {b}")
+    if label == "production":
+        status = 1
+if "-v" in sys.argv:
+    print("folder edges:")
+    for a in ORDER:
+        print(f"    {a} → {', '.join(sorted(folder.get(a, ())))}")
+sys.exit(status)
