@@ -16,13 +16,14 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use imucal::attitude::BiasSign;
+use imucal::capture::DetectorOptions;
 use imucal::experiment::{self, PointSource, Request};
-use imucal::features::DetectorOptions;
+use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::fit::Start;
+use imucal::io::{input, params};
 use imucal::lang::{Bilingual, Note};
-use imucal::model::{ErrorModel, ModelKind};
-use imucal::px4::Undo;
-use imucal::{input, params};
+use imucal::px4::{self, Undo};
+use imucal::simulate;
 
 use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UndoArg};
 
@@ -102,10 +103,10 @@ fn run(command: Command) -> Result<(), Failure> {
         Command::Simulate { sensor, seed, out, truth, tlog, serial } => {
             let mag = matches!(sensor, SensorArg::Mag);
             let (bytes, known) = if tlog {
-                experiment::session_tlog(seed, mag)?
+                simulate::session_tlog(seed, mag)?
             } else if serial {
-                let (recording, known) = experiment::session_tlog(seed, mag)?;
-                (imucal::tlog::serial_bytes(&imucal::tlog::decode(&recording)), known)
+                let (recording, known) = simulate::session_tlog(seed, mag)?;
+                (imucal::io::tlog::serial_bytes(&imucal::io::tlog::decode(&recording)), known)
             } else {
                 let sample = experiment::sample(mag, seed)?;
                 (sample.bytes, sample.truth)
@@ -167,20 +168,22 @@ fn cal_map(args: &FitArgs, mag: bool, odiag: Option<[f64; 3]>) -> Result<BTreeMa
         let set = params::read(&read(path)?)?;
         cal.extend(set.0.into_iter().map(|(name, p)| (name, p.value)));
     }
-    let prefix = if mag { "CAL_MAG0_" } else { "CAL_ACC0_" };
-    let mut put = |kind: &str, values: Option<[f64; 3]>, default: f64| {
-        if values.is_some() || !cal.keys().any(|k| k.starts_with(prefix) && k.ends_with(kind)) {
-            let v = values.unwrap_or([default; 3]);
-            for (axis, value) in ["X", "Y", "Z"].iter().zip(v) {
-                cal.insert(format!("{prefix}{axis}{kind}"), value);
+    // PX4's names in their order: X, Y, Z of OFF, then SCALE, then (magnetometer) ODIAG.
+    let names: Vec<String> =
+        if mag { px4::mag_param_names(0).to_vec() } else { px4::acc_param_names(0).to_vec() };
+    let mut put = |group: usize, values: Option<[f64; 3]>, default: f64| {
+        let triple = &names[3 * group..3 * group + 3];
+        if values.is_some() || !triple.iter().any(|name| cal.contains_key(name)) {
+            for (name, value) in triple.iter().zip(values.unwrap_or([default; 3])) {
+                cal.insert(name.clone(), value);
             }
         }
     };
     if args.cal_off.is_some() || args.cal_scale.is_some() || odiag.is_some() {
-        put("OFF", args.cal_off, 0.0);
-        put("SCALE", args.cal_scale, 1.0);
+        put(0, args.cal_off, 0.0);
+        put(1, args.cal_scale, 1.0);
         if mag {
-            put("ODIAG", odiag, 0.0);
+            put(2, odiag, 0.0);
         }
     }
     Ok(cal)
@@ -246,7 +249,7 @@ fn compare_g(args: &FitArgs, attitude: Option<&Path>, course_sign: bool) -> Resu
 }
 
 fn fit(sensor: FitSensor) -> Result<(), Failure> {
-    let no_progress = &mut |_: &imucal::lm::Iteration| ControlFlow::Continue(());
+    let no_progress = &mut |_: &imucal::fit::lm::Iteration| ControlFlow::Continue(());
     let (args, outcome, mag, loaded) = match sensor {
         FitSensor::Acc { fit, g } => {
             let loaded = input::load(&read(&fit.file)?)?;

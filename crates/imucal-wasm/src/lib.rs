@@ -95,8 +95,9 @@ use std::ops::ControlFlow;
 
 use imucal::attitude::BiasSign;
 use imucal::experiment::{self, AttitudeSeries, Outcome, Request};
-use imucal::model::{ErrorModel, ModelKind};
-use imucal::{input, params, Bilingual, Note};
+use imucal::fit::model::{ErrorModel, ModelKind};
+use imucal::io::{input, params};
+use imucal::{Bilingual, Note};
 use js_sys::{Float64Array, Function, Reflect, Uint8Array};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
@@ -146,7 +147,7 @@ fn load(bytes: &[u8]) -> Result<input::Loaded, JsValue> {
 
 /// Calls `on_progress({iteration, cost, lambda, accepted})` per LM iteration; a `false`
 /// return cancels the fit.
-fn progress(on_progress: Option<Function>) -> impl FnMut(&imucal::lm::Iteration) -> ControlFlow<()> {
+fn progress(on_progress: Option<Function>) -> impl FnMut(&imucal::fit::lm::Iteration) -> ControlFlow<()> {
     move |it| {
         let Some(f) = &on_progress else { return ControlFlow::Continue(()) };
         let Ok(arg) = to_js(it) else { return ControlFlow::Continue(()) };
@@ -359,7 +360,7 @@ pub fn read_params(bytes: &[u8]) -> Result<JsValue, JsValue> {
 /// into a new session restores it (the page keeps them in IndexedDB).
 #[wasm_bindgen]
 #[derive(Debug)]
-pub struct LiveCapture(imucal::live::LiveSession);
+pub struct LiveCapture(imucal::capture::LiveSession);
 
 #[wasm_bindgen]
 impl LiveCapture {
@@ -367,15 +368,15 @@ impl LiveCapture {
     #[wasm_bindgen(constructor)]
     pub fn new(sensor: &str) -> Result<LiveCapture, JsValue> {
         let sensor = match sensor {
-            "acc" => imucal::live::Sensor::Acc,
-            "mag" => imucal::live::Sensor::Mag,
+            "acc" => imucal::capture::Sensor::Acc,
+            "mag" => imucal::capture::Sensor::Mag,
             _ => {
                 let en = format!("unknown sensor {sensor:?}: choose \"acc\" or \"mag\"");
                 let zh = format!("未知的传感器 {sensor:?}：请选择 \"acc\" 或 \"mag\"");
                 return Err(js_error("live.unknown_sensor", &en, &zh));
             }
         };
-        imucal::live::LiveSession::new(sensor).map(LiveCapture).map_err(|e| bilingual(&e))
+        imucal::capture::LiveSession::new(sensor).map(LiveCapture).map_err(|e| bilingual(&e))
     }
 
     /// Feeds received bytes; returns the events they caused.
@@ -411,7 +412,7 @@ impl LiveCapture {
 
     /// The capture as CSV.
     pub fn csv(&self) -> String {
-        imucal::csv::write(&self.0.log(), None)
+        imucal::io::csv::write(&self.0.log(), None)
     }
 }
 

@@ -10,16 +10,18 @@ mod common;
 
 use std::ops::ControlFlow;
 
+use imucal::capture::{LiveSession, Sensor};
 use imucal::experiment::{self, ExperimentError, Request};
+use imucal::fit::model::ModelKind;
 use imucal::fit::{fit, FitOptions, Level};
+use imucal::io::{input, params};
 use imucal::lang::{Bilingual, Value};
-use imucal::live::{LiveSession, Sensor};
 use imucal::mavlink::{Encoder, Message, ScaledImu};
-use imucal::model::ModelKind;
-use imucal::{input, params, Samples};
+use imucal::simulate;
+use imucal::Samples;
 use nalgebra::Vector3;
 
-fn no_progress() -> impl FnMut(&imucal::lm::Iteration) -> ControlFlow<()> {
+fn no_progress() -> impl FnMut(&imucal::fit::lm::Iteration) -> ControlFlow<()> {
     |_| ControlFlow::Continue(())
 }
 
@@ -117,8 +119,13 @@ fn all_zero_and_constant_logs_are_refused_with_their_own_messages() {
     assert!(e.to_string().contains("(0.25, -0.5, 9.75)"), "{e}");
     assert!(e.zh().contains("（0.25, -0.5, 9.75）"), "{}", e.zh());
     // inspect reports the same as a warning, so the page shows it beside the file.
-    let bytes =
-        imucal::mwlog::write(imucal::mwlog::Layout::V01, 0, imucal::mwlog::ValueType::Single, &zero).unwrap();
+    let bytes = imucal::io::mwlog::write(
+        imucal::io::mwlog::Layout::V01,
+        0,
+        imucal::io::mwlog::ValueType::Single,
+        &zero,
+    )
+    .unwrap();
     let info = experiment::inspect_loaded(&input::load(&bytes).unwrap());
     assert!(info.warnings.iter().any(|n| n.code == "experiment.all_zero"), "{:?}", info.warnings);
     assert!(!info.has_timestamps);
@@ -131,7 +138,7 @@ fn a_binary_log_given_as_parameters_is_named_not_quoted() {
     assert_eq!(e.code(), "params.binary_log");
     assert!(e.to_string().starts_with("this is a binary log (MWLOGV01)"), "{e}");
     assert!(e.zh().starts_with("这是二进制日志（MWLOGV01）"), "{}", e.zh());
-    let (tlog, _) = experiment::session_tlog(1, false).unwrap();
+    let (tlog, _) = simulate::session_tlog(1, false).unwrap();
     assert!(params::read(&tlog).unwrap_err().to_string().contains("(tlog)"));
     assert_eq!(params::read(b"\x00\x01\x02garbage").unwrap_err().code(), "params.not_text");
     // A malformed text line is quoted short and printable.
@@ -153,8 +160,8 @@ fn the_simulators_truth_names_its_cal_values_as_px4_does() {
 /// A session whose first `k` IMU messages are SCALED_IMU, then HIGHRES_IMU: the stream
 /// choice matters.
 fn mixed_session() -> Vec<u8> {
-    let (tlog, _) = experiment::session_tlog(3, false).unwrap();
-    let read = imucal::tlog::read(&tlog);
+    let (tlog, _) = simulate::session_tlog(3, false).unwrap();
+    let read = imucal::io::tlog::read(&tlog);
     let mut autopilot = Encoder { seq: 0, sysid: 1, compid: 1 };
     let mut out = Vec::new();
     let mut n = 0;
@@ -193,14 +200,14 @@ fn live_capture_and_calib_capture_write_the_same_bin() {
     let summary = experiment::capture_recording(&tlog, false).unwrap();
     let from_recording = experiment::capture_bytes(&summary).unwrap();
     let mut live = LiveSession::new(Sensor::Acc).unwrap();
-    let serial = imucal::tlog::serial_bytes(&imucal::tlog::read(&tlog));
+    let serial = imucal::io::tlog::serial_bytes(&imucal::io::tlog::read(&tlog));
     for chunk in serial.chunks(977) {
         live.push(chunk);
     }
     assert_eq!(live.status().stream.map(|s| s.0), Some("HIGHRES_IMU"));
     assert!(summary.kept >= 1 && summary.kept == live.status().points.len());
     assert_eq!(live.log_bytes().unwrap(), from_recording);
-    assert_eq!(&from_recording[8..12], &imucal::mwlog::UNSET_CLOCK_S.to_le_bytes());
+    assert_eq!(&from_recording[8..12], &imucal::io::mwlog::UNSET_CLOCK_S.to_le_bytes());
     assert_eq!(summary.recording.stream.map(|s| s.0), Some("HIGHRES_IMU"));
 }
 

@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use imucal::experiment::{self, PointSource, Request};
-use imucal::input;
+use imucal::io::input;
 use serde_json::Value;
 
 fn minpack() -> Value {
@@ -65,7 +65,7 @@ fn assert_rel(found: &[f64], reference: &[f64], tol: f64, what: &str) {
     }
 }
 
-fn no_progress() -> impl FnMut(&imucal::lm::Iteration) -> ControlFlow<()> {
+fn no_progress() -> impl FnMut(&imucal::fit::lm::Iteration) -> ControlFlow<()> {
     |_| ControlFlow::Continue(())
 }
 

@@ -8,10 +8,10 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 mod common;
 
-use imucal::ellipsoid::{fit_ellipsoid, Quadric};
+use imucal::fit::ellipsoid::{fit_ellipsoid, Quadric};
+use imucal::fit::lm::{LmOptions, Termination};
+use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::fit::{fit, FitError, FitOptions, FitReport, JacobianKind, Level, Start};
-use imucal::lm::{LmOptions, Termination};
-use imucal::model::{ErrorModel, ModelKind};
 use imucal::simulate::Rng;
 use imucal::Bilingual;
 use nalgebra::{Matrix3, Rotation3, Vector3};

@@ -12,11 +12,11 @@ mod common;
 use std::time::Duration;
 
 use common::Stopwatch;
+use imucal::fit::model::ModelKind;
 use imucal::fit::{fit, FitOptions, Start};
-use imucal::matfile::{self, MatError};
+use imucal::io::matfile::{self, MatError};
+use imucal::io::{csv, input, mwlog, params, tlog};
 use imucal::mavlink::{decode_all, FrameDecoder};
-use imucal::model::ModelKind;
-use imucal::{csv, input, mwlog, params, tlog};
 use nalgebra::Vector3;
 
 fn fixture(name: &str) -> Vec<u8> {

@@ -9,11 +9,11 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 mod common;
 
+use imucal::io::tlog::{self, LogKind, TlogWarning};
 use imucal::mavlink::{
     crc::crc16_mcrf4xx, message_info, Calibration, DecoderStats, Encoder, Frame, FrameDecoder, ImuSample,
     Message, Version, MESSAGES,
 };
-use imucal::tlog::{self, LogKind, TlogWarning};
 use imucal::Bilingual;
 use serde_json::Value;
 

@@ -11,9 +11,9 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 mod common;
 
 use imucal::attitude::{attitude, BiasSign};
+use imucal::capture::{detect, logged_points, DetectWarning, DetectorOptions};
 use imucal::capture::{Face, MagCapture, MagCaptureOptions};
-use imucal::features::{detect, logged_points, DetectWarning, DetectorOptions};
-use imucal::model::{ErrorModel, ModelKind};
+use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::px4::{undo_acc, undo_mag, AccCal, MagCal, Undo};
 use imucal::simulate::{
     simulate_acc, simulate_mag, simulate_stream, AccSimOptions, MagSimOptions, Px4Cal, Simulated, Truth,

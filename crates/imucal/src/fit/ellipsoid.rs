@@ -24,7 +24,7 @@
 use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3};
 use serde::Serialize;
 
-use crate::model::{ErrorModel, ModelKind};
+use crate::fit::model::{ErrorModel, ModelKind};
 
 /// Which quadric to fit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -154,6 +154,9 @@ impl Ellipsoid {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     /// Points on the surface of a known sym model, by inverting it on a spiral of directions.
     fn exact_points(s: &Matrix3<f64>, b: &Vector3<f64>, g: f64, n: usize) -> Vec<Vector3<f64>> {

@@ -1,0 +1,284 @@
+//! The calibration fit: the error model ([`crate::fit::model`]) minimised by Levenberg–Marquardt
+//! ([`crate::fit::lm`]), with σ, correlations, identifiability, sphere coverage and a verdict.
+//!
+//! Cost `F(θ) = Σₖ (‖h(θ, xₖ)‖ − g)²`, `h = T K (x + b)`; `g` is 9.8 m/s² (or any value:
+//! scaling `g` by α scales the matrix by α and leaves `b` unchanged) or 1 for a normalised
+//! magnetometer. One pass over the points accumulates `F`, `JᵀJ` and `Jᵀr` in fixed-size
+//! matrices; the Jacobian is analytic, or forward differences with `lm.m`'s step
+//! `dp·p` (`dp` where `p = 0`) on request.
+//!
+//! # Start and bounds
+//! [`Start::Given`] starts from `init` (default the identity: `K = I`, `b = 0`, like the
+//! course); [`Start::ClosedForm`] from the algebraic ellipsoid fit ([`crate::fit::ellipsoid`]),
+//! falling back to `init` with a warning when the points admit no ellipsoid.
+//!
+//! Default bounds follow `lm.m`'s `±100·|p_init|`, except that a zero start would pin a
+//! parameter at zero, so each bound is `±100·max(|p_initⱼ|, uⱼ)` with the unit `uⱼ` of the
+//! parameter: `g / mean‖x‖` for matrix entries (the size of a scale that maps the data onto
+//! the sphere), `mean‖x‖` for biases (the data's own scale), 1 rad for angles.
+//!
+//! # Uncertainty and identifiability
+//! With `s² = F/(N − p)`, `σⱼ = √((JᵀJ)⁻¹ⱼⱼ s²)` and the correlation matrix comes from the
+//! same inverse (a Gauss–Newton covariance, e.g. Gavin 2020 §4.1). Identifiability is
+//! judged on the unit-diagonal form `C = D⁻½ JᵀJ D⁻½`, `D = diag(JᵀJ)`, which does not
+//! depend on the parameters' units: an eigenvalue below `1e-10·max` is a direction the data
+//! do not determine, and the parameters loading on it (squared component ≥ 0.1) are named.
+//! σ and correlations are computed for the remaining parameters only. The seed model's
+//! angles are always reported unidentifiable (the norm cost sees them only at second order,
+//! see [`crate::fit::model`]); points in one plane or on one face leave scales and biases
+//! undetermined, which the coverage of the sphere shows and the report explains, with the
+//! poses to add.
+//!
+//! # Files
+//! [`model`] (the error model and its Jacobian), [`lm`] (the solver), [`ellipsoid`] (the
+//! closed-form start); `options.rs` ([`FitOptions`], [`FitError`]), `problem.rs` (the one
+//! pass over the points), `coverage.rs` ([`Coverage`], the pose hints), `report.rs`
+//! ([`FitReport`] and its parts), `identifiability.rs` (null directions of `JᵀJ`, σ),
+//! `verdict.rs`; this file holds the default bounds and [`fit`] itself. Each file uses only
+//! those listed before it.
+
+use std::ops::ControlFlow;
+
+use nalgebra::Vector3;
+
+pub mod ellipsoid;
+pub mod lm;
+pub mod model;
+
+mod coverage;
+mod identifiability;
+mod options;
+mod problem;
+mod report;
+mod verdict;
+
+pub use coverage::{coverage, Coverage};
+pub use options::{FitError, FitOptions, JacobianKind, Start};
+pub(crate) use problem::map_points;
+pub use problem::residuals;
+pub use report::{FitReport, Level, Unidentifiable, Verdict};
+
+use crate::fit::coverage::coverage_warnings;
+use crate::fit::ellipsoid::{fit_ellipsoid, Quadric};
+use crate::fit::identifiability::{null_directions, one_face, seed_angles, uncertainty, weakly_determined};
+use crate::fit::lm::{Bounds, LeastSquares, OptionProblem, Termination};
+use crate::fit::model::{ErrorModel, ModelKind};
+use crate::fit::problem::Problem;
+use crate::fit::verdict::verdict;
+use crate::lang::Note;
+use crate::params;
+
+fn rms(r: &[f64]) -> f64 {
+    if r.is_empty() {
+        return 0.0;
+    }
+    (r.iter().map(|v| v * v).sum::<f64>() / r.len() as f64).sqrt()
+}
+
+/// The unit of each parameter, for the default bounds (module docs).
+fn units(kind: ModelKind, target: f64, data_scale: f64) -> Vec<f64> {
+    let matrix_unit = if data_scale > 0.0 { target / data_scale } else { 1.0 };
+    let bias_unit = if data_scale > 0.0 { data_scale } else { 1.0 };
+    let b = kind.bias_index();
+    (0..kind.param_count())
+        .map(|j| {
+            if (b..b + 3).contains(&j) {
+                bias_unit
+            } else if kind == ModelKind::Seed && j >= 6 {
+                1.0
+            } else {
+                matrix_unit
+            }
+        })
+        .collect()
+}
+
+fn check_vector(
+    option: &'static str,
+    v: &Option<Vec<f64>>,
+    n: usize,
+    allow_inf: bool,
+) -> Result<(), FitError> {
+    if let Some(v) = v {
+        if v.len() != n {
+            return Err(FitError::BadOptions {
+                option,
+                problem: OptionProblem::WrongLength { expected: n, found: v.len() },
+            });
+        }
+        if v.iter().any(|x| x.is_nan() || (!allow_inf && x.is_infinite())) {
+            return Err(FitError::BadOptions { option, problem: OptionProblem::NotFinite });
+        }
+    }
+    Ok(())
+}
+
+/// Fits the error model to the points.
+pub fn fit(points: &[Vector3<f64>], options: &FitOptions) -> Result<FitReport, FitError> {
+    fit_observed(points, options, &mut |_| ControlFlow::Continue(()))
+}
+
+/// [`fit`], showing each LM iteration to `observer` (progress; `Break` cancels, and the
+/// report's termination says so).
+pub fn fit_observed(
+    points: &[Vector3<f64>],
+    options: &FitOptions,
+    observer: &mut dyn FnMut(&lm::Iteration) -> ControlFlow<()>,
+) -> Result<FitReport, FitError> {
+    let kind = options.model;
+    let np = kind.param_count();
+    let target = options.target;
+    if !(target.is_finite() && target > 0.0) {
+        return Err(FitError::BadTarget { target });
+    }
+    if let Some(index) = points.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+        return Err(FitError::NotFinite { index });
+    }
+    if points.len() < np {
+        return Err(FitError::TooFewPoints { points: points.len(), params: np });
+    }
+    check_vector("init", &options.init, np, false)?;
+    check_vector("p_min", &options.p_min, np, true)?;
+    check_vector("p_max", &options.p_max, np, true)?;
+    if let JacobianKind::FiniteDifference { dp } = options.jacobian {
+        if !dp.is_finite() {
+            return Err(FitError::BadOptions { option: "dp", problem: OptionProblem::NotFinite });
+        }
+        if dp == 0.0 {
+            return Err(FitError::BadOptions { option: "dp", problem: OptionProblem::Zero });
+        }
+    }
+
+    let mut warnings = Vec::new();
+    let init = options.init.clone().unwrap_or_else(|| ErrorModel::identity_params(kind));
+    let data_scale = points.iter().map(|p| p.norm()).sum::<f64>() / points.len() as f64;
+    let unit = units(kind, target, data_scale);
+    let half: Vec<f64> = init.iter().zip(&unit).map(|(p, u)| 100.0 * p.abs().max(*u)).collect();
+    let bounds = Bounds {
+        min: options.p_min.clone().unwrap_or_else(|| half.iter().map(|h| -h).collect()),
+        max: options.p_max.clone().unwrap_or_else(|| half.clone()),
+    };
+
+    let mut start = init.clone();
+    let mut closed_form_start = false;
+    if options.start == Start::ClosedForm {
+        let quadric = if kind == ModelKind::Sym { Quadric::General } else { Quadric::AxisAligned };
+        match fit_ellipsoid(points, quadric) {
+            Some(e) => {
+                start = e.model(kind, target).params().to_vec();
+                closed_form_start = true;
+            }
+            None => warnings.push(Note::new(
+                "fit.no_closed_form",
+                "the points admit no ellipsoid (too flat, too few or too noisy): LM started from the initial parameters instead",
+                "这些点拟合不出椭球（太扁、太少或噪声太大）：LM 改为从初始参数开始",
+            )),
+        }
+    }
+
+    let problem = Problem { points, kind, target, jacobian: options.jacobian };
+    let run = lm::minimize_observed(&problem, &start, Some(&bounds), &options.lm, observer)?;
+    let model = ErrorModel::new(kind, run.params.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
+    let init_model = ErrorModel::new(kind, init.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
+    let residuals_before = residuals(points, &init_model, target);
+    let residuals_after = residuals(points, &model, target);
+    let cost_before = residuals_before.iter().map(|r| r * r).sum();
+    let cost_after = run.cost;
+
+    // σ and identifiability from the exact Jacobian, whatever LM used (LM's own normal
+    // equations are at `run.params` already when it used the exact one).
+    let normal = match options.jacobian {
+        JacobianKind::Analytic => run.normal.clone(),
+        JacobianKind::FiniteDifference { .. } => {
+            Problem { jacobian: JacobianKind::Analytic, ..problem }.accumulate(&run.params, true)
+        }
+    };
+    let names: Vec<String> = kind.param_names().iter().map(|s| s.to_string()).collect();
+    let coverage = coverage(points, &model.bias());
+    let mut unidentifiable = null_directions(kind, &normal.jtj, &unit, &coverage);
+    if kind == ModelKind::Seed {
+        unidentifiable.retain(|u| !u.indices.iter().all(|&j| kind.is_angle(j)));
+        unidentifiable.push(seed_angles(&normal.jtj, &unit));
+    }
+    let undetermined: Vec<bool> =
+        (0..np).map(|j| unidentifiable.iter().any(|u| u.indices.contains(&j))).collect();
+    let dof = points.len() - np;
+    let (sigma, correlation) = uncertainty(&normal.jtj, &undetermined, cost_after, dof);
+    if let Some(weak) = weakly_determined(kind, &sigma, &unit, &coverage) {
+        unidentifiable.push(weak);
+    }
+    if let Some(face) = one_face(kind, &coverage, &unidentifiable) {
+        unidentifiable.push(face);
+    }
+    if dof == 0 {
+        let n = points.len();
+        warnings.push(Note::new(
+            "fit.no_dof",
+            format!("{n} points for {np} parameters: the fit passes through every point and σ is unknown; collect more points"),
+            format!("{n} 个点对应 {np} 个参数：拟合穿过每个点，无法估计 σ；请采集更多点"),
+        ).with(params! {"points" => n, "params" => np}));
+    }
+    coverage_warnings(&coverage, &mut warnings);
+    if run.termination == Termination::MaxIterations {
+        let n = run.iterations;
+        warnings.push(Note::new(
+            "fit.max_iterations",
+            format!("LM stopped after {n} iterations without converging: raise max_iterations or use the closed-form start"),
+            format!("LM 迭代 {n} 次后仍未收敛：请增大 max_iterations 或使用闭式初值"),
+        ).with(params! {"iterations" => n}));
+    }
+    let misalignment = if unidentifiable.iter().any(|u| u.indices.iter().any(|&j| kind.is_angle(j))) {
+        None
+    } else {
+        model.misalignment()
+    };
+    let b0 = kind.bias_index();
+    let sigma_at = |j: usize| sigma.get(j).copied().flatten();
+    let scale_sigma = [0, 1, 2].map(sigma_at);
+    let bias_sigma = [b0, b0 + 1, b0 + 2].map(sigma_at);
+    let verdict =
+        verdict(&run, &unidentifiable, &coverage, rms(&residuals_after), target, kind, &start, &run.params);
+    let m = model.matrix();
+    Ok(FitReport {
+        model: kind,
+        target,
+        params: run.params.clone(),
+        param_names: names,
+        init_params: init,
+        start_params: start,
+        closed_form_start,
+        scale: model.scale().into(),
+        bias: model.bias().into(),
+        matrix: [
+            [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
+            [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
+            [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
+        ],
+        misalignment,
+        sigma,
+        scale_sigma,
+        bias_sigma,
+        correlation,
+        cost_before,
+        cost_start: run.initial_cost,
+        cost_after,
+        iterations: run.iterations,
+        termination: run.termination,
+        history: run.history,
+        points: points.len(),
+        rms_before: rms(&residuals_before),
+        rms_after: rms(&residuals_after),
+        residuals_before,
+        residuals_after,
+        p_min: bounds.min,
+        p_max: bounds.max,
+        unidentifiable,
+        coverage,
+        warnings,
+        verdict,
+    })
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests;
