@@ -68,6 +68,8 @@ check:
 	@if cargo tree -p imucal -e normal --prefix none | grep -E '^(wasm-bindgen|web-sys|js-sys) '; then \
 	  echo "imucal must not depend on wasm-bindgen/web-sys/js-sys"; exit 1; fi
 	cargo build -p imucal --target $(WASM_TARGET)
+	@# No import cycle in the core, and no folder using one below it (README, Layout).
+	python3 .ci/module-deps.py
 
 test-native:
 	cargo test --workspace
