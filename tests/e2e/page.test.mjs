@@ -4,8 +4,10 @@
 import { after, before } from 'node:test';
 import {
   ACC_CAL, MAG_CAL, assert, course, courseDataTest, fill, firstVisit, fitCount, haveCourse, idle, labTest, near, notBlank, num, openLab,
-  newSample, overflow, pageChecksTest, resize, saved, screenshot, serve, setFile, text, waitFit, waitReady, root,
+  newSample, overflow, pageChecksTest, resize, saved, screenshot, serve, setFile, tempDir, text, waitFit, waitReady, root,
 } from './helpers.mjs';
+import { appendFileSync, cpSync, readFileSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
 
 let lab;
 before(async () => {
@@ -181,6 +183,49 @@ labTest('offline: after the first visit the page, its module and a fit work with
     assert.equal((await page.$$('#live-guide li.pose')).length, 10, 'the live tab works offline too');
   } finally {
     lab.shot = null;
+    await context.close();
+    await server.close().catch(() => {});
+  }
+});
+
+labTest('offline: a new build of the lab replaces the cached one whole, never file by file', async () => {
+  // A copy of the lab, so its files can change as a course site's update would.
+  const copy = tempDir();
+  for (const f of ['index.html', 'sw.js', 'web']) cpSync(join(root, f), join(copy, f), { recursive: true });
+  const server = await serve(copy);
+  const context = await lab.newContext();
+  const cached = (page) =>
+    page.evaluate(async () => {
+      const keys = (await caches.keys()).filter((k) => k.startsWith('imucal-'));
+      const cache = keys.length === 1 ? await caches.open(keys[0]) : null;
+      const css = cache ? await (await cache.match(new URL('web/style.css', location.href).href))?.text() : null;
+      return { keys, css };
+    });
+  try {
+    const page = lab.watch(await context.newPage(), 'sw-update');
+    await page.goto(server.url, { waitUntil: 'load' });
+    await waitReady(page);
+    await page.waitForFunction(() => navigator.serviceWorker.controller, null, { timeout: 15000 });
+    const build = (text) => /self\.BUILD = '([^']+)'/.exec(text)[1];
+    const first = build(readFileSync(join(copy, 'web/pkg/build.js'), 'utf8'));
+    const before = await cached(page);
+    assert.deepEqual(before.keys, [`imucal-${first}`], 'the first build is cached under its hash');
+
+    // The next build: one file changed, and build.js names the build anew (as `make wasm` does).
+    appendFileSync(join(copy, 'web/style.css'), '\n/* the next build */\n');
+    const manifest = readFileSync(join(copy, 'web/pkg/build.js'), 'utf8');
+    writeFileSync(join(copy, 'web/pkg/build.js'), manifest.replace(first, 'next-build'));
+    await page.evaluate(() => navigator.serviceWorker.getRegistration().then((r) => r.update()));
+    // The new service worker caches the new build whole, takes over, then drops the old cache.
+    await page.waitForFunction(() => {
+      caches.keys().then((k) => (window.__keys = k.filter((x) => x.startsWith('imucal-'))));
+      return window.__keys?.length === 1 && window.__keys[0] === 'imucal-next-build';
+    }, null, { timeout: 20000, polling: 100 });
+    const after = await cached(page);
+    assert.deepEqual(after.keys, ['imucal-next-build'], 'the old build is gone once the new one is cached');
+    assert.match(after.css, /the next build/, 'the new cache holds the new files');
+    assert.doesNotMatch(before.css, /the next build/, 'the old cache held the old files');
+  } finally {
     await context.close();
     await server.close().catch(() => {});
   }
