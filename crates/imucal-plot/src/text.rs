@@ -43,16 +43,24 @@ impl TextMeasure for CharWidths {
     }
 }
 
-/// `backend` with its text measured by `measure`; every other call goes to `backend`.
+/// `backend` with its text measured by `measure`, and optionally laid out at a size of its
+/// own; every other call goes to `backend`.
 #[derive(Debug)]
 pub struct Measured<B, M> {
     backend: B,
     measure: M,
+    size: Option<(u32, u32)>,
 }
 
 impl<B, M> Measured<B, M> {
     pub fn new(backend: B, measure: M) -> Self {
-        Measured { backend, measure }
+        Measured { backend, measure, size: None }
+    }
+
+    /// The same, laid out at `size` instead of the backend's own: a canvas of CSS size ×
+    /// devicePixelRatio pixels whose context is scaled by the ratio is drawn in CSS pixels.
+    pub fn with_size(self, size: (u32, u32)) -> Self {
+        Measured { size: Some(size), ..self }
     }
 
     /// The wrapped backend.
@@ -65,7 +73,7 @@ impl<B: DrawingBackend, M: TextMeasure> DrawingBackend for Measured<B, M> {
     type ErrorType = B::ErrorType;
 
     fn get_size(&self) -> (u32, u32) {
-        self.backend.get_size()
+        self.size.unwrap_or_else(|| self.backend.get_size())
     }
 
     fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {

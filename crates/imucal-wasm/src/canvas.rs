@@ -1,39 +1,43 @@
 //! The page's canvases: [`imucal_plot`]'s figures drawn by plotters-canvas.
 //!
-//! [`PageCanvas`] wraps `plotters_canvas::CanvasBackend` and delegates every call but two:
-//! - `estimate_text_size` asks the canvas's own `measureText`. plotters 0.3.7 would append
-//!   a `<span>` with a `style` attribute to the page to measure, which the page's
-//!   Content-Security-Policy blocks (no `unsafe-inline`), and it unwraps `window()`.
-//! - `get_size` reports the canvas's CSS size: the canvas holds CSS size × device pixel
-//!   ratio pixels and its context is scaled by the ratio, so the figures are laid out in
-//!   CSS pixels and drawn sharp on any screen.
+//! A [`PageCanvas`] is `plotters_canvas::CanvasBackend` inside imucal-plot's [`Measured`]
+//! wrapper, which changes two answers:
+//! - text is measured with the canvas's own `measureText` ([`CanvasText`]). plotters 0.3.7
+//!   would append a `<span>` with a `style` attribute to the page to measure, which the
+//!   page's Content-Security-Policy blocks (no `unsafe-inline`), and it unwraps `window()`.
+//! - the size is the canvas's CSS size: the canvas holds CSS size × device pixel ratio
+//!   pixels and its context is scaled by the ratio, so the figures are laid out in CSS
+//!   pixels and drawn sharp on any screen.
 //!
 //! Each `draw_*` function here is what one export does: the canvas, plain arrays and
 //! short option strings in, the figure drawn, a bilingual `Error` out.
 
 use imucal_plot::{
-    Angles, Attitude, Cloud, CostHistory, Coverage, DrawingBackend, Faces, Lang, PlotError, Residuals,
-    Series, Unit, View,
+    Angles, Attitude, Cloud, CostHistory, Coverage, Faces, Lang, Measured, PlotError, Residuals, Series,
+    TextMeasure, Unit, View,
 };
-use plotters_backend::{BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind};
 use plotters_canvas::CanvasBackend;
 use wasm_bindgen::{JsCast, JsValue};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 use crate::js_error;
 
-type CanvasError = <CanvasBackend as DrawingBackend>::ErrorType;
-
 /// A canvas prepared for one figure: see the module docs.
-pub struct PageCanvas {
-    backend: CanvasBackend,
-    context: CanvasRenderingContext2d,
-    css_size: (u32, u32),
-}
+pub type PageCanvas = Measured<CanvasBackend, CanvasText>;
 
-impl std::fmt::Debug for PageCanvas {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("PageCanvas").field("css_size", &self.css_size).finish_non_exhaustive()
+/// Text measured by a canvas's `measureText`, in the font plotters-canvas draws it with.
+#[derive(Debug)]
+pub struct CanvasText(CanvasRenderingContext2d);
+
+impl TextMeasure for CanvasText {
+    fn text_size(&self, text: &str, family: &str, style: &str, size: f64) -> (u32, u32) {
+        self.0.set_font(&format!("{style} {size}px {family}"));
+        let width = match self.0.measure_text(text) {
+            Ok(metrics) => metrics.width(),
+            // Not expected from a 2D context; a rough estimate keeps the figure.
+            Err(_) => 0.6 * size * text.chars().count() as f64,
+        };
+        (width.ceil() as u32, size.ceil() as u32)
     }
 }
 
@@ -41,128 +45,22 @@ fn no_canvas() -> JsValue {
     js_error("plot.no_canvas", "The figure's canvas has no 2D context.", "图的画布没有 2D 绘图上下文。")
 }
 
-impl PageCanvas {
-    /// Sizes `canvas` to its CSS size (its layout size, or its `width` and `height`
-    /// attributes before layout) × `pixel_ratio`, and scales its context to match.
-    pub fn new(canvas: HtmlCanvasElement, pixel_ratio: f64) -> Result<PageCanvas, JsValue> {
-        let ratio = if pixel_ratio.is_finite() && pixel_ratio > 0.0 { pixel_ratio.min(8.0) } else { 1.0 };
-        let laid_out = (canvas.client_width(), canvas.client_height());
-        let css_size = match laid_out {
-            (w, h) if w > 0 && h > 0 => (w as u32, h as u32),
-            _ => (canvas.width(), canvas.height()),
-        };
-        canvas.set_width((css_size.0 as f64 * ratio).round() as u32);
-        canvas.set_height((css_size.1 as f64 * ratio).round() as u32);
-        let context: CanvasRenderingContext2d =
-            canvas.get_context("2d").ok().flatten().and_then(|c| c.dyn_into().ok()).ok_or_else(no_canvas)?;
-        context.set_transform(ratio, 0.0, 0.0, ratio, 0.0, 0.0).map_err(|_| no_canvas())?;
-        let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(no_canvas)?;
-        Ok(PageCanvas { backend, context, css_size })
-    }
-}
-
-impl DrawingBackend for PageCanvas {
-    type ErrorType = CanvasError;
-
-    fn get_size(&self) -> (u32, u32) {
-        self.css_size
-    }
-
-    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<CanvasError>> {
-        self.backend.ensure_prepared()
-    }
-
-    fn present(&mut self) -> Result<(), DrawingErrorKind<CanvasError>> {
-        self.backend.present()
-    }
-
-    fn draw_pixel(
-        &mut self,
-        point: BackendCoord,
-        color: BackendColor,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
-        self.backend.draw_pixel(point, color)
-    }
-
-    fn draw_line<S: BackendStyle>(
-        &mut self,
-        from: BackendCoord,
-        to: BackendCoord,
-        style: &S,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
-        self.backend.draw_line(from, to, style)
-    }
-
-    fn draw_rect<S: BackendStyle>(
-        &mut self,
-        upper_left: BackendCoord,
-        bottom_right: BackendCoord,
-        style: &S,
-        fill: bool,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
-        self.backend.draw_rect(upper_left, bottom_right, style, fill)
-    }
-
-    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-        &mut self,
-        path: I,
-        style: &S,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
-        self.backend.draw_path(path, style)
-    }
-
-    fn draw_circle<S: BackendStyle>(
-        &mut self,
-        center: BackendCoord,
-        radius: u32,
-        style: &S,
-        fill: bool,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
-        self.backend.draw_circle(center, radius, style, fill)
-    }
-
-    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-        &mut self,
-        vert: I,
-        style: &S,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
-        self.backend.fill_polygon(vert, style)
-    }
-
-    fn draw_text<S: BackendTextStyle>(
-        &mut self,
-        text: &str,
-        style: &S,
-        pos: BackendCoord,
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
-        self.backend.draw_text(text, style, pos)
-    }
-
-    /// The canvas's `measureText` in the font `draw_text` sets; the height is the font
-    /// size.
-    fn estimate_text_size<S: BackendTextStyle>(
-        &self,
-        text: &str,
-        style: &S,
-    ) -> Result<(u32, u32), DrawingErrorKind<CanvasError>> {
-        let size = style.size();
-        self.context.set_font(&format!("{} {}px {}", style.style().as_str(), size, style.family().as_str()));
-        let width = match self.context.measure_text(text) {
-            Ok(metrics) => metrics.width(),
-            // Not expected from a 2D context; a rough estimate keeps the figure.
-            Err(_) => 0.6 * size * text.chars().count() as f64,
-        };
-        Ok((width.ceil() as u32, size.ceil() as u32))
-    }
-
-    fn blit_bitmap(
-        &mut self,
-        pos: BackendCoord,
-        size: (u32, u32),
-        src: &[u8],
-    ) -> Result<(), DrawingErrorKind<CanvasError>> {
-        self.backend.blit_bitmap(pos, size, src)
-    }
+/// Sizes `canvas` to its CSS size (its layout size, or its `width` and `height` attributes
+/// before layout) × `pixel_ratio`, and scales its context to match.
+fn page_canvas(canvas: HtmlCanvasElement, pixel_ratio: f64) -> Result<PageCanvas, JsValue> {
+    let ratio = if pixel_ratio.is_finite() && pixel_ratio > 0.0 { pixel_ratio.min(8.0) } else { 1.0 };
+    let laid_out = (canvas.client_width(), canvas.client_height());
+    let css_size = match laid_out {
+        (w, h) if w > 0 && h > 0 => (w as u32, h as u32),
+        _ => (canvas.width(), canvas.height()),
+    };
+    canvas.set_width((css_size.0 as f64 * ratio).round() as u32);
+    canvas.set_height((css_size.1 as f64 * ratio).round() as u32);
+    let context: CanvasRenderingContext2d =
+        canvas.get_context("2d").ok().flatten().and_then(|c| c.dyn_into().ok()).ok_or_else(no_canvas)?;
+    context.set_transform(ratio, 0.0, 0.0, ratio, 0.0, 0.0).map_err(|_| no_canvas())?;
+    let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(no_canvas)?;
+    Ok(Measured::new(backend, CanvasText(context)).with_size(css_size))
 }
 
 fn plot_error(e: PlotError) -> JsValue {
@@ -189,7 +87,7 @@ fn draw(
     pixel_ratio: f64,
     figure: impl FnOnce(&imucal_plot::Area<PageCanvas>) -> Result<(), PlotError>,
 ) -> Result<(), JsValue> {
-    let area = plotters::drawing::IntoDrawingArea::into_drawing_area(PageCanvas::new(canvas, pixel_ratio)?);
+    let area = plotters::drawing::IntoDrawingArea::into_drawing_area(page_canvas(canvas, pixel_ratio)?);
     figure(&area).map_err(plot_error)
 }
 
