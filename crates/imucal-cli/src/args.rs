@@ -20,6 +20,15 @@ pub enum Command {
         /// One JSON object instead of a table.
         #[arg(long)]
         json: bool,
+        /// Print every record and every logged point, not only the first and the last.
+        #[arg(long)]
+        all: bool,
+        /// The fields of the sensor, e.g. 1-3 (default: from the fields' roles).
+        #[arg(long, value_parser = field_group)]
+        fields: Option<usize>,
+        /// The fields of the logged feature points, e.g. 4-6 (default: from the roles).
+        #[arg(long, value_parser = field_group)]
+        points_fields: Option<usize>,
     },
     /// Fit the error model h = T K (x + b) to a log.
     Fit {
@@ -150,9 +159,16 @@ pub struct FitArgs {
     /// Iteration limit.
     #[arg(long)]
     pub max_iterations: Option<usize>,
-    /// Sample rate of the log for detecting still periods (Hz).
-    #[arg(long, default_value_t = 250.0)]
-    pub rate: f64,
+    /// Sample rate of the log for detecting still periods (Hz); default: from the
+    /// timestamps, else 250.
+    #[arg(long)]
+    pub rate: Option<f64>,
+    /// The fields to fit, e.g. 1-3 (default: from the fields' roles).
+    #[arg(long, value_parser = field_group)]
+    pub fields: Option<usize>,
+    /// The fields of the logged feature points, e.g. 4-6 (default: from the roles).
+    #[arg(long, value_parser = field_group)]
+    pub points_fields: Option<usize>,
     /// Stop detection after this many feature points.
     #[arg(long, default_value_t = 10)]
     pub max_points: usize,
@@ -188,4 +204,26 @@ fn triple(s: &str) -> Result<[f64; 3], String> {
         p.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("{p:?} is not a finite number"))
     };
     Ok([num(x)?, num(y)?, num(z)?])
+}
+
+/// `A-B` (1-based, three fields: `1-3`, `4-6`) or just `A`, as the 0-based first field.
+fn field_group(s: &str) -> Result<usize, String> {
+    let parts: Vec<&str> = s.split(['-', '–']).map(str::trim).collect();
+    let num = |p: &str| {
+        p.parse::<usize>()
+            .ok()
+            .filter(|&v| v >= 1)
+            .ok_or_else(|| format!("{p:?} is not a field number (1, 2, …)"))
+    };
+    match parts.as_slice() {
+        [a] => Ok(num(a)? - 1),
+        [a, b] => {
+            let (a, b) = (num(a)?, num(b)?);
+            if b != a + 2 {
+                return Err(format!("{s:?} is not three fields: give a group like 1-3 or 4-6"));
+            }
+            Ok(a - 1)
+        }
+        _ => Err(format!("expected a group of three fields like 1-3, got {s:?}")),
+    }
 }

@@ -83,7 +83,9 @@ fn json(value: &impl serde::Serialize) -> Result<(), Failure> {
 
 fn run(command: Command) -> Result<(), Failure> {
     match command {
-        Command::Info { file, json: as_json } => info(&file, as_json),
+        Command::Info { file, json: as_json, all, fields, points_fields } => {
+            info(&file, as_json, all, fields, points_fields)
+        }
         Command::Fit { sensor } => fit(sensor),
         Command::Attitude { file, scale, bias, parameters, model, course_sign, csv } => {
             let loaded = input::load(&read(&file)?)?;
@@ -133,15 +135,25 @@ fn run(command: Command) -> Result<(), Failure> {
     }
 }
 
-fn info(file: &Path, as_json: bool) -> Result<(), Failure> {
+fn info(
+    file: &Path,
+    as_json: bool,
+    all: bool,
+    fields: Option<usize>,
+    points_fields: Option<usize>,
+) -> Result<(), Failure> {
     let bytes = read(file)?;
     match input::load(&bytes) {
         Ok(loaded) => {
-            let inspection = experiment::inspect_loaded(&loaded);
+            let inspection = if fields.is_some() || points_fields.is_some() {
+                experiment::inspect_with(&loaded, fields, points_fields)?
+            } else {
+                experiment::inspect_loaded(&loaded)
+            };
             if as_json {
                 json(&inspection)
             } else {
-                report::inspection(file, &inspection);
+                report::inspection(file, &inspection, all.then_some(&loaded.samples));
                 Ok(())
             }
         }
@@ -202,11 +214,10 @@ fn request(args: &FitArgs, g: f64, cal: BTreeMap<String, f64>) -> Request {
         init: args.init.clone(),
         max_iterations: args.max_iterations,
         points: if args.points { PointSource::AsIs } else { PointSource::Auto },
-        detector: DetectorOptions {
-            rate_hz: args.rate,
-            max_points: args.max_points,
-            ..DetectorOptions::default()
-        },
+        fields: args.fields,
+        points_fields: args.points_fields,
+        rate_hz: args.rate,
+        detector: DetectorOptions { max_points: args.max_points, ..DetectorOptions::default() },
         ..Request::default()
     }
 }

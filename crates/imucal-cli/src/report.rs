@@ -5,10 +5,12 @@ use std::io::Write;
 use std::path::Path;
 
 use imucal::experiment::{
-    AttitudeComparison, AttitudeSeries, CaptureSummary, Comparison, Inspection, Outcome, PointSource,
-    Recording,
+    AttitudeComparison, AttitudeSeries, CaptureSummary, Comparison, FieldChoice, Inspection, Outcome,
+    PointSource, Recording,
 };
 use imucal::fit::FitReport;
+use imucal::io::roles;
+use imucal::Samples;
 use serde::Serialize;
 
 /// The `fit --json` object: the report's fields at the top level (scale, bias, matrix,
@@ -22,6 +24,9 @@ struct FitJson {
     #[serde(flatten)]
     report: FitReport,
     source: PointSource,
+    /// The fields fitted and why (`{fields, role, points_fields, gyro_fields, raw_counts,
+    /// chosen, note}`).
+    fields: FieldChoice,
     /// The fitted points (the outcome's `points`; `points` is their count here).
     point_values: Vec<[f64; 3]>,
     point_norms: Vec<f64>,
@@ -47,6 +52,7 @@ impl FitJson {
             mut report,
             warnings,
             source,
+            fields,
             points,
             point_norms,
             indices,
@@ -61,6 +67,7 @@ impl FitJson {
         FitJson {
             report,
             source,
+            fields,
             point_values: points,
             point_norms,
             indices,
@@ -141,6 +148,8 @@ pub fn fit(file: &Path, o: &Outcome, mag: bool) {
     let r = &o.report;
     let (unit, target) = if mag {
         ("normalised", "1 (normalised)".to_string())
+    } else if o.fields.raw_counts {
+        ("counts", format!("{} m/s²", r.target))
     } else {
         ("m/s²", format!("{} m/s²", r.target))
     };
@@ -150,11 +159,13 @@ pub fn fit(file: &Path, o: &Outcome, mag: bool) {
         PointSource::AsIs | PointSource::Auto => "each record taken as a point",
     };
     println!("{}: {} {}, model {}, target ‖h‖ = {target}", file.display(), r.points, source, r.model);
+    println!("{}", o.fields.note.en);
     if let Some(m) = o.mean_norm {
         println!("mean norm of the undone samples: {m:.5} gauss (the samples are divided by it)");
     }
     println!();
-    println!("  axis   K            σ(K)       b ({unit})   σ(b)");
+    let k_unit = if o.fields.raw_counts { " ((m/s²)/count)" } else { "" };
+    println!("  axis   K{k_unit:<12} σ(K)       b ({unit})   σ(b)");
     for (i, axis) in ["x", "y", "z"].iter().enumerate() {
         println!(
             "  {axis}      {:<12.6} {:<10} {:<+13.6} {}",
@@ -201,8 +212,9 @@ pub fn fit(file: &Path, o: &Outcome, mag: bool) {
     }
 }
 
-/// `calib info` as a table.
-pub fn inspection(file: &Path, i: &Inspection) {
+/// `calib info` as a table: a summary (the roles, counts, the first and last records and
+/// points); with `all`, every record and every logged point.
+pub fn inspection(file: &Path, i: &Inspection, all: Option<&Samples>) {
     println!("{}", file.display());
     println!("  format        {}", i.format);
     println!("  fields        {}", i.fields);
@@ -219,11 +231,45 @@ pub fn inspection(file: &Path, i: &Inspection) {
     if let (Some(a), Some(b)) = (i.first_timestamp_us, i.last_timestamp_us) {
         println!("  timestamps    {a} … {b} µs");
     }
-    println!("  mean norm     {:.5} (rows 1–3)", i.mean_norm);
+    println!("  field roles:");
+    for r in &i.roles {
+        let role = serde_json::to_value(r.role)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default();
+        println!("    {:<6} {:<14} {}", roles::label(r.first, r.count), role, r.reason.en);
+    }
+    if let Some(c) = &i.fields_used {
+        println!("  {}", c.note.en);
+    }
+    println!("  mean norm     {:.5} (the fields used)", i.mean_norm);
     println!("  looks like    {}", i.kind);
-    println!("  feature points in rows 4–6: {}", i.logged_points.len());
-    for p in &i.logged_points {
+    let cells = |r: &[f64]| r.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(", ");
+    if !i.first_record.is_empty() {
+        println!("  first record  {}", cells(&i.first_record));
+        println!("  last record   {}", cells(&i.last_record));
+    }
+    let n = i.logged_points.len();
+    println!("  logged feature points: {n}");
+    let point = |p: &imucal::capture::FeaturePoint| {
         println!("    record {:>6}: {:>10.5} {:>10.5} {:>10.5}", p.index, p.value.x, p.value.y, p.value.z);
+    };
+    match (all.is_some(), i.logged_points.as_slice()) {
+        (true, points) => points.iter().for_each(point),
+        (false, [first, .., last]) => {
+            point(first);
+            if n > 2 {
+                println!("    … {} more (--all prints every one)", n - 2);
+            }
+            point(last);
+        }
+        (false, points) => points.iter().for_each(point),
+    }
+    if let Some(samples) = all {
+        println!("  records:");
+        for (k, r) in samples.records().enumerate() {
+            println!("    {k:>7}: {}", cells(r));
+        }
     }
     for w in &i.warnings {
         println!("  warning: {}", w.en);

@@ -383,7 +383,7 @@ fn a_serial_session_is_the_tlog_without_its_stamps_and_captures_the_same_log() {
 #[test]
 fn every_stderr_message_ends_with_one_newline() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../imucal/tests/fixtures/catalogue");
-    let csv = dir.join("acc-four-columns.csv");
+    let csv = dir.join("acc-five-columns.csv");
     let csv = csv.to_str().unwrap();
     let out = temp("never-written.bin");
     let out = out.to_str().unwrap();
@@ -486,4 +486,87 @@ fn the_wrong_sensor_is_named_first() {
     assert_eq!(v["verdict"]["reason"]["code"], "check.acc_looks_like_mag");
     let text = String::from_utf8(calib(&["fit", "acc", mag.to_str().unwrap()]).stdout).unwrap();
     assert!(text.contains("verdict: Fail: these look like magnetometer data"), "{text}");
+}
+
+/// The course's 9-field log of the next experiment (accelerometer, gyroscope, two angles,
+/// a time counter; MWLOGV01), written by the core's generator
+/// (`imucal::simulate::nine_field_log`).
+fn nine_field_file() -> PathBuf {
+    use imucal::io::mwlog::{self, Layout, ValueType};
+    let log = imucal::simulate::nine_field_log(7).unwrap();
+    let path = temp("nine-fields.bin");
+    std::fs::write(&path, mwlog::write(Layout::V01, mwlog::UNSET_CLOCK_S, ValueType::Single, &log).unwrap())
+        .unwrap();
+    path
+}
+
+#[test]
+fn info_names_the_roles_of_a_nine_field_log_and_fit_uses_its_accelerometer() {
+    let file = nine_field_file();
+    let file = file.to_str().unwrap();
+    let out = calib(&["info", file]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    for want in [
+        "1–3    accelerometer",
+        "4–6    gyroscope",
+        "9      time",
+        "logged feature points: 0",
+        "first record",
+    ] {
+        assert!(text.contains(want), "{want:?} missing in\n{text}");
+    }
+    // A summary: far fewer lines than records, unless --all.
+    assert!(text.lines().count() < 30, "{text}");
+    let all = calib(&["info", file, "--all"]);
+    assert!(String::from_utf8_lossy(&all.stdout).lines().count() > 5000);
+    let v = json_of(&calib(&["info", file, "--json"]));
+    let roles: Vec<&str> =
+        v["roles"].as_array().unwrap().iter().map(|r| r["role"].as_str().unwrap()).collect();
+    assert_eq!(roles, ["accelerometer", "gyroscope", "other", "other", "time"]);
+    assert!(v["roles"][1]["reason"]["zh"].as_str().unwrap().contains("陀螺仪"));
+    assert_eq!(v["fields_used"]["gyro_fields"], 3);
+
+    let fit = json_of(&calib(&["fit", "acc", file, "--json"]));
+    assert_eq!(fit["source"], "detect");
+    assert_eq!(fit["points"], 10);
+    assert_eq!(fit["fields"]["fields"], 0);
+    assert_eq!(fit["fields"]["gyro_fields"], 3);
+    // The log is PX4-calibrated, fitted as it is: K near 1 (the gyro gave K ≈ 0.05).
+    close(&nums(&fit["scale"]), &[1.0; 3], 0.02, "K");
+    assert_ne!(fit["verdict"]["level"], "fail");
+
+    // The choice overrides the roles: the gyroscope's fields as points, or fields that do not exist.
+    let forced = json_of(&calib(&["fit", "acc", file, "--points-fields", "4-6", "--json"]));
+    assert_eq!(forced["source"], "logged");
+    let bad = calib(&["fit", "acc", file, "--fields", "8-10"]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("fields 8 – 10 do not exist"));
+    assert_eq!(calib(&["info", file, "--fields", "2-3"]).status.code(), Some(2));
+}
+
+#[test]
+fn an_imu_tk_like_table_of_raw_counts_is_fitted_in_counts() {
+    let t = imucal::simulate::counts_table(3);
+    let path = temp("imu_tk_acc.txt");
+    std::fs::write(&path, &t.text).unwrap();
+    let file = path.to_str().unwrap();
+    let v = json_of(&calib(&["info", file, "--json"]));
+    assert_eq!(v["roles"][0]["role"], "counts");
+    assert_eq!(v["records"], 51_000);
+    let fit = json_of(&calib(&["fit", "acc", file, "--g", "9.80665", "--json"]));
+    assert_eq!(fit["fields"]["raw_counts"], true);
+    assert_eq!(fit["closed_form_start"], true);
+    // K ≈ 2.4e-3 (m/s²)/count within 0.1 %, b ≈ −33,000 counts within 5 counts (see
+    // crates/imucal/tests/roles.rs for the tolerances).
+    let k = nums(&fit["scale"]);
+    for a in 0..3 {
+        assert!((k[a] / t.scale[a] - 1.0).abs() < 1e-3, "K {k:?}");
+    }
+    close(&nums(&fit["bias"]), &t.bias, 5.0, "b");
+    let notes: Vec<&str> =
+        fit["warnings"].as_array().unwrap().iter().map(|w| w["code"].as_str().unwrap()).collect();
+    assert!(notes.contains(&"check.acc_counts"), "{notes:?}");
+    let text = String::from_utf8(calib(&["fit", "acc", file]).stdout).unwrap();
+    assert!(text.contains("K ((m/s²)/count)"), "{text}");
 }

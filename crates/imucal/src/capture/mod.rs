@@ -29,6 +29,6 @@ pub use detect::{detect, DetectWarning, Detection};
 pub use error::CaptureError;
 pub use live::{LiveEvent, LiveSession, LiveStatus, Sensor};
 pub use mag::{Face, MagCapture, MagCaptureOptions, MagEvent, MagSample};
-pub use points::{logged_points, FeaturePoint, LOGGED_POINT_FIELD};
+pub use points::{logged_points, nonzero_records, FeaturePoint, LOGGED_POINT_FIELD};
 pub use stream::{StreamChoice, StreamStep};
 pub use write::write_log;

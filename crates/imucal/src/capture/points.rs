@@ -16,6 +16,7 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 
+use crate::io::roles;
 use crate::samples::Samples;
 
 /// First field (0-based) of the logged feature point: rows 4–6 of the course log.
@@ -32,13 +33,21 @@ pub struct FeaturePoint {
 }
 
 /// The feature points a course log carries in rows 4–6: every record where one of those
-/// fields is non-zero. A table narrower than 6 fields has none.
+/// fields is non-zero, provided they are zero except at a few records
+/// ([`roles::is_sparse`]): rows 4–6 that are non-zero throughout are another sensor (a
+/// gyroscope), not points. A table narrower than 6 fields has none.
 pub fn logged_points(samples: &Samples) -> Vec<FeaturePoint> {
-    if samples.fields < LOGGED_POINT_FIELD + 3 {
+    if !roles::is_sparse(samples, LOGGED_POINT_FIELD) {
         return Vec::new();
     }
+    nonzero_records(samples, LOGGED_POINT_FIELD)
+}
+
+/// Every record where one of fields `first..first + 3` is non-zero, as a point: the
+/// points of an explicit choice of fields (`--points-fields`), without the sparsity rule.
+pub fn nonzero_records(samples: &Samples, first: usize) -> Vec<FeaturePoint> {
     samples
-        .vectors(LOGGED_POINT_FIELD)
+        .vectors(first)
         .into_iter()
         .enumerate()
         .filter(|(_, v)| v.iter().any(|x| *x != 0.0))
@@ -63,5 +72,10 @@ mod tests {
         }
         assert_eq!(logged_points(&s), vec![FeaturePoint { index: 3, value: Vector3::new(1.0, 0.0, -2.0) }]);
         assert!(logged_points(&Samples::from_vectors(&[Vector3::new(1.0, 2.0, 3.0)])).is_empty());
+        // Non-zero at every record: a gyroscope, not points (but an explicit choice takes them).
+        let gyro =
+            Samples { fields: 6, values: [0.0, 0.0, 9.8, 0.01, -0.02, 0.003].repeat(8), timestamps_us: None };
+        assert!(logged_points(&gyro).is_empty());
+        assert_eq!(nonzero_records(&gyro, 3).len(), 8);
     }
 }

@@ -136,12 +136,26 @@ fn duplicates(outcome: &mut Outcome, points: &[Vector3<f64>]) {
     }
 }
 
-/// The accelerometer's checks; `raw` are the fitted points in m/s².
-pub(crate) fn acc(outcome: &mut Outcome, raw: &[Vector3<f64>], g: f64) {
+/// The accelerometer's checks; `raw` are the fitted points in m/s² (in counts when
+/// `counts`: then the size of the data is expected, and the note says how K reads).
+pub(crate) fn acc(outcome: &mut Outcome, raw: &[Vector3<f64>], g: f64, counts: bool) {
     let m = mean_norm(raw);
     let factor = m / g;
     let (lo, hi) = MAG_FIELD_GAUSS;
-    if (ACC_G_RANGE.0..=ACC_G_RANGE.1).contains(&g) && (lo..=hi).contains(&m) {
+    if counts {
+        let k = outcome.report.scale;
+        let b = outcome.report.bias;
+        let ks = format!("{:.4e}, {:.4e}, {:.4e}", k[0], k[1], k[2]);
+        let bs = format!("{:.1}, {:.1}, {:.1}", b[0], b[1], b[2]);
+        outcome.warnings.push(
+            Note::new(
+                "check.acc_counts",
+                format!("the input looks like raw sensor counts (whole numbers, mean norm {m:.0}): the fit works in counts, from the closed-form ellipsoid start; K = {ks} (m/s²)/count and b = {bs} counts"),
+                format!("输入看起来是传感器原始计数（整数，平均模长 {m:.0}）：拟合以计数为单位进行，从闭式椭球初值开始；K = {ks} (m/s²)/计数，b = {bs} 计数"),
+            )
+            .with(params! {"mean_norm" => m, "kx" => k[0], "ky" => k[1], "kz" => k[2], "bx" => b[0], "by" => b[1], "bz" => b[2], "unit" => "(m/s²)/count"}),
+        );
+    } else if (ACC_G_RANGE.0..=ACC_G_RANGE.1).contains(&g) && (lo..=hi).contains(&m) {
         blame(
             outcome,
             Note::new(

@@ -3,8 +3,10 @@
 use serde::Serialize;
 
 use crate::capture::{self, FeaturePoint};
-use crate::experiment::outcome::{signal_problem, SHORTEST_STREAM};
+use crate::experiment::fields::{self, FieldChoice};
+use crate::experiment::outcome::{signal_problem, ExperimentError, SHORTEST_STREAM};
 use crate::io::input::{self, Format};
+use crate::io::roles::{self, FieldRole};
 use crate::lang::Note;
 use crate::samples::Samples;
 
@@ -24,20 +26,52 @@ pub struct Inspection {
     pub variable: Option<String>,
     /// Whether the format carries a timestamp per record (the timestamped MWLOG layout).
     pub has_timestamps: bool,
-    /// Feature points in rows 4–6.
+    /// Feature points in rows 4–6 (or the chosen or recognised fields), when they are zero
+    /// except at a few records.
     pub logged_points: Vec<FeaturePoint>,
+    /// What each field is, with the reason ([`crate::io::roles`]).
+    pub roles: Vec<FieldRole>,
+    /// The fields an accelerometer fit would use (`None` with fewer than 3 fields).
+    pub fields_used: Option<FieldChoice>,
+    /// The first and the last record, as read.
+    pub first_record: Vec<f64>,
+    pub last_record: Vec<f64>,
     /// A guess of what the file is: `acc` (a log with points), `points`, `mag`, `stream`.
     pub kind: &'static str,
-    /// Mean norm of rows 1–3 (m/s² or gauss).
+    /// Mean norm of the fields used (rows 1–3 unless the roles or the choice say otherwise;
+    /// m/s² or gauss).
     pub mean_norm: f64,
     pub warnings: Vec<Note>,
 }
 
-/// Describes a loaded file.
+/// Describes a loaded file, its fields read from their roles.
 pub fn inspect_loaded(loaded: &input::Loaded) -> Inspection {
+    // Without a choice, only a table narrower than 3 fields fails to choose: no choice then.
+    inspect_with(loaded, None, None).unwrap_or_else(|_| inspect_fields(loaded, None))
+}
+
+/// Describes a loaded file with the fields chosen (`--fields`, `--points-fields`, 0-based
+/// first fields), or from their roles where `None`.
+pub fn inspect_with(
+    loaded: &input::Loaded,
+    fields: Option<usize>,
+    points_fields: Option<usize>,
+) -> Result<Inspection, ExperimentError> {
+    let roles = roles::classify(&loaded.samples);
+    let choice = fields::choose(&loaded.samples, &roles, fields, points_fields, false)?;
+    Ok(inspect_fields(loaded, Some(choice)))
+}
+
+fn inspect_fields(loaded: &input::Loaded, choice: Option<FieldChoice>) -> Inspection {
     let samples = &loaded.samples;
-    let logged_points = capture::logged_points(samples);
-    let norms: Vec<f64> = samples.vectors(0).iter().map(|v| v.norm()).filter(|n| n.is_finite()).collect();
+    let roles = roles::classify(samples);
+    let logged_points = match choice.as_ref().and_then(|c| c.points_fields.map(|p| (p, c.chosen))) {
+        Some((p, true)) => capture::nonzero_records(samples, p),
+        Some((p, false)) if p != capture::LOGGED_POINT_FIELD => capture::nonzero_records(samples, p),
+        _ => capture::logged_points(samples),
+    };
+    let first = choice.as_ref().map_or(0, |c| c.fields);
+    let norms: Vec<f64> = samples.vectors(first).iter().map(|v| v.norm()).filter(|n| n.is_finite()).collect();
     let mean_norm = if norms.is_empty() { f64::NAN } else { norms.iter().sum::<f64>() / norms.len() as f64 };
     let kind = if !logged_points.is_empty() {
         "acc"
@@ -63,6 +97,15 @@ pub fn inspect_loaded(loaded: &input::Loaded) -> Inspection {
         variable: loaded.variable.clone(),
         has_timestamps: samples.timestamps_us.is_some(),
         logged_points,
+        roles,
+        fields_used: choice,
+        first_record: samples.record(0).map(<[f64]>::to_vec).unwrap_or_default(),
+        last_record: samples
+            .len()
+            .checked_sub(1)
+            .and_then(|k| samples.record(k))
+            .map(<[f64]>::to_vec)
+            .unwrap_or_default(),
         kind,
         mean_norm,
         warnings,

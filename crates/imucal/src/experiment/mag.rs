@@ -5,13 +5,15 @@ use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use crate::experiment::checks;
+use crate::experiment::fields;
 use crate::experiment::outcome::{
-    calibrated, check_signal, fit_points, norms, triple, vectors, ExperimentError, Outcome,
+    calibrated, check_signal, fit_points, norms, triple, ExperimentError, Outcome,
 };
 use crate::experiment::request::{PointSource, Request};
 use crate::fit::lm::Iteration;
 use crate::fit::model::ModelKind;
 use crate::fit::{self};
+use crate::io::roles;
 use crate::px4::{self, MagCal, Px4Error};
 use crate::samples::Samples;
 
@@ -28,7 +30,9 @@ pub fn calibrate_mag(
     request: &Request,
     progress: &mut dyn FnMut(&Iteration) -> ControlFlow<()>,
 ) -> Result<Outcome, ExperimentError> {
-    let logged = vectors(samples)?;
+    let roles = roles::classify(samples);
+    let choice = fields::choose(samples, &roles, request.fields, None, true)?;
+    let logged = samples.vectors(choice.fields);
     check_signal(samples)?;
     let cal = mag_cal(&request.cal)?;
     let raw = px4::undo_mag(&logged, &cal, request.undo)?;
@@ -57,6 +61,7 @@ pub fn calibrate_mag(
         indices: (0..normalised.len()).collect(),
         source: PointSource::AsIs,
         warnings: Vec::new(),
+        fields: choice,
         mean_norm: Some(mean_norm),
         bias_gauss: Some(bias_gauss),
         residuals_px4: Some(residuals_px4),

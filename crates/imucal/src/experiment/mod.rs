@@ -17,7 +17,8 @@
 //! fitted ([`signal_problem`]); [`inspect_loaded`] reports the same as a warning.
 //!
 //! # Files
-//! `request.rs` ([`Request`]), `outcome.rs` ([`Outcome`], [`ExperimentError`], the steps
+//! `request.rs` ([`Request`]), `fields.rs` ([`FieldChoice`]: which fields are fitted, from
+//! their roles or the request), `outcome.rs` ([`Outcome`], [`ExperimentError`], the steps
 //! every experiment shares), `checks.rs` (the sanity checks behind the verdicts: units,
 //! noise, offsets, repeated poses, the link), `acc.rs`, `mag.rs`, `compare.rs` (g
 //! comparison and attitude), `inspect.rs`, `recording.rs` (built-in samples, MAVLink
@@ -26,6 +27,7 @@
 mod acc;
 mod checks;
 mod compare;
+mod fields;
 mod inspect;
 mod mag;
 mod outcome;
@@ -34,7 +36,8 @@ mod request;
 
 pub use acc::calibrate_acc;
 pub use compare::{attitude, compare_attitude, compare_g, AttitudeComparison, AttitudeSeries, Comparison};
-pub use inspect::{decimate, inspect_loaded, Decimated, Inspection};
+pub use fields::FieldChoice;
+pub use inspect::{decimate, inspect_loaded, inspect_with, Decimated, Inspection};
 pub use mag::calibrate_mag;
 pub use outcome::{signal_problem, ExperimentError, Outcome};
 pub use recording::{

@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::capture::CaptureError;
+use crate::experiment::fields::{FieldChoice, FieldsError};
 use crate::experiment::request::PointSource;
 use crate::fit::lm::Iteration;
 use crate::fit::model::ErrorModel;
@@ -37,6 +38,9 @@ pub enum ExperimentError {
     /// Fewer than three numbers per record.
     #[error("the file has {fields} field(s) per record, but a 3-axis sensor needs at least 3: load a log with x, y, z columns")]
     TooFewFields { fields: usize },
+    /// `--fields` or `--points-fields` beyond the last field.
+    #[error("fields {} – {} do not exist: the file has {fields} field(s) per record; choose a group of three within them (e.g. --fields 1-3)", first + 1, first + 3)]
+    FieldsOutOfRange { first: usize, fields: usize },
     /// `--points logged` on a log without rows 4–6 points.
     #[error(
         "the log has no feature points in rows 4–6: choose detection, or load the logger's 6-field file"
@@ -68,6 +72,11 @@ impl Bilingual for ExperimentError {
             ExperimentError::TooFewFields { fields } => {
                 format!("文件每条记录只有 {fields} 个字段，三轴传感器至少需要 3 个：请载入含 x、y、z 三列的日志")
             }
+            ExperimentError::FieldsOutOfRange { first, fields } => format!(
+                "第 {} – {} 个字段不存在：文件每条记录只有 {fields} 个字段；请在其中选择三个一组（例如 --fields 1-3）",
+                first + 1,
+                first + 3
+            ),
             ExperimentError::NoLoggedPoints => {
                 "日志第 4–6 行没有特征点：请改用自动检测，或载入记录器的 6 字段文件".to_string()
             }
@@ -94,6 +103,9 @@ impl Bilingual for ExperimentError {
             ExperimentError::Mwlog(e) => e.params(),
             ExperimentError::Simulate(e) => e.params(),
             ExperimentError::TooFewFields { fields } => crate::params! {"fields" => *fields},
+            ExperimentError::FieldsOutOfRange { first, fields } => {
+                crate::params! {"first" => *first + 1, "last" => *first + 3, "fields" => *fields}
+            }
             ExperimentError::NoImuMessages { frames } => crate::params! {"frames" => *frames},
             ExperimentError::AllZero { records } => crate::params! {"records" => *records},
             ExperimentError::Constant { records, value } => {
@@ -112,11 +124,21 @@ impl Bilingual for ExperimentError {
             ExperimentError::Mwlog(e) => e.code(),
             ExperimentError::Simulate(e) => e.code(),
             ExperimentError::TooFewFields { .. } => "experiment.too_few_fields",
+            ExperimentError::FieldsOutOfRange { .. } => "experiment.fields_out_of_range",
             ExperimentError::NoLoggedPoints => "experiment.no_logged_points",
             ExperimentError::NoImuMessages { .. } => "experiment.no_imu_messages",
             ExperimentError::AllZero { .. } => "experiment.all_zero",
             ExperimentError::Constant { .. } => "experiment.constant",
             ExperimentError::Cancelled => "experiment.cancelled",
+        }
+    }
+}
+
+impl From<FieldsError> for ExperimentError {
+    fn from(e: FieldsError) -> Self {
+        match e {
+            FieldsError::TooFew { fields } => ExperimentError::TooFewFields { fields },
+            FieldsError::OutOfRange { first, fields } => ExperimentError::FieldsOutOfRange { first, fields },
         }
     }
 }
@@ -139,6 +161,8 @@ pub struct Outcome {
     /// Record index of each point in the input.
     pub indices: Vec<usize>,
     pub source: PointSource,
+    /// The fields fitted (and the points' and the gyroscope's), and why.
+    pub fields: FieldChoice,
     pub warnings: Vec<Note>,
     /// Magnetometer: the mean norm of the undone samples (gauss) that normalised them.
     pub mean_norm: Option<f64>,

@@ -61,6 +61,14 @@ pub struct Request {
     /// Step tolerance (`lm.m`'s `epsilon_2`).
     pub tol_step: Option<f64>,
     pub points: PointSource,
+    /// First field (0-based) of the vector to fit; `None`: from the fields' roles
+    /// (`calib --fields 1-3` is `Some(0)`).
+    pub fields: Option<usize>,
+    /// First field (0-based) of the logged feature points; `None`: from the roles.
+    pub points_fields: Option<usize>,
+    /// Sample rate for detection (Hz); `None`: from the timestamps when the input has
+    /// them, else `detector.rate_hz`.
+    pub rate_hz: Option<f64>,
     /// The logger's capture rule, for detection in a stream (the course's by default).
     pub detector: DetectorOptions,
 }
@@ -82,6 +90,9 @@ impl Default for Request {
             tol_gradient: None,
             tol_step: None,
             points: PointSource::Auto,
+            fields: None,
+            points_fields: None,
+            rate_hz: None,
             detector: DetectorOptions::default(),
         }
     }

@@ -1,4 +1,4 @@
-//! Text tables of 3 or 6 numeric columns: CSV, semicolon-, tab- or space-separated.
+//! Text tables of numeric columns: CSV, semicolon-, tab- or space-separated.
 //!
 //! - One record per line; blank lines are ignored, and so is everything from `#` or `%`
 //!   to the end of a line (shell and MATLAB comments).
@@ -8,12 +8,16 @@
 //! - The first line with content may be a header (any cell not a number); later a cell
 //!   that is not a number is an error with its line and column. NaN and ±Inf are errors
 //!   too: in a text table they are a spreadsheet artefact, not a measurement.
-//! - Every line must have the same number of cells, 3 or 6.
+//! - Every line must have the same number of cells: 3, 6 or 9 (one, two or three 3-axis
+//!   sensors), or 4, 7 or 10 with a leading time column (imu_tk's `time ax ay az`). The
+//!   time column must never decrease; it becomes the samples' timestamps, in the unit its
+//!   header names (`…us`, `µs`, `timestamp`: µs; `…ms`: ms; otherwise s) or, without a
+//!   header, the one its median step suggests (below 0.5: s; below 500: ms; else µs).
 //!
 //! A UTF-8 byte-order mark is skipped; other bytes that are not UTF-8 are allowed only in
 //! the header (a spreadsheet saved in a local code page).
 
-use crate::lang::Bilingual;
+use crate::lang::{Bilingual, Note};
 use crate::samples::Samples;
 
 /// Why a text table cannot be read.
@@ -67,16 +71,31 @@ pub enum CsvError {
         /// Cells of this row.
         found: usize,
     },
-    /// The rows have neither 3 nor 6 columns.
+    /// The rows have another number of columns than 3, 6, 9, 4, 7 or 10.
     #[error(
-        "line {line} has {columns} columns; a table needs 3 (x, y, z) or 6 (two vectors) \
-         columns: remove the others (time, index) before loading"
+        "line {line} has {columns} columns; a table needs 3, 6 or 9 columns (x, y, z of one, \
+         two or three sensors), optionally after a time column (4, 7 or 10): remove the others \
+         (index, labels) before loading"
     )]
     ColumnCount {
         /// 1-based line of the first data row.
         line: usize,
         /// Its cells.
         columns: usize,
+    },
+    /// The first column of a 4-, 7- or 10-column table goes back.
+    #[error(
+        "line {line}: the first column ({found}) is smaller than on the line before ({previous}); \
+         with 4, 7 or 10 columns the first is time and must never decrease: sort the rows by \
+         time or remove that column"
+    )]
+    TimeBackwards {
+        /// 1-based line.
+        line: usize,
+        /// The time on the line before.
+        previous: f64,
+        /// The time on this line.
+        found: f64,
     },
 }
 
@@ -97,8 +116,12 @@ impl Bilingual for CsvError {
                 format!("第 {line} 行有 {found} 个数值，而第一行有 {expected} 个：每行的列数必须相同")
             }
             CsvError::ColumnCount { line, columns } => format!(
-                "第 {line} 行有 {columns} 列；表格需要 3 列（x, y, z）或 6 列（两个向量）：\
-                 载入前请删除其他列（时间、序号）"
+                "第 {line} 行有 {columns} 列；表格需要 3、6 或 9 列（一个、两个或三个传感器的 x, y, z），\
+                 前面可以再有一列时间（共 4、7 或 10 列）：载入前请删除其他列（序号、标签）"
+            ),
+            CsvError::TimeBackwards { line, previous, found } => format!(
+                "第 {line} 行：第一列（{found}）小于上一行（{previous}）；有 4、7 或 10 列时第一列是时间，\
+                 不能减小：请按时间排序，或删除该列"
             ),
         }
     }
@@ -116,6 +139,9 @@ impl Bilingual for CsvError {
             CsvError::ColumnCount { line, columns } => {
                 crate::params! {"line" => *line, "columns" => *columns}
             }
+            CsvError::TimeBackwards { line, previous, found } => {
+                crate::params! {"line" => *line, "previous" => *previous, "found" => *found}
+            }
         }
     }
 
@@ -127,6 +153,7 @@ impl Bilingual for CsvError {
             CsvError::NotFinite { .. } => "csv.not_finite",
             CsvError::Ragged { .. } => "csv.ragged",
             CsvError::ColumnCount { .. } => "csv.column_count",
+            CsvError::TimeBackwards { .. } => "csv.time_backwards",
         }
     }
 }
@@ -182,13 +209,47 @@ fn cell(text: &str, sep: Separator) -> Cell {
     }
 }
 
-/// Reads a table of 3 or 6 numeric columns.
+/// A table read, with what the reader made of its columns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// The sensor columns; `timestamps_us` from the time column, when there is one.
+    pub samples: Samples,
+    /// The header's cells, when the first line is a header.
+    pub header: Option<Vec<String>>,
+    /// How the time column was read (its name, unit and rate).
+    pub notes: Vec<Note>,
+}
+
+/// Reads a table (module docs): the sensor columns, the time column as timestamps.
 pub fn read(bytes: &[u8]) -> Result<Samples, CsvError> {
+    read_table(bytes).map(|t| t.samples)
+}
+
+/// The unit of a time column: µs per unit, and its name.
+fn time_unit(name: Option<&str>, median_step: f64) -> (f64, &'static str) {
+    let n = name.map(|n| n.trim().to_lowercase()).unwrap_or_default();
+    if n.contains("us") || n.contains("µs") || n.contains("usec") || n == "timestamp" {
+        (1.0, "µs")
+    } else if n.contains("ms") {
+        (1e3, "ms")
+    } else if !n.is_empty() || median_step < 0.5 {
+        (1e6, "s")
+    } else if median_step < 500.0 {
+        (1e3, "ms")
+    } else {
+        (1.0, "µs")
+    }
+}
+
+/// Reads a table (module docs), with its header and how its time column was read.
+pub fn read_table(bytes: &[u8]) -> Result<Table, CsvError> {
     let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
     let mut sep = None;
     let mut fields = 0;
     let mut values = Vec::new();
     let mut seen_content = false;
+    let mut header: Option<Vec<String>> = None;
+    let mut time: Vec<f64> = Vec::new();
     for (i, raw) in bytes.split(|&b| b == b'\n').enumerate() {
         let line_no = i + 1;
         let text = String::from_utf8_lossy(raw);
@@ -202,7 +263,8 @@ pub fn read(bytes: &[u8]) -> Result<Samples, CsvError> {
         let cells = sep.cells(content);
         let parsed: Vec<Cell> = cells.iter().map(|c| cell(c, sep)).collect();
         if first && parsed.iter().any(|c| matches!(c, Cell::Text)) {
-            continue; // the header
+            header = Some(cells.iter().map(|c| c.to_string()).collect());
+            continue;
         }
         for (j, c) in parsed.iter().enumerate() {
             let column = j + 1;
@@ -226,19 +288,52 @@ pub fn read(bytes: &[u8]) -> Result<Samples, CsvError> {
             }
         }
         if fields == 0 {
-            if !matches!(parsed.len(), 3 | 6) {
+            if !matches!(parsed.len(), 3 | 4 | 6 | 7 | 9 | 10) {
                 return Err(CsvError::ColumnCount { line: line_no, columns: parsed.len() });
             }
             fields = parsed.len();
         } else if parsed.len() != fields {
             return Err(CsvError::Ragged { line: line_no, expected: fields, found: parsed.len() });
         }
-        values.extend(parsed.iter().filter_map(|c| if let Cell::Number(v) = c { Some(*v) } else { None }));
+        let mut numbers = parsed.iter().filter_map(|c| if let Cell::Number(v) = c { Some(*v) } else { None });
+        if fields % 3 == 1 {
+            let t = numbers.next().unwrap_or(f64::NAN);
+            if let Some(&previous) = time.last() {
+                if t < previous {
+                    return Err(CsvError::TimeBackwards { line: line_no, previous, found: t });
+                }
+            }
+            time.push(t);
+        }
+        values.extend(numbers);
     }
     if values.is_empty() {
         return Err(CsvError::NoData);
     }
-    Ok(Samples { fields, values, timestamps_us: None })
+    let mut notes = Vec::new();
+    let timestamps_us = if fields % 3 == 1 {
+        let mut steps: Vec<f64> = time.windows(2).take(10_000).map(|w| w[1] - w[0]).collect();
+        steps.sort_by(f64::total_cmp);
+        let median = steps.get(steps.len() / 2).copied().unwrap_or(0.0);
+        let name = header.as_ref().and_then(|h| h.first()).map(String::as_str);
+        let (us, unit) = time_unit(name, median);
+        let t0 = time.first().copied().unwrap_or(0.0).min(0.0);
+        let rate = if median > 0.0 { 1e6 / (median * us) } else { f64::NAN };
+        let shown = crate::lang::excerpt(name.unwrap_or("time"), 20);
+        notes.push(
+            Note::new(
+                "csv.time_column",
+                format!("column 1 ({shown}) is time in {unit}, about {rate:.1} samples per second; the sensor is in the other columns"),
+                format!("第 1 列（{shown}）是以 {unit} 计的时间，约每秒 {rate:.1} 个样本；传感器数据在其余各列"),
+            )
+            .with(crate::params! {"name" => shown.as_str(), "unit" => unit, "rate_hz" => rate}),
+        );
+        Some(time.iter().map(|t| ((t - t0) * us).round().max(0.0) as u64).collect())
+    } else {
+        None
+    };
+    let fields = fields - fields % 3;
+    Ok(Table { samples: Samples { fields, values, timestamps_us }, header, notes })
 }
 
 /// Writes `samples` as comma-separated text, one record per line, with an optional header
@@ -290,9 +385,37 @@ mod tests {
         assert_eq!(e("1 2 3\n4 NaN 6\n"), CsvError::NotFinite { line: 2, column: 2, text: "NaN".into() });
         assert_eq!(e("1 2 3\n-inf 5 6\n"), CsvError::NotFinite { line: 2, column: 1, text: "-inf".into() });
         assert_eq!(e("1,2,3\n4,5,6,7\n"), CsvError::Ragged { line: 2, expected: 3, found: 4 });
-        assert_eq!(e("t,x,y,z\n0,1,2,3\n"), CsvError::ColumnCount { line: 2, columns: 4 });
+        assert_eq!(e("i,x,y,z,w\n0,1,2,3,4\n"), CsvError::ColumnCount { line: 2, columns: 5 });
+        assert_eq!(
+            e("t,x,y,z\n0.5,1,2,3\n0.25,1,2,3\n"),
+            CsvError::TimeBackwards { line: 3, previous: 0.5, found: 0.25 }
+        );
         assert_eq!(e("ax,ay,az\n"), CsvError::NoData);
         assert_eq!(e(""), CsvError::NoData);
+    }
+
+    #[test]
+    fn a_leading_time_column_becomes_the_timestamps() {
+        // imu_tk's layout: time in s, then counts; no header.
+        let t = read_table(b"0.00 33000 32000 37000\n0.01 33001 32001 37001\n0.02 33002 32002 37002\n")
+            .expect("4 columns");
+        assert_eq!((t.samples.fields, t.samples.len()), (3, 3));
+        assert_eq!(t.samples.timestamps_us, Some(vec![0, 10_000, 20_000]));
+        assert_eq!(t.samples.values[..3], [33000.0, 32000.0, 37000.0]);
+        assert_eq!(t.notes[0].code, "csv.time_column");
+        assert!(t.notes[0].en.contains("100.0 samples per second"), "{}", t.notes[0].en);
+        // A header naming them: time in µs, two vectors.
+        let t = read_table(b"timestamp_us,ax,ay,az,gx,gy,gz\n1000,0,0,9.8,0,0,0\n5000,0,0,9.8,0,0,0.1\n")
+            .expect("7 columns");
+        assert_eq!((t.samples.fields, t.samples.timestamps_us.clone()), (6, Some(vec![1000, 5000])));
+        assert_eq!(t.header.as_ref().map(|h| h[0].as_str()), Some("timestamp_us"));
+        // Ten columns: time in ms (median step 4), three vectors.
+        let row = |k: u32| format!("{},1,2,3,4,5,6,7,8,9\n", 4 * k);
+        let text: String = (0..5).map(row).collect();
+        let t = read_table(text.as_bytes()).expect("10 columns");
+        assert_eq!(t.samples.fields, 9);
+        assert_eq!(t.samples.timestamps_us.as_deref().map(|s| s[1]), Some(4000));
+        assert!(read(b"1,2,3,4,5,6,7,8,9\n").is_ok());
     }
 
     #[test]

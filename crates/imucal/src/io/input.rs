@@ -96,7 +96,7 @@ pub enum LoadError {
     #[error(
         "the file's format is not recognised (it starts with {first_bytes}); accepted are the \
          Pixhawk binary logger's .bin (MWLOGV01 or MWLOG), MATLAB .mat (v5/v7) and text \
-         tables (.csv, .txt) with 3 or 6 columns"
+         tables (.csv, .txt) with 3, 6 or 9 columns, optionally after a time column"
     )]
     Unrecognised {
         /// The first bytes in hex.
@@ -125,7 +125,7 @@ impl Bilingual for LoadError {
             LoadError::Empty => "文件为空（0 字节）：请重新选择日志文件，或从 SD 卡重新复制".to_string(),
             LoadError::Unrecognised { first_bytes } => format!(
                 "无法识别文件格式（开头为 {first_bytes}）；支持的格式有 Pixhawk 二进制记录器的 .bin\
-                 （MWLOGV01 或 MWLOG）、MATLAB .mat（v5/v7）以及 3 列或 6 列的文本表格（.csv, .txt）"
+                 （MWLOGV01 或 MWLOG）、MATLAB .mat（v5/v7）以及 3、6 或 9 列（前面可再有一列时间）的文本表格（.csv, .txt）"
             ),
             LoadError::Utf16Text => {
                 "文件是 UTF-16 文本（Excel 的“Unicode 文本”）；请另存为“CSV UTF-8”或普通 CSV 后再载入"
@@ -225,12 +225,13 @@ pub fn load(bytes: &[u8]) -> Result<Loaded, LoadError> {
         return Err(LoadError::Utf16Text);
     }
     if looks_like_text(bytes) {
+        let table = csv::read_table(bytes)?;
         return Ok(Loaded {
             format: Format::Csv,
-            samples: csv::read(bytes)?,
+            samples: table.samples,
             header: None,
             variable: None,
-            warnings: Vec::new(),
+            warnings: table.notes,
         });
     }
     let first_bytes =

@@ -7,7 +7,9 @@
 //! - [`params`]: QGroundControl `.params` files and PX4's `param show` output;
 //! - [`tlog`]: QGroundControl `.tlog` recordings and raw MAVLink dumps, framed by
 //!   [`crate::mavlink`];
-//! - [`input`]: which of the log formats some bytes are, and loading them.
+//! - [`input`]: which of the log formats some bytes are, and loading them;
+//! - [`roles`]: what each field of the samples is (accelerometer, gyroscope, time, logged
+//!   points, …), read from its statistics.
 //!
 //! Every reader parses from `&[u8]` (browser files arrive as bytes) and returns its own
 //! small error enum; nothing here panics on input bytes.
@@ -17,4 +19,5 @@ pub mod input;
 pub mod matfile;
 pub mod mwlog;
 pub mod params;
+pub mod roles;
 pub mod tlog;

@@ -35,15 +35,20 @@
 //! last bit would show there.
 //!
 //! A simulated capture session, the autopilot's side as a `.tlog`, is [`session_tlog`].
+//! Logs in other layouts, for the field roles: [`nine_field_log`] (the course's 9-field
+//! log: accelerometer, gyroscope, two angles, a time counter) and [`counts_table`] (an
+//! imu_tk-like table of raw ADC counts with a time column).
 
 mod acc;
 mod mag;
 mod rng;
 mod session;
+mod tables;
 mod truth;
 
 pub use acc::{simulate_acc, AccSimOptions, COURSE_POSES};
 pub use mag::{simulate_mag, MagSimOptions};
 pub use rng::Rng;
 pub use session::session_tlog;
+pub use tables::{counts_table, nine_field_log, CountsTable, COUNTS_ROWS};
 pub use truth::{simulate_stream, Px4Cal, SimulateError, Simulated, Truth};
