@@ -304,8 +304,8 @@ test('simulate, readParams and LiveCapture', { skip: !built && 'web/pkg is not b
   assert.equal(e.code, 'params.binary_log');
   assert.equal(e.params.format, 'MWLOGV01');
   assert.ok(!/[\u0000-\u0008]/.test(e.en), 'no raw bytes quoted');
-  const bad = throws(() => inspect(new TextEncoder().encode('t,x,y,z\n0,1,2,3\n')), 'inspect of a 4-column CSV');
-  assert.equal(bad.params.columns, 4);
+  const bad = throws(() => inspect(new TextEncoder().encode('i,x,y,z,w\n0,1,2,3,4\n')), 'inspect of a 5-column CSV');
+  assert.equal(bad.params.columns, 5);
   const zero = new Uint8Array(16 + 24 * 400);
   zero.set(new TextEncoder().encode('MWLOGV01'));
   zero.set([6, 2, 24, 0], 12);

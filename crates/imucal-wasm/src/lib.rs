@@ -21,7 +21,10 @@
 //! `records`, `wall_clock_s` (number | null), `first_timestamp_us`, `last_timestamp_us`
 //! (number | null), `has_timestamps` (bool), `variable` (string | null), `logged_points`
 //! (`[{index, value: Vec3}]`, rows 4–6 as logged, before any undo), `kind` ("acc" | "mag" |
-//! "points" | "stream"), `mean_norm` (of rows 1–3), `warnings` (Note[]; an all-zero or
+//! "points" | "stream"), `mean_norm` (of the fields used), `roles` (`[{first (0-based),
+//! count (1 or 3), role: "accelerometer" | "magnetometer" | "gyroscope" | "counts" |
+//! "logged_points" | "time" | "constant" | "other", reason: Note}]`), `fields_used`
+//! (FieldChoice | null), `first_record`, `last_record` (number[]), `warnings` (Note[]; an all-zero or
 //! constant log is `experiment.all_zero` / `experiment.constant` here), `series` (`{index:
 //! number[], rows: number[][]}`: at most `maxPoints` (default 4000) records of rows 1–3,
 //! with their record numbers) and `marks` (record numbers of the logged points).
@@ -38,6 +41,10 @@
 //! - `calibrated`: flat Float64Array (3n), the points through the fitted model;
 //! - `indices`: number[] (n), the record number of each point in the input;
 //! - `source`: "logged" | "detect" | "as_is";
+//! - `fields`: the **FieldChoice** `{fields (0-based first field fitted), role,
+//!   points_fields, gyro_fields (number | null), raw_counts (bool: K in (m/s²)/count),
+//!   chosen (bool), note: Note}`; `request.fields` / `request.points_fields` (0-based)
+//!   override the roles;
 //! - `warnings`: Note[] (the experiment's checks; the report has its own);
 //! - `mean_norm`, `bias_gauss` (Vec3), `residuals_px4` (Float64Array, n), `cost_px4`:
 //!   magnetometer only, `null` for the accelerometer;
