@@ -153,6 +153,12 @@ export function renderFile(slot) {
     add('hdr.timestamps', t(info.has_timestamps ? 'hdr.yes' : 'hdr.no'), 'timestamps');
     if (info.logged_points != null) add('hdr.logged', String(info.logged_points), 'logged_points');
     if (info.kind) add('hdr.kind', t(`kind.${info.kind}`), 'kind');
+    // What each field looks like, and why (the core's roles); the fields used come after.
+    for (const r of info.roles ?? []) {
+      const fields = r.count === 1 ? String(r.first + 1) : `${r.first + 1}–${r.first + r.count}`;
+      add(t('hdr.role', { fields }), `${t(`role.${r.role}`)}: ${pick(r.reason)}`, `role-${r.first}`);
+    }
+    if (info.fields_used) add('hdr.fields_used', pick(info.fields_used.note), 'fields_used');
   }
   const warn = $(`warn-${slot}-file`);
   if (warn) {

@@ -5,7 +5,13 @@ import { both } from './i18n.js';
 import { setMsg } from './dom.js';
 import { state, ACC_CAL, MAG_CAL } from './state.js';
 
-export const OPTION_FIELDS = ['model', 'start', 'points', 'jacobian', 'init', 'p_min', 'p_max', 'dp', 'max_iterations', 'tol_gradient', 'tol_step'];
+export const OPTION_FIELDS = ['model', 'start', 'points', 'fields', 'points_fields', 'jacobian', 'init', 'p_min', 'p_max', 'dp', 'max_iterations', 'tol_gradient', 'tol_step'];
+
+/** A field choice: the 0-based first field, or null for "from the fields' roles". */
+function fieldIndex(name) {
+  const v = fieldValue(name);
+  return v && v !== 'auto' ? Number(v) : null;
+}
 
 export function fieldValue(name) {
   const input = document.querySelector(`[name="${name}"]:not([type=radio])`) || document.querySelector(`[name="${name}"]:checked`);
@@ -75,6 +81,8 @@ function buildRequest(exp) {
     tol_gradient: number('tol_gradient', box),
     tol_step: number('tol_step', box),
     points: fieldValue('points') || 'auto',
+    fields: fieldIndex('fields'),
+    points_fields: fieldIndex('points_fields'),
   };
 }
 

@@ -153,4 +153,17 @@ labTest('#11 MagRaw.mat in the accelerometer tab: the verdict first says these l
   }
 });
 
+labTest('the file panel says what each field is and why, as calib info does', { skip: needs('e_acc1_A.bin') }, async () => {
+  const { page } = lab;
+  await courseLog(page);
+  const info = calibJson(['info', coursePath('e_acc1_A.bin')]);
+  assert.ok(info.roles?.length >= 2, `calib info names the roles: ${JSON.stringify(info.roles)}`);
+  for (const r of info.roles) {
+    const shown = await text(page, `#hdr-acc [data-q="role-${r.first}"]`);
+    assert.ok(shown.includes(en(r.reason)), `fields from ${r.first + 1}: the page says "${shown}", calib "${en(r.reason)}"`);
+  }
+  assert.match(await text(page, '#hdr-acc [data-q="role-0"]'), /^accelerometer: /, 'fields 1–3 are the accelerometer');
+  assert.match(await text(page, '#hdr-acc [data-q="role-3"]'), /^logged feature points: /, 'fields 4–6 are the logged feature points');
+});
+
 pageChecksTest();

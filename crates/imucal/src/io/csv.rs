@@ -225,12 +225,17 @@ pub fn read(bytes: &[u8]) -> Result<Samples, CsvError> {
     read_table(bytes).map(|t| t.samples)
 }
 
-/// The unit of a time column: µs per unit, and its name.
+/// The unit of a time column: µs per unit, and its name. A header names the unit as a
+/// word of its own (`time_us`, `t [ms]`, `timestamp (s)`, `usec`); without one, the median
+/// step between records decides (s below 0.5, ms below 500, µs above).
 fn time_unit(name: Option<&str>, median_step: f64) -> (f64, &'static str) {
     let n = name.map(|n| n.trim().to_lowercase()).unwrap_or_default();
-    if n.contains("us") || n.contains("µs") || n.contains("usec") || n == "timestamp" {
+    let words: Vec<&str> =
+        n.split(|c: char| !c.is_alphanumeric() && c != 'µ').filter(|w| !w.is_empty()).collect();
+    let has = |units: &[&str]| words.iter().any(|w| units.contains(w));
+    if has(&["us", "µs", "usec", "micros"]) || n == "timestamp" {
         (1.0, "µs")
-    } else if n.contains("ms") {
+    } else if has(&["ms", "msec", "millis"]) {
         (1e3, "ms")
     } else if !n.is_empty() || median_step < 0.5 {
         (1e6, "s")
@@ -361,6 +366,16 @@ mod tests {
 
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn a_time_column_names_its_unit_as_a_word() {
+        assert_eq!(time_unit(Some("time_us"), 4000.0).1, "µs");
+        assert_eq!(time_unit(Some("t [ms]"), 4.0).1, "ms");
+        assert_eq!(time_unit(Some("timestamp"), 4000.0).1, "µs");
+        assert_eq!(time_unit(Some("status"), 0.004).1, "s");
+        assert_eq!(time_unit(Some("time"), 0.004).1, "s");
+        assert_eq!(time_unit(None, 4.0).1, "ms");
+    }
 
     #[test]
     fn separators_header_comments_and_decimal_commas() {
