@@ -23,7 +23,7 @@
 //!
 //! | module | what |
 //! |---|---|
-//! | [`mavlink`] | the push framer, the eight messages, the encoder, CRC, IMU samples |
+//! | [`mavlink`] | the push framer, the messages, the encoder, CRC, IMU samples, the parameter protocol |
 //! | [`io`] | bytes → [`Samples`]: `mwlog`, `matfile`, `csv`, `params`, `tlog`, `input` (detection) |
 //! | [`capture`] | feature points (logged, detected), the acc and mag capture machines, the live session, the stream choice, the `.bin` writer |
 //! | [`fit`] | `model`, `lm`, `ellipsoid` (the closed-form start), the report, identifiability, coverage, verdict, the fit |

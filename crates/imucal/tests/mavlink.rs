@@ -11,8 +11,8 @@ mod common;
 
 use imucal::io::tlog::{self, LogKind, TlogWarning};
 use imucal::mavlink::{
-    crc::crc16_mcrf4xx, message_info, Calibration, DecoderStats, Encoder, Frame, FrameDecoder, ImuSample,
-    Message, Version, MESSAGES,
+    crc::crc16_mcrf4xx, message_info, Calibration, DecoderStats, DownloadOptions, DownloadState, Encoder,
+    Frame, FrameDecoder, ImuSample, Message, ParamDownload, ParamEncoding, ParamType, Version, MESSAGES,
 };
 use imucal::Bilingual;
 use serde_json::Value;
@@ -56,6 +56,10 @@ fn decode_chunked(bytes: &[u8], chunk: usize) -> (Vec<Frame>, DecoderStats) {
 /// A field of the decoded message equals pymavlink's value: integers exactly, floats as
 /// the same f32.
 fn same_number(got: &Value, want: &Value) -> bool {
+    // Names and byte arrays (param_id, AUTOPILOT_VERSION's versions) compare as they are.
+    if got == want {
+        return true;
+    }
     match (got.as_i64(), want.as_i64(), got.as_u64(), want.as_u64()) {
         (Some(a), Some(b), _, _) => a == b,
         (_, _, Some(a), Some(b)) => a == b,
@@ -79,7 +83,16 @@ fn check_frame(f: &Frame, want: &Value, context: &str) {
     assert_eq!(f.signed, want["signed"].as_bool().expect("bool"), "{ctx}");
     assert_eq!(u64::from(f.payload_len), u(&want["payload_len"]), "{ctx}");
     assert_eq!(f.len as u64, u(&want["frame_len"]), "{ctx}");
-    let got = serde_json::to_value(f.message).expect("serialisable");
+    let mut got = serde_json::to_value(f.message).expect("serialisable");
+    // The generator gives a parameter's float as its bits (a byte-wise integer is often a
+    // NaN, which JSON cannot hold).
+    if let Message::ParamValue(imucal::mavlink::ParamValue { param_value, .. })
+    | Message::ParamSet(imucal::mavlink::ParamSet { param_value, .. }) = f.message
+    {
+        let fields = got["fields"].as_object_mut().expect("fields");
+        fields.remove("param_value");
+        fields.insert("param_value_bits".into(), Value::from(param_value.to_bits()));
+    }
     assert_eq!(got["name"], want["name"], "{ctx}");
     let (got, want) =
         (got["fields"].as_object().expect("fields"), want["fields"].as_object().expect("fields"));
@@ -451,4 +464,128 @@ fn a_damaged_tlog_record_is_skipped_and_reading_goes_on() {
     assert!(!r.warnings.is_empty());
     assert!(r.warnings.iter().all(|w| w.code() == "tlog.skipped"), "{:?}", r.warnings);
     assert_eq!(r.stats.crc_errors, 1);
+}
+
+const PARAM_STREAMS: [&str; 2] = ["mavlink-params-bytewise.bin", "mavlink-params-ccast.bin"];
+
+#[test]
+fn parameter_streams_in_both_encodings_at_every_chunk_size() {
+    let exp = expected();
+    for name in PARAM_STREAMS {
+        let s = stream(&exp, name);
+        let bytes = fixture(name);
+        assert_eq!(bytes.len() as u64, u(&s["length"]));
+        for chunk in 1..=bytes.len() {
+            let ctx = format!("{name}, chunks of {chunk}");
+            let (frames, stats) = decode_chunked(&bytes, chunk);
+            check_frames(&frames, &s["frames"], &ctx);
+            check_byte_counters(&stats, s, &ctx);
+            assert_eq!(stats.crc_errors + stats.unknown_ids + stats.incomplete, 0, "{ctx}");
+        }
+    }
+}
+
+/// A parameter's decoded value equals the one the generator meant: integers exactly,
+/// floats as the same float32.
+fn check_param(got: &imucal::mavlink::BoardParam, want: &Value, ctx: &str) {
+    assert_eq!(got.name, want["name"].as_str().expect("name"), "{ctx}");
+    assert_eq!(u64::from(got.index), u(&want["index"]), "{ctx}");
+    assert_eq!(u64::from(got.param_type), u(&want["type"]), "{ctx}");
+    assert_eq!(u64::from(got.raw.to_bits()), u(&want["bits"]), "{ctx}: the float's bits");
+    let t = ParamType::from_code(got.param_type).expect("a MAV_PARAM_TYPE");
+    let v = want["value"].as_f64().expect("value");
+    if t.is_integer() {
+        assert_eq!(got.value, v, "{ctx}: {}", got.name);
+    } else {
+        assert_eq!((got.value as f32).to_bits(), (v as f32).to_bits(), "{ctx}: {}", got.name);
+    }
+}
+
+#[test]
+fn a_download_of_the_pymavlink_streams_decodes_every_type_and_rerequests_the_lost_one() {
+    let exp = expected();
+    for name in PARAM_STREAMS {
+        let s = stream(&exp, name);
+        let bytewise = s["encoding"] == "bytewise";
+        let want_encoding = if bytewise { ParamEncoding::Bytewise } else { ParamEncoding::CCast };
+        // Start with the wrong guess: the board's AUTOPILOT_VERSION must correct it.
+        let guess = if bytewise { ParamEncoding::CCast } else { ParamEncoding::Bytewise };
+        let options = DownloadOptions { timeout_ms: 1000, max_tries: 2, batch: 10 };
+        let mut download = ParamDownload::new(1, 1, guess, options);
+        let first = download.start(0);
+        assert!(
+            matches!(first.as_slice(), [Message::ParamRequestList(r)] if (r.target_system, r.target_component) == (1, 1))
+        );
+        let (frames, _) = decode_chunked(&fixture(name), 13);
+        for (k, f) in frames.iter().enumerate() {
+            download.push_frame(f, 10 * k as u64);
+        }
+        assert_eq!(download.encoding(), want_encoding, "{name}");
+        let params: Vec<Value> = s["params"].as_array().expect("params").clone();
+        let lost: Vec<u16> = s["lost"].as_array().expect("lost").iter().map(|v| u(v) as u16).collect();
+        assert_eq!(download.missing(), lost, "{name}");
+        let progress = download.progress();
+        assert_eq!((progress.received, progress.count), (params.len() - 1, Some(params.len() as u16)));
+        assert_eq!(progress.duplicates, 2, "{name}: two replies came twice");
+        // The lost one is asked for by index after a silence, at most max_tries times.
+        let t = 10 * (frames.len() as u64 - 1);
+        assert!(download.poll(t + 999).is_empty());
+        let again = download.poll(t + 1000);
+        assert!(
+            matches!(again.as_slice(), [Message::ParamRequestRead(r)] if r.param_index == lost[0] as i16),
+            "{again:?}"
+        );
+        assert_eq!(download.poll(t + 2000).len(), 1);
+        assert!(download.poll(t + 3000).is_empty());
+        assert_eq!(download.state(), DownloadState::Incomplete { missing: lost.clone() });
+        let got = download.params();
+        let wanted: Vec<&Value> = params.iter().filter(|p| p["lost"] == false).collect();
+        assert_eq!(got.len(), wanted.len() + 1, "{name}: the list and the one outside it");
+        for (g, w) in got.iter().zip(&wanted) {
+            check_param(g, w, name);
+        }
+        check_param(got.last().expect("the extra one"), &s["extra"][0], name);
+    }
+}
+
+#[test]
+fn parameter_protocol_encodings_equal_pymavlink() {
+    let exp = expected();
+    let cases = exp["param_encoder"].as_array().expect("cases");
+    assert!(cases.len() > 40);
+    let kinds: std::collections::BTreeSet<&str> =
+        cases.iter().map(|c| c["kind"].as_str().expect("kind")).collect();
+    assert_eq!(kinds.len(), 5, "{kinds:?}");
+    for c in cases {
+        let seq = u(&c["seq"]) as u8;
+        let mut e = Encoder { seq, sysid: u(&c["sysid"]) as u8, compid: u(&c["compid"]) as u8 };
+        let (ts, tc) = (u(&c["target_system"]) as u8, u(&c["target_component"]) as u8);
+        let text = |k: &str| c[k].as_str().unwrap_or_else(|| panic!("{k}")).to_string();
+        let bytes = match c["kind"].as_str().expect("kind") {
+            "param_request_list" => e.param_request_list(ts, tc),
+            "param_request_index" => e.param_request_index(ts, tc, u(&c["index"]) as u16),
+            "param_request_name" => e.param_request_name(ts, tc, &text("name")).expect("a valid name"),
+            "param_set" => {
+                let t = ParamType::from_code(u(&c["type"]) as u8).expect("type");
+                let encoding =
+                    if c["encoding"] == "bytewise" { ParamEncoding::Bytewise } else { ParamEncoding::CCast };
+                let value = c["value"].as_f64().expect("value");
+                e.param_set(ts, tc, &text("name"), value, t, encoding)
+                    .unwrap_or_else(|err| panic!("{c}: {err}"))
+            }
+            "request_message" => e.request_message(ts, tc, u(&c["message_id"]) as u32),
+            k => panic!("unknown case {k}"),
+        };
+        assert_eq!(bytes, unhex(c["bytes"].as_str().expect("hex")), "{c}");
+        assert_eq!(e.seq, seq.wrapping_add(1));
+    }
+    let mut e = Encoder::ground_station();
+    let err = e.param_request_name(1, 1, "NAME_LONGER_THAN_16").expect_err("too long");
+    assert_eq!(err.code(), "mavlink.bad_param_name");
+    assert!(err.zh().contains("16"));
+    let err = e
+        .param_set(1, 1, "CAL_ACC0_ID", 0.5, ParamType::Int32, ParamEncoding::Bytewise)
+        .expect_err("a fraction");
+    assert_eq!(err.code(), "mavlink.param_value");
+    assert_eq!(e.seq, 0, "refused requests use no sequence number");
 }

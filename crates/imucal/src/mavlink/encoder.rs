@@ -1,9 +1,15 @@
-//! MAVLink 2 encoding for what a ground station sends: its HEARTBEAT, and COMMAND_LONG
-//! with MAV_CMD_SET_MESSAGE_INTERVAL to ask for a stream at a rate.
+//! MAVLink 2 encoding for what a ground station sends: its HEARTBEAT, COMMAND_LONG with
+//! MAV_CMD_SET_MESSAGE_INTERVAL to ask for a stream at a rate and MAV_CMD_REQUEST_MESSAGE
+//! to ask for one message (AUTOPILOT_VERSION), and the parameter protocol's requests:
+//! PARAM_REQUEST_LIST, PARAM_REQUEST_READ and PARAM_SET.
 
 use super::crc::Crc16;
 use super::decoder::{HEADER_V2, MAGIC_V2};
-use super::messages::{message_info, CommandLong, Heartbeat, Message, MAV_CMD_SET_MESSAGE_INTERVAL};
+use super::messages::{
+    message_info, CommandLong, Heartbeat, Message, ParamId, ParamRequestList, ParamRequestRead, ParamSet,
+    MAV_CMD_REQUEST_MESSAGE, MAV_CMD_SET_MESSAGE_INTERVAL,
+};
+use super::param::{encode_value, ParamEncoding, ParamType, ParamValueError};
 use crate::lang::Bilingual;
 
 /// The largest message id MAVLink 2 can carry (24 bits).
@@ -106,6 +112,81 @@ impl Encoder {
         self.set_message_interval(target_system, target_component, message_id, interval)
     }
 
+    /// COMMAND_LONG(MAV_CMD_REQUEST_MESSAGE): send message `message_id` once (148 for
+    /// AUTOPILOT_VERSION, whose capabilities say how parameter values are encoded).
+    pub fn request_message(&mut self, target_system: u8, target_component: u8, message_id: u32) -> Vec<u8> {
+        let cmd = CommandLong {
+            param1: message_id as f32,
+            param2: 0.0,
+            param3: 0.0,
+            param4: 0.0,
+            param5: 0.0,
+            param6: 0.0,
+            param7: 0.0,
+            command: MAV_CMD_REQUEST_MESSAGE,
+            target_system,
+            target_component,
+            confirmation: 0,
+        };
+        self.encode(&Message::CommandLong(cmd))
+    }
+
+    /// PARAM_REQUEST_LIST: "send me every parameter".
+    pub fn param_request_list(&mut self, target_system: u8, target_component: u8) -> Vec<u8> {
+        self.encode(&Message::ParamRequestList(ParamRequestList { target_system, target_component }))
+    }
+
+    /// PARAM_REQUEST_READ of the parameter at `index`.
+    pub fn param_request_index(&mut self, target_system: u8, target_component: u8, index: u16) -> Vec<u8> {
+        // The field is an int16 whose −1 means "by name": indices above 32767 cannot be asked for.
+        let param_index = i16::try_from(index).unwrap_or(i16::MAX);
+        self.encode(&Message::ParamRequestRead(ParamRequestRead {
+            param_index,
+            target_system,
+            target_component,
+            param_id: ParamId::default(),
+        }))
+    }
+
+    /// PARAM_REQUEST_READ of the parameter called `name` (index −1).
+    pub fn param_request_name(
+        &mut self,
+        target_system: u8,
+        target_component: u8,
+        name: &str,
+    ) -> Result<Vec<u8>, MavlinkError> {
+        let param_id = param_id(name)?;
+        Ok(self.encode(&Message::ParamRequestRead(ParamRequestRead {
+            param_index: -1,
+            target_system,
+            target_component,
+            param_id,
+        })))
+    }
+
+    /// PARAM_SET of `name` to `value` of type `param_type`, encoded as the autopilot's
+    /// `encoding` asks ([`encode_value`]). The board answers with a PARAM_VALUE holding what
+    /// it stored.
+    pub fn param_set(
+        &mut self,
+        target_system: u8,
+        target_component: u8,
+        name: &str,
+        value: f64,
+        param_type: ParamType,
+        encoding: ParamEncoding,
+    ) -> Result<Vec<u8>, MavlinkError> {
+        let param_id = param_id(name)?;
+        let param_value = encode_value(value, param_type, encoding)?;
+        Ok(self.encode(&Message::ParamSet(ParamSet {
+            param_value,
+            target_system,
+            target_component,
+            param_id,
+            param_type: param_type.code(),
+        })))
+    }
+
     fn frame(&mut self, id: u32, crc_extra: u8, payload: &[u8]) -> Vec<u8> {
         let payload = payload.get(..MAX_PAYLOAD).unwrap_or(payload);
         // MAVLink 2 drops trailing zero bytes, but never the first byte.
@@ -128,10 +209,25 @@ impl Encoder {
     }
 }
 
+fn param_id(name: &str) -> Result<ParamId, MavlinkError> {
+    ParamId::new(name).ok_or_else(|| MavlinkError::BadParamName { name: crate::lang::excerpt(name, 32) })
+}
+
 /// What the encoder refuses. Decoding never fails: bad bytes are counted in
 /// [`DecoderStats`](super::DecoderStats).
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MavlinkError {
+    /// A parameter name MAVLink cannot carry.
+    #[error(
+        "{name:?} is not a MAVLink parameter name: 1 to 16 printable ASCII characters (like CAL_ACC0_XOFF)"
+    )]
+    BadParamName {
+        /// The name given, shortened.
+        name: String,
+    },
+    /// A value its type or the autopilot's encoding cannot carry.
+    #[error(transparent)]
+    ParamValue(#[from] ParamValueError),
     /// The payload is longer than a frame can carry.
     #[error("a MAVLink payload holds at most {max} bytes, this one has {len}: split the data or send a shorter message")]
     PayloadTooLong {
@@ -157,6 +253,10 @@ pub enum MavlinkError {
 impl Bilingual for MavlinkError {
     fn zh(&self) -> String {
         match self {
+            MavlinkError::BadParamName { name } => {
+                format!("{name:?} 不是 MAVLink 参数名：应为 1 到 16 个可打印 ASCII 字符（如 CAL_ACC0_XOFF）")
+            }
+            MavlinkError::ParamValue(e) => e.zh(),
             MavlinkError::PayloadTooLong { len, max } => {
                 format!("MAVLink 载荷最多 {max} 字节，此载荷有 {len} 字节：请拆分数据或发送更短的消息")
             }
@@ -171,9 +271,22 @@ impl Bilingual for MavlinkError {
 
     fn code(&self) -> &'static str {
         match self {
+            MavlinkError::BadParamName { .. } => "mavlink.bad_param_name",
+            MavlinkError::ParamValue(e) => e.code(),
             MavlinkError::PayloadTooLong { .. } => "mavlink.payload_too_long",
             MavlinkError::MessageIdOutOfRange { .. } => "mavlink.message_id_out_of_range",
             MavlinkError::UnknownMessage { .. } => "mavlink.unknown_message",
+        }
+    }
+
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            MavlinkError::BadParamName { name } => crate::params! {"name" => name.as_str()},
+            MavlinkError::ParamValue(e) => e.params(),
+            MavlinkError::PayloadTooLong { len, max } => crate::params! {"len" => *len, "max" => *max},
+            MavlinkError::MessageIdOutOfRange { id } | MavlinkError::UnknownMessage { id } => {
+                crate::params! {"id" => *id}
+            }
         }
     }
 }

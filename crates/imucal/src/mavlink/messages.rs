@@ -1,4 +1,5 @@
-//! The handful of MAVLink `common` messages the calibration lab uses, with their wire
+//! The handful of MAVLink `common` messages the calibration lab uses (the IMU streams, the
+//! commands that start them, the parameter protocol and AUTOPILOT_VERSION), with their wire
 //! layout. On the wire a payload holds the base fields sorted by type size (8-byte types
 //! first, stable within a size), then the MAVLink 2 extension fields in XML order, all
 //! little-endian (<https://mavlink.io/en/guide/serialization.html#field_reordering>).
@@ -24,8 +25,12 @@ pub struct MessageInfo {
 }
 
 /// The known messages, by id.
-pub const MESSAGES: [MessageInfo; 8] = [
+pub const MESSAGES: [MessageInfo; 13] = [
     MessageInfo { id: 0, name: "HEARTBEAT", crc_extra: 50, len: 9, v1_len: 9 },
+    MessageInfo { id: 20, name: "PARAM_REQUEST_READ", crc_extra: 214, len: 20, v1_len: 20 },
+    MessageInfo { id: 21, name: "PARAM_REQUEST_LIST", crc_extra: 159, len: 2, v1_len: 2 },
+    MessageInfo { id: 22, name: "PARAM_VALUE", crc_extra: 220, len: 25, v1_len: 25 },
+    MessageInfo { id: 23, name: "PARAM_SET", crc_extra: 168, len: 23, v1_len: 23 },
     MessageInfo { id: 26, name: "SCALED_IMU", crc_extra: 170, len: 24, v1_len: 22 },
     MessageInfo { id: 27, name: "RAW_IMU", crc_extra: 144, len: 29, v1_len: 26 },
     MessageInfo { id: 76, name: "COMMAND_LONG", crc_extra: 152, len: 33, v1_len: 33 },
@@ -33,6 +38,7 @@ pub const MESSAGES: [MessageInfo; 8] = [
     MessageInfo { id: 105, name: "HIGHRES_IMU", crc_extra: 93, len: 63, v1_len: 62 },
     MessageInfo { id: 116, name: "SCALED_IMU2", crc_extra: 76, len: 24, v1_len: 22 },
     MessageInfo { id: 129, name: "SCALED_IMU3", crc_extra: 46, len: 24, v1_len: 22 },
+    MessageInfo { id: 148, name: "AUTOPILOT_VERSION", crc_extra: 178, len: 78, v1_len: 60 },
 ];
 
 /// The entry for `id`, or `None` for a message the core does not know.
@@ -43,6 +49,10 @@ pub fn message_info(id: u32) -> Option<&'static MessageInfo> {
 /// MAV_CMD_SET_MESSAGE_INTERVAL: param1 message id, param2 interval in µs (−1 stops the
 /// stream, 0 restores the default rate).
 pub const MAV_CMD_SET_MESSAGE_INTERVAL: u16 = 511;
+/// MAV_CMD_REQUEST_MESSAGE: param1 the id of the message the receiver should send once.
+pub const MAV_CMD_REQUEST_MESSAGE: u16 = 512;
+/// MAV_AUTOPILOT_PX4.
+pub const MAV_AUTOPILOT_PX4: u8 = 12;
 /// MAV_TYPE_GCS.
 pub const MAV_TYPE_GCS: u8 = 6;
 /// MAV_AUTOPILOT_INVALID: the sender is not a flight controller.
@@ -234,6 +244,125 @@ pub struct CommandAck {
     pub target_component: u8,
 }
 
+/// A parameter's name as MAVLink carries it: 16 bytes, null-padded when shorter, without a
+/// terminating null when exactly 16 characters long. The bytes are kept as received, so a
+/// payload decodes and encodes back bit for bit; it serialises as the name ([`ParamId::name`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub struct ParamId(pub [u8; 16]);
+
+impl ParamId {
+    /// Length of the field.
+    pub const LEN: usize = 16;
+
+    /// The field for `name`: `None` when the name is longer than 16 bytes, empty, or holds
+    /// a null byte or anything but printable ASCII.
+    pub fn new(name: &str) -> Option<ParamId> {
+        let bytes = name.as_bytes();
+        if bytes.is_empty() || bytes.len() > Self::LEN || !bytes.iter().all(|b| b.is_ascii_graphic()) {
+            return None;
+        }
+        let mut id = [0u8; 16];
+        id[..bytes.len()].copy_from_slice(bytes);
+        Some(ParamId(id))
+    }
+
+    /// The name: the bytes up to the first null (all 16 when there is none), with any byte
+    /// that is not ASCII shown as U+FFFD.
+    pub fn name(&self) -> String {
+        let end = self.0.iter().position(|&b| b == 0).unwrap_or(Self::LEN);
+        String::from_utf8_lossy(self.0.get(..end).unwrap_or_default()).into_owned()
+    }
+}
+
+impl Serialize for ParamId {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(&self.name())
+    }
+}
+
+/// PARAM_REQUEST_READ (20): ask for one parameter, by index or (index −1) by name.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ParamRequestRead {
+    /// Index of the parameter, or −1 to use `param_id`.
+    pub param_index: i16,
+    /// System id.
+    pub target_system: u8,
+    /// Component id.
+    pub target_component: u8,
+    /// The name (ignored unless `param_index` is −1).
+    pub param_id: ParamId,
+}
+
+/// PARAM_REQUEST_LIST (21): ask for every parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ParamRequestList {
+    /// System id.
+    pub target_system: u8,
+    /// Component id.
+    pub target_component: u8,
+}
+
+/// PARAM_VALUE (22): one parameter, with its index and the total count. How `param_value`
+/// carries an integer depends on the autopilot ([`ParamEncoding`](super::ParamEncoding)).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ParamValue {
+    /// The value, as the four bytes of a float (byte-wise) or the float of the value (C-cast).
+    pub param_value: f32,
+    /// Number of parameters on the component.
+    pub param_count: u16,
+    /// Index of this one (65535 for a parameter not in the list).
+    pub param_index: u16,
+    /// The name.
+    pub param_id: ParamId,
+    /// MAV_PARAM_TYPE.
+    pub param_type: u8,
+}
+
+/// PARAM_SET (23): set one parameter; the component answers with PARAM_VALUE.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ParamSet {
+    /// The value, encoded as for PARAM_VALUE.
+    pub param_value: f32,
+    /// System id.
+    pub target_system: u8,
+    /// Component id.
+    pub target_component: u8,
+    /// The name.
+    pub param_id: ParamId,
+    /// MAV_PARAM_TYPE.
+    pub param_type: u8,
+}
+
+/// AUTOPILOT_VERSION (148, in `standard.xml`): versions, ids and the capability bits,
+/// among them how parameter values are encoded.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AutopilotVersion {
+    /// MAV_PROTOCOL_CAPABILITY bits.
+    pub capabilities: u64,
+    /// Hardware UID (superseded by `uid2`).
+    pub uid: u64,
+    /// Firmware version (major, minor, patch, type from the most significant byte).
+    pub flight_sw_version: u32,
+    /// Middleware version.
+    pub middleware_sw_version: u32,
+    /// Operating system version.
+    pub os_sw_version: u32,
+    /// Board version.
+    pub board_version: u32,
+    /// Board vendor id.
+    pub vendor_id: u16,
+    /// Product id.
+    pub product_id: u16,
+    /// First bytes of the firmware's git hash.
+    pub flight_custom_version: [u8; 8],
+    /// First bytes of the middleware's git hash.
+    pub middleware_custom_version: [u8; 8],
+    /// First bytes of the operating system's git hash.
+    pub os_custom_version: [u8; 8],
+    /// Hardware UID (extension).
+    pub uid2: [u8; 18],
+}
+
 /// A decoded message. Serialises as `{"name": "HIGHRES_IMU", "fields": {…}}` with the
 /// XML's field names.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -242,6 +371,18 @@ pub enum Message {
     /// HEARTBEAT (0).
     #[serde(rename = "HEARTBEAT")]
     Heartbeat(Heartbeat),
+    /// PARAM_REQUEST_READ (20).
+    #[serde(rename = "PARAM_REQUEST_READ")]
+    ParamRequestRead(ParamRequestRead),
+    /// PARAM_REQUEST_LIST (21).
+    #[serde(rename = "PARAM_REQUEST_LIST")]
+    ParamRequestList(ParamRequestList),
+    /// PARAM_VALUE (22).
+    #[serde(rename = "PARAM_VALUE")]
+    ParamValue(ParamValue),
+    /// PARAM_SET (23).
+    #[serde(rename = "PARAM_SET")]
+    ParamSet(ParamSet),
     /// SCALED_IMU (26).
     #[serde(rename = "SCALED_IMU")]
     ScaledImu(ScaledImu),
@@ -263,6 +404,9 @@ pub enum Message {
     /// SCALED_IMU3 (129).
     #[serde(rename = "SCALED_IMU3")]
     ScaledImu3(ScaledImu),
+    /// AUTOPILOT_VERSION (148).
+    #[serde(rename = "AUTOPILOT_VERSION")]
+    AutopilotVersion(AutopilotVersion),
 }
 
 /// Reads little-endian fields one after another; past the end it reads zeros, which is
@@ -301,6 +445,9 @@ impl Reader<'_> {
     }
     fn f32(&mut self) -> f32 {
         f32::from_le_bytes(self.take())
+    }
+    fn param_id(&mut self) -> ParamId {
+        ParamId(self.take())
     }
 }
 
@@ -342,6 +489,30 @@ impl Message {
                 base_mode: r.u8(),
                 system_status: r.u8(),
                 mavlink_version: r.u8(),
+            }),
+            20 => Message::ParamRequestRead(ParamRequestRead {
+                param_index: r.i16(),
+                target_system: r.u8(),
+                target_component: r.u8(),
+                param_id: r.param_id(),
+            }),
+            21 => Message::ParamRequestList(ParamRequestList {
+                target_system: r.u8(),
+                target_component: r.u8(),
+            }),
+            22 => Message::ParamValue(ParamValue {
+                param_value: r.f32(),
+                param_count: r.u16(),
+                param_index: r.u16(),
+                param_id: r.param_id(),
+                param_type: r.u8(),
+            }),
+            23 => Message::ParamSet(ParamSet {
+                param_value: r.f32(),
+                target_system: r.u8(),
+                target_component: r.u8(),
+                param_id: r.param_id(),
+                param_type: r.u8(),
             }),
             26 => Message::ScaledImu(scaled_imu(r)),
             27 => Message::RawImu(RawImu {
@@ -399,6 +570,20 @@ impl Message {
             }),
             116 => Message::ScaledImu2(scaled_imu(r)),
             129 => Message::ScaledImu3(scaled_imu(r)),
+            148 => Message::AutopilotVersion(AutopilotVersion {
+                capabilities: r.u64(),
+                uid: r.u64(),
+                flight_sw_version: r.u32(),
+                middleware_sw_version: r.u32(),
+                os_sw_version: r.u32(),
+                board_version: r.u32(),
+                vendor_id: r.u16(),
+                product_id: r.u16(),
+                flight_custom_version: r.take(),
+                middleware_custom_version: r.take(),
+                os_custom_version: r.take(),
+                uid2: r.take(),
+            }),
             _ => return None,
         })
     }
@@ -407,6 +592,10 @@ impl Message {
     pub fn id(&self) -> u32 {
         match self {
             Message::Heartbeat(_) => 0,
+            Message::ParamRequestRead(_) => 20,
+            Message::ParamRequestList(_) => 21,
+            Message::ParamValue(_) => 22,
+            Message::ParamSet(_) => 23,
             Message::ScaledImu(_) => 26,
             Message::RawImu(_) => 27,
             Message::CommandLong(_) => 76,
@@ -414,6 +603,7 @@ impl Message {
             Message::HighresImu(_) => 105,
             Message::ScaledImu2(_) => 116,
             Message::ScaledImu3(_) => 129,
+            Message::AutopilotVersion(_) => 148,
         }
     }
 
@@ -437,8 +627,40 @@ impl Message {
                 w.extend([m.mav_type, m.autopilot, m.base_mode, m.system_status]);
                 w.push(m.mavlink_version);
             }
+            Message::ParamRequestRead(m) => {
+                w.extend(m.param_index.to_le_bytes());
+                w.extend([m.target_system, m.target_component]);
+                w.extend(m.param_id.0);
+            }
+            Message::ParamRequestList(m) => w.extend([m.target_system, m.target_component]),
+            Message::ParamValue(m) => {
+                w.extend(m.param_value.to_le_bytes());
+                w.extend(m.param_count.to_le_bytes());
+                w.extend(m.param_index.to_le_bytes());
+                w.extend(m.param_id.0);
+                w.push(m.param_type);
+            }
+            Message::ParamSet(m) => {
+                w.extend(m.param_value.to_le_bytes());
+                w.extend([m.target_system, m.target_component]);
+                w.extend(m.param_id.0);
+                w.push(m.param_type);
+            }
             Message::ScaledImu(m) | Message::ScaledImu2(m) | Message::ScaledImu3(m) => {
                 put_scaled_imu(&mut w, m)
+            }
+            Message::AutopilotVersion(m) => {
+                w.extend(m.capabilities.to_le_bytes());
+                w.extend(m.uid.to_le_bytes());
+                for v in [m.flight_sw_version, m.middleware_sw_version, m.os_sw_version, m.board_version] {
+                    w.extend(v.to_le_bytes());
+                }
+                w.extend(m.vendor_id.to_le_bytes());
+                w.extend(m.product_id.to_le_bytes());
+                w.extend(m.flight_custom_version);
+                w.extend(m.middleware_custom_version);
+                w.extend(m.os_custom_version);
+                w.extend(m.uid2);
             }
             Message::RawImu(m) => {
                 w.extend(m.time_usec.to_le_bytes());

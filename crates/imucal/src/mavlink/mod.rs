@@ -1,5 +1,7 @@
 //! MAVLink 1 and 2 for live capture: a push-style frame decoder, the IMU messages as typed
-//! structs, and the two frames a ground station sends to get them streamed.
+//! structs, the frames a ground station sends to get them streamed, and the parameter
+//! protocol: its messages, both encodings of integer values ([`param`]) and the download
+//! of a board's whole parameter list ([`ParamDownload`]).
 //!
 //! # Frames (<https://mavlink.io/en/guide/serialization.html>)
 //!
@@ -47,27 +49,33 @@
 //! # Why not the `mavlink` crate
 //!
 //! The crates.io `mavlink` crate (0.21) generates every message of a dialect; the lab needs
-//! eight from `common`. Its `common` dialect is 1.7 MB of Rust that a build script
+//! thirteen from `common`. Its `common` dialect is 1.7 MB of Rust that a build script
 //! generates (an XML parser and a code generator in every build), and a wasm32 release
 //! build (`opt-level = "s"`, LTO) of nothing but its `MavMessage::parse` matched on the IMU
 //! messages was 116 KB when measured once (a scratch crate, not kept). The same build of
-//! this module's whole path (framer, counters, IMU conversion) was 27 KB. So the framer and the eight messages are written here, with the
+//! this module's whole path (framer, counters, IMU conversion) was 27 KB. So the framer and the messages are written here, with the
 //! CRC_EXTRA values of pymavlink's `common` dialect, which `tests/fixtures/gen_mavlink.py`
 //! writes out and `tests/mavlink.rs` checks.
 
 pub mod crc;
 mod decoder;
+mod download;
 mod encoder;
 mod imu;
 mod messages;
+pub mod param;
 
 pub use decoder::{
     decode_all, DecoderStats, Frame, FrameDecoder, Version, CRC_LEN, HEADER_V1, HEADER_V2, IFLAG_SIGNED,
     MAGIC_V1, MAGIC_V2, MAX_FRAME, SIGNATURE_LEN,
 };
+pub use download::{BoardParam, DownloadOptions, DownloadState, ParamDownload, Progress, PARAM_INDEX_NONE};
 pub use encoder::{Encoder, MavlinkError, MAX_MESSAGE_ID, MAX_PAYLOAD};
 pub use imu::{Calibration, ImuSample, STANDARD_GRAVITY};
 pub use messages::{
-    message_info, CommandAck, CommandLong, Heartbeat, HighresImu, Message, MessageInfo, RawImu, ScaledImu,
-    MAV_AUTOPILOT_INVALID, MAV_CMD_SET_MESSAGE_INTERVAL, MAV_STATE_ACTIVE, MAV_TYPE_GCS, MESSAGES,
+    message_info, AutopilotVersion, CommandAck, CommandLong, Heartbeat, HighresImu, Message, MessageInfo,
+    ParamId, ParamRequestList, ParamRequestRead, ParamSet, ParamValue, RawImu, ScaledImu,
+    MAV_AUTOPILOT_INVALID, MAV_AUTOPILOT_PX4, MAV_CMD_REQUEST_MESSAGE, MAV_CMD_SET_MESSAGE_INTERVAL,
+    MAV_STATE_ACTIVE, MAV_TYPE_GCS, MESSAGES,
 };
+pub use param::{ParamEncoding, ParamType};
