@@ -82,6 +82,9 @@ pub enum Command {
         #[arg(long, conflicts_with = "tlog")]
         serial: bool,
     },
+    /// Print the board's parameters in a MAVLink recording (.tlog or raw bytes: its
+    /// PARAM_VALUE messages) as a QGroundControl .params file.
+    Params { recording: PathBuf },
     /// Run the capture state machine over a MAVLink recording (.tlog or raw bytes).
     Capture {
         sensor: SensorArg,
@@ -129,7 +132,8 @@ pub struct FitArgs {
     /// PX4's CAL_*_XSCALE,YSCALE,ZSCALE.
     #[arg(long, value_parser = triple, allow_hyphen_values = true)]
     pub cal_scale: Option<[f64; 3]>,
-    /// A QGroundControl .params file to read the CAL_* values from.
+    /// A QGroundControl .params file to read the CAL_* values from, or a MAVLink recording
+    /// (.tlog or raw bytes) holding the board's PARAM_VALUE messages.
     #[arg(long)]
     pub params: Option<PathBuf>,
     /// How to undo PX4's calibration: the course scripts' (x + OFF) ./ SCALE, or PX4's exact inverse.

@@ -119,6 +119,20 @@ fn run(command: Command) -> Result<(), Failure> {
             eprintln!("wrote {} ({} bytes)", out.display(), bytes.len());
             Ok(())
         }
+        Command::Params { recording } => {
+            let bytes = read(&recording)?;
+            let read = imucal::io::tlog::decode(&bytes);
+            let found = imucal::capture::recording_params(&read).ok_or_else(|| {
+                Failure::from(imucal::capture::BoardParamsError::NoParamValues {
+                    frames: read.stats.good_frames,
+                })
+            })?;
+            for note in &found.warnings {
+                eprintln!("calib: {}", if chinese() { &note.zh } else { &note.en });
+            }
+            print!("{}", params::write(&found.params));
+            Ok(())
+        }
         Command::Capture { sensor, recording, out, json: as_json } => {
             let summary =
                 experiment::capture_recording(&read(&recording)?, matches!(sensor, SensorArg::Mag))?;
@@ -165,8 +179,11 @@ fn info(file: &Path, as_json: bool) -> Result<(), Failure> {
 fn cal_map(args: &FitArgs, mag: bool, odiag: Option<[f64; 3]>) -> Result<BTreeMap<String, f64>, Failure> {
     let mut cal = BTreeMap::new();
     if let Some(path) = &args.params {
-        let set = params::read(&read(path)?)?;
-        cal.extend(set.0.into_iter().map(|(name, p)| (name, p.value)));
+        let found = imucal::capture::read_param_file(&read(path)?)?;
+        for note in &found.warnings {
+            eprintln!("calib: {}", if chinese() { &note.zh } else { &note.en });
+        }
+        cal.extend(found.params.0.into_iter().map(|(name, p)| (name, p.value)));
     }
     // PX4's names in their order: X, Y, Z of OFF, then SCALE, then (magnetometer) ODIAG.
     let names: Vec<String> =

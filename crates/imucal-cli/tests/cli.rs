@@ -487,3 +487,65 @@ fn the_wrong_sensor_is_named_first() {
     let text = String::from_utf8(calib(&["fit", "acc", mag.to_str().unwrap()]).stdout).unwrap();
     assert!(text.contains("verdict: Fail: these look like magnetometer data"), "{text}");
 }
+
+#[test]
+fn calib_params_prints_the_recordings_parameters_and_fit_takes_the_recording_as_params() {
+    let (tlog, serial, truth, bin) =
+        (temp("params-session.tlog"), temp("params-session.serial"), temp("params.json"), temp("params.bin"));
+    for (flag, out) in [("--tlog", &tlog), ("--serial", &serial)] {
+        let mut args = vec!["simulate", "acc", flag, "--seed", "5", "--out", out.to_str().unwrap()];
+        args.extend(["--truth", truth.to_str().unwrap()]);
+        assert!(calib(&args).status.success());
+    }
+    let t: Value = serde_json::from_slice(&std::fs::read(&truth).unwrap()).unwrap();
+    let mut texts = Vec::new();
+    for recording in [&tlog, &serial] {
+        let out = calib(&["params", recording.to_str().unwrap()]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(text.starts_with("# Onboard parameters"), "{text}");
+        assert!(
+            text.contains("1\t1\tCAL_MAG0_ROT\t-1\t6\n") && text.contains("1\t1\tSENS_BOARD_ROT\t0\t6\n"),
+            "{text}"
+        );
+        // The format `--params` reads, with the values the simulated board applied.
+        let set = imucal::io::params::read(text.as_bytes()).unwrap();
+        for (name, value) in t["cal"].as_object().unwrap() {
+            assert_eq!(set.get(name), value.as_f64(), "{name}");
+        }
+        texts.push(text);
+    }
+    assert_eq!(texts[0], texts[1], "the tlog and the serial bytes hold the same parameters");
+
+    // The recording gives fit the same CAL values as the flags.
+    assert!(calib(&["capture", "acc", tlog.to_str().unwrap(), "--out", bin.to_str().unwrap()])
+        .status
+        .success());
+    let [off, scale] = cal_flags(&t["cal"]);
+    let by_flags = json_of(&calib(&["fit", "acc", bin.to_str().unwrap(), &off, &scale, "--json"]));
+    for recording in [&tlog, &serial] {
+        let by_recording = json_of(&calib(&[
+            "fit",
+            "acc",
+            bin.to_str().unwrap(),
+            "--params",
+            recording.to_str().unwrap(),
+            "--json",
+        ]));
+        assert_eq!(by_recording["params"], by_flags["params"]);
+        assert_eq!(by_recording["cost_after"], by_flags["cost_after"]);
+    }
+
+    // A recording without PARAM_VALUE says so.
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../imucal/tests/fixtures");
+    let none = fixtures.join("mavlink-v1.bin");
+    for args in [
+        vec!["params", none.to_str().unwrap()],
+        vec!["fit", "acc", bin.to_str().unwrap(), "--params", none.to_str().unwrap()],
+    ] {
+        let out = calib(&args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("no PARAM_VALUE"), "{args:?}");
+    }
+}

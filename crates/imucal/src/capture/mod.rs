@@ -2,6 +2,8 @@
 //! in a stream, and the live capture that makes them, fed one sample at a time. The page
 //! (from a serial stream), `calib capture` and the tests all drive the same machines.
 //!
+//! - `board.rs`: the board's parameters in a MAVLink recording ([`recording_params`],
+//!   [`read_param_file`]: a `.params` file or a recording);
 //! - `points.rs`: a [`FeaturePoint`], and the ones logged in rows 4–6 ([`logged_points`]);
 //! - `acc.rs`: the accelerometer's capture machine [`AccCapture`] and its rule
 //!   ([`DetectorOptions`]);
@@ -16,6 +18,7 @@
 //! machines' one error type, which uses none).
 
 mod acc;
+mod board;
 mod detect;
 mod error;
 mod live;
@@ -25,6 +28,7 @@ mod stream;
 mod write;
 
 pub use acc::{AccCapture, CaptureEvent, CaptureState, DetectorOptions, RejectReason};
+pub use board::{read_param_file, recording_params, BoardParamsError, RecordingParams};
 pub use detect::{detect, DetectWarning, Detection};
 pub use error::CaptureError;
 pub use live::{LiveEvent, LiveSession, LiveStatus, Sensor};

@@ -34,7 +34,8 @@
 //! wasm32 and native. `tests/simulator_bits.rs` pins it; a `libm` upgrade that moved a
 //! last bit would show there.
 //!
-//! A simulated capture session, the autopilot's side as a `.tlog`, is [`session_tlog`].
+//! A simulated capture session, the autopilot's side as a `.tlog` with the board's parameters
+//! ([`board_params`]), is [`session_tlog`].
 
 mod acc;
 mod mag;
@@ -45,5 +46,5 @@ mod truth;
 pub use acc::{simulate_acc, AccSimOptions, COURSE_POSES};
 pub use mag::{simulate_mag, MagSimOptions};
 pub use rng::Rng;
-pub use session::session_tlog;
+pub use session::{board_params, session_tlog};
 pub use truth::{simulate_stream, Px4Cal, SimulateError, Simulated, Truth};
