@@ -153,7 +153,7 @@ labTest('#11 MagRaw.mat in the accelerometer tab: the verdict first says these l
   }
 });
 
-labTest('the file panel says what each field is and why, as calib info does', { skip: needs('e_acc1_A.bin') }, async () => {
+labTest('the file panel says what each field is and why, as calib info does', needs('e_acc1_A.bin'), async () => {
   const { page } = lab;
   await courseLog(page);
   const info = calibJson(['info', coursePath('e_acc1_A.bin')]);
