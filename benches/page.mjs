@@ -15,10 +15,13 @@
 // as a file chosen or dropped): the file's bytes are already in the browser, so moving
 // them over the driver is not counted. "On screen" is the first frame painted after the
 // result card shows the file's K values: a MutationObserver sees the card, then
-// requestAnimationFrame and a message posted from it mark the end of that frame. The page
-// draws the figures in tasks of their own after that frame; "figures" is the end of the
-// frame after the last one is drawn. The drop → result time is the median over REPEATS
-// drops of the same file.
+// requestAnimationFrame and a message posted from it mark the end of that frame. The
+// figures are drawn by the module (plotters, through web/figures.js) in tasks of their own
+// after that frame; each canvas counts its draws in `data-draws`, and <html data-drawing>
+// is "1" while figures wait. "Figures" is the end of the frame after every visible canvas
+// of the tab (the raw series and the fit's figures) has been drawn again and none waits.
+// How often each canvas was drawn per drop is reported too (more than once is waste). The
+// drop → result times are medians over REPEATS drops of the same file.
 //
 // The 1e6-sample log (3 float32 fields, MWLOGV01, a distorted sphere as a magnetometer
 // sees it) is built here in Node before anything is measured. From its drop until its
@@ -136,23 +139,34 @@ function arm(page, exp, name) {
         });
       });
       mo.observe(card, { attributes: true, childList: true, subtree: true });
-      // The result's figures are drawn in tasks of their own after the numbers: the end of
-      // the frame after the last of them is "figures on screen".
-      const figures = [...document.querySelectorAll(`#panel-${exp} canvas[id^="plot-${exp}-"]`)].filter((c) => !/-series$/.test(c.id) && c.offsetParent !== null);
-      const pending = new Set(figures);
-      const fo = new MutationObserver((records) => {
-        for (const r of records) if (Number(card.dataset.count || 0) > before) pending.delete(r.target);
-        if (pending.size) return;
+      // The figures (drawn by the module, web/figures.js) come in tasks of their own after
+      // the numbers, one per task. Every visible canvas of the tab counts: the raw series
+      // (redrawn for the new file after inspect) and the fit's figures. Each canvas counts
+      // its draws in data-draws, and <html data-drawing="1"> while figures wait in the
+      // queue: "figures on screen" is the end of the frame after every canvas has been drawn
+      // again for this drop, with the result shown and nothing left in the queue.
+      const html = document.documentElement;
+      const figures = [...document.querySelectorAll(`#panel-${exp} canvas`)].filter((c) => c.offsetParent !== null);
+      const draws = (c) => Number(c.dataset.draws || 0);
+      const before0 = new Map(figures.map((c) => [c, draws(c)]));
+      m.figures = null;
+      m.figureDraws = null;
+      const figuresDone = () => html.dataset.drawing !== '1' && figures.every((c) => draws(c) > before0.get(c));
+      const fo = new MutationObserver(() => {
+        if (m.figures || !shown() || !figuresDone()) return;
         fo.disconnect();
+        const at = performance.now();
         requestAnimationFrame(() => {
           const ch = new MessageChannel();
           ch.port1.onmessage = () => {
-            m.figures = { painted: performance.now(), count: figures.length };
+            m.figures = { drawn: at, painted: performance.now(), count: figures.length };
           };
           ch.port2.postMessage(0);
         });
       });
-      m.figures = null;
+      // The draws of each canvas since the drop, read again once the page is idle: more
+      // than one means a figure was drawn twice for one drop.
+      m.countDraws = () => Object.fromEntries(figures.map((c) => [c.id, draws(c) - before0.get(c)]));
       // The longest gap between two animation frames in the same window: what a person
       // sees as a stall, whichever thread or step causes it.
       m.frameGap = 0;
@@ -163,7 +177,9 @@ function arm(page, exp, name) {
         if (!m.figures) requestAnimationFrame(frame);
       };
       requestAnimationFrame(frame);
-      for (const c of figures) fo.observe(c, { attributes: true, attributeFilter: ['data-drawn'] });
+      for (const c of figures) fo.observe(c, { attributes: true, attributeFilter: ['data-draws'] });
+      fo.observe(html, { attributes: true, attributeFilter: ['data-drawing'] });
+      fo.observe(card, { attributes: true, childList: true, subtree: true });
     },
     { exp, name },
   );
@@ -171,7 +187,7 @@ function arm(page, exp, name) {
 
 async function idle(page) {
   for (let i = 0; i < 2; i++) {
-    await page.waitForFunction(() => document.documentElement.dataset.busy === '0', null, { timeout: 180000, polling: 50 });
+    await page.waitForFunction(() => document.documentElement.dataset.busy === '0' && document.documentElement.dataset.drawing !== '1', null, { timeout: 180000, polling: 50 });
     await page.waitForTimeout(150);
   }
 }
@@ -188,7 +204,7 @@ function phases(b) {
   const last = (op) => [...ops.values()].filter((o) => o.op === op && o.in != null).pop();
   const ins = last('inspect');
   const fit = last('fitAcc') || last('fitMag');
-  const out = { total_ms: b.result.painted - b.drop, dom_ms: b.result.dom - b.drop, figures_ms: b.figures.painted - b.drop };
+  const out = { total_ms: b.result.painted - b.drop, dom_ms: b.result.dom - b.drop, figures_ms: b.figures.painted - b.drop, last_draw_ms: b.figures.drawn - b.drop };
   if (fileAt != null) out.read_ms = fileAt - b.drop;
   if (ins) out.inspect_ms = ins.in - ins.out;
   if (fit) {
@@ -224,8 +240,17 @@ async function dropAndWait(page, exp, name, buffer, timeout = 60000) {
     input.dispatchEvent(new Event('change', { bubbles: true }));
   }, exp);
   await page.waitForFunction(() => window.__bench.result && window.__bench.figures, null, { timeout, polling: 20 });
-  const b = await page.evaluate(() => window.__bench);
+  const b = await page.evaluate(() => {
+    const { countDraws, ...rest } = window.__bench;
+    return rest;
+  });
   return { b, phase: phases(b) };
+}
+
+/** Waits until the page is idle, then how often each figure was drawn since the drop. */
+async function settle(page) {
+  await idle(page);
+  return page.evaluate(() => window.__bench.countDraws());
 }
 
 async function course(page, exp, file) {
@@ -241,13 +266,24 @@ async function course(page, exp, file) {
   const runs = [];
   for (let i = 0; i < REPEATS; i++) {
     const { phase, b } = await dropAndWait(page, exp, file, bytes);
-    runs.push({ ...phase, K0: b.result.K0 });
-    await idle(page);
+    runs.push({ ...phase, K0: b.result.K0, draws: await settle(page) });
   }
   const keys = Object.keys(runs[0]).filter((k) => k.endsWith('_ms'));
   const med = Object.fromEntries(keys.map((k) => [k, r1(median(runs.map((r) => r[k])))]));
-  log(`  ${file}: drop → numbers ${med.total_ms} ms, figures ${med.figures_ms} ms (median of ${REPEATS}; ${runs.map((r) => r1(r.total_ms)).join(', ')})`);
-  return { file, bytes: bytes.length, repeats: REPEATS, median: med, runs_ms: runs.map((r) => r1(r.total_ms)), K0: runs[0].K0 };
+  // The most draws of each figure in one drop (1 when no figure is drawn twice).
+  const draws = {};
+  for (const r of runs) for (const [id, n] of Object.entries(r.draws)) draws[id] = Math.max(draws[id] ?? 0, n);
+  log(`  ${file}: drop → numbers ${med.total_ms} ms, figures ${med.figures_ms} ms (median of ${REPEATS}; numbers ${runs.map((r) => r1(r.total_ms)).join(', ')}; figures ${runs.map((r) => r1(r.figures_ms)).join(', ')}); draws per drop ${JSON.stringify(draws)}`);
+  return {
+    file,
+    bytes: bytes.length,
+    repeats: REPEATS,
+    median: med,
+    runs_ms: runs.map((r) => r1(r.total_ms)),
+    figures_runs_ms: runs.map((r) => r1(r.figures_ms)),
+    draws_per_drop: draws,
+    K0: runs[0].K0,
+  };
 }
 
 const TRACE_CATEGORIES = process.env.TRACE_CATEGORIES?.split(',') ?? ['devtools.timeline', 'disabled-by-default-devtools.timeline', 'v8', 'v8.execute', 'v8.gc', 'disabled-by-default-v8.gc', 'blink', 'blink.user_timing', 'IndexedDB', 'toplevel'];
@@ -280,8 +316,8 @@ async function big(page, buffer) {
     };
     log(`  ${BIG_N.toLocaleString('en-US')} samples, run ${i + 1}: drop → numbers ${(phase.total_ms / 1000).toFixed(2)} s, figures ${(phase.figures_ms / 1000).toFixed(2)} s, ${tasks.length} long tasks, longest ${run.longest_ms} ms, longest frame gap ${run.frame_gap_ms} ms`);
     for (const t of run.tasks) log(`      ${t.ms} ms at +${t.at_ms} ms (after: ${t.after})`);
+    run.draws = await settle(page);
     runs.push(run);
-    await idle(page);
   }
   if (process.env.TRACE) await page.context().browser().stopTracing();
   return {

@@ -20,12 +20,92 @@ def s(v):
     return f"{v:.3f}" if v >= 0.01 else f"{v * 1e3:.2f} ms"
 
 
+def secs(v):
+    return f"{v:.3f} s" if v >= 0.01 else f"{v * 1e3:.2f} ms"
+
+
 def mb(kb):
     return f"{kb / 1024:.0f}"
 
 
 def ratio(a, b):
     return f"{a / b:.1f}×" if b > 0 else "—"
+
+
+def met(ok):
+    return "met" if ok else "**not met**"
+
+
+def targets(by):
+    """The targets of issue 11, each with its value from this run and met / not met."""
+    rows = []
+    fits = by.get("fit", [])
+    n = max((r["n"] for r in fits), default=0)
+    for r in fits:
+        if r["n"] != n or r["model"] != "sym":
+            continue
+        core, sc = r["core"], r["scipy"]
+        k = (sc["read_s"] + sc["fit_s"]) / core["total_s"]
+        k_proc = r["scipy_process"]["wall_s"] / r["calib"]["wall_s"]
+        rows.append((
+            f"{n:,}-sample `sym` fit ≥ 10× faster than SciPy `least_squares(method='lm')`",
+            f"{k:.1f}× reading + fitting ({secs(core['total_s'])} against {secs(sc['read_s'] + sc['fit_s'])}); "
+            f"whole processes {k_proc:.1f}×",
+            met(k >= 10),
+        ))
+    for r in fits:
+        if r["n"] != n:
+            continue
+        one, w = r.get("core_one_core", r["core"]), r["wasm"]
+        k = w["until_last_iteration_s"] / one["until_last_iteration_s"]
+        k_call = w["total_s"] / one["total_s"]
+        rows.append((
+            f"wasm ≤ 1.5× native ({n:,} samples, `{r['model']}`)",
+            f"{k:.2f}× to the last LM iteration (native on one core); the whole `fitMag` call {k_call:.2f}×",
+            met(k <= 1.5),
+        ))
+    for r in by.get("first_visit", []):
+        if r.get("measured") is False:
+            rows.append(("first visit ≤ 350 KB gzip -9", f"not measured: {r['reason']}", "**not measured**"))
+            continue
+        kb = r["total"]["gzip"] / 1024
+        rows.append((
+            "everything the first visit loads ≤ 350 KB gzip -9",
+            f"{kb:.1f} KB in {len(r['files'])} files ({r['total']['gzip']:,} bytes)",
+            met(kb <= 350),
+        ))
+    for r in by.get("page", []):
+        if not r.get("measured"):
+            rows.append(("course file → numbers and figures ≤ 100 ms", f"not measured: {r['reason']}", "**not measured**"))
+            continue
+        for c in r["course"]:
+            if c.get("missing"):
+                rows.append((f"`{c['file']}` → numbers and figures ≤ 100 ms", "the file is missing", "**not measured**"))
+                continue
+            m = c["median"]
+            worst_n = max(c["runs_ms"])
+            worst_f = max(c.get("figures_runs_ms", [m["figures_ms"]]))
+            rows.append((
+                f"`{c['file']}` dropped → numbers on screen ≤ 100 ms",
+                f"{m['total_ms']:.0f} ms (median of {c['repeats']}; slowest {worst_n:.0f} ms)",
+                met(m["total_ms"] <= 100),
+            ))
+            rows.append((
+                f"`{c['file']}` dropped → figures drawn by plotters on screen ≤ 100 ms",
+                f"{m['figures_ms']:.0f} ms (median of {c['repeats']}; slowest {worst_f:.0f} ms)",
+                met(m["figures_ms"] <= 100),
+            ))
+        b = r["big"]
+        rows.append((
+            f"no main-thread task > 50 ms during a {b['samples']:,}-sample fit (Long Tasks API)",
+            f"longest {b['longest_max_ms']:.0f} ms over {b['repeats']} drops (median {b['longest_ms']:.0f} ms; "
+            f"{sum(x.get('over_50ms', 0) for x in b['runs'])} tasks over 50 ms in all)",
+            met(b["longest_max_ms"] <= 50),
+        ))
+    out = ["### Against the targets", "", "| target | this run | |", "|---|---|---|"]
+    out += [f"| {t} | {v} | {ok} |" for t, v, ok in rows]
+    out.append("")
+    return out
 
 
 def main():
@@ -38,53 +118,64 @@ def main():
         f"NumPy {start['numpy']}. Load average (1, 5, 15 min) at the start "
         f"{', '.join(f'{x:.1f}' for x in start['load'])}, at the end {', '.join(f'{x:.1f}' for x in end['load'])}."
     )
-    out.append("")
-    out.append("### `calib fit mag` against SciPy `least_squares(method='lm')`, whole processes")
-    out.append("")
-    out.append(
-        "| samples | model | calib s | calib peak MB | SciPy s | SciPy peak MB | SciPy ÷ calib | "
-        "core fit s | SciPy fit s | SciPy ÷ core | iterations (LM / SciPy nfev) | same optimum |"
-    )
-    out.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
-    for r in by.get("fit", []):
-        c, sp, core, sc = r["calib"], r["scipy_process"], r["core"], r["scipy"]
-        rel = abs(r["calib_cost"] - sc["cost_after"]) / max(sc["cost_after"], 1e-300)
-        same = "yes" if rel < 1e-6 else f"Δcost {rel:.1e}"
+    marks = by.get("load", [])
+    if marks:
+        out.append("")
         out.append(
-            f"| {r['n']:,} | {r['model']} | {s(c['wall_s'])} | {mb(c['peak_kb'])} | {s(sp['wall_s'])} | "
-            f"{mb(sp['peak_kb'])} | **{ratio(sp['wall_s'], c['wall_s'])}** | {s(core['total_s'])} | "
-            f"{s(sc['fit_s'])} | **{ratio(sc['read_s'] + sc['fit_s'], core['total_s'])}** | "
-            f"{core['iterations']} / {sc['nfev']} | {same} |"
+            "Load average (1 min) as each part started: "
+            + "; ".join(f"{m['at']} {m['load'][0]:.2f}" for m in marks)
+            + "."
         )
     out.append("")
-    out.append("### The same fit in wasm (Node, the page's module) against native")
-    out.append("")
-    out.append(
-        "| samples | model | native, one core, to last LM iteration s | wasm s | wasm ÷ native | "
-        "native, one core, whole call s | wasm fitMag s (incl. conversion to JS) | wasm ÷ native | "
-        "native, all cores, to last LM iteration s | wasm cold s | closed-form start: iterations, s |"
-    )
-    out.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
-    for r in by.get("fit", []):
-        core, w, cf = r.get("core_one_core", r["core"]), r["wasm"], r["core_closed_form"]
+    out += targets(by)
+    if by.get("fit"):
+        out.append("### `calib fit mag` against SciPy `least_squares(method='lm')`, whole processes")
+        out.append("")
         out.append(
-            f"| {r['n']:,} | {r['model']} | {s(core['until_last_iteration_s'])} | {s(w['until_last_iteration_s'])} | "
-            f"**{ratio(w['until_last_iteration_s'], core['until_last_iteration_s'])}** | {s(core['total_s'])} | "
-            f"{s(w['total_s'])} | {ratio(w['total_s'], core['total_s'])} | {s(r['core']['until_last_iteration_s'])} | "
-            f"{s(w['cold_total_s'])} | {cf['iterations']}, {s(cf['total_s'])} |"
+            "| samples | model | calib s | calib peak MB | SciPy s | SciPy peak MB | SciPy ÷ calib | "
+            "core fit s | SciPy fit s | SciPy ÷ core | iterations (LM / SciPy nfev) | same optimum |"
         )
-    out.append("")
-    out.append("### Memory of the fit itself (`fit::fit` over points already in memory)")
-    out.append("")
-    out.append("| points | model | points MB | extra peak MB during the fit | extra ÷ points | of which the report's two residual vectors MB |")
-    out.append("|---:|---|---:|---:|---:|---:|")
-    for r in by.get("memory", []):
-        f = r["fit"]
+        out.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|")
+        for r in by.get("fit", []):
+            c, sp, core, sc = r["calib"], r["scipy_process"], r["core"], r["scipy"]
+            rel = abs(r["calib_cost"] - sc["cost_after"]) / max(sc["cost_after"], 1e-300)
+            same = "yes" if rel < 1e-6 else f"Δcost {rel:.1e}"
+            out.append(
+                f"| {r['n']:,} | {r['model']} | {s(c['wall_s'])} | {mb(c['peak_kb'])} | {s(sp['wall_s'])} | "
+                f"{mb(sp['peak_kb'])} | **{ratio(sp['wall_s'], c['wall_s'])}** | {s(core['total_s'])} | "
+                f"{s(sc['fit_s'])} | **{ratio(sc['read_s'] + sc['fit_s'], core['total_s'])}** | "
+                f"{core['iterations']} / {sc['nfev']} | {same} |"
+            )
+        out.append("")
+        out.append("### The same fit in wasm (Node, the page's module) against native")
+        out.append("")
         out.append(
-            f"| {f['points']:,} | {f['model']} | {f['points_bytes'] / 1e6:.0f} | {f['fit_extra_peak_bytes'] / 1e6:.1f} | "
-            f"**{f['extra_over_points']:.2f}** | {f['report_residuals_bytes'] / 1e6:.0f} |"
+            "| samples | model | native, one core, to last LM iteration s | wasm s | wasm ÷ native | "
+            "native, one core, whole call s | wasm fitMag s (incl. conversion to JS) | wasm ÷ native | "
+            "native, all cores, to last LM iteration s | wasm cold s | closed-form start: iterations, s |"
         )
-    out.append("")
+        out.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+        for r in by.get("fit", []):
+            core, w, cf = r.get("core_one_core", r["core"]), r["wasm"], r["core_closed_form"]
+            out.append(
+                f"| {r['n']:,} | {r['model']} | {s(core['until_last_iteration_s'])} | {s(w['until_last_iteration_s'])} | "
+                f"**{ratio(w['until_last_iteration_s'], core['until_last_iteration_s'])}** | {s(core['total_s'])} | "
+                f"{s(w['total_s'])} | {ratio(w['total_s'], core['total_s'])} | {s(r['core']['until_last_iteration_s'])} | "
+                f"{s(w['cold_total_s'])} | {cf['iterations']}, {s(cf['total_s'])} |"
+            )
+        out.append("")
+    if by.get("memory"):
+        out.append("### Memory of the fit itself (`fit::fit` over points already in memory)")
+        out.append("")
+        out.append("| points | model | points MB | extra peak MB during the fit | extra ÷ points | of which the report's two residual vectors MB |")
+        out.append("|---:|---|---:|---:|---:|---:|")
+        for r in by.get("memory", []):
+            f = r["fit"]
+            out.append(
+                f"| {f['points']:,} | {f['model']} | {f['points_bytes'] / 1e6:.0f} | {f['fit_extra_peak_bytes'] / 1e6:.1f} | "
+                f"**{f['extra_over_points']:.2f}** | {f['report_residuals_bytes'] / 1e6:.0f} |"
+            )
+        out.append("")
     for r in by.get("read", []):
         nr, ni, wi = r["native_read"], r["native_inspect"], r["wasm_inspect"]
         out.append(f"### Reading a {nr['mb']:.0f} MB `.bin` ({nr['records']:,} records, float32)")
@@ -98,7 +189,7 @@ def main():
         )
         out.append("")
     for r in by.get("size", []):
-        out.append("### Size")
+        out.append("### The module (`make wasm`: wasm-pack, then npm's `wasm-opt -O3`)")
         out.append("")
         out.append("| file | raw KB | gzip -9 KB |")
         out.append("|---|---:|---:|")
@@ -106,9 +197,29 @@ def main():
             out.append(f"| `{f['file']}` | {f['raw'] / 1024:.1f} | {f['gzip'] / 1024:.1f} |")
         raw, gz = sum(f["raw"] for f in r["pkg"]), sum(f["gzip"] for f in r["pkg"])
         out.append(f"| **wasm + JS glue** | {raw / 1024:.1f} | **{gz / 1024:.1f}** |")
-        raw, gz = sum(f["raw"] for f in r["page"]), sum(f["gzip"] for f in r["page"])
-        names = ", ".join(f"`{f['file']}`" for f in r["page"])
-        out.append(f"| whole page ({names}) | {raw / 1024:.1f} | {gz / 1024:.1f} |")
+        out.append("")
+    for r in by.get("first_visit", []):
+        if r.get("measured") is False:
+            out.append(f"### The first visit\n\nNot measured: {r['reason']}.\n")
+            continue
+        t = r["total"]
+        sw = r.get("service_worker", {})
+        out.append(f"### The first visit (a fresh profile in headless Chromium {r['chromium']})")
+        out.append("")
+        out.append(
+            f"Every file the server sent from the opening of the page until it was ready, its samples fitted "
+            f"and drawn, and its service worker {'active' if sw.get('active') else 'NOT active'} "
+            f"({t['requests']} requests; a file fetched twice counts once)."
+        )
+        out.append("")
+        out.append("| file | requests (by) | raw KB | gzip -9 KB |")
+        out.append("|---|---|---:|---:|")
+        for f in r["files"]:
+            out.append(f"| `{f['file']}` | {f['requests']} ({', '.join(f['by']) or '?'}) | {f['raw'] / 1024:.1f} | {f['gzip'] / 1024:.1f} |")
+        out.append(f"| **{len(r['files'])} files** | {t['requests']} | {t['raw'] / 1024:.1f} | **{t['gzip'] / 1024:.1f}** |")
+        if r.get("not_found"):
+            out.append("")
+            out.append(f"Not found (404): {', '.join(f'`{p}`' for p in r['not_found'])}.")
         out.append("")
     for r in by.get("page", []):
         if not r.get("measured"):
@@ -117,19 +228,21 @@ def main():
         out.append(f"### The page (headless Chromium {r['chromium']})")
         out.append("")
         out.append(
-            "| course file | KB | drop → numbers painted ms | read the File ms | inspect (worker) ms | "
-            "fit (worker) ms | result → painted ms | figures painted ms | runs ms |"
+            "| course file | KB | drop → numbers painted ms | drop → figures painted ms | read the File ms | "
+            "inspect (worker) ms | fit (worker) ms | result → painted ms | numbers, per drop ms | figures, per drop ms | draws per figure per drop |"
         )
-        out.append("|---|---:|---:|---:|---:|---:|---:|---:|---|")
+        out.append("|---|---:|---:|---:|---:|---:|---:|---:|---|---|---|")
         for c in r["course"]:
             if c.get("missing"):
-                out.append(f"| `{c['file']}` | — | not found | | | | | | |")
+                out.append(f"| `{c['file']}` | — | not found | | | | | | | | |")
                 continue
             m = c["median"]
+            draws = ", ".join(f"{k.replace('plot-', '')} {v}" for k, v in c.get("draws_per_drop", {}).items())
             out.append(
-                f"| `{c['file']}` | {c['bytes'] / 1024:.0f} | **{m['total_ms']:.0f}** | {m.get('read_ms', 0):.0f} | "
-                f"{m.get('inspect_ms', 0):.0f} | {m.get('fit_ms', 0):.0f} | {m.get('render_ms', 0):.0f} | "
-                f"{m['figures_ms']:.0f} | {', '.join(f'{x:.0f}' for x in c['runs_ms'])} |"
+                f"| `{c['file']}` | {c['bytes'] / 1024:.0f} | **{m['total_ms']:.0f}** | **{m['figures_ms']:.0f}** | "
+                f"{m.get('read_ms', 0):.0f} | {m.get('inspect_ms', 0):.0f} | {m.get('fit_ms', 0):.0f} | "
+                f"{m.get('render_ms', 0):.0f} | {', '.join(f'{x:.0f}' for x in c['runs_ms'])} | "
+                f"{', '.join(f'{x:.0f}' for x in c.get('figures_runs_ms', []))} | {draws} |"
             )
         b = r["big"]
         out.append("")

@@ -6,7 +6,9 @@
 #
 # Environment: BENCH_SIZES ("1000 10000 100000 1000000"), BENCH_REPEATS (3), BENCH_OUT
 # (target/bench), BENCH_READ_MB (100), BENCH_PAGE_REPEATS (7 drops of each course file;
-# the large log for the page is the largest size, dropped BENCH_REPEATS times), CHROMIUM. Every measurement is repeated and its median kept;
+# the large log for the page is the largest size, dropped BENCH_REPEATS times), CHROMIUM,
+# BENCH_PARTS (all of "fit memory read size first-visit page"; e.g. BENCH_PARTS=page
+# reruns only the page when the machine is quiet). Every measurement is repeated and its median kept;
 # the machine and its load are recorded with the results, since other work on the machine
 # moves absolute times; the ratios come from the same run.
 #
@@ -20,6 +22,8 @@ SIZES=${BENCH_SIZES:-"1000 10000 100000 1000000"}
 REPEATS=${BENCH_REPEATS:-3}
 READ_MB=${BENCH_READ_MB:-100}
 if [ -n "${BENCH_SMOKE:-}" ]; then SIZES=1000; REPEATS=1; READ_MB=1; fi
+PARTS=${BENCH_PARTS:-"fit memory read size first-visit page"}
+part() { [[ " $PARTS " == *" $1 "* ]]; }
 MODELS="sym diag"
 CAL_OFF=0.064,0.014,-0.053 # the course's CAL_MAG0_*OFF, applied by the simulated autopilot
 PKG=web/pkg
@@ -31,6 +35,10 @@ command -v /usr/bin/time >/dev/null || {
   echo "benches/run.sh needs GNU time (/usr/bin/time) for peak memory: apt-get install time" >&2
   exit 1
 }
+python3 -c 'import scipy, numpy' 2>/dev/null || {
+  echo "benches/run.sh needs SciPy and NumPy for python3 (the reference fit): pip install scipy numpy" >&2
+  exit 1
+}
 [ -f $PKG/imucal_wasm_bg.wasm ] || { echo "no $PKG: run 'make wasm' (make bench does)" >&2; exit 1; }
 mkdir -p "$OUT"
 : >"$RESULTS"
@@ -39,6 +47,9 @@ mkdir -p "$OUT"
 cargo build -q -p imucal-cli --release --bin calib --example bench
 
 record() { echo "$1" >>"$RESULTS"; }
+# The load average (1, 5, 15 min) when a part of the run starts: other work on the 2 cores
+# moves absolute times, and this says which parts ran on a busy machine.
+load_mark() { record "{\"kind\":\"load\",\"at\":\"$1\",\"load\":[$(cut -d' ' -f1-3 /proc/loadavg | tr ' ' ,)]}"; }
 
 # Runs a command REPEATS times; prints {"wall_s": median, "peak_kb": max} and leaves the
 # command's last stdout in $OUT/last.out.
@@ -64,11 +75,12 @@ EOF
 
 record "$(machine start)"
 
-for n in $SIZES; do
+part fit && for n in $SIZES; do
   log=$OUT/mag-$n.bin
   [ -f "$log" ] || $BENCH gen-mag "$n" 1 "$log" >/dev/null
   for model in $MODELS; do
     echo "fit $model, $n samples" >&2
+    load_mark "fit $model $n"
     calib=$(timed $CALIB fit mag "$log" --cal-off $CAL_OFF --model "$model" --json)
     calib_cost=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["cost_after"])' "$OUT/last.out")
     core=$($BENCH fit "$log" "$model" "$REPEATS")
@@ -83,28 +95,28 @@ for n in $SIZES; do
 done
 
 n_mem=${SIZES##* }
-for model in $MODELS; do
+part memory && for model in $MODELS; do
   record "{\"kind\":\"memory\",\"fit\":$($BENCH fit-memory "$n_mem" "$model")}"
 done
 
-echo "reading a ${READ_MB} MB log" >&2
-big=$OUT/mag-${READ_MB}MB.bin
-[ -f "$big" ] || $BENCH gen-mag $((READ_MB * 1000000 / 12)) 2 "$big" >/dev/null
-record "{\"kind\":\"read\",\"native_read\":$($BENCH read "$big" "$REPEATS"),\"native_inspect\":$($BENCH inspect "$big" "$REPEATS"),\"wasm_inspect\":$(node benches/wasm_fit.mjs inspect "$big" "$REPEATS")}"
+if part read; then
+  echo "reading a ${READ_MB} MB log" >&2
+  load_mark "reading"
+  big=$OUT/mag-${READ_MB}MB.bin
+  [ -f "$big" ] || $BENCH gen-mag $((READ_MB * 1000000 / 12)) 2 "$big" >/dev/null
+  record "{\"kind\":\"read\",\"native_read\":$($BENCH read "$big" "$REPEATS"),\"native_inspect\":$($BENCH inspect "$big" "$REPEATS"),\"wasm_inspect\":$(node benches/wasm_fit.mjs inspect "$big" "$REPEATS")}"
+fi
 
-# Sizes: the module and its glue, raw and gzipped (-9, as a static server would precompress),
-# and every file the page loads.
-python3 - "$PKG" >>"$RESULTS" <<'EOF'
-import glob, gzip, json, os, sys
+# Sizes: the module and its glue, raw and `gzip -9` (as a static server would precompress).
+part size && python3 - "$PKG" >>"$RESULTS" <<'EOF'
+import glob, json, subprocess, sys
 pkg = sys.argv[1]
 def entry(path):
     raw = open(path, "rb").read()
-    return {"file": path, "raw": len(raw), "gzip": len(gzip.compress(raw, 9))}
-files = [entry(p) for p in sorted(glob.glob(f"{pkg}/*.wasm") + glob.glob(f"{pkg}/*.js"))]
-page = ["index.html"] + sorted(p for p in glob.glob("web/**/*", recursive=True)
-                               if os.path.isfile(p) and not p.startswith(pkg + "/") and not p.endswith(".png"))
-page = [entry(p) for p in page if os.path.exists(p)] + files
-print(json.dumps({"kind": "size", "pkg": files, "page": page}))
+    gz = subprocess.run(["gzip", "-9", "-c"], input=raw, capture_output=True, check=True).stdout
+    return {"file": path, "raw": len(raw), "gzip": len(gz)}
+files = [entry(p) for p in sorted(glob.glob(f"{pkg}/imucal_wasm*.wasm") + glob.glob(f"{pkg}/imucal_wasm*.js"))]
+print(json.dumps({"kind": "size", "pkg": files}))
 EOF
 
 # The page in headless Chromium: a course file dropped → its numbers on screen, and the
@@ -114,12 +126,25 @@ PAGE_BIG_REPEATS=$REPEATS
 PAGE_BIG_N=${SIZES##* }
 if [ -n "${BENCH_SMOKE:-}" ]; then PAGE_REPEATS=1; PAGE_BIG_N=100000; fi
 if [ -x "${CHROMIUM:-/usr/bin/chromium}" ] && [ -d node_modules/playwright-core ]; then
-  echo "the page in headless Chromium" >&2
-  page=$(BIG_N=$PAGE_BIG_N node benches/page.mjs "$PAGE_REPEATS" "$PAGE_BIG_REPEATS") ||
-    page='{"kind":"page","measured":false,"reason":"benches/page.mjs failed (its messages are above)"}'
-  record "$page"
+  # What a first visit loads (a fresh profile; every file the server sends, gzip -9).
+  if part first-visit; then
+    echo "the first visit in headless Chromium" >&2
+    load_mark "first visit"
+    first=$(node benches/first_visit.mjs) ||
+      first='{"kind":"first_visit","measured":false,"reason":"benches/first_visit.mjs failed (its messages are above)"}'
+    record "$first"
+  fi
+  if part page; then
+    echo "the page in headless Chromium" >&2
+    load_mark "page"
+    page=$(BIG_N=$PAGE_BIG_N node benches/page.mjs "$PAGE_REPEATS" "$PAGE_BIG_REPEATS") ||
+      page='{"kind":"page","measured":false,"reason":"benches/page.mjs failed (its messages are above)"}'
+    record "$page"
+  fi
 else
-  record '{"kind":"page","measured":false,"reason":"no Chromium (/usr/bin/chromium or $CHROMIUM) or no node_modules/playwright-core"}'
+  no='"measured":false,"reason":"no Chromium (/usr/bin/chromium or $CHROMIUM) or no node_modules/playwright-core"'
+  part first-visit && record "{\"kind\":\"first_visit\",$no}"
+  part page && record "{\"kind\":\"page\",$no}"
 fi
 
 record "$(machine end)"
