@@ -26,7 +26,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::model::ErrorModel;
+use crate::fit::model::ErrorModel;
 
 /// How far past ±1 an `asin` argument may be from rounding alone before it is marked.
 const ROUNDING_SLACK: f64 = 1e-9;
@@ -102,6 +102,9 @@ mod tests {
     use super::*;
     use std::f64::consts::FRAC_PI_2;
 
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
     /// The specific force at rest for pitch θ and roll φ, independent of the inverse formula.
     fn at_rest(pitch: f64, roll: f64, g: f64) -> Vector3<f64> {
         g * Vector3::new(pitch.sin(), -pitch.cos() * roll.sin(), -pitch.cos() * roll.cos())
@@ -123,14 +126,15 @@ mod tests {
     }
 
     fn diag(k: [f64; 3], b: [f64; 3]) -> ErrorModel {
-        ErrorModel::new(crate::model::ModelKind::Diag, [k, b].concat()).unwrap_or_else(|_| unreachable!())
+        ErrorModel::new(crate::fit::model::ModelKind::Diag, [k, b].concat())
+            .unwrap_or_else(|_| unreachable!())
     }
 
     #[test]
     fn the_fitted_matrix_is_applied_whole() {
         // A symmetric gain with off-diagonals: the angles follow S (x + b), not its diagonal.
         let p = vec![1.0, 1.0, 1.0, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0];
-        let sym = ErrorModel::new(crate::model::ModelKind::Sym, p).unwrap_or_else(|_| unreachable!());
+        let sym = ErrorModel::new(crate::fit::model::ModelKind::Sym, p).unwrap_or_else(|_| unreachable!());
         let x = Vector3::new(0.0, 0.0, -9.8);
         let got = attitude(&[x], &sym, BiasSign::Fit)[0];
         assert_eq!(got, angles(sym.matrix() * x));

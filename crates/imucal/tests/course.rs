@@ -4,13 +4,17 @@
 //! (written by `fixtures/gen_minpack.py` from the same files; results only, never data).
 #![allow(clippy::unwrap_used, clippy::panic, clippy::needless_range_loop)]
 
+// Every #[test] also runs in wasm32, under wasm-bindgen-test in Node (`make test-node`).
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
 mod common;
 
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use imucal::experiment::{self, PointSource, Request};
-use imucal::input;
+use imucal::io::input;
 use serde_json::Value;
 
 fn minpack() -> Value {
@@ -61,7 +65,7 @@ fn assert_rel(found: &[f64], reference: &[f64], tol: f64, what: &str) {
     }
 }
 
-fn no_progress() -> impl FnMut(&imucal::lm::Iteration) -> ControlFlow<()> {
+fn no_progress() -> impl FnMut(&imucal::fit::lm::Iteration) -> ControlFlow<()> {
     |_| ControlFlow::Continue(())
 }
 

@@ -1,0 +1,47 @@
+//! The course's experiments as whole pipelines: bytes in, plain data out. The page
+//! (through the wasm adapter) and `calib` both call these, so a number on the page and a
+//! number from `calib` for the same input are the same number.
+//!
+//! - [`calibrate_acc`]: the basic experiment. Feature points (logged rows 4–6, detected in
+//!   a stream, or the input as it is), PX4's calibration undone, the model fitted to `g`.
+//! - [`compare_g`]: the analysis experiment. The same points with `g = 9.8` and `g = 1`:
+//!   K scales by 9.8, b does not change.
+//! - [`calibrate_mag`]: the design experiment. Undo, normalise by the mean norm, fit to 1;
+//!   the bias in normalised units and in gauss, and PX4's own calibration for comparison.
+//! - [`attitude`]: pitch and roll of a slow-rotation recording under a fitted model;
+//!   [`compare_attitude`]: the g = 9.8 and g = 1 fits applied to it, and how far apart.
+//! - [`capture_recording`]: the live capture ([`crate::capture::LiveSession`]) run over a
+//!   recorded `.tlog`, so `calib capture` and the page capture the same points.
+//!
+//! A log whose samples are all zero, or one repeated vector, is refused before anything is
+//! fitted ([`signal_problem`]); [`inspect_loaded`] reports the same as a warning.
+//!
+//! # Files
+//! `request.rs` ([`Request`]), `outcome.rs` ([`Outcome`], [`ExperimentError`], the steps
+//! every experiment shares), `checks.rs` (the sanity checks behind the verdicts: units,
+//! noise, offsets, repeated poses, the link), `acc.rs`, `mag.rs`, `compare.rs` (g
+//! comparison and attitude), `inspect.rs`, `recording.rs` (built-in samples, MAVLink
+//! recordings, capture over one). Each file uses only those listed before it.
+
+mod acc;
+mod checks;
+mod compare;
+mod inspect;
+mod mag;
+mod outcome;
+mod recording;
+mod request;
+
+pub use acc::calibrate_acc;
+pub use compare::{attitude, compare_attitude, compare_g, AttitudeComparison, AttitudeSeries, Comparison};
+pub use inspect::{decimate, inspect_loaded, Decimated, Inspection};
+pub use mag::calibrate_mag;
+pub use outcome::{signal_problem, ExperimentError, Outcome};
+pub use recording::{
+    capture_bytes, capture_recording, read_recording, sample, CaptureSummary, Recording, Sample,
+};
+pub use request::{JacobianChoice, PointSource, Request};
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests;

@@ -1,0 +1,49 @@
+//! Synthetic Pixhawk logs with a known truth, for tests, the page's demo and benchmarks.
+//!
+//! # Sensor model
+//! The truth is the course's error model `h = T K (x + b)`: a true vector `v` (gravity's
+//! reaction, `‖v‖ = g`, or the Earth field, `‖v‖ = F`) is seen by the sensor as
+//!
+//! ```text
+//! x = (T K)⁻¹ v − b + n,      n ~ N(0, σ²) per axis,
+//! ```
+//!
+//! and the log holds what PX4 makes of it with its own calibration `cal`
+//! ([`crate::px4::apply_acc`] / [`crate::px4::apply_mag`]), as on the real board. Undoing
+//! `cal` with [`crate::px4::Undo::Px4`] gives back `x`; fitting `x` gives back `K` and `b`.
+//! Logged numbers are rounded to float32, the logger's type, so a log written as single
+//! precision holds them exactly.
+//!
+//! * [`simulate_acc`]: the basic experiment, like `e_acc1_A.bin`: 6 fields at 250 Hz, the
+//!   board held still for `hold_seconds` in each of the course's 10 poses and turned
+//!   smoothly (smoothstep along the great circle) in between, with a simulated gyro;
+//!   rows 4–6 come from [`AccCapture`](crate::capture::AccCapture) run on the stream, as
+//!   the logger does.
+//! * [`simulate_mag`]: the design experiment, like `e3_m_A.bin`: the board lies on each of
+//!   its six faces in turn, yawing and rocking, and
+//!   [`MagCapture`](crate::capture::MagCapture) keeps 40 samples per face; 3 fields
+//!   (gauss), one record per accepted sample.
+//! * [`simulate_stream`]: `n` sensor vectors `x` in random orientations, for benchmarks.
+//!
+//! # Determinism
+//! Everything is a function of the seed. The generator is SplitMix64 (Steele, Lea & Flood,
+//! "Fast splittable pseudorandom number generators", OOPSLA 2014) from `rand_xoshiro`,
+//! normals come from Box–Muller, and the few transcendental functions (`ln`, `sin`, `cos`)
+//! are the `libm` crate's, never the platform's maths library: pure Rust from `+ − × ÷ √`
+//! and bit operations, which IEEE 754 rounds exactly, so the output is bit-identical on
+//! wasm32 and native. `tests/simulator_bits.rs` pins it; a `libm` upgrade that moved a
+//! last bit would show there.
+//!
+//! A simulated capture session, the autopilot's side as a `.tlog`, is [`session_tlog`].
+
+mod acc;
+mod mag;
+mod rng;
+mod session;
+mod truth;
+
+pub use acc::{simulate_acc, AccSimOptions, COURSE_POSES};
+pub use mag::{simulate_mag, MagSimOptions};
+pub use rng::Rng;
+pub use session::session_tlog;
+pub use truth::{simulate_stream, Px4Cal, SimulateError, Simulated, Truth};
