@@ -184,7 +184,7 @@ def main():
         out.append("|---|---:|---:|---:|")
         out.append(f"| `mwlog::read` | {nr['mb_per_s']:.0f} | — | — |")
         out.append(
-            f"| file drop: `input::load` + inspect + thinned series (wasm: `inspect`) | {ni['mb_per_s']:.0f} | "
+            f"| file drop: `io::input::load` + inspect + thinned series (wasm: `inspect`) | {ni['mb_per_s']:.0f} | "
             f"{wi['mb_per_s']:.0f} | **{ratio(ni['mb_per_s'], wi['mb_per_s'])}** |"
         )
         out.append("")
@@ -217,6 +217,13 @@ def main():
         for f in r["files"]:
             out.append(f"| `{f['file']}` | {f['requests']} ({', '.join(f['by']) or '?'}) | {f['raw'] / 1024:.1f} | {f['gzip'] / 1024:.1f} |")
         out.append(f"| **{len(r['files'])} files** | {t['requests']} | {t['raw'] / 1024:.1f} | **{t['gzip'] / 1024:.1f}** |")
+        wire = sum(f["gzip"] * f["requests"] for f in r["files"])
+        out.append("")
+        out.append(
+            f"Counted per request instead (every response sent gzip -9, none from the HTTP cache, as from this "
+            f"`no-store` test server) the first visit moves {wire / 1024:.1f} KB: the module worker fetches the "
+            f"module again, and the service worker's install fetches the whole build again with `cache: 'reload'`."
+        )
         if r.get("not_found"):
             out.append("")
             out.append(f"Not found (404): {', '.join(f'`{p}`' for p in r['not_found'])}.")
