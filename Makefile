@@ -10,6 +10,7 @@ unexport RUSTFLAGS
 # The wasm-bindgen command must match the library version pinned in Cargo.lock exactly.
 WASM_BINDGEN_VERSION = $(shell sed -n '/^name = "wasm-bindgen"$$/{n;s/version = "\(.*\)"/\1/p}' Cargo.lock)
 WASM_OPT := node_modules/.bin/wasm-opt
+TERSER := node_modules/.bin/terser
 # The gate runs the same property-test cases every time (a red CI must mean a change broke
 # something); `make test-native PROPTEST_RNG_SEED=N` explores others, and fuzzing explores more.
 export PROPTEST_RNG_SEED ?= 1
@@ -30,7 +31,7 @@ tools:
 	  echo "Installing wasm-bindgen-cli $(WASM_BINDGEN_VERSION) (takes several minutes once)"; \
 	  cargo install wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION); fi
 	@command -v wasm-pack >/dev/null || { echo "Installing wasm-pack (takes a few minutes once)"; cargo install wasm-pack --locked; }
-	@[ -x $(WASM_OPT) ] && [ -d node_modules/playwright-core ] || npm ci --no-fund --no-audit
+	@[ -x $(WASM_OPT) ] && [ -x $(TERSER) ] && [ -d node_modules/playwright-core ] || npm ci --no-fund --no-audit
 
 # Debian's Chromium for the end-to-end tests (never Debian's binaryen: its wasm-opt corrupts the output).
 tools-test: tools
@@ -44,7 +45,9 @@ tools-test: tools
 # build whole and switches to the next one whole.
 wasm:
 	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG)
-	$(WASM_OPT) -O3 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue $(PKG)/imucal_wasm_bg.wasm -o $(PKG)/imucal_wasm_bg.wasm
+	@# wasm-bindgen's generated glue is minified (8.4 → 5.3 KB gzipped); the page's own scripts are served as written.
+	$(TERSER) $(PKG)/imucal_wasm.js --module --compress --mangle --output $(PKG)/imucal_wasm.js
+	$(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue $(PKG)/imucal_wasm_bg.wasm -o $(PKG)/imucal_wasm_bg.wasm
 	@files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js'); \
 	  id=$$(cat $$files | sha256sum | cut -c1-16); \
 	  { echo "// The build the service worker caches, written by make wasm."; \
