@@ -183,6 +183,10 @@ pub struct FitArgs {
     /// sphere.svg (magnetometer), series.svg (a log with a series).
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
+    /// Also write every fitted point as CSV: record index, x, y, z, its norm and its
+    /// residuals (`--json` holds them only up to 10,000 points).
+    #[arg(long, value_name = "FILE.csv")]
+    pub per_point: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]

@@ -295,6 +295,9 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
     if let Some(dir) = &args.plot {
         plot::write(dir, &outcome, &loaded.samples, mag, chinese())?;
     }
+    if let Some(path) = &args.per_point {
+        write(path, report::per_point_csv(&outcome).as_bytes())?;
+    }
     if args.json {
         let stdout = std::io::stdout();
         let mut out = std::io::BufWriter::new(stdout.lock());

@@ -40,10 +40,41 @@ struct FitJson {
     px4_params: BTreeMap<String, f64>,
 }
 
+/// Above this many points `fit --json` is a summary: the per-point arrays would be most of
+/// its size and of its time (129 MB at 1e6 points); `--per-point FILE.csv` writes them.
+pub const JSON_POINTS_MAX: usize = 10_000;
+
 /// Writes the `fit --json` object for `outcome` to `out` (compact, one line).
 pub fn write_fit_json(out: &mut impl Write, outcome: Outcome) -> serde_json::Result<()> {
     serde_json::to_writer(&mut *out, &FitJson::of(outcome))?;
     out.write_all(b"\n").map_err(serde_json::Error::io)
+}
+
+/// Every fitted point as CSV text (`--per-point`): its record, the point as fitted (after the
+/// undo; normalised for the magnetometer), its norm, and `‖h‖ − target` before and after
+/// the fit (and under PX4's own calibration, for the magnetometer).
+pub fn per_point_csv(o: &Outcome) -> String {
+    let mut out = String::with_capacity(o.points.len() * 96);
+    out.push_str("index,x,y,z,norm,residual_before,residual_after");
+    out.push_str(if o.residuals_px4.is_some() { ",residual_px4\n" } else { "\n" });
+    for (k, p) in o.points.iter().enumerate() {
+        let at = |v: &[f64]| v.get(k).copied().unwrap_or(f64::NAN);
+        out.push_str(&format!(
+            "{},{},{},{},{},{},{}",
+            o.indices.get(k).copied().unwrap_or(k),
+            p[0],
+            p[1],
+            p[2],
+            at(&o.point_norms),
+            at(&o.report.residuals_before),
+            at(&o.report.residuals_after)
+        ));
+        if let Some(px4) = &o.residuals_px4 {
+            out.push_str(&format!(",{}", at(px4)));
+        }
+        out.push('\n');
+    }
+    out
 }
 
 impl FitJson {
@@ -64,6 +95,22 @@ impl FitJson {
         } = outcome;
         report.warnings = warnings.into_iter().chain(report.warnings).collect();
         let px4_params = px4_params.into_iter().collect();
+        let (mut points, mut point_norms, mut indices) = (points, point_norms, indices);
+        if report.points > JSON_POINTS_MAX {
+            let n = report.points;
+            report.warnings.push(imucal::Note::new(
+                "calib.per_point_omitted",
+                format!(
+                    "{n} points: the JSON holds no per-point arrays above {JSON_POINTS_MAX} points; write them with --per-point FILE.csv"
+                ),
+                format!("共 {n} 个点：超过 {JSON_POINTS_MAX} 个点时 JSON 不含逐点数组；请用 --per-point FILE.csv 输出"),
+            ));
+            report.residuals_before = Vec::new();
+            report.residuals_after = Vec::new();
+            points = Vec::new();
+            point_norms = Vec::new();
+            indices = Vec::new();
+        }
         FitJson {
             report,
             source,

@@ -632,3 +632,39 @@ fn calib_params_prints_the_recordings_parameters_and_fit_takes_the_recording_as_
         assert!(String::from_utf8_lossy(&out.stderr).contains("no PARAM_VALUE"), "{args:?}");
     }
 }
+
+#[test]
+fn above_ten_thousand_points_the_json_is_a_summary_and_per_point_writes_them() {
+    // A magnetometer-like table of 12,000 samples on a distorted sphere (gauss).
+    let mut rng = imucal::simulate::Rng::new(3);
+    let mut table = String::from("x,y,z\n");
+    for _ in 0..12_000 {
+        let d = rng.normal3().normalize();
+        table.push_str(&format!(
+            "{},{},{}\n",
+            0.47 * d.x / 0.98 + 0.06,
+            0.47 * d.y / 1.02 - 0.02,
+            0.47 * d.z + 0.04
+        ));
+    }
+    let file = temp("mag-12000.csv");
+    std::fs::write(&file, table).unwrap();
+    let csv = temp("mag-12000-points.csv");
+    let (file, csv) = (file.to_str().unwrap(), csv.to_str().unwrap());
+    let v = json_of(&calib(&["fit", "mag", file, "--per-point", csv, "--json"]));
+    assert_eq!(v["points"], 12_000);
+    for key in ["point_values", "point_norms", "indices", "residuals_before", "residuals_after"] {
+        assert_eq!(v[key].as_array().map(Vec::len), Some(0), "{key} is left out of the summary");
+    }
+    let codes: Vec<&str> =
+        v["warnings"].as_array().unwrap().iter().map(|w| w["code"].as_str().unwrap()).collect();
+    assert!(codes.contains(&"calib.per_point_omitted"), "{codes:?}");
+    let text = std::fs::read_to_string(csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("index,x,y,z,norm,residual_before,residual_after,residual_px4"));
+    let after: Vec<f64> = lines.map(|l| l.split(',').nth(6).unwrap().parse().unwrap()).collect();
+    assert_eq!(after.len(), 12_000);
+    // The file's residuals are the fit's: their RMS is the report's.
+    let rms = (after.iter().map(|r| r * r).sum::<f64>() / after.len() as f64).sqrt();
+    close(&[rms], &[v["rms_after"].as_f64().unwrap()], 1e-12, "rms_after");
+}
