@@ -115,7 +115,9 @@ fn vector_stats(samples: &Samples, first: usize) -> Option<VectorStats> {
         if !v.iter().all(|x| x.is_finite()) {
             continue;
         }
-        integers &= v.iter().all(|x| x.fract() == 0.0);
+        // A whole number survives the round trip through i64 (counts are far below 2⁶³); the
+        // cast is one instruction where `fract` is a libm call on every value.
+        integers &= v.iter().all(|&x| x as i64 as f64 == x);
         let norm2 = v.iter().map(|x| x * x).sum::<f64>();
         n += 1;
         sum += norm2.sqrt();
@@ -236,20 +238,25 @@ pub fn classify_vector(samples: &Samples, first: usize) -> Option<FieldRole> {
 }
 
 /// Whether a single field rises like time: see the module docs.
-fn is_time(values: &[f64]) -> bool {
-    if values.len() < MIN_RECORDS || !values.iter().all(|v| v.is_finite()) {
+/// Whether `values` are a time or a counter (module docs). Streamed, and stopped at the
+/// first decrease or non-finite value, so most fields are decided from their first records
+/// and no column is copied.
+fn is_time(values: impl IntoIterator<Item = f64>) -> bool {
+    let mut values = values.into_iter();
+    let Some(first) = values.next() else { return false };
+    if !first.is_finite() {
         return false;
     }
-    let mut strict = 0usize;
-    for w in values.windows(2) {
-        if w[1] < w[0] {
+    let (mut previous, mut len, mut strict) = (first, 1usize, 0usize);
+    for v in values {
+        if !v.is_finite() || v < previous {
             return false;
         }
-        if w[1] > w[0] {
-            strict += 1;
-        }
+        strict += usize::from(v > previous);
+        previous = v;
+        len += 1;
     }
-    2 * strict >= values.len() - 1 && values[values.len() - 1] > values[0]
+    len >= MIN_RECORDS && 2 * strict >= len - 1 && previous > first
 }
 
 fn single(samples: &Samples, field: usize) -> FieldRole {
@@ -260,7 +267,7 @@ fn single(samples: &Samples, field: usize) -> FieldRole {
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
     let p = params! {"fields" => f.as_str(), "first" => values.first().copied().unwrap_or(f64::NAN), "last" => values.last().copied().unwrap_or(f64::NAN), "min" => lo, "max" => hi};
-    let (role, reason) = if is_time(&values) {
+    let (role, reason) = if is_time(values.iter().copied()) {
         let (a, b) = (values[0], values[values.len() - 1]);
         (
             Role::Time,
@@ -313,7 +320,7 @@ pub fn classify(samples: &Samples) -> Vec<FieldRole> {
     }
     let mut i = 0;
     while i < samples.fields {
-        if is_time(&samples.row(i)) {
+        if is_time(samples.records().filter_map(|r| r.get(i).copied())) {
             out.push(single(samples, i));
             i += 1;
         } else if let Some(v) = classify_vector(samples, i) {
