@@ -4,38 +4,12 @@
 #![allow(clippy::unwrap_used, clippy::panic, clippy::needless_range_loop)]
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 use serde_json::Value;
 
-fn calib(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_calib")).args(args).env_remove("LANG").output().unwrap()
-}
-
-fn course(name: &str) -> Option<PathBuf> {
-    let dir = std::env::var_os("COURSE_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/course-data"));
-    let path = dir.join(name);
-    if path.exists() {
-        return Some(path);
-    }
-    let msg = format!("COURSE DATA MISSING: {}; this test checked nothing", path.display());
-    if std::env::var_os("CI").is_some() {
-        panic!("{msg}");
-    }
-    eprintln!("\n*** {msg} ***\n");
-    None
-}
-
-fn json_of(out: &Output) -> Value {
-    assert!(out.status.success(), "calib failed: {}", String::from_utf8_lossy(&out.stderr));
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn nums(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
+mod common;
+use common::{calib, course, json_of, nums};
 
 fn close(found: &[f64], expected: &[f64], tol: f64, what: &str) {
     for (f, e) in found.iter().zip(expected) {

@@ -3,26 +3,13 @@
 //! `../shared/course-data` or `$COURSE_DATA` (loudly skipped when absent; a failure under CI).
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
 use serde_json::Value;
 
-fn course(name: &str) -> Option<PathBuf> {
-    let dir = std::env::var_os("COURSE_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/course-data"));
-    let path = dir.join(name);
-    if path.exists() {
-        return Some(path);
-    }
-    let msg = format!("COURSE DATA MISSING: {}; this test checked nothing", path.display());
-    if std::env::var_os("CI").is_some() {
-        panic!("{msg}");
-    }
-    eprintln!("\n*** {msg} ***\n");
-    None
-}
+mod common;
+use common::{course, nums};
 
 fn out_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("calib-plot-{}-{name}", std::process::id()));
@@ -40,10 +27,6 @@ fn fit_json(args: &[&str]) -> Value {
         .unwrap();
     assert!(out.status.success(), "calib failed: {}", String::from_utf8_lossy(&out.stderr));
     serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn nums(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 
 /// The `cx`, `cy` of every `<circle>` whose `key` attribute is `color`.
