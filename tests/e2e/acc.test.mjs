@@ -4,9 +4,10 @@
 
 import { after, before } from 'node:test';
 import {
-  ACC_CAL, ACC_CAL_ARGS, assert, calibJson, calibRun, course, courseDataTest, coursePath, download, en, field, fill, firstSentence, fitCount, haveCourse,
-  idle, kb, labTest, near, newSample, notBlank, num, openLab, pageChecksTest, printed, refit, screenshot, setFile, text, waitFit,
+  ACC_CAL_ARGS, assert, calibJson, calibRun, course, courseDataTest, coursePath, download, en, field, firstSentence, fitCount, haveCourse,
+  idle, kb, labTest, near, newSample, notBlank, num, openLab, pageChecksTest, printed, refit, screenshot, setFile, text,
   COURSE_FILES, needs,
+  courseAccLog,
 } from './helpers.mjs';
 
 let lab;
@@ -19,12 +20,7 @@ courseDataTest();
 
 /** Tab 1 with e_acc1_A.bin and the course's CAL values (g = 9.8, the model `model`). */
 async function courseLog(page, model = 'diag') {
-  await page.click('#tab-acc');
-  const since = await fitCount(page, 'acc');
-  await setFile(page, '#file-acc', 'e_acc1_A.bin', course('e_acc1_A.bin'));
-  await fill(page, { ...ACC_CAL, g: '9.8' });
-  await page.selectOption('[name="model"]', model);
-  await waitFit(page, 'acc', 'e_acc1_A.bin', { since });
+  await courseAccLog(page, { model });
 }
 
 labTest('accelerometer: the course log, its header, the CAL fields and the course numbers', async () => {
@@ -164,6 +160,7 @@ labTest('the file panel says what each field is and why, as calib info does', ne
   }
   assert.match(await text(page, '#hdr-acc [data-q="role-0"]'), /^accelerometer: /, 'fields 1–3 are the accelerometer');
   assert.match(await text(page, '#hdr-acc [data-q="role-3"]'), /^logged feature points: /, 'fields 4–6 are the logged feature points');
+  assert.equal(await text(page, '#hdr-acc [data-q="fields_used"]'), en(info.fields_used.note), 'the fields used, as calib info says');
 });
 
 pageChecksTest();

@@ -4,9 +4,10 @@
 
 import { after, before } from 'node:test';
 import {
-  ACC_CAL, assert, calibRun, course, courseDataTest, dropFile, fill, fitCount, haveCourse, idle, kb, labTest, mwlog, near, newSample, num,
+  ACC_CAL, assert, calibRun, course, courseDataTest, dropFile, fitCount, haveCourse, idle, kb, labTest, mwlog, near, newSample, num,
   openLab, pageChecksTest, setFile, text, visible, waitFit, waitReady, artifact,
   COURSE_FILES, needs,
+  courseAccLog,
 } from './helpers.mjs';
 
 let lab;
@@ -14,10 +15,7 @@ before(async () => {
   lab = await openLab();
   const { page } = lab;
   if (haveCourse) {
-    const since = await fitCount(page, 'acc');
-    await setFile(page, '#file-acc', 'e_acc1_A.bin', course('e_acc1_A.bin'));
-    await fill(page, { ...ACC_CAL, g: '9.8' });
-    await waitFit(page, 'acc', 'e_acc1_A.bin', { since });
+    await courseAccLog(page);
   }
 });
 after(() => lab?.close());

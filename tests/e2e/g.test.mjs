@@ -4,9 +4,10 @@
 
 import { after, before } from 'node:test';
 import {
-  ACC_CAL, ACC_CAL_ARGS, assert, calibRun, course, courseDataTest, coursePath, draws, fill, fitCount, haveCourse, idle, labTest, near, notBlank,
-  num, openLab, pageChecksTest, refit, screenshot, setFile, text, waitFit,
+  ACC_CAL_ARGS, assert, calibRun, course, courseDataTest, coursePath, draws, haveCourse, idle, labTest, near, notBlank,
+  num, openLab, pageChecksTest, refit, screenshot, setFile, text,
   COURSE_FILES, needs,
+  courseAccLog,
 } from './helpers.mjs';
 
 let lab;
@@ -15,10 +16,7 @@ before(async () => {
   // Tab 1 holds the course's log and CAL values, as after the basic experiment.
   const { page } = lab;
   if (haveCourse) {
-    const since = await fitCount(page, 'acc');
-    await setFile(page, '#file-acc', 'e_acc1_A.bin', course('e_acc1_A.bin'));
-    await fill(page, { ...ACC_CAL, g: '9.8' });
-    await waitFit(page, 'acc', 'e_acc1_A.bin', { since });
+    await courseAccLog(page);
   }
 });
 after(() => lab?.close());

@@ -621,3 +621,13 @@ export async function checkLiveFit(page, name) {
   const said = `${await text(page, '#warn-acc-file')} ${await text(page, '#cal-from-acc').catch(() => '')}`;
   assert.match(said, /HIGHRES_IMU/, `tab 1 says the capture came from HIGHRES_IMU and what that means for CAL: "${said.trim()}"`);
 }
+
+/** Tab 1 with the course's e_acc1_A.bin and its CAL values at g = 9.8 (the basic experiment), fitted with `model` when given. */
+export async function courseAccLog(page, { model = null } = {}) {
+  await page.click('#tab-acc');
+  const since = await fitCount(page, 'acc');
+  await setFile(page, '#file-acc', 'e_acc1_A.bin', course('e_acc1_A.bin'));
+  await fill(page, { ...ACC_CAL, g: '9.8' });
+  if (model) await page.selectOption('[name="model"]', model);
+  await waitFit(page, 'acc', 'e_acc1_A.bin', { since });
+}

@@ -5,6 +5,7 @@ import { after, before } from 'node:test';
 import {
   ACC_CAL, MAG_CAL, assert, course, courseDataTest, fill, firstVisit, fitCount, haveCourse, idle, labTest, near, notBlank, num, openLab,
   newSample, overflow, pageChecksTest, resize, saved, screenshot, serve, setFile, tempDir, text, waitFit, waitReady, root,
+  courseAccLog,
 } from './helpers.mjs';
 import { appendFileSync, cpSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -83,10 +84,7 @@ labTest('reload: form values, the chosen tab and the last loaded files come back
   // The course files with their CAL values, as a student leaves the lab.
   await page.click('#tab-acc');
   if (haveCourse) {
-    const since = await fitCount(page, 'acc');
-    await setFile(page, '#file-acc', 'e_acc1_A.bin', course('e_acc1_A.bin'));
-    await fill(page, { ...ACC_CAL, g: '9.8' });
-    await waitFit(page, 'acc', 'e_acc1_A.bin', { since });
+    await courseAccLog(page);
   } else {
     await fill(page, ACC_CAL);
     await idle(page);
