@@ -45,7 +45,7 @@ tools-test: tools
 # build whole and switches to the next one whole.
 wasm:
 	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG)
-	@# wasm-bindgen's generated glue is minified (8.4 → 5.3 KB gzipped); the page's own scripts are served as written.
+	@# wasm-bindgen's generated glue is minified (8.2 → 5.3 KB gzipped); the page's own scripts are served as written.
 	$(TERSER) $(PKG)/imucal_wasm.js --module --compress --mangle --output $(PKG)/imucal_wasm.js
 	$(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue $(PKG)/imucal_wasm_bg.wasm -o $(PKG)/imucal_wasm_bg.wasm
 	@files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js'); \

@@ -124,8 +124,7 @@ async function inspect(slot) {
     if (slot === 'acc') {
       setStale('acc', true);
       setStale('g', true);
-      setStale('att', true);
-    } else setStale(slot, true);
+    } else if (slot === 'mag') setStale('mag', true);
     return;
   }
   setRunning(exp, false);

@@ -51,10 +51,11 @@ export function setRunning(exp, on) {
   renderStatus(exp);
 }
 
+/** Marks the last result of `exp` ('acc', 'g' (with its attitude) or 'mag') as not matching the form. */
 export function setStale(exp, on) {
   state.stale[exp] = on && !!state.res[exp];
-  const badge = $(`stale-${exp === 'att' ? 'g' : exp}`);
-  if (badge) badge.hidden = !(state.stale[exp] || (exp === 'g' && state.stale.att));
+  const badge = $(`stale-${exp}`);
+  if (badge) badge.hidden = !state.stale[exp];
   const card = exp === 'acc' ? $('res-acc') : exp === 'mag' ? $('res-mag') : $('panel-g');
   card?.classList.toggle('is-stale', !!badge && !badge.hidden);
 }
@@ -83,11 +84,13 @@ export function scheduleFit(exp, delay = DEBOUNCE_MS) {
 }
 
 /** Where a fit error belongs: the file, the CAL fields, the options, or the result. */
+// Problems of the data themselves (unreadable, all zero, constant) belong next to the file.
+const DATA_PROBLEM = /^(mwlog|mat|matfile|csv|input|file|samples|tlog)\b|^experiment\.(all_zero|constant|too_few_fields|no_logged_points)$/;
+
 function errorBox(exp, e) {
   const code = String(e.code || '');
   const base = exp === 'g' ? 'acc' : exp;
-  // Problems of the data themselves (unreadable, all zero, constant) belong next to the file.
-  if (/^(mwlog|mat|matfile|csv|input|file|samples|tlog)\b|^experiment\.(all_zero|constant|too_few_fields|no_logged_points)$/.test(code)) return exp === 'att' ? 'err-att-file' : `err-${base}-file`;
+  if (DATA_PROBLEM.test(code)) return exp === 'att' ? 'err-att-file' : `err-${base}-file`;
   if (/(^|\.)(cal|px4|undo|g)(\.|$)|cal_|gravity/.test(code)) return exp === 'att' ? 'err-att-file' : `err-${base}-cal`;
   if (/^(request|options|lm)\b|init|p_min|p_max|bound|tolerance|iterations/.test(code)) return 'err-options';
   if (exp === 'att') return 'err-att-file';
@@ -120,7 +123,6 @@ async function runFit(exp) {
     setStale(exp, true);
     if (exp === 'acc') {
       setStale('g', true);
-      setStale('att', true);
     }
     return;
   }
@@ -157,7 +159,6 @@ async function runFit(exp) {
     setStale(exp, true);
     if (exp === 'acc') {
       setStale('g', true);
-      setStale('att', true);
     }
     return;
   }
@@ -186,7 +187,6 @@ async function runG(request = state.lastAccRequest) {
     clearFitError('g');
     clearFitError('att');
     setStale('g', false);
-    setStale('att', false);
     setRunning('g', false);
     setStatus('g', null);
     renderG();
@@ -195,8 +195,7 @@ async function runG(request = state.lastAccRequest) {
     if (gen !== state.gen.g) return;
     setRunning('g', false);
     setStatus('g', e.code === 'cancelled' ? { key: 'res.cancelled' } : null);
-    if (e.code !== 'cancelled') showFitError(attSlot === 'att' && /^(mwlog|mat|csv|input|experiment\.(all_zero|constant))/.test(e.code) ? 'att' : 'g', e);
+    if (e.code !== 'cancelled') showFitError(attSlot === 'att' && DATA_PROBLEM.test(String(e.code)) ? 'att' : 'g', e);
     setStale('g', true);
-    setStale('att', true);
   }
 }

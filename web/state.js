@@ -12,8 +12,8 @@ export const state = {
   tab: 'acc',
   large: false,
   files: { acc: null, att: null, mag: null }, // {name, info, truth, bad}
-  res: { acc: null, g: null, att: null, mag: null }, // the last good result of each
-  stale: { acc: false, g: false, att: false, mag: false },
+  res: { acc: null, g: null, mag: null }, // the last good result of each (g holds the attitude)
+  stale: { acc: false, g: false, mag: false },
   status: { acc: null, g: null, att: null, mag: null }, // {key, vars} | {progress}
   running: { acc: false, g: false, att: false, mag: false },
   gen: { acc: 0, g: 0, att: 0, mag: 0, 'inspect-acc': 0, 'inspect-att': 0, 'inspect-mag': 0 },
