@@ -44,15 +44,23 @@ tools-test: tools
 # names the build by a hash of every file the page loads, so the service worker caches one
 # build whole and switches to the next one whole.
 wasm:
+	@# The lab's module, and the live capture's, which the page fetches when its tab opens.
 	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG)
+	wasm-pack --quiet build crates/imucal-live-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG)
 	@# wasm-bindgen's generated glue is minified (8.2 → 5.3 KB gzipped); the page's own scripts are served as written.
-	$(TERSER) $(PKG)/imucal_wasm.js --module --compress --mangle --output $(PKG)/imucal_wasm.js
-	$(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue $(PKG)/imucal_wasm_bg.wasm -o $(PKG)/imucal_wasm_bg.wasm
-	@files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js'); \
+	for m in imucal_wasm imucal_live_wasm; do \
+	  $(TERSER) $(PKG)/$$m.js --module --compress --mangle --output $(PKG)/$$m.js; \
+	  $(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue $(PKG)/$${m}_bg.wasm -o $(PKG)/$${m}_bg.wasm; done
+	@# The service worker caches FILES when it installs and LATER (what only the capture tab
+	@# uses) when the tab first opens or on the next visit (web/sw.js).
+	@later="web/tab-live.js web/serial.js web/i18n-live.js $(PKG)/imucal_live_wasm.js $(PKG)/imucal_live_wasm_bg.wasm"; \
+	  files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js'); \
 	  id=$$(cat $$files | sha256sum | cut -c1-16); \
+	  first=$$(for f in $$files; do [[ " $$later " == *" $$f "* ]] || echo $$f; done); \
 	  { echo "// The build the service worker caches, written by make wasm."; \
 	    echo "self.BUILD = '$$id';"; \
-	    echo "self.FILES = ['./', $$(printf "'%s', " $$files)];"; } > $(PKG)/build.js
+	    echo "self.FILES = ['./', $$(printf "'%s', " $$first)];"; \
+	    echo "self.LATER = [$$(printf "'%s', " $$later)];"; } > $(PKG)/build.js
 	@ls -l $(PKG)/*.wasm $(PKG)/*.js | awk '{print $$5, $$9}'
 
 cli:
@@ -86,6 +94,7 @@ test-native:
 test-node:
 	wasm-pack test --node crates/imucal
 	wasm-pack test --node crates/imucal-wasm
+	wasm-pack test --node crates/imucal-live-wasm
 
 test-js:
 	node --test tests/js/

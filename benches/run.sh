@@ -115,7 +115,7 @@ def entry(path):
     raw = open(path, "rb").read()
     gz = subprocess.run(["gzip", "-9", "-c"], input=raw, capture_output=True, check=True).stdout
     return {"file": path, "raw": len(raw), "gzip": len(gz)}
-files = [entry(p) for p in sorted(glob.glob(f"{pkg}/imucal_wasm*.wasm") + glob.glob(f"{pkg}/imucal_wasm*.js"))]
+files = [entry(p) for p in sorted(glob.glob(f"{pkg}/imucal_*.wasm") + glob.glob(f"{pkg}/imucal_*.js"))]
 print(json.dumps({"kind": "size", "pkg": files}))
 EOF
 

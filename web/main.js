@@ -8,7 +8,6 @@ import { t, both, translate, setLang, lang, initialLang } from './i18n.js';
 import * as figures from './figures.js';
 import { Engine } from './engine.js';
 import * as store from './store.js';
-import * as capture from './tab-live.js';
 import { $, banner, renderMsg, setLarge, savePng } from './dom.js';
 import { state, saveSoon, applySettings } from './state.js';
 import { OPTION_FIELDS } from './form.js';
@@ -34,6 +33,7 @@ export function selectTab(name, focus = false) {
   }
   // The fit options concern the three experiments, not the live capture.
   $('options').hidden = name === 'live';
+  if (name === 'live' && state.engine) openCapture();
   figures.redrawAll($(`panel-${name}`));
   saveSoon();
 }
@@ -71,7 +71,7 @@ function renderAll() {
   renderG();
   renderAtt();
   for (const exp of ['acc', 'g', 'mag']) renderStatus(exp);
-  if (state.captureReady) capture.render();
+  if (capture) capture.render();
   figures.redrawAll();
 }
 
@@ -183,12 +183,39 @@ function wire() {
   for (const c of document.querySelectorAll('canvas')) ro.observe(c);
 }
 
+let capture = null; // the capture tab (web/tab-live.js), once it has loaded
+let captureLoading = null;
+
+/** Loads the capture tab's script and module on its first opening: the first visit does not fetch them. */
+function openCapture() {
+  captureLoading ??= Promise.all([import('./tab-live.js'), import('./pkg/imucal_live_wasm.js')])
+    .then(async ([tab, live]) => {
+      await live.default();
+      await tab.init({ lab: live, deliver: deliverCapture });
+      capture = tab;
+      $('live-unavailable').hidden = true;
+      $('panel-live').dataset.ready = '1';
+    })
+    .catch((e) => {
+      captureLoading = null;
+      const offline = e instanceof TypeError && !navigator.onLine;
+      $('live-unavailable').hidden = false;
+      $('live-unavailable').textContent = t(offline ? 'err.live_offline' : 'err.live_module', { detail: e.message });
+    });
+  return captureLoading;
+}
+
 function registerServiceWorker() {
   if (!('serviceWorker' in navigator) || !/^https?:$/.test(location.protocol)) return;
   // A service worker controls the pages under its own folder, so the one beside
   // index.html (which imports web/sw.js) is registered: it serves the page offline too.
   const url = new URL('sw.js', document.baseURI);
-  navigator.serviceWorker.register(url).catch(() => {});
+  const returning = navigator.serviceWorker.controller;
+  navigator.serviceWorker
+    .register(url)
+    // On a visit after the first, the capture tab's files join the offline copy (web/sw.js).
+    .then(() => returning && navigator.serviceWorker.ready.then((r) => r.active?.postMessage('cache-later')))
+    .catch(() => {});
 }
 
 async function main() {
@@ -209,12 +236,7 @@ async function main() {
   state.engine.onFatal = (e) => banner(both('err.wasm', { detail: e.message }));
   state.engine.onCrash = (e) => banner(both('err.worker', { detail: e.message }));
   state.engine.onActivity = () => setTimeout(refreshBusy, 0);
-  capture
-    .init({ lab, deliver: deliverCapture })
-    .then(() => {
-      state.captureReady = true;
-    })
-    .catch((e) => banner(both('err.unknown', { detail: e.message })));
+  if (state.tab === 'live') openCapture();
 
   const restored = await restoreFiles();
   if (!restored) {

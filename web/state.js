@@ -27,7 +27,6 @@ export const state = {
   engine: null, // the worker's queue (engine.js)
   lastAccRequest: null, // the request of the last accelerometer fit, which tab 2 repeats
   nextSeed: 1, // the simulator's seed for the next sample
-  captureReady: false, // the live tab has loaded
 };
 
 export function allFormInputs() {

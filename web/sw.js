@@ -1,9 +1,15 @@
 // Offline support: keeps every file of one build of the lab (the page, its scripts, the
 // calibration module) in a cache named after the build, and answers from it. `make wasm`
-// writes web/pkg/build.js with the build's hash and its file list; a new build is a new
+// writes web/pkg/build.js with the build's hash and its file lists; a new build is a new
 // service worker (the browser compares imported scripts byte for byte), which caches the
 // new build whole before it takes over and then deletes the old cache, so a page never
 // pairs new JavaScript glue with an old module.
+//
+// FILES are cached when the service worker installs. LATER (the capture tab's scripts and
+// module, which the first visit does not use) are cached when the tab first fetches them,
+// or when the page asks on a later visit ('cache-later'), or at install if the old build
+// had them: a first visit fetches only what it shows, and every visit after it is offline
+// whole.
 //
 // All paths are relative to the folder that holds index.html, so the lab works from any
 // sub-path. This file is loaded from the sw.js next to index.html with
@@ -13,14 +19,29 @@ const ROOT = new URL(/\/web\/sw\.js$/.test(self.location.pathname) ? '../' : './
 importScripts(new URL('web/pkg/build.js', ROOT).href);
 const CACHE = `imucal-${self.BUILD}`;
 const FILES = self.FILES.map((p) => new URL(p, ROOT).href);
+const LATER = self.LATER.map((p) => new URL(p, ROOT).href);
+
+/** True if an older build's cache holds a LATER file (by its path): the capture tab was used. */
+async function hadLater() {
+  const paths = self.LATER;
+  for (const key of await caches.keys()) {
+    if (!key.startsWith('imucal-') || key === CACHE) continue;
+    const cache = await caches.open(key);
+    if ((await Promise.all(paths.map((p) => cache.match(new URL(p, ROOT).href)))).some(Boolean)) return true;
+  }
+  return false;
+}
+
+const fresh = (urls) => urls.map((url) => new Request(url, { cache: 'reload' }));
 
 self.addEventListener('install', (event) => {
   // All or nothing: a build that cannot be cached whole does not replace the one that works.
   event.waitUntil(
-    caches
-      .open(CACHE)
-      .then((cache) => cache.addAll(FILES.map((url) => new Request(url, { cache: 'reload' }))))
-      .then(() => self.skipWaiting()),
+    (async () => {
+      const cache = await caches.open(CACHE);
+      await cache.addAll(fresh((await hadLater()) ? [...FILES, ...LATER] : FILES));
+      await self.skipWaiting();
+    })(),
   );
 });
 
@@ -31,6 +52,10 @@ self.addEventListener('activate', (event) => {
       .then((keys) => Promise.all(keys.filter((k) => k.startsWith('imucal-') && k !== CACHE).map((k) => caches.delete(k))))
       .then(() => self.clients.claim()),
   );
+});
+
+self.addEventListener('message', (event) => {
+  if (event.data === 'cache-later') event.waitUntil(caches.open(CACHE).then((cache) => cache.addAll(fresh(LATER))));
 });
 
 self.addEventListener('fetch', (event) => {
@@ -44,8 +69,15 @@ self.addEventListener('fetch', (event) => {
     caches.open(CACHE).then(async (cache) => {
       const cached = await cache.match(key);
       if (cached) return cached;
-      // Files outside the build (a teacher's exercise beside the page) come from the network.
-      return fetch(req).catch(() => new Response('Offline and not cached.', { status: 503, statusText: 'Offline' }));
+      // Files outside the build (a teacher's exercise beside the page) come from the network;
+      // a LATER file of this build is kept once fetched.
+      try {
+        const response = await fetch(req);
+        if (response.ok && LATER.includes(key)) await cache.put(key, response.clone());
+        return response;
+      } catch {
+        return new Response('Offline and not cached.', { status: 503, statusText: 'Offline' });
+      }
     }),
   );
 });

@@ -7,10 +7,12 @@
 // student chose to redo), so those are what is kept. Every FLUSH_MS the operations since
 // the last write are appended to IndexedDB (store.js, 'live-chunks'); on load, kept sessions
 // are offered for resuming (replaying the operations into a fresh LiveCapture) or download.
+// The tab's script, strings (i18n-live.js) and module load when it first opens (main.js).
 // The DOM is redrawn at most every RENDER_MS, whatever the byte rate.
 
 import * as serial from './serial.js';
-import { t, both, pick } from './i18n.js';
+import { t, both, pick, addStrings, translate } from './i18n.js';
+import { strings } from './i18n-live.js';
 import * as figures from './figures.js';
 import * as store from './store.js';
 import { download } from './dom.js';
@@ -90,6 +92,8 @@ const S = {
 
 /** Wires the panel. `deps`: {lab, deliver}. Safe to call before a Pixhawk is ever seen. */
 export async function init(deps) {
+  addStrings(strings);
+  translate($('panel-live'));
   lab = deps.lab;
   deliver = deps.deliver;
   S.sensor = selectedSensor();

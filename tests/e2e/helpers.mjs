@@ -275,6 +275,14 @@ export async function waitReady(page) {
   assert.ok(!banner, `page banner: ${banner}`);
 }
 
+/** Opens the capture tab and waits until its script and module (fetched on first opening) are running. */
+export async function openLive(page) {
+  await page.click('#tab-live');
+  await page.waitForFunction(() => document.getElementById('panel-live').dataset.ready === '1' || !document.getElementById('live-unavailable').hidden, null, { timeout: 30000 });
+  const error = await page.$eval('#live-unavailable', (e) => (e.hidden ? '' : e.textContent));
+  assert.ok(!error, `the capture tab did not load: ${error}`);
+}
+
 /** One animation frame and the task after it: what the page renders next is on screen. */
 export function settle(page) {
   return page.evaluate(() => new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0))));

@@ -8,7 +8,7 @@ import { after, before } from 'node:test';
 import {
   AUTOPILOT_VIDS, LIVE_SEED, assert, calibJson, checkLiveFit, download, field, fill, firstVisit, idle, kb, labTest, liveCount, liveTruth,
   mavlinkFrames, near, notBlank, num, openLab, overflow, pageChecksTest, pixhawkContext, printed, resize, saved, screenshot, simulatedSession,
-  tempDir, text, truthCal, waitFit, waitLiveCount, waitReady,
+  tempDir, text, truthCal, waitFit, waitLiveCount, waitReady, openLive,
 } from './helpers.mjs';
 import { join } from 'node:path';
 
@@ -37,7 +37,7 @@ labTest('live capture: without Web Serial the tab explains why and offers the fi
     lab.shot = page;
     await page.goto(lab.url, { waitUntil: 'load' });
     await waitReady(page);
-    await page.click('#tab-live');
+    await openLive(page);
     await page.waitForFunction(() => !document.getElementById('live-unsupported').hidden, null, { timeout: 15000 });
     const msg = await text(page, '#live-unsupported');
     assert.ok(/Web Serial/.test(msg) && /Firefox/.test(msg) && /e_acc1_A\.bin/.test(msg) && /tab 1/.test(msg), `the explanation names the reason and the file route: ${msg}`);
@@ -48,6 +48,11 @@ labTest('live capture: without Web Serial the tab explains why and offers the fi
     assert.match(await text(page, '#tab-live'), /实时采集/, 'tab 4 in Chinese');
     await page.click('#lang-toggle');
     await idle(page);
+    // The tab's strings arrive with its script: a page opened in Chinese shows them in Chinese.
+    await page.goto(new URL('?lang=zh', lab.url).href, { waitUntil: 'load' });
+    await waitReady(page);
+    await openLive(page);
+    assert.match(await text(page, '#panel-live h2'), /连接 Pixhawk（实时采集）/, 'the capture tab, loaded later, in Chinese from the start');
   } finally {
     lab.shot = null;
     await context.close();
@@ -62,7 +67,7 @@ labTest('live capture: a stand-in Pixhawk streams a session; the 10 poses light 
   const page = lab.watch(await context.newPage(), 'live');
   live.page = lab.shot = page;
   await firstVisit(page, lab.url);
-  await page.click('#tab-live');
+  await openLive(page);
   await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
   assert.ok(await page.$eval('#live-unsupported', (e) => e.hidden), 'no "unsupported" message where Web Serial exists');
   await page.check('input[name="live-sensor"][value="mag"]');
@@ -76,7 +81,7 @@ labTest('live capture: a stand-in Pixhawk streams a session; the 10 poses light 
   await page.click('#tab-acc');
   await fill(page, truth.cal);
   await idle(page);
-  await page.click('#tab-live');
+  await openLive(page);
 
   const seen = [];
   await page.exposeFunction('__lit', (n) => seen.push(n));
@@ -101,7 +106,7 @@ labTest('live capture: a stand-in Pixhawk streams a session; the 10 poses light 
   assert.match(name, /^live-acc-\d{8}-\d{6}\.bin$/, `the capture is loaded in tab 1 as a .bin: ${name}`);
   await checkLiveFit(page, name);
 
-  await page.click('#tab-live');
+  await openLive(page);
   assert.equal(await liveCount(page), 10, '10 points captured');
   assert.equal((await page.$$('#live-guide li.pose.lit')).length, 10, 'all ten pose pictures lit');
   assert.ok(new Set(seen).size >= 5 && Math.max(...seen) === 10, `the pictures lit up one by one: ${[...new Set(seen)].join(', ')}`);
@@ -138,7 +143,7 @@ labTest('live capture: redo a pose; the redo is kept across a reload and replaye
   const page = live.page;
   assert.ok(page, 'the previous live test left its page');
   lab.shot = page;
-  await page.click('#tab-live');
+  await openLive(page);
   const tile = await page.$('#live-guide li.pose.lit[data-pose="3"]');
   assert.ok(tile, 'pose 4 (on its left side) is lit');
   const point = Number(await tile.getAttribute('data-point'));
@@ -149,7 +154,7 @@ labTest('live capture: redo a pose; the redo is kept across a reload and replaye
   await saved(page); // the redo is written to IndexedDB
   await page.reload();
   await waitReady(page);
-  await page.click('#tab-live');
+  await openLive(page);
   await page.waitForFunction(() => document.querySelectorAll('#live-offers li').length > 0, null, { timeout: 15000 });
   const offer = await page.$('#live-offers li[data-state="unfinished"]');
   assert.ok(offer, 'the capture with a redone pose is offered as unfinished');
@@ -166,7 +171,7 @@ labTest('live capture: a pulled cable is reported, the points survive a reload, 
   lab.shot = page;
   const stream = live.stream;
   const cut = 280000;
-  await page.click('#tab-live');
+  await openLive(page);
   await page.click('#live-new');
   await waitLiveCount(page, 0, 5000);
   assert.equal((await page.$$('#live-guide li.pose.lit')).length, 0, 'a new capture starts with no pose lit');
@@ -184,7 +189,7 @@ labTest('live capture: a pulled cable is reported, the points survive a reload, 
 
   await page.reload();
   await waitReady(page);
-  await page.click('#tab-live');
+  await openLive(page);
   await page.waitForFunction(() => document.querySelector('#live-offers li[data-state="unfinished"]'), null, { timeout: 15000 });
   const offers = await page.$$eval('#live-offers li[data-state="unfinished"]', (ls) => ls.map((l) => ({ sid: l.dataset.sid, text: l.textContent })));
   const mine = offers.find((o) => new RegExp(`${n} points`).test(o.text));
@@ -203,7 +208,7 @@ labTest('live capture: a pulled cable is reported, the points survive a reload, 
   await page.waitForFunction(() => document.getElementById('tab-acc').getAttribute('aria-selected') === 'true', null, { timeout: 60000 });
   const name = await page.$eval('#name-acc', (o) => o.value);
   await checkLiveFit(page, name);
-  await page.click('#tab-live');
+  await openLive(page);
   assert.equal(await liveCount(page), 10, '10 points after resuming');
   assert.ok(stream.length > cut, 'the stream was cut inside');
   await live.context.close();
@@ -221,7 +226,7 @@ labTest('live capture: a stand-in Pixhawk turned on its six faces fills the face
     await page.click('#tab-mag');
     await fill(page, truthCal(session.truth, 'mag').names);
     await idle(page);
-    await page.click('#tab-live');
+    await openLive(page);
     await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
     await page.check('input[name="live-sensor"][value="mag"]');
     // Done: the 240 samples go to tab 3 by themselves.
@@ -236,7 +241,7 @@ labTest('live capture: a stand-in Pixhawk turned on its six faces fills the face
       near(r[`K${i}`], session.truth.scale[i] * (m / F), 0.01, `live magnetometer: K${i} vs the truth`);
       near(r[`b${i}`], session.truth.bias[i] / m, 0.01, `live magnetometer: b${i} vs the truth`);
     }
-    await page.click('#tab-live');
+    await openLive(page);
     const bars = await page.$$eval('#live-guide li.face progress', (ps) => ps.map((p) => Number(p.value)));
     assert.ok(bars.length === 6 && bars.every((v) => v === 40), `all six face bars full: ${bars}`);
     await screenshot(page, 'live-mag-done.png');
@@ -257,11 +262,11 @@ labTest('#8 the page\'s captured .bin is byte for byte calib capture\'s on the s
       const page = lab.watch(await context.newPage(), 'live-bin');
       lab.shot = page;
       await firstVisit(page, lab.url);
-      await page.click('#tab-live');
+      await openLive(page);
       await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
       await page.check('input[name="live-sensor"][value="acc"]');
       await captureTo(page, 'acc');
-      await page.click('#tab-live');
+      await openLive(page);
       await page.waitForFunction(() => !document.getElementById('live-bin').disabled, null, { timeout: 15000 });
       Object.assign(live, { session, bin: (await download(page, () => page.click('#live-bin'))).bytes });
     } finally {
@@ -305,7 +310,7 @@ labTest('#12 a live accelerometer capture does not inherit the sample\'s CAL_ACC
     await firstVisit(page, lab.url);
     assert.equal(await page.$eval('#cal-from-acc', (e) => e.dataset.source), 'sample', 'on a first visit the sample fills CAL_ACC0_*');
     const sampleCal = await page.$$eval('#panel-acc input[name^="CAL_ACC0_"]', (is) => is.map((i) => i.value));
-    await page.click('#tab-live');
+    await openLive(page);
     await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
     await page.check('input[name="live-sensor"][value="acc"]');
     const name = await captureTo(page, 'acc');
@@ -338,7 +343,7 @@ labTest('#12 a live magnetometer capture does not inherit the sample\'s CAL_MAG0
     await firstVisit(page, lab.url);
     assert.equal(await page.$eval('#cal-from-mag', (e) => e.dataset.source), 'sample', 'on a first visit the sample fills CAL_MAG0_*');
     const sampleCal = await page.$$eval('#panel-mag input[name^="CAL_MAG0_"]', (is) => is.map((i) => i.value));
-    await page.click('#tab-live');
+    await openLive(page);
     await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
     await page.check('input[name="live-sensor"][value="mag"]');
     const name = await captureTo(page, 'mag');

@@ -5,7 +5,7 @@ import { after, before } from 'node:test';
 import {
   ACC_CAL, MAG_CAL, assert, course, courseDataTest, fill, firstVisit, fitCount, haveCourse, idle, labTest, near, notBlank, num, openLab,
   newSample, overflow, pageChecksTest, resize, saved, screenshot, serve, setFile, tempDir, text, waitFit, waitReady, root,
-  courseAccLog,
+  courseAccLog, openLive,
 } from './helpers.mjs';
 import { appendFileSync, cpSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -144,9 +144,19 @@ labTest('keyboard and layout: tabs with the arrow keys, a label on every input, 
   await idle(page);
 });
 
-labTest('offline: after the first visit the page, its module and a fit work with no network', async () => {
+labTest('offline: the first visit caches what it shows, the next one the capture tab too; then everything works with no network', async () => {
   const server = await serve(root);
   const context = await lab.newContext();
+  // Which of these paths the lab's one cache holds.
+  const inCache = (page, paths) =>
+    page.evaluate(async (paths) => {
+      const key = (await caches.keys()).find((k) => k.startsWith('imucal-'));
+      if (!key) return paths.map(() => false);
+      const cache = await caches.open(key);
+      return Promise.all(paths.map(async (p) => Boolean(await cache.match(new URL(p, location.href).href))));
+    }, paths);
+  const FIRST = ['index.html', 'web/main.js', 'web/worker.js', 'web/pkg/imucal_wasm_bg.wasm'];
+  const LATER = ['web/tab-live.js', 'web/serial.js', 'web/i18n-live.js', 'web/pkg/imucal_live_wasm.js', 'web/pkg/imucal_live_wasm_bg.wasm'];
   try {
     const page = lab.watch(await context.newPage(), 'offline');
     lab.shot = page;
@@ -157,15 +167,22 @@ labTest('offline: after the first visit the page, its module and a fit work with
     await page.waitForFunction(() => navigator.serviceWorker.controller, null, { timeout: 15000 });
     const script = await page.evaluate(() => navigator.serviceWorker.controller.scriptURL);
     assert.equal(script, new URL('sw.js', server.url).href, `the service worker beside index.html controls the page: ${script}`);
-    // Every file of the page is in the cache before the network goes.
-    await page.waitForFunction(async () => {
-      const keys = await caches.keys();
-      const c = keys.find((k) => k.startsWith('imucal-'));
-      if (!c) return false;
-      const cache = await caches.open(c);
-      const need = ['index.html', 'web/main.js', 'web/tab-live.js', 'web/serial.js', 'web/worker.js', 'web/pkg/imucal_wasm_bg.wasm'];
-      return (await Promise.all(need.map((p) => cache.match(new URL(p, location.href).href)))).every(Boolean);
-    }, null, { timeout: 15000, polling: 100 });
+    await page.waitForFunction(async (need) => {
+      const key = (await caches.keys()).find((k) => k.startsWith('imucal-'));
+      const cache = key && (await caches.open(key));
+      return cache && (await Promise.all(need.map((p) => cache.match(new URL(p, location.href).href)))).every(Boolean);
+    }, FIRST, { timeout: 15000, polling: 100 });
+    assert.deepEqual(await inCache(page, LATER), LATER.map(() => false), 'the first visit does not fetch the capture tab');
+    // The next visit, still online: the capture tab's files join the cache.
+    await idle(page);
+    await saved(page);
+    await page.reload({ waitUntil: 'load' });
+    await waitReady(page);
+    await page.waitForFunction(async (need) => {
+      const key = (await caches.keys()).find((k) => k.startsWith('imucal-'));
+      const cache = key && (await caches.open(key));
+      return cache && (await Promise.all(need.map((p) => cache.match(new URL(p, location.href).href)))).every(Boolean);
+    }, LATER, { timeout: 15000, polling: 100 });
     await idle(page);
     await saved(page);
     await context.setOffline(true);
@@ -177,10 +194,32 @@ labTest('offline: after the first visit the page, its module and a fit work with
     await newSample(page, 'acc');
     for (let i = 0; i < 3; i++) near(await num(page, `#res-acc [data-q="fK${i}"]`), await num(page, `#res-acc [data-q="tK${i}"]`), 0.01, `offline fit: K${i} vs its true value`);
     await notBlank(page, 'plot-acc-resid');
-    await page.click('#tab-live');
+    await openLive(page);
     assert.equal((await page.$$('#live-guide li.pose')).length, 10, 'the live tab works offline too');
   } finally {
     lab.shot = null;
+    await context.close();
+    await server.close().catch(() => {});
+  }
+});
+
+labTest('offline: a capture tab never opened online says so, in plain words', async () => {
+  const server = await serve(root);
+  const context = await lab.newContext();
+  try {
+    // Not watched: the failed fetch of the tab's files is the console error this test causes.
+    const page = await context.newPage();
+    await page.goto(server.url, { waitUntil: 'load' });
+    await waitReady(page);
+    await page.waitForFunction(() => navigator.serviceWorker.controller, null, { timeout: 15000 });
+    await idle(page);
+    await context.setOffline(true);
+    await server.close();
+    await page.click('#tab-live');
+    await page.waitForFunction(() => !document.getElementById('live-unavailable').hidden, null, { timeout: 15000 });
+    assert.match(await text(page, '#live-unavailable'), /open it once while online/);
+    assert.equal(await page.$$eval('#live-guide li.pose', (l) => l.length), 0, 'no half-loaded capture tab');
+  } finally {
     await context.close();
     await server.close().catch(() => {});
   }

@@ -32,6 +32,13 @@ async function module() {
   return lab;
 }
 
+/** The live capture's own module (web/pkg/imucal_live_wasm.js), loaded by the capture tab. */
+async function liveModule() {
+  const live = await import(join(pkg, 'imucal_live_wasm.js'));
+  live.initSync({ module: readFileSync(join(pkg, 'imucal_live_wasm_bg.wasm')) });
+  return live;
+}
+
 const course = (name) => new Uint8Array(readFileSync(join(courseDir, name)));
 const ready = () => {
   if (!built) missing('web/pkg is not built (make wasm)');
@@ -284,7 +291,8 @@ test('compareG and attitude: the analysis experiment on the record-number axis',
 
 test('simulate, readParams and LiveCapture', { skip: !built && 'web/pkg is not built (make wasm)' }, async () => {
   if (!built) return missing('web/pkg is not built (make wasm)');
-  const { simulate, readParams, LiveCapture, inspect } = await module();
+  const { simulate, readParams, inspect } = await module();
+  const { LiveCapture } = await liveModule();
   for (const kind of ['acc', 'mag']) {
     const s = simulate(kind, 1);
     assert.ok(s.bytes instanceof Uint8Array && s.bytes.length > 16);
@@ -323,5 +331,7 @@ test('simulate, readParams and LiveCapture', { skip: !built && 'web/pkg is not b
   assert.equal(new TextDecoder().decode(log.subarray(0, 8)), 'MWLOGV01');
   // The board's unset clock, as `calib capture` writes it (never 0).
   assert.equal(new DataView(log.buffer, log.byteOffset).getUint32(8, true), 946699690);
-  throws(() => new LiveCapture('gyro'), 'LiveCapture of an unknown sensor');
+  const unknown = throws(() => new LiveCapture('gyro'), 'LiveCapture of an unknown sensor');
+  assert.equal(unknown.code, 'live.unknown_sensor');
+  assert.match(unknown.zh, /未知的传感器/);
 });

@@ -86,14 +86,8 @@
 //! # `readParams(bytes) → {NAME: value}`
 //! A `.params` file; a log given instead throws `params.binary_log`.
 //!
-//! # `new LiveCapture("acc" | "mag")`
-//! `push(bytes) → LiveEvent[]` (`{source: "autopilot", sysid, compid, autopilot}`, `{source:
-//! "stream", name, calibration}`, `{source: "acc" | "mag", kind, …}`), `heartbeat()` and
-//! `requestStream(hz)` → Uint8Array to send, `redo(index) → FeaturePoint | null`, `status() →
-//! {sensor, stream: [name, calibration] | null, autopilot: [sysid, compid] | null, samples,
-//! rate_hz, link, state, points: [{index, value}], faces, mag_samples: Vec3[], latest_acc,
-//! done}`, `log() → Uint8Array` (the `.bin`, byte for byte what `calib capture` writes),
-//! `csv() → string`.
+//! The live capture (`LiveCapture`) is the other module, `imucal-live-wasm`, which the page
+//! loads when its capture tab is first opened.
 
 mod canvas;
 
@@ -104,42 +98,10 @@ use imucal::attitude::BiasSign;
 use imucal::experiment::{self, AttitudeSeries, Outcome, Request};
 use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::io::{input, params};
-use imucal::{Bilingual, Note};
+use imucal_bridge::{bilingual, from_js, js_error, to_js};
 use js_sys::{Float64Array, Function, Reflect, Uint8Array};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
-
-/// A JavaScript `Error` carrying the Note: `message` (English), `en`, `zh`, `code`, `params`.
-fn note_error(note: &Note) -> JsValue {
-    let error = js_sys::Error::new(&note.en);
-    let params = note.params.serialize(&serde_wasm_bindgen::Serializer::json_compatible());
-    // Setting a property on a fresh Error cannot fail; ignore the impossible case.
-    let _ = Reflect::set(&error, &"en".into(), &note.en.as_str().into());
-    let _ = Reflect::set(&error, &"zh".into(), &note.zh.as_str().into());
-    let _ = Reflect::set(&error, &"code".into(), &note.code.into());
-    let _ = Reflect::set(&error, &"params".into(), &params.unwrap_or_else(|_| js_sys::Object::new().into()));
-    error.into()
-}
-
-fn js_error(code: &'static str, en: &str, zh: &str) -> JsValue {
-    note_error(&Note::new(code, en, zh))
-}
-
-fn bilingual(e: &dyn Bilingual) -> JsValue {
-    note_error(&Note::of(e))
-}
-
-fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
-    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| {
-        js_error("adapter.serialize", &format!("Internal error: {e}"), &format!("内部错误：{e}"))
-    })
-}
-
-fn from_js<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T, JsValue> {
-    serde_wasm_bindgen::from_value(value).map_err(|e| {
-        js_error("adapter.bad_argument", &format!("Bad {what}: {e}"), &format!("{what} 参数有误：{e}"))
-    })
-}
 
 fn request(value: JsValue) -> Result<Request, JsValue> {
     if value.is_undefined() || value.is_null() {
@@ -360,67 +322,6 @@ pub fn read_params(bytes: &[u8]) -> Result<JsValue, JsValue> {
     let set = params::read(bytes).map_err(|e| bilingual(&e))?;
     let values: BTreeMap<&str, f64> = set.0.iter().map(|(name, p)| (name.as_str(), p.value)).collect();
     to_js(&values)
-}
-
-/// A live capture from a Pixhawk: the page pushes the serial port's bytes, sends what
-/// `heartbeat` and `requestStream` return, and shows `status`. Replaying the same bytes
-/// into a new session restores it (the page keeps them in IndexedDB).
-#[wasm_bindgen]
-#[derive(Debug)]
-pub struct LiveCapture(imucal::capture::LiveSession);
-
-#[wasm_bindgen]
-impl LiveCapture {
-    /// A session for `"acc"` (10 poses) or `"mag"` (6 faces).
-    #[wasm_bindgen(constructor)]
-    pub fn new(sensor: &str) -> Result<LiveCapture, JsValue> {
-        let sensor = match sensor {
-            "acc" => imucal::capture::Sensor::Acc,
-            "mag" => imucal::capture::Sensor::Mag,
-            _ => {
-                let en = format!("unknown sensor {sensor:?}: choose \"acc\" or \"mag\"");
-                let zh = format!("未知的传感器 {sensor:?}：请选择 \"acc\" 或 \"mag\"");
-                return Err(js_error("live.unknown_sensor", &en, &zh));
-            }
-        };
-        imucal::capture::LiveSession::new(sensor).map(LiveCapture).map_err(|e| bilingual(&e))
-    }
-
-    /// Feeds received bytes; returns the events they caused.
-    pub fn push(&mut self, bytes: &[u8]) -> Result<JsValue, JsValue> {
-        to_js(&self.0.push(bytes))
-    }
-
-    /// The ground station's HEARTBEAT bytes (send once a second).
-    pub fn heartbeat(&mut self) -> Vec<u8> {
-        self.0.heartbeat()
-    }
-
-    /// SET_MESSAGE_INTERVAL bytes asking for HIGHRES_IMU at `hz`.
-    #[wasm_bindgen(js_name = requestStream)]
-    pub fn request_stream(&mut self, hz: f64) -> Vec<u8> {
-        self.0.request_stream(hz)
-    }
-
-    /// Drops point `index` so the pose can be redone.
-    pub fn redo(&mut self, index: usize) -> Result<JsValue, JsValue> {
-        to_js(&self.0.redo(index))
-    }
-
-    /// Stream, link health, rate, points or face counts.
-    pub fn status(&self) -> Result<JsValue, JsValue> {
-        to_js(&self.0.status())
-    }
-
-    /// The capture as the course logger's `.bin` (float32 MWLOGV01).
-    pub fn log(&self) -> Result<Vec<u8>, JsValue> {
-        self.0.log_bytes().map_err(|e| bilingual(&e))
-    }
-
-    /// The capture as CSV.
-    pub fn csv(&self) -> String {
-        imucal::io::csv::write(&self.0.log(), None)
-    }
 }
 
 /// At most `max` of the flat x, y, z `points`, evenly spaced (the figures' own decimation),

@@ -169,7 +169,7 @@ fn sigma_attitude_and_point_norms_come_from_the_core() {
     let points = get(&result, "points").dyn_into::<js_sys::Float64Array>().unwrap().to_vec();
     assert_eq!(points.len(), 3 * norms.len());
     assert_eq!(norms[0], (points[0] * points[0] + points[1] * points[1] + points[2] * points[2]).sqrt());
-    assert_eq!(get(&result, "report.verdict.reason.code").as_string().is_some(), true);
+    assert!(get(&result, "report.verdict.reason.code").as_string().is_some());
     // The attitude of the log under the sym fit, on the record-number axis.
     let calibration = js_sys::Object::new();
     Reflect::set(&calibration, &"model".into(), &get(&result, "report.model")).unwrap();
@@ -188,35 +188,4 @@ fn params_files_become_plain_objects() {
     let obj = read_params(text).unwrap();
     assert!((num(&obj, "CAL_ACC0_XOFF") + 0.006).abs() < 1e-12);
     assert!(read_params(b"").is_err());
-}
-
-#[wasm_bindgen_test]
-fn a_live_capture_of_a_replayed_session_captures_ten_points_in_any_chunking() {
-    use imucal_wasm::LiveCapture;
-    let (recording, _) = imucal::simulate::session_tlog(3, false).unwrap();
-    let stream = imucal::io::tlog::serial_bytes(&imucal::io::tlog::decode(&recording));
-    let mut whole = LiveCapture::new("acc").unwrap();
-    let events = Array::from(&whole.push(&stream).unwrap());
-    assert_eq!(get(&events.get(0), "source").as_string().unwrap(), "autopilot");
-    let status = whole.status().unwrap();
-    assert_eq!(Array::from(&get(&status, "points")).length(), 10);
-    assert_eq!(get(&status, "done"), JsValue::TRUE);
-    assert_eq!(get(&status, "stream.0").as_string().unwrap(), "HIGHRES_IMU");
-
-    let mut pieces = LiveCapture::new("acc").unwrap();
-    for chunk in stream.chunks(61) {
-        pieces.push(chunk).unwrap();
-    }
-    assert_eq!(pieces.log().unwrap(), whole.log().unwrap());
-    let log = whole.log().unwrap();
-    // Byte for byte what `calib capture` writes from the recording.
-    let summary = imucal::experiment::capture_recording(&recording, false).unwrap();
-    assert_eq!(log, imucal::experiment::capture_bytes(&summary).unwrap());
-    assert_eq!(&log[..8], b"MWLOGV01");
-    // The log fits like the course's own file.
-    let fitted = fit_acc(&log, JsValue::UNDEFINED, None).unwrap();
-    assert_eq!(num(&fitted, "report.points"), 10.0);
-    // The ground station speaks MAVLink 2 from system 255.
-    let hb = whole.heartbeat();
-    assert_eq!((hb[0], hb[5]), (0xFD, 255));
 }

@@ -1,0 +1,44 @@
+//! The conversions between imucal's values and JavaScript that the page's two modules
+//! (`imucal-wasm`, the lab; `imucal-live-wasm`, the live capture) share. This crate
+//! exports nothing to JavaScript itself, so each module links only what it uses.
+
+use imucal::{Bilingual, Note};
+use js_sys::Reflect;
+use serde::{Deserialize, Serialize};
+use wasm_bindgen::JsValue;
+
+/// A JavaScript `Error` carrying the Note: `message` (English), `en`, `zh`, `code`, `params`.
+pub fn note_error(note: &Note) -> JsValue {
+    let error = js_sys::Error::new(&note.en);
+    let params = note.params.serialize(&serde_wasm_bindgen::Serializer::json_compatible());
+    // Setting a property on a fresh Error cannot fail; ignore the impossible case.
+    let _ = Reflect::set(&error, &"en".into(), &note.en.as_str().into());
+    let _ = Reflect::set(&error, &"zh".into(), &note.zh.as_str().into());
+    let _ = Reflect::set(&error, &"code".into(), &note.code.into());
+    let _ = Reflect::set(&error, &"params".into(), &params.unwrap_or_else(|_| js_sys::Object::new().into()));
+    error.into()
+}
+
+/// An error with its own code and sentence in both languages.
+pub fn js_error(code: &'static str, en: &str, zh: &str) -> JsValue {
+    note_error(&Note::new(code, en, zh))
+}
+
+/// A core error as a JavaScript `Error` (see [`note_error`]).
+pub fn bilingual(e: &dyn Bilingual) -> JsValue {
+    note_error(&Note::of(e))
+}
+
+/// A value as a plain JavaScript object (maps as objects, integers as numbers).
+pub fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
+    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| {
+        js_error("adapter.serialize", &format!("Internal error: {e}"), &format!("内部错误：{e}"))
+    })
+}
+
+/// A JavaScript argument as a core type; `what` names the argument in the error.
+pub fn from_js<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T, JsValue> {
+    serde_wasm_bindgen::from_value(value).map_err(|e| {
+        js_error("adapter.bad_argument", &format!("Bad {what}: {e}"), &format!("{what} 参数有误：{e}"))
+    })
+}
