@@ -81,9 +81,12 @@ fn agrees_with_scipy_minpack() {
             "{name}: cost {} vs {want_cost}",
             r.cost_after
         );
+        // Normwise: an entry far smaller than the others (an off-diagonal of S ≈ I) is set by
+        // the rounding of the whole vector, not of its own size.
+        let largest = want.iter().fold(0.0f64, |m, w| m.max(w.abs()));
         for (j, (got, want)) in r.params.iter().zip(&want).enumerate() {
             assert!(
-                (got - want).abs() <= 1e-8 * want.abs(),
+                (got - want).abs() <= 1e-8 * largest,
                 "{name} {}: {got} vs MINPACK {want} ({:?})",
                 r.param_names[j],
                 r.termination

@@ -214,7 +214,11 @@ pub(super) fn norms(points: &[Vector3<f64>]) -> Vec<f64> {
 
 pub(super) fn calibrated(report: &FitReport, points: &[Vector3<f64>]) -> Vec<[f64; 3]> {
     match ErrorModel::new(report.model, report.params.clone()) {
-        Ok(model) => fit::map_points(points, |p| triple(&model.apply(p))),
+        Ok(model) => {
+            // `apply` without building the matrix again for every point.
+            let (m, b) = (model.matrix(), model.bias());
+            fit::map_points(points, |p| triple(&(m * (p + b))))
+        }
         Err(_) => Vec::new(),
     }
 }

@@ -3,6 +3,7 @@
 use nalgebra::{SymmetricEigen, Vector3};
 use serde::Serialize;
 
+use crate::fit::problem::by_chunks;
 use crate::lang::Note;
 use crate::params;
 
@@ -25,34 +26,60 @@ pub struct Coverage {
 
 pub(super) const FACE_NAMES: [&str; 6] = ["+x", "-x", "+y", "-y", "+z", "-z"];
 
-/// Coverage of the sphere by the directions of `x + b`.
+/// The sums of one chunk of points in [`coverage`]'s first pass.
+#[derive(Default)]
+struct DirectionSums {
+    scatter: nalgebra::Matrix3<f64>,
+    mean_dir: Vector3<f64>,
+    faces: [usize; 6],
+    sum: Vector3<f64>,
+}
+
+/// Coverage of the sphere by the directions of `x + b`. Two passes over the points, each
+/// summed by chunks like the fit's (every core natively, the same bits everywhere).
 pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
     let n = points.len().max(1) as f64;
+    let parts = by_chunks(points, |chunk| {
+        let mut s = DirectionSums::default();
+        for p in chunk {
+            s.sum += p;
+            let y = p + bias;
+            let norm = y.norm();
+            if norm == 0.0 {
+                continue;
+            }
+            let d = y / norm;
+            s.scatter += d * d.transpose();
+            s.mean_dir += d;
+            let axis = d.iamax();
+            let face = 2 * axis + usize::from(d[axis] < 0.0);
+            if let Some(c) = s.faces.get_mut(face) {
+                *c += 1;
+            }
+        }
+        s
+    });
     let mut scatter = nalgebra::Matrix3::<f64>::zeros();
     let mut mean_dir = Vector3::zeros();
     let mut faces = [0usize; 6];
     let mut sum = Vector3::zeros();
-    for p in points {
-        sum += p;
-        let y = p + bias;
-        let norm = y.norm();
-        if norm == 0.0 {
-            continue;
-        }
-        let d = y / norm;
-        scatter += d * d.transpose();
-        mean_dir += d;
-        let axis = d.iamax();
-        let face = 2 * axis + usize::from(d[axis] < 0.0);
-        if let Some(c) = faces.get_mut(face) {
-            *c += 1;
+    for s in &parts {
+        scatter += s.scatter;
+        mean_dir += s.mean_dir;
+        sum += s.sum;
+        for (f, c) in faces.iter_mut().zip(s.faces) {
+            *f += c;
         }
     }
     let mut ev: Vec<f64> = SymmetricEigen::new(scatter / n).eigenvalues.iter().copied().collect();
     ev.sort_by(f64::total_cmp);
     let mean = sum / n;
-    let cov =
-        points.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - mean) * (p - mean).transpose()) / n;
+    let cov = by_chunks(points, |chunk| {
+        chunk.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - mean) * (p - mean).transpose())
+    })
+    .iter()
+    .fold(nalgebra::Matrix3::zeros(), |a, c| a + c)
+        / n;
     let cev = SymmetricEigen::new(cov).eigenvalues;
     let (lo, hi) = (cev.min(), cev.max());
     Coverage {

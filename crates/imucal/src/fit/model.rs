@@ -307,7 +307,7 @@ impl Evaluator {
     }
 
     /// Residual and gradient (module docs); a zero `h` has no direction and gives a zero row.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn residual_gradient(
         &self,
         x: &Vector3<f64>,

@@ -36,10 +36,18 @@ impl Problem<'_> {
         }
         let partial = by_chunks(self.points, |chunk| {
             let mut sums = Sums::default();
+            let mut block = Block::default();
             let mut row = [0.0; MAX_PARAMS];
-            for x in chunk {
-                let r = ev.residual_gradient(x, g, &mut row);
-                sums.add(&row, r);
+            for points in chunk.chunks(BLOCK) {
+                for (k, x) in points.iter().enumerate() {
+                    let r = ev.residual_gradient(x, g, &mut row);
+                    block.set(k, &row, r);
+                }
+                // A short last block: its empty places add exact zeros.
+                for k in points.len()..BLOCK {
+                    block.set(k, &[0.0; MAX_PARAMS], 0.0);
+                }
+                sums.add_block(&block);
             }
             sums
         });
@@ -135,6 +143,48 @@ pub(crate) fn map_points<T: Clone + Default + Send>(
     points.iter().map(f).collect()
 }
 
+/// Points whose Jacobian rows are summed together into `JᵀJ`. Summed point by point, each
+/// of its 45 entries is loaded and stored once per point, which was most of a pass's
+/// instructions; by blocks, once per `BLOCK` points, with the block's products added in a
+/// fixed tree (the same bits on every target and any number of threads).
+const BLOCK: usize = 16;
+
+/// The Jacobian rows (stored by column) and residuals of `BLOCK` points.
+struct Block {
+    columns: [[f64; BLOCK]; MAX_PARAMS],
+    residuals: [f64; BLOCK],
+}
+
+impl Default for Block {
+    fn default() -> Self {
+        Block { columns: [[0.0; BLOCK]; MAX_PARAMS], residuals: [0.0; BLOCK] }
+    }
+}
+
+impl Block {
+    #[inline(always)]
+    fn set(&mut self, k: usize, row: &[f64; MAX_PARAMS], r: f64) {
+        for (column, &v) in self.columns.iter_mut().zip(row) {
+            column[k] = v;
+        }
+        self.residuals[k] = r;
+    }
+}
+
+/// `Σ x_k y_k` over a block, added pairwise in a fixed order (which also lets the compiler
+/// use SIMD lanes).
+#[inline(always)]
+fn block_dot(x: &[f64; BLOCK], y: &[f64; BLOCK]) -> f64 {
+    // Four running sums of lanes i mod 4 (two SIMD pairs), then one fixed tree.
+    let mut s = [0.0; 4];
+    for i in (0..BLOCK).step_by(4) {
+        for (l, acc) in s.iter_mut().enumerate() {
+            *acc += x[i + l] * y[i + l];
+        }
+    }
+    (s[0] + s[2]) + (s[1] + s[3])
+}
+
 /// `Σ r²`, `Jᵀr` and the upper triangle of `JᵀJ` in fixed-size storage: the per-point work
 /// is `P(P + 3)/2` multiply-adds for `P = MAX_PARAMS` and no allocation.
 ///
@@ -165,6 +215,18 @@ impl Sums {
             self.jtr[a] += j[a] * r;
             for b in a..MAX_PARAMS {
                 self.jtj[a][b] += j[a] * j[b];
+            }
+        }
+    }
+
+    /// Adds a block of points (see [`BLOCK`]).
+    #[inline(always)]
+    fn add_block(&mut self, block: &Block) {
+        self.cost += block_dot(&block.residuals, &block.residuals);
+        for a in 0..MAX_PARAMS {
+            self.jtr[a] += block_dot(&block.columns[a], &block.residuals);
+            for b in a..MAX_PARAMS {
+                self.jtj[a][b] += block_dot(&block.columns[a], &block.columns[b]);
             }
         }
     }
