@@ -50,7 +50,7 @@ wasm:
 	@# wasm-bindgen's generated glue is minified (8.2 → 5.3 KB gzipped); the page's own scripts are served as written.
 	for m in imucal_wasm imucal_live_wasm; do \
 	  $(TERSER) $(PKG)/$$m.js --module --compress --mangle --output $(PKG)/$$m.js; \
-	  $(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue $(PKG)/$${m}_bg.wasm -o $(PKG)/$${m}_bg.wasm; done
+	  $(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue --enable-simd $(PKG)/$${m}_bg.wasm -o $(PKG)/$${m}_bg.wasm; done
 	@# The service worker caches FILES when it installs and LATER (what only the capture tab
 	@# uses) when the tab first opens or on the next visit (web/sw.js).
 	@later="web/tab-live.js web/serial.js web/i18n-live.js $(PKG)/imucal_live_wasm.js $(PKG)/imucal_live_wasm_bg.wasm"; \
