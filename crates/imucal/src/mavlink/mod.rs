@@ -1,7 +1,8 @@
 //! MAVLink 1 and 2 for live capture: a push-style frame decoder, the IMU messages as typed
 //! structs, the frames a ground station sends to get them streamed, and the parameter
 //! protocol: its messages, both encodings of integer values ([`param`]) and the download
-//! of a board's whole parameter list ([`ParamDownload`]).
+//! of a board's whole parameter list ([`ParamDownload`]) and the write of new values, each
+//! confirmed by the board's echo ([`ParamWrite`]).
 //!
 //! # Frames (<https://mavlink.io/en/guide/serialization.html>)
 //!
@@ -64,6 +65,7 @@ mod encoder;
 mod imu;
 mod messages;
 pub mod param;
+mod upload;
 
 pub use decoder::{
     decode_all, DecoderStats, Frame, FrameDecoder, Version, CRC_LEN, HEADER_V1, HEADER_V2, IFLAG_SIGNED,
@@ -79,3 +81,4 @@ pub use messages::{
     MAV_STATE_ACTIVE, MAV_TYPE_GCS, MESSAGES,
 };
 pub use param::{ParamEncoding, ParamType};
+pub use upload::{ItemState, ParamWrite, WriteItem, WriteOptions, WriteReport};
