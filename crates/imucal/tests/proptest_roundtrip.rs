@@ -232,7 +232,8 @@ proptest! {
             "[A-Z][A-Z0-9_]{0,15}",
             prop_oneof![
                 any::<i32>().prop_map(|v| (f64::from(v), MAV_PARAM_TYPE_INT32)),
-                any::<f32>().prop_filter("finite", |v| v.is_finite()).prop_map(|v| (f64::from(v), MAV_PARAM_TYPE_REAL32)),
+                // A REAL32 is the value of the float32's shortest decimal, as read from a board.
+                any::<f32>().prop_filter("finite", |v| v.is_finite()).prop_map(|v| (v.to_string().parse::<f64>().unwrap_or(0.0), MAV_PARAM_TYPE_REAL32)),
             ],
             1..20,
         ),

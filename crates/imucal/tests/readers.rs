@@ -399,7 +399,9 @@ fn params_round_trip_over_many_seeds() {
                     params::MAV_PARAM_TYPE_INT32,
                 );
             } else {
-                set.insert(&name, rng.normal());
+                // A REAL32 is written as the float32 a board stores: the value of its shortest decimal.
+                let f = rng.normal() as f32;
+                set.insert(&name, f.to_string().parse().expect("a float's text"));
             }
         }
         assert_eq!(params::read(params::write(&set).as_bytes()), Ok(set), "seed {seed}");

@@ -12,6 +12,7 @@ use std::ops::ControlFlow;
 use nalgebra::Vector3;
 
 use crate::capture::{self, DetectorOptions, FeaturePoint, LOGGED_POINT_FIELD};
+use crate::experiment::board;
 use crate::experiment::checks;
 use crate::experiment::fields::{self, FieldChoice};
 use crate::experiment::outcome::{
@@ -177,8 +178,10 @@ pub fn calibrate_acc(
         residuals_px4: None,
         cost_px4: None,
         px4_params,
+        px4_unwritable: None,
         report,
     };
     checks::acc(&mut outcome, &raw, request.g, choice.raw_counts);
+    outcome.px4_unwritable = board::unwritable(&outcome, false);
     Ok(outcome)
 }

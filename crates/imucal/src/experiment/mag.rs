@@ -4,6 +4,7 @@
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
+use crate::experiment::board;
 use crate::experiment::checks;
 use crate::experiment::fields;
 use crate::experiment::outcome::{
@@ -67,8 +68,10 @@ pub fn calibrate_mag(
         residuals_px4: Some(residuals_px4),
         cost_px4: Some(cost_px4),
         px4_params,
+        px4_unwritable: None,
         report,
     };
     checks::mag(&mut outcome, &normalised, mean_norm);
+    outcome.px4_unwritable = board::unwritable(&outcome, true);
     Ok(outcome)
 }

@@ -25,6 +25,7 @@
 //! recordings, capture over one). Each file uses only those listed before it.
 
 mod acc;
+mod board;
 mod checks;
 mod compare;
 mod fields;

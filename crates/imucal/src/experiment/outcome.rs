@@ -173,6 +173,9 @@ pub struct Outcome {
     pub cost_px4: Option<f64>,
     /// PX4's parameters for this result, in PX4's convention.
     pub px4_params: Vec<(String, f64)>,
+    /// Why `px4_params` must not be written to a board (a failing verdict, a model PX4
+    /// cannot store, raw counts); `None` when they may be.
+    pub px4_unwritable: Option<Note>,
 }
 
 pub(super) fn triple(v: &Vector3<f64>) -> [f64; 3] {

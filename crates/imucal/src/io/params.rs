@@ -73,6 +73,15 @@ impl ParamSet {
         self.0.insert(name.to_string(), Param { value, mav_type });
     }
 
+    /// REAL32 parameters from `(name, value)` pairs, such as a fit's `px4_params`.
+    pub fn from_real32(pairs: &[(String, f64)]) -> Self {
+        let mut set = ParamSet::new();
+        for (name, value) in pairs {
+            set.insert(name, *value);
+        }
+        set
+    }
+
     /// Number of parameters.
     pub fn len(&self) -> usize {
         self.0.len()
@@ -400,13 +409,23 @@ fn param(line_no: usize, (name, value_text, ty): Line<'_>) -> Result<Param, Para
     Ok(param)
 }
 
-/// Writes a QGroundControl `.params` file for vehicle 1, component 1. Floats are written in
-/// the shortest form that reads back to the same `f64`, integers without decimals.
+/// Writes a QGroundControl `.params` file for vehicle 1, component 1: REAL32 values as the
+/// float32 a board stores, in the shortest decimal that reads back to that float (what
+/// QGroundControl writes, and what [`crate::mavlink::param::decode_value`] gives for a
+/// value read from a board), REAL64 in the shortest form that reads back to the same `f64`,
+/// integers without decimals. This is the one writer of the `.params` text: `calib params`,
+/// the page's download of a fit, of a board's values and of the values a write replaces.
 pub fn write(set: &ParamSet) -> String {
     let mut out =
         String::from("# Onboard parameters for Vehicle 1\n#\n# Vehicle-Id Component-Id Name Value Type\n");
     for (name, p) in &set.0 {
-        let value = if p.is_integer() { format!("{}", p.value as i64) } else { format!("{:?}", p.value) };
+        let value = if p.is_integer() {
+            format!("{}", p.value as i64)
+        } else if p.mav_type == MAV_PARAM_TYPE_REAL32 {
+            format!("{}", p.value as f32)
+        } else {
+            format!("{:?}", p.value)
+        };
         out.push_str(&format!("1\t1\t{name}\t{value}\t{}\n", p.mav_type));
     }
     out
