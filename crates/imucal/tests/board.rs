@@ -72,7 +72,11 @@ fn the_magnetometer_values_reproduce_the_fitted_calibration_in_gauss_with_odiag(
         assert!(values.contains_key("CAL_MAG0_XODIAG"));
         let cal = MagCal::from_params(&values, 0).unwrap();
         if model == ModelKind::Sym {
-            assert!(cal.odiag.iter().any(|o| o.abs() > 1e-4), "a sym fit writes its off-diagonals: {:?}", cal.odiag);
+            assert!(
+                cal.odiag.iter().any(|o| o.abs() > 1e-4),
+                "a sym fit writes its off-diagonals: {:?}",
+                cal.odiag
+            );
         }
         // The points are normalised by the mean norm m; PX4 corrects gauss, keeping the field's size.
         let m = outcome.mean_norm.unwrap();
@@ -92,7 +96,8 @@ fn fits_that_px4_cannot_store_or_that_fail_are_not_writable() {
     assert!(note.en.contains("diag") && note.zh.contains("diag"), "{}", note.en);
     assert_eq!(fit(true, 12, ModelKind::Seed).px4_unwritable.map(|n| n.code), Some("board.model"));
     // Three points of one face: the verdict fails, and nothing may be written.
-    let points = "9.8 0 0\n9.79 0.1 0\n9.8 0 0.1\n9.81 0.05 0.05\n9.8 -0.05 0.05\n9.79 0.05 -0.05\n9.8 0.1 0.1\n";
+    let points =
+        "9.8 0 0\n9.79 0.1 0\n9.8 0 0.1\n9.81 0.05 0.05\n9.8 -0.05 0.05\n9.79 0.05 -0.05\n9.8 0.1 0.1\n";
     let samples = input::load(points.as_bytes()).unwrap().samples;
     let mut go = |_: &imucal::fit::lm::Iteration| ControlFlow::Continue(());
     let outcome = calibrate_acc(&samples, &Request::default(), &mut go).unwrap();

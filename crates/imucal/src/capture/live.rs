@@ -9,13 +9,18 @@
 //! IndexedDB and replays them.
 //!
 //! The IMU stream is chosen by [`StreamChoice`]; the session's `.bin` is written by
-//! [`write_log`], the one writer of the page's download and `calib capture`.
+//! [`write_log`], the one writer of the page's download and `calib capture`. Beside the
+//! stream, the board's parameters are read and written by a [`BoardLink`] (the calibration
+//! the stream was taken with, old → new, the write with its echoes): the caller sends what
+//! [`LiveSession::start_params`], [`LiveSession::begin_write`] and [`LiveSession::poll`]
+//! return, and gives them the time, which only decides when to ask again.
 
 use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::capture::acc::{AccCapture, CaptureEvent, CaptureState, DetectorOptions};
 use crate::capture::error::CaptureError;
+use crate::capture::link::{BoardError, BoardLink, BoardStatus, PlanRow};
 use crate::capture::mag::{MagCapture, MagCaptureOptions, MagEvent};
 use crate::capture::points::FeaturePoint;
 use crate::capture::stream::{StreamChoice, StreamStep};
@@ -76,6 +81,8 @@ pub struct LiveStatus {
     /// The latest accelerometer reading (m/s²).
     pub latest_acc: Option<[f64; 3]>,
     pub done: bool,
+    /// The board's parameters (`None` before its first HEARTBEAT).
+    pub board: Option<BoardStatus>,
 }
 
 /// A capture over a MAVLink byte stream.
@@ -92,7 +99,15 @@ pub struct LiveSession {
     /// Message times of the last samples, µs, for the rate.
     recent_us: Vec<u64>,
     latest_acc: Option<Vector3<f64>>,
+    board: Option<BoardLink>,
+    /// `start_params` was called at this time before the autopilot answered.
+    params_wanted: Option<u64>,
+    /// Messages to send that arrived with received bytes.
+    outbox: Vec<Message>,
 }
+
+/// AUTOPILOT_VERSION's message id: its capabilities say how parameter integers travel.
+const AUTOPILOT_VERSION: u32 = 148;
 
 /// Timestamps kept for the rate estimate.
 const RATE_WINDOW: usize = 64;
@@ -111,6 +126,9 @@ impl LiveSession {
             samples: 0,
             recent_us: Vec::with_capacity(RATE_WINDOW),
             latest_acc: None,
+            board: None,
+            params_wanted: None,
+            outbox: Vec::new(),
         })
     }
 
@@ -133,9 +151,19 @@ impl LiveSession {
     }
 
     fn handle(&mut self, frame: &Frame, events: &mut Vec<LiveEvent>) {
+        if let Some(b) = &mut self.board {
+            b.push_frame(frame);
+        }
         if let Message::Heartbeat(h) = &frame.message {
             if self.autopilot.is_none() && h.mav_type != crate::mavlink::MAV_TYPE_GCS {
                 self.autopilot = Some((frame.sysid, frame.compid));
+                let mut board = BoardLink::new(frame.sysid, frame.compid);
+                board.push_frame(frame);
+                if let Some(t) = self.params_wanted.take() {
+                    self.outbox.extend(self.version_request());
+                    self.outbox.extend(board.start(t));
+                }
+                self.board = Some(board);
                 events.push(LiveEvent::Autopilot {
                     sysid: frame.sysid,
                     compid: frame.compid,
@@ -202,6 +230,82 @@ impl LiveSession {
         self.ground_station.request_rate(sysid, compid, HIGHRES_IMU, hz)
     }
 
+    fn version_request(&self) -> Vec<Message> {
+        let (sysid, compid) = self.autopilot.unwrap_or((1, 1));
+        vec![Message::CommandLong(crate::mavlink::CommandLong {
+            param1: AUTOPILOT_VERSION as f32,
+            param2: 0.0,
+            param3: 0.0,
+            param4: 0.0,
+            param5: 0.0,
+            param6: 0.0,
+            param7: 0.0,
+            command: crate::mavlink::MAV_CMD_REQUEST_MESSAGE,
+            target_system: sysid,
+            target_component: compid,
+            confirmation: 0,
+        })]
+    }
+
+    fn encode(&mut self, messages: &[Message]) -> Vec<u8> {
+        messages.iter().flat_map(|m| self.ground_station.encode(m)).collect()
+    }
+
+    /// Starts reading the board's parameters at `now_ms`: the bytes of MAV_CMD_REQUEST_MESSAGE
+    /// (AUTOPILOT_VERSION, for the integer encoding) and PARAM_REQUEST_LIST; before the
+    /// autopilot's first HEARTBEAT nothing yet (they go out with the next `poll`).
+    pub fn start_params(&mut self, now_ms: u64) -> Vec<u8> {
+        let messages = match self.board.as_mut() {
+            Some(b) => {
+                let mut m = b.start(now_ms);
+                m.splice(0..0, self.version_request());
+                m
+            }
+            None => {
+                self.params_wanted = Some(now_ms);
+                Vec::new()
+            }
+        };
+        self.encode(&messages)
+    }
+
+    /// What to send at `now_ms` (call it every 100 ms or so, and after each `push`): the
+    /// parameter re-requests and the write's PARAM_SETs.
+    pub fn poll(&mut self, now_ms: u64) -> Vec<u8> {
+        let mut messages = std::mem::take(&mut self.outbox);
+        if let Some(b) = &mut self.board {
+            messages.extend(b.poll(now_ms));
+        }
+        self.encode(&messages)
+    }
+
+    /// Old → new for writing `values` to the board.
+    pub fn write_plan(&self, values: &[(String, f64)]) -> Result<Vec<PlanRow>, BoardError> {
+        let first = values.first().map(|(n, _)| n.clone()).unwrap_or_default();
+        self.board.as_ref().ok_or(BoardError::Unknown { name: first })?.plan(values)
+    }
+
+    /// Starts writing `values` at `now_ms`: the bytes of the first PARAM_SET (the rest go
+    /// out with `poll` as the board confirms each).
+    pub fn begin_write(&mut self, values: &[(String, f64)], now_ms: u64) -> Result<Vec<u8>, BoardError> {
+        let first = values.first().map(|(n, _)| n.clone()).unwrap_or_default();
+        let messages =
+            self.board.as_mut().ok_or(BoardError::Unknown { name: first })?.begin_write(values, now_ms)?;
+        Ok(self.encode(&messages))
+    }
+
+    /// Ends a running write (the link was lost or closed).
+    pub fn stop_write(&mut self) {
+        if let Some(b) = &mut self.board {
+            b.stop_write();
+        }
+    }
+
+    /// The board's parameters received so far as a QGroundControl `.params` text.
+    pub fn params_text(&self) -> String {
+        self.board.as_ref().map(|b| crate::io::params::write(&b.param_set())).unwrap_or_default()
+    }
+
     /// Drops accelerometer point `index` so the student can redo that pose.
     pub fn redo(&mut self, index: usize) -> Option<FeaturePoint> {
         self.acc.redo(index)
@@ -231,6 +335,7 @@ impl LiveSession {
             },
             latest_acc: self.latest_acc.map(|v| [v.x, v.y, v.z]),
             done: if acc { self.acc.is_done() } else { self.mag.is_done() },
+            board: self.board.as_ref().map(BoardLink::status),
         }
     }
 

@@ -11,6 +11,8 @@
 //! - `mag.rs`: the magnetometer's machine [`MagCapture`], samples filed by [`Face`];
 //! - `stream.rs`: which IMU stream of a MAVLink link is used ([`StreamChoice`]);
 //! - `write.rs`: the one writer of a capture's `.bin` ([`write_log`]);
+//! - `link.rs`: the board's parameters beside a live stream ([`BoardLink`]: read on
+//!   connect, the calibration the capture was taken with, old → new, the write);
 //! - `live.rs`: [`LiveSession`], MAVLink bytes in, points and the `.bin` out (framer,
 //!   stream choice, machine).
 //!
@@ -21,6 +23,7 @@ mod acc;
 mod board;
 mod detect;
 mod error;
+mod link;
 mod live;
 mod mag;
 mod points;
@@ -31,6 +34,7 @@ pub use acc::{AccCapture, CaptureEvent, CaptureState, DetectorOptions, RejectRea
 pub use board::{read_param_file, recording_params, BoardParamsError, RecordingParams};
 pub use detect::{detect, DetectWarning, Detection};
 pub use error::CaptureError;
+pub use link::{calibration_names, BoardError, BoardLink, BoardStatus, PlanRow};
 pub use live::{LiveEvent, LiveSession, LiveStatus, Sensor};
 pub use mag::{Face, MagCapture, MagCaptureOptions, MagEvent, MagSample};
 pub use points::{logged_points, nonzero_records, FeaturePoint, LOGGED_POINT_FIELD};

@@ -60,7 +60,9 @@ pub(super) fn unwritable(outcome: &Outcome, mag: bool) -> Option<Note> {
             .with(crate::params! {"reason" => verdict.reason.code}),
         );
     }
-    if let Some((name, _)) = outcome.px4_params.iter().find(|(_, v)| !v.is_finite() || v.abs() > f64::from(f32::MAX)) {
+    if let Some((name, _)) =
+        outcome.px4_params.iter().find(|(_, v)| !v.is_finite() || v.abs() > f64::from(f32::MAX))
+    {
         return Some(
             Note::new(
                 "board.not_finite",

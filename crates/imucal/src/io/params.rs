@@ -518,7 +518,13 @@ mod tests {
         p.insert_typed("CAL_ACC0_ID", 1310988.0, MAV_PARAM_TYPE_INT32);
         let text = write(&p);
         assert!(text.contains("1\t1\tCAL_ACC0_ID\t1310988\t6\n"), "{text}");
-        assert!(text.contains("1\t1\tCAL_ACC0_YOFF\t1.0\t9\n"), "{text}");
+        assert!(text.contains("1\t1\tCAL_ACC0_YOFF\t1\t9\n"), "{text}");
         assert_eq!(read(text.as_bytes()), Ok(p));
+        // A fitted value is written as the float32 a board stores, in its shortest form.
+        let fitted = ParamSet::from_real32(&[("CAL_ACC0_XSCALE".into(), 0.991_169_073_4)]);
+        assert!(write(&fitted).contains("\tCAL_ACC0_XSCALE\t0.9911691\t9\n"), "{}", write(&fitted));
+        let mut real64 = ParamSet::new();
+        real64.insert_typed("R", 0.991_169_073_4, 10);
+        assert!(write(&real64).contains("\tR\t0.9911690734\t10\n"));
     }
 }

@@ -245,6 +245,11 @@ impl ParamDownload {
         Message::ParamRequestList(ParamRequestList { target_system, target_component })
     }
 
+    /// The system and component whose parameters these are.
+    pub fn target(&self) -> (u8, u8) {
+        self.target
+    }
+
     /// The encoding values are decoded with.
     pub fn encoding(&self) -> ParamEncoding {
         self.from_capabilities.or(self.from_heartbeat).unwrap_or(self.given)

@@ -359,7 +359,13 @@ mod tests {
     /// The board's echo of a PARAM_SET: what it stores.
     fn echo(m: &Message) -> ParamValue {
         let Message::ParamSet(s) = m else { panic!("not a PARAM_SET: {m:?}") };
-        ParamValue { param_value: s.param_value, param_count: 50, param_index: 7, param_id: s.param_id, param_type: s.param_type }
+        ParamValue {
+            param_value: s.param_value,
+            param_count: 50,
+            param_index: 7,
+            param_id: s.param_id,
+            param_type: s.param_type,
+        }
     }
 
     fn names(m: &[Message]) -> Vec<String> {
@@ -420,7 +426,11 @@ mod tests {
         assert_eq!(r.items[1].1, ItemState::Failed { tries: 3, echo: None });
         assert_eq!(r.items[2].1, ItemState::Pending);
         assert_eq!(r.note.code, "board.write_failed");
-        assert!(r.note.en.starts_with("1 of 4 parameters written") && r.note.en.contains("CAL_ACC0_YOFF"), "{}", r.note.en);
+        assert!(
+            r.note.en.starts_with("1 of 4 parameters written") && r.note.en.contains("CAL_ACC0_YOFF"),
+            "{}",
+            r.note.en
+        );
         assert!(w.poll(10_000).is_empty());
     }
 
@@ -477,7 +487,8 @@ mod tests {
         assert!(ParamWrite::new(1, 1, ParamEncoding::Bytewise, bad, WriteOptions::default()).is_err());
         let nan = vec![WriteItem::new("CAL_ACC0_XOFF", f64::NAN, ParamType::Real32)];
         assert!(ParamWrite::new(1, 1, ParamEncoding::Bytewise, nan, WriteOptions::default()).is_err());
-        let mut empty = ParamWrite::new(1, 1, ParamEncoding::Bytewise, Vec::new(), WriteOptions::default()).unwrap();
+        let mut empty =
+            ParamWrite::new(1, 1, ParamEncoding::Bytewise, Vec::new(), WriteOptions::default()).unwrap();
         assert!(empty.start(0).is_empty() && empty.is_finished() && empty.report().complete);
     }
 }

@@ -35,11 +35,14 @@
 //! last bit would show there.
 //!
 //! A simulated capture session, the autopilot's side as a `.tlog` with the board's parameters
-//! ([`board_params`]), is [`session_tlog`]. Logs in other layouts, for the field roles:
+//! ([`board_params`]), is [`session_tlog`]; the same board answering a ground station
+//! interactively (the parameter protocol, its CAL_* applied to the stream, lost and
+//! reordered replies, a pulled cable) is [`SimBoard`]. Logs in other layouts, for the field roles:
 //! [`nine_field_log`] (the course's 9-field log: accelerometer, gyroscope, two angles, a time
 //! counter) and [`counts_table`] (an imu_tk-like table of raw ADC counts with a time column).
 
 mod acc;
+mod board;
 mod mag;
 mod rng;
 mod session;
@@ -47,6 +50,7 @@ mod tables;
 mod truth;
 
 pub use acc::{simulate_acc, AccSimOptions, COURSE_POSES};
+pub use board::{BoardOptions, SimBoard};
 pub use mag::{simulate_mag, MagSimOptions};
 pub use rng::Rng;
 pub use session::{board_params, session_tlog};

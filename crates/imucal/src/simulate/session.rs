@@ -46,7 +46,7 @@ pub fn board_params(truth: &Truth) -> Vec<(String, f64, ParamType)> {
 
 /// The board's PARAM_VALUE replies to PARAM_REQUEST_LIST, byte-wise as PX4 sends them: in
 /// a shuffled order, one of them twice, as a real link delivers them (seeded by `seed`).
-fn param_replies(truth: &Truth, seed: u64) -> Vec<Message> {
+pub(super) fn param_replies(truth: &Truth, seed: u64) -> Vec<Message> {
     let params = board_params(truth);
     let count = params.len() as u16;
     let mut replies: Vec<Message> = params
@@ -75,7 +75,7 @@ fn param_replies(truth: &Truth, seed: u64) -> Vec<Message> {
 
 /// AUTOPILOT_VERSION of a PX4 board (v1.15.4 on a Pixhawk): its capabilities say that
 /// parameter values are encoded byte-wise.
-fn autopilot_version() -> AutopilotVersion {
+pub(super) fn autopilot_version() -> AutopilotVersion {
     AutopilotVersion {
         // MISSION_FLOAT, MISSION_INT, COMMAND_INT, PARAM_ENCODE_BYTEWISE, FTP, …
         capabilities: 1 | 4 | 8 | MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE | 32 | 64 | 128 | 256 | 1024,
@@ -93,6 +93,20 @@ fn autopilot_version() -> AutopilotVersion {
     }
 }
 
+/// The session's readings at 250 Hz, `[acc, gyro, mag]` as PX4 streams them (calibrated
+/// with the truth's `cal`), and the truth.
+pub(super) fn readings(seed: u64, mag: bool) -> Result<(Vec<[Vector3<f64>; 3]>, Truth), SimulateError> {
+    let zero = Vector3::zeros();
+    Ok(if mag {
+        let simulated = simulate_mag(seed, &MagSimOptions::default())?;
+        (simulated.stream.iter().map(|(a, m)| [*a, zero, *m]).collect(), simulated.truth)
+    } else {
+        let simulated = simulate_acc(seed, &AccSimOptions::default())?;
+        let acc = simulated.samples.vectors(0);
+        (acc.iter().zip(&simulated.gyro).map(|(a, w)| [*a, *w, zero]).collect(), simulated.truth)
+    })
+}
+
 /// The autopilot's side of a simulated capture session: a QGroundControl `.tlog` of
 /// HIGHRES_IMU at 250 Hz (PX4-calibrated, as PX4 streams it), with a HEARTBEAT each second,
 /// while the board is moved through the course's 10 poses (`mag = false`) or turned on each
@@ -101,15 +115,7 @@ fn autopilot_version() -> AutopilotVersion {
 /// the recording carries the CAL_* values PX4 applied. It drives `calib capture` and the
 /// page's serial stand-in.
 pub fn session_tlog(seed: u64, mag: bool) -> Result<(Vec<u8>, Truth), SimulateError> {
-    let zero = Vector3::zeros();
-    let (readings, truth): (Vec<[Vector3<f64>; 3]>, Truth) = if mag {
-        let simulated = simulate_mag(seed, &MagSimOptions::default())?;
-        (simulated.stream.iter().map(|(a, m)| [*a, zero, *m]).collect(), simulated.truth)
-    } else {
-        let simulated = simulate_acc(seed, &AccSimOptions::default())?;
-        let acc = simulated.samples.vectors(0);
-        (acc.iter().zip(&simulated.gyro).map(|(a, w)| [*a, *w, zero]).collect(), simulated.truth)
-    };
+    let (readings, truth) = readings(seed, mag)?;
     let mut autopilot = Encoder { seq: 0, sysid: 1, compid: 1 };
     // 2026-01-01T00:00:00Z, in µs: tlog stamps are Unix time.
     let start_us: u64 = 1_767_225_600_000_000;
