@@ -1,27 +1,18 @@
-// The texts a fit result is downloaded as: PX4 parameters for QGroundControl, MATLAB lines
-// in the course script's form, the residuals as CSV, the whole result as JSON. Plain
-// formatting of numbers the result already holds, so it is done here rather than in the
-// module (whose float formatting and argument decoding for it cost 5 KB gzipped).
+// The texts a fit result is downloaded as: PX4 parameters for QGroundControl (written by the
+// module, the one writer of that text), MATLAB lines in the course script's form, the
+// residuals as CSV, the whole result as JSON. The last three are plain formatting of
+// numbers the result already holds, done here rather than in the module.
 
-/** `v` as the float32 PX4 stores, in the shortest decimal form that reads back to it. */
-export function float32Text(v) {
-  const f = Math.fround(v);
-  if (!Number.isFinite(f)) return String(f);
-  for (let digits = 1; digits < 9; digits++) {
-    const s = f.toPrecision(digits);
-    if (Math.fround(Number(s)) === f) return String(Number(s));
-  }
-  return String(Number(f.toPrecision(9)));
-}
+import { paramsText as paramsFile } from './pkg/imucal_wasm.js';
 
 /**
- * QGroundControl `.params` lines (vehicle 1, component 1, tab-separated, type 9 =
- * MAV_PARAM_TYPE_REAL32) for the result's `px4_params` ([[name, value], …]).
+ * The QGroundControl `.params` file of the result's `px4_params` ([[name, value], …]), as
+ * the core writes it (`paramsText`: each value the float32 a board stores, in its shortest
+ * decimal), the same text as `calib` and the page's board downloads.
  */
 export function paramsText(result) {
-  const lines = ['# Onboard parameters for Vehicle 1', '# Vehicle-Id\tComponent-Id\tName\tValue\tType'];
-  for (const [name, value] of result.px4_params ?? []) lines.push(`1\t1\t${name}\t${float32Text(value)}\t9`);
-  return lines.join('\n') + '\n';
+  const p = result.px4_params ?? [];
+  return paramsFile(p.map(([name]) => name), Float64Array.from(p, ([, value]) => value));
 }
 
 /**

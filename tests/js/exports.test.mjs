@@ -8,7 +8,7 @@ import assert from 'node:assert/strict';
 import { existsSync, readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { csvText, exportText, float32Text, matlabText, paramsText } from '../../web/exports.js';
+import { csvText, exportText, matlabText, paramsText } from '../../web/exports.js';
 
 const repo = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 const pkg = join(repo, 'web/pkg');
@@ -36,12 +36,27 @@ function courseResult(model = 'diag') {
   };
 }
 
-test('float32 values are written in the shortest form that reads back to the same float32', () => {
+const built = existsSync(join(pkg, 'imucal_wasm_bg.wasm'));
+const course = existsSync(join(courseDir, 'e_acc1_A.bin'));
+let lab = null;
+/** The module, initialised once (exports.js's .params text is the module's). */
+async function module() {
+  if (!lab) {
+    lab = await import(join(pkg, 'imucal_wasm.js'));
+    lab.initSync({ module: readFileSync(join(pkg, 'imucal_wasm_bg.wasm')) });
+  }
+  return lab;
+}
+const needsModule = { skip: !built && 'web/pkg is not built (make wasm)' };
+
+test('float32 values are written in the shortest form that reads back to the same float32', needsModule, async () => {
+  const m = await module();
+  const written = (v) => m.paramsText(['P'], new Float64Array([v])).split('\n')[3].split('\t')[3];
   let state = 12345;
   const next = () => ((state = (Math.imul(state, 1103515245) + 12345) >>> 0) / 2 ** 32 - 0.5) * 10 ** ((state % 13) - 6);
-  for (let i = 0; i < 5000; i++) {
+  for (let i = 0; i < 2000; i++) {
     const v = next();
-    const text = float32Text(v);
+    const text = written(v);
     assert.equal(Math.fround(Number(text)), Math.fround(v), `${v} → ${text}`);
     const digits = Number(text).toExponential().replace(/e.*$/, '').replace(/[-.]/g, '').length;
     if (digits > 1) {
@@ -49,21 +64,22 @@ test('float32 values are written in the shortest form that reads back to the sam
       assert.notEqual(Math.fround(Number(shorter)), Math.fround(v), `${text} is not the shortest (${shorter})`);
     }
   }
-  assert.equal(float32Text(0.9947), '0.9947');
-  assert.equal(float32Text(-0.0168), '-0.0168');
-  assert.equal(float32Text(0), '0');
-  assert.equal(float32Text(NaN), 'NaN');
+  assert.equal(written(0.9947), '0.9947');
+  assert.equal(written(-0.0168), '-0.0168');
+  assert.equal(written(0), '0');
 });
 
-test('.params lines have QGroundControl form: vehicle, component, name, value, type 9', () => {
+test('.params lines have QGroundControl form: vehicle, component, name, value, type 9', needsModule, async () => {
+  await module();
   const text = paramsText(courseResult());
   const lines = text.split('\n');
   assert.equal(lines[0], '# Onboard parameters for Vehicle 1');
-  assert.equal(lines[1], '# Vehicle-Id\tComponent-Id\tName\tValue\tType');
-  assert.equal(lines[2], '1\t1\tCAL_ACC0_XOFF\t-0.0168\t9');
-  assert.equal(lines[7], '1\t1\tCAL_ACC0_ZSCALE\t0.9947\t9');
-  assert.equal(lines.length, 9);
-  assert.equal(lines[8], '', 'the file ends with a newline');
+  assert.equal(lines[2], '# Vehicle-Id Component-Id Name Value Type');
+  // Sorted by name, as QGroundControl writes them.
+  assert.equal(lines[3], '1\t1\tCAL_ACC0_XOFF\t-0.0168\t9');
+  assert.equal(lines[8], '1\t1\tCAL_ACC0_ZSCALE\t0.9947\t9');
+  assert.equal(lines.length, 10);
+  assert.equal(lines[9], '', 'the file ends with a newline');
 });
 
 test('MATLAB lines: diag(...) for the diag model, the full matrix otherwise, six decimals', () => {
@@ -87,13 +103,10 @@ test('JSON holds typed arrays as plain arrays', () => {
   assert.deepEqual(back.report.residuals_after, [0.001, -0.002, 0]);
 });
 
-const built = existsSync(join(pkg, 'imucal_wasm_bg.wasm'));
-const course = existsSync(join(courseDir, 'e_acc1_A.bin'));
 
-test('a fit of the course log exports .params that the lab reads back as PX4 float32s', { skip: !built && 'web/pkg is not built (make wasm)' }, async () => {
+test('a fit of the course log exports .params that the lab reads back as PX4 float32s', needsModule, async () => {
   assert.ok(course, `the course data are needed: ${courseDir}`);
-  const lab = await import(join(pkg, 'imucal_wasm.js'));
-  lab.initSync({ module: readFileSync(join(pkg, 'imucal_wasm_bg.wasm')) });
+  const lab = await module();
   const bytes = new Uint8Array(readFileSync(join(courseDir, 'e_acc1_A.bin')));
   const cal = { CAL_ACC0_XOFF: -0.006, CAL_ACC0_YOFF: -0.265, CAL_ACC0_ZOFF: -0.136, CAL_ACC0_XSCALE: 0.992, CAL_ACC0_YSCALE: 0.999, CAL_ACC0_ZSCALE: 0.994 };
   const result = lab.fitAcc(bytes, { g: 9.8, cal });

@@ -77,8 +77,8 @@ pub enum Command {
         sensor: SensorArg,
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        #[arg(long)]
-        out: PathBuf,
+        #[arg(long, required_unless_present = "board_serve")]
+        out: Option<PathBuf>,
         /// Also write the truth as JSON here.
         #[arg(long)]
         truth: Option<PathBuf>,
@@ -90,6 +90,34 @@ pub enum Command {
         /// no tlog stamps): what a stand-in serial port replays.
         #[arg(long, conflicts_with = "tlog")]
         serial: bool,
+        /// Be the board instead: read a ground station's MAVLink bytes on stdin and write the
+        /// board's on stdout (the session's HIGHRES_IMU with the board's current CAL_*
+        /// applied, HEARTBEAT, AUTOPILOT_VERSION, the parameter protocol), on a clock that
+        /// runs `--speed` times the wall clock from the start; ends when stdin closes or the
+        /// cable is pulled (`--pull-after-sets`).
+        #[arg(long, conflicts_with_all = ["tlog", "serial", "out"])]
+        board_serve: bool,
+        /// The board's clock against the wall clock.
+        #[arg(long, default_value_t = 1.0, requires = "board_serve")]
+        speed: f64,
+        /// Probability that a parameter reply (or a write's echo) is lost.
+        #[arg(long, default_value_t = 0.0, requires = "board_serve")]
+        lose: f64,
+        /// Parameter list replies in a shuffled order.
+        #[arg(long, requires = "board_serve")]
+        reorder: bool,
+        /// Probability that a list reply is sent twice.
+        #[arg(long, default_value_t = 0.0, requires = "board_serve")]
+        repeat: f64,
+        /// Never answer parameter requests.
+        #[arg(long, requires = "board_serve")]
+        silent: bool,
+        /// Pull the cable when this many PARAM_SETs have arrived (the last is stored, not echoed).
+        #[arg(long, requires = "board_serve")]
+        pull_after_sets: Option<usize>,
+        /// Write the board's parameters here as a .params file, at the start and after every PARAM_SET.
+        #[arg(long, requires = "board_serve")]
+        params_out: Option<PathBuf>,
     },
     /// Print the board's parameters in a MAVLink recording (.tlog or raw bytes: its
     /// PARAM_VALUE messages) as a QGroundControl .params file.

@@ -7,6 +7,7 @@
 mod args;
 mod plot;
 mod report;
+mod serve;
 
 use std::collections::BTreeMap;
 use std::io::Write as _;
@@ -102,8 +103,33 @@ fn run(command: Command) -> Result<(), Failure> {
             Ok(())
         }
         Command::CompareG { fit, attitude, course_sign } => compare_g(&fit, attitude.as_deref(), course_sign),
-        Command::Simulate { sensor, seed, out, truth, tlog, serial } => {
+        Command::Simulate {
+            sensor,
+            seed,
+            out,
+            truth,
+            tlog,
+            serial,
+            board_serve,
+            speed,
+            lose,
+            reorder,
+            repeat,
+            silent,
+            pull_after_sets,
+            params_out,
+        } => {
             let mag = matches!(sensor, SensorArg::Mag);
+            if board_serve {
+                let options = simulate::BoardOptions { lose, reorder, repeat, silent, pull_after_sets };
+                let board = simulate::SimBoard::new(seed, mag, options)?;
+                if let Some(path) = truth {
+                    let text = serde_json::to_string_pretty(board.truth()).unwrap_or_default();
+                    write(&path, text.as_bytes())?;
+                }
+                return serve::board(board, speed, params_out.as_deref());
+            }
+            let Some(out) = out else { unreachable!("clap requires --out without --board-serve") };
             let (bytes, known) = if tlog {
                 simulate::session_tlog(seed, mag)?
             } else if serial {

@@ -48,7 +48,10 @@
 //! - `warnings`: Note[] (the experiment's checks; the report has its own);
 //! - `mean_norm`, `bias_gauss` (Vec3), `residuals_px4` (Float64Array, n), `cost_px4`:
 //!   magnetometer only, `null` for the accelerometer;
-//! - `px4_params`: `[name, value][]` in PX4's convention (`CAL_ACC0_XOFF`, …).
+//! - `px4_params`: `[name, value][]` in PX4's convention (`CAL_ACC0_XOFF`, …);
+//! - `px4_unwritable`: Note | null: why `px4_params` must not be written to a board
+//!   (`board.verdict_fail`, `board.model`, `board.counts`, `board.not_finite`); `null` when
+//!   they may be.
 //!
 //! **FitReport**: `model` ("diag" | "seed" | "sym"), `target` (g, or 1), `params`,
 //! `param_names` (string[], the same length), `init_params`, `start_params`,
@@ -92,8 +95,32 @@
 //! `requestStream(hz)` → Uint8Array to send, `redo(index) → FeaturePoint | null`, `status() →
 //! {sensor, stream: [name, calibration] | null, autopilot: [sysid, compid] | null, samples,
 //! rate_hz, link, state, points: [{index, value}], faces, mag_samples: Vec3[], latest_acc,
-//! done}`, `log() → Uint8Array` (the `.bin`, byte for byte what `calib capture` writes),
+//! done, board}`, `log() → Uint8Array` (the `.bin`, byte for byte what `calib capture` writes),
 //! `csv() → string`.
+//!
+//! The board's parameters (the same session; the time `nowMs` is any millisecond clock and
+//! only decides when to ask again): `startParams(nowMs)` and `poll(nowMs)` → Uint8Array to
+//! send (call `poll` every 100 ms and after each `push`), `writePlan(names: string[],
+//! values: Float64Array) → [{name, old, new (as the board will store it), param_type}]`
+//! (throws `board.unknown_param` for a name the board has not reported), `beginWrite(names,
+//! values, nowMs) → Uint8Array` (the first PARAM_SET; throws `board.busy`,
+//! `mavlink.param_value`), `stopWrite()`, `paramsText() → string` (every parameter received,
+//! as a `.params` file). `status().board` is `null` before the autopilot's HEARTBEAT, then
+//! **BoardStatus** `{state: {state: "idle" | "listing" | "receiving" | "complete" |
+//! "incomplete" | "no_answer", missing?: number[]}, progress: {received, count (number |
+//! null), duplicates, rereads}, note: Note ("params.progress": "137 of 1,024 parameters";
+//! "board.no_answer": type the CAL values; "board.params_incomplete"), encoding: "bytewise" |
+//! "c_cast", values: BoardParam[] (CAL_ACC0_*, CAL_ACC0_ID, CAL_MAG0_* with ODIAG, ID, ROT,
+//! SENS_BOARD_ROT: those the board holds now), applied: BoardParam[] | null (the same, frozen
+//! when the list was complete: what the capture must undo), write: WriteReport | null}`;
+//! **BoardParam** `{name, value, param_type, index, raw}`; **WriteReport** `{written:
+//! string[], not_written: string[], items: [name, {state: "pending" | "sending" | "written" |
+//! "failed" | "unconfirmed", tries?, stored?, echo?}][], finished, complete, note: Note
+//! ("board.write_progress" | "board.write_failed" | "board.write_stopped")}`.
+//!
+//! # `paramsText(names: string[], values: Float64Array) → string`
+//! A QGroundControl `.params` file of REAL32 parameters, each written as the float32 a board
+//! stores (the fit's `px4_params`, a write's old values).
 
 mod canvas;
 
@@ -421,6 +448,58 @@ impl LiveCapture {
     pub fn csv(&self) -> String {
         imucal::io::csv::write(&self.0.log(), None)
     }
+
+    /// Bytes that start reading the board's parameters (empty before its HEARTBEAT: they
+    /// go out with a later `poll`).
+    #[wasm_bindgen(js_name = startParams)]
+    pub fn start_params(&mut self, now_ms: f64) -> Vec<u8> {
+        self.0.start_params(now_ms as u64)
+    }
+
+    /// Bytes to send now: parameter re-requests, the write's next PARAM_SET.
+    pub fn poll(&mut self, now_ms: f64) -> Vec<u8> {
+        self.0.poll(now_ms as u64)
+    }
+
+    /// Old → new for writing `values[i]` to `names[i]`: `[{name, old, new, param_type}]`.
+    #[wasm_bindgen(js_name = writePlan)]
+    pub fn write_plan(&self, names: Vec<String>, values: &[f64]) -> Result<JsValue, JsValue> {
+        to_js(&self.0.write_plan(&pairs(names, values)).map_err(|e| bilingual(&e))?)
+    }
+
+    /// Starts writing them: the first PARAM_SET's bytes.
+    #[wasm_bindgen(js_name = beginWrite)]
+    pub fn begin_write(
+        &mut self,
+        names: Vec<String>,
+        values: &[f64],
+        now_ms: f64,
+    ) -> Result<Vec<u8>, JsValue> {
+        self.0.begin_write(&pairs(names, values), now_ms as u64).map_err(|e| bilingual(&e))
+    }
+
+    /// Ends a running write (the link closed).
+    #[wasm_bindgen(js_name = stopWrite)]
+    pub fn stop_write(&mut self) {
+        self.0.stop_write()
+    }
+
+    /// Every parameter the board sent, as a QGroundControl `.params` file.
+    #[wasm_bindgen(js_name = paramsText)]
+    pub fn params_text(&self) -> String {
+        self.0.params_text()
+    }
+}
+
+fn pairs(names: Vec<String>, values: &[f64]) -> Vec<(String, f64)> {
+    names.into_iter().zip(values.iter().copied()).collect()
+}
+
+/// A QGroundControl `.params` file of `names[i]` = `values[i]`, each REAL32 (the fit's
+/// `px4_params`, a write's old values): the one writer of that text.
+#[wasm_bindgen(js_name = paramsText)]
+pub fn params_text(names: Vec<String>, values: &[f64]) -> String {
+    params::write(&params::ParamSet::from_real32(&pairs(names, values)))
 }
 
 /// At most `max` of the flat x, y, z `points`, evenly spaced (the figures' own decimation),
