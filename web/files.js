@@ -35,6 +35,7 @@ function calForNewLog(sensor, log) {
     renderCalFrom(sensor);
     return;
   }
+  // 'board' values, like a sample's, belong to the capture they came with.
   for (const name of calNames(sensor)) {
     document.querySelector(`[name="${name}"]`).value = String(IDENTITY[name.replace(/^CAL_(ACC|MAG)0_[XYZ]/, '')]);
   }
@@ -51,6 +52,7 @@ export function renderCalFrom(sensor) {
   const prefix = sensor === 'mag' ? 'CAL_MAG0_' : 'CAL_ACC0_';
   const parts = [];
   if (from.source === 'sample') parts.push(t('cal.from_sample', { file: from.file }));
+  else if (from.source === 'board') parts.push(t('cal.from_board', { log: from.log }));
   else if (from.source === 'params') parts.push(t('cal.from_params', { file: from.file }));
   else if (from.source === 'typed') parts.push(t('cal.from_typed'));
   else if (f?.stream) parts.push(t('cal.none_calibrated', { log, stream: f.stream, prefix }));
@@ -249,11 +251,17 @@ export async function loadSample(slot) {
  * values: the line beside them says whether PX4 had calibrated the stream (and so which
  * values the fit still needs) or that the stream was raw (identity, nothing to undo).
  */
-export function deliverCapture(sensor, name, buf, { stream }) {
+export function deliverCapture(sensor, name, buf, { stream, board = null }) {
   const slot = sensor === 'mag' ? 'mag' : 'acc';
   const [streamName, calibration] = stream ?? ['?', 'calibrated'];
   const calibrated = calibration === 'calibrated' || (slot === 'acc' && calibration === 'mag_uncalibrated');
-  calForNewLog(slot, name);
+  // The board's own values ([[name, value]], read over MAVLink): exactly what it applied.
+  const names = calNames(slot);
+  const values = new Map(board ?? []);
+  if (calibrated && names.every((n) => values.has(n))) {
+    for (const n of names) document.querySelector(`[name="${n}"]`).value = String(values.get(n));
+    setCalFrom(slot, { source: 'board', log: name });
+  } else calForNewLog(slot, name);
   loadBytes(slot, name, buf, { persist: true, stream: calibrated ? streamName : null });
   selectTab(slot);
 }

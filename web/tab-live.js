@@ -14,6 +14,7 @@ import { t, both, pick } from './i18n.js';
 import * as figures from './figures.js';
 import * as store from './store.js';
 import { download } from './dom.js';
+import * as board from './board.js';
 
 const RENDER_MS = 100;
 const SPHERE_MS = 250;
@@ -94,6 +95,7 @@ export async function init(deps) {
   deliver = deps.deliver;
   S.sensor = selectedSensor();
   wire();
+  board.init(() => ({ cap: S.cap, link: S.link, meta: S.meta, file: S.meta ? fileName('bin') : null }));
   buildGuide();
   setInterval(tick, RENDER_MS);
   setInterval(flush, FLUSH_MS);
@@ -209,6 +211,7 @@ export function flush() {
   if (st) {
     S.meta.points = S.meta.sensor === 'mag' ? st.mag_samples.length : st.points.length;
     S.meta.done = !!st.done;
+    S.meta.board = board.applied(st) ?? S.meta.board ?? null;
   }
   S.meta.updated = Date.now();
   const seq = S.seq;
@@ -320,6 +323,7 @@ async function connect() {
     S.rates = [];
     link.startHeartbeat(() => S.cap.heartbeat(), 1000);
     askForStream();
+    board.connected();
     setMsg(both('live.connected'), 'info');
   } finally {
     S.connecting = false;
@@ -353,12 +357,14 @@ function onData(chunk) {
     return;
   }
   for (const e of events) event(e);
+  board.pump();
   S.dirty = true;
 }
 
 function onClose({ lost, error }) {
   clearInterval(S.streamTimer);
   S.link = null;
+  board.closed();
   flush();
   const st = S.cap ? S.cap.status() : null;
   const n = st ? (S.meta.sensor === 'mag' ? st.mag_samples.length : st.points.length) : 0;
@@ -422,7 +428,7 @@ function handOver() {
   }
   const st = S.cap.status();
   const buf = bytes.slice().buffer;
-  deliver(S.meta.sensor, fileName('bin'), buf, { stream: st.stream });
+  deliver(S.meta.sensor, fileName('bin'), buf, { stream: st.stream, board: board.applied(st) ?? S.meta.board ?? null });
   S.meta.delivered = true;
   S.meta.done = !!st.done;
   S.note = { key: S.meta.sensor === 'mag' ? 'live.sent_mag' : 'live.sent_acc' };
@@ -539,6 +545,7 @@ function renderMsg() {
 }
 
 function tick() {
+  if (S.link) board.pump();
   // No data for a while after connecting: say what to check (once per silence).
   if (S.link && !S.lastDataAt && performance.now() - S.connectedAt > NO_DATA_MS && !(S.msg && S.msg.noData)) {
     setMsg(both('live.no_data'), 'error');
@@ -598,6 +605,7 @@ function renderLive(force = false) {
   renderGuide(S.status, force);
   renderState(S.status);
   renderSphere(S.status, force);
+  board.render(S.status);
 }
 
 function dd(dl, key, value, q) {
