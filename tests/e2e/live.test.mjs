@@ -279,24 +279,26 @@ labTest('#8 the page\'s captured .bin is byte for byte calib capture\'s on the s
   assert.ok(same, `the page's .bin (${live.bin.length} bytes) and calib capture's (${ref.length} bytes) differ first at byte ${first} (header: page ${live.bin.subarray(0, 16).toString('hex')}, calib ${ref.subarray(0, 16).toString('hex')})`);
 });
 
-/**
- * The effective truth of what a calibrated stream carries: the raw sensor is K (x + b) with
- * the simulator's K, b; PX4 streams c = (raw − OFF) ∘ SCALE (accelerometer) or S (raw − OFF)
- * (magnetometer, S diagonal here), so fitted to c as it is, b' = SCALE ∘ (OFF + b).
- */
-function streamedBias(truth, sensor) {
-  const { off, scale } = truthCal(truth, sensor);
-  return truth.bias.map((b, i) => scale[i] * (off[i] + b));
-}
-
-/** calib capture + calib fit on the same session, with no CAL values (none are known). */
+/** calib capture + calib fit on the same session, with the CAL values its board sent (calib fit --params RECORDING). */
 function calibOnSession(sensor, session) {
   const bin = join(session.dir, `capture-${sensor}.bin`);
   calibJson(['capture', sensor, session.file, '--out', bin]);
-  return calibJson(['fit', sensor, bin]);
+  return calibJson(['fit', sensor, bin, '--params', session.file]);
 }
 
-labTest('#12 a live accelerometer capture does not inherit the sample\'s CAL_ACC0_*: tab 1 says so and fits what calib fits', async () => {
+/** The CAL line of a tab and its fields after a live capture: the board's own values, marked so. */
+async function checkBoardCal(page, sensor, session) {
+  const from = await page.$eval(`#cal-from-${sensor}`, (e) => ({ source: e.dataset.source, text: e.textContent.trim() }));
+  assert.equal(from.source, 'board', `the CAL fields hold the board's values, not the sample's: ${JSON.stringify(from)}`);
+  assert.match(from.text, /from the board/, `the line beside the fields says where they came from: "${from.text}"`);
+  assert.match(from.text, /HIGHRES_IMU/, `and names the calibrated stream: "${from.text}"`);
+  const names = truthCal(session.truth, sensor).names;
+  for (const [name, value] of Object.entries(names)) {
+    assert.equal(Math.fround(Number(await page.$eval(`[name="${name}"]`, (i) => i.value))), Math.fround(value), `${name} is the board's value, read over MAVLink`);
+  }
+}
+
+labTest('#12 a live accelerometer capture does not inherit the sample\'s CAL_ACC0_*: the board\'s own values fill tab 1, marked so, and it fits what calib fits with them', async () => {
   const session = simulatedSession('acc');
   const context = await pixhawkContext(lab, session.stream, { chunk: 4096, delayMs: 8, vendor: 0x26ac });
   try {
@@ -304,22 +306,16 @@ labTest('#12 a live accelerometer capture does not inherit the sample\'s CAL_ACC
     lab.shot = page;
     await firstVisit(page, lab.url);
     assert.equal(await page.$eval('#cal-from-acc', (e) => e.dataset.source), 'sample', 'on a first visit the sample fills CAL_ACC0_*');
-    const sampleCal = await page.$$eval('#panel-acc input[name^="CAL_ACC0_"]', (is) => is.map((i) => i.value));
     await page.click('#tab-live');
     await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
     await page.check('input[name="live-sensor"][value="acc"]');
     const name = await captureTo(page, 'acc');
     await waitFit(page, 'acc', name);
-    const from = await page.$eval('#cal-from-acc', (e) => ({ source: e.dataset.source, text: e.textContent.trim() }));
-    assert.equal(from.source, 'none', `the CAL fields no longer claim the sample's values: ${JSON.stringify(from)}`);
-    assert.match(from.text, /HIGHRES_IMU/, `the line beside the fields names the calibrated stream: "${from.text}"`);
-    const cal = await page.$$eval('#panel-acc input[name^="CAL_ACC0_"]', (is) => is.map((i) => i.value));
-    assert.notDeepEqual(cal, sampleCal, `the sample's CAL_ACC0_* are not kept for the capture: ${cal}`);
+    await checkBoardCal(page, 'acc', session);
     const ref = calibOnSession('acc', session);
-    const want = streamedBias(session.truth, 'acc');
     for (let i = 0; i < 3; i++) {
       const b = await text(page, `#res-acc [data-q="b${i}"]`);
-      near(Number(b), want[i], 0.05, `b${i} vs the truth of the stream`);
+      near(Number(b), session.truth.bias[i], 0.05, `b${i} vs the simulator's truth (the board's CAL undone)`);
       printed(b, field(ref, 'bias')[i], `b${i} vs calib capture + calib fit acc`);
       printed(await text(page, `#res-acc [data-q="K${i}"]`), field(ref, 'scale')[i], `K${i} vs calib capture + calib fit acc`);
     }
@@ -329,7 +325,7 @@ labTest('#12 a live accelerometer capture does not inherit the sample\'s CAL_ACC
   }
 });
 
-labTest('#12 a live magnetometer capture does not inherit the sample\'s CAL_MAG0_*: tab 3 says so and fits what calib fits', async () => {
+labTest('#12 a live magnetometer capture does not inherit the sample\'s CAL_MAG0_*: the board\'s own values fill tab 3, marked so, and it fits what calib fits with them', async () => {
   const session = simulatedSession('mag');
   const context = await pixhawkContext(lab, session.stream, { chunk: 4096, delayMs: 4, vendor: 0x3162 });
   try {
@@ -337,22 +333,16 @@ labTest('#12 a live magnetometer capture does not inherit the sample\'s CAL_MAG0
     lab.shot = page;
     await firstVisit(page, lab.url);
     assert.equal(await page.$eval('#cal-from-mag', (e) => e.dataset.source), 'sample', 'on a first visit the sample fills CAL_MAG0_*');
-    const sampleCal = await page.$$eval('#panel-mag input[name^="CAL_MAG0_"]', (is) => is.map((i) => i.value));
     await page.click('#tab-live');
     await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
     await page.check('input[name="live-sensor"][value="mag"]');
     const name = await captureTo(page, 'mag');
     await waitFit(page, 'mag', name);
-    const from = await page.$eval('#cal-from-mag', (e) => ({ source: e.dataset.source, text: e.textContent.trim() }));
-    assert.equal(from.source, 'none', `the CAL fields no longer claim the sample's values: ${JSON.stringify(from)}`);
-    assert.match(from.text, /HIGHRES_IMU/, `the line beside the fields names the calibrated stream: "${from.text}"`);
-    const cal = await page.$$eval('#panel-mag input[name^="CAL_MAG0_"]', (is) => is.map((i) => i.value));
-    assert.notDeepEqual(cal, sampleCal, `the sample's CAL_MAG0_* are not kept for the capture: ${cal}`);
+    await checkBoardCal(page, 'mag', session);
     const ref = calibOnSession('mag', session);
-    const want = streamedBias(session.truth, 'mag');
     for (let i = 0; i < 3; i++) {
       const bg = await text(page, `#res-mag [data-q="bg${i}"]`);
-      near(Number(bg), want[i], 0.01, `b${i} (gauss) vs the truth of the stream`);
+      near(Number(bg), session.truth.bias[i], 0.01, `b${i} (gauss) vs the simulator's truth (the board's CAL undone)`);
       printed(bg, field(ref, 'bias_gauss')[i], `b${i} (gauss) vs calib capture + calib fit mag`);
     }
   } finally {
