@@ -153,7 +153,7 @@ export function render(st = live()?.cap?.status()) {
   const why = $('board-write-why');
   let reason = null;
   if (!link) reason = t('brd.need_link');
-  else if (!b.values.length) reason = t('brd.need_params');
+  else if (!b.values.length) reason = t(b.state.state === 'no_answer' ? 'brd.no_params' : 'brd.need_params');
   else if (!out) reason = t('brd.need_fit', { tab: live().meta?.sensor === 'mag' ? 3 : 1 });
   else if (out.result.px4_unwritable) reason = pick(out.result.px4_unwritable);
   why.textContent = reason ?? t('brd.can_write', { n: out.result.px4_params.length, file: out.fileName });

@@ -23,7 +23,7 @@
 import { chromium } from 'playwright-core';
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { execFileSync, spawnSync } from 'node:child_process';
+import { execFileSync, spawn, spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { basename, dirname, join, resolve } from 'node:path';
@@ -630,4 +630,127 @@ export async function courseAccLog(page, { model = null } = {}) {
   await fill(page, { ...ACC_CAL, g: '9.8' });
   if (model) await page.selectOption('[name="model"]', model);
   await waitFit(page, 'acc', 'e_acc1_A.bin', { since });
+}
+
+// ------------------------------------------------------------------ an interactive stand-in board
+
+/**
+ * In the page: a navigator.serial whose one port is wired to `calib simulate --board-serve`
+ * run by the test (window.__boardRead / __boardWrite, exposed by boardContext): what the page
+ * writes goes to the board's stdin, what the board writes comes back as the port's readable
+ * stream. The board's stdout ending is a pulled cable (a NetworkError, as Chromium reports it).
+ */
+export function installBoardSerial({ vendor }) {
+  const log = (window.__serial = { requests: [], opens: [], writes: [], closes: 0 });
+  const serial = new EventTarget();
+  class BoardPort extends EventTarget {
+    getInfo() {
+      return { usbVendorId: vendor, usbProductId: 0x0011 };
+    }
+    async open(options) {
+      log.opens.push(options);
+      if (this.readable) throw new DOMException('The port is already open.', 'InvalidStateError');
+      this.readable = new ReadableStream({
+        pull: async (c) => {
+          for (;;) {
+            if (this.cancelled) return;
+            const b64 = await window.__boardRead();
+            if (b64 === null) {
+              this.lost = true;
+              this.readable = null;
+              c.error(new DOMException('The device has been lost.', 'NetworkError'));
+              return;
+            }
+            if (b64) return c.enqueue(Uint8Array.from(atob(b64), (ch) => ch.charCodeAt(0)));
+          }
+        },
+        cancel: () => {
+          this.cancelled = true;
+        },
+      });
+      this.writable = new WritableStream({
+        write: async (bytes) => {
+          if (this.lost) throw new DOMException('The device has been lost.', 'NetworkError');
+          log.writes.push(Array.from(bytes));
+          await window.__boardWrite(Array.from(bytes));
+        },
+      });
+    }
+    async close() {
+      log.closes++;
+      this.readable = null;
+      this.writable = null;
+    }
+  }
+  serial.requestPort = async (options) => {
+    log.requests.push(JSON.parse(JSON.stringify(options ?? {})));
+    return new BoardPort();
+  };
+  serial.getPorts = async () => [];
+  Object.defineProperty(Navigator.prototype, 'serial', { configurable: true, get: () => serial });
+}
+
+/**
+ * A context whose serial port is a simulated board answering interactively: `calib simulate
+ * SENSOR --board-serve` (started when the page first reads the port; its clock runs `speed`
+ * times the wall clock) with its extra `args` (--lose, --reorder, --pull-after-sets …).
+ * Returns {context, board}: board.params() reads the board's parameters back ({NAME: value},
+ * from its --params-out file), board.truth its simulation's truth, board.sets() the PARAM_SETs
+ * it received, board.close() stops it.
+ */
+export async function boardContext(lab, { sensor = 'acc', seed = LIVE_SEED, speed = 5, args = [], vendor = 0x26ac } = {}) {
+  const dir = tempDir();
+  const paramsOut = join(dir, 'board.params');
+  const truthFile = join(dir, 'truth.json');
+  let child = null;
+  const chunks = [];
+  let ended = false;
+  const waiting = [];
+  const wake = () => waiting.splice(0).forEach((w) => w());
+  const start = () => {
+    if (child) return;
+    child = spawn(CALIB, ['simulate', sensor, '--seed', String(seed), '--board-serve', '--speed', String(speed), '--params-out', paramsOut, '--truth', truthFile, ...args], { stdio: ['pipe', 'pipe', 'inherit'] });
+    child.stdout.on('data', (c) => {
+      chunks.push(c);
+      wake();
+    });
+    child.stdout.on('end', () => {
+      ended = true;
+      wake();
+    });
+    child.stdin.on('error', () => {});
+  };
+  const context = await lab.newContext();
+  await context.exposeFunction('__boardRead', async () => {
+    start();
+    if (!chunks.length && !ended) await new Promise((r) => {
+      waiting.push(r);
+      setTimeout(r, 200);
+    });
+    if (chunks.length) return Buffer.concat(chunks.splice(0)).toString('base64');
+    return ended ? null : '';
+  });
+  await context.exposeFunction('__boardWrite', (bytes) => {
+    start();
+    if (!ended && child.stdin.writable) child.stdin.write(Buffer.from(bytes));
+  });
+  await context.addInitScript(installBoardSerial, { vendor });
+  const board = {
+    params() {
+      const out = {};
+      for (const line of readFileSync(paramsOut, 'utf8').split('\n')) {
+        const f = line.split('\t');
+        if (f.length === 5 && !line.startsWith('#')) out[f[2]] = Number(f[3]);
+      }
+      return out;
+    },
+    get truth() {
+      return JSON.parse(readFileSync(truthFile, 'utf8'));
+    },
+    ended: () => ended,
+    close() {
+      if (child && !ended) child.kill();
+    },
+  };
+  return { context, board };
 }
