@@ -82,7 +82,7 @@ impl SimBoard {
             mag,
             raw,
             options,
-            rng: Rng::new(seed ^ 0x424F_4152_44),
+            rng: Rng::new(seed ^ 0x0042_4F41_5244),
             decoder: FrameDecoder::new(),
             encoder: Encoder { seq: 0, sysid: 1, compid: 1 },
             queue: Default::default(),

@@ -93,9 +93,12 @@ pub(super) fn autopilot_version() -> AutopilotVersion {
     }
 }
 
+/// One sample of a session: accelerometer, gyroscope, magnetometer.
+pub(super) type Reading = [Vector3<f64>; 3];
+
 /// The session's readings at 250 Hz, `[acc, gyro, mag]` as PX4 streams them (calibrated
 /// with the truth's `cal`), and the truth.
-pub(super) fn readings(seed: u64, mag: bool) -> Result<(Vec<[Vector3<f64>; 3]>, Truth), SimulateError> {
+pub(super) fn readings(seed: u64, mag: bool) -> Result<(Vec<Reading>, Truth), SimulateError> {
     let zero = Vector3::zeros();
     Ok(if mag {
         let simulated = simulate_mag(seed, &MagSimOptions::default())?;
