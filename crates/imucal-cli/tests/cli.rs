@@ -642,3 +642,78 @@ fn above_ten_thousand_points_the_json_is_a_summary_and_per_point_writes_them() {
     let rms = (after.iter().map(|r| r * r).sum::<f64>() / after.len() as f64).sqrt();
     close(&[rms], &[v["rms_after"].as_f64().unwrap()], 1e-12, "rms_after");
 }
+
+/// Runs `calib simulate acc --board-serve ARGS`, sends `input`, reads for `ms`, then closes
+/// its stdin: the frames it sent and whether it had ended by itself.
+fn board_serve(args: &[&str], input: &[u8], ms: u64) -> (Vec<imucal::mavlink::Frame>, bool) {
+    use std::io::{Read, Write};
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_calib"))
+        .args(["simulate", "acc", "--seed", "3", "--board-serve", "--speed", "10"])
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    stdin.write_all(input).unwrap();
+    stdin.flush().unwrap();
+    let mut stdout = child.stdout.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut all = Vec::new();
+        let _ = stdout.read_to_end(&mut all);
+        all
+    });
+    std::thread::sleep(std::time::Duration::from_millis(ms));
+    let ended = child.try_wait().unwrap().is_some();
+    drop(stdin);
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{status}");
+    (imucal::mavlink::decode_all(&reader.join().unwrap()).0, ended)
+}
+
+#[test]
+fn board_serve_answers_the_parameter_protocol_and_a_pulled_cable_ends_it() {
+    use imucal::mavlink::{Encoder, Message, ParamEncoding, ParamType};
+    let dir = tempfile_dir("board-serve");
+    let params_out = dir.join("board.params");
+    let mut gcs = Encoder::ground_station();
+    let input = [
+        gcs.heartbeat(),
+        gcs.param_request_list(1, 1),
+        gcs.param_set(1, 1, "CAL_ACC0_XOFF", 0.5, ParamType::Real32, ParamEncoding::Bytewise).unwrap(),
+    ]
+    .concat();
+    let (frames, ended) = board_serve(&["--params-out", params_out.to_str().unwrap()], &input, 1500);
+    assert!(!ended, "the board runs until stdin closes");
+    let values: Vec<_> = frames
+        .iter()
+        .filter_map(|f| match &f.message {
+            Message::ParamValue(v) => Some(v),
+            _ => None,
+        })
+        .collect();
+    let count = usize::from(values[0].param_count);
+    let indices: std::collections::BTreeSet<u16> = values.iter().map(|v| v.param_index).collect();
+    assert_eq!(indices.len(), count, "every parameter of the list came back");
+    let echo = values.iter().rev().find(|v| v.param_id.name() == "CAL_ACC0_XOFF").unwrap();
+    assert_eq!(echo.param_value, 0.5, "the PARAM_SET is echoed with the stored value");
+    // A second of board time at 10× the wall clock: about 3,750 samples of HIGHRES_IMU.
+    let imu = frames.iter().filter(|f| matches!(f.message, Message::HighresImu(_))).count();
+    assert!(imu > 1000, "{imu} IMU samples");
+    let text = std::fs::read_to_string(&params_out).unwrap();
+    assert!(text.contains("1\t1\tCAL_ACC0_XOFF\t0.5\t9\n"), "{text}");
+
+    // The cable pulled at the first PARAM_SET: stored, not echoed, and the process ends.
+    let mut gcs = Encoder::ground_station();
+    let set = gcs.param_set(1, 1, "CAL_ACC0_YOFF", 0.25, ParamType::Real32, ParamEncoding::Bytewise).unwrap();
+    let (frames, ended) = board_serve(&["--pull-after-sets", "1"], &set, 1000);
+    assert!(ended, "a pulled cable ends the board's output");
+    assert!(!frames.iter().any(|f| matches!(f.message, Message::ParamValue(_))));
+}
+
+fn tempfile_dir(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("calib-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}

@@ -12,7 +12,8 @@ mod common;
 use imucal::io::tlog::{self, LogKind, TlogWarning};
 use imucal::mavlink::{
     crc::crc16_mcrf4xx, message_info, Calibration, DecoderStats, DownloadOptions, DownloadState, Encoder,
-    Frame, FrameDecoder, ImuSample, Message, ParamDownload, ParamEncoding, ParamType, Version, MESSAGES,
+    Frame, FrameDecoder, ImuSample, Message, ParamDownload, ParamEncoding, ParamType, ParamWrite, Version,
+    WriteItem, WriteOptions, MESSAGES,
 };
 use imucal::Bilingual;
 use serde_json::Value;
@@ -579,6 +580,25 @@ fn parameter_protocol_encodings_equal_pymavlink() {
         assert_eq!(bytes, unhex(c["bytes"].as_str().expect("hex")), "{c}");
         assert_eq!(e.seq, seq.wrapping_add(1));
     }
+    // The PARAM_SETs a ParamWrite sends, encoded by the ground station's encoder, are the
+    // same bytes: each item's value travels exactly as pymavlink packs it.
+    let mut sets = 0;
+    for c in cases.iter().filter(|c| c["kind"] == "param_set") {
+        let t = ParamType::from_code(u(&c["type"]) as u8).expect("type");
+        let encoding =
+            if c["encoding"] == "bytewise" { ParamEncoding::Bytewise } else { ParamEncoding::CCast };
+        let name = c["name"].as_str().expect("name");
+        let (ts, tc) = (u(&c["target_system"]) as u8, u(&c["target_component"]) as u8);
+        let item = WriteItem::new(name, c["value"].as_f64().expect("value"), t);
+        let mut write =
+            ParamWrite::new(ts, tc, encoding, vec![item], WriteOptions::default()).expect("sendable");
+        let first = write.start(0);
+        let mut e =
+            Encoder { seq: u(&c["seq"]) as u8, sysid: u(&c["sysid"]) as u8, compid: u(&c["compid"]) as u8 };
+        assert_eq!(e.encode(&first[0]), unhex(c["bytes"].as_str().expect("hex")), "ParamWrite: {c}");
+        sets += 1;
+    }
+    assert!(sets > 20, "{sets} PARAM_SET cases");
     let mut e = Encoder::ground_station();
     let err = e.param_request_name(1, 1, "NAME_LONGER_THAN_16").expect_err("too long");
     assert_eq!(err.code(), "mavlink.bad_param_name");
