@@ -160,6 +160,8 @@ function outcome(o, what, { target, n, mag }) {
   assert.ok(['logged', 'detect', 'as_is'].includes(o.source));
   o.warnings.forEach((w, i) => note(w, `${what}.warnings[${i}]`));
   assert.ok(Array.isArray(o.px4_params) && o.px4_params.length >= 6);
+  if (o.px4_unwritable !== null) note(o.px4_unwritable, `${what}.px4_unwritable`);
+  if (o.report.verdict.level === 'fail') assert.ok(o.px4_unwritable !== null, `${what}: a failing fit is never writable`);
   const prefix = mag ? 'CAL_MAG0_' : 'CAL_ACC0_';
   for (const [name, v] of o.px4_params) {
     assert.ok(name.startsWith(prefix), name);
@@ -324,4 +326,40 @@ test('simulate, readParams and LiveCapture', { skip: !built && 'web/pkg is not b
   // The board's unset clock, as `calib capture` writes it (never 0).
   assert.equal(new DataView(log.buffer, log.byteOffset).getUint32(8, true), 946699690);
   throws(() => new LiveCapture('gyro'), 'LiveCapture of an unknown sensor');
+
+  // The board's parameters: a PX4-like board's PARAM_VALUEs (pymavlink's fixture).
+  assert.equal(live.status().board, null, 'no board before its HEARTBEAT');
+  assert.ok(live.startParams(0) instanceof Uint8Array);
+  const stream = new Uint8Array(readFileSync(join(repo, 'crates/imucal/tests/fixtures/mavlink-params-bytewise.bin')));
+  live.push(stream);
+  const polled = live.poll(10);
+  assert.ok(polled instanceof Uint8Array && polled.length > 0, 'the deferred AUTOPILOT_VERSION request and list go out with poll');
+  const b = live.status().board;
+  assert.ok(['idle', 'listing', 'receiving', 'complete', 'incomplete', 'no_answer'].includes(b.state.state), b.state.state);
+  assert.ok(Number.isInteger(b.progress.received) && numOrNull(b.progress.count) && Number.isInteger(b.progress.duplicates) && Number.isInteger(b.progress.rereads));
+  note(b.note, 'board.note');
+  assert.ok(['bytewise', 'c_cast'].includes(b.encoding), b.encoding);
+  assert.ok(Array.isArray(b.values) && (b.applied === null || Array.isArray(b.applied)) && b.write === null);
+  for (const q of b.values) assert.ok(typeof q.name === 'string' && isNum(q.value) && Number.isInteger(q.param_type) && Number.isInteger(q.index), JSON.stringify(q));
+  const text = live.paramsText();
+  const line = text.split('\n').find((l) => /^1\t1\t\S+\t\S+\t9$/.test(l));
+  assert.ok(line, `a REAL32 parameter in the board's .params: ${text}`);
+  const name = line.split('\t')[2];
+  const plan = live.writePlan([name], new Float64Array([0.25]));
+  assert.equal(plan.length, 1);
+  assert.equal(plan[0].name, name);
+  num(plan[0].old, 'plan.old');
+  assert.equal(plan[0].new, 0.25);
+  assert.equal(plan[0].param_type, 9);
+  assert.equal(throws(() => live.writePlan(['NOT_ON_BOARD'], new Float64Array([1])), 'writePlan of an unknown name').code, 'board.unknown_param');
+  assert.ok(live.beginWrite([name], new Float64Array([0.25]), 20) instanceof Uint8Array);
+  assert.equal(throws(() => live.beginWrite([name], new Float64Array([0.25]), 21), 'a second write while one runs').code, 'board.busy');
+  live.stopWrite();
+  const w = live.status().board.write;
+  assert.deepEqual([w.written, w.not_written, w.finished, w.complete], [[], [name], true, false]);
+  assert.deepEqual(w.items, [[name, { state: 'unconfirmed', tries: 1 }]]);
+  note(w.note, 'write.note');
+  assert.equal(w.note.code, 'board.write_stopped');
+  const file = lab.paramsText(['CAL_ACC0_XOFF'], new Float64Array([-0.016807]));
+  assert.match(file, /\n1\t1\tCAL_ACC0_XOFF\t-0.016807\t9\n$/);
 });
