@@ -75,7 +75,7 @@ test('.params lines have QGroundControl form: vehicle, component, name, value, t
   const lines = text.split('\n');
   assert.equal(lines[0], '# Onboard parameters for Vehicle 1');
   assert.equal(lines[2], '# Vehicle-Id Component-Id Name Value Type');
-  // Sorted by name, as QGroundControl writes them.
+  // In the result's order (XOFF, YOFF, ZOFF, XSCALE, …).
   assert.equal(lines[3], '1\t1\tCAL_ACC0_XOFF\t-0.0168\t9');
   assert.equal(lines[8], '1\t1\tCAL_ACC0_ZSCALE\t0.9947\t9');
   assert.equal(lines.length, 10);

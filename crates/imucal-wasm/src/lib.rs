@@ -495,11 +495,12 @@ fn pairs(names: Vec<String>, values: &[f64]) -> Vec<(String, f64)> {
     names.into_iter().zip(values.iter().copied()).collect()
 }
 
-/// A QGroundControl `.params` file of `names[i]` = `values[i]`, each REAL32 (the fit's
-/// `px4_params`, a write's old values): the one writer of that text.
+/// A QGroundControl `.params` file of `names[i]` = `values[i]` in that order, each REAL32
+/// (the fit's `px4_params`, a write's old values): the one writer of that text.
 #[wasm_bindgen(js_name = paramsText)]
 pub fn params_text(names: Vec<String>, values: &[f64]) -> String {
-    params::write(&params::ParamSet::from_real32(&pairs(names, values)))
+    let real32 = params::MAV_PARAM_TYPE_REAL32;
+    params::write_entries(names.iter().zip(values).map(|(n, v)| (n.as_str(), *v, real32)))
 }
 
 /// At most `max` of the flat x, y, z `points`, evenly spaced (the figures' own decimation),

@@ -11,7 +11,6 @@
 
 use serde::Serialize;
 
-use crate::io::params::ParamSet;
 use crate::lang::{Bilingual, Note};
 use crate::mavlink::param::ParamValueError;
 use crate::mavlink::{
@@ -173,13 +172,9 @@ impl BoardLink {
             .collect()
     }
 
-    /// Every parameter received, as a QGroundControl `.params` set.
-    pub fn param_set(&self) -> ParamSet {
-        let mut set = ParamSet::new();
-        for p in self.download.params() {
-            set.insert_typed(&p.name, p.value, p.param_type);
-        }
-        set
+    /// Every parameter received: the list in index order, then those outside it by name.
+    pub fn params(&self) -> Vec<BoardParam> {
+        self.download.params()
     }
 
     /// Old → new for each `(name, value)`, the value as the board will store it. Every name

@@ -301,9 +301,11 @@ impl LiveSession {
         }
     }
 
-    /// The board's parameters received so far as a QGroundControl `.params` text.
+    /// The board's parameters received so far as a QGroundControl `.params` text, in the
+    /// board's order.
     pub fn params_text(&self) -> String {
-        self.board.as_ref().map(|b| crate::io::params::write(&b.param_set())).unwrap_or_default()
+        let params = self.board.as_ref().map(BoardLink::params).unwrap_or_default();
+        crate::io::params::write_entries(params.iter().map(|p| (p.name.as_str(), p.value, p.param_type)))
     }
 
     /// Drops accelerometer point `index` so the student can redo that pose.

@@ -416,9 +416,16 @@ fn param(line_no: usize, (name, value_text, ty): Line<'_>) -> Result<Param, Para
 /// integers without decimals. This is the one writer of the `.params` text: `calib params`,
 /// the page's download of a fit, of a board's values and of the values a write replaces.
 pub fn write(set: &ParamSet) -> String {
+    write_entries(set.0.iter().map(|(name, p)| (name.as_str(), p.value, p.mav_type)))
+}
+
+/// [`write`] of `(name, value, MAV_PARAM_TYPE)` entries in the order given, without building a
+/// set (the page's module writes its files this way and carries no map code for it).
+pub fn write_entries<'a>(entries: impl IntoIterator<Item = (&'a str, f64, u8)>) -> String {
     let mut out =
         String::from("# Onboard parameters for Vehicle 1\n#\n# Vehicle-Id Component-Id Name Value Type\n");
-    for (name, p) in &set.0 {
+    for (name, value, mav_type) in entries {
+        let p = Param { value, mav_type };
         let value = if p.is_integer() {
             format!("{}", p.value as i64)
         } else if p.mav_type == MAV_PARAM_TYPE_REAL32 {

@@ -48,7 +48,6 @@
 //! ```
 
 use serde::Serialize;
-use std::collections::BTreeMap;
 
 use super::decoder::Frame;
 use super::messages::{Message, ParamId, ParamRequestList, ParamRequestRead, ParamValue};
@@ -187,7 +186,8 @@ pub struct ParamDownload {
     /// By index: the last reply.
     values: Vec<Option<ParamValue>>,
     /// Replies outside the list, by name.
-    extra: BTreeMap<String, ParamValue>,
+    /// Sorted by name, one per name (a `Vec`: a handful at most, and no map code in the module).
+    extra: Vec<ParamValue>,
     received: usize,
     duplicates: usize,
     rereads: usize,
@@ -221,7 +221,7 @@ impl ParamDownload {
             started: false,
             count: None,
             values: Vec::new(),
-            extra: BTreeMap::new(),
+            extra: Vec::new(),
             received: 0,
             duplicates: 0,
             rereads: 0,
@@ -285,7 +285,7 @@ impl ParamDownload {
     pub fn push_value(&mut self, v: &ParamValue, now_ms: u64) {
         self.last_activity_ms = now_ms;
         if v.param_index == PARAM_INDEX_NONE || v.param_index >= v.param_count {
-            self.extra.insert(v.param_id.name(), *v);
+            self.keep_extra(v);
             return;
         }
         if self.count.is_none() {
@@ -295,7 +295,7 @@ impl ParamDownload {
         }
         let Some(slot) = self.values.get_mut(usize::from(v.param_index)) else {
             // A count that changed under way: keep the value by name.
-            self.extra.insert(v.param_id.name(), *v);
+            self.keep_extra(v);
             return;
         };
         if slot.is_some() {
@@ -304,6 +304,17 @@ impl ParamDownload {
             self.received += 1;
         }
         *slot = Some(*v);
+    }
+
+    fn keep_extra(&mut self, v: &ParamValue) {
+        match self.extra.binary_search_by(|e| e.param_id.0.cmp(&v.param_id.0)) {
+            Ok(i) => {
+                if let Some(e) = self.extra.get_mut(i) {
+                    *e = *v;
+                }
+            }
+            Err(i) => self.extra.insert(i, *v),
+        }
     }
 
     /// What to send at time `now_ms` (call it often, e.g. every 100 ms): nothing while
@@ -325,19 +336,23 @@ impl ParamDownload {
             self.last_activity_ms = now_ms;
             return vec![self.request_list()];
         }
-        let mut missing: Vec<usize> = (0..self.values.len())
-            .filter(|&i| {
-                self.values.get(i).is_some_and(Option::is_none)
-                    && self.tries.get(i).is_some_and(|&t| t < self.options.max_tries)
-            })
-            .collect();
+        // Fewest tries first, then by index: every index gets its turn (one pass per try
+        // count rather than a sort, whose code the module would carry for this alone).
+        let mut missing: Vec<usize> = Vec::new();
+        for tries in 0..self.options.max_tries {
+            for i in 0..self.values.len() {
+                if missing.len() < self.options.batch
+                    && self.values.get(i).is_some_and(Option::is_none)
+                    && self.tries.get(i) == Some(&tries)
+                {
+                    missing.push(i);
+                }
+            }
+        }
         if missing.is_empty() {
             self.gave_up = true;
             return Vec::new();
         }
-        // Fewest tries first, then by index: every index gets its turn.
-        missing.sort_by_key(|&i| (self.tries.get(i).copied().unwrap_or(0), i));
-        missing.truncate(self.options.batch);
         self.last_activity_ms = now_ms;
         let (target_system, target_component) = self.target;
         missing
@@ -410,7 +425,7 @@ impl ParamDownload {
     /// index order, then those outside it by name.
     pub fn params(&self) -> Vec<BoardParam> {
         let encoding = self.encoding();
-        self.values.iter().flatten().chain(self.extra.values()).map(|v| BoardParam::of(v, encoding)).collect()
+        self.values.iter().flatten().chain(&self.extra).map(|v| BoardParam::of(v, encoding)).collect()
     }
 }
 
