@@ -31,8 +31,11 @@
 //! The fit's model is `h = K (x + b)`; PX4's is `(raw − OFF) ∘ SCALE`, so `OFF = −b` and
 //! `SCALE = diag K`; for a symmetric gain `S`, `SCALE = diag S` and `ODIAG` its
 //! off-diagonals ([`AccCal::from_fit`], [`MagCal::from_fit`], [`MagCal::from_fit_symmetric`]).
-//! [`AccCal::to_params`] and [`MagCal::to_params`] give the parameters by name; the page
-//! writes them as QGroundControl `.params` lines (`web/exports.js`).
+//! [`AccCal::to_params`] and [`MagCal::to_params`] give the parameters by name, and
+//! [`crate::io::params::write_entries`] writes them as QGroundControl `.params` lines, each
+//! the float32 a board stores: the text of the page's export, of `calib params`, and of the
+//! values written to a board (the page's "Write to the board", which refuses the models this
+//! export cannot represent exactly: see `experiment::board`).
 
 use std::collections::BTreeMap;
 use std::str::FromStr;
