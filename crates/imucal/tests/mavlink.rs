@@ -609,3 +609,43 @@ fn parameter_protocol_encodings_equal_pymavlink() {
     assert_eq!(err.code(), "mavlink.param_value");
     assert_eq!(e.seq, 0, "refused requests use no sequence number");
 }
+
+#[test]
+fn a_whole_write_sends_pymavlinks_param_sets_in_order() {
+    let exp = expected();
+    let cases = exp["param_write"].as_array().expect("cases");
+    assert_eq!(cases.len(), 2);
+    for c in cases {
+        let items: Vec<WriteItem> = c["values"]
+            .as_array()
+            .expect("values")
+            .iter()
+            .map(|v| {
+                WriteItem::new(v[0].as_str().expect("name"), v[1].as_f64().expect("value"), ParamType::Real32)
+            })
+            .collect();
+        let n = items.len();
+        let mut write =
+            ParamWrite::new(1, 1, ParamEncoding::Bytewise, items, WriteOptions::default()).expect("sendable");
+        let mut gcs = Encoder { seq: u(&c["seq"]) as u8, sysid: 255, compid: 190 };
+        let mut sent = Vec::new();
+        let mut next = write.start(0);
+        let mut t = 0;
+        while let Some(Message::ParamSet(set)) = next.first().copied() {
+            sent.extend(gcs.encode(&Message::ParamSet(set)));
+            t += 20;
+            // The board stores the float32 and echoes it.
+            let echo = imucal::mavlink::ParamValue {
+                param_value: set.param_value,
+                param_count: 900,
+                param_index: 3,
+                param_id: set.param_id,
+                param_type: set.param_type,
+            };
+            next = write.push_value(&echo, t);
+        }
+        assert_eq!(sent, unhex(c["bytes"].as_str().expect("hex")), "{}", c["name"]);
+        let report = write.report();
+        assert!(report.complete && report.written.len() == n, "{report:?}");
+    }
+}
