@@ -7,7 +7,7 @@
 // which were written, and a board that never answers leaves the capture working.
 
 import { after, before } from 'node:test';
-import { LIVE_SEED, assert, boardContext, checkLiveFit, download, fill, firstVisit, idle, labTest, liveTruth, openLab, pageChecksTest, screenshot, text, waitFit } from './helpers.mjs';
+import { LIVE_SEED, assert, boardContext, checkLiveFit, download, fill, firstVisit, idle, labTest, liveTruth, openLab, pageChecksTest, screenshot, text, waitFit, waitReady } from './helpers.mjs';
 
 let lab;
 before(async () => {
@@ -107,6 +107,15 @@ labTest('the board in the loop: its parameters are read with progress, the fit n
     const restored = board.params();
     for (const [n, v] of Object.entries(truth.cal)) assert.equal(f32(restored[n]), f32(v), `${n} restored on the board`);
     await idle(page);
+
+    // A reload keeps the board's values with the capture: tab 1 still undoes exactly them.
+    await page.reload({ waitUntil: 'load' });
+    await waitReady(page);
+    await page.click('#tab-acc');
+    await waitFit(page, 'acc', name);
+    assert.equal(await page.$eval('#cal-from-acc', (e) => e.dataset.source), 'board', 'after a reload the values are still marked as the board\'s');
+    for (const [n, v] of Object.entries(truth.cal)) assert.equal(f32(Number(await page.$eval(`[name="${n}"]`, (i) => i.value))), f32(v), `${n} after a reload`);
+    await checkLiveFit(page, name);
   } finally {
     lab.shot = null;
     board.close();
