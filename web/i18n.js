@@ -493,6 +493,7 @@ export const dict = {
   'brd.restore': { en: 'Restore the old values', zh: '恢复旧值' },
   'brd.need_link': { en: 'Connect the board to write to it.', zh: '请先连接飞控再写入。' },
   'brd.need_params': { en: "Wait for the board's parameters first.", zh: '请先等待读取飞控参数。' },
+  'brd.stream_read': { en: 'The board has sent them: they go with the capture.', zh: '飞控已发送这些参数：它们随采集一同送出。' },
   'brd.no_params': { en: 'The board sent no parameters: nothing can be written to it.', zh: '飞控没有发送参数：无法向其写入。' },
   'brd.need_fit': { en: 'Fit this capture in tab {tab} first; its result can then be written here.', zh: '请先在第 {tab} 页拟合本次采集；之后可在此写入结果。' },
   'brd.can_write': { en: 'The fit of {file} gives {n} parameters for the board.', zh: '{file} 的拟合给出 {n} 个可写入飞控的参数。' },

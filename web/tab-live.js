@@ -658,7 +658,8 @@ function renderStream(st) {
   }
   const [name, cal] = stream;
   const key = cal === 'calibrated' ? 'live.stream_calibrated' : cal === 'mag_uncalibrated' ? 'live.stream_mag_uncal' : 'live.stream_raw';
-  box.textContent = `${t('live.stream_uses', { name })} ${t(key)}`;
+  const read = cal !== 'raw' && st.board?.applied ? ` ${t('brd.stream_read')}` : '';
+  box.textContent = `${t('live.stream_uses', { name })} ${t(key)}${read}`;
 }
 
 function angle(a, b) {
