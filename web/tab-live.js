@@ -658,7 +658,7 @@ function renderStream(st) {
   }
   const [name, cal] = stream;
   const key = cal === 'calibrated' ? 'live.stream_calibrated' : cal === 'mag_uncalibrated' ? 'live.stream_mag_uncal' : 'live.stream_raw';
-  const read = cal !== 'raw' && st.board?.applied ? ` ${t('brd.stream_read')}` : '';
+  const read = cal !== 'raw_counts' && st.board?.applied ? ` ${t('brd.stream_read')}` : '';
   box.textContent = `${t('live.stream_uses', { name })} ${t(key)}${read}`;
 }
 
