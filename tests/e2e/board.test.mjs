@@ -3,7 +3,8 @@
 // CAL_* applied to the stream. The page reads its parameters (progress shown, the CAL
 // fields marked "from the board"), the fit recovers the simulator's truth with no value
 // typed by hand, writing sets exactly the fitted values (read back from the board), Restore
-// writes the old ones back, a failing verdict offers no write, a pulled cable mid-write says
+// writes the old ones back, the magnetometer's sym fit writes ODIAG, a failing verdict offers
+// no write, a pulled cable mid-write says
 // which were written, and a board that never answers leaves the capture working.
 
 import { after, before } from 'node:test';
@@ -18,13 +19,13 @@ after(() => lab?.close());
 const f32 = Math.fround;
 
 /** A page of `context` on tab 4, connected to the board; resolves when the board's list is read. */
-async function connect(context, label) {
+async function connect(context, label, sensor = 'acc') {
   const page = lab.watch(await context.newPage(), label);
   lab.shot = page;
   await firstVisit(page, lab.url);
   await page.click('#tab-live');
   await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
-  await page.check('input[name="live-sensor"][value="acc"]');
+  await page.check(`input[name="live-sensor"][value="${sensor}"]`);
   await page.click('#live-connect');
   return page;
 }
@@ -116,6 +117,40 @@ labTest('the board in the loop: its parameters are read with progress, the fit n
     assert.equal(await page.$eval('#cal-from-acc', (e) => e.dataset.source), 'board', 'after a reload the values are still marked as the board\'s');
     for (const [n, v] of Object.entries(truth.cal)) assert.equal(f32(Number(await page.$eval(`[name="${n}"]`, (i) => i.value))), f32(v), `${n} after a reload`);
     await checkLiveFit(page, name);
+  } finally {
+    lab.shot = null;
+    board.close();
+    await context.close();
+  }
+});
+
+labTest('the magnetometer: the board\'s CAL_MAG0_* go to tab 3, and a sym fit writes SCALE, OFF and ODIAG', async () => {
+  const { context, board } = await boardContext(lab, { sensor: 'mag', speed: 6 });
+  try {
+    const page = await connect(context, 'board-mag', 'mag');
+    await page.waitForFunction(() => document.getElementById('tab-mag').getAttribute('aria-selected') === 'true', null, { timeout: 120000 });
+    const name = await page.$eval('#name-mag', (o) => o.value);
+    await waitFit(page, 'mag', name);
+    assert.equal(await page.$eval('#cal-from-mag', (e) => e.dataset.source), 'board');
+    const truth = board.truth;
+    for (let i = 0; i < 3; i++) {
+      const bg = Number(await text(page, `#res-mag [data-q="bg${i}"]`));
+      assert.ok(Math.abs(bg - truth.bias[i]) < 0.01, `b${i} (gauss) ${bg} vs the simulator's ${truth.bias[i]}: the board's CAL_MAG0_* were undone`);
+    }
+    const count = await page.$eval('#res-mag', (c) => Number(c.dataset.count || 0));
+    await page.selectOption('[name="model"]', 'sym');
+    await waitFit(page, 'mag', name, { since: count });
+    await page.click('#tab-live');
+    await page.waitForFunction(() => !document.getElementById('board-write').disabled, null, { timeout: 15000 });
+    const { rows } = await confirmAndWrite(page, '#board-write');
+    assert.deepEqual(rows.map((r) => r.name).sort(), ['OFF', 'SCALE', 'ODIAG'].flatMap((k) => ['X', 'Y', 'Z'].map((a) => `CAL_MAG0_${a}${k}`)).sort());
+    assert.ok(rows.filter((r) => /ODIAG/.test(r.name)).some((r) => Math.abs(r.new) > 1e-5), 'the sym fit writes its off-diagonals');
+    assert.match((await writeState(page)).text, /9 of 9 parameters written/);
+    const back = board.params();
+    for (const r of rows) assert.equal(f32(back[r.name]), f32(r.new), `${r.name} read back from the board`);
+    await page.click('#tab-mag');
+    await page.selectOption('[name="model"]', 'diag');
+    await idle(page);
   } finally {
     lab.shot = null;
     board.close();
