@@ -4,8 +4,8 @@
 // fields marked "from the board"), the fit recovers the simulator's truth with no value
 // typed by hand, writing sets exactly the fitted values (read back from the board), Restore
 // writes the old ones back, the magnetometer's sym fit writes ODIAG, a failing verdict offers
-// no write, a pulled cable mid-write says
-// which were written, and a board that never answers leaves the capture working.
+// no write, a pulled cable mid-write says which were written, and a board that never answers
+// leaves the capture working.
 
 import { after, before } from 'node:test';
 import { LIVE_SEED, assert, boardContext, checkLiveFit, download, fill, firstVisit, idle, labTest, liveTruth, openLab, pageChecksTest, screenshot, text, waitFit, waitReady } from './helpers.mjs';
