@@ -5,7 +5,7 @@
 //! ([`ParamWrite`]), each shown as old → new first ([`PlanRow`]).
 //!
 //! The values the capture was taken with are frozen ([`BoardStatus::applied`]) the moment
-//! the list is complete, or when the download gives up, so that the echoes of a later
+//! the list is complete, when the download gives up, or at the first write, so that the echoes of a later
 //! write never change what the capture must undo. Everything the board sent is in the
 //! session's bytes, so a replay of them gathers the same values.
 
@@ -216,6 +216,11 @@ impl BoardLink {
             .collect();
         let (sysid, compid) = self.download.target();
         let mut w = ParamWrite::new(sysid, compid, self.download.encoding(), items, WriteOptions::default())?;
+        // A write before the list was complete: what the capture was taken with is what the
+        // board holds now, before the first PARAM_SET changes it.
+        if self.applied.is_none() {
+            self.applied = Some(self.calibration());
+        }
         self.now_ms = now_ms;
         let first = w.start(now_ms);
         self.write = Some(w);
