@@ -100,7 +100,8 @@ pub struct LiveSession {
     recent_us: Vec<u64>,
     latest_acc: Option<Vector3<f64>>,
     board: Option<BoardLink>,
-    /// `start_params` was called at this time before the autopilot answered.
+    /// `start_params` was called (at this time) before the autopilot answered: the requests
+    /// go out with the first `poll` after its HEARTBEAT.
     params_wanted: Option<u64>,
     /// Messages to send that arrived with received bytes.
     outbox: Vec<Message>,
@@ -159,10 +160,6 @@ impl LiveSession {
                 self.autopilot = Some((frame.sysid, frame.compid));
                 let mut board = BoardLink::new(frame.sysid, frame.compid);
                 board.push_frame(frame);
-                if let Some(t) = self.params_wanted.take() {
-                    self.outbox.extend(self.version_request());
-                    self.outbox.extend(board.start(t));
-                }
                 self.board = Some(board);
                 events.push(LiveEvent::Autopilot {
                     sysid: frame.sysid,
@@ -273,6 +270,11 @@ impl LiveSession {
     /// parameter re-requests and the write's PARAM_SETs.
     pub fn poll(&mut self, now_ms: u64) -> Vec<u8> {
         let mut messages = std::mem::take(&mut self.outbox);
+        if self.board.is_some() && self.params_wanted.take().is_some() {
+            // Asked for before the autopilot answered: it has now.
+            messages.extend(self.version_request());
+            messages.extend(self.board.as_mut().map(|b| b.start(now_ms)).unwrap_or_default());
+        }
         if let Some(b) = &mut self.board {
             messages.extend(b.poll(now_ms));
         }
@@ -436,6 +438,26 @@ mod tests {
         assert_eq!(json, r#"{"source":"acc","kind":"done"}"#);
         let json = serde_json::to_string(&LiveEvent::Mag(MagEvent::Done)).unwrap();
         assert_eq!(json, r#"{"source":"mag","kind":"done"}"#);
+    }
+
+    #[test]
+    fn parameters_asked_for_before_the_heartbeat_are_requested_from_the_autopilot_once_it_answers() {
+        let mut s = LiveSession::new(Sensor::Acc).unwrap();
+        assert!(s.start_params(0).is_empty(), "nobody to ask yet");
+        assert!(s.poll(50).is_empty());
+        assert!(s.status().board.is_none());
+        let mut autopilot = Encoder { seq: 0, sysid: 7, compid: 1 };
+        s.push(&autopilot.encode(&Message::Heartbeat(crate::mavlink::Heartbeat::px4_quadrotor())));
+        let (frames, _) = crate::mavlink::decode_all(&s.poll(2_000));
+        let sent: Vec<_> = frames.iter().map(|f| f.message).collect();
+        assert!(
+            matches!(sent.as_slice(), [Message::CommandLong(c), Message::ParamRequestList(l)]
+                if c.command == 512 && c.param1 == 148.0 && c.target_system == 7 && l.target_system == 7),
+            "{sent:?}"
+        );
+        // Not again before the download's own timeout.
+        assert!(s.poll(2_500).is_empty());
+        assert_eq!(s.status().board.map(|b| b.state), Some(crate::mavlink::DownloadState::Listing));
     }
 
     #[test]
