@@ -97,18 +97,18 @@ pub enum Command {
         /// cable is pulled (`--pull-after-sets`).
         #[arg(long, conflicts_with_all = ["tlog", "serial", "out"])]
         board_serve: bool,
-        /// The board's clock against the wall clock.
-        #[arg(long, default_value_t = 1.0, requires = "board_serve")]
-        speed: f64,
-        /// Probability that a parameter reply (or a write's echo) is lost.
-        #[arg(long, default_value_t = 0.0, requires = "board_serve")]
-        lose: f64,
+        /// The board's clock against the wall clock (1).
+        #[arg(long, requires = "board_serve")]
+        speed: Option<f64>,
+        /// Probability that a parameter reply (or a write's echo) is lost (0).
+        #[arg(long, requires = "board_serve")]
+        lose: Option<f64>,
         /// Parameter list replies in a shuffled order.
         #[arg(long, requires = "board_serve")]
         reorder: bool,
-        /// Probability that a list reply is sent twice.
-        #[arg(long, default_value_t = 0.0, requires = "board_serve")]
-        repeat: f64,
+        /// Probability that a list reply is sent twice (0).
+        #[arg(long, requires = "board_serve")]
+        repeat: Option<f64>,
         /// Never answer parameter requests.
         #[arg(long, requires = "board_serve")]
         silent: bool,

@@ -120,14 +120,37 @@ fn run(command: Command) -> Result<(), Failure> {
             params_out,
         } => {
             let mag = matches!(sensor, SensorArg::Mag);
+            let board_option = speed.is_some()
+                || lose.is_some()
+                || repeat.is_some()
+                || reorder
+                || silent
+                || pull_after_sets.is_some()
+                || params_out.is_some();
+            if board_option && !board_serve {
+                // clap's `requires` counts a flag's default `false` as given; say it here.
+                use clap::CommandFactory;
+                Cli::command()
+                    .error(
+                        clap::error::ErrorKind::MissingRequiredArgument,
+                        "--speed, --lose, --reorder, --repeat, --silent, --pull-after-sets and --params-out need --board-serve",
+                    )
+                    .exit();
+            }
             if board_serve {
-                let options = simulate::BoardOptions { lose, reorder, repeat, silent, pull_after_sets };
+                let options = simulate::BoardOptions {
+                    lose: lose.unwrap_or(0.0),
+                    reorder,
+                    repeat: repeat.unwrap_or(0.0),
+                    silent,
+                    pull_after_sets,
+                };
                 let board = simulate::SimBoard::new(seed, mag, options)?;
                 if let Some(path) = truth {
                     let text = serde_json::to_string_pretty(board.truth()).unwrap_or_default();
                     write(&path, text.as_bytes())?;
                 }
-                return serve::board(board, speed, params_out.as_deref());
+                return serve::board(board, speed.unwrap_or(1.0), params_out.as_deref());
             }
             let Some(out) = out else { unreachable!("clap requires --out without --board-serve") };
             let (bytes, known) = if tlog {

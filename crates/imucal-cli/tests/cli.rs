@@ -710,6 +710,11 @@ fn board_serve_answers_the_parameter_protocol_and_a_pulled_cable_ends_it() {
     let (frames, ended) = board_serve(&["--pull-after-sets", "1"], &set, 1000);
     assert!(ended, "a pulled cable ends the board's output");
     assert!(!frames.iter().any(|f| matches!(f.message, Message::ParamValue(_))));
+
+    // The board's options without --board-serve are a usage error.
+    let out = calib(&["simulate", "acc", "--out", dir.join("x.bin").to_str().unwrap(), "--lose", "0.5"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("need --board-serve"));
 }
 
 fn tempfile_dir(tag: &str) -> std::path::PathBuf {
