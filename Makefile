@@ -53,7 +53,7 @@ wasm:
 	  $(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue --enable-simd $(PKG)/$${m}_bg.wasm -o $(PKG)/$${m}_bg.wasm; done
 	@# The service worker caches FILES when it installs and LATER (what only the capture tab
 	@# uses) when the tab first opens or on the next visit (web/sw.js).
-	@later="web/tab-live.js web/serial.js web/i18n-live.js $(PKG)/imucal_live_wasm.js $(PKG)/imucal_live_wasm_bg.wasm"; \
+	@later="web/tab-live.js web/serial.js web/i18n-live.js web/board.js $(PKG)/imucal_live_wasm.js $(PKG)/imucal_live_wasm_bg.wasm"; \
 	  files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js'); \
 	  id=$$(cat $$files | sha256sum | cut -c1-16); \
 	  first=$$(for f in $$files; do [[ " $$later " == *" $$f "* ]] || echo $$f; done); \

@@ -331,6 +331,7 @@ export const dict = {
   'err.unknown': { en: 'Unexpected error: {detail}', zh: '意外错误：{detail}' },
 
   'tab.live': { en: '4 · Live capture', zh: '4 · 实时采集' },
+  'cal.from_board': { en: 'Values from the board: the CAL_* it applied while {log} was captured.', zh: '数值来自飞控：采集 {log} 时它所用的 CAL_* 参数。' },
 };
 
 let current = 'en';

@@ -16,6 +16,7 @@ import { strings } from './i18n-live.js';
 import * as figures from './figures.js';
 import * as store from './store.js';
 import { download } from './dom.js';
+import * as board from './board.js';
 
 const RENDER_MS = 100;
 const SPHERE_MS = 250;
@@ -98,6 +99,7 @@ export async function init(deps) {
   deliver = deps.deliver;
   S.sensor = selectedSensor();
   wire();
+  board.init(() => ({ cap: S.cap, link: S.link, meta: S.meta, file: S.meta ? fileName('bin') : null }));
   buildGuide();
   setInterval(tick, RENDER_MS);
   setInterval(flush, FLUSH_MS);
@@ -213,6 +215,7 @@ export function flush() {
   if (st) {
     S.meta.points = S.meta.sensor === 'mag' ? st.mag_samples.length : st.points.length;
     S.meta.done = !!st.done;
+    S.meta.board = board.applied(st) ?? S.meta.board ?? null;
   }
   S.meta.updated = Date.now();
   const seq = S.seq;
@@ -324,6 +327,7 @@ async function connect() {
     S.rates = [];
     link.startHeartbeat(() => S.cap.heartbeat(), 1000);
     askForStream();
+    board.connected();
     setMsg(both('live.connected'), 'info');
   } finally {
     S.connecting = false;
@@ -357,12 +361,14 @@ function onData(chunk) {
     return;
   }
   for (const e of events) event(e);
+  board.pump();
   S.dirty = true;
 }
 
 function onClose({ lost, error }) {
   clearInterval(S.streamTimer);
   S.link = null;
+  board.closed();
   flush();
   const st = S.cap ? S.cap.status() : null;
   const n = st ? (S.meta.sensor === 'mag' ? st.mag_samples.length : st.points.length) : 0;
@@ -426,7 +432,7 @@ function handOver() {
   }
   const st = S.cap.status();
   const buf = bytes.slice().buffer;
-  deliver(S.meta.sensor, fileName('bin'), buf, { stream: st.stream });
+  deliver(S.meta.sensor, fileName('bin'), buf, { stream: st.stream, board: board.applied(st) ?? S.meta.board ?? null });
   S.meta.delivered = true;
   S.meta.done = !!st.done;
   S.note = { key: S.meta.sensor === 'mag' ? 'live.sent_mag' : 'live.sent_acc' };
@@ -543,6 +549,7 @@ function renderMsg() {
 }
 
 function tick() {
+  if (S.link) board.pump();
   // No data for a while after connecting: say what to check (once per silence).
   if (S.link && !S.lastDataAt && performance.now() - S.connectedAt > NO_DATA_MS && !(S.msg && S.msg.noData)) {
     setMsg(both('live.no_data'), 'error');
@@ -602,6 +609,7 @@ function renderLive(force = false) {
   renderGuide(S.status, force);
   renderState(S.status);
   renderSphere(S.status, force);
+  board.render(S.status);
 }
 
 function dd(dl, key, value, q) {
@@ -654,7 +662,8 @@ function renderStream(st) {
   }
   const [name, cal] = stream;
   const key = cal === 'calibrated' ? 'live.stream_calibrated' : cal === 'mag_uncalibrated' ? 'live.stream_mag_uncal' : 'live.stream_raw';
-  box.textContent = `${t('live.stream_uses', { name })} ${t(key)}`;
+  const read = cal !== 'raw_counts' && st.board?.applied ? ` ${t('brd.stream_read')}` : '';
+  box.textContent = `${t('live.stream_uses', { name })} ${t(key)}${read}`;
 }
 
 function angle(a, b) {

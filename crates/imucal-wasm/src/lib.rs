@@ -48,7 +48,10 @@
 //! - `warnings`: Note[] (the experiment's checks; the report has its own);
 //! - `mean_norm`, `bias_gauss` (Vec3), `residuals_px4` (Float64Array, n), `cost_px4`:
 //!   magnetometer only, `null` for the accelerometer;
-//! - `px4_params`: `[name, value][]` in PX4's convention (`CAL_ACC0_XOFF`, …).
+//! - `px4_params`: `[name, value][]` in PX4's convention (`CAL_ACC0_XOFF`, …);
+//! - `px4_unwritable`: Note | null: why `px4_params` must not be written to a board
+//!   (`board.verdict_fail`, `board.model`, `board.counts`, `board.not_finite`); `null` when
+//!   they may be.
 //!
 //! **FitReport**: `model` ("diag" | "seed" | "sym"), `target` (g, or 1), `params`,
 //! `param_names` (string[], the same length), `init_params`, `start_params`,
@@ -85,6 +88,10 @@
 //!
 //! # `readParams(bytes) → {NAME: value}`
 //! A `.params` file; a log given instead throws `params.binary_log`.
+//!
+//! # `paramsText(names: string[], values: Float64Array) → string`
+//! A QGroundControl `.params` file of REAL32 parameters, each written as the float32 a board
+//! stores (the fit's `px4_params`, a write's old values).
 //!
 //! The live capture (`LiveCapture`) is the other module, `imucal-live-wasm`, which the page
 //! loads when its capture tab is first opened.
@@ -322,6 +329,14 @@ pub fn read_params(bytes: &[u8]) -> Result<JsValue, JsValue> {
     let set = params::read(bytes).map_err(|e| bilingual(&e))?;
     let values: BTreeMap<&str, f64> = set.0.iter().map(|(name, p)| (name.as_str(), p.value)).collect();
     to_js(&values)
+}
+
+/// A QGroundControl `.params` file of `names[i]` = `values[i]` in that order, each REAL32
+/// (the fit's `px4_params`, a write's old values): the one writer of that text.
+#[wasm_bindgen(js_name = paramsText)]
+pub fn params_text(names: Vec<String>, values: &[f64]) -> String {
+    let real32 = params::MAV_PARAM_TYPE_REAL32;
+    params::write_entries(names.iter().zip(values).map(|(n, v)| (n.as_str(), *v, real32)))
 }
 
 /// At most `max` of the flat x, y, z `points`, evenly spaced (the figures' own decimation),

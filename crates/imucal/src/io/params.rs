@@ -73,6 +73,15 @@ impl ParamSet {
         self.0.insert(name.to_string(), Param { value, mav_type });
     }
 
+    /// REAL32 parameters from `(name, value)` pairs, such as a fit's `px4_params`.
+    pub fn from_real32(pairs: &[(String, f64)]) -> Self {
+        let mut set = ParamSet::new();
+        for (name, value) in pairs {
+            set.insert(name, *value);
+        }
+        set
+    }
+
     /// Number of parameters.
     pub fn len(&self) -> usize {
         self.0.len()
@@ -400,13 +409,30 @@ fn param(line_no: usize, (name, value_text, ty): Line<'_>) -> Result<Param, Para
     Ok(param)
 }
 
-/// Writes a QGroundControl `.params` file for vehicle 1, component 1. Floats are written in
-/// the shortest form that reads back to the same `f64`, integers without decimals.
+/// Writes a QGroundControl `.params` file for vehicle 1, component 1: REAL32 values as the
+/// float32 a board stores, in the shortest decimal that reads back to that float (what
+/// QGroundControl writes, and what [`crate::mavlink::param::decode_value`] gives for a
+/// value read from a board), REAL64 in the shortest form that reads back to the same `f64`,
+/// integers without decimals. This is the one writer of the `.params` text: `calib params`,
+/// the page's download of a fit, of a board's values and of the values a write replaces.
 pub fn write(set: &ParamSet) -> String {
+    write_entries(set.0.iter().map(|(name, p)| (name.as_str(), p.value, p.mav_type)))
+}
+
+/// [`write`] of `(name, value, MAV_PARAM_TYPE)` entries in the order given, without building a
+/// set (the page's module writes its files this way and carries no map code for it).
+pub fn write_entries<'a>(entries: impl IntoIterator<Item = (&'a str, f64, u8)>) -> String {
     let mut out =
         String::from("# Onboard parameters for Vehicle 1\n#\n# Vehicle-Id Component-Id Name Value Type\n");
-    for (name, p) in &set.0 {
-        let value = if p.is_integer() { format!("{}", p.value as i64) } else { format!("{:?}", p.value) };
+    for (name, value, mav_type) in entries {
+        let p = Param { value, mav_type };
+        let value = if p.is_integer() {
+            format!("{}", p.value as i64)
+        } else if p.mav_type == MAV_PARAM_TYPE_REAL32 {
+            format!("{}", p.value as f32)
+        } else {
+            format!("{:?}", p.value)
+        };
         out.push_str(&format!("1\t1\t{name}\t{value}\t{}\n", p.mav_type));
     }
     out
@@ -499,7 +525,13 @@ mod tests {
         p.insert_typed("CAL_ACC0_ID", 1310988.0, MAV_PARAM_TYPE_INT32);
         let text = write(&p);
         assert!(text.contains("1\t1\tCAL_ACC0_ID\t1310988\t6\n"), "{text}");
-        assert!(text.contains("1\t1\tCAL_ACC0_YOFF\t1.0\t9\n"), "{text}");
+        assert!(text.contains("1\t1\tCAL_ACC0_YOFF\t1\t9\n"), "{text}");
         assert_eq!(read(text.as_bytes()), Ok(p));
+        // A fitted value is written as the float32 a board stores, in its shortest form.
+        let fitted = ParamSet::from_real32(&[("CAL_ACC0_XSCALE".into(), 0.991_169_073_4)]);
+        assert!(write(&fitted).contains("\tCAL_ACC0_XSCALE\t0.9911691\t9\n"), "{}", write(&fitted));
+        let mut real64 = ParamSet::new();
+        real64.insert_typed("R", 0.991_169_073_4, 10);
+        assert!(write(&real64).contains("\tR\t0.9911690734\t10\n"));
     }
 }
