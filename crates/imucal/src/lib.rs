@@ -30,6 +30,7 @@
 //! | [`px4`], [`attitude`] | PX4's calibration (undo, export); pitch and roll under a fitted model |
 //! | [`simulate`] | synthetic logs and sessions with a known truth, and the one seeded [`Rng`](simulate::Rng) |
 //! | [`experiment`] | the course's experiments and their checks: bytes in, plain data out |
+//! | [`exercise`] | exercises for a course website: the task, each student's data, the answers checked |
 //!
 //! `mavlink` comes before `io` because the `.tlog` reader frames MAVLink. Inside a folder
 //! `mod.rs` holds the docs, declares the files and re-exports the folder's public items;
@@ -57,6 +58,8 @@ pub mod px4;
 pub mod simulate;
 
 pub mod experiment;
+
+pub mod exercise;
 
 pub use lang::{Bilingual, Note};
 pub use samples::Samples;

@@ -1,0 +1,242 @@
+//! Each student's own data ([`student_data`]): a board drawn from the student's seed
+//! ([`student_seed`]), recorded by the simulator, written as the course's `.bin` with the
+//! CAL_* the board applied beside it as a QGroundControl `.params` file; or a course file
+//! every student loads ([`course_data`]).
+
+use serde::Serialize;
+
+use crate::exercise::spec::{DataSource, Exercise, ExerciseError};
+use crate::experiment::ExperimentError;
+use crate::io::{input, mwlog, params};
+use crate::lang::{Bilingual, Params};
+use crate::px4::{AccCal, MagCal};
+use crate::samples::Samples;
+use crate::simulate::{self, board_params, Px4Cal, Rng, Truth};
+
+/// Why a student's data cannot be made, or their answers not checked.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExerciseRunError {
+    #[error("{0}")]
+    Exercise(#[from] ExerciseError),
+    #[error("{0}")]
+    Experiment(#[from] ExperimentError),
+    #[error("{0}")]
+    Load(#[from] input::LoadError),
+    #[error("the student id is empty: give the id the course site knows the student by")]
+    NoStudent,
+    #[error("this exercise uses the course file {file}, which is not shipped with the lab: load it (the course's data folder) and try again")]
+    CourseFileNeeded { file: String },
+    #[error("the exercise asks for record {record}, but the recording has {records} records: correct the exercise's \"record\"")]
+    RecordOutOfRange { record: usize, records: usize },
+}
+
+impl Bilingual for ExerciseRunError {
+    fn zh(&self) -> String {
+        match self {
+            ExerciseRunError::Exercise(e) => e.zh(),
+            ExerciseRunError::Experiment(e) => e.zh(),
+            ExerciseRunError::Load(e) => e.zh(),
+            ExerciseRunError::NoStudent => "学号为空：请填写课程网站上学生的编号".to_string(),
+            ExerciseRunError::CourseFileNeeded { file } => {
+                format!("本练习使用课程文件 {file}，实验页面不附带该文件：请载入它（课程的数据文件夹）后重试")
+            }
+            ExerciseRunError::RecordOutOfRange { record, records } => format!(
+                "练习要求第 {record} 条记录，但数据只有 {records} 条记录：请修改练习文件中的 \"record\""
+            ),
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            ExerciseRunError::Exercise(e) => e.code(),
+            ExerciseRunError::Experiment(e) => e.code(),
+            ExerciseRunError::Load(e) => e.code(),
+            ExerciseRunError::NoStudent => "exercise.no_student",
+            ExerciseRunError::CourseFileNeeded { .. } => "exercise.course_file_needed",
+            ExerciseRunError::RecordOutOfRange { .. } => "exercise.record_out_of_range",
+        }
+    }
+
+    fn params(&self) -> Params {
+        match self {
+            ExerciseRunError::Exercise(e) => e.params(),
+            ExerciseRunError::Experiment(e) => e.params(),
+            ExerciseRunError::Load(e) => e.params(),
+            ExerciseRunError::NoStudent => Params::new(),
+            ExerciseRunError::CourseFileNeeded { file } => crate::params! {"file" => file.as_str()},
+            ExerciseRunError::RecordOutOfRange { record, records } => {
+                crate::params! {"record" => *record, "records" => *records}
+            }
+        }
+    }
+}
+
+/// A student's recording and what goes with it.
+#[derive(Debug, Clone, Serialize)]
+pub struct StudentData {
+    pub exercise: String,
+    /// The student id as used (surrounding white space removed).
+    pub student: String,
+    /// [`student_seed`] (simulated data; 0 for a course file).
+    pub seed: u64,
+    /// The `.bin` (the course logger's MWLOGV01, float32), or the course file as loaded.
+    #[serde(skip)]
+    pub bin: Vec<u8>,
+    /// The QGroundControl `.params` file of the board (its CAL_* and IDs).
+    pub params: String,
+    /// The CAL_* of the experiment's sensor the board applied (what the tab's fields take).
+    pub cal: Vec<(String, f64)>,
+    /// The simulated board's truth (none for a course file).
+    pub truth: Option<Truth>,
+    /// The recording, read.
+    #[serde(skip)]
+    pub samples: Samples,
+}
+
+/// The student's seed: FNV-1a (64-bit; offset basis 0xcbf29ce484222325, prime
+/// 0x100000001b3) of the UTF-8 bytes of `exercise id`, a line feed, and the student id
+/// without surrounding white space. It seeds the one [`Rng`] (SplitMix64) that draws the
+/// board and then the simulator's seed, so an id gives the same bytes on every machine.
+pub fn student_seed(exercise: &str, student: &str) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in exercise.as_bytes().iter().chain(b"\n").chain(student.trim().as_bytes()) {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// `lo..hi` in magnitude with a random sign.
+fn signed(rng: &mut Rng, lo: f64, hi: f64) -> f64 {
+    let m = lo + (hi - lo) * rng.uniform();
+    if rng.next_u64() & 1 == 0 {
+        m
+    } else {
+        -m
+    }
+}
+
+fn within(rng: &mut Rng, half: f64) -> f64 {
+    half * (2.0 * rng.uniform() - 1.0)
+}
+
+/// Rounded to 4 decimals, as a CAL_* value in a `.params` file reads.
+fn cal_value(x: f64) -> f64 {
+    (x * 1e4).round() / 1e4
+}
+
+/// A board like a real Pixhawk's (the ranges are in the module docs of [`crate::exercise`]),
+/// with the CAL_* of an earlier calibration applied: close to the truth, not equal to it.
+fn draw_truth(rng: &mut Rng, mag: bool) -> Truth {
+    let scale: [f64; 3] =
+        std::array::from_fn(|_| 1.0 + if mag { signed(rng, 0.01, 0.05) } else { signed(rng, 0.01, 0.04) });
+    if mag {
+        let field = 0.45 + 0.1 * rng.uniform();
+        let bias: [f64; 3] = std::array::from_fn(|_| signed(rng, 0.03, 0.15));
+        let off = bias.map(|b| cal_value(-b + within(rng, 0.02)));
+        Truth {
+            scale,
+            bias,
+            transform: None,
+            cal: Px4Cal::Mag(MagCal { off, ..MagCal::default() }),
+            magnitude: field,
+            noise: 0.002,
+        }
+    } else {
+        let bias: [f64; 3] = std::array::from_fn(|_| signed(rng, 0.05, 0.35));
+        let off = bias.map(|b| cal_value(-b + within(rng, 0.03)));
+        let cal_scale = scale.map(|k| cal_value(k + within(rng, 0.003)));
+        Truth {
+            scale,
+            bias,
+            transform: None,
+            cal: Px4Cal::Acc(AccCal { off, scale: cal_scale }),
+            magnitude: 9.8,
+            noise: 0.02,
+        }
+    }
+}
+
+/// The board's parameters as a QGroundControl `.params` file.
+fn params_text(truth: &Truth) -> String {
+    let mut set = params::ParamSet::new();
+    for (name, value, t) in board_params(truth) {
+        set.insert_typed(&name, value, t.code());
+    }
+    params::write(&set)
+}
+
+/// The student's own recording for a simulated exercise: the board drawn from
+/// [`student_seed`], the course's 10 poses (accelerometer) or six faces (magnetometer),
+/// PX4's CAL_* applied, noise; the `.bin` and `.params`. A course-file exercise is
+/// [`ExerciseRunError::CourseFileNeeded`].
+pub fn student_data(exercise: &Exercise, student: &str) -> Result<StudentData, ExerciseRunError> {
+    let student = student.trim();
+    if student.is_empty() {
+        return Err(ExerciseRunError::NoStudent);
+    }
+    if let DataSource::Course { file, .. } = &exercise.data {
+        return Err(ExerciseRunError::CourseFileNeeded { file: file.clone() });
+    }
+    let seed = student_seed(&exercise.id, student);
+    let mut rng = Rng::new(seed);
+    let mag = exercise.experiment.is_mag();
+    let truth = draw_truth(&mut rng, mag);
+    let sim_seed = rng.next_u64();
+    let simulated = if mag {
+        simulate::simulate_mag(
+            sim_seed,
+            &simulate::MagSimOptions { truth, ..simulate::MagSimOptions::default() },
+        )
+    } else {
+        simulate::simulate_acc(
+            sim_seed,
+            &simulate::AccSimOptions { truth, ..simulate::AccSimOptions::default() },
+        )
+    }
+    .map_err(ExperimentError::from)?;
+    let bin =
+        mwlog::write(mwlog::Layout::V01, mwlog::UNSET_CLOCK_S, mwlog::ValueType::Single, &simulated.samples)
+            .map_err(ExperimentError::from)?;
+    Ok(StudentData {
+        exercise: exercise.id.clone(),
+        student: student.to_string(),
+        seed,
+        params: params_text(&simulated.truth),
+        cal: simulated.truth.cal.to_params(),
+        truth: Some(simulated.truth),
+        samples: simulated.samples,
+        bin,
+    })
+}
+
+/// A course-file exercise's data: the file's bytes as the student loaded them, with the
+/// exercise's CAL_*.
+pub fn course_data(
+    exercise: &Exercise,
+    student: &str,
+    bytes: &[u8],
+) -> Result<StudentData, ExerciseRunError> {
+    let student = student.trim();
+    if student.is_empty() {
+        return Err(ExerciseRunError::NoStudent);
+    }
+    let cal: Vec<(String, f64)> = match &exercise.data {
+        DataSource::Course { cal, .. } => cal.iter().map(|(k, v)| (k.clone(), *v)).collect(),
+        DataSource::Simulator => Vec::new(),
+    };
+    let mut set = params::ParamSet::new();
+    for (name, value) in &cal {
+        set.insert(name, *value);
+    }
+    Ok(StudentData {
+        exercise: exercise.id.clone(),
+        student: student.to_string(),
+        seed: 0,
+        params: params::write(&set),
+        cal,
+        truth: None,
+        samples: input::load(bytes)?.samples,
+        bin: bytes.to_vec(),
+    })
+}

@@ -1,0 +1,351 @@
+//! Checking answers ([`grade`]): each against the lab's own fit of the student's data (the
+//! experiments the tabs run), and a wrong one against the numbers each known mistake gives
+//! ([`Expected`]), so that the verdict can name the likely cause.
+
+use std::collections::BTreeMap;
+use std::ops::ControlFlow;
+
+use serde::Serialize;
+
+use crate::attitude::BiasSign;
+use crate::exercise::data::{ExerciseRunError, StudentData};
+use crate::exercise::spec::{Exercise, Experiment};
+use crate::experiment::{self, Outcome, Request};
+use crate::lang::Note;
+
+/// A known mistake, recognised when the answer equals what that mistake gives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Cause {
+    /// b with the opposite sign (PX4's OFF is −b).
+    Sign,
+    /// K given for b, or b for K.
+    Swapped,
+    /// Fitted to g = 1 where g = 9.8 was asked (K 9.8 times too small).
+    GOne,
+    /// Fitted to g = 9.8 where g = 1 was asked.
+    GNine,
+    /// The magnetometer's b in gauss where the normalised b was asked.
+    Gauss,
+    /// PX4's calibration was not undone.
+    NotUndone,
+    /// The attitude with the course script's K (x − b).
+    CourseSign,
+    /// An angle in radians where degrees were asked.
+    Radians,
+}
+
+/// The lab's values for a student's data, and what each known mistake gives instead.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Expected {
+    /// The right answers, by quantity name.
+    pub values: BTreeMap<String, f64>,
+    /// Per mistake, the answers it gives (the same names).
+    pub mistakes: Vec<(Cause, BTreeMap<String, f64>)>,
+}
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+fn no_progress(_: &crate::fit::lm::Iteration) -> ControlFlow<()> {
+    ControlFlow::Continue(())
+}
+
+fn put_fit(values: &mut BTreeMap<String, f64>, prefix: &str, outcome: &Outcome) {
+    let r = &outcome.report;
+    for (i, a) in AXES.iter().enumerate() {
+        values.insert(format!("K{prefix}_{a}"), r.scale[i]);
+        values.insert(format!("b{prefix}_{a}"), r.bias[i]);
+        if let Some(g) = outcome.bias_gauss {
+            values.insert(format!("b_gauss_{a}"), g[i]);
+        }
+    }
+    values.insert(format!("cost{prefix}_before"), r.cost_before);
+    values.insert(format!("cost{prefix}_after"), r.cost_after);
+    if let Some(m) = outcome.mean_norm {
+        values.insert("mean_norm".to_string(), m);
+    }
+    if let Some(c) = outcome.cost_px4 {
+        values.insert("cost_px4".to_string(), c);
+    }
+}
+
+/// Every value of the experiment with the given CAL_*; pitch and roll (degrees) at the
+/// exercise's records with `sign`.
+fn values(
+    exercise: &Exercise,
+    data: &StudentData,
+    cal: &[(String, f64)],
+    sign: BiasSign,
+) -> Result<BTreeMap<String, f64>, ExerciseRunError> {
+    let request = Request { cal: cal.iter().cloned().collect(), undo: exercise.undo, ..Request::default() };
+    let mut out = BTreeMap::new();
+    match exercise.experiment {
+        Experiment::AccBasic => {
+            put_fit(&mut out, "", &experiment::calibrate_acc(&data.samples, &request, &mut no_progress)?);
+        }
+        Experiment::MagDesign => {
+            put_fit(&mut out, "", &experiment::calibrate_mag(&data.samples, &request, &mut no_progress)?);
+        }
+        Experiment::AccG => {
+            let comparison = experiment::compare_g(&data.samples, &request)?;
+            put_fit(&mut out, "", &comparison.g98);
+            put_fit(&mut out, "1", &comparison.g1);
+            let angled: Vec<_> =
+                exercise.quantities.iter().filter_map(|q| Some((q.name.as_str(), q.record?))).collect();
+            if !angled.is_empty() {
+                let series = experiment::compare_attitude(&comparison, &data.samples, sign, None)?.g98;
+                for (name, record) in angled {
+                    let k = record - 1;
+                    let angles = if name == "pitch" { &series.pitch } else { &series.roll };
+                    let value = angles
+                        .get(k)
+                        .ok_or(ExerciseRunError::RecordOutOfRange { record, records: series.records })?;
+                    out.insert(name.to_string(), value.to_degrees());
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The lab's values for `data`, and the known mistakes' (the module docs).
+pub fn expected(exercise: &Exercise, data: &StudentData) -> Result<Expected, ExerciseRunError> {
+    let right = values(exercise, data, &data.cal, BiasSign::Fit)?;
+    let mut mistakes = Vec::new();
+    let derived = |f: &dyn Fn(&str, f64) -> Option<f64>| -> BTreeMap<String, f64> {
+        right.iter().filter_map(|(k, &v)| Some((k.clone(), f(k, v)?))).collect()
+    };
+    mistakes.push((Cause::Sign, derived(&|k, v| k.starts_with('b').then_some(-v))));
+    mistakes.push((
+        Cause::Swapped,
+        derived(&|k, _| {
+            let partner = if let Some(rest) = k.strip_prefix('K') {
+                format!("b{rest}")
+            } else if let Some(rest) = k.strip_prefix('b').filter(|r| !r.starts_with("_gauss")) {
+                format!("K{rest}")
+            } else {
+                return None;
+            };
+            right.get(&partner).copied()
+        }),
+    ));
+    if !exercise.experiment.is_mag() {
+        mistakes.push((
+            Cause::GOne,
+            derived(&|k, v| match k {
+                "K_x" | "K_y" | "K_z" => Some(v / 9.8),
+                "cost_after" | "cost_before" => Some(v / (9.8 * 9.8)),
+                _ => None,
+            }),
+        ));
+        mistakes
+            .push((Cause::GNine, derived(&|k, v| matches!(k, "K1_x" | "K1_y" | "K1_z").then_some(v * 9.8))));
+    } else {
+        mistakes.push((
+            Cause::Gauss,
+            derived(&|k, _| {
+                let axis = k.strip_prefix("b_").filter(|a| a.len() == 1)?;
+                right.get(&format!("b_gauss_{axis}")).copied()
+            }),
+        ));
+    }
+    if !data.cal.is_empty() {
+        mistakes.push((Cause::NotUndone, values(exercise, data, &[], BiasSign::Fit)?));
+    }
+    if exercise.quantities.iter().any(|q| q.record.is_some()) {
+        let course = values(exercise, data, &data.cal, BiasSign::CourseScript)?;
+        mistakes.push((
+            Cause::CourseSign,
+            course.into_iter().filter(|(k, _)| k == "pitch" || k == "roll").collect(),
+        ));
+        mistakes
+            .push((Cause::Radians, derived(&|k, v| (k == "pitch" || k == "roll").then_some(v.to_radians()))));
+    }
+    // Only the quantities asked for, and only the mistakes that touch one of them.
+    for (_, values) in &mut mistakes {
+        values.retain(|k, _| exercise.quantity(k).is_some());
+    }
+    mistakes.retain(|(_, values)| !values.is_empty());
+    Ok(Expected { values: right, mistakes })
+}
+
+/// The verdict on one answer.
+#[derive(Debug, Clone, Serialize)]
+pub struct Verdict {
+    pub quantity: String,
+    /// The answer as given.
+    pub text: String,
+    /// The answer as a number (`None`: empty or not a number).
+    pub value: Option<f64>,
+    /// The lab's value.
+    pub expected: f64,
+    pub tolerance: f64,
+    pub correct: bool,
+    /// The likely cause of a wrong answer, when one is known.
+    pub cause: Option<Cause>,
+    /// What the student reads.
+    pub note: Note,
+}
+
+/// A student's verdicts and score.
+#[derive(Debug, Clone, Serialize)]
+pub struct Grade {
+    pub exercise: String,
+    pub student: String,
+    /// Answers within tolerance.
+    pub score: usize,
+    /// Quantities asked.
+    pub total: usize,
+    pub answers: Vec<Verdict>,
+}
+
+/// `x` with 6 significant digits.
+fn show(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = (5 - x.abs().log10().floor() as i64).clamp(0, 12) as usize;
+    format!("{x:.digits$}")
+}
+
+fn cause_note(cause: Cause, name: &str, value: f64, expected: &Expected) -> Note {
+    let v = show(value);
+    let (code, en, zh) = match cause {
+        Cause::Sign => (
+            "exercise.cause.sign",
+            format!("{v} is the lab's b with the opposite sign: the model is h = K (x + b), and PX4's CAL_*OFF is −b; give the fitted b"),
+            format!("{v} 与实验得到的 b 符号相反：模型是 h = K (x + b)，PX4 的 CAL_*OFF 等于 −b；请填写拟合得到的 b"),
+        ),
+        Cause::Swapped => (
+            "exercise.cause.swapped",
+            format!("{v} is the lab's value of the other parameter: K and b are swapped; K is the scale (about 1), b the bias added to x"),
+            format!("{v} 是另一个参数的值：K 与 b 填反了；K 是比例系数（约为 1），b 是加到 x 上的偏置"),
+        ),
+        Cause::GOne => (
+            "exercise.cause.g_one",
+            format!("{v} is what the fit to g = 1 gives: K is 9.8 times too small; fit to g = 9.8 m/s²"),
+            format!("{v} 是以 g = 1 拟合的结果：K 小了 9.8 倍；请以 g = 9.8 m/s² 拟合"),
+        ),
+        Cause::GNine => (
+            "exercise.cause.g_nine",
+            format!("{v} is what the fit to g = 9.8 gives: this quantity is of the fit to g = 1"),
+            format!("{v} 是以 g = 9.8 拟合的结果：这个量要求的是以 g = 1 拟合的结果"),
+        ),
+        Cause::Gauss => {
+            let m = expected.values.get("mean_norm").map_or_else(String::new, |m| show(*m));
+            (
+                "exercise.cause.gauss",
+                format!("{v} is b in gauss: b is asked for normalised, divided by the mean norm ({m} gauss)"),
+                format!("{v} 是以高斯为单位的 b：这里要求归一化的 b，即除以平均模长（{m} 高斯）"),
+            )
+        }
+        Cause::NotUndone => (
+            "exercise.cause.not_undone",
+            format!("{v} is what a fit of the data as PX4 calibrated them gives: first undo PX4's calibration, (x + OFF) ./ SCALE with the CAL_* of the .params file"),
+            format!("{v} 是直接拟合 PX4 标定后数据的结果：请先用 .params 文件中的 CAL_* 参数撤销 PX4 标定，(x + OFF) ./ SCALE"),
+        ),
+        Cause::CourseSign => (
+            "exercise.cause.course_sign",
+            format!("{v} is the angle with the bias subtracted, K (x − b), as the course's attitude script does: apply the model as fitted, K (x + b)"),
+            format!("{v} 是减去偏置 K (x − b) 得到的角度（课程姿态脚本的做法）：请按拟合的模型 K (x + b) 计算"),
+        ),
+        Cause::Radians => (
+            "exercise.cause.radians",
+            format!("{v} is the angle in radians: give it in degrees"),
+            format!("{v} 是以弧度表示的角度：请换算成度"),
+        ),
+    };
+    Note::new(code, en, zh).with(crate::params! {"quantity" => name, "value" => value})
+}
+
+fn judge(name: &str, text: &str, tolerance: f64, expected: &Expected) -> Verdict {
+    let e = expected.values.get(name).copied().unwrap_or(f64::NAN);
+    let trimmed = text.trim();
+    let parsed = trimmed.parse::<f64>().ok().filter(|v| v.is_finite());
+    let verdict = |value, correct, cause, note| Verdict {
+        quantity: name.to_string(),
+        text: text.to_string(),
+        value,
+        expected: e,
+        tolerance,
+        correct,
+        cause,
+        note,
+    };
+    let Some(v) = parsed else {
+        let note = if trimmed.is_empty() {
+            Note::new("exercise.no_answer", "no answer given", "未作答")
+        } else {
+            Note::new(
+                "exercise.not_a_number",
+                format!("{trimmed:?} is not a number: write it with a decimal point, e.g. 0.9912 or -1.2e-3"),
+                format!("{trimmed:?} 不是数字：请用小数点书写，例如 0.9912 或 -1.2e-3"),
+            )
+        };
+        return verdict(None, false, None, note.with(crate::params! {"quantity" => name}));
+    };
+    let params = crate::params! {"quantity" => name, "value" => v, "tolerance" => tolerance};
+    if (v - e).abs() <= tolerance {
+        let note = Note::new(
+            "exercise.correct",
+            format!("correct: {} is within {} of the lab's fit of your data", show(v), show(tolerance)),
+            format!("正确：{} 与实验对你的数据的拟合结果相差不超过 {}", show(v), show(tolerance)),
+        );
+        return verdict(Some(v), true, None, note.with(params));
+    }
+    for (cause, values) in &expected.mistakes {
+        let Some(&a) = values.get(name) else { continue };
+        // A mistake that scales the answer scales its precision too.
+        let scaled =
+            if matches!(cause, Cause::GOne | Cause::GNine | Cause::Radians | Cause::Gauss) && e != 0.0 {
+                tolerance * (a / e).abs()
+            } else {
+                tolerance
+            };
+        if (v - a).abs() <= scaled && (a - e).abs() > tolerance {
+            return verdict(Some(v), false, Some(*cause), cause_note(*cause, name, v, expected));
+        }
+    }
+    let note = Note::new(
+        "exercise.wrong",
+        format!(
+            "{} is not the lab's fit of your data (off by more than the tolerance {}); check each step of the experiment",
+            show(v),
+            show(tolerance)
+        ),
+        format!("{} 与实验对你的数据的拟合结果不符（超出容差 {}）；请逐步检查实验过程", show(v), show(tolerance)),
+    );
+    verdict(Some(v), false, None, note.with(params))
+}
+
+/// Checks a student's answers (`quantity name → text as typed`) against the lab's fit of
+/// their data: one [`Verdict`] per quantity the exercise asks for, in its order.
+pub fn grade(
+    exercise: &Exercise,
+    data: &StudentData,
+    answers: &BTreeMap<String, String>,
+) -> Result<Grade, ExerciseRunError> {
+    let expected = expected(exercise, data)?;
+    Ok(grade_with(exercise, data, &expected, answers))
+}
+
+/// [`grade`] with the expected values already computed.
+pub fn grade_with(
+    exercise: &Exercise,
+    data: &StudentData,
+    expected: &Expected,
+    answers: &BTreeMap<String, String>,
+) -> Grade {
+    let verdicts: Vec<Verdict> = exercise
+        .quantities
+        .iter()
+        .map(|q| judge(&q.name, answers.get(&q.name).map_or("", String::as_str), q.tolerance, expected))
+        .collect();
+    Grade {
+        exercise: exercise.id.clone(),
+        student: data.student.clone(),
+        score: verdicts.iter().filter(|v| v.correct).count(),
+        total: verdicts.len(),
+        answers: verdicts,
+    }
+}

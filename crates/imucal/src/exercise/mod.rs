@@ -1,0 +1,63 @@
+//! Exercises for a course website: a task, each student's own data, the answers checked.
+//! One definition of each exercise (a JSON file) is read by the page, `calib` and the tests.
+//!
+//! # The exercise file
+//! A JSON object (unknown keys are refused, so a misspelt key is not silently ignored):
+//!
+//! | field | what |
+//! |---|---|
+//! | `id` | letters, digits, `-`, `_` (at most 64); part of each student's seed |
+//! | `title`, `statement` | `{en, zh}`: the task in both languages |
+//! | `experiment` | `"acc-basic"` (accelerometer, g = 9.8), `"acc-g"` (g = 9.8 against g = 1, and the attitude), `"mag-design"` (magnetometer) |
+//! | `data` | `{source: "simulator"}` (each student's own recording), or `{source: "course", file, cal: {CAL_…: value}}` (a course file every student loads, with the CAL_* it was recorded with) |
+//! | `undo` | optional, `"course"` (default: `(x + OFF) ./ SCALE`) or `"px4"`: how the lab's own fit undoes PX4 |
+//! | `quantities` | `[{name, tolerance, record?}]`: the answers asked for (below), each accepted within ±`tolerance` of the lab's value, in its unit |
+//! | `hints` | optional `[{en, zh}]` |
+//! | `origin` | optional: the course site's origin (`https://course.example.edu`) the page sends the result to with `postMessage` |
+//!
+//! Quantities: `acc-basic`: `K_x K_y K_z b_x b_y b_z` (m/s²) `cost_before cost_after`;
+//! `acc-g`: those (g = 9.8), `K1_* b1_* cost1_after` (g = 1), `pitch`, `roll` (degrees, with
+//! `record`, counted from 1: the g = 9.8 fit applied to the log's rows 1–3, `M (x + b)`);
+//! `mag-design`: `K_*`, `b_*` (normalised), `b_gauss_*` (gauss), `mean_norm` (gauss),
+//! `cost_before cost_after cost_px4`. [`Exercise::from_json`] reads the tree
+//! ([`json::Json`]) and names the field of any problem by its path ([`ExerciseError`]).
+//!
+//! # Each student's data
+//! [`student_data`]: FNV-1a 64 of `exercise id + "\n" + student id` ([`student_seed`])
+//! seeds SplitMix64, which draws the board and then the simulator's seed:
+//! - accelerometer: per axis `K = 1 ± U(0.01, 0.04)`, `b = ±U(0.05, 0.35)` m/s², σ = 0.02,
+//!   g = 9.8; CAL_ACC0_*OFF = −b + U(−0.03, 0.03) and *SCALE = K + U(−0.003, 0.003) (an
+//!   earlier calibration, rounded to 4 decimals); the course's 10 poses;
+//! - magnetometer: `K = 1 ± U(0.01, 0.05)`, `b = ±U(0.03, 0.15)` gauss, field U(0.45, 0.55)
+//!   gauss, σ = 0.002; CAL_MAG0_*OFF = −b + U(−0.02, 0.02), SCALE 1, ODIAG 0; six faces.
+//!
+//! The `.bin` is the course logger's MWLOGV01 (float32), and the `.params` file the board's
+//! parameters ([`crate::simulate::board_params`]) as QGroundControl writes them.
+//!
+//! # Checking
+//! [`grade`]: each answer against the lab's own fit of the student's data
+//! ([`crate::experiment`], as the tabs run it with the board's CAL_*). A wrong answer is
+//! compared with what each known mistake gives ([`Cause`]): b with the opposite sign, K and
+//! b swapped, g = 1 instead of 9.8 (and 9.8 for 1), the magnetometer's b in gauss, PX4's
+//! calibration not undone (the fit of the data as logged), the attitude with the course
+//! script's `K (x − b)`, radians for degrees; an answer is correct first, and a mistake is
+//! named only when its value differs from the right one by more than the tolerance.
+//!
+//! # Files
+//! `json.rs` (the tree), `spec.rs` (the exercise), `builtin.rs` (the three built in),
+//! `data.rs` (the student's data), `grade.rs` (the checking).
+
+mod builtin;
+mod data;
+mod grade;
+pub mod json;
+mod spec;
+
+pub use builtin::{builtin, BUILTIN};
+pub use data::{course_data, student_data, student_seed, ExerciseRunError, StudentData};
+pub use grade::{expected, grade, grade_with, Cause, Expected, Grade, Verdict};
+pub use spec::{DataSource, Exercise, ExerciseError, Experiment, Quantity, Text, EXPERIMENTS};
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests;

@@ -1,0 +1,442 @@
+//! An exercise ([`Exercise`]) read from its JSON tree ([`Exercise::from_json`]), every
+//! problem an [`ExerciseError`] that names the field by its path.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::exercise::json::Json;
+use crate::lang::{Bilingual, Params};
+use crate::px4::Undo;
+
+/// A text in both languages.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Text {
+    pub en: String,
+    pub zh: String,
+}
+
+/// The experiment of the lecture an exercise belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Experiment {
+    /// The basic experiment: the accelerometer fitted to g = 9.8.
+    #[serde(rename = "acc-basic")]
+    AccBasic,
+    /// The analysis experiment: g = 9.8 against g = 1, and the attitude.
+    #[serde(rename = "acc-g")]
+    AccG,
+    /// The design experiment: the magnetometer.
+    #[serde(rename = "mag-design")]
+    MagDesign,
+}
+
+/// The names of `experiment` in the schema.
+pub const EXPERIMENTS: [&str; 3] = ["acc-basic", "acc-g", "mag-design"];
+
+const ACC_BASIC: &[&str] = &["K_x", "K_y", "K_z", "b_x", "b_y", "b_z", "cost_before", "cost_after"];
+const ACC_G: &[&str] = &[
+    "K_x",
+    "K_y",
+    "K_z",
+    "b_x",
+    "b_y",
+    "b_z",
+    "cost_before",
+    "cost_after",
+    "K1_x",
+    "K1_y",
+    "K1_z",
+    "b1_x",
+    "b1_y",
+    "b1_z",
+    "cost1_after",
+    "pitch",
+    "roll",
+];
+const MAG_DESIGN: &[&str] = &[
+    "K_x",
+    "K_y",
+    "K_z",
+    "b_x",
+    "b_y",
+    "b_z",
+    "b_gauss_x",
+    "b_gauss_y",
+    "b_gauss_z",
+    "mean_norm",
+    "cost_before",
+    "cost_after",
+    "cost_px4",
+];
+
+impl Experiment {
+    /// The name in the schema.
+    pub fn id(self) -> &'static str {
+        match self {
+            Experiment::AccBasic => "acc-basic",
+            Experiment::AccG => "acc-g",
+            Experiment::MagDesign => "mag-design",
+        }
+    }
+
+    /// The quantities an exercise of this experiment can ask for.
+    pub fn quantities(self) -> &'static [&'static str] {
+        match self {
+            Experiment::AccBasic => ACC_BASIC,
+            Experiment::AccG => ACC_G,
+            Experiment::MagDesign => MAG_DESIGN,
+        }
+    }
+
+    /// The magnetometer's experiment.
+    pub fn is_mag(self) -> bool {
+        self == Experiment::MagDesign
+    }
+}
+
+/// Where a student's data come from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "source", rename_all = "snake_case")]
+pub enum DataSource {
+    /// The simulator, seeded from the exercise's id and the student's id: each student has
+    /// their own recording.
+    Simulator,
+    /// A course file every student loads themselves (it is not shipped with the lab), with
+    /// the CAL_* parameters the board had applied.
+    Course { file: String, cal: BTreeMap<String, f64> },
+}
+
+/// One quantity to answer.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Quantity {
+    /// One of the experiment's [`Experiment::quantities`]; the answer form's input name.
+    pub name: String,
+    /// Largest accepted |answer − the lab's value|, in the quantity's unit.
+    pub tolerance: f64,
+    /// `pitch`, `roll`: the record, counted from 1 as MATLAB counts columns.
+    pub record: Option<usize>,
+}
+
+/// An exercise: what the page shows, what the student answers, how it is checked.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Exercise {
+    pub id: String,
+    pub title: Text,
+    pub statement: Text,
+    pub experiment: Experiment,
+    pub data: DataSource,
+    /// How PX4's calibration is undone for the lab's own fit: the course's convention unless
+    /// the exercise says `"px4"`.
+    pub undo: Undo,
+    pub quantities: Vec<Quantity>,
+    pub hints: Vec<Text>,
+    /// The embedding course site's origin (`https://course.example.edu`) the page sends the
+    /// result to with `postMessage`; none: the result is only shown and downloadable.
+    pub origin: Option<String>,
+}
+
+/// What is wrong with an exercise file, naming the field by its path.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ExerciseError {
+    #[error("the exercise has no field \"{field}\": add it (see the exercise schema in the README)")]
+    Missing { field: String },
+    #[error("the exercise's field \"{field}\" must be {}, not {}", expected.0, found.0)]
+    WrongType { field: String, expected: (&'static str, &'static str), found: (&'static str, &'static str) },
+    #[error("the exercise has an unknown field \"{field}\": expected one of {expected}")]
+    UnknownField { field: String, expected: String },
+    #[error("the exercise's field \"{field}\" is invalid: {en}")]
+    BadValue { field: String, en: String, zh: String },
+}
+
+impl ExerciseError {
+    /// The path of the field concerned.
+    pub fn field(&self) -> &str {
+        match self {
+            ExerciseError::Missing { field }
+            | ExerciseError::WrongType { field, .. }
+            | ExerciseError::UnknownField { field, .. }
+            | ExerciseError::BadValue { field, .. } => field,
+        }
+    }
+}
+
+impl Bilingual for ExerciseError {
+    fn zh(&self) -> String {
+        match self {
+            ExerciseError::Missing { field } => {
+                format!("练习文件缺少字段“{field}”：请补上（练习文件格式见 README）")
+            }
+            ExerciseError::WrongType { field, expected, found } => {
+                format!("练习文件的字段“{field}”应为{}，而不是{}", expected.1, found.1)
+            }
+            ExerciseError::UnknownField { field, expected } => {
+                format!("练习文件中有未知字段“{field}”：应为 {expected} 之一")
+            }
+            ExerciseError::BadValue { field, zh, .. } => format!("练习文件的字段“{field}”无效：{zh}"),
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            ExerciseError::Missing { .. } => "exercise.missing_field",
+            ExerciseError::WrongType { .. } => "exercise.wrong_type",
+            ExerciseError::UnknownField { .. } => "exercise.unknown_field",
+            ExerciseError::BadValue { .. } => "exercise.bad_value",
+        }
+    }
+
+    fn params(&self) -> Params {
+        crate::params! {"field" => self.field()}
+    }
+}
+
+fn bad(field: &str, en: impl Into<String>, zh: impl Into<String>) -> ExerciseError {
+    ExerciseError::BadValue { field: field.to_string(), en: en.into(), zh: zh.into() }
+}
+
+fn path(parent: &str, key: &str) -> String {
+    if parent.is_empty() {
+        key.to_string()
+    } else {
+        format!("{parent}.{key}")
+    }
+}
+
+/// An object's members, refusing keys outside `allowed` (a misspelt key would otherwise be
+/// silently ignored).
+fn object<'a>(value: &'a Json, field: &str, allowed: &[&str]) -> Result<&'a [(String, Json)], ExerciseError> {
+    let Json::Object(members) = value else {
+        return Err(wrong(field, value, ("an object", "对象")));
+    };
+    if let Some((key, _)) = members.iter().find(|(k, _)| !allowed.contains(&k.as_str())) {
+        return Err(ExerciseError::UnknownField { field: path(field, key), expected: allowed.join(", ") });
+    }
+    Ok(members)
+}
+
+fn wrong(field: &str, value: &Json, expected: (&'static str, &'static str)) -> ExerciseError {
+    ExerciseError::WrongType { field: field.to_string(), expected, found: value.kind() }
+}
+
+fn member<'a>(value: &'a Json, parent: &str, key: &str) -> Result<&'a Json, ExerciseError> {
+    value.get(key).ok_or_else(|| ExerciseError::Missing { field: path(parent, key) })
+}
+
+fn text_of(value: &Json, field: &str) -> Result<String, ExerciseError> {
+    match value {
+        Json::String(s) if !s.trim().is_empty() => Ok(s.clone()),
+        Json::String(_) => Err(bad(field, "it is empty; write the text", "内容为空；请填写文字")),
+        other => Err(wrong(field, other, ("text", "文本"))),
+    }
+}
+
+fn string(value: &Json, parent: &str, key: &str) -> Result<String, ExerciseError> {
+    text_of(member(value, parent, key)?, &path(parent, key))
+}
+
+fn number(value: &Json, field: &str) -> Result<f64, ExerciseError> {
+    match value {
+        Json::Number(x) if x.is_finite() => Ok(*x),
+        other => Err(wrong(field, other, ("a number", "数字"))),
+    }
+}
+
+fn bilingual(value: &Json, field: &str) -> Result<Text, ExerciseError> {
+    object(value, field, &["en", "zh"])?;
+    Ok(Text { en: string(value, field, "en")?, zh: string(value, field, "zh")? })
+}
+
+/// `scheme://host[:port]`, http or https, nothing after it: what `postMessage` takes.
+fn origin(value: &Json, field: &str) -> Result<String, ExerciseError> {
+    let text = text_of(value, field)?;
+    let rest = text.strip_prefix("https://").or_else(|| text.strip_prefix("http://"));
+    let host_ok = rest.is_some_and(|r| {
+        !r.is_empty()
+            && r.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | ':' | '[' | ']'))
+    });
+    if !host_ok {
+        return Err(bad(
+            field,
+            format!("{text:?} is not an origin; write the course site's scheme and host only, e.g. \"https://course.example.edu\" (never \"*\")"),
+            format!("{text:?} 不是一个源（origin）；只写课程网站的协议和主机名，例如 \"https://course.example.edu\"（不能写 \"*\"）"),
+        ));
+    }
+    Ok(text)
+}
+
+fn quantity(value: &Json, field: &str, experiment: Experiment) -> Result<Quantity, ExerciseError> {
+    object(value, field, &["name", "tolerance", "record"])?;
+    let name = string(value, field, "name")?;
+    let names = experiment.quantities();
+    if !names.contains(&name.as_str()) {
+        let list = names.join(", ");
+        return Err(bad(
+            &path(field, "name"),
+            format!("{name:?} is not a quantity of the {} experiment; choose one of {list}", experiment.id()),
+            format!("{name:?} 不是 {} 实验的量；请从 {list} 中选择", experiment.id()),
+        ));
+    }
+    let tolerance = number(member(value, field, "tolerance")?, &path(field, "tolerance"))?;
+    if tolerance <= 0.0 {
+        return Err(bad(
+            &path(field, "tolerance"),
+            format!("{tolerance} is not a tolerance; it must be a positive number in the quantity's unit"),
+            format!("{tolerance} 不是有效的容差；应为正数，单位与该量相同"),
+        ));
+    }
+    let angle = matches!(name.as_str(), "pitch" | "roll");
+    let record = match value.get("record") {
+        None if angle => return Err(ExerciseError::Missing { field: path(field, "record") }),
+        None => None,
+        Some(r) if !angle => {
+            let _ = r;
+            return Err(bad(
+                &path(field, "record"),
+                format!("only pitch and roll are read at a record, not {name}; remove \"record\""),
+                format!("只有 pitch 和 roll 取自某条记录，{name} 不是；请删除 \"record\""),
+            ));
+        }
+        Some(r) => {
+            let n = number(r, &path(field, "record"))?;
+            if n < 1.0 || n.fract() != 0.0 || n > 1e9 {
+                return Err(bad(
+                    &path(field, "record"),
+                    format!("{n} is not a record number; records are counted from 1"),
+                    format!("{n} 不是记录编号；记录从 1 开始编号"),
+                ));
+            }
+            Some(n as usize)
+        }
+    };
+    Ok(Quantity { name, tolerance, record })
+}
+
+fn data_source(value: &Json, field: &str) -> Result<DataSource, ExerciseError> {
+    let source = string(value, field, "source")?;
+    match source.as_str() {
+        "simulator" => {
+            object(value, field, &["source"])?;
+            Ok(DataSource::Simulator)
+        }
+        "course" => {
+            object(value, field, &["source", "file", "cal"])?;
+            let file = string(value, field, "file")?;
+            let mut cal = BTreeMap::new();
+            if let Some(c) = value.get("cal") {
+                let cal_field = path(field, "cal");
+                let Json::Object(members) = c else {
+                    return Err(wrong(&cal_field, c, ("an object", "对象")));
+                };
+                for (name, v) in members {
+                    if !name.starts_with("CAL_") {
+                        return Err(bad(
+                            &path(&cal_field, name),
+                            "a PX4 calibration parameter's name starts with CAL_ (CAL_ACC0_XOFF, …)",
+                            "PX4 标定参数名以 CAL_ 开头（CAL_ACC0_XOFF 等）",
+                        ));
+                    }
+                    cal.insert(name.clone(), number(v, &path(&cal_field, name))?);
+                }
+            }
+            Ok(DataSource::Course { file, cal })
+        }
+        other => Err(bad(
+            &path(field, "source"),
+            format!("{other:?} is not a data source; choose \"simulator\" or \"course\""),
+            format!("{other:?} 不是数据来源；请选择 \"simulator\" 或 \"course\""),
+        )),
+    }
+}
+
+const TOP: &[&str] =
+    &["id", "title", "statement", "experiment", "data", "undo", "quantities", "hints", "origin"];
+
+impl Exercise {
+    /// Reads and checks an exercise (the schema is in the module docs).
+    pub fn from_json(value: &Json) -> Result<Exercise, ExerciseError> {
+        object(value, "", TOP).map_err(|e| match e {
+            ExerciseError::WrongType { found, .. } => ExerciseError::WrongType {
+                field: "(the whole file)".to_string(),
+                expected: ("an object", "对象"),
+                found,
+            },
+            other => other,
+        })?;
+        let id = string(value, "", "id")?;
+        if !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') || id.len() > 64 {
+            return Err(bad(
+                "id",
+                format!("{id:?} may hold only letters, digits, - and _ (at most 64)"),
+                format!("{id:?} 只能包含字母、数字、- 和 _（最多 64 个）"),
+            ));
+        }
+        let title = bilingual(member(value, "", "title")?, "title")?;
+        let statement = bilingual(member(value, "", "statement")?, "statement")?;
+        let experiment = match string(value, "", "experiment")?.as_str() {
+            "acc-basic" => Experiment::AccBasic,
+            "acc-g" => Experiment::AccG,
+            "mag-design" => Experiment::MagDesign,
+            other => {
+                let list = EXPERIMENTS.join(", ");
+                return Err(bad(
+                    "experiment",
+                    format!("{other:?} is not an experiment; choose one of {list}"),
+                    format!("{other:?} 不是实验名；请从 {list} 中选择"),
+                ));
+            }
+        };
+        let data = data_source(member(value, "", "data")?, "data")?;
+        let undo = match value.get("undo") {
+            None => Undo::Course,
+            Some(u) => match text_of(u, "undo")?.as_str() {
+                "course" => Undo::Course,
+                "px4" => Undo::Px4,
+                other => {
+                    return Err(bad(
+                        "undo",
+                        format!("{other:?} is not a convention; choose \"course\" or \"px4\""),
+                        format!("{other:?} 不是撤销约定；请选择 \"course\" 或 \"px4\""),
+                    ))
+                }
+            },
+        };
+        let list = member(value, "", "quantities")?;
+        let Json::Array(items) = list else { return Err(wrong("quantities", list, ("a list", "列表"))) };
+        if items.is_empty() {
+            return Err(bad(
+                "quantities",
+                "the list is empty; ask for at least one quantity",
+                "列表为空；至少要求一个量",
+            ));
+        }
+        let mut quantities: Vec<Quantity> = Vec::with_capacity(items.len());
+        for (i, item) in items.iter().enumerate() {
+            let field = format!("quantities[{i}]");
+            let q = quantity(item, &field, experiment)?;
+            if quantities.iter().any(|p| p.name == q.name) {
+                return Err(bad(
+                    &format!("{field}.name"),
+                    format!("{} is asked for twice; each answer has one input", q.name),
+                    format!("{} 出现了两次；每个答案只有一个输入框", q.name),
+                ));
+            }
+            quantities.push(q);
+        }
+        let hints = match value.get("hints") {
+            None => Vec::new(),
+            Some(Json::Array(items)) => items
+                .iter()
+                .enumerate()
+                .map(|(i, h)| bilingual(h, &format!("hints[{i}]")))
+                .collect::<Result<_, _>>()?,
+            Some(other) => return Err(wrong("hints", other, ("a list", "列表"))),
+        };
+        let origin = value.get("origin").map(|o| origin(o, "origin")).transpose()?;
+        Ok(Exercise { id, title, statement, experiment, data, undo, quantities, hints, origin })
+    }
+
+    /// The quantity named `name`, if asked for.
+    pub fn quantity(&self, name: &str) -> Option<&Quantity> {
+        self.quantities.iter().find(|q| q.name == name)
+    }
+}

@@ -1,0 +1,203 @@
+use std::collections::BTreeMap;
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use super::*;
+use crate::lang::Bilingual;
+
+fn parse_text(text: &str) -> Result<Exercise, ExerciseError> {
+    let tree: json::Json = serde_json::from_str(text).unwrap();
+    Exercise::from_json(&tree)
+}
+
+fn builtin_exercise(id: &str) -> Exercise {
+    parse_text(builtin(id).unwrap()).unwrap()
+}
+
+/// The built-in exercise with one member replaced (or removed with `null`).
+fn altered(id: &str, path: &[&str], value: serde_json::Value) -> Result<Exercise, ExerciseError> {
+    let mut tree: serde_json::Value = serde_json::from_str(builtin(id).unwrap()).unwrap();
+    let mut node = &mut tree;
+    for key in &path[..path.len() - 1] {
+        node = match key.parse::<usize>() {
+            Ok(i) => &mut node[i],
+            Err(_) => &mut node[*key],
+        };
+    }
+    let last = path[path.len() - 1];
+    if value.is_null() {
+        node.as_object_mut().unwrap().remove(last);
+    } else {
+        node[last] = value;
+    }
+    parse_text(&tree.to_string())
+}
+
+#[test]
+fn the_built_in_exercises_are_valid() {
+    for (id, _) in BUILTIN {
+        let e = builtin_exercise(id);
+        assert_eq!(e.id, id);
+        assert_eq!(e.experiment.id(), id);
+        assert!(!e.quantities.is_empty());
+    }
+}
+
+#[test]
+fn a_malformed_exercise_names_its_field() {
+    use serde_json::json;
+    let cases: Vec<(Vec<&str>, serde_json::Value, &str, &str)> = vec![
+        (vec!["title"], serde_json::Value::Null, "exercise.missing_field", "title"),
+        (vec!["title", "zh"], serde_json::Value::Null, "exercise.missing_field", "title.zh"),
+        (vec!["experiment"], json!("acc-fancy"), "exercise.bad_value", "experiment"),
+        (
+            vec!["quantities", "1", "tolerance"],
+            json!("0.1"),
+            "exercise.wrong_type",
+            "quantities[1].tolerance",
+        ),
+        (vec!["quantities", "2", "tolerance"], json!(-1), "exercise.bad_value", "quantities[2].tolerance"),
+        (vec!["quantities", "0", "name"], json!("K_w"), "exercise.bad_value", "quantities[0].name"),
+        (
+            vec!["quantities", "0", "tolerence"],
+            json!(0.1),
+            "exercise.unknown_field",
+            "quantities[0].tolerence",
+        ),
+        (vec!["data", "source"], json!("dropbox"), "exercise.bad_value", "data.source"),
+        (vec!["origin"], json!("*"), "exercise.bad_value", "origin"),
+        (vec!["origin"], json!("https://course.example.edu/lab"), "exercise.bad_value", "origin"),
+        (vec!["hints"], json!("read the slides"), "exercise.wrong_type", "hints"),
+        (vec!["quantities"], json!([]), "exercise.bad_value", "quantities"),
+    ];
+    for (path, value, code, field) in cases {
+        let e = altered("acc-basic", &path, value).expect_err(field);
+        assert_eq!((e.code(), e.field()), (code, field), "{e}");
+        assert!(e.to_string().contains(field) && e.zh().contains(field), "{e} / {}", e.zh());
+    }
+    // pitch needs its record, and nothing else takes one.
+    let e = altered("acc-g", &["quantities", "12", "record"], serde_json::Value::Null).unwrap_err();
+    assert_eq!(e.field(), "quantities[12].record");
+    let e = altered("acc-basic", &["quantities", "0", "record"], json!(3)).unwrap_err();
+    assert_eq!(e.field(), "quantities[0].record");
+    let e = parse_text("[1, 2]").unwrap_err();
+    assert_eq!(e.code(), "exercise.wrong_type");
+    let ok = altered("acc-basic", &["origin"], json!("http://127.0.0.1:8080")).unwrap();
+    assert_eq!(ok.origin.as_deref(), Some("http://127.0.0.1:8080"));
+}
+
+#[test]
+fn the_seed_is_fnv1a_of_the_exercise_and_the_student() {
+    // FNV-1a 64 of "acc-basic\n2024001", by the reference definition (Python: h ^= b;
+    // h = h * 0x100000001b3 mod 2^64 from 0xcbf29ce484222325).
+    assert_eq!(student_seed("acc-basic", "2024001"), 0xc1d4_c697_472c_d9f0);
+    assert_eq!(student_seed("acc-basic", "  2024001 "), student_seed("acc-basic", "2024001"));
+    assert_ne!(student_seed("acc-g", "2024001"), student_seed("acc-basic", "2024001"));
+}
+
+fn answers_of(values: &BTreeMap<String, f64>, exercise: &Exercise) -> BTreeMap<String, String> {
+    exercise
+        .quantities
+        .iter()
+        .filter_map(|q| Some((q.name.clone(), format!("{}", values.get(&q.name)?))))
+        .collect()
+}
+
+fn causes(grade: &Grade) -> Vec<(String, Option<Cause>, bool)> {
+    grade.answers.iter().map(|v| (v.quantity.clone(), v.cause, v.correct)).collect()
+}
+
+#[test]
+fn right_answers_pass_and_each_known_mistake_is_named() {
+    for id in ["acc-basic", "acc-g", "mag-design"] {
+        let exercise = builtin_exercise(id);
+        for student in ["2024001", "li.wei", "学生7"] {
+            let data = student_data(&exercise, student).unwrap();
+            let expected = expected(&exercise, &data).unwrap();
+            // The lab's own numbers, rounded as a student would write them.
+            let right: BTreeMap<String, String> =
+                expected.values.iter().map(|(k, v)| (k.clone(), format!("{:.5}", v))).collect();
+            let g = grade_with(&exercise, &data, &expected, &right);
+            assert_eq!(g.score, g.total, "{id} {student}: {:?}", causes(&g));
+            for (cause, values) in &expected.mistakes {
+                let g = grade_with(&exercise, &data, &expected, &answers_of(values, &exercise));
+                let answered: Vec<_> = g.answers.iter().filter(|v| v.value.is_some()).collect();
+                // Every answer this mistake gives is right (it changes nothing there) or put down to it.
+                // Two mistakes can give the same number within the tolerance (the attitude's
+                // K (x − b) and the data not undone move an angle alike): the first is named.
+                let alike = |v: &&Verdict| {
+                    expected.mistakes.iter().any(|(c, m)| {
+                        Some(*c) == v.cause
+                            && m.get(&v.quantity)
+                                .is_some_and(|a| (a - values[&v.quantity]).abs() <= 2.0 * v.tolerance)
+                    })
+                };
+                assert!(
+                    answered.iter().all(|v| v.correct || v.cause == Some(*cause) || alike(v)),
+                    "{id} {student} {cause:?}: {:?}",
+                    causes(&g)
+                );
+                assert!(
+                    answered.iter().any(|v| v.cause.is_some()),
+                    "{id} {student} {cause:?}: {:?}",
+                    causes(&g)
+                );
+                for v in answered.iter().filter(|v| !v.correct) {
+                    assert!(v.note.code.starts_with("exercise.cause.") && !v.note.zh.is_empty());
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_mistakes_the_course_names_are_all_recognised() {
+    let exercise = builtin_exercise("acc-basic");
+    let data = student_data(&exercise, "2024001").unwrap();
+    let expected = expected(&exercise, &data).unwrap();
+    let e = |k: &str| expected.values[k];
+    let mut answers = BTreeMap::new();
+    answers.insert("b_x".to_string(), format!("{:.4}", -e("b_x")));
+    answers.insert("b_y".to_string(), format!("{:.4}", e("K_y")));
+    answers.insert("K_x".to_string(), format!("{:.5}", e("K_x") / 9.8));
+    answers.insert("K_y".to_string(), "0,99".to_string());
+    let g = grade_with(&exercise, &data, &expected, &answers);
+    let by = |q: &str| g.answers.iter().find(|v| v.quantity == q).unwrap();
+    assert_eq!(by("b_x").cause, Some(Cause::Sign));
+    assert_eq!(by("b_y").cause, Some(Cause::Swapped));
+    assert_eq!(by("K_x").cause, Some(Cause::GOne));
+    assert_eq!(by("K_y").note.code, "exercise.not_a_number");
+    assert_eq!(by("K_z").note.code, "exercise.no_answer");
+    assert_eq!(g.score, 0);
+    // Not undone: the fit of the data as logged differs by more than the tolerances.
+    let (_, logged) = expected.mistakes.iter().find(|(c, _)| *c == Cause::NotUndone).unwrap();
+    let g = grade_with(&exercise, &data, &expected, &answers_of(logged, &exercise));
+    assert!(g
+        .answers
+        .iter()
+        .filter(|v| v.quantity.starts_with('b'))
+        .all(|v| v.cause == Some(Cause::NotUndone)));
+    // The magnetometer's b in gauss.
+    let mag = builtin_exercise("mag-design");
+    let data = student_data(&mag, "2024001").unwrap();
+    let expected = super::expected(&mag, &data).unwrap();
+    let answers: BTreeMap<String, String> =
+        [("b_z".to_string(), format!("{:.4}", expected.values["b_gauss_z"]))].into_iter().collect();
+    let g = grade_with(&mag, &data, &expected, &answers);
+    assert_eq!(g.answers.iter().find(|v| v.quantity == "b_z").unwrap().cause, Some(Cause::Gauss));
+}
+
+#[test]
+fn each_student_has_a_board_of_their_own() {
+    let exercise = builtin_exercise("acc-basic");
+    let a = student_data(&exercise, "2024001").unwrap();
+    let b = student_data(&exercise, "2024002").unwrap();
+    assert_ne!(a.bin, b.bin);
+    assert_eq!(a.bin, student_data(&exercise, "2024001").unwrap().bin);
+    assert!(a.params.contains("CAL_ACC0_XOFF") && a.params.starts_with("# Onboard parameters"));
+    assert_eq!(a.cal.len(), 6);
+    // The logger kept the course's 10 feature points.
+    assert_eq!(crate::capture::logged_points(&a.samples).len(), 10);
+    assert_eq!(student_data(&exercise, "  ").unwrap_err().code(), "exercise.no_student");
+}
