@@ -94,6 +94,12 @@ pub enum Command {
     /// Print the board's parameters in a MAVLink recording (.tlog or raw bytes: its
     /// PARAM_VALUE messages) as a QGroundControl .params file.
     Params { recording: PathBuf },
+    /// Exercises for a course website: the built-in ones, each student's data, a class's
+    /// answers checked (EXERCISE is a built-in id or the path of an exercise's JSON file).
+    Exercise {
+        #[command(subcommand)]
+        command: ExerciseCommand,
+    },
     /// Run the capture state machine over a MAVLink recording (.tlog or raw bytes).
     Capture {
         sensor: SensorArg,
@@ -103,6 +109,33 @@ pub enum Command {
         /// Print a JSON summary.
         #[arg(long)]
         json: bool,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+pub enum ExerciseCommand {
+    /// The built-in exercises: id, experiment, title and the quantities asked.
+    List,
+    /// A student's recording: FILE.bin (the course logger's layout) and FILE.params (the
+    /// board's CAL_*), the same bytes the page downloads for that student.
+    Data {
+        exercise: String,
+        #[arg(long)]
+        student: String,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Check a class's answers: ANSWERS.csv has the header student,K_x,… (the quantities'
+    /// names); each student's verdict per quantity and score, with what the page says.
+    Grade {
+        exercise: String,
+        answers: PathBuf,
+        /// A list of {student, score, total, answers: [{quantity, value, expected, correct, cause, …}]}.
+        #[arg(long)]
+        json: bool,
+        /// The course file of an exercise whose data are a course file.
+        #[arg(long)]
+        data: Option<PathBuf>,
     },
 }
 

@@ -5,6 +5,7 @@
 //! in Chinese when `LANG` starts with `zh`), 2 a usage error.
 
 mod args;
+mod exercise;
 mod plot;
 mod report;
 
@@ -29,7 +30,7 @@ use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UndoArg};
 
 /// A failure to report: the message in both languages.
 #[derive(Debug)]
-struct Failure(Note);
+pub(crate) struct Failure(pub(crate) Note);
 
 impl<E: Bilingual> From<E> for Failure {
     fn from(e: E) -> Self {
@@ -46,15 +47,15 @@ fn io_failure(path: &Path, e: std::io::Error, writing: bool) -> Failure {
     })
 }
 
-fn read(path: &Path) -> Result<Vec<u8>, Failure> {
+pub(crate) fn read(path: &Path) -> Result<Vec<u8>, Failure> {
     std::fs::read(path).map_err(|e| io_failure(path, e, false))
 }
 
-fn write(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+pub(crate) fn write(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
     std::fs::write(path, bytes).map_err(|e| io_failure(path, e, true))
 }
 
-fn chinese() -> bool {
+pub(crate) fn chinese() -> bool {
     ["LC_ALL", "LC_MESSAGES", "LANG"]
         .iter()
         .find_map(|k| std::env::var(k).ok().filter(|v| !v.is_empty()))
@@ -73,7 +74,7 @@ fn main() -> ExitCode {
     }
 }
 
-fn json(value: &impl serde::Serialize) -> Result<(), Failure> {
+pub(crate) fn json(value: &impl serde::Serialize) -> Result<(), Failure> {
     let text = serde_json::to_string_pretty(value).map_err(|e| {
         Failure(Note::new("cli.json", format!("internal error: {e}"), format!("内部错误：{e}")))
     })?;
@@ -121,6 +122,7 @@ fn run(command: Command) -> Result<(), Failure> {
             eprintln!("wrote {} ({} bytes)", out.display(), bytes.len());
             Ok(())
         }
+        Command::Exercise { command } => exercise::run(command),
         Command::Params { recording } => {
             let bytes = read(&recording)?;
             let read = imucal::io::tlog::decode(&bytes);

@@ -205,7 +205,12 @@ fn show(x: f64) -> String {
         return format!("{x}");
     }
     let digits = (5 - x.abs().log10().floor() as i64).clamp(0, 12) as usize;
-    format!("{x:.digits$}")
+    let text = format!("{x:.digits$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
 }
 
 fn cause_note(cause: Cause, name: &str, value: f64, expected: &Expected) -> Note {
@@ -288,8 +293,8 @@ fn judge(name: &str, text: &str, tolerance: f64, expected: &Expected) -> Verdict
     if (v - e).abs() <= tolerance {
         let note = Note::new(
             "exercise.correct",
-            format!("correct: {} is within {} of the lab's fit of your data", show(v), show(tolerance)),
-            format!("正确：{} 与实验对你的数据的拟合结果相差不超过 {}", show(v), show(tolerance)),
+            format!("{} is within {} of the lab's fit of your data", show(v), show(tolerance)),
+            format!("{} 与实验对你的数据的拟合结果相差不超过 {}", show(v), show(tolerance)),
         );
         return verdict(Some(v), true, None, note.with(params));
     }

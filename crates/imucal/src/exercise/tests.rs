@@ -117,7 +117,7 @@ fn right_answers_pass_and_each_known_mistake_is_named() {
             let expected = expected(&exercise, &data).unwrap();
             // The lab's own numbers, rounded as a student would write them.
             let right: BTreeMap<String, String> =
-                expected.values.iter().map(|(k, v)| (k.clone(), format!("{:.5}", v))).collect();
+                expected.values.iter().map(|(k, v)| (k.clone(), format!("{v:.5e}"))).collect();
             let g = grade_with(&exercise, &data, &expected, &right);
             assert_eq!(g.score, g.total, "{id} {student}: {:?}", causes(&g));
             for (cause, values) in &expected.mistakes {

@@ -1,0 +1,212 @@
+//! `calib exercise`: a student's data are the core's bytes, and `grade` recognises right
+//! answers and each named mistake, the answers taken from `calib fit` on the student's own
+//! files (the tabs' computation) and changed as each mistake changes them.
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::{calib, json_of, nums};
+use serde_json::Value;
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("calib-exercise-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The student's files by `calib exercise data`.
+fn data(exercise: &str, student: &str, d: &Path) -> PathBuf {
+    let bin = d.join(format!("{exercise}-{student}.bin"));
+    let out = calib(&["exercise", "data", exercise, "--student", student, "--out", s(&bin)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    bin
+}
+
+fn csv_row(student: &str, values: &[(&str, f64)]) -> (String, String) {
+    let header = std::iter::once("student".to_string()).chain(values.iter().map(|(k, _)| k.to_string()));
+    let row = std::iter::once(student.to_string()).chain(values.iter().map(|(_, v)| format!("{v:.6}")));
+    (header.collect::<Vec<_>>().join(","), row.collect::<Vec<_>>().join(","))
+}
+
+fn grade_json(exercise: &str, csv: &Path) -> Vec<Value> {
+    json_of(&calib(&["exercise", "grade", exercise, s(csv), "--json"])).as_array().unwrap().clone()
+}
+
+fn causes(g: &Value) -> Vec<(String, bool, Value)> {
+    g["answers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| {
+            (a["quantity"].as_str().unwrap().to_string(), a["correct"].as_bool().unwrap(), a["cause"].clone())
+        })
+        .collect()
+}
+
+#[test]
+fn list_names_the_three_built_in_exercises() {
+    let out = calib(&["exercise", "list"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for id in ["acc-basic", "acc-g", "mag-design"] {
+        assert!(text.contains(id), "{text}");
+    }
+    assert!(text.contains("K_x K_y K_z b_x b_y b_z"));
+}
+
+#[test]
+fn data_writes_the_cores_bin_and_params() {
+    let d = dir("data");
+    let bin = data("acc-basic", "2024001", &d);
+    let written = std::fs::read(&bin).unwrap();
+    let tree: imucal::exercise::json::Json =
+        serde_json::from_str(imucal::exercise::builtin("acc-basic").unwrap()).unwrap();
+    let ex = imucal::exercise::Exercise::from_json(&tree).unwrap();
+    let core = imucal::exercise::student_data(&ex, "2024001").unwrap();
+    assert_eq!(written, core.bin);
+    assert_eq!(std::fs::read_to_string(bin.with_extension("params")).unwrap(), core.params);
+    // calib reads the .params back, and fits the recording with it.
+    let fit =
+        json_of(&calib(&["fit", "acc", s(&bin), "--params", s(&bin.with_extension("params")), "--json"]));
+    assert_eq!(fit["points"], 10);
+}
+
+#[test]
+fn grade_passes_right_answers_and_names_each_mistake() {
+    let d = dir("grade");
+    let mut lines = Vec::new();
+    let mut header = String::new();
+    let cases = ["right", "sign", "swapped", "g1", "not_undone"];
+    for (i, case) in cases.iter().enumerate() {
+        let student = format!("s{i}");
+        let bin = data("acc-basic", &student, &d);
+        let params = bin.with_extension("params");
+        let fit = |extra: &[&str]| {
+            let mut args = vec!["fit", "acc", s(&bin), "--json"];
+            args.extend_from_slice(extra);
+            json_of(&calib(&args))
+        };
+        let with_params = ["--params", s(&params)];
+        let f = match *case {
+            "g1" => fit(&[&with_params[..], &["--g", "1"]].concat()),
+            "not_undone" => fit(&[]),
+            _ => fit(&with_params),
+        };
+        let (k, mut b) = (nums(&f["scale"]), nums(&f["bias"]));
+        let mut k2 = k.clone();
+        if *case == "sign" {
+            b = b.iter().map(|x| -x).collect();
+        }
+        if *case == "swapped" {
+            (k2, b) = (b.clone(), k.clone());
+        }
+        let values: Vec<(&str, f64)> =
+            vec![("K_x", k2[0]), ("K_y", k2[1]), ("K_z", k2[2]), ("b_x", b[0]), ("b_y", b[1]), ("b_z", b[2])];
+        let (h, row) = csv_row(&student, &values);
+        header = h;
+        lines.push(row);
+    }
+    let csv = d.join("answers.csv");
+    std::fs::write(&csv, format!("{header}\n{}\n", lines.join("\n"))).unwrap();
+    let grades = grade_json("acc-basic", &csv);
+    assert_eq!(grades.len(), cases.len());
+    let want = [Value::Null, "sign".into(), "swapped".into(), "g_one".into(), "not_undone".into()];
+    for ((g, case), cause) in grades.iter().zip(cases).zip(want) {
+        let mut c = causes(g);
+        c.retain(|(q, ..)| q != "cost_after");
+        match case {
+            "right" => assert_eq!(g["score"], 6, "{c:?}"),
+            // The sign of b changes b only; g = 1 changes K only.
+            "sign" => assert!(
+                c.iter().all(|(q, ok, why)| if q.starts_with('b') { *why == cause } else { *ok }),
+                "{c:?}"
+            ),
+            "g1" => assert!(
+                c.iter().all(|(q, ok, why)| if q.starts_with('K') { *why == cause } else { *ok }),
+                "{c:?}"
+            ),
+            "swapped" => assert!(c.iter().all(|(_, _, why)| *why == cause), "{c:?}"),
+            // Not undone: b is off (K may stay within its tolerance).
+            _ => assert!(
+                c.iter().filter(|(q, ..)| q.starts_with('b')).all(|(_, _, why)| *why == cause),
+                "{c:?}"
+            ),
+        }
+        // cost_after was not answered.
+        let cost = &g["answers"].as_array().unwrap()[6];
+        assert_eq!((cost["quantity"].as_str(), cost["value"].is_null()), (Some("cost_after"), true));
+        assert!(cost["expected"].as_f64().unwrap() > 0.0);
+    }
+    // The text report says what the page says, in both languages.
+    let out = calib(&["exercise", "grade", "acc-basic", s(&csv)]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("s0: 6/7") && text.contains("opposite sign") && text.contains("PX4's CAL_*OFF is −b"),
+        "{text}"
+    );
+    let zh = Command::new(env!("CARGO_BIN_EXE_calib"))
+        .args(["exercise", "grade", "acc-basic", s(&csv)])
+        .env("LANG", "zh_CN.UTF-8")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&zh.stdout);
+    assert!(text.contains("符号相反") && text.contains("正确"), "{text}");
+}
+
+#[test]
+fn grade_names_the_magnetometers_bias_in_gauss() {
+    let d = dir("mag");
+    let bin = data("mag-design", "2024001", &d);
+    let f = json_of(&calib(&["fit", "mag", s(&bin), "--params", s(&bin.with_extension("params")), "--json"]));
+    let (b, gauss) = (nums(&f["bias"]), nums(&f["bias_gauss"]));
+    let csv = d.join("answers.csv");
+    let (header, right) = csv_row("2024001", &[("b_x", b[0]), ("b_y", b[1]), ("b_z", gauss[2])]);
+    std::fs::write(&csv, format!("{header}\n{right}\n")).unwrap();
+    let g = &grade_json("mag-design", &csv)[0];
+    let c = causes(g);
+    assert_eq!(
+        c[4..7].iter().map(|x| x.2.clone()).collect::<Vec<_>>(),
+        [Value::Null, Value::Null, "gauss".into()],
+        "{c:?}"
+    );
+    assert_eq!(g["score"], 2);
+}
+
+#[test]
+fn a_malformed_exercise_file_is_refused_naming_its_field() {
+    let d = dir("bad");
+    let mut tree: Value = serde_json::from_str(imucal::exercise::builtin("acc-basic").unwrap()).unwrap();
+    tree["quantities"][3]["tolerance"] = Value::String("small".into());
+    let path = d.join("bad.json");
+    std::fs::write(&path, tree.to_string()).unwrap();
+    let out = calib(&["exercise", "data", s(&path), "--student", "1", "--out", s(&d.join("x.bin"))]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("quantities[3].tolerance") && err.contains("must be a number"), "{err}");
+    let zh = Command::new(env!("CARGO_BIN_EXE_calib"))
+        .args(["exercise", "list"])
+        .env("LANG", "zh_CN.UTF-8")
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&zh.stdout).contains("标定你的加速度计"));
+    let zh = Command::new(env!("CARGO_BIN_EXE_calib"))
+        .args(["exercise", "grade", s(&path), s(&path)])
+        .env("LANG", "zh_CN.UTF-8")
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&zh.stderr).contains("字段“quantities[3].tolerance”应为数字"));
+    std::fs::write(&path, "{\"id\": \"x\",").unwrap();
+    let out = calib(&["exercise", "list"]);
+    assert!(out.status.success());
+    let out = calib(&["exercise", "grade", s(&path), s(&path)]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not valid JSON (line 1"));
+    let out = calib(&["exercise", "data", "acc-fancy", "--student", "1", "--out", "x.bin"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("neither a built-in exercise"));
+}
