@@ -15,6 +15,8 @@ TERSER := node_modules/.bin/terser
 # something); `make test-native PROPTEST_RNG_SEED=N` explores others, and fuzzing explores more.
 export PROPTEST_RNG_SEED ?= 1
 PKG := web/pkg
+# The exercise module, loaded only by an exercise page (?exercise=).
+EXERCISE_PKG := web/pkg-exercise
 
 .PHONY: serve build test tools tools-test wasm cli check test-native test-node test-js test-e2e bench fuzz fixtures clean
 
@@ -45,15 +47,22 @@ tools-test: tools
 # build whole and switches to the next one whole.
 wasm:
 	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG)
+	wasm-pack --quiet build crates/imucal-exercise-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(EXERCISE_PKG)
 	@# wasm-bindgen's generated glue is minified (8.2 → 5.3 KB gzipped); the page's own scripts are served as written.
 	$(TERSER) $(PKG)/imucal_wasm.js --module --compress --mangle --output $(PKG)/imucal_wasm.js
-	$(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue $(PKG)/imucal_wasm_bg.wasm -o $(PKG)/imucal_wasm_bg.wasm
-	@files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js'); \
-	  id=$$(cat $$files | sha256sum | cut -c1-16); \
+	$(TERSER) $(EXERCISE_PKG)/imucal_exercise_wasm.js --module --compress --mangle --output $(EXERCISE_PKG)/imucal_exercise_wasm.js
+	for m in $(PKG)/imucal_wasm_bg.wasm $(EXERCISE_PKG)/imucal_exercise_wasm_bg.wasm; do \
+	  $(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue $$m -o $$m; done
+	@# FILES are cached when the service worker installs (the first visit); LAZY (the exercise
+	@# panel, its module and the built-in exercises) when a page first asks for them.
+	@files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js' | grep -v '^web/exercise\|^web/i18n-exercise'); \
+	  lazy=$$(ls web/exercise.js web/exercise.css web/i18n-exercise.js web/exercises/*.json $(EXERCISE_PKG)/*.js $(EXERCISE_PKG)/*.wasm); \
+	  id=$$(cat $$files $$lazy | sha256sum | cut -c1-16); \
 	  { echo "// The build the service worker caches, written by make wasm."; \
 	    echo "self.BUILD = '$$id';"; \
-	    echo "self.FILES = ['./', $$(printf "'%s', " $$files)];"; } > $(PKG)/build.js
-	@ls -l $(PKG)/*.wasm $(PKG)/*.js | awk '{print $$5, $$9}'
+	    echo "self.FILES = ['./', $$(printf "'%s', " $$files)];"; \
+	    echo "self.LAZY = [$$(printf "'%s', " $$lazy)];"; } > $(PKG)/build.js
+	@ls -l $(PKG)/*.wasm $(PKG)/*.js $(EXERCISE_PKG)/*.wasm $(EXERCISE_PKG)/*.js | awk '{print $$5, $$9}'
 
 cli:
 	cargo build -p imucal-cli --release
@@ -86,6 +95,7 @@ test-native:
 test-node:
 	wasm-pack test --node crates/imucal
 	wasm-pack test --node crates/imucal-wasm
+	wasm-pack test --node crates/imucal-exercise-wasm
 
 test-js:
 	node --test tests/js/
@@ -114,4 +124,4 @@ fixtures:
 
 clean:
 	cargo clean
-	rm -rf $(PKG)
+	rm -rf $(PKG) $(EXERCISE_PKG)

@@ -209,6 +209,10 @@ async function main() {
   state.engine.onFatal = (e) => banner(both('err.wasm', { detail: e.message }));
   state.engine.onCrash = (e) => banner(both('err.worker', { detail: e.message }));
   state.engine.onActivity = () => setTimeout(refreshBusy, 0);
+  // A course exercise (?exercise=): its panel and module are loaded only then.
+  if (new URLSearchParams(location.search).has('exercise')) {
+    import('./exercise.js').then((m) => m.start()).catch((e) => banner(both('err.unknown', { detail: e.message })));
+  }
   capture
     .init({ lab, deliver: deliverCapture })
     .then(() => {

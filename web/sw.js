@@ -13,6 +13,10 @@ const ROOT = new URL(/\/web\/sw\.js$/.test(self.location.pathname) ? '../' : './
 importScripts(new URL('web/pkg/build.js', ROOT).href);
 const CACHE = `imucal-${self.BUILD}`;
 const FILES = self.FILES.map((p) => new URL(p, ROOT).href);
+// The exercise panel, its module and the built-in exercises: cached into this build's cache
+// the first time a page asks for them (a first visit of the lab does not load them), and
+// answered from there afterwards, offline too.
+const LAZY = new Set((self.LAZY ?? []).map((p) => new URL(p, ROOT).href));
 
 self.addEventListener('install', (event) => {
   // All or nothing: a build that cannot be cached whole does not replace the one that works.
@@ -33,6 +37,12 @@ self.addEventListener('activate', (event) => {
   );
 });
 
+// An exercise page asks for the exercise files once this worker controls it, so that the
+// exercise opens offline from then on.
+self.addEventListener('message', (event) => {
+  if (event.data === 'cache-exercise') event.waitUntil(caches.open(CACHE).then((cache) => cache.addAll([...LAZY])));
+});
+
 self.addEventListener('fetch', (event) => {
   const req = event.request;
   if (req.method !== 'GET') return;
@@ -44,6 +54,14 @@ self.addEventListener('fetch', (event) => {
     caches.open(CACHE).then(async (cache) => {
       const cached = await cache.match(key);
       if (cached) return cached;
+      if (LAZY.has(key)) {
+        const response = await fetch(new Request(key, { cache: 'reload' })).catch(() => null);
+        if (response && response.ok) {
+          await cache.put(key, response.clone());
+          return response;
+        }
+        if (response) return response;
+      }
       // Files outside the build (a teacher's exercise beside the page) come from the network.
       return fetch(req).catch(() => new Response('Offline and not cached.', { status: 503, statusText: 'Offline' }));
     }),

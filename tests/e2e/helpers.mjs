@@ -179,11 +179,11 @@ const fileTag = basename(process.argv[1] ?? 'e2e').replace(/\.test\.mjs$|\.mjs$/
  * is loaded and its first-visit sample fitted. Returns the lab:
  * {browser, context, page, url, server, requests, consoleErrors, newContext, watch, close}.
  */
-export async function openLab({ visit = true } = {}) {
+export async function openLab({ visit = true, extra = {} } = {}) {
   mkdirSync(artifacts, { recursive: true });
   for (const f of readdirSync(artifacts)) if (f.startsWith(`failure-${fileTag}-`)) rmSync(join(artifacts, f));
   assert.ok(existsSync(join(root, 'web/pkg/imucal_wasm.js')) && existsSync(join(root, 'web/pkg/imucal_wasm_bg.wasm')), `web/pkg/ is missing under ${root}: build the calibration module first (make wasm)`);
-  const server = await serve(root);
+  const server = await serve(root, extra);
   const browser = await chromium.launch({ executablePath: process.env.CHROMIUM || '/usr/bin/chromium', headless: true, args: FLAGS });
   const lab = { browser, server, url: server.url, requests: [], consoleErrors: [], contexts: [] };
   lab.watch = (page, label) => {

@@ -21,13 +21,22 @@ const TYPES = {
   '.mat': 'application/octet-stream',
 };
 
-/** Serves `root` on 127.0.0.1; resolves to {url, port, close(), requests: [paths]}. */
-export function serve(root) {
+/**
+ * Serves `root` on 127.0.0.1; resolves to {url, port, close(), requests: [paths]}. `extra`
+ * maps a path ('/x/ex.json') to a body served as well (a test's file, kept out of the tree).
+ */
+export function serve(root, extra = {}) {
   const base = resolve(root);
   const requests = [];
   const server = createServer(async (req, res) => {
     const path = decodeURIComponent(new URL(req.url, 'http://127.0.0.1').pathname);
     requests.push(path);
+    if (Object.hasOwn(extra, path)) {
+      const body = Buffer.from(extra[path]);
+      res.writeHead(200, { 'Content-Type': TYPES[extname(path).toLowerCase()] ?? 'application/octet-stream', 'Content-Length': body.length, 'Cache-Control': 'no-store' });
+      res.end(req.method === 'HEAD' ? undefined : body);
+      return;
+    }
     let file = normalize(join(base, path));
     if (file !== base && !file.startsWith(base + sep)) {
       res.writeHead(403).end('forbidden');

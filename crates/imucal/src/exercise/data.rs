@@ -77,7 +77,9 @@ pub struct StudentData {
     pub exercise: String,
     /// The student id as used (surrounding white space removed).
     pub student: String,
-    /// [`student_seed`] (simulated data; 0 for a course file).
+    /// [`student_seed`] (simulated data; 0 for a course file); in JSON 16 hexadecimal
+    /// digits (a JavaScript number cannot hold 64 bits).
+    #[serde(serialize_with = "hex")]
     pub seed: u64,
     /// The `.bin` (the course logger's MWLOGV01, float32), or the course file as loaded.
     #[serde(skip)]
@@ -91,6 +93,10 @@ pub struct StudentData {
     /// The recording, read.
     #[serde(skip)]
     pub samples: Samples,
+}
+
+fn hex<S: serde::Serializer>(seed: &u64, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(&format!("{seed:016x}"))
 }
 
 /// The student's seed: FNV-1a (64-bit; offset basis 0xcbf29ce484222325, prime

@@ -1,0 +1,106 @@
+//! The exercise module: the page's exercise panel (`web/exercise.js`, loaded only when the
+//! address has `?exercise=`) calls it, so the lab's first visit does not carry it. A thin
+//! adapter over `imucal::exercise`, the same functions `calib exercise` calls.
+//!
+//! Its own module rather than an export of the lab's (`imucal-wasm`): the checking runs the
+//! experiments again from new call sites, which LTO inlines, and the lab's module grew by
+//! 33.6 KB gzipped (284.4 → 318.0 KB) with it, against a first visit that has 1.8 KB left
+//! under its 350 KB budget.
+//!
+//! # Messages and errors
+//! As the lab's module: a failed call throws a JS `Error` whose `message` is the English
+//! sentence, with the properties `en`, `zh`, `code` and `params` of the core's Note. An
+//! exercise that is not valid is `exercise.missing_field`, `exercise.wrong_type`,
+//! `exercise.unknown_field` or `exercise.bad_value`, with `params.field` the path of the
+//! field (`quantities[2].tolerance`).
+//!
+//! # `exercise(spec, student: string, answers?, courseBytes?) → {exercise, data, grade}`
+//! `spec` is the exercise's JSON as `JSON.parse` returns it; `answers` `{quantity: text as
+//! typed}` or `null`; `courseBytes` (Uint8Array) the course file the student loaded, for an
+//! exercise whose `data.source` is `"course"`.
+//! - `exercise`: the exercise as read: `{id, title: {en, zh}, statement: {en, zh},
+//!   experiment: "acc-basic" | "acc-g" | "mag-design", data: {source: "simulator"} |
+//!   {source: "course", file, cal}, undo: "course" | "px4", quantities: [{name, tolerance,
+//!   record: number | null}], hints: [{en, zh}], origin: string | null}`;
+//! - `data` (`null` when `student` is empty: the exercise is only read and checked):
+//!   `{exercise, student (trimmed), seed (string: 16 hexadecimal digits), bin: Uint8Array (the .bin),
+//!   params: string (the .params file), cal: [name, value][] (the sensor's CAL_*), truth
+//!   (as the lab's simulate) | null}`;
+//! - `grade` (with `answers`, else `null`): `{exercise, student, score, total, answers:
+//!   [{quantity, text, value: number | null, expected, tolerance, correct, cause: "sign" |
+//!   "swapped" | "g_one" | "g_nine" | "gauss" | "not_undone" | "course_sign" | "radians" |
+//!   null, note: Note}]}`.
+
+use std::collections::BTreeMap;
+
+use imucal::exercise::{self as ex, json::Json};
+use imucal::{Bilingual, Note};
+use js_sys::{Reflect, Uint8Array};
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+fn note_error(note: &Note) -> JsValue {
+    let error = js_sys::Error::new(&note.en);
+    let params = note.params.serialize(&serde_wasm_bindgen::Serializer::json_compatible());
+    // Setting a property on a fresh Error cannot fail; ignore the impossible case.
+    let _ = Reflect::set(&error, &"en".into(), &note.en.as_str().into());
+    let _ = Reflect::set(&error, &"zh".into(), &note.zh.as_str().into());
+    let _ = Reflect::set(&error, &"code".into(), &note.code.into());
+    let _ = Reflect::set(&error, &"params".into(), &params.unwrap_or_else(|_| js_sys::Object::new().into()));
+    error.into()
+}
+
+fn bilingual(e: &dyn Bilingual) -> JsValue {
+    note_error(&Note::of(e))
+}
+
+fn bad_argument(what: &str, e: impl std::fmt::Display) -> JsValue {
+    note_error(&Note::new(
+        "adapter.bad_argument",
+        format!("Bad {what}: {e}"),
+        format!("{what} 参数有误：{e}"),
+    ))
+}
+
+#[derive(Serialize)]
+struct Out<'a> {
+    exercise: &'a ex::Exercise,
+    data: Option<&'a ex::StudentData>,
+    grade: Option<&'a ex::Grade>,
+}
+
+/// The exercise read, the student's data and, with answers, the verdicts (module docs).
+#[wasm_bindgen]
+pub fn exercise(
+    spec: JsValue,
+    student: &str,
+    answers: JsValue,
+    course_bytes: Option<Vec<u8>>,
+) -> Result<JsValue, JsValue> {
+    let tree: Json = serde_wasm_bindgen::from_value(spec).map_err(|e| bad_argument("exercise", e))?;
+    let exercise = ex::Exercise::from_json(&tree).map_err(|e| bilingual(&e))?;
+    if student.trim().is_empty() {
+        let out = Out { exercise: &exercise, data: None, grade: None };
+        return out
+            .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+            .map_err(|e| bad_argument("result", e));
+    }
+    let data = match &course_bytes {
+        Some(bytes) => ex::course_data(&exercise, student, bytes),
+        None => ex::student_data(&exercise, student),
+    }
+    .map_err(|e| bilingual(&e))?;
+    let grade = if answers.is_undefined() || answers.is_null() {
+        None
+    } else {
+        let given: BTreeMap<String, String> =
+            serde_wasm_bindgen::from_value(answers).map_err(|e| bad_argument("answers", e))?;
+        Some(ex::grade(&exercise, &data, &given).map_err(|e| bilingual(&e))?)
+    };
+    let out = Out { exercise: &exercise, data: Some(&data), grade: grade.as_ref() }
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| bad_argument("result", e))?;
+    let data_js = Reflect::get(&out, &"data".into())?;
+    Reflect::set(&data_js, &"bin".into(), &Uint8Array::from(data.bin.as_slice()))?;
+    Ok(out)
+}

@@ -1,0 +1,53 @@
+// The exercise panel's strings, in English and Simplified Chinese, merged into i18n.js's
+// dictionary by exercise.js. A file of their own: the panel is loaded only with ?exercise=,
+// so a first visit of the lab does not carry them.
+
+export const EXERCISE_DICT = {
+  'ex.h': { en: 'Exercise', zh: '练习' },
+  'ex.loading': { en: 'Loading the exercise…', zh: '正在载入练习…' },
+  'ex.student': { en: 'Student id', zh: '学号' },
+  'ex.student_hint': {
+    en: 'Your data are made from this id: use the one the course site knows you by.',
+    zh: '你的数据由这个编号生成：请使用课程网站上的学号。',
+  },
+  'ex.start': { en: 'Open my data', zh: '打开我的数据' },
+  'ex.hints': { en: 'Hints', zh: '提示' },
+  'ex.data_h': { en: 'Your data', zh: '你的数据' },
+  'ex.data_note': {
+    en: 'Your own recording, made for your id: {bin} (the course logger’s format, read by px4_read_binary_file) and the CAL_* the board applied, {params}.',
+    zh: '为你的学号生成的专属记录：{bin}（课程记录器格式，可用 px4_read_binary_file 读取）以及飞控当时应用的 CAL_* 参数 {params}。',
+  },
+  'ex.download_bin': { en: 'Download .bin', zh: '下载 .bin' },
+  'ex.download_params': { en: 'Download .params', zh: '下载 .params' },
+  'ex.load': { en: 'Load into the tab', zh: '载入到实验标签页' },
+  'ex.loaded': { en: 'Loaded into the tab with its CAL values: {file}.', zh: '已连同 CAL 参数载入实验标签页：{file}。' },
+  'ex.course_file': {
+    en: 'This exercise uses the course file {file}: choose it from the course’s data folder.',
+    zh: '本练习使用课程文件 {file}：请从课程数据文件夹中选择它。',
+  },
+  'ex.answers_h': { en: 'Your answers', zh: '你的答案' },
+  'ex.record': { en: 'at record {record}', zh: '第 {record} 条记录' },
+  'ex.tolerance': { en: '± {tolerance}', zh: '± {tolerance}' },
+  'ex.check': { en: 'Check', zh: '检查' },
+  'ex.correct': { en: 'correct', zh: '正确' },
+  'ex.wrong': { en: 'wrong', zh: '错误' },
+  'ex.score': { en: '{score} of {total} correct.', zh: '{total} 个答案中 {score} 个正确。' },
+  'ex.download_result': { en: 'Download the result (JSON)', zh: '下载结果（JSON）' },
+  'ex.sent': { en: 'The result was sent to the course site ({origin}).', zh: '结果已发送到课程网站（{origin}）。' },
+  'ex.not_sent': {
+    en: 'This exercise names no course site, so the result is not sent anywhere: download it.',
+    zh: '本练习没有指定课程网站，结果不会发送：请下载保存。',
+  },
+  'ex.bad_json': {
+    en: 'The exercise file {url} is not valid JSON: {detail}',
+    zh: '练习文件 {url} 不是有效的 JSON：{detail}',
+  },
+  'ex.fetch': {
+    en: 'The exercise {url} could not be loaded ({detail}). Check the address; offline, an exercise opens only once it has been opened online.',
+    zh: '无法载入练习 {url}（{detail}）。请检查地址；离线时只能打开以前在线打开过的练习。',
+  },
+  'ex.other_origin': {
+    en: 'The exercise {url} is on another site: the lab reads exercises only from its own site. Put the JSON file beside the page.',
+    zh: '练习 {url} 位于其他网站：实验页面只读取本网站上的练习。请把 JSON 文件放在页面旁边。',
+  },
+};
