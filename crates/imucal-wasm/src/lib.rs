@@ -4,6 +4,12 @@
 //! the page reads (checked field by field by `tests/js/contract.test.mjs` on the course's
 //! files); the page reads nothing that is not listed here.
 //!
+//! Exercises for a course website (`?exercise=`) are not in this module: their one call,
+//! `exercise(spec, student, answers?, courseBytes?)`, is the exercise module's
+//! (`crates/imucal-exercise-wasm`, built to `web/pkg-exercise/`, its contract in that crate's
+//! docs, checked by `tests/js/exercise-contract.test.mjs`), which the page loads only for
+//! an exercise, so that this module (the first visit's) does not grow with it.
+//!
 //! # Messages and errors
 //! Every message is a **Note** `{code: string, en: string, zh: string, params: {name:
 //! number | string | null}}` (`params` holds the values the sentence quotes; a non-finite
