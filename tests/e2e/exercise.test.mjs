@@ -9,7 +9,7 @@ import { after, before } from 'node:test';
 import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import {
-  assert, artifact, calibJson, calibRun, download, labTest, num, openLab, printed, serve, tempDir, text, waitFit, waitReady,
+  assert, artifact, course as courseFile, calibJson, courseDataTest, needs, setFile, calibRun, download, labTest, openLab, printed, serve, tempDir, text, waitFit, waitReady,
   pageChecksTest, root,
 } from './helpers.mjs';
 
@@ -32,16 +32,19 @@ before(async () => {
   const framed = { ...builtIn, id: 'framed', origin: frameOrigin() };
   framedPath = join(tempDir(), 'framed.json');
   writeFileSync(framedPath, JSON.stringify(framed));
+  const courseEx = { ...builtIn, id: 'course-acc', data: { source: 'course', file: 'e_acc1_A.bin', cal: { CAL_ACC0_XOFF: -0.006, CAL_ACC0_YOFF: -0.265, CAL_ACC0_ZOFF: -0.136, CAL_ACC0_XSCALE: 0.992, CAL_ACC0_YSCALE: 0.999, CAL_ACC0_ZSCALE: 0.994 } } };
   const bad = { ...builtIn, quantities: [builtIn.quantities[0], { name: 'b_x', tolerance: 'small' }] };
   lab = await openLab({
     visit: false,
-    extra: { '/course/framed.json': JSON.stringify(framed), '/course/bad.json': JSON.stringify(bad), '/course/broken.json': '{"id": "x",' },
+    extra: { '/course/course-acc.json': JSON.stringify(courseEx), '/course/framed.json': JSON.stringify(framed), '/course/bad.json': JSON.stringify(bad), '/course/broken.json': '{"id": "x",' },
   });
 });
 after(async () => {
   await lab?.close();
   await course?.close();
 });
+
+courseDataTest();
 
 async function openExercise(page, query) {
   await page.goto(`${lab.url}?${query}`);
@@ -237,6 +240,20 @@ labTest('#7 without a student id the page asks for one; the exercise opens offli
     await context.setOffline(false);
     await page.close();
   }
+});
+
+labTest('#8 a course-file exercise: the student loads the file, and the course\'s published numbers pass', needs('e_acc1_A.bin'), async () => {
+  const { page } = lab;
+  await openExercise(page, `exercise=course/course-acc.json&student=${STUDENT}&lang=en`);
+  assert.match(await text(page, '#exercise .ex-data'), /uses the course file e_acc1_A\.bin/);
+  assert.equal(await page.$('#exercise .answers'), null, 'no answers before the file');
+  await setFile(page, '#ex-course', 'e_acc1_A.bin', courseFile('e_acc1_A.bin'));
+  await page.waitForSelector('#exercise .answers');
+  const published = { K_x: '0.9912', K_y: '0.9974', K_z: '0.9947', b_x: '0.0168', b_y: '0.2691', b_z: '0.1253', cost_after: '0.001049' };
+  for (const [name, value] of Object.entries(published)) await page.fill(`#exercise input[name="${name}"]`, value);
+  await page.click('#ex-check');
+  await page.waitForSelector('#ex-score');
+  assert.equal(await text(page, '#ex-score'), '7 of 7 correct.');
 });
 
 pageChecksTest();

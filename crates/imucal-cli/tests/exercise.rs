@@ -210,3 +210,34 @@ fn a_malformed_exercise_file_is_refused_naming_its_field() {
     let out = calib(&["exercise", "data", "acc-fancy", "--student", "1", "--out", "x.bin"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("neither a built-in exercise"));
 }
+
+#[test]
+fn a_course_file_exercise_is_graded_against_the_courses_published_fit() {
+    let Some(log) = common::course("e_acc1_A.bin") else { return };
+    let d = dir("course");
+    let mut tree: Value = serde_json::from_str(imucal::exercise::builtin("acc-basic").unwrap()).unwrap();
+    tree["id"] = "course-acc".into();
+    tree["data"] = serde_json::json!({"source": "course", "file": "e_acc1_A.bin", "cal": {
+        "CAL_ACC0_XOFF": -0.006, "CAL_ACC0_YOFF": -0.265, "CAL_ACC0_ZOFF": -0.136,
+        "CAL_ACC0_XSCALE": 0.992, "CAL_ACC0_YSCALE": 0.999, "CAL_ACC0_ZSCALE": 0.994}});
+    let path = d.join("course-acc.json");
+    std::fs::write(&path, tree.to_string()).unwrap();
+    // The course's published table (4 decimals), and the same with b's sign flipped.
+    let csv = d.join("answers.csv");
+    std::fs::write(
+        &csv,
+        "student,K_x,K_y,K_z,b_x,b_y,b_z,cost_after\n\
+         a,0.9912,0.9974,0.9947,0.0168,0.2691,0.1253,0.001049\n\
+         b,0.9912,0.9974,0.9947,-0.0168,-0.2691,-0.1253,0.001049\n",
+    )
+    .unwrap();
+    let out = calib(&["exercise", "grade", s(&path), s(&csv), "--json", "--data", s(&log)]);
+    let grades = json_of(&out);
+    assert_eq!(grades[0]["score"], 7, "{:?}", causes(&grades[0]));
+    assert_eq!(grades[1]["score"], 4);
+    assert!(causes(&grades[1]).iter().filter(|c| c.0.starts_with('b')).all(|c| c.2 == "sign"));
+    // Without the file, the teacher is told which one to give.
+    let out = calib(&["exercise", "grade", s(&path), s(&csv)]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("uses the course file e_acc1_A.bin"));
+}
