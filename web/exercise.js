@@ -48,6 +48,7 @@ function message(msg, kind = 'error') {
 }
 
 async function loadSpec(param) {
+  if (!param) throw both('ex.none');
   const url = new URL(BUILT_IN.includes(param) ? `./exercises/${param}.json` : param, BUILT_IN.includes(param) ? import.meta.url : document.baseURI);
   ex.url = url.href;
   if (url.origin !== location.origin) throw both('ex.other_origin', { url: url.href });
@@ -124,8 +125,12 @@ function result() {
 function send() {
   const origin = ex.run.exercise.origin;
   if (!origin || window.parent === window) return;
-  window.parent.postMessage(result(), origin);
-  ex.sent = origin;
+  try {
+    window.parent.postMessage(result(), origin);
+    ex.sent = origin;
+  } catch (e) {
+    ex.msg = { msg: bilingual(e), kind: 'error', code: 'exercise.post_message' };
+  }
 }
 
 function studentForm() {

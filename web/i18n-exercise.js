@@ -46,6 +46,10 @@ export const EXERCISE_DICT = {
     en: 'The exercise {url} could not be loaded ({detail}). Check the address; offline, an exercise opens only once it has been opened online.',
     zh: '无法载入练习 {url}（{detail}）。请检查地址；离线时只能打开以前在线打开过的练习。',
   },
+  'ex.none': {
+    en: 'The address names no exercise: add ?exercise= and a built-in id (acc-basic, acc-g, mag-design) or the address of an exercise file.',
+    zh: '地址中没有指定练习：请加上 ?exercise= 和内置练习编号（acc-basic、acc-g、mag-design）或练习文件的地址。',
+  },
   'ex.other_origin': {
     en: 'The exercise {url} is on another site: the lab reads exercises only from its own site. Put the JSON file beside the page.',
     zh: '练习 {url} 位于其他网站：实验页面只读取本网站上的练习。请把 JSON 文件放在页面旁边。',

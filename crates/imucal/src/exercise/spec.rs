@@ -246,15 +246,33 @@ fn bilingual(value: &Json, field: &str) -> Result<Text, ExerciseError> {
     Ok(Text { en: string(value, field, "en")?, zh: string(value, field, "zh")? })
 }
 
+/// `host[:port]`: dot-separated labels of letters, digits and `-` (or `[IPv6]`), and a port
+/// of digits.
+fn host_and_port(rest: &str) -> bool {
+    let (host, port) = match rest.rsplit_once(':') {
+        Some((h, p)) if !h.is_empty() && !h.ends_with(':') && (!h.starts_with('[') || h.ends_with(']')) => {
+            (h, Some(p))
+        }
+        _ => (rest, None),
+    };
+    let port_ok = port.is_none_or(|p| !p.is_empty() && p.len() <= 5 && p.bytes().all(|b| b.is_ascii_digit()));
+    let host_ok = if let Some(v6) = host.strip_prefix('[').and_then(|h| h.strip_suffix(']')) {
+        !v6.is_empty() && v6.chars().all(|c| c.is_ascii_hexdigit() || c == ':')
+    } else {
+        host.split('.').all(|label| {
+            !label.is_empty()
+                && !label.starts_with('-')
+                && label.chars().all(|c| c.is_ascii_alphanumeric() || c == '-')
+        })
+    };
+    port_ok && host_ok
+}
+
 /// `scheme://host[:port]`, http or https, nothing after it: what `postMessage` takes.
 fn origin(value: &Json, field: &str) -> Result<String, ExerciseError> {
     let text = text_of(value, field)?;
     let rest = text.strip_prefix("https://").or_else(|| text.strip_prefix("http://"));
-    let host_ok = rest.is_some_and(|r| {
-        !r.is_empty()
-            && r.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | ':' | '[' | ']'))
-    });
-    if !host_ok {
+    if !rest.is_some_and(host_and_port) {
         return Err(bad(
             field,
             format!("{text:?} is not an origin; write the course site's scheme and host only, e.g. \"https://course.example.edu\" (never \"*\")"),

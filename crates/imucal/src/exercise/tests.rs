@@ -83,8 +83,25 @@ fn a_malformed_exercise_names_its_field() {
     assert_eq!(e.field(), "quantities[0].record");
     let e = parse_text("[1, 2]").unwrap_err();
     assert_eq!(e.code(), "exercise.wrong_type");
-    let ok = altered("acc-basic", &["origin"], json!("http://127.0.0.1:8080")).unwrap();
-    assert_eq!(ok.origin.as_deref(), Some("http://127.0.0.1:8080"));
+    for good in
+        ["http://127.0.0.1:8080", "https://course.example.edu", "http://[::1]:3000", "https://localhost"]
+    {
+        let ok = altered("acc-basic", &["origin"], json!(good)).unwrap();
+        assert_eq!(ok.origin.as_deref(), Some(good));
+    }
+    for bad in [
+        "https://",
+        "https://:",
+        "https://[",
+        "https://a..b",
+        "https://a:99999x",
+        "ftp://a",
+        "https://a/",
+        "https://a:",
+    ] {
+        let e = altered("acc-basic", &["origin"], json!(bad)).unwrap_err();
+        assert_eq!(e.field(), "origin", "{bad}");
+    }
 }
 
 #[test]
