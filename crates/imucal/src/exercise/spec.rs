@@ -209,6 +209,8 @@ fn object<'a>(value: &'a Json, field: &str, allowed: &[&str]) -> Result<&'a [(St
         return Err(wrong(field, value, ("an object", "对象")));
     };
     if let Some((key, _)) = members.iter().find(|(k, _)| !allowed.contains(&k.as_str())) {
+        // A key "" (found by fuzzing) is named too: an empty path would name nothing.
+        let key = if key.is_empty() { "(empty)" } else { key };
         return Err(ExerciseError::UnknownField { field: path(field, key), expected: allowed.join(", ") });
     }
     Ok(members)

@@ -105,6 +105,15 @@ fn a_malformed_exercise_names_its_field() {
 }
 
 #[test]
+fn an_empty_key_is_named() {
+    // The fuzzer's finding (fuzz/fuzz_targets/exercise.rs): a key "" gave an empty field.
+    let e = parse_text(r#"{"id": "week8", "": {}, "quatities": []}"#).unwrap_err();
+    assert_eq!((e.code(), e.field()), ("exercise.unknown_field", "(empty)"));
+    let e = altered("acc-basic", &["title", ""], serde_json::json!("x")).unwrap_err();
+    assert_eq!(e.field(), "title.(empty)");
+}
+
+#[test]
 fn the_seed_is_fnv1a_of_the_exercise_and_the_student() {
     // FNV-1a 64 of "acc-basic\n2024001", by the reference definition (Python: h ^= b;
     // h = h * 0x100000001b3 mod 2^64 from 0xcbf29ce484222325).
