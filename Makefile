@@ -15,6 +15,8 @@ TERSER := node_modules/.bin/terser
 # something); `make test-native PROPTEST_RNG_SEED=N` explores others, and fuzzing explores more.
 export PROPTEST_RNG_SEED ?= 1
 PKG := web/pkg
+# The exercise module, loaded only by an exercise page (?exercise=).
+EXERCISE_PKG := web/pkg-exercise
 
 .PHONY: serve build test tools tools-test wasm cli check test-native test-node test-js test-e2e bench fuzz fixtures clean
 
@@ -47,21 +49,24 @@ wasm:
 	@# The lab's module, and the live capture's, which the page fetches when its tab opens.
 	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG)
 	wasm-pack --quiet build crates/imucal-live-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG)
+	wasm-pack --quiet build crates/imucal-exercise-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(EXERCISE_PKG)
 	@# wasm-bindgen's generated glue is minified (8.2 → 5.3 KB gzipped); the page's own scripts are served as written.
-	for m in imucal_wasm imucal_live_wasm; do \
-	  $(TERSER) $(PKG)/$$m.js --module --compress --mangle --output $(PKG)/$$m.js; \
-	  $(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue --enable-simd $(PKG)/$${m}_bg.wasm -o $(PKG)/$${m}_bg.wasm; done
-	@# The service worker caches FILES when it installs and LATER (what only the capture tab
-	@# uses) when the tab first opens or on the next visit (web/sw.js).
-	@later="web/tab-live.js web/serial.js web/i18n-live.js web/board.js $(PKG)/imucal_live_wasm.js $(PKG)/imucal_live_wasm_bg.wasm"; \
+	for m in $(PKG)/imucal_wasm $(PKG)/imucal_live_wasm $(EXERCISE_PKG)/imucal_exercise_wasm; do \
+	  $(TERSER) $$m.js --module --compress --mangle --output $$m.js; \
+	  $(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue --enable-simd $${m}_bg.wasm -o $${m}_bg.wasm; done
+	@# The service worker caches FILES when it installs (the first visit) and LATER (the
+	@# capture tab's files, the exercise panel's and the built-in exercises) when a page first
+	@# asks for them or on the next visit (web/sw.js).
+	@later="web/tab-live.js web/serial.js web/i18n-live.js web/board.js $(PKG)/imucal_live_wasm.js $(PKG)/imucal_live_wasm_bg.wasm \
+	    $$(ls web/exercise.js web/exercise.css web/i18n-exercise.js web/exercises/*.json $(EXERCISE_PKG)/*.js $(EXERCISE_PKG)/*.wasm)"; \
 	  files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js'); \
-	  id=$$(cat $$files | sha256sum | cut -c1-16); \
-	  first=$$(for f in $$files; do [[ " $$later " == *" $$f "* ]] || echo $$f; done); \
+	  first=$$(for f in $$files; do [[ " $$(echo $$later) " == *" $$f "* ]] || echo $$f; done); \
+	  id=$$(cat $$first $$later | sha256sum | cut -c1-16); \
 	  { echo "// The build the service worker caches, written by make wasm."; \
 	    echo "self.BUILD = '$$id';"; \
 	    echo "self.FILES = ['./', $$(printf "'%s', " $$first)];"; \
 	    echo "self.LATER = [$$(printf "'%s', " $$later)];"; } > $(PKG)/build.js
-	@ls -l $(PKG)/*.wasm $(PKG)/*.js | awk '{print $$5, $$9}'
+	@ls -l $(PKG)/*.wasm $(PKG)/*.js $(EXERCISE_PKG)/*.wasm $(EXERCISE_PKG)/*.js | awk '{print $$5, $$9}'
 
 cli:
 	cargo build -p imucal-cli --release
@@ -95,6 +100,7 @@ test-node:
 	wasm-pack test --node crates/imucal
 	wasm-pack test --node crates/imucal-wasm
 	wasm-pack test --node crates/imucal-live-wasm
+	wasm-pack test --node crates/imucal-exercise-wasm
 
 test-js:
 	node --test tests/js/
@@ -123,4 +129,4 @@ fixtures:
 
 clean:
 	cargo clean
-	rm -rf $(PKG)
+	rm -rf $(PKG) $(EXERCISE_PKG)

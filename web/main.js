@@ -237,6 +237,10 @@ async function main() {
   state.engine.onCrash = (e) => banner(both('err.worker', { detail: e.message }));
   state.engine.onActivity = () => setTimeout(refreshBusy, 0);
   if (state.tab === 'live') openCapture();
+  // A course exercise (?exercise=): its panel and module are loaded only then.
+  if (new URLSearchParams(location.search).has('exercise')) {
+    import('./exercise.js').then((m) => m.start()).catch((e) => banner(both('err.unknown', { detail: e.message })));
+  }
 
   const restored = await restoreFiles();
   if (!restored) {

@@ -6,7 +6,8 @@
 // pairs new JavaScript glue with an old module.
 //
 // FILES are cached when the service worker installs. LATER (the capture tab's scripts and
-// module, which the first visit does not use) are cached when the tab first fetches them,
+// module, the exercise panel's and the built-in exercises, which the first visit does not
+// use) are cached when a page first fetches them,
 // or when the page asks on a later visit ('cache-later'), or at install if the old build
 // had them: a first visit fetches only what it shows, and every visit after it is offline
 // whole.
@@ -21,7 +22,7 @@ const CACHE = `imucal-${self.BUILD}`;
 const FILES = self.FILES.map((p) => new URL(p, ROOT).href);
 const LATER = self.LATER.map((p) => new URL(p, ROOT).href);
 
-/** True if an older build's cache holds a LATER file (by its path): the capture tab was used. */
+/** True if an older build's cache holds a LATER file (by its path): that part was used. */
 async function hadLater() {
   const paths = self.LATER;
   for (const key of await caches.keys()) {
@@ -54,6 +55,8 @@ self.addEventListener('activate', (event) => {
   );
 });
 
+// A page asks for the files a first visit left out (the capture tab's, the exercise's) once
+// this worker controls it: on a later visit of the lab, or when an exercise opens.
 self.addEventListener('message', (event) => {
   if (event.data === 'cache-later') event.waitUntil(caches.open(CACHE).then((cache) => cache.addAll(fresh(LATER))));
 });
@@ -69,12 +72,15 @@ self.addEventListener('fetch', (event) => {
     caches.open(CACHE).then(async (cache) => {
       const cached = await cache.match(key);
       if (cached) return cached;
-      // Files outside the build (a teacher's exercise beside the page) come from the network;
-      // a LATER file of this build is kept once fetched.
+      // A LATER file of this build is fetched afresh and kept; files outside the build (a
+      // teacher's exercise beside the page) come from the network.
       try {
-        const response = await fetch(req);
-        if (response.ok && LATER.includes(key)) await cache.put(key, response.clone());
-        return response;
+        if (LATER.includes(key)) {
+          const response = await fetch(new Request(key, { cache: 'reload' }));
+          if (response.ok) await cache.put(key, response.clone());
+          return response;
+        }
+        return await fetch(req);
       } catch {
         return new Response('Offline and not cached.', { status: 503, statusText: 'Offline' });
       }

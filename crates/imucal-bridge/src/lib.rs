@@ -1,5 +1,6 @@
-//! The conversions between imucal's values and JavaScript that the page's two modules
-//! (`imucal-wasm`, the lab; `imucal-live-wasm`, the live capture) share. This crate
+//! The conversions between imucal's values and JavaScript that the page's modules
+//! (`imucal-wasm`, the lab; `imucal-live-wasm`, the live capture; `imucal-exercise-wasm`,
+//! an exercise) share. This crate
 //! exports nothing to JavaScript itself, so each module links only what it uses.
 
 use imucal::{Bilingual, Note};
