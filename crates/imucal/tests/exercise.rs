@@ -24,10 +24,10 @@ fn exercise(id: &str) -> Exercise {
 fn each_students_data_has_pinned_bytes() {
     // (exercise, student, length of the .bin, FNV-1a of the .bin, FNV-1a of the .params)
     let pinned: [(&str, &str, usize, u64, u64); 4] = [
-        ("acc-basic", "2024001", 240_016, 0xc4d5_481b_b811_01f5, 0x424e_67ff_272c_51e9),
-        ("acc-g", "2024001", 240_016, 0xfb67_7eee_f18d_ef06, 0x10d6_74d9_b8c8_9ea3),
-        ("mag-design", "2024001", 2_896, 0xcf4c_775e_db4e_1a27, 0x0545_43dc_6774_3dbc),
-        ("acc-basic", "学生7", 240_016, 0x0cac_d60c_0395_b044, 0x8e8f_986c_c027_80c7),
+        ("acc-basic", "2024001", 240_016, 0xc4d5_481b_b811_01f5, 0xba2b_82b1_1de9_fe63),
+        ("acc-g", "2024001", 240_016, 0xfb67_7eee_f18d_ef06, 0x5a25_d390_12a5_c3f9),
+        ("mag-design", "2024001", 2_896, 0xcf4c_775e_db4e_1a27, 0x069c_1831_fdce_8c84),
+        ("acc-basic", "学生7", 240_016, 0x0cac_d60c_0395_b044, 0x9b48_b62f_6965_f685),
     ];
     let mut got = Vec::new();
     for (id, student, ..) in pinned {

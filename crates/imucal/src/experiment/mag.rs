@@ -41,8 +41,11 @@ pub fn calibrate_mag(
         raw.iter().map(|v| v.norm()).filter(|n| n.is_finite()).fold((0.0, 0), |(s, c), n| (s + n, c + 1));
     let mean_norm = if count == 0 { f64::NAN } else { sum / count as f64 };
     let unit = if mean_norm.is_finite() && mean_norm > 0.0 { mean_norm } else { 1.0 };
-    let normalised = fit::map_points(&raw, |v| v / unit);
-    drop(raw);
+    // In place: a 1e6-sample log's vectors are 24 MB, and a new buffer costs its page faults.
+    let mut normalised = raw;
+    for v in &mut normalised {
+        *v /= unit;
+    }
     let report = fit_points(&normalised, &request.fit_options(1.0), progress)?;
     let residuals_px4 = fit::map_points(&logged, |v| (v / unit).norm() - 1.0);
     let cost_px4 = residuals_px4.iter().map(|r| r * r).sum();
@@ -57,7 +60,7 @@ pub fn calibrate_mag(
     };
     let mut outcome = Outcome {
         calibrated: calibrated(&report, &normalised),
-        points: fit::map_points(&normalised, triple),
+        points: Vec::new(),
         point_norms: norms(&normalised),
         indices: (0..normalised.len()).collect(),
         source: PointSource::AsIs,
@@ -72,6 +75,9 @@ pub fn calibrate_mag(
         report,
     };
     checks::mag(&mut outcome, &normalised, mean_norm);
+    // The fitted points in the outcome's layout, in their own buffer (collecting a Vec's
+    // items into one of the same size reuses it): no copy of a 24 MB vector per 1e6 samples.
+    outcome.points = normalised.into_iter().map(|v| triple(&v)).collect();
     outcome.px4_unwritable = board::unwritable(&outcome, true);
     Ok(outcome)
 }
