@@ -5,13 +5,14 @@
 //! |---|---|
 //! | `MWLOGV01` | [`mwlog`] old layout |
 //! | `MWLOG` | [`mwlog`] timestamped layout |
+//! | `ULog` 01 12 35 | [`ulog`]: a sensor topic ([`ulog::sensor_samples`]) |
 //! | `MATLAB 5.0 MAT-file` | [`matfile`]: the first numeric variable with 3 or 6 rows or columns |
 //! | text (no control bytes) | [`csv`] |
 //! | UTF-16 byte-order mark | refused: save as CSV UTF-8 |
 //!
 //! Anything else is refused with the list of accepted formats.
 
-use crate::io::{csv, matfile, mwlog};
+use crate::io::{csv, matfile, mwlog, ulog};
 use crate::lang::Bilingual;
 pub use crate::lang::Note;
 use crate::samples::Samples;
@@ -38,6 +39,9 @@ pub enum Format {
     /// Text table.
     #[serde(rename = "CSV")]
     Csv,
+    /// PX4 ULog.
+    #[serde(rename = "ULOG")]
+    Ulog,
 }
 
 impl fmt::Display for Format {
@@ -47,6 +51,7 @@ impl fmt::Display for Format {
             Format::MwlogTimestamped => "MWLOG",
             Format::Mat => "MAT",
             Format::Csv => "CSV",
+            Format::Ulog => "ULOG",
         })
     }
 }
@@ -62,6 +67,8 @@ pub struct Loaded {
     pub header: Option<mwlog::Header>,
     /// The variable used, for MAT-files.
     pub variable: Option<String>,
+    /// The topic read, for ULog files (its samples are `samples`).
+    pub ulog: Option<ulog::TopicRead>,
     /// What the reader noticed but worked around.
     pub warnings: Vec<Note>,
 }
@@ -89,14 +96,17 @@ pub enum LoadError {
     /// The text reader failed.
     #[error(transparent)]
     Csv(#[from] csv::CsvError),
+    /// The ULog reader failed.
+    #[error(transparent)]
+    Ulog(#[from] ulog::UlogError),
     /// Zero bytes.
     #[error("the file is empty (0 bytes): choose the log file again, or copy it from the SD card again")]
     Empty,
     /// Binary, but none of the accepted formats.
     #[error(
         "the file's format is not recognised (it starts with {first_bytes}); accepted are the \
-         Pixhawk binary logger's .bin (MWLOGV01 or MWLOG), MATLAB .mat (v5/v7) and text \
-         tables (.csv, .txt) with 3, 6 or 9 columns, optionally after a time column"
+         Pixhawk binary logger's .bin (MWLOGV01 or MWLOG), PX4 ULog (.ulg), MATLAB .mat (v5/v7) \
+         and text tables (.csv, .txt) with 3, 6 or 9 columns, optionally after a time column"
     )]
     Unrecognised {
         /// The first bytes in hex.
@@ -122,10 +132,11 @@ impl Bilingual for LoadError {
             LoadError::Mwlog(e) => e.zh(),
             LoadError::Mat(e) => e.zh(),
             LoadError::Csv(e) => e.zh(),
+            LoadError::Ulog(e) => e.zh(),
             LoadError::Empty => "文件为空（0 字节）：请重新选择日志文件，或从 SD 卡重新复制".to_string(),
             LoadError::Unrecognised { first_bytes } => format!(
                 "无法识别文件格式（开头为 {first_bytes}）；支持的格式有 Pixhawk 二进制记录器的 .bin\
-                 （MWLOGV01 或 MWLOG）、MATLAB .mat（v5/v7）以及 3、6 或 9 列（前面可再有一列时间）的文本表格（.csv, .txt）"
+                 （MWLOGV01 或 MWLOG）、PX4 ULog（.ulg）、MATLAB .mat（v5/v7）以及 3、6 或 9 列（前面可再有一列时间）的文本表格（.csv, .txt）"
             ),
             LoadError::Utf16Text => {
                 "文件是 UTF-16 文本（Excel 的“Unicode 文本”）；请另存为“CSV UTF-8”或普通 CSV 后再载入"
@@ -147,6 +158,7 @@ impl Bilingual for LoadError {
             LoadError::Mwlog(e) => e.params(),
             LoadError::Mat(e) => e.params(),
             LoadError::Csv(e) => e.params(),
+            LoadError::Ulog(e) => e.params(),
             LoadError::Unrecognised { first_bytes } => crate::params! {"first_bytes" => first_bytes.as_str()},
             LoadError::NoVectorVariable { variables } => crate::params! {
                 "variables" => variables.iter().map(|v| format!("{} {}×{}", v.name, v.rows, v.cols)).collect::<Vec<_>>().join(", ")
@@ -160,6 +172,7 @@ impl Bilingual for LoadError {
             LoadError::Mwlog(e) => e.code(),
             LoadError::Mat(e) => e.code(),
             LoadError::Csv(e) => e.code(),
+            LoadError::Ulog(e) => e.code(),
             LoadError::Empty => "input.empty",
             LoadError::Unrecognised { .. } => "input.unrecognised",
             LoadError::Utf16Text => "input.utf16_text",
@@ -185,8 +198,27 @@ fn looks_like_text(bytes: &[u8]) -> bool {
 /// # Ok::<(), imucal::io::input::LoadError>(())
 /// ```
 pub fn load(bytes: &[u8]) -> Result<Loaded, LoadError> {
+    load_with(bytes, &ulog::TopicChoice::default())
+}
+
+/// Reads a file of samples; a ULog's topic is chosen by `topic` (the sensor, and the topic
+/// and instance when given), other formats ignore it.
+pub fn load_with(bytes: &[u8], topic: &ulog::TopicChoice) -> Result<Loaded, LoadError> {
     if bytes.is_empty() {
         return Err(LoadError::Empty);
+    }
+    if ulog::looks_like(bytes) {
+        let mut log = ulog::read(bytes)?;
+        let mut read = ulog::sensor_samples(&mut log, topic)?;
+        let samples = std::mem::replace(&mut read.samples, Samples::new(0));
+        return Ok(Loaded {
+            format: Format::Ulog,
+            samples,
+            header: None,
+            variable: None,
+            warnings: read.notes.clone(),
+            ulog: Some(read),
+        });
     }
     if mwlog::looks_like(bytes) {
         let log = mwlog::read(bytes)?;
@@ -199,6 +231,7 @@ pub fn load(bytes: &[u8]) -> Result<Loaded, LoadError> {
             samples: log.samples,
             header: Some(log.header),
             variable: None,
+            ulog: None,
             warnings: log.warnings.iter().map(|w| Note::of(w)).collect(),
         });
     }
@@ -218,6 +251,7 @@ pub fn load(bytes: &[u8]) -> Result<Loaded, LoadError> {
             samples: m.to_samples(),
             header: None,
             variable: Some(m.name.clone()),
+            ulog: None,
             warnings,
         });
     }
@@ -231,6 +265,7 @@ pub fn load(bytes: &[u8]) -> Result<Loaded, LoadError> {
             samples: table.samples,
             header: None,
             variable: None,
+            ulog: None,
             warnings: table.notes,
         });
     }

@@ -7,6 +7,7 @@
 //! - [`params`]: QGroundControl `.params` files and PX4's `param show` output;
 //! - [`tlog`]: QGroundControl `.tlog` recordings and raw MAVLink dumps, framed by
 //!   [`crate::mavlink`];
+//! - [`ulog`]: PX4's ULog (`.ulg`): its messages, and the sensor topics the lab fits;
 //! - [`input`]: which of the log formats some bytes are, and loading them;
 //! - [`roles`]: what each field of the samples is (accelerometer, gyroscope, time, logged
 //!   points, …), read from its statistics.
@@ -21,3 +22,4 @@ pub mod mwlog;
 pub mod params;
 pub mod roles;
 pub mod tlog;
+pub mod ulog;

@@ -1,0 +1,394 @@
+//! The ULog message stream: the 16-byte header, the definitions section (`FLAG_BITS` first,
+//! then `INFO`, `INFO_MULTIPLE`, `FORMAT`, `PARAMETER`, `PARAMETER_DEFAULT`) and the data
+//! section (`ADD_LOGGED_MSG`, `REMOVE_LOGGED_MSG`, `DATA`, `LOGGING`, `LOGGING_TAGGED`,
+//! `SYNC`, `DROPOUT`, and `PARAMETER` changes), read in one pass from `&[u8]`.
+//!
+//! What it does with damage follows pyulog: a file cut inside the header or the definitions
+//! is an error; a data section cut inside its last message is read up to it (a log whose
+//! board lost power), with a warning; a data message of a size its format does not allow, or
+//! for an id never subscribed, is skipped and counted; a message of a type ULog does not
+//! define is skipped (newer loggers may add types), unless its header is impossible (type 0,
+//! size 0 or above 10,000 bytes), where the reader looks for the next `SYNC` magic and goes
+//! on from there, or stops when there is none. The appended-data offsets of `FLAG_BITS` are
+//! not needed: the appended part follows the log and is read in order.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::io::ulog::error::{UlogError, UlogWarning};
+use crate::io::ulog::format::{parse_format, Formats, Leaf, Scalar, Sizes};
+
+/// The first seven bytes of every ULog file.
+pub const MAGIC: [u8; 7] = *b"ULog\x01\x12\x35";
+
+/// True when `bytes` start like a ULog file.
+pub fn looks_like(bytes: &[u8]) -> bool {
+    bytes.starts_with(&MAGIC)
+}
+
+/// A subscribed topic instance.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Subscription {
+    /// The format (topic) name.
+    pub name: String,
+    /// The instance (`multi_id`).
+    pub multi_id: u8,
+    pub sizes: Sizes,
+}
+
+/// A `LOGGING` or `LOGGING_TAGGED` message.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LogLine {
+    /// `'0'` (emergency) … `'7'` (debug).
+    pub level: u8,
+    pub tag: Option<u16>,
+    pub timestamp_us: u64,
+    pub text: String,
+}
+
+/// A `DROPOUT`: the logger lost `duration_ms` of data after `timestamp_us` (the latest data
+/// timestamp before it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Dropout {
+    pub timestamp_us: u64,
+    pub duration_ms: u16,
+}
+
+/// A ULog file, read: its definitions, and each subscription's data messages as slices of
+/// the input (payload after the `msg_id`).
+#[derive(Debug, Clone)]
+pub struct Ulog<'a> {
+    pub version: u8,
+    /// The header's start time (µs).
+    pub start_us: u64,
+    pub formats: Formats,
+    pub info: BTreeMap<String, InfoValue>,
+    /// `INFO_MULTIPLE` values by key: a list of lists (continued messages append to the last).
+    pub info_multiple: BTreeMap<String, Vec<Vec<InfoValue>>>,
+    /// `PARAMETER` values of the definitions section (at the start of the log).
+    pub parameters: BTreeMap<String, f64>,
+    /// `PARAMETER` messages of the data section: (latest data timestamp, name, value).
+    pub changed_parameters: Vec<(u64, String, f64)>,
+    /// `PARAMETER_DEFAULT`: (default-type bits, name, value).
+    pub default_parameters: Vec<(u8, String, f64)>,
+    pub subscriptions: BTreeMap<u16, Subscription>,
+    pub data: BTreeMap<u16, Vec<&'a [u8]>>,
+    pub logging: Vec<LogLine>,
+    pub dropouts: Vec<Dropout>,
+    pub syncs: usize,
+    /// `FLAG_BITS` says data were appended.
+    pub appended: bool,
+    pub warnings: Vec<UlogWarning>,
+}
+
+impl Ulog<'_> {
+    /// The instances of `topic` that hold data: (multi_id, msg_id, messages), by multi_id.
+    pub fn instances(&self, topic: &str) -> Vec<(u8, u16, usize)> {
+        let mut out: Vec<(u8, u16, usize)> = self
+            .subscriptions
+            .iter()
+            .filter(|(_, s)| s.name == topic)
+            .map(|(&id, s)| (s.multi_id, id, self.data.get(&id).map_or(0, Vec::len)))
+            .filter(|&(_, _, n)| n > 0)
+            .collect();
+        out.sort_unstable();
+        out
+    }
+
+    /// Every topic with data, with its message count summed over instances, by name.
+    pub fn topics(&self) -> BTreeMap<String, usize> {
+        let mut out = BTreeMap::new();
+        for (id, s) in &self.subscriptions {
+            let n = self.data.get(id).map_or(0, Vec::len);
+            if n > 0 {
+                *out.entry(s.name.clone()).or_insert(0) += n;
+            }
+        }
+        out
+    }
+
+    /// The flattened scalars of a format (pyulog's field list).
+    pub fn leaves(&mut self, format: &str) -> Result<Vec<Leaf>, UlogError> {
+        self.formats.flatten(format)
+    }
+}
+
+/// Bytes of the file header: magic (7), version (1), start timestamp (8).
+pub const HEADER_SIZE: usize = 16;
+/// Offset of the version byte.
+const VERSION_OFFSET: usize = 7;
+/// Offset of the start timestamp.
+const START_OFFSET: usize = 8;
+/// Bytes of a message header: size (u16), type (u8).
+const MESSAGE_HEADER: usize = 3;
+/// The smallest `FLAG_BITS` payload: compat (8), incompat (8), appended offsets (3 × 8).
+const FLAG_BITS_SIZE: usize = 40;
+/// Incompatible flag 0, bit 0: data appended (the only one defined).
+const DATA_APPENDED: u8 = 1;
+/// A message header above this size or of type 0 or size 0 is damage, not a new type
+/// (pyulog's rule).
+const MAX_PLAUSIBLE_SIZE: usize = 10_000;
+/// `SYNC`'s magic.
+pub const SYNC_MAGIC: [u8; 8] = [0x2f, 0x73, 0x13, 0x20, 0x25, 0x0c, 0xbb, 0x12];
+
+/// A value of an `INFO` or `PARAMETER` message.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(untagged)]
+pub enum InfoValue {
+    Number(f64),
+    Text(String),
+    /// Arrays and other types, as bytes.
+    Bytes(Vec<u8>),
+}
+
+fn text(bytes: &[u8], offset: usize) -> Result<&str, UlogError> {
+    std::str::from_utf8(bytes).map_err(|_| UlogError::BadText { offset })
+}
+
+/// `key_len`, `"type name"`, value: an `INFO` or `PARAMETER` body.
+fn key_value(body: &[u8], offset: usize) -> Result<(String, String, &[u8]), UlogError> {
+    let bad = || UlogError::BadMessage { offset, kind: "INFO" };
+    let (&len, rest) = body.split_first().ok_or_else(bad)?;
+    let key = rest.get(..usize::from(len)).ok_or_else(bad)?;
+    let value = &rest[usize::from(len)..];
+    let (ty, name) = text(key, offset)?.split_once(' ').ok_or_else(bad)?;
+    Ok((ty.to_string(), name.to_string(), value))
+}
+
+fn info_value(ty: &str, value: &[u8], offset: usize) -> Result<InfoValue, UlogError> {
+    if ty.starts_with("char[") {
+        return Ok(InfoValue::Text(text(value, offset)?.to_string()));
+    }
+    match Scalar::from_name(ty) {
+        Some(s) if s.size() == value.len() => Ok(InfoValue::Number(s.read(value, 0).unwrap_or(f64::NAN))),
+        Some(_) => Err(UlogError::BadMessage { offset, kind: "INFO" }),
+        None => Ok(InfoValue::Bytes(value.to_vec())),
+    }
+}
+
+fn parameter(body: &[u8], offset: usize) -> Result<(String, f64), UlogError> {
+    let (ty, name, value) = key_value(body, offset)?;
+    match Scalar::from_name(&ty) {
+        Some(s) if s.size() == value.len() => Ok((name, s.read(value, 0).unwrap_or(f64::NAN))),
+        _ => Err(UlogError::BadMessage { offset, kind: "PARAMETER" }),
+    }
+}
+
+fn u16_at(b: &[u8], at: usize) -> Option<u16> {
+    Some(u16::from_le_bytes([*b.get(at)?, *b.get(at + 1)?]))
+}
+
+/// Reads a whole ULog file.
+pub fn read(bytes: &[u8]) -> Result<Ulog<'_>, UlogError> {
+    if bytes.len() < HEADER_SIZE {
+        if !MAGIC.starts_with(&bytes[..bytes.len().min(MAGIC.len())]) {
+            return Err(UlogError::BadMagic);
+        }
+        return Err(UlogError::Truncated { offset: bytes.len(), needed: HEADER_SIZE });
+    }
+    if bytes[..MAGIC.len()] != MAGIC {
+        return Err(UlogError::BadMagic);
+    }
+    let version = bytes[VERSION_OFFSET];
+    if version > 1 {
+        return Err(UlogError::UnsupportedVersion { version });
+    }
+    let start_us = Scalar::read_u64(bytes, START_OFFSET).unwrap_or(0);
+    let mut log = Ulog {
+        version,
+        start_us,
+        formats: Formats::default(),
+        info: BTreeMap::new(),
+        info_multiple: BTreeMap::new(),
+        parameters: BTreeMap::new(),
+        changed_parameters: Vec::new(),
+        default_parameters: Vec::new(),
+        subscriptions: BTreeMap::new(),
+        data: BTreeMap::new(),
+        logging: Vec::new(),
+        dropouts: Vec::new(),
+        syncs: 0,
+        appended: false,
+        warnings: Vec::new(),
+    };
+    let mut at = HEADER_SIZE;
+    let mut definitions = true;
+    let mut last_timestamp = start_us;
+    let mut skipped_unknown_id = 0usize;
+    let mut skipped_size = 0usize;
+    loop {
+        if at == bytes.len() {
+            if definitions {
+                return Err(UlogError::Truncated { offset: at, needed: MESSAGE_HEADER });
+            }
+            break;
+        }
+        let (Some(size), Some(&kind)) = (u16_at(bytes, at), bytes.get(at + 2)) else {
+            if definitions {
+                return Err(UlogError::Truncated { offset: bytes.len(), needed: at + MESSAGE_HEADER });
+            }
+            log.warnings.push(UlogWarning::CutOff { offset: at, bytes: bytes.len() - at });
+            break;
+        };
+        let size = usize::from(size);
+        let start = at + MESSAGE_HEADER;
+        let Some(body) = bytes.get(start..start + size) else {
+            if definitions {
+                return Err(UlogError::Truncated { offset: bytes.len(), needed: start + size });
+            }
+            log.warnings.push(UlogWarning::CutOff { offset: at, bytes: bytes.len() - at });
+            break;
+        };
+        if definitions && matches!(kind, b'A' | b'L' | b'C') {
+            definitions = false;
+        }
+        match (kind, definitions) {
+            (b'B', true) => {
+                if at != HEADER_SIZE {
+                    return Err(UlogError::BadMessage { offset: at, kind: "FLAG_BITS" });
+                }
+                if size < FLAG_BITS_SIZE {
+                    return Err(UlogError::BadMessage { offset: at, kind: "FLAG_BITS" });
+                }
+                let incompat = &body[8..16];
+                if incompat[0] & !DATA_APPENDED != 0 || incompat[1..].iter().any(|&b| b != 0) {
+                    return Err(UlogError::IncompatibleFlags { flags: hex(incompat) });
+                }
+                log.appended = incompat[0] & DATA_APPENDED != 0;
+            }
+            (b'F', true) => {
+                let def = parse_format(text(body, at)?)?;
+                log.formats.insert(def);
+            }
+            (b'I', _) => {
+                let (ty, name, value) = key_value(body, at)?;
+                log.info.insert(name, info_value(&ty, value, at)?);
+            }
+            (b'M', _) => {
+                let (&continued, rest) =
+                    body.split_first().ok_or(UlogError::BadMessage { offset: at, kind: "INFO_MULTIPLE" })?;
+                let (ty, name, value) = key_value(rest, at)?;
+                let value = info_value(&ty, value, at)?;
+                let entry = log.info_multiple.entry(name).or_default();
+                match entry.last_mut() {
+                    Some(last) if continued != 0 => last.push(value),
+                    _ => entry.push(vec![value]),
+                }
+            }
+            (b'P', true) => {
+                let (name, value) = parameter(body, at)?;
+                log.parameters.insert(name, value);
+            }
+            (b'P', false) => {
+                let (name, value) = parameter(body, at)?;
+                log.changed_parameters.push((last_timestamp, name, value));
+            }
+            (b'Q', _) => {
+                let (&types, rest) = body
+                    .split_first()
+                    .ok_or(UlogError::BadMessage { offset: at, kind: "PARAMETER_DEFAULT" })?;
+                let (name, value) = parameter(rest, at)?;
+                log.default_parameters.push((types, name, value));
+            }
+            (b'A', false) => {
+                let bad = UlogError::BadMessage { offset: at, kind: "ADD_LOGGED_MSG" };
+                let (Some(&multi_id), Some(msg_id)) = (body.first(), u16_at(body, 1)) else {
+                    return Err(bad);
+                };
+                let name = text(&body[3..], at)?.to_string();
+                if log.subscriptions.contains_key(&msg_id) {
+                    return Err(UlogError::DuplicateId { msg_id });
+                }
+                let sizes = log.formats.sizes(&name)?;
+                log.subscriptions.insert(msg_id, Subscription { name, multi_id, sizes });
+                log.data.entry(msg_id).or_default();
+            }
+            (b'R', false) => {
+                // The id's data stay: a topic may stop being logged, its samples are kept.
+                if size != 2 {
+                    return Err(UlogError::BadMessage { offset: at, kind: "REMOVE_LOGGED_MSG" });
+                }
+            }
+            (b'D', false) => {
+                let msg_id = u16_at(body, 0).ok_or(UlogError::BadMessage { offset: at, kind: "DATA" })?;
+                match log.subscriptions.get(&msg_id) {
+                    Some(sub) if (sub.sizes.min..=sub.sizes.full).contains(&(size - 2)) => {
+                        let payload = &body[2..];
+                        if let Some(t) = Scalar::read_u64(payload, sub.sizes.timestamp) {
+                            last_timestamp = last_timestamp.max(t);
+                        }
+                        log.data.entry(msg_id).or_default().push(payload);
+                    }
+                    Some(_) => skipped_size += 1,
+                    None => skipped_unknown_id += 1,
+                }
+            }
+            (b'L', false) | (b'C', false) => {
+                let tagged = kind == b'C';
+                let head = if tagged { 11 } else { 9 };
+                if size < head {
+                    return Err(UlogError::BadMessage {
+                        offset: at,
+                        kind: if tagged { "LOGGING_TAGGED" } else { "LOGGING" },
+                    });
+                }
+                let t0 = if tagged { 3 } else { 1 };
+                log.logging.push(LogLine {
+                    level: body[0],
+                    tag: if tagged { u16_at(body, 1) } else { None },
+                    timestamp_us: Scalar::read_u64(body, t0).unwrap_or(0),
+                    text: String::from_utf8_lossy(&body[head..]).into_owned(),
+                });
+            }
+            (b'S', false) => log.syncs += 1,
+            (b'O', false) => {
+                let duration_ms = u16_at(body, 0)
+                    .filter(|_| size == 2)
+                    .ok_or(UlogError::BadMessage { offset: at, kind: "DROPOUT" })?;
+                log.dropouts.push(Dropout { timestamp_us: last_timestamp, duration_ms });
+            }
+            _ => {
+                if kind == 0 || size == 0 || size > MAX_PLAUSIBLE_SIZE {
+                    // Damage: go on after the next SYNC, or stop.
+                    let from = at + 1;
+                    match find_sync(bytes, from) {
+                        Some(next) => {
+                            log.warnings.push(UlogWarning::Resynced { offset: at, skipped: next - at });
+                            at = next;
+                        }
+                        None => {
+                            if definitions {
+                                return Err(UlogError::BadMessage { offset: at, kind: "header" });
+                            }
+                            log.warnings.push(UlogWarning::Damaged { offset: at, bytes: bytes.len() - at });
+                            break;
+                        }
+                    }
+                    continue;
+                }
+            }
+        }
+        at = start + size;
+    }
+    if definitions {
+        return Err(UlogError::Truncated { offset: bytes.len(), needed: bytes.len() + MESSAGE_HEADER });
+    }
+    if skipped_unknown_id > 0 {
+        log.warnings.push(UlogWarning::UnknownIds { messages: skipped_unknown_id });
+    }
+    if skipped_size > 0 {
+        log.warnings.push(UlogWarning::WrongSize { messages: skipped_size });
+    }
+    Ok(log)
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect::<Vec<_>>().join(" ")
+}
+
+/// The offset just after the next `SYNC` magic at or after `from`.
+fn find_sync(bytes: &[u8], from: usize) -> Option<usize> {
+    let rest = bytes.get(from..)?;
+    rest.windows(SYNC_MAGIC.len()).position(|w| w == SYNC_MAGIC).map(|p| from + p + SYNC_MAGIC.len())
+}

@@ -1,0 +1,378 @@
+//! The sensor topics of a ULog the lab fits, as [`Samples`] ([`sensor_samples`]).
+//!
+//! | topic | fields | PX4's calibration |
+//! |---|---|---|
+//! | `sensor_accel` | `x, y, z` (m/s²) | not applied (raw) |
+//! | `sensor_combined` | `accelerometer_m_s2[0..3]`, `gyro_rad[0..3]` | applied: `CAL_ACC0_*` |
+//! | `sensor_mag` | `x, y, z` (gauss) | not applied (raw) |
+//! | `vehicle_magnetometer` | `magnetometer_ga[0..3]` | applied: the `CAL_MAGn_*` whose `CAL_MAGn_ID` is the topic's `device_id` |
+//!
+//! Without `--topic`, the raw topic is read when it was logged at 5 Hz or more, else the
+//! calibrated one when it has data, else the raw one (PX4's default profile logs the raw
+//! topics at 1 Hz and `sensor_combined` at full rate). Of a topic's instances (`multi_id`)
+//! the first with data is read unless one is asked for; the others are named. A
+//! calibrated topic carries the log's own parameters for that instance, renamed to
+//! instance 0 (`CAL_MAG1_XOFF` → `CAL_MAG0_XOFF`), which the experiments undo as they undo
+//! a `.params` file's. PX4 rotates a sensor after calibrating it (`SENS_BOARD_ROT`, or
+//! `CAL_*n_ROT` for an external one) and may add a thermal offset (`TC_A_ENABLE`,
+//! `TC_M_ENABLE`): neither is undone, and a warning says so when the log has them set.
+//! Timestamps are the topic's `timestamp` (µs since boot).
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::io::ulog::error::UlogError;
+use crate::io::ulog::format::Scalar;
+use crate::io::ulog::read::Ulog;
+use crate::lang::Note;
+use crate::params;
+use crate::samples::Samples;
+
+/// Below this logging rate a raw topic gives way to the calibrated one, and a warning names
+/// `SDLOG_PROFILE`.
+pub const MIN_RATE_HZ: f64 = 5.0;
+/// PX4's `SDLOG_PROFILE` bit "Sensor comparison", which logs the raw sensors at 10 Hz.
+const SENSOR_COMPARISON: u32 = 64;
+
+/// Which sensor's topic to read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sensor {
+    #[default]
+    Acc,
+    Mag,
+}
+
+/// The topic and instance asked for; `None` chooses as the module docs say.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct TopicChoice {
+    pub sensor: Sensor,
+    pub topic: Option<String>,
+    pub instance: Option<u8>,
+}
+
+/// A topic the lab can fit.
+#[derive(Debug, Clone, Copy)]
+pub struct Known {
+    pub name: &'static str,
+    pub sensor: Sensor,
+    pub fields: &'static [&'static str],
+    pub calibrated: bool,
+}
+
+/// The topics the lab can fit, raw before calibrated for each sensor.
+pub const TOPICS: [Known; 4] = [
+    Known { name: "sensor_accel", sensor: Sensor::Acc, fields: &["x", "y", "z"], calibrated: false },
+    Known {
+        name: "sensor_combined",
+        sensor: Sensor::Acc,
+        fields: &[
+            "accelerometer_m_s2[0]",
+            "accelerometer_m_s2[1]",
+            "accelerometer_m_s2[2]",
+            "gyro_rad[0]",
+            "gyro_rad[1]",
+            "gyro_rad[2]",
+        ],
+        calibrated: true,
+    },
+    Known { name: "sensor_mag", sensor: Sensor::Mag, fields: &["x", "y", "z"], calibrated: false },
+    Known {
+        name: "vehicle_magnetometer",
+        sensor: Sensor::Mag,
+        fields: &["magnetometer_ga[0]", "magnetometer_ga[1]", "magnetometer_ga[2]"],
+        calibrated: true,
+    },
+];
+
+/// A sensor topic read from a ULog.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TopicRead {
+    pub topic: String,
+    pub instance: u8,
+    /// The topic's other instances with data.
+    pub other_instances: Vec<u8>,
+    /// Every topic with data and its message count.
+    pub topics: BTreeMap<String, usize>,
+    /// Whether PX4 had calibrated these samples.
+    pub calibrated: bool,
+    /// The fields read, in order.
+    pub fields: Vec<String>,
+    /// Messages per second, from the timestamps.
+    pub rate_hz: Option<f64>,
+    /// The log's parameters that bear on the sensor (`CAL_ACC*` or `CAL_MAG*`,
+    /// `SENS_BOARD_ROT`, `SDLOG_PROFILE`, thermal compensation), as logged.
+    pub parameters: BTreeMap<String, f64>,
+    /// A calibrated topic's calibration, named for instance 0 (`CAL_ACC0_XOFF`, …): what
+    /// the experiments undo. Empty for a raw topic.
+    pub calibration: BTreeMap<String, f64>,
+    /// The `CAL_*n_` instance the calibration came from.
+    pub calibration_instance: Option<u8>,
+    pub dropouts: usize,
+    /// Which topic was read and why, and what the reader noticed.
+    pub notes: Vec<Note>,
+    #[serde(skip)]
+    pub samples: Samples,
+}
+
+fn join<T: ToString>(items: impl IntoIterator<Item = T>) -> String {
+    let v: Vec<String> = items.into_iter().map(|x| x.to_string()).collect();
+    if v.is_empty() {
+        "none".to_string()
+    } else {
+        v.join(", ")
+    }
+}
+
+/// Messages per second of `n` messages from `first` to `last` (µs).
+fn rate_between(first: u64, last: u64, n: usize) -> Option<f64> {
+    let span = last.checked_sub(first).filter(|&s| s > 0)?;
+    Some(n.saturating_sub(1) as f64 * 1e6 / span as f64)
+}
+
+fn rate(stamps: &[u64]) -> Option<f64> {
+    rate_between(*stamps.first()?, *stamps.last()?, stamps.len())
+}
+
+/// The calibration parameter names of instance `n`: OFF, SCALE (and ODIAG for the mag).
+fn cal_names(sensor: Sensor, n: u8) -> Vec<(String, String)> {
+    let (prefix, kinds): (&str, &[&str]) = match sensor {
+        Sensor::Acc => ("ACC", &["OFF", "SCALE"]),
+        Sensor::Mag => ("MAG", &["OFF", "SCALE", "ODIAG"]),
+    };
+    kinds
+        .iter()
+        .flat_map(|k| {
+            ["X", "Y", "Z"].map(|a| (format!("CAL_{prefix}{n}_{a}{k}"), format!("CAL_{prefix}0_{a}{k}")))
+        })
+        .collect()
+}
+
+/// Reads `choice.sensor`'s topic from a ULog.
+pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicRead, UlogError> {
+    let topics = log.topics();
+    let present = || join(topics.iter().map(|(t, n)| format!("{t} ({n})")));
+    let known = |name: &str| TOPICS.iter().find(|k| k.name == name).copied();
+    let topic = match &choice.topic {
+        Some(t) => known(t).ok_or_else(|| UlogError::UnsupportedTopic {
+            topic: t.clone(),
+            known: join(TOPICS.iter().map(|k| k.name)),
+        })?,
+        None => {
+            let candidates: Vec<Known> =
+                TOPICS.iter().filter(|k| k.sensor == choice.sensor).copied().collect();
+            let with_data: Vec<Known> =
+                candidates.iter().filter(|k| topics.contains_key(k.name)).copied().collect();
+            let fast_raw = with_data.iter().find(|k| {
+                !k.calibrated && first_instance_rate(log, k.name).is_some_and(|r| r >= MIN_RATE_HZ)
+            });
+            let chosen =
+                fast_raw.or_else(|| with_data.iter().find(|k| k.calibrated)).or_else(|| with_data.first());
+            *chosen.ok_or_else(|| UlogError::TopicMissing {
+                wanted: join(candidates.iter().map(|k| k.name)).replace(", ", " or "),
+                present: present(),
+            })?
+        }
+    };
+    let instances = log.instances(topic.name);
+    if instances.is_empty() {
+        return Err(UlogError::TopicMissing { wanted: topic.name.to_string(), present: present() });
+    }
+    let (instance, msg_id, _) = match choice.instance {
+        Some(i) => *instances.iter().find(|(m, _, _)| *m == i).ok_or_else(|| UlogError::InstanceMissing {
+            topic: topic.name.to_string(),
+            instance: i,
+            present: join(instances.iter().map(|(m, _, n)| format!("{m} ({n})"))),
+        })?,
+        None => instances[0],
+    };
+    let leaves = log.leaves(topic.name)?;
+    let find = |name: &str| leaves.iter().find(|l| l.name == name).map(|l| (l.scalar, l.offset));
+    let mut columns = Vec::new();
+    for f in topic.fields {
+        columns.push(
+            find(f)
+                .ok_or_else(|| UlogError::MissingField { topic: topic.name.into(), field: (*f).into() })?,
+        );
+    }
+    let sizes = log.subscriptions.get(&msg_id).map(|s| s.sizes).ok_or(UlogError::DuplicateId { msg_id })?;
+    let messages = log.data.get(&msg_id).map(Vec::as_slice).unwrap_or(&[]);
+    let mut values = Vec::with_capacity(messages.len() * columns.len());
+    let mut stamps = Vec::with_capacity(messages.len());
+    for m in messages {
+        stamps.push(Scalar::read_u64(m, sizes.timestamp).unwrap_or(0));
+        values.extend(columns.iter().map(|&(s, o)| s.read(m, o).unwrap_or(f64::NAN)));
+    }
+    let device_id = find("device_id").and_then(|(s, o)| messages.first().and_then(|m| s.read(m, o)));
+    let rate_hz = rate(&stamps);
+    let samples = Samples { fields: columns.len(), values, timestamps_us: Some(stamps) };
+    let others: Vec<u8> = instances.iter().map(|i| i.0).filter(|&m| m != instance).collect();
+
+    let sensor = topic.sensor;
+    let prefix = if sensor == Sensor::Acc { "CAL_ACC" } else { "CAL_MAG" };
+    let shown = |name: &str| {
+        name.starts_with(prefix)
+            || matches!(name, "SENS_BOARD_ROT" | "SDLOG_PROFILE")
+            || name == if sensor == Sensor::Acc { "TC_A_ENABLE" } else { "TC_M_ENABLE" }
+    };
+    let parameters: BTreeMap<String, f64> =
+        log.parameters.iter().filter(|(n, _)| shown(n)).map(|(n, v)| (n.clone(), *v)).collect();
+
+    let n = samples.len();
+    let rate_text = rate_hz.map_or("?".to_string(), |r| format!("{r:.3}"));
+    let (kind_en, kind_zh) = if topic.calibrated {
+        ("calibrated by PX4", "已经过 PX4 校准")
+    } else {
+        ("raw: before PX4's calibration, nothing to undo", "原始数据：在 PX4 校准之前，无需撤销")
+    };
+    let others_text = join(&others);
+    let mut notes = vec![Note::new(
+        "ulog.topic",
+        format!(
+            "read {} instance {instance} ({n} samples at {rate_text} Hz, {kind_en}); other instances with data: {others_text}",
+            topic.name
+        ),
+        format!(
+            "读取 {} 实例 {instance}（{n} 个样本，{rate_text} Hz，{kind_zh}）；其他有数据的实例：{}",
+            topic.name,
+            if others.is_empty() { "无".to_string() } else { others_text.clone() }
+        ),
+    )
+    .with(params! {"topic" => topic.name, "instance" => instance, "samples" => n, "rate_hz" => rate_hz.unwrap_or(f64::NAN), "others" => others_text.as_str()})];
+
+    let (calibration, calibration_instance) = if topic.calibrated {
+        let cal_instance = match (sensor, device_id) {
+            (Sensor::Mag, Some(id)) => (0..4u8)
+                .find(|k| log.parameters.get(&format!("CAL_MAG{k}_ID")) == Some(&id))
+                .unwrap_or(instance),
+            _ => 0,
+        };
+        let mut cal = BTreeMap::new();
+        for (from, to) in cal_names(sensor, cal_instance) {
+            if let Some(v) = log.parameters.get(&from) {
+                cal.insert(to, *v);
+            }
+        }
+        let p = format!("{prefix}{cal_instance}_");
+        if cal.is_empty() {
+            notes.push(
+                Note::new(
+                    "ulog.no_calibration",
+                    format!("{} was calibrated by PX4, but the log holds no {p}* parameters: its calibration cannot be undone; fit the raw topic (--topic sensor_accel or sensor_mag) or give the .params file", topic.name),
+                    format!("{} 已经过 PX4 校准，但日志中没有 {p}* 参数：无法撤销其校准；请拟合原始主题（--topic sensor_accel 或 sensor_mag）或提供 .params 文件", topic.name),
+                )
+                .with(params! {"topic" => topic.name, "prefix" => p.as_str()}),
+            );
+        } else {
+            let values =
+                join(cal.iter().map(|(k, v)| format!("{}={v}", k.replacen(&format!("{prefix}0_"), "", 1))));
+            notes.push(
+                Note::new(
+                    "ulog.calibration",
+                    format!("{} was calibrated by PX4 with the log's {p}* ({values}); that calibration is undone before the fit", topic.name),
+                    format!("{} 已由 PX4 用日志中的 {p}*（{values}）校准；拟合前先撤销该校准", topic.name),
+                )
+                .with(params! {"topic" => topic.name, "prefix" => p.as_str(), "values" => values.as_str()}),
+            );
+        }
+        let rot = log.parameters.get(&format!("{prefix}{cal_instance}_ROT")).copied().unwrap_or(-1.0);
+        let board = log.parameters.get("SENS_BOARD_ROT").copied().unwrap_or(0.0);
+        let thermal = log
+            .parameters
+            .get(if sensor == Sensor::Acc { "TC_A_ENABLE" } else { "TC_M_ENABLE" })
+            .copied()
+            .unwrap_or(0.0);
+        if rot > 0.0 || (rot < 0.0 && board != 0.0) || thermal != 0.0 {
+            notes.push(
+                Note::new(
+                    "ulog.not_undone",
+                    format!("PX4 also rotated (SENS_BOARD_ROT {board}, {p}ROT {rot}) or thermally compensated (enable {thermal}) {}: that is not undone, so fit the raw topic instead (--topic sensor_accel or sensor_mag)", topic.name),
+                    format!("PX4 还对 {} 做了旋转（SENS_BOARD_ROT {board}，{p}ROT {rot}）或温度补偿（启用 {thermal}）：这些未被撤销，请改为拟合原始主题（--topic sensor_accel 或 sensor_mag）", topic.name),
+                )
+                .with(params! {"topic" => topic.name, "board_rot" => board, "rot" => rot, "thermal" => thermal}),
+            );
+        }
+        let changed: Vec<&str> = log
+            .changed_parameters
+            .iter()
+            .filter(|(_, name, _)| name.starts_with(&p))
+            .map(|(_, name, _)| name.as_str())
+            .collect();
+        if !changed.is_empty() {
+            let names = join(&changed);
+            notes.push(
+                Note::new(
+                    "ulog.calibration_changed",
+                    format!("{names} changed during the log; the values at its start are undone"),
+                    format!("{names} 在日志记录期间发生了变化；撤销的是日志开始时的值"),
+                )
+                .with(params! {"names" => names.as_str()}),
+            );
+        }
+        (cal, Some(cal_instance))
+    } else {
+        (BTreeMap::new(), None)
+    };
+
+    if rate_hz.is_some_and(|r| r < MIN_RATE_HZ) || n < 2 {
+        let profile = log.parameters.get("SDLOG_PROFILE").map_or("?".to_string(), |v| format!("{v}"));
+        let wanted = log
+            .parameters
+            .get("SDLOG_PROFILE")
+            .map_or(SENSOR_COMPARISON + 1, |&v| (v as u32) | SENSOR_COMPARISON);
+        notes.push(
+            Note::new(
+                "ulog.low_rate",
+                format!(
+                    "{} was logged at only {rate_text} Hz ({n} samples): PX4's default logging profile logs the raw sensors at about 1 Hz, too few for a calibration. Set SDLOG_PROFILE (now {profile}) to include \"Sensor comparison\" (+{SENSOR_COMPARISON}, e.g. {wanted}), which logs sensor_accel and sensor_mag at 10 Hz, and record again",
+                    topic.name
+                ),
+                format!(
+                    "{} 的记录频率只有 {rate_text} Hz（{n} 个样本）：PX4 的默认记录配置只以约 1 Hz 记录原始传感器，样本太少，不足以校准。请把 SDLOG_PROFILE（当前为 {profile}）设为包含“Sensor comparison”（+{SENSOR_COMPARISON}，例如 {wanted}），它以 10 Hz 记录 sensor_accel 和 sensor_mag，然后重新录制",
+                    topic.name
+                ),
+            )
+            .with(params! {"topic" => topic.name, "rate_hz" => rate_hz.unwrap_or(f64::NAN), "samples" => n, "profile" => profile.as_str()}),
+        );
+    }
+    if !log.dropouts.is_empty() {
+        let total: u64 = log.dropouts.iter().map(|d| u64::from(d.duration_ms)).sum();
+        let count = log.dropouts.len();
+        notes.push(
+            Note::new(
+                "ulog.dropouts",
+                format!("the logger dropped data {count} times ({total} ms in all): the SD card was too slow for the logging rate; the samples around the gaps are kept"),
+                format!("记录器丢失数据 {count} 次（共 {total} ms）：SD 卡跟不上记录速率；缺口前后的样本均保留"),
+            )
+            .with(params! {"dropouts" => count, "total_ms" => total}),
+        );
+    }
+    notes.extend(log.warnings.iter().map(|w| Note::of(w)));
+    Ok(TopicRead {
+        topic: topic.name.to_string(),
+        instance,
+        other_instances: others,
+        topics,
+        calibrated: topic.calibrated,
+        fields: topic.fields.iter().map(|f| (*f).to_string()).collect(),
+        rate_hz,
+        parameters,
+        calibration,
+        calibration_instance,
+        dropouts: log.dropouts.len(),
+        notes,
+        samples,
+    })
+}
+
+/// The logging rate of a topic's first instance with data.
+fn first_instance_rate(log: &Ulog<'_>, topic: &str) -> Option<f64> {
+    let (_, msg_id, _) = *log.instances(topic).first()?;
+    let offset = log.subscriptions.get(&msg_id)?.sizes.timestamp;
+    let messages = log.data.get(&msg_id)?;
+    let first = Scalar::read_u64(messages.first()?, offset)?;
+    let last = Scalar::read_u64(messages.last()?, offset)?;
+    rate_between(first, last, messages.len())
+}
