@@ -29,6 +29,8 @@ pub enum Command {
         /// The fields of the logged feature points, e.g. 4-6 (default: from the roles).
         #[arg(long, value_parser = field_group)]
         points_fields: Option<usize>,
+        #[command(flatten)]
+        ulog: UlogArgs,
     },
     /// Fit the error model h = T K (x + b) to a log.
     Fit {
@@ -173,6 +175,8 @@ pub struct FitArgs {
     /// The fields of the logged feature points, e.g. 4-6 (default: from the roles).
     #[arg(long, value_parser = field_group)]
     pub points_fields: Option<usize>,
+    #[command(flatten)]
+    pub ulog: UlogArgs,
     /// Stop detection after this many feature points.
     #[arg(long, default_value_t = 10)]
     pub max_points: usize,
@@ -187,6 +191,19 @@ pub struct FitArgs {
     /// residuals (`--json` holds them only up to 10,000 points).
     #[arg(long, value_name = "FILE.csv")]
     pub per_point: Option<PathBuf>,
+}
+
+/// Which topic of a PX4 ULog (.ulg) to read; other formats ignore these.
+#[derive(Debug, Clone, Default, Args)]
+pub struct UlogArgs {
+    /// The ULog topic: sensor_accel or sensor_combined (accelerometer), sensor_mag or
+    /// vehicle_magnetometer (magnetometer). Default: the raw topic when logged at 5 Hz or
+    /// more, else the calibrated one (its CAL_* are read from the log and undone).
+    #[arg(long)]
+    pub topic: Option<String>,
+    /// The topic's instance (multi_id); default: the first with data.
+    #[arg(long)]
+    pub instance: Option<u8>,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]

@@ -25,7 +25,8 @@ use imucal::lang::{Bilingual, Note};
 use imucal::px4::{self, Undo};
 use imucal::simulate;
 
-use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UndoArg};
+use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UlogArgs, UndoArg};
+use imucal::io::ulog::{Sensor, TopicChoice};
 
 /// A failure to report: the message in both languages.
 #[derive(Debug)]
@@ -83,8 +84,8 @@ fn json(value: &impl serde::Serialize) -> Result<(), Failure> {
 
 fn run(command: Command) -> Result<(), Failure> {
     match command {
-        Command::Info { file, json: as_json, all, fields, points_fields } => {
-            info(&file, as_json, all, fields, points_fields)
+        Command::Info { file, json: as_json, all, fields, points_fields, ulog } => {
+            info(&file, as_json, all, fields, points_fields, &ulog)
         }
         Command::Fit { sensor } => fit(sensor),
         Command::Attitude { file, scale, bias, parameters, model, course_sign, csv } => {
@@ -149,15 +150,36 @@ fn run(command: Command) -> Result<(), Failure> {
     }
 }
 
+/// A ULog's topic choice: the sensor, and `--topic`/`--instance` (the topic's own sensor
+/// when it names one).
+fn topic_choice(ulog: &UlogArgs, mag: bool) -> TopicChoice {
+    let topic_sensor = ulog
+        .topic
+        .as_deref()
+        .and_then(|t| imucal::io::ulog::TOPICS.iter().find(|k| k.name == t))
+        .map(|k| k.sensor);
+    TopicChoice {
+        sensor: topic_sensor.unwrap_or(if mag { Sensor::Mag } else { Sensor::Acc }),
+        topic: ulog.topic.clone(),
+        instance: ulog.instance,
+    }
+}
+
+/// Loads a log; a ULog's topic as `ulog` says, for the magnetometer when `mag`.
+fn load(path: &Path, ulog: &UlogArgs, mag: bool) -> Result<input::Loaded, Failure> {
+    Ok(input::load_with(&read(path)?, &topic_choice(ulog, mag))?)
+}
+
 fn info(
     file: &Path,
     as_json: bool,
     all: bool,
     fields: Option<usize>,
     points_fields: Option<usize>,
+    ulog: &UlogArgs,
 ) -> Result<(), Failure> {
     let bytes = read(file)?;
-    match input::load(&bytes) {
+    match input::load_with(&bytes, &topic_choice(ulog, false)) {
         Ok(loaded) => {
             let inspection = if fields.is_some() || points_fields.is_some() {
                 experiment::inspect_with(&loaded, fields, points_fields)?
@@ -239,6 +261,16 @@ fn request(args: &FitArgs, g: f64, cal: BTreeMap<String, f64>) -> Request {
     }
 }
 
+/// A ULog's notes for a fit's warnings: the topic read, the calibration undone (when the
+/// log's own was), and what the reader noticed.
+fn ulog_notes(loaded: &input::Loaded, calibration: Option<Note>) -> Vec<Note> {
+    let Some(read) = &loaded.ulog else { return Vec::new() };
+    let mut notes = vec![read.note.clone()];
+    notes.extend(calibration);
+    notes.extend(read.notes.iter().filter(|n| n.code != "ulog.calibration").cloned());
+    notes
+}
+
 fn model_kind(model: ModelArg) -> ModelKind {
     match model {
         ModelArg::Diag => ModelKind::Diag,
@@ -252,8 +284,8 @@ fn json_failure(e: serde_json::Error) -> Failure {
 }
 
 fn compare_g(args: &FitArgs, attitude: Option<&Path>, course_sign: bool) -> Result<(), Failure> {
-    let loaded = input::load(&read(&args.file)?)?;
-    let req = request(args, 9.8, cal_map(args, false, None)?);
+    let loaded = load(&args.file, &args.ulog, false)?;
+    let (req, _) = request(args, 9.8, cal_map(args, false, None)?).with_file_calibration(&loaded);
     let comparison = experiment::compare_g(&loaded.samples, &req)?;
     let sign = if course_sign { BiasSign::CourseScript } else { BiasSign::Fit };
     let angles = match attitude {
@@ -280,15 +312,18 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
     let no_progress = &mut |_: &imucal::fit::lm::Iteration| ControlFlow::Continue(());
     let (args, outcome, mag, loaded) = match sensor {
         FitSensor::Acc { fit, g } => {
-            let loaded = input::load(&read(&fit.file)?)?;
-            let req = request(&fit, g, cal_map(&fit, false, None)?);
-            let outcome = experiment::calibrate_acc(&loaded.samples, &req, no_progress)?;
+            let loaded = load(&fit.file, &fit.ulog, false)?;
+            let (req, note) = request(&fit, g, cal_map(&fit, false, None)?).with_file_calibration(&loaded);
+            let mut outcome = experiment::calibrate_acc(&loaded.samples, &req, no_progress)?;
+            outcome.warnings.splice(0..0, ulog_notes(&loaded, note));
             (fit, outcome, false, loaded)
         }
         FitSensor::Mag { fit, cal_odiag } => {
-            let loaded = input::load(&read(&fit.file)?)?;
-            let req = request(&fit, 1.0, cal_map(&fit, true, cal_odiag)?);
-            let outcome = experiment::calibrate_mag(&loaded.samples, &req, no_progress)?;
+            let loaded = load(&fit.file, &fit.ulog, true)?;
+            let (req, note) =
+                request(&fit, 1.0, cal_map(&fit, true, cal_odiag)?).with_file_calibration(&loaded);
+            let mut outcome = experiment::calibrate_mag(&loaded.samples, &req, no_progress)?;
+            outcome.warnings.splice(0..0, ulog_notes(&loaded, note));
             (fit, outcome, true, loaded)
         }
     };

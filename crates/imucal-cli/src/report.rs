@@ -275,6 +275,13 @@ pub fn inspection(file: &Path, i: &Inspection, all: Option<&Samples>) {
     if let Some(c) = i.wall_clock_s {
         println!("  board clock   {c} s since 1970");
     }
+    if let Some(u) = &i.ulog {
+        println!("  topic         {}", u.note.en);
+        let topics = u.topics.iter().map(|(t, n)| format!("{t} ({n})")).collect::<Vec<_>>().join(", ");
+        println!("  topics        {topics}");
+        let params = u.parameters.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(", ");
+        println!("  parameters    {}", if params.is_empty() { "none" } else { &params });
+    }
     if let (Some(a), Some(b)) = (i.first_timestamp_us, i.last_timestamp_us) {
         println!("  timestamps    {a} … {b} µs");
     }

@@ -10,8 +10,10 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 mod common;
 
 use common::fixture;
+use imucal::experiment::Request;
 use imucal::io::input::{self, Format};
 use imucal::io::ulog::{self, InfoValue, Scalar, Sensor, TopicChoice, UlogError, UlogWarning};
+use imucal::px4::{self, AccCal, Undo};
 use imucal::Bilingual;
 use serde_json::Value;
 
@@ -232,12 +234,12 @@ fn the_sensor_topics_come_with_their_instances_and_calibration() {
         acc.samples.timestamps_us.as_ref().expect("stamps").iter().map(|&t| t as f64).collect();
     assert_eq!(stamps, column("sensor_accel", 0, "timestamp"));
     assert!(read.calibration.is_empty());
-    assert_eq!(read.parameters.get("CAL_ACC0_XOFF"), Some(&f64::from(0.12f32)));
+    assert_eq!(read.parameters.get("CAL_ACC0_XOFF"), Some(&0.12));
     assert!(
-        read.notes[0].en.contains("sensor_accel instance 0")
-            && read.notes[0].en.contains("other instances with data: 1"),
+        read.note.en.contains("sensor_accel instance 0")
+            && read.note.en.contains("other instances with data: 1"),
         "{}",
-        read.notes[0].en
+        read.note.en
     );
     // sensor_combined: accelerometer then gyroscope, and CAL_ACC0_* to undo (with its change noted).
     let choice = TopicChoice { topic: Some("sensor_combined".into()), ..TopicChoice::default() };
@@ -247,19 +249,34 @@ fn the_sensor_topics_come_with_their_instances_and_calibration() {
     assert_eq!(combined.samples.row(5), column("sensor_combined", 0, "gyro_rad[2]"));
     let read = combined.ulog.as_ref().expect("ulog");
     assert_eq!(read.calibration.len(), 6);
-    assert_eq!(read.calibration["CAL_ACC0_ZSCALE"], f64::from(0.991f32));
+    assert_eq!(read.calibration["CAL_ACC0_ZSCALE"], 0.991);
     assert!(combined
         .warnings
         .iter()
         .any(|n| n.code == "ulog.calibration_changed" && n.en.contains("CAL_ACC0_XOFF")));
+    // Undone as the experiments undo it, sensor_combined is sensor_accel instance 0 again
+    // (to float32 rounding: the generator wrote (raw − OFF) · SCALE as float).
+    let (request, note) = Request::default().with_file_calibration(&combined);
+    assert_eq!(note.map(|n| n.code), Some("ulog.calibration"));
+    assert_eq!(request.undo, Undo::Px4);
+    let cal = AccCal::from_params(&request.cal, 0).expect("CAL_ACC0_*");
+    let raw = px4::undo_acc(&combined.samples.vectors(0), &cal, request.undo);
+    for (u, a) in raw.iter().zip(acc.samples.vectors(0)) {
+        assert!((u - a).norm() < 5e-6, "{u} vs {a}");
+    }
+    // Values already given (a .params file, typed CAL fields) are kept.
+    let mut given = Request::default();
+    given.cal.insert("CAL_ACC0_XOFF".into(), 0.5);
+    let (kept, note) = given.with_file_calibration(&combined);
+    assert_eq!((kept.cal.len(), kept.undo, note), (1, Undo::Course, None));
     // vehicle_magnetometer's device id is CAL_MAG1_ID's: CAL_MAG1_* become the undo's CAL_MAG0_*.
     let choice =
         TopicChoice { sensor: Sensor::Mag, topic: Some("vehicle_magnetometer".into()), instance: None };
     let vm = input::load_with(&bytes, &choice).expect("vehicle_magnetometer");
     let read = vm.ulog.as_ref().expect("ulog");
     assert_eq!(read.calibration_instance, Some(1));
-    assert_eq!(read.calibration["CAL_MAG0_XOFF"], f64::from(-0.11f32));
-    assert_eq!(read.calibration["CAL_MAG0_YODIAG"], f64::from(-0.02f32));
+    assert_eq!(read.calibration["CAL_MAG0_XOFF"], -0.11);
+    assert_eq!(read.calibration["CAL_MAG0_YODIAG"], -0.02);
     // The magnetometer at 10 Hz: raw sensor_mag, instance 1 on request.
     let choice = TopicChoice { sensor: Sensor::Mag, topic: None, instance: Some(1) };
     let mag = input::load_with(&bytes, &choice).expect("mag 1");

@@ -24,6 +24,8 @@ pub struct Inspection {
     pub last_timestamp_us: Option<u64>,
     /// The `.mat` variable read.
     pub variable: Option<String>,
+    /// The ULog topic read: which instance, the others, the rate, the log's `CAL_*`.
+    pub ulog: Option<crate::io::ulog::TopicRead>,
     /// Whether the format carries a timestamp per record (the timestamped MWLOG layout).
     pub has_timestamps: bool,
     /// Feature points in rows 4–6 (or the chosen or recognised fields), when they are zero
@@ -95,6 +97,7 @@ fn inspect_fields(loaded: &input::Loaded, choice: Option<FieldChoice>) -> Inspec
         first_timestamp_us: stamps.first().copied(),
         last_timestamp_us: stamps.last().copied(),
         variable: loaded.variable.clone(),
+        ulog: loaded.ulog.clone(),
         has_timestamps: samples.timestamps_us.is_some(),
         logged_points,
         roles,

@@ -9,6 +9,8 @@ use crate::capture::DetectorOptions;
 use crate::fit::lm::LmOptions;
 use crate::fit::model::ModelKind;
 use crate::fit::{FitOptions, JacobianKind, Start};
+use crate::io::input::Loaded;
+use crate::lang::Note;
 use crate::px4::Undo;
 
 /// Where the accelerometer's points come from.
@@ -99,6 +101,30 @@ impl Default for Request {
 }
 
 impl Request {
+    /// The request with a calibrated ULog topic's own calibration ([`TopicRead::calibration`],
+    /// `CAL_ACC0_*` or `CAL_MAG0_*`) to undo, unless it already gives that sensor's values
+    /// (other than the identity: what the page's fields hold for a new log); with the note
+    /// saying so. PX4 applied it itself, so it is undone by PX4's exact inverse
+    /// ([`Undo::Px4`]), whatever the request's convention. Any other file: the request as it is.
+    ///
+    /// [`TopicRead::calibration`]: crate::io::ulog::TopicRead::calibration
+    pub fn with_file_calibration(mut self, loaded: &Loaded) -> (Request, Option<Note>) {
+        let Some(read) = loaded.ulog.as_ref().filter(|r| r.calibrated && !r.calibration.is_empty()) else {
+            return (self, None);
+        };
+        let prefix = if read.topic == "vehicle_magnetometer" { "CAL_MAG0_" } else { "CAL_ACC0_" };
+        let identity = |name: &str, v: f64| if name.ends_with("SCALE") { v == 1.0 } else { v == 0.0 };
+        let given = self.cal.iter().any(|(name, &v)| name.starts_with(prefix) && !identity(name, v));
+        if given {
+            return (self, None);
+        }
+        self.cal.retain(|name, _| !name.starts_with(prefix));
+        self.undo = Undo::Px4;
+        self.cal.extend(read.calibration.iter().map(|(k, v)| (k.clone(), *v)));
+        let note = read.notes.iter().find(|n| n.code == "ulog.calibration").cloned();
+        (self, note)
+    }
+
     pub(super) fn fit_options(&self, target: f64) -> FitOptions {
         let defaults = LmOptions::default();
         let lm = LmOptions {

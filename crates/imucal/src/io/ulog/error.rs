@@ -56,7 +56,10 @@ impl Bilingual for UlogError {
             UlogError::FormatTooLarge { name } => format!("ULog 格式 \"{name}\" 超过了 ULog 消息的最大长度：文件已损坏"),
             UlogError::NoTimestamp { name } => format!("ULog 主题 \"{name}\" 没有每个记录主题都必须有的 uint64_t timestamp 字段：文件已损坏"),
             UlogError::DuplicateId { msg_id } => format!("ULog 文件两次订阅了消息号 {msg_id}：文件已损坏"),
-            UlogError::TopicMissing { wanted, present } => format!("ULog 文件中没有 {wanted} 的数据（有数据的主题：{present}）；请记录 {wanted}（PX4 默认会记录）后重新录制，或用 --topic 选择其他主题"),
+            UlogError::TopicMissing { wanted, present } => {
+                let wanted = wanted.replace(" or ", " 或 ");
+                format!("ULog 文件中没有 {wanted} 的数据（有数据的主题：{present}）；请记录 {wanted}（PX4 默认会记录）后重新录制，或用 --topic 选择其他主题")
+            }
             UlogError::InstanceMissing { topic, instance, present } => format!("ULog 主题 {topic} 没有带数据的实例 {instance}（现有实例：{present}）；请用 --instance 选择其中之一"),
             UlogError::UnsupportedTopic { topic, known } => format!("主题 \"{topic}\" 不是本实验能拟合的主题；请使用 {known} 之一"),
             UlogError::MissingField { topic, field } => format!("ULog 主题 {topic} 缺少字段 {field}：写入该日志的 PX4 版本中 {topic} 的定义不同；请用 --topic 选择其他主题"),

@@ -13,6 +13,9 @@ const MAX_DEPTH: usize = 16;
 /// The largest a data message's payload can be (its size is a `u16`, two bytes of which are
 /// the message id).
 pub const MAX_DATA_SIZE: usize = u16::MAX as usize - 2;
+/// The most bytes of names a flattened format may have: 65,535 scalars with long nested
+/// names would otherwise take gigabytes (PX4's largest topics take a few KB).
+const MAX_NAME_BYTES: usize = 1 << 22;
 
 /// A basic ULog type.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -226,7 +229,8 @@ impl Formats {
     pub fn flatten(&mut self, name: &str) -> Result<Vec<Leaf>, UlogError> {
         let sizes = self.sizes(name)?;
         let mut out = Vec::new();
-        self.flatten_into(name, "", 0, 0, &mut out)?;
+        let mut budget = MAX_NAME_BYTES;
+        self.flatten_into(name, "", 0, 0, &mut budget, &mut out)?;
         out.retain(|l| l.offset < sizes.min);
         Ok(out)
     }
@@ -237,6 +241,7 @@ impl Formats {
         prefix: &str,
         base: usize,
         depth: usize,
+        budget: &mut usize,
         out: &mut Vec<Leaf>,
     ) -> Result<usize, UlogError> {
         if depth > MAX_DEPTH {
@@ -251,14 +256,23 @@ impl Formats {
                     Some(_) => format!("{prefix}{}[{i}]", f.name),
                     None => format!("{prefix}{}", f.name),
                 };
+                *budget = budget
+                    .checked_sub(label.len())
+                    .ok_or_else(|| UlogError::FormatTooLarge { name: name.to_string() })?;
                 match Scalar::from_name(&f.type_name) {
                     Some(scalar) => {
                         out.push(Leaf { name: label, scalar, offset });
                         offset += scalar.size();
                     }
                     None => {
-                        offset =
-                            self.flatten_into(&f.type_name, &format!("{label}."), offset, depth + 1, out)?;
+                        offset = self.flatten_into(
+                            &f.type_name,
+                            &format!("{label}."),
+                            offset,
+                            depth + 1,
+                            budget,
+                            out,
+                        )?;
                     }
                 }
             }
@@ -308,6 +322,10 @@ mod tests {
         f.insert(parse_format("big:uint8_t[60000] x").expect("big"));
         f.insert(parse_format("c:uint64_t timestamp;big[2] x").expect("c"));
         assert!(matches!(f.sizes("c"), Err(UlogError::FormatTooLarge { .. })));
+        let long = "n".repeat(200);
+        f.insert(parse_format(&format!("w:uint8_t[200] {long}")).expect("w"));
+        f.insert(parse_format(&format!("wide:uint64_t timestamp;w[300] {long}")).expect("wide"));
+        assert!(matches!(f.flatten("wide"), Err(UlogError::FormatTooLarge { .. })));
         f.insert(parse_format("d:uint64_t timestamp;missing m").expect("d"));
         assert_eq!(f.sizes("d"), Err(UlogError::UnknownFormat { name: "missing".into() }));
         f.insert(parse_format("e:uint32_t timestamp").expect("e"));

@@ -16,7 +16,9 @@
 //! a `.params` file's. PX4 rotates a sensor after calibrating it (`SENS_BOARD_ROT`, or
 //! `CAL_*n_ROT` for an external one) and may add a thermal offset (`TC_A_ENABLE`,
 //! `TC_M_ENABLE`): neither is undone, and a warning says so when the log has them set.
-//! Timestamps are the topic's `timestamp` (µs since boot).
+//! Timestamps are the topic's `timestamp` (µs since boot). Parameters are float32 in the
+//! log; they are shown and undone by their shortest decimal, as QGroundControl's `.params`
+//! files hold them (`0.12`, not `0.119999997`).
 
 use std::collections::BTreeMap;
 
@@ -111,7 +113,9 @@ pub struct TopicRead {
     /// The `CAL_*n_` instance the calibration came from.
     pub calibration_instance: Option<u8>,
     pub dropouts: usize,
-    /// Which topic was read and why, and what the reader noticed.
+    /// Which topic and instance were read, at what rate, and the other instances.
+    pub note: Note,
+    /// What the reader noticed (warnings).
     pub notes: Vec<Note>,
     #[serde(skip)]
     pub samples: Samples,
@@ -123,6 +127,17 @@ fn join<T: ToString>(items: impl IntoIterator<Item = T>) -> String {
         "none".to_string()
     } else {
         v.join(", ")
+    }
+}
+
+/// A parameter as QGroundControl shows it: a float32 value by its shortest decimal (the
+/// log's `0.119999997…` is `0.12`), any other value as it is.
+fn shown_value(v: f64) -> f64 {
+    let single = v as f32;
+    if f64::from(single) == v {
+        format!("{single}").parse().unwrap_or(v)
+    } else {
+        v
     }
 }
 
@@ -218,7 +233,7 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
             || name == if sensor == Sensor::Acc { "TC_A_ENABLE" } else { "TC_M_ENABLE" }
     };
     let parameters: BTreeMap<String, f64> =
-        log.parameters.iter().filter(|(n, _)| shown(n)).map(|(n, v)| (n.clone(), *v)).collect();
+        log.parameters.iter().filter(|(n, _)| shown(n)).map(|(n, v)| (n.clone(), shown_value(*v))).collect();
 
     let n = samples.len();
     let rate_text = rate_hz.map_or("?".to_string(), |r| format!("{r:.3}"));
@@ -228,7 +243,7 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
         ("raw: before PX4's calibration, nothing to undo", "原始数据：在 PX4 校准之前，无需撤销")
     };
     let others_text = join(&others);
-    let mut notes = vec![Note::new(
+    let note = Note::new(
         "ulog.topic",
         format!(
             "read {} instance {instance} ({n} samples at {rate_text} Hz, {kind_en}); other instances with data: {others_text}",
@@ -240,7 +255,8 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
             if others.is_empty() { "无".to_string() } else { others_text.clone() }
         ),
     )
-    .with(params! {"topic" => topic.name, "instance" => instance, "samples" => n, "rate_hz" => rate_hz.unwrap_or(f64::NAN), "others" => others_text.as_str()})];
+    .with(params! {"topic" => topic.name, "instance" => instance, "samples" => n, "rate_hz" => rate_hz.unwrap_or(f64::NAN), "others" => others_text.as_str()});
+    let mut notes = Vec::new();
 
     let (calibration, calibration_instance) = if topic.calibrated {
         let cal_instance = match (sensor, device_id) {
@@ -252,7 +268,7 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
         let mut cal = BTreeMap::new();
         for (from, to) in cal_names(sensor, cal_instance) {
             if let Some(v) = log.parameters.get(&from) {
-                cal.insert(to, *v);
+                cal.insert(to, shown_value(*v));
             }
         }
         let p = format!("{prefix}{cal_instance}_");
@@ -271,8 +287,8 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
             notes.push(
                 Note::new(
                     "ulog.calibration",
-                    format!("{} was calibrated by PX4 with the log's {p}* ({values}); that calibration is undone before the fit", topic.name),
-                    format!("{} 已由 PX4 用日志中的 {p}*（{values}）校准；拟合前先撤销该校准", topic.name),
+                    format!("{} was calibrated by PX4 with the log's {p}* ({values}); that calibration is undone (PX4's exact inverse) before the fit", topic.name),
+                    format!("{} 已由 PX4 用日志中的 {p}*（{values}）校准；拟合前先撤销该校准（按 PX4 的精确逆运算）", topic.name),
                 )
                 .with(params! {"topic" => topic.name, "prefix" => p.as_str(), "values" => values.as_str()}),
             );
@@ -362,6 +378,7 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
         calibration,
         calibration_instance,
         dropouts: log.dropouts.len(),
+        note,
         notes,
         samples,
     })

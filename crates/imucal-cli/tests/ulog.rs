@@ -1,0 +1,111 @@
+//! `calib` on PX4 ULog files: the committed fixtures (`crates/imucal/tests/fixtures/gen_ulog.py`,
+//! checked against pyulog by the core's `tests/ulog.rs`) and a calibration session the same
+//! generator writes here (`--flight`: sensor_accel held still in poses with K and b known,
+//! sensor_mag over a sphere with S and b known, and PX4's calibrated topics of both).
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::{calib, json_of, nums};
+
+fn fixture(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../imucal/tests/fixtures").join(name).display().to_string()
+}
+
+/// The generator's calibration session with `n` accelerometer samples, in a temp folder.
+fn flight(n: usize) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("imucal-ulog-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("flight-{n}.ulg"));
+    if !path.exists() {
+        let status = Command::new("python3")
+            .arg(fixture("gen_ulog.py"))
+            .args(["--flight", path.to_str().unwrap(), &n.to_string()])
+            .status()
+            .expect("python3 runs the ULog generator (it needs no package)");
+        assert!(status.success());
+    }
+    path
+}
+
+fn near(a: &[f64], b: &[f64], tol: f64) {
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        assert!((x - y).abs() < tol, "{a:?} vs {b:?} (tolerance {tol})");
+    }
+}
+
+#[test]
+fn info_names_the_topic_its_instances_and_the_logs_parameters() {
+    let v = json_of(&calib(&["info", &fixture("ulog-reference.ulg"), "--json"]));
+    assert_eq!(v["format"], "ULOG");
+    assert_eq!(v["ulog"]["topic"], "sensor_accel");
+    assert_eq!(v["ulog"]["other_instances"], serde_json::json!([1]));
+    assert_eq!(v["ulog"]["parameters"]["CAL_ACC0_XOFF"], 0.12);
+    assert_eq!(v["records"], 30);
+    assert_eq!(v["has_timestamps"], true);
+    let v = json_of(&calib(&["info", &fixture("ulog-reference.ulg"), "--json", "--instance", "1"]));
+    assert_eq!(
+        (v["ulog"]["instance"].as_u64(), v["ulog"]["other_instances"][0].as_u64()),
+        (Some(1), Some(0))
+    );
+    let text = calib(&["info", &fixture("ulog-reference.ulg"), "--topic", "vehicle_magnetometer"]);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(text.contains("read vehicle_magnetometer instance 0 (10 samples"), "{text}");
+    assert!(text.contains("CAL_MAG1_XOFF=-0.11"), "{text}");
+    assert!(text.contains("the log's CAL_MAG1_*"), "{text}");
+}
+
+#[test]
+fn the_raw_and_the_calibrated_topics_fit_to_the_same_truth() {
+    let f = flight(8000);
+    let f = f.to_str().unwrap();
+    let raw = json_of(&calib(&["fit", "acc", f, "--json"]));
+    // The generator's truth: raw = h / K − b at ‖h‖ = 9.8, noise 0.004 m/s² per axis.
+    near(&nums(&raw["scale"]), &[1.012, 0.987, 1.004], 3e-4);
+    near(&nums(&raw["bias"]), &[0.31, -0.22, 0.17], 3e-3);
+    assert_eq!(raw["warnings"][0]["code"], "ulog.topic");
+    let combined = json_of(&calib(&["fit", "acc", f, "--topic", "sensor_combined", "--json"]));
+    near(&nums(&combined["scale"]), &nums(&raw["scale"]), 1e-4);
+    near(&nums(&combined["bias"]), &nums(&raw["bias"]), 1e-3);
+    let codes: Vec<&str> =
+        combined["warnings"].as_array().unwrap().iter().filter_map(|w| w["code"].as_str()).collect();
+    assert_eq!(&codes[..2], ["ulog.topic", "ulog.calibration"]);
+    // The magnetometer: h = S (raw + b), b in gauss.
+    let mag = json_of(&calib(&["fit", "mag", f, "--model", "sym", "--json"]));
+    near(&nums(&mag["bias_gauss"]), &[-0.09, 0.14, -0.06], 1e-3);
+    let vm =
+        json_of(&calib(&["fit", "mag", f, "--model", "sym", "--topic", "vehicle_magnetometer", "--json"]));
+    near(&nums(&vm["bias_gauss"]), &nums(&mag["bias_gauss"]), 1e-5);
+    near(&nums(&vm["scale"]), &nums(&mag["scale"]), 1e-5);
+}
+
+#[test]
+fn the_default_logging_rate_warns_and_names_sdlog_profile() {
+    let v = json_of(&calib(&["fit", "mag", &fixture("ulog-default-rate.ulg"), "--json"]));
+    let low =
+        v["warnings"].as_array().unwrap().iter().find(|w| w["code"] == "ulog.low_rate").expect("low rate");
+    assert!(low["en"].as_str().unwrap().contains("SDLOG_PROFILE (now 1)"), "{low}");
+}
+
+#[test]
+fn a_missing_instance_lists_those_there_in_both_languages() {
+    let out = calib(&["fit", "mag", &fixture("ulog-reference.ulg"), "--instance", "5"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        "calib: the ULog topic sensor_mag has no instance 5 with data (instances: 0 (10), 1 (10)); choose one of those with --instance\n"
+    );
+    let zh = Command::new(env!("CARGO_BIN_EXE_calib"))
+        .args(["fit", "mag", &fixture("ulog-reference.ulg"), "--instance", "5"])
+        .env("LANG", "zh_CN.UTF-8")
+        .output()
+        .unwrap();
+    assert_eq!(
+        String::from_utf8_lossy(&zh.stderr),
+        "calib: ULog 主题 sensor_mag 没有带数据的实例 5（现有实例：0 (10), 1 (10)）；请用 --instance 选择其中之一\n"
+    );
+}
