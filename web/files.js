@@ -148,6 +148,11 @@ export function renderFile(slot) {
     add('hdr.type', String(info.value_type), 'value_type');
     add('hdr.records', Number(info.records).toLocaleString('en-US'), 'records');
     if (info.variable) add('hdr.variable', info.variable, 'variable');
+    if (info.ulog) {
+      add('hdr.topic', pick(info.ulog.note), 'ulog_topic');
+      const params = Object.entries(info.ulog.parameters ?? {}).map(([k, v]) => `${k} = ${v}`).join(', ');
+      add('hdr.ulog_params', params || '–', 'ulog_params');
+    }
     if (info.wall_clock_s != null) add('hdr.clock', new Date(info.wall_clock_s * 1000).toISOString().replace('T', ' ').slice(0, 19), 'clock');
     add('hdr.timestamps', t(info.has_timestamps ? 'hdr.yes' : 'hdr.no'), 'timestamps');
     if (info.logged_points != null) add('hdr.logged', String(info.logged_points), 'logged_points');

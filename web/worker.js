@@ -119,7 +119,7 @@ function shapeFit(result, jobId) {
 
 const ops = {
   inspect(msg) {
-    const info = lab.inspect(bytesOf(msg.slot), SERIES_POINTS);
+    const info = lab.inspect(bytesOf(msg.slot), SERIES_POINTS, msg.slot === 'mag' ? 'mag' : 'acc');
     const s = info.series ?? {};
     const logged = Array.isArray(info.logged_points) ? info.logged_points : null;
     const marks = info.marks ?? s.marks ?? (logged ? logged.map((p) => p.index) : []);

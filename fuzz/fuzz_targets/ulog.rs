@@ -15,8 +15,9 @@ fuzz_target!(|data: &[u8]| {
     bytes.extend_from_slice(rest);
     let _ = input::load(&bytes);
     let Ok(mut log) = ulog::read(&bytes) else { return };
-    let messages: usize = log.data.values().map(Vec::len).sum();
-    let names: Vec<String> = log.subscriptions.values().map(|s| s.name.clone()).collect();
+    let messages: usize = log.subscriptions.iter().map(|s| s.messages.len()).sum();
+    let names: Vec<String> = log.subscriptions.iter().map(|s| s.name.clone()).collect();
+    let _ = (log.info(), log.info_multiple(), log.default_parameters(), log.logging());
     for name in names.iter().take(8) {
         if let Ok(leaves) = log.leaves(name) {
             let full = log.formats.sizes(name).map(|s| s.full).unwrap_or(0);

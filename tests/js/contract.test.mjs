@@ -218,6 +218,35 @@ test('inspect: the course log and an attitude recording', { skip }, async () => 
   assert.equal(mat.records, 1501);
 });
 
+test('inspect, fitAcc, fitMag: a PX4 ULog, its topic for each sensor', { skip: !built }, async () => {
+  if (!built) return missing('web/pkg is not built (make wasm)');
+  const { inspect, fitAcc, fitMag } = await module();
+  const bytes = new Uint8Array(readFileSync(join(repo, 'crates/imucal/tests/fixtures/ulog-reference.ulg')));
+  const acc = inspect(bytes, 1000);
+  assert.equal(acc.format, 'ULOG');
+  assert.equal(acc.ulog.topic, 'sensor_accel');
+  const info = inspect(bytes, 1000, 'mag');
+  const u = info.ulog;
+  assert.equal(u.topic, 'sensor_mag');
+  assert.equal(u.instance, 0);
+  assert.deepEqual(u.other_instances, [1]);
+  assert.equal(u.calibrated, false);
+  assert.deepEqual(u.fields, ['x', 'y', 'z']);
+  num(u.rate_hz, 'ulog.rate_hz (every third 10 ms step)', [33, 34]);
+  assert.equal(u.parameters.CAL_MAG0_XOFF, 0.05);
+  assert.deepEqual(u.calibration, {});
+  assert.equal(u.calibration_instance, null);
+  assert.equal(u.dropouts, 1);
+  assert.deepEqual(u.topics.find(([t]) => t === 'sensor_accel'), ['sensor_accel', 60]);
+  note(u.note, 'ulog.note');
+  u.notes.forEach((w, i) => note(w, `ulog.notes[${i}]`));
+  assert.equal(info.has_timestamps, true);
+  assert.equal(fitAcc(bytes, { points: 'as_is' }).warnings[0].code, 'ulog.topic');
+  const mag = fitMag(bytes, {});
+  assert.equal(mag.warnings[0].code, 'ulog.topic');
+  assert.equal(mag.report.points, 10);
+});
+
 test('fitAcc: the basic experiment, every model', { skip }, async () => {
   if (!ready()) return;
   const { fitAcc } = await module();

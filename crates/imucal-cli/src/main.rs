@@ -261,16 +261,6 @@ fn request(args: &FitArgs, g: f64, cal: BTreeMap<String, f64>) -> Request {
     }
 }
 
-/// A ULog's notes for a fit's warnings: the topic read, the calibration undone (when the
-/// log's own was), and what the reader noticed.
-fn ulog_notes(loaded: &input::Loaded, calibration: Option<Note>) -> Vec<Note> {
-    let Some(read) = &loaded.ulog else { return Vec::new() };
-    let mut notes = vec![read.note.clone()];
-    notes.extend(calibration);
-    notes.extend(read.notes.iter().filter(|n| n.code != "ulog.calibration").cloned());
-    notes
-}
-
 fn model_kind(model: ModelArg) -> ModelKind {
     match model {
         ModelArg::Diag => ModelKind::Diag,
@@ -285,7 +275,7 @@ fn json_failure(e: serde_json::Error) -> Failure {
 
 fn compare_g(args: &FitArgs, attitude: Option<&Path>, course_sign: bool) -> Result<(), Failure> {
     let loaded = load(&args.file, &args.ulog, false)?;
-    let (req, _) = request(args, 9.8, cal_map(args, false, None)?).with_file_calibration(&loaded);
+    let (req, _) = request(args, 9.8, cal_map(args, false, None)?).with_file(&loaded);
     let comparison = experiment::compare_g(&loaded.samples, &req)?;
     let sign = if course_sign { BiasSign::CourseScript } else { BiasSign::Fit };
     let angles = match attitude {
@@ -313,17 +303,16 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
     let (args, outcome, mag, loaded) = match sensor {
         FitSensor::Acc { fit, g } => {
             let loaded = load(&fit.file, &fit.ulog, false)?;
-            let (req, note) = request(&fit, g, cal_map(&fit, false, None)?).with_file_calibration(&loaded);
+            let (req, notes) = request(&fit, g, cal_map(&fit, false, None)?).with_file(&loaded);
             let mut outcome = experiment::calibrate_acc(&loaded.samples, &req, no_progress)?;
-            outcome.warnings.splice(0..0, ulog_notes(&loaded, note));
+            outcome.warnings = [notes, std::mem::take(&mut outcome.warnings)].concat();
             (fit, outcome, false, loaded)
         }
         FitSensor::Mag { fit, cal_odiag } => {
             let loaded = load(&fit.file, &fit.ulog, true)?;
-            let (req, note) =
-                request(&fit, 1.0, cal_map(&fit, true, cal_odiag)?).with_file_calibration(&loaded);
+            let (req, notes) = request(&fit, 1.0, cal_map(&fit, true, cal_odiag)?).with_file(&loaded);
             let mut outcome = experiment::calibrate_mag(&loaded.samples, &req, no_progress)?;
-            outcome.warnings.splice(0..0, ulog_notes(&loaded, note));
+            outcome.warnings = [notes, std::mem::take(&mut outcome.warnings)].concat();
             (fit, outcome, true, loaded)
         }
     };

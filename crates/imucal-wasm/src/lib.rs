@@ -16,8 +16,8 @@
 //! `_deg`. "Vec3" is `[x, y, z]`; a "flat Float64Array" of n vectors is `x0, y0, z0, x1, …`
 //! (length 3n).
 //!
-//! # `inspect(bytes: Uint8Array, maxPoints?: number) → Inspection`
-//! `format` ("MWLOGV01" | "MWLOG" | "MAT" | "CSV"), `fields`, `value_type` (string | null),
+//! # `inspect(bytes: Uint8Array, maxPoints?: number, sensor?: "acc" | "mag") → Inspection`
+//! `format` ("MWLOGV01" | "MWLOG" | "MAT" | "CSV" | "ULOG"), `fields`, `value_type` (string | null),
 //! `records`, `wall_clock_s` (number | null), `first_timestamp_us`, `last_timestamp_us`
 //! (number | null), `has_timestamps` (bool), `variable` (string | null), `logged_points`
 //! (`[{index, value: Vec3}]`, rows 4–6 as logged, before any undo), `kind` ("acc" | "mag" |
@@ -25,14 +25,23 @@
 //! count (1 or 3), role: "accelerometer" | "magnetometer" | "gyroscope" | "counts" |
 //! "logged_points" | "time" | "constant" | "other", reason: Note}]`), `fields_used`
 //! (FieldChoice | null), `first_record`, `last_record` (number[]), `warnings` (Note[]; an all-zero or
-//! constant log is `experiment.all_zero` / `experiment.constant` here), `series` (`{index:
+//! constant log is `experiment.all_zero` / `experiment.constant` here), `ulog` (null, or
+//! for a ULog the topic read for `sensor` (default "acc"): `{topic, instance,
+//! other_instances: number[], topics: [name, messages][] (by name), calibrated (bool), fields: string[],
+//! rate_hz (number | null), parameters: {CAL_…: value} (the log's, for that sensor),
+//! calibration: {CAL_ACC0_…: value} (a calibrated topic's, named for instance 0; what the fits
+//! undo), calibration_instance (number | null), dropouts, note: Note (the topic read), notes:
+//! Note[] (also in `warnings`)}`), `series` (`{index:
 //! number[], rows: number[][]}`: at most `maxPoints` (default 4000) records of rows 1–3,
 //! with their record numbers) and `marks` (record numbers of the logged points).
 //!
 //! # `fitAcc(bytes, request?, onProgress?) → Outcome`, `fitMag(bytes, request?, onProgress?) → Outcome`
 //! `request` is the core's `Request` (`{g, cal: {CAL_ACC0_XOFF: …}, undo, model, start, init,
 //! p_min, p_max, jacobian, dp, max_iterations, tol_gradient, tol_step, points, detector}`, all
-//! optional). `onProgress({iteration, cost, lambda, accepted})` is called per LM iteration; a
+//! optional). A ULog is read for the fit's sensor; a calibrated topic's own calibration is
+//! undone when `request.cal` holds none for that sensor but the identity (PX4's exact
+//! inverse), and its notes (`ulog.topic`, `ulog.calibration`, …) come first in `warnings`.
+//! `onProgress({iteration, cost, lambda, accepted})` is called per LM iteration; a
 //! `false` return cancels (error `experiment.cancelled`). The **Outcome**:
 //! - `report`: the **FitReport** (below);
 //! - `points`: flat Float64Array (3n), the fitted points after PX4's calibration was undone
@@ -103,6 +112,7 @@ use std::ops::ControlFlow;
 use imucal::attitude::BiasSign;
 use imucal::experiment::{self, AttitudeSeries, Outcome, Request};
 use imucal::fit::model::{ErrorModel, ModelKind};
+use imucal::io::ulog::{Sensor, TopicChoice};
 use imucal::io::{input, params};
 use imucal::{Bilingual, Note};
 use js_sys::{Float64Array, Function, Reflect, Uint8Array};
@@ -152,6 +162,16 @@ fn load(bytes: &[u8]) -> Result<input::Loaded, JsValue> {
     input::load(bytes).map_err(|e| bilingual(&e))
 }
 
+/// Loads a log for a sensor (a ULog's topic: the accelerometer's or the magnetometer's).
+fn load_for(bytes: &[u8], sensor: Sensor) -> Result<input::Loaded, JsValue> {
+    input::load_with(bytes, &TopicChoice { sensor, ..TopicChoice::default() }).map_err(|e| bilingual(&e))
+}
+
+/// The request for a loaded file, with a ULog's own calibration to undo when it has one.
+fn file_request(loaded: &input::Loaded, request_js: JsValue) -> Result<(Request, Vec<Note>), JsValue> {
+    Ok(request(request_js)?.with_file(loaded))
+}
+
 /// Calls `on_progress({iteration, cost, lambda, accepted})` per LM iteration; a `false`
 /// return cancels the fit.
 fn progress(on_progress: Option<Function>) -> impl FnMut(&imucal::fit::lm::Iteration) -> ControlFlow<()> {
@@ -196,8 +216,9 @@ fn outcome_js(mut outcome: Outcome) -> Result<JsValue, JsValue> {
 /// Describes a file: format, fields, type, records, feature points, warnings, and a
 /// thinned time series for plotting (`series`, with the logged points' rows as `marks`).
 #[wasm_bindgen]
-pub fn inspect(bytes: &[u8], max_points: Option<usize>) -> Result<JsValue, JsValue> {
-    let loaded = load(bytes)?;
+pub fn inspect(bytes: &[u8], max_points: Option<usize>, sensor: Option<String>) -> Result<JsValue, JsValue> {
+    let sensor = if sensor.as_deref() == Some("mag") { Sensor::Mag } else { Sensor::Acc };
+    let loaded = load_for(bytes, sensor)?;
     let inspection = experiment::inspect_loaded(&loaded);
     let marks: Vec<usize> = inspection.logged_points.iter().map(|p| p.index).collect();
     let series = experiment::decimate(&loaded.samples, max_points.unwrap_or(4000));
@@ -216,20 +237,22 @@ struct Inspected<'a> {
 /// The accelerometer experiment (basic).
 #[wasm_bindgen(js_name = fitAcc)]
 pub fn fit_acc(bytes: &[u8], request_js: JsValue, on_progress: Option<Function>) -> Result<JsValue, JsValue> {
-    let loaded = load(bytes)?;
-    let outcome =
-        experiment::calibrate_acc(&loaded.samples, &request(request_js)?, &mut progress(on_progress))
-            .map_err(|e| bilingual(&e))?;
+    let loaded = load_for(bytes, Sensor::Acc)?;
+    let (request, notes) = file_request(&loaded, request_js)?;
+    let mut outcome = experiment::calibrate_acc(&loaded.samples, &request, &mut progress(on_progress))
+        .map_err(|e| bilingual(&e))?;
+    outcome.warnings = [notes, std::mem::take(&mut outcome.warnings)].concat();
     outcome_js(outcome)
 }
 
 /// The magnetometer experiment (design).
 #[wasm_bindgen(js_name = fitMag)]
 pub fn fit_mag(bytes: &[u8], request_js: JsValue, on_progress: Option<Function>) -> Result<JsValue, JsValue> {
-    let loaded = load(bytes)?;
-    let outcome =
-        experiment::calibrate_mag(&loaded.samples, &request(request_js)?, &mut progress(on_progress))
-            .map_err(|e| bilingual(&e))?;
+    let loaded = load_for(bytes, Sensor::Mag)?;
+    let (request, notes) = file_request(&loaded, request_js)?;
+    let mut outcome = experiment::calibrate_mag(&loaded.samples, &request, &mut progress(on_progress))
+        .map_err(|e| bilingual(&e))?;
+    outcome.warnings = [notes, std::mem::take(&mut outcome.warnings)].concat();
     outcome_js(outcome)
 }
 
@@ -280,8 +303,8 @@ pub fn compare_g(
     attitude_options: JsValue,
 ) -> Result<JsValue, JsValue> {
     let loaded = load(bytes)?;
-    let comparison =
-        experiment::compare_g(&loaded.samples, &request(request_js)?).map_err(|e| bilingual(&e))?;
+    let (request, _) = file_request(&loaded, request_js)?;
+    let comparison = experiment::compare_g(&loaded.samples, &request).map_err(|e| bilingual(&e))?;
     let angles = match attitude_bytes {
         Some(attitude_bytes) => {
             let options: AttitudeOptions = if attitude_options.is_undefined() || attitude_options.is_null() {

@@ -48,10 +48,11 @@ fn same_as_pyulog(file: &str) -> ulog::Ulog<'static> {
     let r = reference(file);
     assert_eq!(Value::from(log.start_us), r["start_timestamp"], "{file}: start");
     let info: serde_json::Map<String, Value> =
-        log.info.iter().map(|(k, v)| (k.clone(), info_json(v))).collect();
+        log.info().expect("info").iter().map(|(k, v)| (k.clone(), info_json(v))).collect();
     assert_eq!(Value::Object(info), r["info"], "{file}: info");
     let multiple: serde_json::Map<String, Value> = log
-        .info_multiple
+        .info_multiple()
+        .expect("info_multiple")
         .iter()
         .map(|(k, lists)| {
             (
@@ -79,7 +80,7 @@ fn same_as_pyulog(file: &str) -> ulog::Ulog<'static> {
     assert_eq!(Value::from(changed), r["changed_parameters"], "{file}: changed parameters");
     // pyulog keeps defaults per type bit: bit k of default_types adds the value to dict k.
     let mut defaults = serde_json::Map::new();
-    for (bits, name, value) in &log.default_parameters {
+    for (bits, name, value) in &log.default_parameters().expect("defaults") {
         for k in (0..8).filter(|k| bits & (1 << k) != 0) {
             let entry = defaults.entry(k.to_string()).or_insert_with(|| Value::Object(Default::default()));
             entry.as_object_mut().expect("object").insert(name.clone(), Value::from(*value));
@@ -89,8 +90,8 @@ fn same_as_pyulog(file: &str) -> ulog::Ulog<'static> {
     let dropouts: Vec<Value> =
         log.dropouts.iter().map(|d| Value::from(vec![d.timestamp_us, u64::from(d.duration_ms)])).collect();
     assert_eq!(Value::from(dropouts), r["dropouts"], "{file}: dropouts");
-    let plain: Vec<Value> = log
-        .logging
+    let lines = log.logging().expect("logging");
+    let plain: Vec<Value> = lines
         .iter()
         .filter(|l| l.tag.is_none())
         .map(|l| {
@@ -99,7 +100,7 @@ fn same_as_pyulog(file: &str) -> ulog::Ulog<'static> {
         .collect();
     assert_eq!(Value::from(plain), r["logged_messages"], "{file}: logged messages");
     let mut tagged = serde_json::Map::new();
-    for l in log.logging.iter().filter(|l| l.tag.is_some()) {
+    for l in lines.iter().filter(|l| l.tag.is_some()) {
         let entry =
             tagged.entry(l.tag.unwrap_or(0).to_string()).or_insert_with(|| Value::from(Vec::<Value>::new()));
         if let Value::Array(a) = entry {
@@ -121,8 +122,8 @@ fn same_as_pyulog(file: &str) -> ulog::Ulog<'static> {
         let fields: Vec<&str> =
             d["fields"].as_array().expect("fields").iter().filter_map(Value::as_str).collect();
         assert_eq!(names, fields, "{file}: {name} fields");
-        let (_, msg_id, count) = *log.instances(name).iter().find(|i| i.0 == multi_id).expect("instance");
-        let messages = &log.data[&msg_id];
+        let (_, index, count) = *log.instances(name).iter().find(|i| i.0 == multi_id).expect("instance");
+        let messages = log.subscriptions[index].messages.clone();
         for leaf in &leaves {
             let column = d["values"][&leaf.name].as_array().expect("column");
             assert_eq!(column.len(), count, "{file}: {name}.{}", leaf.name);
@@ -149,14 +150,8 @@ fn same_as_pyulog(file: &str) -> ulog::Ulog<'static> {
     // pyulog's size check refuses (the generator's docstring); the lab reads its 30 messages.
     let ours: Vec<(String, u8, usize)> = log
         .subscriptions
-        .values()
-        .map(|s| {
-            (
-                s.name.clone(),
-                s.multi_id,
-                log.instances(&s.name).iter().find(|i| i.0 == s.multi_id).map_or(0, |i| i.2),
-            )
-        })
+        .iter()
+        .map(|s| (s.name.clone(), s.multi_id, s.messages.len()))
         .filter(|(_, _, n)| *n > 0)
         .collect();
     let extra: Vec<&(String, u8, usize)> = ours
@@ -189,8 +184,8 @@ fn a_log_cut_inside_its_last_message_keeps_everything_before_it() {
     let UlogWarning::CutOff { offset, bytes } = log.warnings[0] else { panic!("{:?}", log.warnings) };
     assert_eq!(offset + bytes, cut_len);
     assert_eq!(
-        whole.data.values().map(Vec::len).sum::<usize>(),
-        log.data.values().map(Vec::len).sum::<usize>() + 1
+        whole.subscriptions.iter().map(|s| s.messages.len()).sum::<usize>(),
+        log.subscriptions.iter().map(|s| s.messages.len()).sum::<usize>() + 1
     );
 }
 
@@ -256,8 +251,9 @@ fn the_sensor_topics_come_with_their_instances_and_calibration() {
         .any(|n| n.code == "ulog.calibration_changed" && n.en.contains("CAL_ACC0_XOFF")));
     // Undone as the experiments undo it, sensor_combined is sensor_accel instance 0 again
     // (to float32 rounding: the generator wrote (raw − OFF) · SCALE as float).
-    let (request, note) = Request::default().with_file_calibration(&combined);
-    assert_eq!(note.map(|n| n.code), Some("ulog.calibration"));
+    let (request, notes) = Request::default().with_file(&combined);
+    let codes: Vec<&str> = notes.iter().map(|n| n.code).collect();
+    assert_eq!(codes, ["ulog.topic", "ulog.calibration", "ulog.calibration_changed", "ulog.dropouts"]);
     assert_eq!(request.undo, Undo::Px4);
     let cal = AccCal::from_params(&request.cal, 0).expect("CAL_ACC0_*");
     let raw = px4::undo_acc(&combined.samples.vectors(0), &cal, request.undo);
@@ -267,8 +263,9 @@ fn the_sensor_topics_come_with_their_instances_and_calibration() {
     // Values already given (a .params file, typed CAL fields) are kept.
     let mut given = Request::default();
     given.cal.insert("CAL_ACC0_XOFF".into(), 0.5);
-    let (kept, note) = given.with_file_calibration(&combined);
-    assert_eq!((kept.cal.len(), kept.undo, note), (1, Undo::Course, None));
+    let (kept, notes) = given.with_file(&combined);
+    assert_eq!((kept.cal.len(), kept.undo), (1, Undo::Course));
+    assert!(notes.iter().all(|n| n.code != "ulog.calibration"));
     // vehicle_magnetometer's device id is CAL_MAG1_ID's: CAL_MAG1_* become the undo's CAL_MAG0_*.
     let choice =
         TopicChoice { sensor: Sensor::Mag, topic: Some("vehicle_magnetometer".into()), instance: None };

@@ -101,28 +101,36 @@ impl Default for Request {
 }
 
 impl Request {
-    /// The request with a calibrated ULog topic's own calibration ([`TopicRead::calibration`],
-    /// `CAL_ACC0_*` or `CAL_MAG0_*`) to undo, unless it already gives that sensor's values
-    /// (other than the identity: what the page's fields hold for a new log); with the note
-    /// saying so. PX4 applied it itself, so it is undone by PX4's exact inverse
-    /// ([`Undo::Px4`]), whatever the request's convention. Any other file: the request as it is.
+    /// The request for a loaded file, and the file's notes for the fit's warnings. A ULog
+    /// gives its notes (the topic read, then what the reader noticed); a calibrated ULog
+    /// topic also gives its own calibration ([`TopicRead::calibration`], `CAL_ACC0_*` or
+    /// `CAL_MAG0_*`) to undo, unless the request already holds that sensor's values (other
+    /// than the identity: what the page's fields hold for a new log). PX4 applied that
+    /// calibration itself, so it is undone by PX4's exact inverse ([`Undo::Px4`]), whatever
+    /// the request's convention. Any other file: the request as it is, no notes.
     ///
     /// [`TopicRead::calibration`]: crate::io::ulog::TopicRead::calibration
-    pub fn with_file_calibration(mut self, loaded: &Loaded) -> (Request, Option<Note>) {
-        let Some(read) = loaded.ulog.as_ref().filter(|r| r.calibrated && !r.calibration.is_empty()) else {
-            return (self, None);
+    pub fn with_file(mut self, loaded: &Loaded) -> (Request, Vec<Note>) {
+        let Some(read) = loaded.ulog.as_ref() else {
+            return (self, Vec::new());
         };
+        let mut notes = vec![read.note.clone()];
         let prefix = if read.topic == "vehicle_magnetometer" { "CAL_MAG0_" } else { "CAL_ACC0_" };
         let identity = |name: &str, v: f64| if name.ends_with("SCALE") { v == 1.0 } else { v == 0.0 };
         let given = self.cal.iter().any(|(name, &v)| name.starts_with(prefix) && !identity(name, v));
-        if given {
-            return (self, None);
+        let undone = read.calibrated && !read.calibration.is_empty() && !given;
+        if undone {
+            // Rebuilt rather than `retain`ed: a map's removal code is large in the module.
+            let mut cal = BTreeMap::new();
+            for (name, v) in self.cal.iter().filter(|(n, _)| !n.starts_with(prefix)).chain(&read.calibration)
+            {
+                cal.insert(name.clone(), *v);
+            }
+            self.cal = cal;
+            self.undo = Undo::Px4;
         }
-        self.cal.retain(|name, _| !name.starts_with(prefix));
-        self.undo = Undo::Px4;
-        self.cal.extend(read.calibration.iter().map(|(k, v)| (k.clone(), *v)));
-        let note = read.notes.iter().find(|n| n.code == "ulog.calibration").cloned();
-        (self, note)
+        notes.extend(read.notes.iter().filter(|n| undone || n.code != "ulog.calibration").cloned());
+        (self, notes)
     }
 
     pub(super) fn fit_options(&self, target: f64) -> FitOptions {

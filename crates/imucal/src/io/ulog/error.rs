@@ -13,24 +13,18 @@ pub enum UlogError {
     UnsupportedVersion { version: u8 },
     #[error("the ULog file ends at byte {offset}, before its definitions are complete ({needed} bytes needed): copy the whole .ulg from the SD card again")]
     Truncated { offset: usize, needed: usize },
-    #[error("the ULog file sets incompatible flags ({flags}) that this lab does not know: it was written by a newer PX4; convert it with pyulog")]
-    IncompatibleFlags { flags: String },
+    #[error("the ULog file sets incompatible flags ({flags:#018x}) that this lab does not know: it was written by a newer PX4; convert it with pyulog")]
+    IncompatibleFlags { flags: u64 },
     #[error("the ULog file's {kind} message at byte {offset} is malformed: the file is damaged; copy it from the SD card again")]
     BadMessage { offset: usize, kind: &'static str },
-    #[error("the ULog file holds text at byte {offset} that is not UTF-8: the file is damaged; copy it from the SD card again")]
-    BadText { offset: usize },
     #[error("the ULog file has a malformed message format (\"{text}\"): the file is damaged")]
     BadFormat { text: String },
     #[error("the ULog file refers to a message format \"{name}\" it never defines: the file is damaged or cut; copy it from the SD card again")]
     UnknownFormat { name: String },
-    #[error("the ULog format \"{name}\" nests too deeply (or contains itself): the file is damaged")]
-    NestedTooDeep { name: String },
-    #[error("the ULog format \"{name}\" is larger than a ULog message can be: the file is damaged")]
+    #[error("the ULog format \"{name}\" nests too deeply, contains itself or is larger than a ULog message can be: the file is damaged")]
     FormatTooLarge { name: String },
     #[error("the ULog topic \"{name}\" has no uint64_t timestamp field, which every logged topic must have: the file is damaged")]
     NoTimestamp { name: String },
-    #[error("the ULog file subscribes message id {msg_id} twice: the file is damaged")]
-    DuplicateId { msg_id: u16 },
     #[error("the ULog file has no {wanted} data (topics with data: {present}); log {wanted} (PX4 logs it by default) and record again, or choose another topic with --topic")]
     TopicMissing { wanted: String, present: String },
     #[error("the ULog topic {topic} has no instance {instance} with data (instances: {present}); choose one of those with --instance")]
@@ -47,17 +41,14 @@ impl Bilingual for UlogError {
             UlogError::BadMagic => "文件开头不是 ULog 的标识字节（\"ULog\" 01 12 35）：它不是 PX4 的 ULog 文件；请从 SD 卡的 log 文件夹选择 .ulg 文件".into(),
             UlogError::UnsupportedVersion { version } => format!("ULog 文件版本为 {version}；本实验只读取版本 0 和 1：请更新本实验，或用 pyulog 转换该日志"),
             UlogError::Truncated { offset, needed } => format!("ULog 文件在第 {offset} 字节处结束，定义部分尚不完整（需要 {needed} 字节）：请从 SD 卡重新复制完整的 .ulg"),
-            UlogError::IncompatibleFlags { flags } => format!("ULog 文件设置了本实验不认识的不兼容标志（{flags}）：它由更新版本的 PX4 写入；请用 pyulog 转换"),
+            UlogError::IncompatibleFlags { flags } => format!("ULog 文件设置了本实验不认识的不兼容标志（{flags:#018x}）：它由更新版本的 PX4 写入；请用 pyulog 转换"),
             UlogError::BadMessage { offset, kind } => format!("ULog 文件第 {offset} 字节处的 {kind} 消息格式错误：文件已损坏；请从 SD 卡重新复制"),
-            UlogError::BadText { offset } => format!("ULog 文件第 {offset} 字节处的文本不是 UTF-8：文件已损坏；请从 SD 卡重新复制"),
             UlogError::BadFormat { text } => format!("ULog 文件中有格式错误的消息定义（\"{text}\"）：文件已损坏"),
             UlogError::UnknownFormat { name } => format!("ULog 文件引用了从未定义的消息格式 \"{name}\"：文件已损坏或被截断；请从 SD 卡重新复制"),
-            UlogError::NestedTooDeep { name } => format!("ULog 格式 \"{name}\" 嵌套过深（或包含自身）：文件已损坏"),
-            UlogError::FormatTooLarge { name } => format!("ULog 格式 \"{name}\" 超过了 ULog 消息的最大长度：文件已损坏"),
+            UlogError::FormatTooLarge { name } => format!("ULog 格式 \"{name}\" 嵌套过深、包含自身或超过了 ULog 消息的最大长度：文件已损坏"),
             UlogError::NoTimestamp { name } => format!("ULog 主题 \"{name}\" 没有每个记录主题都必须有的 uint64_t timestamp 字段：文件已损坏"),
-            UlogError::DuplicateId { msg_id } => format!("ULog 文件两次订阅了消息号 {msg_id}：文件已损坏"),
             UlogError::TopicMissing { wanted, present } => {
-                let wanted = wanted.replace(" or ", " 或 ");
+                let wanted = wanted.split(" or ").collect::<Vec<_>>().join(" 或 ");
                 format!("ULog 文件中没有 {wanted} 的数据（有数据的主题：{present}）；请记录 {wanted}（PX4 默认会记录）后重新录制，或用 --topic 选择其他主题")
             }
             UlogError::InstanceMissing { topic, instance, present } => format!("ULog 主题 {topic} 没有带数据的实例 {instance}（现有实例：{present}）；请用 --instance 选择其中之一"),
@@ -73,13 +64,10 @@ impl Bilingual for UlogError {
             UlogError::Truncated { .. } => "ulog.truncated",
             UlogError::IncompatibleFlags { .. } => "ulog.incompatible_flags",
             UlogError::BadMessage { .. } => "ulog.bad_message",
-            UlogError::BadText { .. } => "ulog.bad_text",
             UlogError::BadFormat { .. } => "ulog.bad_format",
             UlogError::UnknownFormat { .. } => "ulog.unknown_format",
-            UlogError::NestedTooDeep { .. } => "ulog.nested_too_deep",
             UlogError::FormatTooLarge { .. } => "ulog.format_too_large",
             UlogError::NoTimestamp { .. } => "ulog.no_timestamp",
-            UlogError::DuplicateId { .. } => "ulog.duplicate_id",
             UlogError::TopicMissing { .. } => "ulog.topic_missing",
             UlogError::InstanceMissing { .. } => "ulog.instance_missing",
             UlogError::UnsupportedTopic { .. } => "ulog.unsupported_topic",
@@ -92,15 +80,12 @@ impl Bilingual for UlogError {
             UlogError::BadMagic => params! {},
             UlogError::UnsupportedVersion { version } => params! {"version" => *version},
             UlogError::Truncated { offset, needed } => params! {"offset" => *offset, "needed" => *needed},
-            UlogError::IncompatibleFlags { flags } => params! {"flags" => flags.as_str()},
+            UlogError::IncompatibleFlags { flags } => params! {"flags" => *flags},
             UlogError::BadMessage { offset, kind } => params! {"offset" => *offset, "kind" => *kind},
-            UlogError::BadText { offset } => params! {"offset" => *offset},
             UlogError::BadFormat { text } => params! {"text" => text.as_str()},
             UlogError::UnknownFormat { name }
-            | UlogError::NestedTooDeep { name }
             | UlogError::FormatTooLarge { name }
             | UlogError::NoTimestamp { name } => params! {"name" => name.as_str()},
-            UlogError::DuplicateId { msg_id } => params! {"msg_id" => u32::from(*msg_id)},
             UlogError::TopicMissing { wanted, present } => {
                 params! {"wanted" => wanted.as_str(), "present" => present.as_str()}
             }

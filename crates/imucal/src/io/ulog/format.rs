@@ -3,8 +3,6 @@
 //! a nesting depth), and the flattened layout of a subscribed format: every scalar with its
 //! byte offset, named as pyulog names it (`gyro_rad[0]`, `nested.field`).
 
-use std::collections::BTreeMap;
-
 use crate::io::ulog::error::UlogError;
 
 /// How deep formats may nest: deeper is a cycle (`a` containing `b` containing `a`) or
@@ -143,8 +141,12 @@ pub fn parse_format(text: &str) -> Result<FormatDef, UlogError> {
 /// The formats of a log, by name, with their sizes worked out once.
 #[derive(Debug, Clone, Default)]
 pub struct Formats {
-    pub defs: BTreeMap<String, FormatDef>,
-    sizes: BTreeMap<String, usize>,
+    /// In the order defined (a name defined again replaces its definition). A list, not a
+    /// map: PX4 logs hold a few hundred formats, looked up once per subscription, and a
+    /// map's code would be a third of the reader's size in the page's module.
+    pub defs: Vec<FormatDef>,
+    /// The size of each format, once worked out.
+    sizes: Vec<Option<usize>>,
 }
 
 /// A subscribed format's sizes and where its timestamp is.
@@ -169,8 +171,23 @@ pub struct Leaf {
 
 impl Formats {
     pub fn insert(&mut self, def: FormatDef) {
-        self.sizes.clear();
-        self.defs.insert(def.name.clone(), def);
+        self.sizes.iter_mut().for_each(|s| *s = None);
+        match self.index(&def.name) {
+            Some(i) => self.defs[i] = def,
+            None => {
+                self.defs.push(def);
+                self.sizes.push(None);
+            }
+        }
+    }
+
+    fn index(&self, name: &str) -> Option<usize> {
+        self.defs.iter().position(|d| d.name == name)
+    }
+
+    /// The format named `name`.
+    pub fn get(&self, name: &str) -> Option<&FormatDef> {
+        self.index(name).map(|i| &self.defs[i])
     }
 
     fn field_size(&mut self, field: &FieldDef, depth: usize) -> Result<usize, UlogError> {
@@ -184,14 +201,14 @@ impl Formats {
 
     /// The size of format `name` in bytes.
     pub fn size(&mut self, name: &str, depth: usize) -> Result<usize, UlogError> {
-        if let Some(&s) = self.sizes.get(name) {
+        let i = self.index(name).ok_or_else(|| UlogError::UnknownFormat { name: name.to_string() })?;
+        if let Some(s) = self.sizes[i] {
             return Ok(s);
         }
         if depth > MAX_DEPTH {
-            return Err(UlogError::NestedTooDeep { name: name.to_string() });
+            return Err(UlogError::FormatTooLarge { name: name.to_string() });
         }
-        let def = self.defs.get(name).ok_or_else(|| UlogError::UnknownFormat { name: name.to_string() })?;
-        let fields = def.fields.clone();
+        let fields = self.defs[i].fields.clone();
         let mut total = 0usize;
         for f in &fields {
             total += self.field_size(f, depth)?;
@@ -199,7 +216,7 @@ impl Formats {
                 return Err(UlogError::FormatTooLarge { name: name.to_string() });
             }
         }
-        self.sizes.insert(name.to_string(), total);
+        self.sizes[i] = Some(total);
         Ok(total)
     }
 
@@ -207,7 +224,7 @@ impl Formats {
     /// `uint64_t timestamp` somewhere at the top level.
     pub fn sizes(&mut self, name: &str) -> Result<Sizes, UlogError> {
         let full = self.size(name, 0)?;
-        let fields = self.defs.get(name).map(|d| d.fields.clone()).unwrap_or_default();
+        let fields = self.get(name).map(|d| d.fields.clone()).unwrap_or_default();
         let mut offset = 0;
         let mut timestamp = None;
         for f in &fields {
@@ -245,9 +262,9 @@ impl Formats {
         out: &mut Vec<Leaf>,
     ) -> Result<usize, UlogError> {
         if depth > MAX_DEPTH {
-            return Err(UlogError::NestedTooDeep { name: name.to_string() });
+            return Err(UlogError::FormatTooLarge { name: name.to_string() });
         }
-        let fields = self.defs.get(name).map(|d| d.fields.clone()).unwrap_or_default();
+        let fields = self.get(name).map(|d| d.fields.clone()).unwrap_or_default();
         let mut offset = base;
         for f in &fields {
             let count = f.array.unwrap_or(1);
@@ -318,7 +335,7 @@ mod tests {
         let mut f = Formats::default();
         f.insert(parse_format("a:uint64_t timestamp;b x").expect("a"));
         f.insert(parse_format("b:a y").expect("b"));
-        assert!(matches!(f.sizes("a"), Err(UlogError::NestedTooDeep { .. })));
+        assert!(matches!(f.sizes("a"), Err(UlogError::FormatTooLarge { .. })));
         f.insert(parse_format("big:uint8_t[60000] x").expect("big"));
         f.insert(parse_format("c:uint64_t timestamp;big[2] x").expect("c"));
         assert!(matches!(f.sizes("c"), Err(UlogError::FormatTooLarge { .. })));

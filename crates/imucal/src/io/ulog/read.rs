@@ -29,12 +29,15 @@ pub fn looks_like(bytes: &[u8]) -> bool {
 
 /// A subscribed topic instance.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Subscription {
+pub struct Subscription<'a> {
     /// The format (topic) name.
     pub name: String,
     /// The instance (`multi_id`).
     pub multi_id: u8,
+    pub msg_id: u16,
     pub sizes: Sizes,
+    /// Its data messages: the payload after the `msg_id`, as slices of the input.
+    pub messages: Vec<&'a [u8]>,
 }
 
 /// A `LOGGING` or `LOGGING_TAGGED` message.
@@ -63,18 +66,20 @@ pub struct Ulog<'a> {
     /// The header's start time (µs).
     pub start_us: u64,
     pub formats: Formats,
-    pub info: BTreeMap<String, InfoValue>,
-    /// `INFO_MULTIPLE` values by key: a list of lists (continued messages append to the last).
-    pub info_multiple: BTreeMap<String, Vec<Vec<InfoValue>>>,
+    /// `INFO`, `INFO_MULTIPLE`, `PARAMETER_DEFAULT`, `LOGGING` and `LOGGING_TAGGED` messages
+    /// as (type, offset, body): the lab needs none of them to fit, so they are decoded on
+    /// request ([`Ulog::info`], [`Ulog::info_multiple`], [`Ulog::default_parameters`],
+    /// [`Ulog::logging`]; `calib` and the tests), which keeps their code out of the page's
+    /// module.
+    pub other: Vec<(u8, usize, &'a [u8])>,
     /// `PARAMETER` values of the definitions section (at the start of the log).
     pub parameters: BTreeMap<String, f64>,
     /// `PARAMETER` messages of the data section: (latest data timestamp, name, value).
     pub changed_parameters: Vec<(u64, String, f64)>,
-    /// `PARAMETER_DEFAULT`: (default-type bits, name, value).
-    pub default_parameters: Vec<(u8, String, f64)>,
-    pub subscriptions: BTreeMap<u16, Subscription>,
-    pub data: BTreeMap<u16, Vec<&'a [u8]>>,
-    pub logging: Vec<LogLine>,
+    /// In the order subscribed.
+    pub subscriptions: Vec<Subscription<'a>>,
+    /// `msg_id` → 1 + its index in `subscriptions` (0: none).
+    by_id: Vec<u16>,
     pub dropouts: Vec<Dropout>,
     pub syncs: usize,
     /// `FLAG_BITS` says data were appended.
@@ -83,26 +88,100 @@ pub struct Ulog<'a> {
 }
 
 impl Ulog<'_> {
-    /// The instances of `topic` that hold data: (multi_id, msg_id, messages), by multi_id.
-    pub fn instances(&self, topic: &str) -> Vec<(u8, u16, usize)> {
-        let mut out: Vec<(u8, u16, usize)> = self
-            .subscriptions
-            .iter()
-            .filter(|(_, s)| s.name == topic)
-            .map(|(&id, s)| (s.multi_id, id, self.data.get(&id).map_or(0, Vec::len)))
-            .filter(|&(_, _, n)| n > 0)
-            .collect();
-        out.sort_unstable();
+    /// The instances of `topic` that hold data, by multi_id: (multi_id, index in
+    /// `subscriptions`, messages).
+    pub fn instances(&self, topic: &str) -> Vec<(u8, usize, usize)> {
+        let mut out: Vec<(u8, usize, usize)> = Vec::new();
+        for (k, s) in self.subscriptions.iter().enumerate().filter(|(_, s)| s.name == topic) {
+            let n = s.messages.len();
+            if n > 0 {
+                // A handful of instances: an insertion keeps the order without a sort's code.
+                let at = out.iter().position(|i| (i.0, i.1) > (s.multi_id, k)).unwrap_or(out.len());
+                out.insert(at, (s.multi_id, k, n));
+            }
+        }
         out
     }
 
+    /// The subscription of `msg_id`.
+    pub fn subscription(&self, msg_id: u16) -> Option<&Subscription<'_>> {
+        let k = usize::from(*self.by_id.get(usize::from(msg_id))?);
+        self.subscriptions.get(k.checked_sub(1)?)
+    }
+
+    fn decoded<T>(
+        &self,
+        kinds: &[u8],
+        mut f: impl FnMut(u8, usize, &[u8]) -> Result<T, UlogError>,
+    ) -> Result<Vec<T>, UlogError> {
+        self.other.iter().filter(|(k, _, _)| kinds.contains(k)).map(|&(k, at, body)| f(k, at, body)).collect()
+    }
+
+    /// The `INFO` values by key (the last of a key wins, as in pyulog).
+    pub fn info(&self) -> Result<BTreeMap<String, InfoValue>, UlogError> {
+        let pairs = self.decoded(b"I", |_, at, body| {
+            let (ty, name, value) = key_value(body, at)?;
+            Ok((name, info_value(&ty, value, at)?))
+        })?;
+        Ok(pairs.into_iter().collect())
+    }
+
+    /// `INFO_MULTIPLE` values by key: a list of lists (a continued message appends to the last).
+    pub fn info_multiple(&self) -> Result<BTreeMap<String, Vec<Vec<InfoValue>>>, UlogError> {
+        let mut out: BTreeMap<String, Vec<Vec<InfoValue>>> = BTreeMap::new();
+        for (continued, name, value) in self.decoded(b"M", |_, at, body| {
+            let (&continued, rest) =
+                body.split_first().ok_or(UlogError::BadMessage { offset: at, kind: "INFO_MULTIPLE" })?;
+            let (ty, name, value) = key_value(rest, at)?;
+            Ok((continued, name, info_value(&ty, value, at)?))
+        })? {
+            let entry = out.entry(name).or_default();
+            match entry.last_mut() {
+                Some(last) if continued != 0 => last.push(value),
+                _ => entry.push(vec![value]),
+            }
+        }
+        Ok(out)
+    }
+
+    /// `PARAMETER_DEFAULT`: (default-type bits, name, value).
+    pub fn default_parameters(&self) -> Result<Vec<(u8, String, f64)>, UlogError> {
+        self.decoded(b"Q", |_, at, body| {
+            let (&types, rest) =
+                body.split_first().ok_or(UlogError::BadMessage { offset: at, kind: "PARAMETER_DEFAULT" })?;
+            let (name, value) = parameter(rest, at)?;
+            Ok((types, name, value))
+        })
+    }
+
+    /// The `LOGGING` and `LOGGING_TAGGED` messages, in order.
+    pub fn logging(&self) -> Result<Vec<LogLine>, UlogError> {
+        self.decoded(b"LC", |kind, at, body| {
+            let tagged = kind == b'C';
+            let head = if tagged { 11 } else { 9 };
+            if body.len() < head {
+                return Err(UlogError::BadMessage {
+                    offset: at,
+                    kind: if tagged { "LOGGING_TAGGED" } else { "LOGGING" },
+                });
+            }
+            Ok(LogLine {
+                level: body[0],
+                tag: if tagged { u16_at(body, 1) } else { None },
+                timestamp_us: Scalar::read_u64(body, if tagged { 3 } else { 1 }).unwrap_or(0),
+                text: String::from_utf8_lossy(&body[head..]).into_owned(),
+            })
+        })
+    }
+
     /// Every topic with data, with its message count summed over instances, by name.
-    pub fn topics(&self) -> BTreeMap<String, usize> {
-        let mut out = BTreeMap::new();
-        for (id, s) in &self.subscriptions {
-            let n = self.data.get(id).map_or(0, Vec::len);
-            if n > 0 {
-                *out.entry(s.name.clone()).or_insert(0) += n;
+    pub fn topics(&self) -> Vec<(String, usize)> {
+        let mut out: Vec<(String, usize)> = Vec::new();
+        for s in self.subscriptions.iter().filter(|s| !s.messages.is_empty()) {
+            match out.iter().position(|(t, _)| *t >= s.name) {
+                Some(i) if out[i].0 == s.name => out[i].1 += s.messages.len(),
+                Some(i) => out.insert(i, (s.name.clone(), s.messages.len())),
+                None => out.push((s.name.clone(), s.messages.len())),
             }
         }
         out
@@ -143,7 +222,7 @@ pub enum InfoValue {
 }
 
 fn text(bytes: &[u8], offset: usize) -> Result<&str, UlogError> {
-    std::str::from_utf8(bytes).map_err(|_| UlogError::BadText { offset })
+    std::str::from_utf8(bytes).map_err(|_| UlogError::BadMessage { offset, kind: "text (not UTF-8)" })
 }
 
 /// `key_len`, `"type name"`, value: an `INFO` or `PARAMETER` body.
@@ -199,14 +278,11 @@ pub fn read(bytes: &[u8]) -> Result<Ulog<'_>, UlogError> {
         version,
         start_us,
         formats: Formats::default(),
-        info: BTreeMap::new(),
-        info_multiple: BTreeMap::new(),
+        other: Vec::new(),
         parameters: BTreeMap::new(),
         changed_parameters: Vec::new(),
-        default_parameters: Vec::new(),
-        subscriptions: BTreeMap::new(),
-        data: BTreeMap::new(),
-        logging: Vec::new(),
+        subscriptions: Vec::new(),
+        by_id: Vec::new(),
         dropouts: Vec::new(),
         syncs: 0,
         appended: false,
@@ -253,7 +329,8 @@ pub fn read(bytes: &[u8]) -> Result<Ulog<'_>, UlogError> {
                 }
                 let incompat = &body[8..16];
                 if incompat[0] & !DATA_APPENDED != 0 || incompat[1..].iter().any(|&b| b != 0) {
-                    return Err(UlogError::IncompatibleFlags { flags: hex(incompat) });
+                    let flags = u64::from_le_bytes(incompat.try_into().unwrap_or([0; 8]));
+                    return Err(UlogError::IncompatibleFlags { flags });
                 }
                 log.appended = incompat[0] & DATA_APPENDED != 0;
             }
@@ -261,21 +338,7 @@ pub fn read(bytes: &[u8]) -> Result<Ulog<'_>, UlogError> {
                 let def = parse_format(text(body, at)?)?;
                 log.formats.insert(def);
             }
-            (b'I', _) => {
-                let (ty, name, value) = key_value(body, at)?;
-                log.info.insert(name, info_value(&ty, value, at)?);
-            }
-            (b'M', _) => {
-                let (&continued, rest) =
-                    body.split_first().ok_or(UlogError::BadMessage { offset: at, kind: "INFO_MULTIPLE" })?;
-                let (ty, name, value) = key_value(rest, at)?;
-                let value = info_value(&ty, value, at)?;
-                let entry = log.info_multiple.entry(name).or_default();
-                match entry.last_mut() {
-                    Some(last) if continued != 0 => last.push(value),
-                    _ => entry.push(vec![value]),
-                }
-            }
+            (b'I' | b'M' | b'Q', _) => log.other.push((kind, at, body)),
             (b'P', true) => {
                 let (name, value) = parameter(body, at)?;
                 log.parameters.insert(name, value);
@@ -284,25 +347,22 @@ pub fn read(bytes: &[u8]) -> Result<Ulog<'_>, UlogError> {
                 let (name, value) = parameter(body, at)?;
                 log.changed_parameters.push((last_timestamp, name, value));
             }
-            (b'Q', _) => {
-                let (&types, rest) = body
-                    .split_first()
-                    .ok_or(UlogError::BadMessage { offset: at, kind: "PARAMETER_DEFAULT" })?;
-                let (name, value) = parameter(rest, at)?;
-                log.default_parameters.push((types, name, value));
-            }
             (b'A', false) => {
                 let bad = UlogError::BadMessage { offset: at, kind: "ADD_LOGGED_MSG" };
                 let (Some(&multi_id), Some(msg_id)) = (body.first(), u16_at(body, 1)) else {
                     return Err(bad);
                 };
                 let name = text(&body[3..], at)?.to_string();
-                if log.subscriptions.contains_key(&msg_id) {
-                    return Err(UlogError::DuplicateId { msg_id });
+                if log.subscription(msg_id).is_some() || log.subscriptions.len() >= usize::from(u16::MAX) {
+                    return Err(bad);
                 }
                 let sizes = log.formats.sizes(&name)?;
-                log.subscriptions.insert(msg_id, Subscription { name, multi_id, sizes });
-                log.data.entry(msg_id).or_default();
+                log.subscriptions.push(Subscription { name, multi_id, msg_id, sizes, messages: Vec::new() });
+                let id = usize::from(msg_id);
+                if log.by_id.len() <= id {
+                    log.by_id.resize(id + 1, 0);
+                }
+                log.by_id[id] = log.subscriptions.len() as u16;
             }
             (b'R', false) => {
                 // The id's data stay: a topic may stop being logged, its samples are kept.
@@ -312,35 +372,20 @@ pub fn read(bytes: &[u8]) -> Result<Ulog<'_>, UlogError> {
             }
             (b'D', false) => {
                 let msg_id = u16_at(body, 0).ok_or(UlogError::BadMessage { offset: at, kind: "DATA" })?;
-                match log.subscriptions.get(&msg_id) {
+                let k = log.by_id.get(usize::from(msg_id)).map_or(0, |&k| usize::from(k));
+                match log.subscriptions.get_mut(k.wrapping_sub(1)) {
                     Some(sub) if (sub.sizes.min..=sub.sizes.full).contains(&(size - 2)) => {
                         let payload = &body[2..];
                         if let Some(t) = Scalar::read_u64(payload, sub.sizes.timestamp) {
                             last_timestamp = last_timestamp.max(t);
                         }
-                        log.data.entry(msg_id).or_default().push(payload);
+                        sub.messages.push(payload);
                     }
                     Some(_) => skipped_size += 1,
                     None => skipped_unknown_id += 1,
                 }
             }
-            (b'L', false) | (b'C', false) => {
-                let tagged = kind == b'C';
-                let head = if tagged { 11 } else { 9 };
-                if size < head {
-                    return Err(UlogError::BadMessage {
-                        offset: at,
-                        kind: if tagged { "LOGGING_TAGGED" } else { "LOGGING" },
-                    });
-                }
-                let t0 = if tagged { 3 } else { 1 };
-                log.logging.push(LogLine {
-                    level: body[0],
-                    tag: if tagged { u16_at(body, 1) } else { None },
-                    timestamp_us: Scalar::read_u64(body, t0).unwrap_or(0),
-                    text: String::from_utf8_lossy(&body[head..]).into_owned(),
-                });
-            }
+            (b'L' | b'C', false) => log.other.push((kind, at, body)),
             (b'S', false) => log.syncs += 1,
             (b'O', false) => {
                 let duration_ms = u16_at(body, 0)
@@ -381,10 +426,6 @@ pub fn read(bytes: &[u8]) -> Result<Ulog<'_>, UlogError> {
         log.warnings.push(UlogWarning::WrongSize { messages: skipped_size });
     }
     Ok(log)
-}
-
-fn hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect::<Vec<_>>().join(" ")
 }
 
 /// The offset just after the next `SYNC` magic at or after `from`.

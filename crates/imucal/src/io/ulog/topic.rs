@@ -27,8 +27,7 @@ use serde::{Deserialize, Serialize};
 use crate::io::ulog::error::UlogError;
 use crate::io::ulog::format::Scalar;
 use crate::io::ulog::read::Ulog;
-use crate::lang::Note;
-use crate::params;
+use crate::lang::{Note, Params, Value};
 use crate::samples::Samples;
 
 /// Below this logging rate a raw topic gives way to the calibrated one, and a warning names
@@ -96,8 +95,8 @@ pub struct TopicRead {
     pub instance: u8,
     /// The topic's other instances with data.
     pub other_instances: Vec<u8>,
-    /// Every topic with data and its message count.
-    pub topics: BTreeMap<String, usize>,
+    /// Every topic with data and its message count, by name.
+    pub topics: Vec<(String, usize)>,
     /// Whether PX4 had calibrated these samples.
     pub calibrated: bool,
     /// The fields read, in order.
@@ -121,8 +120,18 @@ pub struct TopicRead {
     pub samples: Samples,
 }
 
-fn join<T: ToString>(items: impl IntoIterator<Item = T>) -> String {
-    let v: Vec<String> = items.into_iter().map(|x| x.to_string()).collect();
+/// The values a note quotes; one function for every note (the module's size).
+#[inline(never)]
+fn quote(pairs: &[(&'static str, Value)]) -> Params {
+    let mut map = Params::new();
+    for (k, v) in pairs {
+        map.insert(k, v.clone());
+    }
+    map
+}
+
+/// `a, b, c`, or `none`; one function for every list (the module's size).
+fn join(v: Vec<String>) -> String {
     if v.is_empty() {
         "none".to_string()
     } else {
@@ -134,11 +143,21 @@ fn join<T: ToString>(items: impl IntoIterator<Item = T>) -> String {
 /// log's `0.119999997…` is `0.12`), any other value as it is.
 fn shown_value(v: f64) -> f64 {
     let single = v as f32;
-    if f64::from(single) == v {
-        format!("{single}").parse().unwrap_or(v)
-    } else {
-        v
+    if f64::from(single) != v || !v.is_finite() || v == 0.0 {
+        return v;
     }
+    // The fewest significant digits that round to the same float32: the decimal divided or
+    // multiplied by an exact power of ten, so it is the double nearest that decimal.
+    let magnitude = v.abs().log10().floor() as i32;
+    for digits in 1..=9 {
+        let shift = digits - 1 - magnitude;
+        let p = 10f64.powi(shift.abs());
+        let r = if shift >= 0 { (v * p).round() / p } else { (v / p).round() * p };
+        if r as f32 == single {
+            return r;
+        }
+    }
+    v
 }
 
 /// Messages per second of `n` messages from `first` to `last` (µs).
@@ -168,25 +187,25 @@ fn cal_names(sensor: Sensor, n: u8) -> Vec<(String, String)> {
 /// Reads `choice.sensor`'s topic from a ULog.
 pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicRead, UlogError> {
     let topics = log.topics();
-    let present = || join(topics.iter().map(|(t, n)| format!("{t} ({n})")));
+    let present = || join(topics.iter().map(|(t, n)| format!("{t} ({n})")).collect());
+    let has = |name: &str| topics.iter().any(|(t, _)| t == name);
     let known = |name: &str| TOPICS.iter().find(|k| k.name == name).copied();
     let topic = match &choice.topic {
         Some(t) => known(t).ok_or_else(|| UlogError::UnsupportedTopic {
             topic: t.clone(),
-            known: join(TOPICS.iter().map(|k| k.name)),
+            known: join(TOPICS.iter().map(|k| k.name.to_string()).collect()),
         })?,
         None => {
             let candidates: Vec<Known> =
                 TOPICS.iter().filter(|k| k.sensor == choice.sensor).copied().collect();
-            let with_data: Vec<Known> =
-                candidates.iter().filter(|k| topics.contains_key(k.name)).copied().collect();
+            let with_data: Vec<Known> = candidates.iter().filter(|k| has(k.name)).copied().collect();
             let fast_raw = with_data.iter().find(|k| {
                 !k.calibrated && first_instance_rate(log, k.name).is_some_and(|r| r >= MIN_RATE_HZ)
             });
             let chosen =
                 fast_raw.or_else(|| with_data.iter().find(|k| k.calibrated)).or_else(|| with_data.first());
             *chosen.ok_or_else(|| UlogError::TopicMissing {
-                wanted: join(candidates.iter().map(|k| k.name)).replace(", ", " or "),
+                wanted: candidates.iter().map(|k| k.name).collect::<Vec<_>>().join(" or "),
                 present: present(),
             })?
         }
@@ -199,7 +218,7 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
         Some(i) => *instances.iter().find(|(m, _, _)| *m == i).ok_or_else(|| UlogError::InstanceMissing {
             topic: topic.name.to_string(),
             instance: i,
-            present: join(instances.iter().map(|(m, _, n)| format!("{m} ({n})"))),
+            present: join(instances.iter().map(|(m, _, n)| format!("{m} ({n})")).collect()),
         })?,
         None => instances[0],
     };
@@ -212,8 +231,8 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
                 .ok_or_else(|| UlogError::MissingField { topic: topic.name.into(), field: (*f).into() })?,
         );
     }
-    let sizes = log.subscriptions.get(&msg_id).map(|s| s.sizes).ok_or(UlogError::DuplicateId { msg_id })?;
-    let messages = log.data.get(&msg_id).map(Vec::as_slice).unwrap_or(&[]);
+    let sub = &log.subscriptions[msg_id];
+    let (sizes, messages) = (sub.sizes, sub.messages.as_slice());
     let mut values = Vec::with_capacity(messages.len() * columns.len());
     let mut stamps = Vec::with_capacity(messages.len());
     for m in messages {
@@ -232,8 +251,10 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
             || matches!(name, "SENS_BOARD_ROT" | "SDLOG_PROFILE")
             || name == if sensor == Sensor::Acc { "TC_A_ENABLE" } else { "TC_M_ENABLE" }
     };
-    let parameters: BTreeMap<String, f64> =
-        log.parameters.iter().filter(|(n, _)| shown(n)).map(|(n, v)| (n.clone(), shown_value(*v))).collect();
+    let mut parameters = BTreeMap::new();
+    for (name, v) in log.parameters.iter().filter(|(n, _)| shown(n)) {
+        parameters.insert(name.clone(), shown_value(*v));
+    }
 
     let n = samples.len();
     let rate_text = rate_hz.map_or("?".to_string(), |r| format!("{r:.3}"));
@@ -242,7 +263,7 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
     } else {
         ("raw: before PX4's calibration, nothing to undo", "原始数据：在 PX4 校准之前，无需撤销")
     };
-    let others_text = join(&others);
+    let others_text = join(others.iter().map(u8::to_string).collect());
     let note = Note::new(
         "ulog.topic",
         format!(
@@ -255,7 +276,7 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
             if others.is_empty() { "无".to_string() } else { others_text.clone() }
         ),
     )
-    .with(params! {"topic" => topic.name, "instance" => instance, "samples" => n, "rate_hz" => rate_hz.unwrap_or(f64::NAN), "others" => others_text.as_str()});
+    .with(quote(&[("topic", topic.name.into()), ("instance", instance.into()), ("samples", n.into())]));
     let mut notes = Vec::new();
 
     let (calibration, calibration_instance) = if topic.calibrated {
@@ -279,18 +300,17 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
                     format!("{} was calibrated by PX4, but the log holds no {p}* parameters: its calibration cannot be undone; fit the raw topic (--topic sensor_accel or sensor_mag) or give the .params file", topic.name),
                     format!("{} 已经过 PX4 校准，但日志中没有 {p}* 参数：无法撤销其校准；请拟合原始主题（--topic sensor_accel 或 sensor_mag）或提供 .params 文件", topic.name),
                 )
-                .with(params! {"topic" => topic.name, "prefix" => p.as_str()}),
+                .with(quote(&[("prefix", p.as_str().into())])),
             );
         } else {
-            let values =
-                join(cal.iter().map(|(k, v)| format!("{}={v}", k.replacen(&format!("{prefix}0_"), "", 1))));
+            let values = join(cal.iter().map(|(k, v)| format!("{}={v}", k.get(9..).unwrap_or(k))).collect());
             notes.push(
                 Note::new(
                     "ulog.calibration",
                     format!("{} was calibrated by PX4 with the log's {p}* ({values}); that calibration is undone (PX4's exact inverse) before the fit", topic.name),
                     format!("{} 已由 PX4 用日志中的 {p}*（{values}）校准；拟合前先撤销该校准（按 PX4 的精确逆运算）", topic.name),
                 )
-                .with(params! {"topic" => topic.name, "prefix" => p.as_str(), "values" => values.as_str()}),
+                .with(quote(&[("prefix", p.as_str().into())])),
             );
         }
         let rot = log.parameters.get(&format!("{prefix}{cal_instance}_ROT")).copied().unwrap_or(-1.0);
@@ -307,7 +327,7 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
                     format!("PX4 also rotated (SENS_BOARD_ROT {board}, {p}ROT {rot}) or thermally compensated (enable {thermal}) {}: that is not undone, so fit the raw topic instead (--topic sensor_accel or sensor_mag)", topic.name),
                     format!("PX4 还对 {} 做了旋转（SENS_BOARD_ROT {board}，{p}ROT {rot}）或温度补偿（启用 {thermal}）：这些未被撤销，请改为拟合原始主题（--topic sensor_accel 或 sensor_mag）", topic.name),
                 )
-                .with(params! {"topic" => topic.name, "board_rot" => board, "rot" => rot, "thermal" => thermal}),
+                .with(quote(&[("topic", topic.name.into())])),
             );
         }
         let changed: Vec<&str> = log
@@ -317,14 +337,14 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
             .map(|(_, name, _)| name.as_str())
             .collect();
         if !changed.is_empty() {
-            let names = join(&changed);
+            let names = join(changed.iter().map(|n| n.to_string()).collect());
             notes.push(
                 Note::new(
                     "ulog.calibration_changed",
                     format!("{names} changed during the log; the values at its start are undone"),
                     format!("{names} 在日志记录期间发生了变化；撤销的是日志开始时的值"),
                 )
-                .with(params! {"names" => names.as_str()}),
+                .with(quote(&[("names", names.as_str().into())])),
             );
         }
         (cal, Some(cal_instance))
@@ -350,7 +370,7 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
                     topic.name
                 ),
             )
-            .with(params! {"topic" => topic.name, "rate_hz" => rate_hz.unwrap_or(f64::NAN), "samples" => n, "profile" => profile.as_str()}),
+            .with(quote(&[("topic", topic.name.into()), ("samples", n.into())])),
         );
     }
     if !log.dropouts.is_empty() {
@@ -362,7 +382,7 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
                 format!("the logger dropped data {count} times ({total} ms in all): the SD card was too slow for the logging rate; the samples around the gaps are kept"),
                 format!("记录器丢失数据 {count} 次（共 {total} ms）：SD 卡跟不上记录速率；缺口前后的样本均保留"),
             )
-            .with(params! {"dropouts" => count, "total_ms" => total}),
+            .with(quote(&[("dropouts", count.into())])),
         );
     }
     notes.extend(log.warnings.iter().map(|w| Note::of(w)));
@@ -387,8 +407,8 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
 /// The logging rate of a topic's first instance with data.
 fn first_instance_rate(log: &Ulog<'_>, topic: &str) -> Option<f64> {
     let (_, msg_id, _) = *log.instances(topic).first()?;
-    let offset = log.subscriptions.get(&msg_id)?.sizes.timestamp;
-    let messages = log.data.get(&msg_id)?;
+    let sub = log.subscriptions.get(msg_id)?;
+    let (offset, messages) = (sub.sizes.timestamp, &sub.messages);
     let first = Scalar::read_u64(messages.first()?, offset)?;
     let last = Scalar::read_u64(messages.last()?, offset)?;
     rate_between(first, last, messages.len())
