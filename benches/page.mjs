@@ -6,6 +6,8 @@
 //   node benches/page.mjs [REPEATS] [BIG_REPEATS]      (defaults 7 and 3)
 //
 // env: COURSE_DATA=dir (default ../shared/course-data), CHROMIUM=path, BIG_N (1000000),
+// ULOG=file.ulg and ULOG_N (a PX4 ULog dropped in tab 1 after the large log, measured the same
+// way; `make bench` writes one of 1e6 sensor_accel samples with the fixtures' generator),
 // LAB_ROOT=dir (the page to serve; default this checkout), TRACE=file (a Chrome trace of
 // the large drops, for chrome://tracing or Perfetto; each drop is marked "bench-drop"),
 // TRACE_CATEGORIES=a,b,… (the trace's categories; fewer weigh less on the timings).
@@ -288,15 +290,15 @@ async function course(page, exp, file) {
 
 const TRACE_CATEGORIES = process.env.TRACE_CATEGORIES?.split(',') ?? ['devtools.timeline', 'disabled-by-default-devtools.timeline', 'v8', 'v8.execute', 'v8.gc', 'disabled-by-default-v8.gc', 'blink', 'blink.user_timing', 'IndexedDB', 'toplevel'];
 
-async function big(page, buffer) {
-  await page.click('#tab-mag');
-  for (const [k, v] of Object.entries(MAG_CAL)) await page.fill(`[name="${k}"]`, String(v));
+async function big(page, buffer, { exp = 'mag', ext = 'bin', samples = BIG_N } = {}) {
+  await page.click(`#tab-${exp}`);
+  if (exp === 'mag') for (const [k, v] of Object.entries(MAG_CAL)) await page.fill(`[name="${k}"]`, String(v));
   await idle(page);
   if (process.env.TRACE) await page.context().browser().startTracing(page, { path: process.env.TRACE, categories: TRACE_CATEGORIES });
   const runs = [];
   for (let i = 0; i < BIG_REPEATS; i++) {
-    const name = `big-${i}.bin`;
-    const { b, phase } = await dropAndWait(page, 'mag', name, buffer, 300000);
+    const name = `big-${i}.${ext}`;
+    const { b, phase } = await dropAndWait(page, exp, name, buffer, 300000);
     const tasks = b.longtasks.filter((t) => t.start + t.duration >= b.drop && t.start <= b.figures.painted);
     // What the main thread had last heard from or sent to the worker before each long task.
     const before = (t) => {
@@ -314,14 +316,14 @@ async function big(page, buffer) {
       frame_gap_ms: r1(b.frameGap),
       tasks: tasks.map((t) => ({ at_ms: r1(t.start - b.drop), ms: r1(t.duration), after: before(t) })),
     };
-    log(`  ${BIG_N.toLocaleString('en-US')} samples, run ${i + 1}: drop → numbers ${(phase.total_ms / 1000).toFixed(2)} s, figures ${(phase.figures_ms / 1000).toFixed(2)} s, ${tasks.length} long tasks, longest ${run.longest_ms} ms, longest frame gap ${run.frame_gap_ms} ms`);
+    log(`  ${samples.toLocaleString('en-US')} samples, run ${i + 1}: drop → numbers ${(phase.total_ms / 1000).toFixed(2)} s, figures ${(phase.figures_ms / 1000).toFixed(2)} s, ${tasks.length} long tasks, longest ${run.longest_ms} ms, longest frame gap ${run.frame_gap_ms} ms`);
     for (const t of run.tasks) log(`      ${t.ms} ms at +${t.at_ms} ms (after: ${t.after})`);
     run.draws = await settle(page);
     runs.push(run);
   }
   if (process.env.TRACE) await page.context().browser().stopTracing();
   return {
-    samples: BIG_N,
+    samples,
     bytes: buffer.length,
     repeats: BIG_REPEATS,
     longest_ms: r1(median(runs.map((r) => r.longest_ms))),
@@ -355,8 +357,14 @@ async function main() {
     const files = [await course(page, 'acc', 'e_acc1_A.bin'), await course(page, 'mag', 'e3_m_A.bin')];
     log('the large log');
     const large = await big(page, bigBytes);
+    // A PX4 ULog (ULOG=path, ULOG_N its sensor_accel samples), dropped in tab 1.
+    let ulog = null;
+    if (process.env.ULOG) {
+      log(`the ULog ${process.env.ULOG}`);
+      ulog = await big(page, readFileSync(process.env.ULOG), { exp: 'acc', ext: 'ulg', samples: Number(process.env.ULOG_N || 0) });
+    }
     if (errors.length) throw new Error(`page errors: ${errors.join('; ')}`);
-    console.log(JSON.stringify({ kind: 'page', measured: true, chromium: version, longtask_api: longtaskApi, course: files, big: large }));
+    console.log(JSON.stringify({ kind: 'page', measured: true, chromium: version, longtask_api: longtaskApi, course: files, big: large, ulog }));
   } finally {
     await browser.close();
     await server.close();

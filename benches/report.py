@@ -188,6 +188,24 @@ def main():
             f"{wi['mb_per_s']:.0f} | **{ratio(ni['mb_per_s'], wi['mb_per_s'])}** |"
         )
         out.append("")
+    for r in by.get("ulog", []):
+        a, m = r["calib_fit_acc"], r["calib_fit_mag_sym"]
+        out.append(f"### A PX4 ULog: {r['samples']:,} sensor_accel samples ({r['bytes'] / 1e6:.0f} MB), `calib` whole process")
+        out.append("")
+        out.append("| command | wall s | peak MB |")
+        out.append("|---|---:|---:|")
+        out.append(f"| `calib fit acc FILE.ulg --json` (goal ≤ 0.5 s) | {a['wall_s']:.3f} | {a['peak_kb'] / 1024:.0f} |")
+        out.append(f"| `calib fit mag FILE.ulg --model sym --json` | {m['wall_s']:.3f} | {m['peak_kb'] / 1024:.0f} |")
+        out.append("")
+    for p in by.get("page", []):
+        u = p.get("ulog")
+        if u:
+            out.append(f"### The ULog dropped on the page (tab 1, {u['samples']:,} samples)")
+            out.append("")
+            out.append("| drop → numbers s (goal ≤ 1.5) | figures s | long tasks | longest ms (goal ≤ 50) |")
+            out.append("|---:|---:|---:|---:|")
+            out.append(f"| {u['total_s']:.2f} | {u['figures_s']:.2f} | {u['longtasks']} | {u['longest_max_ms']} |")
+            out.append("")
     for r in by.get("size", []):
         out.append("### The module (`make wasm`: wasm-pack, then npm's `wasm-opt -O3`)")
         out.append("")

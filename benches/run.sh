@@ -7,7 +7,7 @@
 # Environment: BENCH_SIZES ("1000 10000 100000 1000000"), BENCH_REPEATS (3), BENCH_OUT
 # (target/bench), BENCH_READ_MB (100), BENCH_PAGE_REPEATS (7 drops of each course file;
 # the large log for the page is the largest size, dropped BENCH_REPEATS times), CHROMIUM,
-# BENCH_PARTS (all of "fit memory read size first-visit page"; e.g. BENCH_PARTS=page
+# BENCH_PARTS (all of "fit memory read ulog size first-visit page"; e.g. BENCH_PARTS=page
 # reruns only the page when the machine is quiet). Every measurement is repeated and its median kept;
 # the machine and its load are recorded with the results, since other work on the machine
 # moves absolute times; the ratios come from the same run.
@@ -22,7 +22,7 @@ SIZES=${BENCH_SIZES:-"1000 10000 100000 1000000"}
 REPEATS=${BENCH_REPEATS:-3}
 READ_MB=${BENCH_READ_MB:-100}
 if [ -n "${BENCH_SMOKE:-}" ]; then SIZES=1000; REPEATS=1; READ_MB=1; fi
-PARTS=${BENCH_PARTS:-"fit memory read size first-visit page"}
+PARTS=${BENCH_PARTS:-"fit memory read ulog size first-visit page"}
 part() { [[ " $PARTS " == *" $1 "* ]]; }
 MODELS="sym diag"
 CAL_OFF=0.064,0.014,-0.053 # the course's CAL_MAG0_*OFF, applied by the simulated autopilot
@@ -108,6 +108,23 @@ if part read; then
 fi
 
 # Sizes: the module and its glue, raw and `gzip -9` (as a static server would precompress).
+# A PX4 ULog of the largest size (1e6 sensor_accel samples at 200 Hz, written by the fixtures'
+# generator; 20,000 in a smoke run, enough poses for a fit): calib reads and fits it, the
+# whole process (goal ≤ 0.5 s), and the page below drops it in tab 1.
+ULOG_N=${SIZES##* }
+if [ -n "${BENCH_SMOKE:-}" ]; then ULOG_N=20000; fi
+ULOG_FILE=$OUT/flight-$ULOG_N.ulg
+if part ulog || part page; then
+  [ -f "$ULOG_FILE" ] || python3 crates/imucal/tests/fixtures/gen_ulog.py --flight "$ULOG_FILE" "$ULOG_N"
+fi
+if part ulog; then
+  echo "calib on a $ULOG_N-sample ULog" >&2
+  load_mark "ulog"
+  acc=$(timed $CALIB fit acc "$ULOG_FILE" --json)
+  mag=$(timed $CALIB fit mag "$ULOG_FILE" --model sym --json)
+  record "{\"kind\":\"ulog\",\"samples\":$ULOG_N,\"bytes\":$(stat -c %s "$ULOG_FILE"),\"calib_fit_acc\":$acc,\"calib_fit_mag_sym\":$mag}"
+fi
+
 part size && python3 - "$PKG" >>"$RESULTS" <<'EOF'
 import glob, json, subprocess, sys
 pkg = sys.argv[1]
@@ -137,7 +154,7 @@ if [ -x "${CHROMIUM:-/usr/bin/chromium}" ] && [ -d node_modules/playwright-core 
   if part page; then
     echo "the page in headless Chromium" >&2
     load_mark "page"
-    page=$(BIG_N=$PAGE_BIG_N node benches/page.mjs "$PAGE_REPEATS" "$PAGE_BIG_REPEATS") ||
+    page=$(BIG_N=$PAGE_BIG_N ULOG="$ULOG_FILE" ULOG_N=$ULOG_N node benches/page.mjs "$PAGE_REPEATS" "$PAGE_BIG_REPEATS") ||
       page='{"kind":"page","measured":false,"reason":"benches/page.mjs failed (its messages are above)"}'
     record "$page"
   fi

@@ -15,6 +15,7 @@ use common::Stopwatch;
 use imucal::fit::model::ModelKind;
 use imucal::fit::{fit, FitOptions, Start};
 use imucal::io::matfile::{self, MatError};
+use imucal::io::ulog::{self, Sensor, TopicChoice, UlogError};
 use imucal::io::{csv, input, mwlog, params, tlog};
 use imucal::mavlink::{decode_all, FrameDecoder};
 use nalgebra::Vector3;
@@ -40,6 +41,12 @@ fn every_target(bytes: &[u8]) {
     }
     let _ = tlog::read(bytes);
     let _ = tlog::decode(bytes);
+    if let Ok(mut log) = ulog::read(bytes) {
+        let _ = (log.info(), log.info_multiple(), log.default_parameters(), log.logging());
+        for sensor in [Sensor::Acc, Sensor::Mag] {
+            let _ = ulog::sensor_samples(&mut log, &TopicChoice { sensor, ..TopicChoice::default() });
+        }
+    }
     let (whole, _) = decode_all(bytes);
     for chunk in [1, 7, 64] {
         let mut d = FrameDecoder::new();
@@ -110,4 +117,11 @@ fn headers_claiming_huge_sizes_are_refused_not_allocated() {
     assert_eq!(stats.good_frames, 0);
     let read = tlog::read(&fixture("tlog-every-frame-claims-255.tlog"));
     assert!(read.frames.is_empty());
+    // ULog: names that would flatten to gigabytes, and a format that contains itself.
+    let bytes = fixture("ulog-names-flatten-to-gigabytes.ulg");
+    let mut log = ulog::read(&bytes).unwrap();
+    let e = ulog::sensor_samples(&mut log, &TopicChoice::default()).unwrap_err();
+    assert_eq!(e, UlogError::FormatTooLarge { name: "w".into() });
+    let e = ulog::read(&fixture("ulog-format-contains-itself.ulg")).unwrap_err();
+    assert_eq!(e, UlogError::FormatTooLarge { name: "loop".into() });
 }
