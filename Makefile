@@ -103,10 +103,11 @@ fuzz:
 	@command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz
 	bash fuzz/run.sh
 
-# Regenerates the committed reference fixtures (needs scipy, numpy, pymavlink from PyPI).
+# Regenerates the committed reference fixtures (needs scipy, numpy, pymavlink, pyulog from PyPI).
 fixtures:
 	python3 crates/imucal/tests/fixtures/gen_minpack.py
 	python3 crates/imucal/tests/fixtures/gen_mavlink.py
+	python3 crates/imucal/tests/fixtures/gen_ulog.py
 	python3 crates/imucal/tests/fixtures/gen_mat_reference.py
 	python3 crates/imucal/tests/fixtures/gen_mwlog_fixtures.py
 	python3 crates/imucal/tests/fixtures/catalogue/gen_catalogue.py
