@@ -482,8 +482,8 @@ export const dict = {
   'face.-y': { en: 'left side up', zh: '左侧朝上' },
   'face.+z': { en: 'upside down', zh: '倒置' },
   'face.-z': { en: 'level, top up', zh: '水平，正面朝上' },
-  // PX4 ULog files: the topic read and the log's parameters, in the file panel.
-  'hdr.topic': { en: 'ULog topic', zh: 'ULog 主题' },
+  // PX4 ULog and ArduPilot DataFlash files: the topic read and the log's parameters, in the file panel.
+  'hdr.topic': { en: 'Flight-log topic', zh: '飞行日志主题' },
   'hdr.ulog_params': { en: 'Parameters in the log', zh: '日志中的参数' },
 };
 

@@ -10,6 +10,7 @@ use crate::fit::lm::LmOptions;
 use crate::fit::model::ModelKind;
 use crate::fit::{FitOptions, JacobianKind, Start};
 use crate::io::input::Loaded;
+use crate::io::ulog::Sensor;
 use crate::lang::Note;
 use crate::px4::Undo;
 
@@ -115,7 +116,7 @@ impl Request {
             return (self, Vec::new());
         };
         let mut notes = vec![read.note.clone()];
-        let prefix = if read.topic == "vehicle_magnetometer" { "CAL_MAG0_" } else { "CAL_ACC0_" };
+        let prefix = if read.sensor == Sensor::Mag { "CAL_MAG0_" } else { "CAL_ACC0_" };
         let identity = |name: &str, v: f64| if name.ends_with("SCALE") { v == 1.0 } else { v == 0.0 };
         let given = self.cal.iter().any(|(name, &v)| name.starts_with(prefix) && !identity(name, v));
         let undone = read.calibrated && !read.calibration.is_empty() && !given;

@@ -6,13 +6,14 @@
 //! | `MWLOGV01` | [`mwlog`] old layout |
 //! | `MWLOG` | [`mwlog`] timestamped layout |
 //! | `ULog` 01 12 35 | [`ulog`]: a sensor topic ([`ulog::sensor_samples`]) |
+//! | `0xA3 0x95 0x80` (a DataFlash `FMT`) | [`dataflash`]: `IMU` or `MAG` ([`dataflash::sensor_samples`]) |
 //! | `MATLAB 5.0 MAT-file` | [`matfile`]: the first numeric variable with 3 or 6 rows or columns |
 //! | text (no control bytes) | [`csv`] |
 //! | UTF-16 byte-order mark | refused: save as CSV UTF-8 |
 //!
 //! Anything else is refused with the list of accepted formats.
 
-use crate::io::{csv, matfile, mwlog, ulog};
+use crate::io::{csv, dataflash, matfile, mwlog, ulog};
 use crate::lang::Bilingual;
 pub use crate::lang::Note;
 use crate::samples::Samples;
@@ -42,6 +43,9 @@ pub enum Format {
     /// PX4 ULog.
     #[serde(rename = "ULOG")]
     Ulog,
+    /// ArduPilot DataFlash.
+    #[serde(rename = "DATAFLASH")]
+    DataFlash,
 }
 
 impl fmt::Display for Format {
@@ -52,6 +56,7 @@ impl fmt::Display for Format {
             Format::Mat => "MAT",
             Format::Csv => "CSV",
             Format::Ulog => "ULOG",
+            Format::DataFlash => "DATAFLASH",
         })
     }
 }
@@ -67,7 +72,7 @@ pub struct Loaded {
     pub header: Option<mwlog::Header>,
     /// The variable used, for MAT-files.
     pub variable: Option<String>,
-    /// The topic read, for ULog files (its samples are `samples`).
+    /// The topic read, for ULog and DataFlash files (its samples are `samples`).
     pub ulog: Option<ulog::TopicRead>,
     /// What the reader noticed but worked around.
     pub warnings: Vec<Note>,
@@ -99,13 +104,17 @@ pub enum LoadError {
     /// The ULog reader failed.
     #[error(transparent)]
     Ulog(#[from] ulog::UlogError),
+    /// The DataFlash reader failed.
+    #[error(transparent)]
+    DataFlash(#[from] dataflash::DataFlashError),
     /// Zero bytes.
     #[error("the file is empty (0 bytes): choose the log file again, or copy it from the SD card again")]
     Empty,
     /// Binary, but none of the accepted formats.
     #[error(
         "the file's format is not recognised (it starts with {first_bytes}); accepted are the \
-         Pixhawk binary logger's .bin (MWLOGV01 or MWLOG), PX4 ULog (.ulg), MATLAB .mat (v5/v7) \
+         Pixhawk binary logger's .bin (MWLOGV01 or MWLOG), PX4 ULog (.ulg), ArduPilot DataFlash \
+         (.bin), MATLAB .mat (v5/v7) \
          and text tables (.csv, .txt) with 3, 6 or 9 columns, optionally after a time column"
     )]
     Unrecognised {
@@ -133,10 +142,11 @@ impl Bilingual for LoadError {
             LoadError::Mat(e) => e.zh(),
             LoadError::Csv(e) => e.zh(),
             LoadError::Ulog(e) => e.zh(),
+            LoadError::DataFlash(e) => e.zh(),
             LoadError::Empty => "文件为空（0 字节）：请重新选择日志文件，或从 SD 卡重新复制".to_string(),
             LoadError::Unrecognised { first_bytes } => format!(
                 "无法识别文件格式（开头为 {first_bytes}）；支持的格式有 Pixhawk 二进制记录器的 .bin\
-                 （MWLOGV01 或 MWLOG）、PX4 ULog（.ulg）、MATLAB .mat（v5/v7）以及 3、6 或 9 列（前面可再有一列时间）的文本表格（.csv, .txt）"
+                 （MWLOGV01 或 MWLOG）、PX4 ULog（.ulg）、ArduPilot DataFlash（.bin）、MATLAB .mat（v5/v7）以及 3、6 或 9 列（前面可再有一列时间）的文本表格（.csv, .txt）"
             ),
             LoadError::Utf16Text => {
                 "文件是 UTF-16 文本（Excel 的“Unicode 文本”）；请另存为“CSV UTF-8”或普通 CSV 后再载入"
@@ -159,6 +169,7 @@ impl Bilingual for LoadError {
             LoadError::Mat(e) => e.params(),
             LoadError::Csv(e) => e.params(),
             LoadError::Ulog(e) => e.params(),
+            LoadError::DataFlash(e) => e.params(),
             LoadError::Unrecognised { first_bytes } => crate::params! {"first_bytes" => first_bytes.as_str()},
             LoadError::NoVectorVariable { variables } => crate::params! {
                 "variables" => variables.iter().map(|v| format!("{} {}×{}", v.name, v.rows, v.cols)).collect::<Vec<_>>().join(", ")
@@ -173,6 +184,7 @@ impl Bilingual for LoadError {
             LoadError::Mat(e) => e.code(),
             LoadError::Csv(e) => e.code(),
             LoadError::Ulog(e) => e.code(),
+            LoadError::DataFlash(e) => e.code(),
             LoadError::Empty => "input.empty",
             LoadError::Unrecognised { .. } => "input.unrecognised",
             LoadError::Utf16Text => "input.utf16_text",
@@ -213,6 +225,19 @@ pub fn load_with(bytes: &[u8], topic: &ulog::TopicChoice) -> Result<Loaded, Load
         let samples = std::mem::replace(&mut read.samples, Samples::new(0));
         return Ok(Loaded {
             format: Format::Ulog,
+            samples,
+            header: None,
+            variable: None,
+            warnings: read.notes.clone(),
+            ulog: Some(read),
+        });
+    }
+    if dataflash::looks_like(bytes) {
+        let log = dataflash::read(bytes)?;
+        let mut read = dataflash::sensor_samples(&log, topic.sensor, topic.instance)?;
+        let samples = std::mem::replace(&mut read.samples, Samples::new(0));
+        return Ok(Loaded {
+            format: Format::DataFlash,
             samples,
             header: None,
             variable: None,

@@ -8,6 +8,7 @@
 //! - [`tlog`]: QGroundControl `.tlog` recordings and raw MAVLink dumps, framed by
 //!   [`crate::mavlink`];
 //! - [`ulog`]: PX4's ULog (`.ulg`): its messages, and the sensor topics the lab fits;
+//! - [`dataflash`]: ArduPilot's DataFlash `.bin` (`IMU`, `MAG`, `PARM`);
 //! - [`input`]: which of the log formats some bytes are, and loading them;
 //! - [`roles`]: what each field of the samples is (accelerometer, gyroscope, time, logged
 //!   points, …), read from its statistics.
@@ -16,6 +17,7 @@
 //! small error enum; nothing here panics on input bytes.
 
 pub mod csv;
+pub mod dataflash;
 pub mod input;
 pub mod matfile;
 pub mod mwlog;

@@ -88,10 +88,13 @@ pub const TOPICS: [Known; 4] = [
     },
 ];
 
-/// A sensor topic read from a ULog.
+/// A sensor topic read from a ULog (or the `IMU` or `MAG` messages of an ArduPilot
+/// DataFlash log, [`crate::io::dataflash`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TopicRead {
+    /// The topic (ULog) or message (DataFlash: `IMU`, `MAG`) read.
     pub topic: String,
+    pub sensor: Sensor,
     pub instance: u8,
     /// The topic's other instances with data.
     pub other_instances: Vec<u8>,
@@ -388,6 +391,7 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
     notes.extend(log.warnings.iter().map(|w| Note::of(w)));
     Ok(TopicRead {
         topic: topic.name.to_string(),
+        sensor: topic.sensor,
         instance,
         other_instances: others,
         topics,
