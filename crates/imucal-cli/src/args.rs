@@ -191,6 +191,11 @@ pub struct FitArgs {
     /// residuals (`--json` holds them only up to 10,000 points).
     #[arg(long, value_name = "FILE.csv")]
     pub per_point: Option<PathBuf>,
+    /// Also write ArduPilot's parameters for the fit as a Mission Planner / MAVProxy
+    /// parameter file (NAME,VALUE): INS_ACCOFFS_*/INS_ACCSCAL_* (m/s², OFFS = PX4's OFF), or
+    /// COMPASS_OFS_* (milligauss, the opposite sign of PX4's OFF), COMPASS_DIA_*, COMPASS_ODI_*.
+    #[arg(long, value_name = "FILE.parm")]
+    pub ardupilot: Option<PathBuf>,
 }
 
 /// Which topic of a PX4 ULog (.ulg) to read; other formats ignore these.

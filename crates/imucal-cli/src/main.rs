@@ -322,6 +322,10 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
     if let Some(path) = &args.per_point {
         write(path, report::per_point_csv(&outcome).as_bytes())?;
     }
+    if let Some(path) = &args.ardupilot {
+        let params = imucal::ardupilot::from_px4(&outcome.px4_params);
+        write(path, imucal::ardupilot::param_file(&params).as_bytes())?;
+    }
     if args.json {
         let stdout = std::io::stdout();
         let mut out = std::io::BufWriter::new(stdout.lock());

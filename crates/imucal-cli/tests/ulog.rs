@@ -84,6 +84,33 @@ fn the_raw_and_the_calibrated_topics_fit_to_the_same_truth() {
 }
 
 #[test]
+fn ardupilot_parameters_are_written_beside_px4s() {
+    let f = flight(8000);
+    let out = std::env::temp_dir().join(format!("imucal-ardupilot-{}.parm", std::process::id()));
+    let o = out.to_str().unwrap();
+    let v =
+        json_of(&calib(&["fit", "mag", f.to_str().unwrap(), "--model", "sym", "--json", "--ardupilot", o]));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let px4: std::collections::BTreeMap<String, f64> =
+        v["px4_params"].as_object().unwrap().iter().map(|(k, x)| (k.clone(), x.as_f64().unwrap())).collect();
+    let value = |name: &str| -> f64 {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("{name},")))
+            .unwrap_or_else(|| panic!("{name} in {text}"));
+        line.split(',').nth(1).unwrap().parse().unwrap()
+    };
+    // (JSON's last digit may round differently from the file's.)
+    let same = |a: f64, b: f64| assert!((a - b).abs() <= 1e-14 * a.abs().max(1.0), "{a} vs {b}");
+    same(value("COMPASS_OFS_X"), -1000.0 * px4["CAL_MAG0_XOFF"]);
+    same(value("COMPASS_DIA_Z"), px4["CAL_MAG0_ZSCALE"]);
+    same(value("COMPASS_ODI_Y"), px4["CAL_MAG0_YODIAG"]);
+    // The generator's hard iron is b = (−0.09, 0.14, −0.06) gauss: COMPASS_OFS ≈ 1000 b.
+    assert!((value("COMPASS_OFS_Y") - 140.0).abs() < 1.0, "{text}");
+    std::fs::remove_file(&out).ok();
+}
+
+#[test]
 fn the_default_logging_rate_warns_and_names_sdlog_profile() {
     let v = json_of(&calib(&["fit", "mag", &fixture("ulog-default-rate.ulg"), "--json"]));
     let low =

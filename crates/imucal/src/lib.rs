@@ -51,6 +51,7 @@ pub mod capture;
 
 pub mod fit;
 
+pub mod ardupilot;
 pub mod attitude;
 pub mod px4;
 

@@ -16,7 +16,7 @@ use imucal::fit::model::ModelKind;
 use imucal::fit::{fit, FitOptions, Start};
 use imucal::io::matfile::{self, MatError};
 use imucal::io::ulog::{self, Sensor, TopicChoice, UlogError};
-use imucal::io::{csv, input, mwlog, params, tlog};
+use imucal::io::{csv, dataflash, input, mwlog, params, tlog};
 use imucal::mavlink::{decode_all, FrameDecoder};
 use nalgebra::Vector3;
 
@@ -41,6 +41,12 @@ fn every_target(bytes: &[u8]) {
     }
     let _ = tlog::read(bytes);
     let _ = tlog::decode(bytes);
+    if let Ok(log) = dataflash::read(bytes) {
+        let _ = log.parameters();
+        for sensor in [Sensor::Acc, Sensor::Mag] {
+            let _ = dataflash::sensor_samples(&log, sensor, None);
+        }
+    }
     if let Ok(mut log) = ulog::read(bytes) {
         let _ = (log.info(), log.info_multiple(), log.default_parameters(), log.logging());
         for sensor in [Sensor::Acc, Sensor::Mag] {

@@ -17,7 +17,7 @@
 //! `MAG3`), and the parameters from `PARM` (the first value of each name). ArduPilot logs
 //! those vectors corrected: `(raw − INS_ACCOFFS) ∘ INS_ACCSCAL` and, as `correct_field` in
 //! AP_Compass_Backend.cpp does, `M (raw + COMPASS_OFS)` with `M` from `COMPASS_DIA_*`,
-//! `COMPASS_ODI_*` (identity when the diagonals are zero) times `COMPASS_SCALE`. The
+//! `COMPASS_ODI_*` (diagonals of zero taken as 1) times `COMPASS_SCALE`. The
 //! samples carry that calibration in PX4's names and convention (`CAL_ACC0_*OFF = OFFS`,
 //! `CAL_MAG0_*OFF = −OFS/1000`, `SCALE`/`ODIAG` from `M`), which the experiments undo as
 //! they undo a calibrated PX4 topic. Motor compensation (`COMPASS_MOTCT`) is not undone.
@@ -300,17 +300,20 @@ fn calibration(
             }
         }
         Sensor::Mag => {
-            let sf = get(format!("COMPASS_SCALE{s}")).filter(|&v| v > 0.0).unwrap_or(1.0);
+            // As correct_field: the scale factor only within ArduPilot's limits, diagonals
+            // of zero taken as 1 (the off-diagonals still apply).
+            let sf =
+                get(format!("COMPASS_SCALE{s}")).filter(|v| (1.0 / 1.5..=1.5).contains(v)).unwrap_or(1.0);
             let dia: Vec<f64> =
-                ["X", "Y", "Z"].iter().filter_map(|a| get(format!("COMPASS_DIA{s}_{a}"))).collect();
-            let elliptic = dia.len() == 3 && dia.iter().any(|&d| d != 0.0);
+                ["X", "Y", "Z"].iter().map(|a| get(format!("COMPASS_DIA{s}_{a}")).unwrap_or(0.0)).collect();
+            let unit = dia.iter().all(|&d| d == 0.0);
             for (i, a) in ["X", "Y", "Z"].into_iter().enumerate() {
                 if let Some(v) = get(format!("COMPASS_OFS{s}_{a}")) {
                     cal.insert(format!("CAL_MAG0_{a}OFF"), -v / 1000.0);
                 }
                 let odi = get(format!("COMPASS_ODI{s}_{a}")).unwrap_or(0.0);
-                cal.insert(format!("CAL_MAG0_{a}SCALE"), if elliptic { dia[i] * sf } else { sf });
-                cal.insert(format!("CAL_MAG0_{a}ODIAG"), if elliptic { odi * sf } else { 0.0 });
+                cal.insert(format!("CAL_MAG0_{a}SCALE"), if unit { sf } else { dia[i] * sf });
+                cal.insert(format!("CAL_MAG0_{a}ODIAG"), odi * sf);
             }
         }
     }
