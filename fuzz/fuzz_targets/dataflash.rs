@@ -21,9 +21,9 @@ fuzz_target!(|data: &[u8]| {
     let _ = input::load(&bytes);
     let Ok(log) = dataflash::read(&bytes) else { return };
     let total: usize = log.counts().iter().map(|(_, n)| n).sum();
-    assert_eq!(total, log.messages.iter().filter(|(k, _)| log.formats.contains_key(k)).count());
+    assert_eq!(total, log.messages.iter().filter(|(k, _)| log.format(*k).is_some()).count());
     for (k, body) in log.messages.iter().take(64) {
-        if let Some(f) = log.formats.get(k) {
+        if let Some(f) = log.format(*k) {
             assert_eq!(body.len() + 3, f.length);
             for label in &f.labels {
                 let _ = (f.number(body, label), f.text(body, label));

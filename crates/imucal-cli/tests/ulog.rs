@@ -141,13 +141,20 @@ fn a_missing_instance_lists_those_there_in_both_languages() {
 fn an_ardupilot_dataflash_log_is_read_and_its_correction_undone() {
     let f = fixture("dataflash-reference.bin");
     let v = json_of(&calib(&["info", &f, "--json"]));
-    assert_eq!((v["format"].as_str(), v["ulog"]["topic"].as_str(), v["fields"].as_u64()), (Some("DATAFLASH"), Some("IMU"), Some(6)));
-    assert_eq!(v["ulog"]["parameters"]["INS_ACCSCAL_Y"].as_f64().map(|x| (x - 0.997).abs() < 1e-6), Some(true));
+    assert_eq!(
+        (v["format"].as_str(), v["ulog"]["topic"].as_str(), v["fields"].as_u64()),
+        (Some("DATAFLASH"), Some("IMU"), Some(6))
+    );
+    assert_eq!(
+        v["ulog"]["parameters"]["INS_ACCSCAL_Y"].as_f64().map(|x| (x - 0.997).abs() < 1e-6),
+        Some(true)
+    );
     let fit = json_of(&calib(&["fit", "acc", &f, "--json"]));
     // gen_dataflash.py's truth: raw = h / K − b, logged as (raw − INS_ACCOFFS) · INS_ACCSCAL.
     near(&nums(&fit["scale"]), &[1.012, 0.987, 1.004], 1e-3);
     near(&nums(&fit["bias"]), &[0.31, -0.22, 0.17], 3e-3);
-    let codes: Vec<&str> = fit["warnings"].as_array().unwrap().iter().filter_map(|w| w["code"].as_str()).collect();
+    let codes: Vec<&str> =
+        fit["warnings"].as_array().unwrap().iter().filter_map(|w| w["code"].as_str()).collect();
     assert_eq!(&codes[..2], ["dataflash.topic", "ulog.calibration"]);
     let v = json_of(&calib(&["info", &f, "--json", "--instance", "1"]));
     assert_eq!(v["ulog"]["instance"], 1);

@@ -126,8 +126,8 @@ impl Format {
 /// A DataFlash log: the formats by type and the messages of the types the lab reads.
 #[derive(Debug, Clone)]
 pub struct DataFlash<'a> {
-    /// By type byte.
-    pub formats: BTreeMap<u8, Format>,
+    /// By type byte (256 entries; a list rather than a map, for the module's size).
+    pub formats: Vec<Option<Format>>,
     /// (type, body) of every message, in order (the body as a slice of the input).
     pub messages: Vec<(u8, &'a [u8])>,
     /// Bytes skipped because they did not start a message of a known type.
@@ -141,22 +141,18 @@ pub fn read(bytes: &[u8]) -> Result<DataFlash<'_>, DataFlashError> {
     if !looks_like(bytes) {
         return Err(DataFlashError::NotDataFlash);
     }
-    let mut formats = BTreeMap::new();
-    formats.insert(
-        FMT_TYPE,
-        Format {
-            name: "FMT".into(),
-            length: FMT_LENGTH,
-            format: b"BBnNZ".to_vec(),
-            labels: ["Type", "Length", "Name", "Format", "Columns"].map(String::from).to_vec(),
-        },
-    );
+    let mut formats = vec![None; 256];
+    formats[usize::from(FMT_TYPE)] = Some(Format {
+        name: "FMT".into(),
+        length: FMT_LENGTH,
+        format: b"BBnNZ".to_vec(),
+        labels: ["Type", "Length", "Name", "Format", "Columns"].map(String::from).to_vec(),
+    });
     let mut log = DataFlash { formats, messages: Vec::new(), skipped: 0, cut: false };
     let mut at = 0;
     while bytes.len() - at >= 3 {
         let kind = bytes[at + 2];
-        let Some(length) = log.formats.get(&kind).filter(|_| bytes[at..at + 2] == HEAD).map(|f| f.length)
-        else {
+        let Some(length) = log.format(kind).filter(|_| bytes[at..at + 2] == HEAD).map(|f| f.length) else {
             log.skipped += 1;
             at += 1;
             continue;
@@ -181,7 +177,7 @@ pub fn read(bytes: &[u8]) -> Result<DataFlash<'_>, DataFlashError> {
                 let labels =
                     if fits { text(22..86).split(',').map(String::from).collect() } else { Vec::new() };
                 let format = if fits { format } else { Vec::new() };
-                log.formats.insert(type_id, Format { name: text(2..6), length, format, labels });
+                log.formats[usize::from(type_id)] = Some(Format { name: text(2..6), length, format, labels });
             }
         }
         log.messages.push((kind, body));
@@ -191,6 +187,11 @@ pub fn read(bytes: &[u8]) -> Result<DataFlash<'_>, DataFlashError> {
 }
 
 impl DataFlash<'_> {
+    /// The format of type `kind`.
+    pub fn format(&self, kind: u8) -> Option<&Format> {
+        self.formats.get(usize::from(kind))?.as_ref()
+    }
+
     /// Messages per type name, by name.
     pub fn counts(&self) -> Vec<(String, usize)> {
         let mut by_type = [0usize; 256];
@@ -198,8 +199,7 @@ impl DataFlash<'_> {
             by_type[usize::from(*k)] += 1;
         }
         let mut out: Vec<(String, usize)> = Vec::new();
-        for (k, f) in &self.formats {
-            let n = by_type[usize::from(*k)];
+        for (n, f) in by_type.iter().zip(&self.formats).filter_map(|(n, f)| Some((*n, f.as_ref()?))) {
             if n > 0 {
                 let at = out.iter().position(|(t, _)| *t > f.name).unwrap_or(out.len());
                 out.insert(at, (f.name.clone(), n));
@@ -211,7 +211,7 @@ impl DataFlash<'_> {
     /// Every message named `name`, with its format.
     pub fn named<'s>(&'s self, name: &'s str) -> impl Iterator<Item = (&'s Format, &'s [u8])> + 's {
         self.messages.iter().filter_map(move |(k, body)| {
-            let f = self.formats.get(k)?;
+            let f = self.format(*k)?;
             (f.name == name).then_some((f, *body))
         })
     }
@@ -341,10 +341,11 @@ pub fn sensor_samples(
     };
     // Newer logs give the instance in an `I` column of `IMU`/`MAG`; older ones log `IMU2`,
     // `IMU3` (`MAG2`, `MAG3`) for the others. With an `I` column, only that message is read.
-    let with_column = log.formats.values().any(|f| f.name == base && f.labels.iter().any(|l| l == "I"));
+    let with_column =
+        log.formats.iter().flatten().any(|f| f.name == base && f.labels.iter().any(|l| l == "I"));
     let mut rows: Vec<(u8, &Format, &[u8])> = Vec::new();
     for (k, body) in &log.messages {
-        let Some(f) = log.formats.get(k) else { continue };
+        let Some(f) = log.format(*k) else { continue };
         let numbered = f.name.strip_prefix(base).and_then(|rest| match rest {
             "" => Some(0u8),
             "2" if !with_column => Some(1),
