@@ -33,8 +33,8 @@
 // rendering, drawing).
 
 import { chromium } from 'playwright-core';
-import { existsSync, readFileSync } from 'node:fs';
-import { dirname, join, resolve } from 'node:path';
+import { existsSync, readFileSync, statSync } from 'node:fs';
+import { basename, dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { serve } from '../tests/e2e/server.mjs';
 
@@ -231,7 +231,9 @@ async function dropAndWait(page, exp, name, buffer, timeout = 60000) {
     input.addEventListener('change', (e) => e.stopPropagation(), true);
     document.body.append(input);
   });
-  await page.setInputFiles('#bench-staging', { name, mimeType: 'application/octet-stream', buffer });
+  // A file over Playwright's 50 MB buffer limit is given by its path (its name is then the
+  // path's last part).
+  await page.setInputFiles('#bench-staging', typeof buffer === 'string' ? buffer : { name, mimeType: 'application/octet-stream', buffer });
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => setTimeout(r, 50))));
   await arm(page, exp, name);
   await page.evaluate((exp) => {
@@ -297,7 +299,7 @@ async function big(page, buffer, { exp = 'mag', ext = 'bin', samples = BIG_N } =
   if (process.env.TRACE) await page.context().browser().startTracing(page, { path: process.env.TRACE, categories: TRACE_CATEGORIES });
   const runs = [];
   for (let i = 0; i < BIG_REPEATS; i++) {
-    const name = `big-${i}.${ext}`;
+    const name = typeof buffer === 'string' ? basename(buffer) : `big-${i}.${ext}`;
     const { b, phase } = await dropAndWait(page, exp, name, buffer, 300000);
     const tasks = b.longtasks.filter((t) => t.start + t.duration >= b.drop && t.start <= b.figures.painted);
     // What the main thread had last heard from or sent to the worker before each long task.
@@ -324,7 +326,7 @@ async function big(page, buffer, { exp = 'mag', ext = 'bin', samples = BIG_N } =
   if (process.env.TRACE) await page.context().browser().stopTracing();
   return {
     samples,
-    bytes: buffer.length,
+    bytes: typeof buffer === 'string' ? statSync(buffer).size : buffer.length,
     repeats: BIG_REPEATS,
     longest_ms: r1(median(runs.map((r) => r.longest_ms))),
     longest_max_ms: Math.max(...runs.map((r) => r.longest_ms)),
@@ -361,7 +363,7 @@ async function main() {
     let ulog = null;
     if (process.env.ULOG) {
       log(`the ULog ${process.env.ULOG}`);
-      ulog = await big(page, readFileSync(process.env.ULOG), { exp: 'acc', ext: 'ulg', samples: Number(process.env.ULOG_N || 0) });
+      ulog = await big(page, resolve(process.env.ULOG), { exp: 'acc', ext: 'ulg', samples: Number(process.env.ULOG_N || 0) });
     }
     if (errors.length) throw new Error(`page errors: ${errors.join('; ')}`);
     console.log(JSON.stringify({ kind: 'page', measured: true, chromium: version, longtask_api: longtaskApi, course: files, big: large, ulog }));

@@ -85,4 +85,14 @@ labTest("a ULog with only sensor_combined: PX4's calibration undone with the log
   for (const [a, k] of [1.012, 0.987, 1.004].entries()) assert.ok(Math.abs(fit.scale[a] - k) < 3e-4, `K${a} ${fit.scale[a]} vs ${k}`);
 });
 
+labTest("an ArduPilot DataFlash log in tab 1: IMU read, INS_ACC* undone, the fit equal to calib", async () => {
+  const { page } = lab;
+  const df = join(repo, 'crates/imucal/tests/fixtures/dataflash-reference.bin');
+  await drop(page, 'acc', df);
+  assert.equal(await text(page, '#hdr-acc [data-q="format"]'), 'DATAFLASH', 'header format');
+  assert.match(await text(page, '#hdr-acc [data-q="ulog_topic"]'), /^read IMU instance 0 \(24 samples at 200\.000 Hz, corrected by ArduPilot/, 'the topic row');
+  assert.match(await text(page, '#hdr-acc [data-q="ulog_params"]'), /INS_ACCSCAL_Z = 0\.991(,|$)/, "the log's INS_ACC* parameters");
+  await sameAsCalib(page, 'acc', calibJson(['fit', 'acc', df]));
+});
+
 pageChecksTest();

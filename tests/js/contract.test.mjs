@@ -245,6 +245,16 @@ test('inspect, fitAcc, fitMag: a PX4 ULog, its topic for each sensor', { skip: !
   const mag = fitMag(bytes, {});
   assert.equal(mag.warnings[0].code, 'ulog.topic');
   assert.equal(mag.report.points, 10);
+  assert.equal(u.sensor, 'mag');
+  // An ArduPilot DataFlash log: the same shape, topic "IMU" or "MAG".
+  const df = new Uint8Array(readFileSync(join(repo, 'crates/imucal/tests/fixtures/dataflash-reference.bin')));
+  const imu = inspect(df, 1000);
+  assert.equal(imu.format, 'DATAFLASH');
+  assert.deepEqual([imu.ulog.topic, imu.ulog.sensor, imu.ulog.instance, imu.fields], ['IMU', 'acc', 0, 6]);
+  assert.equal(imu.ulog.calibration.CAL_ACC0_XOFF, 0.12);
+  const compass = inspect(df, 1000, 'mag');
+  assert.deepEqual([compass.ulog.topic, compass.ulog.sensor], ['MAG', 'mag']);
+  num(compass.mean_norm, 'MAG mean norm (gauss)', [0.3, 0.7]);
 });
 
 test('fitAcc: the basic experiment, every model', { skip }, async () => {

@@ -17,7 +17,8 @@
 //! (length 3n).
 //!
 //! # `inspect(bytes: Uint8Array, maxPoints?: number, sensor?: "acc" | "mag") → Inspection`
-//! `format` ("MWLOGV01" | "MWLOG" | "MAT" | "CSV" | "ULOG"), `fields`, `value_type` (string | null),
+//! `format` ("MWLOGV01" | "MWLOG" | "MAT" | "CSV" | "ULOG" | "DATAFLASH"), `fields`, `value_type`
+//! (string | null),
 //! `records`, `wall_clock_s` (number | null), `first_timestamp_us`, `last_timestamp_us`
 //! (number | null), `has_timestamps` (bool), `variable` (string | null), `logged_points`
 //! (`[{index, value: Vec3}]`, rows 4–6 as logged, before any undo), `kind` ("acc" | "mag" |
@@ -26,7 +27,8 @@
 //! "logged_points" | "time" | "constant" | "other", reason: Note}]`), `fields_used`
 //! (FieldChoice | null), `first_record`, `last_record` (number[]), `warnings` (Note[]; an all-zero or
 //! constant log is `experiment.all_zero` / `experiment.constant` here), `ulog` (null, or
-//! for a ULog the topic read for `sensor` (default "acc"): `{topic, instance,
+//! for a flight log (PX4 ULog, or ArduPilot DataFlash: topic "IMU" | "MAG") the topic read for
+//! `sensor` (default "acc"): `{topic, sensor ("acc" | "mag"), instance,
 //! other_instances: number[], topics: [name, messages][] (by name), calibrated (bool), fields: string[],
 //! rate_hz (number | null), parameters: {CAL_…: value} (the log's, for that sensor),
 //! calibration: {CAL_ACC0_…: value} (a calibrated topic's, named for instance 0; what the fits
@@ -38,7 +40,7 @@
 //! # `fitAcc(bytes, request?, onProgress?) → Outcome`, `fitMag(bytes, request?, onProgress?) → Outcome`
 //! `request` is the core's `Request` (`{g, cal: {CAL_ACC0_XOFF: …}, undo, model, start, init,
 //! p_min, p_max, jacobian, dp, max_iterations, tol_gradient, tol_step, points, detector}`, all
-//! optional). A ULog is read for the fit's sensor; a calibrated topic's own calibration is
+//! optional). A flight log is read for the fit's sensor; a calibrated topic's own calibration is
 //! undone when `request.cal` holds none for that sensor but the identity (PX4's exact
 //! inverse), and its notes (`ulog.topic`, `ulog.calibration`, …) come first in `warnings`.
 //! `onProgress({iteration, cost, lambda, accepted})` is called per LM iteration; a

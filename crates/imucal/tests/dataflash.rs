@@ -50,7 +50,7 @@ fn every_message_reads_as_pymavlink_reads_it() {
             }
         }
     }
-    assert_eq!(log.parameters()["COMPASS_DIA_Y"], f64::from(1.04f32));
+    assert_eq!(log.parameters()["COMPASS_DIA_Y"], 1.04, "shown as the float32's shortest decimal");
 }
 
 #[test]

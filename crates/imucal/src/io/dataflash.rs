@@ -27,7 +27,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::io::ulog::{Sensor, TopicRead};
+use crate::io::ulog::{shown_value, Sensor, TopicRead};
 use crate::lang::{Bilingual, Note};
 use crate::params;
 use crate::samples::Samples;
@@ -216,12 +216,14 @@ impl DataFlash<'_> {
         })
     }
 
-    /// The `PARM` values, the first of each name (the values when logging started).
+    /// The `PARM` values, the first of each name (the values when logging started), each
+    /// float32 by its shortest decimal (`0.12`, not `0.119999997`).
     pub fn parameters(&self) -> BTreeMap<String, f64> {
         let mut out = BTreeMap::new();
         for (f, body) in self.named("PARM") {
             if let (Some(name), Some(v)) = (f.text(body, "Name"), f.number(body, "Value")) {
-                out.entry(name).or_insert(v);
+                // float32 values by their shortest decimal, as Mission Planner shows them.
+                out.entry(name).or_insert(shown_value(v));
             }
         }
         out

@@ -37,4 +37,5 @@ pub use format::{FieldDef, FormatDef, Formats, Leaf, Scalar, Sizes};
 pub use read::{
     looks_like, read, Dropout, InfoValue, LogLine, Subscription, Ulog, HEADER_SIZE, MAGIC, SYNC_MAGIC,
 };
+pub(crate) use topic::shown_value;
 pub use topic::{sensor_samples, Known, Sensor, TopicChoice, TopicRead, MIN_RATE_HZ, TOPICS};

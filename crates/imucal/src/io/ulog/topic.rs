@@ -144,7 +144,7 @@ fn join(v: Vec<String>) -> String {
 
 /// A parameter as QGroundControl shows it: a float32 value by its shortest decimal (the
 /// log's `0.119999997…` is `0.12`), any other value as it is.
-fn shown_value(v: f64) -> f64 {
+pub(crate) fn shown_value(v: f64) -> f64 {
     let single = v as f32;
     if f64::from(single) != v || !v.is_finite() || v == 0.0 {
         return v;
