@@ -1,5 +1,6 @@
 //! ArduPilot DataFlash reader: the message stream, every field of every message decoded,
-//! and the IMU and MAG samples the lab reads. The first byte's low bit puts an FMT message
+//! and the IMU and MAG samples the lab reads (no property on a message's length: a later
+//! FMT may redefine its type, as pymavlink allows). The first byte's low bit puts an FMT message
 //! (of FMT itself) in front, so the fuzzer spends its time past the first bytes.
 #![no_main]
 use imucal::io::dataflash;
@@ -23,8 +24,9 @@ fuzz_target!(|data: &[u8]| {
     let total: usize = log.counts().iter().map(|(_, n)| n).sum();
     assert_eq!(total, log.messages.iter().filter(|(k, _)| log.format(*k).is_some()).count());
     for (k, body) in log.messages.iter().take(64) {
+        // (A later FMT may redefine the type: its fields are then read from the older body,
+        // within its bounds.)
         if let Some(f) = log.format(*k) {
-            assert_eq!(body.len() + 3, f.length);
             for label in &f.labels {
                 let _ = (f.number(body, label), f.text(body, label));
             }

@@ -57,7 +57,7 @@ fn with_cal(sample: &JsValue) -> JsValue {
 fn simulated_accelerometer_log_is_inspected_and_its_truth_recovered() {
     let sample = simulate("acc", 7).unwrap();
     let bytes = bytes_of(&sample);
-    let info = inspect(&bytes, Some(500)).unwrap();
+    let info = inspect(&bytes, Some(500), None).unwrap();
     assert_eq!(get(&info, "format").as_string().unwrap(), "MWLOGV01");
     assert_eq!(num(&info, "fields"), 6.0);
     assert_eq!(get(&info, "value_type").as_string().unwrap(), "single");
@@ -127,7 +127,7 @@ fn simulated_magnetometer_is_normalised_and_reports_gauss() {
 
 #[wasm_bindgen_test]
 fn errors_carry_english_chinese_and_a_code() {
-    let err = inspect(b"MWLOGV02 this is not a log", None).unwrap_err();
+    let err = inspect(b"MWLOGV02 this is not a log", None, None).unwrap_err();
     let message = get(&err, "message").as_string().unwrap();
     let zh = get(&err, "zh").as_string().unwrap();
     let code = get(&err, "code").as_string().unwrap();
