@@ -15,20 +15,24 @@ fn fixture(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../imucal/tests/fixtures").join(name).display().to_string()
 }
 
-/// The generator's calibration session with `n` accelerometer samples, in a temp folder.
+/// The generator's calibration session of 8,000 accelerometer samples, in a temp folder,
+/// written once (the tests run in parallel).
 fn flight(n: usize) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("imucal-ulog-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(format!("flight-{n}.ulg"));
-    if !path.exists() {
-        let status = Command::new("python3")
-            .arg(fixture("gen_ulog.py"))
-            .args(["--flight", path.to_str().unwrap(), &n.to_string()])
-            .status()
-            .expect("python3 runs the ULog generator (it needs no package)");
-        assert!(status.success());
-    }
-    path
+    static FLIGHT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    FLIGHT
+        .get_or_init(|| {
+            let dir = std::env::temp_dir().join(format!("imucal-ulog-{}", std::process::id()));
+            std::fs::create_dir_all(&dir).unwrap();
+            let path = dir.join(format!("flight-{n}.ulg"));
+            let status = Command::new("python3")
+                .arg(fixture("gen_ulog.py"))
+                .args(["--flight", path.to_str().unwrap(), &n.to_string()])
+                .status()
+                .expect("python3 runs the ULog generator (it needs no package)");
+            assert!(status.success());
+            path
+        })
+        .clone()
 }
 
 fn near(a: &[f64], b: &[f64], tol: f64) {

@@ -128,6 +128,13 @@ fn headers_claiming_huge_sizes_are_refused_not_allocated() {
     let mut log = ulog::read(&bytes).unwrap();
     let e = ulog::sensor_samples(&mut log, &TopicChoice::default()).unwrap_err();
     assert_eq!(e, UlogError::FormatTooLarge { name: "w".into() });
+    // A DataFlash IMU whose instance column says 255 (found by the dataflash target: the
+    // parameters' name suffix overflowed).
+    let df = fixture("dataflash-instance-255.bin");
+    let log = dataflash::read(&df).unwrap();
+    for sensor in [Sensor::Acc, Sensor::Mag] {
+        let _ = dataflash::sensor_samples(&log, sensor, Some(255));
+    }
     let e = ulog::read(&fixture("ulog-format-contains-itself.ulg")).unwrap_err();
     assert_eq!(e, UlogError::FormatTooLarge { name: "loop".into() });
 }

@@ -271,12 +271,12 @@ impl Bilingual for DataFlashError {
     }
 }
 
-/// ArduPilot's name suffix of instance `n`: `""`, `"2"`, `"3"`.
+/// ArduPilot's name suffix of instance `n`: `""`, `"2"`, `"3"` (a logged `I` may be any byte).
 fn suffix(n: u8) -> String {
     if n == 0 {
         String::new()
     } else {
-        (n + 1).to_string()
+        (u16::from(n) + 1).to_string()
     }
 }
 
