@@ -332,6 +332,9 @@ export const dict = {
 
   'tab.live': { en: '4 · Live capture', zh: '4 · 实时采集' },
   'cal.from_board': { en: 'Values from the board: the CAL_* it applied while {log} was captured.', zh: '数值来自飞控：采集 {log} 时它所用的 CAL_* 参数。' },
+  // PX4 ULog and ArduPilot DataFlash files: the topic read and the log's parameters, in the file panel.
+  'hdr.topic': { en: 'Flight-log topic', zh: '飞行日志主题' },
+  'hdr.ulog_params': { en: 'Parameters in the log', zh: '日志中的参数' },
 };
 
 let current = 'en';

@@ -27,7 +27,8 @@ use imucal::lang::{Bilingual, Note};
 use imucal::px4::{self, Undo};
 use imucal::simulate;
 
-use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UndoArg};
+use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UlogArgs, UndoArg};
+use imucal::io::ulog::{Sensor, TopicChoice};
 
 /// A failure to report: the message in both languages.
 #[derive(Debug)]
@@ -85,8 +86,8 @@ pub(crate) fn json(value: &impl serde::Serialize) -> Result<(), Failure> {
 
 fn run(command: Command) -> Result<(), Failure> {
     match command {
-        Command::Info { file, json: as_json, all, fields, points_fields } => {
-            info(&file, as_json, all, fields, points_fields)
+        Command::Info { file, json: as_json, all, fields, points_fields, ulog } => {
+            info(&file, as_json, all, fields, points_fields, &ulog)
         }
         Command::Fit { sensor } => fit(sensor),
         Command::Attitude { file, scale, bias, parameters, model, course_sign, csv } => {
@@ -200,15 +201,36 @@ fn run(command: Command) -> Result<(), Failure> {
     }
 }
 
+/// A ULog's topic choice: the sensor, and `--topic`/`--instance` (the topic's own sensor
+/// when it names one).
+fn topic_choice(ulog: &UlogArgs, mag: bool) -> TopicChoice {
+    let topic_sensor = ulog
+        .topic
+        .as_deref()
+        .and_then(|t| imucal::io::ulog::TOPICS.iter().find(|k| k.name == t))
+        .map(|k| k.sensor);
+    TopicChoice {
+        sensor: topic_sensor.unwrap_or(if mag { Sensor::Mag } else { Sensor::Acc }),
+        topic: ulog.topic.clone(),
+        instance: ulog.instance,
+    }
+}
+
+/// Loads a log; a ULog's topic as `ulog` says, for the magnetometer when `mag`.
+fn load(path: &Path, ulog: &UlogArgs, mag: bool) -> Result<input::Loaded, Failure> {
+    Ok(input::load_with(&read(path)?, &topic_choice(ulog, mag))?)
+}
+
 fn info(
     file: &Path,
     as_json: bool,
     all: bool,
     fields: Option<usize>,
     points_fields: Option<usize>,
+    ulog: &UlogArgs,
 ) -> Result<(), Failure> {
     let bytes = read(file)?;
-    match input::load(&bytes) {
+    match input::load_with(&bytes, &topic_choice(ulog, false)) {
         Ok(loaded) => {
             let inspection = if fields.is_some() || points_fields.is_some() {
                 experiment::inspect_with(&loaded, fields, points_fields)?
@@ -303,8 +325,8 @@ fn json_failure(e: serde_json::Error) -> Failure {
 }
 
 fn compare_g(args: &FitArgs, attitude: Option<&Path>, course_sign: bool) -> Result<(), Failure> {
-    let loaded = input::load(&read(&args.file)?)?;
-    let req = request(args, 9.8, cal_map(args, false, None)?);
+    let loaded = load(&args.file, &args.ulog, false)?;
+    let (req, _) = request(args, 9.8, cal_map(args, false, None)?).with_file(&loaded);
     let comparison = experiment::compare_g(&loaded.samples, &req)?;
     let sign = if course_sign { BiasSign::CourseScript } else { BiasSign::Fit };
     let angles = match attitude {
@@ -331,15 +353,17 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
     let no_progress = &mut |_: &imucal::fit::lm::Iteration| ControlFlow::Continue(());
     let (args, outcome, mag, loaded) = match sensor {
         FitSensor::Acc { fit, g } => {
-            let loaded = input::load(&read(&fit.file)?)?;
-            let req = request(&fit, g, cal_map(&fit, false, None)?);
-            let outcome = experiment::calibrate_acc(&loaded.samples, &req, no_progress)?;
+            let loaded = load(&fit.file, &fit.ulog, false)?;
+            let (req, notes) = request(&fit, g, cal_map(&fit, false, None)?).with_file(&loaded);
+            let mut outcome = experiment::calibrate_acc(&loaded.samples, &req, no_progress)?;
+            outcome.warnings = [notes, std::mem::take(&mut outcome.warnings)].concat();
             (fit, outcome, false, loaded)
         }
         FitSensor::Mag { fit, cal_odiag } => {
-            let loaded = input::load(&read(&fit.file)?)?;
-            let req = request(&fit, 1.0, cal_map(&fit, true, cal_odiag)?);
-            let outcome = experiment::calibrate_mag(&loaded.samples, &req, no_progress)?;
+            let loaded = load(&fit.file, &fit.ulog, true)?;
+            let (req, notes) = request(&fit, 1.0, cal_map(&fit, true, cal_odiag)?).with_file(&loaded);
+            let mut outcome = experiment::calibrate_mag(&loaded.samples, &req, no_progress)?;
+            outcome.warnings = [notes, std::mem::take(&mut outcome.warnings)].concat();
             (fit, outcome, true, loaded)
         }
     };
@@ -348,6 +372,10 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
     }
     if let Some(path) = &args.per_point {
         write(path, report::per_point_csv(&outcome).as_bytes())?;
+    }
+    if let Some(path) = &args.ardupilot {
+        let params = imucal::ardupilot::from_px4(&outcome.px4_params);
+        write(path, imucal::ardupilot::param_file(&params).as_bytes())?;
     }
     if args.json {
         let stdout = std::io::stdout();

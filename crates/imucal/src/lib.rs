@@ -52,6 +52,7 @@ pub mod capture;
 
 pub mod fit;
 
+pub mod ardupilot;
 pub mod attitude;
 pub mod px4;
 
