@@ -48,16 +48,19 @@ tools-test: tools
 wasm:
 	@# The lab's module, and the live capture's, which the page fetches when its tab opens.
 	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG)
+	@# The same module with the PX4 ULog and ArduPilot DataFlash readers, for the worker when such a log arrives.
+	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG) --out-name imucal_wasm_logs -- --features logs
 	wasm-pack --quiet build crates/imucal-live-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG)
 	wasm-pack --quiet build crates/imucal-exercise-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(EXERCISE_PKG)
 	@# wasm-bindgen's generated glue is minified (8.2 → 5.3 KB gzipped); the page's own scripts are served as written.
-	for m in $(PKG)/imucal_wasm $(PKG)/imucal_live_wasm $(EXERCISE_PKG)/imucal_exercise_wasm; do \
+	for m in $(PKG)/imucal_wasm $(PKG)/imucal_wasm_logs $(PKG)/imucal_live_wasm $(EXERCISE_PKG)/imucal_exercise_wasm; do \
 	  $(TERSER) $$m.js --module --compress --mangle --output $$m.js; \
 	  $(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue --enable-simd $${m}_bg.wasm -o $${m}_bg.wasm; done
 	@# The service worker caches FILES when it installs (the first visit) and LATER (the
-	@# capture tab's files, the exercise panel's and the built-in exercises) when a page first
+	@# capture tab's files, the module with the flight-log readers, the exercise panel's
+	@# files and the built-in exercises) when a page first
 	@# asks for them or on the next visit (web/sw.js).
-	@later="web/tab-live.js web/serial.js web/i18n-live.js web/board.js $(PKG)/imucal_live_wasm.js $(PKG)/imucal_live_wasm_bg.wasm \
+	@later="web/tab-live.js web/serial.js web/i18n-live.js web/board.js $(PKG)/imucal_live_wasm.js $(PKG)/imucal_live_wasm_bg.wasm $(PKG)/imucal_wasm_logs.js $(PKG)/imucal_wasm_logs_bg.wasm \
 	    $$(ls web/exercise.js web/exercise.css web/i18n-exercise.js web/exercises/*.json $(EXERCISE_PKG)/*.js $(EXERCISE_PKG)/*.wasm)"; \
 	  files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js'); \
 	  first=$$(for f in $$files; do [[ " $$(echo $$later) " == *" $$f "* ]] || echo $$f; done); \
@@ -84,6 +87,8 @@ check:
 	@if cargo tree -p imucal -e normal --prefix none | grep -E '^(wasm-bindgen|web-sys|js-sys) '; then \
 	  echo "imucal must not depend on wasm-bindgen/web-sys/js-sys"; exit 1; fi
 	cargo build -p imucal --target $(WASM_TARGET)
+	@# The page's first module is built without the flight-log readers: that build stays clean too.
+	cargo clippy -p imucal --no-default-features --target $(WASM_TARGET) -- -D warnings
 	@# No import cycle in the core, and no folder using one below it (README, Layout).
 	python3 .ci/module-deps.py
 

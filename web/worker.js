@@ -1,5 +1,6 @@
 // The lab's computing worker: loads the calibration module and runs every heavy call
-// (reading logs, fits, the g comparison, attitude, the simulator) off the main thread.
+// (reading logs, fits, the g comparison, attitude, the simulator) off the main thread. A
+// flight log (ULog, DataFlash) makes it load the module's second build, which reads them.
 //
 // Message protocol (all messages are plain objects).
 //
@@ -42,13 +43,29 @@
 // module first. When a fit has more than FULL_LIMIT points, `result` is sent without its
 // per-point arrays (`full: false`) and exports come from the copy kept here.
 
-import init, * as lab from './pkg/imucal_wasm.js';
+import init, * as first from './pkg/imucal_wasm.js';
 import * as store from './store.js';
 import { exportText } from './exports.js';
 
 const FULL_LIMIT = 20000; // points; above this the main thread gets a slim result
 const CLOUD_POINTS = 3000; // points per cloud on the sphere
 const SERIES_POINTS = 1500; // records of the raw series and the attitude curves
+
+// The module in use: the first visit's, until a PX4 ULog or ArduPilot DataFlash log arrives;
+// its readers are in a second build of the module (the same exports and more), loaded then.
+let lab = first;
+let logsModule = null;
+
+function loadLogsModule() {
+  logsModule ??= import('./pkg/imucal_wasm_logs.js').then(async (m) => {
+    await m.default();
+    lab = m;
+  });
+  return logsModule.catch((e) => {
+    logsModule = null;
+    throw e;
+  });
+}
 
 const files = new Map();
 const lastFull = new Map();
@@ -198,13 +215,19 @@ function handle(msg) {
     const progress = (p) => {
       self.postMessage({ id, type: 'progress', iteration: p.iteration, cost: p.cost, lambda: p.lambda });
     };
-    const result = fn(msg, progress);
-    // A fit's full result stays here for exports, so only its fresh plot arrays move.
-    const moved = result && result.plot ? result.plot : result;
-    self.postMessage({ id, type: 'result', result }, [...transferables(moved)]);
+    reply(id, fn(msg, progress));
   } catch (e) {
-    self.postMessage({ id, type: 'error', error: errorOf(e) });
+    if (e?.code !== 'input.reader_not_included') return self.postMessage({ id, type: 'error', error: errorOf(e) });
+    loadLogsModule()
+      .then(() => reply(id, fn(msg, (p) => self.postMessage({ id, type: 'progress', iteration: p.iteration, cost: p.cost, lambda: p.lambda }))))
+      .catch((e2) => self.postMessage({ id, type: 'error', error: errorOf(e2) }));
   }
+}
+
+function reply(id, result) {
+  // A fit's full result stays here for exports, so only its fresh plot arrays move.
+  const moved = result && result.plot ? result.plot : result;
+  self.postMessage({ id, type: 'result', result }, [...transferables(moved)]);
 }
 
 // Messages that arrive while the module loads wait here.

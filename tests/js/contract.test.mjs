@@ -32,6 +32,13 @@ async function module() {
   return lab;
 }
 
+/** The lab's module built with the flight-log readers (web/pkg/imucal_wasm_logs.js): the same exports. */
+async function logsModule() {
+  const logs = await import(join(pkg, 'imucal_wasm_logs.js'));
+  logs.initSync({ module: readFileSync(join(pkg, 'imucal_wasm_logs_bg.wasm')) });
+  return logs;
+}
+
 /** The live capture's own module (web/pkg/imucal_live_wasm.js), loaded by the capture tab. */
 async function liveModule() {
   const live = await import(join(pkg, 'imucal_live_wasm.js'));
@@ -229,8 +236,16 @@ test('inspect: the course log and an attitude recording', { skip }, async () => 
 
 test('inspect, fitAcc, fitMag: a PX4 ULog, its topic for each sensor', { skip: !built }, async () => {
   if (!built) return missing('web/pkg is not built (make wasm)');
-  const { inspect, fitAcc, fitMag } = await module();
   const bytes = new Uint8Array(readFileSync(join(repo, 'crates/imucal/tests/fixtures/ulog-reference.ulg')));
+  // The first visit's module names the build that reads flight logs (the worker then loads it).
+  const first = await module();
+  for (const sensor of ['acc', 'mag']) {
+    const e = throws(() => first.inspect(bytes, 1000, sensor), `the first module given a ULog (${sensor})`);
+    assert.equal(e.code, 'input.reader_not_included');
+    assert.equal(e.params.format, 'PX4 ULog');
+    assert.match(e.zh, /第二个模块/);
+  }
+  const { inspect, fitAcc, fitMag } = await logsModule();
   const acc = inspect(bytes, 1000);
   assert.equal(acc.format, 'ULOG');
   assert.equal(acc.ulog.topic, 'sensor_accel');
@@ -257,6 +272,7 @@ test('inspect, fitAcc, fitMag: a PX4 ULog, its topic for each sensor', { skip: !
   assert.equal(u.sensor, 'mag');
   // An ArduPilot DataFlash log: the same shape, topic "IMU" or "MAG".
   const df = new Uint8Array(readFileSync(join(repo, 'crates/imucal/tests/fixtures/dataflash-reference.bin')));
+  assert.equal(throws(() => first.fitAcc(df, {}), 'the first module given a DataFlash log').params.format, 'ArduPilot DataFlash');
   const imu = inspect(df, 1000);
   assert.equal(imu.format, 'DATAFLASH');
   assert.deepEqual([imu.ulog.topic, imu.ulog.sensor, imu.ulog.instance, imu.fields], ['IMU', 'acc', 0, 6]);

@@ -112,6 +112,13 @@
 //!
 //! The live capture (`LiveCapture`) is the other module, `imucal-live-wasm`, which the page
 //! loads when its capture tab is first opened.
+//!
+//! # Two builds
+//! `make wasm` builds this crate twice: `imucal_wasm` without the PX4 ULog and ArduPilot
+//! DataFlash readers (the module a first visit loads), and `imucal_wasm_logs` with them
+//! (feature `logs`). Given such a log, the first build throws `input.reader_not_included`
+//! (`params.format`: "PX4 ULog" | "ArduPilot DataFlash"), and the page's worker loads the
+//! second, whose exports are the same, and calls it instead.
 
 mod canvas;
 

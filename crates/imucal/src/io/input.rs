@@ -102,11 +102,21 @@ pub enum LoadError {
     #[error(transparent)]
     Csv(#[from] csv::CsvError),
     /// The ULog reader failed.
+    #[cfg(feature = "logs")]
     #[error(transparent)]
     Ulog(#[from] ulog::UlogError),
     /// The DataFlash reader failed.
+    #[cfg(feature = "logs")]
     #[error(transparent)]
     DataFlash(#[from] dataflash::DataFlashError),
+    /// A flight log whose reader is not in this build (the page's first module): the caller
+    /// loads the build that has it.
+    #[cfg(not(feature = "logs"))]
+    #[error("{format} logs are read by the lab's second module, which is not loaded here")]
+    ReaderNotIncluded {
+        /// "PX4 ULog" or "ArduPilot DataFlash".
+        format: &'static str,
+    },
     /// Zero bytes.
     #[error("the file is empty (0 bytes): choose the log file again, or copy it from the SD card again")]
     Empty,
@@ -141,8 +151,12 @@ impl Bilingual for LoadError {
             LoadError::Mwlog(e) => e.zh(),
             LoadError::Mat(e) => e.zh(),
             LoadError::Csv(e) => e.zh(),
+            #[cfg(feature = "logs")]
             LoadError::Ulog(e) => e.zh(),
+            #[cfg(feature = "logs")]
             LoadError::DataFlash(e) => e.zh(),
+            #[cfg(not(feature = "logs"))]
+            LoadError::ReaderNotIncluded { format } => format!("{format} 日志由实验室的第二个模块读取，此处未载入该模块"),
             LoadError::Empty => "文件为空（0 字节）：请重新选择日志文件，或从 SD 卡重新复制".to_string(),
             LoadError::Unrecognised { first_bytes } => format!(
                 "无法识别文件格式（开头为 {first_bytes}）；支持的格式有 Pixhawk 二进制记录器的 .bin\
@@ -168,8 +182,12 @@ impl Bilingual for LoadError {
             LoadError::Mwlog(e) => e.params(),
             LoadError::Mat(e) => e.params(),
             LoadError::Csv(e) => e.params(),
+            #[cfg(feature = "logs")]
             LoadError::Ulog(e) => e.params(),
+            #[cfg(feature = "logs")]
             LoadError::DataFlash(e) => e.params(),
+            #[cfg(not(feature = "logs"))]
+            LoadError::ReaderNotIncluded { format } => crate::params! {"format" => *format},
             LoadError::Unrecognised { first_bytes } => crate::params! {"first_bytes" => first_bytes.as_str()},
             LoadError::NoVectorVariable { variables } => crate::params! {
                 "variables" => variables.iter().map(|v| format!("{} {}×{}", v.name, v.rows, v.cols)).collect::<Vec<_>>().join(", ")
@@ -183,8 +201,12 @@ impl Bilingual for LoadError {
             LoadError::Mwlog(e) => e.code(),
             LoadError::Mat(e) => e.code(),
             LoadError::Csv(e) => e.code(),
+            #[cfg(feature = "logs")]
             LoadError::Ulog(e) => e.code(),
+            #[cfg(feature = "logs")]
             LoadError::DataFlash(e) => e.code(),
+            #[cfg(not(feature = "logs"))]
+            LoadError::ReaderNotIncluded { .. } => "input.reader_not_included",
             LoadError::Empty => "input.empty",
             LoadError::Unrecognised { .. } => "input.unrecognised",
             LoadError::Utf16Text => "input.utf16_text",
@@ -220,30 +242,10 @@ pub fn load_with(bytes: &[u8], topic: &ulog::TopicChoice) -> Result<Loaded, Load
         return Err(LoadError::Empty);
     }
     if ulog::looks_like(bytes) {
-        let mut log = ulog::read(bytes)?;
-        let mut read = ulog::sensor_samples(&mut log, topic)?;
-        let samples = std::mem::replace(&mut read.samples, Samples::new(0));
-        return Ok(Loaded {
-            format: Format::Ulog,
-            samples,
-            header: None,
-            variable: None,
-            warnings: read.notes.clone(),
-            ulog: Some(read),
-        });
+        return load_ulog(bytes, topic);
     }
     if dataflash::looks_like(bytes) {
-        let log = dataflash::read(bytes)?;
-        let mut read = dataflash::sensor_samples(&log, topic.sensor, topic.instance)?;
-        let samples = std::mem::replace(&mut read.samples, Samples::new(0));
-        return Ok(Loaded {
-            format: Format::DataFlash,
-            samples,
-            header: None,
-            variable: None,
-            warnings: read.notes.clone(),
-            ulog: Some(read),
-        });
+        return load_dataflash(bytes, topic);
     }
     if mwlog::looks_like(bytes) {
         let log = mwlog::read(bytes)?;
@@ -297,6 +299,46 @@ pub fn load_with(bytes: &[u8], topic: &ulog::TopicChoice) -> Result<Loaded, Load
     let first_bytes =
         bytes.iter().take(SHOWN_BYTES).map(|b| format!("{b:02x}")).collect::<Vec<_>>().join(" ");
     Err(LoadError::Unrecognised { first_bytes })
+}
+
+#[cfg(feature = "logs")]
+fn load_ulog(bytes: &[u8], topic: &ulog::TopicChoice) -> Result<Loaded, LoadError> {
+    let mut log = ulog::read(bytes)?;
+    let mut read = ulog::sensor_samples(&mut log, topic)?;
+    let samples = std::mem::replace(&mut read.samples, Samples::new(0));
+    Ok(Loaded {
+        format: Format::Ulog,
+        samples,
+        header: None,
+        variable: None,
+        warnings: read.notes.clone(),
+        ulog: Some(read),
+    })
+}
+
+#[cfg(feature = "logs")]
+fn load_dataflash(bytes: &[u8], topic: &ulog::TopicChoice) -> Result<Loaded, LoadError> {
+    let log = dataflash::read(bytes)?;
+    let mut read = dataflash::sensor_samples(&log, topic.sensor, topic.instance)?;
+    let samples = std::mem::replace(&mut read.samples, Samples::new(0));
+    Ok(Loaded {
+        format: Format::DataFlash,
+        samples,
+        header: None,
+        variable: None,
+        warnings: read.notes.clone(),
+        ulog: Some(read),
+    })
+}
+
+#[cfg(not(feature = "logs"))]
+fn load_ulog(_: &[u8], _: &ulog::TopicChoice) -> Result<Loaded, LoadError> {
+    Err(LoadError::ReaderNotIncluded { format: "PX4 ULog" })
+}
+
+#[cfg(not(feature = "logs"))]
+fn load_dataflash(_: &[u8], _: &ulog::TopicChoice) -> Result<Loaded, LoadError> {
+    Err(LoadError::ReaderNotIncluded { format: "ArduPilot DataFlash" })
 }
 
 #[cfg(test)]
