@@ -6,7 +6,7 @@
 export class Engine {
   constructor(url) {
     this.url = url;
-    this.files = new Map(); // slot → ArrayBuffer (the main thread keeps its own copy)
+    this.files = new Map(); // slot → the File it came from, or an ArrayBuffer (this thread's own copy)
     this.queue = []; // jobs not yet posted
     this.running = null; // the job the worker is computing
     this.nextId = 1;
@@ -31,23 +31,39 @@ export class Engine {
       if (!this.ready) this.onFatal?.(err);
       else this.crash(err);
     };
-    for (const [slot, buf] of this.files) this.postFile(slot, buf);
+    // Calls wait until the new worker has every kept file (a File is read again first).
+    this.reposted = Promise.all([...this.files].map(([slot, data]) => this.postFile(slot, data)));
   }
 
-  postFile(slot, buf, keep = null) {
-    const copy = buf.slice(0);
+  /** Posts a kept file to the worker: a File is read again (off this thread), a buffer copied. */
+  postFile(slot, data, keep = null) {
+    if (data instanceof Blob) {
+      return data.arrayBuffer().then((buf) => {
+        // A newer file for this slot may have been posted meanwhile.
+        if (this.files.get(slot) === data) this.worker.postMessage({ op: 'file', slot, bytes: buf, keep }, [buf]);
+      });
+    }
+    const copy = data.slice(0);
     this.worker.postMessage({ op: 'file', slot, bytes: copy, keep }, [copy]);
+    return Promise.resolve();
   }
 
   /**
-   * Keeps `buf` (ArrayBuffer) under `slot` and hands the worker a transferred copy. With
+   * Keeps `buf` (ArrayBuffer) under `slot` and hands the worker a transferred copy; given
+   * the `file` it was read from, `buf` itself is handed over (detached here) and the File
+   * kept instead, since copying a 100 MB log blocked this thread for over 100 ms. With
    * `keep` ({name, truth}) the worker also stores the file for the next visit (IndexedDB),
    * so the copy into storage of a large file never blocks this thread. Resolves to whether
    * it was stored (false: too big), or null when that is unknown or not asked.
    */
-  setFile(slot, buf, keep = null) {
-    this.files.set(slot, buf);
-    this.postFile(slot, buf, keep);
+  setFile(slot, buf, keep = null, file = null) {
+    if (file) {
+      this.files.set(slot, file);
+      this.worker.postMessage({ op: 'file', slot, bytes: buf, keep }, [buf]);
+    } else {
+      this.files.set(slot, buf);
+      this.postFile(slot, buf, keep);
+    }
     if (!keep) return Promise.resolve(null);
     this.keeping.get(slot)?.(null);
     return new Promise((resolve) => this.keeping.set(slot, resolve));
@@ -60,8 +76,11 @@ export class Engine {
   message(w, msg) {
     if (w !== this.worker) return; // a terminated worker's late message
     if (msg.type === 'ready') {
-      this.ready = true;
-      this.pump();
+      this.reposted.then(() => {
+        if (w !== this.worker) return;
+        this.ready = true;
+        this.pump();
+      });
       return;
     }
     if (msg.type === 'fatal') {

@@ -75,19 +75,20 @@ export async function handleFile(slot, file, { routed = false } = {}) {
     return;
   }
   if (slot !== 'att') calForNewLog(slot, file.name);
-  await loadBytes(slot, file.name, buf, { persist: true });
+  await loadBytes(slot, file.name, buf, { persist: true, file });
 }
 
 /**
  * Loads a log into `slot`. `stream` is set for a live capture whose IMU stream PX4 had
- * calibrated (its message name), so the CAL line can say what the values must undo.
+ * calibrated (its message name), so the CAL line can say what the values must undo; `file`
+ * is the File the bytes were read from (the engine keeps it instead of a copy of them).
  */
-export async function loadBytes(slot, name, buf, { truth = null, persist = false, stream = null } = {}) {
+export async function loadBytes(slot, name, buf, { truth = null, persist = false, stream = null, file = null } = {}) {
   state.files[slot] = { name, truth, stream, info: null, bad: false, size: buf.byteLength };
   state.warnings[slot] = [];
   // The worker stores the file for the next visit (a copy of a large file into IndexedDB
   // blocked this thread for 60-120 ms).
-  const kept = state.engine.setFile(slot, buf, persist ? { name, truth, stream } : null);
+  const kept = state.engine.setFile(slot, buf, persist ? { name, truth, stream } : null, file);
   setMsg(`err-${slot}-file`, null);
   if (persist) {
     store.pending(1);
