@@ -115,7 +115,7 @@ fn answers(text: &str, ex: &Exercise) -> Result<Vec<Answers>, Failure> {
 }
 
 fn print_grade(g: &Grade) {
-    println!("{}: {}/{}", g.student, g.score, g.total);
+    outln!("{}: {}/{}", g.student, g.score, g.total);
     for v in &g.answers {
         let mark = if v.correct { say("correct", "正确") } else { say("wrong", "错误") };
         let cause = v
@@ -130,7 +130,7 @@ fn print_grade(g: &Grade) {
                 )
             })
             .unwrap_or_default();
-        println!(
+        outln!(
             "  {:<12} {:>14}  {} {:<14.6} {mark}{cause}: {}",
             v.quantity,
             if v.text.trim().is_empty() { "–" } else { v.text.trim() },
@@ -148,8 +148,8 @@ pub fn run(command: ExerciseCommand) -> Result<(), Failure> {
                 let ex = load(id)?;
                 let names: Vec<&str> = ex.quantities.iter().map(|q| q.name.as_str()).collect();
                 let title = if chinese() { &ex.title.zh } else { &ex.title.en };
-                println!("{:<11} {:<11} {title}", ex.id, ex.experiment.id());
-                println!("{:<11} {}", "", names.join(" "));
+                outln!("{:<11} {:<11} {title}", ex.id, ex.experiment.id());
+                outln!("{:<11} {}", "", names.join(" "));
             }
             Ok(())
         }

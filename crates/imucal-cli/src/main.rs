@@ -2,7 +2,44 @@
 //! files. Every number comes from the same core functions the page calls.
 //!
 //! Exit codes: 0 success, 1 the input could not be used (one plain sentence on stderr,
-//! in Chinese when `LANG` starts with `zh`), 2 a usage error.
+//! in Chinese when `LANG` starts with `zh`), 2 a usage error. A reader that closes the pipe
+//! early (`calib … | head`) ends calib quietly with 0.
+
+/// `println!` for calib's output, without its panic when the reader has gone (`calib … |
+/// head`): see [`stdout_failed`].
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = writeln!(std::io::stdout(), $($arg)*) {
+            $crate::stdout_failed(e);
+        }
+    }};
+}
+
+/// `print!` for calib's output (see [`outln!`]).
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        if let Err(e) = write!(std::io::stdout(), $($arg)*) {
+            $crate::stdout_failed(e);
+        }
+    }};
+}
+
+/// A write to standard output failed: a closed pipe (the reader, such as `head`, has what it
+/// wanted) ends calib quietly and successfully, as a Unix tool killed by SIGPIPE would end;
+/// any other failure is said, in the user's language, with exit status 1.
+pub(crate) fn stdout_failed(e: std::io::Error) -> ! {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        std::process::exit(0);
+    }
+    if chinese() {
+        eprintln!("calib: 无法写出结果：{e}");
+    } else {
+        eprintln!("calib: cannot write the output: {e}");
+    }
+    std::process::exit(1);
+}
 
 mod args;
 mod exercise;
@@ -80,7 +117,7 @@ pub(crate) fn json(value: &impl serde::Serialize) -> Result<(), Failure> {
     let text = serde_json::to_string_pretty(value).map_err(|e| {
         Failure(Note::new("cli.json", format!("internal error: {e}"), format!("内部错误：{e}")))
     })?;
-    println!("{text}");
+    outln!("{text}");
     Ok(())
 }
 
@@ -184,7 +221,7 @@ fn run(command: Command) -> Result<(), Failure> {
             for note in &found.warnings {
                 eprintln!("calib: {}", if chinese() { &note.zh } else { &note.en });
             }
-            print!("{}", params::write(&found.params));
+            out!("{}", params::write(&found.params));
             Ok(())
         }
         Command::Capture { sensor, recording, out, json: as_json } => {

@@ -156,11 +156,11 @@ pub fn write_compare_json(
 
 /// `calib compare-g` as a table.
 pub fn compare(file: &Path, c: &Comparison, attitude: Option<(&Path, &AttitudeComparison)>) {
-    println!("{}: {} points fitted to g = 9.8 and to g = 1", file.display(), c.g98.report.points);
-    println!();
-    println!("  axis   K (g = 9.8)  K (g = 1)    K(9.8)/K(1)  b (g = 9.8)   b (g = 9.8) − b (g = 1)");
+    outln!("{}: {} points fitted to g = 9.8 and to g = 1", file.display(), c.g98.report.points);
+    outln!();
+    outln!("  axis   K (g = 9.8)  K (g = 1)    K(9.8)/K(1)  b (g = 9.8)   b (g = 9.8) − b (g = 1)");
     for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-        println!(
+        outln!(
             "  {axis}      {:<12.6} {:<12.6} {:<12.6} {:<+13.6} {:+.3e}",
             c.g98.report.scale[i],
             c.g1.report.scale[i],
@@ -169,19 +169,22 @@ pub fn compare(file: &Path, c: &Comparison, attitude: Option<(&Path, &AttitudeCo
             c.bias_difference[i]
         );
     }
-    println!(
+    outln!(
         "cost  g = 9.8: {:.6e} → {:.6e};  g = 1: {:.6e} → {:.6e}",
-        c.g98.report.cost_before, c.g98.report.cost_after, c.g1.report.cost_before, c.g1.report.cost_after
+        c.g98.report.cost_before,
+        c.g98.report.cost_after,
+        c.g1.report.cost_before,
+        c.g1.report.cost_after
     );
-    println!("verdict g = 9.8: {:?}: {}", c.g98.report.verdict.level, c.g98.report.verdict.reason.en);
-    println!("verdict g = 1:   {:?}: {}", c.g1.report.verdict.level, c.g1.report.verdict.reason.en);
+    outln!("verdict g = 9.8: {:?}: {}", c.g98.report.verdict.level, c.g98.report.verdict.reason.en);
+    outln!("verdict g = 1:   {:?}: {}", c.g1.report.verdict.level, c.g1.report.verdict.reason.en);
     if let Some((path, a)) = attitude {
-        println!();
-        println!("attitude of {} ({} records) under both fits:", path.display(), a.g98.records);
-        println!("  max |pitch(9.8) − pitch(1)| = {:.3e}°", a.max_pitch_difference_deg);
-        println!("  max |roll(9.8) − roll(1)|   = {:.3e}°", a.max_roll_difference_deg);
+        outln!();
+        outln!("attitude of {} ({} records) under both fits:", path.display(), a.g98.records);
+        outln!("  max |pitch(9.8) − pitch(1)| = {:.3e}°", a.max_pitch_difference_deg);
+        outln!("  max |roll(9.8) − roll(1)|   = {:.3e}°", a.max_roll_difference_deg);
         if a.g98.flagged > 0 {
-            println!("  {} record(s) had no gravity direction or were clamped", a.g98.flagged);
+            outln!("  {} record(s) had no gravity direction or were clamped", a.g98.flagged);
         }
     }
 }
@@ -205,16 +208,16 @@ pub fn fit(file: &Path, o: &Outcome, mag: bool) {
         PointSource::Detect => "feature points detected (still periods)",
         PointSource::AsIs | PointSource::Auto => "each record taken as a point",
     };
-    println!("{}: {} {}, model {}, target ‖h‖ = {target}", file.display(), r.points, source, r.model);
-    println!("{}", o.fields.note.en);
+    outln!("{}: {} {}, model {}, target ‖h‖ = {target}", file.display(), r.points, source, r.model);
+    outln!("{}", o.fields.note.en);
     if let Some(m) = o.mean_norm {
-        println!("mean norm of the undone samples: {m:.5} gauss (the samples are divided by it)");
+        outln!("mean norm of the undone samples: {m:.5} gauss (the samples are divided by it)");
     }
-    println!();
+    outln!();
     let k_unit = if o.fields.raw_counts { " ((m/s²)/count)" } else { "" };
-    println!("  axis   K{k_unit:<12} σ(K)       b ({unit})   σ(b)");
+    outln!("  axis   K{k_unit:<12} σ(K)       b ({unit})   σ(b)");
     for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-        println!(
+        outln!(
             "  {axis}      {:<12.6} {:<10} {:<+13.6} {}",
             r.scale[i],
             sigma(r.scale_sigma[i]),
@@ -223,149 +226,155 @@ pub fn fit(file: &Path, o: &Outcome, mag: bool) {
         );
     }
     if let Some(g) = o.bias_gauss {
-        println!("  b in gauss: {:+.6}, {:+.6}, {:+.6}", g[0], g[1], g[2]);
+        outln!("  b in gauss: {:+.6}, {:+.6}, {:+.6}", g[0], g[1], g[2]);
     }
     if r.model != imucal::fit::model::ModelKind::Diag {
-        println!("\n  matrix:");
+        outln!("\n  matrix:");
         for row in &r.matrix {
-            println!("    [{:>10.6} {:>10.6} {:>10.6}]", row[0], row[1], row[2]);
+            outln!("    [{:>10.6} {:>10.6} {:>10.6}]", row[0], row[1], row[2]);
         }
     }
     if let Some(m) = r.misalignment {
-        println!("  misalignment Δφ, Δθ, Δψ: {:+.6}, {:+.6}, {:+.6} rad", m[0], m[1], m[2]);
+        outln!("  misalignment Δφ, Δθ, Δψ: {:+.6}, {:+.6}, {:+.6} rad", m[0], m[1], m[2]);
     }
-    println!();
-    println!(
+    outln!();
+    outln!(
         "cost  {:.6e} → {:.6e}   (RMS {:.5} → {:.5} {unit})",
-        r.cost_before, r.cost_after, r.rms_before, r.rms_after
+        r.cost_before,
+        r.cost_after,
+        r.rms_before,
+        r.rms_after
     );
     if let Some(c) = o.cost_px4 {
-        println!("cost with PX4's own calibration: {c:.6e}");
+        outln!("cost with PX4's own calibration: {c:.6e}");
     }
-    println!("iterations {}, termination: {:?}", r.iterations, r.termination);
-    println!("verdict: {:?}: {}", r.verdict.level, r.verdict.reason.en);
+    outln!("iterations {}, termination: {:?}", r.iterations, r.termination);
+    outln!("verdict: {:?}: {}", r.verdict.level, r.verdict.reason.en);
     for u in &r.unidentifiable {
-        println!("unidentifiable {}: {}", u.parameters.join(", "), u.reason.en);
+        outln!("unidentifiable {}: {}", u.parameters.join(", "), u.reason.en);
     }
     for w in &o.warnings {
-        println!("warning: {}", w.en);
+        outln!("warning: {}", w.en);
     }
     for w in &r.warnings {
-        println!("warning: {}", w.en);
+        outln!("warning: {}", w.en);
     }
-    println!("\nPX4 parameters (PX4's convention, corrected = (raw − OFF) ∘ SCALE):");
+    outln!("\nPX4 parameters (PX4's convention, corrected = (raw − OFF) ∘ SCALE):");
     for (name, value) in &o.px4_params {
-        println!("  {name} = {value:.6}");
+        outln!("  {name} = {value:.6}");
     }
 }
 
 /// `calib info` as a table: a summary (the roles, counts, the first and last records and
 /// points); with `all`, every record and every logged point.
 pub fn inspection(file: &Path, i: &Inspection, all: Option<&Samples>) {
-    println!("{}", file.display());
-    println!("  format        {}", i.format);
-    println!("  fields        {}", i.fields);
+    outln!("{}", file.display());
+    outln!("  format        {}", i.format);
+    outln!("  fields        {}", i.fields);
     if let Some(t) = &i.value_type {
-        println!("  type          {t}");
+        outln!("  type          {t}");
     }
-    println!("  records       {}", i.records);
+    outln!("  records       {}", i.records);
     if let Some(v) = &i.variable {
-        println!("  variable      {v}");
+        outln!("  variable      {v}");
     }
     if let Some(c) = i.wall_clock_s {
-        println!("  board clock   {c} s since 1970");
+        outln!("  board clock   {c} s since 1970");
     }
     if let Some(u) = &i.ulog {
-        println!("  topic         {}", u.note.en);
+        outln!("  topic         {}", u.note.en);
         let topics = u.topics.iter().map(|(t, n)| format!("{t} ({n})")).collect::<Vec<_>>().join(", ");
-        println!("  topics        {topics}");
+        outln!("  topics        {topics}");
         let params = u.parameters.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(", ");
-        println!("  parameters    {}", if params.is_empty() { "none" } else { &params });
+        outln!("  parameters    {}", if params.is_empty() { "none" } else { &params });
     }
     if let (Some(a), Some(b)) = (i.first_timestamp_us, i.last_timestamp_us) {
-        println!("  timestamps    {a} … {b} µs");
+        outln!("  timestamps    {a} … {b} µs");
     }
-    println!("  field roles:");
+    outln!("  field roles:");
     for r in &i.roles {
         let role = serde_json::to_value(r.role)
             .ok()
             .and_then(|v| v.as_str().map(str::to_string))
             .unwrap_or_default();
-        println!("    {:<6} {:<14} {}", roles::label(r.first, r.count), role, r.reason.en);
+        outln!("    {:<6} {:<14} {}", roles::label(r.first, r.count), role, r.reason.en);
     }
     if let Some(c) = &i.fields_used {
-        println!("  {}", c.note.en);
+        outln!("  {}", c.note.en);
     }
-    println!("  mean norm     {:.5} (the fields used)", i.mean_norm);
-    println!("  looks like    {}", i.kind);
+    outln!("  mean norm     {:.5} (the fields used)", i.mean_norm);
+    outln!("  looks like    {}", i.kind);
     let cells = |r: &[f64]| r.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(", ");
     if !i.first_record.is_empty() {
-        println!("  first record  {}", cells(&i.first_record));
-        println!("  last record   {}", cells(&i.last_record));
+        outln!("  first record  {}", cells(&i.first_record));
+        outln!("  last record   {}", cells(&i.last_record));
     }
     let n = i.logged_points.len();
-    println!("  logged feature points: {n}");
+    outln!("  logged feature points: {n}");
     let point = |p: &imucal::capture::FeaturePoint| {
-        println!("    record {:>6}: {:>10.5} {:>10.5} {:>10.5}", p.index, p.value.x, p.value.y, p.value.z);
+        outln!("    record {:>6}: {:>10.5} {:>10.5} {:>10.5}", p.index, p.value.x, p.value.y, p.value.z);
     };
     match (all.is_some(), i.logged_points.as_slice()) {
         (true, points) => points.iter().for_each(point),
         (false, [first, .., last]) => {
             point(first);
             if n > 2 {
-                println!("    … {} more (--all prints every one)", n - 2);
+                outln!("    … {} more (--all prints every one)", n - 2);
             }
             point(last);
         }
         (false, points) => points.iter().for_each(point),
     }
     if let Some(samples) = all {
-        println!("  records:");
+        outln!("  records:");
         for (k, r) in samples.records().enumerate() {
-            println!("    {k:>7}: {}", cells(r));
+            outln!("    {k:>7}: {}", cells(r));
         }
     }
     for w in &i.warnings {
-        println!("  warning: {}", w.en);
+        outln!("  warning: {}", w.en);
     }
 }
 
 /// `calib info` on a MAVLink recording.
 pub fn recording(file: &Path, r: &Recording) {
     let s = &r.stats;
-    println!("{}: MAVLink {:?} recording", file.display(), r.kind);
-    println!(
+    outln!("{}: MAVLink {:?} recording", file.display(), r.kind);
+    outln!(
         "  intact frames {} (v1 {}, v2 {}, signed {})",
-        s.good_frames, s.v1_frames, s.v2_frames, s.signed_frames
+        s.good_frames,
+        s.v1_frames,
+        s.v2_frames,
+        s.signed_frames
     );
     for (name, n) in &s.frames {
-        println!("    {name:<14} {n}");
+        outln!("    {name:<14} {n}");
     }
-    println!("  CRC failures  {}", s.crc_errors);
-    println!("  unknown ids   {}", s.unknown_ids);
-    println!("  bytes skipped {}", s.dropped_bytes);
+    outln!("  CRC failures  {}", s.crc_errors);
+    outln!("  unknown ids   {}", s.unknown_ids);
+    outln!("  bytes skipped {}", s.dropped_bytes);
     if let Some((name, cal)) = r.stream {
-        println!("  IMU stream    {name} ({cal:?})");
+        outln!("  IMU stream    {name} ({cal:?})");
     }
     for w in &r.warnings {
-        println!("  warning: {}", w.en);
+        outln!("  warning: {}", w.en);
     }
 }
 
 /// `calib capture` summary.
 pub fn capture(s: &CaptureSummary, out: &Path) {
     let what = if s.faces.is_some() { "magnetometer samples" } else { "feature points" };
-    println!(
+    outln!(
         "{} {what} captured{}; wrote {}",
         s.kept,
         if s.done { " (complete)" } else { " (incomplete)" },
         out.display()
     );
     if let Some(f) = s.faces {
-        println!("  per face +x {} −x {} +y {} −y {} +z {} −z {}", f[0], f[1], f[2], f[3], f[4], f[5]);
+        outln!("  per face +x {} −x {} +y {} −y {} +z {} −z {}", f[0], f[1], f[2], f[3], f[4], f[5]);
     }
     if let Some((name, cal)) = s.recording.stream {
-        println!("  from {name} ({cal:?})");
+        outln!("  from {name} ({cal:?})");
     }
 }
 
@@ -373,17 +382,17 @@ pub fn capture(s: &CaptureSummary, out: &Path) {
 pub fn attitude(a: &AttitudeSeries, csv: bool) {
     let rows = a.index.iter().zip(a.pitch.iter().zip(&a.roll));
     if csv {
-        println!("index,pitch_rad,roll_rad");
+        outln!("index,pitch_rad,roll_rad");
         for (k, (p, r)) in rows {
-            println!("{k},{p},{r}");
+            outln!("{k},{p},{r}");
         }
         return;
     }
-    println!("  index   pitch (°)   roll (°)");
+    outln!("  index   pitch (°)   roll (°)");
     for (k, (p, r)) in rows {
-        println!("  {k:>5}   {:>9.3}   {:>8.3}", p.to_degrees(), r.to_degrees());
+        outln!("  {k:>5}   {:>9.3}   {:>8.3}", p.to_degrees(), r.to_degrees());
     }
     if a.flagged > 0 {
-        println!("  {} record(s) had no gravity direction or were clamped", a.flagged);
+        outln!("  {} record(s) had no gravity direction or were clamped", a.flagged);
     }
 }

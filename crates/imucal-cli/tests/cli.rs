@@ -722,3 +722,23 @@ fn tempfile_dir(tag: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+#[test]
+fn a_reader_that_stops_early_ends_calib_quietly() {
+    // `calib info … --all | head -1`: calib goes on writing after the reader has closed the
+    // pipe, and ends with status 0 and nothing on stderr instead of a panic.
+    let Some(file) = course("accdata.mat") else { return };
+    let mut child = Command::new(env!("CARGO_BIN_EXE_calib"))
+        .args(["info", file.to_str().unwrap(), "--all"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    std::io::Read::read_exact(child.stdout.as_mut().unwrap(), &mut first).unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "status {:?}, stderr: {stderr}", out.status);
+    assert!(stderr.is_empty(), "stderr: {stderr}");
+}
