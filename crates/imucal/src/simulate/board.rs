@@ -20,12 +20,12 @@ use nalgebra::Vector3;
 
 use crate::mavlink::param::{decode_value, encode_value};
 use crate::mavlink::{
-    Encoder, FrameDecoder, Heartbeat, HighresImu, Message, ParamEncoding, ParamId, ParamType, ParamValue,
+    Encoder, FrameDecoder, Heartbeat, Message, ParamEncoding, ParamId, ParamType, ParamValue,
     MAV_CMD_REQUEST_MESSAGE,
 };
 use crate::px4::{apply_acc, apply_mag, undo_acc, undo_mag, AccCal, MagCal, Undo};
 use crate::simulate::rng::Rng;
-use crate::simulate::session::{autopilot_version, board_params, readings};
+use crate::simulate::session::{autopilot_version, board_params, highres_imu, readings};
 use crate::simulate::truth::{Px4Cal, SimulateError, Truth};
 
 /// The board's faults.
@@ -229,20 +229,7 @@ impl SimBoard {
             let a = apply_acc(&[a], &acc_cal)[0];
             let m = if self.mag { apply_mag(&[m], &mag_cal)[0] } else { m };
             let w = if still { Vector3::zeros() } else { w };
-            let imu = HighresImu {
-                time_usec: k * PERIOD_US,
-                xacc: a.x as f32,
-                yacc: a.y as f32,
-                zacc: a.z as f32,
-                xgyro: w.x as f32,
-                ygyro: w.y as f32,
-                zgyro: w.z as f32,
-                xmag: m.x as f32,
-                ymag: m.y as f32,
-                zmag: m.z as f32,
-                fields_updated: if self.mag { 0x1ff } else { 0x3f },
-                ..HighresImu::default()
-            };
+            let imu = highres_imu(k * PERIOD_US, &a, &w, &m, self.mag);
             out.extend(self.encoder.encode(&Message::HighresImu(imu)));
         }
         out

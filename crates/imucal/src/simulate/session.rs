@@ -110,6 +110,31 @@ pub(super) fn readings(seed: u64, mag: bool) -> Result<(Vec<Reading>, Truth), Si
     })
 }
 
+/// One reading as PX4 streams it: HIGHRES_IMU in float32, the magnetometer's fields marked
+/// updated only in a magnetometer session.
+pub(super) fn highres_imu(
+    time_usec: u64,
+    a: &Vector3<f64>,
+    w: &Vector3<f64>,
+    m: &Vector3<f64>,
+    mag: bool,
+) -> HighresImu {
+    HighresImu {
+        time_usec,
+        xacc: a.x as f32,
+        yacc: a.y as f32,
+        zacc: a.z as f32,
+        xgyro: w.x as f32,
+        ygyro: w.y as f32,
+        zgyro: w.z as f32,
+        xmag: m.x as f32,
+        ymag: m.y as f32,
+        zmag: m.z as f32,
+        fields_updated: if mag { 0x1ff } else { 0x3f },
+        ..HighresImu::default()
+    }
+}
+
 /// The autopilot's side of a simulated capture session: a QGroundControl `.tlog` of
 /// HIGHRES_IMU at 250 Hz (PX4-calibrated, as PX4 streams it), with a HEARTBEAT each second,
 /// while the board is moved through the course's 10 poses (`mag = false`) or turned on each
@@ -138,20 +163,7 @@ pub fn session_tlog(seed: u64, mag: bool) -> Result<(Vec<u8>, Truth), SimulateEr
                 out.extend(autopilot.encode(&message));
             }
         }
-        let imu = HighresImu {
-            time_usec: k as u64 * period_us,
-            xacc: a.x as f32,
-            yacc: a.y as f32,
-            zacc: a.z as f32,
-            xgyro: w.x as f32,
-            ygyro: w.y as f32,
-            zgyro: w.z as f32,
-            xmag: m.x as f32,
-            ymag: m.y as f32,
-            zmag: m.z as f32,
-            fields_updated: if mag { 0x1ff } else { 0x3f },
-            ..HighresImu::default()
-        };
+        let imu = highres_imu(k as u64 * period_us, a, w, m, mag);
         out.extend_from_slice(&t.to_be_bytes());
         out.extend(autopilot.encode(&Message::HighresImu(imu)));
     }
