@@ -64,8 +64,13 @@ labTest('a 1,000,000-sample fit shows progress, keeps the page responsive, and c
   await page.waitForFunction(() => !document.getElementById('stale-mag').hidden, null, { timeout: 5000 });
   assert.match(await text(page, '#prog-mag-text'), /Cancelled|取消/, 'the page says the fit was cancelled');
   near(await num(page, '#res-mag [data-q="K0"]'), bigK, 1e-12, 'the last good result is kept after cancelling');
-  // A fresh worker answers again.
+  // A fresh worker answers again, on the same dropped file: the page kept the File, not a
+  // copy of its bytes, and the new worker gets it read again.
+  const refit = await fitCount(page, 'mag');
   await page.fill('[name="CAL_MAG0_XOFF"]', String(MAG_CAL.CAL_MAG0_XOFF));
+  await waitFit(page, 'mag', 'million.bin', { since: refit, timeout: 180000 });
+  assert.equal(await text(page, '#res-mag [data-q="points"]'), '1000000', 'the restarted worker has the whole file');
+  near(await num(page, '#res-mag [data-q="K0"]'), bigK, 1e-12, 'the same file and CAL give the same K after the restart');
   if (haveCourse) {
     const again = await fitCount(page, 'mag');
     await setFile(page, '#file-mag', 'e3_m_A.bin', course('e3_m_A.bin'));
