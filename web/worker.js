@@ -210,16 +210,17 @@ function handle(msg) {
   }
   const { id } = msg;
   const fn = ops[msg.op];
+  const progress = (p) => {
+    self.postMessage({ id, type: 'progress', iteration: p.iteration, cost: p.cost, lambda: p.lambda });
+  };
   try {
     if (!fn) throw Object.assign(new Error(`Unknown operation ${msg.op}`), { code: 'worker.unknown_op' });
-    const progress = (p) => {
-      self.postMessage({ id, type: 'progress', iteration: p.iteration, cost: p.cost, lambda: p.lambda });
-    };
     reply(id, fn(msg, progress));
   } catch (e) {
     if (e?.code !== 'input.reader_not_included') return self.postMessage({ id, type: 'error', error: errorOf(e) });
+    // A flight log: the same call again on the module's build that reads it.
     loadLogsModule()
-      .then(() => reply(id, fn(msg, (p) => self.postMessage({ id, type: 'progress', iteration: p.iteration, cost: p.cost, lambda: p.lambda }))))
+      .then(() => reply(id, fn(msg, progress)))
       .catch((e2) => self.postMessage({ id, type: 'error', error: errorOf(e2) }));
   }
 }
