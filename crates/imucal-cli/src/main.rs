@@ -345,6 +345,12 @@ fn request(args: &FitArgs, g: f64, cal: BTreeMap<String, f64>) -> Request {
         points_fields: args.points_fields,
         rate_hz: args.rate,
         detector: DetectorOptions { max_points: args.max_points, ..DetectorOptions::default() },
+        // Figures and the CSV need every point; the JSON holds per-point arrays up to its limit.
+        per_point_max: if args.plot.is_some() || args.per_point.is_some() {
+            None
+        } else {
+            Some(report::JSON_POINTS_MAX)
+        },
         ..Request::default()
     }
 }

@@ -641,6 +641,8 @@ fn above_ten_thousand_points_the_json_is_a_summary_and_per_point_writes_them() {
     // The file's residuals are the fit's: their RMS is the report's.
     let rms = (after.iter().map(|r| r * r).sum::<f64>() / after.len() as f64).sqrt();
     close(&[rms], &[v["rms_after"].as_f64().unwrap()], 1e-12, "rms_after");
+    // Without --per-point the fit keeps no per-point vectors at all; the summary is the same.
+    assert_eq!(json_of(&calib(&["fit", "mag", file, "--json"])), v);
 }
 
 /// Runs `calib simulate acc --board-serve ARGS`, sends `input`, reads for `ms`, then closes

@@ -44,7 +44,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::fit::map_points;
+use crate::fit::update_points;
 use crate::lang::Bilingual;
 
 /// Relative tolerance for accepting a "symmetric" gain: fitted matrices are symmetric to
@@ -320,27 +320,28 @@ fn check_scale(scale: &[f64; 3], names: &[String]) -> Result<(), Px4Error> {
 }
 
 /// Undoes PX4's accelerometer calibration (see [`Undo`]). A zero scale gives infinities;
-/// use [`try_undo_acc`] to have it refused.
+/// use [`try_undo_acc_in_place`] to have it refused.
 pub fn undo_acc(points: &[Vector3<f64>], cal: &AccCal, undo: Undo) -> Vec<Vector3<f64>> {
-    let off = Vector3::from(cal.off);
-    let scale = Vector3::from(cal.scale);
-    points
-        .iter()
-        .map(|c| match undo {
-            Undo::Course => (c + off).component_div(&scale),
-            Undo::Px4 => c.component_div(&scale) + off,
-        })
-        .collect()
+    let mut raw = points.to_vec();
+    undo_acc_in_place(&mut raw, cal, undo);
+    raw
 }
 
-/// [`undo_acc`], refusing a zero scale.
-pub fn try_undo_acc(
-    points: &[Vector3<f64>],
-    cal: &AccCal,
-    undo: Undo,
-) -> Result<Vec<Vector3<f64>>, Px4Error> {
+/// [`undo_acc`] over the points' own buffer (a 1e6-sample log's is 24 MB).
+pub fn undo_acc_in_place(points: &mut [Vector3<f64>], cal: &AccCal, undo: Undo) {
+    let off = Vector3::from(cal.off);
+    let scale = Vector3::from(cal.scale);
+    match undo {
+        Undo::Course => update_points(points, |c| (*c + off).component_div(&scale)),
+        Undo::Px4 => update_points(points, |c| c.component_div(&scale) + off),
+    }
+}
+
+/// [`undo_acc_in_place`], refusing a zero scale.
+pub fn try_undo_acc_in_place(points: &mut [Vector3<f64>], cal: &AccCal, undo: Undo) -> Result<(), Px4Error> {
     cal.check_scale(0)?;
-    Ok(undo_acc(points, cal, undo))
+    undo_acc_in_place(points, cal, undo);
+    Ok(())
 }
 
 /// PX4's accelerometer correction, `(raw − OFF) ∘ SCALE`.
@@ -354,12 +355,19 @@ pub fn apply_acc(raw: &[Vector3<f64>], cal: &AccCal) -> Vec<Vector3<f64>> {
 /// [`Undo::Course`] divides by `SCALE` and ignores `ODIAG`, as the course scripts do
 /// (zero scale → error).
 pub fn undo_mag(points: &[Vector3<f64>], cal: &MagCal, undo: Undo) -> Result<Vec<Vector3<f64>>, Px4Error> {
+    let mut raw = points.to_vec();
+    undo_mag_in_place(&mut raw, cal, undo)?;
+    Ok(raw)
+}
+
+/// [`undo_mag`] over the points' own buffer; on an error the points are unchanged.
+pub fn undo_mag_in_place(points: &mut [Vector3<f64>], cal: &MagCal, undo: Undo) -> Result<(), Px4Error> {
     let off = Vector3::from(cal.off);
     match undo {
         Undo::Course => {
             check_scale(&cal.scale, &mag_param_names(0)[3..6])?;
             let scale = Vector3::from(cal.scale);
-            Ok(map_points(points, |c| (c + off).component_div(&scale)))
+            update_points(points, |c| (*c + off).component_div(&scale));
         }
         Undo::Px4 => {
             let s = cal.matrix();
@@ -368,9 +376,10 @@ pub fn undo_mag(points: &[Vector3<f64>], cal: &MagCal, undo: Undo) -> Result<Vec
             let size = s.norm().max(f64::MIN_POSITIVE);
             let inverse = s.try_inverse().filter(|_| determinant.abs() > 1e-12 * size.powi(3));
             let inverse = inverse.ok_or(Px4Error::SingularScale { determinant })?;
-            Ok(map_points(points, |c| inverse * c + off))
+            update_points(points, |c| inverse * c + off);
         }
     }
+    Ok(())
 }
 
 /// PX4's magnetometer correction, `S (raw − OFF)`.
@@ -463,7 +472,9 @@ mod tests {
         let rank2 = MagCal { scale: [1.0, 1.0, 1.0], odiag: [1.0, 0.0, 0.0], ..MagCal::default() };
         assert!(matches!(undo_mag(&p, &rank2, Undo::Px4), Err(Px4Error::SingularScale { .. })));
         let zero = AccCal { scale: [1.0, 0.0, 1.0], ..AccCal::default() };
-        let err = try_undo_acc(&p, &zero, Undo::Px4).err();
+        let mut undone = p.clone();
+        let err = try_undo_acc_in_place(&mut undone, &zero, Undo::Px4).err();
+        assert_eq!(undone, p, "refused before any point changes");
         assert_eq!(err.as_ref().map(|e| e.code()), Some("px4.zero_scale"));
         assert!(err.map(|e| e.to_string().contains("CAL_ACC0_YSCALE")).unwrap_or(false));
     }

@@ -16,7 +16,7 @@ use crate::experiment::board;
 use crate::experiment::checks;
 use crate::experiment::fields::{self, FieldChoice};
 use crate::experiment::outcome::{
-    calibrated, check_signal, fit_points, norms, triple, ExperimentError, Outcome, SHORTEST_STREAM,
+    check_signal, fit_points, point_vectors, triple, ExperimentError, Outcome, SHORTEST_STREAM,
 };
 use crate::experiment::request::{PointSource, Request};
 use crate::fit::ellipsoid::{fit_ellipsoid, Quadric};
@@ -149,9 +149,10 @@ pub fn calibrate_acc(
     let cal = acc_cal(&request.cal)?;
     let detector = DetectorOptions { rate_hz: detection_rate(samples, request), ..request.detector };
     let (found, source) = acc_points(samples, request.points, &choice, &detector, &mut warnings)?;
-    let logged: Vec<Vector3<f64>> = found.iter().map(|p| p.value).collect();
-    let raw = px4::try_undo_acc(&logged, &cal, request.undo)?;
-    let mut options = request.fit_options(request.g);
+    let mut raw: Vec<Vector3<f64>> = found.iter().map(|p| p.value).collect();
+    px4::try_undo_acc_in_place(&mut raw, &cal, request.undo)?;
+    let keep = request.per_point(raw.len());
+    let mut options = request.fit_options(request.g, raw.len());
     // Counts are far from the identity's sphere: start from the closed-form ellipsoid.
     if choice.raw_counts && options.init.is_none() {
         options.start = Start::ClosedForm;
@@ -165,11 +166,12 @@ pub fn calibrate_acc(
             .unwrap_or_default(),
         _ => AccCal::from_fit(report.scale, report.bias).to_params(0),
     };
+    let (calibrated, point_norms) = point_vectors(&report, &raw, keep);
     let mut outcome = Outcome {
-        calibrated: calibrated(&report, &raw),
-        points: raw.iter().map(triple).collect(),
-        point_norms: norms(&raw),
-        indices: found.iter().map(|p| p.index).collect(),
+        calibrated,
+        points: Vec::new(),
+        point_norms,
+        indices: if keep { found.iter().map(|p| p.index).collect() } else { Vec::new() },
         source,
         fields: choice.clone(),
         warnings,
@@ -182,6 +184,8 @@ pub fn calibrate_acc(
         report,
     };
     checks::acc(&mut outcome, &raw, request.g, choice.raw_counts);
+    // In the outcome's layout in the same buffer, as for the magnetometer.
+    outcome.points = raw.into_iter().map(|v| triple(&v)).collect();
     outcome.px4_unwritable = board::unwritable(&outcome, false);
     Ok(outcome)
 }

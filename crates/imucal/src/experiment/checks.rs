@@ -75,12 +75,17 @@ fn blame(outcome: &mut Outcome, note: Note) {
     outcome.warnings.insert(0, note);
 }
 
-fn mean_norm(points: &[Vector3<f64>]) -> f64 {
-    let norms: Vec<f64> = points.iter().map(|p| p.norm()).filter(|n| n.is_finite()).collect();
-    if norms.is_empty() {
+/// The mean of the points' finite norms; NaN when none is finite.
+pub(crate) fn mean_norm(points: &[Vector3<f64>]) -> f64 {
+    let (sum, count) = points
+        .iter()
+        .map(|p| p.norm())
+        .filter(|n| n.is_finite())
+        .fold((0.0, 0usize), |(s, c), n| (s + n, c + 1));
+    if count == 0 {
         return f64::NAN;
     }
-    norms.iter().sum::<f64>() / norms.len() as f64
+    sum / count as f64
 }
 
 /// Past this many distinct poses repeats do not matter (a stream repeats itself all the

@@ -4,12 +4,12 @@
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
+use nalgebra::Vector3;
+
 use crate::experiment::board;
 use crate::experiment::checks;
 use crate::experiment::fields;
-use crate::experiment::outcome::{
-    calibrated, check_signal, fit_points, norms, triple, ExperimentError, Outcome,
-};
+use crate::experiment::outcome::{check_signal, fit_points, point_vectors, triple, ExperimentError, Outcome};
 use crate::experiment::request::{PointSource, Request};
 use crate::fit::lm::Iteration;
 use crate::fit::model::ModelKind;
@@ -33,22 +33,25 @@ pub fn calibrate_mag(
 ) -> Result<Outcome, ExperimentError> {
     let roles = roles::classify(samples);
     let choice = fields::choose(samples, &roles, request.fields, None, true)?;
-    let logged = samples.vectors(choice.fields);
     check_signal(samples)?;
     let cal = mag_cal(&request.cal)?;
-    let raw = px4::undo_mag(&logged, &cal, request.undo)?;
-    let (sum, count) =
-        raw.iter().map(|v| v.norm()).filter(|n| n.is_finite()).fold((0.0, 0), |(s, c), n| (s + n, c + 1));
-    let mean_norm = if count == 0 { f64::NAN } else { sum / count as f64 };
+    // Undone, then normalised, in the one buffer: a 1e6-sample log's vectors are 24 MB, and
+    // each new buffer costs its page faults.
+    let mut normalised = samples.vectors(choice.fields);
+    px4::undo_mag_in_place(&mut normalised, &cal, request.undo)?;
+    let mean_norm = checks::mean_norm(&normalised);
     let unit = if mean_norm.is_finite() && mean_norm > 0.0 { mean_norm } else { 1.0 };
-    // In place: a 1e6-sample log's vectors are 24 MB, and a new buffer costs its page faults.
-    let mut normalised = raw;
-    for v in &mut normalised {
-        *v /= unit;
-    }
-    let report = fit_points(&normalised, &request.fit_options(1.0), progress)?;
-    let residuals_px4 = fit::map_points(&logged, |v| (v / unit).norm() - 1.0);
-    let cost_px4 = residuals_px4.iter().map(|r| r * r).sum();
+    fit::update_points(&mut normalised, |v| v / unit);
+    let keep = request.per_point(normalised.len());
+    let report = fit_points(&normalised, &request.fit_options(1.0, normalised.len()), progress)?;
+    // PX4's own calibration is the log as recorded: its residuals come from the samples.
+    let f = choice.fields;
+    let px4_residual = |r: &[f64]| match r.get(f..f + 3) {
+        Some(&[x, y, z]) => (Vector3::new(x, y, z) / unit).norm() - 1.0,
+        _ => f64::NAN,
+    };
+    let cost_px4 = samples.records().map(|r| px4_residual(r).powi(2)).sum();
+    let residuals_px4 = keep.then(|| samples.records().map(px4_residual).collect());
     let bias_gauss = report.bias.map(|b| b * unit);
     let px4_params = match report.model {
         // h = S (x/m + b) = (S/m)(x + m b): in gauss the matrix is S/m and the offset −m b;
@@ -58,17 +61,18 @@ pub fn calibrate_mag(
         }
         _ => MagCal::from_fit(report.scale, bias_gauss).to_params(0),
     };
+    let (calibrated, point_norms) = point_vectors(&report, &normalised, keep);
     let mut outcome = Outcome {
-        calibrated: calibrated(&report, &normalised),
+        calibrated,
         points: Vec::new(),
-        point_norms: norms(&normalised),
-        indices: (0..normalised.len()).collect(),
+        point_norms,
+        indices: if keep { (0..normalised.len()).collect() } else { Vec::new() },
         source: PointSource::AsIs,
         warnings: Vec::new(),
         fields: choice,
         mean_norm: Some(mean_norm),
         bias_gauss: Some(bias_gauss),
-        residuals_px4: Some(residuals_px4),
+        residuals_px4,
         cost_px4: Some(cost_px4),
         px4_params,
         px4_unwritable: None,

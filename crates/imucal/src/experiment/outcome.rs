@@ -211,19 +211,25 @@ pub(super) fn check_signal(samples: &Samples) -> Result<(), ExperimentError> {
     signal_problem(samples).map_or(Ok(()), Err)
 }
 
-pub(super) fn norms(points: &[Vector3<f64>]) -> Vec<f64> {
-    fit::map_points(points, |p| p.norm())
-}
-
-pub(super) fn calibrated(report: &FitReport, points: &[Vector3<f64>]) -> Vec<[f64; 3]> {
-    match ErrorModel::new(report.model, report.params.clone()) {
+/// The outcome's `calibrated` and `point_norms` for `points`: each point through the fitted
+/// model, and its norm; both empty without per-point data (`keep` false).
+pub(super) fn point_vectors(
+    report: &FitReport,
+    points: &[Vector3<f64>],
+    keep: bool,
+) -> (Vec<[f64; 3]>, Vec<f64>) {
+    if !keep {
+        return (Vec::new(), Vec::new());
+    }
+    let calibrated = match ErrorModel::new(report.model, report.params.clone()) {
         Ok(model) => {
             // `apply` without building the matrix again for every point.
             let (m, b) = (model.matrix(), model.bias());
             fit::map_points(points, |p| triple(&(m * (p + b))))
         }
         Err(_) => Vec::new(),
-    }
+    };
+    (calibrated, fit::map_points(points, |p| p.norm()))
 }
 
 pub(super) fn fit_points(

@@ -74,6 +74,11 @@ pub struct Request {
     pub rate_hz: Option<f64>,
     /// The logger's capture rule, for detection in a stream (the course's by default).
     pub detector: DetectorOptions,
+    /// Per-point data in the outcome (each point's norm, the calibrated points, the
+    /// residuals, the record indices) for at most this many points; `None`: for any number
+    /// (the page plots them). Above it the outcome is a summary with the fitted points
+    /// alone: at 1e6 points those vectors are most of the time after LM.
+    pub per_point_max: Option<usize>,
 }
 
 impl Default for Request {
@@ -97,6 +102,7 @@ impl Default for Request {
             points_fields: None,
             rate_hz: None,
             detector: DetectorOptions::default(),
+            per_point_max: None,
         }
     }
 }
@@ -134,7 +140,13 @@ impl Request {
         (self, notes)
     }
 
-    pub(super) fn fit_options(&self, target: f64) -> FitOptions {
+    /// Whether an outcome of `points` points keeps its per-point data (`per_point_max`).
+    pub(super) fn per_point(&self, points: usize) -> bool {
+        self.per_point_max.is_none_or(|max| points <= max)
+    }
+
+    /// The fit's options for `points` points fitted to `target`.
+    pub(super) fn fit_options(&self, target: f64, points: usize) -> FitOptions {
         let defaults = LmOptions::default();
         let lm = LmOptions {
             max_iterations: self.max_iterations.unwrap_or(defaults.max_iterations),
@@ -154,6 +166,7 @@ impl Request {
             },
             lm,
             start: self.start,
+            per_point: self.per_point(points),
         }
     }
 }

@@ -119,3 +119,76 @@ fn repeated_poses_are_counted() {
     // A dense stream stops the count early instead of comparing every pair.
     assert_eq!(distinct_poses(&sphere(5000, 9.8, [1.0; 3], [0.0; 3], 0.003, 10)), None);
 }
+
+/// An experiment: `calibrate_acc` or `calibrate_mag`.
+type Experiment = fn(
+    &Samples,
+    &Request,
+    &mut dyn FnMut(&crate::fit::lm::Iteration) -> ControlFlow<()>,
+) -> Result<Outcome, ExperimentError>;
+
+/// An outcome and the same fit as a summary (`per_point_max` below its point count).
+fn full_and_summary(samples: &Samples, request: &Request, run: Experiment) -> (Outcome, Outcome) {
+    let go = |r: &Request| run(samples, r, &mut |_| ControlFlow::Continue(())).unwrap();
+    (go(request), go(&Request { per_point_max: Some(samples.len() - 1), ..request.clone() }))
+}
+
+/// The summary is the same fit to the bit, without the per-point vectors; the full outcome's
+/// vectors agree with the summary's RMS and costs.
+fn assert_summary_of(full: &Outcome, summary: &Outcome) {
+    let n = full.points.len();
+    assert!(summary.calibrated.is_empty() && summary.point_norms.is_empty() && summary.indices.is_empty());
+    assert!(summary.report.residuals_before.is_empty() && summary.report.residuals_after.is_empty());
+    assert_eq!(summary.points, full.points);
+    let mut report = full.report.clone();
+    let (before, after) =
+        (std::mem::take(&mut report.residuals_before), std::mem::take(&mut report.residuals_after));
+    assert_eq!(summary.report, report);
+    assert_eq!(
+        [full.calibrated.len(), full.point_norms.len(), full.indices.len(), before.len(), after.len()],
+        [n; 5]
+    );
+    let rms = |r: &[f64]| (r.iter().map(|v| v * v).sum::<f64>() / r.len() as f64).sqrt();
+    assert!(
+        (rms(&after) / full.report.rms_after - 1.0).abs() < 1e-12,
+        "{} {}",
+        rms(&after),
+        full.report.rms_after
+    );
+    assert!((rms(&before) / full.report.rms_before - 1.0).abs() < 1e-12);
+    assert_eq!(summary.cost_px4, full.cost_px4);
+    assert_eq!(summary.px4_params, full.px4_params);
+    assert_eq!(summary.warnings, full.warnings);
+}
+
+#[test]
+fn a_summary_is_the_same_fit_without_its_per_point_vectors() {
+    // Magnetometer, with PX4's symmetric calibration to undo.
+    let points = sphere(400, 0.5, [1.02, 0.98, 1.0], [0.1, -0.05, 0.2], 0.002, 11);
+    let cal = crate::px4::MagCal {
+        off: [0.02, -0.01, 0.03],
+        scale: [1.0, 1.01, 0.99],
+        odiag: [0.005, 0.0, -0.004],
+    };
+    let cal = cal.to_params(0).into_iter().collect();
+    let request = Request {
+        model: crate::fit::model::ModelKind::Sym,
+        undo: crate::px4::Undo::Px4,
+        start: Start::ClosedForm,
+        cal,
+        ..Request::default()
+    };
+    let samples = Samples::from_vectors(&points);
+    let (full, summary) = full_and_summary(&samples, &request, calibrate_mag);
+    assert_summary_of(&full, &summary);
+    assert_eq!(summary.residuals_px4, None);
+    let px4 = full.residuals_px4.as_deref().unwrap();
+    assert_eq!(px4.len(), 400);
+    assert_eq!(full.cost_px4, Some(px4.iter().map(|r| r * r).sum()));
+    // Accelerometer, every record a point.
+    let points = sphere(300, 9.8, [1.01, 0.99, 1.0], [0.1, 0.2, -0.1], 0.003, 12);
+    let request = as_points(&Request::default());
+    let (full, summary) = full_and_summary(&Samples::from_vectors(&points), &request, calibrate_acc);
+    assert_summary_of(&full, &summary);
+    assert_eq!(full.indices, (0..300).collect::<Vec<_>>());
+}

@@ -54,8 +54,8 @@ mod verdict;
 
 pub use coverage::{coverage, Coverage};
 pub use options::{FitError, FitOptions, JacobianKind, Start};
-pub(crate) use problem::map_points;
 pub use problem::residuals;
+pub(crate) use problem::{map_points, update_points};
 pub use report::{FitReport, Level, Unidentifiable, Verdict};
 
 use crate::fit::coverage::coverage_warnings;
@@ -68,11 +68,12 @@ use crate::fit::verdict::verdict;
 use crate::lang::Note;
 use crate::params;
 
-fn rms(r: &[f64]) -> f64 {
-    if r.is_empty() {
+/// `√(cost / n)`: the RMS of `n` residuals whose squares sum to `cost`.
+fn rms(cost: f64, n: usize) -> f64 {
+    if n == 0 {
         return 0.0;
     }
-    (r.iter().map(|v| v * v).sum::<f64>() / r.len() as f64).sqrt()
+    (cost / n as f64).sqrt()
 }
 
 /// The unit of each parameter, for the default bounds (module docs).
@@ -131,8 +132,12 @@ pub fn fit_observed(
     if !(target.is_finite() && target > 0.0) {
         return Err(FitError::BadTarget { target });
     }
-    if let Some(index) = points.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
-        return Err(FitError::NotFinite { index });
+    // One pass for both: a NaN or infinite coordinate makes the sum of norms non-finite.
+    let norm_sum = points.iter().map(|p| p.norm()).sum::<f64>();
+    if !norm_sum.is_finite() {
+        if let Some(index) = points.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+            return Err(FitError::NotFinite { index });
+        }
     }
     if points.len() < np {
         return Err(FitError::TooFewPoints { points: points.len(), params: np });
@@ -151,7 +156,7 @@ pub fn fit_observed(
 
     let mut warnings = Vec::new();
     let init = options.init.clone().unwrap_or_else(|| ErrorModel::identity_params(kind));
-    let data_scale = points.iter().map(|p| p.norm()).sum::<f64>() / points.len() as f64;
+    let data_scale = norm_sum / points.len() as f64;
     let unit = units(kind, target, data_scale);
     let half: Vec<f64> = init.iter().zip(&unit).map(|(p, u)| 100.0 * p.abs().max(*u)).collect();
     let bounds = Bounds {
@@ -180,10 +185,13 @@ pub fn fit_observed(
     let run = lm::minimize_observed(&problem, &start, Some(&bounds), &options.lm, observer)?;
     let model = ErrorModel::new(kind, run.params.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
     let init_model = ErrorModel::new(kind, init.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
-    let residuals_before = residuals(points, &init_model, target);
-    let residuals_after = residuals(points, &model, target);
-    let cost_before = residuals_before.iter().map(|r| r * r).sum();
+    let cost_before = problem.accumulate(&init, false).cost;
     let cost_after = run.cost;
+    let (residuals_before, residuals_after) = if options.per_point {
+        (residuals(points, &init_model, target), residuals(points, &model, target))
+    } else {
+        (Vec::new(), Vec::new())
+    };
 
     // σ and identifiability from the exact Jacobian, whatever LM used (LM's own normal
     // equations are at `run.params` already when it used the exact one).
@@ -236,8 +244,16 @@ pub fn fit_observed(
     let sigma_at = |j: usize| sigma.get(j).copied().flatten();
     let scale_sigma = [0, 1, 2].map(sigma_at);
     let bias_sigma = [b0, b0 + 1, b0 + 2].map(sigma_at);
-    let verdict =
-        verdict(&run, &unidentifiable, &coverage, rms(&residuals_after), target, kind, &start, &run.params);
+    let verdict = verdict(
+        &run,
+        &unidentifiable,
+        &coverage,
+        rms(cost_after, points.len()),
+        target,
+        kind,
+        &start,
+        &run.params,
+    );
     let m = model.matrix();
     Ok(FitReport {
         model: kind,
@@ -266,8 +282,8 @@ pub fn fit_observed(
         termination: run.termination,
         history: run.history,
         points: points.len(),
-        rms_before: rms(&residuals_before),
-        rms_after: rms(&residuals_after),
+        rms_before: rms(cost_before, points.len()),
+        rms_after: rms(cost_after, points.len()),
         residuals_before,
         residuals_after,
         p_min: bounds.min,

@@ -50,6 +50,9 @@ pub struct FitOptions {
     pub lm: LmOptions,
     /// Starting point.
     pub start: Start,
+    /// Keep the per-point residuals in the report (`residuals_before`, `residuals_after`);
+    /// without them a summary of a 1e6-sample fit skips two 8 MB vectors.
+    pub per_point: bool,
 }
 
 impl Default for FitOptions {
@@ -63,6 +66,7 @@ impl Default for FitOptions {
             jacobian: JacobianKind::Analytic,
             lm: LmOptions::default(),
             start: Start::Given,
+            per_point: true,
         }
     }
 }

@@ -143,6 +143,26 @@ pub(crate) fn map_points<T: Clone + Default + Send>(
     points.iter().map(f).collect()
 }
 
+/// `f` applied to every point in place, on every core natively like [`map_points`] (a
+/// 1e6-sample log's points are 24 MB: changed where they are, no new buffer to fault in).
+pub(crate) fn update_points(points: &mut [Vector3<f64>], f: impl Fn(&Vector3<f64>) -> Vector3<f64> + Sync) {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        if threads > 1 && points.len() > CHUNK {
+            let per_thread = points.len().div_ceil(threads);
+            let f = &f;
+            std::thread::scope(|scope| {
+                for part in points.chunks_mut(per_thread) {
+                    scope.spawn(move || part.iter_mut().for_each(|p| *p = f(p)));
+                }
+            });
+            return;
+        }
+    }
+    points.iter_mut().for_each(|p| *p = f(p));
+}
+
 /// Points whose Jacobian rows are summed together into `JᵀJ`. Summed point by point, each
 /// of its 45 entries is loaded and stored once per point, which was most of a pass's
 /// instructions; by blocks, once per `BLOCK` points, with the block's products added in a

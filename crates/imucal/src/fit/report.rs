@@ -105,13 +105,14 @@ pub struct FitReport {
     pub history: Vec<lm::Iteration>,
     /// Number of points.
     pub points: usize,
-    /// `‖h‖ − g` per point at `init_params`.
+    /// `‖h‖ − g` per point at `init_params`; empty unless the options asked for per-point
+    /// data ([`FitOptions::per_point`](super::FitOptions::per_point)).
     pub residuals_before: Vec<f64>,
-    /// `‖h‖ − g` per point at `params`.
+    /// `‖h‖ − g` per point at `params`; empty like `residuals_before`.
     pub residuals_after: Vec<f64>,
-    /// RMS of `residuals_before`, in the target's units.
+    /// RMS of `‖h‖ − g` at `init_params`, in the target's units (`√(cost_before / points)`).
     pub rms_before: f64,
-    /// RMS of `residuals_after`.
+    /// RMS of `‖h‖ − g` at `params` (`√(cost_after / points)`).
     pub rms_after: f64,
     /// The bounds used.
     pub p_min: Vec<f64>,

@@ -153,7 +153,12 @@ pub fn is_sparse(samples: &Samples, first: usize) -> bool {
         return false;
     }
     let nonzero = samples.records().filter(|r| r[first..first + 3].iter().any(|x| *x != 0.0)).count();
-    nonzero >= 1 && nonzero as f64 <= SPARSE_SHARE * samples.len() as f64
+    sparse(nonzero, samples.len())
+}
+
+/// Whether `nonzero` of `records` is a few: at least one, at most [`SPARSE_SHARE`].
+fn sparse(nonzero: usize, records: usize) -> bool {
+    nonzero >= 1 && nonzero as f64 <= SPARSE_SHARE * records as f64
 }
 
 /// 1-based field range for a sentence: `"4–6"` or `"9"`.
@@ -181,7 +186,8 @@ pub fn classify_vector(samples: &Samples, first: usize) -> Option<FieldRole> {
         }),
     }
     };
-    if is_sparse(samples, first) {
+    // The statistics' own count of non-zero records: no second pass over the log.
+    if sparse(s.nonzero, s.records) {
         let (k, n) = (s.nonzero, s.records);
         return Some(note(
             Role::LoggedPoints,

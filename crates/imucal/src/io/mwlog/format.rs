@@ -141,22 +141,25 @@ impl ValueType {
         }
     }
 
-    /// Decodes one value; `b` has exactly `self.size()` bytes.
-    pub(super) fn decode(self, b: &[u8]) -> f64 {
-        fn arr<const N: usize>(b: &[u8]) -> [u8; N] {
-            let mut a = [0u8; N];
-            a.copy_from_slice(&b[..N]);
-            a
+    /// Appends the values in `bytes` (a whole number of them) to `out`, choosing the decoder
+    /// once for all of them rather than once per value.
+    pub(super) fn decode_into(self, bytes: &[u8], out: &mut Vec<f64>) {
+        fn each<const N: usize>(bytes: &[u8], out: &mut Vec<f64>, f: impl Fn([u8; N]) -> f64) {
+            out.extend(bytes.chunks_exact(N).map(|b| {
+                let mut a = [0u8; N];
+                a.copy_from_slice(b);
+                f(a)
+            }));
         }
         match self {
-            ValueType::Double => f64::from_le_bytes(arr(b)),
-            ValueType::Single => f64::from(f32::from_le_bytes(arr(b))),
-            ValueType::Int32 => f64::from(i32::from_le_bytes(arr(b))),
-            ValueType::Uint32 => f64::from(u32::from_le_bytes(arr(b))),
-            ValueType::Int16 => f64::from(i16::from_le_bytes(arr(b))),
-            ValueType::Uint16 => f64::from(u16::from_le_bytes(arr(b))),
-            ValueType::Int8 => f64::from(i8::from_le_bytes(arr(b))),
-            ValueType::Uint8 | ValueType::Logical => f64::from(b[0]),
+            ValueType::Double => each(bytes, out, f64::from_le_bytes),
+            ValueType::Single => each(bytes, out, |a| f64::from(f32::from_le_bytes(a))),
+            ValueType::Int32 => each(bytes, out, |a| f64::from(i32::from_le_bytes(a))),
+            ValueType::Uint32 => each(bytes, out, |a| f64::from(u32::from_le_bytes(a))),
+            ValueType::Int16 => each(bytes, out, |a| f64::from(i16::from_le_bytes(a))),
+            ValueType::Uint16 => each(bytes, out, |a| f64::from(u16::from_le_bytes(a))),
+            ValueType::Int8 => each(bytes, out, |a| f64::from(i8::from_le_bytes(a))),
+            ValueType::Uint8 | ValueType::Logical => each(bytes, out, |[b]: [u8; 1]| f64::from(b)),
         }
     }
 

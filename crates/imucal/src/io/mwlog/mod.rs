@@ -118,28 +118,34 @@ fn decode(bytes: &[u8], header: Header) -> MwLog {
     let records = body.chunks_exact(record_len);
     let rest = records.remainder().len();
     let n = records.len();
-    let size = header.value_type.size();
     let mut values = Vec::with_capacity(n * usize::from(header.fields));
-    let mut timestamps = (header.layout == Layout::Timestamped).then(|| Vec::with_capacity(n));
+    let mut timestamps = None;
     let mut warnings = Vec::new();
-    for (k, rec) in records.enumerate() {
-        let (data, stamp) = rec.split_at(usize::from(header.record_size));
-        values.extend(data.chunks_exact(size).map(|b| header.value_type.decode(b)));
-        if let Some(ts) = timestamps.as_mut() {
-            let mut a = [0u8; TIMESTAMP_LEN];
-            a.copy_from_slice(stamp);
-            let t = u64::from_le_bytes(a);
-            if let Some(&prev) = ts.last() {
-                if t < prev && !warnings.iter().any(|w| matches!(w, MwlogWarning::TimestampBackwards { .. }))
-                {
-                    warnings.push(MwlogWarning::TimestampBackwards {
-                        record: k,
-                        previous_us: prev,
-                        found_us: t,
-                    });
+    match header.layout {
+        // Records of values alone: the body is one run of values.
+        Layout::V01 => header.value_type.decode_into(body.get(..n * record_len).unwrap_or(&[]), &mut values),
+        Layout::Timestamped => {
+            let mut ts: Vec<u64> = Vec::with_capacity(n);
+            for (k, rec) in records.enumerate() {
+                let (data, stamp) = rec.split_at(usize::from(header.record_size));
+                header.value_type.decode_into(data, &mut values);
+                let mut a = [0u8; TIMESTAMP_LEN];
+                a.copy_from_slice(stamp);
+                let t = u64::from_le_bytes(a);
+                if let Some(&prev) = ts.last() {
+                    if t < prev
+                        && !warnings.iter().any(|w| matches!(w, MwlogWarning::TimestampBackwards { .. }))
+                    {
+                        warnings.push(MwlogWarning::TimestampBackwards {
+                            record: k,
+                            previous_us: prev,
+                            found_us: t,
+                        });
+                    }
                 }
+                ts.push(t);
             }
-            ts.push(t);
+            timestamps = Some(ts);
         }
     }
     if n == 0 {
