@@ -13,7 +13,7 @@ per source file, production code apart from test code (a `#[cfg(test)]` item, or
 Fails (exit 1) on production code only:
   - a cycle between files (strongly connected components, Tarjan);
   - a cycle between the top-level folders;
-  - a folder using one listed after it in ORDER (`lang` and `samples` are shared).
+  - a folder using one listed after it in ORDER (`lang`, `par` and `samples` are shared).
 Test code is reported, not judged: its cycles and its uses of later folders (the seeded
 generator and synthetic sessions of `simulate`) are listed as notes.
 """
@@ -26,8 +26,8 @@ ROOT = next(
     (a for a in sys.argv[1:] if not a.startswith("-")),
     os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "crates", "imucal", "src"),
 )
-ORDER = ["lang", "samples", "mavlink", "io", "capture", "fit", "px4", "ardupilot", "attitude", "simulate", "experiment", "exercise"]
-SHARED = {"lang", "samples"}
+ORDER = ["lang", "par", "samples", "mavlink", "io", "capture", "fit", "px4", "ardupilot", "attitude", "simulate", "experiment", "exercise"]
+SHARED = {"lang", "par", "samples"}
 
 
 def module_of(path):

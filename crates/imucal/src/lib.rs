@@ -43,6 +43,8 @@
 
 pub mod lang;
 pub mod samples;
+// The threads of a pass: shared like `lang` and `samples`.
+mod par;
 
 pub mod mavlink;
 

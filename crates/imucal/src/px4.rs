@@ -44,8 +44,8 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::fit::update_points;
 use crate::lang::Bilingual;
+use crate::par;
 
 /// Relative tolerance for accepting a "symmetric" gain: fitted matrices are symmetric to
 /// rounding only.
@@ -332,8 +332,8 @@ pub fn undo_acc_in_place(points: &mut [Vector3<f64>], cal: &AccCal, undo: Undo) 
     let off = Vector3::from(cal.off);
     let scale = Vector3::from(cal.scale);
     match undo {
-        Undo::Course => update_points(points, |c| (*c + off).component_div(&scale)),
-        Undo::Px4 => update_points(points, |c| c.component_div(&scale) + off),
+        Undo::Course => par::update(points, |c| (*c + off).component_div(&scale)),
+        Undo::Px4 => par::update(points, |c| c.component_div(&scale) + off),
     }
 }
 
@@ -367,7 +367,7 @@ pub fn undo_mag_in_place(points: &mut [Vector3<f64>], cal: &MagCal, undo: Undo) 
         Undo::Course => {
             check_scale(&cal.scale, &mag_param_names(0)[3..6])?;
             let scale = Vector3::from(cal.scale);
-            update_points(points, |c| (*c + off).component_div(&scale));
+            par::update(points, |c| (*c + off).component_div(&scale));
         }
         Undo::Px4 => {
             let s = cal.matrix();
@@ -376,7 +376,7 @@ pub fn undo_mag_in_place(points: &mut [Vector3<f64>], cal: &MagCal, undo: Undo) 
             let size = s.norm().max(f64::MIN_POSITIVE);
             let inverse = s.try_inverse().filter(|_| determinant.abs() > 1e-12 * size.powi(3));
             let inverse = inverse.ok_or(Px4Error::SingularScale { determinant })?;
-            update_points(points, |c| inverse * c + off);
+            par::update(points, |c| inverse * c + off);
         }
     }
     Ok(())

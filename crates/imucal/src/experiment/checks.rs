@@ -33,6 +33,7 @@ use crate::experiment::outcome::Outcome;
 use crate::fit::{Level, Verdict};
 use crate::lang::Note;
 use crate::mavlink::DecoderStats;
+use crate::par::by_chunks;
 use crate::params;
 
 /// ArduPilot's default `COMPASS_CAL_FIT`, mGauss RMS.
@@ -77,11 +78,14 @@ fn blame(outcome: &mut Outcome, note: Note) {
 
 /// The mean of the points' finite norms; NaN when none is finite.
 pub(crate) fn mean_norm(points: &[Vector3<f64>]) -> f64 {
-    let (sum, count) = points
-        .iter()
-        .map(|p| p.norm())
-        .filter(|n| n.is_finite())
-        .fold((0.0, 0usize), |(s, c), n| (s + n, c + 1));
+    let finite = |chunk: &[Vector3<f64>]| {
+        chunk
+            .iter()
+            .map(|p| p.norm())
+            .filter(|n| n.is_finite())
+            .fold((0.0, 0usize), |(s, c), n| (s + n, c + 1))
+    };
+    let (sum, count) = by_chunks(points, finite).iter().fold((0.0, 0), |(s, c), (cs, cc)| (s + cs, c + cc));
     if count == 0 {
         return f64::NAN;
     }

@@ -13,8 +13,8 @@ use crate::experiment::outcome::{check_signal, fit_points, point_vectors, triple
 use crate::experiment::request::{PointSource, Request};
 use crate::fit::lm::Iteration;
 use crate::fit::model::ModelKind;
-use crate::fit::{self};
 use crate::io::roles;
+use crate::par;
 use crate::px4::{self, MagCal, Px4Error};
 use crate::samples::Samples;
 
@@ -41,17 +41,21 @@ pub fn calibrate_mag(
     px4::undo_mag_in_place(&mut normalised, &cal, request.undo)?;
     let mean_norm = checks::mean_norm(&normalised);
     let unit = if mean_norm.is_finite() && mean_norm > 0.0 { mean_norm } else { 1.0 };
-    fit::update_points(&mut normalised, |v| v / unit);
+    par::update(&mut normalised, |v| v / unit);
     let keep = request.per_point(normalised.len());
     let report = fit_points(&normalised, &request.fit_options(1.0, normalised.len()), progress)?;
     // PX4's own calibration is the log as recorded: its residuals come from the samples.
     let f = choice.fields;
     let px4_residual = |r: &[f64]| match r.get(f..f + 3) {
-        Some(&[x, y, z]) => (Vector3::new(x, y, z) / unit).norm() - 1.0,
+        Some(&[x, y, z]) => Vector3::new(x, y, z).norm() / unit - 1.0,
         _ => f64::NAN,
     };
-    let cost_px4 = samples.records().map(|r| px4_residual(r).powi(2)).sum();
-    let residuals_px4 = keep.then(|| samples.records().map(px4_residual).collect());
+    let cost_px4 = par::by_records(&samples.values, samples.fields, |values| {
+        values.chunks_exact(samples.fields.max(1)).map(|r| px4_residual(r).powi(2)).sum::<f64>()
+    })
+    .iter()
+    .sum();
+    let residuals_px4 = keep.then(|| par::map_records(&samples.values, samples.fields, px4_residual));
     let bias_gauss = report.bias.map(|b| b * unit);
     let px4_params = match report.model {
         // h = S (x/m + b) = (S/m)(x + m b): in gauss the matrix is S/m and the offset −m b;

@@ -16,6 +16,7 @@ use crate::fit::{self, FitError, FitOptions, FitReport};
 use crate::io::input::LoadError;
 use crate::io::mwlog::MwlogError;
 use crate::lang::{Bilingual, Note};
+use crate::par;
 use crate::px4::Px4Error;
 use crate::samples::Samples;
 use crate::simulate::SimulateError;
@@ -225,11 +226,11 @@ pub(super) fn point_vectors(
         Ok(model) => {
             // `apply` without building the matrix again for every point.
             let (m, b) = (model.matrix(), model.bias());
-            fit::map_points(points, |p| triple(&(m * (p + b))))
+            par::map(points, |p| triple(&(m * (p + b))))
         }
         Err(_) => Vec::new(),
     };
-    (calibrated, fit::map_points(points, |p| p.norm()))
+    (calibrated, par::map(points, |p| p.norm()))
 }
 
 pub(super) fn fit_points(

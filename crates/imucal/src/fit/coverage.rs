@@ -3,8 +3,8 @@
 use nalgebra::{SymmetricEigen, Vector3};
 use serde::Serialize;
 
-use crate::fit::problem::by_chunks;
 use crate::lang::Note;
+use crate::par::by_chunks;
 use crate::params;
 
 /// How the points cover the sphere of directions.
@@ -26,30 +26,53 @@ pub struct Coverage {
 
 pub(super) const FACE_NAMES: [&str; 6] = ["+x", "-x", "+y", "-y", "+z", "-z"];
 
-/// The sums of one chunk of points in [`coverage`]'s first pass.
+/// The sums of one chunk of points in [`coverage`]'s pass.
 #[derive(Default)]
 struct DirectionSums {
-    scatter: nalgebra::Matrix3<f64>,
+    /// `Σ d dᵀ` of the unit directions, upper triangle (xx, xy, xz, yy, yz, zz).
+    scatter: [f64; 6],
     mean_dir: Vector3<f64>,
     faces: [usize; 6],
+    /// `Σ y` and `Σ y yᵀ` (upper triangle) of `y = x + b`.
     sum: Vector3<f64>,
+    squares: [f64; 6],
 }
 
-/// Coverage of the sphere by the directions of `x + b`. Two passes over the points, each
-/// summed by chunks like the fit's (every core natively, the same bits everywhere).
+/// The upper triangle of `v vᵀ`, in [`DirectionSums`]' order.
+#[inline(always)]
+fn outer(v: &Vector3<f64>) -> [f64; 6] {
+    [v.x * v.x, v.x * v.y, v.x * v.z, v.y * v.y, v.y * v.z, v.z * v.z]
+}
+
+fn add(sum: &mut [f64; 6], v: [f64; 6]) {
+    for (s, v) in sum.iter_mut().zip(v) {
+        *s += v;
+    }
+}
+
+fn symmetric(u: &[f64; 6]) -> nalgebra::Matrix3<f64> {
+    nalgebra::Matrix3::new(u[0], u[1], u[2], u[1], u[3], u[4], u[2], u[4], u[5])
+}
+
+/// Coverage of the sphere by the directions of `x + b`. One pass over the points, summed by
+/// chunks like the fit's (every core natively, the same bits everywhere). The points'
+/// covariance comes from the sums of `y = x + b`, the data shifted by the fitted centre, so
+/// the one-pass formula `Σ y yᵀ / n − ȳ ȳᵀ` loses nothing to cancellation: `ȳ` is small
+/// next to `y` for points around the sphere.
 pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
     let n = points.len().max(1) as f64;
     let parts = by_chunks(points, |chunk| {
         let mut s = DirectionSums::default();
         for p in chunk {
-            s.sum += p;
             let y = p + bias;
+            s.sum += y;
+            add(&mut s.squares, outer(&y));
             let norm = y.norm();
             if norm == 0.0 {
                 continue;
             }
-            let d = y / norm;
-            s.scatter += d * d.transpose();
+            let d = y * norm.recip();
+            add(&mut s.scatter, outer(&d));
             s.mean_dir += d;
             let axis = d.iamax();
             let face = 2 * axis + usize::from(d[axis] < 0.0);
@@ -59,27 +82,21 @@ pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
         }
         s
     });
-    let mut scatter = nalgebra::Matrix3::<f64>::zeros();
-    let mut mean_dir = Vector3::zeros();
-    let mut faces = [0usize; 6];
-    let mut sum = Vector3::zeros();
+    let mut total = DirectionSums::default();
     for s in &parts {
-        scatter += s.scatter;
-        mean_dir += s.mean_dir;
-        sum += s.sum;
-        for (f, c) in faces.iter_mut().zip(s.faces) {
+        add(&mut total.scatter, s.scatter);
+        total.mean_dir += s.mean_dir;
+        total.sum += s.sum;
+        add(&mut total.squares, s.squares);
+        for (f, c) in total.faces.iter_mut().zip(s.faces) {
             *f += c;
         }
     }
-    let mut ev: Vec<f64> = SymmetricEigen::new(scatter / n).eigenvalues.iter().copied().collect();
+    let DirectionSums { scatter, mean_dir, faces, sum, squares } = total;
+    let mut ev: Vec<f64> = SymmetricEigen::new(symmetric(&scatter) / n).eigenvalues.iter().copied().collect();
     ev.sort_by(f64::total_cmp);
     let mean = sum / n;
-    let cov = by_chunks(points, |chunk| {
-        chunk.iter().fold(nalgebra::Matrix3::zeros(), |a, p| a + (p - mean) * (p - mean).transpose())
-    })
-    .iter()
-    .fold(nalgebra::Matrix3::zeros(), |a, c| a + c)
-        / n;
+    let cov = symmetric(&squares) / n - mean * mean.transpose();
     let cev = SymmetricEigen::new(cov).eigenvalues;
     let (lo, hi) = (cev.min(), cev.max());
     Coverage {

@@ -55,7 +55,6 @@ mod verdict;
 pub use coverage::{coverage, Coverage};
 pub use options::{FitError, FitOptions, JacobianKind, Start};
 pub use problem::residuals;
-pub(crate) use problem::{map_points, update_points};
 pub use report::{FitReport, Level, Unidentifiable, Verdict};
 
 use crate::fit::coverage::coverage_warnings;
@@ -66,6 +65,7 @@ use crate::fit::model::{ErrorModel, ModelKind};
 use crate::fit::problem::Problem;
 use crate::fit::verdict::verdict;
 use crate::lang::Note;
+use crate::par::by_chunks;
 use crate::params;
 
 /// `√(cost / n)`: the RMS of `n` residuals whose squares sum to `cost`.
@@ -133,7 +133,7 @@ pub fn fit_observed(
         return Err(FitError::BadTarget { target });
     }
     // One pass for both: a NaN or infinite coordinate makes the sum of norms non-finite.
-    let norm_sum = points.iter().map(|p| p.norm()).sum::<f64>();
+    let norm_sum = by_chunks(points, |chunk| chunk.iter().map(|p| p.norm()).sum::<f64>()).iter().sum::<f64>();
     if !norm_sum.is_finite() {
         if let Some(index) = points.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
             return Err(FitError::NotFinite { index });
@@ -185,7 +185,10 @@ pub fn fit_observed(
     let run = lm::minimize_observed(&problem, &start, Some(&bounds), &options.lm, observer)?;
     let model = ErrorModel::new(kind, run.params.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
     let init_model = ErrorModel::new(kind, init.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
-    let cost_before = problem.accumulate(&init, false).cost;
+    // LM's first cost is the cost at `init` when it started there (no bound moved it).
+    let inside = init.iter().zip(bounds.min.iter().zip(&bounds.max)).all(|(p, (lo, hi))| lo <= p && p <= hi);
+    let cost_before =
+        if start == init && inside { run.initial_cost } else { problem.accumulate(&init, false).cost };
     let cost_after = run.cost;
     let (residuals_before, residuals_after) = if options.per_point {
         (residuals(points, &init_model, target), residuals(points, &model, target))

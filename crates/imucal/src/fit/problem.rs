@@ -1,12 +1,13 @@
 //! The fit as a least-squares problem: one pass over the points accumulates the cost, `JᵀJ`
-//! and `Jᵀr` (analytic, or `lm.m`'s forward differences), chunked so native builds use
-//! every core and every target gets the same bits.
+//! and `Jᵀr` (analytic, or `lm.m`'s forward differences), by chunks ([`par::by_chunks`]) so
+//! native builds use every core and every target gets the same bits.
 
 use nalgebra::{DMatrix, Vector3};
 
 use crate::fit::lm::{self, LeastSquares, Normal};
 use crate::fit::model::{ErrorModel, Evaluator, ModelKind, MAX_PARAMS};
 use crate::fit::options::JacobianKind;
+use crate::par::{self, by_chunks};
 
 /// The fit as a [`LeastSquares`] problem over borrowed points.
 #[derive(Debug, Clone, Copy)]
@@ -80,87 +81,6 @@ impl Problem<'_> {
         });
         Sums::total(&partial).into_normal(p.len())
     }
-}
-
-/// Points per partial sum in a pass.
-pub(super) const CHUNK: usize = 1 << 15;
-
-/// `f` of every chunk of `CHUNK` points, in order. Native builds spread the chunks over the
-/// cores (a 1e6-sample pass is 31 chunks); the wasm module runs them one after another. The
-/// chunks and the order their sums are added in do not depend on the number of threads, so
-/// the page and `calib` get the same bits.
-pub(super) fn by_chunks<T: Send>(points: &[Vector3<f64>], f: impl Fn(&[Vector3<f64>]) -> T + Sync) -> Vec<T> {
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let chunks: Vec<&[Vector3<f64>]> = points.chunks(CHUNK).collect();
-        if threads > 1 && chunks.len() > 1 {
-            let per_thread = chunks.len().div_ceil(threads);
-            let f = &f;
-            return std::thread::scope(|scope| {
-                let workers: Vec<_> = chunks
-                    .chunks(per_thread)
-                    .map(|group| scope.spawn(move || group.iter().map(|c| f(c)).collect::<Vec<T>>()))
-                    .collect();
-                workers
-                    .into_iter()
-                    .flat_map(|w| match w.join() {
-                        Ok(parts) => parts,
-                        Err(panic) => std::panic::resume_unwind(panic),
-                    })
-                    .collect()
-            });
-        }
-    }
-    points.chunks(CHUNK).map(f).collect()
-}
-
-/// `f` of every point, in order. Native builds fill the output on every core, in one
-/// contiguous run of points per thread; each value depends on its point alone, so the
-/// result does not depend on the number of threads. The per-point vectors of a fit
-/// (residuals, calibrated points) are most of its time after LM on a large log.
-pub(crate) fn map_points<T: Clone + Default + Send>(
-    points: &[Vector3<f64>],
-    f: impl Fn(&Vector3<f64>) -> T + Sync,
-) -> Vec<T> {
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-        if threads > 1 && points.len() > CHUNK {
-            // Zero-filled numbers come from the allocator as untouched pages, so their page
-            // faults happen in the threads that write them.
-            let mut out = vec![T::default(); points.len()];
-            let per_thread = points.len().div_ceil(threads);
-            let f = &f;
-            std::thread::scope(|scope| {
-                for (out, points) in out.chunks_mut(per_thread).zip(points.chunks(per_thread)) {
-                    scope.spawn(move || out.iter_mut().zip(points).for_each(|(o, p)| *o = f(p)));
-                }
-            });
-            return out;
-        }
-    }
-    points.iter().map(f).collect()
-}
-
-/// `f` applied to every point in place, on every core natively like [`map_points`] (a
-/// 1e6-sample log's points are 24 MB: changed where they are, no new buffer to fault in).
-pub(crate) fn update_points(points: &mut [Vector3<f64>], f: impl Fn(&Vector3<f64>) -> Vector3<f64> + Sync) {
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-        if threads > 1 && points.len() > CHUNK {
-            let per_thread = points.len().div_ceil(threads);
-            let f = &f;
-            std::thread::scope(|scope| {
-                for part in points.chunks_mut(per_thread) {
-                    scope.spawn(move || part.iter_mut().for_each(|p| *p = f(p)));
-                }
-            });
-            return;
-        }
-    }
-    points.iter_mut().for_each(|p| *p = f(p));
 }
 
 /// Points whose Jacobian rows are summed together into `JᵀJ`. Summed point by point, each
@@ -301,5 +221,5 @@ impl LeastSquares for Problem<'_> {
 /// `‖h(xₖ)‖ − target` for every point.
 pub fn residuals(points: &[Vector3<f64>], model: &ErrorModel, target: f64) -> Vec<f64> {
     let ev = Evaluator::new(model);
-    map_points(points, |x| ev.residual(x, target))
+    par::map(points, |x| ev.residual(x, target))
 }

@@ -1,17 +1,14 @@
 use super::*;
 use crate::fit::lm::Normal;
-use crate::fit::problem::{by_chunks, CHUNK};
 use crate::lang::Bilingual;
+use crate::par::CHUNK;
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 #[test]
-fn chunks_come_back_in_order_whatever_the_threads() {
+fn a_pass_is_the_ordered_sum_of_its_chunks() {
     let points: Vec<Vector3<f64>> = (0..3 * CHUNK + 5).map(|k| Vector3::new(k as f64, 0.0, 0.0)).collect();
-    let firsts = by_chunks(&points, |chunk| (chunk[0].x, chunk.len()));
-    let want: Vec<(f64, usize)> = points.chunks(CHUNK).map(|c| (c[0].x, c.len())).collect();
-    assert_eq!(firsts, want);
     // A pass over them is the ordered sum of the chunks' sums, bit for bit.
     let problem =
         Problem { points: &points, kind: ModelKind::Diag, target: 1.0, jacobian: JacobianKind::Analytic };
@@ -22,18 +19,6 @@ fn chunks_come_back_in_order_whatever_the_threads() {
         cost += Problem { points: chunk, ..problem }.accumulate(&p, true).cost;
     }
     assert_eq!(whole.cost.to_bits(), cost.to_bits());
-}
-
-#[test]
-fn map_points_is_the_sequential_map_whatever_the_threads() {
-    let points: Vec<Vector3<f64>> =
-        (0..3 * CHUNK + 5).map(|k| Vector3::new(k as f64, 0.5, -(k as f64).sqrt())).collect();
-    let f = |x: &Vector3<f64>| x.norm() - 1.0;
-    let want: Vec<f64> = points.iter().map(f).collect();
-    let got = map_points(&points, f);
-    assert_eq!(got.len(), want.len());
-    assert!(got.iter().zip(&want).all(|(a, b)| a.to_bits() == b.to_bits()));
-    assert!(map_points(&points[..0], f).is_empty());
 }
 
 fn sphere(n: usize, g: f64) -> Vec<Vector3<f64>> {

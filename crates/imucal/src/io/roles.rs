@@ -25,6 +25,7 @@
 use serde::Serialize;
 
 use crate::lang::Note;
+use crate::par::by_records;
 use crate::params;
 use crate::samples::Samples;
 
@@ -96,36 +97,74 @@ struct VectorStats {
     constant: bool,
 }
 
+/// The sums behind [`VectorStats`] over some records.
+#[derive(Default)]
+struct VectorSums {
+    n: usize,
+    sum: f64,
+    sum2: f64,
+    mean: [f64; 3],
+    nonzero: usize,
+    integers: bool,
+    constant: bool,
+}
+
+impl VectorSums {
+    /// The sums of the records in `values` (`fields` values each): `start` is the first
+    /// record's vector, which a constant log repeats.
+    fn of(values: &[f64], fields: usize, first: usize, start: &[f64]) -> VectorSums {
+        let mut s = VectorSums { integers: true, constant: true, ..VectorSums::default() };
+        for r in values.chunks_exact(fields) {
+            let v = &r[first..first + 3];
+            if v.iter().any(|x| *x != 0.0) {
+                s.nonzero += 1;
+            }
+            if v != start {
+                s.constant = false;
+            }
+            if !v.iter().all(|x| x.is_finite()) {
+                continue;
+            }
+            // A whole number survives the round trip through i64 (counts are far below 2⁶³);
+            // the cast is one instruction where `fract` is a libm call on every value.
+            s.integers &= v.iter().all(|&x| x as i64 as f64 == x);
+            let norm2 = v.iter().map(|x| x * x).sum::<f64>();
+            s.n += 1;
+            s.sum += norm2.sqrt();
+            s.sum2 += norm2;
+            for (m, x) in s.mean.iter_mut().zip(v) {
+                *m += x;
+            }
+        }
+        s
+    }
+
+    fn merge(mut self, other: &VectorSums) -> VectorSums {
+        self.n += other.n;
+        self.sum += other.sum;
+        self.sum2 += other.sum2;
+        for (m, o) in self.mean.iter_mut().zip(other.mean) {
+            *m += o;
+        }
+        self.nonzero += other.nonzero;
+        self.integers &= other.integers;
+        self.constant &= other.constant;
+        self
+    }
+}
+
 fn vector_stats(samples: &Samples, first: usize) -> Option<VectorStats> {
     if first + 3 > samples.fields {
         return None;
     }
-    let (mut n, mut sum, mut sum2) = (0usize, 0.0, 0.0);
-    let mut mean = [0.0; 3];
-    let (mut nonzero, mut integers, mut constant) = (0usize, true, true);
-    let start = samples.record(0)?.get(first..first + 3)?.to_vec();
-    for r in samples.records() {
-        let v = &r[first..first + 3];
-        if v.iter().any(|x| *x != 0.0) {
-            nonzero += 1;
-        }
-        if v != start.as_slice() {
-            constant = false;
-        }
-        if !v.iter().all(|x| x.is_finite()) {
-            continue;
-        }
-        // A whole number survives the round trip through i64 (counts are far below 2⁶³); the
-        // cast is one instruction where `fract` is a libm call on every value.
-        integers &= v.iter().all(|&x| x as i64 as f64 == x);
-        let norm2 = v.iter().map(|x| x * x).sum::<f64>();
-        n += 1;
-        sum += norm2.sqrt();
-        sum2 += norm2;
-        for (m, x) in mean.iter_mut().zip(v) {
-            *m += x;
-        }
-    }
+    let start = samples.record(0)?.get(first..first + 3)?;
+    // By chunks of records (every core natively): a 1e6-sample log is read in one pass.
+    let parts = by_records(&samples.values, samples.fields, |values| {
+        VectorSums::of(values, samples.fields, first, start)
+    });
+    let empty = VectorSums { integers: true, constant: true, ..VectorSums::default() };
+    let VectorSums { n, sum, sum2, mean, nonzero, integers, constant } =
+        parts.iter().fold(empty, VectorSums::merge);
     if n == 0 {
         return None;
     }
