@@ -37,7 +37,7 @@ def met(ok):
 
 
 def targets(by):
-    """The targets of issue 11, each with its value from this run and met / not met."""
+    """The targets of issues 11 and 14, each with its value from this run and met / not met."""
     rows = []
     fits = by.get("fit", [])
     n = max((r["n"] for r in fits), default=0)
@@ -52,6 +52,12 @@ def targets(by):
             f"{k:.1f}× reading + fitting ({secs(core['total_s'])} against {secs(sc['read_s'] + sc['fit_s'])}); "
             f"whole processes {k_proc:.1f}×",
             met(k >= 10),
+        ))
+        whole = sc["fit_s"] / r["calib"]["wall_s"]
+        rows.append((
+            f"the whole `calib fit mag --model sym --json` process on {n:,} samples ≥ 15× faster than SciPy's fit alone",
+            f"{whole:.1f}× ({secs(r['calib']['wall_s'])} against {secs(sc['fit_s'])})",
+            met(whole >= 15),
         ))
     for r in fits:
         if r["n"] != n:

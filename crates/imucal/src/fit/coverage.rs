@@ -71,7 +71,7 @@ pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
             if norm == 0.0 {
                 continue;
             }
-            let d = y * norm.recip();
+            let d = y / norm;
             add(&mut s.scatter, outer(&d));
             s.mean_dir += d;
             let axis = d.iamax();
