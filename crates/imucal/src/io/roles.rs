@@ -119,7 +119,8 @@ impl VectorSums {
             if v.iter().any(|x| *x != 0.0) {
                 s.nonzero += 1;
             }
-            if v != start {
+            // Once false, neither test is made again (most logs fail both at their first records).
+            if s.constant && v != start {
                 s.constant = false;
             }
             if !v.iter().all(|x| x.is_finite()) {
@@ -127,7 +128,9 @@ impl VectorSums {
             }
             // A whole number survives the round trip through i64 (counts are far below 2⁶³);
             // the cast is one instruction where `fract` is a libm call on every value.
-            s.integers &= v.iter().all(|&x| x as i64 as f64 == x);
+            if s.integers {
+                s.integers = v.iter().all(|&x| x as i64 as f64 == x);
+            }
             let norm2 = v.iter().map(|x| x * x).sum::<f64>();
             s.n += 1;
             s.sum += norm2.sqrt();
