@@ -362,24 +362,50 @@ pub fn undo_mag(points: &[Vector3<f64>], cal: &MagCal, undo: Undo) -> Result<Vec
 
 /// [`undo_mag`] over the points' own buffer; on an error the points are unchanged.
 pub fn undo_mag_in_place(points: &mut [Vector3<f64>], cal: &MagCal, undo: Undo) -> Result<(), Px4Error> {
-    let off = Vector3::from(cal.off);
-    match undo {
-        Undo::Course => {
-            check_scale(&cal.scale, &mag_param_names(0)[3..6])?;
-            let scale = Vector3::from(cal.scale);
-            par::update(points, |c| (*c + off).component_div(&scale));
-        }
-        Undo::Px4 => {
-            let s = cal.matrix();
-            let determinant = s.determinant();
-            // Relative to the scale of S, so a tiny but well-conditioned S is still accepted.
-            let size = s.norm().max(f64::MIN_POSITIVE);
-            let inverse = s.try_inverse().filter(|_| determinant.abs() > 1e-12 * size.powi(3));
-            let inverse = inverse.ok_or(Px4Error::SingularScale { determinant })?;
-            par::update(points, |c| inverse * c + off);
+    let undo = MagUndo::new(cal, undo)?;
+    par::update(points, |c| undo.apply(c));
+    Ok(())
+}
+
+/// PX4's magnetometer calibration undone one vector at a time ([`undo_mag`]), checked once.
+#[derive(Debug, Clone, Copy)]
+pub enum MagUndo {
+    /// `(c + OFF) / SCALE`, the course scripts' way.
+    Course { off: Vector3<f64>, scale: Vector3<f64> },
+    /// `S⁻¹ c + OFF`, PX4's exact inverse.
+    Px4 { inverse: Matrix3<f64>, off: Vector3<f64> },
+}
+
+impl MagUndo {
+    /// The undo of `cal`; a zero scale ([`Undo::Course`]) or a singular `S` ([`Undo::Px4`])
+    /// is refused.
+    pub fn new(cal: &MagCal, undo: Undo) -> Result<MagUndo, Px4Error> {
+        let off = Vector3::from(cal.off);
+        match undo {
+            Undo::Course => {
+                check_scale(&cal.scale, &mag_param_names(0)[3..6])?;
+                Ok(MagUndo::Course { off, scale: Vector3::from(cal.scale) })
+            }
+            Undo::Px4 => {
+                let s = cal.matrix();
+                let determinant = s.determinant();
+                // Relative to the scale of S, so a tiny but well-conditioned S is still accepted.
+                let size = s.norm().max(f64::MIN_POSITIVE);
+                let inverse = s.try_inverse().filter(|_| determinant.abs() > 1e-12 * size.powi(3));
+                let inverse = inverse.ok_or(Px4Error::SingularScale { determinant })?;
+                Ok(MagUndo::Px4 { inverse, off })
+            }
         }
     }
-    Ok(())
+
+    /// The raw vector behind the calibrated `c`.
+    #[inline]
+    pub fn apply(&self, c: &Vector3<f64>) -> Vector3<f64> {
+        match self {
+            MagUndo::Course { off, scale } => (c + off).component_div(scale),
+            MagUndo::Px4 { inverse, off } => inverse * c + off,
+        }
+    }
 }
 
 /// PX4's magnetometer correction, `S (raw − OFF)`.
