@@ -58,7 +58,7 @@ pub(crate) fn by_records<T: Send>(values: &[f64], width: usize, f: impl Fn(&[f64
 /// `f` of every item, in order: each thread fills one contiguous run of the output. Each
 /// value depends on its item alone, so the result does not depend on the threads.
 pub(crate) fn map<I: Sync, T: Clone + Default + Send>(items: &[I], f: impl Fn(&I) -> T + Sync) -> Vec<T> {
-    map_runs(items, 1, |run, out| out.iter_mut().zip(run).for_each(|(o, i)| *o = f(i)))
+    map_runs(items, 1, |one| f(&one[0]))
 }
 
 /// `f` of every record of `width` values (a [`Samples`] table's `values`), in order.
@@ -69,35 +69,32 @@ pub(crate) fn map_records<T: Clone + Default + Send>(
     width: usize,
     f: impl Fn(&[f64]) -> T + Sync,
 ) -> Vec<T> {
-    let width = width.max(1);
-    map_runs(values, width, |run, out| {
-        out.iter_mut().zip(run.chunks_exact(width)).for_each(|(o, r)| *o = f(r))
-    })
+    map_runs(values, width.max(1), f)
 }
 
-/// One output per `width` items, each thread filling its own run of outputs from its run
-/// of items with `fill(items, outputs)`.
+/// `f` of every run of `width` items, in order (a partial run at the end is none).
 fn map_runs<I: Sync, T: Clone + Default + Send>(
     items: &[I],
     width: usize,
-    fill: impl Fn(&[I], &mut [T]) + Sync,
+    f: impl Fn(&[I]) -> T + Sync,
 ) -> Vec<T> {
-    // Zero-filled numbers come from the allocator as untouched pages, so their page faults
-    // happen in the threads that write them.
-    let mut out = vec![T::default(); items.len() / width];
+    let n = items.len() / width;
     let threads = threads();
-    if threads > 1 && out.len() > CHUNK {
-        let per_thread = out.len().div_ceil(threads);
-        let fill = &fill;
+    if threads > 1 && n > CHUNK {
+        // Zero-filled numbers come from the allocator as untouched pages, so their page
+        // faults happen in the threads that write them.
+        let mut out = vec![T::default(); n];
+        let per_thread = n.div_ceil(threads);
+        let f = &f;
         std::thread::scope(|scope| {
             for (out, run) in out.chunks_mut(per_thread).zip(items.chunks(per_thread * width)) {
-                scope.spawn(move || fill(run, out));
+                scope.spawn(move || out.iter_mut().zip(run.chunks_exact(width)).for_each(|(o, r)| *o = f(r)));
             }
         });
-    } else {
-        fill(items, &mut out);
+        return out;
     }
-    out
+    // One thread (the wasm module): collected as made, without filling the output first.
+    items.chunks_exact(width).map(f).collect()
 }
 
 /// `f` applied to every item in place, each thread over its own run: a 1e6-sample log's
