@@ -82,12 +82,12 @@ pub(crate) fn mean_norm(points: &[Vector3<f64>]) -> f64 {
 }
 
 /// The sum and the count of the finite values: one chunk's part of a mean.
-pub(crate) fn finite_sum(values: impl Iterator<Item = f64>) -> (f64, usize) {
+fn finite_sum(values: impl Iterator<Item = f64>) -> (f64, usize) {
     values.filter(|n| n.is_finite()).fold((0.0, 0), |(s, c), n| (s + n, c + 1))
 }
 
 /// The mean of the chunks' [`finite_sum`]s, added in order; NaN for no value.
-pub(crate) fn finite_mean(parts: &[(f64, usize)]) -> f64 {
+fn finite_mean(parts: &[(f64, usize)]) -> f64 {
     let (sum, count) = parts.iter().fold((0.0, 0), |(s, c), (cs, cc)| (s + cs, c + cc));
     if count == 0 {
         return f64::NAN;

@@ -35,32 +35,27 @@ pub fn calibrate_mag(
     let choice = fields::choose(samples, &roles, request.fields, None, true)?;
     check_signal(samples)?;
     let cal = mag_cal(&request.cal)?;
-    // Undone and normalised on the way from the samples into the points' one buffer: a
-    // 1e6-sample log's vectors are 24 MB, and each new buffer costs its page faults.
-    let undo = px4::MagUndo::new(&cal, request.undo)?;
-    let (f, width) = (choice.fields, samples.fields.max(1));
-    let raw = |r: &[f64]| match r.get(f..f + 3) {
-        Some(&[x, y, z]) => undo.apply(&Vector3::new(x, y, z)),
-        _ => Vector3::repeat(f64::NAN),
-    };
-    let mean_norm = checks::finite_mean(&par::by_records(&samples.values, width, |values| {
-        checks::finite_sum(values.chunks_exact(width).map(|r| raw(r).norm()))
-    }));
+    // Undone, then normalised, in the one buffer: a 1e6-sample log's vectors are 24 MB, and
+    // each new buffer costs its page faults.
+    let mut normalised = samples.vectors(choice.fields);
+    px4::undo_mag_in_place(&mut normalised, &cal, request.undo)?;
+    let mean_norm = checks::mean_norm(&normalised);
     let unit = if mean_norm.is_finite() && mean_norm > 0.0 { mean_norm } else { 1.0 };
-    let normalised = par::map_records(&samples.values, width, |r| raw(r) / unit);
+    par::update(&mut normalised, |v| v / unit);
     let keep = request.per_point(normalised.len());
     let report = fit_points(&normalised, &request.fit_options(1.0, normalised.len()), progress)?;
     // PX4's own calibration is the log as recorded: its residuals come from the samples.
+    let f = choice.fields;
     let px4_residual = |r: &[f64]| match r.get(f..f + 3) {
         Some(&[x, y, z]) => Vector3::new(x, y, z).norm() / unit - 1.0,
         _ => f64::NAN,
     };
-    let cost_px4 = par::by_records(&samples.values, width, |values| {
-        values.chunks_exact(width).map(|r| px4_residual(r).powi(2)).sum::<f64>()
+    let cost_px4 = par::by_records(&samples.values, samples.fields, |values| {
+        values.chunks_exact(samples.fields.max(1)).map(|r| px4_residual(r).powi(2)).sum::<f64>()
     })
     .iter()
     .sum();
-    let residuals_px4 = keep.then(|| par::map_records(&samples.values, width, px4_residual));
+    let residuals_px4 = keep.then(|| par::map_records(&samples.values, samples.fields, px4_residual));
     let bias_gauss = report.bias.map(|b| b * unit);
     let px4_params = match report.model {
         // h = S (x/m + b) = (S/m)(x + m b): in gauss the matrix is S/m and the offset −m b;
