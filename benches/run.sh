@@ -89,7 +89,9 @@ part fit && for n in $SIZES; do
     core_one=$(taskset -c 0 $BENCH fit "$log" "$model" "$REPEATS")
     node=$(node benches/wasm_fit.mjs fit "$log" "$model" "$REPEATS")
     scipy_proc=$(timed python3 benches/scipy_fit.py "$log" "$model" 1)
-    scipy=$(cat "$OUT/last.out")
+    # SciPy's read and fit alone: the median of REPEATS in one process, like calib's median
+    # of REPEATS processes (one fit's time moves by a third from run to run here).
+    scipy=$(python3 benches/scipy_fit.py "$log" "$model" "$REPEATS")
     record "{\"kind\":\"fit\",\"n\":$n,\"model\":\"$model\",\"calib\":$calib,\"calib_cost\":$calib_cost,\"core\":$core,\"core_closed_form\":$core_cf,\"core_one_core\":$core_one,\"wasm\":$node,\"scipy_process\":$scipy_proc,\"scipy\":$scipy}"
   done
 done
