@@ -31,39 +31,34 @@ export class Engine {
       if (!this.ready) this.onFatal?.(err);
       else this.crash(err);
     };
-    // Calls wait until the new worker has every kept file (a File is read again first).
-    this.reposted = Promise.all([...this.files].map(([slot, data]) => this.postFile(slot, data)));
-  }
-
-  /** Posts a kept file to the worker: a File is read again (off this thread), a buffer copied. */
-  postFile(slot, data, keep = null) {
-    if (data instanceof Blob) {
-      return data.arrayBuffer().then((buf) => {
-        // A newer file for this slot may have been posted meanwhile.
-        if (this.files.get(slot) === data) this.worker.postMessage({ op: 'file', slot, bytes: buf, keep }, [buf]);
-      });
-    }
-    const copy = data.slice(0);
-    this.worker.postMessage({ op: 'file', slot, bytes: copy, keep }, [copy]);
-    return Promise.resolve();
+    // The new worker gets every kept file before any call (it reads a File before the
+    // messages after it).
+    for (const [slot, data] of this.files) this.postFile(slot, data);
   }
 
   /**
-   * Keeps `buf` (ArrayBuffer) under `slot` and hands the worker a transferred copy; given
-   * the `file` it was read from, `buf` itself is handed over (detached here) and the File
-   * kept instead, since copying a 100 MB log blocked this thread for over 100 ms. With
-   * `keep` ({name, truth}) the worker also stores the file for the next visit (IndexedDB),
-   * so the copy into storage of a large file never blocks this thread. Resolves to whether
-   * it was stored (false: too big), or null when that is unknown or not asked.
+   * Posts a kept file to the worker: a File itself, which the worker reads (reading a
+   * 123 MB log here blocked this thread for 150–360 ms), or a copy of a buffer.
    */
-  setFile(slot, buf, keep = null, file = null) {
-    if (file) {
-      this.files.set(slot, file);
-      this.worker.postMessage({ op: 'file', slot, bytes: buf, keep }, [buf]);
-    } else {
-      this.files.set(slot, buf);
-      this.postFile(slot, buf, keep);
+  postFile(slot, data, keep = null) {
+    if (data instanceof Blob) {
+      this.worker.postMessage({ op: 'file', slot, file: data, keep });
+      return;
     }
+    const copy = data.slice(0);
+    this.worker.postMessage({ op: 'file', slot, bytes: copy, keep }, [copy]);
+  }
+
+  /**
+   * Keeps `data` under `slot` and hands it to the worker: a File (the worker reads it; this
+   * thread never holds its bytes), or an ArrayBuffer (the worker gets a copy). With `keep`
+   * ({name, truth}) the worker also stores the file for the next visit (IndexedDB), so the
+   * copy into storage of a large file never blocks this thread. Resolves to whether it was
+   * stored (false: too big), or null when that is unknown or not asked.
+   */
+  setFile(slot, data, keep = null) {
+    this.files.set(slot, data);
+    this.postFile(slot, data, keep);
     if (!keep) return Promise.resolve(null);
     this.keeping.get(slot)?.(null);
     return new Promise((resolve) => this.keeping.set(slot, resolve));
@@ -76,11 +71,8 @@ export class Engine {
   message(w, msg) {
     if (w !== this.worker) return; // a terminated worker's late message
     if (msg.type === 'ready') {
-      this.reposted.then(() => {
-        if (w !== this.worker) return;
-        this.ready = true;
-        this.pump();
-      });
+      this.ready = true;
+      this.pump();
       return;
     }
     if (msg.type === 'fatal') {

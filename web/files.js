@@ -67,28 +67,23 @@ export function renderCalFrom(sensor) {
 export async function handleFile(slot, file, { routed = false } = {}) {
   if (!file) return;
   if (!routed && /\.params$/i.test(file.name) && slot !== 'att') return handleParams(slot, file);
-  let buf;
-  try {
-    buf = await file.arrayBuffer();
-  } catch (e) {
-    setMsg(`err-${slot}-file`, both('err.read', { detail: e.message }));
-    return;
-  }
   if (slot !== 'att') calForNewLog(slot, file.name);
-  await loadBytes(slot, file.name, buf, { persist: true, file });
+  // The worker reads the File itself: this thread never holds a large log's bytes.
+  await loadBytes(slot, file.name, file, { persist: true });
 }
 
 /**
- * Loads a log into `slot`. `stream` is set for a live capture whose IMU stream PX4 had
- * calibrated (its message name), so the CAL line can say what the values must undo; `file`
- * is the File the bytes were read from (the engine keeps it instead of a copy of them).
+ * Loads a log into `slot`: `data` is its bytes (an ArrayBuffer) or the File they are in.
+ * `stream` is set for a live capture whose IMU stream PX4 had calibrated (its message
+ * name), so the CAL line can say what the values must undo.
  */
-export async function loadBytes(slot, name, buf, { truth = null, persist = false, stream = null, file = null } = {}) {
-  state.files[slot] = { name, truth, stream, info: null, bad: false, size: buf.byteLength };
+export async function loadBytes(slot, name, data, { truth = null, persist = false, stream = null } = {}) {
+  const size = data instanceof Blob ? data.size : data.byteLength;
+  state.files[slot] = { name, truth, stream, info: null, bad: false, size };
   state.warnings[slot] = [];
   // The worker stores the file for the next visit (a copy of a large file into IndexedDB
   // blocked this thread for 60-120 ms).
-  const kept = state.engine.setFile(slot, buf, persist ? { name, truth, stream } : null, file);
+  const kept = state.engine.setFile(slot, data, persist ? { name, truth, stream } : null);
   setMsg(`err-${slot}-file`, null);
   if (persist) {
     store.pending(1);

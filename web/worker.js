@@ -6,6 +6,9 @@
 //
 // main → worker
 //   {op: 'file', slot, bytes: ArrayBuffer, keep} keep a file for later calls; bytes are TRANSFERRED.
+//   {op: 'file', slot, file: File, keep}         the same for a File, read here first (later
+//                                                messages wait; an unreadable one answers
+//                                                the next call with worker.unreadable_file).
 //                                                slot is 'acc' | 'att' | 'mag'. With keep
 //                                                ({name, truth, stream}) the file is also stored for the
 //                                                next visit (store.saveFile) → {type: 'kept', slot,
@@ -92,9 +95,19 @@ function noFile(slot) {
   return err;
 }
 
+/** Why a posted File could not be read, by slot: the next call on that slot says so. */
+const unreadable = new Map();
+
+function unreadableFile(e) {
+  const err = new Error(`The file could not be read: ${e?.message ?? e}`);
+  err.zh = `无法读取文件：${e?.message ?? e}`;
+  err.code = 'worker.unreadable_file';
+  return err;
+}
+
 function bytesOf(slot) {
   const b = files.get(slot);
-  if (!b) throw noFile(slot);
+  if (!b) throw unreadable.get(slot) ?? noFile(slot);
   return b;
 }
 
@@ -194,6 +207,22 @@ const ops = {
 };
 
 function handle(msg) {
+  if (msg.op === 'file' && msg.file) {
+    // A dropped File is read here, off the page's thread; the messages after it wait.
+    files.delete(msg.slot);
+    unreadable.delete(msg.slot);
+    reading = msg.file.arrayBuffer().then(
+      (bytes) => handle({ ...msg, file: null, bytes }),
+      (e) => {
+        unreadable.set(msg.slot, unreadableFile(e));
+        if (msg.keep) self.postMessage({ type: 'kept', slot: msg.slot, kept: null });
+      },
+    ).finally(() => {
+      reading = null;
+      drain();
+    });
+    return;
+  }
   if (msg.op === 'file') {
     files.set(msg.slot, new Uint8Array(msg.bytes));
     if (msg.keep) {
@@ -206,6 +235,7 @@ function handle(msg) {
   }
   if (msg.op === 'drop') {
     files.delete(msg.slot);
+    unreadable.delete(msg.slot);
     return;
   }
   const { id } = msg;
@@ -231,19 +261,24 @@ function reply(id, result) {
   self.postMessage({ id, type: 'result', result }, [...transferables(moved)]);
 }
 
-// Messages that arrive while the module loads wait here.
+// Messages that arrive while the module loads, or while a File is read, wait here.
 const early = [];
 let ready = false;
+let reading = null;
 self.onmessage = (ev) => {
-  if (ready) handle(ev.data);
-  else early.push(ev.data);
+  early.push(ev.data);
+  drain();
 };
+
+function drain() {
+  while (ready && !reading && early.length) handle(early.shift());
+}
 
 init()
   .then(() => {
     ready = true;
     self.postMessage({ type: 'ready' });
-    for (const m of early.splice(0)) handle(m);
+    drain();
   })
   .catch((e) => {
     self.postMessage({ type: 'fatal', error: errorOf(e) });
