@@ -327,7 +327,6 @@ export const dict = {
     en: 'The background computation stopped unexpectedly ({detail}). It has been restarted; try again.',
     zh: '后台计算意外中止（{detail}），已重新启动，请重试。',
   },
-  'err.read': { en: 'The file could not be read: {detail}', zh: '无法读取文件：{detail}' },
   'err.unknown': { en: 'Unexpected error: {detail}', zh: '意外错误：{detail}' },
 
   'tab.live': { en: '4 · Live capture', zh: '4 · 实时采集' },

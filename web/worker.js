@@ -211,14 +211,15 @@ function handle(msg) {
     // A dropped File is read here, off the page's thread; the messages after it wait.
     files.delete(msg.slot);
     unreadable.delete(msg.slot);
-    reading = msg.file.arrayBuffer().then(
+    reading = true;
+    msg.file.arrayBuffer().then(
       (bytes) => handle({ ...msg, file: null, bytes }),
       (e) => {
         unreadable.set(msg.slot, unreadableFile(e));
         if (msg.keep) self.postMessage({ type: 'kept', slot: msg.slot, kept: null });
       },
     ).finally(() => {
-      reading = null;
+      reading = false;
       drain();
     });
     return;
@@ -264,7 +265,7 @@ function reply(id, result) {
 // Messages that arrive while the module loads, or while a File is read, wait here.
 const early = [];
 let ready = false;
-let reading = null;
+let reading = false; // a File is being read: the messages after it wait
 self.onmessage = (ev) => {
   early.push(ev.data);
   drain();

@@ -168,6 +168,33 @@ labTest('#6 a log of zeros is refused next to the file: "every sample is zero", 
   }
 });
 
+labTest('a dropped file the worker cannot read is named next to the file, in both languages', async () => {
+  const { page } = lab;
+  // The worker reads a dropped File itself; make that read fail there, as for a file that
+  // was removed from the disk after it was chosen.
+  const worker = page.workers().find((w) => /\/worker\.js/.test(w.url()));
+  assert.ok(worker, `the lab's worker runs (workers: ${page.workers().map((w) => w.url())})`);
+  await worker.evaluate(() => {
+    self.__arrayBuffer = Blob.prototype.arrayBuffer;
+    Blob.prototype.arrayBuffer = () => Promise.reject(new Error('the file was removed'));
+  });
+  try {
+    const msg = await refused(page, 'gone.bin', mwlog(Array.from({ length: 400 }, (_, k) => [0.1, -0.2, 9.8 + 1e-3 * (k % 7)])));
+    assert.match(msg, /could not be read: the file was removed/, `the message says the file could not be read, and why: "${msg}"`);
+    await page.click('#lang-toggle');
+    await page.waitForFunction(() => document.documentElement.lang.startsWith('zh'));
+    const zh = await page.$eval('#err-acc-file', (e) => (e.hidden ? '' : e.textContent.trim()));
+    assert.match(zh, /无法读取文件/, `the Chinese message says the file could not be read: "${zh}"`);
+    await page.click('#lang-toggle');
+    await page.waitForFunction(() => document.documentElement.lang === 'en');
+  } finally {
+    await worker.evaluate(() => {
+      Blob.prototype.arrayBuffer = self.__arrayBuffer;
+    });
+    await good(page);
+  }
+});
+
 labTest('#6 a constant log is refused next to the file: "constant", in both languages', async () => {
   const { page } = lab;
   try {
