@@ -78,17 +78,14 @@ fn blame(outcome: &mut Outcome, note: Note) {
 
 /// The mean of the points' finite norms; NaN when none is finite.
 pub(crate) fn mean_norm(points: &[Vector3<f64>]) -> f64 {
-    finite_mean(&by_chunks(points, |chunk| finite_sum(chunk.iter().map(|p| p.norm()))))
-}
-
-/// The sum and the count of the finite values: one chunk's part of a mean.
-fn finite_sum(values: impl Iterator<Item = f64>) -> (f64, usize) {
-    values.filter(|n| n.is_finite()).fold((0.0, 0), |(s, c), n| (s + n, c + 1))
-}
-
-/// The mean of the chunks' [`finite_sum`]s, added in order; NaN for no value.
-fn finite_mean(parts: &[(f64, usize)]) -> f64 {
-    let (sum, count) = parts.iter().fold((0.0, 0), |(s, c), (cs, cc)| (s + cs, c + cc));
+    let finite = |chunk: &[Vector3<f64>]| {
+        chunk
+            .iter()
+            .map(|p| p.norm())
+            .filter(|n| n.is_finite())
+            .fold((0.0, 0usize), |(s, c), n| (s + n, c + 1))
+    };
+    let (sum, count) = by_chunks(points, finite).iter().fold((0.0, 0), |(s, c), (cs, cc)| (s + cs, c + cc));
     if count == 0 {
         return f64::NAN;
     }
