@@ -11,6 +11,7 @@ unexport RUSTFLAGS
 WASM_BINDGEN_VERSION = $(shell sed -n '/^name = "wasm-bindgen"$$/{n;s/version = "\(.*\)"/\1/p}' Cargo.lock)
 WASM_OPT := node_modules/.bin/wasm-opt
 TERSER := node_modules/.bin/terser
+TSC := node_modules/.bin/tsc
 # The gate runs the same property-test cases every time (a red CI must mean a change broke
 # something); `make test-native PROPTEST_RNG_SEED=N` explores others, and fuzzing explores more.
 export PROPTEST_RNG_SEED ?= 1
@@ -33,7 +34,7 @@ tools:
 	  echo "Installing wasm-bindgen-cli $(WASM_BINDGEN_VERSION) (takes several minutes once)"; \
 	  cargo install wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION); fi
 	@command -v wasm-pack >/dev/null || { echo "Installing wasm-pack (takes a few minutes once)"; cargo install wasm-pack --locked; }
-	@[ -x $(WASM_OPT) ] && [ -x $(TERSER) ] && [ -d node_modules/playwright-core ] || npm ci --no-fund --no-audit
+	@[ -x $(WASM_OPT) ] && [ -x $(TERSER) ] && [ -x $(TSC) ] && [ -d node_modules/playwright-core ] || npm ci --no-fund --no-audit
 
 # Debian's Chromium for the end-to-end tests (never Debian's binaryen: its wasm-opt corrupts the output).
 tools-test: tools
@@ -47,11 +48,11 @@ tools-test: tools
 # build whole and switches to the next one whole.
 wasm:
 	@# The lab's module, and the live capture's, which the page fetches when its tab opens.
-	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG)
+	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-pack --out-dir ../../$(PKG)
 	@# The same module with the PX4 ULog and ArduPilot DataFlash readers, for the worker when such a log arrives.
-	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG) --out-name imucal_wasm_logs -- --features logs
-	wasm-pack --quiet build crates/imucal-live-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(PKG)
-	wasm-pack --quiet build crates/imucal-exercise-wasm --release --target web --no-typescript --no-pack --out-dir ../../$(EXERCISE_PKG)
+	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-pack --out-dir ../../$(PKG) --out-name imucal_wasm_logs -- --features logs
+	wasm-pack --quiet build crates/imucal-live-wasm --release --target web --no-pack --out-dir ../../$(PKG)
+	wasm-pack --quiet build crates/imucal-exercise-wasm --release --target web --no-pack --out-dir ../../$(EXERCISE_PKG)
 	@# wasm-bindgen's generated glue is minified (8.2 → 5.3 KB gzipped); the page's own scripts are served as written.
 	for m in $(PKG)/imucal_wasm $(PKG)/imucal_wasm_logs $(PKG)/imucal_live_wasm $(EXERCISE_PKG)/imucal_exercise_wasm; do \
 	  $(TERSER) $$m.js --module --compress --mangle --output $$m.js; \
@@ -78,7 +79,9 @@ cli:
 ## --- tests ------------------------------------------------------------------------------
 test: tools-test check test-native test-node wasm test-js test-e2e
 
-check:
+# The page's JavaScript is checked against the modules' declarations, which make wasm writes
+# (web/pkg/*.d.ts, generated from the Rust types), so the check builds the modules first.
+check: wasm
 	cargo fmt --all --check
 	cargo clippy --workspace --all-targets -- -D warnings
 	@# The core's tests are also built for wasm32 (make test-node); lint that build too.
@@ -91,6 +94,9 @@ check:
 	cargo clippy -p imucal --no-default-features --target $(WASM_TARGET) -- -D warnings
 	@# No import cycle in the core, and no folder using one below it (README, Layout).
 	python3 .ci/module-deps.py
+	@# The page's plain JavaScript against the generated declarations (tsconfig.json).
+	$(TSC) -p tsconfig.json
+	$(TSC) -p web/tsconfig.worker.json
 
 test-native:
 	cargo test --workspace

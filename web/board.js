@@ -1,3 +1,4 @@
+// @ts-check
 // Tab 4, the board's parameters beside the live capture (the module's LiveCapture reads and
 // writes them; this file owns the card): the download's progress, the calibration the
 // board applied (which goes with the capture to tab 1 or 3), the board's .params file, and

@@ -1,9 +1,16 @@
+// @ts-check
 // The one DOM helper of the page: elements, number formatting, message boxes, downloads.
 // Every tab's script lays out what the core computed through these; none of them computes.
 
 import { pick } from './i18n.js';
 import { state } from './state.js';
 
+/**
+ * The element with this id. Typed loosely: each caller knows which element its id names
+ * (an input, a canvas, a table), and the page's ids are checked by the browser tests.
+ * @param {string} id
+ * @returns {any}
+ */
 export const $ = (id) => document.getElementById(id);
 export const AXES = ['x', 'y', 'z'];
 

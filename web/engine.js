@@ -1,3 +1,4 @@
+// @ts-check
 // The main thread's side of the worker (see worker.js for the message protocol).
 // One call runs at a time; the rest wait in a queue here, so a call still waiting can be
 // dropped without the worker ever seeing it. Cancelling the running call terminates the

@@ -1,3 +1,4 @@
+// @ts-check
 // The exercise panel: `index.html?exercise=acc-basic&student=ID` (or `exercise=URL` of a JSON
 // file beside the page) opens a course exercise above the tabs: its statement, the student's
 // own data (download, or load into the tab with its CAL values), an answer form whose inputs

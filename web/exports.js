@@ -1,51 +1,55 @@
-// The texts a fit result is downloaded as: PX4 parameters for QGroundControl (written by the
-// module, the one writer of that text), MATLAB lines in the course script's form, the
-// residuals as CSV, the whole result as JSON. The last three are plain formatting of
-// numbers the result already holds, done here rather than in the module.
+// @ts-check
+// The texts a fit result is downloaded as, each written by the module (the same text as
+// `calib`'s): PX4 parameters for QGroundControl, MATLAB lines in the course script's form,
+// the per-point CSV of `calib fit --per-point`, and the whole result as JSON.
 
-import { paramsText as paramsFile } from './pkg/imucal_wasm.js';
+import { paramsText as paramsFile, perPointCsv, matlabText as matlabLines } from './pkg/imucal_wasm.js';
+
+/** @typedef {import('./pkg/imucal_wasm.js').Outcome} Outcome */
 
 /**
- * The QGroundControl `.params` file of the result's `px4_params` ([[name, value], …]), as
- * the core writes it (`paramsText`: each value the float32 a board stores, in its shortest
- * decimal), the same text as `calib` and the page's board downloads.
+ * The QGroundControl `.params` file of the result's `px4_params`: each value the float32 a
+ * board stores, in its shortest decimal.
+ * @param {Outcome} result
  */
 export function paramsText(result) {
-  const p = result.px4_params ?? [];
+  const p = result.px4_params;
   return paramsFile(p.map(([name]) => name), Float64Array.from(p, ([, value]) => value));
 }
 
 /**
- * The course script's form of the fitted model, `K{suffix} = diag([...]); b{suffix} = [...];`
- * (`b` a column; suffix "a" for the accelerometer, "m" for the magnetometer), with the full
- * matrix instead of `diag(...)` for the models that have one. The bias is the fit's `b` in
- * `K (x + b)`. Six decimals, as the course prints them.
+ * `K{suffix} = …; b{suffix} = …;` as the course script writes them.
+ * @param {Outcome} result
+ * @param {string} suffix
  */
 export function matlabText(result, suffix) {
-  const r = result.report;
-  const list = (v) => Array.from(v, (x) => Number(x).toFixed(6)).join(' ');
-  const k = r.model === 'diag' ? `diag([${list(r.scale)}])` : `[${r.matrix.map(list).join('; ')}]`;
-  const b = Array.from(r.bias, (x) => Number(x).toFixed(6)).join('; ');
-  return `K${suffix} = ${k};\nb${suffix} = [${b}];\n`;
+  return matlabLines(result.report, suffix);
 }
 
-/** The residuals per point: `point,before,after[,px4]`. */
+/**
+ * Each point: its record, x, y, z, ‖x‖ and the residuals before and after (and PX4's).
+ * @param {Outcome} result
+ */
 export function csvText(result) {
-  const before = result.report.residuals_before ?? [];
-  const after = result.report.residuals_after ?? [];
-  const px4 = result.residuals_px4;
-  const lines = [px4 ? 'point,before,after,px4' : 'point,before,after'];
-  const n = Math.min(before.length, after.length);
-  for (let k = 0; k < n; k++) lines.push(`${k + 1},${before[k]},${after[k]}${px4 && k < px4.length ? `,${px4[k]}` : ''}`);
-  return lines.join('\n') + '\n';
+  const r = result.report;
+  const px4 = result.residuals_px4 ?? undefined;
+  return perPointCsv(Float64Array.from(result.indices), result.points, result.point_norms, r.residuals_before, r.residuals_after, px4);
 }
 
-/** The whole result, typed arrays as plain arrays. */
+/**
+ * The whole result, typed arrays as plain arrays: the shape `calib fit --json` prints.
+ * @param {Outcome} result
+ */
 export function jsonText(result) {
-  return JSON.stringify(result, (k, v) => (ArrayBuffer.isView(v) ? Array.from(v) : v), 1);
+  return JSON.stringify(result, (k, v) => (ArrayBuffer.isView(v) ? Array.from(/** @type {Float64Array} */ (v)) : v), 1);
 }
 
-/** The text of `format` ('params' | 'matlab' | 'csv' | 'json') for a result of `exp`. */
+/**
+ * The text of `format` for a result of `exp`.
+ * @param {Outcome} result
+ * @param {'acc' | 'mag'} exp
+ * @param {'params' | 'matlab' | 'csv' | 'json'} format
+ */
 export function exportText(result, exp, format) {
   switch (format) {
     case 'params':

@@ -1,3 +1,4 @@
+// @ts-check
 // The page's figures. Each is drawn by the calibration module (imucal-plot: plotters, in
 // Rust, the same code that writes `calib fit --plot` SVG files) on a canvas sized to its
 // CSS size × devicePixelRatio. This file only remembers what each canvas shows, so it can be

@@ -1,3 +1,4 @@
+// @ts-check
 // The file panels of the three experiments: loading a log (file, sample, live capture or a
 // restored copy), its header as the core inspected it, the .params route into the CAL
 // fields, and where each CAL value came from.
@@ -153,7 +154,7 @@ export function renderFile(slot) {
     }
     if (info.wall_clock_s != null) add('hdr.clock', new Date(info.wall_clock_s * 1000).toISOString().replace('T', ' ').slice(0, 19), 'clock');
     add('hdr.timestamps', t(info.has_timestamps ? 'hdr.yes' : 'hdr.no'), 'timestamps');
-    if (info.logged_points != null) add('hdr.logged', String(info.logged_points), 'logged_points');
+    if (info.logged_points.length) add('hdr.logged', String(info.logged_points.length), 'logged_points');
     if (info.kind) add('hdr.kind', t(`kind.${info.kind}`), 'kind');
     // What each field looks like, and why (the core's roles); the fields used come after.
     for (const r of info.roles ?? []) {

@@ -1,3 +1,4 @@
+// @ts-check
 // Running the experiments: debounced fits in the worker, their progress, cancellation, stale
 // results, and where an error is shown. The tabs' scripts render what comes back.
 

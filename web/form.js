@@ -1,3 +1,4 @@
+// @ts-check
 // The fit request read from the form, with every field checked and its problem shown next
 // to it (in both languages).
 

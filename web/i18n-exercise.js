@@ -1,3 +1,4 @@
+// @ts-check
 // The exercise panel's strings, in English and Simplified Chinese, merged into i18n.js's
 // dictionary by exercise.js. A file of their own: the panel is loaded only with ?exercise=,
 // so a first visit of the lab does not carry them.

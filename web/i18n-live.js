@@ -1,3 +1,4 @@
+// @ts-check
 // The capture tab's strings, in English and Simplified Chinese, loaded with the tab
 // (web/tab-live.js) when it first opens; the format is web/i18n.js's.
 

@@ -1,3 +1,4 @@
+// @ts-check
 // Every string the page shows, in English and Simplified Chinese: one entry {en, zh} per key.
 // Static text carries data-i18n="key" (textContent), data-i18n-aria-label, data-i18n-title or
 // data-i18n-placeholder; dynamic text calls t(key, {name: value}).

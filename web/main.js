@@ -1,3 +1,4 @@
+// @ts-check
 // The page: boots the module and the worker, wires the tabs, language, type size and the
 // form's events, and restores the last visit. Each tab has its script (tab-*.js); files.js
 // loads logs, fits.js runs the experiments in the worker (worker.js), dom.js and state.js are

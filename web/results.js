@@ -1,3 +1,4 @@
+// @ts-check
 // A fit's result card, the same for the accelerometer and the magnetometer: the verdict,
 // K and b with their σ, the matrix, the facts, what could not be identified, warnings, every
 // parameter, the simulator's truth; and the downloads. Numbers come from the core as they

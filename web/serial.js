@@ -1,3 +1,4 @@
+// @ts-check
 // The USB serial link to an autopilot (Web Serial): choose and open the port, read it in a
 // loop, write to it, send the ground station's HEARTBEAT once a second, close it. It knows
 // nothing about MAVLink: the bytes go to `onData` and come from the caller.

@@ -1,3 +1,4 @@
+// @ts-check
 // The page's one state object, and the settings that survive a reload (localStorage via
 // store.js): form fields, tab, language, type size, where the CAL values came from.
 

@@ -1,3 +1,4 @@
+// @ts-check
 // Persistence: settings (form values, tab, language, type size) in localStorage; the last
 // loaded files (their bytes) in IndexedDB; live captures as the raw bytes received, in
 // append-only chunks. All fail quietly (private windows, quotas): the page then simply

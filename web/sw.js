@@ -1,3 +1,4 @@
+// @ts-check
 // Offline support: keeps every file of one build of the lab (the page, its scripts, the
 // calibration module) in a cache named after the build, and answers from it. `make wasm`
 // writes web/pkg/build.js with the build's hash and its file lists; a new build is a new

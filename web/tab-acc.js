@@ -1,3 +1,4 @@
+// @ts-check
 // Tab 1, the accelerometer (basic experiment): the fit card, the feature points, the figures.
 
 import { $, el, row, td, fmt } from './dom.js';

@@ -1,3 +1,4 @@
+// @ts-check
 // Tab 2, the analysis experiment: the same points fitted with g = 9.8 and g = 1 side by
 // side, and the attitude of a slow rotation under both calibrations.
 

@@ -1,3 +1,4 @@
+// @ts-check
 // Tab 4, live capture: a Pixhawk on USB (serial.js) feeds the calibration module's
 // LiveCapture; this file owns the panel: connect, link health, the guided capture (pose
 // tiles or face bars, a 3D view, coverage, a cue on each capture, redo), hand-over to the

@@ -1,3 +1,4 @@
+// @ts-check
 // Tab 3, the magnetometer (design experiment): the fit card and the point cloud on the unit
 // sphere, before and after, which the student turns with the mouse, touch or arrow keys.
 

@@ -1,3 +1,4 @@
+// @ts-check
 // The lab's computing worker: loads the calibration module and runs every heavy call
 // (reading logs, fits, the g comparison, attitude, the simulator) off the main thread. A
 // flight log (ULog, DataFlash) makes it load the module's second build, which reads them.
@@ -14,9 +15,7 @@
 //                                                next visit (store.saveFile) → {type: 'kept', slot,
 //                                                kept}; otherwise no reply.
 //   {op: 'drop', slot}                           forget a file. No reply.
-//   {id, op: 'inspect', slot}                    → result: the lab.inspect() summary, with
-//                                                  series {rows, index, marks} as Float64Arrays and
-//                                                  logged_points as a count.
+//   {id, op: 'inspect', slot}                    → result: the module's Inspection.
 //   {id, op: 'fitAcc', slot, request}            → progress per LM iteration, then result
 //                                                  {result, plot, full, jobId}.
 //   {id, op: 'fitMag', slot, request}            → same, for the magnetometer.
@@ -126,41 +125,36 @@ function transferables(value, out = new Set(), depth = 0) {
   return out;
 }
 
-/** Plot data for a fit result plus, for large fits, the result without per-point arrays. */
+/**
+ * Plot data for a fit result plus, for large fits, the result as the core's summary (its
+ * per-point arrays empty, as `calib --json` prints one).
+ * @param {Outcome} result
+ * @param {number} [jobId]
+ */
 function shapeFit(result, jobId) {
   const r = result.report;
-  const copy = (a) => (a ? Float64Array.from(a) : undefined);
+  const copy = (/** @type {Float64Array | null} */ a) => (a ? Float64Array.from(a) : undefined);
   const plot = {
     residualsBefore: copy(r.residuals_before),
     residualsAfter: copy(r.residuals_after),
     residualsPx4: copy(result.residuals_px4),
     costs: Float64Array.from(r.history.map((h) => h.cost)),
-    pointsBefore: result.points ? lab.thinPoints(result.points, CLOUD_POINTS) : undefined,
-    pointsAfter: result.calibrated ? lab.thinPoints(result.calibrated, CLOUD_POINTS) : undefined,
+    pointsBefore: lab.thinPoints(result.points, CLOUD_POINTS),
+    pointsAfter: lab.thinPoints(result.calibrated, CLOUD_POINTS),
   };
   const full = r.points <= FULL_LIMIT;
   let sent = result;
   if (!full) {
-    sent = { ...result, points: undefined, point_norms: undefined, calibrated: undefined, residuals_px4: undefined };
-    sent.report = { ...r, residuals_before: undefined, residuals_after: undefined };
+    const none = new Float64Array(0);
+    sent = { ...result, points: none, point_norms: none, calibrated: none, indices: [], residuals_px4: result.residuals_px4 && none };
+    sent.report = { ...r, residuals_before: none, residuals_after: none };
   }
   return { result: sent, plot, full, jobId };
 }
 
 const ops = {
   inspect(msg) {
-    const info = lab.inspect(bytesOf(msg.slot), SERIES_POINTS, msg.slot === 'mag' ? 'mag' : 'acc');
-    const s = info.series ?? {};
-    const logged = Array.isArray(info.logged_points) ? info.logged_points : null;
-    const marks = info.marks ?? s.marks ?? (logged ? logged.map((p) => p.index) : []);
-    info.series = {
-      rows: (s.rows ?? []).map((r) => Float64Array.from(r)),
-      index: Float64Array.from(s.index ?? []),
-      marks: Float64Array.from(marks),
-    };
-    delete info.marks;
-    if (logged) info.logged_points = logged.length;
-    return info;
+    return lab.inspect(bytesOf(msg.slot), SERIES_POINTS, msg.slot === 'mag' ? 'mag' : 'acc');
   },
   fitAcc(msg, progress) {
     const res = lab.fitAcc(bytesOf(msg.slot), msg.request, progress);

@@ -4,7 +4,7 @@
 
 import { after, before } from 'node:test';
 import {
-  ACC_CAL_ARGS, assert, calibJson, calibRun, course, courseDataTest, coursePath, download, en, field, firstSentence, fitCount, haveCourse,
+  ACC_CAL_ARGS, assert, calibJson, calibRun, course, courseDataTest, coursePath, download, en, firstSentence, fitCount, haveCourse,
   idle, kb, labTest, near, newSample, notBlank, num, openLab, pageChecksTest, printed, refit, screenshot, setFile, text,
   COURSE_FILES, needs,
   courseAccLog,
@@ -70,18 +70,9 @@ labTest('exports: PX4 .params, MATLAB, JSON, CSV of residuals, and a PNG of a pl
 
 // ------------------------------------------------------------------ issue 10
 
-/**
- * calib's feature points after the undo: the fit's `point_values` (or a listed `points`),
- * otherwise `calib info`'s logged points with the course's undo (x + OFF) ⊘ SCALE applied.
- */
+/** calib's feature points after the undo: the fit's flat `points`, as vectors. */
 function calibPoints(fit) {
-  const listed = [fit.point_values, fit.points, fit.report?.points].find((p) => Array.isArray(p) && p.length);
-  if (listed && Array.isArray(listed[0])) return listed;
-  if (listed) return Array.from({ length: listed.length / 3 }, (_, i) => listed.slice(3 * i, 3 * i + 3));
-  const info = calibJson(['info', coursePath('e_acc1_A.bin')]);
-  const off = ACC_CAL_ARGS[0].split('=')[1].split(',').map(Number);
-  const scale = ACC_CAL_ARGS[2].split(',').map(Number);
-  return info.logged_points.map((p) => p.value.map((v, i) => (v + off[i]) / scale[i]));
+  return Array.from({ length: fit.points.length / 3 }, (_, i) => fit.points.slice(3 * i, 3 * i + 3));
 }
 
 labTest('#1 the feature-points table: 10 rows of x, y, z and ‖x‖ after the undo, as calib gives them', needs(...COURSE_FILES), async () => {
@@ -95,7 +86,7 @@ labTest('#1 the feature-points table: 10 rows of x, y, z and ‖x‖ after the u
   assert.equal(rows, 10, `the table has 10 rows, not ${rows}`);
   for (let i = 0; i < 10; i++) {
     for (let a = 0; a < 3; a++) printed(await text(page, `#points-acc [data-q="p${i}-${a}"]`), want[i][a], `point ${i + 1}, ${'xyz'[a]}`);
-    printed(await text(page, `#points-acc [data-q="p${i}-norm"]`), fit.point_norms?.[i] ?? Math.hypot(...want[i]), `point ${i + 1}, ‖x‖`);
+    printed(await text(page, `#points-acc [data-q="p${i}-norm"]`), fit.point_norms[i], `point ${i + 1}, ‖x‖`);
   }
 });
 
@@ -105,8 +96,8 @@ labTest('#2 σ(K) and σ(b) are shown for every model and equal calib\'s scale_s
     for (const model of ['diag', 'seed', 'sym']) {
       await courseLog(page, model);
       const fit = calibJson(['fit', 'acc', coursePath('e_acc1_A.bin'), ...ACC_CAL_ARGS, '--model', model]);
-      const sK = field(fit, 'scale_sigma');
-      const sb = field(fit, 'bias_sigma');
+      const sK = fit.report.scale_sigma;
+      const sb = fit.report.bias_sigma;
       assert.ok(Array.isArray(sK) && Array.isArray(sb), `calib fit acc --model ${model} --json has scale_sigma and bias_sigma: ${Object.keys(fit).join(', ')}`);
       for (let i = 0; i < 3; i++) {
         const k = await text(page, `#res-acc [data-q="sK${i}"]`);
@@ -142,11 +133,9 @@ labTest('#11 MagRaw.mat in the accelerometer tab: the verdict first says these l
   const first = firstSentence(verdict);
   assert.match(first, /look like magnetometer data/i, `the verdict's first sentence names the likely cause: "${verdict}"`);
   const r = calibRun(['fit', 'acc', coursePath('MagRaw.mat'), '--json']);
-  if (r.status === 0) {
-    const v = field(JSON.parse(r.stdout), 'verdict');
-    const ref = en(v?.reason) || en(v);
-    assert.match(firstSentence(ref), /look like magnetometer data/i, `calib fit acc MagRaw.mat says the same first: "${ref}"`);
-  }
+  assert.equal(r.status, 0, r.stderr);
+  const ref = en(JSON.parse(r.stdout).report.verdict.reason);
+  assert.match(firstSentence(ref), /look like magnetometer data/i, `calib fit acc MagRaw.mat says the same first: "${ref}"`);
 });
 
 labTest('the file panel says what each field is and why, as calib info does', needs('e_acc1_A.bin'), async () => {

@@ -90,8 +90,8 @@ labTest('#2 loaded into tab 1 with its CAL values, the data fit as calib fit fit
   await page.click('#ex-load');
   await waitFit(page, 'acc', `acc-basic-${STUDENT}.bin`);
   for (let i = 0; i < 3; i++) {
-    printed(await text(page, `#res-acc [data-q="K${i}"]`), fit.scale[i], `K${i}`);
-    printed(await text(page, `#res-acc [data-q="b${i}"]`), fit.bias[i], `b${i}`);
+    printed(await text(page, `#res-acc [data-q="K${i}"]`), fit.report.scale[i], `K${i}`);
+    printed(await text(page, `#res-acc [data-q="b${i}"]`), fit.report.bias[i], `b${i}`);
   }
   assert.match(await text(page, '#cal-from-acc'), new RegExp(`acc-basic-${STUDENT}\\.params`));
 });
@@ -103,13 +103,13 @@ labTest('#3 right answers pass and each named mistake is recognised, as calib ex
   const right = calibJson(['fit', 'acc', ref.binPath, '--params', ref.paramsPath]);
   const notUndone = calibJson(['fit', 'acc', ref.binPath]);
   const answers = {
-    K_x: right.scale[0].toFixed(6),
-    K_y: (right.scale[1] / 9.8).toFixed(7), // g = 1 instead of 9.8
-    K_z: right.bias[2].toFixed(6), // b for K
-    b_x: right.bias[0].toFixed(6),
-    b_y: (-right.bias[1]).toFixed(6), // PX4's OFF, −b
-    b_z: notUndone.bias[2].toFixed(6), // PX4's calibration not undone
-    cost_after: right.cost_after.toExponential(4),
+    K_x: right.report.scale[0].toFixed(6),
+    K_y: (right.report.scale[1] / 9.8).toFixed(7), // g = 1 instead of 9.8
+    K_z: right.report.bias[2].toFixed(6), // b for K
+    b_x: right.report.bias[0].toFixed(6),
+    b_y: (-right.report.bias[1]).toFixed(6), // PX4's OFF, −b
+    b_z: notUndone.report.bias[2].toFixed(6), // PX4's calibration not undone
+    cost_after: right.report.cost_after.toExponential(4),
   };
   for (const [name, value] of Object.entries(answers)) await page.fill(`#exercise input[name="${name}"]`, value);
   await page.click('#ex-check');
@@ -142,7 +142,7 @@ labTest('#4 in Chinese: the task, the verdicts and the score', async () => {
   assert.match(await text(page, '#ex-title'), /标定你的磁力计/);
   const ref = calibData('mag-design', STUDENT);
   const fit = calibJson(['fit', 'mag', ref.binPath, '--params', ref.paramsPath]);
-  await page.fill('#exercise input[name="b_x"]', fit.bias[0].toFixed(6));
+  await page.fill('#exercise input[name="b_x"]', fit.report.bias[0].toFixed(6));
   await page.fill('#exercise input[name="b_y"]', fit.bias_gauss[1].toFixed(6)); // gauss, not normalised
   await page.click('#ex-check');
   await page.waitForSelector('#ex-score');
@@ -155,7 +155,7 @@ labTest('#4 in Chinese: the task, the verdicts and the score', async () => {
   // Switching the language keeps the answers and says the same in English.
   await page.click('#lang-toggle');
   await page.waitForFunction(() => /Design experiment/.test(document.getElementById('ex-title').textContent));
-  assert.equal(await page.inputValue('#exercise input[name="b_x"]'), fit.bias[0].toFixed(6));
+  assert.equal(await page.inputValue('#exercise input[name="b_x"]'), fit.report.bias[0].toFixed(6));
   assert.match((await verdicts(page)).b_y.text, /b in gauss/);
 });
 
@@ -168,8 +168,8 @@ labTest('#5 a framing course page receives the result by postMessage at the orig
     await frame.waitForFunction(() => document.documentElement.dataset.exercise === 'ready', null, { timeout: 60000 });
     const ref = calibData(framedPath, STUDENT);
     const fit = calibJson(['fit', 'acc', ref.binPath, '--params', ref.paramsPath]);
-    await frame.fill('#exercise input[name="K_x"]', fit.scale[0].toFixed(6));
-    await frame.fill('#exercise input[name="b_x"]', fit.bias[0].toFixed(6));
+    await frame.fill('#exercise input[name="K_x"]', fit.report.scale[0].toFixed(6));
+    await frame.fill('#exercise input[name="b_x"]', fit.report.bias[0].toFixed(6));
     await frame.click('#ex-check');
     await page.waitForFunction(() => window.received.length > 0, null, { timeout: 15000 });
     const [msg] = await page.evaluate(() => window.received);
@@ -183,7 +183,7 @@ labTest('#5 a framing course page receives the result by postMessage at the orig
     await page.goto(`${course.url}frame.html?lab=${encodeURIComponent(`${lab.url}?exercise=acc-basic&student=${STUDENT}&lang=en`)}`);
     const frame2 = await (await page.waitForSelector('#lab')).contentFrame();
     await frame2.waitForFunction(() => document.documentElement.dataset.exercise === 'ready', null, { timeout: 60000 });
-    await frame2.fill('#exercise input[name="K_x"]', fit.scale[0].toFixed(6));
+    await frame2.fill('#exercise input[name="K_x"]', fit.report.scale[0].toFixed(6));
     await frame2.click('#ex-check');
     await frame2.waitForSelector('#ex-sent');
     assert.match(await frame2.textContent('#ex-sent'), /names no course site/);

@@ -104,7 +104,7 @@ labTest('#3 attitude after a sym fit: the fitted matrix, an x axis over the reco
     assert.equal(r.status, 0, `calib compare-g … --model sym --attitude accdata.mat --json: ${r.stderr}`);
     const att = JSON.parse(r.stdout).attitude;
     assert.ok(att, 'calib compare-g --attitude --json gives the attitude comparison');
-    assert.equal(att.g98?.records ?? att.records, records, "calib's attitude covers the 1501 records");
+    assert.equal(att.g98.records, records, "calib's attitude covers the 1501 records");
     const p = att.max_pitch_difference_deg;
     const q = att.max_roll_difference_deg;
     const pageMax = Number(await page.$eval('#att-diff', (e) => e.dataset.maxdiff));

@@ -83,11 +83,10 @@ export function printed(text, ref, what) {
   assert.equal(norm(m[0]), norm(want), `${what}: the page prints ${m[0]}, calib gives ${ref} (${want})`);
 }
 
-/** The English text of a message in any of the shapes the core has used. */
+/** The English text of a Note. */
 export function en(note) {
-  if (note == null) return '';
-  if (typeof note === 'string') return note;
-  return note.en ?? note.reason_en ?? note.message ?? '';
+  assert.equal(typeof note?.en, 'string', `a Note has an English text: ${JSON.stringify(note)}`);
+  return note.en;
 }
 
 /** The first sentence of a text (a full stop followed by a space or the end). */
@@ -109,11 +108,6 @@ export function calibJson(args) {
   const r = calibRun([...args, '--json']);
   assert.equal(r.status, 0, `calib ${args.join(' ')} --json failed: ${r.stderr}`);
   return JSON.parse(r.stdout);
-}
-
-/** A field of calib's JSON at the top level or under `report`. */
-export function field(json, name) {
-  return json?.[name] ?? json?.report?.[name];
 }
 
 /** A temporary directory, removed at exit. */

@@ -6,7 +6,7 @@
 
 import { after, before } from 'node:test';
 import {
-  AUTOPILOT_VIDS, LIVE_SEED, assert, calibJson, checkLiveFit, download, field, fill, firstVisit, idle, kb, labTest, liveCount, liveTruth,
+  AUTOPILOT_VIDS, LIVE_SEED, assert, calibJson, checkLiveFit, download, fill, firstVisit, idle, kb, labTest, liveCount, liveTruth,
   mavlinkFrames, near, notBlank, num, openLab, overflow, pageChecksTest, pixhawkContext, printed, resize, saved, screenshot, simulatedSession,
   tempDir, text, truthCal, waitFit, waitLiveCount, waitReady, openLive,
 } from './helpers.mjs';
@@ -321,8 +321,8 @@ labTest('#12 a live accelerometer capture does not inherit the sample\'s CAL_ACC
     for (let i = 0; i < 3; i++) {
       const b = await text(page, `#res-acc [data-q="b${i}"]`);
       near(Number(b), session.truth.bias[i], 0.05, `b${i} vs the simulator's truth (the board's CAL undone)`);
-      printed(b, field(ref, 'bias')[i], `b${i} vs calib capture + calib fit acc`);
-      printed(await text(page, `#res-acc [data-q="K${i}"]`), field(ref, 'scale')[i], `K${i} vs calib capture + calib fit acc`);
+      printed(b, ref.report.bias[i], `b${i} vs calib capture + calib fit acc`);
+      printed(await text(page, `#res-acc [data-q="K${i}"]`), ref.report.scale[i], `K${i} vs calib capture + calib fit acc`);
     }
   } finally {
     lab.shot = null;
@@ -348,7 +348,7 @@ labTest('#12 a live magnetometer capture does not inherit the sample\'s CAL_MAG0
     for (let i = 0; i < 3; i++) {
       const bg = await text(page, `#res-mag [data-q="bg${i}"]`);
       near(Number(bg), session.truth.bias[i], 0.01, `b${i} (gauss) vs the simulator's truth (the board's CAL undone)`);
-      printed(bg, field(ref, 'bias_gauss')[i], `b${i} (gauss) vs calib capture + calib fit mag`);
+      printed(bg, ref.bias_gauss[i], `b${i} (gauss) vs calib capture + calib fit mag`);
     }
   } finally {
     lab.shot = null;

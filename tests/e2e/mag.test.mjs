@@ -4,7 +4,7 @@
 
 import { after, before } from 'node:test';
 import {
-  MAG_CAL, MAG_CAL_ARGS, assert, calibJson, calibRun, course, courseDataTest, coursePath, draws, dropFile, en, field, firstSentence, fitCount,
+  MAG_CAL, MAG_CAL_ARGS, assert, calibJson, calibRun, course, courseDataTest, coursePath, draws, dropFile, en, firstSentence, fitCount,
   haveCourse, idle, kb, labTest, near, newSample, notBlank, num, openLab, pageChecksTest, pixels, printed, redrawn, screenshot, setFile, text, waitFit,
   COURSE_FILES, needs,
 } from './helpers.mjs';
@@ -86,14 +86,14 @@ labTest('#9 the magnetometer\'s b in gauss and the mean norm are calib\'s bias_g
   }
   await idle(page);
   const ref = calibJson(['fit', 'mag', coursePath('e3_m_A.bin'), ...MAG_CAL_ARGS]);
-  const bg = field(ref, 'bias_gauss');
+  const bg = ref.bias_gauss;
   assert.ok(Array.isArray(bg), 'calib fit mag --json gives bias_gauss');
   for (let i = 0; i < 3; i++) {
     const cell = await page.$(`#res-mag [data-q="bg${i}"]`);
     assert.ok(cell, `the page shows b${i} in gauss`);
     printed(await cell.textContent(), bg[i], `b${i} (gauss)`);
   }
-  printed(await text(page, '#res-mag [data-q="mean_norm"]'), field(ref, 'mean_norm'), 'mean norm (gauss)');
+  printed(await text(page, '#res-mag [data-q="mean_norm"]'), ref.mean_norm, 'mean norm (gauss)');
 });
 
 labTest('#11 AccRaw.mat in the magnetometer tab: the verdict first says these look like accelerometer data', needs('AccRaw.mat'), async () => {
@@ -114,11 +114,9 @@ labTest('#11 AccRaw.mat in the magnetometer tab: the verdict first says these lo
   });
   assert.match(firstSentence(verdict), /look like accelerometer data/i, `the verdict's first sentence names the likely cause: "${verdict}"`);
   const r = calibRun(['fit', 'mag', coursePath('AccRaw.mat'), '--json']);
-  if (r.status === 0) {
-    const v = field(JSON.parse(r.stdout), 'verdict');
-    const ref = en(v?.reason) || en(v);
-    assert.match(firstSentence(ref), /look like accelerometer data/i, `calib fit mag AccRaw.mat says the same first: "${ref}"`);
-  }
+  assert.equal(r.status, 0, r.stderr);
+  const ref = en(JSON.parse(r.stdout).report.verdict.reason);
+  assert.match(firstSentence(ref), /look like accelerometer data/i, `calib fit mag AccRaw.mat says the same first: "${ref}"`);
 });
 
 pageChecksTest();

@@ -45,10 +45,10 @@ async function drop(page, exp, path) {
 /** K and b on the page against calib's scale and bias, to the printed digits. */
 async function sameAsCalib(page, exp, fit) {
   for (let a = 0; a < 3; a++) {
-    printed(await text(page, `#res-${exp} [data-q="K${a}"]`), fit.scale[a], `${exp} K${'xyz'[a]}`);
-    printed(await text(page, `#res-${exp} [data-q="b${a}"]`), fit.bias[a], `${exp} b${'xyz'[a]}`);
+    printed(await text(page, `#res-${exp} [data-q="K${a}"]`), fit.report.scale[a], `${exp} K${'xyz'[a]}`);
+    printed(await text(page, `#res-${exp} [data-q="b${a}"]`), fit.report.bias[a], `${exp} b${'xyz'[a]}`);
   }
-  printed(await text(page, `#res-${exp} [data-q="cost_after"]`), fit.cost_after, `${exp} cost after`);
+  printed(await text(page, `#res-${exp} [data-q="cost_after"]`), fit.report.cost_after, `${exp} cost after`);
 }
 
 const warnings = (page, exp) => page.$$eval(`#warn-${exp}-file li`, (li) => li.map((e) => e.textContent));
@@ -82,7 +82,7 @@ labTest("a ULog with only sensor_combined: PX4's calibration undone with the log
   assert.equal(fit.warnings[1].code, 'ulog.calibration');
   await sameAsCalib(page, 'acc', fit);
   // The generator's truth, through PX4's calibration and back.
-  for (const [a, k] of [1.012, 0.987, 1.004].entries()) assert.ok(Math.abs(fit.scale[a] - k) < 3e-4, `K${a} ${fit.scale[a]} vs ${k}`);
+  for (const [a, k] of [1.012, 0.987, 1.004].entries()) assert.ok(Math.abs(fit.report.scale[a] - k) < 3e-4, `K${a} ${fit.report.scale[a]} vs ${k}`);
 });
 
 labTest("an ArduPilot DataFlash log in tab 1: IMU read, INS_ACC* undone, the fit equal to calib", async () => {

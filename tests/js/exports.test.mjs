@@ -19,10 +19,16 @@ function courseResult(model = 'diag') {
   const scale = [0.9912, 0.9974, 0.9947];
   const bias = [0.0168, 0.2691, 0.1253];
   const names = ['XOFF', 'YOFF', 'ZOFF', 'XSCALE', 'YSCALE', 'ZSCALE'].map((n) => `CAL_ACC0_${n}`);
+  const params = model === 'diag' ? [...scale, ...bias] : [1, 1, 1, 0.5, 0, 0, ...bias];
   return {
     px4_params: names.map((n, i) => [n, i < 3 ? -bias[i] : scale[i - 3]]),
+    indices: [7, 9, 12],
+    points: new Float64Array([1, 2, 3, 4, 5, 6, 7, 8, 9]),
+    point_norms: new Float64Array([3.7, 8.8, 13.9]),
+    residuals_px4: null,
     report: {
       model,
+      params,
       scale,
       bias,
       matrix: [
@@ -82,27 +88,33 @@ test('.params lines have QGroundControl form: vehicle, component, name, value, t
   assert.equal(lines[9], '', 'the file ends with a newline');
 });
 
-test('MATLAB lines: diag(...) for the diag model, the full matrix otherwise, six decimals', () => {
+test('MATLAB lines: diag(...) for the diag model, the full matrix otherwise, six decimals', needsModule, async () => {
+  await module();
   assert.equal(matlabText(courseResult(), 'a'), 'Ka = diag([0.991200 0.997400 0.994700]);\nba = [0.016800; 0.269100; 0.125300];\n');
-  const full = matlabText(courseResult('sym'), 'm');
+  const sym = courseResult('sym');
+  const full = matlabText(sym, 'm');
   assert.ok(full.startsWith('Km = [1.000000 0.500000 0.000000; 0.500000 1.000000 0.000000; 0.000000 0.000000 1.000000];\n'), full);
   assert.ok(full.endsWith('bm = [0.016800; 0.269100; 0.125300];\n'), full);
   assert.equal(exportText(courseResult(), 'mag', 'matlab').slice(0, 2), 'Km');
 });
 
-test('CSV of the residuals, with a px4 column when the result has one', () => {
+test("the per-point CSV is calib fit --per-point's: record, point, norm, residuals (and PX4's)", needsModule, async () => {
+  await module();
   const r = courseResult();
-  assert.equal(csvText(r), 'point,before,after\n1,0.25,0.001\n2,-0.5,-0.002\n3,1e-7,0\n');
+  assert.equal(
+    csvText(r),
+    'index,x,y,z,norm,residual_before,residual_after\n7,1,2,3,3.7,0.25,0.001\n9,4,5,6,8.8,-0.5,-0.002\n12,7,8,9,13.9,0.0000001,0\n',
+  );
   r.residuals_px4 = new Float64Array([0.1, 0.2, 0.3]);
-  assert.equal(csvText(r).split('\n')[0], 'point,before,after,px4');
-  assert.equal(csvText(r).split('\n')[2], '2,-0.5,-0.002,0.2');
+  assert.equal(csvText(r).split('\n')[0], 'index,x,y,z,norm,residual_before,residual_after,residual_px4');
+  assert.equal(csvText(r).split('\n')[2], '9,4,5,6,8.8,-0.5,-0.002,0.2');
 });
 
 test('JSON holds typed arrays as plain arrays', () => {
   const back = JSON.parse(exportText(courseResult(), 'acc', 'json'));
   assert.deepEqual(back.report.residuals_after, [0.001, -0.002, 0]);
+  assert.deepEqual(back.points.slice(0, 3), [1, 2, 3]);
 });
-
 
 test('a fit of the course log exports .params that the lab reads back as PX4 float32s', needsModule, async () => {
   assert.ok(course, `the course data are needed: ${courseDir}`);

@@ -3,6 +3,8 @@
 //! an exercise) share. This crate
 //! exports nothing to JavaScript itself, so each module links only what it uses.
 
+pub mod types;
+
 use imucal::{Bilingual, Note};
 use js_sys::Reflect;
 use serde::{Deserialize, Serialize};

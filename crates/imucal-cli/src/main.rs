@@ -369,25 +369,23 @@ fn json_failure(e: serde_json::Error) -> Failure {
 
 fn compare_g(args: &FitArgs, attitude: Option<&Path>, course_sign: bool) -> Result<(), Failure> {
     let loaded = load(&args.file, &args.ulog, false)?;
-    let (req, _) = request(args, 9.8, cal_map(args, false, None)?).with_file(&loaded);
-    let comparison = experiment::compare_g(&loaded.samples, &req)?;
+    let req = request(args, 9.8, cal_map(args, false, None)?);
+    let mut comparison = experiment::compare_g_file(&loaded, &req)?;
     let sign = if course_sign { BiasSign::CourseScript } else { BiasSign::Fit };
-    let angles = match attitude {
-        Some(path) => {
-            let recording = input::load(&read(path)?)?;
-            // The figure's points: at most 4000 records, each with its record number.
-            Some(experiment::compare_attitude(&comparison, &recording.samples, sign, Some(4000))?)
-        }
-        None => None,
-    };
+    if let Some(path) = attitude {
+        let recording = input::load(&read(path)?)?;
+        // The figure's points: at most 4000 records, each with its record number.
+        comparison.attitude =
+            Some(experiment::compare_attitude(&comparison, &recording.samples, sign, Some(4000))?);
+    }
     if args.json {
         let stdout = std::io::stdout();
         let mut out = std::io::BufWriter::new(stdout.lock());
-        report::write_compare_json(&mut out, comparison, angles.as_ref())
+        report::write_compare_json(&mut out, comparison)
             .and_then(|()| out.flush().map_err(serde_json::Error::io))
             .map_err(json_failure)
     } else {
-        report::compare(&args.file, &comparison, attitude.zip(angles.as_ref()));
+        report::compare(&args.file, &comparison, attitude);
         Ok(())
     }
 }
@@ -397,16 +395,14 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
     let (args, outcome, mag, loaded) = match sensor {
         FitSensor::Acc { fit, g } => {
             let loaded = load(&fit.file, &fit.ulog, false)?;
-            let (req, notes) = request(&fit, g, cal_map(&fit, false, None)?).with_file(&loaded);
-            let mut outcome = experiment::calibrate_acc(&loaded.samples, &req, no_progress)?;
-            outcome.warnings = [notes, std::mem::take(&mut outcome.warnings)].concat();
+            let req = request(&fit, g, cal_map(&fit, false, None)?);
+            let outcome = experiment::calibrate_acc_file(&loaded, &req, no_progress)?;
             (fit, outcome, false, loaded)
         }
         FitSensor::Mag { fit, cal_odiag } => {
             let loaded = load(&fit.file, &fit.ulog, true)?;
-            let (req, notes) = request(&fit, 1.0, cal_map(&fit, true, cal_odiag)?).with_file(&loaded);
-            let mut outcome = experiment::calibrate_mag(&loaded.samples, &req, no_progress)?;
-            outcome.warnings = [notes, std::mem::take(&mut outcome.warnings)].concat();
+            let req = request(&fit, 1.0, cal_map(&fit, true, cal_odiag)?);
+            let outcome = experiment::calibrate_mag_file(&loaded, &req, no_progress)?;
             (fit, outcome, true, loaded)
         }
     };
@@ -414,7 +410,7 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
         plot::write(dir, &outcome, &loaded.samples, mag, chinese())?;
     }
     if let Some(path) = &args.per_point {
-        write(path, report::per_point_csv(&outcome).as_bytes())?;
+        write(path, outcome.per_point_csv().as_bytes())?;
     }
     if let Some(path) = &args.ardupilot {
         let params = imucal::ardupilot::from_px4(&outcome.px4_params);

@@ -1,161 +1,55 @@
-//! What `calib` prints: readable tables, and the JSON contract of `fit --json`.
+//! What `calib` prints: readable tables, and the core's results as JSON (the shapes the wasm
+//! module returns, declared in `crates/imucal-wasm/src/types.d.ts`).
 
-use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
 
 use imucal::experiment::{
-    AttitudeComparison, AttitudeSeries, CaptureSummary, Comparison, FieldChoice, Inspection, Outcome,
-    PointSource, Recording,
+    AttitudeSeries, CaptureSummary, Comparison, Inspection, Outcome, PointSource, Recording,
 };
-use imucal::fit::FitReport;
 use imucal::io::roles;
 use imucal::Samples;
-use serde::Serialize;
-
-/// The `fit --json` object: the report's fields at the top level (scale, bias, matrix,
-/// misalignment, sigma, scale_sigma, bias_sigma, cost_before, cost_after, iterations,
-/// termination, points, history, unidentifiable, warnings, verdict, …), plus the
-/// experiment's own (source, point_values, point_norms, indices, mean_norm, bias_gauss,
-/// cost_px4, px4_params). Warnings of both are in one list, the experiment's first. Written
-/// straight into the writer: the per-point residuals never become an intermediate JSON tree.
-#[derive(Serialize)]
-struct FitJson {
-    #[serde(flatten)]
-    report: FitReport,
-    source: PointSource,
-    /// The fields fitted and why (`{fields, role, points_fields, gyro_fields, raw_counts,
-    /// chosen, note}`).
-    fields: FieldChoice,
-    /// The fitted points (the outcome's `points`; `points` is their count here).
-    point_values: Vec<[f64; 3]>,
-    point_norms: Vec<f64>,
-    indices: Vec<usize>,
-    mean_norm: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    bias_gauss: Option<[f64; 3]>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    cost_px4: Option<f64>,
-    /// An object: sorted by name, the last value of a repeated name kept.
-    px4_params: BTreeMap<String, f64>,
-}
 
 /// Above this many points `fit --json` is a summary: the per-point arrays would be most of
 /// its size and of its time (129 MB at 1e6 points); `--per-point FILE.csv` writes them.
 pub const JSON_POINTS_MAX: usize = 10_000;
 
-/// Writes the `fit --json` object for `outcome` to `out` (compact, one line).
+/// The outcome `fit --json` prints: the core's, without its per-point data above
+/// [`JSON_POINTS_MAX`] points (and a note that says how to get them).
+fn printed(outcome: Outcome) -> Outcome {
+    let n = outcome.report.points;
+    if n <= JSON_POINTS_MAX {
+        return outcome;
+    }
+    let mut summary = outcome.without_per_point();
+    summary.warnings.push(imucal::Note::new(
+        "calib.per_point_omitted",
+        format!(
+            "{n} points: the JSON holds no per-point arrays above {JSON_POINTS_MAX} points; write them with --per-point FILE.csv"
+        ),
+        format!("共 {n} 个点：超过 {JSON_POINTS_MAX} 个点时 JSON 不含逐点数组；请用 --per-point FILE.csv 输出"),
+    ));
+    summary
+}
+
+/// Writes the `fit --json` object for `outcome` to `out` (compact, one line), streamed: the
+/// per-point residuals never become an intermediate JSON tree.
 pub fn write_fit_json(out: &mut impl Write, outcome: Outcome) -> serde_json::Result<()> {
-    serde_json::to_writer(&mut *out, &FitJson::of(outcome))?;
+    serde_json::to_writer(&mut *out, &printed(outcome))?;
     out.write_all(b"\n").map_err(serde_json::Error::io)
 }
 
-/// Every fitted point as CSV text (`--per-point`): its record, the point as fitted (after the
-/// undo; normalised for the magnetometer), its norm, and `‖h‖ − target` before and after
-/// the fit (and under PX4's own calibration, for the magnetometer).
-pub fn per_point_csv(o: &Outcome) -> String {
-    let mut out = String::with_capacity(o.points.len() * 96);
-    out.push_str("index,x,y,z,norm,residual_before,residual_after");
-    out.push_str(if o.residuals_px4.is_some() { ",residual_px4\n" } else { "\n" });
-    for (k, p) in o.points.iter().enumerate() {
-        let at = |v: &[f64]| v.get(k).copied().unwrap_or(f64::NAN);
-        out.push_str(&format!(
-            "{},{},{},{},{},{},{}",
-            o.indices.get(k).copied().unwrap_or(k),
-            p[0],
-            p[1],
-            p[2],
-            at(&o.point_norms),
-            at(&o.report.residuals_before),
-            at(&o.report.residuals_after)
-        ));
-        if let Some(px4) = &o.residuals_px4 {
-            out.push_str(&format!(",{}", at(px4)));
-        }
-        out.push('\n');
-    }
-    out
-}
-
-impl FitJson {
-    fn of(outcome: Outcome) -> Self {
-        let Outcome {
-            mut report,
-            warnings,
-            source,
-            fields,
-            points,
-            point_norms,
-            indices,
-            mean_norm,
-            bias_gauss,
-            cost_px4,
-            px4_params,
-            ..
-        } = outcome;
-        report.warnings = warnings.into_iter().chain(report.warnings).collect();
-        let px4_params = px4_params.into_iter().collect();
-        let (mut points, mut point_norms, mut indices) = (points, point_norms, indices);
-        if report.points > JSON_POINTS_MAX {
-            let n = report.points;
-            report.warnings.push(imucal::Note::new(
-                "calib.per_point_omitted",
-                format!(
-                    "{n} points: the JSON holds no per-point arrays above {JSON_POINTS_MAX} points; write them with --per-point FILE.csv"
-                ),
-                format!("共 {n} 个点：超过 {JSON_POINTS_MAX} 个点时 JSON 不含逐点数组；请用 --per-point FILE.csv 输出"),
-            ));
-            report.residuals_before = Vec::new();
-            report.residuals_after = Vec::new();
-            points = Vec::new();
-            point_norms = Vec::new();
-            indices = Vec::new();
-        }
-        FitJson {
-            report,
-            source,
-            fields,
-            point_values: points,
-            point_norms,
-            indices,
-            mean_norm,
-            bias_gauss,
-            cost_px4,
-            px4_params,
-        }
-    }
-}
-
-/// The `compare-g --json` object: both fits in the `fit --json` shape, the ratio and
-/// difference, and the attitude comparison when a recording was given.
-#[derive(Serialize)]
-struct CompareJson<'a> {
-    g98: FitJson,
-    g1: FitJson,
-    scale_ratio: [f64; 3],
-    bias_difference: [f64; 3],
-    attitude: Option<&'a AttitudeComparison>,
-}
-
-/// Writes the `compare-g --json` object.
-pub fn write_compare_json(
-    out: &mut impl Write,
-    c: Comparison,
-    attitude: Option<&AttitudeComparison>,
-) -> serde_json::Result<()> {
-    let json = CompareJson {
-        g98: FitJson::of(c.g98),
-        g1: FitJson::of(c.g1),
-        scale_ratio: c.scale_ratio,
-        bias_difference: c.bias_difference,
-        attitude,
-    };
-    serde_json::to_writer(&mut *out, &json)?;
+/// Writes the `compare-g --json` object: the core's comparison, each fit as `fit --json`
+/// prints it.
+pub fn write_compare_json(out: &mut impl Write, mut c: Comparison) -> serde_json::Result<()> {
+    c.g98 = printed(c.g98);
+    c.g1 = printed(c.g1);
+    serde_json::to_writer(&mut *out, &c)?;
     out.write_all(b"\n").map_err(serde_json::Error::io)
 }
 
 /// `calib compare-g` as a table.
-pub fn compare(file: &Path, c: &Comparison, attitude: Option<(&Path, &AttitudeComparison)>) {
+pub fn compare(file: &Path, c: &Comparison, attitude_file: Option<&Path>) {
     outln!("{}: {} points fitted to g = 9.8 and to g = 1", file.display(), c.g98.report.points);
     outln!();
     outln!("  axis   K (g = 9.8)  K (g = 1)    K(9.8)/K(1)  b (g = 9.8)   b (g = 9.8) − b (g = 1)");
@@ -178,7 +72,7 @@ pub fn compare(file: &Path, c: &Comparison, attitude: Option<(&Path, &AttitudeCo
     );
     outln!("verdict g = 9.8: {:?}: {}", c.g98.report.verdict.level, c.g98.report.verdict.reason.en);
     outln!("verdict g = 1:   {:?}: {}", c.g1.report.verdict.level, c.g1.report.verdict.reason.en);
-    if let Some((path, a)) = attitude {
+    if let Some((path, a)) = attitude_file.zip(c.attitude.as_ref()) {
         outln!();
         outln!("attitude of {} ({} records) under both fits:", path.display(), a.g98.records);
         outln!("  max |pitch(9.8) − pitch(1)| = {:.3e}°", a.max_pitch_difference_deg);

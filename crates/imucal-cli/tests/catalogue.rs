@@ -74,9 +74,10 @@ fn check(case: &Value, out_path: &Path) {
         let json: Value = serde_json::from_slice(&o.stdout).unwrap();
         let code = s(case, "code");
         if let Some(level) = code.strip_prefix("verdict ") {
-            assert_eq!(json["verdict"]["level"], level, "{name}");
-            assert_eq!(json["verdict"]["reason"][key], want, "{name} ({lang})");
-            assert!(json["verdict"]["reason"]["params"].is_object(), "{name}: a verdict is a note");
+            let verdict = &json["report"]["verdict"];
+            assert_eq!(verdict["level"], level, "{name}");
+            assert_eq!(verdict["reason"][key], want, "{name} ({lang})");
+            assert!(verdict["reason"]["params"].is_object(), "{name}: a verdict is a note");
         } else {
             let mut found = Vec::new();
             notes(&json, &mut found);
@@ -89,7 +90,7 @@ fn check(case: &Value, out_path: &Path) {
             assert_eq!(json.pointer(pointer), Some(value), "{name}: {pointer}");
         }
         if let Some(names) = case.get("unidentifiable") {
-            let mut got: Vec<&str> = json["unidentifiable"]
+            let mut got: Vec<&str> = json["report"]["unidentifiable"]
                 .as_array()
                 .unwrap()
                 .iter()
@@ -100,7 +101,7 @@ fn check(case: &Value, out_path: &Path) {
             let want: Vec<&str> = names.as_array().unwrap().iter().map(|p| p.as_str().unwrap()).collect();
             assert_eq!(got, want, "{name}: unidentifiable");
             // A failed or doubtful fit is never presented as a pass.
-            assert_ne!(json["verdict"]["level"], "pass", "{name}");
+            assert_ne!(json["report"]["verdict"]["level"], "pass", "{name}");
         }
     }
     assert_eq!(std::fs::read(&fixture).unwrap(), before, "{name}: the input file was changed");

@@ -33,6 +33,15 @@ fn temp(name: &str) -> PathBuf {
     dir.join(name)
 }
 
+/// The codes of a fit's notes: the experiment's, then the fit's own.
+fn warning_codes(fit: &serde_json::Value) -> Vec<&str> {
+    [&fit["warnings"], &fit["report"]["warnings"]]
+        .into_iter()
+        .flat_map(|list| list.as_array().unwrap())
+        .map(|w| w["code"].as_str().unwrap())
+        .collect()
+}
+
 #[test]
 fn fit_acc_json_gives_the_courses_numbers() {
     let Some(file) = course("e_acc1_A.bin") else { return };
@@ -47,9 +56,9 @@ fn fit_acc_json_gives_the_courses_numbers() {
         "--json",
     ]);
     let v = json_of(&out);
-    close(&nums(&v["scale"]), &[0.9912, 0.9974, 0.9947], 0.5e-4, "K");
-    close(&nums(&v["bias"]), &[0.0168, 0.2691, 0.1253], 0.5e-4, "b");
-    assert_eq!(v["points"], 10);
+    close(&nums(&v["report"]["scale"]), &[0.9912, 0.9974, 0.9947], 0.5e-4, "K");
+    close(&nums(&v["report"]["bias"]), &[0.0168, 0.2691, 0.1253], 0.5e-4, "b");
+    assert_eq!(v["report"]["points"], 10);
     assert_eq!(v["source"], "logged");
     for key in [
         "matrix",
@@ -63,13 +72,14 @@ fn fit_acc_json_gives_the_courses_numbers() {
         "warnings",
         "verdict",
     ] {
-        assert!(!v[key].is_null(), "missing {key}");
+        assert!(!v["report"][key].is_null(), "missing {key}");
     }
-    let history = v["history"].as_array().unwrap();
+    let history = v["report"]["history"].as_array().unwrap();
     assert!(history
         .iter()
         .all(|h| h["cost"].is_number() && h["lambda"].is_number() && h["iteration"].is_number()));
-    assert!((v["px4_params"]["CAL_ACC0_XOFF"].as_f64().unwrap() + 0.0168).abs() < 1e-4);
+    let xoff = v["px4_params"].as_array().unwrap().iter().find(|p| p[0] == "CAL_ACC0_XOFF").unwrap();
+    assert!((xoff[1].as_f64().unwrap() + 0.0168).abs() < 1e-4);
 
     let g1 = json_of(&calib(&[
         "fit",
@@ -82,8 +92,8 @@ fn fit_acc_json_gives_the_courses_numbers() {
         "1",
         "--json",
     ]));
-    close(&nums(&g1["scale"]), &[0.1011, 0.1018, 0.1015], 0.5e-4, "K at g = 1");
-    close(&nums(&g1["bias"]), &nums(&v["bias"]), 1e-7, "b does not change with g");
+    close(&nums(&g1["report"]["scale"]), &[0.1011, 0.1018, 0.1015], 0.5e-4, "K at g = 1");
+    close(&nums(&g1["report"]["bias"]), &nums(&v["report"]["bias"]), 1e-7, "b does not change with g");
 }
 
 #[test]
@@ -104,7 +114,7 @@ fn params_file_gives_the_same_fit_as_the_flags() {
         params.to_str().unwrap(),
         "--json",
     ]));
-    close(&nums(&v["scale"]), &[0.9912, 0.9974, 0.9947], 0.5e-4, "K from .params");
+    close(&nums(&v["report"]["scale"]), &[0.9912, 0.9974, 0.9947], 0.5e-4, "K from .params");
 }
 
 #[test]
@@ -112,20 +122,24 @@ fn fit_mag_json_reports_normalised_and_gauss_bias() {
     let Some(file) = course("e3_m_A.bin") else { return };
     let v =
         json_of(&calib(&["fit", "mag", file.to_str().unwrap(), "--cal-off", "0.064,0.014,-0.053", "--json"]));
-    close(&nums(&v["scale"]), &[0.9853, 1.0202, 1.0004], 0.5e-4, "K");
-    close(&nums(&v["bias"]), &[-0.1448, -0.0334, 0.0898], 0.5e-4, "b");
+    close(&nums(&v["report"]["scale"]), &[0.9853, 1.0202, 1.0004], 0.5e-4, "K");
+    close(&nums(&v["report"]["bias"]), &[-0.1448, -0.0334, 0.0898], 0.5e-4, "b");
     let m = v["mean_norm"].as_f64().unwrap();
     assert!((m - 0.47174).abs() < 0.5e-5);
     let gauss = nums(&v["bias_gauss"]);
-    close(&gauss, &nums(&v["bias"]).iter().map(|b| b * m).collect::<Vec<_>>(), 1e-12, "gauss");
+    close(&gauss, &nums(&v["report"]["bias"]).iter().map(|b| b * m).collect::<Vec<_>>(), 1e-12, "gauss");
 }
 
 #[test]
 fn seed_model_reports_the_angles_unidentifiable_not_as_results() {
     let Some(file) = course("AccRaw.mat") else { return };
     let v = json_of(&calib(&["fit", "acc", file.to_str().unwrap(), "--model", "seed", "--json"]));
-    assert!(v["misalignment"].is_null(), "angles printed as a result: {}", v["misalignment"]);
-    let names: Vec<String> = v["unidentifiable"]
+    assert!(
+        v["report"]["misalignment"].is_null(),
+        "angles printed as a result: {}",
+        v["report"]["misalignment"]
+    );
+    let names: Vec<String> = v["report"]["unidentifiable"]
         .as_array()
         .unwrap()
         .iter()
@@ -166,7 +180,8 @@ fn simulated_logs_fit_back_to_their_truth() {
         let cal = &t["cal"];
         let [off, scale] = cal_flags(cal);
         let v = json_of(&calib(&["fit", sensor, bin.to_str().unwrap(), &off, &scale, "--json"]));
-        let (k, b, sigma) = (nums(&v["scale"]), nums(&v["bias"]), nums(&v["sigma"]));
+        let (k, b, sigma) =
+            (nums(&v["report"]["scale"]), nums(&v["report"]["bias"]), nums(&v["report"]["sigma"]));
         let gauss = if sensor == "mag" { nums(&v["bias_gauss"]) } else { b.clone() };
         let unit = if sensor == "mag" { v["mean_norm"].as_f64().unwrap() } else { 1.0 };
         // Normalised by the mean norm m instead of the true field F, the fitted K is K·m/F.
@@ -221,7 +236,7 @@ fn a_capture_session_tlog_becomes_a_course_log_that_fits_to_the_truth() {
     let t: Value = serde_json::from_slice(&std::fs::read(&truth).unwrap()).unwrap();
     let [off, scale] = cal_flags(&t["cal"]);
     let v = json_of(&calib(&["fit", "acc", bin.to_str().unwrap(), &off, &scale, "--json"]));
-    let (k, sigma) = (nums(&v["scale"]), nums(&v["sigma"]));
+    let (k, sigma) = (nums(&v["report"]["scale"]), nums(&v["report"]["sigma"]));
     for i in 0..3 {
         let tk = t["scale"][i].as_f64().unwrap();
         assert!((k[i] - tk).abs() < 4.0 * sigma[i] + 1e-4, "K[{i}] {} vs {tk}", k[i]);
@@ -290,8 +305,8 @@ fn a_stream_without_logged_points_is_searched_for_still_periods() {
     let [off, scale] = cal_flags(&t["cal"]);
     let v = json_of(&calib(&["fit", "acc", csv.to_str().unwrap(), &off, &scale, "--json"]));
     assert_eq!(v["source"], "detect");
-    assert_eq!(v["points"], 10);
-    let (k, sigma) = (nums(&v["scale"]), nums(&v["sigma"]));
+    assert_eq!(v["report"]["points"], 10);
+    let (k, sigma) = (nums(&v["report"]["scale"]), nums(&v["report"]["sigma"]));
     for i in 0..3 {
         let tk = t["scale"][i].as_f64().unwrap();
         assert!((k[i] - tk).abs() < 4.0 * sigma[i] + 1e-4, "K[{i}] {} vs {tk}", k[i]);
@@ -299,7 +314,7 @@ fn a_stream_without_logged_points_is_searched_for_still_periods() {
     // Asking for fewer points stops the detector early.
     let v =
         json_of(&calib(&["fit", "acc", csv.to_str().unwrap(), &off, &scale, "--max-points", "8", "--json"]));
-    assert_eq!(v["points"], 8);
+    assert_eq!(v["report"]["points"], 8);
 }
 
 #[test]
@@ -322,7 +337,7 @@ fn a_magnetometer_session_tlog_becomes_a_six_face_log() {
     // Like e3_m_A.bin: MWLOGV01, 3 float32 fields, 240 records.
     assert_eq!((bytes[12], bytes[13], bytes.len()), (3, 2, 16 + 240 * 12));
     let v = json_of(&calib(&["fit", "mag", bin.to_str().unwrap(), "--json"]));
-    assert!(v["cost_after"].as_f64().unwrap() < v["cost_before"].as_f64().unwrap());
+    assert!(v["report"]["cost_after"].as_f64().unwrap() < v["report"]["cost_before"].as_f64().unwrap());
 }
 
 #[test]
@@ -393,7 +408,7 @@ fn compare_g_gives_the_ratio_and_the_attitude_difference() {
     let v = json_of(&calib(&args));
     close(&nums(&v["scale_ratio"]), &[9.8; 3], 1e-6, "K(9.8)/K(1)");
     close(&nums(&v["bias_difference"]), &[0.0; 3], 1e-6, "b(9.8) − b(1)");
-    close(&nums(&v["g98"]["scale"]), &[0.9912, 0.9974, 0.9947], 0.5e-4, "K");
+    close(&nums(&v["g98"]["report"]["scale"]), &[0.9912, 0.9974, 0.9947], 0.5e-4, "K");
     let a = &v["attitude"];
     assert_eq!(a["g98"]["records"], 1501);
     let index = nums(&a["g98"]["index"]);
@@ -426,15 +441,15 @@ fn fit_prints_sigma_of_k_for_the_sym_model() {
         "sym",
     ];
     let v = json_of(&calib(&[&args[..], &["--json"]].concat()));
-    assert!(nums(&v["scale_sigma"]).iter().all(|s| *s > 0.0), "{}", v["scale_sigma"]);
-    assert!(nums(&v["bias_sigma"]).iter().all(|s| *s > 0.0));
+    assert!(nums(&v["report"]["scale_sigma"]).iter().all(|s| *s > 0.0), "{}", v["report"]["scale_sigma"]);
+    assert!(nums(&v["report"]["bias_sigma"]).iter().all(|s| *s > 0.0));
     assert_eq!(nums(&v["point_norms"]).len(), 10);
     let text = String::from_utf8(calib(&args).stdout).unwrap();
     let row = text.lines().find(|l| l.trim_start().starts_with("x ")).unwrap();
     assert!(!row.contains('—'), "σ(K) missing for sym: {row}");
     // The sym fit's parameters drive calib attitude.
     let Some(rotation) = course("accdata.mat") else { return };
-    let params: Vec<String> = nums(&v["params"]).iter().map(|p| p.to_string()).collect();
+    let params: Vec<String> = nums(&v["report"]["params"]).iter().map(|p| p.to_string()).collect();
     let out = calib(&[
         "attitude",
         rotation.to_str().unwrap(),
@@ -452,12 +467,12 @@ fn fit_prints_sigma_of_k_for_the_sym_model() {
 fn the_wrong_sensor_is_named_first() {
     let (Some(acc), Some(mag)) = (course("AccRaw.mat"), course("MagRaw.mat")) else { return };
     let v = json_of(&calib(&["fit", "mag", acc.to_str().unwrap(), "--json"]));
-    assert_eq!(v["verdict"]["level"], "fail");
-    assert_eq!(v["verdict"]["reason"]["code"], "check.mag_looks_like_acc");
-    let en = v["verdict"]["reason"]["en"].as_str().unwrap();
+    assert_eq!(v["report"]["verdict"]["level"], "fail");
+    assert_eq!(v["report"]["verdict"]["reason"]["code"], "check.mag_looks_like_acc");
+    let en = v["report"]["verdict"]["reason"]["en"].as_str().unwrap();
     assert!(en.starts_with("these look like accelerometer data (mean norm 9.90 m/s² ≈ g)"), "{en}");
     let v = json_of(&calib(&["fit", "acc", mag.to_str().unwrap(), "--points", "--json"]));
-    assert_eq!(v["verdict"]["reason"]["code"], "check.acc_looks_like_mag");
+    assert_eq!(v["report"]["verdict"]["reason"]["code"], "check.acc_looks_like_mag");
     let text = String::from_utf8(calib(&["fit", "acc", mag.to_str().unwrap()]).stdout).unwrap();
     assert!(text.contains("verdict: Fail: these look like magnetometer data"), "{text}");
 }
@@ -503,12 +518,12 @@ fn info_names_the_roles_of_a_nine_field_log_and_fit_uses_its_accelerometer() {
 
     let fit = json_of(&calib(&["fit", "acc", file, "--json"]));
     assert_eq!(fit["source"], "detect");
-    assert_eq!(fit["points"], 10);
+    assert_eq!(fit["report"]["points"], 10);
     assert_eq!(fit["fields"]["fields"], 0);
     assert_eq!(fit["fields"]["gyro_fields"], 3);
     // The log is PX4-calibrated, fitted as it is: K near 1 (the gyro gave K ≈ 0.05).
-    close(&nums(&fit["scale"]), &[1.0; 3], 0.02, "K");
-    assert_ne!(fit["verdict"]["level"], "fail");
+    close(&nums(&fit["report"]["scale"]), &[1.0; 3], 0.02, "K");
+    assert_ne!(fit["report"]["verdict"]["level"], "fail");
 
     // The choice overrides the roles: the gyroscope's fields as points, or fields that do not exist.
     let forced = json_of(&calib(&["fit", "acc", file, "--points-fields", "4-6", "--json"]));
@@ -530,16 +545,15 @@ fn an_imu_tk_like_table_of_raw_counts_is_fitted_in_counts() {
     assert_eq!(v["records"], 51_000);
     let fit = json_of(&calib(&["fit", "acc", file, "--g", "9.80665", "--json"]));
     assert_eq!(fit["fields"]["raw_counts"], true);
-    assert_eq!(fit["closed_form_start"], true);
+    assert_eq!(fit["report"]["closed_form_start"], true);
     // K ≈ 2.4e-3 (m/s²)/count within 0.1 %, b ≈ −33,000 counts within 5 counts (see
     // crates/imucal/tests/roles.rs for the tolerances).
-    let k = nums(&fit["scale"]);
+    let k = nums(&fit["report"]["scale"]);
     for a in 0..3 {
         assert!((k[a] / t.scale[a] - 1.0).abs() < 1e-3, "K {k:?}");
     }
-    close(&nums(&fit["bias"]), &t.bias, 5.0, "b");
-    let notes: Vec<&str> =
-        fit["warnings"].as_array().unwrap().iter().map(|w| w["code"].as_str().unwrap()).collect();
+    close(&nums(&fit["report"]["bias"]), &t.bias, 5.0, "b");
+    let notes = warning_codes(&fit);
     assert!(notes.contains(&"check.acc_counts"), "{notes:?}");
     let text = String::from_utf8(calib(&["fit", "acc", file]).stdout).unwrap();
     assert!(text.contains("K ((m/s²)/count)"), "{text}");
@@ -590,8 +604,8 @@ fn calib_params_prints_the_recordings_parameters_and_fit_takes_the_recording_as_
             recording.to_str().unwrap(),
             "--json",
         ]));
-        assert_eq!(by_recording["params"], by_flags["params"]);
-        assert_eq!(by_recording["cost_after"], by_flags["cost_after"]);
+        assert_eq!(by_recording["report"]["params"], by_flags["report"]["params"]);
+        assert_eq!(by_recording["report"]["cost_after"], by_flags["report"]["cost_after"]);
     }
 
     // A recording without PARAM_VALUE says so.
@@ -626,12 +640,14 @@ fn above_ten_thousand_points_the_json_is_a_summary_and_per_point_writes_them() {
     let csv = temp("mag-12000-points.csv");
     let (file, csv) = (file.to_str().unwrap(), csv.to_str().unwrap());
     let v = json_of(&calib(&["fit", "mag", file, "--per-point", csv, "--json"]));
-    assert_eq!(v["points"], 12_000);
-    for key in ["point_values", "point_norms", "indices", "residuals_before", "residuals_after"] {
+    assert_eq!(v["report"]["points"], 12_000);
+    for key in ["points", "point_norms", "calibrated", "indices", "residuals_px4"] {
         assert_eq!(v[key].as_array().map(Vec::len), Some(0), "{key} is left out of the summary");
     }
-    let codes: Vec<&str> =
-        v["warnings"].as_array().unwrap().iter().map(|w| w["code"].as_str().unwrap()).collect();
+    for key in ["residuals_before", "residuals_after"] {
+        assert_eq!(v["report"][key].as_array().map(Vec::len), Some(0), "{key} is left out of the summary");
+    }
+    let codes = warning_codes(&v);
     assert!(codes.contains(&"calib.per_point_omitted"), "{codes:?}");
     let text = std::fs::read_to_string(csv).unwrap();
     let mut lines = text.lines();
@@ -640,7 +656,7 @@ fn above_ten_thousand_points_the_json_is_a_summary_and_per_point_writes_them() {
     assert_eq!(after.len(), 12_000);
     // The file's residuals are the fit's: their RMS is the report's.
     let rms = (after.iter().map(|r| r * r).sum::<f64>() / after.len() as f64).sqrt();
-    close(&[rms], &[v["rms_after"].as_f64().unwrap()], 1e-12, "rms_after");
+    close(&[rms], &[v["report"]["rms_after"].as_f64().unwrap()], 1e-12, "rms_after");
     // Without --per-point the fit keeps no per-point vectors at all; the summary is the same.
     assert_eq!(json_of(&calib(&["fit", "mag", file, "--json"])), v);
 }

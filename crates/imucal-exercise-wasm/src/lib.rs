@@ -14,48 +14,56 @@
 //! `exercise.unknown_field` or `exercise.bad_value`, with `params.field` the path of the
 //! field (`quantities[2].tolerance`).
 //!
-//! # `exercise(spec, student: string, answers?, courseBytes?) → {exercise, data, grade}`
+//! # `exercise(spec, student: string, answers?, courseBytes?) → ExerciseResult`
 //! `spec` is the exercise's JSON as `JSON.parse` returns it; `answers` `{quantity: text as
 //! typed}` or `null`; `courseBytes` (Uint8Array) the course file the student loaded, for an
-//! exercise whose `data.source` is `"course"`.
-//! - `exercise`: the exercise as read: `{id, title: {en, zh}, statement: {en, zh},
-//!   experiment: "acc-basic" | "acc-g" | "mag-design", data: {source: "simulator"} |
-//!   {source: "course", file, cal}, undo: "course" | "px4", quantities: [{name, tolerance,
-//!   record: number | null}], hints: [{en, zh}], origin: string | null}`;
-//! - `data` (`null` when `student` is empty: the exercise is only read and checked):
-//!   `{exercise, student (trimmed), seed (string: 16 hexadecimal digits), bin: Uint8Array (the .bin),
-//!   params: string (the .params file), cal: [name, value][] (the sensor's CAL_*), truth
-//!   (as the lab's simulate) | null}`;
-//! - `grade` (with `answers`, else `null`): `{exercise, student, score, total, answers:
-//!   [{quantity, text, value: number | null, expected, tolerance, correct, cause: "sign" |
-//!   "swapped" | "g_one" | "g_nine" | "gauss" | "not_undone" | "course_sign" | "radians" |
-//!   null, note: Note}]}`.
+//! exercise whose `data.source` is `"course"`. `data` is `null` when `student` is empty (the
+//! exercise is only read and checked), `grade` without answers. The types are declared in
+//! TypeScript from the Rust types (`types.d.ts`, in the `.d.ts` beside the module).
 
 use std::collections::BTreeMap;
 
 use imucal::exercise::{self as ex, json::Json};
 use imucal_bridge::{bilingual, js_error};
-use js_sys::{Reflect, Uint8Array};
 use serde::Serialize;
+use ts_rs::TS;
 use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen(typescript_custom_section)]
+const TYPES: &str = include_str!("types.d.ts");
 
 fn bad_argument(what: &str, e: impl std::fmt::Display) -> JsValue {
     js_error("adapter.bad_argument", &format!("Bad {what}: {e}"), &format!("{what} 参数有误：{e}"))
 }
 
-#[derive(Serialize)]
-struct Out<'a> {
+/// The exercise as read, the student's data, and the verdicts on their answers.
+#[derive(Debug, Serialize, TS)]
+#[ts(rename = "ExerciseResult")]
+pub struct Out<'a> {
     exercise: &'a ex::Exercise,
-    data: Option<&'a ex::StudentData>,
+    data: Option<DataOut<'a>>,
     grade: Option<&'a ex::Grade>,
 }
 
+/// The student's data with the recording itself.
+#[derive(Debug, Serialize, TS)]
+#[ts(rename = "StudentRecording")]
+pub struct DataOut<'a> {
+    #[serde(flatten)]
+    data: &'a ex::StudentData,
+    /// The `.bin` (the course logger's MWLOGV01, float32), or the course file as loaded; set
+    /// as a `Uint8Array` after serialising the rest.
+    #[serde(skip_serializing)]
+    #[ts(type = "Uint8Array")]
+    bin: &'a [u8],
+}
+
 /// The exercise read, the student's data and, with answers, the verdicts (module docs).
-#[wasm_bindgen]
+#[wasm_bindgen(unchecked_return_type = "ExerciseResult")]
 pub fn exercise(
     spec: JsValue,
     student: &str,
-    answers: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Record<string, string> | null | undefined")] answers: JsValue,
     course_bytes: Option<Vec<u8>>,
 ) -> Result<JsValue, JsValue> {
     let tree: Json = serde_wasm_bindgen::from_value(spec).map_err(|e| bad_argument("exercise", e))?;
@@ -78,10 +86,18 @@ pub fn exercise(
             serde_wasm_bindgen::from_value(answers).map_err(|e| bad_argument("answers", e))?;
         Some(ex::grade(&exercise, &data, &given).map_err(|e| bilingual(&e))?)
     };
-    let out = Out { exercise: &exercise, data: Some(&data), grade: grade.as_ref() }
+    let recording = DataOut { data: &data, bin: &data.bin };
+    let out = Out { exercise: &exercise, data: Some(recording), grade: grade.as_ref() }
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         .map_err(|e| bad_argument("result", e))?;
-    let data_js = Reflect::get(&out, &"data".into())?;
-    Reflect::set(&data_js, &"bin".into(), &Uint8Array::from(data.bin.as_slice()))?;
+    let data_js = js_sys::Reflect::get(&out, &"data".into())?;
+    js_sys::Reflect::set(&data_js, &"bin".into(), &js_sys::Uint8Array::from(data.bin.as_slice()))?;
     Ok(out)
 }
+
+/// This module's declarations.
+pub fn declarations() -> imucal_bridge::types::Declarations {
+    imucal_bridge::types::Declarations::default().add::<Out<'static>>()
+}
+
+imucal_bridge::types_test!(declarations());

@@ -1,39 +1,17 @@
 //! The live-capture module of the lab: the page's capture tab loads it when the tab is first
 //! opened, so the first visit of the page does not fetch it (the lab's other module is
 //! `imucal-wasm`). Each method is one delegation to `imucal::capture::LiveSession`; messages
-//! and errors are Notes, as in `imucal-wasm`'s docs.
+//! and errors are Notes, as in `imucal-wasm`. What the methods return is declared in
+//! TypeScript from the Rust types (`types.d.ts`, in the `.d.ts` beside the module).
 //!
-//! # `new LiveCapture("acc" | "mag")`
-//! `push(bytes) → LiveEvent[]` (`{source: "autopilot", sysid, compid, autopilot}`, `{source:
-//! "stream", name, calibration}`, `{source: "acc" | "mag", kind, …}`), `heartbeat()` and
-//! `requestStream(hz)` → Uint8Array to send, `redo(index) → FeaturePoint | null`, `status() →
-//! {sensor, stream: [name, calibration] | null, autopilot: [sysid, compid] | null, samples,
-//! rate_hz, link, state, points: [{index, value}], faces, mag_samples: Vec3[], latest_acc,
-//! done, board}`, `log() → Uint8Array` (the `.bin`, byte for byte what `calib capture` writes),
-//! `csv() → string`.
-//!
-//! The board's parameters (the same session; the time `nowMs` is any millisecond clock and
-//! only decides when to ask again): `startParams(nowMs)` and `poll(nowMs)` → Uint8Array to
-//! send (call `poll` every 100 ms and after each `push`), `writePlan(names: string[],
-//! values: Float64Array) → [{name, old, new (as the board will store it), param_type}]`
-//! (throws `board.unknown_param` for a name the board has not reported), `beginWrite(names,
-//! values, nowMs) → Uint8Array` (the first PARAM_SET; throws `board.busy`,
-//! `mavlink.param_value`), `stopWrite()`, `paramsText() → string` (every parameter received,
-//! as a `.params` file). `status().board` is `null` before the autopilot's HEARTBEAT, then
-//! **BoardStatus** `{state: {state: "idle" | "listing" | "receiving" | "complete" |
-//! "incomplete" | "no_answer", missing?: number[]}, progress: {received, count (number |
-//! null), duplicates, rereads}, note: Note ("params.progress": "137 of 1,024 parameters";
-//! "board.no_answer": type the CAL values; "board.params_incomplete"), encoding: "bytewise" |
-//! "c_cast", values: BoardParam[] (CAL_ACC0_*, CAL_ACC0_ID, CAL_MAG0_* with ODIAG, ID, ROT,
-//! SENS_BOARD_ROT: those the board holds now), applied: BoardParam[] | null (the same, frozen
-//! when the list was complete: what the capture must undo), write: WriteReport | null}`;
-//! **BoardParam** `{name, value, param_type, index, raw}`; **WriteReport** `{written:
-//! string[], not_written: string[], items: [name, {state: "pending" | "sending" | "written" |
-//! "failed" | "unconfirmed", tries?, stored?, echo?}][], finished, complete, note: Note
-//! ("board.write_progress" | "board.write_failed" | "board.write_stopped")}`.
+//! The board's parameters are read in the same session; the time `nowMs` is any millisecond
+//! clock and only decides when to ask again (call `poll` every 100 ms and after each `push`).
 
 use imucal_bridge::{bilingual, js_error, to_js};
 use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen(typescript_custom_section)]
+const TYPES: &str = include_str!("types.d.ts");
 
 /// A live capture from a Pixhawk: the page pushes the serial port's bytes, sends what
 /// `heartbeat` and `requestStream` return, and shows `status`. Replaying the same bytes
@@ -60,6 +38,7 @@ impl LiveCapture {
     }
 
     /// Feeds received bytes; returns the events they caused.
+    #[wasm_bindgen(unchecked_return_type = "LiveEvent[]")]
     pub fn push(&mut self, bytes: &[u8]) -> Result<JsValue, JsValue> {
         to_js(&self.0.push(bytes))
     }
@@ -76,11 +55,13 @@ impl LiveCapture {
     }
 
     /// Drops point `index` so the pose can be redone.
+    #[wasm_bindgen(unchecked_return_type = "FeaturePoint | null")]
     pub fn redo(&mut self, index: usize) -> Result<JsValue, JsValue> {
         to_js(&self.0.redo(index))
     }
 
     /// Stream, link health, rate, points or face counts.
+    #[wasm_bindgen(unchecked_return_type = "LiveStatus")]
     pub fn status(&self) -> Result<JsValue, JsValue> {
         to_js(&self.0.status())
     }
@@ -108,7 +89,7 @@ impl LiveCapture {
     }
 
     /// Old → new for writing `values[i]` to `names[i]`: `[{name, old, new, param_type}]`.
-    #[wasm_bindgen(js_name = writePlan)]
+    #[wasm_bindgen(js_name = writePlan, unchecked_return_type = "PlanRow[]")]
     pub fn write_plan(&self, names: Vec<String>, values: &[f64]) -> Result<JsValue, JsValue> {
         to_js(&self.0.write_plan(&pairs(names, values)).map_err(|e| bilingual(&e))?)
     }
@@ -140,3 +121,15 @@ impl LiveCapture {
 fn pairs(names: Vec<String>, values: &[f64]) -> Vec<(String, f64)> {
     names.into_iter().zip(values.iter().copied()).collect()
 }
+
+/// This module's declarations: every type its methods return.
+pub fn declarations() -> imucal_bridge::types::Declarations {
+    use imucal::capture::{FeaturePoint, LiveEvent, LiveStatus, PlanRow};
+    imucal_bridge::types::Declarations::default()
+        .add::<LiveEvent>()
+        .add::<FeaturePoint>()
+        .add::<LiveStatus>()
+        .add::<PlanRow>()
+}
+
+imucal_bridge::types_test!(declarations());

@@ -25,6 +25,7 @@
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use crate::fit::model::ErrorModel;
 
@@ -32,7 +33,7 @@ use crate::fit::model::ErrorModel;
 const ROUNDING_SLACK: f64 = 1e-9;
 
 /// The sign with which the bias is applied.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum BiasSign {
     /// `a = K (x + b)`: the model the fit uses.
@@ -43,7 +44,7 @@ pub enum BiasSign {
 }
 
 /// Whether an angle pair could be computed as is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum AttitudeStatus {
     /// Computed from the formula.
@@ -56,7 +57,7 @@ pub enum AttitudeStatus {
 }
 
 /// Pitch and roll of one sample (radians).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct Attitude {
     /// θ = asin(a_x/‖a‖).
     pub pitch: f64,

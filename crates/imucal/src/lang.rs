@@ -7,9 +7,10 @@
 //! `{code, en, zh, params}`, where `params` holds the values the sentence quotes by name.
 
 use std::collections::BTreeMap;
+use ts_rs::TS;
 
 /// A value a message quotes: a number or a piece of text.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, TS)]
 #[serde(untagged)]
 pub enum Value {
     /// A number (non-finite numbers become `null` in JSON).
@@ -100,7 +101,7 @@ pub fn localized(message: &dyn Bilingual, lang: &str) -> String {
 /// A message in both languages with its stable code and the values it quotes, as plain
 /// data for reports, JSON and the page (which cannot call [`Bilingual`] methods on a value
 /// they receive).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, TS)]
 pub struct Note {
     /// Stable code, e.g. `"mwlog.truncated_record"`.
     pub code: &'static str,

@@ -39,6 +39,7 @@
 
 use std::collections::BTreeMap;
 use std::str::FromStr;
+use ts_rs::TS;
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -133,7 +134,7 @@ impl Bilingual for Px4Error {
 }
 
 /// How to undo PX4's calibration (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, TS)]
 #[serde(rename_all = "lowercase")]
 pub enum Undo {
     /// The course scripts: `raw = (corrected + OFF) ⊘ SCALE`.
@@ -199,7 +200,7 @@ fn triple(values: &[f64], start: usize) -> [f64; 3] {
 }
 
 /// The accelerometer calibration of one instance (`CAL_ACC0_*`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
 pub struct AccCal {
     /// `CAL_ACC0_XOFF, YOFF, ZOFF` (m/s²).
     pub off: [f64; 3],
@@ -240,7 +241,7 @@ impl AccCal {
 }
 
 /// The magnetometer calibration of one instance (`CAL_MAG0_*`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
 pub struct MagCal {
     /// `CAL_MAG0_XOFF, YOFF, ZOFF` (gauss).
     pub off: [f64; 3],

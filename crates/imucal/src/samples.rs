@@ -2,11 +2,12 @@
 
 use nalgebra::Vector3;
 use serde::Serialize;
+use ts_rs::TS;
 
 /// A `fields × records` matrix of samples, record-major: record `k` is
 /// `values[k * fields .. (k + 1) * fields]`, the same layout as a column of MATLAB's
 /// `px4_read_binary_file` output.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Samples {
     /// Numbers per record (3 for a magnetometer log, 6 for the accelerometer log).
     pub fields: usize,

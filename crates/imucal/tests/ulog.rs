@@ -10,7 +10,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 mod common;
 
 use common::fixture;
-use imucal::experiment::Request;
+use imucal::experiment::{self, Request};
 use imucal::io::input::{self, Format};
 use imucal::io::ulog::{self, InfoValue, Scalar, Sensor, TopicChoice, UlogError, UlogWarning};
 use imucal::px4::{self, AccCal, Undo};
@@ -255,6 +255,11 @@ fn the_sensor_topics_come_with_their_instances_and_calibration() {
     let codes: Vec<&str> = notes.iter().map(|n| n.code).collect();
     assert_eq!(codes, ["ulog.topic", "ulog.calibration", "ulog.calibration_changed", "ulog.dropouts"]);
     assert_eq!(request.undo, Undo::Px4);
+    // The experiments on the file put the same notes first, in both fits of the g comparison.
+    let comparison = experiment::compare_g_file(&combined, &Request::default()).expect("compare-g");
+    for outcome in [&comparison.g98, &comparison.g1] {
+        assert_eq!(outcome.warnings.get(..notes.len()), Some(&notes[..]));
+    }
     let cal = AccCal::from_params(&request.cal, 0).expect("CAL_ACC0_*");
     let raw = px4::undo_acc(&combined.samples.vectors(0), &cal, request.undo);
     for (u, a) in raw.iter().zip(acc.samples.vectors(0)) {

@@ -45,6 +45,7 @@
 //! estimate's own noise is about 0.01 rad/s, well below the threshold.
 
 use std::collections::VecDeque;
+use ts_rs::TS;
 
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -58,7 +59,7 @@ use crate::samples::Samples;
 const ACC_LOG_FIELDS: usize = LOGGED_POINT_FIELD + 3;
 
 /// The thresholds of the capture rule (see the module docs); `Default` is the course's.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize, TS)]
 #[serde(default)]
 pub struct DetectorOptions {
     /// Sample rate (Hz): 250 for the course logger.
@@ -98,7 +99,7 @@ impl Default for DetectorOptions {
 }
 
 /// Why an attempt at a point was not kept.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum RejectReason {
     /// The mean is closer than the minimum distance to point `nearest` (0-based).
@@ -156,19 +157,29 @@ impl Bilingual for RejectReason {
 }
 
 /// What one accelerometer sample caused.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum CaptureEvent {
     /// Point `index` (0-based) was captured at `sample` with the window mean `value`.
-    PointCaptured { index: usize, value: Vector3<f64>, sample: usize },
+    PointCaptured {
+        index: usize,
+        #[ts(as = "[f64; 3]")]
+        value: Vector3<f64>,
+        sample: usize,
+    },
     /// The attempt ending at `sample` (window mean `value`) was rejected.
-    Rejected { reason: RejectReason, value: Vector3<f64>, sample: usize },
+    Rejected {
+        reason: RejectReason,
+        #[ts(as = "[f64; 3]")]
+        value: Vector3<f64>,
+        sample: usize,
+    },
     /// All points are captured. Reported once, on the sample after the last capture.
     Done,
 }
 
 /// Where the accelerometer machine is, for a progress display.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 #[serde(tag = "state", rename_all = "snake_case")]
 pub enum CaptureState {
     /// Waiting for the board to be still.

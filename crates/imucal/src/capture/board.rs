@@ -6,6 +6,7 @@
 //! recording where it takes a `.params` file ([`read_param_file`]).
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::io::params::{self, ParamSet, ParamsError, MAV_PARAM_TYPE_REAL32};
 use crate::io::tlog::{self, TlogRead};
@@ -13,7 +14,7 @@ use crate::lang::{Bilingual, Note};
 use crate::mavlink::{DownloadOptions, Message, ParamDownload, ParamEncoding};
 
 /// The parameters found in a recording.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct RecordingParams {
     /// By name, with their MAV_PARAM_TYPE.
     pub params: ParamSet,

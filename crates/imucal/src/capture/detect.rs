@@ -13,6 +13,7 @@
 use nalgebra::Vector3;
 use serde::Serialize;
 use thiserror::Error;
+use ts_rs::TS;
 
 use crate::capture::acc::{AccCapture, CaptureEvent, DetectorOptions, RejectReason};
 use crate::capture::error::CaptureError;
@@ -20,7 +21,7 @@ use crate::capture::points::FeaturePoint;
 use crate::lang::Bilingual;
 
 /// Something the student should know about a detection; not an error.
-#[derive(Debug, Clone, PartialEq, Serialize, Error)]
+#[derive(Debug, Clone, PartialEq, Serialize, Error, TS)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum DetectWarning {
     /// No gyro: stillness came from the accelerometer's tilt rate.
@@ -79,7 +80,7 @@ impl Bilingual for DetectWarning {
 }
 
 /// The points found in a stream, and what the student should know about them.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Detection {
     /// The captured points, in capture order.
     pub points: Vec<FeaturePoint>,

@@ -2,6 +2,7 @@
 
 use serde::Serialize;
 use thiserror::Error;
+use ts_rs::TS;
 
 use crate::lang::Bilingual;
 
@@ -9,7 +10,7 @@ use crate::lang::Bilingual;
 const MAX_WINDOW_SAMPLES: usize = 1_000_000;
 
 /// A capture option that cannot work.
-#[derive(Debug, Clone, PartialEq, Error, Serialize)]
+#[derive(Debug, Clone, PartialEq, Error, Serialize, TS)]
 pub enum CaptureError {
     /// An option is out of its range.
     #[error("capture option {name} = {value} is invalid; it must be {expected}")]

@@ -10,6 +10,7 @@
 //! session's bytes, so a replay of them gathers the same values.
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::lang::{Bilingual, Note};
 use crate::mavlink::param::ParamValueError;
@@ -33,7 +34,7 @@ pub fn calibration_names() -> Vec<String> {
 }
 
 /// One row of a write, shown before it is confirmed.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct PlanRow {
     pub name: String,
     /// What the board holds now.
@@ -87,7 +88,7 @@ impl Bilingual for BoardError {
 }
 
 /// The board's parameters, for the page's panel.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct BoardStatus {
     /// Where the download is.
     pub state: DownloadState,

@@ -17,6 +17,7 @@
 
 use nalgebra::Vector3;
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::capture::acc::{AccCapture, CaptureEvent, CaptureState, DetectorOptions};
 use crate::capture::error::CaptureError;
@@ -30,7 +31,7 @@ use crate::mavlink::{Calibration, DecoderStats, Encoder, Frame, FrameDecoder, Im
 use crate::samples::Samples;
 
 /// Which sensor the session captures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "lowercase")]
 pub enum Sensor {
     /// The course's 10 static poses.
@@ -44,7 +45,7 @@ const HIGHRES_IMU: u32 = 105;
 
 /// Something the student should see. In JSON `source` names the variant; the capture
 /// machines' events keep their own `kind` beside it (`{"source": "acc", "kind": "done"}`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 #[serde(tag = "source", rename_all = "snake_case")]
 pub enum LiveEvent {
     /// The autopilot answered (first HEARTBEAT from it).
@@ -58,7 +59,7 @@ pub enum LiveEvent {
 }
 
 /// Where the session is, for the page's panel.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct LiveStatus {
     pub sensor: Sensor,
     /// The IMU message in use and what the autopilot applied to it.

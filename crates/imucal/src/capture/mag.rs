@@ -12,12 +12,13 @@
 
 use nalgebra::Vector3;
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::capture::error::{count, non_negative, positive, CaptureError};
 use crate::samples::Samples;
 
 /// A face of the board: the body axis pointing along gravity's reaction, sign included.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, TS)]
 pub enum Face {
     #[serde(rename = "+x")]
     PlusX,
@@ -63,7 +64,7 @@ impl std::fmt::Display for Face {
 }
 
 /// The magnetometer capture rule; `Default` is the course's.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct MagCaptureOptions {
     /// Gravity in the accelerometer's unit: 9.8.
     pub g: f64,
@@ -82,22 +83,30 @@ impl Default for MagCaptureOptions {
 }
 
 /// One accepted magnetometer sample.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct MagSample {
     /// The face the board lay on.
     pub face: Face,
     /// Index of the pushed sample.
     pub sample: usize,
     /// The magnetometer vector (gauss).
+    #[ts(as = "[f64; 3]")]
     pub value: Vector3<f64>,
 }
 
 /// What one magnetometer sample caused.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum MagEvent {
     /// Accepted for `face`, which now holds `face_count`; `total` accepted over all faces.
-    Accepted { face: Face, sample: usize, value: Vector3<f64>, face_count: usize, total: usize },
+    Accepted {
+        face: Face,
+        sample: usize,
+        #[ts(as = "[f64; 3]")]
+        value: Vector3<f64>,
+        face_count: usize,
+        total: usize,
+    },
     /// All faces are full. Reported once, on the sample after the last acceptance.
     Done,
 }

@@ -15,6 +15,7 @@
 
 use nalgebra::Vector3;
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::io::roles;
 use crate::samples::Samples;
@@ -23,12 +24,13 @@ use crate::samples::Samples;
 pub const LOGGED_POINT_FIELD: usize = 3;
 
 /// One feature point: the record (sample index) where it was captured and its value.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct FeaturePoint {
     /// Record of the log (0-based) at which the point was captured: the last sample of its
     /// averaging window.
     pub index: usize,
     /// The mean accelerometer vector over the window (m/s², or whatever unit the stream has).
+    #[ts(as = "[f64; 3]")]
     pub value: Vector3<f64>,
 }
 

@@ -4,6 +4,7 @@
 //! every student loads ([`course_data`]).
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::exercise::spec::{DataSource, Exercise, ExerciseError};
 use crate::experiment::ExperimentError;
@@ -72,14 +73,15 @@ impl Bilingual for ExerciseRunError {
 }
 
 /// A student's recording and what goes with it.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct StudentData {
     pub exercise: String,
     /// The student id as used (surrounding white space removed).
     pub student: String,
     /// [`student_seed`] (simulated data; 0 for a course file); in JSON 16 hexadecimal
     /// digits (a JavaScript number cannot hold 64 bits).
-    #[serde(serialize_with = "hex")]
+    #[serde(with = "hex")]
+    #[ts(type = "string")]
     pub seed: u64,
     /// The `.bin` (the course logger's MWLOGV01, float32), or the course file as loaded.
     #[serde(skip)]
@@ -95,8 +97,10 @@ pub struct StudentData {
     pub samples: Samples,
 }
 
-fn hex<S: serde::Serializer>(seed: &u64, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(&format!("{seed:016x}"))
+mod hex {
+    pub fn serialize<S: serde::Serializer>(seed: &u64, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&format!("{seed:016x}"))
+    }
 }
 
 /// The student's seed: FNV-1a (64-bit; offset basis 0xcbf29ce484222325, prime

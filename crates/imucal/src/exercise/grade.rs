@@ -4,6 +4,7 @@
 
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
+use ts_rs::TS;
 
 use serde::Serialize;
 
@@ -14,7 +15,7 @@ use crate::experiment::{self, Outcome, Request};
 use crate::lang::Note;
 
 /// A known mistake, recognised when the answer equals what that mistake gives.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Cause {
     /// b with the opposite sign (PX4's OFF is −b).
@@ -36,7 +37,7 @@ pub enum Cause {
 }
 
 /// The lab's values for a student's data, and what each known mistake gives instead.
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, TS)]
 pub struct Expected {
     /// The right answers, by quantity name.
     pub values: BTreeMap<String, f64>,
@@ -170,7 +171,7 @@ pub fn expected(exercise: &Exercise, data: &StudentData) -> Result<Expected, Exe
 }
 
 /// The verdict on one answer.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct Verdict {
     pub quantity: String,
     /// The answer as given.
@@ -188,7 +189,7 @@ pub struct Verdict {
 }
 
 /// A student's verdicts and score.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct Grade {
     pub exercise: String,
     pub student: String,

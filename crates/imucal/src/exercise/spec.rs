@@ -2,6 +2,7 @@
 //! problem an [`ExerciseError`] that names the field by its path.
 
 use std::collections::BTreeMap;
+use ts_rs::TS;
 
 use serde::Serialize;
 
@@ -10,14 +11,14 @@ use crate::lang::{Bilingual, Params};
 use crate::px4::Undo;
 
 /// A text in both languages.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Text {
     pub en: String,
     pub zh: String,
 }
 
 /// The experiment of the lecture an exercise belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 pub enum Experiment {
     /// The basic experiment: the accelerometer fitted to g = 9.8.
     #[serde(rename = "acc-basic")]
@@ -95,7 +96,7 @@ impl Experiment {
 }
 
 /// Where a student's data come from.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 #[serde(tag = "source", rename_all = "snake_case")]
 pub enum DataSource {
     /// The simulator, seeded from the exercise's id and the student's id: each student has
@@ -107,7 +108,7 @@ pub enum DataSource {
 }
 
 /// One quantity to answer.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Quantity {
     /// One of the experiment's [`Experiment::quantities`]; the answer form's input name.
     pub name: String,
@@ -118,7 +119,7 @@ pub struct Quantity {
 }
 
 /// An exercise: what the page shows, what the student answers, how it is checked.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Exercise {
     pub id: String,
     pub title: Text,

@@ -3,6 +3,7 @@
 //! fits ([`compare_attitude`]).
 
 use std::ops::ControlFlow;
+use ts_rs::TS;
 
 use serde::Serialize;
 
@@ -14,7 +15,7 @@ use crate::fit::model::ErrorModel;
 use crate::samples::Samples;
 
 /// The analysis experiment's two fits side by side.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct Comparison {
     pub g98: Outcome,
     pub g1: Outcome,
@@ -22,6 +23,8 @@ pub struct Comparison {
     pub scale_ratio: [f64; 3],
     /// b(g = 9.8) − b(g = 1): zero in theory.
     pub bias_difference: [f64; 3],
+    /// Both fits applied to an attitude recording, when one was given ([`compare_attitude`]).
+    pub attitude: Option<AttitudeComparison>,
 }
 
 /// The analysis experiment: the same points with g = 9.8 and g = 1.
@@ -33,19 +36,22 @@ pub fn compare_g(samples: &Samples, request: &Request) -> Result<Comparison, Exp
     let g1 = go(1.0)?;
     let scale_ratio = [0, 1, 2].map(|i| g98.report.scale[i] / g1.report.scale[i]);
     let bias_difference = [0, 1, 2].map(|i| g98.report.bias[i] - g1.report.bias[i]);
-    Ok(Comparison { g98, g1, scale_ratio, bias_difference })
+    Ok(Comparison { g98, g1, scale_ratio, bias_difference, attitude: None })
 }
 
 /// Pitch and roll (radians) of the records of a recording under a fitted model.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct AttitudeSeries {
     /// Record number in the input of each value (0-based): the x axis of a figure.
+    #[ts(type = "Float64Array")]
     pub index: Vec<usize>,
     /// Records in the input (the last `index` is below it).
     pub records: usize,
     /// θ per value of `index`, radians.
+    #[ts(type = "Float64Array")]
     pub pitch: Vec<f64>,
     /// φ per value of `index`, radians.
+    #[ts(type = "Float64Array")]
     pub roll: Vec<f64>,
     /// Records (of all, not only those shown) whose vector was zero or whose arcsine
     /// argument had to be clamped.
@@ -82,7 +88,7 @@ pub fn attitude(
 }
 
 /// The g = 9.8 and g = 1 fits applied to one attitude recording.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct AttitudeComparison {
     /// Under the g = 9.8 fit.
     pub g98: AttitudeSeries,

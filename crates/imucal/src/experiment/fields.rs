@@ -4,6 +4,7 @@
 //! 1–3; the logged feature points; a gyroscope for the stillness detector.
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::io::roles::{self, FieldRole, Role};
 use crate::lang::Note;
@@ -11,7 +12,7 @@ use crate::params;
 use crate::samples::Samples;
 
 /// The fields an experiment used, and why.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct FieldChoice {
     /// First field (0-based) of the fitted 3-vector.
     pub fields: usize,

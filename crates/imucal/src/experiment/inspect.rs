@@ -1,6 +1,7 @@
 //! What a file holds ([`inspect_loaded`]), and a long log thinned for a plot ([`decimate`]).
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::capture::{self, FeaturePoint};
 use crate::experiment::fields::{self, FieldChoice};
@@ -11,7 +12,7 @@ use crate::lang::Note;
 use crate::samples::Samples;
 
 /// What a file holds, for `calib info` and the page's header panel.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct Inspection {
     pub format: Format,
     pub fields: usize,
@@ -44,6 +45,18 @@ pub struct Inspection {
     /// m/s² or gauss).
     pub mean_norm: f64,
     pub warnings: Vec<Note>,
+    /// The log thinned for its time-series figure ([`Inspection::with_series`]); empty
+    /// unless asked for.
+    pub series: Decimated,
+}
+
+impl Inspection {
+    /// The inspection with at most `max` records of `samples` for its time-series figure.
+    pub fn with_series(mut self, samples: &Samples, max: usize) -> Inspection {
+        self.series = decimate(samples, max);
+        self.series.marks = self.logged_points.iter().map(|p| p.index as f64).collect();
+        self
+    }
 }
 
 /// Describes a loaded file, its fields read from their roles.
@@ -112,14 +125,22 @@ fn inspect_fields(loaded: &input::Loaded, choice: Option<FieldChoice>) -> Inspec
         kind,
         mean_norm,
         warnings,
+        series: Decimated::default(),
     }
 }
 
 /// Every `step`-th record's first three rows, at most `max` records, for plotting.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, TS)]
 pub struct Decimated {
+    /// The record number of each value.
+    #[ts(type = "Float64Array")]
     pub index: Vec<f64>,
+    /// Fields 1–3 (as many as the log has), one array each.
+    #[ts(type = "Float64Array[]")]
     pub rows: Vec<Vec<f64>>,
+    /// The record numbers of the logged feature points, marked on the figure.
+    #[ts(type = "Float64Array")]
+    pub marks: Vec<f64>,
 }
 
 /// Thins a long log to at most `max` records for a time-series plot.
@@ -127,7 +148,7 @@ pub fn decimate(samples: &Samples, max: usize) -> Decimated {
     let n = samples.len();
     let step = n.div_ceil(max.max(1)).max(1);
     let rows_shown = samples.fields.min(3);
-    let mut out = Decimated { index: Vec::new(), rows: vec![Vec::new(); rows_shown] };
+    let mut out = Decimated { rows: vec![Vec::new(); rows_shown], ..Decimated::default() };
     for k in (0..n).step_by(step) {
         if let Some(record) = samples.record(k) {
             out.index.push(k as f64);

@@ -55,7 +55,8 @@ pub fn calibrate_mag(
     })
     .iter()
     .sum();
-    let residuals_px4 = keep.then(|| par::map_records(&samples.values, samples.fields, px4_residual));
+    let residuals_px4 =
+        Some(if keep { par::map_records(&samples.values, samples.fields, px4_residual) } else { Vec::new() });
     let bias_gauss = report.bias.map(|b| b * unit);
     let px4_params = match report.model {
         // h = S (x/m + b) = (S/m)(x + m b): in gauss the matrix is S/m and the offset −m b;

@@ -22,13 +22,15 @@
 //! every experiment shares), `checks.rs` (the sanity checks behind the verdicts: units,
 //! noise, offsets, repeated poses, the link), `acc.rs`, `mag.rs`, `compare.rs` (g
 //! comparison and attitude), `inspect.rs`, `recording.rs` (built-in samples, MAVLink
-//! recordings, capture over one). Each file uses only those listed before it.
+//! recordings, capture over one), `file.rs` (the experiments on a loaded file, with its
+//! notes). Each file uses only those listed before it.
 
 mod acc;
 mod board;
 mod checks;
 mod compare;
 mod fields;
+mod file;
 mod inspect;
 mod mag;
 mod outcome;
@@ -38,9 +40,10 @@ mod request;
 pub use acc::calibrate_acc;
 pub use compare::{attitude, compare_attitude, compare_g, AttitudeComparison, AttitudeSeries, Comparison};
 pub use fields::FieldChoice;
+pub use file::{calibrate_acc_file, calibrate_mag_file, compare_g_file};
 pub use inspect::{decimate, inspect_loaded, inspect_with, Decimated, Inspection};
 pub use mag::calibrate_mag;
-pub use outcome::{signal_problem, ExperimentError, Outcome};
+pub use outcome::{per_point_csv, signal_problem, ExperimentError, Outcome, PerPoint};
 pub use recording::{
     capture_bytes, capture_recording, read_recording, sample, CaptureSummary, Recording, Sample,
 };

@@ -3,6 +3,7 @@
 //! cancelling, the calibrated points.
 
 use std::ops::ControlFlow;
+use ts_rs::TS;
 
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -148,35 +149,122 @@ impl From<FieldsError> for ExperimentError {
 /// 100-sample window), so such an input is taken as a set of points.
 pub(super) const SHORTEST_STREAM: usize = 350;
 
-/// What a calibration found, with the data behind it for the plots.
-#[derive(Debug, Clone, Serialize)]
+/// What a calibration found, with the data behind it for the plots: the one result of a fit,
+/// serialised the same way by `calib --json` and the wasm module (whose per-point arrays are
+/// `Float64Array`s of the same layout). Without per-point data ([`Request::per_point_max`],
+/// [`Outcome::without_per_point`]) every per-point array is empty; `report.points` still counts
+/// the points.
+///
+/// [`Request::per_point_max`]: crate::experiment::Request::per_point_max
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct Outcome {
     pub report: FitReport,
     /// The points fitted, after undoing PX4's calibration (normalised for the magnetometer:
-    /// already divided by `mean_norm`, never to be normalised again).
+    /// already divided by `mean_norm`, never to be normalised again); flat `x0, y0, z0, x1, …`.
+    #[serde(with = "flat")]
+    #[ts(type = "Float64Array")]
     pub points: Vec<[f64; 3]>,
     /// `‖x‖` of each point of `points` (m/s², or normalised for the magnetometer).
+    #[ts(type = "Float64Array")]
     pub point_norms: Vec<f64>,
-    /// The same points through the fitted model.
+    /// The same points through the fitted model, flat like `points`.
+    #[serde(with = "flat")]
+    #[ts(type = "Float64Array")]
     pub calibrated: Vec<[f64; 3]>,
     /// Record index of each point in the input.
     pub indices: Vec<usize>,
     pub source: PointSource,
     /// The fields fitted (and the points' and the gyroscope's), and why.
     pub fields: FieldChoice,
+    /// The experiment's notes (the file's first), beside the fit's own in `report.warnings`.
     pub warnings: Vec<Note>,
     /// Magnetometer: the mean norm of the undone samples (gauss) that normalised them.
     pub mean_norm: Option<f64>,
     /// Magnetometer: the bias in gauss (normalised bias × mean norm).
     pub bias_gauss: Option<[f64; 3]>,
     /// Magnetometer: `‖x_PX4 / mean_norm‖ − 1` for the log as PX4 calibrated it.
+    #[ts(type = "Float64Array | null")]
     pub residuals_px4: Option<Vec<f64>>,
     pub cost_px4: Option<f64>,
-    /// PX4's parameters for this result, in PX4's convention.
+    /// PX4's parameters for this result, in PX4's convention, as `[name, value]` pairs.
     pub px4_params: Vec<(String, f64)>,
     /// Why `px4_params` must not be written to a board (a failing verdict, a model PX4
     /// cannot store, raw counts); `None` when they may be.
     pub px4_unwritable: Option<Note>,
+}
+
+impl Outcome {
+    /// The same outcome without its per-point data (a summary), as a caller that limits the
+    /// size of what it prints drops them.
+    pub fn without_per_point(mut self) -> Outcome {
+        self.points = Vec::new();
+        self.point_norms = Vec::new();
+        self.calibrated = Vec::new();
+        self.indices = Vec::new();
+        self.residuals_px4 = self.residuals_px4.map(|_| Vec::new());
+        self.report.residuals_before = Vec::new();
+        self.report.residuals_after = Vec::new();
+        self
+    }
+}
+
+impl Outcome {
+    /// Every fitted point as CSV text (`calib --per-point`, the page's residual download): its
+    /// record, the point as fitted (after the undo; normalised for the magnetometer), its
+    /// norm, and `‖h‖ − target` before and after the fit (and under PX4's own calibration,
+    /// for the magnetometer). Empty per-point data give the header alone.
+    pub fn per_point_csv(&self) -> String {
+        let flat: Vec<f64> = self.points.iter().flatten().copied().collect();
+        per_point_csv(&PerPoint {
+            indices: &self.indices,
+            points: &flat,
+            norms: &self.point_norms,
+            before: &self.report.residuals_before,
+            after: &self.report.residuals_after,
+            px4: self.residuals_px4.as_deref(),
+        })
+    }
+}
+
+/// An outcome's per-point columns, as slices (the module's typed arrays, or the outcome's).
+#[derive(Debug, Clone, Copy)]
+pub struct PerPoint<'a> {
+    pub indices: &'a [usize],
+    /// Flat `x0, y0, z0, x1, …`.
+    pub points: &'a [f64],
+    pub norms: &'a [f64],
+    pub before: &'a [f64],
+    pub after: &'a [f64],
+    pub px4: Option<&'a [f64]>,
+}
+
+/// The one per-point CSV format ([`Outcome::per_point_csv`]).
+pub fn per_point_csv(columns: &PerPoint) -> String {
+    use std::fmt::Write;
+    let n = columns.points.len() / 3;
+    let mut out = String::with_capacity(n * 96);
+    out.push_str("index,x,y,z,norm,residual_before,residual_after");
+    out.push_str(if columns.px4.is_some() { ",residual_px4\n" } else { "\n" });
+    let at = |v: &[f64], k: usize| v.get(k).copied().unwrap_or(f64::NAN);
+    for k in 0..n {
+        let p = &columns.points[3 * k..3 * k + 3];
+        let index = columns.indices.get(k).copied().unwrap_or(k);
+        let (norm, before, after) = (at(columns.norms, k), at(columns.before, k), at(columns.after, k));
+        let _ = write!(out, "{index},{},{},{},{norm},{before},{after}", p[0], p[1], p[2]);
+        if let Some(px4) = columns.px4 {
+            let _ = write!(out, ",{}", at(px4, k));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// Vectors as one flat list of numbers, `x0, y0, z0, x1, …`: the layout of the module's
+/// `Float64Array`s, so the JSON and the module agree.
+mod flat {
+    pub fn serialize<S: serde::Serializer>(vectors: &[[f64; 3]], serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(vectors.iter().flatten())
+    }
 }
 
 pub(super) fn triple(v: &Vector3<f64>) -> [f64; 3] {

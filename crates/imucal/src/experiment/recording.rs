@@ -3,6 +3,7 @@
 //! `calib capture` and the page capture the same points.
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::capture::{LiveSession, Sensor, StreamChoice, StreamStep};
 use crate::experiment::checks;
@@ -15,7 +16,7 @@ use crate::samples::Samples;
 use crate::simulate::{self, Truth};
 
 /// A built-in recording with its truth, in the course logger's `.bin` layout.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct Sample {
     #[serde(skip)]
     pub bytes: Vec<u8>,
@@ -34,7 +35,7 @@ pub fn sample(mag: bool, seed: u64) -> Result<Sample, ExperimentError> {
 }
 
 /// A MAVLink recording's frames and IMU samples.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct Recording {
     pub kind: tlog::LogKind,
     pub stats: crate::mavlink::DecoderStats,
@@ -69,7 +70,7 @@ fn recording(read: &tlog::TlogRead) -> Recording {
 }
 
 /// What a capture over a recording kept.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct CaptureSummary {
     pub recording: Recording,
     /// Points (accelerometer) or samples (magnetometer) kept.

@@ -2,6 +2,7 @@
 //! calibration to undo, the model and the solver's options.
 
 use std::collections::BTreeMap;
+use ts_rs::TS;
 
 use serde::{Deserialize, Serialize};
 
@@ -15,7 +16,7 @@ use crate::lang::Note;
 use crate::px4::Undo;
 
 /// Where the accelerometer's points come from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum PointSource {
     /// Logged rows 4–6 when the log has them; the input itself when it is too short to hold
@@ -31,7 +32,7 @@ pub enum PointSource {
 }
 
 /// How the Jacobian is computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum JacobianChoice {
     #[default]
@@ -40,7 +41,7 @@ pub enum JacobianChoice {
 }
 
 /// What the student set on the page, or the teacher on the command line.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 #[serde(default)]
 pub struct Request {
     /// Target norm for the accelerometer (m/s², or 1). The magnetometer always fits to 1.

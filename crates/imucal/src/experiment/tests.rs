@@ -181,7 +181,7 @@ fn a_summary_is_the_same_fit_without_its_per_point_vectors() {
     let samples = Samples::from_vectors(&points);
     let (full, summary) = full_and_summary(&samples, &request, calibrate_mag);
     assert_summary_of(&full, &summary);
-    assert_eq!(summary.residuals_px4, None);
+    assert_eq!(summary.residuals_px4, Some(Vec::new()));
     let px4 = full.residuals_px4.as_deref().unwrap();
     assert_eq!(px4.len(), 400);
     assert_eq!(full.cost_px4, Some(px4.iter().map(|r| r * r).sum()));

@@ -2,13 +2,14 @@
 
 use nalgebra::{SymmetricEigen, Vector3};
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::lang::Note;
 use crate::par::by_chunks;
 use crate::params;
 
 /// How the points cover the sphere of directions.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Coverage {
     /// Eigenvalues (ascending) of `mean(d dᵀ)` for the unit directions `d` of `x + b`;
     /// they sum to 1 and are each 1/3 for an even cover.

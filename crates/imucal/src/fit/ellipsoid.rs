@@ -23,11 +23,12 @@
 
 use nalgebra::{DMatrix, Matrix3, SMatrix, SVector, SymmetricEigen, Vector3};
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::fit::model::{ErrorModel, ModelKind};
 
 /// Which quadric to fit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Quadric {
     /// Ten coefficients: any orientation (for the `sym` model).

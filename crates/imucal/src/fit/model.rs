@@ -42,6 +42,7 @@
 
 use std::fmt;
 use std::str::FromStr;
+use ts_rs::TS;
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -52,7 +53,7 @@ use crate::lang::Bilingual;
 pub const MAX_PARAMS: usize = 9;
 
 /// Which error model to fit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS)]
 #[serde(rename_all = "lowercase")]
 pub enum ModelKind {
     /// `K (x + b)`, diagonal `K`: 6 parameters.
@@ -175,7 +176,7 @@ impl Bilingual for ModelError {
 }
 
 /// One error model with its parameters (layout in the module docs).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct ErrorModel {
     kind: ModelKind,
     params: Vec<f64>,
@@ -216,6 +217,23 @@ impl ErrorModel {
 
     fn p(&self, i: usize) -> f64 {
         self.params.get(i).copied().unwrap_or(0.0)
+    }
+
+    /// The course script's form of the model, `K{suffix} = diag([...]);` and
+    /// `b{suffix} = [...];` (`b` a column; the course names them `Ka`, `ba` for the
+    /// accelerometer and `Km`, `bm` for the magnetometer), with the full matrix instead of
+    /// `diag(...)` for the models that have one. Six decimals, as the course prints them.
+    pub fn matlab_text(&self, suffix: &str) -> String {
+        let list = |v: &mut dyn Iterator<Item = f64>| v.map(|x| format!("{x:.6}")).collect::<Vec<_>>();
+        let k = if self.kind() == ModelKind::Diag {
+            format!("diag([{}])", list(&mut self.scale().iter().copied()).join(" "))
+        } else {
+            let m = self.matrix();
+            let rows: Vec<String> = (0..3).map(|r| list(&mut m.row(r).iter().copied()).join(" ")).collect();
+            format!("[{}]", rows.join("; "))
+        };
+        let b = list(&mut self.bias().iter().copied()).join("; ");
+        format!("K{suffix} = {k};\nb{suffix} = [{b}];\n")
     }
 
     /// The bias `b` (added before the matrix).
@@ -368,6 +386,23 @@ mod tests {
 
     fn uniform(rng: &mut Rng, a: f64, b: f64) -> f64 {
         a + (b - a) * rng.uniform()
+    }
+
+    #[test]
+    fn matlab_lines_are_the_course_scripts_diag_or_the_full_matrix_with_six_decimals() {
+        let diag =
+            ErrorModel::new(ModelKind::Diag, vec![0.9912, 0.9974, 0.9947, 0.0168, 0.2691, 0.1253]).unwrap();
+        assert_eq!(
+            diag.matlab_text("a"),
+            "Ka = diag([0.991200 0.997400 0.994700]);\nba = [0.016800; 0.269100; 0.125300];\n"
+        );
+        let sym = ErrorModel::new(ModelKind::Sym, vec![1.0, 1.0, 1.0, 0.5, 0.0, 0.0, 0.0168, 0.2691, 0.1253])
+            .unwrap();
+        assert_eq!(
+            sym.matlab_text("m"),
+            "Km = [1.000000 0.500000 0.000000; 0.500000 1.000000 0.000000; 0.000000 0.000000 1.000000];\n\
+             bm = [0.016800; 0.269100; 0.125300];\n"
+        );
     }
 
     #[test]

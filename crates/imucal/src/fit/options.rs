@@ -1,6 +1,7 @@
 //! What a fit is asked to do ([`FitOptions`]) and why it may refuse to start ([`FitError`]).
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use crate::fit::lm::{LmError, LmOptions, OptionProblem};
 use crate::fit::model::ModelKind;
@@ -8,7 +9,7 @@ use crate::lang::Bilingual;
 use crate::params;
 
 /// How the Jacobian is computed.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum JacobianKind {
     /// The analytic derivatives of [`crate::fit::model`] (default).
@@ -21,7 +22,7 @@ pub enum JacobianKind {
 }
 
 /// Where LM starts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Start {
     /// From `init` (the identity unless given), as the course does.
@@ -31,7 +32,7 @@ pub enum Start {
 }
 
 /// Options of [`fit`](super::fit()).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 #[serde(default)]
 pub struct FitOptions {
     /// The error model.

@@ -2,6 +2,7 @@
 //! identified ([`Unidentifiable`]), the coverage and the verdict ([`Verdict`]).
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::fit::coverage::Coverage;
 use crate::fit::lm::{self, Termination};
@@ -9,7 +10,7 @@ use crate::fit::model::{ErrorModel, ModelKind};
 use crate::lang::Note;
 
 /// A group of parameters the data (or the model) cannot determine.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Unidentifiable {
     /// The parameters' names ([`ModelKind::param_names`]), for display.
     pub parameters: Vec<String>,
@@ -38,7 +39,7 @@ impl Unidentifiable {
 }
 
 /// Overall judgement.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Level {
     /// Use the calibration.
@@ -50,7 +51,7 @@ pub enum Level {
 }
 
 /// The verdict with its reason.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Verdict {
     /// Pass, warn or fail.
     pub level: Level,
@@ -59,7 +60,7 @@ pub struct Verdict {
 }
 
 /// Everything a fit found.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct FitReport {
     /// The model fitted.
     pub model: ModelKind,
@@ -107,8 +108,10 @@ pub struct FitReport {
     pub points: usize,
     /// `‖h‖ − g` per point at `init_params`; empty unless the options asked for per-point
     /// data ([`FitOptions::per_point`](super::FitOptions::per_point)).
+    #[ts(type = "Float64Array")]
     pub residuals_before: Vec<f64>,
     /// `‖h‖ − g` per point at `params`; empty like `residuals_before`.
+    #[ts(type = "Float64Array")]
     pub residuals_after: Vec<f64>,
     /// RMS of `‖h‖ − g` at `init_params`, in the target's units (`√(cost_before / points)`).
     pub rms_before: f64,

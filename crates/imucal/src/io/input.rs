@@ -19,6 +19,7 @@ pub use crate::lang::Note;
 use crate::samples::Samples;
 use serde::Serialize;
 use std::fmt;
+use ts_rs::TS;
 
 /// How many leading bytes decide whether a file is text.
 const TEXT_PROBE: usize = 4096;
@@ -26,7 +27,7 @@ const TEXT_PROBE: usize = 4096;
 const SHOWN_BYTES: usize = 16;
 
 /// The format a file was read as.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 pub enum Format {
     /// Binary logger, `MWLOGV01` layout.
     #[serde(rename = "MWLOGV01")]
@@ -62,7 +63,7 @@ impl fmt::Display for Format {
 }
 
 /// A file of samples, read.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Loaded {
     /// The format recognised.
     pub format: Format,
@@ -79,7 +80,7 @@ pub struct Loaded {
 }
 
 /// Shape of a MAT-file variable, for the message when none fits.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, TS)]
 pub struct VariableShape {
     /// Name.
     pub name: String,

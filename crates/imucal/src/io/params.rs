@@ -17,6 +17,7 @@
 use crate::lang::Bilingual;
 use serde::Serialize;
 use std::collections::BTreeMap;
+use ts_rs::TS;
 
 /// `MAV_PARAM_TYPE_INT32`.
 pub const MAV_PARAM_TYPE_INT32: u8 = 6;
@@ -28,7 +29,7 @@ const MAV_PARAM_TYPE_MAX: u8 = 10;
 const NAME_MAX: usize = 16;
 
 /// One parameter value with its MAVLink type.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct Param {
     /// The value.
     pub value: f64,
@@ -44,7 +45,7 @@ impl Param {
 }
 
 /// Parameters by name, sorted.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, TS)]
 pub struct ParamSet(pub BTreeMap<String, Param>);
 
 impl ParamSet {

@@ -23,6 +23,7 @@
 //! 3. otherwise a single field: **constant** (one value throughout) or **other**.
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::lang::Note;
 use crate::par::by_records;
@@ -45,7 +46,7 @@ const GYRO_MAX_NORM: f64 = 35.0;
 const GYRO_SMALL_NORM: f64 = 0.15;
 
 /// What a field, or a group of three, holds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Role {
     /// A 3-vector of norm ≈ g (m/s²).
@@ -74,7 +75,7 @@ impl Role {
 }
 
 /// A field or a group of three fields, with its role and why.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct FieldRole {
     /// First field, 0-based (the page and `calib` print it 1-based).
     pub first: usize,

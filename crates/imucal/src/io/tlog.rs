@@ -15,6 +15,7 @@
 //! delivers), telling them apart with [`looks_like_tlog`].
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::lang::Bilingual;
 use crate::mavlink::{
@@ -33,7 +34,7 @@ pub const MAX_PLAUSIBLE_US: u64 = 4_102_444_800_000_000;
 const RESYNC_WINDOW_US: u64 = 3_600_000_000;
 
 /// A frame with the time it was logged (`None` in a raw dump).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct TimedFrame {
     /// µs since the Unix epoch, from the tlog record.
     pub timestamp_us: Option<u64>,
@@ -42,7 +43,7 @@ pub struct TimedFrame {
 }
 
 /// Which kind of input [`decode`] found.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum LogKind {
     /// Timestamped records.
@@ -52,7 +53,7 @@ pub enum LogKind {
 }
 
 /// Something about the file the student should know; the frames read are still valid.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, thiserror::Error, TS)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum TlogWarning {
     /// The last record is cut off.
@@ -108,7 +109,7 @@ impl Bilingual for TlogWarning {
 }
 
 /// Everything read from a log.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct TlogRead {
     /// Tlog or raw dump.
     pub kind: LogKind,

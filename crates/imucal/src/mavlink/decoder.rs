@@ -2,6 +2,7 @@
 
 use serde::Serialize;
 use std::collections::BTreeMap;
+use ts_rs::TS;
 
 use super::crc::Crc16;
 use super::messages::{message_info, Message};
@@ -37,7 +38,7 @@ const V2_COMPID: usize = 6;
 const V2_MSGID: usize = 7;
 
 /// Protocol version of a frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "lowercase")]
 pub enum Version {
     /// MAVLink 1 (start byte 0xFE).
@@ -47,7 +48,7 @@ pub enum Version {
 }
 
 /// One checked frame.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Frame {
     /// Protocol version.
     pub version: Version,
@@ -77,7 +78,7 @@ pub struct Frame {
 
 /// What the decoder saw. Invariant: `bytes_in = frame_bytes + dropped_bytes + pending`
 /// (see [`FrameDecoder::pending`]).
-#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, TS)]
 pub struct DecoderStats {
     /// Bytes pushed.
     pub bytes_in: u64,

@@ -48,6 +48,7 @@
 //! ```
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use super::decoder::Frame;
 use super::messages::{Message, ParamId, ParamRequestList, ParamRequestRead, ParamValue};
@@ -58,7 +59,7 @@ use crate::lang::Note;
 pub const PARAM_INDEX_NONE: u16 = u16::MAX;
 
 /// How patient the download is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 pub struct DownloadOptions {
     /// Silence after which the list, or the missing indices, are asked for again (ms): 1000.
     pub timeout_ms: u64,
@@ -75,7 +76,7 @@ impl Default for DownloadOptions {
 }
 
 /// One parameter as the board sent it, decoded.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct BoardParam {
     /// The name.
     pub name: String,
@@ -104,7 +105,7 @@ impl BoardParam {
 }
 
 /// Where the download is.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, TS)]
 #[serde(tag = "state", rename_all = "snake_case")]
 pub enum DownloadState {
     /// Not started.
@@ -125,7 +126,7 @@ pub enum DownloadState {
 }
 
 /// How far the download is: "137 of 1,024 parameters".
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 pub struct Progress {
     /// Distinct indices received.
     pub received: usize,

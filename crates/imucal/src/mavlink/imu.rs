@@ -17,6 +17,7 @@
 
 use nalgebra::Vector3;
 use serde::Serialize;
+use ts_rs::TS;
 
 use super::messages::{HighresImu, Message, RawImu, ScaledImu};
 
@@ -24,7 +25,7 @@ use super::messages::{HighresImu, Message, RawImu, ScaledImu};
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 
 /// How far a sample is already calibrated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Calibration {
     /// All three sensors calibrated by the autopilot (HIGHRES_IMU on PX4).
@@ -37,17 +38,20 @@ pub enum Calibration {
 }
 
 /// One IMU reading.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct ImuSample {
     /// Time from the message, µs (ms × 1000 for SCALED_IMU*).
     pub time_us: u64,
     /// Sensor instance: `id` of HIGHRES_IMU / RAW_IMU, 0/1/2 for SCALED_IMU/2/3.
     pub instance: u8,
     /// Accelerometer, m/s² (raw counts for RAW_IMU).
+    #[ts(as = "[f64; 3]")]
     pub acc: Vector3<f64>,
     /// Gyro, rad/s (raw counts for RAW_IMU).
+    #[ts(as = "[f64; 3]")]
     pub gyro: Vector3<f64>,
     /// Magnetometer, gauss (raw counts for RAW_IMU).
+    #[ts(as = "[f64; 3]")]
     pub mag: Vector3<f64>,
     /// What the autopilot already applied.
     pub calibrated: Calibration,

@@ -8,9 +8,10 @@
 //! full lengths and the MAVLink 1 lengths against the table `gen_mavlink.py` writes.
 
 use serde::Serialize;
+use ts_rs::TS;
 
 /// What the core knows about a message id.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 pub struct MessageInfo {
     /// Message id.
     pub id: u32,
@@ -61,7 +62,7 @@ pub const MAV_AUTOPILOT_INVALID: u8 = 8;
 pub const MAV_STATE_ACTIVE: u8 = 4;
 
 /// HEARTBEAT (0).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct Heartbeat {
     /// Autopilot-specific mode.
     pub custom_mode: u32,
@@ -108,7 +109,7 @@ impl Heartbeat {
 
 /// HIGHRES_IMU (105): SI units; on PX4 accelerometer, gyro and magnetometer are all
 /// calibrated and rotated into the body frame.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, TS)]
 pub struct HighresImu {
     /// µs (since boot or Unix epoch).
     pub time_usec: u64,
@@ -145,7 +146,7 @@ pub struct HighresImu {
 }
 
 /// SCALED_IMU (26), SCALED_IMU2 (116), SCALED_IMU3 (129): one layout, three instances.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct ScaledImu {
     /// ms since boot.
     pub time_boot_ms: u32,
@@ -172,7 +173,7 @@ pub struct ScaledImu {
 }
 
 /// RAW_IMU (27): the sensors' raw readings, no scaling.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct RawImu {
     /// µs.
     pub time_usec: u64,
@@ -201,7 +202,7 @@ pub struct RawImu {
 }
 
 /// COMMAND_LONG (76).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct CommandLong {
     /// Parameter 1.
     pub param1: f32,
@@ -228,7 +229,7 @@ pub struct CommandLong {
 }
 
 /// COMMAND_ACK (77).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct CommandAck {
     /// MAV_CMD being acknowledged.
     pub command: u16,
@@ -281,7 +282,7 @@ impl Serialize for ParamId {
 }
 
 /// PARAM_REQUEST_READ (20): ask for one parameter, by index or (index −1) by name.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct ParamRequestRead {
     /// Index of the parameter, or −1 to use `param_id`.
     pub param_index: i16,
@@ -290,11 +291,12 @@ pub struct ParamRequestRead {
     /// Component id.
     pub target_component: u8,
     /// The name (ignored unless `param_index` is −1).
+    #[ts(as = "String")]
     pub param_id: ParamId,
 }
 
 /// PARAM_REQUEST_LIST (21): ask for every parameter.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct ParamRequestList {
     /// System id.
     pub target_system: u8,
@@ -304,7 +306,7 @@ pub struct ParamRequestList {
 
 /// PARAM_VALUE (22): one parameter, with its index and the total count. How `param_value`
 /// carries an integer depends on the autopilot ([`ParamEncoding`](super::ParamEncoding)).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct ParamValue {
     /// The value, as the four bytes of a float (byte-wise) or the float of the value (C-cast).
     pub param_value: f32,
@@ -313,13 +315,14 @@ pub struct ParamValue {
     /// Index of this one (65535 for a parameter not in the list).
     pub param_index: u16,
     /// The name.
+    #[ts(as = "String")]
     pub param_id: ParamId,
     /// MAV_PARAM_TYPE.
     pub param_type: u8,
 }
 
 /// PARAM_SET (23): set one parameter; the component answers with PARAM_VALUE.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct ParamSet {
     /// The value, encoded as for PARAM_VALUE.
     pub param_value: f32,
@@ -328,6 +331,7 @@ pub struct ParamSet {
     /// Component id.
     pub target_component: u8,
     /// The name.
+    #[ts(as = "String")]
     pub param_id: ParamId,
     /// MAV_PARAM_TYPE.
     pub param_type: u8,
@@ -335,7 +339,7 @@ pub struct ParamSet {
 
 /// AUTOPILOT_VERSION (148, in `standard.xml`): versions, ids and the capability bits,
 /// among them how parameter values are encoded.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct AutopilotVersion {
     /// MAV_PROTOCOL_CAPABILITY bits.
     pub capabilities: u64,
@@ -365,7 +369,7 @@ pub struct AutopilotVersion {
 
 /// A decoded message. Serialises as `{"name": "HIGHRES_IMU", "fields": {…}}` with the
 /// XML's field names.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 #[serde(tag = "name", content = "fields")]
 pub enum Message {
     /// HEARTBEAT (0).

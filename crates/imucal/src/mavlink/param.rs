@@ -20,6 +20,7 @@
 //! file, and what PX4 parses back to the very float it stores.
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::lang::Bilingual;
 
@@ -29,7 +30,7 @@ pub const MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE: u64 = 16;
 pub const MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST: u64 = 131_072;
 
 /// MAV_PARAM_TYPE.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, TS)]
 #[serde(rename_all = "SCREAMING_SNAKE_CASE")]
 pub enum ParamType {
     /// 1.
@@ -101,7 +102,7 @@ impl ParamType {
 }
 
 /// How integers travel in `param_value` (module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum ParamEncoding {
     /// The integer's bytes are the float's bytes (PX4).
@@ -216,7 +217,7 @@ pub fn encode_value(
 }
 
 /// Why a value cannot be sent.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum ValueProblem {
     /// NaN or infinite.

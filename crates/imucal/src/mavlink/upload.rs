@@ -35,6 +35,7 @@
 //! ```
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use super::decoder::Frame;
 use super::messages::{Message, ParamId, ParamSet, ParamValue};
@@ -42,7 +43,7 @@ use super::param::{decode_value, encode_value, ParamEncoding, ParamType, ParamVa
 use crate::lang::Note;
 
 /// How patient the write is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 pub struct WriteOptions {
     /// Time to wait for each echo (ms): 1000.
     pub timeout_ms: u64,
@@ -57,7 +58,7 @@ impl Default for WriteOptions {
 }
 
 /// One parameter to set.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct WriteItem {
     /// The name (at most 16 characters).
     pub name: String,
@@ -75,7 +76,7 @@ impl WriteItem {
 }
 
 /// Where one parameter of the write is.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 #[serde(tag = "state", rename_all = "snake_case")]
 pub enum ItemState {
     /// Not sent yet (or never will be: the write stopped before it).
@@ -92,7 +93,7 @@ pub enum ItemState {
 }
 
 /// What happened to every parameter, for the page and `calib`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct WriteReport {
     /// Confirmed by the board's echo, in the order written.
     pub written: Vec<String>,

@@ -3,6 +3,7 @@
 
 use nalgebra::Vector3;
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::capture::{AccCapture, DetectorOptions};
 use crate::simulate::rng::Rng;
@@ -11,7 +12,7 @@ use crate::simulate::truth::{
 };
 
 /// Options of [`simulate_acc`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct AccSimOptions {
     /// The truth; its `cal` must be [`Px4Cal::Acc`](super::Px4Cal::Acc) (a `Mag` one is applied as given).
     pub truth: Truth,

@@ -3,6 +3,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::capture::{Face, MagCapture, MagCaptureOptions, MagEvent};
 use crate::simulate::rng::Rng;
@@ -12,7 +13,7 @@ use crate::simulate::truth::{
 };
 
 /// Options of [`simulate_mag`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct MagSimOptions {
     /// The truth (field strength in `magnitude`); its `cal` should be [`Px4Cal::Mag`](super::Px4Cal::Mag).
     pub truth: Truth,

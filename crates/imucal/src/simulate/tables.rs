@@ -11,6 +11,7 @@
 
 use nalgebra::Vector3;
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::samples::Samples;
 use crate::simulate::acc::{simulate_acc, AccSimOptions, COURSE_POSES};
@@ -37,7 +38,7 @@ pub fn nine_field_log(seed: u64) -> Result<Samples, SimulateError> {
 }
 
 /// An imu_tk-like table of raw counts, and its truth.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct CountsTable {
     /// `time ax ay az`, space-separated, no header; time in s, counts as whole numbers.
     #[serde(skip)]

@@ -5,6 +5,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
 use thiserror::Error;
+use ts_rs::TS;
 
 use crate::capture::{CaptureError, FeaturePoint};
 use crate::lang::Bilingual;
@@ -16,7 +17,7 @@ use crate::simulate::rng::Rng;
 pub(super) const MAX_SIMULATED_SAMPLES: f64 = 20_000_000.0;
 
 /// A simulation that cannot be set up.
-#[derive(Debug, Clone, PartialEq, Error, Serialize)]
+#[derive(Debug, Clone, PartialEq, Error, Serialize, TS)]
 pub enum SimulateError {
     /// An option is out of range.
     #[error("simulation option {name} = {value} is invalid; it must be a finite positive number and the run at most 20 million samples")]
@@ -79,7 +80,7 @@ impl Serialize for Px4Cal {
 }
 
 /// The known answer of a simulation.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Truth {
     /// Diagonal of `K`.
     pub scale: [f64; 3],
@@ -88,6 +89,7 @@ pub struct Truth {
     /// `T` (`transform[row][col]`); `None` is the identity.
     pub transform: Option<[[f64; 3]; 3]>,
     /// What PX4 applied before logging.
+    #[ts(as = "std::collections::BTreeMap<String, f64>")]
     pub cal: Px4Cal,
     /// `‖v‖`: g (m/s²) or the field strength (gauss).
     pub magnitude: f64,
@@ -154,7 +156,7 @@ impl Truth {
 }
 
 /// A simulated log and what produced it.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, TS)]
 pub struct Simulated {
     /// The log, in the course logger's layout (6 fields for the accelerometer, 3 for the
     /// magnetometer).
@@ -162,13 +164,16 @@ pub struct Simulated {
     /// The answer.
     pub truth: Truth,
     /// The true vector `v` (‖v‖ = magnitude) behind each record.
+    #[ts(as = "Vec<[f64; 3]>")]
     pub truth_vectors: Vec<Vector3<f64>>,
     /// The simulated gyro (rad/s) per record; empty for the magnetometer.
+    #[ts(as = "Vec<[f64; 3]>")]
     pub gyro: Vec<Vector3<f64>>,
     /// The feature points the capture kept (accelerometer); empty for the magnetometer.
     pub points: Vec<FeaturePoint>,
     /// Magnetometer: every (accelerometer, magnetometer) pair the capture was fed, as PX4
     /// would stream them (m/s², gauss); empty for the accelerometer.
+    #[ts(as = "Vec<([f64; 3], [f64; 3])>")]
     pub stream: Vec<(Vector3<f64>, Vector3<f64>)>,
 }
 

@@ -93,6 +93,7 @@
 //! ```
 
 use std::ops::ControlFlow;
+use ts_rs::TS;
 
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
@@ -161,7 +162,7 @@ pub trait LeastSquares {
 }
 
 /// Why the iteration stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Termination {
     /// The gradient test (`epsilon_1`) holds: a stationary point.
@@ -184,7 +185,7 @@ pub enum Termination {
 }
 
 /// One iteration's state after its step was accepted or rejected.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
 pub struct Iteration {
     /// 0 for the initial point.
     pub iteration: usize,
@@ -197,7 +198,7 @@ pub struct Iteration {
 }
 
 /// The outcome of [`minimize`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct LmReport {
     /// The best parameters found.
     pub params: Vec<f64>,

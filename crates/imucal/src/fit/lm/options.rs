@@ -1,11 +1,12 @@
 //! The solver's options (named after `lm.m`'s), box bounds, and what can be wrong with them.
 
 use serde::{Deserialize, Serialize};
+use ts_rs::TS;
 
 use crate::lang::Bilingual;
 
 /// How λ changes after a step (`lm.m`'s `Update_Type`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum UpdateType {
     /// 1: divide by `lambda_dn` on success, multiply by `lambda_up` on failure.
@@ -17,7 +18,7 @@ pub enum UpdateType {
 }
 
 /// The damping matrix `D` in `(A + λD) h = −g`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Damping {
     /// `D = diag(JᵀJ)`: invariant to the parameters' units (default).
@@ -27,7 +28,7 @@ pub enum Damping {
 }
 
 /// Options, named after `lm.m`'s.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 pub struct LmOptions {
     /// Iteration limit (`lm.m`: 10·Npar).
     pub max_iterations: usize,
@@ -112,7 +113,7 @@ impl LmOptions {
 }
 
 /// Box bounds `min ≤ p ≤ max`, one pair per parameter.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Bounds {
     /// Lower bounds.
     pub min: Vec<f64>,
@@ -145,7 +146,7 @@ impl Bounds {
 }
 
 /// What is wrong with an option.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum OptionProblem {
     /// A vector option has the wrong length.

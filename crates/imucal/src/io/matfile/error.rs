@@ -1,13 +1,14 @@
 //! What the reader skips and why it refuses a file, in both languages.
 
 use std::fmt;
+use ts_rs::TS;
 
 use serde::Serialize;
 
 use crate::lang::Bilingual;
 
 /// Why a variable was not read.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, TS)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum SkipReason {
     /// Not a numeric class (cell, struct, object, char, sparse, function handle…).
@@ -24,7 +25,7 @@ pub enum SkipReason {
 }
 
 /// A variable that was found but not read.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, TS)]
 pub struct SkippedVariable {
     /// Its name.
     pub name: String,
@@ -114,7 +115,7 @@ fn dims_text(dims: &[usize]) -> String {
 }
 
 /// How a compressed variable failed to inflate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum InflateFailure {
     /// The zlib stream ends early.

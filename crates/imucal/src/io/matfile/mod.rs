@@ -27,6 +27,7 @@
 //! only a generic parse error; this reader is small and says what it found.
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::io::mwlog::printable;
 use crate::samples::Samples;
@@ -71,7 +72,7 @@ const CLASS_MASK: u32 = 0xff;
 pub const MAX_INFLATED: usize = 256 << 20;
 
 /// MATLAB class of a numeric matrix.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "lowercase")]
 pub enum NumericClass {
     /// `double` (class 6)
@@ -161,7 +162,7 @@ fn class_name(class: u32) -> &'static str {
 }
 
 /// A real numeric matrix from a MAT-file.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Matrix {
     /// The variable's name.
     pub name: String,
@@ -213,7 +214,7 @@ impl Matrix {
 }
 
 /// The numeric matrices of a file and what was skipped.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct MatFile {
     /// Numeric variables in file order.
     pub matrices: Vec<Matrix>,

@@ -2,6 +2,7 @@
 //! reader and the writer report, in both languages.
 
 use std::fmt;
+use ts_rs::TS;
 
 use serde::Serialize;
 
@@ -30,7 +31,7 @@ pub(super) const TIMESTAMP_LEN: usize = 8;
 pub(super) const FIXED_POINT_CODE: u8 = 10;
 
 /// Which of the two header layouts a file has.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 pub enum Layout {
     /// `MWLOGV01`: 16-byte header, records without timestamps.
     V01,
@@ -65,7 +66,7 @@ impl Layout {
 }
 
 /// The element type of every value in a log (header byte "type code").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 #[serde(rename_all = "lowercase")]
 pub enum ValueType {
     /// 1: IEEE double.
@@ -197,7 +198,7 @@ impl fmt::Display for ValueType {
 }
 
 /// The decoded file header.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 pub struct Header {
     /// Which layout the file has.
     pub layout: Layout,
@@ -219,7 +220,7 @@ impl Header {
 }
 
 /// Something odd in a log that did not stop the reader.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, TS)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum MwlogWarning {
     /// The last record is incomplete (the logger was stopped mid-write); it was dropped,

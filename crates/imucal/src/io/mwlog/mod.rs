@@ -24,6 +24,7 @@
 //! bad samples is the fit's job, not the reader's).
 
 use serde::Serialize;
+use ts_rs::TS;
 
 use crate::samples::Samples;
 
@@ -36,7 +37,7 @@ use format::{
 };
 
 /// A decoded log.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct MwLog {
     /// The header.
     pub header: Header,

@@ -13,6 +13,7 @@
 //! not needed: the appended part follows the log and is read in order.
 
 use std::collections::BTreeMap;
+use ts_rs::TS;
 
 use serde::Serialize;
 
@@ -52,7 +53,7 @@ pub struct LogLine {
 
 /// A `DROPOUT`: the logger lost `duration_ms` of data after `timestamp_us` (the latest data
 /// timestamp before it).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
 pub struct Dropout {
     pub timestamp_us: u64,
     pub duration_ms: u16,
@@ -212,7 +213,7 @@ const MAX_PLAUSIBLE_SIZE: usize = 10_000;
 pub const SYNC_MAGIC: [u8; 8] = [0x2f, 0x73, 0x13, 0x20, 0x25, 0x0c, 0xbb, 0x12];
 
 /// A value of an `INFO` or `PARAMETER` message.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, TS)]
 #[serde(untagged)]
 pub enum InfoValue {
     Number(f64),

@@ -21,6 +21,7 @@
 //! files hold them (`0.12`, not `0.119999997`).
 
 use std::collections::BTreeMap;
+use ts_rs::TS;
 
 use serde::{Deserialize, Serialize};
 
@@ -37,7 +38,7 @@ pub const MIN_RATE_HZ: f64 = 5.0;
 const SENSOR_COMPARISON: u32 = 64;
 
 /// Which sensor's topic to read.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Sensor {
     #[default]
@@ -46,7 +47,7 @@ pub enum Sensor {
 }
 
 /// The topic and instance asked for; `None` chooses as the module docs say.
-#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize, TS)]
 #[serde(default)]
 pub struct TopicChoice {
     pub sensor: Sensor,
@@ -90,7 +91,7 @@ pub const TOPICS: [Known; 4] = [
 
 /// A sensor topic read from a ULog (or the `IMU` or `MAG` messages of an ArduPilot
 /// DataFlash log, [`crate::io::dataflash`]).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct TopicRead {
     /// The topic (ULog) or message (DataFlash: `IMU`, `MAG`) read.
     pub topic: String,

@@ -1,6 +1,7 @@
-// The contract between the core and the page: every exported call of the built module
-// (web/pkg, `make wasm`) run on the course's own files, and every field of its result checked
-// against the shape documented in crates/imucal-wasm/src/lib.rs: types, lengths, units.
+// Every exported call of the built modules (web/pkg, `make wasm`) run on the course's own
+// files: the numbers, their units and ranges, the invariants between fields, and the typed
+// arrays the adapter makes. The shapes themselves are declared from the Rust types (the
+// modules' .d.ts) and the page is checked against them by tsc (`make check`).
 // Run with `node --test tests/js/`. The course files are read from ../shared/course-data
 // beside the checkout (or $COURSE_DATA); without them, or without the module, the tests say
 // so loudly, and fail under CI.
@@ -18,7 +19,7 @@ const built = existsSync(join(pkg, 'imucal_wasm_bg.wasm'));
 const haveCourse = existsSync(join(courseDir, 'e_acc1_A.bin'));
 
 function missing(what) {
-  const msg = `CONTRACT NOT CHECKED: ${what}`;
+  const msg = `MODULE NOT CHECKED: ${what}`;
   if (process.env.CI) throw new Error(msg);
   console.error(`\n*** ${msg} ***\n`);
 }
@@ -63,9 +64,8 @@ const MAG_CAL = {
   CAL_MAG0_XSCALE: 1, CAL_MAG0_YSCALE: 1, CAL_MAG0_ZSCALE: 1,
 };
 
-// --- the shapes -------------------------------------------------------------------------
+// --- the invariants ---------------------------------------------------------------------
 const isNum = (v) => typeof v === 'number';
-const numOrNull = (v) => v === null || isNum(v);
 function num(v, what, [lo, hi] = [-Infinity, Infinity]) {
   assert.ok(isNum(v) && Number.isFinite(v), `${what} is not a finite number: ${v}`);
   assert.ok(v >= lo && v <= hi, `${what} = ${v} outside [${lo}, ${hi}]`);
@@ -79,17 +79,11 @@ function f64(v, what, length) {
   if (length !== undefined) assert.equal(v.length, length, `${what}.length`);
   assert.ok(v.every(Number.isFinite), `${what} holds a non-finite number`);
 }
+/** A message a student can read in both languages, under a dotted code. */
 function note(n, what) {
-  assert.equal(typeof n, 'object', `${what} is not a Note`);
-  assert.equal(typeof n.code, 'string', `${what}.code`);
   assert.match(n.code, /^[a-z0-9_]+\.[a-z0-9_]+$/, `${what}.code`);
-  assert.ok(typeof n.en === 'string' && n.en.length > 0, `${what}.en`);
-  assert.ok(typeof n.zh === 'string' && /[\u4e00-\u9fff]/.test(n.zh), `${what}.zh is not Chinese: ${n.zh}`);
-  assert.ok(n.params && typeof n.params === 'object' && !Array.isArray(n.params), `${what}.params`);
-  for (const [k, v] of Object.entries(n.params)) {
-    assert.ok(numOrNull(v) || typeof v === 'string', `${what}.params.${k}: ${v}`);
-  }
-  assert.deepEqual(Object.keys(n).sort(), ['code', 'en', 'params', 'zh'], `${what}: fields`);
+  assert.ok(n.en.length > 0, `${what}.en`);
+  assert.ok(/[\u4e00-\u9fff]/.test(n.zh), `${what}.zh is not Chinese: ${n.zh}`);
 }
 function error(e, what) {
   assert.ok(e instanceof Error, `${what} did not throw an Error`);
@@ -108,58 +102,32 @@ function throws(f, what) {
 
 const PARAMS = { diag: 6, seed: 9, sym: 9 };
 
+/** What holds between a report's fields, whatever the data. */
 function report(r, what, { target, n }) {
-  assert.ok(['diag', 'seed', 'sym'].includes(r.model), `${what}.model`);
   const p = PARAMS[r.model];
   assert.equal(r.target, target, `${what}.target`);
-  for (const key of ['params', 'init_params', 'start_params', 'p_min', 'p_max']) {
+  for (const key of ['params', 'init_params', 'start_params', 'p_min', 'p_max', 'param_names', 'sigma', 'correlation']) {
     assert.equal(r[key].length, p, `${what}.${key}.length`);
   }
-  assert.equal(r.param_names.length, p);
-  assert.ok(r.param_names.every((s) => typeof s === 'string'));
-  assert.equal(typeof r.closed_form_start, 'boolean');
-  vec3(r.scale, `${what}.scale`);
-  vec3(r.bias, `${what}.bias`);
-  assert.equal(r.matrix.length, 3);
-  r.matrix.forEach((row, i) => vec3(row, `${what}.matrix[${i}]`));
-  assert.ok(r.misalignment === null || r.misalignment.length === 3);
-  assert.equal(r.sigma.length, p);
-  assert.ok(r.sigma.every(numOrNull));
-  for (const key of ['scale_sigma', 'bias_sigma']) {
-    assert.equal(r[key].length, 3, `${what}.${key}.length`);
-    assert.ok(r[key].every(numOrNull), `${what}.${key}`);
-  }
-  assert.equal(r.correlation.length, p);
-  assert.ok(r.correlation.every((row) => row.length === p && row.every(numOrNull)));
   for (const key of ['cost_before', 'cost_start', 'cost_after', 'rms_before', 'rms_after']) num(r[key], `${what}.${key}`, [0, Infinity]);
-  assert.ok(Number.isInteger(r.iterations) && r.iterations >= 0);
-  assert.equal(typeof r.termination, 'string');
-  assert.ok(Array.isArray(r.history));
-  for (const h of r.history) {
-    assert.ok(Number.isInteger(h.iteration) && isNum(h.cost) && isNum(h.lambda) && typeof h.accepted === 'boolean', `${what}.history`);
-  }
+  assert.equal(r.history.length, r.iterations + 1, `${what}: the start and each iteration in the history`);
   assert.equal(r.points, n, `${what}.points`);
   f64(r.residuals_before, `${what}.residuals_before`, n);
   f64(r.residuals_after, `${what}.residuals_after`, n);
   for (const u of r.unidentifiable) {
-    assert.ok(u.parameters.every((s) => r.param_names.includes(s)));
     assert.deepEqual(u.parameters, u.indices.map((j) => r.param_names[j]), `${what}: indices name the parameters`);
-    assert.ok(numOrNull(u.relative_eigenvalue));
     note(u.reason, `${what}.unidentifiable.reason`);
   }
   const c = r.coverage;
-  assert.equal(c.scatter_eigenvalues.length, 3);
   num(c.scatter_eigenvalues.reduce((a, b) => a + b, 0), `${what}.coverage eigenvalue sum`, [0.999, 1.001]);
   num(c.mean_direction, 'mean_direction', [0, 1]);
   num(c.flatness, 'flatness', [0, 1]);
-  assert.equal(c.faces.length, 6);
   assert.equal(c.faces.reduce((a, b) => a + b, 0), n, `${what}: every point on a face`);
-  assert.ok(c.missing_faces.every((f) => /^[+-][xyz]$/.test(f)));
   r.warnings.forEach((w, i) => note(w, `${what}.warnings[${i}]`));
-  assert.ok(['pass', 'warn', 'fail'].includes(r.verdict.level));
   note(r.verdict.reason, `${what}.verdict.reason`);
 }
 
+/** What holds between an outcome's fields, and the typed arrays the adapter makes. */
 function outcome(o, what, { target, n, mag }) {
   report(o.report, `${what}.report`, { target, n });
   f64(o.points, `${what}.points`, 3 * n);
@@ -170,10 +138,9 @@ function outcome(o, what, { target, n, mag }) {
     assert.ok(Math.abs(Math.hypot(x, y, z) - o.point_norms[k]) < 1e-12, `${what}.point_norms[${k}] is ‖x‖`);
   }
   assert.equal(o.indices.length, n);
-  assert.ok(o.indices.every((i, k) => Number.isInteger(i) && (k === 0 || i > o.indices[k - 1])), `${what}.indices`);
-  assert.ok(['logged', 'detect', 'as_is'].includes(o.source));
+  assert.ok(o.indices.every((i, k) => k === 0 || i > o.indices[k - 1]), `${what}.indices rise`);
   o.warnings.forEach((w, i) => note(w, `${what}.warnings[${i}]`));
-  assert.ok(Array.isArray(o.px4_params) && o.px4_params.length >= 6);
+  assert.ok(o.px4_params.length >= 6);
   if (o.px4_unwritable !== null) note(o.px4_unwritable, `${what}.px4_unwritable`);
   if (o.report.verdict.level === 'fail') assert.ok(o.px4_unwritable !== null, `${what}: a failing fit is never writable`);
   const prefix = mag ? 'CAL_MAG0_' : 'CAL_ACC0_';
@@ -227,7 +194,8 @@ test('inspect: the course log and an attitude recording', { skip }, async () => 
   info.warnings.forEach((w, i) => note(w, `warnings[${i}]`));
   assert.ok(info.series.index.length <= 1000 && info.series.rows.length === 3);
   assert.ok(info.series.rows.every((r) => r.length === info.series.index.length));
-  assert.deepEqual(info.marks, info.logged_points.map((p) => p.index));
+  assert.deepEqual(Array.from(info.series.marks), info.logged_points.map((p) => p.index));
+  f64(info.series.index, 'series.index');
   const mat = inspect(course('accdata.mat'));
   assert.equal(mat.format, 'MAT');
   assert.equal(mat.variable, 'acc');
@@ -400,12 +368,9 @@ test('simulate, readParams and LiveCapture', { skip: !built && 'web/pkg is not b
   const polled = live.poll(10);
   assert.ok(polled instanceof Uint8Array && polled.length > 0, 'the deferred AUTOPILOT_VERSION request and list go out with poll');
   const b = live.status().board;
-  assert.ok(['idle', 'listing', 'receiving', 'complete', 'incomplete', 'no_answer'].includes(b.state.state), b.state.state);
-  assert.ok(Number.isInteger(b.progress.received) && numOrNull(b.progress.count) && Number.isInteger(b.progress.duplicates) && Number.isInteger(b.progress.rereads));
   note(b.note, 'board.note');
-  assert.ok(['bytewise', 'c_cast'].includes(b.encoding), b.encoding);
-  assert.ok(Array.isArray(b.values) && (b.applied === null || Array.isArray(b.applied)) && b.write === null);
-  for (const q of b.values) assert.ok(typeof q.name === 'string' && isNum(q.value) && Number.isInteger(q.param_type) && Number.isInteger(q.index), JSON.stringify(q));
+  assert.equal(b.encoding, 'bytewise', "pymavlink's PX4-like board sends integers byte-wise");
+  assert.equal(b.write, null);
   const text = live.paramsText();
   const line = text.split('\n').find((l) => /^1\t1\t\S+\t\S+\t9$/.test(l));
   assert.ok(line, `a REAL32 parameter in the board's .params: ${text}`);

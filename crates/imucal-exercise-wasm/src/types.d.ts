@@ -1,0 +1,190 @@
+// imucal-exercise-wasm's types, generated from the Rust types by ts-rs: do not edit.
+// UPDATE_TYPES=1 cargo test -p imucal-exercise-wasm types writes it again.
+
+/**
+ * A known mistake, recognised when the answer equals what that mistake gives.
+ */
+export type Cause = "sign" | "swapped" | "g_one" | "g_nine" | "gauss" | "not_undone" | "course_sign" | "radians";
+
+/**
+ * Where a student's data come from.
+ */
+export type DataSource = { "source": "simulator" } | { "source": "course", file: string, cal: { [key in string]: number }, };
+
+/**
+ * An exercise: what the page shows, what the student answers, how it is checked.
+ */
+export type Exercise = { id: string, title: Text, statement: Text, experiment: Experiment, data: DataSource, 
+/**
+ * How PX4's calibration is undone for the lab's own fit: the course's convention unless
+ * the exercise says `"px4"`.
+ */
+undo: Undo, quantities: Array<Quantity>, hints: Array<Text>, 
+/**
+ * The embedding course site's origin (`https://course.example.edu`) the page sends the
+ * result to with `postMessage`; none: the result is only shown and downloadable.
+ */
+origin: string | null, };
+
+/**
+ * The exercise as read, the student's data, and the verdicts on their answers.
+ */
+export type ExerciseResult = { exercise: Exercise, data: StudentRecording | null, grade: Grade | null, };
+
+/**
+ * The experiment of the lecture an exercise belongs to.
+ */
+export type Experiment = "acc-basic" | "acc-g" | "mag-design";
+
+/**
+ * A student's verdicts and score.
+ */
+export type Grade = { exercise: string, student: string, 
+/**
+ * Answers within tolerance.
+ */
+score: number, 
+/**
+ * Quantities asked.
+ */
+total: number, answers: Array<Verdict>, };
+
+/**
+ * A message in both languages with its stable code and the values it quotes, as plain
+ * data for reports, JSON and the page (which cannot call [`Bilingual`] methods on a value
+ * they receive).
+ */
+export type Note = { 
+/**
+ * Stable code, e.g. `"mwlog.truncated_record"`.
+ */
+code: string, 
+/**
+ * English.
+ */
+en: string, 
+/**
+ * Simplified Chinese.
+ */
+zh: string, 
+/**
+ * The values the sentence quotes, by name (`{"points": 5, "params": 6}`).
+ */
+params: { [key in string]: Value }, };
+
+/**
+ * One quantity to answer.
+ */
+export type Quantity = { 
+/**
+ * One of the experiment's [`Experiment::quantities`]; the answer form's input name.
+ */
+name: string, 
+/**
+ * Largest accepted |answer − the lab's value|, in the quantity's unit.
+ */
+tolerance: number, 
+/**
+ * `pitch`, `roll`: the record, counted from 1 as MATLAB counts columns.
+ */
+record: number | null, };
+
+/**
+ * The student's data with the recording itself.
+ */
+export type StudentRecording = { 
+/**
+ * The `.bin` (the course logger's MWLOGV01, float32), or the course file as loaded; set
+ * as a `Uint8Array` after serialising the rest.
+ */
+bin: Uint8Array, exercise: string, 
+/**
+ * The student id as used (surrounding white space removed).
+ */
+student: string, 
+/**
+ * [`student_seed`] (simulated data; 0 for a course file); in JSON 16 hexadecimal
+ * digits (a JavaScript number cannot hold 64 bits).
+ */
+seed: string, 
+/**
+ * The QGroundControl `.params` file of the board (its CAL_* and IDs).
+ */
+params: string, 
+/**
+ * The CAL_* of the experiment's sensor the board applied (what the tab's fields take).
+ */
+cal: Array<[string, number]>, 
+/**
+ * The simulated board's truth (none for a course file).
+ */
+truth: Truth | null, };
+
+/**
+ * A text in both languages.
+ */
+export type Text = { en: string, zh: string, };
+
+/**
+ * The known answer of a simulation.
+ */
+export type Truth = { 
+/**
+ * Diagonal of `K`.
+ */
+scale: [number, number, number], 
+/**
+ * `b` in `h = T K (x + b)` (m/s² or gauss).
+ */
+bias: [number, number, number], 
+/**
+ * `T` (`transform[row][col]`); `None` is the identity.
+ */
+transform: [[number, number, number], [number, number, number], [number, number, number]] | null, 
+/**
+ * What PX4 applied before logging.
+ */
+cal: { [key in string]: number }, 
+/**
+ * `‖v‖`: g (m/s²) or the field strength (gauss).
+ */
+magnitude: number, 
+/**
+ * σ of the sensor noise per axis, in the unit of `x`.
+ */
+noise: number, };
+
+/**
+ * How to undo PX4's calibration (see the module docs).
+ */
+export type Undo = "course" | "px4";
+
+/**
+ * A value a message quotes: a number or a piece of text.
+ */
+export type Value = number | string;
+
+/**
+ * The verdict on one answer.
+ */
+export type Verdict = { quantity: string, 
+/**
+ * The answer as given.
+ */
+text: string, 
+/**
+ * The answer as a number (`None`: empty or not a number).
+ */
+value: number | null, 
+/**
+ * The lab's value.
+ */
+expected: number, tolerance: number, correct: boolean, 
+/**
+ * The likely cause of a wrong answer, when one is known.
+ */
+cause: Cause | null, 
+/**
+ * What the student reads.
+ */
+note: Note, };
