@@ -75,7 +75,7 @@ fn data_writes_the_cores_bin_and_params() {
     // calib reads the .params back, and fits the recording with it.
     let fit =
         json_of(&calib(&["fit", "acc", s(&bin), "--params", s(&bin.with_extension("params")), "--json"]));
-    assert_eq!(fit["points"], 10);
+    assert_eq!(fit["report"]["points"], 10);
 }
 
 #[test]
@@ -99,7 +99,7 @@ fn grade_passes_right_answers_and_names_each_mistake() {
             "not_undone" => fit(&[]),
             _ => fit(&with_params),
         };
-        let (k, mut b) = (nums(&f["scale"]), nums(&f["bias"]));
+        let (k, mut b) = (nums(&f["report"]["scale"]), nums(&f["report"]["bias"]));
         let mut k2 = k.clone();
         if *case == "sign" {
             b = b.iter().map(|x| -x).collect();
@@ -165,7 +165,7 @@ fn grade_names_the_magnetometers_bias_in_gauss() {
     let d = dir("mag");
     let bin = data("mag-design", "2024001", &d);
     let f = json_of(&calib(&["fit", "mag", s(&bin), "--params", s(&bin.with_extension("params")), "--json"]));
-    let (b, gauss) = (nums(&f["bias"]), nums(&f["bias_gauss"]));
+    let (b, gauss) = (nums(&f["report"]["bias"]), nums(&f["bias_gauss"]));
     let csv = d.join("answers.csv");
     let (header, right) = csv_row("2024001", &[("b_x", b[0]), ("b_y", b[1]), ("b_z", gauss[2])]);
     std::fs::write(&csv, format!("{header}\n{right}\n")).unwrap();

@@ -80,8 +80,10 @@ fn fit_acc_plot_writes_the_fits_residuals_and_iterations() {
     let before = circles(&svg, "stroke", "#D6604D");
     let after = circles(&svg, "fill", "#2166AC");
     assert_eq!((before.len(), after.len()), (10, 10));
-    let values: Vec<f64> =
-        nums(&v["residuals_before"]).into_iter().chain(nums(&v["residuals_after"])).collect();
+    let values: Vec<f64> = nums(&v["report"]["residuals_before"])
+        .into_iter()
+        .chain(nums(&v["report"]["residuals_after"]))
+        .collect();
     assert_eq!(values.len(), 20);
     let rows: Vec<f64> = before.iter().chain(&after).map(|p| p.1).collect();
     let (slope, miss) = affine(&values, &rows);
@@ -91,7 +93,7 @@ fn fit_acc_plot_writes_the_fits_residuals_and_iterations() {
     // Index: a point per LM iteration, on a log axis of the JSON's costs.
     let svg = std::fs::read_to_string(dir.join("index.svg")).unwrap();
     let costs: Vec<f64> =
-        v["history"].as_array().unwrap().iter().map(|it| it["cost"].as_f64().unwrap()).collect();
+        v["report"]["history"].as_array().unwrap().iter().map(|it| it["cost"].as_f64().unwrap()).collect();
     let points = circles(&svg, "fill", "#2166AC");
     assert_eq!(points.len(), costs.len());
     let logs: Vec<f64> = costs.iter().map(|c| c.log10()).collect();
@@ -109,7 +111,7 @@ fn fit_mag_plot_adds_the_sphere_and_px4s_residuals() {
     for name in ["residuals.svg", "index.svg", "sphere.svg", "series.svg"] {
         assert!(dir.join(name).exists(), "{name} not written");
     }
-    let points = v["points"].as_u64().unwrap() as usize;
+    let points = v["report"]["points"].as_u64().unwrap() as usize;
     let svg = std::fs::read_to_string(dir.join("sphere.svg")).unwrap();
     let shown = circles(&svg, "fill", "#2166AC").len();
     assert_eq!(shown, points.min(imucal_plot::thin::MAX_CLOUD), "one marker per point after the fit");

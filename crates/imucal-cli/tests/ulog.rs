@@ -69,12 +69,12 @@ fn the_raw_and_the_calibrated_topics_fit_to_the_same_truth() {
     let f = f.to_str().unwrap();
     let raw = json_of(&calib(&["fit", "acc", f, "--json"]));
     // The generator's truth: raw = h / K − b at ‖h‖ = 9.8, noise 0.004 m/s² per axis.
-    near(&nums(&raw["scale"]), &[1.012, 0.987, 1.004], 3e-4);
-    near(&nums(&raw["bias"]), &[0.31, -0.22, 0.17], 3e-3);
+    near(&nums(&raw["report"]["scale"]), &[1.012, 0.987, 1.004], 3e-4);
+    near(&nums(&raw["report"]["bias"]), &[0.31, -0.22, 0.17], 3e-3);
     assert_eq!(raw["warnings"][0]["code"], "ulog.topic");
     let combined = json_of(&calib(&["fit", "acc", f, "--topic", "sensor_combined", "--json"]));
-    near(&nums(&combined["scale"]), &nums(&raw["scale"]), 1e-4);
-    near(&nums(&combined["bias"]), &nums(&raw["bias"]), 1e-3);
+    near(&nums(&combined["report"]["scale"]), &nums(&raw["report"]["scale"]), 1e-4);
+    near(&nums(&combined["report"]["bias"]), &nums(&raw["report"]["bias"]), 1e-3);
     let codes: Vec<&str> =
         combined["warnings"].as_array().unwrap().iter().filter_map(|w| w["code"].as_str()).collect();
     assert_eq!(&codes[..2], ["ulog.topic", "ulog.calibration"]);
@@ -84,7 +84,7 @@ fn the_raw_and_the_calibrated_topics_fit_to_the_same_truth() {
     let vm =
         json_of(&calib(&["fit", "mag", f, "--model", "sym", "--topic", "vehicle_magnetometer", "--json"]));
     near(&nums(&vm["bias_gauss"]), &nums(&mag["bias_gauss"]), 1e-5);
-    near(&nums(&vm["scale"]), &nums(&mag["scale"]), 1e-5);
+    near(&nums(&vm["report"]["scale"]), &nums(&mag["report"]["scale"]), 1e-5);
 }
 
 #[test]
@@ -95,8 +95,12 @@ fn ardupilot_parameters_are_written_beside_px4s() {
     let v =
         json_of(&calib(&["fit", "mag", f.to_str().unwrap(), "--model", "sym", "--json", "--ardupilot", o]));
     let text = std::fs::read_to_string(&out).unwrap();
-    let px4: std::collections::BTreeMap<String, f64> =
-        v["px4_params"].as_object().unwrap().iter().map(|(k, x)| (k.clone(), x.as_f64().unwrap())).collect();
+    let px4: std::collections::BTreeMap<String, f64> = v["px4_params"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (p[0].as_str().unwrap().to_string(), p[1].as_f64().unwrap()))
+        .collect();
     let value = |name: &str| -> f64 {
         let line = text
             .lines()
@@ -155,8 +159,8 @@ fn an_ardupilot_dataflash_log_is_read_and_its_correction_undone() {
     );
     let fit = json_of(&calib(&["fit", "acc", &f, "--json"]));
     // gen_dataflash.py's truth: raw = h / K − b, logged as (raw − INS_ACCOFFS) · INS_ACCSCAL.
-    near(&nums(&fit["scale"]), &[1.012, 0.987, 1.004], 1e-3);
-    near(&nums(&fit["bias"]), &[0.31, -0.22, 0.17], 3e-3);
+    near(&nums(&fit["report"]["scale"]), &[1.012, 0.987, 1.004], 1e-3);
+    near(&nums(&fit["report"]["bias"]), &[0.31, -0.22, 0.17], 3e-3);
     let codes: Vec<&str> =
         fit["warnings"].as_array().unwrap().iter().filter_map(|w| w["code"].as_str()).collect();
     assert_eq!(&codes[..2], ["dataflash.topic", "ulog.calibration"]);
