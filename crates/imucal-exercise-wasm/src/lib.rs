@@ -87,11 +87,12 @@ pub fn exercise(
         Some(ex::grade(&exercise, &data, &given).map_err(|e| bilingual(&e))?)
     };
     let recording = DataOut { data: &data, bin: &data.bin };
+    let bin = js_sys::Uint8Array::from(recording.bin);
     let out = Out { exercise: &exercise, data: Some(recording), grade: grade.as_ref() }
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         .map_err(|e| bad_argument("result", e))?;
     let data_js = js_sys::Reflect::get(&out, &"data".into())?;
-    js_sys::Reflect::set(&data_js, &"bin".into(), &js_sys::Uint8Array::from(data.bin.as_slice()))?;
+    js_sys::Reflect::set(&data_js, &"bin".into(), &bin)?;
     Ok(out)
 }
 
