@@ -8,14 +8,13 @@ import { t, both, pick } from './i18n.js';
 import * as figures from './figures.js';
 import * as store from './store.js';
 import { $, el, bilingual, setMsg } from './dom.js';
-import { state, saveSoon, ACC_CAL, MAG_CAL } from './state.js';
+import { state, saveSoon } from './state.js';
 import { scheduleFit, setStatus, setRunning, setStale } from './fits.js';
 import { selectTab } from './main.js';
 
-const IDENTITY = { OFF: 0, SCALE: 1, ODIAG: 0 };
-
+/** PX4's CAL_* names of a sensor, in PX4's order (the core's). */
 function calNames(sensor) {
-  return sensor === 'mag' ? MAG_CAL : ACC_CAL;
+  return lab.calFields(sensor).map((f) => f.name);
 }
 
 export function setCalFrom(sensor, from) {
@@ -37,8 +36,8 @@ function calForNewLog(sensor, log) {
     return;
   }
   // 'board' values, like a sample's, belong to the capture they came with.
-  for (const name of calNames(sensor)) {
-    document.querySelector(`[name="${name}"]`).value = String(IDENTITY[name.replace(/^CAL_(ACC|MAG)0_[XYZ]/, '')]);
+  for (const f of lab.calFields(sensor)) {
+    /** @type {HTMLInputElement} */ (document.querySelector(`[name="${f.name}"]`)).value = String(f.identity);
   }
   setCalFrom(sensor, { source: 'none', log });
 }
@@ -210,7 +209,7 @@ export async function handleParams(exp, file) {
     setMsg(box, bilingual(e));
     return;
   }
-  const names = exp === 'mag' ? MAG_CAL : ACC_CAL;
+  const names = calNames(exp);
   const values = obj instanceof Map ? Object.fromEntries(obj) : obj;
   let n = 0;
   for (const name of names) {

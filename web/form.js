@@ -4,7 +4,8 @@
 
 import { both } from './i18n.js';
 import { setMsg } from './dom.js';
-import { state, ACC_CAL, MAG_CAL } from './state.js';
+import { state } from './state.js';
+import * as lab from './pkg/imucal_wasm.js';
 
 export const OPTION_FIELDS = ['model', 'start', 'points', 'fields', 'points_fields', 'jacobian', 'init', 'p_min', 'p_max', 'dp', 'max_iterations', 'tol_gradient', 'tol_step'];
 
@@ -61,10 +62,11 @@ function markInvalid(names) {
 function buildRequest(exp) {
   const sensor = exp === 'mag' ? 'mag' : 'acc';
   const calBox = `err-${sensor}-cal`;
-  const cal = {};
-  for (const name of sensor === 'mag' ? MAG_CAL : ACC_CAL) {
-    cal[name] = number(name, calBox, { positive: /SCALE$/.test(name) });
-  }
+  /** @type {Record<string, number>} */
+  const values = {};
+  for (const f of lab.calFields(sensor)) values[f.name] = number(f.name, calBox, { positive: f.positive });
+  // PX4's names become the request's typed calibration in the core, the one place that maps them.
+  const cal = lab.calibration(values);
   const g = sensor === 'mag' ? 1 : number('g', calBox, { positive: true });
   const box = 'err-options';
   return {

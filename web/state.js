@@ -6,9 +6,6 @@ import { lang } from './i18n.js';
 import * as store from './store.js';
 import { setLarge } from './dom.js';
 
-export const ACC_CAL = ['XOFF', 'YOFF', 'ZOFF', 'XSCALE', 'YSCALE', 'ZSCALE'].map((s) => `CAL_ACC0_${s}`);
-export const MAG_CAL = ['XOFF', 'YOFF', 'ZOFF', 'XSCALE', 'YSCALE', 'ZSCALE', 'XODIAG', 'YODIAG', 'ZODIAG'].map((s) => `CAL_MAG0_${s}`);
-
 export const state = {
   tab: 'acc',
   large: false,

@@ -121,7 +121,7 @@ test('a fit of the course log exports .params that the lab reads back as PX4 flo
   const lab = await module();
   const bytes = new Uint8Array(readFileSync(join(courseDir, 'e_acc1_A.bin')));
   const cal = { CAL_ACC0_XOFF: -0.006, CAL_ACC0_YOFF: -0.265, CAL_ACC0_ZOFF: -0.136, CAL_ACC0_XSCALE: 0.992, CAL_ACC0_YSCALE: 0.999, CAL_ACC0_ZSCALE: 0.994 };
-  const result = lab.fitAcc(bytes, { g: 9.8, cal });
+  const result = lab.fitAcc(bytes, { g: 9.8, cal: lab.calibration(cal) });
   assert.equal(result.px4_params.length, 6);
   const read = lab.readParams(new TextEncoder().encode(paramsText(result)));
   const values = read instanceof Map ? Object.fromEntries(read) : read;

@@ -252,9 +252,9 @@ test('inspect, fitAcc, fitMag: a PX4 ULog, its topic for each sensor', { skip: !
 
 test('fitAcc: the basic experiment, every model', { skip }, async () => {
   if (!ready()) return;
-  const { fitAcc } = await module();
+  const { fitAcc, calibration } = await module();
   const seen = [];
-  const o = fitAcc(course('e_acc1_A.bin'), { cal: ACC_CAL }, (it) => seen.push(it) && true);
+  const o = fitAcc(course('e_acc1_A.bin'), { cal: calibration(ACC_CAL) }, (it) => seen.push(it) && true);
   outcome(o, 'fitAcc', { target: 9.8, n: 10 });
   assert.equal(seen.length, o.report.iterations);
   vec3(o.report.scale, 'K', [0.98, 1.0]);
@@ -264,7 +264,7 @@ test('fitAcc: the basic experiment, every model', { skip }, async () => {
   assert.equal(o.source, 'logged');
   o.point_norms.forEach((v) => num(v, '‖x‖ (m/s²)', [9.3, 10.3]));
   for (const model of ['seed', 'sym']) {
-    const r = fitAcc(course('e_acc1_A.bin'), { cal: ACC_CAL, model });
+    const r = fitAcc(course('e_acc1_A.bin'), { cal: calibration(ACC_CAL), model });
     outcome(r, `fitAcc ${model}`, { target: 9.8, n: 10 });
     // σ(K) for every model that determines K (the issue's "—" for sym).
     r.report.scale_sigma.forEach((s, i) => num(s, `${model} σ(K)[${i}]`, [0, 0.05]));
@@ -276,8 +276,8 @@ test('fitAcc: the basic experiment, every model', { skip }, async () => {
 
 test('fitMag: the design experiment, and the wrong sensor named', { skip }, async () => {
   if (!ready()) return;
-  const { fitMag, fitAcc } = await module();
-  const o = fitMag(course('e3_m_A.bin'), { cal: MAG_CAL });
+  const { fitMag, fitAcc, calibration } = await module();
+  const o = fitMag(course('e3_m_A.bin'), { cal: calibration(MAG_CAL) });
   outcome(o, 'fitMag', { target: 1, n: 240, mag: true });
   vec3(o.report.scale, 'K (mag)', [0.9, 1.1]);
   const wrong = fitMag(course('AccRaw.mat'));
@@ -291,9 +291,9 @@ test('fitMag: the design experiment, and the wrong sensor named', { skip }, asyn
 
 test('compareG and attitude: the analysis experiment on the record-number axis', { skip }, async () => {
   if (!ready()) return;
-  const { compareG, attitude } = await module();
+  const { compareG, attitude, calibration } = await module();
   const rotation = course('accdata.mat');
-  const c = compareG(course('e_acc1_A.bin'), { cal: ACC_CAL }, rotation, { max_points: 500 });
+  const c = compareG(course('e_acc1_A.bin'), { cal: calibration(ACC_CAL) }, rotation, { max_points: 500 });
   outcome(c.g98, 'g98', { target: 9.8, n: 10 });
   outcome(c.g1, 'g1', { target: 1, n: 10 });
   vec3(c.scale_ratio, 'K(9.8)/K(1)', [9.8 - 1e-6, 9.8 + 1e-6]);
@@ -303,7 +303,7 @@ test('compareG and attitude: the analysis experiment on the record-number axis',
   assert.ok(c.attitude.g98.index.length <= 500);
   num(c.attitude.max_pitch_difference_deg, 'max pitch difference (°)', [0, 1e-5]);
   num(c.attitude.max_roll_difference_deg, 'max roll difference (°)', [0, 1e-5]);
-  assert.equal(compareG(course('e_acc1_A.bin'), { cal: ACC_CAL }).attitude, null);
+  assert.equal(compareG(course('e_acc1_A.bin'), { cal: calibration(ACC_CAL) }).attitude, null);
   // A sym fit applied whole to the recording.
   const { report } = c.g98;
   const a = attitude(rotation, { model: report.model, params: report.params });
@@ -312,6 +312,17 @@ test('compareG and attitude: the analysis experiment on the record-number axis',
   const course_sign = attitude(rotation, { model: report.model, params: report.params, course_sign: true, max_points: 100 });
   attitudeSeries(course_sign, 'attitude (course sign)', 1501);
   throws(() => attitude(rotation, { model: 'sym', params: [1, 1, 1] }), 'attitude with 3 parameters for sym');
+});
+
+test('calFields and calibration: PX4\'s names read into the request\'s typed calibration', { skip: !built }, async () => {
+  if (!built) return missing('web/pkg is not built (make wasm)');
+  const { calFields, calibration } = await module();
+  assert.deepEqual(calFields('acc').map((f) => f.name), ['XOFF', 'YOFF', 'ZOFF', 'XSCALE', 'YSCALE', 'ZSCALE'].map((n) => `CAL_ACC0_${n}`));
+  assert.deepEqual(calFields('mag').filter((f) => f.part === 'odiag').map((f) => [f.name, f.identity]), [['CAL_MAG0_XODIAG', 0], ['CAL_MAG0_YODIAG', 0], ['CAL_MAG0_ZODIAG', 0]]);
+  assert.deepEqual(calibration(ACC_CAL), { acc: { off: [-0.006, -0.265, -0.136], scale: [0.992, 0.999, 0.994] }, mag: null });
+  const partial = throws(() => calibration({ CAL_ACC0_XOFF: 0.1 }), 'a partial CAL_ACC0_* set');
+  assert.equal(partial.code, 'px4.missing');
+  assert.equal(partial.params.name, 'CAL_ACC0_YOFF');
 });
 
 test('simulate, readParams and LiveCapture', { skip: !built && 'web/pkg is not built (make wasm)' }, async () => {

@@ -13,7 +13,6 @@
 //! magnetometer (its published K and b, PX4's `CAL_MAG0_*OFF` applied before logging) and
 //! a slightly non-orthogonal gain, so `sym` has something to find.
 
-use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -22,7 +21,7 @@ use imucal::experiment::{self, Request};
 use imucal::fit::model::ModelKind;
 use imucal::fit::{self, FitOptions};
 use imucal::io::mwlog::{self, Layout, ValueType};
-use imucal::px4::{apply_mag, MagCal};
+use imucal::px4::{apply_mag, Calibration, MagCal};
 use imucal::simulate::{simulate_stream, Px4Cal, Truth};
 use imucal::Samples;
 use serde_json::json;
@@ -139,8 +138,7 @@ fn fit_file(
     closed_form: bool,
 ) -> Result<serde_json::Value, String> {
     let bytes = std::fs::read(file).map_err(|e| format!("{file}: {e}"))?;
-    let cal: BTreeMap<String, f64> =
-        MagCal { off: CAL_MAG_OFF, ..MagCal::default() }.to_params(0).into_iter().collect();
+    let cal = Calibration { mag: Some(MagCal { off: CAL_MAG_OFF, ..MagCal::default() }), acc: None };
     let request = Request {
         model: kind,
         cal,

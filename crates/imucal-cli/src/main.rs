@@ -61,7 +61,7 @@ use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::fit::Start;
 use imucal::io::{input, params};
 use imucal::lang::{Bilingual, Note};
-use imucal::px4::{self, Undo};
+use imucal::px4::{self, Calibration, Undo};
 use imucal::simulate;
 
 use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UlogArgs, UndoArg};
@@ -298,7 +298,8 @@ fn info(
     }
 }
 
-fn cal_map(args: &FitArgs, mag: bool, odiag: Option<[f64; 3]>) -> Result<BTreeMap<String, f64>, Failure> {
+/// The calibration to undo: a `.params` file's CAL_* with `--cal-off`/`--cal-scale`/`--cal-odiag` over it.
+fn calibration(args: &FitArgs, mag: bool, odiag: Option<[f64; 3]>) -> Result<Calibration, Failure> {
     let mut cal = BTreeMap::new();
     if let Some(path) = &args.params {
         let found = imucal::capture::read_param_file(&read(path)?)?;
@@ -325,10 +326,10 @@ fn cal_map(args: &FitArgs, mag: bool, odiag: Option<[f64; 3]>) -> Result<BTreeMa
             put(2, odiag, 0.0);
         }
     }
-    Ok(cal)
+    Ok(Calibration::from_params(&cal)?)
 }
 
-fn request(args: &FitArgs, g: f64, cal: BTreeMap<String, f64>) -> Request {
+fn request(args: &FitArgs, g: f64, cal: Calibration) -> Request {
     Request {
         g,
         cal,
@@ -369,7 +370,7 @@ fn json_failure(e: serde_json::Error) -> Failure {
 
 fn compare_g(args: &FitArgs, attitude: Option<&Path>, course_sign: bool) -> Result<(), Failure> {
     let loaded = load(&args.file, &args.ulog, false)?;
-    let req = request(args, 9.8, cal_map(args, false, None)?);
+    let req = request(args, 9.8, calibration(args, false, None)?);
     let mut comparison = experiment::compare_g_file(&loaded, &req)?;
     let sign = if course_sign { BiasSign::CourseScript } else { BiasSign::Fit };
     if let Some(path) = attitude {
@@ -395,13 +396,13 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
     let (args, outcome, mag, loaded) = match sensor {
         FitSensor::Acc { fit, g } => {
             let loaded = load(&fit.file, &fit.ulog, false)?;
-            let req = request(&fit, g, cal_map(&fit, false, None)?);
+            let req = request(&fit, g, calibration(&fit, false, None)?);
             let outcome = experiment::calibrate_acc_file(&loaded, &req, no_progress)?;
             (fit, outcome, false, loaded)
         }
         FitSensor::Mag { fit, cal_odiag } => {
             let loaded = load(&fit.file, &fit.ulog, true)?;
-            let req = request(&fit, 1.0, cal_map(&fit, true, cal_odiag)?);
+            let req = request(&fit, 1.0, calibration(&fit, true, cal_odiag)?);
             let outcome = experiment::calibrate_mag_file(&loaded, &req, no_progress)?;
             (fit, outcome, true, loaded)
         }

@@ -312,6 +312,22 @@ pub fn simulate(
     Ok(out)
 }
 
+/// PX4's calibration fields of a sensor (`CAL_ACC0_*` or `CAL_MAG0_*`), as a form shows them.
+#[wasm_bindgen(js_name = calFields, unchecked_return_type = "CalField[]")]
+pub fn cal_fields(#[wasm_bindgen(unchecked_param_type = "Sensor")] sensor: &str) -> Result<JsValue, JsValue> {
+    to_js(&imucal::px4::cal_fields(sensor == "mag"))
+}
+
+/// The calibration of PX4 parameters by name (`{CAL_ACC0_XOFF: …}`), as a request takes it:
+/// each sensor's all or none (`px4.missing` names the first one missing).
+#[wasm_bindgen(unchecked_return_type = "Calibration")]
+pub fn calibration(
+    #[wasm_bindgen(unchecked_param_type = "Record<string, number>")] params: JsValue,
+) -> Result<JsValue, JsValue> {
+    let params: BTreeMap<String, f64> = from_js(params, "parameters")?;
+    to_js(&imucal::px4::Calibration::from_params(&params).map_err(|e| bilingual(&e))?)
+}
+
 /// A QGroundControl `.params` file as `{NAME: value}`.
 #[wasm_bindgen(js_name = readParams, unchecked_return_type = "Record<string, number>")]
 pub fn read_params(bytes: &[u8]) -> Result<JsValue, JsValue> {
@@ -390,6 +406,7 @@ pub fn declarations() -> imucal_bridge::types::Declarations {
         .add::<AttitudeArgs>()
         .add::<Simulated>()
         .add::<Sensor>()
+        .add::<imucal::px4::CalField>()
 }
 
 // The figures (imucal-plot), drawn on the page's canvases: see `canvas.rs`. Each takes the

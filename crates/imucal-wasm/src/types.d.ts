@@ -2,6 +2,19 @@
 // UPDATE_TYPES=1 cargo test -p imucal-wasm types writes it again.
 
 /**
+ * The accelerometer calibration of one instance (`CAL_ACC0_*`).
+ */
+export type AccCal = { 
+/**
+ * `CAL_ACC0_XOFF, YOFF, ZOFF` (m/s²).
+ */
+off: [number, number, number], 
+/**
+ * `CAL_ACC0_XSCALE, YSCALE, ZSCALE`.
+ */
+scale: [number, number, number], };
+
+/**
  * A fitted model and how to apply it to an attitude recording.
  */
 export type AttitudeArgs = { 
@@ -73,6 +86,46 @@ roll: Float64Array,
  * argument had to be clamped.
  */
 flagged: number, };
+
+/**
+ * One of PX4's calibration parameters as a form shows it: its name, which of the
+ * calibration's triples it belongs to, its axis, and the value that changes nothing.
+ */
+export type CalField = { 
+/**
+ * `CAL_ACC0_XOFF`, …
+ */
+name: string, 
+/**
+ * `"off"`, `"scale"` or `"odiag"`: the field of [`AccCal`] or [`MagCal`].
+ */
+part: string, 
+/**
+ * 0, 1, 2 for X, Y, Z.
+ */
+axis: number, 
+/**
+ * PX4's default (0 for OFF and ODIAG, 1 for SCALE).
+ */
+identity: number, 
+/**
+ * Whether only a positive value makes sense (a scale).
+ */
+positive: boolean, };
+
+/**
+ * The calibration PX4 applied before a log was recorded, by sensor: what an experiment
+ * undoes. `None` for a sensor: PX4 applied none (its defaults).
+ */
+export type Calibration = { 
+/**
+ * `CAL_ACC0_*`.
+ */
+acc: AccCal | null, 
+/**
+ * `CAL_MAG0_*`.
+ */
+mag: MagCal | null, };
 
 /**
  * The analysis experiment's two fits side by side.
@@ -467,6 +520,23 @@ export type JacobianChoice = "analytic" | "finite_difference";
 export type Level = "pass" | "warn" | "fail";
 
 /**
+ * The magnetometer calibration of one instance (`CAL_MAG0_*`).
+ */
+export type MagCal = { 
+/**
+ * `CAL_MAG0_XOFF, YOFF, ZOFF` (gauss).
+ */
+off: [number, number, number], 
+/**
+ * `CAL_MAG0_XSCALE, YSCALE, ZSCALE`: the diagonal of `S`.
+ */
+scale: [number, number, number], 
+/**
+ * `CAL_MAG0_XODIAG = S[0][1]`, `YODIAG = S[0][2]`, `ZODIAG = S[1][2]`.
+ */
+odiag: [number, number, number], };
+
+/**
  * Which error model to fit.
  */
 export type ModelKind = "diag" | "seed" | "sym";
@@ -565,10 +635,10 @@ export type Request = {
  */
 g: number, 
 /**
- * PX4's calibration parameters the log was recorded with (`CAL_ACC0_XOFF`, …,
- * `CAL_MAG0_ZODIAG`); empty means none was applied.
+ * PX4's calibration the log was recorded with, by sensor; `None` for a sensor means
+ * none was applied.
  */
-cal: { [key in string]: number }, 
+cal: Calibration, 
 /**
  * How to undo them.
  */

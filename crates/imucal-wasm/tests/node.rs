@@ -3,7 +3,7 @@
 #![cfg(target_arch = "wasm32")]
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use imucal_wasm::{compare_g, fit_acc, fit_mag, inspect, read_params, simulate};
+use imucal_wasm::{calibration, compare_g, fit_acc, fit_mag, inspect, read_params, simulate};
 use js_sys::{Array, Function, Reflect, Uint8Array};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -29,7 +29,7 @@ fn request(pairs: &[(&str, f64)]) -> JsValue {
         Reflect::set(&cal, &(*k).into(), &(*v).into()).unwrap();
     }
     let req = js_sys::Object::new();
-    Reflect::set(&req, &"cal".into(), &cal).unwrap();
+    Reflect::set(&req, &"cal".into(), &calibration(cal.into()).unwrap()).unwrap();
     req.into()
 }
 

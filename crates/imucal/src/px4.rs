@@ -199,6 +199,69 @@ fn triple(values: &[f64], start: usize) -> [f64; 3] {
     std::array::from_fn(|i| values.get(start + i).copied().unwrap_or(0.0))
 }
 
+/// The calibration PX4 applied before a log was recorded, by sensor: what an experiment
+/// undoes. `None` for a sensor: PX4 applied none (its defaults).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, TS)]
+#[serde(default)]
+pub struct Calibration {
+    /// `CAL_ACC0_*`.
+    pub acc: Option<AccCal>,
+    /// `CAL_MAG0_*`.
+    pub mag: Option<MagCal>,
+}
+
+impl Calibration {
+    /// Instance 0's `CAL_ACC0_*` and `CAL_MAG0_*` from a parameter set (a `.params` file, a
+    /// log's parameters, the page's fields): each sensor's all or none
+    /// ([`AccCal::from_params`], [`MagCal::from_params`]).
+    pub fn from_params(map: &BTreeMap<String, f64>) -> Result<Calibration, Px4Error> {
+        Ok(Calibration {
+            acc: present(AccCal::from_params(map, 0))?,
+            mag: present(MagCal::from_params(map, 0))?,
+        })
+    }
+}
+
+/// A sensor's calibration read from a parameter set: `None` when it holds none of them.
+fn present<T>(read: Result<T, Px4Error>) -> Result<Option<T>, Px4Error> {
+    match read {
+        Err(Px4Error::NoParameters { .. }) => Ok(None),
+        other => other.map(Some),
+    }
+}
+
+/// One of PX4's calibration parameters as a form shows it: its name, which of the
+/// calibration's triples it belongs to, its axis, and the value that changes nothing.
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
+pub struct CalField {
+    /// `CAL_ACC0_XOFF`, …
+    pub name: String,
+    /// `"off"`, `"scale"` or `"odiag"`: the field of [`AccCal`] or [`MagCal`].
+    pub part: &'static str,
+    /// 0, 1, 2 for X, Y, Z.
+    pub axis: usize,
+    /// PX4's default (0 for OFF and ODIAG, 1 for SCALE).
+    pub identity: f64,
+    /// Whether only a positive value makes sense (a scale).
+    pub positive: bool,
+}
+
+/// The fields of instance 0's calibration, for the accelerometer or the magnetometer, in
+/// PX4's order.
+pub fn cal_fields(mag: bool) -> Vec<CalField> {
+    let parts: &[(&'static str, f64)] =
+        if mag { &[("off", 0.0), ("scale", 1.0), ("odiag", 0.0)] } else { &[("off", 0.0), ("scale", 1.0)] };
+    let names: Vec<String> = if mag { mag_param_names(0).to_vec() } else { acc_param_names(0).to_vec() };
+    names
+        .into_iter()
+        .enumerate()
+        .map(|(k, name)| {
+            let (part, identity) = parts[k / 3];
+            CalField { name, part, axis: k % 3, identity, positive: part == "scale" }
+        })
+        .collect()
+}
+
 /// The accelerometer calibration of one instance (`CAL_ACC0_*`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
 pub struct AccCal {
@@ -227,6 +290,16 @@ impl AccCal {
     /// The six parameters, named as in [`acc_param_names`].
     pub fn to_params(&self, instance: u8) -> Vec<(String, f64)> {
         acc_param_names(instance).into_iter().zip(self.off.iter().chain(&self.scale).copied()).collect()
+    }
+
+    /// Whether this is PX4's default, which changes nothing.
+    pub fn is_identity(&self) -> bool {
+        *self == AccCal::default()
+    }
+
+    /// Every value finite ([`Px4Error::NotFinite`] names the first that is not).
+    pub fn check_finite(&self) -> Result<(), Px4Error> {
+        finite(self.off.iter().chain(&self.scale), &acc_param_names(0))
     }
 
     /// PX4's parameters for a fitted `h = K (x + b)` with diagonal `K = diag(scale)`:
@@ -281,6 +354,16 @@ impl MagCal {
         mag_param_names(instance).into_iter().zip(values).collect()
     }
 
+    /// Whether this is PX4's default, which changes nothing.
+    pub fn is_identity(&self) -> bool {
+        *self == MagCal::default()
+    }
+
+    /// Every value finite ([`Px4Error::NotFinite`] names the first that is not).
+    pub fn check_finite(&self) -> Result<(), Px4Error> {
+        finite(self.off.iter().chain(&self.scale).chain(&self.odiag), &mag_param_names(0))
+    }
+
     /// The symmetric matrix `S` PX4 multiplies by.
     pub fn matrix(&self) -> Matrix3<f64> {
         let [sx, sy, sz] = self.scale;
@@ -308,6 +391,13 @@ impl MagCal {
             scale: [gain[0][0], gain[1][1], gain[2][2]],
             odiag: [gain[0][1], gain[0][2], gain[1][2]],
         })
+    }
+}
+
+fn finite<'a>(values: impl Iterator<Item = &'a f64>, names: &[String]) -> Result<(), Px4Error> {
+    match values.zip(names).find(|(v, _)| !v.is_finite()) {
+        Some((&value, name)) => Err(Px4Error::NotFinite { name: name.clone(), value }),
+        None => Ok(()),
     }
 }
 
@@ -438,6 +528,31 @@ mod tests {
 
     fn close(a: &[Vector3<f64>], b: &[Vector3<f64>], tol: f64) -> bool {
         a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).amax() <= tol)
+    }
+
+    #[test]
+    fn a_calibration_is_read_by_sensor_from_pxs_names_all_or_none() {
+        let acc: BTreeMap<String, f64> = course_acc().to_params(0).into_iter().collect();
+        let cal = Calibration::from_params(&acc).unwrap();
+        assert_eq!(cal, Calibration { acc: Some(course_acc()), mag: None });
+        let mut partial = acc.clone();
+        partial.insert("CAL_MAG0_XOFF".into(), 0.1);
+        let e = Calibration::from_params(&partial).unwrap_err();
+        assert_eq!(e, Px4Error::Missing { name: "CAL_MAG0_YOFF".into() });
+        assert!(AccCal::default().is_identity() && !course_acc().is_identity());
+        let nan = AccCal { scale: [1.0, f64::NAN, 1.0], ..AccCal::default() };
+        assert_eq!(nan.check_finite().unwrap_err().code(), "px4.not_finite");
+    }
+
+    #[test]
+    fn the_form_fields_are_pxs_names_in_order_with_their_identity() {
+        let acc = cal_fields(false);
+        let names: Vec<&str> = acc.iter().map(|f| f.name.as_str()).collect();
+        assert_eq!(names, acc_param_names(0).iter().map(String::as_str).collect::<Vec<_>>());
+        assert_eq!((acc[4].part, acc[4].axis, acc[4].identity, acc[4].positive), ("scale", 1, 1.0, true));
+        let mag = cal_fields(true);
+        assert_eq!(mag.len(), 9);
+        assert_eq!((mag[8].name.as_str(), mag[8].part, mag[8].identity), ("CAL_MAG0_ZODIAG", "odiag", 0.0));
     }
 
     #[test]

@@ -29,8 +29,7 @@ fn compass_parameters_applied_as_correct_field_reproduce_the_fit() {
     let sample = experiment::sample(true, 5).expect("simulated magnetometer log");
     let loaded = input::load(&sample.bytes).expect("load");
     for model in [ModelKind::Diag, ModelKind::Sym] {
-        let request =
-            Request { model, cal: sample.truth.cal.to_params().into_iter().collect(), ..Request::default() };
+        let request = Request { model, cal: sample.truth.cal.calibration(), ..Request::default() };
         let o = experiment::calibrate_mag(&loaded.samples, &request, &mut no_progress()).expect("fit");
         let params = ardupilot::from_px4(&o.px4_params);
         let map: BTreeMap<String, f64> = params.iter().cloned().collect();
@@ -53,7 +52,7 @@ fn compass_parameters_applied_as_correct_field_reproduce_the_fit() {
 fn accelerometer_parameters_applied_as_ardupilot_does_reproduce_the_fit() {
     let sample = experiment::sample(false, 3).expect("simulated accelerometer log");
     let loaded = input::load(&sample.bytes).expect("load");
-    let request = Request { cal: sample.truth.cal.to_params().into_iter().collect(), ..Request::default() };
+    let request = Request { cal: sample.truth.cal.calibration(), ..Request::default() };
     let o = experiment::calibrate_acc(&loaded.samples, &request, &mut no_progress()).expect("fit");
     let map: BTreeMap<String, f64> = ardupilot::from_px4(&o.px4_params).into_iter().collect();
     assert_eq!(map["INS_ACCOFFS_Z"], -o.report.bias[2], "the same sign as PX4's OFF: −b");

@@ -20,12 +20,7 @@ use nalgebra::Vector3;
 fn fit(mag: bool, seed: u64, model: ModelKind) -> Outcome {
     let s = sample(mag, seed).unwrap();
     let samples = input::load(&s.bytes).unwrap().samples;
-    let request = Request {
-        cal: s.truth.cal.to_params().into_iter().collect(),
-        undo: Undo::Px4,
-        model,
-        ..Request::default()
-    };
+    let request = Request { cal: s.truth.cal.calibration(), undo: Undo::Px4, model, ..Request::default() };
     let mut go = |_: &imucal::fit::lm::Iteration| ControlFlow::Continue(());
     if mag {
         calibrate_mag(&samples, &request, &mut go).unwrap()

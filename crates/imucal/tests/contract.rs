@@ -25,7 +25,7 @@ fn no_progress() -> impl FnMut(&imucal::fit::lm::Iteration) -> ControlFlow<()> {
     |_| ControlFlow::Continue(())
 }
 
-fn course_cal() -> std::collections::BTreeMap<String, f64> {
+fn course_cal() -> imucal::px4::Calibration {
     let mut cal = std::collections::BTreeMap::new();
     for (name, v) in [
         ("XOFF", -0.006),
@@ -37,7 +37,7 @@ fn course_cal() -> std::collections::BTreeMap<String, f64> {
     ] {
         cal.insert(format!("CAL_ACC0_{name}"), v);
     }
-    cal
+    imucal::px4::Calibration::from_params(&cal).unwrap()
 }
 
 /// Points on an ellipsoid with an off-diagonal gain, on all six faces.

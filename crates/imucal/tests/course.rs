@@ -15,6 +15,7 @@ use std::ops::ControlFlow;
 
 use imucal::experiment::{self, PointSource, Request};
 use imucal::io::input;
+use imucal::px4::Calibration;
 use serde_json::Value;
 
 fn minpack() -> Value {
@@ -25,8 +26,8 @@ fn params_of(v: &Value) -> Vec<f64> {
     v["params"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 
-fn course_acc_cal() -> BTreeMap<String, f64> {
-    [
+fn course_acc_cal() -> Calibration {
+    let map: BTreeMap<String, f64> = [
         ("CAL_ACC0_XOFF", -0.006),
         ("CAL_ACC0_YOFF", -0.265),
         ("CAL_ACC0_ZOFF", -0.136),
@@ -36,11 +37,12 @@ fn course_acc_cal() -> BTreeMap<String, f64> {
     ]
     .into_iter()
     .map(|(k, v)| (k.to_string(), v))
-    .collect()
+    .collect();
+    Calibration::from_params(&map).unwrap()
 }
 
-fn course_mag_cal() -> BTreeMap<String, f64> {
-    [
+fn course_mag_cal() -> Calibration {
+    let map: BTreeMap<String, f64> = [
         ("CAL_MAG0_XOFF", 0.064),
         ("CAL_MAG0_YOFF", 0.014),
         ("CAL_MAG0_ZOFF", -0.053),
@@ -50,7 +52,8 @@ fn course_mag_cal() -> BTreeMap<String, f64> {
     ]
     .into_iter()
     .map(|(k, v)| (k.to_string(), v))
-    .collect()
+    .collect();
+    Calibration::from_params(&map).unwrap()
 }
 
 fn assert_4dp(found: &[f64], published: &[f64], what: &str) {

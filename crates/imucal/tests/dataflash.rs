@@ -15,7 +15,7 @@ use imucal::experiment::Request;
 use imucal::io::dataflash;
 use imucal::io::input::{self, Format};
 use imucal::io::ulog::{Sensor, TopicChoice};
-use imucal::px4::{self, AccCal, MagCal, Undo};
+use imucal::px4::{self, Undo};
 use imucal::Bilingual;
 use nalgebra::Vector3;
 use serde_json::Value;
@@ -63,10 +63,10 @@ fn imu_and_mag_undone_with_the_logs_parameters_are_the_raw_values() {
     assert_eq!((read.topic.as_str(), read.instance, read.other_instances.as_slice()), ("IMU", 0, &[1u8][..]));
     assert_eq!(loaded.samples.fields, 6);
     assert!(loaded.warnings.iter().any(|n| n.code == "dataflash.skipped"));
-    let (request, notes) = Request::default().with_file(&loaded);
+    let (request, notes) = Request::default().with_file(&loaded).expect("INS_ACC*");
     assert_eq!(notes[0].code, "dataflash.topic");
     assert_eq!(request.undo, Undo::Px4);
-    let cal = AccCal::from_params(&request.cal, 0).expect("CAL_ACC0_* from INS_ACC*");
+    let cal = request.cal.acc.expect("CAL_ACC0_* from INS_ACC*");
     let raw = px4::undo_acc(&loaded.samples.vectors(0), &cal, request.undo);
     let want = r["raw_acc"].as_array().expect("raw_acc");
     assert_eq!(raw.len(), want.len(), "instance 0's IMU (the cut last message is instance 1's)");
@@ -76,9 +76,9 @@ fn imu_and_mag_undone_with_the_logs_parameters_are_the_raw_values() {
     }
     let choice = TopicChoice { sensor: Sensor::Mag, ..TopicChoice::default() };
     let mag = input::load_with(&bytes, &choice).expect("mag");
-    let (request, _) = Request::default().with_file(&mag);
-    assert!((request.cal["CAL_MAG0_XOFF"] + 0.09).abs() < 1e-12, "−COMPASS_OFS_X in gauss");
-    let cal = MagCal::from_params(&request.cal, 0).expect("CAL_MAG0_*");
+    let (request, _) = Request::default().with_file(&mag).expect("COMPASS_*");
+    let cal = request.cal.mag.expect("CAL_MAG0_*");
+    assert!((cal.off[0] + 0.09).abs() < 1e-12, "−COMPASS_OFS_X in gauss");
     let raw = px4::undo_mag(&mag.samples.vectors(0), &cal, request.undo).expect("undo");
     let want = r["raw_mag"].as_array().expect("raw_mag");
     assert_eq!(raw.len(), want.len());

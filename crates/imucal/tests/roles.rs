@@ -37,8 +37,7 @@ fn the_nine_field_log_is_read_by_its_roles_and_fits_its_accelerometer() {
     // The fit: fields 1–3, points detected with the gyroscope, PX4's calibration undone.
     let truth = Truth::course_acc();
     let Px4Cal::Acc(_) = truth.cal else { panic!("an accelerometer truth") };
-    let request =
-        Request { cal: truth.cal.to_params().into_iter().collect(), undo: Undo::Px4, ..Request::default() };
+    let request = Request { cal: truth.cal.calibration(), undo: Undo::Px4, ..Request::default() };
     let o = calibrate_acc(&loaded.samples, &request, &mut |_| ControlFlow::Continue(())).unwrap();
     assert_eq!(o.source, PointSource::Detect);
     assert_eq!((o.fields.fields, o.fields.gyro_fields, o.fields.points_fields), (0, Some(3), None));

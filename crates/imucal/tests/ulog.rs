@@ -251,7 +251,7 @@ fn the_sensor_topics_come_with_their_instances_and_calibration() {
         .any(|n| n.code == "ulog.calibration_changed" && n.en.contains("CAL_ACC0_XOFF")));
     // Undone as the experiments undo it, sensor_combined is sensor_accel instance 0 again
     // (to float32 rounding: the generator wrote (raw − OFF) · SCALE as float).
-    let (request, notes) = Request::default().with_file(&combined);
+    let (request, notes) = Request::default().with_file(&combined).expect("CAL_ACC0_*");
     let codes: Vec<&str> = notes.iter().map(|n| n.code).collect();
     assert_eq!(codes, ["ulog.topic", "ulog.calibration", "ulog.calibration_changed", "ulog.dropouts"]);
     assert_eq!(request.undo, Undo::Px4);
@@ -260,16 +260,16 @@ fn the_sensor_topics_come_with_their_instances_and_calibration() {
     for outcome in [&comparison.g98, &comparison.g1] {
         assert_eq!(outcome.warnings.get(..notes.len()), Some(&notes[..]));
     }
-    let cal = AccCal::from_params(&request.cal, 0).expect("CAL_ACC0_*");
+    let cal = request.cal.acc.expect("CAL_ACC0_*");
     let raw = px4::undo_acc(&combined.samples.vectors(0), &cal, request.undo);
     for (u, a) in raw.iter().zip(acc.samples.vectors(0)) {
         assert!((u - a).norm() < 5e-6, "{u} vs {a}");
     }
     // Values already given (a .params file, typed CAL fields) are kept.
     let mut given = Request::default();
-    given.cal.insert("CAL_ACC0_XOFF".into(), 0.5);
-    let (kept, notes) = given.with_file(&combined);
-    assert_eq!((kept.cal.len(), kept.undo), (1, Undo::Course));
+    given.cal.acc = Some(AccCal { off: [0.5, 0.0, 0.0], ..AccCal::default() });
+    let (kept, notes) = given.clone().with_file(&combined).expect("kept");
+    assert_eq!((kept.cal, kept.undo), (given.cal, Undo::Course));
     assert!(notes.iter().all(|n| n.code != "ulog.calibration"));
     // vehicle_magnetometer's device id is CAL_MAG1_ID's: CAL_MAG1_* become the undo's CAL_MAG0_*.
     let choice =

@@ -11,8 +11,9 @@ use serde::Serialize;
 use crate::attitude::BiasSign;
 use crate::exercise::data::{ExerciseRunError, StudentData};
 use crate::exercise::spec::{Exercise, Experiment};
-use crate::experiment::{self, Outcome, Request};
+use crate::experiment::{self, ExperimentError, Outcome, Request};
 use crate::lang::Note;
+use crate::px4::Calibration;
 
 /// A known mistake, recognised when the answer equals what that mistake gives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
@@ -78,7 +79,8 @@ fn values(
     cal: &[(String, f64)],
     sign: BiasSign,
 ) -> Result<BTreeMap<String, f64>, ExerciseRunError> {
-    let request = Request { cal: cal.iter().cloned().collect(), undo: exercise.undo, ..Request::default() };
+    let cal = Calibration::from_params(&cal.iter().cloned().collect()).map_err(ExperimentError::from)?;
+    let request = Request { cal, undo: exercise.undo, ..Request::default() };
     let mut out = BTreeMap::new();
     match exercise.experiment {
         Experiment::AccBasic => {

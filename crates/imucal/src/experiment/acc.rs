@@ -6,7 +6,6 @@
 //! closed-form ellipsoid start (K then in (m/s²)/count, b in counts), and their still
 //! periods are found on the stream brought near m/s² by that ellipsoid ([`detect_counts`]).
 
-use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use nalgebra::Vector3;
@@ -25,16 +24,8 @@ use crate::fit::model::ModelKind;
 use crate::fit::Start;
 use crate::io::roles;
 use crate::lang::Note;
-use crate::px4::{self, AccCal, MagCal, Px4Error};
+use crate::px4::{self, AccCal, MagCal};
 use crate::samples::Samples;
-
-/// `Ok(None)` when no parameter of this sensor was given: the log was not calibrated.
-fn acc_cal(cal: &BTreeMap<String, f64>) -> Result<AccCal, Px4Error> {
-    match AccCal::from_params(cal, 0) {
-        Err(Px4Error::NoParameters { .. }) => Ok(AccCal::default()),
-        other => other,
-    }
-}
 
 /// The detector's sample rate: the request's, else the timestamps' (median step), else
 /// the detector's own.
@@ -146,7 +137,8 @@ pub fn calibrate_acc(
     let roles = roles::classify(samples);
     let choice = fields::choose(samples, &roles, request.fields, request.points_fields, false)?;
     let mut warnings = Vec::new();
-    let cal = acc_cal(&request.cal)?;
+    let cal = request.cal.acc.unwrap_or_default();
+    cal.check_finite()?;
     let detector = DetectorOptions { rate_hz: detection_rate(samples, request), ..request.detector };
     let (found, source) = acc_points(samples, request.points, &choice, &detector, &mut warnings)?;
     let mut raw: Vec<Vector3<f64>> = found.iter().map(|p| p.value).collect();

@@ -24,7 +24,7 @@ pub fn calibrate_acc_file(
     request: &Request,
     progress: &mut dyn FnMut(&Iteration) -> ControlFlow<()>,
 ) -> Result<Outcome, ExperimentError> {
-    let (request, notes) = request.clone().with_file(loaded);
+    let (request, notes) = request.clone().with_file(loaded)?;
     Ok(noted(calibrate_acc(&loaded.samples, &request, progress)?, &notes))
 }
 
@@ -34,13 +34,13 @@ pub fn calibrate_mag_file(
     request: &Request,
     progress: &mut dyn FnMut(&Iteration) -> ControlFlow<()>,
 ) -> Result<Outcome, ExperimentError> {
-    let (request, notes) = request.clone().with_file(loaded);
+    let (request, notes) = request.clone().with_file(loaded)?;
     Ok(noted(calibrate_mag(&loaded.samples, &request, progress)?, &notes))
 }
 
 /// [`compare_g`] on a loaded file: the file's notes in both fits.
 pub fn compare_g_file(loaded: &Loaded, request: &Request) -> Result<Comparison, ExperimentError> {
-    let (request, notes) = request.clone().with_file(loaded);
+    let (request, notes) = request.clone().with_file(loaded)?;
     let mut comparison = compare_g(&loaded.samples, &request)?;
     comparison.g98 = noted(comparison.g98, &notes);
     comparison.g1 = noted(comparison.g1, &notes);

@@ -1,7 +1,6 @@
 //! The design experiment ([`calibrate_mag`]): undo, normalise by the mean norm, fit to 1;
 //! the bias in normalised units and in gauss, and PX4's own calibration for comparison.
 
-use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
 use nalgebra::Vector3;
@@ -15,15 +14,8 @@ use crate::fit::lm::Iteration;
 use crate::fit::model::ModelKind;
 use crate::io::roles;
 use crate::par;
-use crate::px4::{self, MagCal, Px4Error};
+use crate::px4::{self, MagCal};
 use crate::samples::Samples;
-
-fn mag_cal(cal: &BTreeMap<String, f64>) -> Result<MagCal, Px4Error> {
-    match MagCal::from_params(cal, 0) {
-        Err(Px4Error::NoParameters { .. }) => Ok(MagCal::default()),
-        other => other,
-    }
-}
 
 /// The design experiment: undo, normalise by the mean norm, fit to 1.
 pub fn calibrate_mag(
@@ -34,7 +26,8 @@ pub fn calibrate_mag(
     let roles = roles::classify(samples);
     let choice = fields::choose(samples, &roles, request.fields, None, true)?;
     check_signal(samples)?;
-    let cal = mag_cal(&request.cal)?;
+    let cal = request.cal.mag.unwrap_or_default();
+    cal.check_finite()?;
     // Undone, then normalised, in the one buffer: a 1e6-sample log's vectors are 24 MB, and
     // each new buffer costs its page faults.
     let mut normalised = samples.vectors(choice.fields);

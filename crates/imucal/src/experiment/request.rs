@@ -1,7 +1,6 @@
 //! What an experiment is asked to do ([`Request`]): where the points come from, the
 //! calibration to undo, the model and the solver's options.
 
-use std::collections::BTreeMap;
 use ts_rs::TS;
 
 use serde::{Deserialize, Serialize};
@@ -13,7 +12,7 @@ use crate::fit::{FitOptions, JacobianKind, Start};
 use crate::io::input::Loaded;
 use crate::io::ulog::Sensor;
 use crate::lang::Note;
-use crate::px4::Undo;
+use crate::px4::{Calibration, Px4Error, Undo};
 
 /// Where the accelerometer's points come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, TS)]
@@ -46,9 +45,9 @@ pub enum JacobianChoice {
 pub struct Request {
     /// Target norm for the accelerometer (m/s², or 1). The magnetometer always fits to 1.
     pub g: f64,
-    /// PX4's calibration parameters the log was recorded with (`CAL_ACC0_XOFF`, …,
-    /// `CAL_MAG0_ZODIAG`); empty means none was applied.
-    pub cal: BTreeMap<String, f64>,
+    /// PX4's calibration the log was recorded with, by sensor; `None` for a sensor means
+    /// none was applied.
+    pub cal: Calibration,
     /// How to undo them.
     pub undo: Undo,
     pub model: ModelKind,
@@ -86,7 +85,7 @@ impl Default for Request {
     fn default() -> Self {
         Request {
             g: 9.8,
-            cal: BTreeMap::new(),
+            cal: Calibration::default(),
             undo: Undo::Course,
             model: ModelKind::Diag,
             start: Start::Given,
@@ -112,33 +111,35 @@ impl Request {
     /// The request for a loaded file, and the file's notes for the fit's warnings. A ULog
     /// gives its notes (the topic read, then what the reader noticed); a calibrated ULog
     /// topic also gives its own calibration ([`TopicRead::calibration`], `CAL_ACC0_*` or
-    /// `CAL_MAG0_*`) to undo, unless the request already holds that sensor's values (other
-    /// than the identity: what the page's fields hold for a new log). PX4 applied that
+    /// `CAL_MAG0_*`) to undo, unless the request already holds that sensor's calibration
+    /// (other than the identity: what the page's fields hold for a new log). PX4 applied that
     /// calibration itself, so it is undone by PX4's exact inverse ([`Undo::Px4`]), whatever
     /// the request's convention. Any other file: the request as it is, no notes.
     ///
     /// [`TopicRead::calibration`]: crate::io::ulog::TopicRead::calibration
-    pub fn with_file(mut self, loaded: &Loaded) -> (Request, Vec<Note>) {
+    pub fn with_file(mut self, loaded: &Loaded) -> Result<(Request, Vec<Note>), Px4Error> {
         let Some(read) = loaded.ulog.as_ref() else {
-            return (self, Vec::new());
+            return Ok((self, Vec::new()));
         };
         let mut notes = vec![read.note.clone()];
-        let prefix = if read.sensor == Sensor::Mag { "CAL_MAG0_" } else { "CAL_ACC0_" };
-        let identity = |name: &str, v: f64| if name.ends_with("SCALE") { v == 1.0 } else { v == 0.0 };
-        let given = self.cal.iter().any(|(name, &v)| name.starts_with(prefix) && !identity(name, v));
+        let mag = read.sensor == Sensor::Mag;
+        let given = if mag {
+            self.cal.mag.is_some_and(|c| !c.is_identity())
+        } else {
+            self.cal.acc.is_some_and(|c| !c.is_identity())
+        };
         let undone = read.calibrated && !read.calibration.is_empty() && !given;
         if undone {
-            // Rebuilt rather than `retain`ed: a map's removal code is large in the module.
-            let mut cal = BTreeMap::new();
-            for (name, v) in self.cal.iter().filter(|(n, _)| !n.starts_with(prefix)).chain(&read.calibration)
-            {
-                cal.insert(name.clone(), *v);
+            let log = Calibration::from_params(&read.calibration)?;
+            if mag {
+                self.cal.mag = log.mag;
+            } else {
+                self.cal.acc = log.acc;
             }
-            self.cal = cal;
             self.undo = Undo::Px4;
         }
         notes.extend(read.notes.iter().filter(|n| undone || n.code != "ulog.calibration").cloned());
-        (self, notes)
+        Ok((self, notes))
     }
 
     /// Whether an outcome of `points` points keeps its per-point data (`per_point_max`).

@@ -170,7 +170,7 @@ fn a_summary_is_the_same_fit_without_its_per_point_vectors() {
         scale: [1.0, 1.01, 0.99],
         odiag: [0.005, 0.0, -0.004],
     };
-    let cal = cal.to_params(0).into_iter().collect();
+    let cal = crate::px4::Calibration { mag: Some(cal), acc: None };
     let request = Request {
         model: crate::fit::model::ModelKind::Sym,
         undo: crate::px4::Undo::Px4,

@@ -64,6 +64,14 @@ pub enum Px4Cal {
 }
 
 impl Px4Cal {
+    /// The calibration, as an experiment's request takes it.
+    pub fn calibration(&self) -> crate::px4::Calibration {
+        match *self {
+            Px4Cal::Acc(c) => crate::px4::Calibration { acc: Some(c), mag: None },
+            Px4Cal::Mag(c) => crate::px4::Calibration { acc: None, mag: Some(c) },
+        }
+    }
+
     /// The parameters of instance 0 by name.
     pub fn to_params(&self) -> Vec<(String, f64)> {
         match self {
