@@ -190,204 +190,32 @@ fn cal_names(sensor: Sensor, n: u8) -> Vec<(String, String)> {
 /// Reads `choice.sensor`'s topic from a ULog.
 pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicRead, UlogError> {
     let topics = log.topics();
-    let present = || join(topics.iter().map(|(t, n)| format!("{t} ({n})")).collect());
-    let has = |name: &str| topics.iter().any(|(t, _)| t == name);
-    let known = |name: &str| TOPICS.iter().find(|k| k.name == name).copied();
-    let topic = match &choice.topic {
-        Some(t) => known(t).ok_or_else(|| UlogError::UnsupportedTopic {
-            topic: t.clone(),
-            known: join(TOPICS.iter().map(|k| k.name.to_string()).collect()),
-        })?,
-        None => {
-            let candidates: Vec<Known> =
-                TOPICS.iter().filter(|k| k.sensor == choice.sensor).copied().collect();
-            let with_data: Vec<Known> = candidates.iter().filter(|k| has(k.name)).copied().collect();
-            let fast_raw = with_data.iter().find(|k| {
-                !k.calibrated && first_instance_rate(log, k.name).is_some_and(|r| r >= MIN_RATE_HZ)
-            });
-            let chosen =
-                fast_raw.or_else(|| with_data.iter().find(|k| k.calibrated)).or_else(|| with_data.first());
-            *chosen.ok_or_else(|| UlogError::TopicMissing {
-                wanted: candidates.iter().map(|k| k.name).collect::<Vec<_>>().join(" or "),
-                present: present(),
-            })?
-        }
-    };
+    let topic = choose_topic(log, choice, &topics)?;
     let instances = log.instances(topic.name);
-    if instances.is_empty() {
-        return Err(UlogError::TopicMissing { wanted: topic.name.to_string(), present: present() });
-    }
-    let (instance, msg_id, _) = match choice.instance {
-        Some(i) => *instances.iter().find(|(m, _, _)| *m == i).ok_or_else(|| UlogError::InstanceMissing {
-            topic: topic.name.to_string(),
-            instance: i,
-            present: join(instances.iter().map(|(m, _, n)| format!("{m} ({n})")).collect()),
-        })?,
-        None => instances[0],
-    };
-    let leaves = log.leaves(topic.name)?;
-    let find = |name: &str| leaves.iter().find(|l| l.name == name).map(|l| (l.scalar, l.offset));
-    let mut columns = Vec::new();
-    for f in topic.fields {
-        columns.push(
-            find(f)
-                .ok_or_else(|| UlogError::MissingField { topic: topic.name.into(), field: (*f).into() })?,
-        );
-    }
-    let sub = &log.subscriptions[msg_id];
-    let (sizes, messages) = (sub.sizes, sub.messages.as_slice());
-    let mut values = Vec::with_capacity(messages.len() * columns.len());
-    let mut stamps = Vec::with_capacity(messages.len());
-    for m in messages {
-        stamps.push(Scalar::read_u64(m, sizes.timestamp).unwrap_or(0));
-        values.extend(columns.iter().map(|&(s, o)| s.read(m, o).unwrap_or(f64::NAN)));
-    }
-    let device_id = find("device_id").and_then(|(s, o)| messages.first().and_then(|m| s.read(m, o)));
-    let rate_hz = rate(&stamps);
-    let samples = Samples { fields: columns.len(), values, timestamps_us: Some(stamps) };
+    let (instance, msg_id) = choose_instance(&instances, topic.name, choice.instance, &topics)?;
+    let (samples, device_id) = read_fields(log, topic, msg_id)?;
+    let rate_hz = samples.timestamps_us.as_deref().and_then(rate);
     let others: Vec<u8> = instances.iter().map(|i| i.0).filter(|&m| m != instance).collect();
-
     let sensor = topic.sensor;
-    let prefix = if sensor == Sensor::Acc { "CAL_ACC" } else { "CAL_MAG" };
-    let shown = |name: &str| {
-        name.starts_with(prefix)
-            || matches!(name, "SENS_BOARD_ROT" | "SDLOG_PROFILE")
-            || name == if sensor == Sensor::Acc { "TC_A_ENABLE" } else { "TC_M_ENABLE" }
-    };
-    let mut parameters = BTreeMap::new();
-    for (name, v) in log.parameters.iter().filter(|(n, _)| shown(n)) {
-        parameters.insert(name.clone(), shown_value(*v));
-    }
+    let parameters = sensor_parameters(log, sensor);
 
     let n = samples.len();
     let rate_text = rate_hz.map_or("?".to_string(), |r| format!("{r:.3}"));
-    let (kind_en, kind_zh) = if topic.calibrated {
-        ("calibrated by PX4", "已经过 PX4 校准")
-    } else {
-        ("raw: before PX4's calibration, nothing to undo", "原始数据：在 PX4 校准之前，无需撤销")
-    };
-    let others_text = join(others.iter().map(u8::to_string).collect());
-    let note = Note::new(
-        "ulog.topic",
-        format!(
-            "read {} instance {instance} ({n} samples at {rate_text} Hz, {kind_en}); other instances with data: {others_text}",
-            topic.name
-        ),
-        format!(
-            "读取 {} 实例 {instance}（{n} 个样本，{rate_text} Hz，{kind_zh}）；其他有数据的实例：{}",
-            topic.name,
-            if others.is_empty() { "无".to_string() } else { others_text.clone() }
-        ),
-    )
-    .with(quote(&[("topic", topic.name.into()), ("instance", instance.into()), ("samples", n.into())]));
+    let note = read_note(topic, instance, n, &rate_text, &others);
     let mut notes = Vec::new();
-
     let (calibration, calibration_instance) = if topic.calibrated {
-        let cal_instance = match (sensor, device_id) {
-            (Sensor::Mag, Some(id)) => (0..4u8)
-                .find(|k| log.parameters.get(&format!("CAL_MAG{k}_ID")) == Some(&id))
-                .unwrap_or(instance),
-            _ => 0,
-        };
-        let mut cal = BTreeMap::new();
-        for (from, to) in cal_names(sensor, cal_instance) {
-            if let Some(v) = log.parameters.get(&from) {
-                cal.insert(to, shown_value(*v));
-            }
-        }
-        let p = format!("{prefix}{cal_instance}_");
-        if cal.is_empty() {
-            notes.push(
-                Note::new(
-                    "ulog.no_calibration",
-                    format!("{} was calibrated by PX4, but the log holds no {p}* parameters: its calibration cannot be undone; fit the raw topic (--topic sensor_accel or sensor_mag) or give the .params file", topic.name),
-                    format!("{} 已经过 PX4 校准，但日志中没有 {p}* 参数：无法撤销其校准；请拟合原始主题（--topic sensor_accel 或 sensor_mag）或提供 .params 文件", topic.name),
-                )
-                .with(quote(&[("prefix", p.as_str().into())])),
-            );
-        } else {
-            let values = join(cal.iter().map(|(k, v)| format!("{}={v}", k.get(9..).unwrap_or(k))).collect());
-            notes.push(
-                Note::new(
-                    "ulog.calibration",
-                    format!("{} was calibrated by PX4 with the log's {p}* ({values}); that calibration is undone (PX4's exact inverse) before the fit", topic.name),
-                    format!("{} 已由 PX4 用日志中的 {p}*（{values}）校准；拟合前先撤销该校准（按 PX4 的精确逆运算）", topic.name),
-                )
-                .with(quote(&[("prefix", p.as_str().into())])),
-            );
-        }
-        let rot = log.parameters.get(&format!("{prefix}{cal_instance}_ROT")).copied().unwrap_or(-1.0);
-        let board = log.parameters.get("SENS_BOARD_ROT").copied().unwrap_or(0.0);
-        let thermal = log
-            .parameters
-            .get(if sensor == Sensor::Acc { "TC_A_ENABLE" } else { "TC_M_ENABLE" })
-            .copied()
-            .unwrap_or(0.0);
-        if rot > 0.0 || (rot < 0.0 && board != 0.0) || thermal != 0.0 {
-            notes.push(
-                Note::new(
-                    "ulog.not_undone",
-                    format!("PX4 also rotated (SENS_BOARD_ROT {board}, {p}ROT {rot}) or thermally compensated (enable {thermal}) {}: that is not undone, so fit the raw topic instead (--topic sensor_accel or sensor_mag)", topic.name),
-                    format!("PX4 还对 {} 做了旋转（SENS_BOARD_ROT {board}，{p}ROT {rot}）或温度补偿（启用 {thermal}）：这些未被撤销，请改为拟合原始主题（--topic sensor_accel 或 sensor_mag）", topic.name),
-                )
-                .with(quote(&[("topic", topic.name.into())])),
-            );
-        }
-        let changed: Vec<&str> = log
-            .changed_parameters
-            .iter()
-            .filter(|(_, name, _)| name.starts_with(&p))
-            .map(|(_, name, _)| name.as_str())
-            .collect();
-        if !changed.is_empty() {
-            let names = join(changed.iter().map(|n| n.to_string()).collect());
-            notes.push(
-                Note::new(
-                    "ulog.calibration_changed",
-                    format!("{names} changed during the log; the values at its start are undone"),
-                    format!("{names} 在日志记录期间发生了变化；撤销的是日志开始时的值"),
-                )
-                .with(quote(&[("names", names.as_str().into())])),
-            );
-        }
+        let cal_instance = calibration_instance(log, sensor, device_id, instance);
+        let cal = calibration(log, sensor, cal_instance);
+        let p = format!("{}{cal_instance}_", cal_prefix(sensor));
+        notes.push(calibration_note(topic.name, &p, &cal));
+        notes.extend(not_undone_note(log, topic, &p));
+        notes.extend(calibration_changed_note(log, &p));
         (cal, Some(cal_instance))
     } else {
         (BTreeMap::new(), None)
     };
-
-    if rate_hz.is_some_and(|r| r < MIN_RATE_HZ) || n < 2 {
-        let profile = log.parameters.get("SDLOG_PROFILE").map_or("?".to_string(), |v| format!("{v}"));
-        let wanted = log
-            .parameters
-            .get("SDLOG_PROFILE")
-            .map_or(SENSOR_COMPARISON + 1, |&v| (v as u32) | SENSOR_COMPARISON);
-        notes.push(
-            Note::new(
-                "ulog.low_rate",
-                format!(
-                    "{} was logged at only {rate_text} Hz ({n} samples): PX4's default logging profile logs the raw sensors at about 1 Hz, too few for a calibration. Set SDLOG_PROFILE (now {profile}) to include \"Sensor comparison\" (+{SENSOR_COMPARISON}, e.g. {wanted}), which logs sensor_accel and sensor_mag at 10 Hz, and record again",
-                    topic.name
-                ),
-                format!(
-                    "{} 的记录频率只有 {rate_text} Hz（{n} 个样本）：PX4 的默认记录配置只以约 1 Hz 记录原始传感器，样本太少，不足以校准。请把 SDLOG_PROFILE（当前为 {profile}）设为包含“Sensor comparison”（+{SENSOR_COMPARISON}，例如 {wanted}），它以 10 Hz 记录 sensor_accel 和 sensor_mag，然后重新录制",
-                    topic.name
-                ),
-            )
-            .with(quote(&[("topic", topic.name.into()), ("samples", n.into())])),
-        );
-    }
-    if !log.dropouts.is_empty() {
-        let total: u64 = log.dropouts.iter().map(|d| u64::from(d.duration_ms)).sum();
-        let count = log.dropouts.len();
-        notes.push(
-            Note::new(
-                "ulog.dropouts",
-                format!("the logger dropped data {count} times ({total} ms in all): the SD card was too slow for the logging rate; the samples around the gaps are kept"),
-                format!("记录器丢失数据 {count} 次（共 {total} ms）：SD 卡跟不上记录速率；缺口前后的样本均保留"),
-            )
-            .with(quote(&[("dropouts", count.into())])),
-        );
-    }
+    notes.extend(low_rate_note(log, topic.name, rate_hz, &rate_text, n));
+    notes.extend(dropouts_note(log));
     notes.extend(log.warnings.iter().map(|w| Note::of(w)));
     Ok(TopicRead {
         topic: topic.name.to_string(),
@@ -406,6 +234,269 @@ pub fn sensor_samples(log: &mut Ulog<'_>, choice: &TopicChoice) -> Result<TopicR
         notes,
         samples,
     })
+}
+
+/// The topics with data and their message counts, for an error that names them.
+fn present(topics: &[(String, usize)]) -> String {
+    join(topics.iter().map(|(t, n)| format!("{t} ({n})")).collect())
+}
+
+/// The prefix of the sensor's calibration parameters.
+fn cal_prefix(sensor: Sensor) -> &'static str {
+    if sensor == Sensor::Acc {
+        "CAL_ACC"
+    } else {
+        "CAL_MAG"
+    }
+}
+
+/// The parameter that enables PX4's thermal compensation of the sensor.
+fn thermal_parameter(sensor: Sensor) -> &'static str {
+    if sensor == Sensor::Acc {
+        "TC_A_ENABLE"
+    } else {
+        "TC_M_ENABLE"
+    }
+}
+
+/// The topic asked for, or the one the module docs choose for the sensor.
+fn choose_topic(
+    log: &Ulog<'_>,
+    choice: &TopicChoice,
+    topics: &[(String, usize)],
+) -> Result<Known, UlogError> {
+    if let Some(t) = &choice.topic {
+        return TOPICS.iter().find(|k| k.name == t).copied().ok_or_else(|| UlogError::UnsupportedTopic {
+            topic: t.clone(),
+            known: join(TOPICS.iter().map(|k| k.name.to_string()).collect()),
+        });
+    }
+    let has = |name: &str| topics.iter().any(|(t, _)| t == name);
+    let candidates: Vec<Known> = TOPICS.iter().filter(|k| k.sensor == choice.sensor).copied().collect();
+    let with_data: Vec<Known> = candidates.iter().filter(|k| has(k.name)).copied().collect();
+    let fast_raw = with_data
+        .iter()
+        .find(|k| !k.calibrated && first_instance_rate(log, k.name).is_some_and(|r| r >= MIN_RATE_HZ));
+    let chosen = fast_raw.or_else(|| with_data.iter().find(|k| k.calibrated)).or_else(|| with_data.first());
+    chosen.copied().ok_or_else(|| UlogError::TopicMissing {
+        wanted: candidates.iter().map(|k| k.name).collect::<Vec<_>>().join(" or "),
+        present: present(topics),
+    })
+}
+
+/// The instance asked for, or the first with data, of `instances` ([`Ulog::instances`]):
+/// its multi_id and its index in `subscriptions`.
+fn choose_instance(
+    instances: &[(u8, usize, usize)],
+    topic: &str,
+    asked: Option<u8>,
+    topics: &[(String, usize)],
+) -> Result<(u8, usize), UlogError> {
+    let Some(&first) = instances.first() else {
+        return Err(UlogError::TopicMissing { wanted: topic.to_string(), present: present(topics) });
+    };
+    let (instance, msg_id, _) = match asked {
+        Some(i) => *instances.iter().find(|(m, _, _)| *m == i).ok_or_else(|| UlogError::InstanceMissing {
+            topic: topic.to_string(),
+            instance: i,
+            present: join(instances.iter().map(|(m, _, n)| format!("{m} ({n})")).collect()),
+        })?,
+        None => first,
+    };
+    Ok((instance, msg_id))
+}
+
+/// The topic's fields and timestamps from subscription `msg_id`'s messages, and the
+/// `device_id` of its first message.
+fn read_fields(log: &mut Ulog<'_>, topic: Known, msg_id: usize) -> Result<(Samples, Option<f64>), UlogError> {
+    let leaves = log.leaves(topic.name)?;
+    let find = |name: &str| leaves.iter().find(|l| l.name == name).map(|l| (l.scalar, l.offset));
+    let mut columns = Vec::new();
+    for f in topic.fields {
+        columns.push(
+            find(f)
+                .ok_or_else(|| UlogError::MissingField { topic: topic.name.into(), field: (*f).into() })?,
+        );
+    }
+    let sub = &log.subscriptions[msg_id];
+    let (sizes, messages) = (sub.sizes, sub.messages.as_slice());
+    let mut values = Vec::with_capacity(messages.len() * columns.len());
+    let mut stamps = Vec::with_capacity(messages.len());
+    for m in messages {
+        stamps.push(Scalar::read_u64(m, sizes.timestamp).unwrap_or(0));
+        values.extend(columns.iter().map(|&(s, o)| s.read(m, o).unwrap_or(f64::NAN)));
+    }
+    let device_id = find("device_id").and_then(|(s, o)| messages.first().and_then(|m| s.read(m, o)));
+    Ok((Samples { fields: columns.len(), values, timestamps_us: Some(stamps) }, device_id))
+}
+
+/// The log's parameters that bear on the sensor ([`TopicRead::parameters`]).
+fn sensor_parameters(log: &Ulog<'_>, sensor: Sensor) -> BTreeMap<String, f64> {
+    let prefix = cal_prefix(sensor);
+    let shown = |name: &str| {
+        name.starts_with(prefix)
+            || matches!(name, "SENS_BOARD_ROT" | "SDLOG_PROFILE")
+            || name == thermal_parameter(sensor)
+    };
+    let mut parameters = BTreeMap::new();
+    for (name, v) in log.parameters.iter().filter(|(n, _)| shown(n)) {
+        parameters.insert(name.clone(), shown_value(*v));
+    }
+    parameters
+}
+
+/// Which topic and instance were read, at what rate, and the other instances.
+fn read_note(topic: Known, instance: u8, n: usize, rate_text: &str, others: &[u8]) -> Note {
+    let (kind_en, kind_zh) = if topic.calibrated {
+        ("calibrated by PX4", "已经过 PX4 校准")
+    } else {
+        ("raw: before PX4's calibration, nothing to undo", "原始数据：在 PX4 校准之前，无需撤销")
+    };
+    let others_text = join(others.iter().map(u8::to_string).collect());
+    Note::new(
+        "ulog.topic",
+        format!(
+            "read {} instance {instance} ({n} samples at {rate_text} Hz, {kind_en}); other instances with data: {others_text}",
+            topic.name
+        ),
+        format!(
+            "读取 {} 实例 {instance}（{n} 个样本，{rate_text} Hz，{kind_zh}）；其他有数据的实例：{}",
+            topic.name,
+            if others.is_empty() { "无".to_string() } else { others_text.clone() }
+        ),
+    )
+    .with(quote(&[("topic", topic.name.into()), ("instance", instance.into()), ("samples", n.into())]))
+}
+
+/// The `CAL_*n_` instance a calibrated topic's samples went through: for the magnetometer
+/// the one whose `CAL_MAGn_ID` is the topic's `device_id` (else the topic's instance), for
+/// the accelerometer 0.
+fn calibration_instance(log: &Ulog<'_>, sensor: Sensor, device_id: Option<f64>, instance: u8) -> u8 {
+    match (sensor, device_id) {
+        (Sensor::Mag, Some(id)) => {
+            (0..4u8).find(|k| log.parameters.get(&format!("CAL_MAG{k}_ID")) == Some(&id)).unwrap_or(instance)
+        }
+        _ => 0,
+    }
+}
+
+/// The log's calibration of instance `cal_instance`, named for instance 0
+/// ([`TopicRead::calibration`]).
+fn calibration(log: &Ulog<'_>, sensor: Sensor, cal_instance: u8) -> BTreeMap<String, f64> {
+    let mut cal = BTreeMap::new();
+    for (from, to) in cal_names(sensor, cal_instance) {
+        if let Some(v) = log.parameters.get(&from) {
+            cal.insert(to, shown_value(*v));
+        }
+    }
+    cal
+}
+
+/// The calibration that is undone, or that none can be (the log lacks the `p*` parameters).
+fn calibration_note(topic: &str, p: &str, cal: &BTreeMap<String, f64>) -> Note {
+    if cal.is_empty() {
+        Note::new(
+            "ulog.no_calibration",
+            format!("{topic} was calibrated by PX4, but the log holds no {p}* parameters: its calibration cannot be undone; fit the raw topic (--topic sensor_accel or sensor_mag) or give the .params file"),
+            format!("{topic} 已经过 PX4 校准，但日志中没有 {p}* 参数：无法撤销其校准；请拟合原始主题（--topic sensor_accel 或 sensor_mag）或提供 .params 文件"),
+        )
+        .with(quote(&[("prefix", p.into())]))
+    } else {
+        let values = join(cal.iter().map(|(k, v)| format!("{}={v}", k.get(9..).unwrap_or(k))).collect());
+        Note::new(
+            "ulog.calibration",
+            format!("{topic} was calibrated by PX4 with the log's {p}* ({values}); that calibration is undone (PX4's exact inverse) before the fit"),
+            format!("{topic} 已由 PX4 用日志中的 {p}*（{values}）校准；拟合前先撤销该校准（按 PX4 的精确逆运算）"),
+        )
+        .with(quote(&[("prefix", p.into())]))
+    }
+}
+
+/// A rotation or thermal compensation PX4 applied after the calibration `p*`: not undone.
+fn not_undone_note(log: &Ulog<'_>, topic: Known, p: &str) -> Option<Note> {
+    let rot = log.parameters.get(&format!("{p}ROT")).copied().unwrap_or(-1.0);
+    let board = log.parameters.get("SENS_BOARD_ROT").copied().unwrap_or(0.0);
+    let thermal = log.parameters.get(thermal_parameter(topic.sensor)).copied().unwrap_or(0.0);
+    if !(rot > 0.0 || (rot < 0.0 && board != 0.0) || thermal != 0.0) {
+        return None;
+    }
+    Some(
+        Note::new(
+            "ulog.not_undone",
+            format!("PX4 also rotated (SENS_BOARD_ROT {board}, {p}ROT {rot}) or thermally compensated (enable {thermal}) {}: that is not undone, so fit the raw topic instead (--topic sensor_accel or sensor_mag)", topic.name),
+            format!("PX4 还对 {} 做了旋转（SENS_BOARD_ROT {board}，{p}ROT {rot}）或温度补偿（启用 {thermal}）：这些未被撤销，请改为拟合原始主题（--topic sensor_accel 或 sensor_mag）", topic.name),
+        )
+        .with(quote(&[("topic", topic.name.into())])),
+    )
+}
+
+/// The calibration parameters `p*` that changed during the log: their first values are undone.
+fn calibration_changed_note(log: &Ulog<'_>, p: &str) -> Option<Note> {
+    let changed: Vec<&str> = log
+        .changed_parameters
+        .iter()
+        .filter(|(_, name, _)| name.starts_with(p))
+        .map(|(_, name, _)| name.as_str())
+        .collect();
+    if changed.is_empty() {
+        return None;
+    }
+    let names = join(changed.iter().map(|n| n.to_string()).collect());
+    Some(
+        Note::new(
+            "ulog.calibration_changed",
+            format!("{names} changed during the log; the values at its start are undone"),
+            format!("{names} 在日志记录期间发生了变化；撤销的是日志开始时的值"),
+        )
+        .with(quote(&[("names", names.as_str().into())])),
+    )
+}
+
+/// Too few samples, or a rate below [`MIN_RATE_HZ`]: the `SDLOG_PROFILE` that logs more.
+fn low_rate_note(
+    log: &Ulog<'_>,
+    topic: &str,
+    rate_hz: Option<f64>,
+    rate_text: &str,
+    n: usize,
+) -> Option<Note> {
+    if !(rate_hz.is_some_and(|r| r < MIN_RATE_HZ) || n < 2) {
+        return None;
+    }
+    let profile = log.parameters.get("SDLOG_PROFILE").map_or("?".to_string(), |v| format!("{v}"));
+    let wanted = log
+        .parameters
+        .get("SDLOG_PROFILE")
+        .map_or(SENSOR_COMPARISON + 1, |&v| (v as u32) | SENSOR_COMPARISON);
+    Some(
+        Note::new(
+            "ulog.low_rate",
+            format!(
+                "{topic} was logged at only {rate_text} Hz ({n} samples): PX4's default logging profile logs the raw sensors at about 1 Hz, too few for a calibration. Set SDLOG_PROFILE (now {profile}) to include \"Sensor comparison\" (+{SENSOR_COMPARISON}, e.g. {wanted}), which logs sensor_accel and sensor_mag at 10 Hz, and record again"
+            ),
+            format!(
+                "{topic} 的记录频率只有 {rate_text} Hz（{n} 个样本）：PX4 的默认记录配置只以约 1 Hz 记录原始传感器，样本太少，不足以校准。请把 SDLOG_PROFILE（当前为 {profile}）设为包含“Sensor comparison”（+{SENSOR_COMPARISON}，例如 {wanted}），它以 10 Hz 记录 sensor_accel 和 sensor_mag，然后重新录制"
+            ),
+        )
+        .with(quote(&[("topic", topic.into()), ("samples", n.into())])),
+    )
+}
+
+/// The logger's dropouts, if any.
+fn dropouts_note(log: &Ulog<'_>) -> Option<Note> {
+    if log.dropouts.is_empty() {
+        return None;
+    }
+    let total: u64 = log.dropouts.iter().map(|d| u64::from(d.duration_ms)).sum();
+    let count = log.dropouts.len();
+    Some(
+        Note::new(
+            "ulog.dropouts",
+            format!("the logger dropped data {count} times ({total} ms in all): the SD card was too slow for the logging rate; the samples around the gaps are kept"),
+            format!("记录器丢失数据 {count} 次（共 {total} ms）：SD 卡跟不上记录速率；缺口前后的样本均保留"),
+        )
+        .with(quote(&[("dropouts", count.into())])),
+    )
 }
 
 /// The logging rate of a topic's first instance with data.
