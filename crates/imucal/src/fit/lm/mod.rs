@@ -12,25 +12,30 @@
 //! (A + λ D) h = −g,    D = diag(A)  (Marquardt, default)   or   D = I  (Levenberg)
 //! ```
 //!
-//! by Cholesky, clamps `p + h` into the bounds (as the course's `lm.m` does) and accepts
-//! the step when the gain ratio `ρ = (F(p) − F(p + h)) / (−2hᵀg − hᵀAh)` exceeds
-//! `epsilon_4`; the denominator is the reduction the linear model predicts. A parameter
-//! whose column of `J` vanishes (`Aⱼⱼ ≤ 1e-20·max diag(A)`, e.g. the seed model's angles at
-//! zero) is held fixed for that step: the data say nothing about it and its gradient is
-//! rounding noise, which any damping relative to `Aⱼⱼ` would turn into a wild step.
+//! by Cholesky (`damped_step`), clamps `p + h` into the bounds (as the course's `lm.m`
+//! does; `trial`) and accepts the step when the gain ratio
+//! `ρ = (F(p) − F(p + h)) / (−2hᵀg − hᵀAh)` exceeds `epsilon_4` (`gain_ratio`); the
+//! denominator is the reduction the linear model predicts. A parameter whose column of `J`
+//! vanishes (`Aⱼⱼ ≤ 1e-20·max diag(A)`, e.g. the seed model's angles at zero) is held fixed
+//! for that step: the data say nothing about it and its gradient is rounding noise, which
+//! any damping relative to `Aⱼⱼ` would turn into a wild step. When Cholesky fails (the
+//! damped matrix is not positive definite in floating point) or gives a non-finite `h`, the
+//! iteration takes no step and `λ ← λ·lambda_up`, whatever the update rule.
 //!
 //! Each trial point is evaluated with its Jacobian, so one pass over the data per iteration
 //! gives both `F(p + h)` for the test and, when the step is accepted (most are), the next
 //! `A` and `g`. The report's `normal` is always the one at the returned parameters.
 //!
-//! # Damping update ([`UpdateType`])
+//! # Damping update ([`UpdateType`]; `damping_after_accept`, `damping_after_reject`)
 //! - `Nielsen` (default; Nielsen 1999, Madsen–Nielsen–Tingleff 2004, §3.2): accept →
 //!   `λ ← λ·max(1/3, 1 − (2ρ − 1)³)`, `ν ← 2`; reject → `λ ← λν`, `ν ← 2ν`.
 //! - `LevenbergMarquardt` (`lm.m` Update_Type 1): accept → `λ ← max(λ/λ_dn, 1e-7)`;
 //!   reject → `λ ← min(λ·λ_up, 1e7)`.
 //! - `Quadratic` (`lm.m` Update_Type 2): a line search `α = gᵀh / ((F(p+h) − F(p))/2 + 2gᵀh)`
-//!   along `h` (with `g` pointing downhill); accept → `λ ← max(λ/(1 + α), 1e-7)`;
-//!   reject → `λ ← λ + |F(p+αh) − F(p)| / (2α)`.
+//!   along `h` (with `g` pointing downhill; `line_search`, used when `F(p+h)` is finite and
+//!   both the numerator and the denominator are positive, else `α = 1`); accept →
+//!   `λ ← max(λ/(1 + α), 1e-7)`; reject → `λ ← λ + |F(p+αh) − F(p)| / (2α)`, or
+//!   `λ ← λ·lambda_up` when `F(p+αh)` is not finite.
 //!
 //! The initial damping is `λ₀ = lambda_0` with Marquardt's relative damping `D = diag(A)`,
 //! and `λ₀ = lambda_0 · max diag(A)` with `D = I`, the `τ·max Aᵢᵢ` rule of
@@ -48,7 +53,11 @@
 //!   more damping only shrinks the prediction; on a million samples the gradient's own sums
 //!   carry more rounding than `ε₁` allows, and without this test LM spent nine passes on
 //!   noise;
-//! - `max_iterations`; a non-finite cost at the start stops with `NotFinite`.
+//! - `max_iterations`; a non-finite cost at the start stops with `NotFinite`, and a λ that
+//!   is no longer finite stops with `StepSmall` (no step is left to take).
+//!
+//! The cost and gradient tests run at the start and after each accepted step (`converged`),
+//! the step test on each step before its trial point is evaluated.
 //!
 //! Non-convergence is an outcome, not an error: the report carries the reason, the cost and
 //! λ of every iteration, and the normal matrix at the returned parameters.
@@ -262,6 +271,97 @@ pub fn minimize_observed<P: LeastSquares + ?Sized>(
     observer: &mut dyn FnMut(&Iteration) -> ControlFlow<()>,
 ) -> Result<LmReport, LmError> {
     let np = problem.params();
+    check_inputs(np, p_init, bounds, options)?;
+    let mut p = p_init.to_vec();
+    clamp(bounds, &mut p);
+    let normal = problem.accumulate(&p, true);
+    let dof = problem.residual_count().saturating_sub(np).max(1) as f64;
+    let lambda = initial_lambda(&normal, np, options.lambda_0, options.damping);
+    let mut state = State {
+        history: vec![Iteration { iteration: 0, cost: normal.cost, lambda, accepted: false }],
+        initial_cost: normal.cost,
+        p,
+        normal,
+        lambda,
+        nu: 2.0,
+        accepted_steps: 0,
+    };
+    if !state.normal.is_usable(np) {
+        return Ok(state.report(0, Termination::NotFinite));
+    }
+    if let Some(termination) = converged(&state.normal, options, dof) {
+        return Ok(state.report(0, termination));
+    }
+
+    for iteration in 1..=options.max_iterations {
+        let step = try_step(problem, bounds, options, &mut state);
+        let accepted = step == Step::Accepted;
+        let latest = Iteration { iteration, cost: state.normal.cost, lambda: state.lambda, accepted };
+        state.history.push(latest);
+        let shown = observer(&latest);
+        if let Step::Stop(termination) = step {
+            // The last iteration is shown too; stopping is what it does anyway.
+            return Ok(state.report(iteration, termination));
+        }
+        if shown.is_break() {
+            return Ok(state.report(iteration, Termination::Cancelled));
+        }
+        if accepted {
+            if let Some(termination) = converged(&state.normal, options, dof) {
+                return Ok(state.report(iteration, termination));
+            }
+        }
+        if !state.lambda.is_finite() {
+            return Ok(state.report(iteration, Termination::StepSmall));
+        }
+    }
+    Ok(state.report(options.max_iterations, Termination::MaxIterations))
+}
+
+/// The search between iterations: the current point and the damping.
+struct State {
+    p: Vec<f64>,
+    /// Cost, `JᵀJ` and `Jᵀr` at `p`.
+    normal: Normal,
+    lambda: f64,
+    /// Nielsen's factor for λ after the next rejected step.
+    nu: f64,
+    accepted_steps: usize,
+    initial_cost: f64,
+    history: Vec<Iteration>,
+}
+
+impl State {
+    fn report(self, iterations: usize, termination: Termination) -> LmReport {
+        LmReport {
+            cost: self.normal.cost,
+            params: self.p,
+            initial_cost: self.initial_cost,
+            iterations,
+            accepted_steps: self.accepted_steps,
+            termination,
+            history: self.history,
+            normal: self.normal,
+        }
+    }
+}
+
+/// What one iteration's step did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Step {
+    Accepted,
+    Rejected,
+    /// A test holds before the step is taken or after it is rejected: stop.
+    Stop(Termination),
+}
+
+/// The errors of [`minimize`]: `p_init` of the wrong length or not finite, bad options or bounds.
+fn check_inputs(
+    np: usize,
+    p_init: &[f64],
+    bounds: Option<&Bounds>,
+    options: &LmOptions,
+) -> Result<(), LmError> {
     if p_init.len() != np {
         let problem = OptionProblem::WrongLength { expected: np, found: p_init.len() };
         return Err(LmError::BadOption { option: "p_init", problem });
@@ -273,170 +373,174 @@ pub fn minimize_observed<P: LeastSquares + ?Sized>(
     if let Some(b) = bounds {
         b.check(np)?;
     }
-    let clamp = |p: &mut [f64]| {
-        if let Some(b) = bounds {
-            b.clamp(p);
-        }
-    };
+    Ok(())
+}
 
-    let mut p = p_init.to_vec();
-    clamp(&mut p);
-    let mut normal = problem.accumulate(&p, true);
-    let initial_cost = normal.cost;
-    let dof = problem.residual_count().saturating_sub(np).max(1) as f64;
+fn clamp(bounds: Option<&Bounds>, p: &mut [f64]) {
+    if let Some(b) = bounds {
+        b.clamp(p);
+    }
+}
+
+/// `λ₀` (module docs): `lambda_0` with Marquardt's `D = diag(A)`, `lambda_0 · max diag(A)`
+/// with `D = I`.
+fn initial_lambda(normal: &Normal, np: usize, lambda_0: f64, damping: Damping) -> f64 {
     let max_diag = (0..np).map(|j| normal.jtj[(j, j)]).fold(0.0, f64::max);
-    let mut lambda = match options.damping {
-        Damping::Marquardt => options.lambda_0,
-        Damping::Levenberg => options.lambda_0 * max_diag.max(f64::MIN_POSITIVE),
-    };
-    let mut nu = 2.0;
-    let mut history = vec![Iteration { iteration: 0, cost: normal.cost, lambda, accepted: false }];
-    let report = |p: Vec<f64>,
-                  normal: Normal,
-                  iterations: usize,
-                  accepted_steps: usize,
-                  termination: Termination,
-                  history: Vec<Iteration>| LmReport {
-        cost: normal.cost,
-        params: p,
-        initial_cost,
-        iterations,
-        accepted_steps,
-        termination,
-        history,
-        normal,
-    };
-
-    if !normal.is_usable(np) {
-        return Ok(report(p, normal, 0, 0, Termination::NotFinite, history));
+    match damping {
+        Damping::Marquardt => lambda_0,
+        Damping::Levenberg => lambda_0 * max_diag.max(f64::MIN_POSITIVE),
     }
+}
+
+/// The cost test (`epsilon_3`), then the gradient test (`epsilon_1`).
+fn converged(normal: &Normal, options: &LmOptions, dof: f64) -> Option<Termination> {
     if normal.cost <= options.epsilon_3 * dof {
-        return Ok(report(p, normal, 0, 0, Termination::CostSmall, history));
+        Some(Termination::CostSmall)
+    } else if gradient_small(normal, options.epsilon_1) {
+        Some(Termination::GradientSmall)
+    } else {
+        None
     }
-    if gradient_small(&normal, options.epsilon_1) {
-        return Ok(report(p, normal, 0, 0, Termination::GradientSmall, history));
-    }
+}
 
-    let mut accepted_steps = 0;
-    for iteration in 1..=options.max_iterations {
-        let a = &normal.jtj;
-        let g = &normal.jtr;
-        let max_diag = (0..np).map(|j| a[(j, j)]).fold(0.0, f64::max);
-        let frozen: Vec<bool> = (0..np).map(|j| a[(j, j)] <= 1e-20 * max_diag).collect();
-        let mut damped = a.clone();
-        let mut rhs = -g;
-        for j in 0..np {
-            if frozen[j] {
-                // Decouple it: row and column of the identity, zero right-hand side.
-                damped.row_mut(j).fill(0.0);
-                damped.column_mut(j).fill(0.0);
-                damped[(j, j)] = 1.0;
-                rhs[j] = 0.0;
-                continue;
-            }
-            damped[(j, j)] += lambda
-                * match options.damping {
-                    Damping::Marquardt => a[(j, j)],
-                    Damping::Levenberg => 1.0,
-                };
-        }
-        let step = damped.cholesky().map(|c| c.solve(&rhs));
-        let mut accepted = false;
-        if let Some(h0) = step.filter(|h| h.iter().all(|v| v.is_finite())) {
-            let trial = |scale: f64| {
-                let mut t: Vec<f64> = p.iter().zip(h0.iter()).map(|(p, h)| p + scale * h).collect();
-                clamp(&mut t);
-                let h = DVector::from_iterator(np, t.iter().zip(&p).map(|(t, p)| t - p));
-                (t, h)
-            };
-            let (mut p_try, mut h) = trial(1.0);
-            if h.iter().zip(&p).all(|(h, p)| h.abs() / (p.abs() + 1e-12) <= options.epsilon_2) {
-                let latest = Iteration { iteration, cost: normal.cost, lambda, accepted: false };
-                history.push(latest);
-                // The last iteration is shown too; stopping is what it does anyway.
-                let _ = observer(&latest);
-                return Ok(report(p, normal, iteration, accepted_steps, Termination::StepSmall, history));
-            }
-            // One pass gives the trial's cost and the normal equations it needs if accepted:
-            // most steps are, and a rejected one costs a Jacobian pass instead of a cost pass.
-            let mut next = problem.accumulate(&p_try, true);
-            let mut alpha = 1.0;
-            if options.update == UpdateType::Quadratic && next.cost.is_finite() {
-                // lm.m's line search; `down` is the slope's magnitude along h.
-                let down = -g.dot(&h);
-                let denom = (next.cost - normal.cost) / 2.0 + 2.0 * down;
-                if denom > 0.0 && down > 0.0 {
-                    alpha = down / denom;
-                    (p_try, h) = trial(alpha);
-                    next = problem.accumulate(&p_try, true);
-                }
-            }
-            let cost_try = next.cost;
-            let predicted = -2.0 * g.dot(&h) - h.dot(&(a * &h));
-            let rho = if cost_try.is_finite() && predicted > 0.0 {
-                (normal.cost - cost_try) / predicted
-            } else {
-                f64::NEG_INFINITY
-            };
-            if rho > options.epsilon_4 && next.is_usable(np) {
-                accepted = true;
-                accepted_steps += 1;
-                p = p_try;
-                normal = next;
-                lambda = match options.update {
-                    UpdateType::LevenbergMarquardt => (lambda / options.lambda_dn).max(1e-7),
-                    UpdateType::Quadratic => (lambda / (1.0 + alpha)).max(1e-7),
-                    UpdateType::Nielsen => {
-                        nu = 2.0;
-                        lambda * (1.0 / 3.0f64).max(1.0 - (2.0 * rho - 1.0).powi(3))
-                    }
-                };
-            }
-            if !accepted && predicted.abs() <= f64::EPSILON * normal.cost {
-                // A rejected step whose predicted reduction is below the cost's rounding: more
-                // damping only shrinks the prediction, so nothing is left to gain.
-                let latest = Iteration { iteration, cost: normal.cost, lambda, accepted: false };
-                history.push(latest);
-                let _ = observer(&latest);
-                return Ok(report(p, normal, iteration, accepted_steps, Termination::RoundingLimit, history));
-            }
-            if !accepted {
-                lambda = match options.update {
-                    UpdateType::LevenbergMarquardt => (lambda * options.lambda_up).min(1e7),
-                    UpdateType::Quadratic if cost_try.is_finite() => {
-                        lambda + ((cost_try - normal.cost) / (2.0 * alpha)).abs()
-                    }
-                    UpdateType::Quadratic => lambda * options.lambda_up,
-                    UpdateType::Nielsen => {
-                        let l = lambda * nu;
-                        nu *= 2.0;
-                        l
-                    }
-                };
-            }
-        } else {
-            // Not positive definite in floating point: damp harder.
-            lambda *= options.lambda_up;
-        }
-        let latest = Iteration { iteration, cost: normal.cost, lambda, accepted };
-        history.push(latest);
-        if observer(&latest).is_break() {
-            return Ok(report(p, normal, iteration, accepted_steps, Termination::Cancelled, history));
-        }
-        if accepted {
-            if normal.cost <= options.epsilon_3 * dof {
-                return Ok(report(p, normal, iteration, accepted_steps, Termination::CostSmall, history));
-            }
-            if gradient_small(&normal, options.epsilon_1) {
-                return Ok(report(p, normal, iteration, accepted_steps, Termination::GradientSmall, history));
-            }
-        }
-        if !lambda.is_finite() {
-            return Ok(report(p, normal, iteration, accepted_steps, Termination::StepSmall, history));
+/// One iteration: the damped step, tried (and line-searched for the `Quadratic` update),
+/// then accepted or rejected, with λ updated either way.
+fn try_step<P: LeastSquares + ?Sized>(
+    problem: &P,
+    bounds: Option<&Bounds>,
+    options: &LmOptions,
+    state: &mut State,
+) -> Step {
+    let Some(h0) = damped_step(&state.normal, state.lambda, options.damping) else {
+        // Not positive definite in floating point: damp harder.
+        state.lambda *= options.lambda_up;
+        return Step::Rejected;
+    };
+    let (mut p_try, mut h) = trial(&state.p, &h0, 1.0, bounds);
+    if h.iter().zip(&state.p).all(|(h, p)| h.abs() / (p.abs() + 1e-12) <= options.epsilon_2) {
+        return Step::Stop(Termination::StepSmall);
+    }
+    // One pass gives the trial's cost and the normal equations it needs if accepted:
+    // most steps are, and a rejected one costs a Jacobian pass instead of a cost pass.
+    let mut next = problem.accumulate(&p_try, true);
+    let mut alpha = 1.0;
+    if options.update == UpdateType::Quadratic && next.cost.is_finite() {
+        if let Some(a) = line_search(&state.normal, &h, next.cost) {
+            alpha = a;
+            (p_try, h) = trial(&state.p, &h0, alpha, bounds);
+            next = problem.accumulate(&p_try, true);
         }
     }
-    let iterations = options.max_iterations;
-    Ok(report(p, normal, iterations, accepted_steps, Termination::MaxIterations, history))
+    let predicted = predicted_reduction(&state.normal, &h);
+    let rho = gain_ratio(state.normal.cost, next.cost, predicted);
+    if rho > options.epsilon_4 && next.is_usable(state.p.len()) {
+        state.lambda = damping_after_accept(options, state.lambda, &mut state.nu, rho, alpha);
+        state.accepted_steps += 1;
+        state.p = p_try;
+        state.normal = next;
+        return Step::Accepted;
+    }
+    if predicted.abs() <= f64::EPSILON * state.normal.cost {
+        // A rejected step whose predicted reduction is below the cost's rounding: more
+        // damping only shrinks the prediction, so nothing is left to gain.
+        return Step::Stop(Termination::RoundingLimit);
+    }
+    state.lambda =
+        damping_after_reject(options, state.lambda, &mut state.nu, next.cost, state.normal.cost, alpha);
+    Step::Rejected
+}
+
+/// The solution `h` of `(A + λD) h = −g` with the vanishing columns held fixed (module
+/// docs); `None` when Cholesky fails or `h` is not finite.
+fn damped_step(normal: &Normal, lambda: f64, damping: Damping) -> Option<DVector<f64>> {
+    let (a, g) = (&normal.jtj, &normal.jtr);
+    let np = g.len();
+    let max_diag = (0..np).map(|j| a[(j, j)]).fold(0.0, f64::max);
+    let frozen: Vec<bool> = (0..np).map(|j| a[(j, j)] <= 1e-20 * max_diag).collect();
+    let mut damped = a.clone();
+    let mut rhs = -g;
+    for j in 0..np {
+        if frozen[j] {
+            // Decouple it: row and column of the identity, zero right-hand side.
+            damped.row_mut(j).fill(0.0);
+            damped.column_mut(j).fill(0.0);
+            damped[(j, j)] = 1.0;
+            rhs[j] = 0.0;
+            continue;
+        }
+        damped[(j, j)] += lambda
+            * match damping {
+                Damping::Marquardt => a[(j, j)],
+                Damping::Levenberg => 1.0,
+            };
+    }
+    damped.cholesky().map(|c| c.solve(&rhs)).filter(|h| h.iter().all(|v| v.is_finite()))
+}
+
+/// The point `p + scale·h0` clamped into the bounds, and the step `h` that reaches it.
+fn trial(p: &[f64], h0: &DVector<f64>, scale: f64, bounds: Option<&Bounds>) -> (Vec<f64>, DVector<f64>) {
+    let mut t: Vec<f64> = p.iter().zip(h0.iter()).map(|(p, h)| p + scale * h).collect();
+    clamp(bounds, &mut t);
+    let h = DVector::from_iterator(p.len(), t.iter().zip(p).map(|(t, p)| t - p));
+    (t, h)
+}
+
+/// `lm.m`'s line search along `h` (the `Quadratic` update's `α`, module docs), given the
+/// cost `cost_try` at `p + h`; `None` when its parabola has no minimum ahead.
+fn line_search(normal: &Normal, h: &DVector<f64>, cost_try: f64) -> Option<f64> {
+    // `down` is the slope's magnitude along h.
+    let down = -normal.jtr.dot(h);
+    let denom = (cost_try - normal.cost) / 2.0 + 2.0 * down;
+    (denom > 0.0 && down > 0.0).then(|| down / denom)
+}
+
+/// The reduction of the cost the linear model predicts for the step `h`: `−2hᵀg − hᵀAh`.
+fn predicted_reduction(normal: &Normal, h: &DVector<f64>) -> f64 {
+    -2.0 * normal.jtr.dot(h) - h.dot(&(&normal.jtj * h))
+}
+
+/// The gain ratio `ρ` (module docs); −∞ when the trial's cost is not finite or no reduction
+/// is predicted.
+fn gain_ratio(cost: f64, cost_try: f64, predicted: f64) -> f64 {
+    if cost_try.is_finite() && predicted > 0.0 {
+        (cost - cost_try) / predicted
+    } else {
+        f64::NEG_INFINITY
+    }
+}
+
+/// λ after an accepted step ([`UpdateType`], module docs); Nielsen's `ν` restarts at 2.
+fn damping_after_accept(options: &LmOptions, lambda: f64, nu: &mut f64, rho: f64, alpha: f64) -> f64 {
+    match options.update {
+        UpdateType::LevenbergMarquardt => (lambda / options.lambda_dn).max(1e-7),
+        UpdateType::Quadratic => (lambda / (1.0 + alpha)).max(1e-7),
+        UpdateType::Nielsen => {
+            *nu = 2.0;
+            lambda * (1.0 / 3.0f64).max(1.0 - (2.0 * rho - 1.0).powi(3))
+        }
+    }
+}
+
+/// λ after a rejected step ([`UpdateType`], module docs), given the trial's cost `cost_try`
+/// and the current `cost`; Nielsen's `ν` doubles.
+fn damping_after_reject(
+    options: &LmOptions,
+    lambda: f64,
+    nu: &mut f64,
+    cost_try: f64,
+    cost: f64,
+    alpha: f64,
+) -> f64 {
+    match options.update {
+        UpdateType::LevenbergMarquardt => (lambda * options.lambda_up).min(1e7),
+        UpdateType::Quadratic if cost_try.is_finite() => lambda + ((cost_try - cost) / (2.0 * alpha)).abs(),
+        UpdateType::Quadratic => lambda * options.lambda_up,
+        UpdateType::Nielsen => {
+            let l = lambda * *nu;
+            *nu *= 2.0;
+            l
+        }
+    }
 }
 
 #[cfg(test)]
