@@ -39,7 +39,7 @@
 
 use std::ops::ControlFlow;
 
-use nalgebra::Vector3;
+use nalgebra::{DMatrix, Vector3};
 
 pub mod ellipsoid;
 pub mod lm;
@@ -60,7 +60,7 @@ pub use report::{FitReport, Level, Unidentifiable, Verdict};
 use crate::fit::coverage::coverage_warnings;
 use crate::fit::ellipsoid::{fit_ellipsoid, Quadric};
 use crate::fit::identifiability::{null_directions, one_face, seed_angles, uncertainty, weakly_determined};
-use crate::fit::lm::{Bounds, LeastSquares, OptionProblem, Termination};
+use crate::fit::lm::{Bounds, LeastSquares, LmReport, Normal, OptionProblem, Termination};
 use crate::fit::model::{ErrorModel, ModelKind};
 use crate::fit::problem::Problem;
 use crate::fit::verdict::verdict;
@@ -127,7 +127,81 @@ pub fn fit_observed(
     observer: &mut dyn FnMut(&lm::Iteration) -> ControlFlow<()>,
 ) -> Result<FitReport, FitError> {
     let kind = options.model;
-    let np = kind.param_count();
+    let target = options.target;
+    let norm_sum = check_input(points, options)?;
+    let mut warnings = Vec::new();
+    let init = options.init.clone().unwrap_or_else(|| ErrorModel::identity_params(kind));
+    let unit = units(kind, target, norm_sum / points.len() as f64);
+    let bounds = bounds(options, &init, &unit);
+    let (start, closed_form_start) = start_params(points, options, &init, &mut warnings);
+
+    let problem = Problem { points, kind, target, jacobian: options.jacobian };
+    let run = lm::minimize_observed(&problem, &start, Some(&bounds), &options.lm, observer)?;
+    let model = ErrorModel::new(kind, run.params.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
+    let cost_before = cost_at_init(&problem, &run, &init, &start, &bounds);
+    let cost_after = run.cost;
+    let (residuals_before, residuals_after) = if options.per_point {
+        let init_model = ErrorModel::new(kind, init.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
+        (residuals(points, &init_model, target), residuals(points, &model, target))
+    } else {
+        (Vec::new(), Vec::new())
+    };
+
+    let coverage = coverage(points, &model.bias());
+    let dof = points.len() - kind.param_count();
+    let found = identifiability(kind, &exact_normal(&problem, &run).jtj, &unit, &coverage, cost_after, dof);
+    outcome_warnings(points.len(), kind.param_count(), &coverage, &run, &mut warnings);
+    let misalignment = if found.unidentifiable.iter().any(|u| u.indices.iter().any(|&j| kind.is_angle(j))) {
+        None
+    } else {
+        model.misalignment()
+    };
+    let rms_after = rms(cost_after, points.len());
+    let verdict =
+        verdict(&run, &found.unidentifiable, &coverage, rms_after, target, kind, &start, &run.params);
+    let b0 = kind.bias_index();
+    let sigma_at = |j: usize| found.sigma.get(j).copied().flatten();
+    let m = model.matrix();
+    Ok(FitReport {
+        model: kind,
+        target,
+        params: run.params.clone(),
+        param_names: kind.param_names().iter().map(|s| s.to_string()).collect(),
+        init_params: init,
+        start_params: start,
+        closed_form_start,
+        scale: model.scale().into(),
+        bias: model.bias().into(),
+        matrix: [0, 1, 2].map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]),
+        misalignment,
+        scale_sigma: [0, 1, 2].map(sigma_at),
+        bias_sigma: [b0, b0 + 1, b0 + 2].map(sigma_at),
+        sigma: found.sigma,
+        correlation: found.correlation,
+        cost_before,
+        cost_start: run.initial_cost,
+        cost_after,
+        iterations: run.iterations,
+        termination: run.termination,
+        history: run.history,
+        points: points.len(),
+        rms_before: rms(cost_before, points.len()),
+        rms_after,
+        residuals_before,
+        residuals_after,
+        p_min: bounds.min,
+        p_max: bounds.max,
+        unidentifiable: found.unidentifiable,
+        coverage,
+        warnings,
+        verdict,
+    })
+}
+
+/// The errors of [`fit`] found before LM starts, and the sum of the points' norms (the
+/// data's scale).
+fn check_input(points: &[Vector3<f64>], options: &FitOptions) -> Result<f64, FitError> {
+    let np = options.model.param_count();
     let target = options.target;
     if !(target.is_finite() && target > 0.0) {
         return Err(FitError::BadTarget { target });
@@ -153,26 +227,31 @@ pub fn fit_observed(
             return Err(FitError::BadOptions { option: "dp", problem: OptionProblem::Zero });
         }
     }
+    Ok(norm_sum)
+}
 
-    let mut warnings = Vec::new();
-    let init = options.init.clone().unwrap_or_else(|| ErrorModel::identity_params(kind));
-    let data_scale = norm_sum / points.len() as f64;
-    let unit = units(kind, target, data_scale);
-    let half: Vec<f64> = init.iter().zip(&unit).map(|(p, u)| 100.0 * p.abs().max(*u)).collect();
-    let bounds = Bounds {
+/// The bounds given, or the default `±100·max(|initⱼ|, uⱼ)` (module docs).
+fn bounds(options: &FitOptions, init: &[f64], unit: &[f64]) -> Bounds {
+    let half: Vec<f64> = init.iter().zip(unit).map(|(p, u)| 100.0 * p.abs().max(*u)).collect();
+    Bounds {
         min: options.p_min.clone().unwrap_or_else(|| half.iter().map(|h| -h).collect()),
         max: options.p_max.clone().unwrap_or_else(|| half.clone()),
-    };
+    }
+}
 
-    let mut start = init.clone();
-    let mut closed_form_start = false;
+/// Where LM starts ([`Start`]), and whether that is the closed-form fit; a warning when
+/// the closed form was asked for and the points admit no ellipsoid.
+fn start_params(
+    points: &[Vector3<f64>],
+    options: &FitOptions,
+    init: &[f64],
+    warnings: &mut Vec<Note>,
+) -> (Vec<f64>, bool) {
     if options.start == Start::ClosedForm {
+        let kind = options.model;
         let quadric = if kind == ModelKind::Sym { Quadric::General } else { Quadric::AxisAligned };
         match fit_ellipsoid(points, quadric) {
-            Some(e) => {
-                start = e.model(kind, target).params().to_vec();
-                closed_form_start = true;
-            }
+            Some(e) => return (e.model(kind, options.target).params().to_vec(), true),
             None => warnings.push(Note::new(
                 "fit.no_closed_form",
                 "the points admit no ellipsoid (too flat, too few or too noisy): LM started from the initial parameters instead",
@@ -180,56 +259,78 @@ pub fn fit_observed(
             )),
         }
     }
+    (init.to_vec(), false)
+}
 
-    let problem = Problem { points, kind, target, jacobian: options.jacobian };
-    let run = lm::minimize_observed(&problem, &start, Some(&bounds), &options.lm, observer)?;
-    let model = ErrorModel::new(kind, run.params.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
-    let init_model = ErrorModel::new(kind, init.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
-    // LM's first cost is the cost at `init` when it started there (no bound moved it).
+/// The cost at `init`: LM's first cost when it started there (no bound moved it), else one
+/// more pass.
+fn cost_at_init(problem: &Problem<'_>, run: &LmReport, init: &[f64], start: &[f64], bounds: &Bounds) -> f64 {
     let inside = init.iter().zip(bounds.min.iter().zip(&bounds.max)).all(|(p, (lo, hi))| lo <= p && p <= hi);
-    let cost_before =
-        if start == init && inside { run.initial_cost } else { problem.accumulate(&init, false).cost };
-    let cost_after = run.cost;
-    let (residuals_before, residuals_after) = if options.per_point {
-        (residuals(points, &init_model, target), residuals(points, &model, target))
+    if start == init && inside {
+        run.initial_cost
     } else {
-        (Vec::new(), Vec::new())
-    };
+        problem.accumulate(init, false).cost
+    }
+}
 
-    // σ and identifiability from the exact Jacobian, whatever LM used (LM's own normal
-    // equations are at `run.params` already when it used the exact one).
-    let normal = match options.jacobian {
+/// The normal equations at LM's result from the exact Jacobian, whatever LM used (LM's own
+/// are at `run.params` already when it used the exact one): σ and identifiability come
+/// from them.
+fn exact_normal(problem: &Problem<'_>, run: &LmReport) -> Normal {
+    match problem.jacobian {
         JacobianKind::Analytic => run.normal.clone(),
         JacobianKind::FiniteDifference { .. } => {
-            Problem { jacobian: JacobianKind::Analytic, ..problem }.accumulate(&run.params, true)
+            Problem { jacobian: JacobianKind::Analytic, ..*problem }.accumulate(&run.params, true)
         }
-    };
-    let names: Vec<String> = kind.param_names().iter().map(|s| s.to_string()).collect();
-    let coverage = coverage(points, &model.bias());
-    let mut unidentifiable = null_directions(kind, &normal.jtj, &unit, &coverage);
+    }
+}
+
+/// What the data leave undetermined, and σ and the correlations of the rest.
+struct Identifiability {
+    unidentifiable: Vec<Unidentifiable>,
+    sigma: Vec<Option<f64>>,
+    correlation: Vec<Vec<Option<f64>>>,
+}
+
+/// The null directions of `jtj` (the seed model's angles always among them), σ and the
+/// correlations of the other parameters, then the weakly determined ones and a one-face
+/// coverage (module docs).
+fn identifiability(
+    kind: ModelKind,
+    jtj: &DMatrix<f64>,
+    unit: &[f64],
+    coverage: &Coverage,
+    cost: f64,
+    dof: usize,
+) -> Identifiability {
+    let mut unidentifiable = null_directions(kind, jtj, unit, coverage);
     if kind == ModelKind::Seed {
         unidentifiable.retain(|u| !u.indices.iter().all(|&j| kind.is_angle(j)));
-        unidentifiable.push(seed_angles(&normal.jtj, &unit));
+        unidentifiable.push(seed_angles(jtj, unit));
     }
     let undetermined: Vec<bool> =
-        (0..np).map(|j| unidentifiable.iter().any(|u| u.indices.contains(&j))).collect();
-    let dof = points.len() - np;
-    let (sigma, correlation) = uncertainty(&normal.jtj, &undetermined, cost_after, dof);
-    if let Some(weak) = weakly_determined(kind, &sigma, &unit, &coverage) {
+        (0..kind.param_count()).map(|j| unidentifiable.iter().any(|u| u.indices.contains(&j))).collect();
+    let (sigma, correlation) = uncertainty(jtj, &undetermined, cost, dof);
+    if let Some(weak) = weakly_determined(kind, &sigma, unit, coverage) {
         unidentifiable.push(weak);
     }
-    if let Some(face) = one_face(kind, &coverage, &unidentifiable) {
+    if let Some(face) = one_face(kind, coverage, &unidentifiable) {
         unidentifiable.push(face);
     }
-    if dof == 0 {
-        let n = points.len();
+    Identifiability { unidentifiable, sigma, correlation }
+}
+
+/// The warnings about the fit's outcome: no degrees of freedom left, the sphere's coverage,
+/// LM out of iterations.
+fn outcome_warnings(n: usize, np: usize, coverage: &Coverage, run: &LmReport, warnings: &mut Vec<Note>) {
+    if n == np {
         warnings.push(Note::new(
             "fit.no_dof",
             format!("{n} points for {np} parameters: the fit passes through every point and σ is unknown; collect more points"),
             format!("{n} 个点对应 {np} 个参数：拟合穿过每个点，无法估计 σ；请采集更多点"),
         ).with(params! {"points" => n, "params" => np}));
     }
-    coverage_warnings(&coverage, &mut warnings);
+    coverage_warnings(coverage, warnings);
     if run.termination == Termination::MaxIterations {
         let n = run.iterations;
         warnings.push(Note::new(
@@ -238,64 +339,6 @@ pub fn fit_observed(
             format!("LM 迭代 {n} 次后仍未收敛：请增大 max_iterations 或使用闭式初值"),
         ).with(params! {"iterations" => n}));
     }
-    let misalignment = if unidentifiable.iter().any(|u| u.indices.iter().any(|&j| kind.is_angle(j))) {
-        None
-    } else {
-        model.misalignment()
-    };
-    let b0 = kind.bias_index();
-    let sigma_at = |j: usize| sigma.get(j).copied().flatten();
-    let scale_sigma = [0, 1, 2].map(sigma_at);
-    let bias_sigma = [b0, b0 + 1, b0 + 2].map(sigma_at);
-    let verdict = verdict(
-        &run,
-        &unidentifiable,
-        &coverage,
-        rms(cost_after, points.len()),
-        target,
-        kind,
-        &start,
-        &run.params,
-    );
-    let m = model.matrix();
-    Ok(FitReport {
-        model: kind,
-        target,
-        params: run.params.clone(),
-        param_names: names,
-        init_params: init,
-        start_params: start,
-        closed_form_start,
-        scale: model.scale().into(),
-        bias: model.bias().into(),
-        matrix: [
-            [m[(0, 0)], m[(0, 1)], m[(0, 2)]],
-            [m[(1, 0)], m[(1, 1)], m[(1, 2)]],
-            [m[(2, 0)], m[(2, 1)], m[(2, 2)]],
-        ],
-        misalignment,
-        sigma,
-        scale_sigma,
-        bias_sigma,
-        correlation,
-        cost_before,
-        cost_start: run.initial_cost,
-        cost_after,
-        iterations: run.iterations,
-        termination: run.termination,
-        history: run.history,
-        points: points.len(),
-        rms_before: rms(cost_before, points.len()),
-        rms_after: rms(cost_after, points.len()),
-        residuals_before,
-        residuals_after,
-        p_min: bounds.min,
-        p_max: bounds.max,
-        unidentifiable,
-        coverage,
-        warnings,
-        verdict,
-    })
 }
 
 #[cfg(test)]
