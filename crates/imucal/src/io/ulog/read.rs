@@ -260,6 +260,36 @@ fn u16_at(b: &[u8], at: usize) -> Option<u16> {
 
 /// Reads a whole ULog file.
 pub fn read(bytes: &[u8]) -> Result<Ulog<'_>, UlogError> {
+    let (version, start_us) = parse_header(bytes)?;
+    let mut reader = Reader {
+        bytes,
+        log: Ulog::empty(version, start_us),
+        at: HEADER_SIZE,
+        definitions: true,
+        last_timestamp: start_us,
+        skipped_unknown_id: 0,
+        skipped_size: 0,
+    };
+    while let Some(message) = reader.next_message()? {
+        if reader.definitions && matches!(message.kind, b'A' | b'L' | b'C') {
+            reader.definitions = false;
+        }
+        let known = reader.message(&message)?;
+        let size = message.body.len();
+        if !known && (message.kind == 0 || size == 0 || size > MAX_PLAUSIBLE_SIZE) {
+            // Damage: go on after the next SYNC, or stop.
+            if reader.resync()? {
+                continue;
+            }
+            break;
+        }
+        reader.at = message.at + MESSAGE_HEADER + size;
+    }
+    Ok(reader.finish())
+}
+
+/// The version and start time of the 16-byte file header.
+fn parse_header(bytes: &[u8]) -> Result<(u8, u64), UlogError> {
     if bytes.len() < HEADER_SIZE {
         if !MAGIC.starts_with(&bytes[..bytes.len().min(MAGIC.len())]) {
             return Err(UlogError::BadMagic);
@@ -273,159 +303,207 @@ pub fn read(bytes: &[u8]) -> Result<Ulog<'_>, UlogError> {
     if version > 1 {
         return Err(UlogError::UnsupportedVersion { version });
     }
-    let start_us = Scalar::read_u64(bytes, START_OFFSET).unwrap_or(0);
-    let mut log = Ulog {
-        version,
-        start_us,
-        formats: Formats::default(),
-        other: Vec::new(),
-        parameters: BTreeMap::new(),
-        changed_parameters: Vec::new(),
-        subscriptions: Vec::new(),
-        by_id: Vec::new(),
-        dropouts: Vec::new(),
-        syncs: 0,
-        appended: false,
-        warnings: Vec::new(),
-    };
-    let mut at = HEADER_SIZE;
-    let mut definitions = true;
-    let mut last_timestamp = start_us;
-    let mut skipped_unknown_id = 0usize;
-    let mut skipped_size = 0usize;
-    loop {
+    Ok((version, Scalar::read_u64(bytes, START_OFFSET).unwrap_or(0)))
+}
+
+impl<'a> Ulog<'a> {
+    /// A log of no messages yet.
+    fn empty(version: u8, start_us: u64) -> Self {
+        Ulog {
+            version,
+            start_us,
+            formats: Formats::default(),
+            other: Vec::new(),
+            parameters: BTreeMap::new(),
+            changed_parameters: Vec::new(),
+            subscriptions: Vec::new(),
+            by_id: Vec::new(),
+            dropouts: Vec::new(),
+            syncs: 0,
+            appended: false,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// An `ADD_LOGGED_MSG` at offset `at`: a new subscription, under an id not yet taken.
+    fn subscribe(&mut self, at: usize, body: &'a [u8]) -> Result<(), UlogError> {
+        let bad = UlogError::BadMessage { offset: at, kind: "ADD_LOGGED_MSG" };
+        let (Some(&multi_id), Some(msg_id)) = (body.first(), u16_at(body, 1)) else {
+            return Err(bad);
+        };
+        let name = text(&body[3..], at)?.to_string();
+        if self.subscription(msg_id).is_some() || self.subscriptions.len() >= usize::from(u16::MAX) {
+            return Err(bad);
+        }
+        let sizes = self.formats.sizes(&name)?;
+        self.subscriptions.push(Subscription { name, multi_id, msg_id, sizes, messages: Vec::new() });
+        let id = usize::from(msg_id);
+        if self.by_id.len() <= id {
+            self.by_id.resize(id + 1, 0);
+        }
+        self.by_id[id] = self.subscriptions.len() as u16;
+        Ok(())
+    }
+}
+
+/// A message's type, its offset in the file and its body (the `size` bytes after its header).
+#[derive(Debug, Clone, Copy)]
+struct Message<'a> {
+    kind: u8,
+    at: usize,
+    body: &'a [u8],
+}
+
+/// The one pass over the messages: where it is, which section, and what it skipped.
+#[derive(Debug)]
+struct Reader<'a> {
+    bytes: &'a [u8],
+    log: Ulog<'a>,
+    /// The offset of the next message.
+    at: usize,
+    /// Still in the definitions section.
+    definitions: bool,
+    /// The latest data timestamp, for the `DROPOUT`s and `PARAMETER` changes after it.
+    last_timestamp: u64,
+    skipped_unknown_id: usize,
+    skipped_size: usize,
+}
+
+impl<'a> Reader<'a> {
+    /// The message at `at`, or `None` at the end of the data section (with a warning when
+    /// it ends inside a message); the definitions section may not end.
+    fn next_message(&mut self) -> Result<Option<Message<'a>>, UlogError> {
+        let (bytes, at) = (self.bytes, self.at);
         if at == bytes.len() {
-            if definitions {
+            if self.definitions {
                 return Err(UlogError::Truncated { offset: at, needed: MESSAGE_HEADER });
             }
-            break;
+            return Ok(None);
         }
         let (Some(size), Some(&kind)) = (u16_at(bytes, at), bytes.get(at + 2)) else {
-            if definitions {
-                return Err(UlogError::Truncated { offset: bytes.len(), needed: at + MESSAGE_HEADER });
-            }
-            log.warnings.push(UlogWarning::CutOff { offset: at, bytes: bytes.len() - at });
-            break;
+            return self.cut_off(UlogError::Truncated { offset: bytes.len(), needed: at + MESSAGE_HEADER });
         };
-        let size = usize::from(size);
         let start = at + MESSAGE_HEADER;
-        let Some(body) = bytes.get(start..start + size) else {
-            if definitions {
-                return Err(UlogError::Truncated { offset: bytes.len(), needed: start + size });
-            }
-            log.warnings.push(UlogWarning::CutOff { offset: at, bytes: bytes.len() - at });
-            break;
+        let Some(body) = bytes.get(start..start + usize::from(size)) else {
+            return self
+                .cut_off(UlogError::Truncated { offset: bytes.len(), needed: start + usize::from(size) });
         };
-        if definitions && matches!(kind, b'A' | b'L' | b'C') {
-            definitions = false;
+        Ok(Some(Message { kind, at, body }))
+    }
+
+    /// The file ends inside the message at `at`: `error` in the definitions section, the end
+    /// of the log with a warning in the data section.
+    fn cut_off(&mut self, error: UlogError) -> Result<Option<Message<'a>>, UlogError> {
+        if self.definitions {
+            return Err(error);
         }
-        match (kind, definitions) {
-            (b'B', true) => {
-                if at != HEADER_SIZE {
-                    return Err(UlogError::BadMessage { offset: at, kind: "FLAG_BITS" });
-                }
-                if size < FLAG_BITS_SIZE {
-                    return Err(UlogError::BadMessage { offset: at, kind: "FLAG_BITS" });
-                }
-                let incompat = &body[8..16];
-                if incompat[0] & !DATA_APPENDED != 0 || incompat[1..].iter().any(|&b| b != 0) {
-                    let flags = u64::from_le_bytes(incompat.try_into().unwrap_or([0; 8]));
-                    return Err(UlogError::IncompatibleFlags { flags });
-                }
-                log.appended = incompat[0] & DATA_APPENDED != 0;
-            }
+        self.log.warnings.push(UlogWarning::CutOff { offset: self.at, bytes: self.bytes.len() - self.at });
+        Ok(None)
+    }
+
+    /// Reads one message into the log; false for a type this section does not define.
+    fn message(&mut self, m: &Message<'a>) -> Result<bool, UlogError> {
+        let Message { kind, at, body } = *m;
+        let log = &mut self.log;
+        match (kind, self.definitions) {
+            (b'B', true) => log.appended = flag_bits(at, body)?,
             (b'F', true) => {
                 let def = parse_format(text(body, at)?)?;
                 log.formats.insert(def);
             }
-            (b'I' | b'M' | b'Q', _) => log.other.push((kind, at, body)),
+            (b'I' | b'M' | b'Q', _) | (b'L' | b'C', false) => log.other.push((kind, at, body)),
             (b'P', true) => {
                 let (name, value) = parameter(body, at)?;
                 log.parameters.insert(name, value);
             }
             (b'P', false) => {
                 let (name, value) = parameter(body, at)?;
-                log.changed_parameters.push((last_timestamp, name, value));
+                log.changed_parameters.push((self.last_timestamp, name, value));
             }
-            (b'A', false) => {
-                let bad = UlogError::BadMessage { offset: at, kind: "ADD_LOGGED_MSG" };
-                let (Some(&multi_id), Some(msg_id)) = (body.first(), u16_at(body, 1)) else {
-                    return Err(bad);
-                };
-                let name = text(&body[3..], at)?.to_string();
-                if log.subscription(msg_id).is_some() || log.subscriptions.len() >= usize::from(u16::MAX) {
-                    return Err(bad);
-                }
-                let sizes = log.formats.sizes(&name)?;
-                log.subscriptions.push(Subscription { name, multi_id, msg_id, sizes, messages: Vec::new() });
-                let id = usize::from(msg_id);
-                if log.by_id.len() <= id {
-                    log.by_id.resize(id + 1, 0);
-                }
-                log.by_id[id] = log.subscriptions.len() as u16;
-            }
+            (b'A', false) => log.subscribe(at, body)?,
             (b'R', false) => {
                 // The id's data stay: a topic may stop being logged, its samples are kept.
-                if size != 2 {
+                if body.len() != 2 {
                     return Err(UlogError::BadMessage { offset: at, kind: "REMOVE_LOGGED_MSG" });
                 }
             }
-            (b'D', false) => {
-                let msg_id = u16_at(body, 0).ok_or(UlogError::BadMessage { offset: at, kind: "DATA" })?;
-                let k = log.by_id.get(usize::from(msg_id)).map_or(0, |&k| usize::from(k));
-                match log.subscriptions.get_mut(k.wrapping_sub(1)) {
-                    Some(sub) if (sub.sizes.min..=sub.sizes.full).contains(&(size - 2)) => {
-                        let payload = &body[2..];
-                        if let Some(t) = Scalar::read_u64(payload, sub.sizes.timestamp) {
-                            last_timestamp = last_timestamp.max(t);
-                        }
-                        sub.messages.push(payload);
-                    }
-                    Some(_) => skipped_size += 1,
-                    None => skipped_unknown_id += 1,
-                }
-            }
-            (b'L' | b'C', false) => log.other.push((kind, at, body)),
+            (b'D', false) => self.data(at, body)?,
             (b'S', false) => log.syncs += 1,
             (b'O', false) => {
                 let duration_ms = u16_at(body, 0)
-                    .filter(|_| size == 2)
+                    .filter(|_| body.len() == 2)
                     .ok_or(UlogError::BadMessage { offset: at, kind: "DROPOUT" })?;
-                log.dropouts.push(Dropout { timestamp_us: last_timestamp, duration_ms });
+                log.dropouts.push(Dropout { timestamp_us: self.last_timestamp, duration_ms });
             }
-            _ => {
-                if kind == 0 || size == 0 || size > MAX_PLAUSIBLE_SIZE {
-                    // Damage: go on after the next SYNC, or stop.
-                    let from = at + 1;
-                    match find_sync(bytes, from) {
-                        Some(next) => {
-                            log.warnings.push(UlogWarning::Resynced { offset: at, skipped: next - at });
-                            at = next;
-                        }
-                        None => {
-                            if definitions {
-                                return Err(UlogError::BadMessage { offset: at, kind: "header" });
-                            }
-                            log.warnings.push(UlogWarning::Damaged { offset: at, bytes: bytes.len() - at });
-                            break;
-                        }
-                    }
-                    continue;
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+
+    /// A `DATA` message: kept by its subscription when its size fits the format, else
+    /// counted as skipped.
+    fn data(&mut self, at: usize, body: &'a [u8]) -> Result<(), UlogError> {
+        let msg_id = u16_at(body, 0).ok_or(UlogError::BadMessage { offset: at, kind: "DATA" })?;
+        let k = self.log.by_id.get(usize::from(msg_id)).map_or(0, |&k| usize::from(k));
+        let payload = &body[2..];
+        match self.log.subscriptions.get_mut(k.wrapping_sub(1)) {
+            Some(sub) if (sub.sizes.min..=sub.sizes.full).contains(&payload.len()) => {
+                if let Some(t) = Scalar::read_u64(payload, sub.sizes.timestamp) {
+                    self.last_timestamp = self.last_timestamp.max(t);
                 }
+                sub.messages.push(payload);
+            }
+            Some(_) => self.skipped_size += 1,
+            None => self.skipped_unknown_id += 1,
+        }
+        Ok(())
+    }
+
+    /// After an impossible message header at `at`: true to go on after the next `SYNC`,
+    /// false to stop (the data section ends there with a warning; the definitions may not).
+    fn resync(&mut self) -> Result<bool, UlogError> {
+        let at = self.at;
+        match find_sync(self.bytes, at + 1) {
+            Some(next) => {
+                self.log.warnings.push(UlogWarning::Resynced { offset: at, skipped: next - at });
+                self.at = next;
+                Ok(true)
+            }
+            None if self.definitions => Err(UlogError::BadMessage { offset: at, kind: "header" }),
+            None => {
+                self.log.warnings.push(UlogWarning::Damaged { offset: at, bytes: self.bytes.len() - at });
+                Ok(false)
             }
         }
-        at = start + size;
     }
-    if definitions {
-        return Err(UlogError::Truncated { offset: bytes.len(), needed: bytes.len() + MESSAGE_HEADER });
+
+    /// The log, with a warning for each kind of `DATA` message skipped.
+    fn finish(mut self) -> Ulog<'a> {
+        if self.skipped_unknown_id > 0 {
+            self.log.warnings.push(UlogWarning::UnknownIds { messages: self.skipped_unknown_id });
+        }
+        if self.skipped_size > 0 {
+            self.log.warnings.push(UlogWarning::WrongSize { messages: self.skipped_size });
+        }
+        self.log
     }
-    if skipped_unknown_id > 0 {
-        log.warnings.push(UlogWarning::UnknownIds { messages: skipped_unknown_id });
+}
+
+/// A `FLAG_BITS` message at offset `at`, which must be the first: whether data were
+/// appended. An incompatible flag other than that one refuses the file.
+fn flag_bits(at: usize, body: &[u8]) -> Result<bool, UlogError> {
+    if at != HEADER_SIZE {
+        return Err(UlogError::BadMessage { offset: at, kind: "FLAG_BITS" });
     }
-    if skipped_size > 0 {
-        log.warnings.push(UlogWarning::WrongSize { messages: skipped_size });
+    if body.len() < FLAG_BITS_SIZE {
+        return Err(UlogError::BadMessage { offset: at, kind: "FLAG_BITS" });
     }
-    Ok(log)
+    let incompat = &body[8..16];
+    if incompat[0] & !DATA_APPENDED != 0 || incompat[1..].iter().any(|&b| b != 0) {
+        let flags = u64::from_le_bytes(incompat.try_into().unwrap_or([0; 8]));
+        return Err(UlogError::IncompatibleFlags { flags });
+    }
+    Ok(incompat[0] & DATA_APPENDED != 0)
 }
 
 /// The offset just after the next `SYNC` magic at or after `from`.
