@@ -40,27 +40,7 @@ pub enum Command {
     /// Pitch and roll of every sample under a calibration: the diagonal K (x + b) from
     /// --scale and --bias, or a fitted model's parameters (--model with --parameters, in the
     /// order of `fit --json`'s param_names).
-    Attitude {
-        file: PathBuf,
-        /// K, the diagonal scale: X,Y,Z.
-        #[arg(long, value_parser = triple, allow_hyphen_values = true, required_unless_present = "parameters", requires = "bias")]
-        scale: Option<[f64; 3]>,
-        /// b, the bias: X,Y,Z.
-        #[arg(long, value_parser = triple, allow_hyphen_values = true, requires = "scale")]
-        bias: Option<[f64; 3]>,
-        /// The fitted model's parameters, comma-separated (e.g. fit --json's params).
-        #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with_all = ["scale", "bias"])]
-        parameters: Option<Vec<f64>>,
-        /// The model the parameters belong to.
-        #[arg(long, value_enum, default_value_t = ModelArg::Diag)]
-        model: ModelArg,
-        /// Apply the bias as the course's attitude script does, M (x − b).
-        #[arg(long)]
-        course_sign: bool,
-        /// CSV (index,pitch_rad,roll_rad) instead of a table.
-        #[arg(long)]
-        csv: bool,
-    },
+    Attitude(AttitudeArgs),
     /// The analysis experiment: the accelerometer's points fitted to g = 9.8 and to g = 1,
     /// K(9.8)/K(1) (9.8 in theory) and b(9.8) − b(1) (0); with --attitude, both fits applied
     /// to an attitude recording and the largest pitch and roll differences in degrees.
@@ -75,52 +55,7 @@ pub enum Command {
         course_sign: bool,
     },
     /// Write a synthetic Pixhawk log with known truth, in the course logger's layout.
-    Simulate {
-        sensor: SensorArg,
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        #[arg(long, required_unless_present = "board_serve")]
-        out: Option<PathBuf>,
-        /// Also write the truth as JSON here.
-        #[arg(long)]
-        truth: Option<PathBuf>,
-        /// Write a MAVLink capture session (.tlog of HIGHRES_IMU at 250 Hz) instead of the
-        /// logger's .bin: the input of `calib capture`.
-        #[arg(long)]
-        tlog: bool,
-        /// The same session as the bytes a serial port carries (MAVLink frames back to back,
-        /// no tlog stamps): what a stand-in serial port replays.
-        #[arg(long, conflicts_with = "tlog")]
-        serial: bool,
-        /// Be the board instead: read a ground station's MAVLink bytes on stdin and write the
-        /// board's on stdout (the session's HIGHRES_IMU with the board's current CAL_*
-        /// applied, HEARTBEAT, AUTOPILOT_VERSION, the parameter protocol), on a clock that
-        /// runs `--speed` times the wall clock from the start; ends when stdin closes or the
-        /// cable is pulled (`--pull-after-sets`).
-        #[arg(long, conflicts_with_all = ["tlog", "serial", "out"])]
-        board_serve: bool,
-        /// The board's clock against the wall clock (1).
-        #[arg(long, requires = "board_serve")]
-        speed: Option<f64>,
-        /// Probability that a parameter reply (or a write's echo) is lost (0).
-        #[arg(long, requires = "board_serve")]
-        lose: Option<f64>,
-        /// Parameter list replies in a shuffled order.
-        #[arg(long, requires = "board_serve")]
-        reorder: bool,
-        /// Probability that a list reply is sent twice (0).
-        #[arg(long, requires = "board_serve")]
-        repeat: Option<f64>,
-        /// Never answer parameter requests.
-        #[arg(long, requires = "board_serve")]
-        silent: bool,
-        /// Pull the cable when this many PARAM_SETs have arrived (the last is stored, not echoed).
-        #[arg(long, requires = "board_serve")]
-        pull_after_sets: Option<usize>,
-        /// Write the board's parameters here as a .params file, at the start and after every PARAM_SET.
-        #[arg(long, requires = "board_serve")]
-        params_out: Option<PathBuf>,
-    },
+    Simulate(SimulateArgs),
     /// Print the board's parameters in a MAVLink recording (.tlog or raw bytes: its
     /// PARAM_VALUE messages) as a QGroundControl .params file.
     Params { recording: PathBuf },
@@ -140,6 +75,93 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// `calib attitude`'s arguments.
+#[derive(Debug, Args)]
+pub struct AttitudeArgs {
+    pub file: PathBuf,
+    /// K, the diagonal scale: X,Y,Z.
+    #[arg(long, value_parser = triple, allow_hyphen_values = true, required_unless_present = "parameters", requires = "bias")]
+    pub scale: Option<[f64; 3]>,
+    /// b, the bias: X,Y,Z.
+    #[arg(long, value_parser = triple, allow_hyphen_values = true, requires = "scale")]
+    pub bias: Option<[f64; 3]>,
+    /// The fitted model's parameters, comma-separated (e.g. fit --json's params).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true, conflicts_with_all = ["scale", "bias"])]
+    pub parameters: Option<Vec<f64>>,
+    /// The model the parameters belong to.
+    #[arg(long, value_enum, default_value_t = ModelArg::Diag)]
+    pub model: ModelArg,
+    /// Apply the bias as the course's attitude script does, M (x − b).
+    #[arg(long)]
+    pub course_sign: bool,
+    /// CSV (index,pitch_rad,roll_rad) instead of a table.
+    #[arg(long)]
+    pub csv: bool,
+}
+
+/// `calib simulate`'s arguments.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    pub sensor: SensorArg,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[arg(long, required_unless_present = "board_serve")]
+    pub out: Option<PathBuf>,
+    /// Also write the truth as JSON here.
+    #[arg(long)]
+    pub truth: Option<PathBuf>,
+    /// Write a MAVLink capture session (.tlog of HIGHRES_IMU at 250 Hz) instead of the
+    /// logger's .bin: the input of `calib capture`.
+    #[arg(long)]
+    pub tlog: bool,
+    /// The same session as the bytes a serial port carries (MAVLink frames back to back,
+    /// no tlog stamps): what a stand-in serial port replays.
+    #[arg(long, conflicts_with = "tlog")]
+    pub serial: bool,
+    /// Be the board instead: read a ground station's MAVLink bytes on stdin and write the
+    /// board's on stdout (the session's HIGHRES_IMU with the board's current CAL_*
+    /// applied, HEARTBEAT, AUTOPILOT_VERSION, the parameter protocol), on a clock that
+    /// runs `--speed` times the wall clock from the start; ends when stdin closes or the
+    /// cable is pulled (`--pull-after-sets`).
+    #[arg(long, conflicts_with_all = ["tlog", "serial", "out"])]
+    pub board_serve: bool,
+    /// The board's clock against the wall clock (1).
+    #[arg(long, requires = "board_serve")]
+    pub speed: Option<f64>,
+    /// Probability that a parameter reply (or a write's echo) is lost (0).
+    #[arg(long, requires = "board_serve")]
+    pub lose: Option<f64>,
+    /// Parameter list replies in a shuffled order.
+    #[arg(long, requires = "board_serve")]
+    pub reorder: bool,
+    /// Probability that a list reply is sent twice (0).
+    #[arg(long, requires = "board_serve")]
+    pub repeat: Option<f64>,
+    /// Never answer parameter requests.
+    #[arg(long, requires = "board_serve")]
+    pub silent: bool,
+    /// Pull the cable when this many PARAM_SETs have arrived (the last is stored, not echoed).
+    #[arg(long, requires = "board_serve")]
+    pub pull_after_sets: Option<usize>,
+    /// Write the board's parameters here as a .params file, at the start and after every PARAM_SET.
+    #[arg(long, requires = "board_serve")]
+    pub params_out: Option<PathBuf>,
+}
+
+impl SimulateArgs {
+    /// An option of `--board-serve` is given (clap's `requires` counts a flag's default
+    /// `false` as given, so these are checked by hand).
+    pub fn board_option(&self) -> bool {
+        self.speed.is_some()
+            || self.lose.is_some()
+            || self.repeat.is_some()
+            || self.reorder
+            || self.silent
+            || self.pull_after_sets.is_some()
+            || self.params_out.is_some()
+    }
 }
 
 #[derive(Debug, Subcommand)]

@@ -59,12 +59,14 @@ use imucal::capture::DetectorOptions;
 use imucal::experiment::{self, PointSource, Request};
 use imucal::fit::model::{ErrorModel, ModelKind};
 use imucal::fit::Start;
-use imucal::io::{input, params};
+use imucal::io::input;
 use imucal::lang::{Bilingual, Note};
 use imucal::px4::{self, Undo};
 use imucal::simulate;
 
-use args::{Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, UlogArgs, UndoArg};
+use args::{
+    AttitudeArgs, Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, SimulateArgs, UlogArgs, UndoArg,
+};
 use imucal::io::ulog::{Sensor, TopicChoice};
 
 /// A failure to report: the message in both languages.
@@ -127,114 +129,125 @@ fn run(command: Command) -> Result<(), Failure> {
             info(&file, as_json, all, fields, points_fields, &ulog)
         }
         Command::Fit { sensor } => fit(sensor),
-        Command::Attitude { file, scale, bias, parameters, model, course_sign, csv } => {
-            let loaded = input::load(&read(&file)?)?;
-            let sign = if course_sign { BiasSign::CourseScript } else { BiasSign::Fit };
-            let (kind, params) = match (scale, bias, parameters) {
-                (Some(k), Some(b), _) => (ModelKind::Diag, [k, b].concat()),
-                (_, _, Some(p)) => (model_kind(model), p),
-                // clap requires one of the two forms.
-                _ => (ModelKind::Diag, ErrorModel::identity_params(ModelKind::Diag)),
-            };
-            let model = ErrorModel::new(kind, params)?;
-            let series = experiment::attitude(&loaded.samples, &model, sign, None)?;
-            report::attitude(&series, csv);
-            Ok(())
-        }
+        Command::Attitude(args) => attitude(args),
         Command::CompareG { fit, attitude, course_sign } => compare_g(&fit, attitude.as_deref(), course_sign),
-        Command::Simulate {
-            sensor,
-            seed,
-            out,
-            truth,
-            tlog,
-            serial,
-            board_serve,
-            speed,
-            lose,
-            reorder,
-            repeat,
-            silent,
-            pull_after_sets,
-            params_out,
-        } => {
-            let mag = matches!(sensor, SensorArg::Mag);
-            let board_option = speed.is_some()
-                || lose.is_some()
-                || repeat.is_some()
-                || reorder
-                || silent
-                || pull_after_sets.is_some()
-                || params_out.is_some();
-            if board_option && !board_serve {
-                // clap's `requires` counts a flag's default `false` as given; say it here.
-                use clap::CommandFactory;
-                Cli::command()
-                    .error(
-                        clap::error::ErrorKind::MissingRequiredArgument,
-                        "--speed, --lose, --reorder, --repeat, --silent, --pull-after-sets and --params-out need --board-serve",
-                    )
-                    .exit();
-            }
-            if board_serve {
-                let options = simulate::BoardOptions {
-                    lose: lose.unwrap_or(0.0),
-                    reorder,
-                    repeat: repeat.unwrap_or(0.0),
-                    silent,
-                    pull_after_sets,
-                };
-                let board = simulate::SimBoard::new(seed, mag, options)?;
-                if let Some(path) = truth {
-                    let text = serde_json::to_string_pretty(board.truth()).unwrap_or_default();
-                    write(&path, text.as_bytes())?;
-                }
-                return serve::board(board, speed.unwrap_or(1.0), params_out.as_deref());
-            }
-            let Some(out) = out else { unreachable!("clap requires --out without --board-serve") };
-            let (bytes, known) = if tlog {
-                simulate::session_tlog(seed, mag)?
-            } else if serial {
-                let (recording, known) = simulate::session_tlog(seed, mag)?;
-                (imucal::io::tlog::serial_bytes(&imucal::io::tlog::decode(&recording)), known)
-            } else {
-                let sample = experiment::sample(mag, seed)?;
-                (sample.bytes, sample.truth)
-            };
-            write(&out, &bytes)?;
-            if let Some(path) = truth {
-                let text = serde_json::to_string_pretty(&known).unwrap_or_default();
-                write(&path, text.as_bytes())?;
-            }
-            eprintln!("wrote {} ({} bytes)", out.display(), bytes.len());
-            Ok(())
-        }
+        Command::Simulate(args) => simulate(&args),
         Command::Exercise { command } => exercise::run(command),
-        Command::Params { recording } => {
-            let bytes = read(&recording)?;
-            let read = imucal::io::tlog::decode(&bytes);
-            let found = imucal::capture::recording_params(&read).ok_or_else(|| {
-                Failure::from(imucal::capture::BoardParamsError::NoParamValues {
-                    frames: read.stats.good_frames,
-                })
-            })?;
-            for note in &found.warnings {
-                eprintln!("calib: {}", if chinese() { &note.zh } else { &note.en });
-            }
-            out!("{}", params::write(&found.params));
-            Ok(())
-        }
+        Command::Params { recording } => params(&recording),
         Command::Capture { sensor, recording, out, json: as_json } => {
-            let summary =
-                experiment::capture_recording(&read(&recording)?, matches!(sensor, SensorArg::Mag))?;
-            write(&out, &experiment::capture_bytes(&summary)?)?;
-            if as_json {
-                json(&summary)
-            } else {
-                report::capture(&summary, &out);
-                Ok(())
-            }
+            capture(sensor, &recording, &out, as_json)
         }
+    }
+}
+
+/// Says the reader's warnings on stderr.
+fn print_warnings(notes: &[Note]) {
+    for note in notes {
+        eprintln!("calib: {}", if chinese() { &note.zh } else { &note.en });
+    }
+}
+
+fn bias_sign(course_sign: bool) -> BiasSign {
+    if course_sign {
+        BiasSign::CourseScript
+    } else {
+        BiasSign::Fit
+    }
+}
+
+fn attitude(args: AttitudeArgs) -> Result<(), Failure> {
+    let loaded = input::load(&read(&args.file)?)?;
+    let (kind, params) = match (args.scale, args.bias, args.parameters) {
+        (Some(k), Some(b), _) => (ModelKind::Diag, [k, b].concat()),
+        (_, _, Some(p)) => (model_kind(args.model), p),
+        // clap requires one of the two forms.
+        _ => (ModelKind::Diag, ErrorModel::identity_params(ModelKind::Diag)),
+    };
+    let model = ErrorModel::new(kind, params)?;
+    let series = experiment::attitude(&loaded.samples, &model, bias_sign(args.course_sign), None)?;
+    report::attitude(&series, args.csv);
+    Ok(())
+}
+
+fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
+    if args.board_option() && !args.board_serve {
+        // clap's `requires` counts a flag's default `false` as given; say it here.
+        use clap::CommandFactory;
+        Cli::command()
+            .error(
+                clap::error::ErrorKind::MissingRequiredArgument,
+                "--speed, --lose, --reorder, --repeat, --silent, --pull-after-sets and --params-out need --board-serve",
+            )
+            .exit();
+    }
+    if args.board_serve {
+        serve_board(args)
+    } else {
+        write_session(args)
+    }
+}
+
+/// `simulate --board-serve`: the simulated board, on stdin and stdout.
+fn serve_board(args: &SimulateArgs) -> Result<(), Failure> {
+    let options = simulate::BoardOptions {
+        lose: args.lose.unwrap_or(0.0),
+        reorder: args.reorder,
+        repeat: args.repeat.unwrap_or(0.0),
+        silent: args.silent,
+        pull_after_sets: args.pull_after_sets,
+    };
+    let board = simulate::SimBoard::new(args.seed, matches!(args.sensor, SensorArg::Mag), options)?;
+    write_truth(args.truth.as_deref(), board.truth())?;
+    serve::board(board, args.speed.unwrap_or(1.0), args.params_out.as_deref())
+}
+
+/// `simulate --out`: the logger's .bin, or the session as a .tlog (`--tlog`) or as serial
+/// bytes (`--serial`).
+fn write_session(args: &SimulateArgs) -> Result<(), Failure> {
+    let Some(out) = &args.out else { unreachable!("clap requires --out without --board-serve") };
+    let (seed, mag) = (args.seed, matches!(args.sensor, SensorArg::Mag));
+    let (bytes, known) = if args.tlog {
+        simulate::session_tlog(seed, mag)?
+    } else if args.serial {
+        let (recording, known) = simulate::session_tlog(seed, mag)?;
+        (imucal::io::tlog::serial_bytes(&imucal::io::tlog::decode(&recording)), known)
+    } else {
+        let sample = experiment::sample(mag, seed)?;
+        (sample.bytes, sample.truth)
+    };
+    write(out, &bytes)?;
+    write_truth(args.truth.as_deref(), &known)?;
+    eprintln!("wrote {} ({} bytes)", out.display(), bytes.len());
+    Ok(())
+}
+
+/// `--truth`: the simulation's truth as JSON.
+fn write_truth(path: Option<&Path>, truth: &simulate::Truth) -> Result<(), Failure> {
+    match path {
+        Some(path) => write(path, serde_json::to_string_pretty(truth).unwrap_or_default().as_bytes()),
+        None => Ok(()),
+    }
+}
+
+fn params(recording: &Path) -> Result<(), Failure> {
+    let bytes = read(recording)?;
+    let read = imucal::io::tlog::decode(&bytes);
+    let found = imucal::capture::recording_params(&read).ok_or_else(|| {
+        Failure::from(imucal::capture::BoardParamsError::NoParamValues { frames: read.stats.good_frames })
+    })?;
+    print_warnings(&found.warnings);
+    out!("{}", imucal::io::params::write(&found.params));
+    Ok(())
+}
+
+fn capture(sensor: SensorArg, recording: &Path, out: &Path, as_json: bool) -> Result<(), Failure> {
+    let summary = experiment::capture_recording(&read(recording)?, matches!(sensor, SensorArg::Mag))?;
+    write(out, &experiment::capture_bytes(&summary)?)?;
+    if as_json {
+        json(&summary)
+    } else {
+        report::capture(&summary, out);
+        Ok(())
     }
 }
 
@@ -302,9 +315,7 @@ fn cal_map(args: &FitArgs, mag: bool, odiag: Option<[f64; 3]>) -> Result<BTreeMa
     let mut cal = BTreeMap::new();
     if let Some(path) = &args.params {
         let found = imucal::capture::read_param_file(&read(path)?)?;
-        for note in &found.warnings {
-            eprintln!("calib: {}", if chinese() { &note.zh } else { &note.en });
-        }
+        print_warnings(&found.warnings);
         cal.extend(found.params.0.into_iter().map(|(name, p)| (name, p.value)));
     }
     // PX4's names in their order: X, Y, Z of OFF, then SCALE, then (magnetometer) ODIAG.
@@ -371,7 +382,7 @@ fn compare_g(args: &FitArgs, attitude: Option<&Path>, course_sign: bool) -> Resu
     let loaded = load(&args.file, &args.ulog, false)?;
     let (req, _) = request(args, 9.8, cal_map(args, false, None)?).with_file(&loaded);
     let comparison = experiment::compare_g(&loaded.samples, &req)?;
-    let sign = if course_sign { BiasSign::CourseScript } else { BiasSign::Fit };
+    let sign = bias_sign(course_sign);
     let angles = match attitude {
         Some(path) => {
             let recording = input::load(&read(path)?)?;
