@@ -341,41 +341,9 @@ pub fn sensor_samples(
         Sensor::Acc => ("IMU", &["AccX", "AccY", "AccZ", "GyrX", "GyrY", "GyrZ"], 1.0),
         Sensor::Mag => ("MAG", &["MagX", "MagY", "MagZ"], 1e-3),
     };
-    // Newer logs give the instance in an `I` column of `IMU`/`MAG`; older ones log `IMU2`,
-    // `IMU3` (`MAG2`, `MAG3`) for the others. With an `I` column, only that message is read.
-    let with_column =
-        log.formats.iter().flatten().any(|f| f.name == base && f.labels.iter().any(|l| l == "I"));
-    let mut rows: Vec<(u8, &Format, &[u8])> = Vec::new();
-    for (k, body) in &log.messages {
-        let Some(f) = log.format(*k) else { continue };
-        let numbered = f.name.strip_prefix(base).and_then(|rest| match rest {
-            "" => Some(0u8),
-            "2" if !with_column => Some(1),
-            "3" if !with_column => Some(2),
-            _ => None,
-        });
-        if let (Some(n), true) = (numbered, f.labels.iter().any(|l| l == labels[0])) {
-            let i = f.number(body, "I").map_or(n, |v| v as u8);
-            rows.push((i, f, body));
-        }
-    }
-    let mut instances: Vec<(u8, usize)> = Vec::new();
-    for (i, _, _) in &rows {
-        match instances.iter().position(|(m, _)| m >= i) {
-            Some(p) if instances[p].0 == *i => instances[p].1 += 1,
-            Some(p) => instances.insert(p, (*i, 1)),
-            None => instances.push((*i, 1)),
-        }
-    }
-    let present = || log.counts().iter().map(|(t, n)| format!("{t} ({n})")).collect::<Vec<_>>().join(", ");
-    let Some(&(first, _)) = instances.first() else {
-        return Err(DataFlashError::Missing { wanted: base.into(), present: present() });
-    };
-    let chosen = instance.unwrap_or(first);
-    if !instances.iter().any(|(m, _)| *m == chosen) {
-        let present = instances.iter().map(|(m, n)| format!("{m} ({n})")).collect::<Vec<_>>().join(", ");
-        return Err(DataFlashError::InstanceMissing { wanted: base.into(), instance: chosen, present });
-    }
+    let rows = sensor_rows(log, base, labels[0]);
+    let instances = instance_counts(&rows);
+    let chosen = choose_instance(log, base, &instances, instance)?;
     let mut values = Vec::new();
     let mut stamps = Vec::new();
     for (_, f, body) in rows.iter().filter(|(i, _, _)| *i == chosen) {
@@ -391,50 +359,15 @@ pub fn sensor_samples(
     let params = log.parameters();
     let (calibration, parameters) = calibration(&params, sensor, chosen);
     let others: Vec<u8> = instances.iter().map(|i| i.0).filter(|&m| m != chosen).collect();
-    let others_text = if others.is_empty() {
-        "none".to_string()
-    } else {
-        others.iter().map(u8::to_string).collect::<Vec<_>>().join(", ")
-    };
-    let rate_text = rate_hz.map_or("?".to_string(), |r| format!("{r:.3}"));
-    let note = Note::new(
-        "dataflash.topic",
-        format!("read {base} instance {chosen} ({n} samples at {rate_text} Hz, corrected by ArduPilot); other instances with data: {others_text}"),
-        format!("读取 {base} 实例 {chosen}（{n} 个样本，{rate_text} Hz，已经过 ArduPilot 校正）；其他有数据的实例：{others_text}"),
-    );
+    let note = read_note(base, chosen, n, rate_hz, &others);
     let mut notes = Vec::new();
     if !calibration.is_empty() {
-        notes.push(Note::new(
-            "ulog.calibration",
-            format!("{base} was corrected by ArduPilot with the log's {} parameters; that correction is undone before the fit", if sensor == Sensor::Acc { "INS_ACC*" } else { "COMPASS_*" }),
-            format!("{base} 已由 ArduPilot 用日志中的 {} 参数校正；拟合前先撤销该校正", if sensor == Sensor::Acc { "INS_ACC*" } else { "COMPASS_*" }),
-        ));
+        notes.push(calibration_note(base, sensor));
     }
     if sensor == Sensor::Mag && params.get("COMPASS_MOTCT").is_some_and(|&v| v != 0.0) {
-        notes.push(Note::new(
-            "dataflash.motor_compensation",
-            "ArduPilot also compensated the compass for the motors (COMPASS_MOTCT ≠ 0): that is not undone; record the calibration with the motors off and COMPASS_MOTCT 0",
-            "ArduPilot 还对罗盘做了电机补偿（COMPASS_MOTCT ≠ 0）：该补偿未被撤销；请在电机关闭且 COMPASS_MOTCT 为 0 时录制校准数据",
-        ));
+        notes.push(motor_compensation_note());
     }
-    if log.skipped > 0 || log.cut {
-        notes.push(
-            Note::new(
-                "dataflash.skipped",
-                format!(
-                    "{} bytes of the log did not start a known message and were skipped{}",
-                    log.skipped,
-                    if log.cut { "; the last message was cut off" } else { "" }
-                ),
-                format!(
-                    "日志中有 {} 字节不是已知消息的开头，已跳过{}",
-                    log.skipped,
-                    if log.cut { "；最后一条消息被截断" } else { "" }
-                ),
-            )
-            .with(params! {"bytes" => log.skipped}),
-        );
-    }
+    notes.extend(skipped_note(log));
     Ok(TopicRead {
         topic: base.to_string(),
         sensor,
@@ -452,4 +385,115 @@ pub fn sensor_samples(
         notes,
         samples: Samples { fields: labels.len(), values, timestamps_us: Some(stamps) },
     })
+}
+
+/// The `base` messages (`IMU`, `MAG`) that hold `first_label`, each with its instance.
+/// Newer logs give the instance in an `I` column of `IMU`/`MAG`; older ones log `IMU2`,
+/// `IMU3` (`MAG2`, `MAG3`) for the others. With an `I` column, only that message is read.
+fn sensor_rows<'l>(log: &'l DataFlash<'_>, base: &str, first_label: &str) -> Vec<(u8, &'l Format, &'l [u8])> {
+    let with_column =
+        log.formats.iter().flatten().any(|f| f.name == base && f.labels.iter().any(|l| l == "I"));
+    let mut rows: Vec<(u8, &Format, &[u8])> = Vec::new();
+    for (k, body) in &log.messages {
+        let Some(f) = log.format(*k) else { continue };
+        let numbered = f.name.strip_prefix(base).and_then(|rest| match rest {
+            "" => Some(0u8),
+            "2" if !with_column => Some(1),
+            "3" if !with_column => Some(2),
+            _ => None,
+        });
+        if let (Some(n), true) = (numbered, f.labels.iter().any(|l| l == first_label)) {
+            let i = f.number(body, "I").map_or(n, |v| v as u8);
+            rows.push((i, f, body));
+        }
+    }
+    rows
+}
+
+/// The instances of `rows` and their message counts, by instance.
+fn instance_counts(rows: &[(u8, &Format, &[u8])]) -> Vec<(u8, usize)> {
+    let mut instances: Vec<(u8, usize)> = Vec::new();
+    for (i, _, _) in rows {
+        match instances.iter().position(|(m, _)| m >= i) {
+            Some(p) if instances[p].0 == *i => instances[p].1 += 1,
+            Some(p) => instances.insert(p, (*i, 1)),
+            None => instances.push((*i, 1)),
+        }
+    }
+    instances
+}
+
+/// The instance asked for, or the first with data.
+fn choose_instance(
+    log: &DataFlash<'_>,
+    base: &str,
+    instances: &[(u8, usize)],
+    asked: Option<u8>,
+) -> Result<u8, DataFlashError> {
+    let Some(&(first, _)) = instances.first() else {
+        let present = log.counts().iter().map(|(t, n)| format!("{t} ({n})")).collect::<Vec<_>>().join(", ");
+        return Err(DataFlashError::Missing { wanted: base.into(), present });
+    };
+    let chosen = asked.unwrap_or(first);
+    if !instances.iter().any(|(m, _)| *m == chosen) {
+        let present = instances.iter().map(|(m, n)| format!("{m} ({n})")).collect::<Vec<_>>().join(", ");
+        return Err(DataFlashError::InstanceMissing { wanted: base.into(), instance: chosen, present });
+    }
+    Ok(chosen)
+}
+
+/// Which message and instance were read, at what rate, and the other instances.
+fn read_note(base: &str, chosen: u8, n: usize, rate_hz: Option<f64>, others: &[u8]) -> Note {
+    let others_text = if others.is_empty() {
+        "none".to_string()
+    } else {
+        others.iter().map(u8::to_string).collect::<Vec<_>>().join(", ")
+    };
+    let rate_text = rate_hz.map_or("?".to_string(), |r| format!("{r:.3}"));
+    Note::new(
+        "dataflash.topic",
+        format!("read {base} instance {chosen} ({n} samples at {rate_text} Hz, corrected by ArduPilot); other instances with data: {others_text}"),
+        format!("读取 {base} 实例 {chosen}（{n} 个样本，{rate_text} Hz，已经过 ArduPilot 校正）；其他有数据的实例：{others_text}"),
+    )
+}
+
+/// ArduPilot's correction, which is undone.
+fn calibration_note(base: &str, sensor: Sensor) -> Note {
+    Note::new(
+        "ulog.calibration",
+        format!("{base} was corrected by ArduPilot with the log's {} parameters; that correction is undone before the fit", if sensor == Sensor::Acc { "INS_ACC*" } else { "COMPASS_*" }),
+        format!("{base} 已由 ArduPilot 用日志中的 {} 参数校正；拟合前先撤销该校正", if sensor == Sensor::Acc { "INS_ACC*" } else { "COMPASS_*" }),
+    )
+}
+
+/// The compass's motor compensation (`COMPASS_MOTCT`), which is not undone.
+fn motor_compensation_note() -> Note {
+    Note::new(
+        "dataflash.motor_compensation",
+        "ArduPilot also compensated the compass for the motors (COMPASS_MOTCT ≠ 0): that is not undone; record the calibration with the motors off and COMPASS_MOTCT 0",
+        "ArduPilot 还对罗盘做了电机补偿（COMPASS_MOTCT ≠ 0）：该补偿未被撤销；请在电机关闭且 COMPASS_MOTCT 为 0 时录制校准数据",
+    )
+}
+
+/// The bytes skipped and a last message cut off, if any.
+fn skipped_note(log: &DataFlash<'_>) -> Option<Note> {
+    if log.skipped == 0 && !log.cut {
+        return None;
+    }
+    Some(
+        Note::new(
+            "dataflash.skipped",
+            format!(
+                "{} bytes of the log did not start a known message and were skipped{}",
+                log.skipped,
+                if log.cut { "; the last message was cut off" } else { "" }
+            ),
+            format!(
+                "日志中有 {} 字节不是已知消息的开头，已跳过{}",
+                log.skipped,
+                if log.cut { "；最后一条消息被截断" } else { "" }
+            ),
+        )
+        .with(params! {"bytes" => log.skipped}),
+    )
 }
