@@ -475,6 +475,108 @@ fn put_scaled_imu(w: &mut Vec<u8>, m: &ScaledImu) {
     w.extend(m.temperature.to_le_bytes());
 }
 
+// The largest messages read (Message::decode) and written (Message::payload), field by field
+// in wire order.
+
+fn command_long(r: &mut Reader<'_>) -> CommandLong {
+    CommandLong {
+        param1: r.f32(),
+        param2: r.f32(),
+        param3: r.f32(),
+        param4: r.f32(),
+        param5: r.f32(),
+        param6: r.f32(),
+        param7: r.f32(),
+        command: r.u16(),
+        target_system: r.u8(),
+        target_component: r.u8(),
+        confirmation: r.u8(),
+    }
+}
+
+fn put_command_long(w: &mut Vec<u8>, m: &CommandLong) {
+    for p in [m.param1, m.param2, m.param3, m.param4, m.param5, m.param6, m.param7] {
+        w.extend(p.to_le_bytes());
+    }
+    w.extend(m.command.to_le_bytes());
+    w.extend([m.target_system, m.target_component, m.confirmation]);
+}
+
+fn highres_imu(r: &mut Reader<'_>) -> HighresImu {
+    HighresImu {
+        time_usec: r.u64(),
+        xacc: r.f32(),
+        yacc: r.f32(),
+        zacc: r.f32(),
+        xgyro: r.f32(),
+        ygyro: r.f32(),
+        zgyro: r.f32(),
+        xmag: r.f32(),
+        ymag: r.f32(),
+        zmag: r.f32(),
+        abs_pressure: r.f32(),
+        diff_pressure: r.f32(),
+        pressure_alt: r.f32(),
+        temperature: r.f32(),
+        fields_updated: r.u16(),
+        id: r.u8(),
+    }
+}
+
+fn put_highres_imu(w: &mut Vec<u8>, m: &HighresImu) {
+    w.extend(m.time_usec.to_le_bytes());
+    for v in [
+        m.xacc,
+        m.yacc,
+        m.zacc,
+        m.xgyro,
+        m.ygyro,
+        m.zgyro,
+        m.xmag,
+        m.ymag,
+        m.zmag,
+        m.abs_pressure,
+        m.diff_pressure,
+        m.pressure_alt,
+        m.temperature,
+    ] {
+        w.extend(v.to_le_bytes());
+    }
+    w.extend(m.fields_updated.to_le_bytes());
+    w.push(m.id);
+}
+
+fn autopilot_version(r: &mut Reader<'_>) -> AutopilotVersion {
+    AutopilotVersion {
+        capabilities: r.u64(),
+        uid: r.u64(),
+        flight_sw_version: r.u32(),
+        middleware_sw_version: r.u32(),
+        os_sw_version: r.u32(),
+        board_version: r.u32(),
+        vendor_id: r.u16(),
+        product_id: r.u16(),
+        flight_custom_version: r.take(),
+        middleware_custom_version: r.take(),
+        os_custom_version: r.take(),
+        uid2: r.take(),
+    }
+}
+
+fn put_autopilot_version(w: &mut Vec<u8>, m: &AutopilotVersion) {
+    w.extend(m.capabilities.to_le_bytes());
+    w.extend(m.uid.to_le_bytes());
+    for v in [m.flight_sw_version, m.middleware_sw_version, m.os_sw_version, m.board_version] {
+        w.extend(v.to_le_bytes());
+    }
+    w.extend(m.vendor_id.to_le_bytes());
+    w.extend(m.product_id.to_le_bytes());
+    w.extend(m.flight_custom_version);
+    w.extend(m.middleware_custom_version);
+    w.extend(m.os_custom_version);
+    w.extend(m.uid2);
+}
+
 impl Message {
     /// Decodes the payload of message `id`; bytes missing at the end read as zero (MAVLink 2
     /// truncation, or MAVLink 1 without extensions), bytes beyond the known fields (a newer
@@ -529,19 +631,7 @@ impl Message {
                 id: r.u8(),
                 temperature: r.i16(),
             }),
-            76 => Message::CommandLong(CommandLong {
-                param1: r.f32(),
-                param2: r.f32(),
-                param3: r.f32(),
-                param4: r.f32(),
-                param5: r.f32(),
-                param6: r.f32(),
-                param7: r.f32(),
-                command: r.u16(),
-                target_system: r.u8(),
-                target_component: r.u8(),
-                confirmation: r.u8(),
-            }),
+            76 => Message::CommandLong(command_long(r)),
             77 => Message::CommandAck(CommandAck {
                 command: r.u16(),
                 result: r.u8(),
@@ -550,40 +640,10 @@ impl Message {
                 target_system: r.u8(),
                 target_component: r.u8(),
             }),
-            105 => Message::HighresImu(HighresImu {
-                time_usec: r.u64(),
-                xacc: r.f32(),
-                yacc: r.f32(),
-                zacc: r.f32(),
-                xgyro: r.f32(),
-                ygyro: r.f32(),
-                zgyro: r.f32(),
-                xmag: r.f32(),
-                ymag: r.f32(),
-                zmag: r.f32(),
-                abs_pressure: r.f32(),
-                diff_pressure: r.f32(),
-                pressure_alt: r.f32(),
-                temperature: r.f32(),
-                fields_updated: r.u16(),
-                id: r.u8(),
-            }),
+            105 => Message::HighresImu(highres_imu(r)),
             116 => Message::ScaledImu2(scaled_imu(r)),
             129 => Message::ScaledImu3(scaled_imu(r)),
-            148 => Message::AutopilotVersion(AutopilotVersion {
-                capabilities: r.u64(),
-                uid: r.u64(),
-                flight_sw_version: r.u32(),
-                middleware_sw_version: r.u32(),
-                os_sw_version: r.u32(),
-                board_version: r.u32(),
-                vendor_id: r.u16(),
-                product_id: r.u16(),
-                flight_custom_version: r.take(),
-                middleware_custom_version: r.take(),
-                os_custom_version: r.take(),
-                uid2: r.take(),
-            }),
+            148 => Message::AutopilotVersion(autopilot_version(r)),
             _ => return None,
         })
     }
@@ -649,19 +709,7 @@ impl Message {
             Message::ScaledImu(m) | Message::ScaledImu2(m) | Message::ScaledImu3(m) => {
                 put_scaled_imu(&mut w, m)
             }
-            Message::AutopilotVersion(m) => {
-                w.extend(m.capabilities.to_le_bytes());
-                w.extend(m.uid.to_le_bytes());
-                for v in [m.flight_sw_version, m.middleware_sw_version, m.os_sw_version, m.board_version] {
-                    w.extend(v.to_le_bytes());
-                }
-                w.extend(m.vendor_id.to_le_bytes());
-                w.extend(m.product_id.to_le_bytes());
-                w.extend(m.flight_custom_version);
-                w.extend(m.middleware_custom_version);
-                w.extend(m.os_custom_version);
-                w.extend(m.uid2);
-            }
+            Message::AutopilotVersion(m) => put_autopilot_version(&mut w, m),
             Message::RawImu(m) => {
                 w.extend(m.time_usec.to_le_bytes());
                 for v in [m.xacc, m.yacc, m.zacc, m.xgyro, m.ygyro, m.zgyro, m.xmag, m.ymag, m.zmag] {
@@ -670,41 +718,14 @@ impl Message {
                 w.push(m.id);
                 w.extend(m.temperature.to_le_bytes());
             }
-            Message::CommandLong(m) => {
-                for p in [m.param1, m.param2, m.param3, m.param4, m.param5, m.param6, m.param7] {
-                    w.extend(p.to_le_bytes());
-                }
-                w.extend(m.command.to_le_bytes());
-                w.extend([m.target_system, m.target_component, m.confirmation]);
-            }
+            Message::CommandLong(m) => put_command_long(&mut w, m),
             Message::CommandAck(m) => {
                 w.extend(m.command.to_le_bytes());
                 w.extend([m.result, m.progress]);
                 w.extend(m.result_param2.to_le_bytes());
                 w.extend([m.target_system, m.target_component]);
             }
-            Message::HighresImu(m) => {
-                w.extend(m.time_usec.to_le_bytes());
-                for v in [
-                    m.xacc,
-                    m.yacc,
-                    m.zacc,
-                    m.xgyro,
-                    m.ygyro,
-                    m.zgyro,
-                    m.xmag,
-                    m.ymag,
-                    m.zmag,
-                    m.abs_pressure,
-                    m.diff_pressure,
-                    m.pressure_alt,
-                    m.temperature,
-                ] {
-                    w.extend(v.to_le_bytes());
-                }
-                w.extend(m.fields_updated.to_le_bytes());
-                w.push(m.id);
-            }
+            Message::HighresImu(m) => put_highres_imu(&mut w, m),
         }
         w
     }
