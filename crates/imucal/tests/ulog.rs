@@ -47,6 +47,37 @@ fn same_as_pyulog(file: &str) -> ulog::Ulog<'static> {
     let mut log = ulog::read(bytes).unwrap_or_else(|e| panic!("{file}: {e}"));
     let r = reference(file);
     assert_eq!(Value::from(log.start_us), r["start_timestamp"], "{file}: start");
+    same_info(file, &log, &r);
+    same_parameters(file, &log, &r);
+    same_dropouts_and_logging(file, &log, &r);
+    let datasets = r["datasets"].as_array().expect("datasets");
+    for d in datasets {
+        same_dataset(file, &mut log, d);
+    }
+    // What pyulog leaves out: sensor_accel instance 1 keeps its trailing padding, which
+    // pyulog's size check refuses (the generator's docstring); the lab reads its 30 messages.
+    let ours: Vec<(String, u8, usize)> = log
+        .subscriptions
+        .iter()
+        .map(|s| (s.name.clone(), s.multi_id, s.messages.len()))
+        .filter(|(_, _, n)| *n > 0)
+        .collect();
+    let extra: Vec<&(String, u8, usize)> = ours
+        .iter()
+        .filter(|(n, m, _)| {
+            !datasets.iter().any(|d| d["name"] == n.as_str() && d["multi_id"] == u64::from(*m))
+        })
+        .collect();
+    if file == "ulog-default-rate.ulg" {
+        assert!(extra.is_empty(), "{extra:?}");
+    } else {
+        assert_eq!(extra, [&("sensor_accel".to_string(), 1, 30)], "{file}");
+    }
+    log
+}
+
+/// `INFO` and `INFO_MULTIPLE` as pyulog reads them (`r`).
+fn same_info(file: &str, log: &ulog::Ulog<'_>, r: &Value) {
     let info: serde_json::Map<String, Value> =
         log.info().expect("info").iter().map(|(k, v)| (k.clone(), info_json(v))).collect();
     assert_eq!(Value::Object(info), r["info"], "{file}: info");
@@ -67,6 +98,10 @@ fn same_as_pyulog(file: &str) -> ulog::Ulog<'static> {
         })
         .collect();
     assert_eq!(Value::Object(multiple), r["info_multiple"], "{file}: info_multiple");
+}
+
+/// The initial, changed and default parameters as pyulog reads them (`r`).
+fn same_parameters(file: &str, log: &ulog::Ulog<'_>, r: &Value) {
     let initial = r["initial_parameters"].as_object().expect("parameters");
     assert_eq!(log.parameters.len(), initial.len(), "{file}: parameter count");
     for (name, value) in initial {
@@ -87,6 +122,10 @@ fn same_as_pyulog(file: &str) -> ulog::Ulog<'static> {
         }
     }
     assert_eq!(Value::Object(defaults), r["default_parameters"], "{file}: default parameters");
+}
+
+/// The dropouts and the logged messages, plain and tagged, as pyulog reads them (`r`).
+fn same_dropouts_and_logging(file: &str, log: &ulog::Ulog<'_>, r: &Value) {
     let dropouts: Vec<Value> =
         log.dropouts.iter().map(|d| Value::from(vec![d.timestamp_us, u64::from(d.duration_ms)])).collect();
     assert_eq!(Value::from(dropouts), r["dropouts"], "{file}: dropouts");
@@ -112,60 +151,40 @@ fn same_as_pyulog(file: &str) -> ulog::Ulog<'static> {
         }
     }
     assert_eq!(Value::Object(tagged), r["logged_messages_tagged"], "{file}: tagged messages");
+}
 
-    let datasets = r["datasets"].as_array().expect("datasets");
-    for d in datasets {
-        let name = d["name"].as_str().expect("name");
-        let multi_id = d["multi_id"].as_u64().expect("multi_id") as u8;
-        let leaves = log.leaves(name).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let names: Vec<&str> = leaves.iter().map(|l| l.name.as_str()).collect();
-        let fields: Vec<&str> =
-            d["fields"].as_array().expect("fields").iter().filter_map(Value::as_str).collect();
-        assert_eq!(names, fields, "{file}: {name} fields");
-        let (_, index, count) = *log.instances(name).iter().find(|i| i.0 == multi_id).expect("instance");
-        let messages = log.subscriptions[index].messages.clone();
-        for leaf in &leaves {
-            let column = d["values"][&leaf.name].as_array().expect("column");
-            assert_eq!(column.len(), count, "{file}: {name}.{}", leaf.name);
-            for (k, (m, want)) in messages.iter().zip(column).enumerate() {
-                if leaf.scalar == Scalar::U64 {
-                    assert_eq!(
-                        Scalar::read_u64(m, leaf.offset),
-                        want.as_u64(),
-                        "{file}: {name}[{k}].{}",
-                        leaf.name
-                    );
-                } else {
-                    assert_eq!(
-                        leaf.scalar.read(m, leaf.offset),
-                        Some(number(want)),
-                        "{file}: {name}[{k}].{}",
-                        leaf.name
-                    );
-                }
+/// One of pyulog's datasets (`d`: a topic instance): its field names and every value.
+fn same_dataset(file: &str, log: &mut ulog::Ulog<'_>, d: &Value) {
+    let name = d["name"].as_str().expect("name");
+    let multi_id = d["multi_id"].as_u64().expect("multi_id") as u8;
+    let leaves = log.leaves(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let names: Vec<&str> = leaves.iter().map(|l| l.name.as_str()).collect();
+    let fields: Vec<&str> =
+        d["fields"].as_array().expect("fields").iter().filter_map(Value::as_str).collect();
+    assert_eq!(names, fields, "{file}: {name} fields");
+    let (_, index, count) = *log.instances(name).iter().find(|i| i.0 == multi_id).expect("instance");
+    let messages = log.subscriptions[index].messages.clone();
+    for leaf in &leaves {
+        let column = d["values"][&leaf.name].as_array().expect("column");
+        assert_eq!(column.len(), count, "{file}: {name}.{}", leaf.name);
+        for (k, (m, want)) in messages.iter().zip(column).enumerate() {
+            if leaf.scalar == Scalar::U64 {
+                assert_eq!(
+                    Scalar::read_u64(m, leaf.offset),
+                    want.as_u64(),
+                    "{file}: {name}[{k}].{}",
+                    leaf.name
+                );
+            } else {
+                assert_eq!(
+                    leaf.scalar.read(m, leaf.offset),
+                    Some(number(want)),
+                    "{file}: {name}[{k}].{}",
+                    leaf.name
+                );
             }
         }
     }
-    // What pyulog leaves out: sensor_accel instance 1 keeps its trailing padding, which
-    // pyulog's size check refuses (the generator's docstring); the lab reads its 30 messages.
-    let ours: Vec<(String, u8, usize)> = log
-        .subscriptions
-        .iter()
-        .map(|s| (s.name.clone(), s.multi_id, s.messages.len()))
-        .filter(|(_, _, n)| *n > 0)
-        .collect();
-    let extra: Vec<&(String, u8, usize)> = ours
-        .iter()
-        .filter(|(n, m, _)| {
-            !datasets.iter().any(|d| d["name"] == n.as_str() && d["multi_id"] == u64::from(*m))
-        })
-        .collect();
-    if file == "ulog-default-rate.ulg" {
-        assert!(extra.is_empty(), "{extra:?}");
-    } else {
-        assert_eq!(extra, [&("sensor_accel".to_string(), 1, 30)], "{file}");
-    }
-    log
 }
 
 #[test]
