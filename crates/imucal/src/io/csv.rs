@@ -246,6 +246,43 @@ fn time_unit(name: Option<&str>, median_step: f64) -> (f64, &'static str) {
     }
 }
 
+/// The error for the first cell of a data line that is not a number.
+fn all_numbers(line: usize, cells: &[&str], parsed: &[Cell]) -> Result<(), CsvError> {
+    for (j, c) in parsed.iter().enumerate() {
+        let column = j + 1;
+        match c {
+            Cell::Number(_) => {}
+            Cell::Empty => return Err(CsvError::EmptyCell { line, column }),
+            Cell::NotFinite => {
+                return Err(CsvError::NotFinite { line, column, text: crate::lang::excerpt(cells[j], 40) })
+            }
+            Cell::Text => {
+                return Err(CsvError::NotANumber { line, column, text: crate::lang::excerpt(cells[j], 40) })
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The time column `time` (headed `name`) as µs from the first record or from zero, in the
+/// unit [`time_unit`] reads, and the note that says how it was read.
+fn time_column(time: &[f64], name: Option<&str>) -> (Vec<u64>, Note) {
+    let mut steps: Vec<f64> = time.windows(2).take(10_000).map(|w| w[1] - w[0]).collect();
+    steps.sort_by(f64::total_cmp);
+    let median = steps.get(steps.len() / 2).copied().unwrap_or(0.0);
+    let (us, unit) = time_unit(name, median);
+    let t0 = time.first().copied().unwrap_or(0.0).min(0.0);
+    let rate = if median > 0.0 { 1e6 / (median * us) } else { f64::NAN };
+    let shown = crate::lang::excerpt(name.unwrap_or("time"), 20);
+    let note = Note::new(
+        "csv.time_column",
+        format!("column 1 ({shown}) is time in {unit}, about {rate:.1} samples per second; the sensor is in the other columns"),
+        format!("第 1 列（{shown}）是以 {unit} 计的时间，约每秒 {rate:.1} 个样本；传感器数据在其余各列"),
+    )
+    .with(crate::params! {"name" => shown.as_str(), "unit" => unit, "rate_hz" => rate});
+    (time.iter().map(|t| ((t - t0) * us).round().max(0.0) as u64).collect(), note)
+}
+
 /// Reads a table (module docs), with its header and how its time column was read.
 pub fn read_table(bytes: &[u8]) -> Result<Table, CsvError> {
     let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
@@ -271,27 +308,7 @@ pub fn read_table(bytes: &[u8]) -> Result<Table, CsvError> {
             header = Some(cells.iter().map(|c| c.to_string()).collect());
             continue;
         }
-        for (j, c) in parsed.iter().enumerate() {
-            let column = j + 1;
-            match c {
-                Cell::Number(_) => {}
-                Cell::Empty => return Err(CsvError::EmptyCell { line: line_no, column }),
-                Cell::NotFinite => {
-                    return Err(CsvError::NotFinite {
-                        line: line_no,
-                        column,
-                        text: crate::lang::excerpt(cells[j], 40),
-                    })
-                }
-                Cell::Text => {
-                    return Err(CsvError::NotANumber {
-                        line: line_no,
-                        column,
-                        text: crate::lang::excerpt(cells[j], 40),
-                    })
-                }
-            }
-        }
+        all_numbers(line_no, &cells, &parsed)?;
         if fields == 0 {
             if !matches!(parsed.len(), 3 | 4 | 6 | 7 | 9 | 10) {
                 return Err(CsvError::ColumnCount { line: line_no, columns: parsed.len() });
@@ -317,23 +334,10 @@ pub fn read_table(bytes: &[u8]) -> Result<Table, CsvError> {
     }
     let mut notes = Vec::new();
     let timestamps_us = if fields % 3 == 1 {
-        let mut steps: Vec<f64> = time.windows(2).take(10_000).map(|w| w[1] - w[0]).collect();
-        steps.sort_by(f64::total_cmp);
-        let median = steps.get(steps.len() / 2).copied().unwrap_or(0.0);
         let name = header.as_ref().and_then(|h| h.first()).map(String::as_str);
-        let (us, unit) = time_unit(name, median);
-        let t0 = time.first().copied().unwrap_or(0.0).min(0.0);
-        let rate = if median > 0.0 { 1e6 / (median * us) } else { f64::NAN };
-        let shown = crate::lang::excerpt(name.unwrap_or("time"), 20);
-        notes.push(
-            Note::new(
-                "csv.time_column",
-                format!("column 1 ({shown}) is time in {unit}, about {rate:.1} samples per second; the sensor is in the other columns"),
-                format!("第 1 列（{shown}）是以 {unit} 计的时间，约每秒 {rate:.1} 个样本；传感器数据在其余各列"),
-            )
-            .with(crate::params! {"name" => shown.as_str(), "unit" => unit, "rate_hz" => rate}),
-        );
-        Some(time.iter().map(|t| ((t - t0) * us).round().max(0.0) as u64).collect())
+        let (stamps, note) = time_column(&time, name);
+        notes.push(note);
+        Some(stamps)
     } else {
         None
     };
