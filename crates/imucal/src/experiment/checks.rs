@@ -223,71 +223,88 @@ pub(crate) fn mag(outcome: &mut Outcome, normalised: &[Vector3<f64>], mean_norm:
     } else if m.is_finite() && m > 0.0 {
         let (lo, hi) = MAG_FIELD_GAUSS;
         if m < lo || m > hi {
-            let hint_en = if m > 100.0 {
-                "mGauss or raw counts"
-            } else if m > hi {
-                "µT (1 µT = 0.01 gauss)"
-            } else {
-                "tesla, or a disturbed sensor"
-            };
-            let hint_zh = if m > 100.0 {
-                "毫高斯或原始计数"
-            } else if m > hi {
-                "微特斯拉（1 µT = 0.01 高斯）"
-            } else {
-                "特斯拉，或传感器受到干扰"
-            };
-            judge(
-                outcome,
-                Level::Fail,
-                Note::new(
-                    "check.mag_units",
-                    format!("the mean field is {m:.4} \"gauss\", outside the Earth's range accepted by ArduPilot ({lo}–{hi} gauss): the data look like {hint_en}; the normalised fit is valid but its offsets in gauss and the PX4 parameters are not; convert the log to gauss"),
-                    format!("平均磁场为 {m:.4} “高斯”，超出 ArduPilot 接受的地磁范围（{lo}–{hi} 高斯）：数据看起来是{hint_zh}；归一化拟合有效，但以高斯为单位的零偏和 PX4 参数无效；请把日志换算成高斯"),
-                )
-                .with(params! {"field_gauss" => m, "min_gauss" => lo, "max_gauss" => hi}),
-            );
+            mag_units(outcome, m);
         } else {
-            let rms_mg = outcome.report.rms_after * m * 1000.0;
-            if rms_mg > MAG_FIT_MAX_MGAUSS {
-                judge(
-                    outcome,
-                    Level::Fail,
-                    Note::new(
-                        "check.mag_rms",
-                        format!("residual RMS {rms_mg:.1} mGauss is above {MAG_FIT_MAX_MGAUSS} mGauss, ArduPilot's limit for a compass calibration (COMPASS_CAL_FIT): calibrate again away from steel and cables, rotate slowly through all orientations, or try the sym model"),
-                        format!("残差均方根 {rms_mg:.1} 毫高斯，超过 ArduPilot 罗盘校准的上限 {MAG_FIT_MAX_MGAUSS} 毫高斯（COMPASS_CAL_FIT）：请远离钢铁和电缆重新校准，缓慢转过所有朝向，或尝试 sym 模型"),
-                    )
-                    .with(params! {"rms_mgauss" => rms_mg, "limit_mgauss" => MAG_FIT_MAX_MGAUSS}),
-                );
-            }
-            let offset = outcome.bias_gauss.map_or(0.0, |b| b.iter().fold(0.0f64, |a, v| a.max(v.abs())));
-            if offset > MAG_OFFSET_MAX_GAUSS {
-                judge(
-                    outcome,
-                    Level::Fail,
-                    Note::new(
-                        "check.mag_offset_max",
-                        format!("an offset of {offset:.3} gauss is above {MAG_OFFSET_MAX_GAUSS} gauss (PX4's MAG_MAX_OFFSET_LEN): the sensor saturates in some directions; move the magnetometer away from magnets, motors and power cables"),
-                        format!("零偏 {offset:.3} 高斯超过 {MAG_OFFSET_MAX_GAUSS} 高斯（PX4 的 MAG_MAX_OFFSET_LEN）：传感器在某些方向会饱和；请让磁力计远离磁铁、电机和电源线"),
-                    )
-                    .with(params! {"offset_gauss" => offset, "limit_gauss" => MAG_OFFSET_MAX_GAUSS}),
-                );
-            } else if offset > MAG_OFFSET_WARN_GAUSS {
-                judge(
-                    outcome,
-                    Level::Warn,
-                    Note::new(
-                        "check.mag_offset_large",
-                        format!("an offset of {offset:.3} gauss is larger than the Earth's field ({MAG_OFFSET_WARN_GAUSS} gauss at most): usable, but look for a magnet or current near the sensor"),
-                        format!("零偏 {offset:.3} 高斯大于地磁场本身（最多 {MAG_OFFSET_WARN_GAUSS} 高斯）：可以使用，但请检查传感器附近是否有磁铁或电流"),
-                    )
-                    .with(params! {"offset_gauss" => offset, "limit_gauss" => MAG_OFFSET_WARN_GAUSS}),
-                );
-            }
+            mag_rms(outcome, m);
+            mag_offset(outcome);
         }
     }
     duplicates(outcome, normalised);
+}
+
+/// A mean field `m` outside the Earth's range: the unit the data look like they are in.
+fn mag_units(outcome: &mut Outcome, m: f64) {
+    let (lo, hi) = MAG_FIELD_GAUSS;
+    let hint_en = if m > 100.0 {
+        "mGauss or raw counts"
+    } else if m > hi {
+        "µT (1 µT = 0.01 gauss)"
+    } else {
+        "tesla, or a disturbed sensor"
+    };
+    let hint_zh = if m > 100.0 {
+        "毫高斯或原始计数"
+    } else if m > hi {
+        "微特斯拉（1 µT = 0.01 高斯）"
+    } else {
+        "特斯拉，或传感器受到干扰"
+    };
+    judge(
+        outcome,
+        Level::Fail,
+        Note::new(
+            "check.mag_units",
+            format!("the mean field is {m:.4} \"gauss\", outside the Earth's range accepted by ArduPilot ({lo}–{hi} gauss): the data look like {hint_en}; the normalised fit is valid but its offsets in gauss and the PX4 parameters are not; convert the log to gauss"),
+            format!("平均磁场为 {m:.4} “高斯”，超出 ArduPilot 接受的地磁范围（{lo}–{hi} 高斯）：数据看起来是{hint_zh}；归一化拟合有效，但以高斯为单位的零偏和 PX4 参数无效；请把日志换算成高斯"),
+        )
+        .with(params! {"field_gauss" => m, "min_gauss" => lo, "max_gauss" => hi}),
+    );
+}
+
+/// The residual RMS in mGauss of a fit in gauss (`m` the mean field), against ArduPilot's
+/// limit.
+fn mag_rms(outcome: &mut Outcome, m: f64) {
+    let rms_mg = outcome.report.rms_after * m * 1000.0;
+    if rms_mg > MAG_FIT_MAX_MGAUSS {
+        judge(
+            outcome,
+            Level::Fail,
+            Note::new(
+                "check.mag_rms",
+                format!("residual RMS {rms_mg:.1} mGauss is above {MAG_FIT_MAX_MGAUSS} mGauss, ArduPilot's limit for a compass calibration (COMPASS_CAL_FIT): calibrate again away from steel and cables, rotate slowly through all orientations, or try the sym model"),
+                format!("残差均方根 {rms_mg:.1} 毫高斯，超过 ArduPilot 罗盘校准的上限 {MAG_FIT_MAX_MGAUSS} 毫高斯（COMPASS_CAL_FIT）：请远离钢铁和电缆重新校准，缓慢转过所有朝向，或尝试 sym 模型"),
+            )
+            .with(params! {"rms_mgauss" => rms_mg, "limit_mgauss" => MAG_FIT_MAX_MGAUSS}),
+        );
+    }
+}
+
+/// The largest offset in gauss, against PX4's limit and the Earth's field.
+fn mag_offset(outcome: &mut Outcome) {
+    let offset = outcome.bias_gauss.map_or(0.0, |b| b.iter().fold(0.0f64, |a, v| a.max(v.abs())));
+    if offset > MAG_OFFSET_MAX_GAUSS {
+        judge(
+            outcome,
+            Level::Fail,
+            Note::new(
+                "check.mag_offset_max",
+                format!("an offset of {offset:.3} gauss is above {MAG_OFFSET_MAX_GAUSS} gauss (PX4's MAG_MAX_OFFSET_LEN): the sensor saturates in some directions; move the magnetometer away from magnets, motors and power cables"),
+                format!("零偏 {offset:.3} 高斯超过 {MAG_OFFSET_MAX_GAUSS} 高斯（PX4 的 MAG_MAX_OFFSET_LEN）：传感器在某些方向会饱和；请让磁力计远离磁铁、电机和电源线"),
+            )
+            .with(params! {"offset_gauss" => offset, "limit_gauss" => MAG_OFFSET_MAX_GAUSS}),
+        );
+    } else if offset > MAG_OFFSET_WARN_GAUSS {
+        judge(
+            outcome,
+            Level::Warn,
+            Note::new(
+                "check.mag_offset_large",
+                format!("an offset of {offset:.3} gauss is larger than the Earth's field ({MAG_OFFSET_WARN_GAUSS} gauss at most): usable, but look for a magnet or current near the sensor"),
+                format!("零偏 {offset:.3} 高斯大于地磁场本身（最多 {MAG_OFFSET_WARN_GAUSS} 高斯）：可以使用，但请检查传感器附近是否有磁铁或电流"),
+            )
+            .with(params! {"offset_gauss" => offset, "limit_gauss" => MAG_OFFSET_WARN_GAUSS}),
+        );
+    }
 }
 
 /// Damage on a MAVLink link: frames that failed their CRC, bytes that were not frames.
