@@ -80,6 +80,14 @@ def targets(by):
             f"{kb:.1f} KB in {len(r['files'])} files ({r['total']['gzip']:,} bytes)",
             met(kb <= 350),
         ))
+        w = r.get("wire", {}).get("python")
+        if w:
+            rows.append((
+                "a first visit moves each file once (`python3 -m http.server`)",
+                f"{w['requests']} requests, {w['gzip'] / 1024:.1f} KB with each body gzip -9 ({w['bytes'] / 1024:.1f} KB raw); "
+                f"{len(w['twice'])} files more than once",
+                met(not w["twice"] and w["gzip"] <= r["total"]["gzip"]),
+            ))
     for r in by.get("page", []):
         if not r.get("measured"):
             rows.append(("course file → numbers and figures ≤ 100 ms", f"not measured: {r['reason']}", "**not measured**"))
@@ -233,7 +241,7 @@ def main():
         out.append(
             f"Every file the server sent from the opening of the page until it was ready, its samples fitted "
             f"and drawn, and its service worker {'active' if sw.get('active') else 'NOT active'} "
-            f"({t['requests']} requests; a file fetched twice counts once)."
+            f"(`python3 -m http.server`; {t['requests']} requests; a file fetched twice counts once)."
         )
         out.append("")
         out.append("| file | requests (by) | raw KB | gzip -9 KB |")
@@ -241,13 +249,23 @@ def main():
         for f in r["files"]:
             out.append(f"| `{f['file']}` | {f['requests']} ({', '.join(f['by']) or '?'}) | {f['raw'] / 1024:.1f} | {f['gzip'] / 1024:.1f} |")
         out.append(f"| **{len(r['files'])} files** | {t['requests']} | {t['raw'] / 1024:.1f} | **{t['gzip'] / 1024:.1f}** |")
-        wire = sum(f["gzip"] * f["requests"] for f in r["files"])
         out.append("")
         out.append(
-            f"Counted per request instead (every response sent gzip -9, none from the HTTP cache, as from this "
-            f"`no-store` test server) the first visit moves {wire / 1024:.1f} KB: the module worker fetches the "
-            f"module again, and the service worker's install fetches the whole build again with `cache: 'reload'`."
+            "Over the network, request by request (every request the server answered, for the page, the module worker "
+            "and the service worker: its body raw and gzip -9, as a compressing server would send it; beside it CDP's "
+            "`encodedDataLength` summed over the three, which counts only headers for the scripts Chromium fetches for a worker):"
         )
+        out.append("")
+        out.append("| server | requests | bodies KB | gzip -9 KB | CDP KB | ready ms | more than once |")
+        out.append("|---|---:|---:|---:|---:|---:|---|")
+        names = {"python": "`python3 -m http.server` (Last-Modified)", "no_store": "`tests/e2e/server.mjs` (`no-store`)"}
+        for name, w in r.get("wire", {}).items():
+            twice = ", ".join(f"`{x.split(' (')[0]}`" for x in w["twice"]) or "none"
+            out.append(
+                f"| {names.get(name, name)} | {w['requests']} | {w['bytes'] / 1024:.1f} | {w['gzip'] / 1024:.1f} | "
+                f"{w['cdp_bytes'] / 1024:.1f} | {w['ready_ms']} | {twice} |"
+            )
+        out.append("")
         if r.get("not_found"):
             out.append("")
             out.append(f"Not found (404): {', '.join(f'`{p}`' for p in r['not_found'])}.")

@@ -145,7 +145,8 @@ PAGE_BIG_REPEATS=$REPEATS
 PAGE_BIG_N=${SIZES##* }
 if [ -n "${BENCH_SMOKE:-}" ]; then PAGE_REPEATS=1; PAGE_BIG_N=100000; fi
 if [ -x "${CHROMIUM:-/usr/bin/chromium}" ] && [ -d node_modules/playwright-core ]; then
-  # What a first visit loads (a fresh profile; every file the server sends, gzip -9).
+  # What a first visit loads (a fresh profile; every file the server sends, gzip -9) and what
+  # it moves over the network, request by request, from python3 -m http.server and a no-store server.
   if part first-visit; then
     echo "the first visit in headless Chromium" >&2
     load_mark "first visit"
