@@ -59,16 +59,20 @@ wasm:
 	@# The service worker caches FILES when it installs (the first visit) and LATER (the
 	@# capture tab's files, the module with the flight-log readers, the exercise panel's
 	@# files and the built-in exercises) when a page first
-	@# asks for them or on the next visit (web/sw.js).
+	@# asks for them or on the next visit (web/sw.js). Its own scripts (sw.js, web/sw.js)
+	@# name the build but are not cached: the browser keeps them.
 	@later="web/tab-live.js web/serial.js web/i18n-live.js web/board.js $(PKG)/imucal_live_wasm.js $(PKG)/imucal_live_wasm_bg.wasm $(PKG)/imucal_wasm_logs.js $(PKG)/imucal_wasm_logs_bg.wasm \
 	    $$(ls web/exercise.js web/exercise.css web/i18n-exercise.js web/exercises/*.json $(EXERCISE_PKG)/*.js $(EXERCISE_PKG)/*.wasm)"; \
 	  files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js'); \
 	  first=$$(for f in $$files; do [[ " $$(echo $$later) " == *" $$f "* ]] || echo $$f; done); \
+	  cached=$$(for f in $$first; do [[ $$f == sw.js || $$f == web/sw.js ]] || echo $$f; done); \
 	  id=$$(cat $$first $$later | sha256sum | cut -c1-16); \
 	  { echo "// The build the service worker caches, written by make wasm."; \
 	    echo "self.BUILD = '$$id';"; \
-	    echo "self.FILES = ['./', $$(printf "'%s', " $$first)];"; \
-	    echo "self.LATER = [$$(printf "'%s', " $$later)];"; } > $(PKG)/build.js
+	    echo "self.FILES = [$$(printf "'%s', " $$cached)];"; \
+	    echo "self.LATER = [$$(printf "'%s', " $$later)];"; \
+	    echo "// Each file's SHA-256 (its first 16 hex digits, as BUILD): the service worker keeps only these bytes."; \
+	    echo "self.SHA256 = {$$(sha256sum $$cached $$later | awk '{printf "\"%s\": \"%s\", ", $$2, substr($$1, 1, 16)}')};"; } > $(PKG)/build.js
 	@ls -l $(PKG)/*.wasm $(PKG)/*.js $(EXERCISE_PKG)/*.wasm $(EXERCISE_PKG)/*.js | awk '{print $$5, $$9}'
 
 cli:

@@ -7,6 +7,7 @@ import {
   newSample, overflow, pageChecksTest, resize, saved, screenshot, serve, setFile, tempDir, text, waitFit, waitReady, root,
   courseAccLog, openLive,
 } from './helpers.mjs';
+import { createHash } from 'node:crypto';
 import { appendFileSync, cpSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 
@@ -248,11 +249,29 @@ labTest('offline: a new build of the lab replaces the cached one whole, never fi
     const before = await cached(page);
     assert.deepEqual(before.keys, [`imucal-${first}`], 'the first build is cached under its hash');
 
-    // The next build: one file changed, and build.js names the build anew (as `make wasm` does).
-    appendFileSync(join(copy, 'web/style.css'), '\n/* the next build */\n');
+    // A build half copied to the server: build.js names a new build, but one of its files
+    // still has the old bytes. That build never installs; the cached one stays, whole.
+    const sha = (file) => createHash('sha256').update(readFileSync(join(copy, file))).digest('hex').slice(0, 16);
+    const oldCss = sha('web/style.css');
     const manifest = readFileSync(join(copy, 'web/pkg/build.js'), 'utf8');
-    writeFileSync(join(copy, 'web/pkg/build.js'), manifest.replace(first, 'next-build'));
-    await page.evaluate(() => navigator.serviceWorker.getRegistration().then((r) => r.update()));
+    assert.ok(manifest.includes(`"web/style.css": "${oldCss}"`), 'build.js names each file\'s SHA-256');
+    writeFileSync(join(copy, 'web/pkg/build.js'), manifest.replace(first, 'half-build').replace(oldCss, '0123456789abcdef'));
+    const update = () =>
+      page.evaluate(async () => {
+        const reg = await navigator.serviceWorker.getRegistration();
+        await reg.update();
+        const w = reg.installing;
+        if (w) await new Promise((r) => w.addEventListener('statechange', () => ['redundant', 'activated'].includes(w.state) && r()));
+        return w?.state ?? null;
+      });
+    assert.equal(await update(), 'redundant', 'a build whose files are not all its own does not install');
+    assert.deepEqual((await cached(page)).keys, [`imucal-${first}`], 'the cached build stays in use');
+
+    // The next build: one file changed, and build.js names the build and that file's SHA-256
+    // anew (as `make wasm` does).
+    appendFileSync(join(copy, 'web/style.css'), '\n/* the next build */\n');
+    writeFileSync(join(copy, 'web/pkg/build.js'), manifest.replace(first, 'next-build').replace(oldCss, sha('web/style.css')));
+    await update();
     // The new service worker caches the new build whole, takes over, then drops the old cache.
     await page.waitForFunction(() => {
       caches.keys().then((k) => (window.__keys = k.filter((x) => x.startsWith('imucal-'))));
