@@ -8,6 +8,7 @@ import { t, both, translate, setLang, lang, initialLang } from './i18n.js';
 import * as figures from './figures.js';
 import { Engine } from './engine.js';
 import * as store from './store.js';
+import { takeOver, laterVisit } from './offline.js';
 import { $, banner, renderMsg, setLarge, savePng } from './dom.js';
 import { state, saveSoon, applySettings } from './state.js';
 import { OPTION_FIELDS } from './form.js';
@@ -205,20 +206,11 @@ function openCapture() {
   return captureLoading;
 }
 
-function registerServiceWorker() {
-  if (!('serviceWorker' in navigator) || !/^https?:$/.test(location.protocol)) return;
-  // A service worker controls the pages under its own folder, so the one beside
-  // index.html (which imports web/sw.js) is registered: it serves the page offline too.
-  const url = new URL('sw.js', document.baseURI);
-  const returning = navigator.serviceWorker.controller;
-  navigator.serviceWorker
-    .register(url)
-    // On a visit after the first, the capture tab's files join the offline copy (web/sw.js).
-    .then(() => returning && navigator.serviceWorker.ready.then((r) => r.active?.postMessage('cache-later')))
-    .catch(() => {});
-}
-
 async function main() {
+  // On a first visit the service worker installs while the page starts (web/offline.js):
+  // the module is fetched by its install alone, and this page and the worker get it from
+  // its cache.
+  const offline = takeOver();
   const saved = store.loadSettings();
   setLang(initialLang(saved?.lang));
   applySettings(saved);
@@ -226,6 +218,7 @@ async function main() {
   selectTab(saved?.tab ?? 'acc');
   renderAll();
 
+  await offline;
   try {
     await init();
   } catch (e) {
@@ -247,7 +240,8 @@ async function main() {
     await loadSample('acc');
     await loadSample('mag');
   }
-  registerServiceWorker();
+  // On a later visit: a check for a new build, and the files the first visit left out.
+  laterVisit();
   document.documentElement.dataset.ready = '1';
 }
 
