@@ -14,15 +14,36 @@ import { t, pick } from './i18n.js';
 import { $, download, el } from './dom.js';
 import { state } from './state.js';
 
-let live = null; // () => {cap, link, meta, file}: the live tab's session
+/** @typedef {import('./pkg/imucal_live_wasm.js').LiveCapture} LiveCapture */
+/** @typedef {import('./pkg/imucal_live_wasm.js').LiveStatus} LiveStatus */
+/** @typedef {import('./pkg/imucal_live_wasm.js').PlanRow} PlanRow */
+/** @typedef {import('./pkg/imucal_live_wasm.js').Note} Note */
+/** @typedef {import('./dom.js').NoteError} NoteError */
+/** @typedef {import('./state.js').FitResult} FitResult */
+
+/**
+ * The live tab's session: its capture, the serial link (serial.js), the session's record
+ * (tab-live.js) and the name of its .bin.
+ * @typedef {{cap: LiveCapture | null, link: import('./serial.js').SerialLink | null, meta: {sensor: string} | null, file: string | null}} Session
+ */
+
+/** @type {(() => Session) | null} */
+let live = null;
 const B = {
-  confirm: null, // {mode: 'write' | 'restore', rows: [{name, old, new, param_type}]}
-  old: null, // [[name, value]] the last write replaced: what Restore writes back
-  mode: null, // the running or last write's mode
-  error: null, // a Note the last click caused
+  /** @type {{mode: 'write' | 'restore', rows: PlanRow[]} | null} */
+  confirm: null,
+  /** @type {Array<[string, number]> | null} the last write replaced: what Restore writes back */
+  old: null,
+  /** @type {'write' | 'restore' | null} the running or last write's mode */
+  mode: null,
+  /** @type {Note | NoteError | null} what the last click caused */
+  error: null,
 };
 
-/** Wires the card; `getLive()` gives the live tab's session. */
+/**
+ * Wires the card; `getLive()` gives the live tab's session.
+ * @param {() => Session} getLive
+ */
 export function init(getLive) {
   live = getLive;
   $('board-params').addEventListener('click', () => {
@@ -68,13 +89,20 @@ export function closed() {
   live().cap?.stopWrite();
 }
 
-/** The calibration the capture was taken with, [[name, value]], or null. */
+/**
+ * The calibration the capture was taken with, [[name, value]], or null.
+ * @param {LiveStatus | null} st
+ * @returns {Array<[string, number]> | null}
+ */
 export function applied(st) {
   const a = st?.board?.applied;
   return a ? a.map((p) => [p.name, p.value]) : null;
 }
 
-/** The fit of this capture, if tab 1 or 3 holds one: the worker's {result, fileName, …}. */
+/**
+ * The fit of this capture, if tab 1 or 3 holds one.
+ * @returns {FitResult | null}
+ */
 function fitOfCapture() {
   const { meta, file } = live();
   if (!meta) return null;
@@ -83,6 +111,7 @@ function fitOfCapture() {
   return out;
 }
 
+/** @param {'write' | 'restore'} mode */
 function propose(mode) {
   const { cap } = live();
   B.error = null;
@@ -119,13 +148,17 @@ function go() {
   render();
 }
 
+/** @param {PlanRow[]} rows */
 function rowsTable(rows) {
   const body = el('tbody');
   for (const r of rows) body.append(el('tr', { 'data-name': r.name }, el('th', { scope: 'row', text: r.name }), el('td', { 'data-q': 'old', text: String(r.old) }), el('td', { text: '→' }), el('td', { 'data-q': 'new', text: String(r.new) })));
   return el('table', { class: 'num' }, el('thead', {}, el('tr', {}, ...['brd.name', 'brd.old', '', 'brd.new'].map((k) => el('th', { scope: 'col', text: k ? t(k) : '' })))), body);
 }
 
-/** Redraws the card from the session's status (`st`, LiveCapture.status()). */
+/**
+ * Redraws the card from the session's status (`st`, LiveCapture.status()).
+ * @param {LiveStatus | null} [st]
+ */
 export function render(st = live()?.cap?.status()) {
   const card = $('live-board');
   const b = st?.board;

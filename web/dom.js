@@ -6,6 +6,17 @@ import { pick } from './i18n.js';
 import { state } from './state.js';
 
 /**
+ * A message in both languages, as the page keeps it to show again after a language switch.
+ * @typedef {{en: string, zh: string}} Bilingual
+ */
+
+/**
+ * An error carrying the page's message shape (a Note's fields): the worker's, and the
+ * module's own (its errors are Notes with `message`).
+ * @typedef {Error & {en?: string, zh?: string, code?: string, params?: Record<string, unknown>}} NoteError
+ */
+
+/**
  * The element with this id. Typed loosely: each caller knows which element its id names
  * (an input, a canvas, a table), and the page's ids are checked by the browser tests.
  * @param {string} id
@@ -14,7 +25,11 @@ import { state } from './state.js';
 export const $ = (id) => document.getElementById(id);
 export const AXES = ['x', 'y', 'z'];
 
-/** {en, zh} of a message in the page's one shape (a Note, or an error carrying its fields). */
+/**
+ * {en, zh} of a message in the page's one shape (a Note, or an error carrying its fields),
+ * or of anything else thrown.
+ * @returns {Bilingual}
+ */
 export function bilingual(e) {
   if (e == null || typeof e !== 'object') return { en: String(e), zh: String(e) };
   const en = String(e.en ?? e.message ?? e);

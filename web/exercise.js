@@ -19,12 +19,32 @@ import { state } from './state.js';
 import { loadBytes, setCalFrom } from './files.js';
 import { selectTab } from './main.js';
 
+/** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').ExerciseResult} ExerciseResult */
+/** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').Exercise} Exercise */
+/** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').Grade} Grade */
+
 Object.assign(dict, EXERCISE_DICT);
 
 const BUILT_IN = ['acc-basic', 'acc-g', 'mag-design'];
 const TAB = { 'acc-basic': 'acc', 'acc-g': 'g', 'mag-design': 'mag' };
 
-const ex = { spec: null, url: '', student: '', run: null, preview: null, course: null, grade: null, answers: {}, sent: null, msg: null, loaded: null };
+const ex = {
+  spec: null,
+  url: '',
+  student: '',
+  /** @type {ExerciseResult | null} the exercise with the student's data */
+  run: null,
+  /** @type {Exercise | null} the exercise read without a student */
+  preview: null,
+  course: null,
+  /** @type {Grade | null} */
+  grade: null,
+  /** @type {Record<string, string>} the answers as typed, by quantity */
+  answers: {},
+  sent: null,
+  msg: null,
+  loaded: null,
+};
 
 function panel() {
   let p = $('exercise');
@@ -68,7 +88,10 @@ async function loadSpec(param) {
   }
 }
 
-/** The student's data (and with `answers` the verdicts) from the exercise module. */
+/**
+ * The student's data (and with `answers` the verdicts) from the exercise module.
+ * @param {Record<string, string> | null} [answers]
+ */
 function call(answers = null) {
   return runExercise(ex.spec, ex.student, answers, ex.course ?? undefined);
 }
@@ -92,7 +115,7 @@ async function loadIntoTab() {
   const slot = ex.run.exercise.experiment === 'mag-design' ? 'mag' : 'acc';
   const bin = `${stem()}.bin`;
   for (const [name, value] of d.cal) {
-    const input = document.querySelector(`input[name="${name}"]`);
+    const input = /** @type {HTMLInputElement | null} */ (document.querySelector(`input[name="${name}"]`));
     if (input) input.value = String(value);
   }
   setCalFrom(slot, { source: 'params', file: `${stem()}.params`, log: bin });
@@ -103,6 +126,7 @@ async function loadIntoTab() {
 }
 
 function check() {
+  /** @type {Record<string, string>} */
   const answers = {};
   for (const input of $('exercise').querySelectorAll('.answers input')) answers[input.name] = input.value;
   ex.answers = answers;
@@ -147,6 +171,7 @@ function studentForm() {
   return el('p', {}, el('label', { for: 'ex-student', text: `${t('ex.student')} ` }), input, ' ', go, el('br'), el('small', { text: t('ex.student_hint') }));
 }
 
+/** @param {Exercise} s */
 function dataBlock(s) {
   const box = el('div', { class: 'ex-data' }, el('h3', { text: t('ex.data_h') }));
   if (s.data.source === 'course') {
@@ -165,7 +190,8 @@ function dataBlock(s) {
   box.append(el('p', { class: 'note', text: t('ex.data_note', { bin, params }) }));
   const actions = el('div', { class: 'actions' });
   const b1 = el('button', { type: 'button', class: 'btn small', id: 'ex-download-bin', text: t('ex.download_bin') });
-  b1.addEventListener('click', () => download(new Blob([ex.run.data.bin], { type: 'application/octet-stream' }), bin));
+  // The module's bytes are a copy out of its memory, never a SharedArrayBuffer's.
+  b1.addEventListener('click', () => download(new Blob([/** @type {Uint8Array<ArrayBuffer>} */ (ex.run.data.bin)], { type: 'application/octet-stream' }), bin));
   const b2 = el('button', { type: 'button', class: 'btn small', id: 'ex-download-params', text: t('ex.download_params') });
   b2.addEventListener('click', () => download(new Blob([ex.run.data.params], { type: 'text/plain' }), params));
   const b3 = el('button', { type: 'button', class: 'btn small', id: 'ex-load', text: t('ex.load') });
@@ -176,6 +202,7 @@ function dataBlock(s) {
   return box;
 }
 
+/** @param {Exercise} s */
 function answerForm(s) {
   const form = el('div', { class: 'answers', role: 'group', 'aria-labelledby': 'ex-answers-h' });
   const verdicts = new Map((ex.grade?.answers ?? []).map((v) => [v.quantity, v]));

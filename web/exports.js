@@ -6,6 +6,7 @@
 import { paramsText as paramsFile, perPointCsv, matlabText as matlabLines } from './pkg/imucal_wasm.js';
 
 /** @typedef {import('./pkg/imucal_wasm.js').Outcome} Outcome */
+/** @typedef {'params' | 'matlab' | 'csv' | 'json'} ExportFormat */
 
 /**
  * The QGroundControl `.params` file of the result's `px4_params`: each value the float32 a
@@ -48,7 +49,7 @@ export function jsonText(result) {
  * The text of `format` for a result of `exp`.
  * @param {Outcome} result
  * @param {'acc' | 'mag'} exp
- * @param {'params' | 'matlab' | 'csv' | 'json'} format
+ * @param {ExportFormat} format
  */
 export function exportText(result, exp, format) {
   switch (format) {

@@ -11,6 +11,13 @@
 import * as lab from './pkg/imucal_wasm.js';
 import { lang } from './i18n.js';
 
+/** @typedef {import('./pkg/imucal_wasm.js').Decimated} Decimated */
+/** @typedef {Float64Array | number[]} Numbers */
+/**
+ * What a failed draw is reported to (a panel's message box).
+ * @typedef {(e: unknown) => void} OnError
+ */
+
 const drawn = new Map(); // canvas → () => void (draws it again at the current size)
 const queue = new Set();
 let pumping = false;
@@ -71,29 +78,53 @@ export function redrawAll(root = document) {
 /**
  * Residual per point before and after the fit (and under PX4's own calibration). `unit`:
  * 'm/s2', 'g', 'normalised' or 'gauss'. The module thins long series (min and max per run).
+ * @param {HTMLCanvasElement} canvas
+ * @param {{before: Numbers, after: Numbers, px4?: Numbers | null, unit: string}} data
+ * @param {OnError} [onError]
  */
 export function residuals(canvas, { before, after, px4, unit }, onError) {
   show(canvas, (l, dpr) => lab.drawResiduals(canvas, before, after, px4, unit, l, dpr), onError);
 }
 
-/** The index figure: cost per LM iteration (log scale) with the before/after bars. */
+/**
+ * The index figure: cost per LM iteration (log scale) with the before/after bars.
+ * @param {HTMLCanvasElement} canvas
+ * @param {{costs: Numbers, before: number, after: number, px4?: number | null, unit: string}} data
+ * @param {OnError} [onError]
+ */
 export function index(canvas, { costs, before, after, px4, unit }, onError) {
   show(canvas, (l, dpr) => lab.drawIndex(canvas, costs, before, after, px4, unit, l, dpr), onError);
 }
 
-/** x, y, z over the record index, the feature points' records marked. */
+/**
+ * x, y, z over the record index, the feature points' records marked.
+ * @param {HTMLCanvasElement} canvas
+ * @param {Decimated & {unit: string}} data
+ * @param {OnError} [onError]
+ */
 export function series(canvas, { rows, index: records, marks, unit }, onError) {
   show(canvas, (l, dpr) => lab.drawSeries(canvas, rows[0], rows[1], rows[2], records, marks, unit, l, dpr), onError);
   canvas.dataset.xMax = String(records.length ? records[records.length - 1] : 0);
 }
 
-/** Pitch and roll (radians) over the record index: g = 9.8 solid, g = 1 dashed. */
+/**
+ * Pitch and roll (radians) over the record index: g = 9.8 solid, g = 1 dashed.
+ * @param {HTMLCanvasElement} canvas
+ * @param {{pitch: Numbers, roll: Numbers, pitchG1?: Numbers | null, rollG1?: Numbers | null, index: Float64Array}} data
+ * @param {OnError} [onError]
+ */
 export function attitude(canvas, { pitch, roll, pitchG1, rollG1, index: records }, onError) {
   show(canvas, (l, dpr) => lab.drawAttitude(canvas, pitch, roll, pitchG1, rollG1, records, l, dpr), onError);
   canvas.dataset.xMax = String(records.length ? records[records.length - 1] : 0);
 }
 
-/** Points before and after (flat x, y, z) on the unit sphere; turned by drag, touch or keys. */
+/**
+ * Points before and after (flat x, y, z) on the unit sphere; turned by drag, touch or keys.
+ * @param {HTMLCanvasElement} canvas
+ * @param {Numbers} before
+ * @param {Numbers} after
+ * @param {OnError} [onError]
+ */
 export function sphere(canvas, before, after, onError) {
   const view = rotatable(canvas);
   show(canvas, (l, dpr) => lab.drawCloud(canvas, before, after, view.yaw, view.pitch, l, dpr), onError);
@@ -102,6 +133,9 @@ export function sphere(canvas, before, after, onError) {
 /**
  * The live capture's coverage: the captured accelerometer poses (flat x, y, z directions) on
  * the sphere, or the magnetometer's six face counts (+x −x +y −y +z −z) against `target`.
+ * @param {HTMLCanvasElement} canvas
+ * @param {{poses: Numbers, faces?: Uint32Array | null, target: number}} data
+ * @param {OnError} [onError]
  */
 export function coverage(canvas, { poses, faces, target }, onError) {
   const view = rotatable(canvas);

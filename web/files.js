@@ -76,6 +76,10 @@ export async function handleFile(slot, file, { routed = false } = {}) {
  * Loads a log into `slot`: `data` is its bytes (an ArrayBuffer) or the File they are in.
  * `stream` is set for a live capture whose IMU stream PX4 had calibrated (its message
  * name), so the CAL line can say what the values must undo.
+ * @param {'acc' | 'att' | 'mag'} slot
+ * @param {string} name
+ * @param {ArrayBuffer | Blob} data
+ * @param {{truth?: import('./pkg/imucal_wasm.js').Truth | null, persist?: boolean, stream?: string | null}} [options]
  */
 export async function loadBytes(slot, name, data, { truth = null, persist = false, stream = null } = {}) {
   const size = data instanceof Blob ? data.size : data.byteLength;
@@ -100,6 +104,7 @@ export async function loadBytes(slot, name, data, { truth = null, persist = fals
   await inspect(slot);
 }
 
+/** @param {'acc' | 'att' | 'mag'} slot */
 async function inspect(slot) {
   const tag = `inspect-${slot}`;
   const gen = ++state.gen[tag];
@@ -133,6 +138,7 @@ async function inspect(slot) {
 
 const EXPECTED = { acc: ['acc', 'points', 'stream'], mag: ['mag', 'points'], att: ['attitude', 'stream', 'acc', 'points'] };
 
+/** @param {'acc' | 'att' | 'mag'} slot */
 export function renderFile(slot) {
   const f = state.files[slot];
   $(`name-${slot}`).value = f ? (f.truth ? `${f.name} (${t('file.sample_name')})` : f.name) : '–';
@@ -196,10 +202,10 @@ export function plotError(exp) {
 
 export async function handleParams(exp, file) {
   const box = `err-${exp}-cal`;
-  let obj;
+  let values;
   try {
     const bytes = new Uint8Array(await file.arrayBuffer());
-    obj = lab.readParams(bytes);
+    values = lab.readParams(bytes);
   } catch (e) {
     // A log dropped on the .params input goes where it belongs, and the page says so.
     if (e.code === 'params.binary_log') {
@@ -210,11 +216,10 @@ export async function handleParams(exp, file) {
     return;
   }
   const names = calNames(exp);
-  const values = obj instanceof Map ? Object.fromEntries(obj) : obj;
   let n = 0;
   for (const name of names) {
     if (values && values[name] != null && Number.isFinite(Number(values[name]))) {
-      document.querySelector(`[name="${name}"]`).value = String(values[name]);
+      /** @type {HTMLInputElement} */ (document.querySelector(`[name="${name}"]`)).value = String(values[name]);
       n++;
     }
   }
@@ -236,7 +241,7 @@ export async function loadSample(slot) {
     const truth = sim.truth;
     const name = `sample-${slot}-${seed}.bin`;
     for (const [param, value] of Object.entries(truth.cal)) {
-      const input = document.querySelector(`input[name="${param}"]`);
+      const input = /** @type {HTMLInputElement | null} */ (document.querySelector(`input[name="${param}"]`));
       if (input) input.value = String(value);
     }
     setCalFrom(slot, { source: 'sample', file: name, log: name });
@@ -260,7 +265,7 @@ export function deliverCapture(sensor, name, buf, { stream, board = null }) {
   const names = calNames(slot);
   const values = new Map(board ?? []);
   if (calibrated && names.every((n) => values.has(n))) {
-    for (const n of names) document.querySelector(`[name="${n}"]`).value = String(values.get(n));
+    for (const n of names) /** @type {HTMLInputElement} */ (document.querySelector(`[name="${n}"]`)).value = String(values.get(n));
     setCalFrom(slot, { source: 'board', log: name });
   } else calForNewLog(slot, name);
   loadBytes(slot, name, buf, { persist: true, stream: calibrated ? streamName : null });
@@ -269,7 +274,7 @@ export function deliverCapture(sensor, name, buf, { stream, board = null }) {
 
 export async function restoreFiles() {
   let any = false;
-  for (const slot of ['acc', 'att', 'mag']) {
+  for (const slot of /** @type {const} */ (['acc', 'att', 'mag'])) {
     const rec = await store.loadFile(slot);
     if (rec && rec.bytes) {
       any = true;

@@ -10,6 +10,9 @@ import { renderAcc } from './tab-acc.js';
 import { renderMag } from './tab-mag.js';
 import { renderG, renderAtt } from './tab-g.js';
 
+/** @typedef {import('./state.js').FitResult} FitResult */
+/** @typedef {import('./state.js').GResult} GResult */
+
 const DEBOUNCE_MS = 300;
 
 export function setStatus(exp, status) {
@@ -111,6 +114,7 @@ function showFitError(exp, e) {
   setMsg(box, bilingual(e));
 }
 
+/** @param {'acc' | 'mag'} exp */
 async function runFit(exp) {
   const gen = ++state.gen[exp];
   const f = state.files[exp];
@@ -132,12 +136,15 @@ async function runFit(exp) {
   setStatus(exp, { key: 'res.running' });
   const t0 = performance.now();
   try {
-    const out = await state.engine.call(exp === 'mag' ? 'fitMag' : 'fitAcc', { slot: exp, request }, {
-      tag: exp,
-      onProgress: (p) => {
-        if (gen === state.gen[exp]) setStatus(exp, { progress: p });
-      },
-    });
+    // Kept with the sample's truth and the log's name (state.js, FitResult).
+    const out = /** @type {FitResult} */ (
+      await state.engine.call(exp === 'mag' ? 'fitMag' : 'fitAcc', { slot: exp, request }, {
+        tag: exp,
+        onProgress: (p) => {
+          if (gen === state.gen[exp]) setStatus(exp, { progress: p });
+        },
+      })
+    );
     if (gen !== state.gen[exp]) return;
     out.truth = f.truth;
     out.fileName = f.name;
@@ -181,7 +188,7 @@ async function runG(request = state.lastAccRequest) {
   setRunning('g', true);
   setStatus('g', { key: 'res.running' });
   try {
-    const out = await state.engine.call('compareG', { slot: 'acc', attSlot, request }, { tag: 'g' });
+    const out = /** @type {GResult} */ (await state.engine.call('compareG', { slot: 'acc', attSlot, request }, { tag: 'g' }));
     if (gen !== state.gen.g) return;
     out.attSource = attSlot;
     state.res.g = out;

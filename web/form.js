@@ -16,6 +16,7 @@ function fieldIndex(name) {
 }
 
 export function fieldValue(name) {
+  /** @type {HTMLInputElement | HTMLSelectElement | null} */
   const input = document.querySelector(`[name="${name}"]:not([type=radio])`) || document.querySelector(`[name="${name}"]:checked`);
   return input ? input.value : '';
 }
@@ -58,7 +59,13 @@ function markInvalid(names) {
   for (const n of names) document.querySelector(`[name="${n}"]`)?.setAttribute('aria-invalid', 'true');
 }
 
-/** The fit request of `exp` from the form, or throws InputError. */
+/** @typedef {import('./pkg/imucal_wasm.js').Request} Request */
+
+/**
+ * The fit request of `exp` from the form, or throws InputError. The choices are the form's
+ * options, which the module checks again (an unknown one is its error, shown as any other).
+ * @returns {Partial<Request>}
+ */
 function buildRequest(exp) {
   const sensor = exp === 'mag' ? 'mag' : 'acc';
   const calBox = `err-${sensor}-cal`;
@@ -72,18 +79,18 @@ function buildRequest(exp) {
   return {
     g,
     cal,
-    undo: fieldValue('undo') || 'course',
-    model: fieldValue('model') || 'diag',
-    start: fieldValue('start') || 'given',
+    undo: /** @type {Request['undo']} */ (fieldValue('undo') || 'course'),
+    model: /** @type {Request['model']} */ (fieldValue('model') || 'diag'),
+    start: /** @type {Request['start']} */ (fieldValue('start') || 'given'),
     init: list('init', box),
     p_min: list('p_min', box),
     p_max: list('p_max', box),
     dp: number('dp', box),
-    jacobian: fieldValue('jacobian') || 'analytic',
+    jacobian: /** @type {Request['jacobian']} */ (fieldValue('jacobian') || 'analytic'),
     max_iterations: number('max_iterations', box, { integer: true }),
     tol_gradient: number('tol_gradient', box),
     tol_step: number('tol_step', box),
-    points: fieldValue('points') || 'auto',
+    points: /** @type {Request['points']} */ (fieldValue('points') || 'auto'),
     fields: fieldIndex('fields'),
     points_fields: fieldIndex('points_fields'),
   };

@@ -371,7 +371,10 @@ export function t(key, vars) {
   return s;
 }
 
-/** Picks the current language from a bilingual message {en, zh} (as the core reports them). */
+/**
+ * Picks the current language from a bilingual message {en, zh} (as the core reports them).
+ * @param {{en?: string, zh?: string} | string | null | undefined} msg
+ */
 export function pick(msg) {
   if (msg == null) return '';
   if (typeof msg === 'string') return msg;
@@ -389,10 +392,13 @@ export function both(key, vars) {
   return { en, zh };
 }
 
-/** Applies the dictionary to every data-i18n* element under `root`. */
+/**
+ * Applies the dictionary to every data-i18n* element under `root`.
+ * @param {ParentNode} [root]
+ */
 export function translate(root = document) {
-  for (const el of root.querySelectorAll('[data-i18n]')) el.textContent = t(el.dataset.i18n);
-  for (const el of root.querySelectorAll('[data-i18n-aria-label]')) el.setAttribute('aria-label', t(el.dataset.i18nAriaLabel));
-  for (const el of root.querySelectorAll('[data-i18n-title]')) el.title = t(el.dataset.i18nTitle);
-  for (const el of root.querySelectorAll('[data-i18n-placeholder]')) el.placeholder = t(el.dataset.i18nPlaceholder);
+  for (const el of /** @type {NodeListOf<HTMLElement>} */ (root.querySelectorAll('[data-i18n]'))) el.textContent = t(el.dataset.i18n);
+  for (const el of /** @type {NodeListOf<HTMLElement>} */ (root.querySelectorAll('[data-i18n-aria-label]'))) el.setAttribute('aria-label', t(el.dataset.i18nAriaLabel));
+  for (const el of /** @type {NodeListOf<HTMLElement>} */ (root.querySelectorAll('[data-i18n-title]'))) el.title = t(el.dataset.i18nTitle);
+  for (const el of /** @type {NodeListOf<HTMLInputElement>} */ (root.querySelectorAll('[data-i18n-placeholder]'))) el.placeholder = t(el.dataset.i18nPlaceholder);
 }

@@ -19,6 +19,8 @@ import { renderAcc } from './tab-acc.js';
 import { renderMag } from './tab-mag.js';
 import { renderG, renderAtt } from './tab-g.js';
 
+/** @typedef {import('./exports.js').ExportFormat} ExportFormat */
+
 const TABS = ['acc', 'g', 'mag', 'live'];
 
 export function selectTab(name, focus = false) {
@@ -64,7 +66,7 @@ function renderAll() {
   document.title = `imucal · ${t('app.title')}`;
   for (const id of Object.keys(state.msgs)) if (id === 'banner') banner(state.msgs.banner?.msg);
   else renderMsg(id);
-  for (const slot of ['acc', 'att', 'mag']) renderFile(slot);
+  for (const slot of /** @type {const} */ (['acc', 'att', 'mag'])) renderFile(slot);
   renderCalFrom('acc');
   renderCalFrom('mag');
   renderAcc();
@@ -77,9 +79,10 @@ function renderAll() {
 }
 
 function wire() {
-  const tablist = document.querySelector('[role=tablist]');
+  const tablist = /** @type {HTMLElement} */ (document.querySelector('[role=tablist]'));
   tablist.addEventListener('click', (e) => {
-    const b = e.target.closest('[role=tab]');
+    const target = /** @type {Element} */ (e.target);
+    const b = /** @type {HTMLElement | null} */ (target.closest('[role=tab]'));
     if (b) selectTab(b.dataset.tab);
   });
   tablist.addEventListener('keydown', (e) => {
@@ -120,7 +123,7 @@ function wire() {
       state.engine.cancel(`inspect-${exp}`);
     });
   }
-  for (const zone of document.querySelectorAll('.drop')) {
+  for (const zone of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll('.drop'))) {
     zone.addEventListener('dragenter', (e) => {
       e.preventDefault();
       zone.classList.add('over');
@@ -169,10 +172,11 @@ function wire() {
       scheduleFit('mag');
     }
   });
-  for (const b of document.querySelectorAll('[data-export]')) {
-    b.addEventListener('click', () => exportResult(b.dataset.exp, b.dataset.export));
+  for (const b of /** @type {NodeListOf<HTMLButtonElement>} */ (document.querySelectorAll('[data-export]'))) {
+    // Each button names an experiment and a format (index.html).
+    b.addEventListener('click', () => exportResult(/** @type {'acc' | 'mag'} */ (b.dataset.exp), /** @type {ExportFormat} */ (b.dataset.export)));
   }
-  for (const b of document.querySelectorAll('button.png')) {
+  for (const b of /** @type {NodeListOf<HTMLButtonElement>} */ (document.querySelectorAll('button.png'))) {
     b.addEventListener('click', () => savePng($(b.dataset.canvas), `imucal-${b.dataset.canvas.replace(/^plot-/, '')}.png`));
   }
 

@@ -11,13 +11,22 @@ import { state } from './state.js';
 import { exportText } from './exports.js';
 import { plotError } from './files.js';
 
+/** @typedef {import('./state.js').FitResult} FitResult */
+/** @typedef {import('./pkg/imucal_wasm.js').Termination} Termination */
+/** @typedef {import('./exports.js').ExportFormat} ExportFormat */
+
+/** @param {'acc' | 'mag'} exp */
 function unitsFor(exp) {
   return exp === 'mag'
     ? { b: t('res.normalised'), resid: t('res.normalised'), cost: `${t('res.normalised')}²` }
     : { b: 'm/s²', resid: 'm/s²', cost: '(m/s²)²' };
 }
 
-/** Renders the result card of `exp` ('acc' or 'mag'); returns its result, or null. */
+/**
+ * Renders the result card of `exp`; returns its result, or null.
+ * @param {'acc' | 'mag'} exp
+ * @returns {FitResult | null}
+ */
 export function renderFit(exp) {
   const body = $(`body-${exp}`);
   const out = state.res[exp];
@@ -132,7 +141,10 @@ export function renderFit(exp) {
   return out;
 }
 
-/** The residual and index figures of a fit. */
+/**
+ * The residual and index figures of a fit.
+ * @param {'acc' | 'mag'} exp
+ */
 function drawFit(exp) {
   const { result, plot } = state.res[exp];
   const r = result.report;
@@ -142,6 +154,7 @@ function drawFit(exp) {
   figures.index($(`plot-${exp}-index`), { costs: plot.costs, before: r.cost_before, after: r.cost_after, px4: result.cost_px4 ?? undefined, unit }, onError);
 }
 
+/** @param {Termination} code */
 function termination(code) {
   const key = `term.${code}`;
   const text = t(key);
@@ -150,6 +163,11 @@ function termination(code) {
 
 const EXT = { params: 'params', matlab: 'm', json: 'json', csv: 'csv' };
 
+/**
+ * Downloads the last result of `exp` as `format`.
+ * @param {'acc' | 'mag'} exp
+ * @param {ExportFormat} format
+ */
 export async function exportResult(exp, format) {
   const out = state.res[exp];
   const box = `err-${exp}-fit`;

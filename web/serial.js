@@ -48,7 +48,10 @@ export async function choosePort({ any = false } = {}) {
   }
 }
 
-/** The vendor's name for a port, if it is one of AUTOPILOT_VENDORS. */
+/**
+ * The vendor's name for a port, if it is one of AUTOPILOT_VENDORS.
+ * @param {SerialPort} port
+ */
 export function vendorOf(port) {
   const info = typeof port.getInfo === 'function' ? port.getInfo() : {};
   const v = AUTOPILOT_VENDORS.find((x) => x.id === info.usbVendorId);
@@ -59,6 +62,8 @@ export class SerialLink {
   /**
    * `onData(Uint8Array)` for every chunk read; `onClose({lost, error})` once, when the link
    * ends (lost: the device went away or failed; otherwise close() was called).
+   * @param {SerialPort} port
+   * @param {{onData: (chunk: Uint8Array) => void, onClose?: (end: {lost: boolean, error: unknown}) => void}} handlers
    */
   constructor(port, { onData, onClose }) {
     this.port = port;
@@ -69,7 +74,8 @@ export class SerialLink {
     this.closing = false;
     this.closed = false;
     this.heartbeatTimer = 0;
-    this.writes = Promise.resolve();
+    /** @type {Promise<boolean | void>} */
+    this.writes = Promise.resolve(); // the last write queued: true when it was written
     this.bytesIn = 0;
   }
 

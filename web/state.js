@@ -6,11 +6,37 @@ import { lang } from './i18n.js';
 import * as store from './store.js';
 import { setLarge } from './dom.js';
 
+/** @typedef {import('./engine.js').FitReply} FitReply */
+/** @typedef {import('./engine.js').CompareReply} CompareReply */
+/** @typedef {import('./pkg/imucal_wasm.js').Inspection} Inspection */
+/** @typedef {import('./pkg/imucal_wasm.js').Truth} Truth */
+
+/**
+ * A log loaded into a slot: `info` is the module's Inspection once the worker has read it,
+ * `bad` when it could not; `stream` names a live capture's IMU stream PX4 had calibrated.
+ * @typedef {{name: string, truth: Truth | null, stream: string | null, info: Inspection | null, bad: boolean, size: number}} LoadedFile
+ */
+
+/**
+ * A fit's reply as the page keeps it, with the sample's truth and the log's name.
+ * @typedef {FitReply & {truth: Truth | null, fileName: string}} FitResult
+ */
+
+/**
+ * The analysis experiment's reply as kept, with the slot its attitude recording came from.
+ * @typedef {CompareReply & {attSource: 'att' | 'acc'}} GResult
+ */
+
 export const state = {
   tab: 'acc',
   large: false,
-  files: { acc: null, att: null, mag: null }, // {name, info, truth, bad}
-  res: { acc: null, g: null, mag: null }, // the last good result of each (g holds the attitude)
+  /** @type {{acc: LoadedFile | null, att: LoadedFile | null, mag: LoadedFile | null}} */
+  files: { acc: null, att: null, mag: null },
+  /**
+   * The last good result of each (g holds the attitude).
+   * @type {{acc: FitResult | null, g: GResult | null, mag: FitResult | null}}
+   */
+  res: { acc: null, g: null, mag: null },
   stale: { acc: false, g: false, mag: false },
   status: { acc: null, g: null, att: null, mag: null }, // {key, vars} | {progress}
   running: { acc: false, g: false, att: false, mag: false },
@@ -22,13 +48,18 @@ export const state = {
   // 'params' | 'board', file (the sample or .params file), log (the log they were set for),
   // stream (a live capture's IMU stream, when PX4 had calibrated it)}.
   calFrom: { acc: { source: 'none' }, mag: { source: 'none' } },
-  engine: null, // the worker's queue (engine.js)
+  /**
+   * The worker's queue.
+   * @type {import('./engine.js').Engine | null}
+   */
+  engine: null,
   lastAccRequest: null, // the request of the last accelerometer fit, which tab 2 repeats
   nextSeed: 1, // the simulator's seed for the next sample
 };
 
+/** The form's named fields, the settings a reload restores. */
 export function allFormInputs() {
-  return [...document.querySelectorAll('main input[name]:not([type=file]), main select[name]')];
+  return [.../** @type {NodeListOf<HTMLInputElement | HTMLSelectElement>} */ (document.querySelectorAll('main input[name]:not([type=file]), main select[name]'))];
 }
 
 export function collectSettings() {

@@ -63,12 +63,24 @@ function db() {
   return dbPromise;
 }
 
+/**
+ * Runs `fn` on the object stores `stores` (one name, or several: `fn` then gets each) in one
+ * transaction; resolves to the result of the request `fn` returns, once it is complete.
+ * @param {IDBTransactionMode} mode
+ * @param {(...stores: IDBObjectStore[]) => IDBRequest | undefined} fn
+ * @param {string | string[]} [stores]
+ */
 function tx(mode, fn, stores = STORE) {
   if (mode !== 'readwrite') return run(mode, fn, stores);
   pending(1);
   return run(mode, fn, stores).finally(() => pending(-1));
 }
 
+/**
+ * @param {IDBTransactionMode} mode
+ * @param {(...stores: IDBObjectStore[]) => IDBRequest | undefined} fn
+ * @param {string | string[]} stores
+ */
 async function run(mode, fn, stores) {
   const d = await db();
   if (!d) return undefined;

@@ -4,12 +4,17 @@
 import { $, el, row, td, fmt } from './dom.js';
 import { renderFit } from './results.js';
 
+/** @typedef {import('./pkg/imucal_wasm.js').Outcome} Outcome */
+
 export function renderAcc() {
   const out = renderFit('acc');
   if (out) renderPoints(out.result);
 }
 
-/** The fitted points as the core gives them: flat x, y, z (after the undo) and their norms. */
+/**
+ * The fitted points as the core gives them: flat x, y, z (after the undo) and their norms.
+ * @param {Outcome} res
+ */
 function renderPoints(res) {
   const table = $('points-acc');
   table.textContent = '';

@@ -16,8 +16,22 @@ import { t, both, pick, addStrings, translate } from './i18n.js';
 import { strings } from './i18n-live.js';
 import * as figures from './figures.js';
 import * as store from './store.js';
-import { download } from './dom.js';
+import { $, download } from './dom.js';
 import * as board from './board.js';
+
+/** @typedef {typeof import('./pkg/imucal_live_wasm.js')} LiveModule */
+/** @typedef {import('./pkg/imucal_live_wasm.js').LiveCapture} LiveCapture */
+/** @typedef {import('./pkg/imucal_live_wasm.js').LiveStatus} LiveStatus */
+/** @typedef {import('./pkg/imucal_live_wasm.js').LiveEvent} LiveEvent */
+/** @typedef {import('./pkg/imucal_live_wasm.js').FeaturePoint} FeaturePoint */
+/** @typedef {import('./pkg/imucal_live_wasm.js').DecoderStats} DecoderStats */
+/** @typedef {import('./pkg/imucal_live_wasm.js').Face} Face */
+
+/**
+ * Hands a finished capture's .bin to the tab of its sensor (main.js wires files.js's
+ * deliverCapture): its IMU stream, and the calibration the board applied as [[name, value]].
+ * @typedef {(sensor: 'acc' | 'mag', name: string, buf: ArrayBuffer, opts: {stream: LiveStatus['stream'], board: Array<[string, number]> | null}) => void} Deliver
+ */
 
 const RENDER_MS = 100;
 const SPHERE_MS = 250;
@@ -48,7 +62,10 @@ const POSES = [
 ];
 /** A captured point belongs to a pose picture when it is within this angle of it. */
 const POSE_MATCH_DEG = 25;
-/** Magnetometer faces in the order of status().faces, with the reading's direction. */
+/**
+ * Magnetometer faces in the order of status().faces, with the reading's direction.
+ * @type {Array<[Face, number[]]>}
+ */
 const FACES = [
   ['+x', [1, 0, 0]],
   ['-x', [-1, 0, 0]],
@@ -58,14 +75,15 @@ const FACES = [
   ['-z', [0, 0, -1]],
 ];
 
-const $ = (id) => document.getElementById(id);
-
+/** @type {LiveModule | null} */
 let lab = null;
-let deliver = null; // (sensor, name, ArrayBuffer, {stream}) → void: hands the .bin to a tab
+/** @type {Deliver | null} */
+let deliver = null;
 
 const S = {
   sensor: 'acc',
-  cap: null, // LiveCapture
+  /** @type {LiveCapture | null} */
+  cap: null,
   meta: null, // {sid, sensor, started, updated, bytes, points, done, delivered}
   seq: 0, // next chunk number
   ops: [], // not yet written: Uint8Array (bytes) | {t: 'r', index}
@@ -76,6 +94,7 @@ const S = {
   connectedAt: 0,
   lastDataAt: 0,
   streamTimer: 0,
+  /** @type {LiveStatus | null} */
   status: null,
   dirty: true,
   trail: [],
@@ -92,7 +111,10 @@ const S = {
 
 // ---------------------------------------------------------------- set-up
 
-/** Wires the panel. `deps`: {lab, deliver}. Safe to call before a Pixhawk is ever seen. */
+/**
+ * Wires the panel. Safe to call before a Pixhawk is ever seen.
+ * @param {{lab: LiveModule, deliver: Deliver}} deps
+ */
 export async function init(deps) {
   addStrings(strings);
   translate($('panel-live'));
@@ -131,7 +153,7 @@ function wire() {
   $('live-sound').addEventListener('change', (e) => {
     S.sound = e.target.checked;
   });
-  for (const r of document.querySelectorAll('input[name="live-sensor"]')) {
+  for (const r of /** @type {NodeListOf<HTMLInputElement>} */ (document.querySelectorAll('input[name="live-sensor"]'))) {
     r.addEventListener('change', () => {
       const sensor = selectedSensor();
       if (S.link) return;
@@ -160,11 +182,11 @@ function wire() {
 }
 
 function selectedSensor() {
-  return document.querySelector('input[name="live-sensor"]:checked')?.value === 'mag' ? 'mag' : 'acc';
+  return /** @type {HTMLInputElement | null} */ (document.querySelector('input[name="live-sensor"]:checked'))?.value === 'mag' ? 'mag' : 'acc';
 }
 
 function setSensorRadio(sensor) {
-  for (const r of document.querySelectorAll('input[name="live-sensor"]')) r.checked = r.value === sensor;
+  for (const r of /** @type {NodeListOf<HTMLInputElement>} */ (document.querySelectorAll('input[name="live-sensor"]'))) r.checked = r.value === sensor;
   S.sensor = sensor;
 }
 
@@ -384,30 +406,36 @@ function onClose({ lost, error }) {
 
 // ---------------------------------------------------------------- events
 
+/** @param {LiveEvent} e */
 function event(e) {
   const now = performance.now();
   // `source` is autopilot, stream, acc or mag; the capture machines' events add `kind`.
   switch (e.source === 'acc' || e.source === 'mag' ? e.kind : e.source) {
-    case 'autopilot':
-      if (S.link) setMsg(both('live.connected_ap', { sys: e.sysid, comp: e.compid }), 'info');
+    case 'autopilot': {
+      const a = /** @type {Extract<LiveEvent, {source: 'autopilot'}>} */ (e);
+      if (S.link) setMsg(both('live.connected_ap', { sys: a.sysid, comp: a.compid }), 'info');
       // Ask again, now addressed to the autopilot that answered.
       if (S.link && !S.cap.status().stream) S.link.send(S.cap.requestStream(STREAM_HZ));
       break;
-    case 'point_captured':
-      S.note = { key: 'live.captured', vars: { n: e.index + 1, total: POINTS } };
-      S.flash = { pose: e.index, face: -1, until: now + 1500 };
+    }
+    case 'point_captured': {
+      const p = /** @type {Extract<LiveEvent, {kind: 'point_captured'}>} */ (e);
+      S.note = { key: 'live.captured', vars: { n: p.index + 1, total: POINTS } };
+      S.flash = { pose: p.index, face: -1, until: now + 1500 };
       cue('point');
       break;
+    }
     case 'rejected': {
-      const r = e.reason || {};
-      S.note = r.kind === 'too_close' ? { key: 'live.rejected_close', vars: { k: (r.nearest ?? 0) + 1 } } : { key: 'live.rejected_steady' };
+      const r = /** @type {Extract<LiveEvent, {kind: 'rejected'}>} */ (e).reason;
+      S.note = r?.kind === 'too_close' ? { key: 'live.rejected_close', vars: { k: (r.nearest ?? 0) + 1 } } : { key: 'live.rejected_steady' };
       break;
     }
     case 'accepted': {
-      const f = FACES.findIndex(([name]) => name === e.face);
+      const m = /** @type {Extract<LiveEvent, {kind: 'accepted'}>} */ (e);
+      const f = FACES.findIndex(([name]) => name === m.face);
       S.flash = { pose: -1, face: f, until: now + 400 };
-      if (e.face_count === PER_FACE) {
-        S.note = { key: 'live.face_full', vars: { face: e.face } };
+      if (m.face_count === PER_FACE) {
+        S.note = { key: 'live.face_full', vars: { face: m.face } };
         cue('point');
       }
       break;
@@ -589,7 +617,7 @@ function renderButtons() {
   $('live-connect').disabled = !ok || connected || S.connecting;
   $('live-disconnect').disabled = !connected;
   $('live-any').disabled = !ok || connected;
-  for (const r of document.querySelectorAll('input[name="live-sensor"]')) r.disabled = connected || S.connecting;
+  for (const r of /** @type {NodeListOf<HTMLInputElement>} */ (document.querySelectorAll('input[name="live-sensor"]'))) r.disabled = connected || S.connecting;
   const has = !!S.cap && !!S.status && S.status.samples > 0;
   for (const id of ['live-bin', 'live-csv', 'live-send']) $(id).disabled = !has;
   $('live-new').disabled = connected || !S.cap;
@@ -607,7 +635,7 @@ function renderLive(force = false) {
   renderButtons();
   renderLink(S.status);
   renderStream(S.status);
-  renderGuide(S.status, force);
+  renderGuide(S.status);
   renderState(S.status);
   renderSphere(S.status, force);
   board.render(S.status);
@@ -622,6 +650,7 @@ function dd(dl, key, value, q) {
   dl.append(dt, d);
 }
 
+/** @param {LiveStatus | null} st */
 function renderLink(st) {
   const dl = $('live-link');
   dl.textContent = '';
@@ -632,7 +661,7 @@ function renderLink(st) {
     dd(dl, 'live.device', `${dev.vendor ?? t('live.device_other')} (USB ${hex(dev.usbVendorId)}:${hex(dev.usbProductId)})`, 'device');
   }
   if (!st) return;
-  const link = st.link || {};
+  const link = /** @type {Partial<DecoderStats>} */ (st.link || {});
   dd(dl, 'live.link_state', t(S.link ? 'live.state_connected' : 'live.state_closed'), 'link_state');
   dd(dl, 'live.autopilot', st.autopilot ? t('live.autopilot_id', { sys: st.autopilot[0], comp: st.autopilot[1] }) : t('live.none_yet'), 'autopilot');
   dd(dl, 'live.rate', st.rate_hz ? `${st.rate_hz.toFixed(1)} Hz` : '—', 'rate');
@@ -652,6 +681,7 @@ function renderLink(st) {
   dl.classList.toggle('unhealthy', bad);
 }
 
+/** @param {LiveStatus | null} st */
 function renderStream(st) {
   const box = $('live-stream');
   const stream = st && st.stream;
@@ -675,7 +705,10 @@ function angle(a, b) {
   return (Math.acos(Math.max(-1, Math.min(1, c))) * 180) / Math.PI;
 }
 
-/** Which pose picture each captured point belongs to: greedy by the smallest angle. */
+/**
+ * Which pose picture each captured point belongs to: greedy by the smallest angle.
+ * @param {FeaturePoint[]} points
+ */
 function matchPoses(points) {
   const pairs = [];
   points.forEach((p, i) => POSES.forEach((q, j) => pairs.push([angle(p.value, q), i, j])));
@@ -753,6 +786,7 @@ function fmt3(v) {
   return v.map((x) => x.toFixed(2)).join(', ');
 }
 
+/** @param {LiveStatus | null} st */
 function renderGuide(st) {
   const guide = $('live-guide');
   if (guide.dataset.sensor !== S.sensor) buildGuide();
@@ -836,6 +870,7 @@ function renderCoverage(box, dirs, text) {
   box.append(s);
 }
 
+/** @param {LiveStatus | null} st */
 function renderState(st) {
   const line = $('live-state');
   let text;
@@ -844,13 +879,13 @@ function renderState(st) {
   else if (!st.stream) text = t(S.link ? 'live.waiting_stream' : 'live.idle_resume');
   else if (S.sensor === 'mag') text = t('live.guide_mag');
   else {
-    const s = st.state || {};
+    const s = st.state;
     text =
-      s.state === 'settling'
+      s?.state === 'settling'
         ? t('live.settling', { p: Math.round((s.progress ?? 0) * 100) })
-        : s.state === 'averaging'
+        : s?.state === 'averaging'
           ? t('live.averaging', { n: s.n ?? 0 })
-          : s.state === 'awaiting_move'
+          : s?.state === 'awaiting_move'
             ? t('live.awaiting_move')
             : t('live.moving');
   }
@@ -859,6 +894,10 @@ function renderState(st) {
   line.dataset.state = st ? (st.done ? 'done' : st.state?.state ?? (st.stream ? 'streaming' : 'waiting')) : 'idle';
 }
 
+/**
+ * @param {LiveStatus | null} st
+ * @param {boolean} force
+ */
 function renderSphere(st, force) {
   const canvas = $('plot-live-sphere');
   const now = performance.now();
