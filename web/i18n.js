@@ -137,7 +137,7 @@ export const dict = {
   'res.points': { en: 'Points fitted', zh: '参与拟合的点数' },
   'res.source': { en: 'Points from', zh: '点的来源' },
   'res.source_logged': { en: 'the logger\'s feature points', zh: '日志记录的特征点' },
-  'res.source_detected': { en: 'detected still periods', zh: '检测到的静止段' },
+  'res.source_detect': { en: 'detected still periods', zh: '检测到的静止段' },
   'res.source_as_is': { en: 'every sample', zh: '全部采样' },
   'res.mean_norm': { en: 'Mean norm (normalisation)', zh: '平均模长（归一化因子）' },
   'res.unident_h': { en: 'Unidentifiable parameters', zh: '不可辨识的参数' },
