@@ -1,3 +1,4 @@
+// @ts-check
 // The page's side of the service worker (web/sw.js, registered as the sw.js beside
 // index.html so that it controls the page itself).
 //

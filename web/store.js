@@ -20,14 +20,17 @@ export const MAX_KEPT_BYTES = 64 * 1024 * 1024;
 // written, a transaction not yet complete, a file the worker is still keeping); the
 // end-to-end tests wait on it before a reload. No-op in the worker.
 let writes = 0;
+/** The page's globals, absent in the worker (which imports this file too). */
+const page = /** @type {any} */ (globalThis);
+
 export function pending(delta) {
   writes = Math.max(0, writes + delta);
-  if (typeof document !== 'undefined') document.documentElement.dataset.saving = writes ? '1' : '0';
+  if (page.document) page.document.documentElement.dataset.saving = writes ? '1' : '0';
 }
 
 export function loadSettings() {
   try {
-    const s = localStorage.getItem(SETTINGS_KEY);
+    const s = page.localStorage.getItem(SETTINGS_KEY);
     return s ? JSON.parse(s) : null;
   } catch {
     return null;
@@ -36,7 +39,7 @@ export function loadSettings() {
 
 export function saveSettings(settings) {
   try {
-    localStorage.setItem(SETTINGS_KEY, JSON.stringify(settings));
+    page.localStorage.setItem(SETTINGS_KEY, JSON.stringify(settings));
   } catch {
     /* storage full or disabled: nothing to keep */
   }

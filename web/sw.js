@@ -27,13 +27,18 @@
 // sub-path. This file is loaded from the sw.js next to index.html with
 // importScripts('web/sw.js'), which lets it control the page itself.
 
-const ROOT = new URL(/\/web\/sw\.js$/.test(self.location.pathname) ? '../' : './', self.location.href);
+/**
+ * The service worker's scope, with the build that web/pkg/build.js declares.
+ * @type {ServiceWorkerGlobalScope & {BUILD: string, FILES: string[], LATER: string[], SHA256: Record<string, string>}}
+ */
+const sw = /** @type {any} */ (self);
+const ROOT = new URL(/\/web\/sw\.js$/.test(sw.location.pathname) ? '../' : './', sw.location.href);
 importScripts(new URL('web/pkg/build.js', ROOT).href);
-const CACHE = `imucal-${self.BUILD}`;
+const CACHE = `imucal-${sw.BUILD}`;
 const href = (path) => new URL(path, ROOT).href;
-const FILES = self.FILES.map(href);
-const LATER = self.LATER.map(href);
-const SHA256 = new Map(Object.entries(self.SHA256).map(([path, hash]) => [href(path), hash]));
+const FILES = sw.FILES.map(href);
+const LATER = sw.LATER.map(href);
+const SHA256 = new Map(Object.entries(sw.SHA256).map(([path, hash]) => [href(path), hash]));
 const INDEX = href('index.html');
 
 /** True if an older build's cache holds a LATER file (by its path): that part was used. */
@@ -58,7 +63,7 @@ async function sha256(response) {
  */
 async function addresses(url) {
   if (url !== INDEX) return [url];
-  const pages = await self.clients.matchAll({ type: 'window', includeUncontrolled: true });
+  const pages = await sw.clients.matchAll({ type: 'window', includeUncontrolled: true });
   const opened = pages
     .map((c) => new URL(c.url))
     .filter((u) => u.origin === ROOT.origin && (u.pathname === ROOT.pathname || u.origin + u.pathname === INDEX))
@@ -78,7 +83,7 @@ async function fetchBuilt(url) {
   }
   const response = await fetch(new Request(url, { cache: 'reload' }));
   if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
-  if ((await sha256(response)) !== want) throw new Error(`${url} is not the file of build ${self.BUILD}`);
+  if ((await sha256(response)) !== want) throw new Error(`${url} is not the file of build ${sw.BUILD}`);
   return response;
 }
 
@@ -90,7 +95,7 @@ async function cacheAll(cache, urls) {
   await Promise.all(missing.map((url, i) => cache.put(url, responses[i])));
 }
 
-self.addEventListener('install', (event) => {
+sw.addEventListener('install', (event) => {
   // All or nothing: a build that cannot be cached whole does not replace the one that works.
   event.waitUntil(
     (async () => {
@@ -102,31 +107,31 @@ self.addEventListener('install', (event) => {
         if (!existed) await caches.delete(CACHE);
         throw e;
       }
-      await self.skipWaiting();
+      await sw.skipWaiting();
     })(),
   );
 });
 
-self.addEventListener('activate', (event) => {
+sw.addEventListener('activate', (event) => {
   event.waitUntil(
     caches
       .keys()
       .then((keys) => Promise.all(keys.filter((k) => k.startsWith('imucal-') && k !== CACHE).map((k) => caches.delete(k))))
-      .then(() => self.clients.claim()),
+      .then(() => sw.clients.claim()),
   );
 });
 
 // A page asks for the files a first visit left out (the capture tab's, the exercise's) once
 // this worker controls it: on a later visit of the lab, or when an exercise opens.
-self.addEventListener('message', (event) => {
+sw.addEventListener('message', (event) => {
   if (event.data === 'cache-later') event.waitUntil(caches.open(CACHE).then((cache) => cacheAll(cache, LATER)));
 });
 
-self.addEventListener('fetch', (event) => {
+sw.addEventListener('fetch', (event) => {
   const req = event.request;
   if (req.method !== 'GET') return;
   const url = new URL(req.url);
-  if (url.origin !== self.location.origin || !url.href.startsWith(ROOT.href)) return;
+  if (url.origin !== sw.location.origin || !url.href.startsWith(ROOT.href)) return;
   // The page itself with any query (?lang=zh) is the same cached index.html.
   const key = req.mode === 'navigate' ? INDEX : url.origin + url.pathname;
   event.respondWith(

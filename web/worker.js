@@ -87,21 +87,29 @@ function errorOf(e) {
   return { message: String(e), en: String(e), zh: String(e), code: 'worker.exception', params: {} };
 }
 
+/** @typedef {import('./pkg/imucal_wasm.js').Outcome} Outcome */
+/** @typedef {Error & {en: string, zh: string, code: string}} NoteError */
+
+/**
+ * An Error in the page's message shape.
+ * @param {string} code
+ * @param {string} en
+ * @param {string} zh
+ * @returns {NoteError}
+ */
+function noteError(code, en, zh) {
+  return Object.assign(new Error(en), { en, zh, code });
+}
+
 function noFile(slot) {
-  const err = new Error(`No file is loaded for "${slot}". Load a log first.`);
-  err.zh = `尚未为“${slot}”载入文件，请先载入日志。`;
-  err.code = 'worker.no_file';
-  return err;
+  return noteError('worker.no_file', `No file is loaded for "${slot}". Load a log first.`, `尚未为“${slot}”载入文件，请先载入日志。`);
 }
 
 /** Why a posted File could not be read, by slot: the next call on that slot says so. */
 const unreadable = new Map();
 
 function unreadableFile(e) {
-  const err = new Error(`The file could not be read: ${e?.message ?? e}`);
-  err.zh = `无法读取文件：${e?.message ?? e}`;
-  err.code = 'worker.unreadable_file';
-  return err;
+  return noteError('worker.unreadable_file', `The file could not be read: ${e?.message ?? e}`, `无法读取文件：${e?.message ?? e}`);
 }
 
 function bytesOf(slot) {
@@ -191,10 +199,7 @@ const ops = {
     const kept = lastFull.get(msg.exp);
     const res = kept && kept.id === msg.of ? kept.res : null;
     if (!res) {
-      const err = new Error('There is no full result to export; run the fit again.');
-      err.zh = '没有可导出的完整结果，请重新运行拟合。';
-      err.code = 'worker.no_result';
-      throw err;
+      throw noteError('worker.no_result', 'There is no full result to export; run the fit again.', '没有可导出的完整结果，请重新运行拟合。');
     }
     return exportText(res, msg.exp, msg.format);
   },
