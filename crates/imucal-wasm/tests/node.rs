@@ -61,7 +61,7 @@ fn simulated_accelerometer_log_is_inspected_and_its_truth_recovered() {
     assert_eq!(get(&info, "format").as_string().unwrap(), "MWLOGV01");
     assert_eq!(num(&info, "fields"), 6.0);
     assert_eq!(get(&info, "value_type").as_string().unwrap(), "single");
-    assert_eq!(Array::from(&get(&info, "marks")).length(), 10);
+    assert_eq!(Array::from(&get(&info, "series.marks")).length(), 10);
     assert!(Array::from(&get(&info, "series.index")).length() <= 500);
 
     // Progress is reported per iteration, starting at iteration 1.
