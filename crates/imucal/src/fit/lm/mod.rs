@@ -277,7 +277,7 @@ pub fn minimize_observed<P: LeastSquares + ?Sized>(
     clamp(bounds, &mut p);
     let normal = problem.accumulate(&p, true);
     let dof = problem.residual_count().saturating_sub(np).max(1) as f64;
-    let lambda = initial_lambda(&normal, np, options.lambda_0, options.damping);
+    let lambda = initial_lambda(&normal, options.lambda_0, options.damping);
     let mut state = State {
         history: vec![Iteration { iteration: 0, cost: normal.cost, lambda, accepted: false }],
         initial_cost: normal.cost,
@@ -384,9 +384,10 @@ fn clamp(bounds: Option<&Bounds>, p: &mut [f64]) {
 }
 
 /// `λ₀` (module docs): `lambda_0` with Marquardt's `D = diag(A)`, `lambda_0 · max diag(A)`
-/// with `D = I`.
-fn initial_lambda(normal: &Normal, np: usize, lambda_0: f64, damping: Damping) -> f64 {
-    let max_diag = (0..np).map(|j| normal.jtj[(j, j)]).fold(0.0, f64::max);
+/// with `D = I`. It reads only the diagonal the normal matrix has: a problem that returns
+/// one of the wrong size stops with `NotFinite` after this, not with a panic here.
+fn initial_lambda(normal: &Normal, lambda_0: f64, damping: Damping) -> f64 {
+    let max_diag = normal.jtj.diagonal().iter().copied().fold(0.0, f64::max);
     match damping {
         Damping::Marquardt => lambda_0,
         Damping::Levenberg => lambda_0 * max_diag.max(f64::MIN_POSITIVE),

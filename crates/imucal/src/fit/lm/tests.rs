@@ -145,6 +145,33 @@ fn bad_inputs_are_errors_and_non_finite_is_an_outcome() {
     assert_eq!(r.iterations, 0);
 }
 
+/// A problem whose normal equations have fewer parameters than it declares.
+struct WrongSize;
+impl LeastSquares for WrongSize {
+    fn params(&self) -> usize {
+        3
+    }
+    fn residual_count(&self) -> usize {
+        5
+    }
+    fn accumulate(&self, _p: &[f64], _want: bool) -> Normal {
+        let mut n = Normal::zeros(2);
+        n.add_row(&[1.0, 2.0], 0.5);
+        n.cost = 0.25;
+        n
+    }
+}
+
+#[test]
+fn normal_equations_of_the_wrong_size_are_not_finite() {
+    for damping in [Damping::Marquardt, Damping::Levenberg] {
+        let o = LmOptions { damping, ..LmOptions::default() };
+        let r = minimize(&WrongSize, &[0.0; 3], None, &o).unwrap();
+        assert_eq!(r.termination, Termination::NotFinite);
+        assert_eq!(r.iterations, 0);
+    }
+}
+
 #[test]
 fn iteration_limit_is_an_outcome() {
     let o = LmOptions { max_iterations: 2, ..LmOptions::default() };
