@@ -136,9 +136,10 @@ async function runFit(exp) {
   setStatus(exp, { key: 'res.running' });
   const t0 = performance.now();
   try {
-    // Kept with the sample's truth and the log's name (state.js, FitResult).
+    // A sample's truth goes with the request, so the core compares the fit with it; the
+    // reply is kept with the log's name (state.js, FitResult).
     const out = /** @type {FitResult} */ (
-      await state.engine.call(exp === 'mag' ? 'fitMag' : 'fitAcc', { slot: exp, request }, {
+      await state.engine.call(exp === 'mag' ? 'fitMag' : 'fitAcc', { slot: exp, request: { ...request, truth: f.truth } }, {
         tag: exp,
         onProgress: (p) => {
           if (gen === state.gen[exp]) setStatus(exp, { progress: p });
@@ -146,7 +147,6 @@ async function runFit(exp) {
       })
     );
     if (gen !== state.gen[exp]) return;
-    out.truth = f.truth;
     out.fileName = f.name;
     state.res[exp] = out;
     clearFitError(exp);

@@ -117,18 +117,14 @@ export function renderFit(exp) {
     body.append(el('details', { class: 'all-params' }, el('summary', { text: t('res.params_h') }), el('div', { class: 'table-wrap' }, pt)));
   }
 
-  // the simulated sample's true values
-  if (out.truth && out.truth.scale) {
-    // The magnetometer is fitted normalised: K × (true field / mean norm) and b in gauss
-    // are what compare with the simulator's truth.
-    const m = exp === 'mag' && res.mean_norm > 0 && out.truth.magnitude > 0 ? out.truth.magnitude / res.mean_norm : 1;
-    const fittedB = exp === 'mag' && res.bias_gauss ? res.bias_gauss : r.bias;
-    const bUnit = exp === 'mag' ? 'gauss' : 'm/s²';
+  // the simulated sample's true values, beside the fit in their units (the core's comparison)
+  if (res.truth) {
+    const c = res.truth;
     const tt = el('table', { class: 'num truth' });
     tt.append(el('caption', { text: t('res.truth_h') }));
-    tt.append(el('thead', {}, row([t('res.axis'), `K ${t('res.truth')}`, `K ${t('res.fitted')}`, `b ${t('res.truth')} (${bUnit})`, `b ${t('res.fitted')} (${bUnit})`], true)));
+    tt.append(el('thead', {}, row([t('res.axis'), `K ${t('res.truth')}`, `K ${t('res.fitted')}`, `b ${t('res.truth')} (${c.bias_unit})`, `b ${t('res.fitted')} (${c.bias_unit})`], true)));
     const b2 = el('tbody');
-    for (let i = 0; i < 3; i++) b2.append(row([el('th', { scope: 'row', text: AXES[i] }), td(fmt(out.truth.scale[i]), `tK${i}`), td(fmt(r.scale[i] * m), `fK${i}`), td(fmt(out.truth.bias[i]), `tb${i}`), td(fmt(fittedB[i]), `fb${i}`)]));
+    for (let i = 0; i < 3; i++) b2.append(row([el('th', { scope: 'row', text: AXES[i] }), td(fmt(c.scale_true[i]), `tK${i}`), td(fmt(c.scale_fitted[i]), `fK${i}`), td(fmt(c.bias_true[i]), `tb${i}`), td(fmt(c.bias_fitted[i]), `fb${i}`)]));
     tt.append(b2);
     body.append(el('div', { class: 'table-wrap truth-wrap' }, tt));
     if (exp === 'mag') body.append(el('p', { class: 'note', text: t('res.truth_mag_note') }));

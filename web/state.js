@@ -18,8 +18,8 @@ import { setLarge } from './dom.js';
  */
 
 /**
- * A fit's reply as the page keeps it, with the sample's truth and the log's name.
- * @typedef {FitReply & {truth: Truth | null, fileName: string}} FitResult
+ * A fit's reply as the page keeps it, with the log's name.
+ * @typedef {FitReply & {fileName: string}} FitResult
  */
 
 /**

@@ -25,7 +25,9 @@ labTest('the page loads with its module, makes no foreign request, and shows the
   const foreign = lab.requests.filter((u) => !u.startsWith(lab.url) && !u.startsWith('data:') && !u.startsWith('blob:'));
   assert.ok(!foreign.length, `requests outside the page's origin: ${foreign.join(', ')}`);
   assert.ok(await page.$('#res-acc .truth-wrap'), 'the simulated sample shows no true values beside the fitted ones');
-  for (const exp of ['acc', 'mag']) {
+  for (const [exp, unit] of [['acc', 'm/s²'], ['mag', 'gauss']]) {
+    const heads = await page.$$eval(`#res-${exp} .truth thead th`, (ths) => ths.map((th) => th.textContent));
+    assert.deepEqual(heads.slice(3), [`b true (${unit})`, `b fitted (${unit})`], `${exp} sample: the bias columns name their unit`);
     for (let i = 0; i < 3; i++) {
       near(await num(page, `#res-${exp} [data-q="fK${i}"]`), await num(page, `#res-${exp} [data-q="tK${i}"]`), 0.01, `${exp} sample: K${i} vs its true value`);
       near(await num(page, `#res-${exp} [data-q="fb${i}"]`), await num(page, `#res-${exp} [data-q="tb${i}"]`), exp === 'acc' ? 0.05 : 0.01, `${exp} sample: b${i} vs its true value`);

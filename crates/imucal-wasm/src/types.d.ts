@@ -619,7 +619,11 @@ px4_params: Array<[string, number]>,
  * Why `px4_params` must not be written to a board (a failing verdict, a model PX4
  * cannot store, raw counts); `None` when they may be.
  */
-px4_unwritable: Note | null, };
+px4_unwritable: Note | null, 
+/**
+ * The fit beside a simulated sample's truth, when the request carried one.
+ */
+truth: TruthComparison | null, };
 
 /**
  * Where the accelerometer's points come from.
@@ -679,7 +683,12 @@ detector: DetectorOptions,
  * (the page plots them). Above it the outcome is a summary with the fitted points
  * alone: at 1e6 points those vectors are most of the time after LM.
  */
-per_point_max: number | null, };
+per_point_max: number | null, 
+/**
+ * A simulated sample's known answer: the outcome then holds the fit beside it
+ * ([`Outcome::truth`](crate::experiment::Outcome::truth)).
+ */
+truth: Truth | null, };
 
 /**
  * What a field, or a group of three, holds.
@@ -791,6 +800,17 @@ magnitude: number,
  * σ of the sensor noise per axis, in the unit of `x`.
  */
 noise: number, };
+
+/**
+ * The fitted `K` and `b` beside a simulated sample's truth, per axis, in the truth's units.
+ * The magnetometer is fitted normalised, so its `K` is compared times (field strength /
+ * mean norm) and its `b` in gauss; the accelerometer's as fitted, at the request's g.
+ */
+export type TruthComparison = { 
+/**
+ * The unit of the biases: `"m/s²"` or `"gauss"`.
+ */
+bias_unit: string, scale_true: [number, number, number], scale_fitted: [number, number, number], bias_true: [number, number, number], bias_fitted: [number, number, number], };
 
 /**
  * How to undo PX4's calibration (see the module docs).

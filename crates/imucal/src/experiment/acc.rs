@@ -173,6 +173,7 @@ pub fn calibrate_acc(
         cost_px4: None,
         px4_params,
         px4_unwritable: None,
+        truth: None,
         report,
     };
     checks::acc(&mut outcome, &raw, request.g, choice.raw_counts);

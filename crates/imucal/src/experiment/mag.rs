@@ -74,6 +74,7 @@ pub fn calibrate_mag(
         cost_px4: Some(cost_px4),
         px4_params,
         px4_unwritable: None,
+        truth: None,
         report,
     };
     checks::mag(&mut outcome, &normalised, mean_norm);

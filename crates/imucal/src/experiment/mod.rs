@@ -43,7 +43,7 @@ pub use fields::FieldChoice;
 pub use file::{calibrate_acc_file, calibrate_mag_file, compare_g_file};
 pub use inspect::{decimate, inspect_loaded, inspect_with, Decimated, Inspection};
 pub use mag::calibrate_mag;
-pub use outcome::{per_point_csv, signal_problem, ExperimentError, Outcome, PerPoint};
+pub use outcome::{per_point_csv, signal_problem, ExperimentError, Outcome, PerPoint, TruthComparison};
 pub use recording::{
     capture_bytes, capture_recording, read_recording, sample, CaptureSummary, Recording, Sample,
 };

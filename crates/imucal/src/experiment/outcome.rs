@@ -20,7 +20,7 @@ use crate::lang::{Bilingual, Note};
 use crate::par;
 use crate::px4::Px4Error;
 use crate::samples::Samples;
-use crate::simulate::SimulateError;
+use crate::simulate::{SimulateError, Truth};
 
 /// Why an experiment could not run. Poor data that can still be fitted is in the report.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -191,9 +191,44 @@ pub struct Outcome {
     /// Why `px4_params` must not be written to a board (a failing verdict, a model PX4
     /// cannot store, raw counts); `None` when they may be.
     pub px4_unwritable: Option<Note>,
+    /// The fit beside a simulated sample's truth, when the request carried one.
+    pub truth: Option<TruthComparison>,
+}
+
+/// The fitted `K` and `b` beside a simulated sample's truth, per axis, in the truth's units.
+/// The magnetometer is fitted normalised, so its `K` is compared times (field strength /
+/// mean norm) and its `b` in gauss; the accelerometer's as fitted, at the request's g.
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
+pub struct TruthComparison {
+    /// The unit of the biases: `"m/s²"` or `"gauss"`.
+    pub bias_unit: &'static str,
+    pub scale_true: [f64; 3],
+    pub scale_fitted: [f64; 3],
+    pub bias_true: [f64; 3],
+    pub bias_fitted: [f64; 3],
 }
 
 impl Outcome {
+    /// This outcome's `K` and `b` beside `truth` ([`TruthComparison`]).
+    pub fn against(&self, truth: &Truth) -> TruthComparison {
+        let r = &self.report;
+        let (bias_unit, rescale, bias_fitted) = match (self.mean_norm, self.bias_gauss) {
+            (Some(mean_norm), Some(bias_gauss)) => {
+                let rescale =
+                    if mean_norm > 0.0 && truth.magnitude > 0.0 { truth.magnitude / mean_norm } else { 1.0 };
+                ("gauss", rescale, bias_gauss)
+            }
+            _ => ("m/s²", 1.0, r.bias),
+        };
+        TruthComparison {
+            bias_unit,
+            scale_true: truth.scale,
+            scale_fitted: r.scale.map(|k| k * rescale),
+            bias_true: truth.bias,
+            bias_fitted,
+        }
+    }
+
     /// The same outcome without its per-point data (a summary), as a caller that limits the
     /// size of what it prints drops them.
     pub fn without_per_point(mut self) -> Outcome {

@@ -13,6 +13,7 @@ use crate::io::input::Loaded;
 use crate::io::ulog::Sensor;
 use crate::lang::Note;
 use crate::px4::{Calibration, Px4Error, Undo};
+use crate::simulate::Truth;
 
 /// Where the accelerometer's points come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, TS)]
@@ -79,6 +80,9 @@ pub struct Request {
     /// (the page plots them). Above it the outcome is a summary with the fitted points
     /// alone: at 1e6 points those vectors are most of the time after LM.
     pub per_point_max: Option<usize>,
+    /// A simulated sample's known answer: the outcome then holds the fit beside it
+    /// ([`Outcome::truth`](crate::experiment::Outcome::truth)).
+    pub truth: Option<Truth>,
 }
 
 impl Default for Request {
@@ -103,6 +107,7 @@ impl Default for Request {
             rate_hz: None,
             detector: DetectorOptions::default(),
             per_point_max: None,
+            truth: None,
         }
     }
 }

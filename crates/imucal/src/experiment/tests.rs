@@ -7,6 +7,7 @@ use nalgebra::Vector3;
 
 use super::*;
 use crate::experiment::checks::distinct_poses;
+use crate::experiment::file::Experiment;
 use crate::fit::{Level, Start};
 use crate::samples::Samples;
 
@@ -120,13 +121,6 @@ fn repeated_poses_are_counted() {
     assert_eq!(distinct_poses(&sphere(5000, 9.8, [1.0; 3], [0.0; 3], 0.003, 10)), None);
 }
 
-/// An experiment: `calibrate_acc` or `calibrate_mag`.
-type Experiment = fn(
-    &Samples,
-    &Request,
-    &mut dyn FnMut(&crate::fit::lm::Iteration) -> ControlFlow<()>,
-) -> Result<Outcome, ExperimentError>;
-
 /// An outcome and the same fit as a summary (`per_point_max` below its point count).
 fn full_and_summary(samples: &Samples, request: &Request, run: Experiment) -> (Outcome, Outcome) {
     let go = |r: &Request| run(samples, r, &mut |_| ControlFlow::Continue(())).unwrap();
@@ -191,4 +185,37 @@ fn a_summary_is_the_same_fit_without_its_per_point_vectors() {
     let (full, summary) = full_and_summary(&Samples::from_vectors(&points), &request, calibrate_acc);
     assert_summary_of(&full, &summary);
     assert_eq!(full.indices, (0..300).collect::<Vec<_>>());
+}
+
+#[test]
+fn a_sample_fitted_with_its_truth_is_compared_in_the_truths_units() {
+    for mag in [false, true] {
+        let sample = crate::experiment::sample(mag, 7).unwrap();
+        // The truth crosses from the page as JSON and back.
+        let json = serde_json::to_string(&sample.truth).unwrap();
+        let truth: crate::simulate::Truth = serde_json::from_str(&json).unwrap();
+        assert_eq!(truth, sample.truth);
+        let loaded = crate::io::input::load(&sample.bytes).unwrap();
+        let request =
+            Request { cal: truth.cal.calibration(), truth: Some(truth.clone()), ..Request::default() };
+        let run = |request: &Request| {
+            let progress = &mut |_: &crate::fit::lm::Iteration| ControlFlow::Continue(());
+            if mag {
+                calibrate_mag_file(&loaded, request, progress)
+            } else {
+                calibrate_acc_file(&loaded, request, progress)
+            }
+            .unwrap()
+        };
+        let (unit, tol_b) = if mag { ("gauss", 0.01) } else { ("m/s²", 0.03) };
+        let outcome = run(&request);
+        let c = outcome.truth.clone().expect("a comparison");
+        assert_eq!((c.bias_unit, c.scale_true, c.bias_true), (unit, truth.scale, truth.bias));
+        for i in 0..3 {
+            assert!((c.scale_fitted[i] / c.scale_true[i] - 1.0).abs() < 0.003, "{mag} {c:?}");
+            assert!((c.bias_fitted[i] - c.bias_true[i]).abs() < tol_b, "{mag} {c:?}");
+        }
+        let without = run(&Request { truth: None, ..request });
+        assert_eq!(without.truth, None);
+    }
 }
