@@ -173,7 +173,7 @@ export function renderFile(slot) {
     warn.textContent = '';
     const list = [...(info?.warnings ?? []), ...(state.warnings[slot] ?? [])];
     if (info && info.kind && !EXPECTED[slot].includes(info.kind)) {
-      list.push(both('kind.mismatch', { kind: t(`kind.${info.kind}`), expected: t(`kind.${slot}`) }));
+      list.push(both('kind.mismatch', { kind: t(`kind.${info.kind}`), expected: t(`kind.${EXPECTED[slot][0]}`) }));
     }
     for (const w of list) warn.append(el('li', { text: pick(w) }));
   }

@@ -7,7 +7,7 @@ import {
   ACC_CAL_ARGS, assert, calibRun, course, courseDataTest, coursePath, draws, haveCourse, idle, labTest, near, notBlank,
   num, openLab, pageChecksTest, refit, screenshot, setFile, text,
   COURSE_FILES, needs,
-  courseAccLog,
+  courseAccLog, labModule,
 } from './helpers.mjs';
 
 let lab;
@@ -114,6 +114,17 @@ labTest('#3 attitude after a sym fit: the fitted matrix, an x axis over the reco
   } finally {
     await refit(page, 'acc', () => page.selectOption('[name="model"]', 'diag'));
   }
+});
+
+labTest('a magnetometer log on the attitude slot is named as such, against the recording the slot expects', async () => {
+  const { page } = lab;
+  await page.click('#tab-g');
+  const mag = (await labModule()).simulate('mag', 3).bytes;
+  await setFile(page, '#file-att', 'mag-sample.bin', mag);
+  await page.waitForFunction(() => /magnetometer/.test(document.getElementById('warn-att-file')?.textContent ?? ''), null, { timeout: 30000 });
+  const warning = await text(page, '#warn-att-file');
+  assert.match(warning, /looks like magnetometer data; this tab expects a slow-rotation recording/, `the attitude slot's warning: ${warning}`);
+  assert.doesNotMatch(warning, /kind\./, `no message key shows through: ${warning}`);
 });
 
 pageChecksTest();
