@@ -6,9 +6,11 @@ import { after, before } from 'node:test';
 import {
   ACC_CAL_ARGS, assert, calibJson, calibRun, course, courseDataTest, coursePath, download, en, firstSentence, fitCount, haveCourse,
   idle, kb, labTest, near, newSample, notBlank, num, openLab, pageChecksTest, printed, refit, screenshot, setFile, text,
-  COURSE_FILES, needs,
+  COURSE_FILES, needs, tempDir,
   courseAccLog,
 } from './helpers.mjs';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
 
 let lab;
 before(async () => {
@@ -63,7 +65,25 @@ labTest('exports: PX4 .params, MATLAB, JSON, CSV of residuals, and a PNG of a pl
   assert.ok(json.report && Array.isArray(json.report.scale), 'JSON export holds the report');
   if (haveCourse) near(json.report.scale[0], 0.9912, 6e-5, 'JSON K_x');
   const csv = await download(page, () => page.click('#res-acc [data-export="csv"]'));
-  assert.ok(csv.bytes.toString().trim().split(/\r?\n/).length >= (haveCourse ? 11 : 7), 'CSV has a header and one line per point');
+  const rows = csv.bytes.toString().trim().split(/\r?\n/).map((line) => line.split(','));
+  assert.deepEqual(rows[0], ['index', 'x', 'y', 'z', 'norm', 'residual_before', 'residual_after'], 'the per-point CSV names its columns as calib --per-point does');
+  assert.equal(rows.length - 1, json.points.length / 3, 'the CSV has one row per fitted point');
+  for (const [i, r] of rows.slice(1).entries()) {
+    const [norm, before, after] = [Number(r[4]), Number(r[5]), Number(r[6])];
+    near(norm, Math.hypot(Number(r[1]), Number(r[2]), Number(r[3])), 1e-9, `row ${i + 1}: norm is ‖(x, y, z)‖`);
+    near(before, norm - 9.8, 1e-9, `row ${i + 1}: residual before is ‖x‖ − g`);
+    near(after, json.report.residuals_after[i], 1e-12, `row ${i + 1}: residual after is the fit's`);
+  }
+  if (haveCourse) {
+    // The same file through calib: the same rows (the residuals to rounding, natively).
+    const out = join(tempDir(), 'per-point.csv');
+    const r = calibRun(['fit', 'acc', coursePath('e_acc1_A.bin'), ...ACC_CAL_ARGS, '--per-point', out]);
+    assert.equal(r.status, 0, `calib fit acc --per-point: ${r.stderr}`);
+    const calibRows = readFileSync(out, 'utf8').trim().split(/\r?\n/).map((line) => line.split(','));
+    assert.equal(calibRows.length, rows.length, 'calib --per-point has as many rows as the page');
+    assert.deepEqual(calibRows.map((r) => r.slice(0, 4)), rows.map((r) => r.slice(0, 4)), 'index, x, y, z as calib writes them');
+    for (const [i, r] of calibRows.slice(1).entries()) near(Number(r[6]), Number(rows[i + 1][6]), 1e-9, `row ${i + 1}: residual after vs calib`);
+  }
   const png = await download(page, () => page.click('button.png[data-canvas="plot-acc-resid"]'));
   assert.ok(png.bytes.subarray(1, 4).toString() === 'PNG' && png.name.endsWith('.png'), 'the PNG export is a PNG file');
 });

@@ -6,7 +6,7 @@ import { after, before } from 'node:test';
 import {
   MAG_CAL, MAG_CAL_ARGS, assert, calibJson, calibRun, course, courseDataTest, coursePath, draws, dropFile, en, firstSentence, fitCount,
   haveCourse, idle, kb, labTest, near, newSample, notBlank, num, openLab, pageChecksTest, pixels, printed, redrawn, screenshot, setFile, text, waitFit,
-  COURSE_FILES, needs,
+  COURSE_FILES, needs, labModule,
 } from './helpers.mjs';
 
 let lab;
@@ -117,6 +117,21 @@ labTest('#11 AccRaw.mat in the magnetometer tab: the verdict first says these lo
   assert.equal(r.status, 0, r.stderr);
   const ref = en(JSON.parse(r.stdout).report.verdict.reason);
   assert.match(firstSentence(ref), /look like accelerometer data/i, `calib fit mag AccRaw.mat says the same first: "${ref}"`);
+});
+
+labTest("a new log after the sample puts the sample's CAL_MAG0_* back to the identity", async () => {
+  const { page } = lab;
+  await page.click('#tab-mag');
+  await newSample(page, 'mag');
+  const value = (name) => page.$eval(`[name="${name}"]`, (i) => Number(/** @type {HTMLInputElement} */ (i).value));
+  assert.notEqual(await value('CAL_MAG0_XOFF'), 0, "the sample fills in the CAL_MAG0_* it was logged with");
+  const module = await labModule();
+  const since = await fitCount(page, 'mag');
+  await setFile(page, '#file-mag', 'another-mag.bin', module.simulate('mag', 9).bytes);
+  await waitFit(page, 'mag', 'another-mag.bin', { since });
+  for (const f of module.calFields('mag')) {
+    assert.equal(await value(f.name), f.identity, `${f.name} is back to ${f.identity} for a log that came with no calibration`);
+  }
 });
 
 pageChecksTest();
