@@ -126,7 +126,7 @@ impl Format {
 /// A DataFlash log: the formats by type and the messages of the types the lab reads.
 #[derive(Debug, Clone)]
 pub struct DataFlash<'a> {
-    /// By type byte (256 entries; a list rather than a map, for the module's size).
+    /// Indexed by the type byte (256 entries).
     pub formats: Vec<Option<Format>>,
     /// (type, body) of every message, in order (the body as a slice of the input).
     pub messages: Vec<(u8, &'a [u8])>,

@@ -293,11 +293,8 @@ fn parse_line(line_no: usize, line: &str) -> Result<Option<Line<'_>>, ParamsErro
             .ok_or_else(|| bad(cells[4]))?;
         return Ok(Some((cells[2], cells[3], Some(ty))));
     }
-    // `param show`: flags (x, +, *), the name, "[index,used]", then " : value". Split at the
-    // first ':' and check its spaces rather than searching for " : ": the only substring
-    // search in the module, whose two-way searcher was 1 KB of it.
-    let param_show = t.split_once(':').filter(|(left, value)| left.ends_with(' ') && value.starts_with(' '));
-    if let Some((left, value)) = param_show {
+    // `param show`: flags (x, +, *), the name, "[index,used]", then " : value".
+    if let Some((left, value)) = t.split_once(" : ") {
         let names: Vec<&str> = left
             .split_whitespace()
             .filter(|w| !matches!(*w, "x" | "+" | "*") && !w.starts_with('['))

@@ -47,6 +47,8 @@
 //! assert_eq!((params[0].name.as_str(), params[0].value), ("CAL_ACC0_XOFF", -0.006));
 //! ```
 
+use std::collections::BTreeMap;
+
 use serde::Serialize;
 use ts_rs::TS;
 
@@ -186,9 +188,8 @@ pub struct ParamDownload {
     count: Option<u16>,
     /// By index: the last reply.
     values: Vec<Option<ParamValue>>,
-    /// Replies outside the list, by name.
-    /// Sorted by name, one per name (a `Vec`: a handful at most, and no map code in the module).
-    extra: Vec<ParamValue>,
+    /// Replies outside the list, the last one per name.
+    extra: BTreeMap<[u8; 16], ParamValue>,
     received: usize,
     duplicates: usize,
     rereads: usize,
@@ -222,7 +223,7 @@ impl ParamDownload {
             started: false,
             count: None,
             values: Vec::new(),
-            extra: Vec::new(),
+            extra: BTreeMap::new(),
             received: 0,
             duplicates: 0,
             rereads: 0,
@@ -308,14 +309,7 @@ impl ParamDownload {
     }
 
     fn keep_extra(&mut self, v: &ParamValue) {
-        match self.extra.binary_search_by(|e| e.param_id.0.cmp(&v.param_id.0)) {
-            Ok(i) => {
-                if let Some(e) = self.extra.get_mut(i) {
-                    *e = *v;
-                }
-            }
-            Err(i) => self.extra.insert(i, *v),
-        }
+        self.extra.insert(v.param_id.0, *v);
     }
 
     /// What to send at time `now_ms` (call it often, e.g. every 100 ms): nothing while
@@ -426,7 +420,7 @@ impl ParamDownload {
     /// index order, then those outside it by name.
     pub fn params(&self) -> Vec<BoardParam> {
         let encoding = self.encoding();
-        self.values.iter().flatten().chain(&self.extra).map(|v| BoardParam::of(v, encoding)).collect()
+        self.values.iter().flatten().chain(self.extra.values()).map(|v| BoardParam::of(v, encoding)).collect()
     }
 }
 
