@@ -26,7 +26,7 @@ ROOT = next(
     (a for a in sys.argv[1:] if not a.startswith("-")),
     os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "crates", "imucal", "src"),
 )
-ORDER = ["lang", "par", "samples", "mavlink", "io", "capture", "fit", "px4", "ardupilot", "attitude", "simulate", "experiment", "exercise"]
+ORDER = ["lang", "par", "samples", "mavlink", "io", "capture", "fit", "px4", "ardupilot", "attitude", "noise", "simulate", "experiment", "exercise"]
 SHARED = {"lang", "par", "samples"}
 
 

@@ -27,7 +27,7 @@
 //! | [`io`] | bytes → [`Samples`]: `mwlog`, `matfile`, `csv`, `params`, `tlog`, `input` (detection) |
 //! | [`capture`] | feature points (logged, detected), the acc and mag capture machines, the live session, the stream choice, the `.bin` writer |
 //! | [`fit`] | `model`, `lm`, `ellipsoid` (the closed-form start), the report, identifiability, coverage, verdict, the fit |
-//! | [`px4`], [`attitude`] | PX4's calibration (undo, export); pitch and roll under a fitted model |
+//! | [`px4`], [`attitude`], [`noise`] | PX4's calibration (undo, export); pitch and roll under a fitted model; the Allan deviation and the noise figures of a still recording |
 //! | [`simulate`] | synthetic logs and sessions with a known truth, and the one seeded [`Rng`](simulate::Rng) |
 //! | [`experiment`] | the course's experiments and their checks: bytes in, plain data out |
 //! | [`exercise`] | exercises for a course website: the task, each student's data, the answers checked |
@@ -56,6 +56,7 @@ pub mod fit;
 
 pub mod ardupilot;
 pub mod attitude;
+pub mod noise;
 pub mod px4;
 
 pub mod simulate;

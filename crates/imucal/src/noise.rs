@@ -1,0 +1,336 @@
+//! A sensor's noise from a still recording: the overlapping Allan deviation of one axis and
+//! the noise figures read off its slopes (IEEE Std 952-1997, Annex C; El-Sheimy, Hou and
+//! Niu, "Analysis and Modeling of Inertial Sensors Using Allan Variance", 2008).
+//!
+//! For `n` values `ω_k` of a rate (or an acceleration) sampled every `τ₀`, with the
+//! integrated signal `θ_0 = 0`, `θ_{k+1} = θ_k + τ₀ ω_k` (`n + 1` values), the overlapping
+//! Allan variance at the cluster time `τ = m τ₀` is
+//!
+//! ```text
+//! σ²(τ) = Σ_{k=0}^{n−2m} (θ_{k+2m} − 2 θ_{k+m} + θ_k)² / (2 τ² (n + 1 − 2m))
+//! ```
+//!
+//! (allantools' `oadev` on frequency data, which `tests/noise.rs` checks it against). Its
+//! relative uncertainty is about `u = 1 / √(2 (n/m − 1))`, so `m` goes up to `n / 9` at
+//! most (four clusters, 35 %). Three noises make the three slopes of a log-log plot, and
+//! their variances add:
+//!
+//! ```text
+//! σ²(τ) = N² / τ  +  (2 ln 2 / π) B²  +  K² τ / 3
+//! ```
+//!
+//! - white noise, slope −½: `N` (unit/√Hz, `σ` of the −½ line at `τ = 1 s`): angle random
+//!   walk for a gyroscope, velocity random walk for an accelerometer;
+//! - bias instability, slope 0: `B` (unit), the flat part over `√(2 ln 2 / π)` ≈ 0.664;
+//! - rate random walk, slope +½: `K` (unit/s/√Hz, the +½ line at `τ = 3 s`).
+//!
+//! The model is linear in `N²`, `B²`, `K²`, so they are fitted by weighted least squares to
+//! the whole curve, each point weighted by `1 / (2 u σ²)²` (the variance's own uncertainty),
+//! none negative (the lowest cost over the subsets of terms). A single point's local slope is
+//! too noisy where clusters are few (the one-point reading of MATLAB's "Inertial Sensor Noise
+//! Analysis Using Allan Variance" scatters by ±15 % for a random walk); the fit uses them all.
+//! The weights are refitted from the model's own σ² (weights from the curve favour the
+//! points that fell low). A figure is reported only when its coefficient is at least three
+//! times its standard error: a curve without that region (white noise alone has no +½ part)
+//! says nothing of it. The overlapping points are not independent, so that error is a
+//! floor: over seeds, a random walk of an hour's still recording scatters by about 5 %.
+
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+use ts_rs::TS;
+
+use crate::lang::Bilingual;
+
+/// Cluster sizes `m` per decade, log-spaced (each `m` once).
+pub const POINTS_PER_DECADE: usize = 10;
+/// The fewest clusters a point of the curve averages (`n / m ≥ 9`).
+const MIN_CLUSTERS: usize = 9;
+
+/// Why there is no Allan deviation.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NoiseError {
+    /// Too short for the shortest curve (two cluster sizes of at least nine clusters each).
+    #[error("{samples} samples are too few for an Allan deviation; record at least {needed} (a still period of several minutes)")]
+    TooFew { samples: usize, needed: usize },
+    /// A value is NaN or infinite.
+    #[error("sample {index} is not a finite number; the recording is damaged there")]
+    NotFinite { index: usize },
+    /// The sample rate is not a positive number.
+    #[error("the sample rate {rate_hz} Hz is not a positive number")]
+    BadRate { rate_hz: f64 },
+}
+
+impl Bilingual for NoiseError {
+    fn zh(&self) -> String {
+        match self {
+            NoiseError::TooFew { samples, needed } => {
+                format!("{samples} 个样本太少，无法计算 Allan 方差；请至少记录 {needed} 个（静止数分钟）")
+            }
+            NoiseError::NotFinite { index } => format!("第 {index} 个样本不是有限数；记录在此处已损坏"),
+            NoiseError::BadRate { rate_hz } => format!("采样率 {rate_hz} Hz 不是正数"),
+        }
+    }
+
+    fn code(&self) -> &'static str {
+        match self {
+            NoiseError::TooFew { .. } => "noise.too_few",
+            NoiseError::NotFinite { .. } => "noise.not_finite",
+            NoiseError::BadRate { .. } => "noise.bad_rate",
+        }
+    }
+
+    fn params(&self) -> crate::lang::Params {
+        match self {
+            NoiseError::TooFew { samples, needed } => {
+                crate::params! {"samples" => *samples, "needed" => *needed}
+            }
+            NoiseError::NotFinite { index } => crate::params! {"index" => *index},
+            NoiseError::BadRate { rate_hz } => crate::params! {"rate_hz" => *rate_hz},
+        }
+    }
+}
+
+/// The overlapping Allan deviation of one axis at log-spaced cluster times.
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
+pub struct AllanCurve {
+    /// Cluster times `τ = m τ₀` (s), increasing.
+    pub tau_s: Vec<f64>,
+    /// `σ(τ)`, in the unit of the samples.
+    pub deviation: Vec<f64>,
+    /// The estimate's relative uncertainty, `1 / √(2 (n/m − 1))`.
+    pub uncertainty: Vec<f64>,
+}
+
+/// The noise figures of one axis ([module docs](self)); `None` where the curve shows no
+/// such noise.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
+pub struct NoiseFigures {
+    /// `N` (unit/√Hz): the −½ line at 1 s.
+    pub white: Option<f64>,
+    /// `B` (unit): the flat part over 0.664.
+    pub bias_instability: Option<f64>,
+    /// `K` (unit/s/√Hz): the +½ line at 3 s.
+    pub random_walk: Option<f64>,
+}
+
+/// `√(2 ln 2 / π)`: the flat part of the curve over the bias instability.
+const BIAS_INSTABILITY_FACTOR: f64 = 0.664_282_6;
+
+/// The overlapping Allan deviation of `values` sampled at `rate_hz`, at
+/// [`POINTS_PER_DECADE`] cluster sizes a decade from one sample up to `n / 9`.
+pub fn allan_deviation(values: &[f64], rate_hz: f64) -> Result<AllanCurve, NoiseError> {
+    if !(rate_hz.is_finite() && rate_hz > 0.0) {
+        return Err(NoiseError::BadRate { rate_hz });
+    }
+    if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+        return Err(NoiseError::NotFinite { index });
+    }
+    let n = values.len();
+    let sizes = cluster_sizes(n);
+    if sizes.len() < 2 {
+        return Err(NoiseError::TooFew { samples: n, needed: 2 * MIN_CLUSTERS });
+    }
+    let tau0 = 1.0 / rate_hz;
+    // The mean changes no second difference; without it an accelerometer's 9.8 m/s² would
+    // integrate to a θ whose differences lose the noise to rounding.
+    let mean = values.iter().sum::<f64>() / n as f64;
+    let mut theta = Vec::with_capacity(n + 1);
+    theta.push(0.0);
+    let mut sum = 0.0;
+    for v in values {
+        sum += (v - mean) * tau0;
+        theta.push(sum);
+    }
+    let mut curve = AllanCurve { tau_s: Vec::new(), deviation: Vec::new(), uncertainty: Vec::new() };
+    for m in sizes {
+        let terms = n + 1 - 2 * m;
+        let squares: f64 = (0..terms)
+            .map(|k| {
+                let d = theta[k + 2 * m] - 2.0 * theta[k + m] + theta[k];
+                d * d
+            })
+            .sum();
+        let tau = m as f64 * tau0;
+        curve.tau_s.push(tau);
+        curve.deviation.push((squares / (2.0 * tau * tau * terms as f64)).sqrt());
+        curve.uncertainty.push(1.0 / (2.0 * (n as f64 / m as f64 - 1.0)).sqrt());
+    }
+    Ok(curve)
+}
+
+/// Log-spaced cluster sizes from 1 to `n / MIN_CLUSTERS`, each once.
+fn cluster_sizes(n: usize) -> Vec<usize> {
+    let largest = n / MIN_CLUSTERS;
+    let mut sizes: Vec<usize> = Vec::new();
+    let mut i = 0;
+    loop {
+        let m = 10f64.powf(i as f64 / POINTS_PER_DECADE as f64).round() as usize;
+        if m > largest {
+            break;
+        }
+        if sizes.last() != Some(&m) {
+            sizes.push(m);
+        }
+        i += 1;
+    }
+    sizes
+}
+
+/// The noise figures fitted to `curve` ([module docs](self)).
+pub fn noise_figures(curve: &AllanCurve) -> NoiseFigures {
+    let none = NoiseFigures { white: None, bias_instability: None, random_walk: None };
+    let points: Vec<([f64; 3], f64, f64)> = (0..curve.tau_s.len())
+        .filter(|&i| curve.deviation[i] > 0.0)
+        .map(|i| {
+            let tau = curve.tau_s[i];
+            ([1.0 / tau, 1.0, tau], curve.deviation[i].powi(2), curve.uncertainty[i])
+        })
+        .collect();
+    let mut fitted: Vec<f64> = points.iter().map(|p| p.1).collect();
+    let mut best = None;
+    for _ in 0..4 {
+        let rows: Vec<Row> =
+            points.iter().zip(&fitted).map(|(p, v)| (p.0, p.1, (2.0 * p.2 * v).powi(-2))).collect();
+        let Some(fit) = best_fit(&rows) else { return none };
+        fitted = points
+            .iter()
+            .map(|p| (0..3).map(|j| fit.0[j] * p.0[j]).sum::<f64>().max(f64::MIN_POSITIVE))
+            .collect();
+        best = Some(fit);
+    }
+    let Some((coefficients, variances)) = best else { return none };
+    // σ² terms N²/τ, (2 ln 2/π) B², K²τ/3: each figure is √(its coefficient × factor), given
+    // when the coefficient is at least three times its standard error.
+    let factors = [1.0, 1.0 / (BIAS_INSTABILITY_FACTOR * BIAS_INSTABILITY_FACTOR), 3.0];
+    let figure = |j: usize| {
+        let c: f64 = coefficients[j];
+        (c > 0.0 && c >= 3.0 * variances[j].sqrt()).then(|| (c * factors[j]).sqrt())
+    };
+    NoiseFigures { white: figure(0), bias_instability: figure(1), random_walk: figure(2) }
+}
+
+/// A point of the fit: the terms' values `[1/τ, 1, τ]`, `σ²` and its weight.
+type Row = ([f64; 3], f64, f64);
+
+/// The weighted least-squares fit of `σ² = a/τ + c + dτ` with `a, c, d ≥ 0`: the coefficients
+/// and their variances (zero for a term left out), or `None` when no subset can be fitted.
+fn best_fit(rows: &[Row]) -> Option<([f64; 3], [f64; 3])> {
+    (1..8u8)
+        .filter_map(|terms| fit_terms(rows, terms))
+        .filter(|(c, _, _)| c.iter().all(|v| *v >= 0.0))
+        .min_by(|a, b| a.2.total_cmp(&b.2))
+        .map(|(c, v, _)| (c, v))
+}
+
+/// The weighted fit of the terms in the bit set `terms` (1: a/τ, 2: c, 4: dτ): coefficients,
+/// their variances (scaled by the reduced χ²) and the weighted cost.
+fn fit_terms(rows: &[Row], terms: u8) -> Option<([f64; 3], [f64; 3], f64)> {
+    let used: Vec<usize> = (0..3).filter(|j| terms & (1 << j) != 0).collect();
+    let p = used.len();
+    if rows.len() <= p {
+        return None;
+    }
+    let mut a = DMatrix::<f64>::zeros(p, p);
+    let mut g = DVector::<f64>::zeros(p);
+    for (x, y, w) in rows {
+        for (r, &jr) in used.iter().enumerate() {
+            g[r] += w * x[jr] * y;
+            for (c, &jc) in used.iter().enumerate() {
+                a[(r, c)] += w * x[jr] * x[jc];
+            }
+        }
+    }
+    let inverse = a.try_inverse()?;
+    let solution = &inverse * g;
+    let cost: f64 = rows
+        .iter()
+        .map(|(x, y, w)| {
+            w * (y - used.iter().enumerate().map(|(r, &j)| solution[r] * x[j]).sum::<f64>()).powi(2)
+        })
+        .sum();
+    let chi2 = cost / (rows.len() - p) as f64;
+    let (mut coefficients, mut variances) = ([0.0; 3], [0.0; 3]);
+    for (r, &j) in used.iter().enumerate() {
+        coefficients[j] = solution[r];
+        variances[j] = inverse[(r, r)] * chi2;
+    }
+    Some((coefficients, variances, cost))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulate::Rng;
+
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    const RATE: f64 = 100.0;
+
+    /// White noise of density `n` (unit/√Hz) plus a rate random walk of density `k`.
+    fn still(samples: usize, n: f64, k: f64, seed: u64) -> Vec<f64> {
+        let mut rng = Rng::new(seed);
+        let tau0 = 1.0 / RATE;
+        let mut bias = 0.0;
+        (0..samples)
+            .map(|_| {
+                bias += k * tau0.sqrt() * rng.normal();
+                n / tau0.sqrt() * rng.normal() + bias
+            })
+            .collect()
+    }
+
+    fn within(found: Option<f64>, truth: f64, tolerance: f64, what: &str) {
+        let f = found.unwrap_or_else(|| panic!("no {what}"));
+        assert!((f / truth - 1.0).abs() < tolerance, "{what}: {f} against {truth}");
+    }
+
+    #[test]
+    fn white_noise_alone_gives_its_density_and_no_random_walk() {
+        let curve = allan_deviation(&still(200_000, 0.002, 0.0, 1), RATE).unwrap();
+        let figures = noise_figures(&curve);
+        within(figures.white, 0.002, 0.10, "white noise");
+        assert_eq!(figures.random_walk, None, "white noise has no +½ region: {figures:?}");
+        assert_eq!(figures.bias_instability, None, "nor a flat one: {figures:?}");
+    }
+
+    #[test]
+    fn white_noise_and_a_random_walk_are_read_apart() {
+        let curve = allan_deviation(&still(400_000, 0.002, 0.0005, 2), RATE).unwrap();
+        let figures = noise_figures(&curve);
+        within(figures.white, 0.002, 0.10, "white noise");
+        within(figures.random_walk, 0.0005, 0.10, "random walk");
+    }
+
+    #[test]
+    fn the_curve_spans_one_sample_to_a_ninth_of_the_recording() {
+        let curve = allan_deviation(&still(10_000, 0.01, 0.0, 3), RATE).unwrap();
+        assert_eq!(curve.tau_s[0], 1.0 / RATE);
+        assert!(*curve.tau_s.last().unwrap() <= 10_000.0 / 9.0 / RATE);
+        assert!(curve.tau_s.windows(2).all(|w| w[1] > w[0]));
+        assert_eq!(curve.tau_s.len(), curve.deviation.len());
+        assert!(curve.uncertainty.iter().all(|u| *u > 0.0 && *u < 0.4));
+    }
+
+    #[test]
+    fn bad_input_is_named() {
+        assert_eq!(allan_deviation(&[0.0; 17], RATE), Err(NoiseError::TooFew { samples: 17, needed: 18 }));
+        assert!(allan_deviation(&[0.0; 18], RATE).is_ok());
+        let mut v = vec![0.0; 100];
+        v[40] = f64::NAN;
+        assert_eq!(allan_deviation(&v, RATE), Err(NoiseError::NotFinite { index: 40 }));
+        assert_eq!(allan_deviation(&[0.0; 100], 0.0).unwrap_err().code(), "noise.bad_rate");
+        assert_eq!(allan_deviation(&[0.0; 100], f64::NAN).unwrap_err().code(), "noise.bad_rate");
+        assert!(NoiseError::TooFew { samples: 3, needed: 18 }.zh().contains('3'));
+    }
+
+    #[test]
+    fn a_constant_signal_has_no_figures() {
+        let curve = allan_deviation(&[1.5; 1000], RATE).unwrap();
+        assert!(curve.deviation.iter().all(|d| *d < 1e-12));
+        assert_eq!(
+            noise_figures(&curve),
+            NoiseFigures { white: None, bias_instability: None, random_walk: None }
+        );
+    }
+}
