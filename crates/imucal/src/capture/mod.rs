@@ -2,6 +2,8 @@
 //! in a stream, and the live capture that makes them, fed one sample at a time. The page
 //! (from a serial stream), `calib capture` and the tests all drive the same machines.
 //!
+//! - `still.rs`: the still intervals of a continuous recording ([`still_intervals`], imu_tk's
+//!   rule);
 //! - `board.rs`: the board's parameters in a MAVLink recording ([`recording_params`],
 //!   [`read_param_file`]: a `.params` file or a recording);
 //! - `points.rs`: a [`FeaturePoint`], and the ones logged in rows 4–6 ([`logged_points`]);
@@ -27,6 +29,7 @@ mod link;
 mod live;
 mod mag;
 mod points;
+mod still;
 mod stream;
 mod write;
 
@@ -38,5 +41,6 @@ pub use link::{calibration_names, BoardError, BoardLink, BoardStatus, PlanRow};
 pub use live::{LiveEvent, LiveSession, LiveStatus, Sensor};
 pub use mag::{Face, MagCapture, MagCaptureOptions, MagEvent, MagSample};
 pub use points::{logged_points, nonzero_records, FeaturePoint, LOGGED_POINT_FIELD};
+pub use still::{initial_variance_norm, still_intervals, variance_norm, StillInterval, StillRule};
 pub use stream::{StreamChoice, StreamStep};
 pub use write::write_log;
