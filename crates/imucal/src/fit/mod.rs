@@ -42,6 +42,7 @@ use std::ops::ControlFlow;
 use nalgebra::{DMatrix, Vector3};
 
 pub mod ellipsoid;
+pub mod gyro;
 pub mod lm;
 pub mod model;
 
