@@ -10,6 +10,8 @@
 //!   the bias in normalised units and in gauss, and PX4's own calibration for comparison.
 //! - [`attitude`]: pitch and roll of a slow-rotation recording under a fitted model;
 //!   [`compare_attitude`]: the g = 9.8 and g = 1 fits applied to it, and how far apart.
+//! - [`calibrate_imu`]: the whole IMU from a recording of still poses and turns: the still
+//!   intervals, the accelerometer on them, the gyroscope between them (imu_tk's procedure).
 //! - [`capture_recording`]: the live capture ([`crate::capture::LiveSession`]) run over a
 //!   recorded `.tlog`, so `calib capture` and the page capture the same points.
 //!
@@ -23,7 +25,7 @@
 //! noise, offsets, repeated poses, the link), `acc.rs`, `mag.rs`, `compare.rs` (g
 //! comparison and attitude), `inspect.rs`, `recording.rs` (built-in samples, MAVLink
 //! recordings, capture over one), `file.rs` (the experiments on a loaded file, with its
-//! notes). Each file uses only those listed before it.
+//! notes), `gyro.rs` (the whole IMU). Each file uses only those listed before it.
 
 mod acc;
 mod board;
@@ -31,6 +33,7 @@ mod checks;
 mod compare;
 mod fields;
 mod file;
+mod gyro;
 mod inspect;
 mod mag;
 mod outcome;
@@ -41,6 +44,7 @@ pub use acc::calibrate_acc;
 pub use compare::{attitude, compare_attitude, compare_g, AttitudeComparison, AttitudeSeries, Comparison};
 pub use fields::FieldChoice;
 pub use file::{calibrate_acc_file, calibrate_mag_file, compare_g_file};
+pub use gyro::{calibrate_imu, GyroOutcome, GyroRequest};
 pub use inspect::{decimate, inspect_loaded, inspect_with, Decimated, Inspection};
 pub use mag::calibrate_mag;
 pub use outcome::{per_point_csv, signal_problem, ExperimentError, Outcome, PerPoint, TruthComparison};

@@ -62,6 +62,12 @@ impl GyroModel {
         }
     }
 
+    /// The model's values in [`GYRO_PARAMS`]' order (the bias whole, not a correction).
+    pub fn values(&self) -> [f64; 12] {
+        let (t, k, b) = (self.transform, self.scale, self.bias);
+        [t[0][1], t[0][2], t[1][0], t[1][2], t[2][0], t[2][1], k[0], k[1], k[2], b[0], b[1], b[2]]
+    }
+
     /// `T K`.
     fn matrix(&self) -> Matrix3<f64> {
         Matrix3::from_fn(|r, c| self.transform[r][c] * self.scale[c])
@@ -284,21 +290,13 @@ fn rk4_step(q: &Vector4<f64>, w0: &Vector3<f64>, w1: &Vector3<f64>, dt: f64) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::simulate::Rng;
+    use crate::simulate::{gyro_truth as truth, Rng};
     use nalgebra::{Rotation3, Unit};
 
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
 
     const RATE: f64 = 100.0;
-
-    fn truth() -> GyroModel {
-        GyroModel {
-            transform: [[1.0, 0.012, -0.008], [0.005, 1.0, 0.01], [-0.015, 0.007, 1.0]],
-            scale: [1.02, 0.985, 1.01],
-            bias: [0.011, -0.023, 0.006],
-        }
-    }
 
     /// `count` turns of 60–150° about random axes, 1 s each with a smooth speed profile;
     /// raw rates with noise `sigma` (rad/s) under `truth`, gravity seen exactly.
@@ -341,18 +339,7 @@ mod tests {
     fn a_simulated_session_gives_back_its_gyroscope_within_3_sigma() {
         let turns = session(14, 0.003, 7);
         let fit = fit_gyro(&turns, RATE, Vector3::from(truth().bias), false, &LmOptions::default()).unwrap();
-        let t = truth();
-        let want = [
-            t.transform[0][1],
-            t.transform[0][2],
-            t.transform[1][0],
-            t.transform[1][2],
-            t.transform[2][0],
-            t.transform[2][1],
-            t.scale[0],
-            t.scale[1],
-            t.scale[2],
-        ];
+        let want = truth().values();
         for (i, name) in fit.param_names.iter().enumerate() {
             let s = fit.sigma[i].expect("σ");
             assert!(

@@ -43,6 +43,7 @@
 
 mod acc;
 mod board;
+mod imu;
 mod mag;
 mod rng;
 mod session;
@@ -51,6 +52,7 @@ mod truth;
 
 pub use acc::{simulate_acc, AccSimOptions, COURSE_POSES};
 pub use board::{BoardOptions, SimBoard};
+pub use imu::{gyro_truth, simulate_imu, ImuSession, ImuSimOptions};
 pub use mag::{simulate_mag, MagSimOptions};
 pub use rng::Rng;
 pub use session::{board_params, session_tlog};

@@ -1,0 +1,188 @@
+//! The whole IMU from one continuous recording of still poses and turns between them:
+//! imu_tk's procedure ([`crate::capture::still_intervals`], [`crate::fit::gyro`]).
+//!
+//! 1. For each threshold multiple 2, 3, …, 10 of the initial still period's variance, the
+//!    still intervals; of those with at least [`GyroRequest::interval_samples`] records, the
+//!    first that many are the accelerometer's points, fitted to `g` (the course's
+//!    `‖T K (x + b)‖ = g`). The multiple whose fit costs least is kept (imu_tk's rule), among
+//!    those with at least [`MIN_TURNS`] + 1 intervals.
+//! 2. The gravity direction of each kept interval is the mean of its calibrated samples.
+//! 3. The gyroscope's bias is `−mean x` over all still records; the turns between
+//!    consecutive intervals are fitted ([`fit_gyro`]).
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use ts_rs::TS;
+
+use crate::capture::{initial_variance_norm, still_intervals, StillInterval, StillRule};
+use crate::fit::gyro::{fit_gyro, GyroError, GyroFit, GyroTurn, MIN_TURNS};
+use crate::fit::lm::LmOptions;
+use crate::fit::model::ModelKind;
+use crate::fit::{fit, FitOptions, FitReport, Start};
+
+/// How the whole IMU is calibrated.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
+#[serde(default)]
+pub struct GyroRequest {
+    /// Target norm of the accelerometer (m/s²).
+    pub g: f64,
+    /// The accelerometer's model.
+    pub model: ModelKind,
+    pub still: StillRule,
+    /// Threshold multiples tried (imu_tk: 2 to 10).
+    pub multiples: Vec<f64>,
+    /// Records of each interval fitted as the accelerometer's points (imu_tk: 100); shorter
+    /// intervals are left out.
+    pub interval_samples: usize,
+    /// Also fit a correction of the still bias.
+    pub fit_bias: bool,
+}
+
+impl Default for GyroRequest {
+    fn default() -> Self {
+        GyroRequest {
+            g: 9.80665,
+            model: ModelKind::Diag,
+            still: StillRule::default(),
+            multiples: (2..=10).map(f64::from).collect(),
+            interval_samples: 100,
+            fit_bias: false,
+        }
+    }
+}
+
+/// The whole IMU's calibration.
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
+pub struct GyroOutcome {
+    /// The threshold multiple kept, and the still intervals it gave (those used: long enough).
+    pub multiple: f64,
+    pub intervals: Vec<StillInterval>,
+    /// The accelerometer's fit on the intervals' first records.
+    pub acc: FitReport,
+    pub gyro: GyroFit,
+    /// PX4 stores the gyroscope's offsets only (`CAL_GYRO0_{X,Y,Z}OFF`, rad/s, subtracted):
+    /// `−b`. Its scale and misalignment are for the report.
+    pub px4_params: Vec<(String, f64)>,
+}
+
+/// The whole IMU from synchronous accelerometer and gyroscope records at `rate_hz`.
+pub fn calibrate_imu(
+    acc: &[Vector3<f64>],
+    gyro: &[Vector3<f64>],
+    rate_hz: f64,
+    request: &GyroRequest,
+) -> Result<GyroOutcome, GyroError> {
+    let records = acc.len().min(gyro.len());
+    let (acc, gyro) = (&acc[..records], &gyro[..records]);
+    let scale = initial_variance_norm(acc, rate_hz, &request.still);
+    let best = request
+        .multiples
+        .iter()
+        .filter_map(|&multiple| {
+            let intervals: Vec<StillInterval> = still_intervals(acc, multiple * scale, &request.still)
+                .into_iter()
+                .filter(|i| i.len() >= request.interval_samples)
+                .collect();
+            if intervals.len() < MIN_TURNS + 1 {
+                return None;
+            }
+            let points: Vec<Vector3<f64>> = intervals
+                .iter()
+                .flat_map(|i| acc[i.start..i.start + request.interval_samples].iter().copied())
+                .collect();
+            let options = FitOptions {
+                model: request.model,
+                target: request.g,
+                start: Start::ClosedForm,
+                per_point: false,
+                ..FitOptions::default()
+            };
+            fit(&points, &options).ok().map(|report| (multiple, intervals, report))
+        })
+        .min_by(|a, b| a.2.cost_after.total_cmp(&b.2.cost_after));
+    let Some((multiple, intervals, acc_fit)) = best else {
+        let found =
+            request.multiples.iter().map(|m| still_intervals(acc, m * scale, &request.still).len()).max();
+        return Err(GyroError::TooFewTurns {
+            turns: found.unwrap_or(0).saturating_sub(1),
+            needed: MIN_TURNS,
+        });
+    };
+    let matrix = nalgebra::Matrix3::from_fn(|r, c| acc_fit.matrix[r][c]);
+    let b = Vector3::from(acc_fit.bias);
+    let direction = |i: &StillInterval| {
+        let sum: Vector3<f64> = acc[i.start..=i.end].iter().map(|x| matrix * (x + b)).sum();
+        sum.normalize()
+    };
+    let still: Vec<&Vector3<f64>> = intervals.iter().flat_map(|i| &gyro[i.start..=i.end]).collect();
+    let bias = -still.iter().copied().sum::<Vector3<f64>>() / still.len() as f64;
+    let turns: Vec<GyroTurn> = intervals
+        .windows(2)
+        .map(|w| GyroTurn {
+            before: direction(&w[0]),
+            after: direction(&w[1]),
+            rates: gyro[w[0].end..w[1].start].to_vec(),
+        })
+        .collect();
+    let gyro_fit = fit_gyro(&turns, rate_hz, bias, request.fit_bias, &LmOptions::default())?;
+    let px4_params = ["X", "Y", "Z"]
+        .iter()
+        .zip(gyro_fit.model.bias)
+        .map(|(axis, b)| (format!("CAL_GYRO0_{axis}OFF"), -b))
+        .collect();
+    Ok(GyroOutcome { multiple, intervals, acc: acc_fit, gyro: gyro_fit, px4_params })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulate::{simulate_imu, ImuSimOptions};
+
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn a_simulated_session_gives_back_both_sensors() {
+        let session = simulate_imu(3, &ImuSimOptions::default());
+        let out =
+            calibrate_imu(&session.acc, &session.gyro, session.rate_hz, &GyroRequest::default()).unwrap();
+        assert_eq!(
+            out.intervals.len(),
+            session.still.len(),
+            "{:?} against {:?}",
+            out.intervals,
+            session.still
+        );
+        for i in 0..3 {
+            assert!(
+                (out.acc.scale[i] / session.acc_scale[i] - 1.0).abs() < 2e-3,
+                "K{i}: {:?}",
+                out.acc.scale
+            );
+            assert!((out.acc.bias[i] - session.acc_bias[i]).abs() < 0.02, "b{i}: {:?}", out.acc.bias);
+        }
+        let truth = session.gyro_truth;
+        let fitted = &out.gyro;
+        let want = truth.values();
+        for (i, name) in fitted.param_names.iter().enumerate() {
+            let s = fitted.sigma[i].expect("σ");
+            assert!(
+                (fitted.params[i] - want[i]).abs() < 3.0 * s.max(1e-4),
+                "{name}: {} ± {s} against {}",
+                fitted.params[i],
+                want[i]
+            );
+        }
+        for (i, (name, value)) in out.px4_params.iter().enumerate() {
+            assert!((value + truth.bias[i]).abs() < 1e-3, "{name} = {value} against −b = {}", -truth.bias[i]);
+        }
+    }
+
+    #[test]
+    fn a_session_with_too_few_poses_is_named() {
+        let session = simulate_imu(4, &ImuSimOptions { turns: 6, ..ImuSimOptions::default() });
+        let e =
+            calibrate_imu(&session.acc, &session.gyro, session.rate_hz, &GyroRequest::default()).unwrap_err();
+        assert_eq!(e, GyroError::TooFewTurns { turns: 6, needed: MIN_TURNS });
+    }
+}
