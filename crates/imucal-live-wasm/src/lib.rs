@@ -118,14 +118,22 @@ impl LiveCapture {
     }
 }
 
+/// What a live capture aims at, before any byte arrives: the course's poses, the six faces
+/// with their directions, the points and samples per face wanted.
+#[wasm_bindgen(unchecked_return_type = "LiveCourse")]
+pub fn course() -> Result<JsValue, JsValue> {
+    to_js(&imucal::capture::LiveCourse::default())
+}
+
 fn pairs(names: Vec<String>, values: &[f64]) -> Vec<(String, f64)> {
     names.into_iter().zip(values.iter().copied()).collect()
 }
 
 /// This module's declarations: every type its methods return.
 pub fn declarations() -> imucal_bridge::types::Declarations {
-    use imucal::capture::{FeaturePoint, LiveEvent, LiveStatus, PlanRow};
+    use imucal::capture::{FeaturePoint, LiveCourse, LiveEvent, LiveStatus, PlanRow};
     imucal_bridge::types::Declarations::default()
+        .add::<LiveCourse>()
         .add::<LiveEvent>()
         .add::<FeaturePoint>()
         .add::<LiveStatus>()

@@ -68,6 +68,29 @@ export type CaptureEvent = { "kind": "point_captured", index: number, value: [nu
 export type CaptureState = { "state": "moving" } | { "state": "awaiting_move" } | { "state": "settling", progress: number, } | { "state": "averaging", n: number, } | { "state": "done" };
 
 /**
+ * One of the six faces and the direction of the accelerometer reading on it.
+ */
+export type CourseFace = { face: Face, direction: [number, number, number], };
+
+/**
+ * How much of the sphere a capture reaches.
+ */
+export type Coverage = { 
+/**
+ * Each axis direction in [`Face::ALL`]'s order: reached by a point within
+ * [`COVERAGE_DEG`] (accelerometer), or holding a sample (magnetometer).
+ */
+reached: [boolean, boolean, boolean, boolean, boolean, boolean], 
+/**
+ * Accelerometer: the points at least [`TILTED_DEG`] from every axis direction.
+ */
+tilted: number, 
+/**
+ * Magnetometer: each face holding all its samples.
+ */
+full: [boolean, boolean, boolean, boolean, boolean, boolean], };
+
+/**
  * What the decoder saw. Invariant: `bytes_in = frame_bytes + dropped_bytes + pending`
  * (see [`FrameDecoder::pending`]).
  */
@@ -155,6 +178,27 @@ value: [number, number, number], };
 export type ItemState = { "state": "pending" } | { "state": "sending", tries: number, } | { "state": "written", stored: number, } | { "state": "failed", tries: number, echo: number | null, } | { "state": "unconfirmed", tries: number, };
 
 /**
+ * What a live capture aims at, before any byte arrives: the guide's pictures and targets.
+ */
+export type LiveCourse = { 
+/**
+ * Accelerometer: the course's poses ([`COURSE_POSES`]), as reading directions.
+ */
+poses: Array<[number, number, number]>, 
+/**
+ * The six faces in [`Face::ALL`]'s order (the order of `faces` and `coverage`).
+ */
+faces: Array<CourseFace>, 
+/**
+ * Accelerometer: the points the capture takes.
+ */
+points: number, 
+/**
+ * Magnetometer: the samples wanted on each face.
+ */
+per_face: number, };
+
+/**
  * Something the student should see. In JSON `source` names the variant; the capture
  * machines' events keep their own `kind` beside it (`{"source": "acc", "kind": "done"}`).
  */
@@ -177,9 +221,13 @@ samples: number,
  */
 rate_hz: number | null, 
 /**
- * Frames, CRC errors and bytes skipped: the link's health.
+ * Frames, CRC errors and bytes skipped.
  */
 link: DecoderStats, 
+/**
+ * The link's health from those counts ([`link_healthy`]).
+ */
+link_healthy: boolean, 
 /**
  * Accelerometer: where the machine is.
  */
@@ -188,6 +236,22 @@ state: CaptureState | null,
  * Accelerometer: the points so far.
  */
 points: Array<FeaturePoint>, 
+/**
+ * Accelerometer: the points in units of standard gravity, for the 3D view.
+ */
+points_g: Array<[number, number, number]>, 
+/**
+ * Accelerometer: which point stands for which course pose ([`match_poses`]).
+ */
+poses: PoseMatch, 
+/**
+ * Points (accelerometer) or accepted samples (magnetometer) so far.
+ */
+captured: number, 
+/**
+ * The axis directions reached ([`acc_coverage`], [`mag_coverage`]).
+ */
+coverage: Coverage, 
 /**
  * Magnetometer: accepted samples per face (+x, −x, +y, −y, +z, −z).
  */
@@ -199,7 +263,11 @@ mag_samples: Array<[number, number, number]>,
 /**
  * The latest accelerometer reading (m/s²).
  */
-latest_acc: [number, number, number] | null, done: boolean, 
+latest_acc: [number, number, number] | null, 
+/**
+ * The same in units of standard gravity, for the 3D view's trail.
+ */
+latest_acc_g: [number, number, number] | null, done: boolean, 
 /**
  * The board's parameters (`None` before its first HEARTBEAT).
  */
@@ -254,6 +322,19 @@ new: number,
  * MAV_PARAM_TYPE code.
  */
 param_type: number, };
+
+/**
+ * Which captured point stands for which course pose.
+ */
+export type PoseMatch = { 
+/**
+ * For each course pose, the index of the point standing for it.
+ */
+by_pose: Array<number | null>, 
+/**
+ * The points standing for no pose, in capture order.
+ */
+others: Array<number>, };
 
 /**
  * How far the download is: "137 of 1,024 parameters".

@@ -21,13 +21,16 @@ use ts_rs::TS;
 
 use crate::capture::acc::{AccCapture, CaptureEvent, CaptureState, DetectorOptions};
 use crate::capture::error::CaptureError;
+use crate::capture::guide::{acc_coverage, link_healthy, mag_coverage, match_poses, Coverage, PoseMatch};
 use crate::capture::link::{BoardError, BoardLink, BoardStatus, PlanRow};
 use crate::capture::mag::{MagCapture, MagCaptureOptions, MagEvent};
 use crate::capture::points::FeaturePoint;
 use crate::capture::stream::{StreamChoice, StreamStep};
 use crate::capture::write::write_log;
 use crate::io::mwlog::MwlogError;
-use crate::mavlink::{Calibration, DecoderStats, Encoder, Frame, FrameDecoder, ImuSample, Message};
+use crate::mavlink::{
+    Calibration, DecoderStats, Encoder, Frame, FrameDecoder, ImuSample, Message, STANDARD_GRAVITY,
+};
 use crate::samples::Samples;
 
 /// Which sensor the session captures.
@@ -69,18 +72,30 @@ pub struct LiveStatus {
     pub samples: usize,
     /// Message rate of the stream, from the messages' own clocks (Hz).
     pub rate_hz: Option<f64>,
-    /// Frames, CRC errors and bytes skipped: the link's health.
+    /// Frames, CRC errors and bytes skipped.
     pub link: DecoderStats,
+    /// The link's health from those counts ([`link_healthy`]).
+    pub link_healthy: bool,
     /// Accelerometer: where the machine is.
     pub state: Option<CaptureState>,
     /// Accelerometer: the points so far.
     pub points: Vec<FeaturePoint>,
+    /// Accelerometer: the points in units of standard gravity, for the 3D view.
+    pub points_g: Vec<[f64; 3]>,
+    /// Accelerometer: which point stands for which course pose ([`match_poses`]).
+    pub poses: PoseMatch,
+    /// Points (accelerometer) or accepted samples (magnetometer) so far.
+    pub captured: usize,
+    /// The axis directions reached ([`acc_coverage`], [`mag_coverage`]).
+    pub coverage: Coverage,
     /// Magnetometer: accepted samples per face (+x, −x, +y, −y, +z, −z).
     pub faces: Option<[usize; 6]>,
     /// Magnetometer: the accepted samples (gauss).
     pub mag_samples: Vec<[f64; 3]>,
     /// The latest accelerometer reading (m/s²).
     pub latest_acc: Option<[f64; 3]>,
+    /// The same in units of standard gravity, for the 3D view's trail.
+    pub latest_acc_g: Option<[f64; 3]>,
     pub done: bool,
     /// The board's parameters (`None` before its first HEARTBEAT).
     pub board: Option<BoardStatus>,
@@ -323,22 +338,32 @@ impl LiveSession {
             _ => None,
         };
         let acc = self.sensor == Sensor::Acc;
+        let in_g = |v: &Vector3<f64>| [v.x, v.y, v.z].map(|x| x / STANDARD_GRAVITY);
+        let points: Vec<FeaturePoint> = if acc { self.acc.points().to_vec() } else { Vec::new() };
+        let counts = self.mag.counts();
+        let link = self.decoder.stats().clone();
         LiveStatus {
             sensor: self.sensor,
             stream: self.stream.current(),
             autopilot: self.autopilot,
             samples: self.samples,
             rate_hz,
-            link: self.decoder.stats().clone(),
+            link_healthy: link_healthy(&link),
+            link,
             state: acc.then(|| self.acc.state()),
-            points: if acc { self.acc.points().to_vec() } else { Vec::new() },
-            faces: (!acc).then(|| self.mag.counts()),
+            points_g: points.iter().map(|p| in_g(&p.value)).collect(),
+            poses: if acc { match_poses(&points) } else { PoseMatch::default() },
+            captured: if acc { points.len() } else { self.mag.samples().len() },
+            coverage: if acc { acc_coverage(&points) } else { mag_coverage(&counts, self.mag.per_face()) },
+            points,
+            faces: (!acc).then_some(counts),
             mag_samples: if acc {
                 Vec::new()
             } else {
                 self.mag.samples().iter().map(|s| [s.value.x, s.value.y, s.value.z]).collect()
             },
             latest_acc: self.latest_acc.map(|v| [v.x, v.y, v.z]),
+            latest_acc_g: self.latest_acc.as_ref().map(in_g),
             done: if acc { self.acc.is_done() } else { self.mag.is_done() },
             board: self.board.as_ref().map(BoardLink::status),
         }
@@ -380,6 +405,15 @@ mod tests {
         let status = whole.status();
         assert_eq!(status.points.len(), 10);
         assert!(status.done);
+        // The simulated session holds the course's ten poses, one point each.
+        assert!(status.poses.by_pose.iter().all(Option::is_some), "{:?}", status.poses);
+        assert!(status.poses.others.is_empty());
+        assert_eq!(status.coverage.reached, [true; 6]);
+        assert_eq!(status.coverage.tilted, 4);
+        assert!(status.link_healthy);
+        assert_eq!(status.captured, 10);
+        let n = nalgebra::Vector3::from(status.points_g[0]).norm();
+        assert!((n - 1.0).abs() < 0.05, "{n}");
         assert!((status.rate_hz.unwrap_or(0.0) - 250.0).abs() < 1.0, "{:?}", status.rate_hz);
 
         for chunk in [1, 7, 64, 1000] {
@@ -429,6 +463,7 @@ mod tests {
         let status = s.status();
         assert_eq!(status.faces, Some([40; 6]));
         assert_eq!(status.mag_samples.len(), 240);
+        assert_eq!((status.captured, status.coverage.full), (240, [true; 6]));
         assert!(status.done);
         assert_eq!(s.log().len(), 240);
     }

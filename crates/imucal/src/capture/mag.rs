@@ -170,6 +170,11 @@ impl MagCapture {
         Some(MagEvent::Accepted { face, sample, value: mag, face_count, total: self.accepted.len() })
     }
 
+    /// Samples wanted on each face.
+    pub fn per_face(&self) -> usize {
+        self.options.per_face
+    }
+
     /// Accepted samples per face, in the order of [`Face::ALL`].
     pub fn counts(&self) -> [usize; 6] {
         self.counts

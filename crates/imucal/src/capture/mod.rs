@@ -11,6 +11,8 @@
 //! - `mag.rs`: the magnetometer's machine [`MagCapture`], samples filed by [`Face`];
 //! - `stream.rs`: which IMU stream of a MAVLink link is used ([`StreamChoice`]);
 //! - `write.rs`: the one writer of a capture's `.bin` ([`write_log`]);
+//! - `guide.rs`: what the live panel shows, decided ([`LiveCourse`], [`match_poses`],
+//!   [`Coverage`], [`link_healthy`]);
 //! - `link.rs`: the board's parameters beside a live stream ([`BoardLink`]: read on
 //!   connect, the calibration the capture was taken with, old → new, the write);
 //! - `live.rs`: [`LiveSession`], MAVLink bytes in, points and the `.bin` out (framer,
@@ -23,6 +25,7 @@ mod acc;
 mod board;
 mod detect;
 mod error;
+mod guide;
 mod link;
 mod live;
 mod mag;
@@ -34,6 +37,10 @@ pub use acc::{AccCapture, CaptureEvent, CaptureState, DetectorOptions, RejectRea
 pub use board::{read_param_file, recording_params, BoardParamsError, RecordingParams};
 pub use detect::{detect, DetectWarning, Detection};
 pub use error::CaptureError;
+pub use guide::{
+    acc_coverage, link_healthy, mag_coverage, match_poses, CourseFace, Coverage, LiveCourse, PoseMatch,
+    COURSE_POSES, COVERAGE_DEG, LINK_BAD_SHARE, POSE_MATCH_DEG, TILTED_DEG,
+};
 pub use link::{calibration_names, BoardError, BoardLink, BoardStatus, PlanRow};
 pub use live::{LiveEvent, LiveSession, LiveStatus, Sensor};
 pub use mag::{Face, MagCapture, MagCaptureOptions, MagEvent, MagSample};

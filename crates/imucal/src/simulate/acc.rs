@@ -38,22 +38,8 @@ impl Default for AccSimOptions {
     }
 }
 
-/// The course's 10 poses as the direction of the accelerometer reading (body frame, PX4
-/// x forward, z down): level, the four sides, upside down, and four tilts of 37° (`e_acc1_A`
-/// has three such tilts; its seventh pose repeats the second within 0.1 g and is replaced
-/// here by the fourth tilt).
-pub const COURSE_POSES: [[f64; 3]; 10] = [
-    [0.0, 0.0, -1.0],
-    [0.0, -1.0, 0.0],
-    [1.0, 0.0, 0.0],
-    [0.0, 1.0, 0.0],
-    [-1.0, 0.0, 0.0],
-    [0.0, 0.0, 1.0],
-    [0.0, -0.6, -0.8],
-    [0.6, 0.0, -0.8],
-    [-0.6, 0.0, -0.8],
-    [0.0, 0.6, -0.8],
-];
+/// The course's poses, which the live capture's guide shows too.
+pub use crate::capture::COURSE_POSES;
 
 /// Simulates the basic accelerometer experiment (see the module docs).
 pub fn simulate_acc(seed: u64, options: &AccSimOptions) -> Result<Simulated, SimulateError> {
