@@ -13,39 +13,23 @@ import { paramsText } from './pkg/imucal_wasm.js';
 import { t, pick } from './i18n.js';
 import { $, download, el } from './dom.js';
 import { state } from './state.js';
+import { liveFileName } from './live-files.js';
 
-/** @typedef {import('./pkg/imucal_live_wasm.js').LiveCapture} LiveCapture */
 /** @typedef {import('./pkg/imucal_live_wasm.js').LiveStatus} LiveStatus */
 /** @typedef {import('./pkg/imucal_live_wasm.js').PlanRow} PlanRow */
-/** @typedef {import('./pkg/imucal_live_wasm.js').Note} Note */
-/** @typedef {import('./dom.js').NoteError} NoteError */
 /** @typedef {import('./state.js').FitResult} FitResult */
 
-/**
- * The live tab's session: its capture, the serial link (serial.js), the session's record
- * (tab-live.js) and the name of its .bin.
- * @typedef {{cap: LiveCapture | null, link: import('./serial.js').SerialLink | null, meta: {sensor: string} | null, file: string | null}} Session
- */
+// The card's own state is the store's `board`; the session it reads is the store's `live`.
+const B = state.board;
 
-/** @type {(() => Session) | null} */
-let live = null;
-const B = {
-  /** @type {{mode: 'write' | 'restore', rows: PlanRow[]} | null} */
-  confirm: null,
-  /** @type {Array<[string, number]> | null} the last write replaced: what Restore writes back */
-  old: null,
-  /** @type {'write' | 'restore' | null} the running or last write's mode */
-  mode: null,
-  /** @type {Note | NoteError | null} what the last click caused */
-  error: null,
-};
+/** The live tab's session: its capture, the serial link, its record and the name of its .bin. */
+function live() {
+  const { cap, link, meta } = state.live;
+  return { cap, link, meta, file: meta ? liveFileName('bin', meta) : null };
+}
 
-/**
- * Wires the card; `getLive()` gives the live tab's session.
- * @param {() => Session} getLive
- */
-export function init(getLive) {
-  live = getLive;
+/** Wires the card's buttons. */
+export function init() {
   $('board-params').addEventListener('click', () => {
     const { cap } = live();
     if (cap) save(cap.paramsText(), 'board');
@@ -159,7 +143,7 @@ function rowsTable(rows) {
  * Redraws the card from the session's status (`st`, LiveCapture.status()).
  * @param {LiveStatus | null} [st]
  */
-export function render(st = live()?.cap?.status()) {
+export function render(st = state.live.cap?.status()) {
   const card = $('live-board');
   const b = st?.board;
   card.hidden = !b;

@@ -44,6 +44,17 @@ export function setMsg(id, msg, kind = 'error') {
   renderMsg(id);
 }
 
+/**
+ * Where a failed figure of `exp` is reported: its panel's message box.
+ * @param {'acc' | 'att' | 'g' | 'mag'} exp
+ */
+export function plotError(exp) {
+  return (e) => {
+    const box = exp === 'att' ? 'err-att-file' : exp === 'g' ? 'err-g-fit' : `err-${exp}-fit`;
+    setMsg(box, bilingual(e));
+  };
+}
+
 export function renderMsg(id) {
   const el = $(id);
   const m = state.msgs[id];

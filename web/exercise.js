@@ -17,7 +17,7 @@ import { EXERCISE_DICT } from './i18n-exercise.js';
 import { $, el, bilingual, download } from './dom.js';
 import { state } from './state.js';
 import { loadBytes, setCalFrom } from './files.js';
-import { selectTab } from './main.js';
+import { selectTab } from './tabs.js';
 
 /** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').ExerciseResult} ExerciseResult */
 /** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').Exercise} Exercise */
@@ -28,23 +28,8 @@ Object.assign(dict, EXERCISE_DICT);
 const BUILT_IN = ['acc-basic', 'acc-g', 'mag-design'];
 const TAB = { 'acc-basic': 'acc', 'acc-g': 'g', 'mag-design': 'mag' };
 
-const ex = {
-  spec: null,
-  url: '',
-  student: '',
-  /** @type {ExerciseResult | null} the exercise with the student's data */
-  run: null,
-  /** @type {Exercise | null} the exercise read without a student */
-  preview: null,
-  course: null,
-  /** @type {Grade | null} */
-  grade: null,
-  /** @type {Record<string, string>} the answers as typed, by quantity */
-  answers: {},
-  sent: null,
-  msg: null,
-  loaded: null,
-};
+// The panel's state lives in the store; `ex` names it here.
+const ex = state.exercise;
 
 function panel() {
   let p = $('exercise');

@@ -6,11 +6,13 @@
 import * as lab from './pkg/imucal_wasm.js';
 import { t, both, pick } from './i18n.js';
 import * as figures from './figures.js';
-import * as store from './store.js';
-import { $, el, bilingual, setMsg } from './dom.js';
-import { state, saveSoon } from './state.js';
+import { pending, loadFile, MAX_KEPT_BYTES } from './persist.js';
+import { $, el, bilingual, setMsg, plotError } from './dom.js';
+import { state } from './state.js';
+import { saveSoon } from './settings.js';
 import { scheduleFit, setStatus, setRunning, setStale } from './fits.js';
-import { selectTab } from './main.js';
+import { selectTab } from './tabs.js';
+import { renderAttSource } from './tab-g.js';
 
 /** PX4's CAL_* names of a sensor, in PX4's order (the core's). */
 function calNames(sensor) {
@@ -90,12 +92,12 @@ export async function loadBytes(slot, name, data, { truth = null, persist = fals
   const kept = state.engine.setFile(slot, data, persist ? { name, truth, stream } : null);
   setMsg(`err-${slot}-file`, null);
   if (persist) {
-    store.pending(1);
+    pending(1);
     // Only a file too big to keep changes the panel; redrawing it otherwise costs a long task.
     kept.then((ok) => {
-      store.pending(-1);
+      pending(-1);
       if (ok !== false) return;
-      state.warnings[slot].push(both('file.too_big', { mb: store.MAX_KEPT_BYTES >> 20 }));
+      state.warnings[slot].push(both('file.too_big', { mb: MAX_KEPT_BYTES >> 20 }));
       renderFile(slot);
     });
   }
@@ -188,18 +190,6 @@ export function renderFile(slot) {
   } else if (!f) figures.clear(canvas);
 }
 
-export function renderAttSource() {
-  const f = state.files.att;
-  $('name-att').value = f ? f.name : `– ${t('att.using_acc')}`;
-}
-
-export function plotError(exp) {
-  return (e) => {
-    const box = exp === 'att' ? 'err-att-file' : exp === 'g' ? 'err-g-fit' : `err-${exp}-fit`;
-    setMsg(box, bilingual(e));
-  };
-}
-
 export async function handleParams(exp, file) {
   const box = `err-${exp}-cal`;
   let values;
@@ -275,7 +265,7 @@ export function deliverCapture(sensor, name, buf, { stream, board = null }) {
 export async function restoreFiles() {
   let any = false;
   for (const slot of /** @type {const} */ (['acc', 'att', 'mag'])) {
-    const rec = await store.loadFile(slot);
+    const rec = await loadFile(slot);
     if (rec && rec.bytes) {
       any = true;
       loadBytes(slot, rec.name, rec.bytes, { truth: rec.truth ?? null, stream: rec.stream ?? null });

@@ -64,22 +64,19 @@ export function setStale(exp, on) {
   card?.classList.toggle('is-stale', !!badge && !badge.hidden);
 }
 
-const timers = {};
-
-const pendingTimers = new Set();
-
 /** <html data-busy="1"> while a fit waits for its debounce or the worker is computing. */
 export function refreshBusy() {
-  const busy = pendingTimers.size > 0 || (state.engine && (state.engine.running || state.engine.queue.length));
+  const busy = state.timers.waiting.size > 0 || (state.engine && (state.engine.running || state.engine.queue.length));
   document.documentElement.dataset.busy = busy ? '1' : '0';
 }
 
 export function scheduleFit(exp, delay = DEBOUNCE_MS) {
-  clearTimeout(timers[exp]);
-  pendingTimers.add(exp);
+  const { fit, waiting } = state.timers;
+  clearTimeout(fit[exp]);
+  waiting.add(exp);
   refreshBusy();
-  timers[exp] = setTimeout(() => {
-    pendingTimers.delete(exp);
+  fit[exp] = setTimeout(() => {
+    waiting.delete(exp);
     refreshBusy();
     if (exp === 'acc') runFit('acc');
     else if (exp === 'mag') runFit('mag');

@@ -1,17 +1,20 @@
 // @ts-check
-// The page: boots the module and the worker, wires the tabs, language, type size and the
-// form's events, and restores the last visit. Each tab has its script (tab-*.js); files.js
-// loads logs, fits.js runs the experiments in the worker (worker.js), dom.js and state.js are
-// shared.
+// The composition root, which nothing imports: boots the module and the worker, wires every
+// event of the page to its action, and restores the last visit. The page's state is one
+// store (state.js); actions (files.js, fits.js, form.js, settings.js, tabs.js) change it and
+// views (tab-*.js, results.js, dom.js) show it. Each button names its action: an id wired
+// here, or data-action="…" (with data-exp, data-slot, …) in ACTIONS below.
 
-import init, * as lab from './pkg/imucal_wasm.js';
+import init from './pkg/imucal_wasm.js';
 import { t, both, translate, setLang, lang, initialLang } from './i18n.js';
 import * as figures from './figures.js';
 import { Engine } from './engine.js';
-import * as store from './store.js';
+import * as persist from './persist.js';
 import { takeOver, laterVisit } from './offline.js';
 import { $, banner, renderMsg, setLarge, savePng } from './dom.js';
-import { state, saveSoon, applySettings } from './state.js';
+import { state } from './state.js';
+import { saveSoon, applySettings } from './settings.js';
+import { selectTab, tabForKey, onLiveOpen } from './tabs.js';
 import { OPTION_FIELDS } from './form.js';
 import { renderFile, renderCalFrom, handleFile, handleParams, loadSample, deliverCapture, restoreFiles, setCalFrom } from './files.js';
 import { scheduleFit, renderStatus, refreshBusy } from './fits.js';
@@ -21,26 +24,6 @@ import { renderMag } from './tab-mag.js';
 import { renderG, renderAtt } from './tab-g.js';
 
 /** @typedef {import('./exports.js').ExportFormat} ExportFormat */
-
-const TABS = ['acc', 'g', 'mag', 'live'];
-
-export function selectTab(name, focus = false) {
-  if (!TABS.includes(name)) name = 'acc';
-  state.tab = name;
-  for (const tab of TABS) {
-    const b = $(`tab-${tab}`);
-    const on = tab === name;
-    b.setAttribute('aria-selected', String(on));
-    b.tabIndex = on ? 0 : -1;
-    $(`panel-${tab}`).hidden = !on;
-    if (on && focus) b.focus();
-  }
-  // The fit options concern the three experiments, not the live capture.
-  $('options').hidden = name === 'live';
-  if (name === 'live' && state.engine) openCapture();
-  figures.redrawAll($(`panel-${name}`));
-  saveSoon();
-}
 
 function switchLang(l) {
   setLang(l);
@@ -75,55 +58,64 @@ function renderAll() {
   renderG();
   renderAtt();
   for (const exp of ['acc', 'g', 'mag']) renderStatus(exp);
-  if (capture) capture.render();
+  state.liveTab?.render();
   figures.redrawAll();
 }
 
-function wire() {
-  const tablist = /** @type {HTMLElement} */ (document.querySelector('[role=tablist]'));
-  tablist.addEventListener('click', (e) => {
-    const target = /** @type {Element} */ (e.target);
-    const b = /** @type {HTMLElement | null} */ (target.closest('[role=tab]'));
-    if (b) selectTab(b.dataset.tab);
-  });
-  tablist.addEventListener('keydown', (e) => {
-    const i = TABS.indexOf(state.tab);
-    let j = null;
-    if (e.key === 'ArrowRight') j = (i + 1) % TABS.length;
-    else if (e.key === 'ArrowLeft') j = (i + TABS.length - 1) % TABS.length;
-    else if (e.key === 'Home') j = 0;
-    else if (e.key === 'End') j = TABS.length - 1;
-    if (j == null) return;
-    e.preventDefault();
-    selectTab(TABS[j], true);
-  });
-
-  $('lang-toggle').addEventListener('click', () => switchLang(lang() === 'zh' ? 'en' : 'zh'));
-  $('large-toggle').addEventListener('click', () => {
+/**
+ * What each button with data-action="…" does: one delegated click handler on the page
+ * calls these with the button (its data-exp, data-slot, data-export, data-canvas).
+ * @type {Record<string, (b: HTMLElement) => void>}
+ */
+const ACTIONS = {
+  tab: (b) => selectTab(b.dataset.tab),
+  lang: () => switchLang(lang() === 'zh' ? 'en' : 'zh'),
+  large: () => {
     setLarge(!state.large);
     saveSoon();
     requestAnimationFrame(() => figures.redrawAll());
+  },
+  sample: (b) => loadSample(b.dataset.exp),
+  cancel: (b) => {
+    state.engine.cancel(b.dataset.exp);
+    state.engine.cancel(`inspect-${b.dataset.exp}`);
+  },
+  // Each export button names an experiment and a format (index.html).
+  export: (b) => exportResult(/** @type {'acc' | 'mag'} */ (b.dataset.exp), /** @type {ExportFormat} */ (b.dataset.export)),
+  png: (b) => savePng($(b.dataset.canvas), `imucal-${b.dataset.canvas.replace(/^plot-/, '')}.png`),
+};
+
+/**
+ * What each file input with data-action="…" does with the file chosen.
+ * @type {Record<string, (input: HTMLInputElement, file: File) => void>}
+ */
+const FILE_ACTIONS = {
+  'load-file': (input, file) => handleFile(input.dataset.slot, file),
+  'load-params': (input, file) => handleParams(input.dataset.exp, file),
+};
+
+function wire() {
+  document.addEventListener('click', (e) => {
+    const b = /** @type {HTMLElement | null} */ (/** @type {Element} */ (e.target).closest('[data-action]'));
+    const act = b && ACTIONS[b.dataset.action];
+    if (act) act(b);
+  });
+  document.addEventListener('change', (e) => {
+    const input = /** @type {HTMLInputElement} */ (e.target);
+    const act = FILE_ACTIONS[input.dataset?.action];
+    if (!act) return;
+    const file = input.files[0];
+    input.value = '';
+    if (file) act(input, file);
+  });
+  const tablist = /** @type {HTMLElement} */ (document.querySelector('[role=tablist]'));
+  tablist.addEventListener('keydown', (e) => {
+    const next = tabForKey(e.key);
+    if (next == null) return;
+    e.preventDefault();
+    selectTab(next, true);
   });
 
-  for (const slot of ['acc', 'att', 'mag']) {
-    $(`file-${slot}`).addEventListener('change', (e) => {
-      const file = e.target.files[0];
-      e.target.value = '';
-      handleFile(slot, file);
-    });
-  }
-  for (const exp of ['acc', 'mag']) {
-    $(`params-${exp}`).addEventListener('change', (e) => {
-      const file = e.target.files[0];
-      e.target.value = '';
-      if (file) handleParams(exp, file);
-    });
-    $(`sample-${exp}`).addEventListener('click', () => loadSample(exp));
-    $(`cancel-${exp}`).addEventListener('click', () => {
-      state.engine.cancel(exp);
-      state.engine.cancel(`inspect-${exp}`);
-    });
-  }
   for (const zone of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll('.drop'))) {
     zone.addEventListener('dragenter', (e) => {
       e.preventDefault();
@@ -173,14 +165,6 @@ function wire() {
       scheduleFit('mag');
     }
   });
-  for (const b of /** @type {NodeListOf<HTMLButtonElement>} */ (document.querySelectorAll('[data-export]'))) {
-    // Each button names an experiment and a format (index.html).
-    b.addEventListener('click', () => exportResult(/** @type {'acc' | 'mag'} */ (b.dataset.exp), /** @type {ExportFormat} */ (b.dataset.export)));
-  }
-  for (const b of /** @type {NodeListOf<HTMLButtonElement>} */ (document.querySelectorAll('button.png'))) {
-    b.addEventListener('click', () => savePng($(b.dataset.canvas), `imucal-${b.dataset.canvas.replace(/^plot-/, '')}.png`));
-  }
-
   let resizeFrame = 0;
   const ro = new ResizeObserver(() => {
     cancelAnimationFrame(resizeFrame);
@@ -189,26 +173,23 @@ function wire() {
   for (const c of document.querySelectorAll('canvas')) ro.observe(c);
 }
 
-let capture = null; // the capture tab (web/tab-live.js), once it has loaded
-let captureLoading = null;
-
 /** Loads the capture tab's script and module on its first opening: the first visit does not fetch them. */
 function openCapture() {
-  captureLoading ??= Promise.all([import('./tab-live.js'), import('./pkg/imucal_live_wasm.js')])
+  state.liveLoading ??= Promise.all([import('./tab-live.js'), import('./pkg/imucal_live_wasm.js')])
     .then(async ([tab, live]) => {
       await live.default();
       await tab.init({ lab: live, deliver: deliverCapture });
-      capture = tab;
+      state.liveTab = tab;
       $('live-unavailable').hidden = true;
       $('panel-live').dataset.ready = '1';
     })
     .catch((e) => {
-      captureLoading = null;
+      state.liveLoading = null;
       const offline = e instanceof TypeError && !navigator.onLine;
       $('live-unavailable').hidden = false;
       $('live-unavailable').textContent = t(offline ? 'err.live_offline' : 'err.live_module', { detail: e.message });
     });
-  return captureLoading;
+  return state.liveLoading;
 }
 
 async function main() {
@@ -216,9 +197,10 @@ async function main() {
   // the module is fetched by its install alone, and this page and the worker get it from
   // its cache.
   const offline = takeOver();
-  const saved = store.loadSettings();
+  const saved = persist.loadSettings();
   setLang(initialLang(saved?.lang));
   applySettings(saved);
+  onLiveOpen(openCapture);
   wire();
   selectTab(saved?.tab ?? 'acc');
   renderAll();

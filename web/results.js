@@ -6,10 +6,9 @@
 
 import { t, pick, both } from './i18n.js';
 import * as figures from './figures.js';
-import { $, AXES, el, row, td, fmt, fmtCost, bilingual, setMsg, download } from './dom.js';
+import { $, AXES, el, row, td, fmt, fmtCost, bilingual, setMsg, download, plotError } from './dom.js';
 import { state } from './state.js';
 import { exportText } from './exports.js';
-import { plotError } from './files.js';
 
 /** @typedef {import('./state.js').FitResult} FitResult */
 /** @typedef {import('./pkg/imucal_wasm.js').Termination} Termination */

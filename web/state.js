@@ -1,15 +1,20 @@
 // @ts-check
-// The page's one state object, and the settings that survive a reload (localStorage via
-// store.js): form fields, tab, language, type size, where the CAL values came from.
-
-import { lang } from './i18n.js';
-import * as store from './store.js';
-import { setLarge } from './dom.js';
+// The page's one store: every piece of state the page's modules share, in one object that
+// actions change and views read. It imports nothing, so neither the DOM nor any other module
+// of the page reaches it. Modules keep only private caches beside it: figures.js what each
+// canvas shows (to draw it again), engine.js the worker's queue inside the Engine.
 
 /** @typedef {import('./engine.js').FitReply} FitReply */
 /** @typedef {import('./engine.js').CompareReply} CompareReply */
 /** @typedef {import('./pkg/imucal_wasm.js').Inspection} Inspection */
 /** @typedef {import('./pkg/imucal_wasm.js').Truth} Truth */
+/** @typedef {typeof import('./pkg/imucal_live_wasm.js')} LiveModule */
+/** @typedef {import('./pkg/imucal_live_wasm.js').LiveCapture} LiveCapture */
+/** @typedef {import('./pkg/imucal_live_wasm.js').LiveCourse} LiveCourse */
+/** @typedef {import('./pkg/imucal_live_wasm.js').LiveStatus} LiveStatus */
+/** @typedef {import('./pkg/imucal_live_wasm.js').PlanRow} PlanRow */
+/** @typedef {import('./pkg/imucal_live_wasm.js').Note} Note */
+/** @typedef {import('./dom.js').NoteError} NoteError */
 
 /**
  * A log loaded into a slot: `info` is the module's Inspection once the worker has read it,
@@ -27,6 +32,17 @@ import { setLarge } from './dom.js';
  * @typedef {CompareReply & {attSource: 'att' | 'acc'}} GResult
  */
 
+/**
+ * Hands a finished capture's .bin to the tab of its sensor (files.js's deliverCapture): its
+ * IMU stream, and the calibration the board applied as [[name, value]].
+ * @typedef {(sensor: 'acc' | 'mag', name: string, buf: ArrayBuffer, opts: {stream: LiveStatus['stream'], board: Array<[string, number]> | null}) => void} Deliver
+ */
+
+/**
+ * A kept live session's record (persist.js, 'live').
+ * @typedef {{sid: string, sensor: 'acc' | 'mag', started: number, updated: number, bytes: number, points: number, done: boolean, delivered: boolean, board?: Array<[string, number]> | null}} LiveMeta
+ */
+
 export const state = {
   tab: 'acc',
   large: false,
@@ -41,7 +57,8 @@ export const state = {
   status: { acc: null, g: null, att: null, mag: null }, // {key, vars} | {progress}
   running: { acc: false, g: false, att: false, mag: false },
   gen: { acc: 0, g: 0, att: 0, mag: 0, 'inspect-acc': 0, 'inspect-att': 0, 'inspect-mag': 0 },
-  msgs: {}, // message box id → {msg: {en, zh}, kind}
+  /** @type {Record<string, {msg: {en: string, zh: string}, kind: string, input?: boolean, noData?: boolean} | undefined>} message box id → its message */
+  msgs: {},
   fitBox: {}, // experiment → the message box its last fit error went to
   warnings: { acc: [], mag: [], att: [] },
   // Where each sensor's CAL_* values came from: {source: 'none' | 'sample' | 'typed' |
@@ -55,46 +72,94 @@ export const state = {
   engine: null,
   lastAccRequest: null, // the request of the last accelerometer fit, which tab 2 repeats
   nextSeed: 1, // the simulator's seed for the next sample
+  /** Debounces: the settings' write, and each experiment's next fit. */
+  timers: {
+    save: 0,
+    /** @type {Record<string, number>} */
+    fit: {},
+    /** @type {Set<string>} experiments whose fit waits for its debounce */
+    waiting: new Set(),
+  },
+  /** @type {Promise<void> | null} the capture tab's script and module, loading or loaded */
+  liveLoading: null,
+  /** @type {{render: () => void} | null} the capture tab once it has loaded */
+  liveTab: null,
+  /** The capture tab (tab-live.js and its live-*.js). */
+  live: {
+    /** @type {LiveModule | null} */
+    lab: null,
+    /** @type {LiveCourse | null} what a capture aims at: poses, faces, targets */
+    course: null,
+    /** @type {Deliver | null} */
+    deliver: null,
+    /** @type {'acc' | 'mag'} */
+    sensor: 'acc',
+    /** @type {LiveCapture | null} */
+    cap: null,
+    /** @type {LiveMeta | null} */
+    meta: null,
+    seq: 0, // next chunk number
+    /** @type {Array<Uint8Array | {t: 'r', index: number}>} not yet written: bytes, or a redo */
+    ops: [],
+    saveFailed: false,
+    /** @type {import('./serial.js').SerialLink | null} */
+    link: null,
+    /** @type {{vendor?: string, usbVendorId?: number, usbProductId?: number} | null} */
+    device: null,
+    connecting: false,
+    connectedAt: 0,
+    lastDataAt: 0,
+    streamTimer: 0,
+    /** @type {LiveStatus | null} */
+    status: null,
+    dirty: true,
+    /** @type {number[][]} the live readings (in g) the 3D view shows */
+    trail: [],
+    /** @type {number[] | null} */
+    lastAcc: null,
+    flash: { pose: -1, face: -1, until: 0 },
+    /** @type {{key: string, vars?: Record<string, unknown>} | null} the last capture, rejection or hand-over */
+    note: null,
+    /** @type {LiveMeta[]} */
+    offers: [],
+    sound: true,
+    /** @type {AudioContext | null} */
+    audio: null,
+    lastSphere: 0,
+    /** @type {Array<[number, number]>} [time, bytes_in] for the wall-clock byte rate */
+    rates: [],
+  },
+  /** The board's card in tab 4 (board.js). */
+  board: {
+    /** @type {{mode: 'write' | 'restore', rows: PlanRow[]} | null} */
+    confirm: null,
+    /** @type {Array<[string, number]> | null} the last write replaced: what Restore writes back */
+    old: null,
+    /** @type {'write' | 'restore' | null} the running or last write's mode */
+    mode: null,
+    /** @type {Note | NoteError | null} what the last click caused */
+    error: null,
+  },
+  /** The exercise panel (exercise.js), with ?exercise= only. */
+  exercise: {
+    spec: null,
+    url: '',
+    student: '',
+    /** @type {import('./pkg-exercise/imucal_exercise_wasm.js').ExerciseResult | null} the exercise with the student's data */
+    run: null,
+    /** @type {import('./pkg-exercise/imucal_exercise_wasm.js').Exercise | null} the exercise read without a student */
+    preview: null,
+    /** @type {Uint8Array | null} */
+    course: null,
+    /** @type {import('./pkg-exercise/imucal_exercise_wasm.js').Grade | null} */
+    grade: null,
+    /** @type {Record<string, string>} the answers as typed, by quantity */
+    answers: {},
+    /** @type {string | null} */
+    sent: null,
+    /** @type {{msg: {en: string, zh: string}, kind: string, code: string | null} | null} */
+    msg: null,
+    /** @type {string | null} */
+    loaded: null,
+  },
 };
-
-/** The form's named fields, the settings a reload restores. */
-export function allFormInputs() {
-  return [.../** @type {NodeListOf<HTMLInputElement | HTMLSelectElement>} */ (document.querySelectorAll('main input[name]:not([type=file]), main select[name]'))];
-}
-
-export function collectSettings() {
-  const fields = {};
-  for (const input of allFormInputs()) {
-    if (input.type === 'radio') {
-      if (input.checked) fields[input.name] = input.value;
-    } else fields[input.name] = input.value;
-  }
-  return { lang: lang(), tab: state.tab, large: state.large, fields, seed: state.nextSeed, calFrom: state.calFrom };
-}
-
-let saveTimer = 0;
-
-export function saveSoon() {
-  if (saveTimer) clearTimeout(saveTimer);
-  else store.pending(1);
-  saveTimer = setTimeout(() => {
-    saveTimer = 0;
-    store.saveSettings(collectSettings());
-    store.pending(-1);
-  }, 150);
-}
-
-export function applySettings(s) {
-  if (!s) return;
-  if (s.fields) {
-    for (const input of allFormInputs()) {
-      if (!(input.name in s.fields)) continue;
-      if (input.type === 'radio') input.checked = input.value === s.fields[input.name];
-      else input.value = s.fields[input.name];
-    }
-  }
-  if (s.large) setLarge(true);
-  if (s.seed) state.nextSeed = s.seed;
-  if (s.calFrom?.acc && s.calFrom?.mag) state.calFrom = s.calFrom;
-  if (s.tab) state.tab = s.tab;
-}

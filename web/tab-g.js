@@ -4,9 +4,8 @@
 
 import { t } from './i18n.js';
 import * as figures from './figures.js';
-import { $, AXES, el, row, td, fmt, fmtCost } from './dom.js';
+import { $, AXES, el, row, td, fmt, fmtCost, plotError } from './dom.js';
 import { state } from './state.js';
-import { renderAttSource, plotError } from './files.js';
 
 export function renderG() {
   const table = $('g-table');
@@ -28,6 +27,12 @@ export function renderG() {
   tb.append(row([el('th', { scope: 'row', text: t('res.iterations') }), td(String(a.iterations)), td(String(b.iterations)), td(''), td('')]));
   table.append(tb);
   table.dataset.file = state.files.acc?.name ?? '';
+}
+
+/** The attitude recording's name, or that the acc log serves as one. */
+export function renderAttSource() {
+  const f = state.files.att;
+  $('name-att').value = f ? f.name : `– ${t('att.using_acc')}`;
 }
 
 /** Pitch and roll of the attitude recording under both fits, and how far apart they are. */

@@ -3,9 +3,8 @@
 // sphere, before and after, which the student turns with the mouse, touch or arrow keys.
 
 import * as figures from './figures.js';
-import { $ } from './dom.js';
+import { $, plotError } from './dom.js';
 import { renderFit } from './results.js';
-import { plotError } from './files.js';
 
 export function renderMag() {
   const out = renderFit('mag');

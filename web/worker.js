@@ -12,7 +12,7 @@
 //                                                the next call with worker.unreadable_file).
 //                                                slot is 'acc' | 'att' | 'mag'. With keep
 //                                                ({name, truth, stream}) the file is also stored for the
-//                                                next visit (store.saveFile) → {type: 'kept', slot,
+//                                                next visit (persist.saveFile) → {type: 'kept', slot,
 //                                                kept}; otherwise no reply.
 //   {op: 'drop', slot}                           forget a file. No reply.
 //   {id, op: 'inspect', slot}                    → result: the module's Inspection.
@@ -46,7 +46,7 @@
 // per-point arrays (`full: false`) and exports come from the copy kept here.
 
 import init, * as first from './pkg/imucal_wasm.js';
-import * as store from './store.js';
+import * as persist from './persist.js';
 import { exportText } from './exports.js';
 
 const FULL_LIMIT = 20000; // points; above this the main thread gets a slim result
@@ -227,7 +227,7 @@ function handle(msg) {
     files.set(msg.slot, new Uint8Array(msg.bytes));
     if (msg.keep) {
       const { slot } = msg;
-      store
+      persist
         .saveFile(slot, { name: msg.keep.name, bytes: msg.bytes, truth: msg.keep.truth ?? null, stream: msg.keep.stream ?? null })
         .then((kept) => self.postMessage({ type: 'kept', slot, kept }), () => self.postMessage({ type: 'kept', slot, kept: null }));
     }

@@ -159,7 +159,7 @@ labTest('live capture: redo a pose; the redo is kept across a reload and replaye
   const offer = await page.$('#live-offers li[data-state="unfinished"]');
   assert.ok(offer, 'the capture with a redone pose is offered as unfinished');
   assert.match(await offer.textContent(), /9 points/, 'the offer counts 9 points');
-  await offer.$eval('button[data-act="resume"]', (b) => b.click());
+  await offer.$eval('button[data-action="live-resume"]', (b) => b.click());
   await waitLiveCount(page, 9, 15000);
   assert.ok(!(await page.$('#live-guide li.pose.lit[data-pose="3"]')), 'after the replay the redone pose is still open');
   assert.ok(Number.isInteger(point), 'had the point index');
@@ -194,9 +194,9 @@ labTest('live capture: a pulled cable is reported, the points survive a reload, 
   const offers = await page.$$eval('#live-offers li[data-state="unfinished"]', (ls) => ls.map((l) => ({ sid: l.dataset.sid, text: l.textContent })));
   const mine = offers.find((o) => new RegExp(`${n} points`).test(o.text));
   assert.ok(mine, `the interrupted capture is offered after the reload: ${JSON.stringify(offers)}`);
-  const bin = await download(page, () => page.click(`#live-offers li[data-sid="${mine.sid}"] button[data-act="bin"]`));
+  const bin = await download(page, () => page.click(`#live-offers li[data-sid="${mine.sid}"] button[data-action="live-kept"][data-ext="bin"]`));
   assert.equal(bin.bytes.subarray(0, 8).toString(), 'MWLOGV01', 'the unfinished capture downloads as a .bin');
-  await page.click(`#live-offers li[data-sid="${mine.sid}"] button[data-act="resume"]`);
+  await page.click(`#live-offers li[data-sid="${mine.sid}"] button[data-action="live-resume"]`);
   await waitLiveCount(page, n, 15000);
   assert.match(await text(page, '#live-msg'), /Resumed/, 'the page says it resumed');
 
