@@ -98,6 +98,8 @@ check: wasm
 	cargo clippy -p imucal --no-default-features --target $(WASM_TARGET) -- -D warnings
 	@# No import cycle in the core, and no folder using one below it (README, Layout).
 	python3 .ci/module-deps.py
+	@# The page's modules: no import cycle, main.js imported by none, the store free of the DOM.
+	python3 .ci/module-deps.py --web
 	@# The page's plain JavaScript against the generated declarations (tsconfig.json).
 	$(TSC) -p tsconfig.json
 	$(TSC) -p web/tsconfig.worker.json

@@ -2,6 +2,7 @@
 """The core's module graph: no import cycles, and folders used only in their order.
 
     python3 .ci/module-deps.py [crates/imucal/src] [-v]
+    python3 .ci/module-deps.py --web [web] [-v]
 
 Every `crate::…`, `super::…` and `child::…` path in the code (comments and doc comments
 stripped, `use a::{b, c}` expanded, `crate::params!` macros skipped) is resolved to the
@@ -16,18 +17,135 @@ Fails (exit 1) on production code only:
   - a folder using one listed after it in ORDER (`lang`, `par` and `samples` are shared).
 Test code is reported, not judged: its cycles and its uses of later folders (the seeded
 generator and synthetic sessions of `simulate`) are listed as notes.
+
+With --web, the page's modules instead: every `web/*.js` (comments stripped), its static
+imports (`import … from './x.js'`, `export … from`) and dynamic ones (`import('./x.js')`)
+of other page modules; a JSDoc type's `import('./x.js').T` is not an import, and the
+generated modules under `pkg*/` are not the page's. Fails (exit 1) on:
+  - an import cycle;
+  - main.js, the composition root, imported by any module;
+  - the store (state.js) importing, directly or not, a module that touches the DOM;
+  - a file over MAX_LINES lines (split it by concern).
 """
 import os
 import re
 import sys
 from collections import defaultdict
 
-ROOT = next(
-    (a for a in sys.argv[1:] if not a.startswith("-")),
-    os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "crates", "imucal", "src"),
-)
+HERE = os.path.dirname(os.path.abspath(__file__))
+ARG = next((a for a in sys.argv[1:] if not a.startswith("-")), None)
+ROOT = ARG or os.path.join(HERE, "..", "crates", "imucal", "src")
+WEB_ROOT = ARG or os.path.join(HERE, "..", "web")
 ORDER = ["lang", "par", "samples", "mavlink", "io", "capture", "fit", "px4", "ardupilot", "attitude", "simulate", "experiment", "exercise"]
 SHARED = {"lang", "par", "samples"}
+
+
+def sccs(graph, nodes):
+    index, low, stack, on, out = {}, {}, [], set(), []
+    counter = [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in graph.get(v, ()):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(comp)
+
+    sys.setrecursionlimit(10000)
+    for v in nodes:
+        if v not in index:
+            visit(v)
+    return out
+
+
+ROOT_MODULE = "main.js"
+STORE = "state.js"
+MAX_LINES = 400
+DOM = re.compile(r"\b(document|window|HTMLElement|requestAnimationFrame|localStorage)\b")
+STATIC = re.compile(r"^\s*(?:import|export)\b[^;]*?\bfrom\s*['\"]\./([\w.-]+\.js)['\"]", re.M | re.S)
+BARE = re.compile(r"^\s*import\s*['\"]\./([\w.-]+\.js)['\"]", re.M)
+DYNAMIC = re.compile(r"\bimport\(\s*['\"]\./([\w.-]+\.js)['\"]\s*\)")
+
+
+def strip_js_comments(text):
+    """Drops /* … */ and // … comments, leaving strings (and so import specifiers) alone."""
+    out, i, n = [], 0, len(text)
+    while i < n:
+        c = text[i]
+        if c in "'\"`":
+            j = i + 1
+            while j < n and text[j] != c:
+                j += 2 if text[j] == "\\" else 1
+            out.append(text[i : j + 1])
+            i = j + 1
+        elif text.startswith("/*", i):
+            j = text.find("*/", i + 2)
+            i = n if j < 0 else j + 2
+        elif text.startswith("//", i):
+            j = text.find("\n", i)
+            i = n if j < 0 else j
+        else:
+            out.append(c)
+            i += 1
+    return "".join(out)
+
+
+def check_web(root):
+    """The page's module graph (see the module docs, --web); returns the exit status."""
+    files = sorted(f for f in os.listdir(root) if f.endswith(".js"))
+    code, lines, edges = {}, {}, {}
+    for f in files:
+        with open(os.path.join(root, f), encoding="utf-8") as fh:
+            text = fh.read()
+        lines[f] = text.count("\n") + (0 if text.endswith("\n") else 1)
+        code[f] = strip_js_comments(text)
+        found = STATIC.findall(code[f]) + BARE.findall(code[f]) + DYNAMIC.findall(code[f])
+        edges[f] = sorted({m for m in found if m in files and m != f})
+    problems = ["import cycle: " + " ↔ ".join(sorted(c)) for c in sccs(edges, files)]
+    importers = sorted(f for f in files if ROOT_MODULE in edges[f])
+    if importers:
+        problems.append(f"{ROOT_MODULE} is the composition root, yet imported by: {', '.join(importers)}")
+    if STORE in files:
+        seen, todo = set(), list(edges[STORE])
+        while todo:
+            m = todo.pop()
+            if m not in seen:
+                seen.add(m)
+                todo.extend(edges[m])
+        if DOM.search(code[STORE]):
+            problems.append(f"{STORE}, the store, touches the DOM itself")
+        dom = sorted(m for m in seen if DOM.search(code[m]))
+        if dom:
+            problems.append(f"{STORE}, the store, imports modules that touch the DOM: {', '.join(dom)}")
+    problems += [f"{f}: {lines[f]} lines (at most {MAX_LINES}: split it by concern)" for f in files if lines[f] > MAX_LINES]
+    if "-v" in sys.argv:
+        for f in files:
+            print(f"{f} ({lines[f]}) → {', '.join(edges[f]) or '–'}")
+    for p in problems:
+        print(f"web/: {p}", file=sys.stderr)
+    if not problems:
+        print(f"web/: {len(files)} modules, no import cycle, {ROOT_MODULE} imported by none, {STORE} free of the DOM, none over {MAX_LINES} lines")
+    return 1 if problems else 0
+
+
+if "--web" in sys.argv:
+    sys.exit(check_web(WEB_ROOT))
+
 
 
 def module_of(path):
@@ -213,39 +331,6 @@ for mod, path in sorted(files.items()):
     p, t = split_test(text)
     prod_edges[mod] |= edges_of(mod, p, False)
     test_edges[mod] |= edges_of(mod, t, True) - {mod}
-
-
-def sccs(graph, nodes):
-    index, low, stack, on, out = {}, {}, [], set(), []
-    counter = [0]
-
-    def visit(v):
-        index[v] = low[v] = counter[0]
-        counter[0] += 1
-        stack.append(v)
-        on.add(v)
-        for w in graph.get(v, ()):
-            if w not in index:
-                visit(w)
-                low[v] = min(low[v], low[w])
-            elif w in on:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            comp = []
-            while True:
-                w = stack.pop()
-                on.discard(w)
-                comp.append(w)
-                if w == v:
-                    break
-            if len(comp) > 1:
-                out.append(comp)
-
-    sys.setrecursionlimit(10000)
-    for v in nodes:
-        if v not in index:
-            visit(v)
-    return out
 
 
 def name(m):
