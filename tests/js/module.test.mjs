@@ -328,7 +328,7 @@ test('calFields and calibration: PX4\'s names read into the request\'s typed cal
 test('simulate, readParams and LiveCapture', { skip: !built && 'web/pkg is not built (make wasm)' }, async () => {
   if (!built) return missing('web/pkg is not built (make wasm)');
   const { simulate, readParams, inspect } = await module();
-  const { LiveCapture } = await liveModule();
+  const { LiveCapture, course } = await liveModule();
   for (const kind of ['acc', 'mag']) {
     const s = simulate(kind, 1);
     assert.ok(s.bytes instanceof Uint8Array && s.bytes.length > 16);
@@ -361,6 +361,17 @@ test('simulate, readParams and LiveCapture', { skip: !built && 'web/pkg is not b
   assert.equal(st.sensor, 'acc');
   assert.equal(st.stream, null);
   assert.ok(Array.isArray(st.points) && st.done === false && st.samples === 0);
+  // What the guide shows, decided by the core: nothing matched, nothing covered, a healthy link.
+  assert.deepEqual(st.poses, { by_pose: Array(10).fill(null), others: [] });
+  assert.deepEqual(st.coverage.reached, Array(6).fill(false));
+  assert.equal(st.link_healthy, true);
+  assert.equal(st.captured, 0);
+  assert.equal(st.latest_acc_g, null);
+  const c = course();
+  assert.equal(c.poses.length, 10);
+  assert.deepEqual([c.points, c.per_face], [10, 40]);
+  assert.deepEqual(c.faces.map((f) => f.face), ['+x', '-x', '+y', '-y', '+z', '-z']);
+  assert.deepEqual(c.faces[5].direction, [0, 0, -1]);
   assert.ok(live.heartbeat() instanceof Uint8Array && live.requestStream(100) instanceof Uint8Array);
   const log = live.log();
   assert.ok(log instanceof Uint8Array);
