@@ -5,7 +5,7 @@
 import { t } from './i18n.js';
 import { $, bilingual, setMsg, fmtCost } from './dom.js';
 import { state } from './state.js';
-import { fieldValue, requestOrShow } from './form.js';
+import { fieldValue, requestOrShow, defaultRequest } from './form.js';
 import { renderAcc } from './tab-acc.js';
 import { renderMag } from './tab-mag.js';
 import { renderG, renderAtt } from './tab-g.js';
@@ -35,7 +35,7 @@ export function renderStatus(exp) {
   }
   prog.hidden = !state.running[exp] && !s.progress;
   if (s.progress) {
-    const max = Math.max(1, Number(fieldValue('max_iterations')) || 100);
+    const max = Math.max(1, Number(fieldValue('max_iterations')) || defaultRequest().max_iterations);
     prog.max = max;
     prog.value = Math.min(max, s.progress.iteration);
     text.textContent = t('res.iter_progress', {

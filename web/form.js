@@ -7,6 +7,29 @@ import { setMsg } from './dom.js';
 import { state } from './state.js';
 import * as lab from './pkg/imucal_wasm.js';
 
+/** @typedef {import('./pkg/imucal_wasm.js').Request} Request */
+
+/** @type {Request | null} the module's answer, kept: it never changes */
+let defaults = null;
+
+/** The core's default request, the solver's limits written out (once the module is initialised). */
+export function defaultRequest() {
+  defaults ??= lab.defaultRequest();
+  return defaults;
+}
+
+/** The form's number fields the core gives a default. */
+const DEFAULTED = /** @type {const} */ (['g', 'dp', 'max_iterations', 'tol_gradient', 'tol_step']);
+
+/** Fills each of those fields still empty (not restored from the last visit, not typed) with the core's default. */
+export function fillDefaults() {
+  const d = defaultRequest();
+  for (const name of DEFAULTED) {
+    const input = /** @type {HTMLInputElement | null} */ (document.querySelector(`input[name="${name}"]`));
+    if (input && input.value.trim() === '') input.value = String(d[name]);
+  }
+}
+
 export const OPTION_FIELDS = ['model', 'start', 'points', 'fields', 'points_fields', 'jacobian', 'init', 'p_min', 'p_max', 'dp', 'max_iterations', 'tol_gradient', 'tol_step'];
 
 /** A field choice: the 0-based first field, or null for "from the fields' roles". */
@@ -59,8 +82,6 @@ function markInvalid(names) {
   for (const n of names) document.querySelector(`[name="${n}"]`)?.setAttribute('aria-invalid', 'true');
 }
 
-/** @typedef {import('./pkg/imucal_wasm.js').Request} Request */
-
 /**
  * The fit request of `exp` from the form, or throws InputError. The choices are the form's
  * options, which the module checks again (an unknown one is its error, shown as any other).
@@ -76,21 +97,22 @@ function buildRequest(exp) {
   const cal = lab.calibration(values);
   const g = sensor === 'mag' ? 1 : number('g', calBox, { positive: true });
   const box = 'err-options';
+  const d = defaultRequest();
   return {
     g,
     cal,
-    undo: /** @type {Request['undo']} */ (fieldValue('undo') || 'course'),
-    model: /** @type {Request['model']} */ (fieldValue('model') || 'diag'),
-    start: /** @type {Request['start']} */ (fieldValue('start') || 'given'),
+    undo: /** @type {Request['undo']} */ (fieldValue('undo') || d.undo),
+    model: /** @type {Request['model']} */ (fieldValue('model') || d.model),
+    start: /** @type {Request['start']} */ (fieldValue('start') || d.start),
     init: list('init', box),
     p_min: list('p_min', box),
     p_max: list('p_max', box),
     dp: number('dp', box),
-    jacobian: /** @type {Request['jacobian']} */ (fieldValue('jacobian') || 'analytic'),
+    jacobian: /** @type {Request['jacobian']} */ (fieldValue('jacobian') || d.jacobian),
     max_iterations: number('max_iterations', box, { integer: true }),
     tol_gradient: number('tol_gradient', box),
     tol_step: number('tol_step', box),
-    points: /** @type {Request['points']} */ (fieldValue('points') || 'auto'),
+    points: /** @type {Request['points']} */ (fieldValue('points') || d.points),
     fields: fieldIndex('fields'),
     points_fields: fieldIndex('points_fields'),
   };

@@ -15,7 +15,7 @@ import { $, banner, renderMsg, setLarge, savePng } from './dom.js';
 import { state } from './state.js';
 import { saveSoon, applySettings } from './settings.js';
 import { selectTab, tabForKey, onLiveOpen } from './tabs.js';
-import { OPTION_FIELDS } from './form.js';
+import { OPTION_FIELDS, fillDefaults } from './form.js';
 import { renderFile, renderCalFrom, handleFile, handleParams, loadSample, deliverCapture, restoreFiles, setCalFrom } from './files.js';
 import { scheduleFit, renderStatus, refreshBusy } from './fits.js';
 import { exportResult } from './results.js';
@@ -212,6 +212,8 @@ async function main() {
     banner(both('err.wasm', { detail: e.message }));
     return;
   }
+  // The fit options nobody set start at the core's defaults.
+  fillDefaults();
   state.engine = new Engine(new URL('./worker.js', import.meta.url));
   state.engine.onFatal = (e) => banner(both('err.wasm', { detail: e.message }));
   state.engine.onCrash = (e) => banner(both('err.worker', { detail: e.message }));

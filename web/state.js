@@ -2,7 +2,8 @@
 // The page's one store: every piece of state the page's modules share, in one object that
 // actions change and views read. It imports nothing, so neither the DOM nor any other module
 // of the page reaches it. Modules keep only private caches beside it: figures.js what each
-// canvas shows (to draw it again), engine.js the worker's queue inside the Engine.
+// canvas shows (to draw it again), engine.js the worker's queue inside the Engine, form.js
+// the core's default request (it never changes).
 
 /** @typedef {import('./engine.js').FitReply} FitReply */
 /** @typedef {import('./engine.js').CompareReply} CompareReply */

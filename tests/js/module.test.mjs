@@ -316,7 +316,11 @@ test('compareG and attitude: the analysis experiment on the record-number axis',
 
 test('calFields and calibration: PX4\'s names read into the request\'s typed calibration', { skip: !built }, async () => {
   if (!built) return missing('web/pkg is not built (make wasm)');
-  const { calFields, calibration } = await module();
+  const { calFields, calibration, defaultRequest } = await module();
+  // The form's starting values: the core's default request, the solver's limits written out.
+  const d = defaultRequest();
+  assert.deepEqual([d.g, d.undo, d.model, d.start, d.jacobian, d.points, d.dp], [9.8, 'course', 'diag', 'given', 'analytic', 'auto', -0.001]);
+  for (const k of ['max_iterations', 'tol_gradient', 'tol_step']) num(d[k], k, [0, Infinity]);
   assert.deepEqual(calFields('acc').map((f) => f.name), ['XOFF', 'YOFF', 'ZOFF', 'XSCALE', 'YSCALE', 'ZSCALE'].map((n) => `CAL_ACC0_${n}`));
   assert.deepEqual(calFields('mag').filter((f) => f.part === 'odiag').map((f) => [f.name, f.identity]), [['CAL_MAG0_XODIAG', 0], ['CAL_MAG0_YODIAG', 0], ['CAL_MAG0_ZODIAG', 0]]);
   assert.deepEqual(calibration(ACC_CAL), { acc: { off: [-0.006, -0.265, -0.136], scale: [0.992, 0.999, 0.994] }, mag: null });

@@ -312,6 +312,13 @@ pub fn simulate(
     Ok(out)
 }
 
+/// The default request, the solver's limits written out: the values the page's form starts
+/// with (and what a fit of an empty request uses).
+#[wasm_bindgen(js_name = defaultRequest, unchecked_return_type = "Request")]
+pub fn default_request() -> Result<JsValue, JsValue> {
+    to_js(&Request::explicit_default())
+}
+
 /// PX4's calibration fields of a sensor (`CAL_ACC0_*` or `CAL_MAG0_*`), as a form shows them.
 #[wasm_bindgen(js_name = calFields, unchecked_return_type = "CalField[]")]
 pub fn cal_fields(#[wasm_bindgen(unchecked_param_type = "Sensor")] sensor: &str) -> Result<JsValue, JsValue> {

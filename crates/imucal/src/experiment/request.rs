@@ -108,6 +108,19 @@ impl Default for Request {
 }
 
 impl Request {
+    /// The default request with the solver's own limits written out (`max_iterations`,
+    /// `tol_gradient`, `tol_step` from [`LmOptions::default`]): what a form shows before
+    /// anyone types, and fits exactly as [`Request::default`] does.
+    pub fn explicit_default() -> Self {
+        let lm = LmOptions::default();
+        Request {
+            max_iterations: Some(lm.max_iterations),
+            tol_gradient: Some(lm.epsilon_1),
+            tol_step: Some(lm.epsilon_2),
+            ..Request::default()
+        }
+    }
+
     /// The request for a loaded file, and the file's notes for the fit's warnings. A ULog
     /// gives its notes (the topic read, then what the reader noticed); a calibrated ULog
     /// topic also gives its own calibration ([`TopicRead::calibration`], `CAL_ACC0_*` or
@@ -170,5 +183,28 @@ impl Request {
             start: self.start,
             per_point: self.per_point(points),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn the_explicit_default_fits_as_the_default_does() {
+        let explicit = Request::explicit_default();
+        assert!(
+            explicit.max_iterations.is_some()
+                && explicit.tol_gradient.is_some()
+                && explicit.tol_step.is_some()
+        );
+        assert_eq!(explicit.fit_options(9.8, 10).lm, Request::default().fit_options(9.8, 10).lm);
+        assert_eq!(
+            Request { max_iterations: None, tol_gradient: None, tol_step: None, ..explicit },
+            Request::default()
+        );
     }
 }
