@@ -14,6 +14,8 @@
 //! turn. The integration is imu_tk's (`quatIntegrationStepRK4`: ω at both ends of a step and
 //! their mean in the middle, the quaternion normalised after each step). The Jacobian is by
 //! forward differences; `σ` from `JᵀJ` and the residual variance, as for the other fits.
+//! LM starts from `T = I` and a scale read off the turns (`start_scale`), so raw counts
+//! need no unit given (imu_tk is told `1/6258` for its example's).
 
 use nalgebra::{DMatrix, Matrix3, Quaternion, UnitQuaternion, Vector3, Vector4};
 use serde::Serialize;
@@ -135,7 +137,7 @@ pub struct GyroFit {
     pub params: Vec<f64>,
     pub sigma: Vec<Option<f64>>,
     /// The angle between the carried and the seen gravity direction after each turn (°),
-    /// before the fit (`T = I`, `K = I`, the still bias) and after.
+    /// at LM's start (`T = I`, `K` from the turns' angles, the still bias) and after.
     pub angles_before_deg: Vec<f64>,
     pub angles_after_deg: Vec<f64>,
     pub termination: Termination,
@@ -164,8 +166,9 @@ pub fn fit_gyro(
         return Err(GyroError::NotFinite { turn: 0 });
     }
     let problem = TurnProblem { turns, dt: 1.0 / rate_hz, bias, params: if fit_bias { 12 } else { 9 } };
+    let k0 = start_scale(turns, problem.dt, bias);
     let start: Vec<f64> =
-        GYRO_PARAMS[..problem.params].iter().map(|n| if n.starts_with('k') { 1.0 } else { 0.0 }).collect();
+        GYRO_PARAMS[..problem.params].iter().map(|n| if n.starts_with('k') { k0 } else { 0.0 }).collect();
     let report = lm::minimize(&problem, &start, None, options)?;
     let sigma = sigma(&report.normal.jtj, report.cost, 3 * turns.len(), problem.params);
     let angles = |p: &[f64]| turns.iter().map(|t| problem.angle_deg(t, p)).collect();
@@ -179,6 +182,22 @@ pub fn fit_gyro(
         termination: report.termination,
         iterations: report.iterations,
     })
+}
+
+/// The scale LM starts from, in rad/s per unit of the rates, so that raw counts need no
+/// guess: a turn's rotation is at least the angle between the gravity directions before and
+/// after it and at most `K ∫ ‖x + b‖ dt`, equal for a turn about one axis across gravity, so
+/// the largest ratio of the two over the turns (1 when there is none).
+fn start_scale(turns: &[GyroTurn], dt: f64, bias: Vector3<f64>) -> f64 {
+    let ratio = |t: &GyroTurn| {
+        t.before.angle(&t.after) / (t.rates.iter().map(|x| (x + bias).norm()).sum::<f64>() * dt)
+    };
+    let k = turns.iter().map(ratio).filter(|r| r.is_finite() && *r > 0.0).fold(0.0, f64::max);
+    if k > 0.0 {
+        k
+    } else {
+        1.0
+    }
 }
 
 fn finite_turn(t: &GyroTurn) -> bool {
