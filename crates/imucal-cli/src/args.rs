@@ -65,6 +65,9 @@ pub enum Command {
         #[command(subcommand)]
         command: ExerciseCommand,
     },
+    /// The noise of a still recording: each axis's overlapping Allan deviation and the white
+    /// noise, bias instability and random walk fitted to it.
+    Allan(AllanArgs),
     /// Run the capture state machine over a MAVLink recording (.tlog or raw bytes).
     Capture {
         sensor: SensorArg,
@@ -207,6 +210,10 @@ pub enum FitSensor {
         #[arg(long, default_value_t = 9.8)]
         g: f64,
     },
+    /// The whole IMU from a recording of still poses and turns between them (imu_tk's
+    /// procedure): the still intervals found, the accelerometer fitted on them, the
+    /// gyroscope's T, K and b fitted to the turns.
+    Gyro(GyroArgs),
     /// The magnetometer: normalised by the mean norm, target ‖h‖ = 1.
     Mag {
         #[command(flatten)]
@@ -215,6 +222,49 @@ pub enum FitSensor {
         #[arg(long, value_parser = triple, allow_hyphen_values = true)]
         cal_odiag: Option<[f64; 3]>,
     },
+}
+
+/// `calib fit gyro`'s arguments.
+#[derive(Debug, Args)]
+pub struct GyroArgs {
+    /// The accelerometer's table (time and x, y, z), or one with the gyroscope in fields 4–6.
+    pub acc: PathBuf,
+    /// The gyroscope's table, one record at each of the accelerometer's times.
+    pub gyro: Option<PathBuf>,
+    /// The accelerometer's target norm g (m/s²).
+    #[arg(long, default_value_t = 9.80665)]
+    pub g: f64,
+    /// The sample rate (Hz); default: from the timestamps.
+    #[arg(long)]
+    pub rate: Option<f64>,
+    /// The first still period, whose variance scales the threshold (s).
+    #[arg(long, default_value_t = 30.0)]
+    pub initial: f64,
+    /// Records in the variance window.
+    #[arg(long, default_value_t = 101)]
+    pub window: usize,
+    /// Also fit a correction of the bias measured while still.
+    #[arg(long)]
+    pub fit_bias: bool,
+    /// One JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `calib allan`'s arguments.
+#[derive(Debug, Args)]
+pub struct AllanArgs {
+    /// A still recording: time and one vector (fields 1–3 are read, or --fields).
+    pub file: PathBuf,
+    /// The fields to read, e.g. 4-6 (default 1-3).
+    #[arg(long, value_parser = field_group)]
+    pub fields: Option<usize>,
+    /// The sample rate (Hz); default: from the timestamps.
+    #[arg(long)]
+    pub rate: Option<f64>,
+    /// One JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]

@@ -43,6 +43,7 @@ pub(crate) fn stdout_failed(e: std::io::Error) -> ! {
 
 mod args;
 mod exercise;
+mod imu;
 mod plot;
 mod report;
 mod serve;
@@ -134,6 +135,7 @@ fn run(command: Command) -> Result<(), Failure> {
         Command::Simulate(args) => simulate(&args),
         Command::Exercise { command } => exercise::run(command),
         Command::Params { recording } => params(&recording),
+        Command::Allan(args) => imu::allan(&args),
         Command::Capture { sensor, recording, out, json: as_json } => {
             capture(sensor, &recording, &out, as_json)
         }
@@ -405,6 +407,7 @@ fn compare_g(args: &FitArgs, attitude: Option<&Path>, course_sign: bool) -> Resu
 fn fit(sensor: FitSensor) -> Result<(), Failure> {
     let no_progress = &mut |_: &imucal::fit::lm::Iteration| ControlFlow::Continue(());
     let (args, outcome, mag, loaded) = match sensor {
+        FitSensor::Gyro(args) => return imu::fit_gyro(&args),
         FitSensor::Acc { fit, g } => {
             let loaded = load(&fit.file, &fit.ulog, false)?;
             let req = request(&fit, g, calibration(&fit, false, None)?);

@@ -35,7 +35,7 @@
 //! says nothing of it. The overlapping points are not independent, so that error is a
 //! floor: over seeds, a random walk of an hour's still recording scatters by about 5 %.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Vector3};
 use serde::Serialize;
 use ts_rs::TS;
 
@@ -156,6 +156,29 @@ pub fn allan_deviation(values: &[f64], rate_hz: f64) -> Result<AllanCurve, Noise
         curve.uncertainty.push(1.0 / (2.0 * (n as f64 / m as f64 - 1.0)).sqrt());
     }
     Ok(curve)
+}
+
+/// One axis of a recording: its curve and the figures fitted to it.
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
+pub struct AxisNoise {
+    /// `"x"`, `"y"` or `"z"`.
+    pub axis: &'static str,
+    pub curve: AllanCurve,
+    pub figures: NoiseFigures,
+}
+
+/// The Allan deviation and the noise figures of each axis of `vectors` sampled at `rate_hz`.
+pub fn vector_noise(vectors: &[Vector3<f64>], rate_hz: f64) -> Result<Vec<AxisNoise>, NoiseError> {
+    ["x", "y", "z"]
+        .iter()
+        .enumerate()
+        .map(|(i, &axis)| {
+            let values: Vec<f64> = vectors.iter().map(|v| v[i]).collect();
+            let curve = allan_deviation(&values, rate_hz)?;
+            let figures = noise_figures(&curve);
+            Ok(AxisNoise { axis, curve, figures })
+        })
+        .collect()
 }
 
 /// Log-spaced cluster sizes from 1 to `n / MIN_CLUSTERS`, each once.

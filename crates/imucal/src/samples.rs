@@ -60,6 +60,15 @@ impl Samples {
         self.records().map(|r| Vector3::new(r[first], r[first + 1], r[first + 2])).collect()
     }
 
+    /// The sample rate from the timestamps' median step over the first 10,000 records (Hz);
+    /// `None` without timestamps or with no positive step.
+    pub fn rate_hz(&self) -> Option<f64> {
+        let t = self.timestamps_us.as_deref()?;
+        let mut steps: Vec<u64> = t.windows(2).take(10_000).map(|w| w[1].saturating_sub(w[0])).collect();
+        steps.sort_unstable();
+        steps.get(steps.len() / 2).filter(|&&m| m > 0).map(|&median| 1e6 / median as f64)
+    }
+
     /// Row `field` (0-based) across all records, as MATLAB's `data(field + 1, :)`.
     pub fn row(&self, field: usize) -> Vec<f64> {
         self.records().filter_map(|r| r.get(field).copied()).collect()

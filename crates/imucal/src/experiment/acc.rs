@@ -30,17 +30,7 @@ use crate::samples::Samples;
 /// The detector's sample rate: the request's, else the timestamps' (median step), else
 /// the detector's own.
 fn detection_rate(samples: &Samples, request: &Request) -> f64 {
-    if let Some(rate) = request.rate_hz {
-        return rate;
-    }
-    if let Some(t) = samples.timestamps_us.as_deref() {
-        let mut steps: Vec<u64> = t.windows(2).take(10_000).map(|w| w[1].saturating_sub(w[0])).collect();
-        steps.sort_unstable();
-        if let Some(&median) = steps.get(steps.len() / 2).filter(|&&m| m > 0) {
-            return 1e6 / median as f64;
-        }
-    }
-    request.detector.rate_hz
+    request.rate_hz.or_else(|| samples.rate_hz()).unwrap_or(request.detector.rate_hz)
 }
 
 /// Detection on a stream of raw counts: the stream is first brought near m/s² by the

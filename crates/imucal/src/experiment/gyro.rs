@@ -19,6 +19,7 @@ use crate::fit::gyro::{fit_gyro, GyroError, GyroFit, GyroTurn, MIN_TURNS};
 use crate::fit::lm::LmOptions;
 use crate::fit::model::ModelKind;
 use crate::fit::{fit, FitOptions, FitReport, Start};
+use crate::samples::Samples;
 
 /// How the whole IMU is calibrated.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
@@ -63,6 +64,28 @@ pub struct GyroOutcome {
     /// PX4 stores the gyroscope's offsets only (`CAL_GYRO0_{X,Y,Z}OFF`, rad/s, subtracted):
     /// `−b`. Its scale and misalignment are for the report.
     pub px4_params: Vec<(String, f64)>,
+}
+
+/// [`calibrate_imu`] on tables: the accelerometer's and the gyroscope's (one record each at
+/// the same times), or one table whose fields 1–3 are the accelerometer and 4–6 the
+/// gyroscope (the course's 9-field log, a HIGHRES_IMU capture); the rate is `rate_hz`, else
+/// the timestamps'.
+pub fn calibrate_imu_tables(
+    acc: &Samples,
+    gyro: Option<&Samples>,
+    rate_hz: Option<f64>,
+    request: &GyroRequest,
+) -> Result<GyroOutcome, GyroError> {
+    let (acc_v, gyro_v) = match gyro {
+        Some(g) => (acc.vectors(0), g.vectors(0)),
+        None if acc.fields >= 6 => (acc.vectors(0), acc.vectors(3)),
+        None => return Err(GyroError::NoGyroscope { fields: acc.fields }),
+    };
+    if gyro_v.is_empty() {
+        return Err(GyroError::NoGyroscope { fields: gyro.map_or(acc.fields, |g| g.fields) });
+    }
+    let rate = rate_hz.or_else(|| acc.rate_hz()).ok_or(GyroError::NoRate)?;
+    calibrate_imu(&acc_v, &gyro_v, rate, request)
 }
 
 /// The whole IMU from synchronous accelerometer and gyroscope records at `rate_hz`.
@@ -176,6 +199,19 @@ mod tests {
         for (i, (name, value)) in out.px4_params.iter().enumerate() {
             assert!((value + truth.bias[i]).abs() < 1e-3, "{name} = {value} against −b = {}", -truth.bias[i]);
         }
+    }
+
+    #[test]
+    fn tables_name_what_they_lack() {
+        let session = simulate_imu(5, &ImuSimOptions::default());
+        let acc = Samples::from_vectors(&session.acc);
+        let e = calibrate_imu_tables(&acc, None, Some(100.0), &GyroRequest::default()).unwrap_err();
+        assert_eq!(e, GyroError::NoGyroscope { fields: 3 });
+        let gyro = Samples::from_vectors(&session.gyro);
+        let e = calibrate_imu_tables(&acc, Some(&gyro), None, &GyroRequest::default()).unwrap_err();
+        assert_eq!(e, GyroError::NoRate);
+        let both = calibrate_imu_tables(&acc, Some(&gyro), Some(100.0), &GyroRequest::default()).unwrap();
+        assert_eq!(both, calibrate_imu(&session.acc, &session.gyro, 100.0, &GyroRequest::default()).unwrap());
     }
 
     #[test]

@@ -44,7 +44,7 @@ pub use acc::calibrate_acc;
 pub use compare::{attitude, compare_attitude, compare_g, AttitudeComparison, AttitudeSeries, Comparison};
 pub use fields::FieldChoice;
 pub use file::{calibrate_acc_file, calibrate_mag_file, compare_g_file};
-pub use gyro::{calibrate_imu, GyroOutcome, GyroRequest};
+pub use gyro::{calibrate_imu, calibrate_imu_tables, GyroOutcome, GyroRequest};
 pub use inspect::{decimate, inspect_loaded, inspect_with, Decimated, Inspection};
 pub use mag::calibrate_mag;
 pub use outcome::{per_point_csv, signal_problem, ExperimentError, Outcome, PerPoint, TruthComparison};

@@ -90,6 +90,10 @@ pub enum GyroError {
     NotFinite { turn: usize },
     #[error("the sample rate {rate_hz} Hz is not a positive number")]
     BadRate { rate_hz: f64 },
+    #[error("the recording has no gyroscope: {fields} fields, where the accelerometer and the gyroscope need 6 (or give the gyroscope's own table)")]
+    NoGyroscope { fields: usize },
+    #[error("the recording has no timestamps, so its sample rate is unknown; give the rate")]
+    NoRate,
     #[error("{0}")]
     Lm(#[from] LmError),
 }
@@ -102,6 +106,10 @@ impl Bilingual for GyroError {
             }
             GyroError::NotFinite { turn } => format!("第 {turn} 次转动含有非有限数的角速度或方向"),
             GyroError::BadRate { rate_hz } => format!("采样率 {rate_hz} Hz 不是正数"),
+            GyroError::NoGyroscope { fields } => {
+                format!("记录中没有陀螺仪：只有 {fields} 个字段，加速度计和陀螺仪共需 6 个（或另给陀螺仪的数据表）")
+            }
+            GyroError::NoRate => "记录没有时间戳，采样率未知；请给出采样率".to_string(),
             GyroError::Lm(e) => e.zh(),
         }
     }
@@ -111,6 +119,8 @@ impl Bilingual for GyroError {
             GyroError::TooFewTurns { .. } => "gyro.too_few_turns",
             GyroError::NotFinite { .. } => "gyro.not_finite",
             GyroError::BadRate { .. } => "gyro.bad_rate",
+            GyroError::NoGyroscope { .. } => "gyro.no_gyroscope",
+            GyroError::NoRate => "gyro.no_rate",
             GyroError::Lm(e) => e.code(),
         }
     }
@@ -122,6 +132,8 @@ impl Bilingual for GyroError {
             }
             GyroError::NotFinite { turn } => crate::params! {"turn" => *turn},
             GyroError::BadRate { rate_hz } => crate::params! {"rate_hz" => *rate_hz},
+            GyroError::NoGyroscope { fields } => crate::params! {"fields" => *fields},
+            GyroError::NoRate => crate::params! {},
             GyroError::Lm(e) => e.params(),
         }
     }

@@ -1,0 +1,88 @@
+//! `calib fit gyro` and `calib allan` on tables the simulator writes: the whole IMU of a
+//! still-and-turn session, the noise of a still one, and the errors of tables that lack
+//! something.
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+mod common;
+
+use std::path::PathBuf;
+
+use common::{calib, json_of, nums};
+use imucal::simulate::{simulate_imu, ImuSimOptions};
+use nalgebra::Vector3;
+
+/// A table `time,x,y,z[,x,y,z]` of the vectors in `columns`, at 100 Hz, in a temp folder.
+fn table(name: &str, columns: &[&[Vector3<f64>]]) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("imucal-imu-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut text = String::from("time");
+    for (k, _) in columns.iter().enumerate() {
+        text += &format!(",x{k},y{k},z{k}");
+    }
+    text += "\n";
+    for i in 0..columns[0].len() {
+        text += &format!("{:.3}", i as f64 / 100.0);
+        for c in columns {
+            text += &format!(",{},{},{}", c[i].x, c[i].y, c[i].z);
+        }
+        text += "\n";
+    }
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn fit_gyro_gives_back_a_simulated_imu_from_one_table_or_two() {
+    let s = simulate_imu(21, &ImuSimOptions::default());
+    let both = table("both.csv", &[&s.acc, &s.gyro]);
+    let out = calib(&["fit", "gyro", both.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let j = json_of(&out);
+    assert_eq!(j["intervals"].as_array().unwrap().len(), s.still.len());
+    let scale = nums(&j["gyro"]["model"]["scale"]);
+    for i in 0..3 {
+        assert!((scale[i] / s.gyro_truth.scale[i] - 1.0).abs() < 0.01, "K{i}: {scale:?}");
+    }
+    let px4 = j["px4_params"].as_array().unwrap();
+    assert_eq!(px4[0][0], "CAL_GYRO0_XOFF");
+    assert!((px4[0][1].as_f64().unwrap() + s.gyro_truth.bias[0]).abs() < 1e-3);
+    // The same session as two tables, as imu_tk keeps it: the same numbers.
+    let (acc, gyro) = (table("acc.csv", &[&s.acc]), table("gyro.csv", &[&s.gyro]));
+    let two = calib(&["fit", "gyro", acc.to_str().unwrap(), gyro.to_str().unwrap(), "--json"]);
+    assert_eq!(json_of(&two)["gyro"], j["gyro"]);
+    // And as a table a teacher reads.
+    let text = calib(&["fit", "gyro", both.to_str().unwrap()]);
+    let text = String::from_utf8(text.stdout).unwrap();
+    assert!(text.contains("15 still intervals") && text.contains("CAL_GYRO0_ZOFF"), "{text}");
+}
+
+#[test]
+fn fit_gyro_names_a_table_without_a_gyroscope() {
+    let s = simulate_imu(22, &ImuSimOptions { turns: 3, ..ImuSimOptions::default() });
+    let acc = table("acc-only.csv", &[&s.acc]);
+    let out = calib(&["fit", "gyro", acc.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("no gyroscope"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn allan_reads_the_white_noise_of_a_still_table() {
+    let mut rng = imucal::simulate::Rng::new(23);
+    // White noise of 0.01 unit/√Hz at 100 Hz: σ = 0.1 per sample.
+    let still: Vec<Vector3<f64>> =
+        (0..60_000).map(|_| Vector3::new(0.0, 0.0, 9.8) + 0.1 * rng.normal3()).collect();
+    let path = table("still.csv", &[&still]);
+    let out = calib(&["allan", path.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let axes = json_of(&out);
+    for a in axes.as_array().unwrap() {
+        let n = a["figures"]["white"].as_f64().unwrap();
+        assert!((n / 0.01 - 1.0).abs() < 0.05, "{}: N = {n}", a["axis"]);
+        assert!(a["figures"]["random_walk"].is_null(), "{a}");
+    }
+}
