@@ -4,7 +4,13 @@
 //!
 //! Every message the core sends (note, warning, verdict reason, unidentifiable-parameter
 //! reason, error) reaches reports, JSON and the page in one shape, [`Note`]:
-//! `{code, en, zh, params}`, where `params` holds the values the sentence quotes by name.
+//! `{code, about, en, zh, params}`, where `params` holds the values the sentence quotes by
+//! name and `about` the input it concerns.
+//!
+//! Each message is declared once, with [`messages!`](crate::messages): its code, its English
+//! and Chinese templates over named parameters, and what it is about. `Display`,
+//! [`Bilingual::zh`], [`Bilingual::params`], [`Bilingual::code`] and [`Bilingual::about`]
+//! all derive from that one declaration, so the languages cannot drift apart.
 
 use std::collections::BTreeMap;
 use ts_rs::TS;
@@ -43,6 +49,12 @@ impl From<u32> for Value {
     }
 }
 
+impl From<u16> for Value {
+    fn from(v: u16) -> Self {
+        Value::Number(f64::from(v))
+    }
+}
+
 impl From<u8> for Value {
     fn from(v: u8) -> Self {
         Value::Number(f64::from(v))
@@ -64,6 +76,37 @@ impl From<String> for Value {
 /// The values a message quotes, by name.
 pub type Params = BTreeMap<&'static str, Value>;
 
+/// A field a message quotes as it is: anything cloned into a [`Value`].
+pub trait Quote {
+    /// The field as a quoted value.
+    fn quote(&self) -> Value;
+}
+
+impl<T: Clone + Into<Value>> Quote for T {
+    fn quote(&self) -> Value {
+        self.clone().into()
+    }
+}
+
+/// Which input a message is about, so a surface shows it next to that input rather than
+/// guessing from the code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, TS)]
+#[serde(rename_all = "snake_case")]
+pub enum About {
+    /// The file of samples or the log: unreadable, or data that cannot be used.
+    File,
+    /// The calibration already applied (PX4's `CAL_*` parameters, how to undo them, g).
+    Calibration,
+    /// The options of a fit, a capture or a tool.
+    Options,
+    /// The fit and its result.
+    Fit,
+    /// The link to a board (MAVLink frames, parameters, uploads).
+    Link,
+    /// An exercise, its data or a student's answer.
+    Exercise,
+}
+
 /// `params!{"points" => 5, "params" => 6}`: a [`Params`] map.
 #[macro_export]
 macro_rules! params {
@@ -73,6 +116,147 @@ macro_rules! params {
         $(map.insert($name, $crate::lang::Value::from($value));)*
         map
     }};
+}
+
+/// Declares an enum of messages, one declaration per message, and derives from it
+/// `Display` (the English sentence), [`Bilingual`] (the Chinese one, the code, the quoted
+/// values, what it is about) and, after `impl Error`, [`std::error::Error`].
+///
+/// The enum names the [`About`] of its messages; a variant may name another after its code.
+/// The templates are `format!` strings over the variant's fields and over values computed by
+/// `let` lines before them. The quoted values are the fields (each a [`Quote`]) unless
+/// `params { "name" => value, … }` lists them or `params = …` computes them. A variant wrapping another message enum (`Csv(CsvError),`)
+/// delegates all of it to the inner message and gets a `From`.
+///
+/// ```
+/// imucal::messages! {
+///     /// Errors of an example.
+///     #[derive(Debug, Clone, PartialEq)]
+///     pub enum Example about Calibration impl Error {
+///         /// A parameter is missing.
+///         Missing { name: String } => "example.missing",
+///             en: "parameter {name} is missing; add it",
+///             zh: "缺少参数 {name}；请补上";
+///         /// Too few values.
+///         TooFew { values: Vec<f64>, needed: usize } => "example.too_few" about File,
+///             let count = values.len();
+///             en: "{count} values, {needed} needed",
+///             zh: "{count} 个值，需要 {needed} 个",
+///             params { "count" => count, "needed" => *needed };
+///         /// Nothing at all.
+///         Empty => "example.empty" about File,
+///             en: "the file is empty",
+///             zh: "文件为空";
+///     }
+/// }
+/// use imucal::lang::{About, Bilingual, Note, Value};
+/// let n = Note::of(&Example::TooFew { values: vec![1.0], needed: 3 });
+/// assert_eq!((n.code, n.about, n.en.as_str()), ("example.too_few", About::File, "1 values, 3 needed"));
+/// assert_eq!(n.params["count"], Value::Number(1.0));
+/// let e = Example::Missing { name: "CAL_ACC0_XOFF".into() };
+/// assert_eq!(e.zh(), "缺少参数 CAL_ACC0_XOFF；请补上");
+/// assert_eq!(e.params()["name"], Value::Text("CAL_ACC0_XOFF".into()));
+/// assert_eq!(e.about(), About::Calibration);
+/// let _: &dyn std::error::Error = &Example::Empty;
+/// ```
+#[macro_export]
+macro_rules! messages {
+    // All variants read: the enum and its impls.
+    (@munch [$($meta:tt)*] [$vis:vis] $name:ident $about:ident [$($error:ident)?] [$(
+        { [$($doc:tt)*] [$($cfg:tt)*] $variant:ident [$($decl:tt)*] [$($pat:tt)*]
+          [$($code:tt)*] [$($vabout:tt)*] [$($en:tt)*] [$($zh:tt)*] [$($params:tt)*] }
+    )*]) => {
+        $($meta)*
+        $vis enum $name { $($($doc)* $($cfg)* $variant $($decl)*,)* }
+
+        impl ::std::fmt::Display for $name {
+            #[allow(unused_variables)]
+            fn fmt(&self, f: &mut ::std::fmt::Formatter<'_>) -> ::std::fmt::Result {
+                match self { $($($cfg)* $name::$variant $($pat)* => f.write_str(&$($en)*),)* }
+            }
+        }
+
+        impl $crate::lang::Bilingual for $name {
+            #[allow(unused_variables)]
+            fn zh(&self) -> ::std::string::String {
+                match self { $($($cfg)* $name::$variant $($pat)* => $($zh)*,)* }
+            }
+
+            #[allow(unused_variables)]
+            fn code(&self) -> &'static str {
+                match self { $($($cfg)* $name::$variant $($pat)* => $($code)*,)* }
+            }
+
+            #[allow(unused_variables)]
+            fn params(&self) -> $crate::lang::Params {
+                match self { $($($cfg)* $name::$variant $($pat)* => $($params)*,)* }
+            }
+
+            #[allow(unused_variables)]
+            fn about(&self) -> $crate::lang::About {
+                match self { $($($cfg)* $name::$variant $($pat)* => $($vabout)*,)* }
+            }
+        }
+
+        $(impl ::std::error::$error for $name {})?
+    };
+    // A variant wrapping another message enum: it delegates everything to it.
+    (@munch $meta:tt $vis:tt $name:ident $about:ident $error:tt [$($done:tt)*]
+        $(#[doc = $doc:literal])* $(#[cfg($cfg:meta)])* $variant:ident ( $inner:ty )
+        $(, $($rest:tt)*)?
+    ) => {
+        $(#[cfg($cfg)])*
+        impl ::std::convert::From<$inner> for $name {
+            fn from(inner: $inner) -> Self {
+                $name::$variant(inner)
+            }
+        }
+        $crate::messages!(@munch $meta $vis $name $about $error [$($done)*
+            { [$(#[doc = $doc])*] [$(#[cfg($cfg)])*] $variant [($inner)] [(inner)]
+              [$crate::lang::Bilingual::code(inner)] [$crate::lang::Bilingual::about(inner)]
+              [::std::string::ToString::to_string(inner)] [$crate::lang::Bilingual::zh(inner)]
+              [$crate::lang::Bilingual::params(inner)] }
+        ] $($($rest)*)?);
+    };
+    // A message of its own: code, templates, quoted values.
+    (@munch $meta:tt $vis:tt $name:ident $about:ident $error:tt [$($done:tt)*]
+        $(#[doc = $doc:literal])* $(#[cfg($cfg:meta)])*
+        $variant:ident $({ $($(#[$fmeta:meta])* $field:ident : $fty:ty),* $(,)? })?
+        => $code:literal $(about $vabout:ident)?,
+        $(let $let:pat = $value:expr;)*
+        en: $en:literal, zh: $zh:literal
+        $(, params { $($key:literal => $param:expr),* $(,)? })? $(, params = $params:expr)?;
+        $($rest:tt)*
+    ) => {
+        $crate::messages!(@munch $meta $vis $name $about $error [$($done)*
+            { [$(#[doc = $doc])*] [$(#[cfg($cfg)])*] $variant
+              [$({ $($(#[$fmeta])* $field: $fty),* })?] [{ $($($field),*)? }]
+              [$code] [$crate::messages!(@about $about $($vabout)?)]
+              [{ $(let $let = $value;)* format!($en) }]
+              [{ $(let $let = $value;)* format!($zh) }]
+              [{ $(let $let = $value;)*
+                 $crate::messages!(@params [$($($field)*)?] $([$($key => $param),*])? $([$params])?) }] }
+        ] $($rest)*);
+    };
+    (@about $about:ident) => { $crate::lang::About::$about };
+    (@about $about:ident $variant:ident) => { $crate::lang::About::$variant };
+    // By default a message quotes its fields.
+    (@params [$($field:ident)*]) => {{
+        #[allow(unused_mut)]
+        let mut params = $crate::lang::Params::new();
+        $(params.insert(stringify!($field), $crate::lang::Quote::quote($field));)*
+        params
+    }};
+    (@params [$($field:ident)*] [$($key:literal => $param:expr),*]) => {
+        $crate::params! { $($key => $param),* }
+    };
+    (@params [$($field:ident)*] [$params:expr]) => { $params };
+    (
+        $(#[$meta:meta])*
+        $vis:vis enum $name:ident about $about:ident $(impl $error:ident)? { $($body:tt)* }
+    ) => {
+        $crate::messages!(@munch [$(#[$meta])*] [$vis] $name $about [$($error)?] [] $($body)*);
+    };
 }
 
 /// A message a student reads, in English (`Display`) and Chinese (`zh`).
@@ -87,6 +271,9 @@ pub trait Bilingual: std::fmt::Display {
     fn params(&self) -> Params {
         Params::new()
     }
+
+    /// The input the message is about.
+    fn about(&self) -> About;
 }
 
 /// The message in the language `lang` (`"zh…"` gives Chinese, anything else English).
@@ -105,6 +292,8 @@ pub fn localized(message: &dyn Bilingual, lang: &str) -> String {
 pub struct Note {
     /// Stable code, e.g. `"mwlog.truncated_record"`.
     pub code: &'static str,
+    /// The input the message is about.
+    pub about: About,
     /// English.
     pub en: String,
     /// Simplified Chinese.
@@ -116,12 +305,18 @@ pub struct Note {
 impl Note {
     /// The note for a message.
     pub fn of(message: &dyn Bilingual) -> Note {
-        Note { code: message.code(), en: message.to_string(), zh: message.zh(), params: message.params() }
+        Note {
+            code: message.code(),
+            about: message.about(),
+            en: message.to_string(),
+            zh: message.zh(),
+            params: message.params(),
+        }
     }
 
     /// A note from its code and two texts, quoting nothing.
     pub fn new(code: &'static str, en: impl Into<String>, zh: impl Into<String>) -> Note {
-        Note { code, en: en.into(), zh: zh.into(), params: Params::new() }
+        Note { code, about: About::Fit, en: en.into(), zh: zh.into(), params: Params::new() }
     }
 
     /// The note with the values its sentence quotes.

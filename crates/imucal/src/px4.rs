@@ -43,93 +43,45 @@ use ts_rs::TS;
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
 
-use crate::lang::Bilingual;
 use crate::par;
 
 /// Relative tolerance for accepting a "symmetric" gain: fitted matrices are symmetric to
 /// rounding only.
 const SYMMETRY_TOLERANCE: f64 = 1e-9;
 
-/// Errors reading or using PX4 calibration parameters.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum Px4Error {
-    /// None of the instance's parameters is in the set.
-    #[error("no {prefix}* parameters in the parameter set; load the vehicle's .params file or enter the calibration by hand")]
-    NoParameters { prefix: String },
-    /// Some of the instance's parameters are present, this one is not.
-    #[error("parameter {name} is missing while other calibration parameters are present; add it (a parameter file from QGroundControl has all of them)")]
-    Missing { name: String },
-    /// A parameter is NaN or infinite.
-    #[error("parameter {name} is not a finite number ({value}); correct it in the parameter file")]
-    NotFinite { name: String, value: f64 },
-    /// A scale is zero, so the calibration cannot be undone.
-    #[error("scale {name} is zero, so PX4's calibration cannot be undone; check the parameter")]
-    ZeroScale { name: String },
-    /// The magnetometer matrix S (SCALE diagonal, ODIAG off-diagonals) has no inverse.
-    #[error("the magnetometer matrix from CAL_MAG*_SCALE and *_ODIAG is singular (determinant {determinant:e}); check those parameters")]
-    SingularScale { determinant: f64 },
-    /// A fitted gain passed for export is not symmetric; PX4 can store only symmetric ones.
-    #[error("the gain matrix is not symmetric (entries [{row}][{col}] differ); PX4 stores only a symmetric matrix, fit the symmetric model")]
-    NotSymmetric { row: usize, col: usize },
-    /// An undo convention other than `course` or `px4`.
-    #[error("unknown convention {found:?} for undoing PX4's calibration; use \"course\" or \"px4\"")]
-    UnknownUndo { found: String },
-}
-
-impl Bilingual for Px4Error {
-    fn zh(&self) -> String {
-        match self {
-            Px4Error::NoParameters { prefix } => {
-                format!("参数集中没有 {prefix}* 参数；请加载飞控的 .params 文件或手动输入校准参数")
-            }
-            Px4Error::Missing { name } => {
-                format!("缺少参数 {name}，而其他校准参数存在；请补上（QGroundControl 导出的参数文件包含全部参数）")
-            }
-            Px4Error::NotFinite { name, value } => {
-                format!("参数 {name} 不是有限数（{value}）；请在参数文件中改正")
-            }
-            Px4Error::ZeroScale { name } => {
-                format!("比例参数 {name} 为零，无法撤销 PX4 的校准；请检查该参数")
-            }
-            Px4Error::SingularScale { determinant } => format!(
-                "由 CAL_MAG*_SCALE 和 *_ODIAG 组成的磁力计矩阵奇异（行列式 {determinant:e}）；请检查这些参数"
-            ),
-            Px4Error::NotSymmetric { row, col } => {
-                format!("增益矩阵不对称（第 [{row}][{col}] 项不相等）；PX4 只能存储对称矩阵，请拟合对称模型")
-            }
-            Px4Error::UnknownUndo { found } => {
-                format!("未知的撤销校准方式 {found:?}；请使用 \"course\" 或 \"px4\"")
-            }
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            Px4Error::NoParameters { prefix } => crate::params! {"prefix" => prefix.as_str()},
-            Px4Error::Missing { name } | Px4Error::ZeroScale { name } => {
-                crate::params! {"name" => name.as_str()}
-            }
-            Px4Error::NotFinite { name, value } => {
-                crate::params! {"name" => name.as_str(), "value" => *value}
-            }
-            Px4Error::SingularScale { determinant } => crate::params! {"determinant" => *determinant},
-            Px4Error::NotSymmetric { row, col } => crate::params! {"row" => *row, "col" => *col},
-            Px4Error::UnknownUndo { found } => crate::params! {"found" => found.as_str()},
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            Px4Error::NoParameters { .. } => "px4.no_parameters",
-            Px4Error::Missing { .. } => "px4.missing",
-            Px4Error::NotFinite { .. } => "px4.not_finite",
-            Px4Error::ZeroScale { .. } => "px4.zero_scale",
-            Px4Error::SingularScale { .. } => "px4.singular_scale",
-            Px4Error::NotSymmetric { .. } => "px4.not_symmetric",
-            Px4Error::UnknownUndo { .. } => "px4.unknown_undo",
-        }
+crate::messages! {
+    /// Errors reading or using PX4 calibration parameters.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum Px4Error about Calibration impl Error {
+        /// None of the instance's parameters is in the set.
+        NoParameters { prefix: String } => "px4.no_parameters",
+            en: "no {prefix}* parameters in the parameter set; load the vehicle's .params file or enter the calibration by hand",
+            zh: "参数集中没有 {prefix}* 参数；请加载飞控的 .params 文件或手动输入校准参数";
+        /// Some of the instance's parameters are present, this one is not.
+        Missing { name: String } => "px4.missing",
+            en: "parameter {name} is missing while other calibration parameters are present; add it (a parameter file from QGroundControl has all of them)",
+            zh: "缺少参数 {name}，而其他校准参数存在；请补上（QGroundControl 导出的参数文件包含全部参数）";
+        /// A parameter is NaN or infinite.
+        NotFinite { name: String, value: f64 } => "px4.not_finite",
+            en: "parameter {name} is not a finite number ({value}); correct it in the parameter file",
+            zh: "参数 {name} 不是有限数（{value}）；请在参数文件中改正";
+        /// A scale is zero, so the calibration cannot be undone.
+        ZeroScale { name: String } => "px4.zero_scale",
+            en: "scale {name} is zero, so PX4's calibration cannot be undone; check the parameter",
+            zh: "比例参数 {name} 为零，无法撤销 PX4 的校准；请检查该参数";
+        /// The magnetometer matrix S (SCALE diagonal, ODIAG off-diagonals) has no inverse.
+        SingularScale { determinant: f64 } => "px4.singular_scale",
+            en: "the magnetometer matrix from CAL_MAG*_SCALE and *_ODIAG is singular (determinant {determinant:e}); check those parameters",
+            zh: "由 CAL_MAG*_SCALE 和 *_ODIAG 组成的磁力计矩阵奇异（行列式 {determinant:e}）；请检查这些参数";
+        /// A fitted gain passed for export is not symmetric; PX4 can store only symmetric ones.
+        NotSymmetric { row: usize, col: usize } => "px4.not_symmetric",
+            en: "the gain matrix is not symmetric (entries [{row}][{col}] differ); PX4 stores only a symmetric matrix, fit the symmetric model",
+            zh: "增益矩阵不对称（第 [{row}][{col}] 项不相等）；PX4 只能存储对称矩阵，请拟合对称模型";
+        /// An undo convention other than `course` or `px4`.
+        UnknownUndo { found: String } => "px4.unknown_undo",
+            en: "unknown convention {found:?} for undoing PX4's calibration; use \"course\" or \"px4\"",
+            zh: "未知的撤销校准方式 {found:?}；请使用 \"course\" 或 \"px4\"";
     }
 }
 
@@ -509,6 +461,7 @@ pub fn apply_mag(raw: &[Vector3<f64>], cal: &MagCal) -> Vec<Vector3<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lang::Bilingual;
 
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;

@@ -52,7 +52,6 @@ use serde::Serialize;
 
 use crate::capture::error::{count, non_negative, positive, CaptureError};
 use crate::capture::points::{FeaturePoint, LOGGED_POINT_FIELD};
-use crate::lang::Bilingual;
 use crate::samples::Samples;
 
 /// Fields of the course accelerometer log: the stream, then the captured point.
@@ -98,61 +97,21 @@ impl Default for DetectorOptions {
     }
 }
 
-/// Why an attempt at a point was not kept.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum RejectReason {
-    /// The mean is closer than the minimum distance to point `nearest` (0-based).
-    TooClose { nearest: usize, distance: f64, limit: f64 },
-    /// The norms in the window scatter too much (vibration, a hand on the board).
-    NotSteady { norm_std: f64, limit: f64 },
-}
-
-impl std::fmt::Display for RejectReason {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            RejectReason::TooClose { nearest, distance, limit } => write!(
-                f,
-                "only {distance:.3} from point {} (needs {limit:.3}); turn the board to a new pose",
-                nearest + 1
-            ),
-            RejectReason::NotSteady { norm_std, limit } => write!(
-                f,
-                "the readings scatter by {norm_std:.4} (limit {limit:.4}); put the board down and let go"
-            ),
-        }
-    }
-}
-
-impl Bilingual for RejectReason {
-    fn zh(&self) -> String {
-        match self {
-            RejectReason::TooClose { nearest, distance, limit } => format!(
-                "与第 {} 个点仅相距 {distance:.3}（至少需要 {limit:.3}）；请把板子转到新的姿态",
-                nearest + 1
-            ),
-            RejectReason::NotSteady { norm_std, limit } => {
-                format!("读数波动 {norm_std:.4}（上限 {limit:.4}）；请把板子放稳后松手")
-            }
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            RejectReason::TooClose { nearest, distance, limit } => {
-                crate::params! {"nearest" => nearest + 1, "distance" => *distance, "limit" => *limit}
-            }
-            RejectReason::NotSteady { norm_std, limit } => {
-                crate::params! {"norm_std" => *norm_std, "limit" => *limit}
-            }
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            RejectReason::TooClose { .. } => "capture.too_close",
-            RejectReason::NotSteady { .. } => "capture.not_steady",
-        }
+crate::messages! {
+    /// Why an attempt at a point was not kept.
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
+    #[serde(tag = "kind", rename_all = "snake_case")]
+    pub enum RejectReason about Fit {
+        /// The mean is closer than the minimum distance to point `nearest` (0-based).
+        TooClose { nearest: usize, distance: f64, limit: f64 } => "capture.too_close",
+            let point = nearest + 1;
+            en: "only {distance:.3} from point {point} (needs {limit:.3}); turn the board to a new pose",
+            zh: "与第 {point} 个点仅相距 {distance:.3}（至少需要 {limit:.3}）；请把板子转到新的姿态",
+            params { "nearest" => point, "distance" => *distance, "limit" => *limit };
+        /// The norms in the window scatter too much (vibration, a hand on the board).
+        NotSteady { norm_std: f64, limit: f64 } => "capture.not_steady",
+            en: "the readings scatter by {norm_std:.4} (limit {limit:.4}); put the board down and let go",
+            zh: "读数波动 {norm_std:.4}（上限 {limit:.4}）；请把板子放稳后松手";
     }
 }
 
@@ -433,6 +392,7 @@ impl AccCapture {
 mod tests {
     use super::*;
     use crate::capture::mag::{Face, MagCapture, MagCaptureOptions};
+    use crate::lang::Bilingual;
 
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;

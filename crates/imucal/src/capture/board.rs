@@ -10,7 +10,7 @@ use ts_rs::TS;
 
 use crate::io::params::{self, ParamSet, ParamsError, MAV_PARAM_TYPE_REAL32};
 use crate::io::tlog::{self, TlogRead};
-use crate::lang::{Bilingual, Note};
+use crate::lang::Note;
 use crate::mavlink::{DownloadOptions, Message, ParamDownload, ParamEncoding};
 
 /// The parameters found in a recording.
@@ -91,46 +91,21 @@ pub fn recording_params(read: &TlogRead) -> Option<RecordingParams> {
     })
 }
 
-/// Why no parameters could be read.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum BoardParamsError {
-    /// A MAVLink recording without a single PARAM_VALUE.
-    #[error(
-        "the recording holds {frames} MAVLink frames but no PARAM_VALUE: record the link while \
-         QGroundControl or the lab reads the board's parameters, or give a .params file"
-    )]
-    NoParamValues {
-        /// Good frames in it.
-        frames: u64,
-    },
-    /// Neither a recording nor a parameter file.
-    #[error(transparent)]
-    Params(#[from] ParamsError),
-}
-
-impl Bilingual for BoardParamsError {
-    fn zh(&self) -> String {
-        match self {
-            BoardParamsError::NoParamValues { frames } => format!(
-                "该记录有 {frames} 个 MAVLink 帧，但没有 PARAM_VALUE：请在 QGroundControl 或本实验读取飞控参数时记录链路，\
-                 或给出 .params 文件"
-            ),
-            BoardParamsError::Params(e) => e.zh(),
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            BoardParamsError::NoParamValues { .. } => "board.no_param_values",
-            BoardParamsError::Params(e) => e.code(),
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            BoardParamsError::NoParamValues { frames } => crate::params! {"frames" => *frames},
-            BoardParamsError::Params(e) => e.params(),
-        }
+crate::messages! {
+    /// Why no parameters could be read.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum BoardParamsError about Link impl Error {
+        /// A MAVLink recording without a single PARAM_VALUE.
+        NoParamValues {
+            /// Good frames in it.
+            frames: u64,
+        } => "board.no_param_values",
+            en: "the recording holds {frames} MAVLink frames but no PARAM_VALUE: record the link while \
+                QGroundControl or the lab reads the board's parameters, or give a .params file",
+            zh: "该记录有 {frames} 个 MAVLink 帧，但没有 PARAM_VALUE：请在 QGroundControl 或本实验读取飞控参数时记录链路，\
+                或给出 .params 文件";
+        /// Neither a recording nor a parameter file.
+        Params(ParamsError),
     }
 }
 
@@ -161,6 +136,7 @@ pub fn read_param_file(bytes: &[u8]) -> Result<RecordingParams, BoardParamsError
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lang::Bilingual;
     use crate::mavlink::{Encoder, Heartbeat, ParamId, ParamType, ParamValue};
 
     #[cfg(target_arch = "wasm32")]

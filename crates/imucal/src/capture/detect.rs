@@ -12,7 +12,6 @@
 
 use nalgebra::Vector3;
 use serde::Serialize;
-use thiserror::Error;
 use ts_rs::TS;
 
 use crate::capture::acc::{AccCapture, CaptureEvent, DetectorOptions, RejectReason};
@@ -20,62 +19,33 @@ use crate::capture::error::CaptureError;
 use crate::capture::points::FeaturePoint;
 use crate::lang::Bilingual;
 
-/// Something the student should know about a detection; not an error.
-#[derive(Debug, Clone, PartialEq, Serialize, Error, TS)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum DetectWarning {
-    /// No gyro: stillness came from the accelerometer's tilt rate.
-    #[error("no gyro data: stillness was judged from how fast the accelerometer's direction turns")]
-    NoGyro,
-    /// The gyro stream is shorter than the accelerometer's.
-    #[error("the gyro has {gyro} samples but the accelerometer {acc}; after the gyro ends stillness is judged from the accelerometer alone. Log both at the same rate")]
-    GyroShort { acc: usize, gyro: usize },
-    /// Fewer points than wanted.
-    #[error("found {found} feature points of {wanted}; hold the board still in more distinct poses")]
-    FewPoints { found: usize, wanted: usize },
-    /// An attempt at a point was rejected.
-    #[error("the pose ending at sample {sample} was rejected: {reason}")]
-    Rejected { sample: usize, reason: RejectReason },
-}
-
-impl Bilingual for DetectWarning {
-    fn zh(&self) -> String {
-        match self {
-            DetectWarning::NoGyro => "没有陀螺仪数据：静止判断依据加速度计方向的变化速度".to_owned(),
-            DetectWarning::GyroShort { acc, gyro } => format!(
-                "陀螺仪有 {gyro} 个样本而加速度计有 {acc} 个；陀螺仪数据结束后仅依据加速度计判断静止。请以相同频率记录两者"
-            ),
-            DetectWarning::FewPoints { found, wanted } => {
-                format!("只找到 {found} 个特征点（需要 {wanted} 个）；请在更多不同姿态下保持静止")
-            }
-            DetectWarning::Rejected { sample, reason } => {
-                format!("在第 {sample} 个样本结束的姿态被拒绝：{}", reason.zh())
-            }
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            DetectWarning::NoGyro => crate::params! {},
-            DetectWarning::GyroShort { acc, gyro } => crate::params! {"acc" => *acc, "gyro" => *gyro},
-            DetectWarning::FewPoints { found, wanted } => {
-                crate::params! {"found" => *found, "wanted" => *wanted}
-            }
-            DetectWarning::Rejected { sample, reason } => {
-                let mut p = reason.params();
-                p.insert("sample", (*sample).into());
-                p
-            }
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            DetectWarning::NoGyro => "features.no_gyro",
-            DetectWarning::GyroShort { .. } => "features.gyro_short",
-            DetectWarning::FewPoints { .. } => "features.few_points",
-            DetectWarning::Rejected { .. } => "features.rejected",
-        }
+crate::messages! {
+    /// Something the student should know about a detection; not an error.
+    #[derive(Debug, Clone, PartialEq, Serialize, TS)]
+    #[serde(tag = "kind", rename_all = "snake_case")]
+    pub enum DetectWarning about Fit impl Error {
+        /// No gyro: stillness came from the accelerometer's tilt rate.
+        NoGyro => "features.no_gyro",
+            en: "no gyro data: stillness was judged from how fast the accelerometer's direction turns",
+            zh: "没有陀螺仪数据：静止判断依据加速度计方向的变化速度";
+        /// The gyro stream is shorter than the accelerometer's.
+        GyroShort { acc: usize, gyro: usize } => "features.gyro_short",
+            en: "the gyro has {gyro} samples but the accelerometer {acc}; after the gyro ends stillness is judged from the accelerometer alone. Log both at the same rate",
+            zh: "陀螺仪有 {gyro} 个样本而加速度计有 {acc} 个；陀螺仪数据结束后仅依据加速度计判断静止。请以相同频率记录两者";
+        /// Fewer points than wanted.
+        FewPoints { found: usize, wanted: usize } => "features.few_points",
+            en: "found {found} feature points of {wanted}; hold the board still in more distinct poses",
+            zh: "只找到 {found} 个特征点（需要 {wanted} 个）；请在更多不同姿态下保持静止";
+        /// An attempt at a point was rejected.
+        Rejected { sample: usize, reason: RejectReason } => "features.rejected",
+            let reason_zh = reason.zh();
+            en: "the pose ending at sample {sample} was rejected: {reason}",
+            zh: "在第 {sample} 个样本结束的姿态被拒绝：{reason_zh}",
+            params = {
+                let mut params = reason.params();
+                params.insert("sample", (*sample).into());
+                params
+            };
     }
 }
 

@@ -1,43 +1,21 @@
 //! The capture machines' one error: an option out of its range, and the checks that find it.
 
 use serde::Serialize;
-use thiserror::Error;
 use ts_rs::TS;
-
-use crate::lang::Bilingual;
 
 /// Upper bound on sample counts derived from options, so a typo cannot allocate gigabytes.
 const MAX_WINDOW_SAMPLES: usize = 1_000_000;
 
-/// A capture option that cannot work.
-#[derive(Debug, Clone, PartialEq, Error, Serialize, TS)]
-pub enum CaptureError {
-    /// An option is out of its range.
-    #[error("capture option {name} = {value} is invalid; it must be {expected}")]
-    InvalidOption { name: &'static str, value: f64, expected: &'static str },
-}
-
-impl Bilingual for CaptureError {
-    fn zh(&self) -> String {
-        match self {
-            CaptureError::InvalidOption { name, value, expected } => {
-                format!("采集选项 {name} = {value} 无效；应为 {}", expected_zh(expected))
-            }
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            CaptureError::InvalidOption { name, value, .. } => {
-                crate::params! {"name" => *name, "value" => *value}
-            }
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            CaptureError::InvalidOption { .. } => "capture.invalid_option",
-        }
+crate::messages! {
+    /// A capture option that cannot work.
+    #[derive(Debug, Clone, PartialEq, Serialize, TS)]
+    pub enum CaptureError about Options impl Error {
+        /// An option is out of its range.
+        InvalidOption { name: &'static str, value: f64, expected: &'static str } => "capture.invalid_option",
+            let expected_zh = expected_zh(expected);
+            en: "capture option {name} = {value} is invalid; it must be {expected}",
+            zh: "采集选项 {name} = {value} 无效；应为 {expected_zh}",
+            params { "name" => *name, "value" => *value };
     }
 }
 

@@ -12,7 +12,7 @@
 use serde::Serialize;
 use ts_rs::TS;
 
-use crate::lang::{Bilingual, Note};
+use crate::lang::Note;
 use crate::mavlink::param::ParamValueError;
 use crate::mavlink::{
     BoardParam, DownloadOptions, DownloadState, Frame, Message, ParamDownload, ParamEncoding, ParamType,
@@ -45,45 +45,20 @@ pub struct PlanRow {
     pub param_type: u8,
 }
 
-/// Why a write cannot be made.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum BoardError {
-    /// The board has not reported this parameter (its list is not read yet, or it has none).
-    #[error("the board has not reported {name}; read its parameters first (connect, and wait for the list)")]
-    Unknown { name: String },
-    /// A write is still running.
-    #[error("a write to the board is still running; wait for it to end")]
-    Busy,
-    /// The value cannot travel as its type.
-    #[error(transparent)]
-    Value(#[from] ParamValueError),
-}
-
-impl Bilingual for BoardError {
-    fn zh(&self) -> String {
-        match self {
-            BoardError::Unknown { name } => {
-                format!("飞控尚未报告 {name}；请先读取其参数（连接并等待参数列表）")
-            }
-            BoardError::Busy => "正在向飞控写入；请等待其结束".into(),
-            BoardError::Value(e) => e.zh(),
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            BoardError::Unknown { .. } => "board.unknown_param",
-            BoardError::Busy => "board.busy",
-            BoardError::Value(e) => e.code(),
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            BoardError::Unknown { name } => crate::params! {"name" => name.as_str()},
-            BoardError::Busy => crate::lang::Params::new(),
-            BoardError::Value(e) => e.params(),
-        }
+crate::messages! {
+    /// Why a write cannot be made.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum BoardError about Link impl Error {
+        /// The board has not reported this parameter (its list is not read yet, or it has none).
+        Unknown { name: String } => "board.unknown_param",
+            en: "the board has not reported {name}; read its parameters first (connect, and wait for the list)",
+            zh: "飞控尚未报告 {name}；请先读取其参数（连接并等待参数列表）";
+        /// A write is still running.
+        Busy => "board.busy",
+            en: "a write to the board is still running; wait for it to end",
+            zh: "正在向飞控写入；请等待其结束";
+        /// The value cannot travel as its type.
+        Value(ParamValueError),
     }
 }
 

@@ -9,66 +9,26 @@ use ts_rs::TS;
 use crate::exercise::spec::{DataSource, Exercise, ExerciseError};
 use crate::experiment::ExperimentError;
 use crate::io::{input, mwlog, params};
-use crate::lang::{Bilingual, Params};
 use crate::px4::{AccCal, MagCal};
 use crate::samples::Samples;
 use crate::simulate::{self, board_params, Px4Cal, Rng, Truth};
 
-/// Why a student's data cannot be made, or their answers not checked.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ExerciseRunError {
-    #[error("{0}")]
-    Exercise(#[from] ExerciseError),
-    #[error("{0}")]
-    Experiment(#[from] ExperimentError),
-    #[error("{0}")]
-    Load(#[from] input::LoadError),
-    #[error("the student id is empty: give the id the course site knows the student by")]
-    NoStudent,
-    #[error("this exercise uses the course file {file}, which is not shipped with the lab: load it (the course's data folder) and try again")]
-    CourseFileNeeded { file: String },
-    #[error("the exercise asks for record {record}, but the recording has {records} records: correct the exercise's \"record\"")]
-    RecordOutOfRange { record: usize, records: usize },
-}
-
-impl Bilingual for ExerciseRunError {
-    fn zh(&self) -> String {
-        match self {
-            ExerciseRunError::Exercise(e) => e.zh(),
-            ExerciseRunError::Experiment(e) => e.zh(),
-            ExerciseRunError::Load(e) => e.zh(),
-            ExerciseRunError::NoStudent => "学号为空：请填写课程网站上学生的编号".to_string(),
-            ExerciseRunError::CourseFileNeeded { file } => {
-                format!("本练习使用课程文件 {file}，实验页面不附带该文件：请载入它（课程的数据文件夹）后重试")
-            }
-            ExerciseRunError::RecordOutOfRange { record, records } => format!(
-                "练习要求第 {record} 条记录，但数据只有 {records} 条记录：请修改练习文件中的 \"record\""
-            ),
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            ExerciseRunError::Exercise(e) => e.code(),
-            ExerciseRunError::Experiment(e) => e.code(),
-            ExerciseRunError::Load(e) => e.code(),
-            ExerciseRunError::NoStudent => "exercise.no_student",
-            ExerciseRunError::CourseFileNeeded { .. } => "exercise.course_file_needed",
-            ExerciseRunError::RecordOutOfRange { .. } => "exercise.record_out_of_range",
-        }
-    }
-
-    fn params(&self) -> Params {
-        match self {
-            ExerciseRunError::Exercise(e) => e.params(),
-            ExerciseRunError::Experiment(e) => e.params(),
-            ExerciseRunError::Load(e) => e.params(),
-            ExerciseRunError::NoStudent => Params::new(),
-            ExerciseRunError::CourseFileNeeded { file } => crate::params! {"file" => file.as_str()},
-            ExerciseRunError::RecordOutOfRange { record, records } => {
-                crate::params! {"record" => *record, "records" => *records}
-            }
-        }
+crate::messages! {
+    /// Why a student's data cannot be made, or their answers not checked.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum ExerciseRunError about Exercise impl Error {
+        Exercise(ExerciseError),
+        Experiment(ExperimentError),
+        Load(input::LoadError),
+        NoStudent => "exercise.no_student",
+            en: "the student id is empty: give the id the course site knows the student by",
+            zh: "学号为空：请填写课程网站上学生的编号";
+        CourseFileNeeded { file: String } => "exercise.course_file_needed",
+            en: "this exercise uses the course file {file}, which is not shipped with the lab: load it (the course's data folder) and try again",
+            zh: "本练习使用课程文件 {file}，实验页面不附带该文件：请载入它（课程的数据文件夹）后重试";
+        RecordOutOfRange { record: usize, records: usize } => "exercise.record_out_of_range",
+            en: "the exercise asks for record {record}, but the recording has {records} records: correct the exercise's \"record\"",
+            zh: "练习要求第 {record} 条记录，但数据只有 {records} 条记录：请修改练习文件中的 \"record\"";
     }
 }
 

@@ -7,7 +7,6 @@ use ts_rs::TS;
 use serde::Serialize;
 
 use crate::exercise::json::Json;
-use crate::lang::{Bilingual, Params};
 use crate::px4::Undo;
 
 /// A text in both languages.
@@ -136,17 +135,34 @@ pub struct Exercise {
     pub origin: Option<String>,
 }
 
-/// What is wrong with an exercise file, naming the field by its path.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ExerciseError {
-    #[error("the exercise has no field \"{field}\": add it (see the exercise schema in the README)")]
-    Missing { field: String },
-    #[error("the exercise's field \"{field}\" must be {}, not {}", expected.0, found.0)]
-    WrongType { field: String, expected: (&'static str, &'static str), found: (&'static str, &'static str) },
-    #[error("the exercise has an unknown field \"{field}\": expected one of {expected}")]
-    UnknownField { field: String, expected: String },
-    #[error("the exercise's field \"{field}\" is invalid: {en}")]
-    BadValue { field: String, en: String, zh: String },
+crate::messages! {
+    /// What is wrong with an exercise file, naming the field by its path.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum ExerciseError about Exercise impl Error {
+        Missing { field: String } => "exercise.missing_field",
+            en: "the exercise has no field \"{field}\": add it (see the exercise schema in the README)",
+            zh: "练习文件缺少字段“{field}”：请补上（练习文件格式见 README）",
+            params { "field" => field.as_str() };
+        /// The field has another type; the types are named in English and Chinese.
+        WrongType {
+            field: String,
+            expected: (&'static str, &'static str),
+            found: (&'static str, &'static str),
+        } => "exercise.wrong_type",
+            let (expected_en, expected_zh) = expected;
+            let (found_en, found_zh) = found;
+            en: "the exercise's field \"{field}\" must be {expected_en}, not {found_en}",
+            zh: "练习文件的字段“{field}”应为{expected_zh}，而不是{found_zh}",
+            params { "field" => field.as_str() };
+        UnknownField { field: String, expected: String } => "exercise.unknown_field",
+            en: "the exercise has an unknown field \"{field}\": expected one of {expected}",
+            zh: "练习文件中有未知字段“{field}”：应为 {expected} 之一",
+            params { "field" => field.as_str() };
+        BadValue { field: String, en: String, zh: String } => "exercise.bad_value",
+            en: "the exercise's field \"{field}\" is invalid: {en}",
+            zh: "练习文件的字段“{field}”无效：{zh}",
+            params { "field" => field.as_str() };
+    }
 }
 
 impl ExerciseError {
@@ -158,36 +174,6 @@ impl ExerciseError {
             | ExerciseError::UnknownField { field, .. }
             | ExerciseError::BadValue { field, .. } => field,
         }
-    }
-}
-
-impl Bilingual for ExerciseError {
-    fn zh(&self) -> String {
-        match self {
-            ExerciseError::Missing { field } => {
-                format!("练习文件缺少字段“{field}”：请补上（练习文件格式见 README）")
-            }
-            ExerciseError::WrongType { field, expected, found } => {
-                format!("练习文件的字段“{field}”应为{}，而不是{}", expected.1, found.1)
-            }
-            ExerciseError::UnknownField { field, expected } => {
-                format!("练习文件中有未知字段“{field}”：应为 {expected} 之一")
-            }
-            ExerciseError::BadValue { field, zh, .. } => format!("练习文件的字段“{field}”无效：{zh}"),
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            ExerciseError::Missing { .. } => "exercise.missing_field",
-            ExerciseError::WrongType { .. } => "exercise.wrong_type",
-            ExerciseError::UnknownField { .. } => "exercise.unknown_field",
-            ExerciseError::BadValue { .. } => "exercise.bad_value",
-        }
-    }
-
-    fn params(&self) -> Params {
-        crate::params! {"field" => self.field()}
     }
 }
 

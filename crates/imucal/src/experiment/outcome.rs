@@ -16,123 +16,55 @@ use crate::fit::model::ErrorModel;
 use crate::fit::{self, FitError, FitOptions, FitReport};
 use crate::io::input::LoadError;
 use crate::io::mwlog::MwlogError;
-use crate::lang::{Bilingual, Note};
+use crate::lang::Note;
 use crate::par;
 use crate::px4::Px4Error;
 use crate::samples::Samples;
 use crate::simulate::SimulateError;
 
-/// Why an experiment could not run. Poor data that can still be fitted is in the report.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ExperimentError {
-    #[error("{0}")]
-    Load(#[from] LoadError),
-    #[error("{0}")]
-    Px4(#[from] Px4Error),
-    #[error("{0}")]
-    Fit(#[from] FitError),
-    #[error("{0}")]
-    Capture(#[from] CaptureError),
-    #[error("{0}")]
-    Mwlog(#[from] MwlogError),
-    #[error("{0}")]
-    Simulate(#[from] SimulateError),
-    /// Fewer than three numbers per record.
-    #[error("the file has {fields} field(s) per record, but a 3-axis sensor needs at least 3: load a log with x, y, z columns")]
-    TooFewFields { fields: usize },
-    /// `--fields` or `--points-fields` beyond the last field.
-    #[error("fields {} – {} do not exist: the file has {fields} field(s) per record; choose a group of three within them (e.g. --fields 1-3)", first + 1, first + 3)]
-    FieldsOutOfRange { first: usize, fields: usize },
-    /// `--points logged` on a log without rows 4–6 points.
-    #[error(
-        "the log has no feature points in rows 4–6: choose detection, or load the logger's 6-field file"
-    )]
-    NoLoggedPoints,
-    /// A MAVLink recording held no usable IMU message.
-    #[error("the recording holds no IMU messages (HIGHRES_IMU, SCALED_IMU, RAW_IMU): {frames} intact frame(s) of other kinds; ask the autopilot for an IMU stream")]
-    NoImuMessages { frames: u64 },
-    /// Every value of the log is zero: a sensor that was not logging.
-    #[error("every sample is zero: the sensor recorded nothing ({records} records of 0, 0, 0); check that the sensor is connected and logging, then record again")]
-    AllZero { records: usize },
-    /// Every record holds the same vector: a frozen or disconnected sensor.
-    #[error("every sample is the same vector ({}, {}, {}) in all {records} records: the sensor's reading never changed (frozen or disconnected); check the sensor and record again", value[0], value[1], value[2])]
-    Constant { records: usize, value: [f64; 3] },
-    /// The computation was cancelled by its caller.
-    #[error("the fit was cancelled")]
-    Cancelled,
-}
-
-impl Bilingual for ExperimentError {
-    fn zh(&self) -> String {
-        match self {
-            ExperimentError::Load(e) => e.zh(),
-            ExperimentError::Px4(e) => e.zh(),
-            ExperimentError::Fit(e) => e.zh(),
-            ExperimentError::Capture(e) => e.zh(),
-            ExperimentError::Mwlog(e) => e.zh(),
-            ExperimentError::Simulate(e) => e.zh(),
-            ExperimentError::TooFewFields { fields } => {
-                format!("文件每条记录只有 {fields} 个字段，三轴传感器至少需要 3 个：请载入含 x、y、z 三列的日志")
-            }
-            ExperimentError::FieldsOutOfRange { first, fields } => format!(
-                "第 {} – {} 个字段不存在：文件每条记录只有 {fields} 个字段；请在其中选择三个一组（例如 --fields 1-3）",
-                first + 1,
-                first + 3
-            ),
-            ExperimentError::NoLoggedPoints => {
-                "日志第 4–6 行没有特征点：请改用自动检测，或载入记录器的 6 字段文件".to_string()
-            }
-            ExperimentError::NoImuMessages { frames } => format!(
-                "记录中没有 IMU 消息（HIGHRES_IMU、SCALED_IMU、RAW_IMU），只有 {frames} 个其他类型的完整帧：请让飞控发送 IMU 数据流"
-            ),
-            ExperimentError::AllZero { records } => format!(
-                "所有样本都是零：传感器什么也没有记录（{records} 条记录均为 0, 0, 0）；请检查传感器是否连接并在记录，然后重新记录"
-            ),
-            ExperimentError::Constant { records, value } => format!(
-                "全部 {records} 条记录都是同一个向量（{}, {}, {}）：传感器读数从未变化（冻结或断开）；请检查传感器后重新记录",
-                value[0], value[1], value[2]
-            ),
-            ExperimentError::Cancelled => "拟合已取消".to_string(),
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            ExperimentError::Load(e) => e.params(),
-            ExperimentError::Px4(e) => e.params(),
-            ExperimentError::Fit(e) => e.params(),
-            ExperimentError::Capture(e) => e.params(),
-            ExperimentError::Mwlog(e) => e.params(),
-            ExperimentError::Simulate(e) => e.params(),
-            ExperimentError::TooFewFields { fields } => crate::params! {"fields" => *fields},
-            ExperimentError::FieldsOutOfRange { first, fields } => {
-                crate::params! {"first" => *first + 1, "last" => *first + 3, "fields" => *fields}
-            }
-            ExperimentError::NoImuMessages { frames } => crate::params! {"frames" => *frames},
-            ExperimentError::AllZero { records } => crate::params! {"records" => *records},
-            ExperimentError::Constant { records, value } => {
-                crate::params! {"records" => *records, "x" => value[0], "y" => value[1], "z" => value[2]}
-            }
-            ExperimentError::NoLoggedPoints | ExperimentError::Cancelled => crate::params! {},
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            ExperimentError::Load(e) => e.code(),
-            ExperimentError::Px4(e) => e.code(),
-            ExperimentError::Fit(e) => e.code(),
-            ExperimentError::Capture(e) => e.code(),
-            ExperimentError::Mwlog(e) => e.code(),
-            ExperimentError::Simulate(e) => e.code(),
-            ExperimentError::TooFewFields { .. } => "experiment.too_few_fields",
-            ExperimentError::FieldsOutOfRange { .. } => "experiment.fields_out_of_range",
-            ExperimentError::NoLoggedPoints => "experiment.no_logged_points",
-            ExperimentError::NoImuMessages { .. } => "experiment.no_imu_messages",
-            ExperimentError::AllZero { .. } => "experiment.all_zero",
-            ExperimentError::Constant { .. } => "experiment.constant",
-            ExperimentError::Cancelled => "experiment.cancelled",
-        }
+crate::messages! {
+    /// Why an experiment could not run. Poor data that can still be fitted is in the report.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum ExperimentError about Fit impl Error {
+        Load(LoadError),
+        Px4(Px4Error),
+        Fit(FitError),
+        Capture(CaptureError),
+        Mwlog(MwlogError),
+        Simulate(SimulateError),
+        /// Fewer than three numbers per record.
+        TooFewFields { fields: usize } => "experiment.too_few_fields" about File,
+            en: "the file has {fields} field(s) per record, but a 3-axis sensor needs at least 3: load a log with x, y, z columns",
+            zh: "文件每条记录只有 {fields} 个字段，三轴传感器至少需要 3 个：请载入含 x、y、z 三列的日志";
+        /// `--fields` or `--points-fields` beyond the last field.
+        FieldsOutOfRange { first: usize, fields: usize } => "experiment.fields_out_of_range",
+            let first = first + 1;
+            let last = first + 2;
+            en: "fields {first} – {last} do not exist: the file has {fields} field(s) per record; choose a group of three within them (e.g. --fields 1-3)",
+            zh: "第 {first} – {last} 个字段不存在：文件每条记录只有 {fields} 个字段；请在其中选择三个一组（例如 --fields 1-3）",
+            params { "first" => first, "last" => last, "fields" => *fields };
+        /// `--points logged` on a log without rows 4–6 points.
+        NoLoggedPoints => "experiment.no_logged_points" about File,
+            en: "the log has no feature points in rows 4–6: choose detection, or load the logger's 6-field file",
+            zh: "日志第 4–6 行没有特征点：请改用自动检测，或载入记录器的 6 字段文件";
+        /// A MAVLink recording held no usable IMU message.
+        NoImuMessages { frames: u64 } => "experiment.no_imu_messages",
+            en: "the recording holds no IMU messages (HIGHRES_IMU, SCALED_IMU, RAW_IMU): {frames} intact frame(s) of other kinds; ask the autopilot for an IMU stream",
+            zh: "记录中没有 IMU 消息（HIGHRES_IMU、SCALED_IMU、RAW_IMU），只有 {frames} 个其他类型的完整帧：请让飞控发送 IMU 数据流";
+        /// Every value of the log is zero: a sensor that was not logging.
+        AllZero { records: usize } => "experiment.all_zero" about File,
+            en: "every sample is zero: the sensor recorded nothing ({records} records of 0, 0, 0); check that the sensor is connected and logging, then record again",
+            zh: "所有样本都是零：传感器什么也没有记录（{records} 条记录均为 0, 0, 0）；请检查传感器是否连接并在记录，然后重新记录";
+        /// Every record holds the same vector: a frozen or disconnected sensor.
+        Constant { records: usize, value: [f64; 3] } => "experiment.constant" about File,
+            let [x, y, z] = *value;
+            en: "every sample is the same vector ({x}, {y}, {z}) in all {records} records: the sensor's reading never changed (frozen or disconnected); check the sensor and record again",
+            zh: "全部 {records} 条记录都是同一个向量（{x}, {y}, {z}）：传感器读数从未变化（冻结或断开）；请检查传感器后重新记录",
+            params { "records" => *records, "x" => x, "y" => y, "z" => z };
+        /// The computation was cancelled by its caller.
+        Cancelled => "experiment.cancelled",
+            en: "the fit was cancelled",
+            zh: "拟合已取消";
     }
 }
 

@@ -47,8 +47,6 @@ use ts_rs::TS;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::lang::Bilingual;
-
 /// The most parameters any model has; per-sample work uses arrays of this size.
 pub const MAX_PARAMS: usize = 9;
 
@@ -125,53 +123,29 @@ impl FromStr for ModelKind {
     }
 }
 
-/// Why a model could not be built.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ModelError {
-    /// The model name is not one of `diag`, `seed`, `sym`.
-    #[error("unknown model \"{found}\": choose diag, seed or sym")]
-    UnknownModel {
-        /// The name given (at most 32 characters of it).
-        found: String,
-    },
-    /// The parameter vector has the wrong length for the model.
-    #[error("model {kind} takes {expected} parameters but {found} were given: give one value per parameter")]
-    WrongLength {
-        /// The model.
-        kind: ModelKind,
-        /// Its number of parameters.
-        expected: usize,
-        /// The number given.
-        found: usize,
-    },
-}
-
-impl Bilingual for ModelError {
-    fn zh(&self) -> String {
-        match self {
-            ModelError::UnknownModel { found } => {
-                format!("未知的误差模型“{found}”：请选择 diag、seed 或 sym")
-            }
-            ModelError::WrongLength { kind, expected, found } => {
-                format!("模型 {kind} 需要 {expected} 个参数，但给出了 {found} 个：请为每个参数给一个值")
-            }
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            ModelError::UnknownModel { found } => crate::params! {"found" => found.as_str()},
-            ModelError::WrongLength { kind, expected, found } => {
-                crate::params! {"model" => kind.name(), "expected" => *expected, "found" => *found}
-            }
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            ModelError::UnknownModel { .. } => "model.unknown",
-            ModelError::WrongLength { .. } => "model.wrong_length",
-        }
+crate::messages! {
+    /// Why a model could not be built.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum ModelError about Fit impl Error {
+        /// The model name is not one of `diag`, `seed`, `sym`.
+        UnknownModel {
+            /// The name given (at most 32 characters of it).
+            found: String,
+        } => "model.unknown",
+            en: "unknown model \"{found}\": choose diag, seed or sym",
+            zh: "未知的误差模型“{found}”：请选择 diag、seed 或 sym";
+        /// The parameter vector has the wrong length for the model.
+        WrongLength {
+            /// The model.
+            kind: ModelKind,
+            /// Its number of parameters.
+            expected: usize,
+            /// The number given.
+            found: usize,
+        } => "model.wrong_length",
+            en: "model {kind} takes {expected} parameters but {found} were given: give one value per parameter",
+            zh: "模型 {kind} 需要 {expected} 个参数，但给出了 {found} 个：请为每个参数给一个值",
+            params { "model" => kind.name(), "expected" => *expected, "found" => *found };
     }
 }
 
@@ -378,6 +352,7 @@ impl Evaluator {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+    use crate::lang::Bilingual;
 
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;

@@ -5,8 +5,6 @@ use ts_rs::TS;
 
 use crate::fit::lm::{LmError, LmOptions, OptionProblem};
 use crate::fit::model::ModelKind;
-use crate::lang::Bilingual;
-use crate::params;
 
 /// How the Jacobian is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
@@ -79,76 +77,52 @@ impl FitOptions {
     }
 }
 
-/// Why a fit could not start. Poor geometry is not an error: it is in the report.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum FitError {
-    /// Fewer points than parameters.
-    #[error("{points} points cannot determine {params} parameters: collect at least {params} points (6 faces, several per face, is better)")]
-    TooFewPoints {
-        /// Points given.
-        points: usize,
-        /// Parameters of the model.
-        params: usize,
-    },
-    /// A point has a NaN or infinite coordinate.
-    #[error("point {index} is not a finite number: remove it or fix the log")]
-    NotFinite {
-        /// Index of the first bad point.
-        index: usize,
-    },
-    /// The target norm is not a positive finite number.
-    #[error("target norm {target} is not a positive number: use g (e.g. 9.8) or 1 for normalised data")]
-    BadTarget {
-        /// The value given.
-        target: f64,
-    },
-    /// An option is unusable.
-    #[error("option {option} {}", problem.en())]
-    BadOptions {
-        /// The option's name.
-        option: &'static str,
-        /// What is wrong.
-        problem: OptionProblem,
-    },
+crate::messages! {
+    /// Why a fit could not start. Poor geometry is not an error: it is in the report.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum FitError about Fit impl Error {
+        /// Fewer points than parameters.
+        TooFewPoints {
+            /// Points given.
+            points: usize,
+            /// Parameters of the model.
+            params: usize,
+        } => "fit.too_few_points",
+            en: "{points} points cannot determine {params} parameters: collect at least {params} points (6 faces, several per face, is better)",
+            zh: "{points} 个点无法确定 {params} 个参数：请至少采集 {params} 个点（最好六个面、每面多个点）";
+        /// A point has a NaN or infinite coordinate.
+        NotFinite {
+            /// Index of the first bad point.
+            index: usize,
+        } => "fit.not_finite" about Options,
+            en: "point {index} is not a finite number: remove it or fix the log",
+            zh: "第 {index} 个点不是有限数：请删除该点或修正日志";
+        /// The target norm is not a positive finite number.
+        BadTarget {
+            /// The value given.
+            target: f64,
+        } => "fit.bad_target",
+            en: "target norm {target} is not a positive number: use g (e.g. 9.8) or 1 for normalised data",
+            zh: "目标模长 {target} 不是正数：请使用 g（如 9.8），归一化数据用 1";
+        /// An option is unusable.
+        BadOptions {
+            /// The option's name.
+            option: &'static str,
+            /// What is wrong.
+            problem: OptionProblem,
+        } => "fit.bad_options" about Options,
+            let problem_en = problem.en();
+            let problem_zh = problem.zh();
+            en: "option {option} {problem_en}",
+            zh: "选项 {option} {problem_zh}",
+            params { "option" => *option };
+    }
 }
 
 impl From<LmError> for FitError {
     fn from(e: LmError) -> Self {
         match e {
             LmError::BadOption { option, problem } => FitError::BadOptions { option, problem },
-        }
-    }
-}
-
-impl Bilingual for FitError {
-    fn zh(&self) -> String {
-        match self {
-            FitError::TooFewPoints { points, params } => {
-                format!("{points} 个点无法确定 {params} 个参数：请至少采集 {params} 个点（最好六个面、每面多个点）")
-            }
-            FitError::NotFinite { index } => format!("第 {index} 个点不是有限数：请删除该点或修正日志"),
-            FitError::BadTarget { target } => {
-                format!("目标模长 {target} 不是正数：请使用 g（如 9.8），归一化数据用 1")
-            }
-            FitError::BadOptions { option, problem } => format!("选项 {option} {}", problem.zh()),
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            FitError::TooFewPoints { points, params } => params! {"points" => *points, "params" => *params},
-            FitError::NotFinite { index } => params! {"index" => *index},
-            FitError::BadTarget { target } => params! {"target" => *target},
-            FitError::BadOptions { option, .. } => params! {"option" => *option},
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            FitError::TooFewPoints { .. } => "fit.too_few_points",
-            FitError::NotFinite { .. } => "fit.not_finite",
-            FitError::BadTarget { .. } => "fit.bad_target",
-            FitError::BadOptions { .. } => "fit.bad_options",
         }
     }
 }

@@ -17,144 +17,86 @@
 //! A UTF-8 byte-order mark is skipped; other bytes that are not UTF-8 are allowed only in
 //! the header (a spreadsheet saved in a local code page).
 
-use crate::lang::{Bilingual, Note};
+use crate::lang::Note;
 use crate::samples::Samples;
 
-/// Why a text table cannot be read.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum CsvError {
-    /// No record at all.
-    #[error(
-        "the text file has no rows of numbers: export 3 or 6 columns (x, y, z) with one sample per line"
-    )]
-    NoData,
-    /// A cell that is not a number, after the first line.
-    #[error(
-        "line {line}, column {column}: {text:?} is not a number; only the first line may be a \
-         header (comments start with # or %)"
-    )]
-    NotANumber {
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// The cell, shortened to 40 characters.
-        text: String,
-    },
-    /// An empty cell between two separators.
-    #[error("line {line}, column {column} is empty: fill in the value or delete the row")]
-    EmptyCell {
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-    },
-    /// NaN or infinity.
-    #[error("line {line}, column {column} is {text:?}, not a finite number: delete or fix that row")]
-    NotFinite {
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// The cell as written.
-        text: String,
-    },
-    /// A row with another number of cells than the first.
-    #[error(
-        "line {line} has {found} values but the first row has {expected}: every row needs the same columns"
-    )]
-    Ragged {
-        /// 1-based line.
-        line: usize,
-        /// Cells of the first data row.
-        expected: usize,
-        /// Cells of this row.
-        found: usize,
-    },
-    /// The rows have another number of columns than 3, 6, 9, 4, 7 or 10.
-    #[error(
-        "line {line} has {columns} columns; a table needs 3, 6 or 9 columns (x, y, z of one, \
-         two or three sensors), optionally after a time column (4, 7 or 10): remove the others \
-         (index, labels) before loading"
-    )]
-    ColumnCount {
-        /// 1-based line of the first data row.
-        line: usize,
-        /// Its cells.
-        columns: usize,
-    },
-    /// The first column of a 4-, 7- or 10-column table goes back.
-    #[error(
-        "line {line}: the first column ({found}) is smaller than on the line before ({previous}); \
-         with 4, 7 or 10 columns the first is time and must never decrease: sort the rows by \
-         time or remove that column"
-    )]
-    TimeBackwards {
-        /// 1-based line.
-        line: usize,
-        /// The time on the line before.
-        previous: f64,
-        /// The time on this line.
-        found: f64,
-    },
-}
-
-impl Bilingual for CsvError {
-    fn zh(&self) -> String {
-        match self {
-            CsvError::NoData => "文本文件中没有数值行：请导出 3 或 6 列（x, y, z），每行一个样本".to_string(),
-            CsvError::NotANumber { line, column, text } => format!(
-                "第 {line} 行第 {column} 列：{text:?} 不是数字；只有第一行可以是表头（注释以 # 或 % 开头）"
-            ),
-            CsvError::EmptyCell { line, column } => {
-                format!("第 {line} 行第 {column} 列为空：请填入数值或删除该行")
-            }
-            CsvError::NotFinite { line, column, text } => {
-                format!("第 {line} 行第 {column} 列是 {text:?}，不是有限数值：请删除或修正该行")
-            }
-            CsvError::Ragged { line, expected, found } => {
-                format!("第 {line} 行有 {found} 个数值，而第一行有 {expected} 个：每行的列数必须相同")
-            }
-            CsvError::ColumnCount { line, columns } => format!(
-                "第 {line} 行有 {columns} 列；表格需要 3、6 或 9 列（一个、两个或三个传感器的 x, y, z），\
-                 前面可以再有一列时间（共 4、7 或 10 列）：载入前请删除其他列（序号、标签）"
-            ),
-            CsvError::TimeBackwards { line, previous, found } => format!(
-                "第 {line} 行：第一列（{found}）小于上一行（{previous}）；有 4、7 或 10 列时第一列是时间，\
-                 不能减小：请按时间排序，或删除该列"
-            ),
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            CsvError::NoData => crate::params! {},
-            CsvError::NotANumber { line, column, text } | CsvError::NotFinite { line, column, text } => {
-                crate::params! {"line" => *line, "column" => *column, "text" => text.as_str()}
-            }
-            CsvError::EmptyCell { line, column } => crate::params! {"line" => *line, "column" => *column},
-            CsvError::Ragged { line, expected, found } => {
-                crate::params! {"line" => *line, "expected" => *expected, "found" => *found}
-            }
-            CsvError::ColumnCount { line, columns } => {
-                crate::params! {"line" => *line, "columns" => *columns}
-            }
-            CsvError::TimeBackwards { line, previous, found } => {
-                crate::params! {"line" => *line, "previous" => *previous, "found" => *found}
-            }
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            CsvError::NoData => "csv.no_data",
-            CsvError::NotANumber { .. } => "csv.not_a_number",
-            CsvError::EmptyCell { .. } => "csv.empty_cell",
-            CsvError::NotFinite { .. } => "csv.not_finite",
-            CsvError::Ragged { .. } => "csv.ragged",
-            CsvError::ColumnCount { .. } => "csv.column_count",
-            CsvError::TimeBackwards { .. } => "csv.time_backwards",
-        }
+crate::messages! {
+    /// Why a text table cannot be read.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum CsvError about File impl Error {
+        /// No record at all.
+        NoData => "csv.no_data",
+            en: "the text file has no rows of numbers: export 3 or 6 columns (x, y, z) with one sample per line",
+            zh: "文本文件中没有数值行：请导出 3 或 6 列（x, y, z），每行一个样本";
+        /// A cell that is not a number, after the first line.
+        NotANumber {
+            /// 1-based line.
+            line: usize,
+            /// 1-based column.
+            column: usize,
+            /// The cell, shortened to 40 characters.
+            text: String,
+        } => "csv.not_a_number",
+            en: "line {line}, column {column}: {text:?} is not a number; only the first line may be a \
+                header (comments start with # or %)",
+            zh: "第 {line} 行第 {column} 列：{text:?} 不是数字；只有第一行可以是表头（注释以 # 或 % 开头）";
+        /// An empty cell between two separators.
+        EmptyCell {
+            /// 1-based line.
+            line: usize,
+            /// 1-based column.
+            column: usize,
+        } => "csv.empty_cell",
+            en: "line {line}, column {column} is empty: fill in the value or delete the row",
+            zh: "第 {line} 行第 {column} 列为空：请填入数值或删除该行";
+        /// NaN or infinity.
+        NotFinite {
+            /// 1-based line.
+            line: usize,
+            /// 1-based column.
+            column: usize,
+            /// The cell as written.
+            text: String,
+        } => "csv.not_finite",
+            en: "line {line}, column {column} is {text:?}, not a finite number: delete or fix that row",
+            zh: "第 {line} 行第 {column} 列是 {text:?}，不是有限数值：请删除或修正该行";
+        /// A row with another number of cells than the first.
+        Ragged {
+            /// 1-based line.
+            line: usize,
+            /// Cells of the first data row.
+            expected: usize,
+            /// Cells of this row.
+            found: usize,
+        } => "csv.ragged",
+            en: "line {line} has {found} values but the first row has {expected}: every row needs the same columns",
+            zh: "第 {line} 行有 {found} 个数值，而第一行有 {expected} 个：每行的列数必须相同";
+        /// The rows have another number of columns than 3, 6, 9, 4, 7 or 10.
+        ColumnCount {
+            /// 1-based line of the first data row.
+            line: usize,
+            /// Its cells.
+            columns: usize,
+        } => "csv.column_count",
+            en: "line {line} has {columns} columns; a table needs 3, 6 or 9 columns (x, y, z of one, \
+                two or three sensors), optionally after a time column (4, 7 or 10): remove the others \
+                (index, labels) before loading",
+            zh: "第 {line} 行有 {columns} 列；表格需要 3、6 或 9 列（一个、两个或三个传感器的 x, y, z），\
+                前面可以再有一列时间（共 4、7 或 10 列）：载入前请删除其他列（序号、标签）";
+        /// The first column of a 4-, 7- or 10-column table goes back.
+        TimeBackwards {
+            /// 1-based line.
+            line: usize,
+            /// The time on the line before.
+            previous: f64,
+            /// The time on this line.
+            found: f64,
+        } => "csv.time_backwards",
+            en: "line {line}: the first column ({found}) is smaller than on the line before ({previous}); \
+                with 4, 7 or 10 columns the first is time and must never decrease: sort the rows by \
+                time or remove that column",
+            zh: "第 {line} 行：第一列（{found}）小于上一行（{previous}）；有 4、7 或 10 列时第一列是时间，\
+                不能减小：请按时间排序，或删除该列";
     }
 }
 

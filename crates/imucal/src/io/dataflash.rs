@@ -28,7 +28,7 @@
 use std::collections::BTreeMap;
 
 use crate::io::ulog::{shown_value, Sensor, TopicRead};
-use crate::lang::{Bilingual, Note};
+use crate::lang::Note;
 use crate::params;
 use crate::samples::Samples;
 
@@ -230,44 +230,19 @@ impl DataFlash<'_> {
     }
 }
 
-/// Why a DataFlash log cannot be used.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum DataFlashError {
-    #[error("the file does not start with a DataFlash FMT message (A3 95 80): it is not an ArduPilot log")]
-    NotDataFlash,
-    #[error("the ArduPilot log has no {wanted} messages with data (messages: {present}); log them (LOG_BITMASK: IMU, or the compass) and record again")]
-    Missing { wanted: String, present: String },
-    #[error("the ArduPilot log has no instance {instance} of {wanted} (instances: {present}); choose one of those with --instance")]
-    InstanceMissing { wanted: String, instance: u8, present: String },
-}
-
-impl Bilingual for DataFlashError {
-    fn zh(&self) -> String {
-        match self {
-            DataFlashError::NotDataFlash => "文件开头不是 DataFlash 的 FMT 消息（A3 95 80）：它不是 ArduPilot 日志".into(),
-            DataFlashError::Missing { wanted, present } => format!("ArduPilot 日志中没有带数据的 {wanted} 消息（现有消息：{present}）；请记录它们（LOG_BITMASK：IMU 或罗盘）后重新录制"),
-            DataFlashError::InstanceMissing { wanted, instance, present } => format!("ArduPilot 日志中没有 {wanted} 的实例 {instance}（现有实例：{present}）；请用 --instance 选择其中之一"),
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            DataFlashError::NotDataFlash => "dataflash.not_dataflash",
-            DataFlashError::Missing { .. } => "dataflash.missing",
-            DataFlashError::InstanceMissing { .. } => "dataflash.instance_missing",
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            DataFlashError::NotDataFlash => params! {},
-            DataFlashError::Missing { wanted, present } => {
-                params! {"wanted" => wanted.as_str(), "present" => present.as_str()}
-            }
-            DataFlashError::InstanceMissing { wanted, instance, present } => {
-                params! {"wanted" => wanted.as_str(), "instance" => *instance, "present" => present.as_str()}
-            }
-        }
+crate::messages! {
+    /// Why a DataFlash log cannot be used.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum DataFlashError about Fit impl Error {
+        NotDataFlash => "dataflash.not_dataflash",
+            en: "the file does not start with a DataFlash FMT message (A3 95 80): it is not an ArduPilot log",
+            zh: "文件开头不是 DataFlash 的 FMT 消息（A3 95 80）：它不是 ArduPilot 日志";
+        Missing { wanted: String, present: String } => "dataflash.missing",
+            en: "the ArduPilot log has no {wanted} messages with data (messages: {present}); log them (LOG_BITMASK: IMU, or the compass) and record again",
+            zh: "ArduPilot 日志中没有带数据的 {wanted} 消息（现有消息：{present}）；请记录它们（LOG_BITMASK：IMU 或罗盘）后重新录制";
+        InstanceMissing { wanted: String, instance: u8, present: String } => "dataflash.instance_missing",
+            en: "the ArduPilot log has no instance {instance} of {wanted} (instances: {present}); choose one of those with --instance",
+            zh: "ArduPilot 日志中没有 {wanted} 的实例 {instance}（现有实例：{present}）；请用 --instance 选择其中之一";
     }
 }
 

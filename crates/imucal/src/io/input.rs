@@ -14,7 +14,6 @@
 //! Anything else is refused with the list of accepted formats.
 
 use crate::io::{csv, dataflash, matfile, mwlog, ulog};
-use crate::lang::Bilingual;
 pub use crate::lang::Note;
 use crate::samples::Samples;
 use serde::Serialize;
@@ -90,129 +89,63 @@ pub struct VariableShape {
     pub cols: usize,
 }
 
-/// Why a file of samples cannot be loaded.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum LoadError {
-    /// The binary logger's reader failed.
-    #[error(transparent)]
-    Mwlog(#[from] mwlog::MwlogError),
-    /// The MAT-file reader failed.
-    #[error(transparent)]
-    Mat(#[from] matfile::MatError),
-    /// The text reader failed.
-    #[error(transparent)]
-    Csv(#[from] csv::CsvError),
-    /// The ULog reader failed.
-    #[cfg(feature = "logs")]
-    #[error(transparent)]
-    Ulog(#[from] ulog::UlogError),
-    /// The DataFlash reader failed.
-    #[cfg(feature = "logs")]
-    #[error(transparent)]
-    DataFlash(#[from] dataflash::DataFlashError),
-    /// A flight log whose reader is not in this build (the page's first module): the caller
-    /// loads the build that has it.
-    #[cfg(not(feature = "logs"))]
-    #[error("{format} logs are read by the lab's second module, which is not loaded here")]
-    ReaderNotIncluded {
-        /// "PX4 ULog" or "ArduPilot DataFlash".
-        format: &'static str,
-    },
-    /// Zero bytes.
-    #[error("the file is empty (0 bytes): choose the log file again, or copy it from the SD card again")]
-    Empty,
-    /// Binary, but none of the accepted formats.
-    #[error(
-        "the file's format is not recognised (it starts with {first_bytes}); accepted are the \
-         Pixhawk binary logger's .bin (MWLOGV01 or MWLOG), PX4 ULog (.ulg), ArduPilot DataFlash \
-         (.bin), MATLAB .mat (v5/v7) \
-         and text tables (.csv, .txt) with 3, 6 or 9 columns, optionally after a time column"
-    )]
-    Unrecognised {
-        /// The first bytes in hex.
-        first_bytes: String,
-    },
-    /// UTF-16 text (Excel's "Unicode text"), recognised by its byte-order mark.
-    #[error("the file is UTF-16 text (Excel's \"Unicode text\"); save it as \"CSV UTF-8\" or plain CSV and load that")]
-    Utf16Text,
-    /// A MAT-file whose numeric variables are none 3×N, 6×N, N×3 or N×6.
-    #[error(
-        "the .mat file has no variable with 3 or 6 rows or columns ({}): save the samples as a 3×N matrix",
-        variables.iter().map(|v| format!("{} is {}×{}", v.name, v.rows, v.cols)).collect::<Vec<_>>().join(", ")
-    )]
-    NoVectorVariable {
-        /// The numeric variables found.
-        variables: Vec<VariableShape>,
-    },
-}
-
-impl Bilingual for LoadError {
-    fn zh(&self) -> String {
-        match self {
-            LoadError::Mwlog(e) => e.zh(),
-            LoadError::Mat(e) => e.zh(),
-            LoadError::Csv(e) => e.zh(),
-            #[cfg(feature = "logs")]
-            LoadError::Ulog(e) => e.zh(),
-            #[cfg(feature = "logs")]
-            LoadError::DataFlash(e) => e.zh(),
-            #[cfg(not(feature = "logs"))]
-            LoadError::ReaderNotIncluded { format } => format!("{format} 日志由实验室的第二个模块读取，此处未载入该模块"),
-            LoadError::Empty => "文件为空（0 字节）：请重新选择日志文件，或从 SD 卡重新复制".to_string(),
-            LoadError::Unrecognised { first_bytes } => format!(
-                "无法识别文件格式（开头为 {first_bytes}）；支持的格式有 Pixhawk 二进制记录器的 .bin\
-                 （MWLOGV01 或 MWLOG）、PX4 ULog（.ulg）、ArduPilot DataFlash（.bin）、MATLAB .mat（v5/v7）以及 3、6 或 9 列（前面可再有一列时间）的文本表格（.csv, .txt）"
-            ),
-            LoadError::Utf16Text => {
-                "文件是 UTF-16 文本（Excel 的“Unicode 文本”）；请另存为“CSV UTF-8”或普通 CSV 后再载入"
-                    .to_string()
-            }
-            LoadError::NoVectorVariable { variables } => format!(
-                ".mat 文件中没有 3 行/列或 6 行/列的变量（{}）：请将样本保存为 3×N 矩阵",
-                variables
-                    .iter()
-                    .map(|v| format!("{} 为 {}×{}", v.name, v.rows, v.cols))
-                    .collect::<Vec<_>>()
-                    .join("，")
-            ),
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            LoadError::Mwlog(e) => e.params(),
-            LoadError::Mat(e) => e.params(),
-            LoadError::Csv(e) => e.params(),
-            #[cfg(feature = "logs")]
-            LoadError::Ulog(e) => e.params(),
-            #[cfg(feature = "logs")]
-            LoadError::DataFlash(e) => e.params(),
-            #[cfg(not(feature = "logs"))]
-            LoadError::ReaderNotIncluded { format } => crate::params! {"format" => *format},
-            LoadError::Unrecognised { first_bytes } => crate::params! {"first_bytes" => first_bytes.as_str()},
-            LoadError::NoVectorVariable { variables } => crate::params! {
-                "variables" => variables.iter().map(|v| format!("{} {}×{}", v.name, v.rows, v.cols)).collect::<Vec<_>>().join(", ")
-            },
-            LoadError::Empty | LoadError::Utf16Text => crate::params! {},
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            LoadError::Mwlog(e) => e.code(),
-            LoadError::Mat(e) => e.code(),
-            LoadError::Csv(e) => e.code(),
-            #[cfg(feature = "logs")]
-            LoadError::Ulog(e) => e.code(),
-            #[cfg(feature = "logs")]
-            LoadError::DataFlash(e) => e.code(),
-            #[cfg(not(feature = "logs"))]
-            LoadError::ReaderNotIncluded { .. } => "input.reader_not_included",
-            LoadError::Empty => "input.empty",
-            LoadError::Unrecognised { .. } => "input.unrecognised",
-            LoadError::Utf16Text => "input.utf16_text",
-            LoadError::NoVectorVariable { .. } => "input.no_vector_variable",
-        }
+crate::messages! {
+    /// Why a file of samples cannot be loaded.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum LoadError about Fit impl Error {
+        /// The binary logger's reader failed.
+        Mwlog(mwlog::MwlogError),
+        /// The MAT-file reader failed.
+        Mat(matfile::MatError),
+        /// The text reader failed.
+        Csv(csv::CsvError),
+        /// The ULog reader failed.
+        #[cfg(feature = "logs")]
+        Ulog(ulog::UlogError),
+        /// The DataFlash reader failed.
+        #[cfg(feature = "logs")]
+        DataFlash(dataflash::DataFlashError),
+        /// A flight log whose reader is not in this build (the page's first module): the caller
+        /// loads the build that has it.
+        #[cfg(not(feature = "logs"))]
+        ReaderNotIncluded {
+            /// "PX4 ULog" or "ArduPilot DataFlash".
+            format: &'static str,
+        } => "input.reader_not_included" about File,
+            en: "{format} logs are read by the lab's second module, which is not loaded here",
+            zh: "{format} 日志由实验室的第二个模块读取，此处未载入该模块";
+        /// Zero bytes.
+        Empty => "input.empty" about File,
+            en: "the file is empty (0 bytes): choose the log file again, or copy it from the SD card again",
+            zh: "文件为空（0 字节）：请重新选择日志文件，或从 SD 卡重新复制";
+        /// Binary, but none of the accepted formats.
+        Unrecognised {
+            /// The first bytes in hex.
+            first_bytes: String,
+        } => "input.unrecognised" about File,
+            en: "the file's format is not recognised (it starts with {first_bytes}); accepted are the \
+                Pixhawk binary logger's .bin (MWLOGV01 or MWLOG), PX4 ULog (.ulg), ArduPilot DataFlash \
+                (.bin), MATLAB .mat (v5/v7) \
+                and text tables (.csv, .txt) with 3, 6 or 9 columns, optionally after a time column",
+            zh: "无法识别文件格式（开头为 {first_bytes}）；支持的格式有 Pixhawk 二进制记录器的 .bin\
+                （MWLOGV01 或 MWLOG）、PX4 ULog（.ulg）、ArduPilot DataFlash（.bin）、MATLAB .mat（v5/v7）以及 3、6 或 9 列（前面可再有一列时间）的文本表格（.csv, .txt）";
+        /// UTF-16 text (Excel's "Unicode text"), recognised by its byte-order mark.
+        Utf16Text => "input.utf16_text" about File,
+            en: "the file is UTF-16 text (Excel's \"Unicode text\"); save it as \"CSV UTF-8\" or plain CSV and load that",
+            zh: "文件是 UTF-16 文本（Excel 的“Unicode 文本”）；请另存为“CSV UTF-8”或普通 CSV 后再载入";
+        /// A MAT-file whose numeric variables are none 3×N, 6×N, N×3 or N×6.
+        NoVectorVariable {
+            /// The numeric variables found.
+            variables: Vec<VariableShape>,
+        } => "input.no_vector_variable" about File,
+            let shapes = |is: &str, sep: &str| {
+                variables.iter().map(|v| format!("{}{is}{}×{}", v.name, v.rows, v.cols)).collect::<Vec<_>>().join(sep)
+            };
+            let shapes_en = shapes(" is ", ", ");
+            let shapes_zh = shapes(" 为 ", "，");
+            en: "the .mat file has no variable with 3 or 6 rows or columns ({shapes_en}): save the samples as a 3×N matrix",
+            zh: ".mat 文件中没有 3 行/列或 6 行/列的变量（{shapes_zh}）：请将样本保存为 3×N 矩阵",
+            params { "variables" => shapes(" ", ", ") };
     }
 }
 
@@ -265,7 +198,7 @@ pub fn load_with(bytes: &[u8], topic: &ulog::TopicChoice) -> Result<Loaded, Load
     }
     if matfile::looks_like(bytes) {
         let file = matfile::read(bytes)?;
-        let warnings = file.skipped.iter().map(|s| Note::of(s)).collect();
+        let warnings = file.skipped.iter().map(|s| Note::of(&s.message())).collect();
         let Some(m) = file.matrices.iter().find(|m| m.is_vector_table()) else {
             let variables = file
                 .matrices
@@ -345,6 +278,7 @@ fn load_dataflash(_: &[u8], _: &ulog::TopicChoice) -> Result<Loaded, LoadError> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lang::Bilingual;
 
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;

@@ -14,7 +14,6 @@
 //! otherwise (PX4's `param show` prints floats with decimals, integers without), so that
 //! [`write()`] does not turn an integer parameter into a float one, which PX4 would refuse.
 
-use crate::lang::Bilingual;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use ts_rs::TS;
@@ -103,147 +102,82 @@ impl From<BTreeMap<String, f64>> for ParamSet {
     }
 }
 
-/// Why a parameter file cannot be read.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ParamsError {
-    /// A log (one of the formats the input readers recognise) given as a parameter file.
-    #[error(
-        "this is a binary log ({format}), not a .params file: drop it on the log input / pass it as FILE; \
-         the CAL_* values come from a QGroundControl .params file"
-    )]
-    BinaryLog {
-        /// `MWLOGV01`, `MWLOG`, `MAT` or `tlog`.
-        format: &'static str,
-    },
-    /// Binary data that is no log the lab knows either.
-    #[error(
-        "this is not a text file (it holds control bytes): a parameter file is text; save it from \
-         QGroundControl (Parameters → Tools → Save to file)"
-    )]
-    NotText,
-    /// No parameter in the file.
-    #[error(
-        "the parameter file holds no parameters: save it from QGroundControl \
-         (Parameters → Tools → Save to file) or paste the output of `param show CAL_*`"
-    )]
-    Empty,
-    /// A line in none of the accepted layouts.
-    #[error(
-        "line {line} is not a parameter line ({text:?}); expected \
-         `1<TAB>1<TAB>NAME<TAB>value<TAB>type` (QGroundControl), `NAME value` or `NAME,value`"
-    )]
-    Malformed {
-        /// 1-based line.
-        line: usize,
-        /// The line, shortened to 60 characters.
-        text: String,
-    },
-    /// A name that cannot be a parameter name.
-    #[error(
-        "line {line}: {name:?} is not a parameter name (1–16 letters, digits or _, starting with a letter)"
-    )]
-    BadName {
-        /// 1-based line.
-        line: usize,
-        /// The name as written.
-        name: String,
-    },
-    /// A value that is not a finite number, or a fraction for an integer type.
-    #[error("line {line}: the value {text:?} of {name} is not a valid number for its type")]
-    BadValue {
-        /// 1-based line.
-        line: usize,
-        /// The parameter.
-        name: String,
-        /// The value as written.
-        text: String,
-    },
-    /// A `MAV_PARAM_TYPE` outside 1–10, or an id that is not a number.
-    #[error(
-        "line {line}: {text:?} is not a valid vehicle id, component id or MAVLink parameter type (1–10)"
-    )]
-    BadType {
-        /// 1-based line.
-        line: usize,
-        /// The field as written.
-        text: String,
-    },
-    /// The same parameter twice with different values.
-    #[error("line {line}: {name} was already set to another value on line {first_line}; keep one of them")]
-    Duplicate {
-        /// 1-based line of the second one.
-        line: usize,
-        /// The parameter.
-        name: String,
-        /// 1-based line of the first one.
-        first_line: usize,
-    },
-}
-
-impl Bilingual for ParamsError {
-    fn zh(&self) -> String {
-        match self {
-            ParamsError::BinaryLog { format } => format!(
-                "这是二进制日志（{format}），不是 .params 文件：请把它放到日志输入处 / 作为 FILE 传入；\
-                 CAL_* 数值来自 QGroundControl 的 .params 文件"
-            ),
-            ParamsError::NotText => {
-                "这不是文本文件（含有控制字节）：参数文件是文本；请在 QGroundControl 中保存\
-                 （参数 → 工具 → 保存到文件）"
-                    .to_string()
-            }
-            ParamsError::Empty => {
-                "参数文件中没有参数：请在 QGroundControl 中保存（参数 → 工具 → 保存到文件），\
-                                   或粘贴 `param show CAL_*` 的输出"
-                    .to_string()
-            }
-            ParamsError::Malformed { line, text } => format!(
-                "第 {line} 行不是参数行（{text:?}）；应为 `1<TAB>1<TAB>名称<TAB>值<TAB>类型`\
-                 （QGroundControl）、`名称 值` 或 `名称,值`"
-            ),
-            ParamsError::BadName { line, name } => {
-                format!("第 {line} 行：{name:?} 不是参数名（1–16 个字母、数字或 _，以字母开头）")
-            }
-            ParamsError::BadValue { line, name, text } => {
-                format!("第 {line} 行：{name} 的值 {text:?} 不是该类型的有效数值")
-            }
-            ParamsError::BadType { line, text } => {
-                format!("第 {line} 行：{text:?} 不是有效的飞行器编号、组件编号或 MAVLink 参数类型（1–10）")
-            }
-            ParamsError::Duplicate { line, name, first_line } => {
-                format!("第 {line} 行：{name} 已在第 {first_line} 行设为另一个值；请只保留一个")
-            }
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            ParamsError::BinaryLog { format } => crate::params! {"format" => *format},
-            ParamsError::NotText | ParamsError::Empty => crate::params! {},
-            ParamsError::Malformed { line, text } | ParamsError::BadType { line, text } => {
-                crate::params! {"line" => *line, "text" => text.as_str()}
-            }
-            ParamsError::BadName { line, name } => crate::params! {"line" => *line, "name" => name.as_str()},
-            ParamsError::BadValue { line, name, text } => {
-                crate::params! {"line" => *line, "name" => name.as_str(), "text" => text.as_str()}
-            }
-            ParamsError::Duplicate { line, name, first_line } => {
-                crate::params! {"line" => *line, "name" => name.as_str(), "first_line" => *first_line}
-            }
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            ParamsError::BinaryLog { .. } => "params.binary_log",
-            ParamsError::NotText => "params.not_text",
-            ParamsError::Empty => "params.empty",
-            ParamsError::Malformed { .. } => "params.malformed",
-            ParamsError::BadName { .. } => "params.bad_name",
-            ParamsError::BadValue { .. } => "params.bad_value",
-            ParamsError::BadType { .. } => "params.bad_type",
-            ParamsError::Duplicate { .. } => "params.duplicate",
-        }
+crate::messages! {
+    /// Why a parameter file cannot be read.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum ParamsError about Fit impl Error {
+        /// A log (one of the formats the input readers recognise) given as a parameter file.
+        BinaryLog {
+            /// `MWLOGV01`, `MWLOG`, `MAT` or `tlog`.
+            format: &'static str,
+        } => "params.binary_log",
+            en: "this is a binary log ({format}), not a .params file: drop it on the log input / pass it as FILE; \
+                the CAL_* values come from a QGroundControl .params file",
+            zh: "这是二进制日志（{format}），不是 .params 文件：请把它放到日志输入处 / 作为 FILE 传入；\
+                CAL_* 数值来自 QGroundControl 的 .params 文件";
+        /// Binary data that is no log the lab knows either.
+        NotText => "params.not_text",
+            en: "this is not a text file (it holds control bytes): a parameter file is text; save it from \
+                QGroundControl (Parameters → Tools → Save to file)",
+            zh: "这不是文本文件（含有控制字节）：参数文件是文本；请在 QGroundControl 中保存\
+                （参数 → 工具 → 保存到文件）";
+        /// No parameter in the file.
+        Empty => "params.empty",
+            en: "the parameter file holds no parameters: save it from QGroundControl \
+                (Parameters → Tools → Save to file) or paste the output of `param show CAL_*`",
+            zh: "参数文件中没有参数：请在 QGroundControl 中保存（参数 → 工具 → 保存到文件），\
+                或粘贴 `param show CAL_*` 的输出";
+        /// A line in none of the accepted layouts.
+        Malformed {
+            /// 1-based line.
+            line: usize,
+            /// The line, shortened to 60 characters.
+            text: String,
+        } => "params.malformed",
+            en: "line {line} is not a parameter line ({text:?}); expected \
+                `1<TAB>1<TAB>NAME<TAB>value<TAB>type` (QGroundControl), `NAME value` or `NAME,value`",
+            zh: "第 {line} 行不是参数行（{text:?}）；应为 `1<TAB>1<TAB>名称<TAB>值<TAB>类型`\
+                （QGroundControl）、`名称 值` 或 `名称,值`";
+        /// A name that cannot be a parameter name.
+        BadName {
+            /// 1-based line.
+            line: usize,
+            /// The name as written.
+            name: String,
+        } => "params.bad_name",
+            en: "line {line}: {name:?} is not a parameter name (1–16 letters, digits or _, starting with a letter)",
+            zh: "第 {line} 行：{name:?} 不是参数名（1–16 个字母、数字或 _，以字母开头）";
+        /// A value that is not a finite number, or a fraction for an integer type.
+        BadValue {
+            /// 1-based line.
+            line: usize,
+            /// The parameter.
+            name: String,
+            /// The value as written.
+            text: String,
+        } => "params.bad_value",
+            en: "line {line}: the value {text:?} of {name} is not a valid number for its type",
+            zh: "第 {line} 行：{name} 的值 {text:?} 不是该类型的有效数值";
+        /// A `MAV_PARAM_TYPE` outside 1–10, or an id that is not a number.
+        BadType {
+            /// 1-based line.
+            line: usize,
+            /// The field as written.
+            text: String,
+        } => "params.bad_type",
+            en: "line {line}: {text:?} is not a valid vehicle id, component id or MAVLink parameter type (1–10)",
+            zh: "第 {line} 行：{text:?} 不是有效的飞行器编号、组件编号或 MAVLink 参数类型（1–10）";
+        /// The same parameter twice with different values.
+        Duplicate {
+            /// 1-based line of the second one.
+            line: usize,
+            /// The parameter.
+            name: String,
+            /// 1-based line of the first one.
+            first_line: usize,
+        } => "params.duplicate",
+            en: "line {line}: {name} was already set to another value on line {first_line}; keep one of them",
+            zh: "第 {line} 行：{name} 已在第 {first_line} 行设为另一个值；请只保留一个";
     }
 }
 

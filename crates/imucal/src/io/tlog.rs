@@ -17,7 +17,6 @@
 use serde::Serialize;
 use ts_rs::TS;
 
-use crate::lang::Bilingual;
 use crate::mavlink::{
     decode_all, DecoderStats, Frame, FrameDecoder, CRC_LEN, HEADER_V1, HEADER_V2, IFLAG_SIGNED, MAGIC_V1,
     MAGIC_V2, SIGNATURE_LEN,
@@ -52,59 +51,32 @@ pub enum LogKind {
     Raw,
 }
 
-/// Something about the file the student should know; the frames read are still valid.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, thiserror::Error, TS)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum TlogWarning {
-    /// The last record is cut off.
-    #[error("the log ends inside a record at byte {offset} ({needed} bytes needed, {available} present): it was probably cut off while recording; the frames before it are kept")]
-    Truncated {
-        /// Start of the cut record.
-        offset: usize,
-        /// Bytes the record needs.
-        needed: usize,
-        /// Bytes left in the file.
-        available: usize,
-    },
-    /// Bytes that are not a record; reading resumed at the next plausible record.
-    #[error("bytes {offset}..{} are not a tlog record and were skipped: the file is damaged there", offset + skipped)]
-    Skipped {
-        /// First skipped byte.
-        offset: usize,
-        /// Number of bytes skipped.
-        skipped: usize,
-    },
-}
-
-impl Bilingual for TlogWarning {
-    fn zh(&self) -> String {
-        match self {
-            TlogWarning::Truncated { offset, needed, available } => format!(
-                "日志在第 {offset} 字节处的记录中途结束（需要 {needed} 字节，只有 {available} 字节）：可能是记录时被截断；之前的帧已保留"
-            ),
-            TlogWarning::Skipped { offset, skipped } => format!(
-                "第 {offset}..{} 字节不是 tlog 记录，已跳过：文件在此处损坏",
-                offset + skipped
-            ),
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            TlogWarning::Truncated { offset, needed, available } => {
-                crate::params! {"offset" => *offset, "needed" => *needed, "available" => *available}
-            }
-            TlogWarning::Skipped { offset, skipped } => {
-                crate::params! {"offset" => *offset, "skipped" => *skipped}
-            }
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            TlogWarning::Truncated { .. } => "tlog.truncated",
-            TlogWarning::Skipped { .. } => "tlog.skipped",
-        }
+crate::messages! {
+    /// Something about the file the student should know; the frames read are still valid.
+    #[derive(Debug, Clone, PartialEq, Eq, Serialize, TS)]
+    #[serde(tag = "kind", rename_all = "snake_case")]
+    pub enum TlogWarning about File impl Error {
+        /// The last record is cut off.
+        Truncated {
+            /// Start of the cut record.
+            offset: usize,
+            /// Bytes the record needs.
+            needed: usize,
+            /// Bytes left in the file.
+            available: usize,
+        } => "tlog.truncated",
+            en: "the log ends inside a record at byte {offset} ({needed} bytes needed, {available} present): it was probably cut off while recording; the frames before it are kept",
+            zh: "日志在第 {offset} 字节处的记录中途结束（需要 {needed} 字节，只有 {available} 字节）：可能是记录时被截断；之前的帧已保留";
+        /// Bytes that are not a record; reading resumed at the next plausible record.
+        Skipped {
+            /// First skipped byte.
+            offset: usize,
+            /// Number of bytes skipped.
+            skipped: usize,
+        } => "tlog.skipped",
+            let end = offset + skipped;
+            en: "bytes {offset}..{end} are not a tlog record and were skipped: the file is damaged there",
+            zh: "第 {offset}..{end} 字节不是 tlog 记录，已跳过：文件在此处损坏";
     }
 }
 

@@ -10,7 +10,6 @@ use super::messages::{
     MAV_CMD_REQUEST_MESSAGE, MAV_CMD_SET_MESSAGE_INTERVAL,
 };
 use super::param::{encode_value, ParamEncoding, ParamType, ParamValueError};
-use crate::lang::Bilingual;
 
 /// The largest message id MAVLink 2 can carry (24 bits).
 pub const MAX_MESSAGE_ID: u32 = 0x00FF_FFFF;
@@ -213,81 +212,43 @@ fn param_id(name: &str) -> Result<ParamId, MavlinkError> {
     ParamId::new(name).ok_or_else(|| MavlinkError::BadParamName { name: crate::lang::excerpt(name, 32) })
 }
 
-/// What the encoder refuses. Decoding never fails: bad bytes are counted in
-/// [`DecoderStats`](super::DecoderStats).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum MavlinkError {
-    /// A parameter name MAVLink cannot carry.
-    #[error(
-        "{name:?} is not a MAVLink parameter name: 1 to 16 printable ASCII characters (like CAL_ACC0_XOFF)"
-    )]
-    BadParamName {
-        /// The name given, shortened.
-        name: String,
-    },
-    /// A value its type or the autopilot's encoding cannot carry.
-    #[error(transparent)]
-    ParamValue(#[from] ParamValueError),
-    /// The payload is longer than a frame can carry.
-    #[error("a MAVLink payload holds at most {max} bytes, this one has {len}: split the data or send a shorter message")]
-    PayloadTooLong {
-        /// Bytes given.
-        len: usize,
-        /// The limit.
-        max: usize,
-    },
-    /// The message id needs more than 24 bits.
-    #[error("message id {id} does not fit MAVLink 2's 24 bits: check the id")]
-    MessageIdOutOfRange {
-        /// The id given.
-        id: u32,
-    },
-    /// No CRC_EXTRA is known for this id.
-    #[error("message id {id} is not one this program knows, so its CRC_EXTRA is unknown: pass the CRC_EXTRA from the dialect's XML")]
-    UnknownMessage {
-        /// The id given.
-        id: u32,
-    },
-}
-
-impl Bilingual for MavlinkError {
-    fn zh(&self) -> String {
-        match self {
-            MavlinkError::BadParamName { name } => {
-                format!("{name:?} 不是 MAVLink 参数名：应为 1 到 16 个可打印 ASCII 字符（如 CAL_ACC0_XOFF）")
-            }
-            MavlinkError::ParamValue(e) => e.zh(),
-            MavlinkError::PayloadTooLong { len, max } => {
-                format!("MAVLink 载荷最多 {max} 字节，此载荷有 {len} 字节：请拆分数据或发送更短的消息")
-            }
-            MavlinkError::MessageIdOutOfRange { id } => {
-                format!("消息 ID {id} 超出 MAVLink 2 的 24 位范围：请检查 ID")
-            }
-            MavlinkError::UnknownMessage { id } => {
-                format!("本程序不认识消息 ID {id}，不知道它的 CRC_EXTRA：请从方言 XML 中给出 CRC_EXTRA")
-            }
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            MavlinkError::BadParamName { .. } => "mavlink.bad_param_name",
-            MavlinkError::ParamValue(e) => e.code(),
-            MavlinkError::PayloadTooLong { .. } => "mavlink.payload_too_long",
-            MavlinkError::MessageIdOutOfRange { .. } => "mavlink.message_id_out_of_range",
-            MavlinkError::UnknownMessage { .. } => "mavlink.unknown_message",
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            MavlinkError::BadParamName { name } => crate::params! {"name" => name.as_str()},
-            MavlinkError::ParamValue(e) => e.params(),
-            MavlinkError::PayloadTooLong { len, max } => crate::params! {"len" => *len, "max" => *max},
-            MavlinkError::MessageIdOutOfRange { id } | MavlinkError::UnknownMessage { id } => {
-                crate::params! {"id" => *id}
-            }
-        }
+crate::messages! {
+    /// What the encoder refuses. Decoding never fails: bad bytes are counted in
+    /// [`DecoderStats`](super::DecoderStats).
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum MavlinkError about Link impl Error {
+        /// A parameter name MAVLink cannot carry.
+        BadParamName {
+            /// The name given, shortened.
+            name: String,
+        } => "mavlink.bad_param_name",
+            en: "{name:?} is not a MAVLink parameter name: 1 to 16 printable ASCII characters (like CAL_ACC0_XOFF)",
+            zh: "{name:?} 不是 MAVLink 参数名：应为 1 到 16 个可打印 ASCII 字符（如 CAL_ACC0_XOFF）";
+        /// A value its type or the autopilot's encoding cannot carry.
+        ParamValue(ParamValueError),
+        /// The payload is longer than a frame can carry.
+        PayloadTooLong {
+            /// Bytes given.
+            len: usize,
+            /// The limit.
+            max: usize,
+        } => "mavlink.payload_too_long",
+            en: "a MAVLink payload holds at most {max} bytes, this one has {len}: split the data or send a shorter message",
+            zh: "MAVLink 载荷最多 {max} 字节，此载荷有 {len} 字节：请拆分数据或发送更短的消息";
+        /// The message id needs more than 24 bits.
+        MessageIdOutOfRange {
+            /// The id given.
+            id: u32,
+        } => "mavlink.message_id_out_of_range",
+            en: "message id {id} does not fit MAVLink 2's 24 bits: check the id",
+            zh: "消息 ID {id} 超出 MAVLink 2 的 24 位范围：请检查 ID";
+        /// No CRC_EXTRA is known for this id.
+        UnknownMessage {
+            /// The id given.
+            id: u32,
+        } => "mavlink.unknown_message",
+            en: "message id {id} is not one this program knows, so its CRC_EXTRA is unknown: pass the CRC_EXTRA from the dialect's XML",
+            zh: "本程序不认识消息 ID {id}，不知道它的 CRC_EXTRA：请从方言 XML 中给出 CRC_EXTRA";
     }
 }
 

@@ -22,8 +22,6 @@
 use serde::Serialize;
 use ts_rs::TS;
 
-use crate::lang::Bilingual;
-
 /// MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE.
 pub const MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE: u64 = 16;
 /// MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST.
@@ -175,7 +173,7 @@ pub fn encode_value(
     param_type: ParamType,
     encoding: ParamEncoding,
 ) -> Result<f32, ParamValueError> {
-    let bad = |reason| Err(ParamValueError { value, param_type, encoding, reason });
+    let bad = |reason| Err(ParamValueError::Unsendable { value, param_type, encoding, reason });
     if !value.is_finite() {
         return bad(ValueProblem::NotFinite);
     }
@@ -230,18 +228,28 @@ pub enum ValueProblem {
     NotExact,
 }
 
-/// A value that cannot be written as a parameter of its type.
-#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
-#[error("{value} cannot be sent as a {} parameter ({}): {}", type_name(*param_type), encoding_name(*encoding), reason_en(*reason))]
-pub struct ParamValueError {
-    /// The value given.
-    pub value: f64,
-    /// Its type.
-    pub param_type: ParamType,
-    /// The autopilot's encoding.
-    pub encoding: ParamEncoding,
-    /// What is wrong with it.
-    pub reason: ValueProblem,
+crate::messages! {
+    /// A value that cannot be written as a parameter of its type.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub enum ParamValueError about Link impl Error {
+        /// The value does not fit the parameter's type or the autopilot's encoding.
+        Unsendable {
+            /// The value given.
+            value: f64,
+            /// Its type.
+            param_type: ParamType,
+            /// The autopilot's encoding.
+            encoding: ParamEncoding,
+            /// What is wrong with it.
+            reason: ValueProblem,
+        } => "mavlink.param_value",
+            let type_name = type_name(*param_type);
+            let (encoding_en, encoding_zh) = encoding_name(*encoding);
+            let (reason_en, reason_zh) = reason_text(*reason);
+            en: "{value} cannot be sent as a {type_name} parameter ({encoding_en}): {reason_en}",
+            zh: "{value} 无法作为 {type_name} 参数发送（{encoding_zh}）：{reason_zh}",
+            params { "value" => *value, "type" => type_name };
+    }
 }
 
 fn type_name(t: ParamType) -> &'static str {
@@ -259,51 +267,33 @@ fn type_name(t: ParamType) -> &'static str {
     }
 }
 
-fn encoding_name(e: ParamEncoding) -> &'static str {
+fn encoding_name(e: ParamEncoding) -> (&'static str, &'static str) {
     match e {
-        ParamEncoding::Bytewise => "byte-wise",
-        ParamEncoding::CCast => "C-cast",
+        ParamEncoding::Bytewise => ("byte-wise", "按字节"),
+        ParamEncoding::CCast => ("C-cast", "C 强制转换"),
     }
 }
 
-fn reason_en(r: ValueProblem) -> &'static str {
+fn reason_text(r: ValueProblem) -> (&'static str, &'static str) {
     match r {
-        ValueProblem::NotFinite => "it is not a finite number; give a number",
-        ValueProblem::NotAnInteger => "the type is an integer; give a whole number",
-        ValueProblem::OutOfRange => "it is outside the type's range; check the value",
-        ValueProblem::NotExact => {
-            "the autopilot's encoding cannot carry it exactly; set it on the board's console instead"
+        ValueProblem::NotFinite => ("it is not a finite number; give a number", "它不是有限数值；请给出数值"),
+        ValueProblem::NotAnInteger => {
+            ("the type is an integer; give a whole number", "该类型为整数；请给出整数")
         }
-    }
-}
-
-impl Bilingual for ParamValueError {
-    fn zh(&self) -> String {
-        let reason = match self.reason {
-            ValueProblem::NotFinite => "它不是有限数值；请给出数值",
-            ValueProblem::NotAnInteger => "该类型为整数；请给出整数",
-            ValueProblem::OutOfRange => "它超出该类型的范围；请检查数值",
-            ValueProblem::NotExact => "飞控的编码无法精确表示它；请改在飞控控制台上设置",
-        };
-        let encoding = match self.encoding {
-            ParamEncoding::Bytewise => "按字节",
-            ParamEncoding::CCast => "C 强制转换",
-        };
-        format!("{} 无法作为 {} 参数发送（{encoding}）：{reason}", self.value, type_name(self.param_type))
-    }
-
-    fn code(&self) -> &'static str {
-        "mavlink.param_value"
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        crate::params! {"value" => self.value, "type" => type_name(self.param_type)}
+        ValueProblem::OutOfRange => {
+            ("it is outside the type's range; check the value", "它超出该类型的范围；请检查数值")
+        }
+        ValueProblem::NotExact => (
+            "the autopilot's encoding cannot carry it exactly; set it on the board's console instead",
+            "飞控的编码无法精确表示它；请改在飞控控制台上设置",
+        ),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lang::Bilingual;
 
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -364,7 +354,9 @@ mod tests {
 
     #[test]
     fn values_that_cannot_travel_are_refused_with_the_reason() {
-        let e = |v: f64, t, enc| encode_value(v, t, enc).expect_err("refused").reason;
+        let e = |v: f64, t, enc| match encode_value(v, t, enc).expect_err("refused") {
+            ParamValueError::Unsendable { reason, .. } => reason,
+        };
         assert_eq!(e(1.5, ParamType::Int32, ParamEncoding::Bytewise), ValueProblem::NotAnInteger);
         assert_eq!(e(256.0, ParamType::Uint8, ParamEncoding::Bytewise), ValueProblem::OutOfRange);
         assert_eq!(e(-1.0, ParamType::Uint32, ParamEncoding::CCast), ValueProblem::OutOfRange);

@@ -4,11 +4,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
-use thiserror::Error;
 use ts_rs::TS;
 
 use crate::capture::{CaptureError, FeaturePoint};
-use crate::lang::Bilingual;
 use crate::px4::{apply_acc, apply_mag, AccCal, MagCal};
 use crate::samples::Samples;
 use crate::simulate::rng::Rng;
@@ -16,39 +14,22 @@ use crate::simulate::rng::Rng;
 /// Longest stream the option-driven simulators produce, so a typo cannot exhaust memory.
 pub(super) const MAX_SIMULATED_SAMPLES: f64 = 20_000_000.0;
 
-/// A simulation that cannot be set up.
-#[derive(Debug, Clone, PartialEq, Error, Serialize, TS)]
-pub enum SimulateError {
-    /// An option is out of range.
-    #[error("simulation option {name} = {value} is invalid; it must be a finite positive number and the run at most 20 million samples")]
-    InvalidOption { name: &'static str, value: f64 },
-    /// The truth's gain `T K` has no inverse.
-    #[error("the true gain T·K is singular (determinant {determinant:e}); choose non-zero scales")]
-    SingularGain { determinant: f64 },
-    /// The capture options are invalid.
-    #[error(transparent)]
-    Capture(#[from] CaptureError),
-}
-
-impl Bilingual for SimulateError {
-    fn zh(&self) -> String {
-        match self {
-            SimulateError::InvalidOption { name, value } => {
-                format!("仿真选项 {name} = {value} 无效；应为有限正数，且总样本数不超过两千万")
-            }
-            SimulateError::SingularGain { determinant } => {
-                format!("真实增益 T·K 奇异（行列式 {determinant:e}）；请选择非零的比例系数")
-            }
-            SimulateError::Capture(e) => e.zh(),
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            SimulateError::InvalidOption { .. } => "simulate.invalid_option",
-            SimulateError::SingularGain { .. } => "simulate.singular_gain",
-            SimulateError::Capture(e) => e.code(),
-        }
+crate::messages! {
+    /// A simulation that cannot be set up.
+    #[derive(Debug, Clone, PartialEq, Serialize, TS)]
+    pub enum SimulateError about Options impl Error {
+        /// An option is out of range.
+        InvalidOption { name: &'static str, value: f64 } => "simulate.invalid_option",
+            en: "simulation option {name} = {value} is invalid; it must be a finite positive number and the run at most 20 million samples",
+            zh: "仿真选项 {name} = {value} 无效；应为有限正数，且总样本数不超过两千万",
+            params {};
+        /// The truth's gain `T K` has no inverse.
+        SingularGain { determinant: f64 } => "simulate.singular_gain",
+            en: "the true gain T·K is singular (determinant {determinant:e}); choose non-zero scales",
+            zh: "真实增益 T·K 奇异（行列式 {determinant:e}）；请选择非零的比例系数",
+            params {};
+        /// The capture options are invalid.
+        Capture(CaptureError),
     }
 }
 

@@ -3,8 +3,6 @@
 use serde::{Deserialize, Serialize};
 use ts_rs::TS;
 
-use crate::lang::Bilingual;
-
 /// How λ changes after a step (`lm.m`'s `Update_Type`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
@@ -203,29 +201,21 @@ impl OptionProblem {
     }
 }
 
-/// A problem with the solver's inputs (not with convergence, which is an outcome).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum LmError {
-    /// An option or the initial vector is unusable.
-    #[error("option {option} {}", problem.en())]
-    BadOption {
-        /// The option's name (`p_init`, `p_min`, `epsilon_1`, …).
-        option: &'static str,
-        /// What is wrong.
-        problem: OptionProblem,
-    },
-}
-
-impl Bilingual for LmError {
-    fn zh(&self) -> String {
-        match self {
-            LmError::BadOption { option, problem } => format!("选项 {option} {}", problem.zh()),
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            LmError::BadOption { .. } => "lm.bad_option",
-        }
+crate::messages! {
+    /// A problem with the solver's inputs (not with convergence, which is an outcome).
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum LmError about Options impl Error {
+        /// An option or the initial vector is unusable.
+        BadOption {
+            /// The option's name (`p_init`, `p_min`, `epsilon_1`, …).
+            option: &'static str,
+            /// What is wrong.
+            problem: OptionProblem,
+        } => "lm.bad_option",
+            let problem_en = problem.en();
+            let problem_zh = problem.zh();
+            en: "option {option} {problem_en}",
+            zh: "选项 {option} {problem_zh}",
+            params {};
     }
 }

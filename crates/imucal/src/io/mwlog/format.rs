@@ -6,8 +6,6 @@ use ts_rs::TS;
 
 use serde::Serialize;
 
-use crate::lang::Bilingual;
-
 /// Magic of the old layout.
 pub const MAGIC_V01: &[u8; 8] = b"MWLOGV01";
 /// Magic shared by both layouts (the new layout has only this).
@@ -219,264 +217,144 @@ impl Header {
     }
 }
 
-/// Something odd in a log that did not stop the reader.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, TS)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum MwlogWarning {
-    /// The last record is incomplete (the logger was stopped mid-write); it was dropped,
-    /// not zero-padded as MATLAB's reader does.
-    TruncatedRecord {
-        /// Offset of the incomplete record in the file.
-        offset: usize,
-        /// Bytes of it present.
-        bytes: usize,
-        /// Bytes a complete record has.
-        record_len: usize,
-    },
-    /// The header is valid but no complete record follows it.
-    NoRecords,
-    /// A timestamp is smaller than the one before it (new layout only); the first such
-    /// record is reported.
-    TimestampBackwards {
-        /// Index of the record (0-based).
-        record: usize,
-        /// Timestamp of the record before, µs.
-        previous_us: u64,
-        /// Timestamp of this record, µs.
-        found_us: u64,
-    },
-}
-
-impl fmt::Display for MwlogWarning {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            MwlogWarning::TruncatedRecord { offset, bytes, record_len } => write!(
-                f,
-                "the last record (at byte {offset}) has only {bytes} of its {record_len} bytes; \
-                 it was dropped (MATLAB would pad it with zeros). The logger was probably \
-                 stopped while writing; the other records are fine"
-            ),
-            MwlogWarning::NoRecords => {
-                write!(f, "the log has a valid header but no records: log for longer before stopping")
-            }
-            MwlogWarning::TimestampBackwards { record, previous_us, found_us } => write!(
-                f,
-                "record {record} has timestamp {found_us} µs, earlier than the previous \
-                 {previous_us} µs: the board may have rebooted during the log; check the time axis"
-            ),
-        }
+crate::messages! {
+    /// Something odd in a log that did not stop the reader.
+    #[derive(Debug, Clone, PartialEq, Eq, Serialize, TS)]
+    #[serde(tag = "kind", rename_all = "snake_case")]
+    pub enum MwlogWarning about File {
+        /// The last record is incomplete (the logger was stopped mid-write); it was dropped,
+        /// not zero-padded as MATLAB's reader does.
+        TruncatedRecord {
+            /// Offset of the incomplete record in the file.
+            offset: usize,
+            /// Bytes of it present.
+            bytes: usize,
+            /// Bytes a complete record has.
+            record_len: usize,
+        } => "mwlog.truncated_record",
+            en: "the last record (at byte {offset}) has only {bytes} of its {record_len} bytes; \
+                it was dropped (MATLAB would pad it with zeros). The logger was probably \
+                stopped while writing; the other records are fine",
+            zh: "最后一条记录（第 {offset} 字节处）只有 {bytes}/{record_len} 字节，已舍弃\
+                （MATLAB 会用零补齐）。记录器可能在写入时被停止；其余记录正常";
+        /// The header is valid but no complete record follows it.
+        NoRecords => "mwlog.no_records",
+            en: "the log has a valid header but no records: log for longer before stopping",
+            zh: "日志头有效，但没有任何记录：请记录更长时间再停止";
+        /// A timestamp is smaller than the one before it (new layout only); the first such
+        /// record is reported.
+        TimestampBackwards {
+            /// Index of the record (0-based).
+            record: usize,
+            /// Timestamp of the record before, µs.
+            previous_us: u64,
+            /// Timestamp of this record, µs.
+            found_us: u64,
+        } => "mwlog.timestamp_backwards",
+            en: "record {record} has timestamp {found_us} µs, earlier than the previous \
+                {previous_us} µs: the board may have rebooted during the log; check the time axis",
+            zh: "第 {record} 条记录的时间戳 {found_us} µs 早于前一条的 {previous_us} µs：\
+                飞控可能在记录期间重启，请检查时间轴";
     }
 }
 
-impl Bilingual for MwlogWarning {
-    fn zh(&self) -> String {
-        match self {
-            MwlogWarning::TruncatedRecord { offset, bytes, record_len } => format!(
-                "最后一条记录（第 {offset} 字节处）只有 {bytes}/{record_len} 字节，已舍弃\
-                 （MATLAB 会用零补齐）。记录器可能在写入时被停止；其余记录正常"
-            ),
-            MwlogWarning::NoRecords => "日志头有效，但没有任何记录：请记录更长时间再停止".to_string(),
-            MwlogWarning::TimestampBackwards { record, previous_us, found_us } => format!(
-                "第 {record} 条记录的时间戳 {found_us} µs 早于前一条的 {previous_us} µs：\
-                 飞控可能在记录期间重启，请检查时间轴"
-            ),
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            MwlogWarning::TruncatedRecord { offset, bytes, record_len } => {
-                crate::params! {"offset" => *offset, "bytes" => *bytes, "record_len" => *record_len}
-            }
-            MwlogWarning::NoRecords => crate::params! {},
-            MwlogWarning::TimestampBackwards { record, previous_us, found_us } => {
-                crate::params! {"record" => *record, "previous_us" => *previous_us, "found_us" => *found_us}
-            }
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            MwlogWarning::TruncatedRecord { .. } => "mwlog.truncated_record",
-            MwlogWarning::NoRecords => "mwlog.no_records",
-            MwlogWarning::TimestampBackwards { .. } => "mwlog.timestamp_backwards",
-        }
-    }
-}
-
-/// Why a log cannot be read or written.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum MwlogError {
-    /// Fewer bytes than the header needs.
-    #[error(
-        "the file ends at byte {found}, inside the log header ({needed} bytes needed): \
-         it is not a complete MWLOG file; copy it from the SD card again"
-    )]
-    Truncated {
-        /// Bytes the header needs.
-        needed: usize,
-        /// Bytes present.
-        found: usize,
-    },
-    /// The file does not start with `MWLOG`.
-    #[error(
-        "the file starts with {found:?}, not \"MWLOGV01\" or \"MWLOG\": it is not a log of \
-         the Pixhawk support package's binary logger; choose the .bin file from the SD card"
-    )]
-    BadMagic {
-        /// The first bytes, printable characters as they are, others escaped.
-        found: String,
-    },
-    /// Type code 0 or ≥ 11.
-    #[error("the header's type code is {code}, which is not a known type (1–9): the file is damaged or not a MWLOG log")]
-    UnknownType {
-        /// The code.
-        code: u8,
-    },
-    /// Type code 10: Simulink fixed point, whose scaling is not stored in the file.
-    #[error(
-        "the log holds fixed-point values (type code 10); they cannot be decoded without \
-         their scaling, which the file does not store. Log the signals as single or double"
-    )]
-    FixedPoint,
-    /// The header claims zero fields per record.
-    #[error(
-        "the header says each record has 0 fields: the file is damaged or the logger block had no input"
-    )]
-    ZeroFields,
-    /// `record_size ≠ fields × element size`.
-    #[error(
-        "the header's record size is {record_size} bytes, but {fields} fields of {value_type} \
-         need {expected}: the header is damaged or this is another format"
-    )]
-    RecordSizeMismatch {
-        /// Record size in the header.
-        record_size: u16,
-        /// Fields in the header.
-        fields: u8,
-        /// Type in the header.
-        value_type: ValueType,
-        /// `fields × size`.
-        expected: usize,
-    },
-    /// Writing: the samples do not fit in one header (more than 255 fields, or none).
-    #[error("a log record holds 1 to 255 fields; these samples have {fields}")]
-    FieldCount {
-        /// The samples' field count.
-        fields: usize,
-    },
-    /// Writing: the values are not a whole number of records.
-    #[error("the samples hold {values} values, not a multiple of {fields} fields")]
-    Ragged {
-        /// Number of values.
-        values: usize,
-        /// Fields per record.
-        fields: usize,
-    },
-    /// Writing: a value does not fit the chosen type.
-    #[error(
-        "record {record}, field {field}: {value} cannot be stored as {value_type} \
-         (out of range, not a whole number, or NaN); choose a wider type"
-    )]
-    NotRepresentable {
-        /// Record index (0-based).
-        record: usize,
-        /// Field index (0-based).
-        field: usize,
-        /// The value.
-        value: f64,
-        /// The chosen type.
-        value_type: ValueType,
-    },
-    /// Writing the timestamped layout: timestamps missing or not one per record.
-    #[error(
-        "the timestamped layout needs one timestamp per record: {records} records, {timestamps} timestamps"
-    )]
-    MissingTimestamps {
-        /// Records.
-        records: usize,
-        /// Timestamps given.
-        timestamps: usize,
-    },
-}
-
-impl Bilingual for MwlogError {
-    fn zh(&self) -> String {
-        match self {
-            MwlogError::Truncated { needed, found } => format!(
-                "文件在第 {found} 字节处结束，位于日志头内部（需要 {needed} 字节）：\
-                 这不是完整的 MWLOG 文件，请从 SD 卡重新复制"
-            ),
-            MwlogError::BadMagic { found } => format!(
-                "文件以 {found:?} 开头，而不是 \"MWLOGV01\" 或 \"MWLOG\"：\
-                 它不是 Pixhawk 支持包二进制记录器的日志，请选择 SD 卡上的 .bin 文件"
-            ),
-            MwlogError::UnknownType { code } => {
-                format!("日志头的类型码是 {code}，不是已知类型（1–9）：文件已损坏或不是 MWLOG 日志")
-            }
-            MwlogError::FixedPoint => "日志保存的是定点数（类型码 10）；文件中没有其缩放系数，无法解码。\
-                                        请将信号以 single 或 double 类型记录"
-                .to_string(),
-            MwlogError::ZeroFields => {
-                "日志头表明每条记录有 0 个字段：文件已损坏，或记录模块没有输入".to_string()
-            }
-            MwlogError::RecordSizeMismatch { record_size, fields, value_type, expected } => format!(
-                "日志头的记录长度为 {record_size} 字节，但 {fields} 个 {value_type} 字段需要 \
-                 {expected} 字节：日志头已损坏，或这是另一种格式"
-            ),
-            MwlogError::FieldCount { fields } => {
-                format!("每条日志记录包含 1 到 255 个字段；这些样本有 {fields} 个")
-            }
-            MwlogError::Ragged { values, fields } => {
-                format!("样本共有 {values} 个数值，不是字段数 {fields} 的整数倍")
-            }
-            MwlogError::NotRepresentable { record, field, value, value_type } => format!(
-                "第 {record} 条记录第 {field} 个字段：{value} 无法存为 {value_type}\
-                 （超出范围、不是整数或为 NaN），请选择更宽的类型"
-            ),
-            MwlogError::MissingTimestamps { records, timestamps } => {
-                format!("带时间戳的格式要求每条记录一个时间戳：共 {records} 条记录，{timestamps} 个时间戳")
-            }
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            MwlogError::Truncated { needed, found } => {
-                crate::params! {"needed" => *needed, "found" => *found}
-            }
-            MwlogError::BadMagic { found } => crate::params! {"found" => found.as_str()},
-            MwlogError::UnknownType { code } => crate::params! {"code" => *code},
-            MwlogError::RecordSizeMismatch { record_size, fields, value_type, expected } => crate::params! {
-                "record_size" => u32::from(*record_size), "fields" => *fields,
-                "value_type" => value_type.name(), "expected" => *expected
-            },
-            MwlogError::FieldCount { fields } => crate::params! {"fields" => *fields},
-            MwlogError::Ragged { values, fields } => {
-                crate::params! {"values" => *values, "fields" => *fields}
-            }
-            MwlogError::NotRepresentable { record, field, value, value_type } => crate::params! {
-                "record" => *record, "field" => *field, "value" => *value, "value_type" => value_type.name()
-            },
-            MwlogError::MissingTimestamps { records, timestamps } => {
-                crate::params! {"records" => *records, "timestamps" => *timestamps}
-            }
-            MwlogError::FixedPoint | MwlogError::ZeroFields => crate::params! {},
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            MwlogError::Truncated { .. } => "mwlog.truncated",
-            MwlogError::BadMagic { .. } => "mwlog.bad_magic",
-            MwlogError::UnknownType { .. } => "mwlog.unknown_type",
-            MwlogError::FixedPoint => "mwlog.fixed_point",
-            MwlogError::ZeroFields => "mwlog.zero_fields",
-            MwlogError::RecordSizeMismatch { .. } => "mwlog.record_size_mismatch",
-            MwlogError::FieldCount { .. } => "mwlog.field_count",
-            MwlogError::Ragged { .. } => "mwlog.ragged",
-            MwlogError::NotRepresentable { .. } => "mwlog.not_representable",
-            MwlogError::MissingTimestamps { .. } => "mwlog.missing_timestamps",
-        }
+crate::messages! {
+    /// Why a log cannot be read or written.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum MwlogError about File impl Error {
+        /// Fewer bytes than the header needs.
+        Truncated {
+            /// Bytes the header needs.
+            needed: usize,
+            /// Bytes present.
+            found: usize,
+        } => "mwlog.truncated",
+            en: "the file ends at byte {found}, inside the log header ({needed} bytes needed): \
+                it is not a complete MWLOG file; copy it from the SD card again",
+            zh: "文件在第 {found} 字节处结束，位于日志头内部（需要 {needed} 字节）：\
+                这不是完整的 MWLOG 文件，请从 SD 卡重新复制";
+        /// The file does not start with `MWLOG`.
+        BadMagic {
+            /// The first bytes, printable characters as they are, others escaped.
+            found: String,
+        } => "mwlog.bad_magic",
+            en: "the file starts with {found:?}, not \"MWLOGV01\" or \"MWLOG\": it is not a log of \
+                the Pixhawk support package's binary logger; choose the .bin file from the SD card",
+            zh: "文件以 {found:?} 开头，而不是 \"MWLOGV01\" 或 \"MWLOG\"：\
+                它不是 Pixhawk 支持包二进制记录器的日志，请选择 SD 卡上的 .bin 文件";
+        /// Type code 0 or ≥ 11.
+        UnknownType {
+            /// The code.
+            code: u8,
+        } => "mwlog.unknown_type",
+            en: "the header's type code is {code}, which is not a known type (1–9): the file is damaged or not a MWLOG log",
+            zh: "日志头的类型码是 {code}，不是已知类型（1–9）：文件已损坏或不是 MWLOG 日志";
+        /// Type code 10: Simulink fixed point, whose scaling is not stored in the file.
+        FixedPoint => "mwlog.fixed_point",
+            en: "the log holds fixed-point values (type code 10); they cannot be decoded without \
+                their scaling, which the file does not store. Log the signals as single or double",
+            zh: "日志保存的是定点数（类型码 10）；文件中没有其缩放系数，无法解码。\
+                请将信号以 single 或 double 类型记录";
+        /// The header claims zero fields per record.
+        ZeroFields => "mwlog.zero_fields",
+            en: "the header says each record has 0 fields: the file is damaged or the logger block had no input",
+            zh: "日志头表明每条记录有 0 个字段：文件已损坏，或记录模块没有输入";
+        /// `record_size ≠ fields × element size`.
+        RecordSizeMismatch {
+            /// Record size in the header.
+            record_size: u16,
+            /// Fields in the header.
+            fields: u8,
+            /// Type in the header.
+            value_type: ValueType,
+            /// `fields × size`.
+            expected: usize,
+        } => "mwlog.record_size_mismatch",
+            en: "the header's record size is {record_size} bytes, but {fields} fields of {value_type} \
+                need {expected}: the header is damaged or this is another format",
+            zh: "日志头的记录长度为 {record_size} 字节，但 {fields} 个 {value_type} 字段需要 \
+                {expected} 字节：日志头已损坏，或这是另一种格式",
+            params { "record_size" => u32::from(*record_size), "fields" => *fields, "value_type" => value_type.name(), "expected" => *expected };
+        /// Writing: the samples do not fit in one header (more than 255 fields, or none).
+        FieldCount {
+            /// The samples' field count.
+            fields: usize,
+        } => "mwlog.field_count",
+            en: "a log record holds 1 to 255 fields; these samples have {fields}",
+            zh: "每条日志记录包含 1 到 255 个字段；这些样本有 {fields} 个";
+        /// Writing: the values are not a whole number of records.
+        Ragged {
+            /// Number of values.
+            values: usize,
+            /// Fields per record.
+            fields: usize,
+        } => "mwlog.ragged",
+            en: "the samples hold {values} values, not a multiple of {fields} fields",
+            zh: "样本共有 {values} 个数值，不是字段数 {fields} 的整数倍";
+        /// Writing: a value does not fit the chosen type.
+        NotRepresentable {
+            /// Record index (0-based).
+            record: usize,
+            /// Field index (0-based).
+            field: usize,
+            /// The value.
+            value: f64,
+            /// The chosen type.
+            value_type: ValueType,
+        } => "mwlog.not_representable",
+            en: "record {record}, field {field}: {value} cannot be stored as {value_type} \
+                (out of range, not a whole number, or NaN); choose a wider type",
+            zh: "第 {record} 条记录第 {field} 个字段：{value} 无法存为 {value_type}\
+                （超出范围、不是整数或为 NaN），请选择更宽的类型",
+            params { "record" => *record, "field" => *field, "value" => *value, "value_type" => value_type.name() };
+        /// Writing the timestamped layout: timestamps missing or not one per record.
+        MissingTimestamps {
+            /// Records.
+            records: usize,
+            /// Timestamps given.
+            timestamps: usize,
+        } => "mwlog.missing_timestamps",
+            en: "the timestamped layout needs one timestamp per record: {records} records, {timestamps} timestamps",
+            zh: "带时间戳的格式要求每条记录一个时间戳：共 {records} 条记录，{timestamps} 个时间戳";
     }
 }
