@@ -110,14 +110,7 @@ fn acc_points(
             if !logged.is_empty() {
                 Ok((logged, PointSource::Logged))
             } else if samples.len() < SHORTEST_STREAM {
-                warnings.push(Note::new(
-                    "experiment.points_as_is",
-                    format!(
-                        "{} records are too few to hold a still period, so each record is taken as a feature point",
-                        samples.len()
-                    ),
-                    format!("{} 条记录不足以包含静止时段，因此每条记录都作为一个特征点", samples.len()),
-                ));
+                warnings.push(Note::of(&AccNote::PointsAsIs { records: samples.len() }));
                 Ok((as_is(), PointSource::AsIs))
             } else {
                 acc_points(samples, PointSource::Detect, choice, detector, warnings)
@@ -180,4 +173,16 @@ pub fn calibrate_acc(
     outcome.points = raw.into_iter().map(|v| triple(&v)).collect();
     outcome.px4_unwritable = board::unwritable(&outcome, false);
     Ok(outcome)
+}
+
+crate::messages! {
+    /// What the accelerometer's experiment did with the points.
+    #[derive(Debug, Clone, PartialEq)]
+    enum AccNote about Fit {
+        /// A stream too short to detect stillness in: every record is a point.
+        PointsAsIs { records: usize } => "experiment.points_as_is",
+            en: "{records} records are too few to hold a still period, so each record is taken as a feature point",
+            zh: "{records} 条记录不足以包含静止时段，因此每条记录都作为一个特征点",
+            params {};
+    }
 }

@@ -12,11 +12,7 @@ use crate::lang::Note;
 /// Why `outcome.px4_params` must not be written to a board, or `None` when they may be.
 pub(super) fn unwritable(outcome: &Outcome, mag: bool) -> Option<Note> {
     if outcome.fields.raw_counts {
-        return Some(Note::new(
-            "board.counts",
-            "a fit in raw counts has no PX4 parameters to write; fit a log in m/s²",
-            "以原始计数拟合的结果没有可写入的 PX4 参数；请拟合以 m/s² 为单位的记录",
-        ));
+        return Some(Note::of(&BoardNote::Counts));
     }
     let model = outcome.report.model;
     let stored = match model {
@@ -25,52 +21,56 @@ pub(super) fn unwritable(outcome: &Outcome, mag: bool) -> Option<Note> {
         ModelKind::Seed => false,
     };
     if !stored {
-        let name = match model {
+        let model = match model {
             ModelKind::Diag => "diag",
             ModelKind::Seed => "seed",
             ModelKind::Sym => "sym",
         };
-        return Some(if mag {
-            Note::new(
-                "board.model",
-                format!("PX4 stores a symmetric magnetometer matrix only: the {name} model cannot be written; fit diag or sym"),
-                format!("PX4 只能存储对称的磁力计矩阵：{name} 模型无法写入；请拟合 diag 或 sym 模型"),
-            )
-            .with(crate::params! {"model" => name})
+        return Some(Note::of(&if mag {
+            BoardNote::MagModel { model }
         } else {
-            Note::new(
-                "board.model",
-                format!("PX4 stores only OFF and SCALE for the accelerometer: the {name} model cannot be written; fit the diag model"),
-                format!("PX4 的加速度计只存储 OFF 和 SCALE：{name} 模型无法写入；请拟合 diag 模型"),
-            )
-            .with(crate::params! {"model" => name})
-        });
+            BoardNote::AccModel { model }
+        }));
     }
     let verdict = &outcome.report.verdict;
     if verdict.level == Level::Fail {
-        return Some(
-            Note::new(
-                "board.verdict_fail",
-                format!(
-                    "nothing is written to the board after a failing fit ({}); capture again and fit again",
-                    verdict.reason.en
-                ),
-                format!("拟合未通过（{}），不会写入飞控；请重新采集并重新拟合", verdict.reason.zh),
-            )
-            .with(crate::params! {"reason" => verdict.reason.code}),
-        );
+        return Some(Note::of(&BoardNote::VerdictFail { reason: verdict.reason.clone() }));
     }
     if let Some((name, _)) =
         outcome.px4_params.iter().find(|(_, v)| !v.is_finite() || v.abs() > f64::from(f32::MAX))
     {
-        return Some(
-            Note::new(
-                "board.not_finite",
-                format!("{name} is not a number a board can store; check the fit"),
-                format!("{name} 不是飞控可以存储的数值；请检查拟合"),
-            )
-            .with(crate::params! {"name" => name.as_str()}),
-        );
+        return Some(Note::of(&BoardNote::NotFinite { name: name.clone() }));
     }
     None
+}
+
+crate::messages! {
+    /// Why a fit's parameters are not written to a board.
+    #[derive(Debug, Clone, PartialEq)]
+    enum BoardNote about Fit {
+        /// A fit in raw counts.
+        Counts => "board.counts",
+            en: "a fit in raw counts has no PX4 parameters to write; fit a log in m/s²",
+            zh: "以原始计数拟合的结果没有可写入的 PX4 参数；请拟合以 m/s² 为单位的记录";
+        /// A magnetometer model PX4 cannot store.
+        MagModel { model: &'static str } => "board.model",
+            let name = model;
+            en: "PX4 stores a symmetric magnetometer matrix only: the {name} model cannot be written; fit diag or sym",
+            zh: "PX4 只能存储对称的磁力计矩阵：{name} 模型无法写入；请拟合 diag 或 sym 模型";
+        /// An accelerometer model PX4 cannot store.
+        AccModel { model: &'static str } => "board.model",
+            let name = model;
+            en: "PX4 stores only OFF and SCALE for the accelerometer: the {name} model cannot be written; fit the diag model",
+            zh: "PX4 的加速度计只存储 OFF 和 SCALE：{name} 模型无法写入；请拟合 diag 模型";
+        /// The fit failed; `reason` is its verdict's.
+        VerdictFail { reason: Note } => "board.verdict_fail",
+            let (reason_en, reason_zh) = (&reason.en, &reason.zh);
+            en: "nothing is written to the board after a failing fit ({reason_en}); capture again and fit again",
+            zh: "拟合未通过（{reason_zh}），不会写入飞控；请重新采集并重新拟合",
+            params { "reason" => reason.code };
+        /// A parameter a board cannot store.
+        NotFinite { name: String } => "board.not_finite",
+            en: "{name} is not a number a board can store; check the fit",
+            zh: "{name} 不是飞控可以存储的数值；请检查拟合";
+    }
 }

@@ -90,25 +90,13 @@ pub(crate) fn choose(
     let gyro = if mag { None } else { roles::find(roles, Role::Gyroscope).filter(|&g| g != vector) };
     let raw_counts = role == Role::Counts;
     let chosen = fields.is_some() || points_fields.is_some();
-    let label = roles::label(vector, 3);
-    let (en, zh) = role_names(role);
-    let mut text_en =
-        format!("fields {label} are fitted ({en}{})", if fields.is_some() { ", as chosen" } else { "" });
-    let mut text_zh =
-        format!("拟合第 {label} 个字段（{zh}{}）", if fields.is_some() { "，按所选" } else { "" });
-    let mut p = params! {"fields" => label.as_str(), "role" => en};
-    if let Some(f) = points {
-        let l = roles::label(f, 3);
-        text_en.push_str(&format!("; feature points from fields {l}"));
-        text_zh.push_str(&format!("；特征点取自第 {l} 个字段"));
-        p.insert("points_fields", l.into());
-    }
-    if let Some(g) = gyro {
-        let l = roles::label(g, 3);
-        text_en.push_str(&format!("; stillness is judged from the gyroscope in fields {l}"));
-        text_zh.push_str(&format!("；静止判断依据第 {l} 个字段的陀螺仪"));
-        p.insert("gyro_fields", l.into());
-    }
+    let note = FieldsNote::Fields {
+        fields: roles::label(vector, 3),
+        role: role_names(role),
+        as_chosen: fields.is_some(),
+        points_fields: points.map(|f| roles::label(f, 3)),
+        gyro_fields: gyro.map(|g| roles::label(g, 3)),
+    };
     Ok(FieldChoice {
         fields: vector,
         role,
@@ -116,6 +104,45 @@ pub(crate) fn choose(
         gyro_fields: gyro,
         raw_counts,
         chosen,
-        note: Note::new("experiment.fields", text_en, text_zh).with(p),
+        note: Note::of(&note),
     })
+}
+
+/// `label` between `before` and `after`, or nothing without a label.
+fn around(label: &Option<String>, before: &str, after: &str) -> String {
+    label.as_ref().map_or(String::new(), |l| format!("{before}{l}{after}"))
+}
+
+crate::messages! {
+    /// Which fields an experiment fits.
+    #[derive(Debug, Clone, PartialEq)]
+    enum FieldsNote about File {
+        /// The fields fitted, their role (English, Chinese), and the fields of the logged
+        /// points and the gyroscope when used.
+        Fields {
+            fields: String,
+            role: (&'static str, &'static str),
+            as_chosen: bool,
+            points_fields: Option<String>,
+            gyro_fields: Option<String>,
+        } => "experiment.fields",
+            let ((role_en, role_zh), label) = (role, fields);
+            let (chosen_en, chosen_zh) = if *as_chosen { (", as chosen", "，按所选") } else { ("", "") };
+            let points_en = around(points_fields, "; feature points from fields ", "");
+            let points_zh = around(points_fields, "；特征点取自第 ", " 个字段");
+            let gyro_en = around(gyro_fields, "; stillness is judged from the gyroscope in fields ", "");
+            let gyro_zh = around(gyro_fields, "；静止判断依据第 ", " 个字段的陀螺仪");
+            en: "fields {label} are fitted ({role_en}{chosen_en}){points_en}{gyro_en}",
+            zh: "拟合第 {label} 个字段（{role_zh}{chosen_zh}）{points_zh}{gyro_zh}",
+            params = {
+                let mut params = params! {"fields" => fields.as_str(), "role" => *role_en};
+                if let Some(l) = points_fields {
+                    params.insert("points_fields", l.as_str().into());
+                }
+                if let Some(l) = gyro_fields {
+                    params.insert("gyro_fields", l.as_str().into());
+                }
+                params
+            };
+    }
 }

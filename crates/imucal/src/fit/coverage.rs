@@ -6,7 +6,6 @@ use ts_rs::TS;
 
 use crate::lang::Note;
 use crate::par::by_chunks;
-use crate::params;
 
 /// How the points cover the sphere of directions.
 #[derive(Debug, Clone, PartialEq, Serialize, TS)]
@@ -118,44 +117,44 @@ pub fn coverage(points: &[Vector3<f64>], bias: &Vector3<f64>) -> Coverage {
 pub(super) const FLAT: f64 = 1e-3;
 
 /// What poses to add, as a note (`fit.planar`, `fit.missing_faces`, `fit.spread_poses`).
-pub(super) fn pose_hint(c: &Coverage) -> Note {
+pub(super) fn pose_hint(c: &Coverage) -> CoverageNote {
     if c.flatness < FLAT {
-        return Note::new(
-            "fit.planar",
-            "the points lie in one plane; add poses that tilt the board out of that plane (every axis pointing up and down)",
-            "这些点位于同一平面内；请增加让板子离开该平面的姿态（各轴分别朝上、朝下）",
-        )
-        .with(params! {"flatness" => c.flatness});
+        CoverageNote::Planar { flatness: c.flatness }
+    } else if !c.missing_faces.is_empty() {
+        CoverageNote::MissingFaces { faces: c.missing_faces.join(", ") }
+    } else {
+        CoverageNote::SpreadPoses
     }
-    if !c.missing_faces.is_empty() {
-        let f = c.missing_faces.join(", ");
-        return Note::new(
-            "fit.missing_faces",
-            format!("no points on the faces {f}; add poses with the measured vector along {f} (for the accelerometer: each of these axes pointing up and down)"),
-            format!("{f} 这些面上没有点；请增加测量向量沿 {f} 的姿态（加速度计：让这些轴分别朝上、朝下）"),
-        )
-        .with(params! {"faces" => f.clone()});
-    }
-    Note::new(
-        "fit.spread_poses",
-        "spread the poses over all six faces and the directions in between",
-        "请让姿态覆盖全部六个面以及面与面之间的方向",
-    )
 }
 
 pub(super) fn coverage_warnings(c: &Coverage, warnings: &mut Vec<Note>) {
     if c.flatness < FLAT || !c.missing_faces.is_empty() {
-        warnings.push(pose_hint(c));
+        warnings.push(Note::of(&pose_hint(c)));
     }
     if c.mean_direction > 0.8 {
-        let d = c.mean_direction;
-        warnings.push(
-            Note::new(
-                "fit.one_sided",
-                format!("the directions all point one way (mean direction length {d:.2}); scale and bias are then confounded: add the opposite poses"),
-                format!("方向几乎都朝同一侧（平均方向长度 {d:.2}）；此时比例因子与零偏相互混淆：请增加相反的姿态"),
-            )
-            .with(params! {"mean_direction" => d}),
-        );
+        warnings.push(Note::of(&CoverageNote::OneSided { mean_direction: c.mean_direction }));
+    }
+}
+
+crate::messages! {
+    /// What the spread of the points lacks.
+    #[derive(Debug, Clone, PartialEq)]
+    pub(super) enum CoverageNote about Fit {
+        /// The points lie in one plane.
+        Planar { flatness: f64 } => "fit.planar",
+            en: "the points lie in one plane; add poses that tilt the board out of that plane (every axis pointing up and down)",
+            zh: "这些点位于同一平面内；请增加让板子离开该平面的姿态（各轴分别朝上、朝下）";
+        /// Some faces have no point; `faces` lists them.
+        MissingFaces { faces: String } => "fit.missing_faces",
+            en: "no points on the faces {faces}; add poses with the measured vector along {faces} (for the accelerometer: each of these axes pointing up and down)",
+            zh: "{faces} 这些面上没有点；请增加测量向量沿 {faces} 的姿态（加速度计：让这些轴分别朝上、朝下）";
+        /// The general advice.
+        SpreadPoses => "fit.spread_poses",
+            en: "spread the poses over all six faces and the directions in between",
+            zh: "请让姿态覆盖全部六个面以及面与面之间的方向";
+        /// The directions all point one way.
+        OneSided { mean_direction: f64 } => "fit.one_sided",
+            en: "the directions all point one way (mean direction length {mean_direction:.2}); scale and bias are then confounded: add the opposite poses",
+            zh: "方向几乎都朝同一侧（平均方向长度 {mean_direction:.2}）；此时比例因子与零偏相互混淆：请增加相反的姿态";
     }
 }

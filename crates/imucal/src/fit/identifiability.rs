@@ -4,11 +4,49 @@
 
 use nalgebra::{DMatrix, SymmetricEigen};
 
-use crate::fit::coverage::{pose_hint, Coverage, FACE_NAMES};
+use crate::fit::coverage::{pose_hint, Coverage, CoverageNote, FACE_NAMES};
 use crate::fit::model::ModelKind;
 use crate::fit::report::Unidentifiable;
-use crate::lang::{Note, Params};
+use crate::lang::{Bilingual, Note, Params};
 use crate::params;
+
+crate::messages! {
+    /// Why parameters are not determined; all but the seed's angles end in the pose hint,
+    /// whose values they quote too (its code as `hint`).
+    #[derive(Debug, Clone, PartialEq)]
+    enum IdentifiabilityNote about Fit {
+        /// A null direction of `JᵀJ`.
+        Undetermined { parameters: String, relative_eigenvalue: f64, hint: CoverageNote } => "fit.undetermined",
+            let hint_zh = hint.zh();
+            en: "the points do not determine {parameters} (relative eigenvalue of JᵀJ {relative_eigenvalue:.1e}): {hint}",
+            zh: "这些点无法确定 {parameters}（JᵀJ 的相对特征值 {relative_eigenvalue:.1e}）：{hint_zh}",
+            params = hint_params(
+                hint,
+                params! {"parameters" => parameters.as_str(), "relative_eigenvalue" => *relative_eigenvalue},
+            );
+        /// σ large against the parameter's scale.
+        Weak { parameters: String, sigma_percent: f64, limit_percent: f64, hint: CoverageNote } => "fit.weakly_determined",
+            let hint_zh = hint.zh();
+            en: "the points determine {parameters} only poorly (σ up to {sigma_percent:.1}% of the parameter's scale, more than {limit_percent:.0}%): {hint}",
+            zh: "这些点对 {parameters} 的约束很弱（σ 最大为参数量级的 {sigma_percent:.1}%，超过 {limit_percent:.0}%）：{hint_zh}",
+            params = hint_params(hint, params! {
+                "parameters" => parameters.as_str(),
+                "sigma_percent" => *sigma_percent,
+                "limit_percent" => *limit_percent,
+            });
+        /// All points on one face: a scale and its bias trade off.
+        OneFace { face: &'static str, scale: &'static str, bias: &'static str, hint: CoverageNote } => "fit.one_face",
+            let (f, k, b) = (face, scale, bias);
+            let hint_zh = hint.zh();
+            en: "all points are on the {f} face: along that axis a larger {k} with a smaller {b} fits them equally well, so {k} and {b} cannot be separated: {hint}",
+            zh: "所有点都在 {f} 面上：沿该轴增大 {k} 并减小 {b} 拟合得同样好，因此无法区分 {k} 和 {b}：{hint_zh}",
+            params = hint_params(hint, params! {"face" => *face, "scale" => *scale, "bias" => *bias});
+        /// The seed's misalignment angles.
+        SeedAngles { relative_eigenvalue: f64 } => "fit.seed_angles",
+            en: "misalignment Δφ/Δθ/Δψ: to first order T is a rotation, and a rotation does not change the norm ‖h‖ that the cost compares with g, so the angles enter the cost only at second order (relative eigenvalue of JᵀJ {relative_eigenvalue:.1e}); their values mean nothing. Use the sym model to see non-orthogonal axes, or a reference attitude to find the rotation",
+            zh: "安装误差角 Δφ/Δθ/Δψ：一阶近似下 T 是旋转，旋转不改变与 g 比较的模长 ‖h‖，所以这些角只以二阶量进入代价函数（JᵀJ 的相对特征值 {relative_eigenvalue:.1e}），其数值没有意义。要看轴的非正交性请用 sym 模型，要求旋转需参考姿态";
+    }
+}
 
 /// Relative eigenvalue below which a direction counts as undetermined.
 const NULL_THRESHOLD: f64 = 1e-10;
@@ -64,26 +102,22 @@ pub(super) fn null_directions(
     groups
         .into_iter()
         .map(|(indices, rel)| {
-            let u = Unidentifiable::new(kind, indices, rel, hint.clone());
-            let list = u.parameters.join(", ");
-            let reason = Note::new(
-                "fit.undetermined",
-                format!(
-                    "the points do not determine {list} (relative eigenvalue of JᵀJ {rel:.1e}): {}",
-                    hint.en
-                ),
-                format!("这些点无法确定 {list}（JᵀJ 的相对特征值 {rel:.1e}）：{}", hint.zh),
-            )
-            .with(hint_params(&hint, params! {"parameters" => list.clone(), "relative_eigenvalue" => rel}));
+            let u = Unidentifiable::new(kind, indices, rel, Note::of(&hint));
+            let parameters = u.parameters.join(", ");
+            let reason = Note::of(&IdentifiabilityNote::Undetermined {
+                parameters,
+                relative_eigenvalue: rel,
+                hint: hint.clone(),
+            });
             Unidentifiable { reason, ..u }
         })
         .collect()
 }
 
 /// `extra` with the pose hint's own values.
-fn hint_params(hint: &Note, mut extra: Params) -> Params {
-    extra.extend(hint.params.iter().map(|(k, v)| (*k, v.clone())));
-    extra.insert("hint", hint.code.into());
+fn hint_params(hint: &CoverageNote, mut extra: Params) -> Params {
+    extra.extend(hint.params());
+    extra.insert("hint", hint.code().into());
     extra
 }
 
@@ -104,18 +138,13 @@ pub(super) fn weakly_determined(
     }
     let worst = 100.0 * weak.iter().filter_map(|&j| Some(sigma[j]? / unit[j])).fold(0.0, f64::max);
     let hint = pose_hint(coverage);
-    let u = Unidentifiable::new(kind, weak, f64::NAN, hint.clone());
-    let joined = u.parameters.join(", ");
-    let limit = 100.0 * WEAK;
-    let reason = Note::new(
-        "fit.weakly_determined",
-        format!(
-            "the points determine {joined} only poorly (σ up to {worst:.1}% of the parameter's scale, more than {limit:.0}%): {}",
-            hint.en
-        ),
-        format!("这些点对 {joined} 的约束很弱（σ 最大为参数量级的 {worst:.1}%，超过 {limit:.0}%）：{}", hint.zh),
-    )
-    .with(hint_params(&hint, params! {"parameters" => joined.clone(), "sigma_percent" => worst, "limit_percent" => limit}));
+    let u = Unidentifiable::new(kind, weak, f64::NAN, Note::of(&hint));
+    let reason = Note::of(&IdentifiabilityNote::Weak {
+        parameters: u.parameters.join(", "),
+        sigma_percent: worst,
+        limit_percent: 100.0 * WEAK,
+        hint,
+    });
     Some(Unidentifiable { reason, ..u })
 }
 
@@ -137,13 +166,7 @@ pub(super) fn one_face(
     let names = kind.param_names();
     let (k, b) = (*names.get(axis)?, *names.get(kind.bias_index() + axis)?);
     let hint = pose_hint(coverage);
-    let f = FACE_NAMES[*face];
-    let reason = Note::new(
-        "fit.one_face",
-        format!("all points are on the {f} face: along that axis a larger {k} with a smaller {b} fits them equally well, so {k} and {b} cannot be separated: {}", hint.en),
-        format!("所有点都在 {f} 面上：沿该轴增大 {k} 并减小 {b} 拟合得同样好，因此无法区分 {k} 和 {b}：{}", hint.zh),
-    )
-    .with(hint_params(&hint, params! {"face" => f, "scale" => k, "bias" => b}));
+    let reason = Note::of(&IdentifiabilityNote::OneFace { face: FACE_NAMES[*face], scale: k, bias: b, hint });
     Some(Unidentifiable::new(kind, pair, f64::NAN, reason))
 }
 
@@ -161,16 +184,7 @@ pub(super) fn seed_angles(jtj: &DMatrix<f64>, unit: &[f64]) -> Unidentifiable {
         }
     }
     let rel = if rel.is_finite() { rel } else { 0.0 };
-    let reason = Note::new(
-        "fit.seed_angles",
-        format!(
-            "misalignment Δφ/Δθ/Δψ: to first order T is a rotation, and a rotation does not change the norm ‖h‖ that the cost compares with g, so the angles enter the cost only at second order (relative eigenvalue of JᵀJ {rel:.1e}); their values mean nothing. Use the sym model to see non-orthogonal axes, or a reference attitude to find the rotation"
-        ),
-        format!(
-            "安装误差角 Δφ/Δθ/Δψ：一阶近似下 T 是旋转，旋转不改变与 g 比较的模长 ‖h‖，所以这些角只以二阶量进入代价函数（JᵀJ 的相对特征值 {rel:.1e}），其数值没有意义。要看轴的非正交性请用 sym 模型，要求旋转需参考姿态"
-        ),
-    )
-    .with(params! {"relative_eigenvalue" => rel});
+    let reason = Note::of(&IdentifiabilityNote::SeedAngles { relative_eigenvalue: rel });
     Unidentifiable::new(kind, angles, rel, reason)
 }
 

@@ -66,7 +66,6 @@ use crate::fit::problem::Problem;
 use crate::fit::verdict::verdict;
 use crate::lang::Note;
 use crate::par::by_chunks;
-use crate::params;
 
 /// `√(cost / n)`: the RMS of `n` residuals whose squares sum to `cost`.
 fn rms(cost: f64, n: usize) -> f64 {
@@ -252,11 +251,7 @@ fn start_params(
         let quadric = if kind == ModelKind::Sym { Quadric::General } else { Quadric::AxisAligned };
         match fit_ellipsoid(points, quadric) {
             Some(e) => return (e.model(kind, options.target).params().to_vec(), true),
-            None => warnings.push(Note::new(
-                "fit.no_closed_form",
-                "the points admit no ellipsoid (too flat, too few or too noisy): LM started from the initial parameters instead",
-                "这些点拟合不出椭球（太扁、太少或噪声太大）：LM 改为从初始参数开始",
-            )),
+            None => warnings.push(Note::of(&FitNote::NoClosedForm)),
         }
     }
     (init.to_vec(), false)
@@ -320,24 +315,34 @@ fn identifiability(
     Identifiability { unidentifiable, sigma, correlation }
 }
 
+crate::messages! {
+    /// The fit's own warnings (the coverage's are in [`coverage`]).
+    #[derive(Debug, Clone, PartialEq)]
+    enum FitNote about Fit {
+        /// The closed-form start found no ellipsoid.
+        NoClosedForm => "fit.no_closed_form",
+            en: "the points admit no ellipsoid (too flat, too few or too noisy): LM started from the initial parameters instead",
+            zh: "这些点拟合不出椭球（太扁、太少或噪声太大）：LM 改为从初始参数开始";
+        /// As many points as parameters.
+        NoDof { points: usize, params: usize } => "fit.no_dof",
+            en: "{points} points for {params} parameters: the fit passes through every point and σ is unknown; collect more points",
+            zh: "{points} 个点对应 {params} 个参数：拟合穿过每个点，无法估计 σ；请采集更多点";
+        /// LM ran out of iterations.
+        MaxIterations { iterations: usize } => "fit.max_iterations",
+            en: "LM stopped after {iterations} iterations without converging: raise max_iterations or use the closed-form start",
+            zh: "LM 迭代 {iterations} 次后仍未收敛：请增大 max_iterations 或使用闭式初值";
+    }
+}
+
 /// The warnings about the fit's outcome: no degrees of freedom left, the sphere's coverage,
 /// LM out of iterations.
 fn outcome_warnings(n: usize, np: usize, coverage: &Coverage, run: &LmReport, warnings: &mut Vec<Note>) {
     if n == np {
-        warnings.push(Note::new(
-            "fit.no_dof",
-            format!("{n} points for {np} parameters: the fit passes through every point and σ is unknown; collect more points"),
-            format!("{n} 个点对应 {np} 个参数：拟合穿过每个点，无法估计 σ；请采集更多点"),
-        ).with(params! {"points" => n, "params" => np}));
+        warnings.push(Note::of(&FitNote::NoDof { points: n, params: np }));
     }
     coverage_warnings(coverage, warnings);
     if run.termination == Termination::MaxIterations {
-        let n = run.iterations;
-        warnings.push(Note::new(
-            "fit.max_iterations",
-            format!("LM stopped after {n} iterations without converging: raise max_iterations or use the closed-form start"),
-            format!("LM 迭代 {n} 次后仍未收敛：请增大 max_iterations 或使用闭式初值"),
-        ).with(params! {"iterations" => n}));
+        warnings.push(Note::of(&FitNote::MaxIterations { iterations: run.iterations }));
     }
 }
 
