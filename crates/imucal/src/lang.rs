@@ -234,23 +234,28 @@ macro_rules! messages {
               [$code] [$crate::messages!(@about $about $($vabout)?)]
               [{ $(let $let = $value;)* format!($en) }]
               [{ $(let $let = $value;)* format!($zh) }]
-              [{ $(let $let = $value;)*
-                 $crate::messages!(@params [$($($field)*)?] $([$($key => $param),*])? $([$params])?) }] }
+              [$crate::messages!(@params [$($($field)*)?] [$(let $let = $value;)*]
+                 $([$($key => $param),*])? $([$params])?)] }
         ] $($rest)*);
     };
     (@about $about:ident) => { $crate::lang::About::$about };
     (@about $about:ident $variant:ident) => { $crate::lang::About::$variant };
-    // By default a message quotes its fields.
-    (@params [$($field:ident)*]) => {{
+    // By default a message quotes its fields, as they are: the `let` lines, which may
+    // shadow them, are for the texts.
+    (@params [$($field:ident)*] [$($let:tt)*]) => {{
         #[allow(unused_mut)]
         let mut params = $crate::lang::Params::new();
         $(params.insert(stringify!($field), $crate::lang::Quote::quote($field));)*
         params
     }};
-    (@params [$($field:ident)*] [$($key:literal => $param:expr),*]) => {
+    (@params [$($field:ident)*] [$($let:tt)*] [$($key:literal => $param:expr),*]) => {{
+        $($let)*
         $crate::params! { $($key => $param),* }
-    };
-    (@params [$($field:ident)*] [$params:expr]) => { $params };
+    }};
+    (@params [$($field:ident)*] [$($let:tt)*] [$params:expr]) => {{
+        $($let)*
+        $params
+    }};
     (
         $(#[$meta:meta])*
         $vis:vis enum $name:ident about $about:ident $(impl $error:ident)? { $($body:tt)* }
@@ -314,7 +319,9 @@ impl Note {
         }
     }
 
-    /// A note from its code and two texts, quoting nothing.
+    /// A surface's own note (a command line's or an adapter's) from its code and two texts,
+    /// quoting nothing, about [`About::Fit`], where a surface shows what it cannot place. The
+    /// core's messages are declared with [`messages!`](crate::messages) instead.
     pub fn new(code: &'static str, en: impl Into<String>, zh: impl Into<String>) -> Note {
         Note { code, about: About::Fit, en: en.into(), zh: zh.into(), params: Params::new() }
     }

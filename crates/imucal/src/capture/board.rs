@@ -46,14 +46,7 @@ pub fn recording_params(read: &TlogRead) -> Option<RecordingParams> {
     let mut warnings = Vec::new();
     for p in download.params() {
         if !p.value.is_finite() {
-            warnings.push(
-                Note::new(
-                    "board.not_a_number",
-                    format!("{} is not a number in the recording ({}); it is left out", p.name, p.value),
-                    format!("记录中的 {} 不是数值（{}）；已略去", p.name, p.value),
-                )
-                .with(crate::params! {"name" => p.name.as_str()}),
-            );
+            warnings.push(Note::of(&RecordingNote::NotANumber { name: p.name.clone(), value: p.value }));
             continue;
         }
         let mav_type = if (1..=10).contains(&p.param_type) { p.param_type } else { MAV_PARAM_TYPE_REAL32 };
@@ -63,22 +56,8 @@ pub fn recording_params(read: &TlogRead) -> Option<RecordingParams> {
     let missing = download.missing();
     if let (Some(count), false) = (progress.count, missing.is_empty()) {
         let list: Vec<String> = missing.iter().take(20).map(u16::to_string).collect();
-        let list = list.join(", ") + if missing.len() > 20 { ", …" } else { "" };
-        warnings.push(
-            Note::new(
-                "board.incomplete",
-                format!(
-                    "the recording holds {} of the board's {count} parameters (missing indices {list}): \
-                     the values it has are used",
-                    progress.received
-                ),
-                format!(
-                    "记录中只有飞控 {count} 个参数中的 {} 个（缺少索引 {list}）：使用已有的数值",
-                    progress.received
-                ),
-            )
-            .with(crate::params! {"received" => progress.received, "count" => u64::from(count)}),
-        );
+        let missing = list.join(", ") + if missing.len() > 20 { ", …" } else { "" };
+        warnings.push(Note::of(&RecordingNote::Incomplete { received: progress.received, count, missing }));
     }
     Some(RecordingParams {
         params: set,
@@ -130,6 +109,26 @@ pub fn read_param_file(bytes: &[u8]) -> Result<RecordingParams, BoardParamsError
             recording_params(&read).ok_or(BoardParamsError::NoParamValues { frames: read.stats.good_frames })
         }
         Err(e) => Err(e.into()),
+    }
+}
+
+crate::messages! {
+    /// What was wrong with the parameters of a recording.
+    #[derive(Debug, Clone, PartialEq)]
+    enum RecordingNote about Link {
+        /// A parameter whose value is NaN or infinite.
+        NotANumber { name: String, value: f64 } => "board.not_a_number",
+            en: "{name} is not a number in the recording ({value}); it is left out",
+            zh: "记录中的 {name} 不是数值（{value}）；已略去",
+            params { "name" => name.as_str() };
+        /// Some of the board's parameters are not in the recording; `missing` lists the
+        /// first indices.
+        Incomplete { received: usize, count: u16, missing: String } => "board.incomplete",
+            let (received, list) = (received, missing);
+            en: "the recording holds {received} of the board's {count} parameters (missing indices {list}): \
+                the values it has are used",
+            zh: "记录中只有飞控 {count} 个参数中的 {received} 个（缺少索引 {list}）：使用已有的数值",
+            params { "received" => *received, "count" => *count };
     }
 }
 

@@ -215,21 +215,10 @@ impl BoardLink {
         let state = self.download.state();
         let progress = self.download.progress();
         let note = match &state {
-            DownloadState::NoAnswer => Note::new(
-                "board.no_answer",
-                "the board did not answer the parameter requests (3 tries): the capture works, but its CAL values must be typed in tab 1 or 3 (from QGroundControl's parameter list)",
-                "飞控没有回应参数请求（已尝试 3 次）：采集照常进行，但 CAL 参数需要在第 1 或第 3 页手动输入（取自 QGroundControl 的参数列表）",
-            ),
-            DownloadState::Incomplete { missing } => Note::new(
-                "board.params_incomplete",
-                format!(
-                    "{}; {} did not arrive after 3 requests each: check the CAL values beside the fit",
-                    progress.note().en,
-                    missing.len()
-                ),
-                format!("{}；另有 {} 个参数请求 3 次仍未收到：请核对拟合旁的 CAL 参数", progress.note().zh, missing.len()),
-            )
-            .with(crate::params! {"missing" => missing.len()}),
+            DownloadState::NoAnswer => Note::of(&LinkNote::NoAnswer),
+            DownloadState::Incomplete { missing } => {
+                Note::of(&LinkNote::ParamsIncomplete { progress: progress.note(), missing: missing.len() })
+            }
             _ => progress.note(),
         };
         BoardStatus {
@@ -241,5 +230,22 @@ impl BoardLink {
             applied: self.applied.clone(),
             write: self.write.as_ref().map(ParamWrite::report),
         }
+    }
+}
+
+crate::messages! {
+    /// How the board's parameters arrived.
+    #[derive(Debug, Clone, PartialEq)]
+    enum LinkNote about Link {
+        /// No answer to the parameter requests.
+        NoAnswer => "board.no_answer",
+            en: "the board did not answer the parameter requests (3 tries): the capture works, but its CAL values must be typed in tab 1 or 3 (from QGroundControl's parameter list)",
+            zh: "飞控没有回应参数请求（已尝试 3 次）：采集照常进行，但 CAL 参数需要在第 1 或第 3 页手动输入（取自 QGroundControl 的参数列表）";
+        /// The download's `progress`, and `missing` parameters that never came.
+        ParamsIncomplete { progress: Note, missing: usize } => "board.params_incomplete",
+            let (progress_en, progress_zh) = (&progress.en, &progress.zh);
+            en: "{progress_en}; {missing} did not arrive after 3 requests each: check the CAL values beside the fit",
+            zh: "{progress_zh}；另有 {missing} 个参数请求 3 次仍未收到：请核对拟合旁的 CAL 参数",
+            params { "missing" => *missing };
     }
 }

@@ -217,53 +217,88 @@ fn show(x: f64) -> String {
 }
 
 fn cause_note(cause: Cause, name: &str, value: f64, expected: &Expected) -> Note {
-    let v = show(value);
-    let (code, en, zh) = match cause {
-        Cause::Sign => (
-            "exercise.cause.sign",
-            format!("{v} is the lab's b with the opposite sign: the model is h = K (x + b), and PX4's CAL_*OFF is −b; give the fitted b"),
-            format!("{v} 与实验得到的 b 符号相反：模型是 h = K (x + b)，PX4 的 CAL_*OFF 等于 −b；请填写拟合得到的 b"),
-        ),
-        Cause::Swapped => (
-            "exercise.cause.swapped",
-            format!("{v} is the lab's value of the other parameter: K and b are swapped; K is the scale (about 1), b the bias added to x"),
-            format!("{v} 是另一个参数的值：K 与 b 填反了；K 是比例系数（约为 1），b 是加到 x 上的偏置"),
-        ),
-        Cause::GOne => (
-            "exercise.cause.g_one",
-            format!("{v} is what the fit to g = 1 gives: K is 9.8 times too small; fit to g = 9.8 m/s²"),
-            format!("{v} 是以 g = 1 拟合的结果：K 小了 9.8 倍；请以 g = 9.8 m/s² 拟合"),
-        ),
-        Cause::GNine => (
-            "exercise.cause.g_nine",
-            format!("{v} is what the fit to g = 9.8 gives: this quantity is of the fit to g = 1"),
-            format!("{v} 是以 g = 9.8 拟合的结果：这个量要求的是以 g = 1 拟合的结果"),
-        ),
+    let quantity = name.to_string();
+    Note::of(&match cause {
+        Cause::Sign => GradeNote::Sign { quantity, value },
+        Cause::Swapped => GradeNote::Swapped { quantity, value },
+        Cause::GOne => GradeNote::GOne { quantity, value },
+        Cause::GNine => GradeNote::GNine { quantity, value },
         Cause::Gauss => {
-            let m = expected.values.get("mean_norm").map_or_else(String::new, |m| show(*m));
-            (
-                "exercise.cause.gauss",
-                format!("{v} is b in gauss: b is asked for normalised, divided by the mean norm ({m} gauss)"),
-                format!("{v} 是以高斯为单位的 b：这里要求归一化的 b，即除以平均模长（{m} 高斯）"),
-            )
+            GradeNote::Gauss { quantity, value, mean_norm: expected.values.get("mean_norm").copied() }
         }
-        Cause::NotUndone => (
-            "exercise.cause.not_undone",
-            format!("{v} is what a fit of the data as PX4 calibrated them gives: first undo PX4's calibration, (x + OFF) ./ SCALE with the CAL_* of the .params file"),
-            format!("{v} 是直接拟合 PX4 标定后数据的结果：请先用 .params 文件中的 CAL_* 参数撤销 PX4 标定，(x + OFF) ./ SCALE"),
-        ),
-        Cause::CourseSign => (
-            "exercise.cause.course_sign",
-            format!("{v} is the angle with the bias subtracted, K (x − b), as the course's attitude script does: apply the model as fitted, K (x + b)"),
-            format!("{v} 是减去偏置 K (x − b) 得到的角度（课程姿态脚本的做法）：请按拟合的模型 K (x + b) 计算"),
-        ),
-        Cause::Radians => (
-            "exercise.cause.radians",
-            format!("{v} is the angle in radians: give it in degrees"),
-            format!("{v} 是以弧度表示的角度：请换算成度"),
-        ),
-    };
-    Note::new(code, en, zh).with(crate::params! {"quantity" => name, "value" => value})
+        Cause::NotUndone => GradeNote::NotUndone { quantity, value },
+        Cause::CourseSign => GradeNote::CourseSign { quantity, value },
+        Cause::Radians => GradeNote::Radians { quantity, value },
+    })
+}
+
+crate::messages! {
+    /// What a student's answer is: correct, wrong, or a known mistake (the answer `value`
+    /// given for `quantity`).
+    #[derive(Debug, Clone, PartialEq)]
+    enum GradeNote about Exercise {
+        /// The lab's b with the opposite sign.
+        Sign { quantity: String, value: f64 } => "exercise.cause.sign",
+            let v = show(*value);
+            en: "{v} is the lab's b with the opposite sign: the model is h = K (x + b), and PX4's CAL_*OFF is −b; give the fitted b",
+            zh: "{v} 与实验得到的 b 符号相反：模型是 h = K (x + b)，PX4 的 CAL_*OFF 等于 −b；请填写拟合得到的 b";
+        /// K and b swapped.
+        Swapped { quantity: String, value: f64 } => "exercise.cause.swapped",
+            let v = show(*value);
+            en: "{v} is the lab's value of the other parameter: K and b are swapped; K is the scale (about 1), b the bias added to x",
+            zh: "{v} 是另一个参数的值：K 与 b 填反了；K 是比例系数（约为 1），b 是加到 x 上的偏置";
+        /// The fit to g = 1 where g = 9.8 is asked for.
+        GOne { quantity: String, value: f64 } => "exercise.cause.g_one",
+            let v = show(*value);
+            en: "{v} is what the fit to g = 1 gives: K is 9.8 times too small; fit to g = 9.8 m/s²",
+            zh: "{v} 是以 g = 1 拟合的结果：K 小了 9.8 倍；请以 g = 9.8 m/s² 拟合";
+        /// The fit to g = 9.8 where g = 1 is asked for.
+        GNine { quantity: String, value: f64 } => "exercise.cause.g_nine",
+            let v = show(*value);
+            en: "{v} is what the fit to g = 9.8 gives: this quantity is of the fit to g = 1",
+            zh: "{v} 是以 g = 9.8 拟合的结果：这个量要求的是以 g = 1 拟合的结果";
+        /// b in gauss where the normalised b is asked for.
+        Gauss { quantity: String, value: f64, mean_norm: Option<f64> } => "exercise.cause.gauss",
+            let v = show(*value);
+            let m = mean_norm.map_or_else(String::new, show);
+            en: "{v} is b in gauss: b is asked for normalised, divided by the mean norm ({m} gauss)",
+            zh: "{v} 是以高斯为单位的 b：这里要求归一化的 b，即除以平均模长（{m} 高斯）",
+            params { "quantity" => quantity.as_str(), "value" => *value };
+        /// PX4's calibration not undone.
+        NotUndone { quantity: String, value: f64 } => "exercise.cause.not_undone",
+            let v = show(*value);
+            en: "{v} is what a fit of the data as PX4 calibrated them gives: first undo PX4's calibration, (x + OFF) ./ SCALE with the CAL_* of the .params file",
+            zh: "{v} 是直接拟合 PX4 标定后数据的结果：请先用 .params 文件中的 CAL_* 参数撤销 PX4 标定，(x + OFF) ./ SCALE";
+        /// The course script's K (x − b).
+        CourseSign { quantity: String, value: f64 } => "exercise.cause.course_sign",
+            let v = show(*value);
+            en: "{v} is the angle with the bias subtracted, K (x − b), as the course's attitude script does: apply the model as fitted, K (x + b)",
+            zh: "{v} 是减去偏置 K (x − b) 得到的角度（课程姿态脚本的做法）：请按拟合的模型 K (x + b) 计算";
+        /// An angle in radians.
+        Radians { quantity: String, value: f64 } => "exercise.cause.radians",
+            let v = show(*value);
+            en: "{v} is the angle in radians: give it in degrees",
+            zh: "{v} 是以弧度表示的角度：请换算成度";
+        /// Nothing typed.
+        NoAnswer { quantity: String } => "exercise.no_answer",
+            en: "no answer given",
+            zh: "未作答";
+        /// Not a number; `text` as typed, trimmed.
+        NotANumber { quantity: String, text: String } => "exercise.not_a_number",
+            en: "{text:?} is not a number: write it with a decimal point, e.g. 0.9912 or -1.2e-3",
+            zh: "{text:?} 不是数字：请用小数点书写，例如 0.9912 或 -1.2e-3",
+            params { "quantity" => quantity.as_str() };
+        /// Within the tolerance.
+        Correct { quantity: String, value: f64, tolerance: f64 } => "exercise.correct",
+            let (v, t) = (show(*value), show(*tolerance));
+            en: "{v} is within {t} of the lab's fit of your data",
+            zh: "{v} 与实验对你的数据的拟合结果相差不超过 {t}";
+        /// Outside the tolerance, and no known mistake.
+        Wrong { quantity: String, value: f64, tolerance: f64 } => "exercise.wrong",
+            let (v, t) = (show(*value), show(*tolerance));
+            en: "{v} is not the lab's fit of your data (off by more than the tolerance {t}); check each step of the experiment",
+            zh: "{v} 与实验对你的数据的拟合结果不符（超出容差 {t}）；请逐步检查实验过程";
+    }
 }
 
 fn judge(name: &str, text: &str, tolerance: f64, expected: &Expected) -> Verdict {
@@ -281,25 +316,17 @@ fn judge(name: &str, text: &str, tolerance: f64, expected: &Expected) -> Verdict
         note,
     };
     let Some(v) = parsed else {
+        let quantity = name.to_string();
         let note = if trimmed.is_empty() {
-            Note::new("exercise.no_answer", "no answer given", "未作答")
+            GradeNote::NoAnswer { quantity }
         } else {
-            Note::new(
-                "exercise.not_a_number",
-                format!("{trimmed:?} is not a number: write it with a decimal point, e.g. 0.9912 or -1.2e-3"),
-                format!("{trimmed:?} 不是数字：请用小数点书写，例如 0.9912 或 -1.2e-3"),
-            )
+            GradeNote::NotANumber { quantity, text: trimmed.to_string() }
         };
-        return verdict(None, false, None, note.with(crate::params! {"quantity" => name}));
+        return verdict(None, false, None, Note::of(&note));
     };
-    let params = crate::params! {"quantity" => name, "value" => v, "tolerance" => tolerance};
     if (v - e).abs() <= tolerance {
-        let note = Note::new(
-            "exercise.correct",
-            format!("{} is within {} of the lab's fit of your data", show(v), show(tolerance)),
-            format!("{} 与实验对你的数据的拟合结果相差不超过 {}", show(v), show(tolerance)),
-        );
-        return verdict(Some(v), true, None, note.with(params));
+        let note = GradeNote::Correct { quantity: name.to_string(), value: v, tolerance };
+        return verdict(Some(v), true, None, Note::of(&note));
     }
     for (cause, values) in &expected.mistakes {
         let Some(&a) = values.get(name) else { continue };
@@ -314,16 +341,8 @@ fn judge(name: &str, text: &str, tolerance: f64, expected: &Expected) -> Verdict
             return verdict(Some(v), false, Some(*cause), cause_note(*cause, name, v, expected));
         }
     }
-    let note = Note::new(
-        "exercise.wrong",
-        format!(
-            "{} is not the lab's fit of your data (off by more than the tolerance {}); check each step of the experiment",
-            show(v),
-            show(tolerance)
-        ),
-        format!("{} 与实验对你的数据的拟合结果不符（超出容差 {}）；请逐步检查实验过程", show(v), show(tolerance)),
-    );
-    verdict(Some(v), false, None, note.with(params))
+    let note = GradeNote::Wrong { quantity: name.to_string(), value: v, tolerance };
+    verdict(Some(v), false, None, Note::of(&note))
 }
 
 /// Checks a student's answers (`quantity name → text as typed`) against the lab's fit of

@@ -216,13 +216,20 @@ fn time_column(time: &[f64], name: Option<&str>) -> (Vec<u64>, Note) {
     let t0 = time.first().copied().unwrap_or(0.0).min(0.0);
     let rate = if median > 0.0 { 1e6 / (median * us) } else { f64::NAN };
     let shown = crate::lang::excerpt(name.unwrap_or("time"), 20);
-    let note = Note::new(
-        "csv.time_column",
-        format!("column 1 ({shown}) is time in {unit}, about {rate:.1} samples per second; the sensor is in the other columns"),
-        format!("第 1 列（{shown}）是以 {unit} 计的时间，约每秒 {rate:.1} 个样本；传感器数据在其余各列"),
-    )
-    .with(crate::params! {"name" => shown.as_str(), "unit" => unit, "rate_hz" => rate});
+    let note = Note::of(&CsvNote::TimeColumn { name: shown, unit, rate_hz: rate });
     (time.iter().map(|t| ((t - t0) * us).round().max(0.0) as u64).collect(), note)
+}
+
+crate::messages! {
+    /// How the text reader read a table.
+    #[derive(Debug, Clone, PartialEq)]
+    enum CsvNote about File {
+        /// The first column is time (`name` its header, shortened).
+        TimeColumn { name: String, unit: &'static str, rate_hz: f64 } => "csv.time_column",
+            let (shown, rate) = (name, rate_hz);
+            en: "column 1 ({shown}) is time in {unit}, about {rate:.1} samples per second; the sensor is in the other columns",
+            zh: "第 1 列（{shown}）是以 {unit} 计的时间，约每秒 {rate:.1} 个样本；传感器数据在其余各列";
+    }
 }
 
 /// Reads a table (module docs), with its header and how its time column was read.

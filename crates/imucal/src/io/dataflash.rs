@@ -29,7 +29,6 @@ use std::collections::BTreeMap;
 
 use crate::io::ulog::{shown_value, Sensor, TopicRead};
 use crate::lang::Note;
-use crate::params;
 use crate::samples::Samples;
 
 /// Every message starts with these two bytes.
@@ -419,35 +418,23 @@ fn choose_instance(
 
 /// Which message and instance were read, at what rate, and the other instances.
 fn read_note(base: &str, chosen: u8, n: usize, rate_hz: Option<f64>, others: &[u8]) -> Note {
-    let others_text = if others.is_empty() {
+    let others = if others.is_empty() {
         "none".to_string()
     } else {
         others.iter().map(u8::to_string).collect::<Vec<_>>().join(", ")
     };
-    let rate_text = rate_hz.map_or("?".to_string(), |r| format!("{r:.3}"));
-    Note::new(
-        "dataflash.topic",
-        format!("read {base} instance {chosen} ({n} samples at {rate_text} Hz, corrected by ArduPilot); other instances with data: {others_text}"),
-        format!("读取 {base} 实例 {chosen}（{n} 个样本，{rate_text} Hz，已经过 ArduPilot 校正）；其他有数据的实例：{others_text}"),
-    )
+    Note::of(&DataFlashNote::Topic { base: base.to_string(), chosen, samples: n, rate_hz, others })
 }
 
 /// ArduPilot's correction, which is undone.
 fn calibration_note(base: &str, sensor: Sensor) -> Note {
-    Note::new(
-        "ulog.calibration",
-        format!("{base} was corrected by ArduPilot with the log's {} parameters; that correction is undone before the fit", if sensor == Sensor::Acc { "INS_ACC*" } else { "COMPASS_*" }),
-        format!("{base} 已由 ArduPilot 用日志中的 {} 参数校正；拟合前先撤销该校正", if sensor == Sensor::Acc { "INS_ACC*" } else { "COMPASS_*" }),
-    )
+    let parameters = if sensor == Sensor::Acc { "INS_ACC*" } else { "COMPASS_*" };
+    Note::of(&DataFlashNote::Calibration { base: base.to_string(), parameters })
 }
 
 /// The compass's motor compensation (`COMPASS_MOTCT`), which is not undone.
 fn motor_compensation_note() -> Note {
-    Note::new(
-        "dataflash.motor_compensation",
-        "ArduPilot also compensated the compass for the motors (COMPASS_MOTCT ≠ 0): that is not undone; record the calibration with the motors off and COMPASS_MOTCT 0",
-        "ArduPilot 还对罗盘做了电机补偿（COMPASS_MOTCT ≠ 0）：该补偿未被撤销；请在电机关闭且 COMPASS_MOTCT 为 0 时录制校准数据",
-    )
+    Note::of(&DataFlashNote::MotorCompensation)
 }
 
 /// The bytes skipped and a last message cut off, if any.
@@ -455,20 +442,34 @@ fn skipped_note(log: &DataFlash<'_>) -> Option<Note> {
     if log.skipped == 0 && !log.cut {
         return None;
     }
-    Some(
-        Note::new(
-            "dataflash.skipped",
-            format!(
-                "{} bytes of the log did not start a known message and were skipped{}",
-                log.skipped,
-                if log.cut { "; the last message was cut off" } else { "" }
-            ),
-            format!(
-                "日志中有 {} 字节不是已知消息的开头，已跳过{}",
-                log.skipped,
-                if log.cut { "；最后一条消息被截断" } else { "" }
-            ),
-        )
-        .with(params! {"bytes" => log.skipped}),
-    )
+    Some(Note::of(&DataFlashNote::Skipped { bytes: log.skipped, cut: log.cut }))
+}
+
+crate::messages! {
+    /// What the DataFlash reader read and worked around.
+    #[derive(Debug, Clone, PartialEq)]
+    enum DataFlashNote about File {
+        /// The message (`base`) and instance read; `others` the other instances with data.
+        Topic { base: String, chosen: u8, samples: usize, rate_hz: Option<f64>, others: String } => "dataflash.topic",
+            let (n, others_text) = (samples, others);
+            let rate_text = rate_hz.map_or("?".to_string(), |r| format!("{r:.3}"));
+            en: "read {base} instance {chosen} ({n} samples at {rate_text} Hz, corrected by ArduPilot); other instances with data: {others_text}",
+            zh: "读取 {base} 实例 {chosen}（{n} 个样本，{rate_text} Hz，已经过 ArduPilot 校正）；其他有数据的实例：{others_text}",
+            params {};
+        /// ArduPilot's correction with its `parameters`, undone.
+        Calibration { base: String, parameters: &'static str } => "ulog.calibration" about Calibration,
+            en: "{base} was corrected by ArduPilot with the log's {parameters} parameters; that correction is undone before the fit",
+            zh: "{base} 已由 ArduPilot 用日志中的 {parameters} 参数校正；拟合前先撤销该校正",
+            params {};
+        /// The motor compensation, not undone.
+        MotorCompensation => "dataflash.motor_compensation",
+            en: "ArduPilot also compensated the compass for the motors (COMPASS_MOTCT ≠ 0): that is not undone; record the calibration with the motors off and COMPASS_MOTCT 0",
+            zh: "ArduPilot 还对罗盘做了电机补偿（COMPASS_MOTCT ≠ 0）：该补偿未被撤销；请在电机关闭且 COMPASS_MOTCT 为 0 时录制校准数据";
+        /// Bytes that started no known message, and a last message `cut` off.
+        Skipped { bytes: usize, cut: bool } => "dataflash.skipped",
+            let (cut_en, cut_zh) = if *cut { ("; the last message was cut off", "；最后一条消息被截断") } else { ("", "") };
+            en: "{bytes} bytes of the log did not start a known message and were skipped{cut_en}",
+            zh: "日志中有 {bytes} 字节不是已知消息的开头，已跳过{cut_zh}",
+            params { "bytes" => *bytes };
+    }
 }

@@ -25,7 +25,7 @@
 use serde::Serialize;
 use ts_rs::TS;
 
-use crate::lang::Note;
+use crate::lang::{Note, Params};
 use crate::par::by_records;
 use crate::params;
 use crate::samples::Samples;
@@ -87,6 +87,7 @@ pub struct FieldRole {
 }
 
 /// The statistics of a 3-vector's finite records.
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct VectorStats {
     records: usize,
     mean_norm: f64,
@@ -217,73 +218,99 @@ pub fn label(first: usize, count: usize) -> String {
 /// the vector roles.
 pub fn classify_vector(samples: &Samples, first: usize) -> Option<FieldRole> {
     let s = vector_stats(samples, first)?;
-    let fields = label(first, 3);
     let (m, cv) = (s.mean_norm, s.cv);
-    let note = |role: Role, code: &'static str, en: String, zh: String| {
-        FieldRole {
+    let note = |role: Role, message: fn(String, VectorStats) -> RoleNote| FieldRole {
         first,
         count: 3,
         role,
-        reason: Note::new(code, en, zh).with(params! {
-            "fields" => fields.as_str(), "mean_norm" => m, "cv" => cv, "records" => s.records, "nonzero" => s.nonzero
-        }),
-    }
+        reason: Note::of(&message(label(first, 3), s)),
     };
     // The statistics' own count of non-zero records: no second pass over the log.
     if sparse(s.nonzero, s.records) {
-        let (k, n) = (s.nonzero, s.records);
-        return Some(note(
-            Role::LoggedPoints,
-            "roles.logged_points",
-            format!("zero except at {k} of {n} records: feature points logged by the capture"),
-            format!("除 {n} 条记录中的 {k} 条外均为零：采集时记录的特征点"),
-        ));
+        return Some(note(Role::LoggedPoints, |fields, stats| RoleNote::LoggedPoints { fields, stats }));
     }
     if s.constant {
-        return Some(note(
-            Role::Constant,
-            "roles.constant_vector",
-            format!("the same vector in all {} records (norm {m:.4}): nothing measured", s.records),
-            format!("全部 {} 条记录都是同一个向量（模长 {m:.4}）：没有测量内容", s.records),
-        ));
+        return Some(note(Role::Constant, |fields, stats| RoleNote::ConstantVector { fields, stats }));
     }
     if s.integers && m > COUNTS_MIN_NORM && cv < 0.5 {
-        return Some(note(
-            Role::Counts,
-            "roles.counts",
-            format!("whole numbers with a nearly constant norm of {m:.0} (varies by {:.1}%), far from g in m/s² and from the Earth's field in gauss: a sensor's raw counts", 100.0 * cv),
-            format!("整数，模长约为 {m:.0} 且几乎不变（变化 {:.1}%），远离以 m/s² 计的 g 和以高斯计的地磁场：传感器的原始计数", 100.0 * cv),
-        ));
+        return Some(note(Role::Counts, |fields, stats| RoleNote::Counts { fields, stats }));
     }
     if (ACC_NORM.0..=ACC_NORM.1).contains(&m) && cv < 0.5 {
-        return Some(note(
-            Role::Accelerometer,
-            "roles.accelerometer",
-            format!("mean norm {m:.3} ≈ g in m/s² (varies by {:.1}%): an accelerometer", 100.0 * cv),
-            format!("平均模长 {m:.3}，约等于以 m/s² 计的 g（变化 {:.1}%）：加速度计", 100.0 * cv),
-        ));
+        return Some(note(Role::Accelerometer, |fields, stats| RoleNote::Accelerometer { fields, stats }));
     }
     if (MAG_NORM.0..=MAG_NORM.1).contains(&m) && cv < 0.3 {
-        return Some(note(
-            Role::Magnetometer,
-            "roles.magnetometer",
-            format!("mean norm {m:.3}, the Earth's field in gauss (0.15–0.95), nearly constant (varies by {:.1}%): a magnetometer", 100.0 * cv),
-            format!("平均模长 {m:.3}，为以高斯计的地磁场（0.15–0.95），且几乎不变（变化 {:.1}%）：磁力计", 100.0 * cv),
-        ));
+        return Some(note(Role::Magnetometer, |fields, stats| RoleNote::Magnetometer { fields, stats }));
     }
     let zero_mean = s.mean_vector < 0.5 * s.rms && cv >= 0.3;
     if m < GYRO_MAX_NORM && (m < GYRO_SMALL_NORM || zero_mean) {
-        let mu = s.mean_vector;
-        return Some(note(
-            Role::Gyroscope,
-            "roles.gyroscope",
-            format!(
-                "small and centred on zero (mean norm {m:.3}, mean vector {mu:.3}): a gyroscope in rad/s"
-            ),
-            format!("数值小且以零为中心（平均模长 {m:.3}，平均向量 {mu:.3}）：以 rad/s 计的陀螺仪"),
-        ));
+        return Some(note(Role::Gyroscope, |fields, stats| RoleNote::Gyroscope { fields, stats }));
     }
     None
+}
+
+/// A vector's statistics as the values its role's reason quotes.
+fn vector_params(fields: &str, s: &VectorStats) -> Params {
+    params! {
+        "fields" => fields, "mean_norm" => s.mean_norm, "cv" => s.cv, "records" => s.records, "nonzero" => s.nonzero
+    }
+}
+
+crate::messages! {
+    /// Why fields have the role they are given; a vector's reasons quote its statistics.
+    #[derive(Debug, Clone, PartialEq)]
+    enum RoleNote about File {
+        /// Zero but at a few records.
+        LoggedPoints { fields: String, stats: VectorStats } => "roles.logged_points",
+            let (k, n) = (stats.nonzero, stats.records);
+            en: "zero except at {k} of {n} records: feature points logged by the capture",
+            zh: "除 {n} 条记录中的 {k} 条外均为零：采集时记录的特征点",
+            params = vector_params(fields, stats);
+        /// One vector throughout.
+        ConstantVector { fields: String, stats: VectorStats } => "roles.constant_vector",
+            let (m, n) = (stats.mean_norm, stats.records);
+            en: "the same vector in all {n} records (norm {m:.4}): nothing measured",
+            zh: "全部 {n} 条记录都是同一个向量（模长 {m:.4}）：没有测量内容",
+            params = vector_params(fields, stats);
+        /// Whole numbers of a nearly constant, large norm.
+        Counts { fields: String, stats: VectorStats } => "roles.counts",
+            let (m, percent) = (stats.mean_norm, 100.0 * stats.cv);
+            en: "whole numbers with a nearly constant norm of {m:.0} (varies by {percent:.1}%), far from g in m/s² and from the Earth's field in gauss: a sensor's raw counts",
+            zh: "整数，模长约为 {m:.0} 且几乎不变（变化 {percent:.1}%），远离以 m/s² 计的 g 和以高斯计的地磁场：传感器的原始计数",
+            params = vector_params(fields, stats);
+        /// A norm near g.
+        Accelerometer { fields: String, stats: VectorStats } => "roles.accelerometer",
+            let (m, percent) = (stats.mean_norm, 100.0 * stats.cv);
+            en: "mean norm {m:.3} ≈ g in m/s² (varies by {percent:.1}%): an accelerometer",
+            zh: "平均模长 {m:.3}，约等于以 m/s² 计的 g（变化 {percent:.1}%）：加速度计",
+            params = vector_params(fields, stats);
+        /// A nearly constant norm of the Earth's field in gauss.
+        Magnetometer { fields: String, stats: VectorStats } => "roles.magnetometer",
+            let (m, percent) = (stats.mean_norm, 100.0 * stats.cv);
+            en: "mean norm {m:.3}, the Earth's field in gauss (0.15–0.95), nearly constant (varies by {percent:.1}%): a magnetometer",
+            zh: "平均模长 {m:.3}，为以高斯计的地磁场（0.15–0.95），且几乎不变（变化 {percent:.1}%）：磁力计",
+            params = vector_params(fields, stats);
+        /// Small values centred on zero.
+        Gyroscope { fields: String, stats: VectorStats } => "roles.gyroscope",
+            let (m, mu) = (stats.mean_norm, stats.mean_vector);
+            en: "small and centred on zero (mean norm {m:.3}, mean vector {mu:.3}): a gyroscope in rad/s",
+            zh: "数值小且以零为中心（平均模长 {m:.3}，平均向量 {mu:.3}）：以 rad/s 计的陀螺仪",
+            params = vector_params(fields, stats);
+        /// A single field that rises monotonically.
+        Time { fields: String, first: f64, last: f64, min: f64, max: f64 } => "roles.time",
+            let (a, b) = (first, last);
+            en: "rises monotonically from {a} to {b}: time or a record counter",
+            zh: "从 {a} 单调增加到 {b}：时间或记录计数器";
+        /// A single field that never changes.
+        Constant { fields: String, first: f64, last: f64, min: f64, max: f64 } => "roles.constant",
+            let lo = min;
+            en: "always {lo}: nothing measured",
+            zh: "始终为 {lo}：没有测量内容";
+        /// Any other single field.
+        Other { fields: String, first: f64, last: f64, min: f64, max: f64 } => "roles.other",
+            let (lo, hi) = (min, max);
+            en: "varies from {lo:.4} to {hi:.4}, not part of a recognised 3-axis sensor (an angle, a setting, …)",
+            zh: "在 {lo:.4} 到 {hi:.4} 之间变化，不属于可识别的三轴传感器（角度、设置等）";
+    }
 }
 
 /// Whether a single field rises like time: see the module docs.
@@ -315,37 +342,16 @@ fn single(samples: &Samples, field: usize) -> FieldRole {
         .iter()
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
-    let p = params! {"fields" => f.as_str(), "first" => values.first().copied().unwrap_or(f64::NAN), "last" => values.last().copied().unwrap_or(f64::NAN), "min" => lo, "max" => hi};
+    let (first, last) =
+        (values.first().copied().unwrap_or(f64::NAN), values.last().copied().unwrap_or(f64::NAN));
     let (role, reason) = if is_time(values.iter().copied()) {
-        let (a, b) = (values[0], values[values.len() - 1]);
-        (
-            Role::Time,
-            Note::new(
-                "roles.time",
-                format!("rises monotonically from {a} to {b}: time or a record counter"),
-                format!("从 {a} 单调增加到 {b}：时间或记录计数器"),
-            ),
-        )
+        (Role::Time, RoleNote::Time { fields: f, first, last, min: lo, max: hi })
     } else if lo == hi {
-        (
-            Role::Constant,
-            Note::new(
-                "roles.constant",
-                format!("always {lo}: nothing measured"),
-                format!("始终为 {lo}：没有测量内容"),
-            ),
-        )
+        (Role::Constant, RoleNote::Constant { fields: f, first, last, min: lo, max: hi })
     } else {
-        (
-            Role::Other,
-            Note::new(
-                "roles.other",
-                format!("varies from {lo:.4} to {hi:.4}, not part of a recognised 3-axis sensor (an angle, a setting, …)"),
-                format!("在 {lo:.4} 到 {hi:.4} 之间变化，不属于可识别的三轴传感器（角度、设置等）"),
-            ),
-        )
+        (Role::Other, RoleNote::Other { fields: f, first, last, min: lo, max: hi })
     };
-    FieldRole { first: field, count: 1, role, reason: reason.with(p) }
+    FieldRole { first: field, count: 1, role, reason: Note::of(&reason) }
 }
 
 /// The roles of every field of `samples`, in field order (module docs).

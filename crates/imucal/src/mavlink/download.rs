@@ -141,22 +141,11 @@ pub struct Progress {
 impl Progress {
     /// The line the page shows: `{code: "params.progress", en: "137 of 1,024 parameters", …}`.
     pub fn note(&self) -> Note {
-        let received = thousands(self.received as u64);
-        match self.count {
-            Some(count) => {
-                let total = thousands(u64::from(count));
-                Note::new(
-                    "params.progress",
-                    format!("{received} of {total} parameters"),
-                    format!("已读取 {received} / {total} 个参数"),
-                )
-                .with(crate::params! {"received" => self.received, "count" => u64::from(count)})
-            }
-            None => {
-                Note::new("params.waiting", "asking the board for its parameters…", "正在向飞控请求参数…")
-                    .with(crate::params! {"received" => self.received})
-            }
-        }
+        let received = self.received;
+        Note::of(&match self.count {
+            Some(count) => DownloadNote::Progress { received, count },
+            None => DownloadNote::Waiting { received },
+        })
     }
 }
 
@@ -427,6 +416,22 @@ impl ParamDownload {
     pub fn params(&self) -> Vec<BoardParam> {
         let encoding = self.encoding();
         self.values.iter().flatten().chain(&self.extra).map(|v| BoardParam::of(v, encoding)).collect()
+    }
+}
+
+crate::messages! {
+    /// How far a parameter download is.
+    #[derive(Debug, Clone, PartialEq)]
+    enum DownloadNote about Link {
+        /// Some of the board's `count` parameters received.
+        Progress { received: usize, count: u16 } => "params.progress",
+            let (received, total) = (thousands(*received as u64), thousands(u64::from(*count)));
+            en: "{received} of {total} parameters",
+            zh: "已读取 {received} / {total} 个参数";
+        /// No answer yet.
+        Waiting { received: usize } => "params.waiting",
+            en: "asking the board for its parameters…",
+            zh: "正在向飞控请求参数…";
     }
 }
 

@@ -296,48 +296,45 @@ impl ParamWrite {
                 _ => not_written.push(item.name.clone()),
             }
         }
-        let total = self.items.len();
-        let n = written.len();
-        let counts = crate::params! {"written" => n, "count" => total};
-        let note = if self.failed {
-            let name = self.items.get(self.current).map(|i| i.name.as_str()).unwrap_or("");
-            Note::new(
-                "board.write_failed",
-                format!(
-                    "{n} of {total} parameters written; the board did not confirm {name}, so the write stopped there: write the old values back (Restore) or try again"
-                ),
-                format!("已写入 {n} / {total} 个参数；飞控没有确认 {name}，写入就此停止：请写回旧值（恢复）或重试"),
-            )
-            .with({
-                let mut p = counts;
-                p.insert("name", name.into());
-                p
-            })
+        let (count, n) = (self.items.len(), written.len());
+        let note = Note::of(&if self.failed {
+            let name = self.items.get(self.current).map(|i| i.name.clone()).unwrap_or_default();
+            WriteNote::Failed { written: n, count, name }
         } else if self.stopped {
-            Note::new(
-                "board.write_stopped",
-                format!(
-                    "the write was interrupted: {n} of {total} parameters written; connect the board again and write the old values back (Restore) or write again"
-                ),
-                format!("写入被中断：已写入 {n} / {total} 个参数；请重新连接飞控，写回旧值（恢复）或重新写入"),
-            )
-            .with(counts)
+            WriteNote::Stopped { written: n, count }
         } else {
-            Note::new(
-                "board.write_progress",
-                format!("{n} of {total} parameters written"),
-                format!("已写入 {n} / {total} 个参数"),
-            )
-            .with(counts)
-        };
+            WriteNote::Progress { written: n, count }
+        });
         WriteReport {
             written,
             not_written,
             items: self.items.iter().map(|i| i.name.clone()).zip(self.states.iter().copied()).collect(),
             finished: self.is_finished(),
-            complete: n == total,
+            complete: n == count,
             note,
         }
+    }
+}
+
+crate::messages! {
+    /// How a write of parameters went: `written` of `count`.
+    #[derive(Debug, Clone, PartialEq)]
+    enum WriteNote about Link {
+        /// The board did not confirm `name`.
+        Failed { written: usize, count: usize, name: String } => "board.write_failed",
+            let (n, total) = (written, count);
+            en: "{n} of {total} parameters written; the board did not confirm {name}, so the write stopped there: write the old values back (Restore) or try again",
+            zh: "已写入 {n} / {total} 个参数；飞控没有确认 {name}，写入就此停止：请写回旧值（恢复）或重试";
+        /// The link went away.
+        Stopped { written: usize, count: usize } => "board.write_stopped",
+            let (n, total) = (written, count);
+            en: "the write was interrupted: {n} of {total} parameters written; connect the board again and write the old values back (Restore) or write again",
+            zh: "写入被中断：已写入 {n} / {total} 个参数；请重新连接飞控，写回旧值（恢复）或重新写入";
+        /// Still writing, or done.
+        Progress { written: usize, count: usize } => "board.write_progress",
+            let (n, total) = (written, count);
+            en: "{n} of {total} parameters written",
+            zh: "已写入 {n} / {total} 个参数";
     }
 }
 

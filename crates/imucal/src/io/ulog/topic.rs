@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 use crate::io::ulog::error::UlogError;
 use crate::io::ulog::format::Scalar;
 use crate::io::ulog::read::Ulog;
-use crate::lang::{Note, Params, Value};
+use crate::lang::Note;
 use crate::samples::Samples;
 
 /// Below this logging rate a raw topic gives way to the calibrated one, and a warning names
@@ -122,16 +122,6 @@ pub struct TopicRead {
     pub notes: Vec<Note>,
     #[serde(skip)]
     pub samples: Samples,
-}
-
-/// The values a note quotes; one function for every note (the module's size).
-#[inline(never)]
-fn quote(pairs: &[(&'static str, Value)]) -> Params {
-    let mut map = Params::new();
-    for (k, v) in pairs {
-        map.insert(k, v.clone());
-    }
-    map
 }
 
 /// `a, b, c`, or `none`; one function for every list (the module's size).
@@ -348,25 +338,14 @@ fn sensor_parameters(log: &Ulog<'_>, sensor: Sensor) -> BTreeMap<String, f64> {
 
 /// Which topic and instance were read, at what rate, and the other instances.
 fn read_note(topic: Known, instance: u8, n: usize, rate_text: &str, others: &[u8]) -> Note {
-    let (kind_en, kind_zh) = if topic.calibrated {
-        ("calibrated by PX4", "已经过 PX4 校准")
-    } else {
-        ("raw: before PX4's calibration, nothing to undo", "原始数据：在 PX4 校准之前，无需撤销")
-    };
-    let others_text = join(others.iter().map(u8::to_string).collect());
-    Note::new(
-        "ulog.topic",
-        format!(
-            "read {} instance {instance} ({n} samples at {rate_text} Hz, {kind_en}); other instances with data: {others_text}",
-            topic.name
-        ),
-        format!(
-            "读取 {} 实例 {instance}（{n} 个样本，{rate_text} Hz，{kind_zh}）；其他有数据的实例：{}",
-            topic.name,
-            if others.is_empty() { "无".to_string() } else { others_text.clone() }
-        ),
-    )
-    .with(quote(&[("topic", topic.name.into()), ("instance", instance.into()), ("samples", n.into())]))
+    Note::of(&TopicNote::Topic {
+        topic: topic.name,
+        instance,
+        samples: n,
+        rate: rate_text.to_string(),
+        calibrated: topic.calibrated,
+        others: others.iter().map(u8::to_string).collect(),
+    })
 }
 
 /// The `CAL_*n_` instance a calibrated topic's samples went through: for the magnetometer
@@ -395,22 +374,13 @@ fn calibration(log: &Ulog<'_>, sensor: Sensor, cal_instance: u8) -> BTreeMap<Str
 
 /// The calibration that is undone, or that none can be (the log lacks the `p*` parameters).
 fn calibration_note(topic: &str, p: &str, cal: &BTreeMap<String, f64>) -> Note {
-    if cal.is_empty() {
-        Note::new(
-            "ulog.no_calibration",
-            format!("{topic} was calibrated by PX4, but the log holds no {p}* parameters: its calibration cannot be undone; fit the raw topic (--topic sensor_accel or sensor_mag) or give the .params file"),
-            format!("{topic} 已经过 PX4 校准，但日志中没有 {p}* 参数：无法撤销其校准；请拟合原始主题（--topic sensor_accel 或 sensor_mag）或提供 .params 文件"),
-        )
-        .with(quote(&[("prefix", p.into())]))
+    let (topic, prefix) = (topic.to_string(), p.to_string());
+    Note::of(&if cal.is_empty() {
+        TopicNote::NoCalibration { topic, prefix }
     } else {
         let values = join(cal.iter().map(|(k, v)| format!("{}={v}", k.get(9..).unwrap_or(k))).collect());
-        Note::new(
-            "ulog.calibration",
-            format!("{topic} was calibrated by PX4 with the log's {p}* ({values}); that calibration is undone (PX4's exact inverse) before the fit"),
-            format!("{topic} 已由 PX4 用日志中的 {p}*（{values}）校准；拟合前先撤销该校准（按 PX4 的精确逆运算）"),
-        )
-        .with(quote(&[("prefix", p.into())]))
-    }
+        TopicNote::Calibration { topic, prefix, values }
+    })
 }
 
 /// A rotation or thermal compensation PX4 applied after the calibration `p*`: not undone.
@@ -421,14 +391,7 @@ fn not_undone_note(log: &Ulog<'_>, topic: Known, p: &str) -> Option<Note> {
     if !(rot > 0.0 || (rot < 0.0 && board != 0.0) || thermal != 0.0) {
         return None;
     }
-    Some(
-        Note::new(
-            "ulog.not_undone",
-            format!("PX4 also rotated (SENS_BOARD_ROT {board}, {p}ROT {rot}) or thermally compensated (enable {thermal}) {}: that is not undone, so fit the raw topic instead (--topic sensor_accel or sensor_mag)", topic.name),
-            format!("PX4 还对 {} 做了旋转（SENS_BOARD_ROT {board}，{p}ROT {rot}）或温度补偿（启用 {thermal}）：这些未被撤销，请改为拟合原始主题（--topic sensor_accel 或 sensor_mag）", topic.name),
-        )
-        .with(quote(&[("topic", topic.name.into())])),
-    )
+    Some(Note::of(&TopicNote::NotUndone { topic: topic.name, prefix: p.to_string(), board, rot, thermal }))
 }
 
 /// The calibration parameters `p*` that changed during the log: their first values are undone.
@@ -443,14 +406,7 @@ fn calibration_changed_note(log: &Ulog<'_>, p: &str) -> Option<Note> {
         return None;
     }
     let names = join(changed.iter().map(|n| n.to_string()).collect());
-    Some(
-        Note::new(
-            "ulog.calibration_changed",
-            format!("{names} changed during the log; the values at its start are undone"),
-            format!("{names} 在日志记录期间发生了变化；撤销的是日志开始时的值"),
-        )
-        .with(quote(&[("names", names.as_str().into())])),
-    )
+    Some(Note::of(&TopicNote::CalibrationChanged { names }))
 }
 
 /// Too few samples, or a rate below [`MIN_RATE_HZ`]: the `SDLOG_PROFILE` that logs more.
@@ -469,18 +425,8 @@ fn low_rate_note(
         .parameters
         .get("SDLOG_PROFILE")
         .map_or(SENSOR_COMPARISON + 1, |&v| (v as u32) | SENSOR_COMPARISON);
-    Some(
-        Note::new(
-            "ulog.low_rate",
-            format!(
-                "{topic} was logged at only {rate_text} Hz ({n} samples): PX4's default logging profile logs the raw sensors at about 1 Hz, too few for a calibration. Set SDLOG_PROFILE (now {profile}) to include \"Sensor comparison\" (+{SENSOR_COMPARISON}, e.g. {wanted}), which logs sensor_accel and sensor_mag at 10 Hz, and record again"
-            ),
-            format!(
-                "{topic} 的记录频率只有 {rate_text} Hz（{n} 个样本）：PX4 的默认记录配置只以约 1 Hz 记录原始传感器，样本太少，不足以校准。请把 SDLOG_PROFILE（当前为 {profile}）设为包含“Sensor comparison”（+{SENSOR_COMPARISON}，例如 {wanted}），它以 10 Hz 记录 sensor_accel 和 sensor_mag，然后重新录制"
-            ),
-        )
-        .with(quote(&[("topic", topic.into()), ("samples", n.into())])),
-    )
+    let (topic, rate) = (topic.to_string(), rate_text.to_string());
+    Some(Note::of(&TopicNote::LowRate { topic, rate, samples: n, profile, wanted }))
 }
 
 /// The logger's dropouts, if any.
@@ -490,14 +436,61 @@ fn dropouts_note(log: &Ulog<'_>) -> Option<Note> {
     }
     let total: u64 = log.dropouts.iter().map(|d| u64::from(d.duration_ms)).sum();
     let count = log.dropouts.len();
-    Some(
-        Note::new(
-            "ulog.dropouts",
-            format!("the logger dropped data {count} times ({total} ms in all): the SD card was too slow for the logging rate; the samples around the gaps are kept"),
-            format!("记录器丢失数据 {count} 次（共 {total} ms）：SD 卡跟不上记录速率；缺口前后的样本均保留"),
-        )
-        .with(quote(&[("dropouts", count.into())])),
-    )
+    Some(Note::of(&TopicNote::Dropouts { dropouts: count, total_ms: total }))
+}
+
+crate::messages! {
+    /// What the ULog reader read, undid and noticed.
+    #[derive(Debug, Clone, PartialEq)]
+    enum TopicNote about File {
+        /// The topic and instance read, at what rate, and the `others` instances with data.
+        Topic { topic: &'static str, instance: u8, samples: usize, rate: String, calibrated: bool, others: Vec<String> } => "ulog.topic",
+            let (n, rate_text) = (samples, rate);
+            let (kind_en, kind_zh) = if *calibrated {
+                ("calibrated by PX4", "已经过 PX4 校准")
+            } else {
+                ("raw: before PX4's calibration, nothing to undo", "原始数据：在 PX4 校准之前，无需撤销")
+            };
+            let others_text = join(others.clone());
+            let others_zh = if others.is_empty() { "无".to_string() } else { others_text.clone() };
+            en: "read {topic} instance {instance} ({n} samples at {rate_text} Hz, {kind_en}); other instances with data: {others_text}",
+            zh: "读取 {topic} 实例 {instance}（{n} 个样本，{rate_text} Hz，{kind_zh}）；其他有数据的实例：{others_zh}",
+            params { "topic" => *topic, "instance" => *instance, "samples" => *samples };
+        /// A calibrated topic without its `prefix`* parameters in the log.
+        NoCalibration { topic: String, prefix: String } => "ulog.no_calibration" about Calibration,
+            let p = prefix;
+            en: "{topic} was calibrated by PX4, but the log holds no {p}* parameters: its calibration cannot be undone; fit the raw topic (--topic sensor_accel or sensor_mag) or give the .params file",
+            zh: "{topic} 已经过 PX4 校准，但日志中没有 {p}* 参数：无法撤销其校准；请拟合原始主题（--topic sensor_accel 或 sensor_mag）或提供 .params 文件",
+            params { "prefix" => prefix.as_str() };
+        /// The calibration undone, with its `values`.
+        Calibration { topic: String, prefix: String, values: String } => "ulog.calibration" about Calibration,
+            let p = prefix;
+            en: "{topic} was calibrated by PX4 with the log's {p}* ({values}); that calibration is undone (PX4's exact inverse) before the fit",
+            zh: "{topic} 已由 PX4 用日志中的 {p}*（{values}）校准；拟合前先撤销该校准（按 PX4 的精确逆运算）",
+            params { "prefix" => prefix.as_str() };
+        /// A rotation or thermal compensation after the calibration, not undone.
+        NotUndone { topic: &'static str, prefix: String, board: f64, rot: f64, thermal: f64 } => "ulog.not_undone" about Calibration,
+            let p = prefix;
+            en: "PX4 also rotated (SENS_BOARD_ROT {board}, {p}ROT {rot}) or thermally compensated (enable {thermal}) {topic}: that is not undone, so fit the raw topic instead (--topic sensor_accel or sensor_mag)",
+            zh: "PX4 还对 {topic} 做了旋转（SENS_BOARD_ROT {board}，{p}ROT {rot}）或温度补偿（启用 {thermal}）：这些未被撤销，请改为拟合原始主题（--topic sensor_accel 或 sensor_mag）",
+            params { "topic" => *topic };
+        /// Calibration parameters that changed during the log.
+        CalibrationChanged { names: String } => "ulog.calibration_changed" about Calibration,
+            en: "{names} changed during the log; the values at its start are undone",
+            zh: "{names} 在日志记录期间发生了变化；撤销的是日志开始时的值";
+        /// Too few samples for a calibration, and the logging profile that logs more.
+        LowRate { topic: String, rate: String, samples: usize, profile: String, wanted: u32 } => "ulog.low_rate",
+            let (rate_text, n) = (rate, samples);
+            en: "{topic} was logged at only {rate_text} Hz ({n} samples): PX4's default logging profile logs the raw sensors at about 1 Hz, too few for a calibration. Set SDLOG_PROFILE (now {profile}) to include \"Sensor comparison\" (+{SENSOR_COMPARISON}, e.g. {wanted}), which logs sensor_accel and sensor_mag at 10 Hz, and record again",
+            zh: "{topic} 的记录频率只有 {rate_text} Hz（{n} 个样本）：PX4 的默认记录配置只以约 1 Hz 记录原始传感器，样本太少，不足以校准。请把 SDLOG_PROFILE（当前为 {profile}）设为包含“Sensor comparison”（+{SENSOR_COMPARISON}，例如 {wanted}），它以 10 Hz 记录 sensor_accel 和 sensor_mag，然后重新录制",
+            params { "topic" => topic.as_str(), "samples" => *samples };
+        /// The logger's dropouts.
+        Dropouts { dropouts: usize, total_ms: u64 } => "ulog.dropouts",
+            let (count, total) = (dropouts, total_ms);
+            en: "the logger dropped data {count} times ({total} ms in all): the SD card was too slow for the logging rate; the samples around the gaps are kept",
+            zh: "记录器丢失数据 {count} 次（共 {total} ms）：SD 卡跟不上记录速率；缺口前后的样本均保留",
+            params { "dropouts" => *dropouts };
+    }
 }
 
 /// The logging rate of a topic's first instance with data.
