@@ -43,6 +43,7 @@ pub(crate) fn stdout_failed(e: std::io::Error) -> ! {
 
 mod args;
 mod exercise;
+mod hint;
 mod plot;
 mod report;
 mod serve;
@@ -108,8 +109,7 @@ fn main() -> ExitCode {
     match run(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure(note)) => {
-            let text = if chinese() { note.zh } else { note.en };
-            eprintln!("calib: {text}");
+            eprintln!("calib: {}", hint::text(&note));
             ExitCode::from(1)
         }
     }
@@ -143,7 +143,7 @@ fn run(command: Command) -> Result<(), Failure> {
 /// Says the reader's warnings on stderr.
 fn print_warnings(notes: &[Note]) {
     for note in notes {
-        eprintln!("calib: {}", if chinese() { &note.zh } else { &note.en });
+        eprintln!("calib: {}", hint::text(note));
     }
 }
 

@@ -10,6 +10,8 @@ use imucal::experiment::{
 use imucal::io::roles;
 use imucal::Samples;
 
+use crate::hint;
+
 /// Above this many points `fit --json` is a summary: the per-point arrays would be most of
 /// its size and of its time (129 MB at 1e6 points); `--per-point FILE.csv` writes them.
 pub const JSON_POINTS_MAX: usize = 10_000;
@@ -70,8 +72,8 @@ pub fn compare(file: &Path, c: &Comparison, attitude_file: Option<&Path>) {
         c.g1.report.cost_before,
         c.g1.report.cost_after
     );
-    outln!("verdict g = 9.8: {:?}: {}", c.g98.report.verdict.level, c.g98.report.verdict.reason.en);
-    outln!("verdict g = 1:   {:?}: {}", c.g1.report.verdict.level, c.g1.report.verdict.reason.en);
+    outln!("verdict g = 9.8: {:?}: {}", c.g98.report.verdict.level, hint::en(&c.g98.report.verdict.reason));
+    outln!("verdict g = 1:   {:?}: {}", c.g1.report.verdict.level, hint::en(&c.g1.report.verdict.reason));
     if let Some((path, a)) = attitude_file.zip(c.attitude.as_ref()) {
         outln!();
         outln!("attitude of {} ({} records) under both fits:", path.display(), a.g98.records);
@@ -143,15 +145,12 @@ pub fn fit(file: &Path, o: &Outcome, mag: bool) {
         outln!("cost with PX4's own calibration: {c:.6e}");
     }
     outln!("iterations {}, termination: {:?}", r.iterations, r.termination);
-    outln!("verdict: {:?}: {}", r.verdict.level, r.verdict.reason.en);
+    outln!("verdict: {:?}: {}", r.verdict.level, hint::en(&r.verdict.reason));
     for u in &r.unidentifiable {
         outln!("unidentifiable {}: {}", u.parameters.join(", "), u.reason.en);
     }
-    for w in &o.warnings {
-        outln!("warning: {}", w.en);
-    }
-    for w in &r.warnings {
-        outln!("warning: {}", w.en);
+    for w in o.warnings.iter().chain(&r.warnings) {
+        outln!("warning: {}", hint::en(w));
     }
     outln!("\nPX4 parameters (PX4's convention, corrected = (raw − OFF) ∘ SCALE):");
     for (name, value) in &o.px4_params {
@@ -226,7 +225,7 @@ pub fn inspection(file: &Path, i: &Inspection, all: Option<&Samples>) {
         }
     }
     for w in &i.warnings {
-        outln!("  warning: {}", w.en);
+        outln!("  warning: {}", hint::en(w));
     }
 }
 
@@ -251,7 +250,7 @@ pub fn recording(file: &Path, r: &Recording) {
         outln!("  IMU stream    {name} ({cal:?})");
     }
     for w in &r.warnings {
-        outln!("  warning: {}", w.en);
+        outln!("  warning: {}", hint::en(w));
     }
 }
 

@@ -132,7 +132,7 @@ fn a_missing_instance_lists_those_there_in_both_languages() {
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(
         String::from_utf8_lossy(&out.stderr),
-        "calib: the ULog topic sensor_mag has no instance 5 with data (instances: 0 (10), 1 (10)); choose one of those with --instance\n"
+        "calib: the ULog topic sensor_mag has no instance 5 with data (instances: 0 (10), 1 (10)); choose one of those (--instance N)\n"
     );
     let zh = Command::new(env!("CARGO_BIN_EXE_calib"))
         .args(["fit", "mag", &fixture("ulog-reference.ulg"), "--instance", "5"])
@@ -141,7 +141,7 @@ fn a_missing_instance_lists_those_there_in_both_languages() {
         .unwrap();
     assert_eq!(
         String::from_utf8_lossy(&zh.stderr),
-        "calib: ULog 主题 sensor_mag 没有带数据的实例 5（现有实例：0 (10), 1 (10)）；请用 --instance 选择其中之一\n"
+        "calib: ULog 主题 sensor_mag 没有带数据的实例 5（现有实例：0 (10), 1 (10)）；请选择其中之一（--instance N）\n"
     );
 }
 

@@ -227,13 +227,13 @@ fn wrong_sensor_is_named_first_on_the_course_files() {
         "{}",
         v.reason.en
     );
-    assert!(v.reason.en.contains("`calib fit acc`") && v.reason.zh.contains("加速度计"));
+    assert!(v.reason.en.ends_with("fit them as accelerometer data") && v.reason.zh.contains("加速度计"));
     assert_eq!(as_mag.warnings[0].code, "check.mag_looks_like_acc");
     let as_acc = experiment::calibrate_acc(&mag.samples, &Request::default(), &mut no_progress()).unwrap();
     let v = &as_acc.report.verdict;
     assert_eq!((v.level, v.reason.code), (Level::Fail, "check.acc_looks_like_mag"));
     assert!(v.reason.en.starts_with("these look like magnetometer data (mean norm 0.470"), "{}", v.reason.en);
-    assert!(v.reason.en.contains("`calib fit mag`"));
+    assert!(v.reason.en.ends_with("fit them as magnetometer data"));
 }
 
 #[test]

@@ -246,8 +246,8 @@ crate::messages! {
         /// Magnetometer data fitted as an accelerometer's.
         AccLooksLikeMag { mean_norm: f64, g: f64 } => "check.acc_looks_like_mag",
             let (m, (lo, hi)) = (mean_norm, MAG_FIELD_GAUSS);
-            en: "these look like magnetometer data (mean norm {m:.3} ≈ the Earth's field in gauss, {lo}–{hi}), not accelerometer data (≈ g = {g} m/s²): use the magnetometer tab / `calib fit mag`",
-            zh: "这些数据看起来是磁力计数据（平均模长 {m:.3}，约为以高斯计的地磁场 {lo}–{hi}），而不是加速度计数据（约 g = {g} m/s²）：请使用磁力计标签页 / `calib fit mag`";
+            en: "these look like magnetometer data (mean norm {m:.3} ≈ the Earth's field in gauss, {lo}–{hi}), not accelerometer data (≈ g = {g} m/s²): fit them as magnetometer data",
+            zh: "这些数据看起来是磁力计数据（平均模长 {m:.3}，约为以高斯计的地磁场 {lo}–{hi}），而不是加速度计数据（约 g = {g} m/s²）：请按磁力计数据拟合";
         /// Accelerometer data far above g.
         AccRawCounts { mean_norm: f64, g: f64, factor: f64 } => "check.acc_raw_counts",
             let m = mean_norm;
@@ -260,8 +260,8 @@ crate::messages! {
             zh: "这些点的平均模长为 {m:.4e}，只有 g = {g} 的 1/{inverse:.0}：数值不是 m/s²（可能以 g 为单位）；请换算，或把 g 设为相应单位";
         /// Accelerometer data fitted as a magnetometer's.
         MagLooksLikeAcc { mean_norm: f64 } => "check.mag_looks_like_acc",
-            en: "these look like accelerometer data (mean norm {mean_norm:.2} m/s² ≈ g), not magnetometer data (0.15–0.95 gauss): use the accelerometer tab / `calib fit acc`",
-            zh: "这些数据看起来是加速度计数据（平均模长 {mean_norm:.2} m/s²，约等于 g），而不是磁力计数据（0.15–0.95 高斯）：请使用加速度计标签页 / `calib fit acc`";
+            en: "these look like accelerometer data (mean norm {mean_norm:.2} m/s² ≈ g), not magnetometer data (0.15–0.95 gauss): fit them as accelerometer data",
+            zh: "这些数据看起来是加速度计数据（平均模长 {mean_norm:.2} m/s²，约等于 g），而不是磁力计数据（0.15–0.95 高斯）：请按加速度计数据拟合";
         /// A mean field outside the Earth's range.
         MagUnits { field_gauss: f64, min_gauss: f64, max_gauss: f64 } => "check.mag_units",
             let (m, lo, hi) = (field_gauss, min_gauss, max_gauss);

@@ -40,8 +40,8 @@ crate::messages! {
         FieldsOutOfRange { first: usize, fields: usize } => "experiment.fields_out_of_range",
             let first = first + 1;
             let last = first + 2;
-            en: "fields {first} – {last} do not exist: the file has {fields} field(s) per record; choose a group of three within them (e.g. --fields 1-3)",
-            zh: "第 {first} – {last} 个字段不存在：文件每条记录只有 {fields} 个字段；请在其中选择三个一组（例如 --fields 1-3）",
+            en: "fields {first} – {last} do not exist: the file has {fields} field(s) per record; choose a group of three within them (e.g. fields 1-3)",
+            zh: "第 {first} – {last} 个字段不存在：文件每条记录只有 {fields} 个字段；请在其中选择三个一组（例如第 1-3 个字段）",
             params { "first" => first, "last" => last, "fields" => *fields };
         /// `--points logged` on a log without rows 4–6 points.
         NoLoggedPoints => "experiment.no_logged_points" about File,

@@ -240,8 +240,8 @@ crate::messages! {
             en: "the ArduPilot log has no {wanted} messages with data (messages: {present}); log them (LOG_BITMASK: IMU, or the compass) and record again",
             zh: "ArduPilot 日志中没有带数据的 {wanted} 消息（现有消息：{present}）；请记录它们（LOG_BITMASK：IMU 或罗盘）后重新录制";
         InstanceMissing { wanted: String, instance: u8, present: String } => "dataflash.instance_missing",
-            en: "the ArduPilot log has no instance {instance} of {wanted} (instances: {present}); choose one of those with --instance",
-            zh: "ArduPilot 日志中没有 {wanted} 的实例 {instance}（现有实例：{present}）；请用 --instance 选择其中之一";
+            en: "the ArduPilot log has no instance {instance} of {wanted} (instances: {present}); choose one of those",
+            zh: "ArduPilot 日志中没有 {wanted} 的实例 {instance}（现有实例：{present}）；请选择其中之一";
     }
 }
 

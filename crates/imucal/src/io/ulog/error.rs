@@ -34,17 +34,17 @@ crate::messages! {
             zh: "ULog 主题 \"{name}\" 没有每个记录主题都必须有的 uint64_t timestamp 字段：文件已损坏";
         TopicMissing { wanted: String, present: String } => "ulog.topic_missing",
             let wanted_zh = wanted.split(" or ").collect::<Vec<_>>().join(" 或 ");
-            en: "the ULog file has no {wanted} data (topics with data: {present}); log {wanted} (PX4 logs it by default) and record again, or choose another topic with --topic",
-            zh: "ULog 文件中没有 {wanted_zh} 的数据（有数据的主题：{present}）；请记录 {wanted_zh}（PX4 默认会记录）后重新录制，或用 --topic 选择其他主题";
+            en: "the ULog file has no {wanted} data (topics with data: {present}); log {wanted} (PX4 logs it by default) and record again, or choose another topic",
+            zh: "ULog 文件中没有 {wanted_zh} 的数据（有数据的主题：{present}）；请记录 {wanted_zh}（PX4 默认会记录）后重新录制，或选择其他主题";
         InstanceMissing { topic: String, instance: u8, present: String } => "ulog.instance_missing",
-            en: "the ULog topic {topic} has no instance {instance} with data (instances: {present}); choose one of those with --instance",
-            zh: "ULog 主题 {topic} 没有带数据的实例 {instance}（现有实例：{present}）；请用 --instance 选择其中之一";
+            en: "the ULog topic {topic} has no instance {instance} with data (instances: {present}); choose one of those",
+            zh: "ULog 主题 {topic} 没有带数据的实例 {instance}（现有实例：{present}）；请选择其中之一";
         UnsupportedTopic { topic: String, known: String } => "ulog.unsupported_topic",
             en: "the topic \"{topic}\" is not one the lab can fit; use one of {known}",
             zh: "主题 \"{topic}\" 不是本实验能拟合的主题；请使用 {known} 之一";
         MissingField { topic: String, field: String } => "ulog.missing_field",
-            en: "the ULog topic {topic} lacks the field {field}: the log was written by a PX4 version whose {topic} differs; choose another topic with --topic",
-            zh: "ULog 主题 {topic} 缺少字段 {field}：写入该日志的 PX4 版本中 {topic} 的定义不同；请用 --topic 选择其他主题";
+            en: "the ULog topic {topic} lacks the field {field}: the log was written by a PX4 version whose {topic} differs; choose another topic",
+            zh: "ULog 主题 {topic} 缺少字段 {field}：写入该日志的 PX4 版本中 {topic} 的定义不同；请选择其他主题";
     }
 }
 

@@ -459,8 +459,8 @@ crate::messages! {
         /// A calibrated topic without its `prefix`* parameters in the log.
         NoCalibration { topic: String, prefix: String } => "ulog.no_calibration" about Calibration,
             let p = prefix;
-            en: "{topic} was calibrated by PX4, but the log holds no {p}* parameters: its calibration cannot be undone; fit the raw topic (--topic sensor_accel or sensor_mag) or give the .params file",
-            zh: "{topic} 已经过 PX4 校准，但日志中没有 {p}* 参数：无法撤销其校准；请拟合原始主题（--topic sensor_accel 或 sensor_mag）或提供 .params 文件",
+            en: "{topic} was calibrated by PX4, but the log holds no {p}* parameters: its calibration cannot be undone; fit the raw topic (sensor_accel or sensor_mag) or give the .params file",
+            zh: "{topic} 已经过 PX4 校准，但日志中没有 {p}* 参数：无法撤销其校准；请拟合原始主题（sensor_accel 或 sensor_mag）或提供 .params 文件",
             params { "prefix" => prefix.as_str() };
         /// The calibration undone, with its `values`.
         Calibration { topic: String, prefix: String, values: String } => "ulog.calibration" about Calibration,
@@ -471,8 +471,8 @@ crate::messages! {
         /// A rotation or thermal compensation after the calibration, not undone.
         NotUndone { topic: &'static str, prefix: String, board: f64, rot: f64, thermal: f64 } => "ulog.not_undone" about Calibration,
             let p = prefix;
-            en: "PX4 also rotated (SENS_BOARD_ROT {board}, {p}ROT {rot}) or thermally compensated (enable {thermal}) {topic}: that is not undone, so fit the raw topic instead (--topic sensor_accel or sensor_mag)",
-            zh: "PX4 还对 {topic} 做了旋转（SENS_BOARD_ROT {board}，{p}ROT {rot}）或温度补偿（启用 {thermal}）：这些未被撤销，请改为拟合原始主题（--topic sensor_accel 或 sensor_mag）",
+            en: "PX4 also rotated (SENS_BOARD_ROT {board}, {p}ROT {rot}) or thermally compensated (enable {thermal}) {topic}: that is not undone, so fit the raw topic instead (sensor_accel or sensor_mag)",
+            zh: "PX4 还对 {topic} 做了旋转（SENS_BOARD_ROT {board}，{p}ROT {rot}）或温度补偿（启用 {thermal}）：这些未被撤销，请改为拟合原始主题（sensor_accel 或 sensor_mag）",
             params { "topic" => *topic };
         /// Calibration parameters that changed during the log.
         CalibrationChanged { names: String } => "ulog.calibration_changed" about Calibration,
