@@ -13,7 +13,7 @@ import { state } from './state.js';
 /**
  * An error carrying the page's message shape (a Note's fields): the worker's, and the
  * module's own (its errors are Notes with `message`).
- * @typedef {Error & {en?: string, zh?: string, code?: string, params?: Record<string, unknown>}} NoteError
+ * @typedef {Error & {en?: string, zh?: string, code?: string, about?: import('./pkg/imucal_wasm.js').About, params?: Record<string, unknown>}} NoteError
  */
 
 /**

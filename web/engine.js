@@ -231,5 +231,6 @@ function toError(e) {
   const err = new Error(e?.message ?? String(e));
   err.zh = e?.zh;
   err.code = e?.code ?? 'worker.exception';
+  err.about = e?.about;
   return err;
 }

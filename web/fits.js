@@ -87,16 +87,12 @@ export function scheduleFit(exp, delay = DEBOUNCE_MS) {
   }, delay);
 }
 
-/** Where a fit error belongs: the file, the CAL fields, the options, or the result. */
-// Problems of the data themselves (unreadable, all zero, constant) belong next to the file.
-const DATA_PROBLEM = /^(mwlog|mat|matfile|csv|input|file|samples|tlog)\b|^experiment\.(all_zero|constant|too_few_fields|no_logged_points)$/;
-
+/** Where a fit error belongs, by what the core says it is about: the file, the CAL fields, the options, or the result. */
 function errorBox(exp, e) {
-  const code = String(e.code || '');
   const base = exp === 'g' ? 'acc' : exp;
-  if (DATA_PROBLEM.test(code)) return exp === 'att' ? 'err-att-file' : `err-${base}-file`;
-  if (/(^|\.)(cal|px4|undo|g)(\.|$)|cal_|gravity/.test(code)) return exp === 'att' ? 'err-att-file' : `err-${base}-cal`;
-  if (/^(request|options|lm)\b|init|p_min|p_max|bound|tolerance|iterations/.test(code)) return 'err-options';
+  if (e.about === 'file') return exp === 'att' ? 'err-att-file' : `err-${base}-file`;
+  if (e.about === 'calibration') return exp === 'att' ? 'err-att-file' : `err-${base}-cal`;
+  if (e.about === 'options') return 'err-options';
   if (exp === 'att') return 'err-att-file';
   return `err-${exp}-fit`;
 }
@@ -203,7 +199,7 @@ async function runG(request = state.lastAccRequest) {
     if (gen !== state.gen.g) return;
     setRunning('g', false);
     setStatus('g', e.code === 'cancelled' ? { key: 'res.cancelled' } : null);
-    if (e.code !== 'cancelled') showFitError(attSlot === 'att' && DATA_PROBLEM.test(String(e.code)) ? 'att' : 'g', e);
+    if (e.code !== 'cancelled') showFitError(attSlot === 'att' && e.about === 'file' ? 'att' : 'g', e);
     setStale('g', true);
   }
 }

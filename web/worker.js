@@ -81,6 +81,7 @@ function errorOf(e) {
       en: e.en ? String(e.en) : message,
       zh: e.zh ? String(e.zh) : message,
       code: e.code ? String(e.code) : e.name === 'RangeError' ? 'worker.range' : 'worker.exception',
+      about: e.about,
       params: e.params ?? {},
     };
   }

@@ -10,14 +10,18 @@ use js_sys::Reflect;
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::JsValue;
 
-/// A JavaScript `Error` carrying the Note: `message` (English), `en`, `zh`, `code`, `params`.
+/// A JavaScript `Error` carrying the Note: `message` (English), `en`, `zh`, `code`, `about`,
+/// `params`.
 pub fn note_error(note: &Note) -> JsValue {
     let error = js_sys::Error::new(&note.en);
-    let params = note.params.serialize(&serde_wasm_bindgen::Serializer::json_compatible());
+    let serializer = serde_wasm_bindgen::Serializer::json_compatible();
+    let params = note.params.serialize(&serializer);
+    let about = note.about.serialize(&serializer);
     // Setting a property on a fresh Error cannot fail; ignore the impossible case.
     let _ = Reflect::set(&error, &"en".into(), &note.en.as_str().into());
     let _ = Reflect::set(&error, &"zh".into(), &note.zh.as_str().into());
     let _ = Reflect::set(&error, &"code".into(), &note.code.into());
+    let _ = Reflect::set(&error, &"about".into(), &about.unwrap_or(JsValue::UNDEFINED));
     let _ = Reflect::set(&error, &"params".into(), &params.unwrap_or_else(|_| js_sys::Object::new().into()));
     error.into()
 }

@@ -2,6 +2,12 @@
 // UPDATE_TYPES=1 cargo test -p imucal-exercise-wasm types writes it again.
 
 /**
+ * Which input a message is about, so a surface shows it next to that input rather than
+ * guessing from the code.
+ */
+export type About = "file" | "calibration" | "options" | "fit" | "link" | "exercise";
+
+/**
  * A known mistake, recognised when the answer equals what that mistake gives.
  */
 export type Cause = "sign" | "swapped" | "g_one" | "g_nine" | "gauss" | "not_undone" | "course_sign" | "radians";
@@ -59,6 +65,10 @@ export type Note = {
  * Stable code, e.g. `"mwlog.truncated_record"`.
  */
 code: string, 
+/**
+ * The input the message is about.
+ */
+about: About, 
 /**
  * English.
  */

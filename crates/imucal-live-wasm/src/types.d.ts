@@ -2,6 +2,12 @@
 // UPDATE_TYPES=1 cargo test -p imucal-live-wasm types writes it again.
 
 /**
+ * Which input a message is about, so a surface shows it next to that input rather than
+ * guessing from the code.
+ */
+export type About = "file" | "calibration" | "options" | "fit" | "link" | "exercise";
+
+/**
  * One parameter as the board sent it, decoded.
  */
 export type BoardParam = { 
@@ -220,6 +226,10 @@ export type Note = {
  * Stable code, e.g. `"mwlog.truncated_record"`.
  */
 code: string, 
+/**
+ * The input the message is about.
+ */
+about: About, 
 /**
  * English.
  */

@@ -2,6 +2,12 @@
 // UPDATE_TYPES=1 cargo test -p imucal-wasm types writes it again.
 
 /**
+ * Which input a message is about, so a surface shows it next to that input rather than
+ * guessing from the code.
+ */
+export type About = "file" | "calibration" | "options" | "fit" | "link" | "exercise";
+
+/**
  * The accelerometer calibration of one instance (`CAL_ACC0_*`).
  */
 export type AccCal = { 
@@ -551,6 +557,10 @@ export type Note = {
  * Stable code, e.g. `"mwlog.truncated_record"`.
  */
 code: string, 
+/**
+ * The input the message is about.
+ */
+about: About, 
 /**
  * English.
  */

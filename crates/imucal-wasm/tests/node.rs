@@ -139,6 +139,8 @@ fn errors_carry_english_chinese_and_a_code() {
     cut.truncate(10);
     let err = fit_acc(&cut, JsValue::UNDEFINED, None).unwrap_err();
     assert!(get(&err, "code").as_string().unwrap().starts_with("mwlog."));
+    // Which input it is about, so the page puts it next to the file.
+    assert_eq!(get(&err, "about").as_string().unwrap(), "file");
     // The Note's fields, with the values the sentence quotes.
     assert_eq!(get(&err, "en").as_string(), get(&err, "message").as_string());
     assert_eq!(num(&err, "params.found"), 10.0);

@@ -263,3 +263,23 @@ fn the_course_log_gives_what_the_page_shows() {
     assert_eq!(a.pitch[100], want[100].pitch);
     assert_eq!(a.records, 1501);
 }
+
+#[test]
+fn every_error_says_which_input_it_is_about() {
+    use imucal::lang::{About, Note};
+    let about = |e: &dyn Bilingual| Note::of(e).about;
+    let empty = input::load(b"").unwrap_err();
+    assert_eq!(about(&empty), About::File);
+    // A wrapped error is about what its inner one is about.
+    assert_eq!(about(&ExperimentError::from(empty)), About::File);
+    assert_eq!(about(&ExperimentError::Cancelled), About::Fit);
+    let cal = imucal::px4::Px4Error::Missing { name: "CAL_ACC0_XOFF".into() };
+    assert_eq!(about(&ExperimentError::from(cal)), About::Calibration);
+    let lm = imucal::fit::lm::LmError::BadOption {
+        option: "p_min",
+        problem: imucal::fit::lm::OptionProblem::WrongLength { expected: 6, found: 2 },
+    };
+    assert_eq!(about(&lm), About::Options);
+    let json = serde_json::to_value(Note::of(&input::load(b"").unwrap_err())).unwrap();
+    assert_eq!(json["about"], "file");
+}

@@ -48,7 +48,7 @@ crate::messages! {
             en: "the log has no feature points in rows 4–6: choose detection, or load the logger's 6-field file",
             zh: "日志第 4–6 行没有特征点：请改用自动检测，或载入记录器的 6 字段文件";
         /// A MAVLink recording held no usable IMU message.
-        NoImuMessages { frames: u64 } => "experiment.no_imu_messages",
+        NoImuMessages { frames: u64 } => "experiment.no_imu_messages" about File,
             en: "the recording holds no IMU messages (HIGHRES_IMU, SCALED_IMU, RAW_IMU): {frames} intact frame(s) of other kinds; ask the autopilot for an IMU stream",
             zh: "记录中没有 IMU 消息（HIGHRES_IMU、SCALED_IMU、RAW_IMU），只有 {frames} 个其他类型的完整帧：请让飞控发送 IMU 数据流";
         /// Every value of the log is zero: a sensor that was not logging.

@@ -126,7 +126,7 @@ impl FromStr for ModelKind {
 crate::messages! {
     /// Why a model could not be built.
     #[derive(Debug, Clone, PartialEq)]
-    pub enum ModelError about Fit impl Error {
+    pub enum ModelError about Options impl Error {
         /// The model name is not one of `diag`, `seed`, `sym`.
         UnknownModel {
             /// The name given (at most 32 characters of it).

@@ -94,7 +94,7 @@ crate::messages! {
         NotFinite {
             /// Index of the first bad point.
             index: usize,
-        } => "fit.not_finite" about Options,
+        } => "fit.not_finite" about File,
             en: "point {index} is not a finite number: remove it or fix the log",
             zh: "第 {index} 个点不是有限数：请删除该点或修正日志";
         /// The target norm is not a positive finite number.

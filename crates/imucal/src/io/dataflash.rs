@@ -232,7 +232,7 @@ impl DataFlash<'_> {
 crate::messages! {
     /// Why a DataFlash log cannot be used.
     #[derive(Debug, Clone, PartialEq)]
-    pub enum DataFlashError about Fit impl Error {
+    pub enum DataFlashError about File impl Error {
         NotDataFlash => "dataflash.not_dataflash",
             en: "the file does not start with a DataFlash FMT message (A3 95 80): it is not an ArduPilot log",
             zh: "文件开头不是 DataFlash 的 FMT 消息（A3 95 80）：它不是 ArduPilot 日志";

@@ -92,7 +92,7 @@ pub struct VariableShape {
 crate::messages! {
     /// Why a file of samples cannot be loaded.
     #[derive(Debug, Clone, PartialEq)]
-    pub enum LoadError about Fit impl Error {
+    pub enum LoadError about File impl Error {
         /// The binary logger's reader failed.
         Mwlog(mwlog::MwlogError),
         /// The MAT-file reader failed.
@@ -111,18 +111,18 @@ crate::messages! {
         ReaderNotIncluded {
             /// "PX4 ULog" or "ArduPilot DataFlash".
             format: &'static str,
-        } => "input.reader_not_included" about File,
+        } => "input.reader_not_included",
             en: "{format} logs are read by the lab's second module, which is not loaded here",
             zh: "{format} 日志由实验室的第二个模块读取，此处未载入该模块";
         /// Zero bytes.
-        Empty => "input.empty" about File,
+        Empty => "input.empty",
             en: "the file is empty (0 bytes): choose the log file again, or copy it from the SD card again",
             zh: "文件为空（0 字节）：请重新选择日志文件，或从 SD 卡重新复制";
         /// Binary, but none of the accepted formats.
         Unrecognised {
             /// The first bytes in hex.
             first_bytes: String,
-        } => "input.unrecognised" about File,
+        } => "input.unrecognised",
             en: "the file's format is not recognised (it starts with {first_bytes}); accepted are the \
                 Pixhawk binary logger's .bin (MWLOGV01 or MWLOG), PX4 ULog (.ulg), ArduPilot DataFlash \
                 (.bin), MATLAB .mat (v5/v7) \
@@ -130,14 +130,14 @@ crate::messages! {
             zh: "无法识别文件格式（开头为 {first_bytes}）；支持的格式有 Pixhawk 二进制记录器的 .bin\
                 （MWLOGV01 或 MWLOG）、PX4 ULog（.ulg）、ArduPilot DataFlash（.bin）、MATLAB .mat（v5/v7）以及 3、6 或 9 列（前面可再有一列时间）的文本表格（.csv, .txt）";
         /// UTF-16 text (Excel's "Unicode text"), recognised by its byte-order mark.
-        Utf16Text => "input.utf16_text" about File,
+        Utf16Text => "input.utf16_text",
             en: "the file is UTF-16 text (Excel's \"Unicode text\"); save it as \"CSV UTF-8\" or plain CSV and load that",
             zh: "文件是 UTF-16 文本（Excel 的“Unicode 文本”）；请另存为“CSV UTF-8”或普通 CSV 后再载入";
         /// A MAT-file whose numeric variables are none 3×N, 6×N, N×3 or N×6.
         NoVectorVariable {
             /// The numeric variables found.
             variables: Vec<VariableShape>,
-        } => "input.no_vector_variable" about File,
+        } => "input.no_vector_variable",
             let shapes = |is: &str, sep: &str| {
                 variables.iter().map(|v| format!("{}{is}{}×{}", v.name, v.rows, v.cols)).collect::<Vec<_>>().join(sep)
             };

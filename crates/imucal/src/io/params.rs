@@ -105,7 +105,7 @@ impl From<BTreeMap<String, f64>> for ParamSet {
 crate::messages! {
     /// Why a parameter file cannot be read.
     #[derive(Debug, Clone, PartialEq)]
-    pub enum ParamsError about Fit impl Error {
+    pub enum ParamsError about Calibration impl Error {
         /// A log (one of the formats the input readers recognise) given as a parameter file.
         BinaryLog {
             /// `MWLOGV01`, `MWLOG`, `MAT` or `tlog`.

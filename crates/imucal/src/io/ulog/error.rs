@@ -4,7 +4,7 @@
 crate::messages! {
     /// Why a ULog file cannot be read.
     #[derive(Debug, Clone, PartialEq)]
-    pub enum UlogError about Fit impl Error {
+    pub enum UlogError about File impl Error {
         BadMagic => "ulog.bad_magic",
             en: "the file does not start with ULog's magic bytes (\"ULog\" 01 12 35): it is not a PX4 ULog file; choose the .ulg file from the SD card's log folder",
             zh: "文件开头不是 ULog 的标识字节（\"ULog\" 01 12 35）：它不是 PX4 的 ULog 文件；请从 SD 卡的 log 文件夹选择 .ulg 文件";
@@ -51,7 +51,7 @@ crate::messages! {
 crate::messages! {
     /// What the reader worked around.
     #[derive(Debug, Clone, PartialEq, Eq)]
-    pub enum UlogWarning about Fit impl Error {
+    pub enum UlogWarning about File impl Error {
         CutOff { offset: usize, bytes: usize } => "ulog.cut_off",
             en: "the ULog file ends inside a message at byte {offset} (the last {bytes} bytes were not read): the log was cut off, as when the board loses power; everything before it was read",
             zh: "ULog 文件在第 {offset} 字节处的一条消息中间结束（最后 {bytes} 字节未读取）：日志被截断，如同飞控断电；之前的内容均已读取";
