@@ -124,9 +124,14 @@ macro_rules! params {
 ///
 /// The enum names the [`About`] of its messages; a variant may name another after its code.
 /// The templates are `format!` strings over the variant's fields and over values computed by
-/// `let` lines before them. The quoted values are the fields (each a [`Quote`]) unless
-/// `params { "name" => value, … }` lists them or `params = …` computes them. A variant wrapping another message enum (`Csv(CsvError),`)
-/// delegates all of it to the inner message and gets a `From`.
+/// `let` lines before them. The quoted values are the fields as given (each a [`Quote`])
+/// unless `params { "name" => value, … }` lists them or `params = …` computes them. A
+/// variant wrapping another message enum (`Csv(CsvError),`) delegates all of it to the
+/// inner message and gets a `From`.
+///
+/// A `macro_rules!` is enough: the templates are string literals, so `format!` captures
+/// the fields and `let` values they name at the declaration, and a name that is neither
+/// does not compile.
 ///
 /// ```
 /// imucal::messages! {
