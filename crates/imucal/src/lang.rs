@@ -374,6 +374,23 @@ mod tests {
         assert_eq!(excerpt("abcdef", 3), "abc…");
     }
 
+    crate::messages! {
+        #[derive(Debug)]
+        enum Shadowed about Fit {
+            Counted { count: usize } => "test.counted",
+                let count = count + 1;
+                en: "{count} counted",
+                zh: "已数 {count}";
+        }
+    }
+
+    #[test]
+    fn a_let_changes_the_texts_not_the_quoted_values() {
+        let n = Note::of(&Shadowed::Counted { count: 1 });
+        assert_eq!((n.en.as_str(), n.zh.as_str()), ("2 counted", "已数 2"));
+        assert_eq!(n.params["count"], Value::Number(1.0));
+    }
+
     #[test]
     fn notes_carry_their_quoted_values() {
         let n =
