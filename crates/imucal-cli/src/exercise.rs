@@ -4,8 +4,8 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use crate::messages::CliMessage;
 use imucal::exercise::{self, json::Json, DataSource, Exercise, Grade, StudentData, BUILTIN};
-use imucal::lang::Note;
 
 use crate::args::ExerciseCommand;
 use crate::{chinese, json, read, write, Failure};
@@ -27,28 +27,13 @@ fn load(name: &str) -> Result<Exercise, Failure> {
             if !path.exists() && !name.contains(['/', '\\', '.']) {
                 let ids: Vec<&str> = BUILTIN.iter().map(|(id, _)| *id).collect();
                 let list = ids.join(", ");
-                return Err(Failure(
-                    Note::new(
-                        "cli.unknown_exercise",
-                        format!("{name:?} is neither a built-in exercise ({list}) nor an exercise file"),
-                        format!("{name:?} 既不是内置练习（{list}），也不是练习文件"),
-                    )
-                    .with(imucal::params! {"exercise" => name}),
-                ));
+                return Err(Failure::from(CliMessage::UnknownExercise { exercise: name.to_string(), list }));
             }
             String::from_utf8_lossy(&read(path)?).into_owned()
         }
     };
     let tree: Json = serde_json::from_str(&text).map_err(|e| {
-        let (line, column) = (e.line(), e.column());
-        Failure(
-            Note::new(
-                "exercise.bad_json",
-                format!("the exercise file is not valid JSON (line {line}, column {column}): {e}"),
-                format!("练习文件不是有效的 JSON（第 {line} 行第 {column} 列）：{e}"),
-            )
-            .with(imucal::params! {"line" => line, "column" => column}),
-        )
+        Failure::from(CliMessage::BadJson { line: e.line(), column: e.column(), error: e.to_string() })
     })?;
     Ok(Exercise::from_json(&tree)?)
 }
@@ -86,23 +71,13 @@ fn answers(text: &str, ex: &Exercise) -> Result<Vec<Answers>, Failure> {
     let mut lines = text.lines().filter(|l| !l.trim().is_empty());
     let header: Vec<String> = lines.next().unwrap_or("").split(',').map(cell).collect();
     if header.first().map(String::as_str) != Some("student") {
-        return Err(Failure(Note::new(
-            "cli.answers_header",
-            "the answers file must start with the header student,K_x,… (the quantities' names): its first column is not \"student\"",
-            "答案文件的第一行应为表头 student,K_x,…（各量的名称）：第一列不是 \"student\"",
-        )));
+        return Err(Failure::from(CliMessage::AnswersHeader));
     }
     if let Some(unknown) = header.iter().skip(1).find(|h| ex.quantity(h).is_none()) {
         let names: Vec<&str> = ex.quantities.iter().map(|q| q.name.as_str()).collect();
         let list = names.join(", ");
-        return Err(Failure(
-            Note::new(
-                "cli.answers_column",
-                format!("the answers file has a column {unknown:?}, which the exercise {} does not ask for; its quantities are {list}", ex.id),
-                format!("答案文件中的列 {unknown:?} 不是练习 {} 要求的量；应为 {list}", ex.id),
-            )
-            .with(imucal::params! {"column" => unknown.as_str()}),
-        ));
+        let (column, exercise) = (unknown.clone(), ex.id.clone());
+        return Err(Failure::from(CliMessage::AnswersColumn { column, exercise, list }));
     }
     Ok(lines
         .map(|line| {

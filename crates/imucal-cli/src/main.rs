@@ -44,6 +44,7 @@ pub(crate) fn stdout_failed(e: std::io::Error) -> ! {
 mod args;
 mod exercise;
 mod hint;
+mod messages;
 mod plot;
 mod report;
 mod serve;
@@ -64,6 +65,7 @@ use imucal::io::input;
 use imucal::lang::{Bilingual, Note};
 use imucal::px4::{self, Calibration, Undo};
 use imucal::simulate;
+use messages::CliMessage;
 
 use args::{
     AttitudeArgs, Cli, Command, FitArgs, FitSensor, ModelArg, SensorArg, SimulateArgs, UlogArgs, UndoArg,
@@ -81,12 +83,8 @@ impl<E: Bilingual> From<E> for Failure {
 }
 
 fn io_failure(path: &Path, e: std::io::Error, writing: bool) -> Failure {
-    let p = path.display();
-    Failure(if writing {
-        Note::new("cli.write", format!("cannot write {p}: {e}"), format!("无法写入 {p}：{e}"))
-    } else {
-        Note::new("cli.read", format!("cannot read {p}: {e}"), format!("无法读取 {p}：{e}"))
-    })
+    let (path, error) = (path.display().to_string(), e.to_string());
+    Failure::from(if writing { CliMessage::Write { path, error } } else { CliMessage::Read { path, error } })
 }
 
 pub(crate) fn read(path: &Path) -> Result<Vec<u8>, Failure> {
@@ -116,9 +114,7 @@ fn main() -> ExitCode {
 }
 
 pub(crate) fn json(value: &impl serde::Serialize) -> Result<(), Failure> {
-    let text = serde_json::to_string_pretty(value).map_err(|e| {
-        Failure(Note::new("cli.json", format!("internal error: {e}"), format!("内部错误：{e}")))
-    })?;
+    let text = serde_json::to_string_pretty(value).map_err(json_failure)?;
     outln!("{text}");
     Ok(())
 }
@@ -376,7 +372,7 @@ fn model_kind(model: ModelArg) -> ModelKind {
 }
 
 fn json_failure(e: serde_json::Error) -> Failure {
-    Failure(Note::new("cli.json", format!("internal error: {e}"), format!("内部错误：{e}")))
+    Failure::from(CliMessage::Json { error: e.to_string() })
 }
 
 fn compare_g(args: &FitArgs, attitude: Option<&Path>, course_sign: bool) -> Result<(), Failure> {

@@ -8,8 +8,8 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::messages::CliMessage;
 use imucal::experiment::{Outcome, PointSource};
-use imucal::lang::Note;
 use imucal::Samples;
 use imucal_plot::{
     draw_cloud, draw_index, draw_residuals, draw_series, Area, CharWidths, Cloud, CostHistory, Lang,
@@ -29,8 +29,8 @@ fn svg(
 ) -> Result<(), Failure> {
     let area = Measured::new(SVGBackend::new(path, SIZE), CharWidths).into_drawing_area();
     draw(&area).map_err(|e| {
-        let p = path.display();
-        Failure(Note::new("cli.plot", format!("cannot draw {p}: {e}"), format!("无法绘制 {p}：{}", e.zh())))
+        let path = path.display().to_string();
+        Failure::from(CliMessage::Plot { path, error: e.to_string(), error_zh: e.zh() })
     })
 }
 

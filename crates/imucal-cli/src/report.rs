@@ -11,6 +11,7 @@ use imucal::io::roles;
 use imucal::Samples;
 
 use crate::hint;
+use crate::messages::CliMessage;
 
 /// Above this many points `fit --json` is a summary: the per-point arrays would be most of
 /// its size and of its time (129 MB at 1e6 points); `--per-point FILE.csv` writes them.
@@ -24,13 +25,8 @@ fn printed(outcome: Outcome) -> Outcome {
         return outcome;
     }
     let mut summary = outcome.without_per_point();
-    summary.warnings.push(imucal::Note::new(
-        "calib.per_point_omitted",
-        format!(
-            "{n} points: the JSON holds no per-point arrays above {JSON_POINTS_MAX} points; write them with --per-point FILE.csv"
-        ),
-        format!("共 {n} 个点：超过 {JSON_POINTS_MAX} 个点时 JSON 不含逐点数组；请用 --per-point FILE.csv 输出"),
-    ));
+    let note = CliMessage::PerPointOmitted { points: n, max: JSON_POINTS_MAX };
+    summary.warnings.push(imucal::Note::of(&note));
     summary
 }
 
