@@ -38,14 +38,34 @@ pub fn bilingual(e: &dyn Bilingual) -> JsValue {
 
 /// A value as a plain JavaScript object (maps as objects, integers as numbers).
 pub fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsValue> {
-    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| {
-        js_error("adapter.serialize", &format!("Internal error: {e}"), &format!("内部错误：{e}"))
-    })
+    value
+        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| bilingual(&AdapterMessage::Serialize { error: e.to_string() }))
 }
 
 /// A JavaScript argument as a core type; `what` names the argument in the error.
 pub fn from_js<T: for<'de> Deserialize<'de>>(value: JsValue, what: &str) -> Result<T, JsValue> {
-    serde_wasm_bindgen::from_value(value).map_err(|e| {
-        js_error("adapter.bad_argument", &format!("Bad {what}: {e}"), &format!("{what} 参数有误：{e}"))
-    })
+    serde_wasm_bindgen::from_value(value).map_err(|e| bad_argument(what, e))
+}
+
+/// The error for a JavaScript argument `what` that is not what it should be.
+pub fn bad_argument(what: &str, e: impl std::fmt::Display) -> JsValue {
+    bilingual(&AdapterMessage::BadArgument { what: what.to_string(), error: e.to_string() })
+}
+
+imucal::messages! {
+    /// What goes wrong between a module and JavaScript.
+    #[derive(Debug)]
+    enum AdapterMessage about Fit {
+        /// A result that cannot become a JavaScript value.
+        Serialize { error: String } => "adapter.serialize",
+            en: "Internal error: {error}",
+            zh: "内部错误：{error}",
+            params {};
+        /// An argument that is not what it should be.
+        BadArgument { what: String, error: String } => "adapter.bad_argument",
+            en: "Bad {what}: {error}",
+            zh: "{what} 参数有误：{error}",
+            params {};
+    }
 }

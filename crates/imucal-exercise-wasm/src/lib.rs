@@ -24,17 +24,13 @@
 use std::collections::BTreeMap;
 
 use imucal::exercise::{self as ex, json::Json};
-use imucal_bridge::{bilingual, js_error};
+use imucal_bridge::{bad_argument, bilingual};
 use serde::Serialize;
 use ts_rs::TS;
 use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen(typescript_custom_section)]
 const TYPES: &str = include_str!("types.d.ts");
-
-fn bad_argument(what: &str, e: impl std::fmt::Display) -> JsValue {
-    js_error("adapter.bad_argument", &format!("Bad {what}: {e}"), &format!("{what} 参数有误：{e}"))
-}
 
 /// The exercise as read, the student's data, and the verdicts on their answers.
 #[derive(Debug, Serialize, TS)]
