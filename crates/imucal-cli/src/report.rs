@@ -10,6 +10,9 @@ use imucal::experiment::{
 use imucal::io::roles;
 use imucal::Samples;
 
+use crate::hint;
+use crate::messages::CliMessage;
+
 /// Above this many points `fit --json` is a summary: the per-point arrays would be most of
 /// its size and of its time (129 MB at 1e6 points); `--per-point FILE.csv` writes them.
 pub const JSON_POINTS_MAX: usize = 10_000;
@@ -22,13 +25,8 @@ fn printed(outcome: Outcome) -> Outcome {
         return outcome;
     }
     let mut summary = outcome.without_per_point();
-    summary.warnings.push(imucal::Note::new(
-        "calib.per_point_omitted",
-        format!(
-            "{n} points: the JSON holds no per-point arrays above {JSON_POINTS_MAX} points; write them with --per-point FILE.csv"
-        ),
-        format!("共 {n} 个点：超过 {JSON_POINTS_MAX} 个点时 JSON 不含逐点数组；请用 --per-point FILE.csv 输出"),
-    ));
+    let note = CliMessage::PerPointOmitted { points: n, max: JSON_POINTS_MAX };
+    summary.warnings.push(imucal::Note::of(&note));
     summary
 }
 
@@ -70,8 +68,8 @@ pub fn compare(file: &Path, c: &Comparison, attitude_file: Option<&Path>) {
         c.g1.report.cost_before,
         c.g1.report.cost_after
     );
-    outln!("verdict g = 9.8: {:?}: {}", c.g98.report.verdict.level, c.g98.report.verdict.reason.en);
-    outln!("verdict g = 1:   {:?}: {}", c.g1.report.verdict.level, c.g1.report.verdict.reason.en);
+    outln!("verdict g = 9.8: {:?}: {}", c.g98.report.verdict.level, hint::en(&c.g98.report.verdict.reason));
+    outln!("verdict g = 1:   {:?}: {}", c.g1.report.verdict.level, hint::en(&c.g1.report.verdict.reason));
     if let Some((path, a)) = attitude_file.zip(c.attitude.as_ref()) {
         outln!();
         outln!("attitude of {} ({} records) under both fits:", path.display(), a.g98.records);
@@ -143,15 +141,12 @@ pub fn fit(file: &Path, o: &Outcome, mag: bool) {
         outln!("cost with PX4's own calibration: {c:.6e}");
     }
     outln!("iterations {}, termination: {:?}", r.iterations, r.termination);
-    outln!("verdict: {:?}: {}", r.verdict.level, r.verdict.reason.en);
+    outln!("verdict: {:?}: {}", r.verdict.level, hint::en(&r.verdict.reason));
     for u in &r.unidentifiable {
         outln!("unidentifiable {}: {}", u.parameters.join(", "), u.reason.en);
     }
-    for w in &o.warnings {
-        outln!("warning: {}", w.en);
-    }
-    for w in &r.warnings {
-        outln!("warning: {}", w.en);
+    for w in o.warnings.iter().chain(&r.warnings) {
+        outln!("warning: {}", hint::en(w));
     }
     outln!("\nPX4 parameters (PX4's convention, corrected = (raw − OFF) ∘ SCALE):");
     for (name, value) in &o.px4_params {
@@ -226,7 +221,7 @@ pub fn inspection(file: &Path, i: &Inspection, all: Option<&Samples>) {
         }
     }
     for w in &i.warnings {
-        outln!("  warning: {}", w.en);
+        outln!("  warning: {}", hint::en(w));
     }
 }
 
@@ -251,7 +246,7 @@ pub fn recording(file: &Path, r: &Recording) {
         outln!("  IMU stream    {name} ({cal:?})");
     }
     for w in &r.warnings {
-        outln!("  warning: {}", w.en);
+        outln!("  warning: {}", hint::en(w));
     }
 }
 

@@ -39,54 +39,28 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use serde::Serialize;
 use ts_rs::TS;
 
-use crate::lang::Bilingual;
 
 /// Cluster sizes `m` per decade, log-spaced (each `m` once).
 pub const POINTS_PER_DECADE: usize = 10;
 /// The fewest clusters a point of the curve averages (`n / m ≥ 9`).
 const MIN_CLUSTERS: usize = 9;
 
-/// Why there is no Allan deviation.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum NoiseError {
-    /// Too short for the shortest curve (two cluster sizes of at least nine clusters each).
-    #[error("{samples} samples are too few for an Allan deviation; record at least {needed} (a still period of several minutes)")]
-    TooFew { samples: usize, needed: usize },
-    /// A value is NaN or infinite.
-    #[error("sample {index} is not a finite number; the recording is damaged there")]
-    NotFinite { index: usize },
-    /// The sample rate is not a positive number.
-    #[error("the sample rate {rate_hz} Hz is not a positive number")]
-    BadRate { rate_hz: f64 },
-}
-
-impl Bilingual for NoiseError {
-    fn zh(&self) -> String {
-        match self {
-            NoiseError::TooFew { samples, needed } => {
-                format!("{samples} 个样本太少，无法计算 Allan 方差；请至少记录 {needed} 个（静止数分钟）")
-            }
-            NoiseError::NotFinite { index } => format!("第 {index} 个样本不是有限数；记录在此处已损坏"),
-            NoiseError::BadRate { rate_hz } => format!("采样率 {rate_hz} Hz 不是正数"),
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            NoiseError::TooFew { .. } => "noise.too_few",
-            NoiseError::NotFinite { .. } => "noise.not_finite",
-            NoiseError::BadRate { .. } => "noise.bad_rate",
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            NoiseError::TooFew { samples, needed } => {
-                crate::params! {"samples" => *samples, "needed" => *needed}
-            }
-            NoiseError::NotFinite { index } => crate::params! {"index" => *index},
-            NoiseError::BadRate { rate_hz } => crate::params! {"rate_hz" => *rate_hz},
-        }
+crate::messages! {
+    /// Why there is no Allan deviation.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum NoiseError about File impl Error {
+        /// Too short for the shortest curve (two cluster sizes of at least nine clusters each).
+        TooFew { samples: usize, needed: usize } => "noise.too_few",
+            en: "{samples} samples are too few for an Allan deviation; record at least {needed} (a still period of several minutes)",
+            zh: "{samples} 个样本太少，无法计算 Allan 方差；请至少记录 {needed} 个（静止数分钟）";
+        /// A value is NaN or infinite.
+        NotFinite { index: usize } => "noise.not_finite",
+            en: "sample {index} is not a finite number; the recording is damaged there",
+            zh: "第 {index} 个样本不是有限数；记录在此处已损坏";
+        /// The sample rate is not a positive number.
+        BadRate { rate_hz: f64 } => "noise.bad_rate" about Options,
+            en: "the sample rate {rate_hz} Hz is not a positive number",
+            zh: "采样率 {rate_hz} Hz 不是正数";
     }
 }
 
@@ -283,6 +257,7 @@ fn fit_terms(rows: &[Row], terms: u8) -> Option<([f64; 3], [f64; 3], f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lang::Bilingual;
     use crate::simulate::Rng;
 
     #[cfg(target_arch = "wasm32")]

@@ -227,13 +227,13 @@ fn wrong_sensor_is_named_first_on_the_course_files() {
         "{}",
         v.reason.en
     );
-    assert!(v.reason.en.contains("`calib fit acc`") && v.reason.zh.contains("加速度计"));
+    assert!(v.reason.en.ends_with("fit them as accelerometer data") && v.reason.zh.contains("加速度计"));
     assert_eq!(as_mag.warnings[0].code, "check.mag_looks_like_acc");
     let as_acc = experiment::calibrate_acc(&mag.samples, &Request::default(), &mut no_progress()).unwrap();
     let v = &as_acc.report.verdict;
     assert_eq!((v.level, v.reason.code), (Level::Fail, "check.acc_looks_like_mag"));
     assert!(v.reason.en.starts_with("these look like magnetometer data (mean norm 0.470"), "{}", v.reason.en);
-    assert!(v.reason.en.contains("`calib fit mag`"));
+    assert!(v.reason.en.ends_with("fit them as magnetometer data"));
 }
 
 #[test]
@@ -262,4 +262,24 @@ fn the_course_log_gives_what_the_page_shows() {
     let want = imucal::attitude::attitude(&rotation.samples.vectors(0), &sym.report.error_model(), sign);
     assert_eq!(a.pitch[100], want[100].pitch);
     assert_eq!(a.records, 1501);
+}
+
+#[test]
+fn every_error_says_which_input_it_is_about() {
+    use imucal::lang::{About, Note};
+    let about = |e: &dyn Bilingual| Note::of(e).about;
+    let empty = input::load(b"").unwrap_err();
+    assert_eq!(about(&empty), About::File);
+    // A wrapped error is about what its inner one is about.
+    assert_eq!(about(&ExperimentError::from(empty)), About::File);
+    assert_eq!(about(&ExperimentError::Cancelled), About::Fit);
+    let cal = imucal::px4::Px4Error::Missing { name: "CAL_ACC0_XOFF".into() };
+    assert_eq!(about(&ExperimentError::from(cal)), About::Calibration);
+    let lm = imucal::fit::lm::LmError::BadOption {
+        option: "p_min",
+        problem: imucal::fit::lm::OptionProblem::WrongLength { expected: 6, found: 2 },
+    };
+    assert_eq!(about(&lm), About::Options);
+    let json = serde_json::to_value(Note::of(&input::load(b"").unwrap_err())).unwrap();
+    assert_eq!(json["about"], "file");
 }

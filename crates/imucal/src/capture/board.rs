@@ -10,7 +10,7 @@ use ts_rs::TS;
 
 use crate::io::params::{self, ParamSet, ParamsError, MAV_PARAM_TYPE_REAL32};
 use crate::io::tlog::{self, TlogRead};
-use crate::lang::{Bilingual, Note};
+use crate::lang::Note;
 use crate::mavlink::{DownloadOptions, Message, ParamDownload, ParamEncoding};
 
 /// The parameters found in a recording.
@@ -46,14 +46,7 @@ pub fn recording_params(read: &TlogRead) -> Option<RecordingParams> {
     let mut warnings = Vec::new();
     for p in download.params() {
         if !p.value.is_finite() {
-            warnings.push(
-                Note::new(
-                    "board.not_a_number",
-                    format!("{} is not a number in the recording ({}); it is left out", p.name, p.value),
-                    format!("记录中的 {} 不是数值（{}）；已略去", p.name, p.value),
-                )
-                .with(crate::params! {"name" => p.name.as_str()}),
-            );
+            warnings.push(Note::of(&RecordingNote::NotANumber { name: p.name.clone(), value: p.value }));
             continue;
         }
         let mav_type = if (1..=10).contains(&p.param_type) { p.param_type } else { MAV_PARAM_TYPE_REAL32 };
@@ -63,22 +56,8 @@ pub fn recording_params(read: &TlogRead) -> Option<RecordingParams> {
     let missing = download.missing();
     if let (Some(count), false) = (progress.count, missing.is_empty()) {
         let list: Vec<String> = missing.iter().take(20).map(u16::to_string).collect();
-        let list = list.join(", ") + if missing.len() > 20 { ", …" } else { "" };
-        warnings.push(
-            Note::new(
-                "board.incomplete",
-                format!(
-                    "the recording holds {} of the board's {count} parameters (missing indices {list}): \
-                     the values it has are used",
-                    progress.received
-                ),
-                format!(
-                    "记录中只有飞控 {count} 个参数中的 {} 个（缺少索引 {list}）：使用已有的数值",
-                    progress.received
-                ),
-            )
-            .with(crate::params! {"received" => progress.received, "count" => u64::from(count)}),
-        );
+        let missing = list.join(", ") + if missing.len() > 20 { ", …" } else { "" };
+        warnings.push(Note::of(&RecordingNote::Incomplete { received: progress.received, count, missing }));
     }
     Some(RecordingParams {
         params: set,
@@ -91,46 +70,21 @@ pub fn recording_params(read: &TlogRead) -> Option<RecordingParams> {
     })
 }
 
-/// Why no parameters could be read.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum BoardParamsError {
-    /// A MAVLink recording without a single PARAM_VALUE.
-    #[error(
-        "the recording holds {frames} MAVLink frames but no PARAM_VALUE: record the link while \
-         QGroundControl or the lab reads the board's parameters, or give a .params file"
-    )]
-    NoParamValues {
-        /// Good frames in it.
-        frames: u64,
-    },
-    /// Neither a recording nor a parameter file.
-    #[error(transparent)]
-    Params(#[from] ParamsError),
-}
-
-impl Bilingual for BoardParamsError {
-    fn zh(&self) -> String {
-        match self {
-            BoardParamsError::NoParamValues { frames } => format!(
-                "该记录有 {frames} 个 MAVLink 帧，但没有 PARAM_VALUE：请在 QGroundControl 或本实验读取飞控参数时记录链路，\
-                 或给出 .params 文件"
-            ),
-            BoardParamsError::Params(e) => e.zh(),
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            BoardParamsError::NoParamValues { .. } => "board.no_param_values",
-            BoardParamsError::Params(e) => e.code(),
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            BoardParamsError::NoParamValues { frames } => crate::params! {"frames" => *frames},
-            BoardParamsError::Params(e) => e.params(),
-        }
+crate::messages! {
+    /// Why no parameters could be read.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum BoardParamsError about Link impl Error {
+        /// A MAVLink recording without a single PARAM_VALUE.
+        NoParamValues {
+            /// Good frames in it.
+            frames: u64,
+        } => "board.no_param_values",
+            en: "the recording holds {frames} MAVLink frames but no PARAM_VALUE: record the link while \
+                QGroundControl or the lab reads the board's parameters, or give a .params file",
+            zh: "该记录有 {frames} 个 MAVLink 帧，但没有 PARAM_VALUE：请在 QGroundControl 或本实验读取飞控参数时记录链路，\
+                或给出 .params 文件";
+        /// Neither a recording nor a parameter file.
+        Params(ParamsError),
     }
 }
 
@@ -158,9 +112,30 @@ pub fn read_param_file(bytes: &[u8]) -> Result<RecordingParams, BoardParamsError
     }
 }
 
+crate::messages! {
+    /// What was wrong with the parameters of a recording.
+    #[derive(Debug, Clone, PartialEq)]
+    enum RecordingNote about Link {
+        /// A parameter whose value is NaN or infinite.
+        NotANumber { name: String, value: f64 } => "board.not_a_number",
+            en: "{name} is not a number in the recording ({value}); it is left out",
+            zh: "记录中的 {name} 不是数值（{value}）；已略去",
+            params { "name" => name.as_str() };
+        /// Some of the board's parameters are not in the recording; `missing` lists the
+        /// first indices.
+        Incomplete { received: usize, count: u16, missing: String } => "board.incomplete",
+            let (received, list) = (received, missing);
+            en: "the recording holds {received} of the board's {count} parameters (missing indices {list}): \
+                the values it has are used",
+            zh: "记录中只有飞控 {count} 个参数中的 {received} 个（缺少索引 {list}）：使用已有的数值",
+            params { "received" => *received, "count" => *count };
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lang::Bilingual;
     use crate::mavlink::{Encoder, Heartbeat, ParamId, ParamType, ParamValue};
 
     #[cfg(target_arch = "wasm32")]

@@ -12,7 +12,7 @@
 use serde::Serialize;
 use ts_rs::TS;
 
-use crate::lang::{Bilingual, Note};
+use crate::lang::Note;
 use crate::mavlink::param::ParamValueError;
 use crate::mavlink::{
     BoardParam, DownloadOptions, DownloadState, Frame, Message, ParamDownload, ParamEncoding, ParamType,
@@ -45,45 +45,20 @@ pub struct PlanRow {
     pub param_type: u8,
 }
 
-/// Why a write cannot be made.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum BoardError {
-    /// The board has not reported this parameter (its list is not read yet, or it has none).
-    #[error("the board has not reported {name}; read its parameters first (connect, and wait for the list)")]
-    Unknown { name: String },
-    /// A write is still running.
-    #[error("a write to the board is still running; wait for it to end")]
-    Busy,
-    /// The value cannot travel as its type.
-    #[error(transparent)]
-    Value(#[from] ParamValueError),
-}
-
-impl Bilingual for BoardError {
-    fn zh(&self) -> String {
-        match self {
-            BoardError::Unknown { name } => {
-                format!("飞控尚未报告 {name}；请先读取其参数（连接并等待参数列表）")
-            }
-            BoardError::Busy => "正在向飞控写入；请等待其结束".into(),
-            BoardError::Value(e) => e.zh(),
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            BoardError::Unknown { .. } => "board.unknown_param",
-            BoardError::Busy => "board.busy",
-            BoardError::Value(e) => e.code(),
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            BoardError::Unknown { name } => crate::params! {"name" => name.as_str()},
-            BoardError::Busy => crate::lang::Params::new(),
-            BoardError::Value(e) => e.params(),
-        }
+crate::messages! {
+    /// Why a write cannot be made.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum BoardError about Link impl Error {
+        /// The board has not reported this parameter (its list is not read yet, or it has none).
+        Unknown { name: String } => "board.unknown_param",
+            en: "the board has not reported {name}; read its parameters first (connect, and wait for the list)",
+            zh: "飞控尚未报告 {name}；请先读取其参数（连接并等待参数列表）";
+        /// A write is still running.
+        Busy => "board.busy",
+            en: "a write to the board is still running; wait for it to end",
+            zh: "正在向飞控写入；请等待其结束";
+        /// The value cannot travel as its type.
+        Value(ParamValueError),
     }
 }
 
@@ -240,21 +215,10 @@ impl BoardLink {
         let state = self.download.state();
         let progress = self.download.progress();
         let note = match &state {
-            DownloadState::NoAnswer => Note::new(
-                "board.no_answer",
-                "the board did not answer the parameter requests (3 tries): the capture works, but its CAL values must be typed in tab 1 or 3 (from QGroundControl's parameter list)",
-                "飞控没有回应参数请求（已尝试 3 次）：采集照常进行，但 CAL 参数需要在第 1 或第 3 页手动输入（取自 QGroundControl 的参数列表）",
-            ),
-            DownloadState::Incomplete { missing } => Note::new(
-                "board.params_incomplete",
-                format!(
-                    "{}; {} did not arrive after 3 requests each: check the CAL values beside the fit",
-                    progress.note().en,
-                    missing.len()
-                ),
-                format!("{}；另有 {} 个参数请求 3 次仍未收到：请核对拟合旁的 CAL 参数", progress.note().zh, missing.len()),
-            )
-            .with(crate::params! {"missing" => missing.len()}),
+            DownloadState::NoAnswer => Note::of(&LinkNote::NoAnswer),
+            DownloadState::Incomplete { missing } => {
+                Note::of(&LinkNote::ParamsIncomplete { progress: progress.note(), missing: missing.len() })
+            }
             _ => progress.note(),
         };
         BoardStatus {
@@ -266,5 +230,22 @@ impl BoardLink {
             applied: self.applied.clone(),
             write: self.write.as_ref().map(ParamWrite::report),
         }
+    }
+}
+
+crate::messages! {
+    /// How the board's parameters arrived.
+    #[derive(Debug, Clone, PartialEq)]
+    enum LinkNote about Link {
+        /// No answer to the parameter requests.
+        NoAnswer => "board.no_answer",
+            en: "the board did not answer the parameter requests (3 tries): the capture works, but its CAL values must be typed in tab 1 or 3 (from QGroundControl's parameter list)",
+            zh: "飞控没有回应参数请求（已尝试 3 次）：采集照常进行，但 CAL 参数需要在第 1 或第 3 页手动输入（取自 QGroundControl 的参数列表）";
+        /// The download's `progress`, and `missing` parameters that never came.
+        ParamsIncomplete { progress: Note, missing: usize } => "board.params_incomplete",
+            let (progress_en, progress_zh) = (&progress.en, &progress.zh);
+            en: "{progress_en}; {missing} did not arrive after 3 requests each: check the CAL values beside the fit",
+            zh: "{progress_zh}；另有 {missing} 个参数请求 3 次仍未收到：请核对拟合旁的 CAL 参数",
+            params { "missing" => *missing };
     }
 }

@@ -22,7 +22,6 @@ use serde::Serialize;
 use ts_rs::TS;
 
 use crate::fit::lm::{self, LeastSquares, LmError, LmOptions, Normal, Termination};
-use crate::lang::Bilingual;
 
 /// The fewest turns that determine 12 parameters with three residuals each, and some to
 /// spare (imu_tk asks for at least 12 poses, so 11 turns).
@@ -81,61 +80,31 @@ impl GyroModel {
     }
 }
 
-/// Why the gyroscope cannot be fitted.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum GyroError {
-    #[error("{turns} turns between still poses are too few to calibrate the gyroscope; record at least {needed} (hold, turn, hold, …)")]
-    TooFewTurns { turns: usize, needed: usize },
-    #[error("turn {turn} holds a rate or a direction that is not a finite number")]
-    NotFinite { turn: usize },
-    #[error("the sample rate {rate_hz} Hz is not a positive number")]
-    BadRate { rate_hz: f64 },
-    #[error("the recording has no gyroscope: {fields} fields, where the accelerometer and the gyroscope need 6 (or give the gyroscope's own table)")]
-    NoGyroscope { fields: usize },
-    #[error("the recording has no timestamps, so its sample rate is unknown; give the rate")]
-    NoRate,
-    #[error("{0}")]
-    Lm(#[from] LmError),
-}
-
-impl Bilingual for GyroError {
-    fn zh(&self) -> String {
-        match self {
-            GyroError::TooFewTurns { turns, needed } => {
-                format!("静止姿态之间只有 {turns} 次转动，不足以标定陀螺仪；请至少记录 {needed} 次（静止、转动、静止……）")
-            }
-            GyroError::NotFinite { turn } => format!("第 {turn} 次转动含有非有限数的角速度或方向"),
-            GyroError::BadRate { rate_hz } => format!("采样率 {rate_hz} Hz 不是正数"),
-            GyroError::NoGyroscope { fields } => {
-                format!("记录中没有陀螺仪：只有 {fields} 个字段，加速度计和陀螺仪共需 6 个（或另给陀螺仪的数据表）")
-            }
-            GyroError::NoRate => "记录没有时间戳，采样率未知；请给出采样率".to_string(),
-            GyroError::Lm(e) => e.zh(),
-        }
-    }
-
-    fn code(&self) -> &'static str {
-        match self {
-            GyroError::TooFewTurns { .. } => "gyro.too_few_turns",
-            GyroError::NotFinite { .. } => "gyro.not_finite",
-            GyroError::BadRate { .. } => "gyro.bad_rate",
-            GyroError::NoGyroscope { .. } => "gyro.no_gyroscope",
-            GyroError::NoRate => "gyro.no_rate",
-            GyroError::Lm(e) => e.code(),
-        }
-    }
-
-    fn params(&self) -> crate::lang::Params {
-        match self {
-            GyroError::TooFewTurns { turns, needed } => {
-                crate::params! {"turns" => *turns, "needed" => *needed}
-            }
-            GyroError::NotFinite { turn } => crate::params! {"turn" => *turn},
-            GyroError::BadRate { rate_hz } => crate::params! {"rate_hz" => *rate_hz},
-            GyroError::NoGyroscope { fields } => crate::params! {"fields" => *fields},
-            GyroError::NoRate => crate::params! {},
-            GyroError::Lm(e) => e.params(),
-        }
+crate::messages! {
+    /// Why the gyroscope cannot be fitted.
+    #[derive(Debug, Clone, PartialEq)]
+    pub enum GyroError about File impl Error {
+        /// Too few turns between still poses for the parameters.
+        TooFewTurns { turns: usize, needed: usize } => "gyro.too_few_turns",
+            en: "{turns} turns between still poses are too few to calibrate the gyroscope; record at least {needed} (hold, turn, hold, …)",
+            zh: "静止姿态之间只有 {turns} 次转动，不足以标定陀螺仪；请至少记录 {needed} 次（静止、转动、静止……）";
+        /// A rate or a direction is NaN or infinite.
+        NotFinite { turn: usize } => "gyro.not_finite",
+            en: "turn {turn} holds a rate or a direction that is not a finite number",
+            zh: "第 {turn} 次转动含有非有限数的角速度或方向";
+        /// The sample rate is not a positive number.
+        BadRate { rate_hz: f64 } => "gyro.bad_rate" about Options,
+            en: "the sample rate {rate_hz} Hz is not a positive number",
+            zh: "采样率 {rate_hz} Hz 不是正数";
+        /// A table without the gyroscope's three fields.
+        NoGyroscope { fields: usize } => "gyro.no_gyroscope",
+            en: "the recording has no gyroscope: {fields} fields, where the accelerometer and the gyroscope need 6 (or give the gyroscope's own table)",
+            zh: "记录中没有陀螺仪：只有 {fields} 个字段，加速度计和陀螺仪共需 6 个（或另给陀螺仪的数据表）";
+        /// No timestamps and no rate given.
+        NoRate => "gyro.no_rate" about Options,
+            en: "the recording has no timestamps, so its sample rate is unknown; give the rate",
+            zh: "记录没有时间戳，采样率未知；请给出采样率";
+        Lm(LmError),
     }
 }
 
@@ -321,6 +290,7 @@ fn rk4_step(q: &Vector4<f64>, w0: &Vector3<f64>, w1: &Vector3<f64>, dt: f64) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lang::Bilingual;
     use crate::simulate::{gyro_truth as truth, Rng};
     use nalgebra::{Rotation3, Unit};
 
