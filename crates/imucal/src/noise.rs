@@ -39,7 +39,6 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use serde::Serialize;
 use ts_rs::TS;
 
-
 /// Cluster sizes `m` per decade, log-spaced (each `m` once).
 pub const POINTS_PER_DECADE: usize = 10;
 /// The fewest clusters a point of the curve averages (`n / m ≥ 9`).
