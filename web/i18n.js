@@ -104,6 +104,8 @@ export const dict = {
   },
   'hdr.yes': { en: 'yes', zh: '有' },
   'hdr.no': { en: 'no', zh: '无' },
+  'hint.mag_tab': { en: 'use tab 3, the magnetometer', zh: '请使用第 3 页：磁力计' },
+  'hint.acc_tab': { en: 'use tab 1, the accelerometer', zh: '请使用第 1 页：加速度计' },
   'kind.acc': { en: 'accelerometer', zh: '加速度计' },
   'kind.mag': { en: 'magnetometer', zh: '磁力计' },
   'kind.points': { en: 'a set of points', zh: '点集' },
@@ -187,13 +189,26 @@ export function t(key, vars) {
 
 /**
  * Picks the current language from a bilingual message {en, zh} (as the core reports them).
- * @param {{en?: string, zh?: string} | string | null | undefined} msg
+ * @param {{en?: string, zh?: string, code?: string} | string | null | undefined} msg
  */
 export function pick(msg) {
   if (msg == null) return '';
   if (typeof msg === 'string') return msg;
-  return (current === 'zh' ? msg.zh : msg.en) || msg.en || msg.zh || '';
+  const text = (current === 'zh' ? msg.zh : msg.en) || msg.en || msg.zh || '';
+  const hint = msg.code ? PAGE_HINTS[msg.code] : undefined;
+  if (!hint) return text;
+  return current === 'zh' ? `${text}（${t(hint)}）` : `${text} (${t(hint)})`;
 }
+
+/**
+ * What the page adds to a core message that asks for another sensor: the core names no
+ * surface, so the page says which tab (as calib says which command).
+ * @type {Record<string, string>}
+ */
+const PAGE_HINTS = {
+  'check.acc_looks_like_mag': 'hint.mag_tab',
+  'check.mag_looks_like_acc': 'hint.acc_tab',
+};
 
 /** A bilingual message {en, zh} from a dictionary key, to be stored and re-rendered later. */
 export function both(key, vars) {

@@ -152,6 +152,7 @@ labTest('#11 MagRaw.mat in the accelerometer tab: the verdict first says these l
   });
   const first = firstSentence(verdict);
   assert.match(first, /look like magnetometer data/i, `the verdict's first sentence names the likely cause: "${verdict}"`);
+  assert.match(verdict, /use tab 3, the magnetometer/, `the page says which tab, where calib names its command: "${verdict}"`);
   const r = calibRun(['fit', 'acc', coursePath('MagRaw.mat'), '--json']);
   assert.equal(r.status, 0, r.stderr);
   const ref = en(JSON.parse(r.stdout).report.verdict.reason);

@@ -113,6 +113,7 @@ labTest('#11 AccRaw.mat in the magnetometer tab: the verdict first says these lo
     return v.textContent.slice(strong.length).trim();
   });
   assert.match(firstSentence(verdict), /look like accelerometer data/i, `the verdict's first sentence names the likely cause: "${verdict}"`);
+  assert.match(verdict, /use tab 1, the accelerometer/, `the page says which tab, where calib names its command: "${verdict}"`);
   const r = calibRun(['fit', 'mag', coursePath('AccRaw.mat'), '--json']);
   assert.equal(r.status, 0, r.stderr);
   const ref = en(JSON.parse(r.stdout).report.verdict.reason);
