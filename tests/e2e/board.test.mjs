@@ -236,7 +236,7 @@ labTest('a board that never answers: a clear message after the bounded tries, an
     await page.waitForFunction(() => document.getElementById('board-progress').dataset.state === 'no_answer', null, { timeout: 20000, polling: 50 });
     const msg = await text(page, '#board-progress');
     assert.match(msg, /did not answer/);
-    assert.match(msg, /must be typed/);
+    assert.match(msg, /must be entered by hand/);
     await page.waitForFunction(() => Number(document.getElementById('live-count').dataset.n || 0) >= 2, null, { timeout: 60000, polling: 50 });
     assert.match(await text(page, '#board-write-why'), /sent no parameters/);
     assert.ok(await page.$eval('#board-write', (b) => b.disabled), 'nothing can be written to it');

@@ -239,8 +239,8 @@ crate::messages! {
     enum LinkNote about Link {
         /// No answer to the parameter requests.
         NoAnswer => "board.no_answer",
-            en: "the board did not answer the parameter requests (3 tries): the capture works, but its CAL values must be typed in tab 1 or 3 (from QGroundControl's parameter list)",
-            zh: "飞控没有回应参数请求（已尝试 3 次）：采集照常进行，但 CAL 参数需要在第 1 或第 3 页手动输入（取自 QGroundControl 的参数列表）";
+            en: "the board did not answer the parameter requests (3 tries): the capture works, but its CAL values must be entered by hand (from QGroundControl's parameter list)",
+            zh: "飞控没有回应参数请求（已尝试 3 次）：采集照常进行，但 CAL 参数需要手动输入（取自 QGroundControl 的参数列表）";
         /// The download's `progress`, and `missing` parameters that never came.
         ParamsIncomplete { progress: Note, missing: usize } => "board.params_incomplete",
             let (progress_en, progress_zh) = (&progress.en, &progress.zh);

@@ -111,9 +111,9 @@ crate::messages! {
             /// `MWLOGV01`, `MWLOG`, `MAT` or `tlog`.
             format: &'static str,
         } => "params.binary_log",
-            en: "this is a binary log ({format}), not a .params file: drop it on the log input / pass it as FILE; \
+            en: "this is a binary log ({format}), not a .params file: load it as the log; \
                 the CAL_* values come from a QGroundControl .params file",
-            zh: "这是二进制日志（{format}），不是 .params 文件：请把它放到日志输入处 / 作为 FILE 传入；\
+            zh: "这是二进制日志（{format}），不是 .params 文件：请把它作为日志载入；\
                 CAL_* 数值来自 QGroundControl 的 .params 文件";
         /// Binary data that is no log the lab knows either.
         NotText => "params.not_text",
