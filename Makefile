@@ -142,6 +142,7 @@ fixtures:
 	python3 crates/imucal/tests/fixtures/gen_ulog.py
 	python3 crates/imucal/tests/fixtures/gen_dataflash.py
 	python3 crates/imucal/tests/fixtures/gen_mat_reference.py
+	python3 crates/imucal/tests/fixtures/gen_allan.py
 	python3 crates/imucal/tests/fixtures/gen_mwlog_fixtures.py
 	python3 crates/imucal/tests/fixtures/catalogue/gen_catalogue.py
 	python3 crates/imucal/tests/fixtures/fuzz/gen_fuzz_fixtures.py
