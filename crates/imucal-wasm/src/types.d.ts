@@ -521,6 +521,16 @@ accepted: boolean, };
 export type JacobianChoice = "analytic" | "finite_difference";
 
 /**
+ * What a fit is compared with for a simulated sample: the [`Truth`]'s `K`, `b` and
+ * magnitude (a whole `Truth` reads as one, its other fields ignored).
+ */
+export type KnownAnswer = { scale: [number, number, number], bias: [number, number, number], 
+/**
+ * `‖v‖`: g (m/s²) or the field strength (gauss).
+ */
+magnitude: number, };
+
+/**
  * Overall judgement.
  */
 export type Level = "pass" | "warn" | "fail";
@@ -698,7 +708,7 @@ per_point_max: number | null,
  * A simulated sample's known answer: the outcome then holds the fit beside it
  * ([`Outcome::truth`](crate::experiment::Outcome::truth)).
  */
-truth: Truth | null, };
+truth: KnownAnswer | null, };
 
 /**
  * What a field, or a group of three, holds.

@@ -51,7 +51,7 @@ pub use outcome::{per_point_csv, signal_problem, ExperimentError, Outcome, PerPo
 pub use recording::{
     capture_bytes, capture_recording, read_recording, sample, CaptureSummary, Recording, Sample,
 };
-pub use request::{JacobianChoice, PointSource, Request};
+pub use request::{JacobianChoice, KnownAnswer, PointSource, Request};
 
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]

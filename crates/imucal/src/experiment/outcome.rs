@@ -10,6 +10,7 @@ use serde::Serialize;
 
 use crate::capture::CaptureError;
 use crate::experiment::fields::{FieldChoice, FieldsError};
+use crate::experiment::request::KnownAnswer;
 use crate::experiment::request::PointSource;
 use crate::fit::lm::Iteration;
 use crate::fit::model::ErrorModel;
@@ -20,7 +21,7 @@ use crate::lang::Note;
 use crate::par;
 use crate::px4::Px4Error;
 use crate::samples::Samples;
-use crate::simulate::{SimulateError, Truth};
+use crate::simulate::SimulateError;
 
 crate::messages! {
     /// Why an experiment could not run. Poor data that can still be fitted is in the report.
@@ -142,7 +143,7 @@ pub struct TruthComparison {
 
 impl Outcome {
     /// This outcome's `K` and `b` beside `truth` ([`TruthComparison`]).
-    pub fn against(&self, truth: &Truth) -> TruthComparison {
+    pub fn against(&self, truth: &KnownAnswer) -> TruthComparison {
         let r = &self.report;
         let (bias_unit, rescale, bias_fitted) = match (self.mean_norm, self.bias_gauss) {
             (Some(mean_norm), Some(bias_gauss)) => {

@@ -40,6 +40,22 @@ pub enum JacobianChoice {
     FiniteDifference,
 }
 
+/// What a fit is compared with for a simulated sample: the [`Truth`]'s `K`, `b` and
+/// magnitude (a whole `Truth` reads as one, its other fields ignored).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
+pub struct KnownAnswer {
+    pub scale: [f64; 3],
+    pub bias: [f64; 3],
+    /// `‖v‖`: g (m/s²) or the field strength (gauss).
+    pub magnitude: f64,
+}
+
+impl From<&Truth> for KnownAnswer {
+    fn from(t: &Truth) -> Self {
+        KnownAnswer { scale: t.scale, bias: t.bias, magnitude: t.magnitude }
+    }
+}
+
 /// What the student set on the page, or the teacher on the command line.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
 #[serde(default)]
@@ -82,7 +98,7 @@ pub struct Request {
     pub per_point_max: Option<usize>,
     /// A simulated sample's known answer: the outcome then holds the fit beside it
     /// ([`Outcome::truth`](crate::experiment::Outcome::truth)).
-    pub truth: Option<Truth>,
+    pub truth: Option<KnownAnswer>,
 }
 
 impl Default for Request {

@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 use super::*;
 use crate::experiment::checks::distinct_poses;
 use crate::experiment::file::Experiment;
+use crate::experiment::request::KnownAnswer;
 use crate::fit::{Level, Start};
 use crate::samples::Samples;
 
@@ -191,13 +192,13 @@ fn a_summary_is_the_same_fit_without_its_per_point_vectors() {
 fn a_sample_fitted_with_its_truth_is_compared_in_the_truths_units() {
     for mag in [false, true] {
         let sample = crate::experiment::sample(mag, 7).unwrap();
-        // The truth crosses from the page as JSON and back.
+        // The page sends back the whole truth it was given; the request reads its answer.
         let json = serde_json::to_string(&sample.truth).unwrap();
-        let truth: crate::simulate::Truth = serde_json::from_str(&json).unwrap();
-        assert_eq!(truth, sample.truth);
+        let truth: KnownAnswer = serde_json::from_str(&json).unwrap();
+        assert_eq!(truth, KnownAnswer::from(&sample.truth));
         let loaded = crate::io::input::load(&sample.bytes).unwrap();
         let request =
-            Request { cal: truth.cal.calibration(), truth: Some(truth.clone()), ..Request::default() };
+            Request { cal: sample.truth.cal.calibration(), truth: Some(truth), ..Request::default() };
         let run = |request: &Request| {
             let progress = &mut |_: &crate::fit::lm::Iteration| ControlFlow::Continue(());
             if mag {

@@ -3,7 +3,7 @@
 //! vectors for a truth in random directions.
 
 use nalgebra::{Matrix3, Vector3};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use ts_rs::TS;
 
 use crate::capture::{CaptureError, FeaturePoint};
@@ -68,23 +68,8 @@ impl Serialize for Px4Cal {
     }
 }
 
-impl<'de> Deserialize<'de> for Px4Cal {
-    /// The parameters by name, back: the page sends a sample's truth with the fit it asks for.
-    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        let params = std::collections::BTreeMap::<String, f64>::deserialize(deserializer)?;
-        let cal = crate::px4::Calibration::from_params(&params).map_err(serde::de::Error::custom)?;
-        match (cal.acc, cal.mag) {
-            (Some(acc), None) => Ok(Px4Cal::Acc(acc)),
-            (None, Some(mag)) => Ok(Px4Cal::Mag(mag)),
-            _ => Err(serde::de::Error::custom(
-                "a truth's calibration is one sensor's CAL_ACC0_* or CAL_MAG0_*",
-            )),
-        }
-    }
-}
-
 /// The known answer of a simulation.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, TS)]
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Truth {
     /// Diagonal of `K`.
     pub scale: [f64; 3],
