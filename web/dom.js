@@ -5,16 +5,8 @@
 import { pick } from './i18n.js';
 import { state } from './state.js';
 
-/**
- * A message in both languages, as the page keeps it to show again after a language switch.
- * @typedef {{en: string, zh: string}} Bilingual
- */
-
-/**
- * An error carrying the page's message shape (a Note's fields): the worker's, and the
- * module's own (its errors are Notes with `message`).
- * @typedef {Error & {en?: string, zh?: string, code?: string, about?: import('./pkg/imucal_wasm.js').About, params?: Record<string, unknown>}} NoteError
- */
+/** @typedef {import('./types.js').Bilingual} Bilingual */
+/** @typedef {import('./types.js').NoteError} NoteError */
 
 /**
  * The element with this id. Typed loosely: each caller knows which element its id names

@@ -4,56 +4,10 @@
 // dropped without the worker ever seeing it. Cancelling the running call terminates the
 // worker and starts a fresh one, which gets every kept file again.
 
-/** @typedef {import('./pkg/imucal_wasm.js').Outcome} Outcome */
-/** @typedef {import('./pkg/imucal_wasm.js').Comparison} Comparison */
-/** @typedef {import('./pkg/imucal_wasm.js').Inspection} Inspection */
-/** @typedef {import('./pkg/imucal_wasm.js').Truth} Truth */
-/** @typedef {import('./dom.js').NoteError} NoteError */
+/** @typedef {import('./types.js').NoteError} NoteError */
 
-// The worker's replies (the protocol at the top of worker.js), declared once here.
-
-/**
- * The figures' data of a fit: copies of its per-point arrays, and its clouds thinned.
- * @typedef {object} FitPlot
- * @property {Float64Array} [residualsBefore]
- * @property {Float64Array} [residualsAfter]
- * @property {Float64Array} [residualsPx4]
- * @property {Float64Array} costs cost per LM iteration
- * @property {Float64Array} pointsBefore
- * @property {Float64Array} pointsAfter
- */
-
-/**
- * A fit (fitAcc, fitMag). `full` false: `result` came without its per-point arrays, and
- * exports come from the copy the worker keeps for job `jobId`.
- * @typedef {{result: Outcome, plot: FitPlot, full: boolean, jobId: number}} FitReply
- */
-
-/**
- * The analysis experiment (compareG): the module's Comparison, each fit with its plot.
- * @typedef {Pick<Comparison, 'g98' | 'g1' | 'scale_ratio' | 'bias_difference' | 'attitude'> & {plot98: FitPlot, plot1: FitPlot, full: boolean}} CompareReply
- */
-
-/**
- * A simulated sample: the recording and its known answer.
- * @typedef {{bytes: ArrayBuffer, truth: Truth}} SimulateReply
- */
-
-/**
- * One LM iteration of a running fit.
- * @typedef {{iteration: number, cost: number, lambda: number}} Progress
- */
-
-/**
- * Each operation's reply, by `op`.
- * @typedef {object} Replies
- * @property {Inspection} inspect
- * @property {FitReply} fitAcc
- * @property {FitReply} fitMag
- * @property {CompareReply} compareG
- * @property {SimulateReply} simulate
- * @property {string} export the text of the export
- */
+/** @typedef {import('./types.js').Progress} Progress */
+/** @typedef {import('./types.js').Replies} Replies */
 
 export class Engine {
   constructor(url) {

@@ -1,20 +1,9 @@
 // @ts-check
 // The page's side of the service worker (web/sw.js, registered as the sw.js beside
-// index.html so that it controls the page itself).
-//
-// On a first visit nothing controls the page: main.js calls takeOver() as it starts, which
-// registers the service worker, and waits for it before it loads the calibration module.
-// By then the page has its scripts, so the install takes them (and index.html, the style
-// sheet) from the HTTP cache, fetches what the page has not loaded yet (the module, the
-// worker's script) and takes over the page; the page's and the module worker's requests for
-// the module are then answered from its cache. Each file crosses the network once, where
-// loading the module first made the page, the worker and the install fetch it each.
-// Without a service worker (none in this browser, a file:// page, an install that fails)
-// the page goes on from the network.
-//
-// On a later visit the service worker already answers; once the lab is ready, laterVisit()
-// checks for a new build and asks for the files a first visit leaves out (the capture
-// tab's, the exercise's: 'cache-later').
+// index.html so that it controls the page itself). On a first visit main.js calls
+// takeOver() before it loads the module, so the install takes the page's files from the
+// HTTP cache and each file crosses the network once (docs/page.md, "Offline"); on a later
+// visit laterVisit() checks for a new build and asks for the files a first visit leaves out.
 
 const sw = 'serviceWorker' in navigator && /^https?:$/.test(location.protocol) ? navigator.serviceWorker : null;
 const returning = Boolean(sw?.controller);

@@ -5,44 +5,19 @@
 // canvas shows (to draw it again), engine.js the worker's queue inside the Engine, form.js
 // the core's default request (it never changes).
 
-/** @typedef {import('./engine.js').FitReply} FitReply */
-/** @typedef {import('./engine.js').CompareReply} CompareReply */
-/** @typedef {import('./pkg/imucal_wasm.js').Inspection} Inspection */
-/** @typedef {import('./pkg/imucal_wasm.js').Truth} Truth */
 /** @typedef {typeof import('./pkg/imucal_live_wasm.js')} LiveModule */
 /** @typedef {import('./pkg/imucal_live_wasm.js').LiveCapture} LiveCapture */
 /** @typedef {import('./pkg/imucal_live_wasm.js').LiveCourse} LiveCourse */
 /** @typedef {import('./pkg/imucal_live_wasm.js').LiveStatus} LiveStatus */
 /** @typedef {import('./pkg/imucal_live_wasm.js').PlanRow} PlanRow */
 /** @typedef {import('./pkg/imucal_live_wasm.js').Note} Note */
-/** @typedef {import('./dom.js').NoteError} NoteError */
+/** @typedef {import('./types.js').NoteError} NoteError */
 
-/**
- * A log loaded into a slot: `info` is the module's Inspection once the worker has read it,
- * `bad` when it could not; `stream` names a live capture's IMU stream PX4 had calibrated.
- * @typedef {{name: string, truth: Truth | null, stream: string | null, info: Inspection | null, bad: boolean, size: number}} LoadedFile
- */
-
-/**
- * A fit's reply as the page keeps it, with the log's name.
- * @typedef {FitReply & {fileName: string}} FitResult
- */
-
-/**
- * The analysis experiment's reply as kept, with the slot its attitude recording came from.
- * @typedef {CompareReply & {attSource: 'att' | 'acc'}} GResult
- */
-
-/**
- * Hands a finished capture's .bin to the tab of its sensor (files.js's deliverCapture): its
- * IMU stream, and the calibration the board applied as [[name, value]].
- * @typedef {(sensor: 'acc' | 'mag', name: string, buf: ArrayBuffer, opts: {stream: LiveStatus['stream'], board: Array<[string, number]> | null}) => void} Deliver
- */
-
-/**
- * A kept live session's record (persist.js, 'live').
- * @typedef {{sid: string, sensor: 'acc' | 'mag', started: number, updated: number, bytes: number, points: number, done: boolean, delivered: boolean, board?: Array<[string, number]> | null}} LiveMeta
- */
+/** @typedef {import('./types.js').LoadedFile} LoadedFile */
+/** @typedef {import('./types.js').FitResult} FitResult */
+/** @typedef {import('./types.js').GResult} GResult */
+/** @typedef {import('./types.js').Deliver} Deliver */
+/** @typedef {import('./types.js').LiveMeta} LiveMeta */
 
 export const state = {
   tab: 'acc',

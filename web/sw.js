@@ -12,16 +12,9 @@
 // ('cache-later'), or at install if the old build had them: a first visit fetches only what
 // it shows, and every visit after it is offline whole.
 //
-// Each byte crosses the network once. On a first visit the page registers this worker as it
-// starts and loads the module only once the install has taken over (web/offline.js): the
-// install fetches the module and what else the page has not loaded, and the page's and the
-// module worker's requests are then answered from the cache. What the page has already
-// loaded (index.html, the style sheet, its scripts) and a new build's unchanged files are
-// taken from the HTTP cache when it holds them, never asking the server again. The HTTP
-// cache is only a source: a file is kept only if its bytes have this build's SHA-256,
-// otherwise it is fetched from the server (`cache: 'reload'`), and a file the server sends
-// with other bytes (a build half copied to a course site) fails the install, so the last
-// build stays in use, whole.
+// Each byte crosses the network once (docs/page.md, "Offline"): a file the HTTP cache holds
+// with this build's SHA-256 is taken from it, any other is fetched (`cache: 'reload'`), and
+// a file the server sends with other bytes fails the install, so the last build stays whole.
 //
 // All paths are relative to the folder that holds index.html, so the lab works from any
 // sub-path. This file is loaded from the sw.js next to index.html with
