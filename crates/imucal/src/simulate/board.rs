@@ -337,7 +337,7 @@ mod tests {
     }
 
     #[test]
-    fn a_silent_board_still_streams_and_the_page_is_told_to_type_the_values() {
+    fn a_silent_board_still_streams_and_the_page_is_told_to_enter_the_values() {
         let mut board =
             SimBoard::new(5, false, BoardOptions { silent: true, ..BoardOptions::default() }).unwrap();
         let mut s = LiveSession::new(Sensor::Acc).unwrap();
@@ -346,7 +346,7 @@ mod tests {
         let status = s.status().board.unwrap();
         assert_eq!(status.state, crate::mavlink::DownloadState::NoAnswer);
         assert_eq!(status.note.code, "board.no_answer");
-        assert!(status.note.en.contains("typed"));
+        assert!(status.note.en.contains("entered by hand"));
         assert!(s.status().samples > 1000);
     }
 }
