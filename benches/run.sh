@@ -82,7 +82,7 @@ part fit && for n in $SIZES; do
     echo "fit $model, $n samples" >&2
     load_mark "fit $model $n"
     calib=$(timed $CALIB fit mag "$log" --cal-off $CAL_OFF --model "$model" --json)
-    calib_cost=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["cost_after"])' "$OUT/last.out")
+    calib_cost=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["report"]["cost_after"])' "$OUT/last.out")
     core=$($BENCH fit "$log" "$model" "$REPEATS")
     core_cf=$($BENCH fit "$log" "$model" "$REPEATS" closed-form)
     # One core, as the wasm module runs (the core sums its chunks on every core it is given).
