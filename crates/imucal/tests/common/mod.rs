@@ -10,6 +10,8 @@
 //! set) that is a failure, since CI always has the folder.
 #![allow(dead_code)]
 
+pub mod mavlink;
+
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
