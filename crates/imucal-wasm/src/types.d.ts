@@ -332,6 +332,11 @@ start_params: Array<number>,
  */
 closed_form_start: boolean, 
 /**
+ * The points of the subsample LM converged on first, for a large fit (`start_params`
+ * is where it ended; see [`SUBSAMPLE_ABOVE`](super::SUBSAMPLE_ABOVE)).
+ */
+subsample_start: number | null, 
+/**
  * Diagonal scale (`K`, or `S`'s diagonal).
  */
 scale: [number, number, number], 

@@ -228,6 +228,8 @@ fn closed_form_start_agrees_with_lm_and_helps() {
     let cf =
         fit(&pts, &FitOptions { start: Start::ClosedForm, ..FitOptions::new(ModelKind::Sym, 9.8) }).unwrap();
     assert!(cf.closed_form_start);
+    // 400 points are fitted whole, with no subsample first.
+    assert_eq!((given.subsample_start, cf.subsample_start), (None, None));
     // The algebraic start is already within a few σ of the geometric optimum…
     for j in 0..9 {
         let s = given.sigma[j].unwrap();

@@ -12,6 +12,13 @@
 //! course); [`Start::ClosedForm`] from the algebraic ellipsoid fit ([`crate::fit::ellipsoid`]),
 //! falling back to `init` with a warning when the points admit no ellipsoid.
 //!
+//! Above [`SUBSAMPLE_ABOVE`] points LM first converges on an evenly spaced subsample of
+//! about [`SUBSAMPLE_POINTS`] of them, from that start, and the full fit starts where the
+//! subsample's ended: its optimum is within a few σ of the full one, so the full fit needs
+//! one or two Gauss–Newton steps instead of the four or more from the identity, and each
+//! step is a pass over every point. The full fit's convergence test is unchanged, so the
+//! optimum is the same.
+//!
 //! Default bounds follow `lm.m`'s `±100·|p_init|`, except that a zero start would pin a
 //! parameter at zero, so each bound is `±100·max(|p_initⱼ|, uⱼ)` with the unit `uⱼ` of the
 //! parameter: `g / mean‖x‖` for matrix entries (the size of a scale that maps the data onto
@@ -134,6 +141,7 @@ pub fn fit_observed(
     let unit = units(kind, target, norm_sum / points.len() as f64);
     let bounds = bounds(options, &init, &unit);
     let (start, closed_form_start) = start_params(points, options, &init, &mut warnings);
+    let (start, subsample_start) = subsample_start(points, options, start, &bounds);
 
     let problem = Problem { points, kind, target, jacobian: options.jacobian };
     let run = lm::minimize_observed(&problem, &start, Some(&bounds), &options.lm, observer)?;
@@ -170,6 +178,7 @@ pub fn fit_observed(
         init_params: init,
         start_params: start,
         closed_form_start,
+        subsample_start,
         scale: model.scale().into(),
         bias: model.bias().into(),
         matrix: [0, 1, 2].map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]),
@@ -256,6 +265,47 @@ fn start_params(
         }
     }
     (init.to_vec(), false)
+}
+
+/// Above this many points the fit first runs on a subsample (module docs).
+pub const SUBSAMPLE_ABOVE: usize = 200_000;
+/// About how many points the subsample holds.
+pub const SUBSAMPLE_POINTS: usize = 20_000;
+
+/// The start refined by LM on every k-th point (module docs), and how many points that
+/// was; the start as it was when there are too few points or the subsample fit fails.
+fn subsample_start(
+    points: &[Vector3<f64>],
+    options: &FitOptions,
+    start: Vec<f64>,
+    bounds: &Bounds,
+) -> (Vec<f64>, Option<usize>) {
+    if points.len() <= SUBSAMPLE_ABOVE {
+        return (start, None);
+    }
+    let every = points.len() / SUBSAMPLE_POINTS;
+    let subsample: Vec<Vector3<f64>> = points.iter().step_by(every).copied().collect();
+    let problem = Problem {
+        points: &subsample,
+        kind: options.model,
+        target: options.target,
+        jacobian: options.jacobian,
+    };
+    match lm::minimize(&problem, &start, Some(bounds), &options.lm) {
+        Ok(run) if converged(run.termination) => (run.params, Some(subsample.len())),
+        _ => (start, None),
+    }
+}
+
+/// Whether LM stopped at an optimum (not cancelled, out of iterations or at a non-finite cost).
+fn converged(termination: Termination) -> bool {
+    matches!(
+        termination,
+        Termination::GradientSmall
+            | Termination::StepSmall
+            | Termination::CostSmall
+            | Termination::RoundingLimit
+    )
 }
 
 /// The cost at `init`: LM's first cost when it started there (no bound moved it), else one

@@ -76,6 +76,9 @@ pub struct FitReport {
     pub start_params: Vec<f64>,
     /// Whether the closed-form start was used.
     pub closed_form_start: bool,
+    /// The points of the subsample LM converged on first, for a large fit (`start_params`
+    /// is where it ended; see [`SUBSAMPLE_ABOVE`](super::SUBSAMPLE_ABOVE)).
+    pub subsample_start: Option<usize>,
     /// Diagonal scale (`K`, or `S`'s diagonal).
     pub scale: [f64; 3],
     /// Bias `b`, added before the matrix.

@@ -131,3 +131,41 @@ fn errors_name_the_problem() {
     assert_eq!(fit(&pts, &o).unwrap_err().code(), "fit.bad_options");
     assert_eq!(fit(&pts, &FitOptions::new(ModelKind::Diag, -1.0)).unwrap_err().code(), "fit.bad_target");
 }
+
+#[test]
+fn a_large_fit_starts_from_its_subsample_and_ends_at_the_same_optimum() {
+    // Noise from a fixed sequence, so the optimum is not the truth exactly.
+    let n = SUBSAMPLE_ABOVE + 1;
+    let points: Vec<Vector3<f64>> = sphere(n, 1.0)
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let noise = 1e-3 * ((i as f64 * 0.618_034).fract() - 0.5);
+            (p * (1.0 + noise)).component_mul(&Vector3::new(0.9, 1.1, 1.05)) + Vector3::new(0.1, -0.05, 0.2)
+        })
+        .collect();
+    let options =
+        FitOptions { model: ModelKind::Sym, target: 1.0, per_point: false, ..FitOptions::default() };
+    let report = fit(&points, &options).unwrap();
+    assert_eq!(report.subsample_start, Some(n.div_ceil(n / SUBSAMPLE_POINTS)));
+    assert_ne!(report.start_params, report.init_params);
+    assert!(report.iterations <= 2, "{} iterations from the subsample's optimum", report.iterations);
+    assert_eq!(
+        report.cost_before,
+        Problem { points: &points, kind: ModelKind::Sym, target: 1.0, jacobian: JacobianKind::Analytic }
+            .accumulate(&report.init_params, false)
+            .cost
+    );
+
+    // The whole set from the identity, without the subsample: the same optimum.
+    let problem =
+        Problem { points: &points, kind: ModelKind::Sym, target: 1.0, jacobian: JacobianKind::Analytic };
+    let unit = units(ModelKind::Sym, 1.0, 1.0);
+    let bounds = bounds(&options, &report.init_params, &unit);
+    let direct = lm::minimize(&problem, &report.init_params, Some(&bounds), &options.lm).unwrap();
+    assert!(direct.iterations > report.iterations);
+    for (j, (a, b)) in report.params.iter().zip(&direct.params).enumerate() {
+        let sigma = report.sigma[j].unwrap();
+        assert!((a - b).abs() < 1e-6 * sigma, "{}: {a} against {b} (σ {sigma})", report.param_names[j]);
+    }
+}
