@@ -254,14 +254,23 @@ pub struct GyroArgs {
 /// `calib allan`'s arguments.
 #[derive(Debug, Args)]
 pub struct AllanArgs {
-    /// A still recording: time and one vector (fields 1–3 are read, or --fields).
+    /// A still recording: time and one vector (fields 1–3, or --fields), or the accelerometer
+    /// (m/s², fields 1–3) and the gyroscope (rad/s, fields 4–6) of an IMU.
     pub file: PathBuf,
-    /// The fields to read, e.g. 4-6 (default 1-3).
-    #[arg(long, value_parser = field_group)]
+    /// The gyroscope's still recording (rad/s), when FILE holds the accelerometer alone.
+    pub gyro: Option<PathBuf>,
+    /// One vector only: the fields to read, e.g. 4-6.
+    #[arg(long, value_parser = field_group, conflicts_with_all = ["gyro", "kalibr"])]
     pub fields: Option<usize>,
     /// The sample rate (Hz); default: from the timestamps.
     #[arg(long)]
     pub rate: Option<f64>,
+    /// Write Kalibr's imu.yaml here (both sensors).
+    #[arg(long)]
+    pub kalibr: Option<PathBuf>,
+    /// The ROS topic named in imu.yaml.
+    #[arg(long, default_value = "/imu0")]
+    pub topic: String,
     /// One JSON object instead of a table.
     #[arg(long)]
     pub json: bool,

@@ -5,11 +5,11 @@ use std::path::Path;
 use imucal::capture::StillRule;
 use imucal::experiment::{self, GyroOutcome, GyroRequest};
 use imucal::io::input;
-use imucal::noise::{self, AxisNoise};
+use imucal::noise::{self, AxisNoise, ImuNoise};
 use imucal::Samples;
 
 use crate::args::{AllanArgs, GyroArgs};
-use crate::{json, read, Failure};
+use crate::{json, read, write, Failure};
 
 fn table(path: &Path) -> Result<Samples, Failure> {
     Ok(input::load(&read(path)?)?.samples)
@@ -69,17 +69,56 @@ fn print_imu(file: &Path, o: &GyroOutcome) {
     }
 }
 
-/// `calib allan`.
+/// `calib allan`: one vector's noise, or both sensors' and what they suggest for EKF2 and
+/// Kalibr (a table of six fields or more, or two tables, as `calib fit gyro` reads them).
 pub fn allan(args: &AllanArgs) -> Result<(), Failure> {
     let samples = table(&args.file)?;
-    let vectors = samples.vectors(args.fields.unwrap_or(0));
+    let gyro = args.gyro.as_deref().map(table).transpose()?;
     let rate = args.rate.or_else(|| samples.rate_hz()).ok_or(imucal::fit::gyro::GyroError::NoRate)?;
-    let axes = noise::vector_noise(&vectors, rate)?;
-    if args.json {
-        json(&axes)
-    } else {
+    let both = match (&gyro, args.fields) {
+        (Some(g), _) => Some((samples.vectors(0), g.vectors(0))),
+        (None, None) if samples.fields >= 6 => Some((samples.vectors(0), samples.vectors(3))),
+        _ => None,
+    };
+    let Some((acc, gyro)) = both else {
+        if args.kalibr.is_some() {
+            return Err(imucal::fit::gyro::GyroError::NoGyroscope { fields: samples.fields }.into());
+        }
+        let vectors = samples.vectors(args.fields.unwrap_or(0));
+        let axes = noise::vector_noise(&vectors, rate)?;
+        if args.json {
+            return json(&axes);
+        }
         print_allan(&args.file, vectors.len(), rate, &axes);
-        Ok(())
+        return Ok(());
+    };
+    let imu = noise::imu_noise(&acc, &gyro, rate)?;
+    if let Some(path) = &args.kalibr {
+        write(path, imu.kalibr.yaml(&args.topic).as_bytes())?;
+    }
+    if args.json {
+        return json(&imu);
+    }
+    outln!("accelerometer (m/s²):");
+    print_allan(&args.file, acc.len(), rate, &imu.acc);
+    outln!();
+    outln!("gyroscope (rad/s):");
+    print_allan(args.gyro.as_deref().unwrap_or(&args.file), gyro.len(), rate, &imu.gyro);
+    print_suggestions(&imu);
+    Ok(())
+}
+
+fn print_suggestions(imu: &ImuNoise) {
+    outln!();
+    outln!(
+        "EKF2, the sensor's own noise at its {} ms prediction step (the largest axis; PX4's defaults are larger on purpose, to cover vibration):",
+        noise::EKF2_PREDICT_S * 1e3
+    );
+    for p in &imu.ekf2 {
+        let value = p
+            .value
+            .map_or("— (not shown: record a longer still period)".to_string(), |v| format!("{v:.3e}"));
+        outln!("  {:<17} {value} {}   (PX4 default {})", p.name, p.unit, p.px4_default);
     }
 }
 

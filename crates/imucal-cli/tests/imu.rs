@@ -86,3 +86,43 @@ fn allan_reads_the_white_noise_of_a_still_table() {
         assert!(a["figures"]["random_walk"].is_null(), "{a}");
     }
 }
+
+#[test]
+fn allan_of_both_sensors_suggests_ekf2_noises_and_writes_kalibrs_yaml() {
+    let mut rng = imucal::simulate::Rng::new(24);
+    // 0.02 m/s²/√Hz and 0.002 rad/s/√Hz at 100 Hz: σ = 0.2 and 0.02 per sample.
+    let acc: Vec<Vector3<f64>> =
+        (0..60_000).map(|_| Vector3::new(0.0, 0.0, 9.8) + 0.2 * rng.normal3()).collect();
+    let gyro: Vec<Vector3<f64>> = (0..60_000).map(|_| 0.02 * rng.normal3()).collect();
+    let path = table("still-imu.csv", &[&acc, &gyro]);
+    let yaml = path.with_extension("yaml");
+    let out = calib(&["allan", path.to_str().unwrap(), "--kalibr", yaml.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let j = json_of(&out);
+    let density = j["kalibr"]["gyroscope_noise_density"].as_f64().unwrap();
+    assert!((density / 0.002 - 1.0).abs() < 0.1, "N = {density}");
+    let ekf2 = j["ekf2"].as_array().unwrap();
+    assert_eq!((ekf2[1]["name"].as_str(), ekf2[1]["unit"].as_str()), (Some("EKF2_ACC_NOISE"), Some("m/s²")));
+    // EKF2 takes the density over its 10 ms step: ×10.
+    let acc_noise = ekf2[1]["value"].as_f64().unwrap();
+    assert!((acc_noise / 0.2 - 1.0).abs() < 0.1, "EKF2_ACC_NOISE = {acc_noise}");
+    let text = std::fs::read_to_string(&yaml).unwrap();
+    let line = text.lines().find(|l| l.starts_with("accelerometer_noise_density:")).unwrap();
+    let written: f64 = line.split_whitespace().nth(1).unwrap().parse().unwrap();
+    assert!((written / 0.02 - 1.0).abs() < 0.1, "{text}");
+    assert!(text.contains("update_rate: 100.0"), "{text}");
+}
+
+#[test]
+fn allan_names_a_kalibr_export_without_a_gyroscope() {
+    let mut rng = imucal::simulate::Rng::new(25);
+    let acc: Vec<Vector3<f64>> = (0..2_000).map(|_| 0.1 * rng.normal3()).collect();
+    let path = table("still-acc.csv", &[&acc]);
+    let out = calib(&["allan", path.to_str().unwrap(), "--kalibr", "/tmp/never.yaml"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("no gyroscope"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -34,10 +34,17 @@
 //! times its standard error: a curve without that region (white noise alone has no +½ part)
 //! says nothing of it. The overlapping points are not independent, so that error is a
 //! floor: over seeds, a random walk of an hour's still recording scatters by about 5 %.
+//!
+//! `export.rs` turns both sensors' figures into EKF2's noise parameters and Kalibr's
+//! `imu.yaml` ([`imu_noise`]).
 
 use nalgebra::{DMatrix, DVector, Vector3};
 use serde::Serialize;
 use ts_rs::TS;
+
+mod export;
+
+pub use export::{imu_noise, Ekf2Param, ImuNoise, KalibrImu, EKF2_PREDICT_S};
 
 /// Cluster sizes `m` per decade, log-spaced (each `m` once).
 pub const POINTS_PER_DECADE: usize = 10;
