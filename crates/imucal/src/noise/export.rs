@@ -23,7 +23,7 @@ use nalgebra::Vector3;
 use serde::Serialize;
 use ts_rs::TS;
 
-use super::{vector_noise, AxisNoise, NoiseError, NoiseFigures};
+use crate::noise::allan::{vector_noise, AxisNoise, NoiseError, NoiseFigures};
 
 /// EKF2's prediction period, `EKF2_PREDICT_US`'s default (s).
 pub const EKF2_PREDICT_S: f64 = 0.01;
