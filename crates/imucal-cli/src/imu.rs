@@ -63,9 +63,13 @@ fn print_imu(file: &Path, o: &GyroOutcome) {
         worst(&g.angles_before_deg)
     );
     outln!();
-    outln!("PX4 stores the gyroscope's offsets only; K and T are for the report:");
+    outln!("PX4 stores the gyroscope's offsets only (rad/s); K and T are for the report:");
     for (name, value) in &o.px4_params {
         outln!("  {name} = {value:.6}");
+    }
+    for note in &o.notes {
+        outln!();
+        outln!("note: {}", if crate::chinese() { &note.zh } else { &note.en });
     }
 }
 

@@ -15,10 +15,12 @@ use serde::{Deserialize, Serialize};
 use ts_rs::TS;
 
 use crate::capture::{initial_variance_norm, still_intervals, StillInterval, StillRule};
+use crate::experiment::gyro_checks;
 use crate::fit::gyro::{fit_gyro, GyroError, GyroFit, GyroTurn, MIN_TURNS};
 use crate::fit::lm::LmOptions;
 use crate::fit::model::ModelKind;
 use crate::fit::{fit, FitOptions, FitReport, Start};
+use crate::lang::Note;
 use crate::samples::Samples;
 
 /// How the whole IMU is calibrated.
@@ -62,8 +64,11 @@ pub struct GyroOutcome {
     pub acc: FitReport,
     pub gyro: GyroFit,
     /// PX4 stores the gyroscope's offsets only (`CAL_GYRO0_{X,Y,Z}OFF`, rad/s, subtracted):
-    /// `−b`. Its scale and misalignment are for the report.
+    /// `−b` in rad/s ([`gyro_checks`](super::gyro_checks)). Its scale and misalignment are
+    /// for the report.
     pub px4_params: Vec<(String, f64)>,
+    /// The rates' unit when not rad/s, saturated turns, turns too fast for the rate.
+    pub notes: Vec<Note>,
 }
 
 /// [`calibrate_imu`] on tables: the accelerometer's and the gyroscope's (one record each at
@@ -148,12 +153,13 @@ pub fn calibrate_imu(
         })
         .collect();
     let gyro_fit = fit_gyro(&turns, rate_hz, bias, request.fit_bias, &LmOptions::default())?;
-    let px4_params = ["X", "Y", "Z"]
-        .iter()
-        .zip(gyro_fit.model.bias)
-        .map(|(axis, b)| (format!("CAL_GYRO0_{axis}OFF"), -b))
+    let (px4_params, unit_note) = gyro_checks::px4_offsets(&gyro_fit);
+    let notes = unit_note
+        .into_iter()
+        .chain(gyro_checks::saturation(gyro, &intervals))
+        .chain(gyro_checks::too_fast(gyro, &intervals, &gyro_fit, rate_hz))
         .collect();
-    Ok(GyroOutcome { multiple, intervals, acc: acc_fit, gyro: gyro_fit, px4_params })
+    Ok(GyroOutcome { multiple, intervals, acc: acc_fit, gyro: gyro_fit, px4_params, notes })
 }
 
 #[cfg(test)]
