@@ -15,10 +15,15 @@ fn table(path: &Path) -> Result<Samples, Failure> {
     Ok(input::load(&read(path)?)?.samples)
 }
 
+/// A table of both sensors when the file holds them: a ULog's two raw topics paired.
+fn imu_table(path: &Path) -> Result<Samples, Failure> {
+    Ok(input::load_imu(&read(path)?)?.samples)
+}
+
 /// `calib fit gyro`.
 pub fn fit_gyro(args: &GyroArgs) -> Result<(), Failure> {
-    let acc = table(&args.acc)?;
     let gyro = args.gyro.as_deref().map(table).transpose()?;
+    let acc = if gyro.is_some() { table(&args.acc)? } else { imu_table(&args.acc)? };
     let request = GyroRequest {
         g: args.g,
         still: StillRule { window: args.window, initial_s: args.initial },
@@ -76,8 +81,9 @@ fn print_imu(file: &Path, o: &GyroOutcome) {
 /// `calib allan`: one vector's noise, or both sensors' and what they suggest for EKF2 and
 /// Kalibr (a table of six fields or more, or two tables, as `calib fit gyro` reads them).
 pub fn allan(args: &AllanArgs) -> Result<(), Failure> {
-    let samples = table(&args.file)?;
     let gyro = args.gyro.as_deref().map(table).transpose()?;
+    let samples =
+        if gyro.is_some() || args.fields.is_some() { table(&args.file)? } else { imu_table(&args.file)? };
     let rate = args.rate.or_else(|| samples.rate_hz()).ok_or(imucal::fit::gyro::GyroError::NoRate)?;
     let both = match (&gyro, args.fields) {
         (Some(g), _) => Some((samples.vectors(0), g.vectors(0))),

@@ -169,6 +169,16 @@ pub fn load(bytes: &[u8]) -> Result<Loaded, LoadError> {
     load_with(bytes, &ulog::TopicChoice::default())
 }
 
+/// Reads a file of both inertial sensors, for the whole IMU: a ULog's accelerometer and
+/// gyroscope as six fields ([`ulog::imu_samples`]); any other format as [`load`] reads it (a
+/// DataFlash log's `IMU` messages and the course's 9-field log hold both already).
+pub fn load_imu(bytes: &[u8]) -> Result<Loaded, LoadError> {
+    if ulog::looks_like(bytes) {
+        return load_ulog_imu(bytes);
+    }
+    load(bytes)
+}
+
 /// Reads a file of samples; a ULog's topic is chosen by `topic` (the sensor, and the topic
 /// and instance when given), other formats ignore it.
 pub fn load_with(bytes: &[u8], topic: &ulog::TopicChoice) -> Result<Loaded, LoadError> {
@@ -238,16 +248,26 @@ pub fn load_with(bytes: &[u8], topic: &ulog::TopicChoice) -> Result<Loaded, Load
 #[cfg(feature = "logs")]
 fn load_ulog(bytes: &[u8], topic: &ulog::TopicChoice) -> Result<Loaded, LoadError> {
     let mut log = ulog::read(bytes)?;
-    let mut read = ulog::sensor_samples(&mut log, topic)?;
+    Ok(ulog_loaded(ulog::sensor_samples(&mut log, topic)?))
+}
+
+#[cfg(feature = "logs")]
+fn load_ulog_imu(bytes: &[u8]) -> Result<Loaded, LoadError> {
+    let mut log = ulog::read(bytes)?;
+    Ok(ulog_loaded(ulog::imu_samples(&mut log, None)?))
+}
+
+#[cfg(feature = "logs")]
+fn ulog_loaded(mut read: ulog::TopicRead) -> Loaded {
     let samples = std::mem::replace(&mut read.samples, Samples::new(0));
-    Ok(Loaded {
+    Loaded {
         format: Format::Ulog,
         samples,
         header: None,
         variable: None,
         warnings: read.notes.clone(),
         ulog: Some(read),
-    })
+    }
 }
 
 #[cfg(feature = "logs")]
@@ -267,6 +287,11 @@ fn load_dataflash(bytes: &[u8], topic: &ulog::TopicChoice) -> Result<Loaded, Loa
 
 #[cfg(not(feature = "logs"))]
 fn load_ulog(_: &[u8], _: &ulog::TopicChoice) -> Result<Loaded, LoadError> {
+    Err(LoadError::ReaderNotIncluded { format: "PX4 ULog" })
+}
+
+#[cfg(not(feature = "logs"))]
+fn load_ulog_imu(_: &[u8]) -> Result<Loaded, LoadError> {
     Err(LoadError::ReaderNotIncluded { format: "PX4 ULog" })
 }
 

@@ -17,7 +17,8 @@
 //! - `read.rs`: the message stream ([`read`]);
 //! - `topic.rs`: the sensor topics the lab fits ([`sensor_samples`]): `sensor_accel` and
 //!   `sensor_mag` (raw: before PX4's calibration), `sensor_combined` and
-//!   `vehicle_magnetometer` (calibrated: undone with the log's own `CAL_*` parameters).
+//!   `vehicle_magnetometer` (calibrated: undone with the log's own `CAL_*` parameters);
+//! - `imu.rs`: both inertial sensors as one table ([`imu_samples`]), for the whole IMU.
 //!
 //! Written here rather than taken from a crate: of the ULog crates on crates.io, `yule_log`
 //! (the maintained one) reads through `std::io::Read` and pulls in `regex`, `env_logger` and
@@ -29,11 +30,13 @@
 
 mod error;
 mod format;
+mod imu;
 mod read;
 mod topic;
 
 pub use error::{UlogError, UlogWarning};
 pub use format::{FieldDef, FormatDef, Formats, Leaf, Scalar, Sizes};
+pub use imu::imu_samples;
 pub use read::{
     looks_like, read, Dropout, InfoValue, LogLine, Subscription, Ulog, HEADER_SIZE, MAGIC, SYNC_MAGIC,
 };

@@ -277,7 +277,7 @@ fn choose_topic(
 
 /// The instance asked for, or the first with data, of `instances` ([`Ulog::instances`]):
 /// its multi_id and its index in `subscriptions`.
-fn choose_instance(
+pub(super) fn choose_instance(
     instances: &[(u8, usize, usize)],
     topic: &str,
     asked: Option<u8>,
@@ -299,7 +299,11 @@ fn choose_instance(
 
 /// The topic's fields and timestamps from subscription `msg_id`'s messages, and the
 /// `device_id` of its first message.
-fn read_fields(log: &mut Ulog<'_>, topic: Known, msg_id: usize) -> Result<(Samples, Option<f64>), UlogError> {
+pub(super) fn read_fields(
+    log: &mut Ulog<'_>,
+    topic: Known,
+    msg_id: usize,
+) -> Result<(Samples, Option<f64>), UlogError> {
     let leaves = log.leaves(topic.name)?;
     let find = |name: &str| leaves.iter().find(|l| l.name == name).map(|l| (l.scalar, l.offset));
     let mut columns = Vec::new();
@@ -494,7 +498,7 @@ crate::messages! {
 }
 
 /// The logging rate of a topic's first instance with data.
-fn first_instance_rate(log: &Ulog<'_>, topic: &str) -> Option<f64> {
+pub(super) fn first_instance_rate(log: &Ulog<'_>, topic: &str) -> Option<f64> {
     let (_, msg_id, _) = *log.instances(topic).first()?;
     let sub = log.subscriptions.get(msg_id)?;
     let (offset, messages) = (sub.sizes.timestamp, &sub.messages);
