@@ -16,6 +16,8 @@ fn flag(code: &str) -> Option<(&'static str, &'static str)> {
         "experiment.fields_out_of_range" => ("--fields 1-3", "--fields 1-3"),
         "check.acc_looks_like_mag" => ("calib fit mag", "calib fit mag"),
         "check.mag_looks_like_acc" => ("calib fit acc", "calib fit acc"),
+        "gyro.no_rate" => ("--rate HZ", "--rate HZ"),
+        "gyro.no_gyroscope" => ("calib fit gyro ACC GYRO", "calib fit gyro ACC GYRO"),
         _ => return None,
     })
 }
