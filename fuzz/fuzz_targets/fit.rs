@@ -1,4 +1,4 @@
-//! The fit on arbitrary finite point sets, all three models, both starts. At most 48 points
+//! The fit on arbitrary finite point sets, all four models, both starts. At most 48 points
 //! and 60 iterations, so a run is bounded; it must return Ok or Err, never panic or hang.
 #![no_main]
 use imucal::fit::{fit, FitOptions, Start};
@@ -10,10 +10,11 @@ const MAX_POINTS: usize = 48;
 
 fuzz_target!(|data: &[u8]| {
     let Some((&mode, rest)) = data.split_first() else { return };
-    let model = match mode % 3 {
+    let model = match mode % 4 {
         0 => ModelKind::Diag,
         1 => ModelKind::Seed,
-        _ => ModelKind::Sym,
+        2 => ModelKind::Sym,
+        _ => ModelKind::Tri,
     };
     let target = if mode & 0x04 != 0 { 1.0 } else { 9.8 };
     // Coordinates as f64 (any finite value) or as i16 scaled to a plausible sensor range, so

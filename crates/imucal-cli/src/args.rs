@@ -283,7 +283,7 @@ pub struct FitArgs {
     /// How to undo PX4's calibration: the course scripts' (x + OFF) ./ SCALE, or PX4's exact inverse.
     #[arg(long, value_enum, default_value_t = UndoArg::Course)]
     pub undo: UndoArg,
-    /// diag (T = I), seed (small-angle T), sym (PX4's symmetric matrix).
+    /// diag (T = I), seed (small-angle T), sym (PX4's symmetric matrix), tri (imu_tk's triangular T).
     #[arg(long, value_enum, default_value_t = ModelArg::Diag)]
     pub model: ModelArg,
     /// Initial parameters, comma-separated, in the model's order.
@@ -355,6 +355,7 @@ pub enum ModelArg {
     Diag,
     Seed,
     Sym,
+    Tri,
 }
 
 /// `X,Y,Z` as three finite numbers.

@@ -370,6 +370,7 @@ fn model_kind(model: ModelArg) -> ModelKind {
         ModelArg::Diag => ModelKind::Diag,
         ModelArg::Seed => ModelKind::Seed,
         ModelArg::Sym => ModelKind::Sym,
+        ModelArg::Tri => ModelKind::Tri,
     }
 }
 

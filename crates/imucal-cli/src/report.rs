@@ -127,7 +127,11 @@ pub fn fit(file: &Path, o: &Outcome, mag: bool) {
         }
     }
     if let Some(m) = r.misalignment {
-        outln!("  misalignment Δφ, Δθ, Δψ: {:+.6}, {:+.6}, {:+.6} rad", m[0], m[1], m[2]);
+        if r.model == imucal::fit::model::ModelKind::Tri {
+            outln!("  misalignment mis_yz, mis_zy, mis_zx: {:+.6}, {:+.6}, {:+.6}", m[0], m[1], m[2]);
+        } else {
+            outln!("  misalignment Δφ, Δθ, Δψ: {:+.6}, {:+.6}, {:+.6} rad", m[0], m[1], m[2]);
+        }
     }
     outln!();
     outln!(

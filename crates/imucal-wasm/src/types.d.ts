@@ -344,7 +344,8 @@ bias: [number, number, number],
  */
 matrix: [[number, number, number], [number, number, number], [number, number, number]], 
 /**
- * Seed angles `(Δφ, Δθ, Δψ)`, only when determined (never for a norm cost, in practice).
+ * The misalignments of `T` (the seed's angles, tri's `mis_yz mis_zy mis_zx`), only when
+ * determined: tri's when the poses cover the sphere, the seed's never in practice.
  */
 misalignment: [number, number, number] | null, 
 /**
@@ -555,7 +556,7 @@ odiag: [number, number, number], };
 /**
  * Which error model to fit.
  */
-export type ModelKind = "diag" | "seed" | "sym";
+export type ModelKind = "diag" | "seed" | "sym" | "tri";
 
 /**
  * A message in both languages with its stable code and the values it quotes, as plain

@@ -90,6 +90,16 @@ fn fits_that_px4_cannot_store_or_that_fail_are_not_writable() {
     let note = sym.px4_unwritable.unwrap();
     assert!(note.en.contains("diag") && note.zh.contains("diag"), "{}", note.en);
     assert_eq!(fit(true, 12, ModelKind::Seed).px4_unwritable.map(|n| n.code), Some("board.model"));
+    // tri, as seed: K's diagonal and the offsets are exported, the misalignments stay in the
+    // report, so the board would not apply the fit and nothing is offered for writing.
+    let tri = fit(false, 11, ModelKind::Tri);
+    assert_eq!(tri.px4_unwritable.map(|n| n.code), Some("board.model"));
+    assert_eq!(tri.px4_params, AccCal::from_fit(tri.report.scale, tri.report.bias).to_params(0));
+    let tri = fit(true, 12, ModelKind::Tri);
+    assert_eq!(tri.px4_unwritable.map(|n| n.code), Some("board.model"));
+    let odiag: Vec<f64> =
+        tri.px4_params.iter().filter(|(n, _)| n.contains("ODIAG")).map(|(_, v)| *v).collect();
+    assert_eq!(odiag, [0.0; 3], "{:?}", tri.px4_params);
     // Three points of one face: the verdict fails, and nothing may be written.
     let points =
         "9.8 0 0\n9.79 0.1 0\n9.8 0 0.1\n9.81 0.05 0.05\n9.8 -0.05 0.05\n9.79 0.05 -0.05\n9.8 0.1 0.1\n";

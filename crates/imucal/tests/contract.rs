@@ -58,11 +58,11 @@ fn ellipsoid_points() -> Vec<Vector3<f64>> {
 #[test]
 fn sigma_of_k_and_b_is_named_for_every_model() {
     let pts = ellipsoid_points();
-    for kind in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym] {
+    for kind in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym, ModelKind::Tri] {
         let r = fit(&pts, &FitOptions::new(kind, 9.8)).unwrap();
         let b0 = kind.bias_index();
         for i in 0..3 {
-            // sym: σ of S's diagonal (sxx, syy, szz); diag/seed: σ of K's entries.
+            // sym: σ of S's diagonal (sxx, syy, szz); diag/seed/tri: σ of K's entries.
             assert_eq!(r.scale_sigma[i], r.sigma[i], "{kind}");
             assert_eq!(r.bias_sigma[i], r.sigma[b0 + i], "{kind}");
             assert!(r.scale_sigma[i].is_some() && r.bias_sigma[i].is_some(), "{kind}: {:?}", r.sigma);

@@ -139,6 +139,48 @@ fn sym_truth_is_recovered_within_three_sigma() {
 }
 
 #[test]
+fn tri_truth_is_recovered_within_three_sigma_whatever_the_sensors_rotation() {
+    let mut rng = Rng::new(14);
+    // imu_tk's triad, then the whole sensor turned by a few degrees: the rotation changes no
+    // norm, so the fit finds T K b themselves.
+    let truth =
+        ErrorModel::new(ModelKind::Tri, vec![1.03, 0.96, 1.01, 0.25, -0.15, 0.4, 0.012, -0.02, 0.008])
+            .unwrap();
+    let turned = Rotation3::from_euler_angles(0.03, -0.05, 0.04) * truth.matrix();
+    let inv = turned.try_inverse().unwrap();
+    let noise = 0.02;
+    let pts: Vec<_> =
+        (0..800).map(|_| inv * (9.8 * direction(&mut rng)) - truth.bias() + noise * rng.normal3()).collect();
+    let r = fit(&pts, &FitOptions::new(ModelKind::Tri, 9.8)).unwrap();
+    assert_within_3_sigma(&r, &truth);
+    assert!(r.unidentifiable.is_empty(), "{:?}", r.unidentifiable);
+    assert_eq!(r.verdict.level, Level::Pass, "{:?}", r.verdict);
+    assert_eq!(r.misalignment, Some([r.params[6], r.params[7], r.params[8]]));
+    let m = Matrix3::from_fn(|i, j| r.matrix[i][j]);
+    assert!(m[(1, 0)] == 0.0 && m[(2, 0)] == 0.0 && m[(2, 1)] == 0.0, "{m}");
+    // The same ellipsoid as sym's: the same optimum, and MᵀM = S².
+    let sym = fit(&pts, &FitOptions { lm: tight(), ..FitOptions::new(ModelKind::Sym, 9.8) }).unwrap();
+    let tri = fit(&pts, &FitOptions { lm: tight(), ..FitOptions::new(ModelKind::Tri, 9.8) }).unwrap();
+    assert!(
+        (tri.cost_after - sym.cost_after).abs() < 1e-9 * sym.cost_after,
+        "{} {}",
+        tri.cost_after,
+        sym.cost_after
+    );
+    let (mt, s) = (Matrix3::from_fn(|i, j| tri.matrix[i][j]), Matrix3::from_fn(|i, j| sym.matrix[i][j]));
+    assert!((mt.transpose() * mt - s * s).abs().max() < 1e-6, "{mt} {s}");
+    // The closed-form start lands on the optimum's neighbourhood: one or two iterations.
+    let closed =
+        fit(&pts, &FitOptions { start: Start::ClosedForm, ..FitOptions::new(ModelKind::Tri, 9.8) }).unwrap();
+    assert!(
+        closed.iterations <= 3 && closed.iterations < r.iterations,
+        "{} {}",
+        closed.iterations,
+        r.iterations
+    );
+}
+
+#[test]
 fn seed_angles_are_reported_unidentifiable() {
     let mut rng = Rng::new(13);
     // A sensor really misaligned by a few degrees: h = R K (x + b), R a rotation, so the

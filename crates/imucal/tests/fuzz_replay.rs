@@ -77,7 +77,7 @@ fn every_target(bytes: &[u8]) {
             Vector3::new(v(0), v(2), v(4))
         })
         .collect();
-    for model in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym] {
+    for model in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym, ModelKind::Tri] {
         for start in [Start::Given, Start::ClosedForm] {
             let mut options = FitOptions::new(model, 9.8);
             options.start = start;

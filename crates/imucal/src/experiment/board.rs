@@ -18,14 +18,12 @@ pub(super) fn unwritable(outcome: &Outcome, mag: bool) -> Option<Note> {
     let stored = match model {
         ModelKind::Diag => true,
         ModelKind::Sym => mag && !outcome.px4_params.is_empty(),
-        ModelKind::Seed => false,
+        // PX4 has no triangular matrix: its scales and offsets are exported, the
+        // misalignments are the report's, so what the board would apply is not the fit.
+        ModelKind::Seed | ModelKind::Tri => false,
     };
     if !stored {
-        let model = match model {
-            ModelKind::Diag => "diag",
-            ModelKind::Seed => "seed",
-            ModelKind::Sym => "sym",
-        };
+        let model = model.name();
         return Some(Note::of(&if mag {
             BoardNote::MagModel { model }
         } else {

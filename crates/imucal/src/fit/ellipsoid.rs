@@ -135,13 +135,21 @@ impl Ellipsoid {
     }
 
     /// The ellipsoid as starting parameters of `kind`: `sym` takes `S`, `diag` and `seed`
-    /// take its diagonal (and zero angles).
+    /// take its diagonal (and zero angles), `tri` the upper-triangular `M` with
+    /// `MᵀM = S²` (the transposed Cholesky factor), written as `T K`.
     pub fn model(&self, kind: ModelKind, target: f64) -> ErrorModel {
         let s = self.matrix(target);
         let b = -self.center;
+        if kind == ModelKind::Tri {
+            if let Some(params) = self.triangular(target).map(|m| tri_params(&m, &b)) {
+                return ErrorModel::new(kind, params).unwrap_or_else(|_| ErrorModel::identity(kind));
+            }
+        }
         let params = match kind {
             ModelKind::Diag => vec![s[(0, 0)], s[(1, 1)], s[(2, 2)], b.x, b.y, b.z],
-            ModelKind::Seed => vec![s[(0, 0)], s[(1, 1)], s[(2, 2)], b.x, b.y, b.z, 0.0, 0.0, 0.0],
+            ModelKind::Seed | ModelKind::Tri => {
+                vec![s[(0, 0)], s[(1, 1)], s[(2, 2)], b.x, b.y, b.z, 0.0, 0.0, 0.0]
+            }
             ModelKind::Sym => {
                 vec![s[(0, 0)], s[(1, 1)], s[(2, 2)], s[(0, 1)], s[(0, 2)], s[(1, 2)], b.x, b.y, b.z]
             }
@@ -149,6 +157,21 @@ impl Ellipsoid {
         // The lengths match the kinds above by construction.
         ErrorModel::new(kind, params).unwrap_or_else(|_| ErrorModel::identity(kind))
     }
+
+    /// The upper-triangular `M` with a positive diagonal and `‖M (x − center)‖ = target` on
+    /// the surface: `target · Lᵀ`, `L` the Cholesky factor of the shape (`None` when the
+    /// shape is not positive definite).
+    fn triangular(&self, target: f64) -> Option<Matrix3<f64>> {
+        Some(target * self.shape.cholesky()?.l().transpose())
+    }
+}
+
+/// tri's parameters of an upper-triangular `M = T K` with a positive diagonal (the model's
+/// layout: `K` is `M`'s diagonal, and `M₀₁ = −mis_yz k_y`, `M₀₂ = mis_zy k_z`,
+/// `M₁₂ = −mis_zx k_z`).
+fn tri_params(m: &Matrix3<f64>, b: &Vector3<f64>) -> Vec<f64> {
+    let k = m.diagonal();
+    vec![k.x, k.y, k.z, b.x, b.y, b.z, -m[(0, 1)] / k.y, m[(0, 2)] / k.z, -m[(1, 2)] / k.z]
 }
 
 #[cfg(test)]
@@ -184,6 +207,22 @@ mod tests {
         let m = e.model(ModelKind::Sym, 9.8);
         for p in &pts {
             assert!(m.residual(p, 9.8).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_general_ellipsoid_gives_tris_triangular_factor() {
+        // T K of imu_tk's triad: any rotation R of it has the same ellipsoid, and the start
+        // is the one upper-triangular factor with a positive diagonal.
+        let truth =
+            ErrorModel::new(ModelKind::Tri, vec![1.02, 0.97, 1.01, 0.3, -0.2, 0.5, 0.01, -0.02, 0.015])
+                .unwrap();
+        let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -0.2, 0.7);
+        let seen = rotation * truth.matrix();
+        let pts = exact_points(&seen, &truth.bias(), 9.8, 50);
+        let m = fit_ellipsoid(&pts, Quadric::General).unwrap().model(ModelKind::Tri, 9.8);
+        for (got, want) in m.params().iter().zip(truth.params()) {
+            assert!((got - want).abs() < 1e-9, "{:?}", m.params());
         }
     }
 

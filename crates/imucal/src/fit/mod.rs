@@ -15,7 +15,7 @@
 //! Default bounds follow `lm.m`'s `±100·|p_init|`, except that a zero start would pin a
 //! parameter at zero, so each bound is `±100·max(|p_initⱼ|, uⱼ)` with the unit `uⱼ` of the
 //! parameter: `g / mean‖x‖` for matrix entries (the size of a scale that maps the data onto
-//! the sphere), `mean‖x‖` for biases (the data's own scale), 1 rad for angles.
+//! the sphere), `mean‖x‖` for biases (the data's own scale), 1 for misalignments (rad, or dimensionless for tri).
 //!
 //! # Uncertainty and identifiability
 //! With `s² = F/(N − p)`, `σⱼ = √((JᵀJ)⁻¹ⱼⱼ s²)` and the correlation matrix comes from the
@@ -85,7 +85,7 @@ fn units(kind: ModelKind, target: f64, data_scale: f64) -> Vec<f64> {
         .map(|j| {
             if (b..b + 3).contains(&j) {
                 bias_unit
-            } else if kind == ModelKind::Seed && j >= 6 {
+            } else if kind.is_misalignment(j) {
                 1.0
             } else {
                 matrix_unit
@@ -151,11 +151,12 @@ pub fn fit_observed(
     let dof = points.len() - kind.param_count();
     let found = identifiability(kind, &exact_normal(&problem, &run).jtj, &unit, &coverage, cost_after, dof);
     outcome_warnings(points.len(), kind.param_count(), &coverage, &run, &mut warnings);
-    let misalignment = if found.unidentifiable.iter().any(|u| u.indices.iter().any(|&j| kind.is_angle(j))) {
-        None
-    } else {
-        model.misalignment()
-    };
+    let misalignment =
+        if found.unidentifiable.iter().any(|u| u.indices.iter().any(|&j| kind.is_misalignment(j))) {
+            None
+        } else {
+            model.misalignment()
+        };
     let rms_after = rms(cost_after, points.len());
     let verdict =
         verdict(&run, &found.unidentifiable, &coverage, rms_after, target, kind, &start, &run.params);
@@ -249,7 +250,10 @@ fn start_params(
 ) -> (Vec<f64>, bool) {
     if options.start == Start::ClosedForm {
         let kind = options.model;
-        let quadric = if kind == ModelKind::Sym { Quadric::General } else { Quadric::AxisAligned };
+        let quadric = match kind {
+            ModelKind::Sym | ModelKind::Tri => Quadric::General,
+            ModelKind::Diag | ModelKind::Seed => Quadric::AxisAligned,
+        };
         match fit_ellipsoid(points, quadric) {
             Some(e) => return (e.model(kind, options.target).params().to_vec(), true),
             None => warnings.push(Note::of(&FitNote::NoClosedForm)),

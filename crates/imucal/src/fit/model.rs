@@ -1,14 +1,15 @@
 //! The sensor error model `h = T K (x + b)` and the residual the fit minimises.
 //!
 //! A raw reading `x` (accelerometer in m/s², magnetometer in gauss or normalised) is
-//! corrected by a bias `b`, a 3×3 matrix and, in the seed model, a small-angle
-//! misalignment `T`. Three models, chosen by name ([`ModelKind`]):
+//! corrected by a bias `b`, a 3×3 matrix and, in the seed and tri models, a misalignment
+//! `T`. Four models, chosen by name ([`ModelKind`]):
 //!
 //! | name | `h` | parameters (in this order) |
 //! |---|---|---|
 //! | `diag` | `K (x + b)`, `K = diag(kx, ky, kz)` | `kx ky kz bx by bz` (6), the course's default |
 //! | `seed` | `T K (x + b)` | `kx ky kz bx by bz dphi dtheta dpsi` (9) |
 //! | `sym` | `S (x + b)`, `S` symmetric | `sxx syy szz sxy sxz syz bx by bz` (9) |
+//! | `tri` | `T K (x + b)`, `T` unit upper-triangular | `kx ky kz bx by bz mis_yz mis_zy mis_zx` (9) |
 //!
 //! with the seed's small-angle matrix
 //!
@@ -18,8 +19,18 @@
 //!     ⎣  Δθ  −Δφ   1  ⎦
 //! ```
 //!
-//! and PX4's symmetric form for `sym` (`XSCALE, YSCALE, ZSCALE` on the diagonal,
-//! `XODIAG = S₀₁`, `YODIAG = S₀₂`, `ZODIAG = S₁₂`).
+//! PX4's symmetric form for `sym` (`XSCALE, YSCALE, ZSCALE` on the diagonal,
+//! `XODIAG = S₀₁`, `YODIAG = S₀₂`, `ZODIAG = S₁₂`), and for `tri` imu_tk's "body frame"
+//! triad (`CalibratedTriad_` in Tedaldi, Pretto and Menegatti's imu_tk, ICRA 2014), whose
+//! `x` axis defines the frame and whose `y` axis lies in its `x–y` plane:
+//!
+//! ```text
+//!     ⎡ 1  −mis_yz   mis_zy ⎤
+//! T = ⎢ 0     1     −mis_zx ⎥
+//!     ⎣ 0     0        1    ⎦
+//! ```
+//!
+//! imu_tk writes the model `T K (x − B)`: its `B` is `−b` here.
 //!
 //! # Residual and Jacobian
 //! For a target norm `g` (9.8 m/s², or 1 for the normalised magnetometer) the residual of
@@ -29,7 +40,9 @@
 //! - diag scale: `∂r/∂kᵢ = uᵢ yᵢ`; seed scale: `∂r/∂kᵢ = (Tᵀu)ᵢ yᵢ`;
 //! - sym: `∂r/∂sᵢᵢ = uᵢ yᵢ`, `∂r/∂sᵢⱼ = uᵢ yⱼ + uⱼ yᵢ` (the entry appears twice);
 //! - seed angles, with `z = K y`: `∂r/∂Δφ = u₁z₂ − u₂z₁`, `∂r/∂Δθ = u₂z₀ − u₀z₂`,
-//!   `∂r/∂Δψ = u₀z₁ − u₁z₀`.
+//!   `∂r/∂Δψ = u₀z₁ − u₁z₀`;
+//! - tri (scale and bias as seed's), with `z = K y`: `∂r/∂mis_yz = −u₀z₁`,
+//!   `∂r/∂mis_zy = u₀z₂`, `∂r/∂mis_zx = −u₁z₂`.
 //!
 //! # Why the seed's angles cannot be fitted
 //! To first order `T` is a rotation, and for a skew-symmetric `S`,
@@ -39,6 +52,14 @@
 //! What a norm cost does see is the non-orthogonality of the axes, i.e. a symmetric
 //! matrix: the `sym` model (see Gebre-Egziabher et al., "Calibration of strapdown
 //! magnetometers in magnetic field domain", J. Aerosp. Eng. 2006).
+//!
+//! # Why tri's misalignments can
+//! Every invertible matrix is a rotation times an upper-triangular one with a positive
+//! diagonal (QR), and that factor is unique: it is the Cholesky factor of `MᵀM`, the
+//! ellipsoid the norm cost sees. `T K` with `T` as above is exactly such a factor (`K`
+//! positive), so `tri` drops the rotation and keeps the nine numbers the cost determines:
+//! the same ellipsoid as `sym`, written as scales and non-orthogonal axes instead of a
+//! symmetric matrix.
 
 use std::fmt;
 use std::str::FromStr;
@@ -60,6 +81,9 @@ pub enum ModelKind {
     Seed,
     /// `S (x + b)` with symmetric `S`: 9 parameters, the full ellipsoid.
     Sym,
+    /// `T K (x + b)` with imu_tk's unit upper-triangular `T`: 9 parameters, the full
+    /// ellipsoid as scales and misalignments.
+    Tri,
 }
 
 impl ModelKind {
@@ -67,7 +91,7 @@ impl ModelKind {
     pub const fn param_count(self) -> usize {
         match self {
             ModelKind::Diag => 6,
-            ModelKind::Seed | ModelKind::Sym => 9,
+            ModelKind::Seed | ModelKind::Sym | ModelKind::Tri => 9,
         }
     }
 
@@ -77,13 +101,14 @@ impl ModelKind {
             ModelKind::Diag => &["kx", "ky", "kz", "bx", "by", "bz"],
             ModelKind::Seed => &["kx", "ky", "kz", "bx", "by", "bz", "dphi", "dtheta", "dpsi"],
             ModelKind::Sym => &["sxx", "syy", "szz", "sxy", "sxz", "syz", "bx", "by", "bz"],
+            ModelKind::Tri => &["kx", "ky", "kz", "bx", "by", "bz", "mis_yz", "mis_zy", "mis_zx"],
         }
     }
 
     /// Index of `bx` (the biases are the three parameters from here on).
     pub const fn bias_index(self) -> usize {
         match self {
-            ModelKind::Diag | ModelKind::Seed => 3,
+            ModelKind::Diag | ModelKind::Seed | ModelKind::Tri => 3,
             ModelKind::Sym => 6,
         }
     }
@@ -94,12 +119,19 @@ impl ModelKind {
         matches!(self, ModelKind::Seed) && j >= 6 && j < 9
     }
 
+    /// Whether parameter `j` is a misalignment of `T` (the seed's angles or tri's
+    /// `mis_yz mis_zy mis_zx`): dimensionless, about 0.
+    pub const fn is_misalignment(self, j: usize) -> bool {
+        matches!(self, ModelKind::Seed | ModelKind::Tri) && j >= 6 && j < 9
+    }
+
     /// The model's name as accepted by [`FromStr`].
     pub const fn name(self) -> &'static str {
         match self {
             ModelKind::Diag => "diag",
             ModelKind::Seed => "seed",
             ModelKind::Sym => "sym",
+            ModelKind::Tri => "tri",
         }
     }
 }
@@ -118,6 +150,7 @@ impl FromStr for ModelKind {
             "diag" => Ok(ModelKind::Diag),
             "seed" => Ok(ModelKind::Seed),
             "sym" => Ok(ModelKind::Sym),
+            "tri" => Ok(ModelKind::Tri),
             _ => Err(ModelError::UnknownModel { found: s.chars().take(32).collect() }),
         }
     }
@@ -127,13 +160,13 @@ crate::messages! {
     /// Why a model could not be built.
     #[derive(Debug, Clone, PartialEq)]
     pub enum ModelError about Options impl Error {
-        /// The model name is not one of `diag`, `seed`, `sym`.
+        /// The model name is not one of `diag`, `seed`, `sym`, `tri`.
         UnknownModel {
             /// The name given (at most 32 characters of it).
             found: String,
         } => "model.unknown",
-            en: "unknown model \"{found}\": choose diag, seed or sym",
-            zh: "未知的误差模型“{found}”：请选择 diag、seed 或 sym";
+            en: "unknown model \"{found}\": choose diag, seed, sym or tri",
+            zh: "未知的误差模型“{found}”：请选择 diag、seed、sym 或 tri";
         /// The parameter vector has the wrong length for the model.
         WrongLength {
             /// The model.
@@ -221,19 +254,23 @@ impl ErrorModel {
         Vector3::new(self.p(0), self.p(1), self.p(2))
     }
 
-    /// The misalignment angles `(Δφ, Δθ, Δψ)` in rad (seed model only).
+    /// The misalignments of `T`: the seed's angles `(Δφ, Δθ, Δψ)` in rad, or tri's
+    /// `(mis_yz, mis_zy, mis_zx)`; `None` for the models without a `T`.
     pub fn misalignment(&self) -> Option<[f64; 3]> {
         match self.kind {
-            ModelKind::Seed => Some([self.p(6), self.p(7), self.p(8)]),
-            _ => None,
+            ModelKind::Seed | ModelKind::Tri => Some([self.p(6), self.p(7), self.p(8)]),
+            ModelKind::Diag | ModelKind::Sym => None,
         }
     }
 
-    /// The misalignment matrix `T` (identity unless seed).
+    /// The misalignment matrix `T` (module docs; the identity for diag and sym).
     pub fn misalignment_matrix(&self) -> Matrix3<f64> {
-        match self.misalignment() {
-            Some([phi, theta, psi]) => Matrix3::new(1.0, psi, -theta, -psi, 1.0, phi, theta, -phi, 1.0),
-            None => Matrix3::identity(),
+        match (self.kind, self.misalignment()) {
+            (ModelKind::Seed, Some([phi, theta, psi])) => {
+                Matrix3::new(1.0, psi, -theta, -psi, 1.0, phi, theta, -phi, 1.0)
+            }
+            (ModelKind::Tri, Some([yz, zy, zx])) => Matrix3::new(1.0, -yz, zy, 0.0, 1.0, -zx, 0.0, 0.0, 1.0),
+            _ => Matrix3::identity(),
         }
     }
 
@@ -241,7 +278,9 @@ impl ErrorModel {
     pub fn matrix(&self) -> Matrix3<f64> {
         match self.kind {
             ModelKind::Diag => Matrix3::from_diagonal(&self.scale()),
-            ModelKind::Seed => self.misalignment_matrix() * Matrix3::from_diagonal(&self.scale()),
+            ModelKind::Seed | ModelKind::Tri => {
+                self.misalignment_matrix() * Matrix3::from_diagonal(&self.scale())
+            }
             ModelKind::Sym => {
                 let (xx, yy, zz, xy, xz, yz) =
                     (self.p(0), self.p(1), self.p(2), self.p(3), self.p(4), self.p(5));
@@ -330,6 +369,12 @@ impl Evaluator {
                     u.x * z.y - u.y * z.x,
                 ];
             }
+            ModelKind::Tri => {
+                let tu = self.t.transpose() * u;
+                let z = self.k.component_mul(&y);
+                *row =
+                    [tu.x * y.x, tu.y * y.y, tu.z * y.z, gb.x, gb.y, gb.z, -u.x * z.y, u.x * z.z, -u.y * z.z];
+            }
             ModelKind::Sym => {
                 *row = [
                     u.x * y.x,
@@ -382,7 +427,7 @@ mod tests {
 
     #[test]
     fn names_parse_and_counts_match() {
-        for kind in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym] {
+        for kind in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym, ModelKind::Tri] {
             assert_eq!(kind.name().parse::<ModelKind>(), Ok(kind));
             assert_eq!(kind.param_names().len(), kind.param_count());
             assert_eq!(ErrorModel::identity(kind).params().len(), kind.param_count());
@@ -390,7 +435,7 @@ mod tests {
         assert_eq!(" SYM ".parse::<ModelKind>(), Ok(ModelKind::Sym));
         let err = "ellipse".parse::<ModelKind>().unwrap_err();
         assert_eq!(err.code(), "model.unknown");
-        assert!(err.to_string().contains("diag, seed or sym"));
+        assert!(err.to_string().contains("diag, seed, sym or tri"));
         let err = ErrorModel::new(ModelKind::Diag, vec![1.0; 9]).unwrap_err();
         assert_eq!(err, ModelError::WrongLength { kind: ModelKind::Diag, expected: 6, found: 9 });
     }
@@ -412,12 +457,21 @@ mod tests {
         let x = Vector3::new(1.0, -1.0, 0.5);
         assert_eq!(sym.apply(&x), s * Vector3::new(8.0, 7.0, 9.5));
         assert_eq!(ErrorModel::identity(ModelKind::Diag).apply(&x), x);
+        // imu_tk's body-frame triad: T = [1 −mis_yz mis_zy; 0 1 −mis_zx; 0 0 1], T K.
+        let tri =
+            ErrorModel::new(ModelKind::Tri, vec![2.0, 3.0, 4.0, 0.1, 0.2, 0.3, 0.01, 0.02, 0.03]).unwrap();
+        let t = tri.misalignment_matrix();
+        assert_eq!(t, Matrix3::new(1.0, -0.01, 0.02, 0.0, 1.0, -0.03, 0.0, 0.0, 1.0));
+        assert_eq!(tri.matrix(), t * Matrix3::from_diagonal(&Vector3::new(2.0, 3.0, 4.0)));
+        assert_eq!(tri.misalignment(), Some([0.01, 0.02, 0.03]));
+        assert_eq!(tri.scale(), Vector3::new(2.0, 3.0, 4.0));
+        assert_eq!(tri.bias(), Vector3::new(0.1, 0.2, 0.3));
     }
 
     #[test]
     fn analytic_gradient_matches_central_differences() {
         let mut rng = Rng::new(7);
-        for kind in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym] {
+        for kind in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym, ModelKind::Tri] {
             for _ in 0..50 {
                 let mut p = ErrorModel::identity_params(kind);
                 for (i, v) in p.iter_mut().enumerate() {

@@ -82,7 +82,8 @@ pub struct FitReport {
     pub bias: [f64; 3],
     /// The matrix applied to `x + b`, row by row.
     pub matrix: [[f64; 3]; 3],
-    /// Seed angles `(Δφ, Δθ, Δψ)`, only when determined (never for a norm cost, in practice).
+    /// The misalignments of `T` (the seed's angles, tri's `mis_yz mis_zy mis_zx`), only when
+    /// determined: tri's when the poses cover the sphere, the seed's never in practice.
     pub misalignment: Option<[f64; 3]>,
     /// Standard deviation per parameter (`None` where undetermined or without degrees of freedom).
     pub sigma: Vec<Option<f64>>,

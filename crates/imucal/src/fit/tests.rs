@@ -40,7 +40,7 @@ fn one_pass_sums_match_row_by_row_normal_equations() {
         .enumerate()
         .map(|(i, p)| p.component_mul(&Vector3::new(1.02, 0.97, 1.01)) + Vector3::repeat(0.01 * i as f64))
         .collect();
-    for kind in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym] {
+    for kind in [ModelKind::Diag, ModelKind::Seed, ModelKind::Sym, ModelKind::Tri] {
         let mut p = ErrorModel::identity_params(kind);
         for (i, v) in p.iter_mut().enumerate() {
             *v += 0.01 * (i as f64 + 1.0);
