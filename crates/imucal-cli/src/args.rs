@@ -246,6 +246,9 @@ pub struct GyroArgs {
     /// Also fit a correction of the bias measured while still.
     #[arg(long)]
     pub fit_bias: bool,
+    /// The accelerometer's model (tri: imu_tk's, with its misalignments).
+    #[arg(long, value_enum, default_value_t = ModelArg::Tri)]
+    pub model: ModelArg,
     /// One JSON object instead of a table.
     #[arg(long)]
     pub json: bool,

@@ -23,6 +23,7 @@ pub fn fit_gyro(args: &GyroArgs) -> Result<(), Failure> {
         g: args.g,
         still: StillRule { window: args.window, initial_s: args.initial },
         fit_bias: args.fit_bias,
+        model: crate::model_kind(args.model),
         ..GyroRequest::default()
     };
     let outcome = experiment::calibrate_imu_tables(&acc, gyro.as_ref(), args.rate, &request)?;
@@ -44,16 +45,15 @@ fn print_imu(file: &Path, o: &GyroOutcome) {
         o.intervals.len().saturating_sub(1)
     );
     outln!();
-    outln!("accelerometer, h = K (x + b) fitted to ‖h‖ = {} on the intervals:", o.acc.target);
-    for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-        outln!("  {axis}   K = {:<14.8}  b = {:+.6}", o.acc.scale[i], o.acc.bias[i]);
+    let a = &o.acc;
+    outln!("accelerometer, model {}, fitted to ‖h‖ = {} on the intervals:", a.model, a.target);
+    print_params(&a.param_names, &a.params, &a.sigma);
+    for u in &a.unidentifiable {
+        outln!("  {}", u.reason.en);
     }
     outln!();
     outln!("gyroscope, ω = T K (x + b), {} iterations ({:?}):", g.iterations, g.termination);
-    for (i, name) in g.param_names.iter().enumerate() {
-        let sigma = g.sigma[i].map_or("—".to_string(), |s| format!("{s:.2e}"));
-        outln!("  {name:<5} {:<+14.8e}  σ {sigma}", g.params[i]);
-    }
+    print_params(&g.param_names, &g.params, &g.sigma);
     let b = g.model.bias;
     outln!("  b     {:+.8e}, {:+.8e}, {:+.8e} (from the still records)", b[0], b[1], b[2]);
     let worst = |a: &[f64]| a.iter().copied().fold(0.0, f64::max);
@@ -66,6 +66,14 @@ fn print_imu(file: &Path, o: &GyroOutcome) {
     outln!("PX4 stores the gyroscope's offsets only; K and T are for the report:");
     for (name, value) in &o.px4_params {
         outln!("  {name} = {value:.6}");
+    }
+}
+
+/// One line per parameter: its name, value and σ (`—` where there is none).
+fn print_params(names: &[impl AsRef<str>], values: &[f64], sigma: &[Option<f64>]) {
+    for (i, name) in names.iter().enumerate() {
+        let sigma = sigma.get(i).copied().flatten().map_or("—".to_string(), |s| format!("{s:.2e}"));
+        outln!("  {:<6} {:<+14.8e}  σ {sigma}", name.as_ref(), values.get(i).copied().unwrap_or(f64::NAN));
     }
 }
 

@@ -55,6 +55,11 @@ fn fit_gyro_gives_back_a_simulated_imu_from_one_table_or_two() {
     let text = calib(&["fit", "gyro", both.to_str().unwrap()]);
     let text = String::from_utf8(text.stdout).unwrap();
     assert!(text.contains("15 still intervals") && text.contains("CAL_GYRO0_ZOFF"), "{text}");
+    // The accelerometer as imu_tk fits it unless --model says otherwise.
+    assert!(text.contains("model tri") && text.contains("mis_zx"), "{text}");
+    assert_eq!(j["acc"]["model"], "tri");
+    let diag = json_of(&calib(&["fit", "gyro", both.to_str().unwrap(), "--model", "diag", "--json"]));
+    assert_eq!(diag["acc"]["param_names"].as_array().unwrap().len(), 6);
 }
 
 #[test]

@@ -4,7 +4,7 @@
 //! 1. For each threshold multiple 2, 3, …, 10 of the initial still period's variance, the
 //!    still intervals; of those with at least [`GyroRequest::interval_samples`] records, the
 //!    first that many are the accelerometer's points, fitted to `g` (the course's
-//!    `‖T K (x + b)‖ = g`). The multiple whose fit costs least is kept (imu_tk's rule), among
+//!    `‖T K (x + b)‖ = g`, by default with imu_tk's triangular `T`, the `tri` model). The multiple whose fit costs least is kept (imu_tk's rule), among
 //!    those with at least [`MIN_TURNS`] + 1 intervals.
 //! 2. The gravity direction of each kept interval is the mean of its calibrated samples.
 //! 3. The gyroscope's bias is `−mean x` over all still records; the turns between
@@ -27,7 +27,8 @@ use crate::samples::Samples;
 pub struct GyroRequest {
     /// Target norm of the accelerometer (m/s²).
     pub g: f64,
-    /// The accelerometer's model.
+    /// The accelerometer's model: tri by default, imu_tk's, whose misalignments also turn
+    /// the gravity directions the gyroscope is fitted to.
     pub model: ModelKind,
     pub still: StillRule,
     /// Threshold multiples tried (imu_tk: 2 to 10).
@@ -43,7 +44,7 @@ impl Default for GyroRequest {
     fn default() -> Self {
         GyroRequest {
             g: 9.80665,
-            model: ModelKind::Diag,
+            model: ModelKind::Tri,
             still: StillRule::default(),
             multiples: (2..=10).map(f64::from).collect(),
             interval_samples: 100,
@@ -176,13 +177,17 @@ mod tests {
             out.intervals,
             session.still
         );
-        for i in 0..3 {
+        // The accelerometer by default as imu_tk fits it, misalignments and all.
+        assert_eq!(out.acc.model, ModelKind::Tri);
+        let acc_truth = [session.acc_scale, session.acc_bias, session.acc_misalignment].concat();
+        for (i, name) in out.acc.param_names.iter().enumerate() {
+            let s = out.acc.sigma[i].expect("σ");
             assert!(
-                (out.acc.scale[i] / session.acc_scale[i] - 1.0).abs() < 2e-3,
-                "K{i}: {:?}",
-                out.acc.scale
+                (out.acc.params[i] - acc_truth[i]).abs() < 3.0 * s,
+                "{name}: {} ± {s} against {}",
+                out.acc.params[i],
+                acc_truth[i]
             );
-            assert!((out.acc.bias[i] - session.acc_bias[i]).abs() < 0.02, "b{i}: {:?}", out.acc.bias);
         }
         let truth = session.gyro_truth;
         let fitted = &out.gyro;

@@ -5,6 +5,7 @@
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
 use crate::fit::gyro::GyroModel;
+use crate::fit::model::{ErrorModel, ModelKind};
 use crate::simulate::Rng;
 
 /// The session's shape and noise.
@@ -48,9 +49,11 @@ pub struct ImuSession {
     pub rate_hz: f64,
     /// Records `start..=end` of each still period, as simulated.
     pub still: Vec<(usize, usize)>,
-    /// The accelerometer's `K` (diagonal) and `b`: `h = K (x + b)`.
+    /// The accelerometer's `K` (diagonal), `b` and imu_tk's misalignments
+    /// `(mis_yz, mis_zy, mis_zx)`: `h = T K (x + b)`, the `tri` model.
     pub acc_scale: [f64; 3],
     pub acc_bias: [f64; 3],
+    pub acc_misalignment: [f64; 3],
     pub gyro_truth: GyroModel,
 }
 
@@ -69,6 +72,11 @@ pub fn simulate_imu(seed: u64, options: &ImuSimOptions) -> ImuSession {
     let mut rng = Rng::new(seed);
     let acc_scale = [0.995, 1.004, 0.998];
     let acc_bias = [0.08, -0.05, 0.12];
+    let acc_misalignment = [0.004, -0.006, 0.009];
+    let acc_params = [acc_scale, acc_bias, acc_misalignment].concat();
+    let acc_inverse = ErrorModel::new(ModelKind::Tri, acc_params)
+        .map(|m| m.matrix().try_inverse().unwrap_or_default())
+        .unwrap_or_default();
     let gyro = gyro_truth();
     let gyro_inverse =
         Matrix3::from_fn(|r, c| gyro.transform[r][c] * gyro.scale[c]).try_inverse().unwrap_or_default();
@@ -80,12 +88,13 @@ pub fn simulate_imu(seed: u64, options: &ImuSimOptions) -> ImuSession {
         still: Vec::new(),
         acc_scale,
         acc_bias,
+        acc_misalignment,
         gyro_truth: gyro,
     };
     // Specific force in the sensor frame, and the raw readings of a true force and rate.
     let mut force = Vector3::new(0.0, 0.0, -options.g);
     let push = |session: &mut ImuSession, rng: &mut Rng, f: Vector3<f64>, w: Vector3<f64>| {
-        let acc = f.component_div(&Vector3::from(acc_scale)) - acc_bias_v + options.acc_noise * rng.normal3();
+        let acc = acc_inverse * f - acc_bias_v + options.acc_noise * rng.normal3();
         session.acc.push(acc);
         session.gyro.push(gyro_inverse * w - gyro_bias + options.gyro_noise * rng.normal3());
     };
