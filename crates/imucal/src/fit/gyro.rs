@@ -22,6 +22,7 @@ use serde::Serialize;
 use ts_rs::TS;
 
 use crate::fit::lm::{self, LeastSquares, LmError, LmOptions, Normal, Termination};
+use crate::par;
 
 /// The fewest turns that determine 12 parameters with three residuals each, and some to
 /// spare (imu_tk asks for at least 12 poses, so 11 turns).
@@ -203,21 +204,49 @@ struct TurnProblem<'a> {
 }
 
 impl TurnProblem<'_> {
-    /// `R_iᵀ u_i − v_i` under the parameters `p`.
-    fn residual(&self, turn: &GyroTurn, p: &[f64]) -> Vector3<f64> {
-        let model = GyroModel::of(p, self.bias);
-        let (m, b) = (model.matrix(), Vector3::from(model.bias));
-        let rotation = integrate(turn.rates.iter().map(|x| m * (x + b)), self.dt);
-        rotation.inverse_transform_vector(&turn.before) - turn.after
+    /// `R_iᵀ u_i − v_i` of `turn` under each parameter vector of `sets`, integrated side by
+    /// side: one RK4 step depends on the one before, so a single integration waits on its
+    /// own latency, while the sets' steps are independent and overlap. Each set's
+    /// arithmetic is [`integrate`]'s, to the bit.
+    fn residual_sets(&self, turn: &GyroTurn, sets: &[Vec<f64>]) -> Vec<Vector3<f64>> {
+        let models: Vec<(Matrix3<f64>, Vector3<f64>)> = sets
+            .iter()
+            .map(|p| {
+                let model = GyroModel::of(p, self.bias);
+                (model.matrix(), Vector3::from(model.bias))
+            })
+            .collect();
+        let mut rates = turn.rates.iter();
+        let mut q = vec![Vector4::new(1.0, 0.0, 0.0, 0.0); models.len()];
+        if let Some(first) = rates.next() {
+            let mut w0: Vec<Vector3<f64>> = models.iter().map(|(m, b)| m * (first + b)).collect();
+            for x in rates {
+                for ((q, w0), (m, b)) in q.iter_mut().zip(&mut w0).zip(&models) {
+                    let w1 = m * (x + b);
+                    *q = rk4_step(q, w0, &w1, self.dt);
+                    *w0 = w1;
+                }
+            }
+        }
+        q.iter()
+            .map(|q| {
+                let rotation = UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3]));
+                rotation.inverse_transform_vector(&turn.before) - turn.after
+            })
+            .collect()
     }
 
     fn angle_deg(&self, turn: &GyroTurn, p: &[f64]) -> f64 {
-        let carried = self.residual(turn, p) + turn.after;
+        let carried = self.residual_sets(turn, &[p.to_vec()])[0] + turn.after;
         carried.angle(&turn.after).to_degrees()
     }
 
-    fn residuals(&self, p: &[f64]) -> Vec<f64> {
-        self.turns.iter().flat_map(|t| self.residual(t, p).iter().copied().collect::<Vec<_>>()).collect()
+    /// The residuals of every turn under each of `sets`: `out[s]` holds set `s`'s, three a
+    /// turn in order. The turns are spread over the threads; each is independent, so the
+    /// result does not depend on how.
+    fn residuals(&self, sets: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let per_turn = par::map(self.turns, |t| self.residual_sets(t, sets));
+        (0..sets.len()).map(|s| per_turn.iter().flat_map(|r| r[s].iter().copied()).collect()).collect()
     }
 }
 
@@ -231,19 +260,25 @@ impl LeastSquares for TurnProblem<'_> {
     }
 
     fn accumulate(&self, p: &[f64], want: bool) -> Normal {
-        let r = self.residuals(p);
-        let cost = r.iter().map(|v| v * v).sum();
         if !want {
-            return Normal::cost_only(cost);
+            let r = self.residuals(&[p.to_vec()]).swap_remove(0);
+            return Normal::cost_only(r.iter().map(|v| v * v).sum());
         }
-        // Forward differences, one column a parameter.
-        let columns: Vec<Vec<f64>> = (0..self.params)
-            .map(|j| {
-                let h = 1e-7 * p[j].abs().max(1e-2);
-                let mut q = p.to_vec();
-                q[j] += h;
-                self.residuals(&q).iter().zip(&r).map(|(a, b)| (a - b) / h).collect()
-            })
+        // Forward differences, one column a parameter: `p`, then `p` moved by `h` along
+        // each parameter, all integrated in one pass.
+        let steps: Vec<f64> = p.iter().map(|v| 1e-7 * v.abs().max(1e-2)).collect();
+        let mut sets = vec![p.to_vec()];
+        sets.extend(steps.iter().enumerate().map(|(j, h)| {
+            let mut q = p.to_vec();
+            q[j] += h;
+            q
+        }));
+        let mut all = self.residuals(&sets).into_iter();
+        let r = all.next().unwrap_or_default();
+        let cost = r.iter().map(|v| v * v).sum();
+        let columns: Vec<Vec<f64>> = all
+            .zip(&steps)
+            .map(|(moved, h)| moved.iter().zip(&r).map(|(a, b)| (a - b) / h).collect())
             .collect();
         let mut normal = Normal::zeros(self.params);
         normal.cost = cost;
@@ -334,6 +369,31 @@ mod tests {
         let q = integrate(std::iter::repeat_n(w, 201), 0.01);
         let exact = UnitQuaternion::from_scaled_axis(w * 2.0);
         assert!(q.angle_to(&exact) < 1e-9, "{}", q.angle_to(&exact));
+    }
+
+    #[test]
+    fn turns_integrated_side_by_side_are_integrate_to_the_bit() {
+        let turns = session(3, 0.003, 5);
+        let problem =
+            TurnProblem { turns: &turns, dt: 1.0 / RATE, bias: Vector3::new(0.01, -0.02, 0.0), params: 9 };
+        let sets: Vec<Vec<f64>> = (0..4)
+            .map(|s| {
+                GYRO_PARAMS[..9]
+                    .iter()
+                    .enumerate()
+                    .map(|(j, n)| f64::from(u8::from(n.starts_with('k'))) + 1e-3 * (s * j) as f64)
+                    .collect()
+            })
+            .collect();
+        for turn in &turns {
+            let side_by_side = problem.residual_sets(turn, &sets);
+            for (p, got) in sets.iter().zip(side_by_side) {
+                let model = GyroModel::of(p, problem.bias);
+                let (m, b) = (model.matrix(), Vector3::from(model.bias));
+                let alone = integrate(turn.rates.iter().map(|x| m * (x + b)), problem.dt);
+                assert_eq!(got, alone.inverse_transform_vector(&turn.before) - turn.after);
+            }
+        }
     }
 
     #[test]
