@@ -259,6 +259,11 @@ impl LeastSquares for TurnProblem<'_> {
         3 * self.turns.len()
     }
 
+    /// The Jacobian is one more integration a parameter; the cost, the first of them.
+    fn cost_first(&self) -> bool {
+        true
+    }
+
     fn accumulate(&self, p: &[f64], want: bool) -> Normal {
         if !want {
             let r = self.residuals(&[p.to_vec()]).swap_remove(0);

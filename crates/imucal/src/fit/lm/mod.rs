@@ -24,7 +24,11 @@
 //!
 //! Each trial point is evaluated with its Jacobian, so one pass over the data per iteration
 //! gives both `F(p + h)` for the test and, when the step is accepted (most are), the next
-//! `A` and `g`. The report's `normal` is always the one at the returned parameters.
+//! `A` and `g`. A problem whose Jacobian costs many passes of its own (forward differences:
+//! one more pass a parameter) says so with [`LeastSquares::cost_first`]; its trial points
+//! are then evaluated by their cost alone, and the Jacobian only once the step is accepted,
+//! so a rejected step costs one pass. The report's `normal` is always the one at the
+//! returned parameters.
 //!
 //! # Damping update ([`UpdateType`]; `damping_after_accept`, `damping_after_reject`)
 //! - `Nielsen` (default; Nielsen 1999, Madsen–Nielsen–Tingleff 2004, §3.2): accept →
@@ -168,6 +172,13 @@ pub trait LeastSquares {
 
     /// Cost at `p`, and with `want_jacobian` also `JᵀJ` and `Jᵀr`, in one pass.
     fn accumulate(&self, p: &[f64], want_jacobian: bool) -> Normal;
+
+    /// Whether a trial point's cost is worth evaluating alone before its Jacobian (module
+    /// docs): when the Jacobian costs several passes and the cost one. The cost with and
+    /// without the Jacobian must then be the same number.
+    fn cost_first(&self) -> bool {
+        false
+    }
 }
 
 /// Why the iteration stopped.
@@ -423,18 +434,23 @@ fn try_step<P: LeastSquares + ?Sized>(
         return Step::Stop(Termination::StepSmall);
     }
     // One pass gives the trial's cost and the normal equations it needs if accepted:
-    // most steps are, and a rejected one costs a Jacobian pass instead of a cost pass.
-    let mut next = problem.accumulate(&p_try, true);
+    // most steps are, and a rejected one costs a Jacobian pass instead of a cost pass,
+    // unless the Jacobian is the costly part (module docs).
+    let with_jacobian = !problem.cost_first();
+    let mut next = problem.accumulate(&p_try, with_jacobian);
     let mut alpha = 1.0;
     if options.update == UpdateType::Quadratic && next.cost.is_finite() {
         if let Some(a) = line_search(&state.normal, &h, next.cost) {
             alpha = a;
             (p_try, h) = trial(&state.p, &h0, alpha, bounds);
-            next = problem.accumulate(&p_try, true);
+            next = problem.accumulate(&p_try, with_jacobian);
         }
     }
     let predicted = predicted_reduction(&state.normal, &h);
     let rho = gain_ratio(state.normal.cost, next.cost, predicted);
+    if rho > options.epsilon_4 && !with_jacobian {
+        next = problem.accumulate(&p_try, true);
+    }
     if rho > options.epsilon_4 && next.is_usable(state.p.len()) {
         state.lambda = damping_after_accept(options, state.lambda, &mut state.nu, rho, alpha);
         state.accepted_steps += 1;

@@ -103,6 +103,37 @@ fn every_update_rule_solves_rosenbrock() {
     }
 }
 
+/// Rosenbrock that asks for its trial costs first, counting the Jacobians it is asked for.
+struct CostFirst(std::cell::Cell<usize>);
+impl LeastSquares for CostFirst {
+    fn params(&self) -> usize {
+        2
+    }
+    fn residual_count(&self) -> usize {
+        2
+    }
+    fn accumulate(&self, p: &[f64], want: bool) -> Normal {
+        self.0.set(self.0.get() + usize::from(want));
+        Rosenbrock.accumulate(p, want)
+    }
+    fn cost_first(&self) -> bool {
+        true
+    }
+}
+
+#[test]
+fn cost_first_takes_the_same_steps_and_a_jacobian_only_for_accepted_ones() {
+    for update in [UpdateType::Nielsen, UpdateType::LevenbergMarquardt, UpdateType::Quadratic] {
+        let options = LmOptions { update, max_iterations: 2000, ..LmOptions::default() };
+        let plain = minimize(&Rosenbrock, &[-1.2, 1.0], None, &options).unwrap();
+        let counted = CostFirst(std::cell::Cell::new(0));
+        let first = minimize(&counted, &[-1.2, 1.0], None, &options).unwrap();
+        assert_eq!(first, plain, "{update:?}");
+        assert!(plain.accepted_steps < plain.iterations, "{update:?}: no step was rejected");
+        assert_eq!(counted.0.get(), 1 + first.accepted_steps, "{update:?}");
+    }
+}
+
 #[test]
 fn linear_problem_matches_the_normal_equations() {
     let m: Vec<[f64; 2]> = (0..7).map(|i| [1.0, i as f64]).collect();
