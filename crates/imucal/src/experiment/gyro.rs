@@ -76,6 +76,17 @@ pub fn calibrate_imu_tables(
     rate_hz: Option<f64>,
     request: &GyroRequest,
 ) -> Result<GyroOutcome, GyroError> {
+    let v = imu_vectors(acc, gyro, rate_hz)?;
+    calibrate_imu(&v.acc, &v.gyro, v.rate_hz, request)
+}
+
+/// The accelerometer's and the gyroscope's vectors of tables (as [`calibrate_imu_tables`]
+/// takes them) and their rate.
+pub(crate) fn imu_vectors(
+    acc: &Samples,
+    gyro: Option<&Samples>,
+    rate_hz: Option<f64>,
+) -> Result<ImuVectors, GyroError> {
     let (acc_v, gyro_v) = match gyro {
         Some(g) => (acc.vectors(0), g.vectors(0)),
         None if acc.fields >= 6 => (acc.vectors(0), acc.vectors(3)),
@@ -85,7 +96,14 @@ pub fn calibrate_imu_tables(
         return Err(GyroError::NoGyroscope { fields: gyro.map_or(acc.fields, |g| g.fields) });
     }
     let rate = rate_hz.or_else(|| acc.rate_hz()).ok_or(GyroError::NoRate)?;
-    calibrate_imu(&acc_v, &gyro_v, rate, request)
+    Ok(ImuVectors { acc: acc_v, gyro: gyro_v, rate_hz: rate })
+}
+
+/// A session's vectors, one record each, and their rate.
+pub(crate) struct ImuVectors {
+    pub acc: Vec<Vector3<f64>>,
+    pub gyro: Vec<Vector3<f64>>,
+    pub rate_hz: f64,
 }
 
 /// The whole IMU from synchronous accelerometer and gyroscope records at `rate_hz`.

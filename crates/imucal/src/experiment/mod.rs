@@ -25,7 +25,8 @@
 //! noise, offsets, repeated poses, the link), `acc.rs`, `mag.rs`, `compare.rs` (g
 //! comparison and attitude), `inspect.rs`, `recording.rs` (built-in samples, MAVLink
 //! recordings, capture over one), `file.rs` (the experiments on a loaded file, with its
-//! notes), `gyro.rs` (the whole IMU). Each file uses only those listed before it.
+//! notes), `gyro.rs` (the whole IMU), `imu.rs` (its noise, series and built-in session for
+//! the page). Each file uses only those listed before it.
 
 mod acc;
 mod board;
@@ -34,6 +35,7 @@ mod compare;
 mod fields;
 mod file;
 mod gyro;
+mod imu;
 mod inspect;
 mod mag;
 mod outcome;
@@ -45,6 +47,7 @@ pub use compare::{attitude, compare_attitude, compare_g, AttitudeComparison, Att
 pub use fields::FieldChoice;
 pub use file::{calibrate_acc_file, calibrate_mag_file, compare_g_file};
 pub use gyro::{calibrate_imu, calibrate_imu_tables, GyroOutcome, GyroRequest};
+pub use imu::{imu_noise, imu_sample, imu_series, ImuError, ImuNoise, ImuSample, ImuSeries, ImuTruth};
 pub use inspect::{decimate, inspect_loaded, inspect_with, Decimated, Inspection};
 pub use mag::calibrate_mag;
 pub use outcome::{per_point_csv, signal_problem, ExperimentError, Outcome, PerPoint, TruthComparison};
