@@ -13,6 +13,9 @@
 //! | [`draw_cloud`] | [`Cloud`] | the magnetometer's points before and after on the unit sphere, seen from a [`View`] |
 //! | [`draw_attitude`] | [`Attitude`] | pitch and roll over the record index (g = 9.8 solid, g = 1 dashed) |
 //! | [`draw_coverage`] | [`Coverage`] | live capture: poses on the sphere, accepted samples per face against the target |
+//! | [`draw_still_series`] | [`StillSeries`] | the whole IMU: both sensors over the records, the still intervals shaded |
+//! | [`draw_turn_angles`] | [`TurnAngles`] | the angle left after each turn, at the fit's start and after it |
+//! | [`draw_allan`] | [`AllanAxis`] | the Allan deviation per axis, log-log, with the fitted −½, 0 and +½ slopes |
 //!
 //! Long inputs are thinned here, before drawing ([`thin`]): residuals by an envelope (the
 //! minimum and maximum of each bucket, so every outlier stays visible), series by
@@ -31,6 +34,7 @@
 mod cost;
 mod error;
 mod frame;
+mod imu;
 mod label;
 mod residuals;
 mod series;
@@ -40,6 +44,7 @@ pub mod thin;
 
 pub use cost::{draw_index, CostHistory};
 pub use error::PlotError;
+pub use imu::{draw_allan, draw_still_series, draw_turn_angles, AllanAxis, StillSeries, TurnAngles};
 pub use label::{Lang, Unit};
 pub use residuals::{draw_residuals, Residuals};
 pub use series::{draw_attitude, draw_series, Angles, Attitude, Series};

@@ -312,3 +312,46 @@ fn empty_inputs_draw_empty_axes() {
     svg(|area| draw_cloud(area, &Cloud::default(), Lang::En));
     svg(|area| draw_coverage(area, &Coverage::default(), Lang::En));
 }
+
+#[test]
+fn the_whole_imu_figures_draw_their_data() {
+    let index: Vec<f64> = (0..200).map(f64::from).collect();
+    let wave: Vec<f64> = index.iter().map(|k| (k / 20.0).sin()).collect();
+    let flat = vec![9.8; 200];
+    let fig = imucal_plot::StillSeries {
+        index: &index,
+        acc: [&wave, &wave, &flat],
+        gyro: [&wave, &flat, &wave],
+        intervals: &[0.0, 50.0, 120.0, 199.0],
+    };
+    let out = svg(|a| imucal_plot::draw_still_series(a, &fig, Lang::En));
+    assert!(out.contains("gyroscope, as logged") && out.contains("still"), "{out:.300}");
+
+    let (before, after) = ([3.0, 2.5, 4.0], [0.05, 0.02, 0.08]);
+    let out = svg(|a| {
+        imucal_plot::draw_turn_angles(
+            a,
+            &imucal_plot::TurnAngles { before: &before, after: &after },
+            Lang::Zh,
+        )
+    });
+    assert_eq!(circles(&out, AFTER, false).len(), 3);
+    assert_eq!(circles(&out, BEFORE, true).len(), 3);
+    assert!(out.contains("残余角"));
+
+    let tau = [0.01, 0.1, 1.0, 10.0];
+    let dev: Vec<f64> = tau.iter().map(|t: &f64| 1e-3 / t.sqrt()).collect();
+    let axis = imucal_plot::AllanAxis { tau_s: &tau, deviation: &dev, figures: [Some(1e-3), None, None] };
+    let out = svg(|a| imucal_plot::draw_allan(a, &[axis, axis, axis], Lang::En));
+    assert!(out.contains("cluster time τ (s)") && out.contains("fitted slopes"), "{out:.300}");
+    let bad = imucal_plot::AllanAxis { tau_s: &tau, deviation: &dev[..2], ..Default::default() };
+    assert!(matches!(svg_err(|a| imucal_plot::draw_allan(a, &[bad], Lang::En)), PlotError::Length { .. }));
+}
+
+fn svg_err(
+    draw: impl FnOnce(&DrawingArea<Svg<'_>, plotters::coord::Shift>) -> Result<(), PlotError>,
+) -> PlotError {
+    let mut out = String::new();
+    let area = Measured::new(SVGBackend::with_string(&mut out, (640, 400)), CharWidths).into_drawing_area();
+    draw(&area).unwrap_err()
+}
