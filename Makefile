@@ -49,8 +49,9 @@ tools-test: tools
 wasm:
 	@# The lab's module, and the live capture's, which the page fetches when its tab opens.
 	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-pack --out-dir ../../$(PKG)
-	@# The same module with the PX4 ULog and ArduPilot DataFlash readers, for the worker when such a log arrives.
-	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-pack --out-dir ../../$(PKG) --out-name imucal_wasm_logs -- --features logs
+	@# The same module with the PX4 ULog and ArduPilot DataFlash readers and the whole IMU, for the
+	@# worker when such a log arrives or the gyroscope tab opens.
+	wasm-pack --quiet build crates/imucal-wasm --release --target web --no-pack --out-dir ../../$(PKG) --out-name imucal_wasm_logs -- --features logs,imu
 	wasm-pack --quiet build crates/imucal-live-wasm --release --target web --no-pack --out-dir ../../$(PKG)
 	wasm-pack --quiet build crates/imucal-exercise-wasm --release --target web --no-pack --out-dir ../../$(EXERCISE_PKG)
 	@# wasm-bindgen's generated glue is minified (8.2 → 5.3 KB gzipped); the page's own scripts are served as written.
@@ -58,11 +59,12 @@ wasm:
 	  $(TERSER) $$m.js --module --compress --mangle --output $$m.js; \
 	  $(WASM_OPT) -O3 --strip-producers --strip-target-features --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue --enable-simd $${m}_bg.wasm -o $${m}_bg.wasm; done
 	@# The service worker caches FILES when it installs (the first visit) and LATER (the
-	@# capture tab's files, the module with the flight-log readers, the exercise panel's
+	@# capture tab's files, the gyroscope tab's, the module with the flight-log readers and
+	@# the whole IMU, the exercise panel's
 	@# files and the built-in exercises) when a page first
 	@# asks for them or on the next visit (web/sw.js). Its own scripts (sw.js, web/sw.js)
 	@# name the build but are not cached: the browser keeps them.
-	@later="web/tab-live.js web/live-session.js web/live-link.js web/live-view.js web/live-pose.js web/live-files.js web/serial.js web/i18n-live.js web/board.js $(PKG)/imucal_live_wasm.js $(PKG)/imucal_live_wasm_bg.wasm $(PKG)/imucal_wasm_logs.js $(PKG)/imucal_wasm_logs_bg.wasm \
+	@later="web/tab-live.js web/live-session.js web/live-link.js web/live-view.js web/live-pose.js web/live-files.js web/serial.js web/i18n-live.js web/board.js web/tab-gyro.js web/gyro-view.js web/i18n-gyro.js web/worker-imu.js $(PKG)/imucal_live_wasm.js $(PKG)/imucal_live_wasm_bg.wasm $(PKG)/imucal_wasm_logs.js $(PKG)/imucal_wasm_logs_bg.wasm \
 	    $$(ls web/exercise.js web/exercise.css web/i18n-exercise.js web/exercises/*.json $(EXERCISE_PKG)/*.js $(EXERCISE_PKG)/*.wasm)"; \
 	  files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js'); \
 	  first=$$(for f in $$files; do [[ " $$(echo $$later) " == *" $$f "* ]] || echo $$f; done); \
@@ -115,7 +117,7 @@ test-native:
 # wasm-pack runs no wasm-opt for tests and uses the wasm-bindgen on PATH (`tools`).
 test-node:
 	wasm-pack test --node crates/imucal
-	wasm-pack test --node crates/imucal-wasm
+	wasm-pack test --node crates/imucal-wasm --features imu
 	wasm-pack test --node crates/imucal-live-wasm
 	wasm-pack test --node crates/imucal-exercise-wasm
 

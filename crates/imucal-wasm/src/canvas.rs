@@ -82,7 +82,7 @@ pub fn unit(name: &str) -> Result<Unit, JsValue> {
     }
 }
 
-fn draw(
+pub(crate) fn draw(
     canvas: HtmlCanvasElement,
     pixel_ratio: f64,
     figure: impl FnOnce(&imucal_plot::Area<PageCanvas>) -> Result<(), PlotError>,

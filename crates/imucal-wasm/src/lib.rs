@@ -17,9 +17,15 @@
 //! DataFlash readers (the module a first visit loads), and `imucal_wasm_logs` with them
 //! (feature `logs`). Given such a log, the first build throws `input.reader_not_included`
 //! (`params.format`: "PX4 ULog" | "ArduPilot DataFlash"), and the page's worker loads the
-//! second, whose exports are the same, and calls it instead.
+//! second, whose exports are the same, and calls it instead. The second also has the whole
+//! IMU's exports (feature `imu`: `fitImu`, `imuNoise`, `imuSeries`, `simulateImu` and their
+//! figures, in `imu.rs`), which the gyroscope tab loads it for.
 
 mod canvas;
+#[cfg(feature = "imu")]
+mod imu;
+#[cfg(feature = "imu")]
+pub use imu::{fit_imu, imu_noise, imu_series, simulate_imu};
 
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
@@ -414,6 +420,11 @@ pub fn declarations() -> imucal_bridge::types::Declarations {
         .add::<Simulated>()
         .add::<Sensor>()
         .add::<imucal::px4::CalField>()
+        .add::<experiment::GyroOutcome>()
+        .add::<experiment::GyroRequest>()
+        .add::<experiment::ImuNoise>()
+        .add::<experiment::ImuSeries>()
+        .add::<experiment::ImuSample>()
 }
 
 // The figures (imucal-plot), drawn on the page's canvases: see `canvas.rs`. Each takes the

@@ -21,6 +21,23 @@ off: [number, number, number],
 scale: [number, number, number], };
 
 /**
+ * The overlapping Allan deviation of one axis at log-spaced cluster times.
+ */
+export type AllanCurve = { 
+/**
+ * Cluster times `τ = m τ₀` (s), increasing.
+ */
+tau_s: Array<number>, 
+/**
+ * `σ(τ)`, in the unit of the samples.
+ */
+deviation: Array<number>, 
+/**
+ * The estimate's relative uncertainty, `1 / √(2 (n/m − 1))`.
+ */
+uncertainty: Array<number>, };
+
+/**
  * A fitted model and how to apply it to an attitude recording.
  */
 export type AttitudeArgs = { 
@@ -92,6 +109,15 @@ roll: Float64Array,
  * argument had to be clamped.
  */
 flagged: number, };
+
+/**
+ * One axis of a recording: its curve and the figures fitted to it.
+ */
+export type AxisNoise = { 
+/**
+ * `"x"`, `"y"` or `"z"`.
+ */
+axis: string, curve: AllanCurve, figures: NoiseFigures, };
 
 /**
  * One of PX4's calibration parameters as a form shows it: its name, which of the
@@ -439,6 +465,131 @@ verdict: Verdict, };
 export type Format = "MWLOGV01" | "MWLOG" | "MAT" | "CSV" | "ULOG" | "DATAFLASH";
 
 /**
+ * A fitted gyroscope.
+ */
+export type GyroFit = { model: GyroModel, 
+/**
+ * The parameters fitted ([`GYRO_PARAMS`], the bias ones only when fitted), their values
+ * and σ (`None` where `JᵀJ` is singular).
+ */
+param_names: Array<string>, params: Array<number>, sigma: Array<number | null>, 
+/**
+ * The angle between the carried and the seen gravity direction after each turn (°),
+ * at LM's start (`T = I`, `K` from the turns' angles, the still bias) and after.
+ */
+angles_before_deg: Array<number>, angles_after_deg: Array<number>, termination: Termination, iterations: number, };
+
+/**
+ * `ω = T K (x + b)` for a gyroscope.
+ */
+export type GyroModel = { 
+/**
+ * `T` (`transform[row][col]`), unit diagonal.
+ */
+transform: [[number, number, number], [number, number, number], [number, number, number]], scale: [number, number, number], 
+/**
+ * `b` in the rates' unit.
+ */
+bias: [number, number, number], };
+
+/**
+ * The whole IMU's calibration.
+ */
+export type GyroOutcome = { 
+/**
+ * The threshold multiple kept, and the still intervals it gave (those used: long enough).
+ */
+multiple: number, intervals: Array<StillInterval>, 
+/**
+ * The accelerometer's fit on the intervals' first records.
+ */
+acc: FitReport, gyro: GyroFit, 
+/**
+ * PX4 stores the gyroscope's offsets only (`CAL_GYRO0_{X,Y,Z}OFF`, rad/s, subtracted):
+ * `−b`. Its scale and misalignment are for the report.
+ */
+px4_params: Array<[string, number]>, };
+
+/**
+ * How the whole IMU is calibrated.
+ */
+export type GyroRequest = { 
+/**
+ * Target norm of the accelerometer (m/s²).
+ */
+g: number, 
+/**
+ * The accelerometer's model.
+ */
+model: ModelKind, still: StillRule, 
+/**
+ * Threshold multiples tried (imu_tk: 2 to 10).
+ */
+multiples: Array<number>, 
+/**
+ * Records of each interval fitted as the accelerometer's points (imu_tk: 100); shorter
+ * intervals are left out.
+ */
+interval_samples: number, 
+/**
+ * Also fit a correction of the still bias.
+ */
+fit_bias: boolean, };
+
+/**
+ * Both sensors' noise over a session's initial still period.
+ */
+export type ImuNoise = { 
+/**
+ * The records of the still period used, from the first, at `rate_hz`.
+ */
+records: number, rate_hz: number, 
+/**
+ * Each axis of the gyroscope and of the accelerometer, in the unit of its table.
+ */
+gyro: Array<AxisNoise>, acc: Array<AxisNoise>, };
+
+/**
+ * The built-in whole-IMU session with its known answer.
+ */
+export type ImuSample = { 
+/**
+ * `time,ax,ay,az,gx,gy,gz` (s, m/s², rad/s), one record a line after the header.
+ * Set as a `Uint8Array` beside the rest.
+ */
+bytes: Uint8Array, truth: ImuTruth, };
+
+/**
+ * Both sensors of a session, every `step`-th record, for the time-series figure.
+ */
+export type ImuSeries = { 
+/**
+ * The record number of each value.
+ */
+index: Float64Array, 
+/**
+ * Each sensor's x of every record kept, then its y, then its z.
+ */
+acc: Float64Array, gyro: Float64Array, };
+
+/**
+ * What the built-in session was simulated with.
+ */
+export type ImuTruth = { 
+/**
+ * The accelerometer's `K` (diagonal) and `b` (m/s²).
+ */
+acc_scale: [number, number, number], acc_bias: [number, number, number], 
+/**
+ * The gyroscope's `T`, `K` and `b` (rad/s).
+ */
+gyro: GyroModel, rate_hz: number, 
+/**
+ * The first still period (s).
+ */
+initial_s: number, };
+
+/**
  * What a file holds, for `calib info` and the page's header panel.
  */
 export type Inspection = { format: Format, fields: number, 
@@ -556,6 +707,24 @@ odiag: [number, number, number], };
  * Which error model to fit.
  */
 export type ModelKind = "diag" | "seed" | "sym";
+
+/**
+ * The noise figures of one axis ([module docs](self)); `None` where the curve shows no
+ * such noise.
+ */
+export type NoiseFigures = { 
+/**
+ * `N` (unit/√Hz): the −½ line at 1 s.
+ */
+white: number | null, 
+/**
+ * `B` (unit): the flat part over 0.664.
+ */
+bias_instability: number | null, 
+/**
+ * `K` (unit/s/√Hz): the +½ line at 3 s.
+ */
+random_walk: number | null, };
 
 /**
  * A message in both languages with its stable code and the values it quotes, as plain
@@ -734,6 +903,24 @@ bytes: Uint8Array, truth: Truth, };
  * Where LM starts.
  */
 export type Start = "given" | "closed_form";
+
+/**
+ * Records `start..=end` of a recording, in which the sensor did not move.
+ */
+export type StillInterval = { start: number, end: number, };
+
+/**
+ * How still intervals are told apart from motion.
+ */
+export type StillRule = { 
+/**
+ * Records in the variance window (made odd and at least 11, as imu_tk does).
+ */
+window: number, 
+/**
+ * The first still period whose variance sets the scale (s).
+ */
+initial_s: number, };
 
 /**
  * Why the iteration stopped.

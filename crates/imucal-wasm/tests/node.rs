@@ -8,16 +8,8 @@ use js_sys::{Array, Function, Reflect, Uint8Array};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
 
-fn get(v: &JsValue, path: &str) -> JsValue {
-    path.split('.').fold(v.clone(), |v, key| match key.parse::<u32>() {
-        Ok(i) => Reflect::get_u32(&v, i).unwrap(),
-        Err(_) => Reflect::get(&v, &key.into()).unwrap(),
-    })
-}
-
-fn num(v: &JsValue, path: &str) -> f64 {
-    get(v, path).as_f64().unwrap_or_else(|| panic!("{path} is not a number"))
-}
+mod common;
+use common::{get, num};
 
 fn bytes_of(sample: &JsValue) -> Vec<u8> {
     get(sample, "bytes").dyn_into::<Uint8Array>().unwrap().to_vec()
