@@ -63,6 +63,9 @@ function pump() {
   else setPumping(false);
 }
 
+// Tab 5's figures, drawn by its module.
+export { show as draw };
+
 export function clear(canvas) {
   drawn.delete(canvas);
   queue.delete(canvas);

@@ -26,6 +26,7 @@ export const dict = {
   'tab.acc': { en: '1 · Accelerometer (basic)', zh: '1 · 加速度计标定（基础实验）' },
   'tab.g': { en: '2 · g comparison and attitude (analysis)', zh: '2 · g 值对比与姿态（分析实验）' },
   'tab.mag': { en: '3 · Magnetometer (design)', zh: '3 · 磁力计标定（设计实验）' },
+  'tab.gyro': { en: '5 · Gyroscope and noise (whole IMU)', zh: '5 · 陀螺仪与噪声（整个 IMU）' },
 
   'file.drop': { en: 'Drop a log here or choose a file', zh: '把日志文件拖到这里，或选择文件' },
   'file.loaded': { en: 'Loaded:', zh: '已载入：' },

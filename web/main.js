@@ -14,7 +14,7 @@ import { takeOver, laterVisit } from './offline.js';
 import { $, banner, renderMsg, setLarge, savePng } from './dom.js';
 import { state } from './state.js';
 import { saveSoon, applySettings } from './settings.js';
-import { selectTab, tabForKey, onLiveOpen } from './tabs.js';
+import { selectTab, tabForKey, onOpen } from './tabs.js';
 import { OPTION_FIELDS, fillDefaults } from './form.js';
 import { renderFile, renderCalFrom, handleFile, handleParams, loadSample, deliverCapture, restoreFiles, setCalFrom } from './files.js';
 import { scheduleFit, renderStatus, refreshBusy } from './fits.js';
@@ -59,6 +59,7 @@ function renderAll() {
   renderAtt();
   for (const exp of ['acc', 'g', 'mag']) renderStatus(exp);
   state.liveTab?.render();
+  state.gyro?.render();
   figures.redrawAll();
 }
 
@@ -192,6 +193,17 @@ function openCapture() {
   return state.liveLoading;
 }
 
+/** Tab 5's script, loading or loaded on its first opening. */
+let gyroLoading = /** @type {Promise<void> | null} */ (null);
+function openGyro() {
+  gyroLoading ??= import('./tab-gyro.js')
+    .then((tab) => tab.init())
+    .catch((e) => {
+      gyroLoading = null;
+      banner(both('err.unknown', { detail: e.message }));
+    });
+}
+
 async function main() {
   // On a first visit the service worker installs while the page starts (web/offline.js):
   // the module is fetched by its install alone, and this page and the worker get it from
@@ -200,7 +212,8 @@ async function main() {
   const saved = persist.loadSettings();
   setLang(initialLang(saved?.lang));
   applySettings(saved);
-  onLiveOpen(openCapture);
+  onOpen('live', openCapture);
+  onOpen('gyro', openGyro);
   wire();
   selectTab(saved?.tab ?? 'acc');
   renderAll();
@@ -219,6 +232,7 @@ async function main() {
   state.engine.onCrash = (e) => banner(both('err.worker', { detail: e.message }));
   state.engine.onActivity = () => setTimeout(refreshBusy, 0);
   if (state.tab === 'live') openCapture();
+  if (state.tab === 'gyro') openGyro();
   // A course exercise (?exercise=): its panel and module are loaded only then.
   if (new URLSearchParams(location.search).has('exercise')) {
     import('./exercise.js').then((m) => m.start()).catch((e) => banner(both('err.unknown', { detail: e.message })));

@@ -13,7 +13,8 @@ export function allFormInputs() {
 }
 
 export function collectSettings() {
-  const fields = {};
+  // Tab 5's fields are on the page once it has opened; until then, as saved.
+  const fields = { ...persist.loadSettings()?.fields };
   for (const input of allFormInputs()) {
     if (input.type === 'radio') {
       if (input.checked) fields[input.name] = input.value;

@@ -60,6 +60,8 @@ export const state = {
   liveLoading: null,
   /** @type {{render: () => void} | null} the capture tab once it has loaded */
   liveTab: null,
+  /** @type {import('./types.js').GyroTab | null} */
+  gyro: null,
   /** The capture tab (tab-live.js and its live-*.js). */
   live: {
     /** @type {LiveModule | null} */

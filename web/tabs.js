@@ -1,23 +1,24 @@
 // @ts-check
-// The four tabs: which one is open. Opening tab 4 also loads the capture tab's script,
-// through the hook main.js gives (onLiveOpen), so this file imports none of it.
+// The five tabs: which one is open. Opening tab 4 or 5 also loads its script, through the
+// hook main.js gives (onOpen), so this file imports none of it.
 
 import * as figures from './figures.js';
 import { $ } from './dom.js';
 import { state } from './state.js';
 import { saveSoon } from './settings.js';
 
-export const TABS = ['acc', 'g', 'mag', 'live'];
+export const TABS = ['acc', 'g', 'mag', 'live', 'gyro'];
 
-/** @type {() => void} */
-let openLive = () => {};
+/** @type {Record<string, () => void>} */
+const opens = {};
 
 /**
- * What opening tab 4 does (main.js: load the capture tab).
+ * What opening `tab` does (main.js: load its script).
+ * @param {string} tab
  * @param {() => void} open
  */
-export function onLiveOpen(open) {
-  openLive = open;
+export function onOpen(tab, open) {
+  opens[tab] = open;
 }
 
 export function selectTab(name, focus = false) {
@@ -31,9 +32,9 @@ export function selectTab(name, focus = false) {
     $(`panel-${tab}`).hidden = !on;
     if (on && focus) b.focus();
   }
-  // The fit options concern the three experiments, not the live capture.
-  $('options').hidden = name === 'live';
-  if (name === 'live' && state.engine) openLive();
+  // The fit options concern the three experiments of tabs 1–3 only.
+  $('options').hidden = name === 'live' || name === 'gyro';
+  if (state.engine) opens[name]?.();
   figures.redrawAll($(`panel-${name}`));
   saveSoon();
 }

@@ -2,7 +2,7 @@
 // carry code only: the JS refers to them as import('./types.js').X, and `make check`'s tsc
 // reads this file (tsconfig.json). The module's own types are web/pkg/*.d.ts, generated.
 
-import type { About, Comparison, Inspection, Outcome, Truth } from './pkg/imucal_wasm.js';
+import type { About, Comparison, GyroOutcome, ImuNoise, ImuSeries, ImuTruth, Inspection, Outcome, Truth } from './pkg/imucal_wasm.js';
 import type { LiveStatus } from './pkg/imucal_live_wasm.js';
 
 /** A message in both languages, as the page keeps it to show again after a language switch. */
@@ -43,6 +43,12 @@ export type CompareReply = Pick<Comparison, 'g98' | 'g1' | 'scale_ratio' | 'bias
 /** A simulated sample: the recording and its known answer. */
 export type SimulateReply = { bytes: ArrayBuffer; truth: Truth };
 
+/**
+ * The whole IMU (fitImu): `calib fit gyro --json`'s object, the Allan deviation of the
+ * initial still period (or why there is none), both sensors thinned for the figure.
+ */
+export type ImuReply = { result: GyroOutcome; noise: ImuNoise | null; noiseError: NoteError | null; series: ImuSeries };
+
 /** One LM iteration of a running fit. */
 export type Progress = { iteration: number; cost: number; lambda: number };
 
@@ -53,6 +59,8 @@ export interface Replies {
   fitMag: FitReply;
   compareG: CompareReply;
   simulate: SimulateReply;
+  fitImu: ImuReply;
+  simulateImu: { bytes: ArrayBuffer; truth: ImuTruth };
   /** The text of the export. */
   export: string;
 }
@@ -100,4 +108,16 @@ export type LiveMeta = {
   done: boolean;
   delivered: boolean;
   board?: Array<[string, number]> | null;
+};
+
+/** Tab 5's state (tab-gyro.js): the module it draws with, its files, the last good reply. */
+export type GyroTab = {
+  render: () => void;
+  lab: typeof import('./pkg/imucal_wasm_logs.js');
+  file: string | null;
+  gyroFile: string | null;
+  reply: (ImuReply & { fileName: string }) | null;
+  stale: boolean;
+  running: boolean;
+  gen: number;
 };

@@ -26,6 +26,7 @@
 //                                                  max_pitch_difference_deg, max_roll_difference_deg}).
 //   {id, op: 'simulate', kind: 'acc'|'mag', seed}
 //                                                → result {bytes: ArrayBuffer (transferred), truth}.
+//   fitImu, simulateImu                          tab 5's: worker-imu.js
 //   {id, op: 'export', exp: 'acc'|'mag', of: jobId, format: 'params'|'matlab'|'json'|'csv'}
 //                                                → result: the text, made from the full result of fit job
 //                                                  `of` if it is still the last one kept here (otherwise
@@ -68,6 +69,8 @@ function loadLogsModule() {
     throw e;
   });
 }
+
+const imu = (msg) => loadLogsModule().then(() => import('./worker-imu.js')).then((m) => m[msg.op](lab, msg, bytesOf, errorOf));
 
 const files = new Map();
 const lastFull = new Map();
@@ -196,6 +199,8 @@ const ops = {
     const buf = bytes.byteOffset === 0 && bytes.byteLength === bytes.buffer.byteLength ? bytes.buffer : bytes.slice().buffer;
     return { bytes: buf, truth: sim.truth };
   },
+  fitImu: imu,
+  simulateImu: imu,
   export(msg) {
     const kept = lastFull.get(msg.exp);
     const res = kept && kept.id === msg.of ? kept.res : null;
@@ -246,7 +251,9 @@ function handle(msg) {
   };
   try {
     if (!fn) throw Object.assign(new Error(`Unknown operation ${msg.op}`), { code: 'worker.unknown_op' });
-    reply(id, fn(msg, progress));
+    const out = fn(msg, progress);
+    if (out?.then) out.then((r) => reply(id, r), (e) => self.postMessage({ id, type: 'error', error: errorOf(e) }));
+    else reply(id, out);
   } catch (e) {
     if (e?.code !== 'input.reader_not_included') return self.postMessage({ id, type: 'error', error: errorOf(e) });
     // A flight log: the same call again on the module's build that reads it.

@@ -1,0 +1,85 @@
+// Tab 5, the whole IMU: the built-in session opens the tab with the gyroscope's and the
+// accelerometer's calibration, PX4's offsets and the noise; calib fit gyro on the same
+// session written as a file is the reference. A table without the gyroscope is named in
+// the file's box, and the tab's fields come back after a reload.
+
+import { after, before } from 'node:test';
+import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { readFileSync, writeFileSync } from 'node:fs';
+import {
+  assert, calibJson, idle, labTest, notBlank, openLab, pageChecksTest, printed, root, setFile, tempDir, text, visible, waitFit, waitReady,
+} from './helpers.mjs';
+
+const SAMPLE = 'sample-imu-1.csv';
+
+let lab;
+before(async () => {
+  lab = await openLab();
+});
+after(() => lab?.close());
+
+/** Opens tab 5 and waits until its script and module run and `file` is fitted. */
+async function openGyro(page, file = SAMPLE) {
+  await page.click('#tab-gyro');
+  await page.waitForFunction(() => document.getElementById('panel-gyro').dataset.ready === '1', null, { timeout: 60000 });
+  await waitFit(page, 'imu', file);
+}
+
+/** The built-in session as calib reads it: the module's own simulateImu, in Node. */
+async function sessionFile() {
+  const m = await import(pathToFileURL(join(root, 'web/pkg/imucal_wasm_logs.js')).href);
+  m.initSync({ module: readFileSync(join(root, 'web/pkg/imucal_wasm_logs_bg.wasm')) });
+  const path = join(tempDir(), SAMPLE);
+  writeFileSync(path, m.simulateImu(1).bytes);
+  return path;
+}
+
+labTest('tab 5 opens with the simulated session: K, CAL_GYRO0_XOFF as calib gives them, units, figures', async () => {
+  const { page } = lab;
+  await openGyro(page);
+  const ref = calibJson(['fit', 'gyro', await sessionFile()]);
+  for (let i = 0; i < 3; i++) printed(await text(page, `#res-imu [data-q="gyro-K${i}"]`), ref.gyro.model.scale[i], `gyroscope K${i}`);
+  const [name, offset] = ref.px4_params[0];
+  assert.equal(name, 'CAL_GYRO0_XOFF');
+  printed(await text(page, '#res-imu [data-q="CAL_GYRO0_XOFF"]'), offset, 'CAL_GYRO0_XOFF');
+  for (let i = 0; i < 3; i++) printed(await text(page, `#res-imu [data-q="acc-K${i}"]`), ref.acc.scale[i], `accelerometer K${i}`);
+  const intervals = await page.$eval('#res-imu [data-q="intervals"]', (e) => Number(e.dataset.intervals));
+  assert.equal(intervals, ref.intervals.length, 'the still intervals counted as calib counts them');
+  const heads = await page.$$eval('#res-imu th', (ths) => ths.map((th) => th.textContent));
+  assert.ok(heads.includes('b (rad/s)'), `a column header gives the gyroscope bias's unit: ${heads.join(' | ')}`);
+  assert.match(await text(page, '#body-imu'), /PX4 stores the gyroscope's offsets only/);
+  for (const id of ['plot-imu-series', 'plot-imu-turns', 'plot-imu-allan']) await notBlank(page, id);
+  assert.ok(Number(await text(page, '#body-imu-noise [data-q="N-gyro-x"]')) > 0, 'the gyroscope\'s white noise is shown');
+});
+
+labTest('an accelerometer-only table says the gyroscope is missing, in the file box', async () => {
+  const { page } = lab;
+  const rows = Array.from({ length: 400 }, (_, k) => `${(k / 100).toFixed(2)} 0.1 -0.2 9.8`).join('\n');
+  await setFile(page, '#file-imu', 'acc-only.txt', `${rows}\n`);
+  await page.waitForFunction(() => !document.getElementById('err-imu-file').hidden, null, { timeout: 30000 });
+  await idle(page);
+  assert.match(await text(page, '#err-imu-file'), /no gyroscope/);
+  assert.ok(await page.$eval('#err-imu-options', (e) => e.hidden), 'not in the settings box');
+  assert.ok(await visible(page, '#stale-imu'), 'the last good result is marked stale');
+  await page.click('#lang-toggle');
+  assert.match(await text(page, '#err-imu-file'), /陀螺仪/, 'in Chinese too');
+  await page.click('#lang-toggle');
+});
+
+labTest('the tab\'s fields come back after a reload', async () => {
+  const { page } = lab;
+  const since = await page.$eval('#res-imu', (e) => Number(e.dataset.count));
+  await page.click('#sample-imu');
+  await waitFit(page, 'imu', SAMPLE, { since });
+  await page.fill('#imu-initial', '28');
+  await page.waitForFunction(() => document.documentElement.dataset.saving !== '1');
+  await page.reload({ waitUntil: 'load' });
+  await waitReady(page);
+  await page.waitForFunction(() => document.getElementById('panel-gyro').dataset.ready === '1', null, { timeout: 60000 });
+  await waitFit(page, 'imu', SAMPLE);
+  assert.equal(await page.inputValue('#imu-initial'), '28', 'the initial still period is kept');
+  assert.ok(await page.$eval('#tab-gyro', (b) => b.getAttribute('aria-selected') === 'true'), 'tab 5 is open again');
+});
+
+pageChecksTest();

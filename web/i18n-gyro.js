@@ -1,0 +1,60 @@
+// @ts-check
+// The gyroscope tab's strings, in English and Simplified Chinese, loaded with the tab
+// (web/tab-gyro.js) when it first opens; the format is web/i18n.js's.
+
+export const strings = {
+  'imu.file_h': { en: 'Still poses and turns: both sensors', zh: '静止姿态与转动：两个传感器' },
+  'imu.file_hint': {
+    en: 'One table whose fields 1–3 are the accelerometer and 4–6 the gyroscope (the course\'s 9-field log, a HIGHRES_IMU capture, time ax ay az gx gy gz), or the accelerometer\'s table here and the gyroscope\'s below',
+    zh: '一个数据表：字段 1–3 为加速度计、4–6 为陀螺仪（课程的 9 字段日志、HIGHRES_IMU 采集、time ax ay az gx gy gz），或者这里放加速度计的表、下面放陀螺仪的表',
+  },
+  'imu.gyro_hint': { en: 'Optional: the gyroscope\'s own table (time gx gy gz), one record at each of the accelerometer\'s times', zh: '可选：陀螺仪单独的数据表（time gx gy gz），与加速度计逐条同时刻' },
+  'imu.gyro_clear': { en: 'Use fields 4–6 instead', zh: '改用字段 4–6' },
+  'imu.sample': { en: 'Load the simulated session', zh: '载入仿真记录' },
+  'imu.settings_h': { en: 'The session', zh: '记录参数' },
+  'imu.g': { en: 'Local gravity g', zh: '当地重力加速度 g' },
+  'imu.rate': { en: 'Sample rate (empty: from the timestamps)', zh: '采样率（留空：由时间戳得出）' },
+  'imu.initial': { en: 'Initial still period', zh: '初始静止时长' },
+  'imu.initial_help': {
+    en: 'The variance of this first still period scales the threshold that tells still from moving; its records are also the noise recording below.',
+    zh: '这段初始静止期的方差决定区分静止与运动的阈值；这段记录也用于下方的噪声分析。',
+  },
+  'imu.series_h': { en: 'Both sensors and the still intervals found', zh: '两个传感器与检测到的静止区间' },
+  'imu.series_alt': { en: 'Accelerometer and gyroscope over the records, the still intervals shaded', zh: '加速度计与陀螺仪随记录序号的变化，静止区间以阴影标出' },
+  'imu.res_h': { en: 'Calibration of the whole IMU', zh: '整个 IMU 的标定结果' },
+  'imu.intervals': {
+    en: '{n} still intervals, {turns} turns between them (threshold {m} × the initial period\'s variance, the multiple with the lowest accelerometer cost)',
+    zh: '{n} 个静止区间，其间 {turns} 次转动（阈值为初始静止期方差的 {m} 倍，取加速度计代价最低的倍数）',
+  },
+  'imu.acc_h': { en: 'Accelerometer, h = K (x + b), fitted to ‖h‖ = g on the intervals', zh: '加速度计 h = K (x + b)，在各静止区间上拟合 ‖h‖ = g' },
+  'imu.acc_matrix': { en: 'The matrix applied to x + b (model {model})', zh: '作用于 x + b 的矩阵（模型 {model}）' },
+  'imu.acc_misalignment': { en: 'Misalignment angles (Δφ, Δθ, Δψ): {angles} rad', zh: '安装偏差角（Δφ, Δθ, Δψ）：{angles} rad' },
+  'imu.gyro_h': { en: 'Gyroscope, ω = T K (x + b), fitted to the turns', zh: '陀螺仪 ω = T K (x + b)，由各次转动拟合' },
+  'imu.gyro_note': {
+    en: 'b is the mean rate while still, in the table\'s unit; K turns that unit into rad/s (1 for a log already in rad/s). {iterations} LM iterations ({termination}); gravity carried through each turn is off by at most {after}° after the fit ({before}° at its start).',
+    zh: 'b 为静止时的平均角速度（数据表的单位）；K 把该单位换算为 rad/s（日志已是 rad/s 时为 1）。LM 迭代 {iterations} 次（{termination}）；拟合后，经每次转动积分的重力方向误差最大 {after}°（起点为 {before}°）。',
+  },
+  'imu.params_h': { en: 'Parameters fitted and their σ', zh: '拟合参数及其 σ' },
+  'imu.transform': { en: 'T (misalignment, unit diagonal)', zh: 'T（安装偏差，对角线为 1）' },
+  'imu.px4_h': { en: 'PX4 parameters', zh: 'PX4 参数' },
+  'imu.px4_note': {
+    en: 'PX4 stores the gyroscope\'s offsets only (CAL_GYRO0_{X,Y,Z}OFF = −b, subtracted from the rates); its scale K and misalignment T are for the report.',
+    zh: 'PX4 只保存陀螺仪的零偏（CAL_GYRO0_{X,Y,Z}OFF = −b，从角速度中减去）；比例因子 K 与安装偏差 T 仅供报告使用。',
+  },
+  'imu.axis': { en: 'axis', zh: '轴' },
+  'imu.param': { en: 'parameter', zh: '参数' },
+  'imu.value': { en: 'value', zh: '数值' },
+  'imu.turns_h': { en: 'Angle left after each turn', zh: '每次转动后的残余角' },
+  'imu.turns_alt': { en: 'The angle between the gravity direction carried through each turn and the one seen after it, before and after the fit', zh: '经每次转动积分的重力方向与转动后实测方向之间的夹角，拟合前与拟合后' },
+  'imu.noise_h': { en: 'Noise: Allan deviation of the initial still period', zh: '噪声：初始静止期的 Allan 标准差' },
+  'imu.noise_records': { en: '{n} records at {rate} Hz. White noise N is σ of the −½ slope at τ = 1 s, bias instability B the flat part over 0.664, random walk K the +½ slope at τ = 3 s; — where the curve shows none.', zh: '{n} 条记录，{rate} Hz。白噪声 N 为 −½ 斜率线在 τ = 1 s 处的值，零偏不稳定性 B 为平坦段除以 0.664，随机游走 K 为 +½ 斜率线在 τ = 3 s 处的值；曲线未显示该项时为 —。' },
+  'imu.sensor_gyro': { en: 'gyroscope', zh: '陀螺仪' },
+  'imu.sensor_acc': { en: 'accelerometer', zh: '加速度计' },
+  'imu.white': { en: 'white noise N (/√Hz)', zh: '白噪声 N（/√Hz）' },
+  'imu.bias_instability': { en: 'bias instability B', zh: '零偏不稳定性 B' },
+  'imu.random_walk': { en: 'random walk K (/s/√Hz)', zh: '随机游走 K（/s/√Hz）' },
+  'imu.noise_unit': { en: 'In the table\'s unit: rad/s and m/s² for the simulated session.', zh: '单位与数据表相同：仿真记录为 rad/s 与 m/s²。' },
+  'imu.allan_alt': { en: 'Allan deviation of the gyroscope per axis, log-log, with the fitted slopes', zh: '陀螺仪各轴的 Allan 标准差（双对数坐标）及拟合斜率' },
+  'imu.allan_acc_alt': { en: 'Allan deviation of the accelerometer per axis, log-log, with the fitted slopes', zh: '加速度计各轴的 Allan 标准差（双对数坐标）及拟合斜率' },
+  'imu.running': { en: 'Calibrating the gyroscope…', zh: '正在标定陀螺仪…' },
+};
