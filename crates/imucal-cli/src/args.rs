@@ -249,6 +249,11 @@ pub struct GyroArgs {
     /// One JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Also write the figures as SVG into this folder: series.svg (both sensors, the still
+    /// intervals shaded), turns.svg (the angle left after each turn), and allan.svg (the
+    /// gyroscope's Allan deviation over the initial still period, when it is long enough).
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
 }
 
 /// `calib allan`'s arguments.

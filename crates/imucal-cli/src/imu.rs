@@ -26,6 +26,12 @@ pub fn fit_gyro(args: &GyroArgs) -> Result<(), Failure> {
         ..GyroRequest::default()
     };
     let outcome = experiment::calibrate_imu_tables(&acc, gyro.as_ref(), args.rate, &request)?;
+    if let Some(dir) = &args.plot {
+        let series = experiment::imu_series(&acc, gyro.as_ref(), imucal_plot::thin::MAX_CURVE)?;
+        // The noise figure is an extra: a session without a long enough still start has none.
+        let noise = experiment::imu_noise(&acc, gyro.as_ref(), args.rate, args.initial).ok();
+        crate::plot::write_imu(dir, &outcome, &series, noise.as_ref(), crate::chinese())?;
+    }
     if args.json {
         json(&outcome)
     } else {

@@ -9,11 +9,13 @@
 use std::path::{Path, PathBuf};
 
 use crate::messages::CliMessage;
-use imucal::experiment::{Outcome, PointSource};
+use imucal::experiment::{GyroOutcome, ImuNoise, ImuSeries, Outcome, PointSource};
+use imucal::noise::{AllanCurve, NoiseFigures};
 use imucal::Samples;
 use imucal_plot::{
-    draw_cloud, draw_index, draw_residuals, draw_series, Area, CharWidths, Cloud, CostHistory, Lang,
-    Measured, PlotError, Residuals, Series, Unit, View,
+    draw_allan, draw_cloud, draw_index, draw_residuals, draw_series, draw_still_series, draw_turn_angles,
+    AllanAxis, Area, CharWidths, Cloud, CostHistory, Lang, Measured, PlotError, Residuals, Series,
+    StillSeries, TurnAngles, Unit, View,
 };
 use plotters::drawing::IntoDrawingArea;
 use plotters_svg::SVGBackend;
@@ -103,4 +105,52 @@ pub fn write(
         eprintln!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// Writes the whole IMU's figures (`calib fit gyro --plot`) into `dir`, creating it: the
+/// session `series` with the outcome's still intervals, the turns, and the gyroscope's
+/// Allan deviation when there is `noise`.
+pub fn write_imu(
+    dir: &Path,
+    outcome: &GyroOutcome,
+    series: &ImuSeries,
+    noise: Option<&ImuNoise>,
+    chinese: bool,
+) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir).map_err(|e| io_failure(dir, e, true))?;
+    let lang = if chinese { Lang::Zh } else { Lang::En };
+    let n = series.index.len();
+    let rows = |v: &[f64]| -> [Vec<f64>; 3] {
+        [0, 1, 2].map(|k| v.get(k * n..(k + 1) * n).unwrap_or_default().to_vec())
+    };
+    let (acc, gyro) = (rows(&series.acc), rows(&series.gyro));
+    let intervals: Vec<f64> = outcome.intervals.iter().flat_map(|i| [i.start as f64, i.end as f64]).collect();
+    let fig = StillSeries {
+        index: &series.index,
+        acc: [&acc[0], &acc[1], &acc[2]],
+        gyro: [&gyro[0], &gyro[1], &gyro[2]],
+        intervals: &intervals,
+    };
+    let mut written = vec![dir.join("series.svg"), dir.join("turns.svg")];
+    svg(&written[0], |area| draw_still_series(area, &fig, lang))?;
+    let g = &outcome.gyro;
+    let turns = TurnAngles { before: &g.angles_before_deg, after: &g.angles_after_deg };
+    svg(&written[1], |area| draw_turn_angles(area, &turns, lang))?;
+    if let Some(noise) = noise {
+        let axes: Vec<AllanAxis<'_>> = noise.gyro.iter().map(|a| allan_axis(&a.curve, &a.figures)).collect();
+        written.push(dir.join("allan.svg"));
+        svg(&written[2], |area| draw_allan(area, &axes, lang))?;
+    }
+    for path in &written {
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn allan_axis<'a>(curve: &'a AllanCurve, f: &NoiseFigures) -> AllanAxis<'a> {
+    AllanAxis {
+        tau_s: &curve.tau_s,
+        deviation: &curve.deviation,
+        figures: [f.white, f.bias_instability, f.random_walk],
+    }
 }

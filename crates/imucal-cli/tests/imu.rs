@@ -86,3 +86,18 @@ fn allan_reads_the_white_noise_of_a_still_table() {
         assert!(a["figures"]["random_walk"].is_null(), "{a}");
     }
 }
+
+#[test]
+fn fit_gyro_plot_writes_the_session_the_turns_and_the_noise() {
+    let s = simulate_imu(22, &ImuSimOptions::default());
+    let both = table("plot.csv", &[&s.acc, &s.gyro]);
+    let dir = std::env::temp_dir().join(format!("imucal-imu-plot-{}", std::process::id()));
+    let out = calib(&["fit", "gyro", both.to_str().unwrap(), "--json", "--plot", dir.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let turns = json_of(&out)["gyro"]["angles_after_deg"].as_array().unwrap().len();
+    let svg = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
+    assert!(svg("series.svg").contains("gyroscope, as logged"));
+    // One filled circle per turn after the fit (the legend's key is a square).
+    assert_eq!(svg("turns.svg").matches("<circle").count(), 2 * turns, "a circle per turn, before and after");
+    assert!(svg("allan.svg").contains("cluster time τ (s)"));
+}
