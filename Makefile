@@ -98,6 +98,8 @@ check: wasm
 	cargo build -p imucal --target $(WASM_TARGET)
 	@# The page's first module is built without the flight-log readers: that build stays clean too.
 	cargo clippy -p imucal --no-default-features --target $(WASM_TARGET) -- -D warnings
+	@# The module's second build, with the whole IMU (imucal_wasm_logs), and its Node tests.
+	cargo clippy -p imucal-wasm --features logs,imu --tests --target $(WASM_TARGET) -- -D warnings
 	@# No import cycle in the core, and no folder using one below it (README, Layout).
 	python3 .ci/module-deps.py
 	@# The page's modules: no import cycle, main.js imported by none, the store free of the DOM.
