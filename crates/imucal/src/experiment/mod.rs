@@ -26,7 +26,8 @@
 //! comparison and attitude), `inspect.rs`, `recording.rs` (built-in samples, MAVLink
 //! recordings, capture over one), `file.rs` (the experiments on a loaded file, with its
 //! notes), `gyro_checks.rs` (the rates' unit, saturation, turns too fast), `gyro.rs` (the whole
-//! IMU). Each file uses only those listed before it.
+//! IMU), `imu.rs` (its noise, series and built-in session for the page). Each file uses only
+//! those listed before it.
 
 mod acc;
 mod board;
@@ -36,6 +37,7 @@ mod fields;
 mod file;
 mod gyro;
 mod gyro_checks;
+mod imu;
 mod inspect;
 mod mag;
 mod outcome;
@@ -48,6 +50,7 @@ pub use fields::FieldChoice;
 pub use file::{calibrate_acc_file, calibrate_mag_file, compare_g_file};
 pub use gyro::{calibrate_imu, calibrate_imu_tables, GyroOutcome, GyroRequest};
 pub use gyro_checks::ImuNote;
+pub use imu::{imu_noise, imu_sample, imu_series, ImuError, ImuSample, ImuSeries, ImuTruth};
 pub use inspect::{decimate, inspect_loaded, inspect_with, Decimated, Inspection};
 pub use mag::calibrate_mag;
 pub use outcome::{per_point_csv, signal_problem, ExperimentError, Outcome, PerPoint, TruthComparison};

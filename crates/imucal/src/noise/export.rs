@@ -60,6 +60,8 @@ pub struct KalibrImu {
 /// Both sensors' noise from one still recording, and what it suggests for EKF2 and Kalibr.
 #[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct ImuNoise {
+    /// The records of each sensor used.
+    pub records: usize,
     pub rate_hz: f64,
     /// The accelerometer's axes, in m/s².
     pub acc: Vec<AxisNoise>,
@@ -72,8 +74,9 @@ pub struct ImuNoise {
 /// The noise of a still recording of the accelerometer (m/s²) and the gyroscope (rad/s) at
 /// `rate_hz`, and the suggestions drawn from it ([module docs](self)).
 pub fn imu_noise(acc: &[Vector3<f64>], gyro: &[Vector3<f64>], rate_hz: f64) -> Result<ImuNoise, NoiseError> {
-    let acc = vector_noise(acc, rate_hz)?;
-    let gyro = vector_noise(gyro, rate_hz)?;
+    let records = acc.len().min(gyro.len());
+    let acc = vector_noise(&acc[..records], rate_hz)?;
+    let gyro = vector_noise(&gyro[..records], rate_hz)?;
     let worst = |axes: &[AxisNoise], figure: fn(&NoiseFigures) -> Option<f64>| {
         axes.iter().map(|a| figure(&a.figures)).try_fold(0.0, |m: f64, v| v.map(|v| m.max(v)))
     };
@@ -95,7 +98,7 @@ pub fn imu_noise(acc: &[Vector3<f64>], gyro: &[Vector3<f64>], rate_hz: f64) -> R
         param("EKF2_GYR_B_NOISE", kalibr.gyroscope_random_walk, "rad/s²", 0.001),
         param("EKF2_ACC_B_NOISE", kalibr.accelerometer_random_walk, "m/s³", 0.003),
     ];
-    Ok(ImuNoise { rate_hz, acc, gyro, ekf2, kalibr })
+    Ok(ImuNoise { records, rate_hz, acc, gyro, ekf2, kalibr })
 }
 
 impl KalibrImu {
