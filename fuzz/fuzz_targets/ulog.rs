@@ -1,5 +1,5 @@
-//! ULog reader: the message stream, every subscribed format flattened, and every sensor
-//! topic the lab reads. The first byte's low bit puts a valid 16-byte header in front, so
+//! ULog reader: the message stream, every subscribed format flattened, every sensor topic
+//! the lab reads, and both inertial sensors paired (`imu_samples`). The first byte's low bit puts a valid 16-byte header in front, so
 //! the fuzzer spends its time past the magic.
 #![no_main]
 use imucal::io::input;
@@ -37,5 +37,11 @@ fuzz_target!(|data: &[u8]| {
             assert_eq!(s.values.len(), s.len() * s.fields);
             assert_eq!(s.timestamps_us.as_ref().map(Vec::len), Some(s.len()));
         }
+    }
+    if let Ok(read) = ulog::imu_samples(&mut log, Some(flag >> 1)) {
+        let s = &read.samples;
+        assert!(s.len() <= messages);
+        assert_eq!(s.values.len(), s.len() * s.fields);
+        assert_eq!(s.timestamps_us.as_ref().map(Vec::len), Some(s.len()));
     }
 });
