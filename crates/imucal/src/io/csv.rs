@@ -171,7 +171,7 @@ pub fn read(bytes: &[u8]) -> Result<Samples, CsvError> {
 /// word of its own (`time_us`, `t [ms]`, `timestamp (s)`, `usec`); without one, the median
 /// step between records decides (s below 0.5, ms below 500, µs above).
 fn time_unit(name: Option<&str>, median_step: f64) -> (f64, &'static str) {
-    let n = name.map(|n| n.trim().to_lowercase()).unwrap_or_default();
+    let n = name.map(|n| n.trim().to_ascii_lowercase()).unwrap_or_default();
     let words: Vec<&str> =
         n.split(|c: char| !c.is_alphanumeric() && c != 'µ').filter(|w| !w.is_empty()).collect();
     let has = |units: &[&str]| words.iter().any(|w| units.contains(w));
