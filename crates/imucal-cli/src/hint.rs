@@ -17,7 +17,7 @@ fn flag(code: &str) -> Option<(&'static str, &'static str)> {
         "check.acc_looks_like_mag" => ("calib fit mag", "calib fit mag"),
         "check.mag_looks_like_acc" => ("calib fit acc", "calib fit acc"),
         "gyro.no_rate" => ("--rate HZ", "--rate HZ"),
-        "gyro.no_gyroscope" => ("calib fit gyro ACC GYRO", "calib fit gyro ACC GYRO"),
+        "gyro.no_gyroscope" | "gyro.not_gyroscope" => ("calib fit gyro ACC GYRO", "calib fit gyro ACC GYRO"),
         _ => return None,
     })
 }

@@ -20,6 +20,7 @@ use crate::fit::gyro::{fit_gyro, GyroError, GyroFit, GyroTurn, MIN_TURNS};
 use crate::fit::lm::LmOptions;
 use crate::fit::model::ModelKind;
 use crate::fit::{fit, FitOptions, FitReport, Start};
+use crate::io::roles::{self, Role};
 use crate::lang::Note;
 use crate::samples::Samples;
 
@@ -95,7 +96,10 @@ pub(crate) fn imu_vectors(
 ) -> Result<ImuVectors, GyroError> {
     let (acc_v, gyro_v) = match gyro {
         Some(g) => (acc.vectors(0), g.vectors(0)),
-        None if acc.fields >= 6 => (acc.vectors(0), acc.vectors(3)),
+        None if acc.fields >= 6 => {
+            other_sensor(acc)?;
+            (acc.vectors(0), acc.vectors(3))
+        }
         None => return Err(GyroError::NoGyroscope { fields: acc.fields }),
     };
     if gyro_v.is_empty() {
@@ -103,6 +107,19 @@ pub(crate) fn imu_vectors(
     }
     let rate = rate_hz.or_else(|| acc.rate_hz()).ok_or(GyroError::NoRate)?;
     Ok(ImuVectors { acc: acc_v, gyro: gyro_v, rate_hz: rate })
+}
+
+/// Refuses a one-table session whose fields 4–6 are, by their statistics
+/// ([`roles::classify_vector`]), another sensor: the course's accelerometer log keeps its
+/// feature points there.
+fn other_sensor(table: &Samples) -> Result<(), GyroError> {
+    let names = match roles::classify_vector(table, 3).map(|r| r.role) {
+        Some(Role::LoggedPoints) => ("logged feature points", "记录的特征点"),
+        Some(Role::Accelerometer) => ("an accelerometer (norm ≈ g)", "加速度计（模长约为 g）"),
+        Some(Role::Magnetometer) => ("a magnetometer (norm 0.15–0.95)", "磁力计（模长 0.15–0.95）"),
+        _ => return Ok(()),
+    };
+    Err(GyroError::NotGyroscope { what: names.0, what_zh: names.1 })
 }
 
 /// A session's vectors, one record each, and their rate.
@@ -184,6 +201,7 @@ pub fn calibrate_imu(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lang::Bilingual;
     use crate::simulate::{simulate_imu, ImuSimOptions};
 
     #[cfg(target_arch = "wasm32")]
@@ -240,6 +258,11 @@ mod tests {
         let e = calibrate_imu_tables(&acc, Some(&gyro), None, &GyroRequest::default()).unwrap_err();
         assert_eq!(e, GyroError::NoRate);
         let both = calibrate_imu_tables(&acc, Some(&gyro), Some(100.0), &GyroRequest::default()).unwrap();
+        // The course's accelerometer log: its fields 4–6 are the logged feature points.
+        let course = crate::simulate::simulate_acc(5, &crate::simulate::AccSimOptions::default()).unwrap();
+        let e = calibrate_imu_tables(&course.samples, None, Some(250.0), &GyroRequest::default()).unwrap_err();
+        assert_eq!(e.code(), "gyro.not_gyroscope");
+        assert!(e.to_string().contains("logged feature points") && e.zh().contains("特征点"), "{e}");
         assert_eq!(both, calibrate_imu(&session.acc, &session.gyro, 100.0, &GyroRequest::default()).unwrap());
     }
 

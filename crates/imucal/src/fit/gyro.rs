@@ -97,6 +97,11 @@ crate::messages! {
         BadRate { rate_hz: f64 } => "gyro.bad_rate" about Options,
             en: "the sample rate {rate_hz} Hz is not a positive number",
             zh: "采样率 {rate_hz} Hz 不是正数";
+        /// Fields 4–6 of a one-table session hold another sensor, named in both languages.
+        NotGyroscope { what: &'static str, what_zh: &'static str } => "gyro.not_gyroscope",
+            en: "fields 4–6 hold {what}, not a gyroscope: a whole-IMU table has the accelerometer in fields 1–3 and the gyroscope in 4–6; give the gyroscope's own table",
+            zh: "第 4–6 个字段是{what_zh}，不是陀螺仪：完整 IMU 数据表的字段 1–3 为加速度计、4–6 为陀螺仪；请另给陀螺仪的数据表",
+            params { "what" => *what };
         /// A table without the gyroscope's three fields.
         NoGyroscope { fields: usize } => "gyro.no_gyroscope",
             en: "the recording has no gyroscope: {fields} fields, where the accelerometer and the gyroscope need 6 (or give the gyroscope's own table)",
