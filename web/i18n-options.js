@@ -17,9 +17,10 @@ export const OPTION_STRINGS = {
   'opt.model_diag': { en: 'diag: K diagonal, T = I (the course)', zh: 'diag：K 为对角阵，T = I（课程模型）' },
   'opt.model_seed': { en: 'seed: T = I + [ω]×, K diagonal', zh: 'seed：T = I + [ω]×，K 为对角阵' },
   'opt.model_sym': { en: 'sym: symmetric 3×3 matrix (PX4\'s SCALE + ODIAG)', zh: 'sym：对称 3×3 矩阵（PX4 的 SCALE + ODIAG）' },
+  'opt.model_tri': { en: 'tri: T upper-triangular, K diagonal (imu_tk)', zh: 'tri：T 为上三角阵，K 为对角阵（imu_tk）' },
   'opt.model_help': {
-    en: 'A norm cost cannot see a rotation: the seed model\'s three angles are unidentifiable. The symmetric matrix is what the cost can identify.',
-    zh: '以模长为代价函数看不到旋转：seed 模型的三个失准角不可辨识。代价函数能辨识的是对称矩阵。',
+    en: 'A norm cost cannot see a rotation: the seed model\'s three angles are unidentifiable. What the cost can identify is the ellipsoid: a symmetric matrix (sym), or the same as an upper-triangular T times a diagonal K (tri).',
+    zh: '以模长为代价函数看不到旋转：seed 模型的三个失准角不可辨识。代价函数能辨识的是椭球：对称矩阵（sym），或等价的上三角 T 乘以对角 K（tri）。',
   },
   'opt.start': { en: 'Starting point', zh: '初值' },
   'opt.start_given': { en: 'given: K = I, b = 0 or the initial p below', zh: '给定：K = I、b = 0，或下方的初始 p' },

@@ -113,7 +113,7 @@ labTest('#1 the feature-points table: 10 rows of x, y, z and ‖x‖ after the u
 labTest('#2 σ(K) and σ(b) are shown for every model and equal calib\'s scale_sigma and bias_sigma', needs(...COURSE_FILES), async () => {
   const { page } = lab;
   try {
-    for (const model of ['diag', 'seed', 'sym']) {
+    for (const model of ['diag', 'seed', 'sym', 'tri']) {
       await courseLog(page, model);
       const fit = calibJson(['fit', 'acc', coursePath('e_acc1_A.bin'), ...ACC_CAL_ARGS, '--model', model]);
       const sK = fit.report.scale_sigma;
