@@ -51,6 +51,33 @@ labTest('tab 5 opens with the simulated session: K, CAL_GYRO0_XOFF as calib give
   assert.match(await text(page, '#body-imu'), /PX4 stores the gyroscope's offsets only/);
   for (const id of ['plot-imu-series', 'plot-imu-turns', 'plot-imu-allan']) await notBlank(page, id);
   assert.ok(Number(await text(page, '#body-imu-noise [data-q="N-gyro-x"]')) > 0, 'the gyroscope\'s white noise is shown');
+  // EKF2's gyroscope noise is the largest axis's density over √(10 ms), from the same table.
+  const densities = await Promise.all(['x', 'y', 'z'].map(async (a) => Number(await text(page, `#body-imu-noise [data-q="N-gyro-${a}"]`))));
+  const ekf2 = Number(await text(page, '#body-imu-noise [data-q="EKF2_GYR_NOISE"]'));
+  assert.ok(Math.abs(ekf2 / (10 * Math.max(...densities)) - 1) < 1e-3, `EKF2_GYR_NOISE ${ekf2} against N ${densities}`);
+  const unit = await page.$eval('#body-imu-noise [data-q="EKF2_GYR_NOISE"]', (td) => td.nextElementSibling?.textContent);
+  assert.equal(unit, 'rad/s');
+  assert.equal(await page.$('#res-imu [data-q="imu-notes"]'), null, 'rates in rad/s need no note');
+});
+
+labTest('the same session in deg/s is named, and PX4 still gets rad/s', async () => {
+  const { page } = lab;
+  const path = await sessionFile();
+  const ref = calibJson(['fit', 'gyro', path]);
+  const lines = readFileSync(path, 'utf8').trim().split('\n');
+  const degrees = [lines[0], ...lines.slice(1).map((l) => {
+    const v = l.split(',');
+    return [...v.slice(0, 4), ...v.slice(4).map((x) => String((Number(x) * 180) / Math.PI))].join(',');
+  })].join('\n');
+  const since = await page.$eval('#res-imu', (e) => Number(e.dataset.count));
+  await setFile(page, '#file-imu', 'session-deg.csv', `${degrees}\n`);
+  await waitFit(page, 'imu', 'session-deg.csv', { since });
+  const codes = await page.$$eval('#res-imu [data-q="imu-notes"] li', (lis) => lis.map((li) => li.dataset.code));
+  assert.deepEqual(codes, ['gyro.degrees']);
+  assert.match(await text(page, '#res-imu [data-q="imu-notes"]'), /deg\/s, not rad\/s/);
+  const [, offset] = ref.px4_params[0];
+  const shown = Number(await text(page, '#res-imu [data-q="CAL_GYRO0_XOFF"]'));
+  assert.ok(Math.abs(shown - offset) < 1e-4, `CAL_GYRO0_XOFF ${shown} against ${offset} from the rad/s session`);
 });
 
 labTest('an accelerometer-only table says the gyroscope is missing, in the file box', async () => {
