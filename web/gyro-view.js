@@ -65,6 +65,8 @@ function renderResult(o) {
   body.append(table([t('imu.axis'), 'K', 'b (rad/s)'], AXES.map((x, i) => row([x, td(fmt(m.scale[i]), `gyro-K${i}`), td(fmt(m.bias[i], 7), `gyro-b${i}`)]))));
   body.append(el('h3', { text: t('imu.px4_h') }));
   body.append(table([t('imu.param'), `${t('imu.value')} (rad/s)`], o.px4_params.map(([name, v]) => row([name, td(fmt(v, 7), name)]))));
+  body.append(el('h3', { text: t('imu.ardupilot_h') }));
+  body.append(table([t('imu.param'), `${t('imu.value')} (rad/s)`], o.ardupilot_params.map(([name, v]) => row([name, td(fmt(v, 7), name)]))));
   body.append(el('p', { class: 'note', text: t('imu.px4_note') }));
   body.append(el('p', { class: 'note', text: t('imu.transform') }));
   body.append(table(['', ...AXES], m.transform.map((r, i) => row([AXES[i], ...r.map((v, j) => td(fmt(v), `gyro-T${i}${j}`))]))));

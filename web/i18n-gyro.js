@@ -37,6 +37,7 @@ export const strings = {
   'imu.params_h': { en: 'Parameters fitted and their σ', zh: '拟合参数及其 σ' },
   'imu.transform': { en: 'T (misalignment, unit diagonal)', zh: 'T（安装偏差，对角线为 1）' },
   'imu.px4_h': { en: 'PX4 parameters', zh: 'PX4 参数' },
+  'imu.ardupilot_h': { en: 'ArduPilot parameters (the same offsets, subtracted)', zh: 'ArduPilot 参数（同一零偏，相减）' },
   'imu.px4_note': {
     en: 'PX4 stores the gyroscope\'s offsets only (CAL_GYRO0_{X,Y,Z}OFF in rad/s, subtracted from its rates: −b for rates in rad/s, converted otherwise); its scale K and misalignment T are for the report.',
     zh: 'PX4 只保存陀螺仪的零偏（CAL_GYRO0_{X,Y,Z}OFF，单位 rad/s，从角速度中减去：角速度为 rad/s 时即 −b，否则已换算）；比例因子 K 与安装偏差 T 仅供报告使用。',

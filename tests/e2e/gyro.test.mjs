@@ -43,6 +43,8 @@ labTest('tab 5 opens with the simulated session: K, CAL_GYRO0_XOFF as calib give
   const [name, offset] = ref.px4_params[0];
   assert.equal(name, 'CAL_GYRO0_XOFF');
   printed(await text(page, '#res-imu [data-q="CAL_GYRO0_XOFF"]'), offset, 'CAL_GYRO0_XOFF');
+  assert.deepEqual(ref.ardupilot_params[0], ['INS_GYROFFS_X', offset], 'ArduPilot subtracts the same offset');
+  printed(await text(page, '#res-imu [data-q="INS_GYROFFS_X"]'), offset, 'INS_GYROFFS_X');
   for (let i = 0; i < 3; i++) printed(await text(page, `#res-imu [data-q="acc-K${i}"]`), ref.acc.scale[i], `accelerometer K${i}`);
   const intervals = await page.$eval('#res-imu [data-q="intervals"]', (e) => Number(e.dataset.intervals));
   assert.equal(intervals, ref.intervals.length, 'the still intervals counted as calib counts them');

@@ -78,6 +78,10 @@ fn print_imu(file: &Path, o: &GyroOutcome) {
     for (name, value) in &o.px4_params {
         outln!("  {name} = {value:.6}");
     }
+    outln!("ArduPilot, the same offsets:");
+    for (name, value) in &o.ardupilot_params {
+        outln!("  {name} = {value:.6}");
+    }
     for note in &o.notes {
         outln!();
         outln!("note: {}", if crate::chinese() { &note.zh } else { &note.en });

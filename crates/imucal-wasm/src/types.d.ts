@@ -539,6 +539,10 @@ acc: FitReport, gyro: GyroFit,
  */
 px4_params: Array<[string, number]>, 
 /**
+ * ArduPilot's `INS_GYROFFS_{X,Y,Z}` (rad/s, subtracted): the same offsets.
+ */
+ardupilot_params: Array<[string, number]>, 
+/**
  * The rates' unit when not rad/s, saturated turns, turns too fast for the rate.
  */
 notes: Array<Note>, };

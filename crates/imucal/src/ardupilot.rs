@@ -5,6 +5,7 @@
 //!
 //! ```text
 //! accelerometer:  corrected = (raw − INS_ACCOFFS) ∘ INS_ACCSCAL                 (m/s²)
+//! gyroscope:      corrected = raw − INS_GYROFFS                                (rad/s)
 //! compass:        corrected = M · s · (raw + COMPASS_OFS)                      (milligauss)
 //!                 M = [ DIA_X  ODI_X  ODI_Y ]
 //!                     [ ODI_X  DIA_Y  ODI_Z ]     (DIA all zero: taken as 1, 1, 1)
@@ -14,7 +15,8 @@
 //!
 //! (motor compensation, `COMPASS_MOT*`, comes after and is not part of a calibration). So
 //! from PX4's parameters of the same fit: `INS_ACCOFFS = CAL_ACC0_*OFF` (the same sign, m/s²),
-//! `INS_ACCSCAL = CAL_ACC0_*SCALE`; `COMPASS_OFS = −1000 · CAL_MAG0_*OFF` (the opposite sign,
+//! `INS_ACCSCAL = CAL_ACC0_*SCALE`; `INS_GYROFFS = CAL_GYRO0_*OFF` (both subtracted, rad/s,
+//! `_rotate_and_correct_gyro`); `COMPASS_OFS = −1000 · CAL_MAG0_*OFF` (the opposite sign,
 //! milligauss), `COMPASS_DIA = CAL_MAG0_*SCALE`, `COMPASS_ODI = CAL_MAG0_*ODIAG`, with
 //! `COMPASS_SCALE` 1. Instance 0's names (`INS_ACC2OFFS_X`, `COMPASS_OFS2_X` are the second's).
 
@@ -30,6 +32,10 @@ const MAX_SCALE_FACTOR: f64 = 1.5;
 pub fn from_px4(px4: &[(String, f64)]) -> Vec<(String, f64)> {
     let mut out = Vec::new();
     for (name, v) in px4 {
+        if let Some(axis) = name.strip_prefix("CAL_GYRO0_").and_then(|rest| rest.strip_suffix("OFF")) {
+            out.push((format!("INS_GYROFFS_{axis}"), *v));
+            continue;
+        }
         let (axis, kind) = match name.strip_prefix("CAL_ACC0_").or_else(|| name.strip_prefix("CAL_MAG0_")) {
             Some(rest) if !rest.is_empty() => rest.split_at(1),
             _ => continue,

@@ -69,6 +69,8 @@ pub struct GyroOutcome {
     /// `−b` in rad/s ([`gyro_checks`](super::gyro_checks)). Its scale and misalignment are
     /// for the report.
     pub px4_params: Vec<(String, f64)>,
+    /// ArduPilot's `INS_GYROFFS_{X,Y,Z}` (rad/s, subtracted): the same offsets.
+    pub ardupilot_params: Vec<(String, f64)>,
     /// The rates' unit when not rad/s, saturated turns, turns too fast for the rate.
     pub notes: Vec<Note>,
 }
@@ -195,7 +197,8 @@ pub fn calibrate_imu(
         .chain(gyro_checks::saturation(gyro, &intervals))
         .chain(gyro_checks::too_fast(gyro, &intervals, &gyro_fit, rate_hz))
         .collect();
-    Ok(GyroOutcome { multiple, intervals, acc: acc_fit, gyro: gyro_fit, px4_params, notes })
+    let ardupilot_params = crate::ardupilot::from_px4(&px4_params);
+    Ok(GyroOutcome { multiple, intervals, acc: acc_fit, gyro: gyro_fit, px4_params, ardupilot_params, notes })
 }
 
 #[cfg(test)]
@@ -245,6 +248,7 @@ mod tests {
         }
         for (i, (name, value)) in out.px4_params.iter().enumerate() {
             assert!((value + truth.bias[i]).abs() < 1e-3, "{name} = {value} against −b = {}", -truth.bias[i]);
+            assert_eq!(out.ardupilot_params[i], (format!("INS_GYROFFS_{}", ["X", "Y", "Z"][i]), *value));
         }
     }
 
