@@ -264,7 +264,8 @@ mod tests {
         let both = calibrate_imu_tables(&acc, Some(&gyro), Some(100.0), &GyroRequest::default()).unwrap();
         // The course's accelerometer log: its fields 4–6 are the logged feature points.
         let course = crate::simulate::simulate_acc(5, &crate::simulate::AccSimOptions::default()).unwrap();
-        let e = calibrate_imu_tables(&course.samples, None, Some(250.0), &GyroRequest::default()).unwrap_err();
+        let e =
+            calibrate_imu_tables(&course.samples, None, Some(250.0), &GyroRequest::default()).unwrap_err();
         assert_eq!(e.code(), "gyro.not_gyroscope");
         assert!(e.to_string().contains("logged feature points") && e.zh().contains("特征点"), "{e}");
         assert_eq!(both, calibrate_imu(&session.acc, &session.gyro, 100.0, &GyroRequest::default()).unwrap());
