@@ -33,8 +33,9 @@ export function renderGyro() {
   const reply = g.reply;
   if (!reply) return;
   const card = $('res-imu');
-  if (card.dataset.shown !== String(g.gen)) {
-    card.dataset.shown = String(g.gen);
+  // Stamped once per reply, not per run: a run still going shows the last reply as it was.
+  if (card.dataset.shown !== String(reply.gen)) {
+    card.dataset.shown = String(reply.gen);
     card.dataset.file = reply.fileName;
     card.dataset.count = String(Number(card.dataset.count || 0) + 1);
   }

@@ -186,7 +186,7 @@ async function run() {
     const gyroSlot = g.gyroFile ? 'imu-gyro' : null;
     const reply = await state.engine.call('fitImu', { slot: 'imu', gyroSlot, request: req, rate }, { tag: 'imu' });
     if (gen !== g.gen) return;
-    Object.assign(g, { reply: { ...reply, fileName: g.file }, stale: false, running: false });
+    Object.assign(g, { reply: { ...reply, fileName: g.file, gen }, stale: false, running: false });
     clearBoxes();
     setMsg('err-imu-noise', reply.noiseError ? bilingual(reply.noiseError) : null);
   } catch (e) {

@@ -116,7 +116,8 @@ export type GyroTab = {
   lab: typeof import('./pkg/imucal_wasm_logs.js');
   file: string | null;
   gyroFile: string | null;
-  reply: (ImuReply & { fileName: string }) | null;
+  /** The last good reply, its file and the run (`gen`) that gave it. */
+  reply: (ImuReply & { fileName: string; gen: number }) | null;
   stale: boolean;
   running: boolean;
   gen: number;
