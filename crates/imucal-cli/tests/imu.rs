@@ -66,13 +66,14 @@ fn fit_gyro_gives_back_a_simulated_imu_from_one_table_or_two() {
 fn fit_gyro_names_a_table_without_a_gyroscope() {
     let s = simulate_imu(22, &ImuSimOptions { turns: 3, ..ImuSimOptions::default() });
     let acc = table("acc-only.csv", &[&s.acc]);
-    let out = calib(&["fit", "gyro", acc.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("no gyroscope"),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    refused_for_no_gyroscope(&calib(&["fit", "gyro", acc.to_str().unwrap()]));
+}
+
+/// calib stopped with exit code 1 and said the recording has no gyroscope.
+fn refused_for_no_gyroscope(out: &std::process::Output) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("no gyroscope"), "{stderr}");
 }
 
 #[test]
@@ -123,13 +124,7 @@ fn allan_names_a_kalibr_export_without_a_gyroscope() {
     let mut rng = imucal::simulate::Rng::new(25);
     let acc: Vec<Vector3<f64>> = (0..2_000).map(|_| 0.1 * rng.normal3()).collect();
     let path = table("still-acc.csv", &[&acc]);
-    let out = calib(&["allan", path.to_str().unwrap(), "--kalibr", "/tmp/never.yaml"]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("no gyroscope"),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    refused_for_no_gyroscope(&calib(&["allan", path.to_str().unwrap(), "--kalibr", "/tmp/never.yaml"]));
 }
 
 #[test]

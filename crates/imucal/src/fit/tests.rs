@@ -150,16 +150,11 @@ fn a_large_fit_starts_from_its_subsample_and_ends_at_the_same_optimum() {
     assert_eq!(report.subsample_start, Some(n.div_ceil(n / SUBSAMPLE_POINTS)));
     assert_ne!(report.start_params, report.init_params);
     assert!(report.iterations <= 2, "{} iterations from the subsample's optimum", report.iterations);
-    assert_eq!(
-        report.cost_before,
-        Problem { points: &points, kind: ModelKind::Sym, target: 1.0, jacobian: JacobianKind::Analytic }
-            .accumulate(&report.init_params, false)
-            .cost
-    );
-
-    // The whole set from the identity, without the subsample: the same optimum.
     let problem =
         Problem { points: &points, kind: ModelKind::Sym, target: 1.0, jacobian: JacobianKind::Analytic };
+    assert_eq!(report.cost_before, problem.accumulate(&report.init_params, false).cost);
+
+    // The whole set from the identity, without the subsample: the same optimum.
     let unit = units(ModelKind::Sym, 1.0, 1.0);
     let bounds = bounds(&options, &report.init_params, &unit);
     let direct = lm::minimize(&problem, &report.init_params, Some(&bounds), &options.lm).unwrap();
