@@ -28,17 +28,20 @@ pub fn calibrate_mag(
     check_signal(samples)?;
     let cal = request.cal.mag.unwrap_or_default();
     cal.check_finite()?;
-    // Undone, then normalised, in the one buffer: a 1e6-sample log's vectors are 24 MB, and
-    // each new buffer costs its page faults.
-    let mut normalised = samples.vectors(choice.fields);
-    px4::undo_mag_in_place(&mut normalised, &cal, request.undo)?;
+    // Read out of the table already undone, on every core, then normalised in the same
+    // buffer: a 1e6-sample log's vectors are 24 MB, and each new buffer costs its page faults.
+    let undo = px4::MagUndo::new(&cal, request.undo)?;
+    let f = choice.fields;
+    let mut normalised = par::map_records(&samples.values, samples.fields, |r| match r.get(f..f + 3) {
+        Some(&[x, y, z]) => undo.apply(&Vector3::new(x, y, z)),
+        _ => Vector3::repeat(f64::NAN),
+    });
     let mean_norm = checks::mean_norm(&normalised);
     let unit = if mean_norm.is_finite() && mean_norm > 0.0 { mean_norm } else { 1.0 };
     par::update(&mut normalised, |v| v / unit);
     let keep = request.per_point(normalised.len());
     let report = fit_points(&normalised, &request.fit_options(1.0, normalised.len()), progress)?;
     // PX4's own calibration is the log as recorded: its residuals come from the samples.
-    let f = choice.fields;
     let px4_residual = |r: &[f64]| match r.get(f..f + 3) {
         Some(&[x, y, z]) => Vector3::new(x, y, z).norm() / unit - 1.0,
         _ => f64::NAN,

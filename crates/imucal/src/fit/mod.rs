@@ -69,7 +69,7 @@ use crate::fit::coverage::coverage_warnings;
 use crate::fit::ellipsoid::{fit_ellipsoid, Quadric};
 use crate::fit::identifiability::{null_directions, one_face, seed_angles, uncertainty, weakly_determined};
 use crate::fit::lm::{Bounds, LeastSquares, LmReport, Normal, OptionProblem, Termination};
-use crate::fit::model::{ErrorModel, ModelKind};
+use crate::fit::model::{ErrorModel, Evaluator, ModelKind};
 use crate::fit::problem::Problem;
 use crate::fit::verdict::verdict;
 use crate::lang::Note;
@@ -135,9 +135,9 @@ pub fn fit_observed(
 ) -> Result<FitReport, FitError> {
     let kind = options.model;
     let target = options.target;
-    let norm_sum = check_input(points, options)?;
-    let mut warnings = Vec::new();
     let init = options.init.clone().unwrap_or_else(|| ErrorModel::identity_params(kind));
+    let (norm_sum, cost_before) = check_input(points, options, &init)?;
+    let mut warnings = Vec::new();
     let unit = units(kind, target, norm_sum / points.len() as f64);
     let bounds = bounds(options, &init, &unit);
     let (start, closed_form_start) = start_params(points, options, &init, &mut warnings);
@@ -146,7 +146,6 @@ pub fn fit_observed(
     let problem = Problem { points, kind, target, jacobian: options.jacobian };
     let run = lm::minimize_observed(&problem, &start, Some(&bounds), &options.lm, observer)?;
     let model = ErrorModel::new(kind, run.params.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
-    let cost_before = cost_at_init(&problem, &run, &init, &start, &bounds);
     let cost_after = run.cost;
     let (residuals_before, residuals_after) = if options.per_point {
         let init_model = ErrorModel::new(kind, init.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
@@ -208,23 +207,14 @@ pub fn fit_observed(
     })
 }
 
-/// The errors of [`fit`] found before LM starts, and the sum of the points' norms (the
-/// data's scale).
-fn check_input(points: &[Vector3<f64>], options: &FitOptions) -> Result<f64, FitError> {
-    let np = options.model.param_count();
+/// The errors of [`fit`] found before LM starts; the sum of the points' norms (the data's
+/// scale) and the cost at `init` (the report's `cost_before`), from one pass.
+fn check_input(points: &[Vector3<f64>], options: &FitOptions, init: &[f64]) -> Result<(f64, f64), FitError> {
+    let kind = options.model;
+    let np = kind.param_count();
     let target = options.target;
     if !(target.is_finite() && target > 0.0) {
         return Err(FitError::BadTarget { target });
-    }
-    // One pass for both: a NaN or infinite coordinate makes the sum of norms non-finite.
-    let norm_sum = by_chunks(points, |chunk| chunk.iter().map(|p| p.norm()).sum::<f64>()).iter().sum::<f64>();
-    if !norm_sum.is_finite() {
-        if let Some(index) = points.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
-            return Err(FitError::NotFinite { index });
-        }
-    }
-    if points.len() < np {
-        return Err(FitError::TooFewPoints { points: points.len(), params: np });
     }
     check_vector("init", &options.init, np, false)?;
     check_vector("p_min", &options.p_min, np, true)?;
@@ -237,7 +227,25 @@ fn check_input(points: &[Vector3<f64>], options: &FitOptions) -> Result<f64, Fit
             return Err(FitError::BadOptions { option: "dp", problem: OptionProblem::Zero });
         }
     }
-    Ok(norm_sum)
+    // A NaN or infinite coordinate makes the sum of norms non-finite.
+    let at_init =
+        Evaluator::new(&ErrorModel::new(kind, init.to_vec()).unwrap_or_else(|_| ErrorModel::identity(kind)));
+    let sums = by_chunks(points, |chunk| {
+        chunk.iter().fold((0.0, 0.0), |(norms, cost), p| {
+            (norms + p.norm(), cost + at_init.residual(p, target).powi(2))
+        })
+    });
+    let (norm_sum, cost) =
+        sums.iter().fold((0.0, 0.0), |(n, c), (chunk_n, chunk_c)| (n + chunk_n, c + chunk_c));
+    if !norm_sum.is_finite() {
+        if let Some(index) = points.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+            return Err(FitError::NotFinite { index });
+        }
+    }
+    if points.len() < np {
+        return Err(FitError::TooFewPoints { points: points.len(), params: np });
+    }
+    Ok((norm_sum, cost))
 }
 
 /// The bounds given, or the default `±100·max(|initⱼ|, uⱼ)` (module docs).
@@ -310,17 +318,6 @@ fn converged(termination: Termination) -> bool {
             | Termination::CostSmall
             | Termination::RoundingLimit
     )
-}
-
-/// The cost at `init`: LM's first cost when it started there (no bound moved it), else one
-/// more pass.
-fn cost_at_init(problem: &Problem<'_>, run: &LmReport, init: &[f64], start: &[f64], bounds: &Bounds) -> f64 {
-    let inside = init.iter().zip(bounds.min.iter().zip(&bounds.max)).all(|(p, (lo, hi))| lo <= p && p <= hi);
-    if start == init && inside {
-        run.initial_cost
-    } else {
-        problem.accumulate(init, false).cost
-    }
 }
 
 /// The normal equations at LM's result from the exact Jacobian, whatever LM used (LM's own
