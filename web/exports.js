@@ -15,6 +15,8 @@ import { paramsText as paramsFile, perPointCsv, matlabText as matlabLines } from
  */
 export function paramsText(result) {
   const p = result.px4_params;
+  // A failing fit carries no parameters, and the reason instead.
+  if (!p.length && result.px4_unwritable) throw result.px4_unwritable;
   return paramsFile(p.map(([name]) => name), Float64Array.from(p, ([, value]) => value));
 }
 

@@ -88,6 +88,19 @@ labTest('exports: PX4 .params, MATLAB, JSON, CSV of residuals, and a PNG of a pl
   assert.ok(png.bytes.subarray(1, 4).toString() === 'PNG' && png.name.endsWith('.png'), 'the PNG export is a PNG file');
 });
 
+labTest('a failing fit offers no PX4 values: the .params export gives the reason instead', async () => {
+  const { page } = lab;
+  await page.click('#tab-acc');
+  await idle(page);
+  // Bounds that keep K far below 1: the fit cannot reach g, and its verdict fails.
+  await refit(page, 'acc', () => page.fill('[name="p_max"]', '0.5,0.5,0.5,1,1,1'));
+  assert.match(await text(page, '#res-acc .verdict'), /do not use/, 'the verdict fails');
+  await page.click('#res-acc [data-export="params"]');
+  await page.waitForFunction(() => /nothing is written/.test(document.getElementById('err-acc-fit').textContent), null, { timeout: 15000 });
+  assert.match(await text(page, '#err-acc-fit'), /nothing is written to the board after a failing fit/);
+  await refit(page, 'acc', () => page.fill('[name="p_max"]', ''));
+});
+
 // ------------------------------------------------------------------ issue 10
 
 /** calib's feature points after the undo: the fit's flat `points`, as vectors. */

@@ -425,8 +425,15 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
         write(path, outcome.per_point_csv().as_bytes())?;
     }
     if let Some(path) = &args.ardupilot {
-        let params = imucal::ardupilot::from_px4(&outcome.px4_params);
-        write(path, imucal::ardupilot::param_file(&params).as_bytes())?;
+        match (&outcome.px4_unwritable, outcome.px4_params.is_empty()) {
+            (Some(why), true) => {
+                eprintln!("calib: nothing written to {}: {}", path.display(), hint::text(why))
+            }
+            _ => {
+                let params = imucal::ardupilot::from_px4(&outcome.px4_params);
+                write(path, imucal::ardupilot::param_file(&params).as_bytes())?;
+            }
+        }
     }
     if args.json {
         let stdout = std::io::stdout();

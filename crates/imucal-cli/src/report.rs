@@ -152,9 +152,14 @@ pub fn fit(file: &Path, o: &Outcome, mag: bool) {
     for w in o.warnings.iter().chain(&r.warnings) {
         outln!("warning: {}", hint::en(w));
     }
-    outln!("\nPX4 parameters (PX4's convention, corrected = (raw − OFF) ∘ SCALE):");
-    for (name, value) in &o.px4_params {
-        outln!("  {name} = {value:.6}");
+    match (&o.px4_unwritable, o.px4_params.is_empty()) {
+        (Some(why), true) => outln!("\nPX4 parameters: none, {}", hint::en(why)),
+        _ => {
+            outln!("\nPX4 parameters (PX4's convention, corrected = (raw − OFF) ∘ SCALE):");
+            for (name, value) in &o.px4_params {
+                outln!("  {name} = {value:.6}");
+            }
+        }
     }
 }
 

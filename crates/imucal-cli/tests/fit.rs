@@ -299,3 +299,30 @@ fn above_ten_thousand_points_the_json_is_a_summary_and_per_point_writes_them() {
     // Without --per-point the fit keeps no per-point vectors at all; the summary is the same.
     assert_eq!(json_of(&calib(&["fit", "mag", file, "--json"])), v);
 }
+
+#[test]
+fn a_failing_fit_prints_its_reason_instead_of_parameters() {
+    // Points of one face: the verdict fails.
+    let points = temp("one-face.txt");
+    let text =
+        "9.8 0 0\n9.79 0.1 0\n9.8 0 0.1\n9.81 0.05 0.05\n9.8 -0.05 0.05\n9.79 0.05 -0.05\n9.8 0.1 0.1\n";
+    std::fs::write(&points, text).unwrap();
+    let ardupilot = temp("one-face.param");
+    let out = calib(&["fit", "acc", points.to_str().unwrap(), "--ardupilot", ardupilot.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("verdict: Fail"), "{stdout}");
+    assert!(
+        stdout.contains("PX4 parameters: none, nothing is written to the board after a failing fit"),
+        "{stdout}"
+    );
+    assert!(!stdout.contains("CAL_ACC0_"), "no board value is printed after a Fail: {stdout}");
+    assert!(!ardupilot.exists(), "no ArduPilot file is written after a Fail");
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("nothing written to"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json = json_of(&calib(&["fit", "acc", points.to_str().unwrap(), "--json"]));
+    assert_eq!(json["px4_params"], serde_json::json!([]));
+    assert_eq!(json["px4_unwritable"]["code"], "board.verdict_fail");
+}

@@ -86,16 +86,32 @@ fn the_magnetometer_values_reproduce_the_fitted_calibration_in_gauss_with_odiag(
 fn fits_that_px4_cannot_store_or_that_fail_are_not_writable() {
     let seed = fit(false, 11, ModelKind::Seed);
     assert_eq!(seed.px4_unwritable.as_ref().map(|n| n.code), Some("board.model"));
-    let sym = fit(false, 11, ModelKind::Sym);
+    // sym needs more than the course's ten poses: 26 directions around the sphere.
+    let mut text = String::new();
+    for (x, y, z) in (-1..=1).flat_map(|x| (-1..=1).flat_map(move |y| (-1..=1).map(move |z| (x, y, z)))) {
+        let d = Vector3::new(f64::from(x), f64::from(y), f64::from(z));
+        if d != Vector3::zeros() {
+            let p = d.normalize().component_mul(&Vector3::new(9.9, 9.7, 9.8)) + Vector3::new(0.1, -0.2, 0.05);
+            text += &format!("{} {} {}\n", p.x, p.y, p.z);
+        }
+    }
+    let samples = input::load(text.as_bytes()).unwrap().samples;
+    let request = Request { model: ModelKind::Sym, ..Request::default() };
+    let sym = calibrate_acc(&samples, &request, &mut |_| ControlFlow::Continue(())).unwrap();
+    assert_ne!(sym.report.verdict.level, imucal::fit::Level::Fail, "{:?}", sym.report.verdict);
     let note = sym.px4_unwritable.unwrap();
     assert!(note.en.contains("diag") && note.zh.contains("diag"), "{}", note.en);
     assert_eq!(fit(true, 12, ModelKind::Seed).px4_unwritable.map(|n| n.code), Some("board.model"));
+    // tri on the course's ten poses: too few for its misalignments, so the verdict fails and
+    // the parameters are withdrawn, the failure given as the reason.
+    let tri = fit(false, 11, ModelKind::Tri);
+    assert_eq!(tri.report.verdict.level, imucal::fit::Level::Fail);
+    assert_eq!(tri.px4_unwritable.map(|n| n.code), Some("board.verdict_fail"));
+    assert!(tri.px4_params.is_empty());
     // tri, as seed: K's diagonal and the offsets are exported, the misalignments stay in the
     // report, so the board would not apply the fit and nothing is offered for writing.
-    let tri = fit(false, 11, ModelKind::Tri);
-    assert_eq!(tri.px4_unwritable.map(|n| n.code), Some("board.model"));
-    assert_eq!(tri.px4_params, AccCal::from_fit(tri.report.scale, tri.report.bias).to_params(0));
     let tri = fit(true, 12, ModelKind::Tri);
+    assert_ne!(tri.report.verdict.level, imucal::fit::Level::Fail);
     assert_eq!(tri.px4_unwritable.map(|n| n.code), Some("board.model"));
     let odiag: Vec<f64> =
         tri.px4_params.iter().filter(|(n, _)| n.contains("ODIAG")).map(|(_, v)| *v).collect();
@@ -108,4 +124,5 @@ fn fits_that_px4_cannot_store_or_that_fail_are_not_writable() {
     let outcome = calibrate_acc(&samples, &Request::default(), &mut go).unwrap();
     assert_eq!(outcome.report.verdict.level, imucal::fit::Level::Fail);
     assert_eq!(outcome.px4_unwritable.map(|n| n.code), Some("board.verdict_fail"));
+    assert!(outcome.px4_params.is_empty(), "a failing fit offers no values: {:?}", outcome.px4_params);
 }

@@ -162,7 +162,7 @@ pub fn calibrate_acc(
     checks::acc(&mut outcome, &raw, request.g, choice.raw_counts);
     // In the outcome's layout in the same buffer, as for the magnetometer.
     outcome.points = raw.into_iter().map(|v| triple(&v)).collect();
-    outcome.px4_unwritable = board::unwritable(&outcome, false);
+    board::settle(&mut outcome, false);
     Ok(outcome)
 }
 

@@ -9,8 +9,22 @@ use crate::fit::model::ModelKind;
 use crate::fit::Level;
 use crate::lang::Note;
 
+/// Sets `outcome.px4_unwritable`. After a failing verdict the parameters are withdrawn as
+/// well, so no surface prints or offers a failed fit's values: the reason stands in for them.
+pub(super) fn settle(outcome: &mut Outcome, mag: bool) {
+    outcome.px4_unwritable = unwritable(outcome, mag);
+    if outcome.report.verdict.level == Level::Fail {
+        outcome.px4_params.clear();
+    }
+}
+
 /// Why `outcome.px4_params` must not be written to a board, or `None` when they may be.
-pub(super) fn unwritable(outcome: &Outcome, mag: bool) -> Option<Note> {
+fn unwritable(outcome: &Outcome, mag: bool) -> Option<Note> {
+    // First, since a failing fit's values are withdrawn ([`settle`]) whatever else holds.
+    let verdict = &outcome.report.verdict;
+    if verdict.level == Level::Fail {
+        return Some(Note::of(&BoardNote::VerdictFail { reason: verdict.reason.clone() }));
+    }
     if outcome.fields.raw_counts {
         return Some(Note::of(&BoardNote::Counts));
     }
@@ -29,10 +43,6 @@ pub(super) fn unwritable(outcome: &Outcome, mag: bool) -> Option<Note> {
         } else {
             BoardNote::AccModel { model }
         }));
-    }
-    let verdict = &outcome.report.verdict;
-    if verdict.level == Level::Fail {
-        return Some(Note::of(&BoardNote::VerdictFail { reason: verdict.reason.clone() }));
     }
     if let Some((name, _)) =
         outcome.px4_params.iter().find(|(_, v)| !v.is_finite() || v.abs() > f64::from(f32::MAX))

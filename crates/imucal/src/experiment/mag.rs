@@ -84,6 +84,6 @@ pub fn calibrate_mag(
     // The fitted points in the outcome's layout, in their own buffer (collecting a Vec's
     // items into one of the same size reuses it): no copy of a 24 MB vector per 1e6 samples.
     outcome.points = normalised.into_iter().map(|v| triple(&v)).collect();
-    outcome.px4_unwritable = board::unwritable(&outcome, true);
+    board::settle(&mut outcome, true);
     Ok(outcome)
 }

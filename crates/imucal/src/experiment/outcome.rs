@@ -119,7 +119,8 @@ pub struct Outcome {
     #[ts(type = "Float64Array | null")]
     pub residuals_px4: Option<Vec<f64>>,
     pub cost_px4: Option<f64>,
-    /// PX4's parameters for this result, in PX4's convention, as `[name, value]` pairs.
+    /// PX4's parameters for this result, in PX4's convention, as `[name, value]` pairs; none
+    /// after a failing verdict (`px4_unwritable` says why).
     pub px4_params: Vec<(String, f64)>,
     /// Why `px4_params` must not be written to a board (a failing verdict, a model PX4
     /// cannot store, raw counts); `None` when they may be.
