@@ -49,6 +49,7 @@ export const RESULT_STRINGS = {
   'term.cost_small': { en: 'cost small enough', zh: '代价函数足够小' },
   'term.rounding_limit': { en: 'no further decrease possible in double precision (converged)', zh: '在双精度下代价已无法再减小（已收敛）' },
   'term.max_iterations': { en: 'maximum number of iterations reached', zh: '达到最大迭代次数' },
+  'term.undetermined': { en: 'stopped early: the points leave parameters undetermined', zh: '提前停止：这些点无法确定部分参数' },
   'term.not_finite': { en: 'cost not finite at the start: check the inputs', zh: '初值处代价函数不是有限值：请检查输入' },
   'term.cancelled': { en: 'cancelled', zh: '已取消' },
   'res.truth_mag_note': {

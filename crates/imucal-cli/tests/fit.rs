@@ -326,3 +326,19 @@ fn a_failing_fit_prints_its_reason_instead_of_parameters() {
     assert_eq!(json["px4_params"], serde_json::json!([]));
     assert_eq!(json["px4_unwritable"]["code"], "board.verdict_fail");
 }
+
+#[test]
+fn a_flight_log_cap_stops_lm_early_and_keeps_the_field_from_the_data() {
+    // A real log's magnetometer: 18 headings within a few degrees of one direction.
+    let cap = concat!(env!("CARGO_MANIFEST_DIR"), "/../imucal/tests/fixtures/flight-mag-cap.txt");
+    let json = json_of(&calib(&["fit", "mag", cap, "--json"]));
+    let report = &json["report"];
+    assert_eq!(report["verdict"]["level"], "fail");
+    assert_eq!(report["termination"], "undetermined", "{}", report["termination"]);
+    assert!(report["iterations"].as_u64().unwrap() < 100, "{}", report["iterations"]);
+    let codes = warning_codes(&json);
+    assert!(codes.contains(&"fit.undetermined"), "{codes:?}");
+    // The field is the data's own 0.548 gauss, not a radius the undetermined scale made up.
+    assert!(!codes.contains(&"check.mag_units"), "{codes:?}");
+    assert_eq!(json["px4_params"], serde_json::json!([]));
+}

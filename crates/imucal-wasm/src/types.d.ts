@@ -868,7 +868,8 @@ bias_gauss: [number, number, number] | null,
  */
 residuals_px4: Float64Array | null, cost_px4: number | null, 
 /**
- * PX4's parameters for this result, in PX4's convention, as `[name, value]` pairs.
+ * PX4's parameters for this result, in PX4's convention, as `[name, value]` pairs; none
+ * after a failing verdict (`px4_unwritable` says why).
  */
 px4_params: Array<[string, number]>, 
 /**
@@ -992,7 +993,7 @@ initial_s: number, };
 /**
  * Why the iteration stopped.
  */
-export type Termination = "gradient_small" | "step_small" | "cost_small" | "rounding_limit" | "max_iterations" | "not_finite" | "cancelled";
+export type Termination = "gradient_small" | "step_small" | "cost_small" | "rounding_limit" | "max_iterations" | "undetermined" | "not_finite" | "cancelled";
 
 /**
  * A sensor topic read from a ULog (or the `IMU` or `MAG` messages of an ArduPilot

@@ -151,9 +151,18 @@ pub(crate) fn acc(outcome: &mut Outcome, raw: &[Vector3<f64>], g: f64, counts: b
 pub(crate) fn mag(outcome: &mut Outcome, normalised: &[Vector3<f64>], mean_norm: f64) {
     // The field's size in gauss: the fit maps ‖x/m + b‖ ≈ 1/k onto 1, so the sphere of the raw
     // samples has radius m/k (k the mean scale). With a large offset the mean norm m itself
-    // is not the field.
-    let k = outcome.report.scale.iter().map(|s| s.abs()).sum::<f64>() / 3.0;
-    let m = if k > 0.0 { mean_norm / k } else { f64::NAN };
+    // is not the field; but a fit that leaves a scale undetermined (no σ) says nothing of the
+    // radius (a cap of the sphere fits any), so then the data's own mean norm is the field.
+    let r = &outcome.report;
+    let k = r.scale.iter().map(|s| s.abs()).sum::<f64>() / 3.0;
+    let scale_determined = r.scale_sigma.iter().all(Option::is_some);
+    let m = if !scale_determined {
+        mean_norm
+    } else if k > 0.0 {
+        mean_norm / k
+    } else {
+        f64::NAN
+    };
     let (g_lo, g_hi) = ACC_G_RANGE;
     if (g_lo..=g_hi).contains(&mean_norm) {
         // Named before anything else: µT is a possible reading of a norm near 10 too, but
@@ -164,7 +173,7 @@ pub(crate) fn mag(outcome: &mut Outcome, normalised: &[Vector3<f64>], mean_norm:
         if m < lo || m > hi {
             let note = CheckNote::MagUnits { field_gauss: m, min_gauss: lo, max_gauss: hi };
             judge(outcome, Level::Fail, Note::of(&note));
-        } else {
+        } else if scale_determined {
             mag_rms(outcome, m);
             mag_offset(outcome);
         }

@@ -67,6 +67,18 @@ fn normalised_eigen(jtj: &DMatrix<f64>, unit: &[f64]) -> SymmetricEigen<f64, nal
     SymmetricEigen::new(DMatrix::from_fn(n, n, |a, b| jtj[(a, b)] * d[a] * d[b]))
 }
 
+/// Whether `jtj` has a null direction (by [`null_directions`]' rule) that loads on a
+/// parameter other than the seed's angles: the fit's verdict would be a Fail.
+pub(super) fn leaves_undetermined(kind: ModelKind, jtj: &DMatrix<f64>, unit: &[f64]) -> bool {
+    let eig = normalised_eigen(jtj, unit);
+    let max = eig.eigenvalues.iter().fold(0.0f64, |m, v| m.max(*v));
+    eig.eigenvalues.iter().enumerate().any(|(k, &l)| {
+        let rel = if max > 0.0 { l / max } else { 0.0 };
+        let v = eig.eigenvectors.column(k);
+        rel < NULL_THRESHOLD && (0..jtj.nrows()).any(|j| v[j] * v[j] >= LOADING && !kind.is_angle(j))
+    })
+}
+
 pub(super) fn null_directions(
     kind: ModelKind,
     jtj: &DMatrix<f64>,

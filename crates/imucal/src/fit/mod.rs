@@ -141,9 +141,9 @@ pub fn fit_observed(
     let unit = units(kind, target, norm_sum / points.len() as f64);
     let bounds = bounds(options, &init, &unit);
     let (start, closed_form_start) = start_params(points, options, &init, &mut warnings);
-    let (start, subsample_start) = subsample_start(points, options, start, &bounds);
+    let (start, subsample_start) = subsample_start(points, options, start, &bounds, &unit);
 
-    let problem = Problem { points, kind, target, jacobian: options.jacobian };
+    let problem = Problem { points, kind, target, jacobian: options.jacobian, unit: &unit };
     let run = lm::minimize_observed(&problem, &start, Some(&bounds), &options.lm, observer)?;
     let model = ErrorModel::new(kind, run.params.clone()).unwrap_or_else(|_| ErrorModel::identity(kind));
     let cost_after = run.cost;
@@ -291,6 +291,7 @@ fn subsample_start(
     options: &FitOptions,
     start: Vec<f64>,
     bounds: &Bounds,
+    unit: &[f64],
 ) -> (Vec<f64>, Option<usize>) {
     if points.len() <= SUBSAMPLE_ABOVE {
         return (start, None);
@@ -302,6 +303,7 @@ fn subsample_start(
         kind: options.model,
         target: options.target,
         jacobian: options.jacobian,
+        unit,
     };
     match lm::minimize(&problem, &start, Some(bounds), &options.lm) {
         Ok(run) if converged(run.termination) => (run.params, Some(subsample.len())),
@@ -379,6 +381,10 @@ crate::messages! {
         NoDof { points: usize, params: usize } => "fit.no_dof",
             en: "{points} points for {params} parameters: the fit passes through every point and σ is unknown; collect more points",
             zh: "{points} 个点对应 {params} 个参数：拟合穿过每个点，无法估计 σ；请采集更多点";
+        /// LM stopped early on data that leave parameters undetermined.
+        Undetermined { iterations: usize } => "fit.undetermined",
+            en: "LM stopped after {iterations} iterations: the points leave parameters undetermined (see the verdict), and more iterations would only drift along them; the values shown mean nothing",
+            zh: "LM 在第 {iterations} 次迭代后停止：这些点无法确定部分参数（见结论），继续迭代只会沿这些方向漂移；显示的数值没有意义";
         /// LM ran out of iterations.
         MaxIterations { iterations: usize } => "fit.max_iterations",
             en: "LM stopped after {iterations} iterations without converging: raise max_iterations or use the closed-form start",
@@ -393,8 +399,14 @@ fn outcome_warnings(n: usize, np: usize, coverage: &Coverage, run: &LmReport, wa
         warnings.push(Note::of(&FitNote::NoDof { points: n, params: np }));
     }
     coverage_warnings(coverage, warnings);
-    if run.termination == Termination::MaxIterations {
-        warnings.push(Note::of(&FitNote::MaxIterations { iterations: run.iterations }));
+    match run.termination {
+        Termination::MaxIterations => {
+            warnings.push(Note::of(&FitNote::MaxIterations { iterations: run.iterations }))
+        }
+        Termination::Undetermined => {
+            warnings.push(Note::of(&FitNote::Undetermined { iterations: run.iterations }))
+        }
+        _ => {}
     }
 }
 

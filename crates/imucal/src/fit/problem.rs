@@ -4,6 +4,7 @@
 
 use nalgebra::{DMatrix, Vector3};
 
+use crate::fit::identifiability::leaves_undetermined;
 use crate::fit::lm::{self, LeastSquares, Normal};
 use crate::fit::model::{ErrorModel, Evaluator, ModelKind, MAX_PARAMS};
 use crate::fit::options::JacobianKind;
@@ -16,6 +17,8 @@ pub(super) struct Problem<'a> {
     pub(super) kind: ModelKind,
     pub(super) target: f64,
     pub(super) jacobian: JacobianKind,
+    /// Each parameter's natural size, for judging a null direction of `JᵀJ`.
+    pub(super) unit: &'a [f64],
 }
 
 impl Problem<'_> {
@@ -215,6 +218,12 @@ impl LeastSquares for Problem<'_> {
             JacobianKind::FiniteDifference { dp } if want_jacobian => self.pass_differences(p, dp),
             _ => self.pass(p, want_jacobian),
         }
+    }
+
+    /// The directions that make the fit fail (the seed's angles never do; the report names
+    /// them instead).
+    fn undetermined(&self, normal: &Normal) -> bool {
+        leaves_undetermined(self.kind, &normal.jtj, self.unit)
     }
 }
 

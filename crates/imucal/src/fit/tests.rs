@@ -10,8 +10,13 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 fn a_pass_is_the_ordered_sum_of_its_chunks() {
     let points: Vec<Vector3<f64>> = (0..3 * CHUNK + 5).map(|k| Vector3::new(k as f64, 0.0, 0.0)).collect();
     // A pass over them is the ordered sum of the chunks' sums, bit for bit.
-    let problem =
-        Problem { points: &points, kind: ModelKind::Diag, target: 1.0, jacobian: JacobianKind::Analytic };
+    let problem = Problem {
+        points: &points,
+        kind: ModelKind::Diag,
+        target: 1.0,
+        jacobian: JacobianKind::Analytic,
+        unit: &[],
+    };
     let p = [1e-3, 1e-3, 1e-3, 0.0, 0.0, 0.0];
     let whole = problem.accumulate(&p, true);
     let mut cost = 0.0;
@@ -55,7 +60,7 @@ fn one_pass_sums_match_row_by_row_normal_equations() {
             want.add_row(&row, r);
         }
         for jacobian in [JacobianKind::Analytic, JacobianKind::FiniteDifference { dp: 1e-7 }] {
-            let got = Problem { points: &pts, kind, target: 9.8, jacobian }.accumulate(&p, true);
+            let got = Problem { points: &pts, kind, target: 9.8, jacobian, unit: &[] }.accumulate(&p, true);
             // Exact up to summation order for the analytic rows; O(dp) for differences.
             let tol = if jacobian == JacobianKind::Analytic { 1e-12 } else { 1e-4 };
             let scale = want.jtj.abs().max();
@@ -150,8 +155,13 @@ fn a_large_fit_starts_from_its_subsample_and_ends_at_the_same_optimum() {
     assert_eq!(report.subsample_start, Some(n.div_ceil(n / SUBSAMPLE_POINTS)));
     assert_ne!(report.start_params, report.init_params);
     assert!(report.iterations <= 2, "{} iterations from the subsample's optimum", report.iterations);
-    let problem =
-        Problem { points: &points, kind: ModelKind::Sym, target: 1.0, jacobian: JacobianKind::Analytic };
+    let problem = Problem {
+        points: &points,
+        kind: ModelKind::Sym,
+        target: 1.0,
+        jacobian: JacobianKind::Analytic,
+        unit: &[],
+    };
     assert_eq!(report.cost_before, problem.accumulate(&report.init_params, false).cost);
 
     // The whole set from the identity, without the subsample: the same optimum.

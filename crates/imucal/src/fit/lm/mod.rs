@@ -179,6 +179,14 @@ pub trait LeastSquares {
     fn cost_first(&self) -> bool {
         false
     }
+
+    /// Whether normal equations leave a parameter the problem needs undetermined (a null
+    /// direction of `JᵀJ`). LM asks at the start and after each accepted step, and stops
+    /// when they do ([`Termination::Undetermined`]): no step finds such a parameter, and
+    /// the iterations would only drift along the null direction until the iteration limit.
+    fn undetermined(&self, _normal: &Normal) -> bool {
+        false
+    }
 }
 
 /// Why the iteration stopped.
@@ -197,6 +205,9 @@ pub enum Termination {
     RoundingLimit,
     /// `max_iterations` reached without meeting a test.
     MaxIterations,
+    /// The data leave parameters undetermined at the current point
+    /// ([`LeastSquares::undetermined`]): further steps would only drift.
+    Undetermined,
     /// The cost or its derivatives at the initial parameters are not finite (or the problem
     /// returned normal equations of the wrong size).
     NotFinite,
@@ -301,6 +312,9 @@ pub fn minimize_observed<P: LeastSquares + ?Sized>(
     if !state.normal.is_usable(np) {
         return Ok(state.report(0, Termination::NotFinite));
     }
+    if problem.undetermined(&state.normal) {
+        return Ok(state.report(0, Termination::Undetermined));
+    }
     if let Some(termination) = converged(&state.normal, options, dof) {
         return Ok(state.report(0, termination));
     }
@@ -321,6 +335,9 @@ pub fn minimize_observed<P: LeastSquares + ?Sized>(
         if accepted {
             if let Some(termination) = converged(&state.normal, options, dof) {
                 return Ok(state.report(iteration, termination));
+            }
+            if problem.undetermined(&state.normal) {
+                return Ok(state.report(iteration, Termination::Undetermined));
             }
         }
         if !state.lambda.is_finite() {
