@@ -3,9 +3,6 @@
 //! [`crate::noise`]), both sensors thinned for the time-series figure, and the built-in
 //! session the tab opens with ([`imu_sample`]), written as the table `calib fit gyro` reads.
 
-use std::fmt::Write as _;
-
-use nalgebra::Vector3;
 use serde::Serialize;
 use ts_rs::TS;
 
@@ -14,7 +11,7 @@ use crate::experiment::inspect::decimate;
 use crate::fit::gyro::{GyroError, GyroModel};
 use crate::noise::{self, ImuNoise, NoiseError};
 use crate::samples::Samples;
-use crate::simulate::{simulate_imu, ImuSimOptions};
+use crate::simulate::{imu_table, simulate_imu, ImuSimOptions};
 
 crate::messages! {
     /// Why a session's noise cannot be read.
@@ -92,14 +89,8 @@ pub struct ImuSample {
 pub fn imu_sample(seed: u64) -> ImuSample {
     let options = ImuSimOptions::default();
     let session = simulate_imu(seed, &options);
-    let mut text = String::with_capacity(session.acc.len() * 80);
-    text.push_str("time,ax,ay,az,gx,gy,gz\n");
-    let v = |x: &Vector3<f64>, d: usize| format!("{:.d$},{:.d$},{:.d$}", x.x, x.y, x.z);
-    for (k, (a, g)) in session.acc.iter().zip(&session.gyro).enumerate() {
-        let _ = writeln!(text, "{:.2},{},{}", k as f64 / session.rate_hz, v(a, 5), v(g, 6));
-    }
     ImuSample {
-        bytes: text.into_bytes(),
+        bytes: imu_table(&session),
         truth: ImuTruth {
             acc_scale: session.acc_scale,
             acc_bias: session.acc_bias,
@@ -116,6 +107,7 @@ mod tests {
     use crate::experiment::{calibrate_imu_tables, GyroRequest};
     use crate::io::input;
     use crate::lang::Bilingual;
+    use nalgebra::Vector3;
 
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;

@@ -2,7 +2,11 @@
 //! turns of 60–150° about random axes (each with zero rate at both ends), each followed by a
 //! still pose; the accelerometer and the gyroscope sampled together.
 
+use std::fmt::Write as _;
+
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use serde::Serialize;
+use ts_rs::TS;
 
 use crate::fit::gyro::GyroModel;
 use crate::fit::model::{ErrorModel, ModelKind};
@@ -23,6 +27,32 @@ pub struct ImuSimOptions {
     pub acc_noise: f64,
     pub gyro_noise: f64,
     pub g: f64,
+    /// Both sensors' truth.
+    pub truth: ImuSimTruth,
+}
+
+/// What a session is simulated with: the accelerometer's `h = T K (x + b)` (the `tri`
+/// model: `K` diagonal, `b` in m/s², imu_tk's misalignments `(mis_yz, mis_zy, mis_zx)`) and
+/// the gyroscope's `ω = T K (x + b)` (rad/s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
+pub struct ImuSimTruth {
+    pub acc_scale: [f64; 3],
+    pub acc_bias: [f64; 3],
+    pub acc_misalignment: [f64; 3],
+    pub gyro: GyroModel,
+}
+
+impl Default for ImuSimTruth {
+    /// The lab's built-in session: an accelerometer within half a percent, and
+    /// [`gyro_truth`].
+    fn default() -> Self {
+        ImuSimTruth {
+            acc_scale: [0.995, 1.004, 0.998],
+            acc_bias: [0.08, -0.05, 0.12],
+            acc_misalignment: [0.004, -0.006, 0.009],
+            gyro: gyro_truth(),
+        }
+    }
 }
 
 impl Default for ImuSimOptions {
@@ -36,6 +66,7 @@ impl Default for ImuSimOptions {
             acc_noise: 0.01,
             gyro_noise: 0.003,
             g: 9.80665,
+            truth: ImuSimTruth::default(),
         }
     }
 }
@@ -67,17 +98,14 @@ pub fn gyro_truth() -> GyroModel {
     }
 }
 
-/// The session of `seed`.
+/// The session of `seed` with the options' truth.
 pub fn simulate_imu(seed: u64, options: &ImuSimOptions) -> ImuSession {
     let mut rng = Rng::new(seed);
-    let acc_scale = [0.995, 1.004, 0.998];
-    let acc_bias = [0.08, -0.05, 0.12];
-    let acc_misalignment = [0.004, -0.006, 0.009];
+    let ImuSimTruth { acc_scale, acc_bias, acc_misalignment, gyro } = options.truth;
     let acc_params = [acc_scale, acc_bias, acc_misalignment].concat();
     let acc_inverse = ErrorModel::new(ModelKind::Tri, acc_params)
         .map(|m| m.matrix().try_inverse().unwrap_or_default())
         .unwrap_or_default();
-    let gyro = gyro_truth();
     let gyro_inverse =
         Matrix3::from_fn(|r, c| gyro.transform[r][c] * gyro.scale[c]).try_inverse().unwrap_or_default();
     let (gyro_bias, acc_bias_v) = (Vector3::from(gyro.bias), Vector3::from(acc_bias));
@@ -124,4 +152,16 @@ pub fn simulate_imu(seed: u64, options: &ImuSimOptions) -> ImuSession {
         force = Rotation3::from_axis_angle(&axis, angle).inverse() * start_force;
     }
     session
+}
+
+/// A session as the table `calib fit gyro` and tab 5 read: `time,ax,ay,az,gx,gy,gz` (s,
+/// m/s² to 5 decimals, rad/s to 6), one record a line after the header.
+pub fn imu_table(session: &ImuSession) -> Vec<u8> {
+    let mut text = String::with_capacity(session.acc.len() * 80);
+    text.push_str("time,ax,ay,az,gx,gy,gz\n");
+    let v = |x: &Vector3<f64>, d: usize| format!("{:.d$},{:.d$},{:.d$}", x.x, x.y, x.z);
+    for (k, (a, g)) in session.acc.iter().zip(&session.gyro).enumerate() {
+        let _ = writeln!(text, "{:.2},{},{}", k as f64 / session.rate_hz, v(a, 5), v(g, 6));
+    }
+    text.into_bytes()
 }

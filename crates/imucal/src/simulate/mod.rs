@@ -52,7 +52,7 @@ mod truth;
 
 pub use acc::{simulate_acc, AccSimOptions, COURSE_POSES};
 pub use board::{BoardOptions, SimBoard};
-pub use imu::{gyro_truth, simulate_imu, ImuSession, ImuSimOptions};
+pub use imu::{gyro_truth, imu_table, simulate_imu, ImuSession, ImuSimOptions, ImuSimTruth};
 pub use mag::{simulate_mag, MagSimOptions};
 pub use rng::Rng;
 pub use session::{board_params, session_tlog};
