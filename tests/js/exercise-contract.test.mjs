@@ -45,14 +45,14 @@ const note = (n, what) => {
 test('every built-in exercise reads, makes the pinned data and grades in the documented shapes', { skip }, async () => {
   const { exercise } = await lab();
   // (exercise, .bin length, FNV-1a of the .bin), as pinned natively and in wasm32.
-  const pinned = { 'acc-basic': [240016, 0xc4d5481bb81101f5n], 'acc-g': [240016, 0xfb677eeef18def06n], 'mag-design': [2896, 0xcf4c775edb4e1a27n] };
+  const pinned = { 'acc-basic': [240016, 0xc4d5481bb81101f5n], 'acc-g': [240016, 0xfb677eeef18def06n], 'mag-design': [2896, 0xcf4c775edb4e1a27n], 'gyro-basic': [523265, 0x7265e396a958ca98n] };
   for (const id of Object.keys(pinned)) {
     const out = exercise(spec(id), ' 2024001 ', null);
     const e = out.exercise;
     assert.equal(e.id, id);
     bilingual(e.title, 'title');
     bilingual(e.statement, 'statement');
-    assert.ok(['acc-basic', 'acc-g', 'mag-design'].includes(e.experiment));
+    assert.ok(['acc-basic', 'acc-g', 'mag-design', 'gyro-basic'].includes(e.experiment));
     assert.equal(e.data.source, 'simulator');
     assert.ok(['course', 'px4'].includes(e.undo));
     for (const q of e.quantities) {
@@ -67,8 +67,15 @@ test('every built-in exercise reads, makes the pinned data and grades in the doc
     assert.match(d.seed, /^[0-9a-f]{16}$/);
     assert.ok(d.bin instanceof Uint8Array);
     assert.deepEqual([d.bin.length, fnv1a(d.bin)], pinned[id], `${id}: the .bin's bytes`);
-    assert.match(d.params, /^# Onboard parameters for Vehicle 1\n/);
-    assert.ok(Array.isArray(d.cal) && d.cal.every(([n, v]) => /^CAL_(ACC|MAG)0_/.test(n) && Number.isFinite(v)));
+    if (id === 'gyro-basic') {
+      // The whole IMU's session: raw readings as a table, no CAL_* and no .params.
+      assert.deepEqual([d.extension, d.params, d.cal, d.truth], ['csv', '', [], null]);
+      assert.ok(d.imu_truth.gyro.scale.every(Number.isFinite));
+    } else {
+      assert.equal(d.extension, 'bin');
+      assert.match(d.params, /^# Onboard parameters for Vehicle 1\n/);
+      assert.ok(Array.isArray(d.cal) && d.cal.every(([n, v]) => /^CAL_(ACC|MAG)0_/.test(n) && Number.isFinite(v)));
+    }
     assert.equal(out.grade, null);
     const g = exercise(spec(id), '2024001', { [e.quantities[0].name]: '1e9' }).grade;
     assert.deepEqual([g.exercise, g.student, g.score, g.total], [id, '2024001', 0, e.quantities.length]);
@@ -77,7 +84,7 @@ test('every built-in exercise reads, makes the pinned data and grades in the doc
       assert.equal(typeof v.text, 'string');
       assert.ok(v.value === null || Number.isFinite(v.value));
       assert.ok(Number.isFinite(v.expected) && v.tolerance > 0 && typeof v.correct === 'boolean');
-      assert.ok(v.cause === null || ['sign', 'swapped', 'g_one', 'g_nine', 'gauss', 'not_undone', 'course_sign', 'radians'].includes(v.cause));
+      assert.ok(v.cause === null || ['sign', 'swapped', 'g_one', 'g_nine', 'gauss', 'not_undone', 'course_sign', 'radians', 'degrees', 'acc_not_calibrated'].includes(v.cause));
       note(v.note, `${id} ${v.quantity}`);
     }
     assert.equal(g.answers[0].value, 1e9);

@@ -10,7 +10,7 @@ export type About = "file" | "calibration" | "options" | "fit" | "link" | "exerc
 /**
  * A known mistake, recognised when the answer equals what that mistake gives.
  */
-export type Cause = "sign" | "swapped" | "g_one" | "g_nine" | "gauss" | "not_undone" | "course_sign" | "radians";
+export type Cause = "sign" | "swapped" | "g_one" | "g_nine" | "gauss" | "not_undone" | "course_sign" | "radians" | "degrees" | "acc_not_calibrated";
 
 /**
  * Where a student's data come from.
@@ -40,7 +40,7 @@ export type ExerciseResult = { exercise: Exercise, data: StudentRecording | null
 /**
  * The experiment of the lecture an exercise belongs to.
  */
-export type Experiment = "acc-basic" | "acc-g" | "mag-design";
+export type Experiment = "acc-basic" | "acc-g" | "mag-design" | "gyro-basic";
 
 /**
  * A student's verdicts and score.
@@ -54,6 +54,26 @@ score: number,
  * Quantities asked.
  */
 total: number, answers: Array<Verdict>, };
+
+/**
+ * `ω = T K (x + b)` for a gyroscope.
+ */
+export type GyroModel = { 
+/**
+ * `T` (`transform[row][col]`), unit diagonal.
+ */
+transform: [[number, number, number], [number, number, number], [number, number, number]], scale: [number, number, number], 
+/**
+ * `b` in the rates' unit.
+ */
+bias: [number, number, number], };
+
+/**
+ * What a session is simulated with: the accelerometer's `h = T K (x + b)` (the `tri`
+ * model: `K` diagonal, `b` in m/s², imu_tk's misalignments `(mis_yz, mis_zy, mis_zx)`) and
+ * the gyroscope's `ω = T K (x + b)` (rad/s).
+ */
+export type ImuSimTruth = { acc_scale: [number, number, number], acc_bias: [number, number, number], acc_misalignment: [number, number, number], gyro: GyroModel, };
 
 /**
  * A message in both languages with its stable code and the values it quotes, as plain
@@ -118,7 +138,12 @@ student: string,
  */
 seed: string, 
 /**
- * The QGroundControl `.params` file of the board (its CAL_* and IDs).
+ * The recording's file extension: `"bin"`, or `"csv"` (the whole IMU).
+ */
+extension: string, 
+/**
+ * The QGroundControl `.params` file of the board (its CAL_* and IDs); empty for the
+ * whole IMU, whose session is raw.
  */
 params: string, 
 /**
@@ -126,9 +151,13 @@ params: string,
  */
 cal: Array<[string, number]>, 
 /**
- * The simulated board's truth (none for a course file).
+ * The simulated board's truth (none for a course file or the whole IMU).
  */
-truth: Truth | null, };
+truth: Truth | null, 
+/**
+ * The whole IMU's simulated truth (`gyro-basic`).
+ */
+imu_truth: ImuSimTruth | null, };
 
 /**
  * A text in both languages.

@@ -1,6 +1,7 @@
 //! Each student's exercise data pinned byte for byte, so that a native and a wasm32 build
 //! (`make test-node` runs these tests in Node) are seen to give every student the same
-//! `.bin` and `.params` on every machine; and the `.bin` laid out as the course's own files.
+//! `.bin` and `.params` (the whole IMU's `.csv`) on every machine; and the `.bin` laid out
+//! as the course's own files.
 #![allow(clippy::unwrap_used, clippy::panic)]
 
 #[cfg(target_arch = "wasm32")]
@@ -23,11 +24,13 @@ fn exercise(id: &str) -> Exercise {
 #[test]
 fn each_students_data_has_pinned_bytes() {
     // (exercise, student, length of the .bin, FNV-1a of the .bin, FNV-1a of the .params)
-    let pinned: [(&str, &str, usize, u64, u64); 4] = [
+    let pinned: [(&str, &str, usize, u64, u64); 5] = [
         ("acc-basic", "2024001", 240_016, 0xc4d5_481b_b811_01f5, 0xba2b_82b1_1de9_fe63),
         ("acc-g", "2024001", 240_016, 0xfb67_7eee_f18d_ef06, 0x5a25_d390_12a5_c3f9),
         ("mag-design", "2024001", 2_896, 0xcf4c_775e_db4e_1a27, 0x069c_1831_fdce_8c84),
         ("acc-basic", "学生7", 240_016, 0x0cac_d60c_0395_b044, 0x9b48_b62f_6965_f685),
+        // The whole IMU: a .csv, and no .params (FNV-1a of no bytes is the offset basis).
+        ("gyro-basic", "2024001", 523_265, 0x7265_e396_a958_ca98, 0xcbf2_9ce4_8422_2325),
     ];
     let mut got = Vec::new();
     for (id, student, ..) in pinned {

@@ -1,17 +1,19 @@
 //! Each student's own data ([`student_data`]): a board drawn from the student's seed
 //! ([`student_seed`]), recorded by the simulator, written as the course's `.bin` with the
-//! CAL_* the board applied beside it as a QGroundControl `.params` file; or a course file
+//! CAL_* the board applied beside it as a QGroundControl `.params` file (the whole IMU: a
+//! still-and-turn session of raw readings as a `.csv` table, no CAL_*); or a course file
 //! every student loads ([`course_data`]).
 
 use serde::Serialize;
 use ts_rs::TS;
 
-use crate::exercise::spec::{DataSource, Exercise, ExerciseError};
+use crate::exercise::spec::{DataSource, Exercise, ExerciseError, Experiment};
 use crate::experiment::ExperimentError;
+use crate::fit::gyro::{GyroError, GyroModel};
 use crate::io::{input, mwlog, params};
 use crate::px4::{AccCal, MagCal};
 use crate::samples::Samples;
-use crate::simulate::{self, board_params, Px4Cal, Rng, Truth};
+use crate::simulate::{self, board_params, ImuSimTruth, Px4Cal, Rng, Truth};
 
 crate::messages! {
     /// Why a student's data cannot be made, or their answers not checked.
@@ -19,6 +21,7 @@ crate::messages! {
     pub enum ExerciseRunError about Exercise impl Error {
         Exercise(ExerciseError),
         Experiment(ExperimentError),
+        Gyro(GyroError),
         Load(input::LoadError),
         NoStudent => "exercise.no_student",
             en: "the student id is empty: give the id the course site knows the student by",
@@ -43,15 +46,21 @@ pub struct StudentData {
     #[serde(with = "hex")]
     #[ts(type = "string")]
     pub seed: u64,
-    /// The `.bin` (the course logger's MWLOGV01, float32), or the course file as loaded.
+    /// The `.bin` (the course logger's MWLOGV01, float32), the whole IMU's `.csv` table, or
+    /// the course file as loaded.
     #[serde(skip)]
     pub bin: Vec<u8>,
-    /// The QGroundControl `.params` file of the board (its CAL_* and IDs).
+    /// The recording's file extension: `"bin"`, or `"csv"` (the whole IMU).
+    pub extension: &'static str,
+    /// The QGroundControl `.params` file of the board (its CAL_* and IDs); empty for the
+    /// whole IMU, whose session is raw.
     pub params: String,
     /// The CAL_* of the experiment's sensor the board applied (what the tab's fields take).
     pub cal: Vec<(String, f64)>,
-    /// The simulated board's truth (none for a course file).
+    /// The simulated board's truth (none for a course file or the whole IMU).
     pub truth: Option<Truth>,
+    /// The whole IMU's simulated truth (`gyro-basic`).
+    pub imu_truth: Option<ImuSimTruth>,
     /// The recording, read.
     #[serde(skip)]
     pub samples: Samples,
@@ -127,6 +136,50 @@ fn draw_truth(rng: &mut Rng, mag: bool) -> Truth {
     }
 }
 
+/// A whole IMU (the ranges are in the module docs of [`crate::exercise`]): the
+/// accelerometer's `tri` model and the gyroscope's full `T K (x + b)`.
+fn draw_imu_truth(rng: &mut Rng) -> ImuSimTruth {
+    let acc_scale: [f64; 3] = std::array::from_fn(|_| 1.0 + signed(rng, 0.01, 0.04));
+    let acc_bias: [f64; 3] = std::array::from_fn(|_| signed(rng, 0.05, 0.35));
+    let acc_misalignment: [f64; 3] = std::array::from_fn(|_| within(rng, 0.01));
+    let scale: [f64; 3] = std::array::from_fn(|_| 1.0 + signed(rng, 0.005, 0.03));
+    let bias: [f64; 3] = std::array::from_fn(|_| signed(rng, 0.005, 0.03));
+    let mut transform = [[1.0; 3]; 3];
+    for (r, row) in transform.iter_mut().enumerate() {
+        for (c, t) in row.iter_mut().enumerate() {
+            if r != c {
+                *t = within(rng, 0.015);
+            }
+        }
+    }
+    ImuSimTruth { acc_scale, acc_bias, acc_misalignment, gyro: GyroModel { transform, scale, bias } }
+}
+
+/// The whole IMU's data: the session of [`draw_imu_truth`]'s truth, as a table.
+fn imu_data(
+    exercise: &Exercise,
+    student: &str,
+    seed: u64,
+    rng: &mut Rng,
+) -> Result<StudentData, ExerciseRunError> {
+    let truth = draw_imu_truth(rng);
+    let session =
+        simulate::simulate_imu(rng.next_u64(), &simulate::ImuSimOptions { truth, ..Default::default() });
+    let bin = simulate::imu_table(&session);
+    Ok(StudentData {
+        exercise: exercise.id.clone(),
+        student: student.to_string(),
+        seed,
+        extension: "csv",
+        params: String::new(),
+        cal: Vec::new(),
+        truth: None,
+        imu_truth: Some(truth),
+        samples: input::load(&bin)?.samples,
+        bin,
+    })
+}
+
 /// The board's parameters as a QGroundControl `.params` file.
 fn params_text(truth: &Truth) -> String {
     let mut set = params::ParamSet::new();
@@ -138,7 +191,8 @@ fn params_text(truth: &Truth) -> String {
 
 /// The student's own recording for a simulated exercise: the board drawn from
 /// [`student_seed`], the course's 10 poses (accelerometer) or six faces (magnetometer),
-/// PX4's CAL_* applied, noise; the `.bin` and `.params`. A course-file exercise is
+/// PX4's CAL_* applied, noise; the `.bin` and `.params`. The whole IMU: a still-and-turn
+/// session ([`simulate::simulate_imu`]) of raw readings, the `.csv` tab 5 reads. A course-file exercise is
 /// [`ExerciseRunError::CourseFileNeeded`].
 pub fn student_data(exercise: &Exercise, student: &str) -> Result<StudentData, ExerciseRunError> {
     let student = student.trim();
@@ -150,6 +204,9 @@ pub fn student_data(exercise: &Exercise, student: &str) -> Result<StudentData, E
     }
     let seed = student_seed(&exercise.id, student);
     let mut rng = Rng::new(seed);
+    if exercise.experiment == Experiment::GyroBasic {
+        return imu_data(exercise, student, seed, &mut rng);
+    }
     let mag = exercise.experiment.is_mag();
     let truth = draw_truth(&mut rng, mag);
     let sim_seed = rng.next_u64();
@@ -172,9 +229,11 @@ pub fn student_data(exercise: &Exercise, student: &str) -> Result<StudentData, E
         exercise: exercise.id.clone(),
         student: student.to_string(),
         seed,
+        extension: "bin",
         params: params_text(&simulated.truth),
         cal: simulated.truth.cal.to_params(),
         truth: Some(simulated.truth),
+        imu_truth: None,
         samples: simulated.samples,
         bin,
     })
@@ -203,9 +262,11 @@ pub fn course_data(
         exercise: exercise.id.clone(),
         student: student.to_string(),
         seed: 0,
+        extension: "bin",
         params: params::write(&set),
         cal,
         truth: None,
+        imu_truth: None,
         samples: input::load(bytes)?.samples,
         bin: bytes.to_vec(),
     })

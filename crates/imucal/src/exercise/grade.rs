@@ -11,7 +11,7 @@ use serde::Serialize;
 use crate::attitude::BiasSign;
 use crate::exercise::data::{ExerciseRunError, StudentData};
 use crate::exercise::spec::{Exercise, Experiment};
-use crate::experiment::{self, ExperimentError, Outcome, Request};
+use crate::experiment::{self, Directions, ExperimentError, GyroRequest, Outcome, Request};
 use crate::lang::Note;
 use crate::px4::Calibration;
 
@@ -35,6 +35,11 @@ pub enum Cause {
     CourseSign,
     /// An angle in radians where degrees were asked.
     Radians,
+    /// A rate in °/s where rad/s was asked (the gyroscope's bias).
+    Degrees,
+    /// The gyroscope fitted to the gravity directions of the raw accelerometer, not
+    /// calibrated first.
+    AccNotCalibrated,
 }
 
 /// The lab's values for a student's data, and what each known mistake gives instead.
@@ -89,6 +94,7 @@ fn values(
         Experiment::MagDesign => {
             put_fit(&mut out, "", &experiment::calibrate_mag(&data.samples, &request, &mut no_progress)?);
         }
+        Experiment::GyroBasic => out = gyro_values(data, Directions::Calibrated)?,
         Experiment::AccG => {
             let comparison = experiment::compare_g(&data.samples, &request)?;
             put_fit(&mut out, "", &comparison.g98);
@@ -111,8 +117,32 @@ fn values(
     Ok(out)
 }
 
+/// The whole IMU's values: the gyroscope's `b` (rad/s) and `K` as tab 5 and `calib fit
+/// gyro` fit the session (the default request), with the gravity directions read as
+/// `directions` says.
+fn gyro_values(
+    data: &StudentData,
+    directions: Directions,
+) -> Result<BTreeMap<String, f64>, ExerciseRunError> {
+    let out = experiment::calibrate_imu_tables_with(
+        &data.samples,
+        None,
+        None,
+        &GyroRequest::default(),
+        directions,
+    )?;
+    let m = &out.gyro.model;
+    let mut values = BTreeMap::new();
+    for (i, a) in AXES.iter().enumerate() {
+        values.insert(format!("bg_{a}"), m.bias[i]);
+        values.insert(format!("Kg_{a}"), m.scale[i]);
+    }
+    Ok(values)
+}
+
 /// The lab's values for `data`, and the known mistakes' (the module docs).
 pub fn expected(exercise: &Exercise, data: &StudentData) -> Result<Expected, ExerciseRunError> {
+    let gyro = exercise.experiment == Experiment::GyroBasic;
     let right = values(exercise, data, &data.cal, BiasSign::Fit)?;
     let mut mistakes = Vec::new();
     let derived = |f: &dyn Fn(&str, f64) -> Option<f64>| -> BTreeMap<String, f64> {
@@ -132,7 +162,10 @@ pub fn expected(exercise: &Exercise, data: &StudentData) -> Result<Expected, Exe
             right.get(&partner).copied()
         }),
     ));
-    if !exercise.experiment.is_mag() {
+    if gyro {
+        mistakes.push((Cause::Degrees, derived(&|k, v| k.starts_with("bg_").then_some(v.to_degrees()))));
+        mistakes.push((Cause::AccNotCalibrated, gyro_values(data, Directions::Raw)?));
+    } else if !exercise.experiment.is_mag() {
         mistakes.push((
             Cause::GOne,
             derived(&|k, v| match k {
@@ -219,6 +252,7 @@ fn show(x: f64) -> String {
 fn cause_note(cause: Cause, name: &str, value: f64, expected: &Expected) -> Note {
     let quantity = name.to_string();
     Note::of(&match cause {
+        Cause::Sign if name.starts_with("bg_") => GradeNote::GyroSign { quantity, value },
         Cause::Sign => GradeNote::Sign { quantity, value },
         Cause::Swapped => GradeNote::Swapped { quantity, value },
         Cause::GOne => GradeNote::GOne { quantity, value },
@@ -229,6 +263,8 @@ fn cause_note(cause: Cause, name: &str, value: f64, expected: &Expected) -> Note
         Cause::NotUndone => GradeNote::NotUndone { quantity, value },
         Cause::CourseSign => GradeNote::CourseSign { quantity, value },
         Cause::Radians => GradeNote::Radians { quantity, value },
+        Cause::Degrees => GradeNote::Degrees { quantity, value },
+        Cause::AccNotCalibrated => GradeNote::AccNotCalibrated { quantity, value },
     })
 }
 
@@ -242,6 +278,11 @@ crate::messages! {
             let v = show(*value);
             en: "{v} is the lab's b with the opposite sign: the model is h = K (x + b), and PX4's CAL_*OFF is −b; give the fitted b",
             zh: "{v} 与实验得到的 b 符号相反：模型是 h = K (x + b)，PX4 的 CAL_*OFF 等于 −b；请填写拟合得到的 b";
+        /// The gyroscope's b with the opposite sign.
+        GyroSign { quantity: String, value: f64 } => "exercise.cause.gyro_sign",
+            let v = show(*value);
+            en: "{v} is the lab's b with the opposite sign: the model is ω = T K (x + b), so at rest b = −mean x, and PX4's CAL_GYRO0_*OFF is −b; give the fitted b",
+            zh: "{v} 与实验得到的 b 符号相反：模型是 ω = T K (x + b)，静止时 b = −mean x，PX4 的 CAL_GYRO0_*OFF 等于 −b；请填写拟合得到的 b";
         /// K and b swapped.
         Swapped { quantity: String, value: f64 } => "exercise.cause.swapped",
             let v = show(*value);
@@ -279,6 +320,16 @@ crate::messages! {
             let v = show(*value);
             en: "{v} is the angle in radians: give it in degrees",
             zh: "{v} 是以弧度表示的角度：请换算成度";
+        /// A rate in °/s.
+        Degrees { quantity: String, value: f64 } => "exercise.cause.degrees",
+            let v = show(*value);
+            en: "{v} is the bias in degrees per second: give it in rad/s, the unit of the session's rates (multiply by π/180)",
+            zh: "{v} 是以度每秒表示的偏置：请以数据中角速度的单位 rad/s 填写（乘以 π/180）";
+        /// The gyroscope fitted to the raw accelerometer's gravity directions.
+        AccNotCalibrated { quantity: String, value: f64 } => "exercise.cause.acc_not_calibrated",
+            let v = show(*value);
+            en: "{v} is what the gyroscope's fit gives with the gravity directions of the raw accelerometer: calibrate the accelerometer first, T K (x + b) on the still poses, and fit the gyroscope's turns to the calibrated directions",
+            zh: "{v} 是用未标定的加速度计读数作为重力方向时陀螺仪拟合的结果：请先标定加速度计（在静止姿态上用 T K (x + b)），再用标定后的重力方向拟合陀螺仪的转动";
         /// Nothing typed.
         NoAnswer { quantity: String } => "exercise.no_answer",
             en: "no answer given",
@@ -332,7 +383,9 @@ fn judge(name: &str, text: &str, tolerance: f64, expected: &Expected) -> Verdict
         let Some(&a) = values.get(name) else { continue };
         // A mistake that scales the answer scales its precision too.
         let scaled =
-            if matches!(cause, Cause::GOne | Cause::GNine | Cause::Radians | Cause::Gauss) && e != 0.0 {
+            if matches!(cause, Cause::GOne | Cause::GNine | Cause::Radians | Cause::Degrees | Cause::Gauss)
+                && e != 0.0
+            {
                 tolerance * (a / e).abs()
             } else {
                 tolerance

@@ -8,7 +8,7 @@
 //! |---|---|
 //! | `id` | letters, digits, `-`, `_` (at most 64); part of each student's seed |
 //! | `title`, `statement` | `{en, zh}`: the task in both languages |
-//! | `experiment` | `"acc-basic"` (accelerometer, g = 9.8), `"acc-g"` (g = 9.8 against g = 1, and the attitude), `"mag-design"` (magnetometer) |
+//! | `experiment` | `"acc-basic"` (accelerometer, g = 9.8), `"acc-g"` (g = 9.8 against g = 1, and the attitude), `"mag-design"` (magnetometer), `"gyro-basic"` (the whole IMU: the gyroscope between still poses) |
 //! | `data` | `{source: "simulator"}` (each student's own recording), or `{source: "course", file, cal: {CAL_…: value}}` (a course file every student loads, with the CAL_* it was recorded with) |
 //! | `undo` | optional, `"course"` (default: `(x + OFF) ./ SCALE`) or `"px4"`: how the lab's own fit undoes PX4 |
 //! | `quantities` | `[{name, tolerance, record?}]`: the answers asked for (below), each accepted within ±`tolerance` of the lab's value, in its unit |
@@ -19,7 +19,8 @@
 //! `acc-g`: those (g = 9.8), `K1_* b1_* cost1_after` (g = 1), `pitch`, `roll` (degrees, with
 //! `record`, counted from 1: the g = 9.8 fit applied to the log's rows 1–3, `M (x + b)`);
 //! `mag-design`: `K_*`, `b_*` (normalised), `b_gauss_*` (gauss), `mean_norm` (gauss),
-//! `cost_before cost_after cost_px4`. [`Exercise::from_json`] reads the tree
+//! `cost_before cost_after cost_px4`; `gyro-basic`: the gyroscope's `bg_x bg_y bg_z` (rad/s)
+//! and `Kg_x Kg_y Kg_z`. [`Exercise::from_json`] reads the tree
 //! ([`json::Json`]) and names the field of any problem by its path ([`ExerciseError`]).
 //!
 //! # Each student's data
@@ -29,22 +30,39 @@
 //!   g = 9.8; CAL_ACC0_*OFF = −b + U(−0.03, 0.03) and *SCALE = K + U(−0.003, 0.003) (an
 //!   earlier calibration, rounded to 4 decimals); the course's 10 poses;
 //! - magnetometer: `K = 1 ± U(0.01, 0.05)`, `b = ±U(0.03, 0.15)` gauss, field U(0.45, 0.55)
-//!   gauss, σ = 0.002; CAL_MAG0_*OFF = −b + U(−0.02, 0.02), SCALE 1, ODIAG 0; six faces.
+//!   gauss, σ = 0.002; CAL_MAG0_*OFF = −b + U(−0.02, 0.02), SCALE 1, ODIAG 0; six faces;
+//! - whole IMU ([`crate::simulate::ImuSimTruth`], raw readings, no CAL_*): the
+//!   accelerometer's `tri` model with `K` and `b` as above and misalignments U(−0.01, 0.01),
+//!   the gyroscope's `T K (x + b)` with `K = 1 ± U(0.005, 0.03)`, `b = ±U(0.005, 0.03)`
+//!   rad/s and `T`'s six off-diagonal misalignments U(−0.015, 0.015); the simulator's
+//!   still-and-turn session ([`crate::simulate::simulate_imu`]'s defaults: 30 s still, 14
+//!   turns, 100 Hz, σ 0.01 m/s² and 0.003 rad/s).
 //!
 //! The `.bin` is the course logger's MWLOGV01 (float32), and the `.params` file the board's
-//! parameters ([`crate::simulate::board_params`]) as QGroundControl writes them.
+//! parameters ([`crate::simulate::board_params`]) as QGroundControl writes them. The whole
+//! IMU's session is a `.csv` (`time,ax,ay,az,gx,gy,gz`, [`crate::simulate::imu_table`]),
+//! which tab 5 and `calib fit gyro` read, with no `.params`.
 //!
 //! # Checking
 //! [`grade`]: each answer against the lab's own fit of the student's data
-//! ([`crate::experiment`], as the tabs run it with the board's CAL_*). A wrong answer is
+//! ([`crate::experiment`], as the tabs run it with the board's CAL_*; the whole IMU as tab 5
+//! and `calib fit gyro` fit it, the default request). A wrong answer is
 //! compared with what each known mistake gives ([`Cause`]): b with the opposite sign, K and
 //! b swapped, g = 1 instead of 9.8 (and 9.8 for 1), the magnetometer's b in gauss, PX4's
 //! calibration not undone (the fit of the data as logged), the attitude with the course
-//! script's `K (x − b)`, radians for degrees; an answer is correct first, and a mistake is
-//! named only when its value differs from the right one by more than the tolerance.
+//! script's `K (x − b)`, radians for degrees; the gyroscope's b in °/s, and its fit to the
+//! gravity directions of the raw accelerometer (not calibrated first: the lab's own fit with
+//! the accelerometer's model left out of the directions, the intervals as chosen); an answer
+//! is correct first, and a mistake is named only when its value differs from the right one
+//! by more than the tolerance.
+//!
+//! `gyro-basic`'s tolerances: K ±0.002, at least 5σ of the σ the fit reports for K
+//! (1–4·10⁻⁴ over students); b ±0.0002 rad/s, about 5σ of the still average's σ
+//! (0.003 rad/s over about 7000 still records: 3.5·10⁻⁵; the fit does not fit b, so reports
+//! no σ for it).
 //!
 //! # Files
-//! `json.rs` (the tree), `spec.rs` (the exercise), `builtin.rs` (the three built in),
+//! `json.rs` (the tree), `spec.rs` (the exercise), `builtin.rs` (the four built in),
 //! `data.rs` (the student's data), `grade.rs` (the checking).
 
 mod builtin;

@@ -28,10 +28,13 @@ pub enum Experiment {
     /// The design experiment: the magnetometer.
     #[serde(rename = "mag-design")]
     MagDesign,
+    /// The whole IMU: the gyroscope between still poses (tab 5, `calib fit gyro`).
+    #[serde(rename = "gyro-basic")]
+    GyroBasic,
 }
 
 /// The names of `experiment` in the schema.
-pub const EXPERIMENTS: [&str; 3] = ["acc-basic", "acc-g", "mag-design"];
+pub const EXPERIMENTS: [&str; 4] = ["acc-basic", "acc-g", "mag-design", "gyro-basic"];
 
 const ACC_BASIC: &[&str] = &["K_x", "K_y", "K_z", "b_x", "b_y", "b_z", "cost_before", "cost_after"];
 const ACC_G: &[&str] = &[
@@ -68,6 +71,7 @@ const MAG_DESIGN: &[&str] = &[
     "cost_after",
     "cost_px4",
 ];
+const GYRO_BASIC: &[&str] = &["bg_x", "bg_y", "bg_z", "Kg_x", "Kg_y", "Kg_z"];
 
 impl Experiment {
     /// The name in the schema.
@@ -76,6 +80,7 @@ impl Experiment {
             Experiment::AccBasic => "acc-basic",
             Experiment::AccG => "acc-g",
             Experiment::MagDesign => "mag-design",
+            Experiment::GyroBasic => "gyro-basic",
         }
     }
 
@@ -85,6 +90,7 @@ impl Experiment {
             Experiment::AccBasic => ACC_BASIC,
             Experiment::AccG => ACC_G,
             Experiment::MagDesign => MAG_DESIGN,
+            Experiment::GyroBasic => GYRO_BASIC,
         }
     }
 
@@ -383,6 +389,7 @@ impl Exercise {
             "acc-basic" => Experiment::AccBasic,
             "acc-g" => Experiment::AccG,
             "mag-design" => Experiment::MagDesign,
+            "gyro-basic" => Experiment::GyroBasic,
             other => {
                 let list = EXPERIMENTS.join(", ");
                 return Err(bad(

@@ -136,9 +136,12 @@ fn causes(grade: &Grade) -> Vec<(String, Option<Cause>, bool)> {
 
 #[test]
 fn right_answers_pass_and_each_known_mistake_is_named() {
-    for id in ["acc-basic", "acc-g", "mag-design"] {
+    for (id, _) in BUILTIN {
         let exercise = builtin_exercise(id);
-        for student in ["2024001", "li.wei", "学生7"] {
+        // The whole IMU's fits take seconds in a debug build: one student (more below).
+        let students: &[&str] =
+            if id == "gyro-basic" { &["2024001"] } else { &["2024001", "li.wei", "学生7"] };
+        for &student in students {
             let data = student_data(&exercise, student).unwrap();
             let expected = expected(&exercise, &data).unwrap();
             // The lab's own numbers, rounded as a student would write them.
@@ -226,4 +229,109 @@ fn each_student_has_a_board_of_their_own() {
     // The logger kept the course's 10 feature points.
     assert_eq!(crate::capture::logged_points(&a.samples).len(), 10);
     assert_eq!(student_data(&exercise, "  ").unwrap_err().code(), "exercise.no_student");
+}
+
+/// The gyroscope's σ of the bias: the still records' noise over their number (the session's
+/// σ = 0.003 rad/s, about 7000 still records), which the fit does not report (the bias is
+/// not fitted but averaged).
+const GYRO_BIAS_SIGMA: f64 = 0.003 / 80.0;
+
+#[test]
+fn a_students_session_gives_back_their_own_gyroscope_and_each_mistake_is_named() {
+    let exercise = builtin_exercise("gyro-basic");
+    let data = student_data(&exercise, "li.wei").unwrap();
+    assert_eq!((data.extension, data.params.as_str(), data.cal.len()), ("csv", "", 0));
+    // The table tab 5 and `calib fit gyro` read: time and both sensors, at 100 Hz.
+    let loaded = crate::io::input::load(&data.bin).unwrap();
+    assert_eq!((loaded.samples.fields, loaded.samples.rate_hz()), (6, Some(100.0)));
+    let truth = data.imu_truth.unwrap().gyro;
+    let out =
+        crate::experiment::calibrate_imu_tables(&loaded.samples, None, None, &Default::default()).unwrap();
+    let fit = &out.gyro;
+    let want = truth.values();
+    for (i, name) in fit.param_names.iter().enumerate() {
+        let s = fit.sigma[i].unwrap();
+        assert!(
+            (fit.params[i] - want[i]).abs() < 3.0 * s,
+            "{name}: {} ± {s} against {}",
+            fit.params[i],
+            want[i]
+        );
+    }
+    for i in 0..3 {
+        let b = fit.model.bias[i];
+        assert!((b - truth.bias[i]).abs() < 3.0 * GYRO_BIAS_SIGMA, "b{i}: {b} against {}", truth.bias[i]);
+    }
+    // The tolerances hold the fit's own scatter several times over (documented in the file's
+    // module docs): K's σ is 1–4·10⁻⁴.
+    for q in &exercise.quantities {
+        let sigma = if q.name.starts_with("bg_") {
+            GYRO_BIAS_SIGMA
+        } else {
+            let k = fit.param_names.iter().position(|n| *n == format!("k{}", &q.name[3..])).unwrap();
+            fit.sigma[k].unwrap()
+        };
+        assert!(q.tolerance >= 3.0 * sigma, "{}: ±{} against σ {sigma}", q.name, q.tolerance);
+    }
+
+    let expected = expected(&exercise, &data).unwrap();
+    for (i, a) in ["x", "y", "z"].iter().enumerate() {
+        assert_eq!(expected.values[&format!("bg_{a}")], fit.model.bias[i]);
+        assert_eq!(expected.values[&format!("Kg_{a}")], fit.model.scale[i]);
+    }
+    let e = |k: &str| expected.values[k];
+    let raw = &expected.mistakes.iter().find(|(c, _)| *c == Cause::AccNotCalibrated).unwrap().1;
+    // The raw accelerometer's directions move K by far more than the tolerance on some axis.
+    let moved = ["Kg_x", "Kg_y", "Kg_z"]
+        .into_iter()
+        .max_by(|a, b| (raw[*a] - e(a)).abs().total_cmp(&(raw[*b] - e(b)).abs()))
+        .unwrap();
+    assert!((raw[moved] - e(moved)).abs() > 2.0 * exercise.quantity(moved).unwrap().tolerance);
+    let mut answers = BTreeMap::new();
+    answers.insert("bg_x".to_string(), format!("{:.5}", e("bg_x").to_degrees()));
+    answers.insert("bg_y".to_string(), format!("{:.6}", -e("bg_y")));
+    answers.insert("bg_z".to_string(), format!("{:.6}", e("bg_z")));
+    answers.insert(moved.to_string(), format!("{:.5}", raw[moved]));
+    let g = grade_with(&exercise, &data, &expected, &answers);
+    let by = |q: &str| g.answers.iter().find(|v| v.quantity == q).unwrap();
+    assert_eq!(by("bg_x").cause, Some(Cause::Degrees), "{:?}", by("bg_x").note);
+    assert_eq!(by("bg_y").cause, Some(Cause::Sign));
+    assert_eq!(by("bg_y").note.code, "exercise.cause.gyro_sign");
+    assert!(by("bg_y").note.en.contains("CAL_GYRO0_*OFF is −b") && by("bg_y").note.zh.contains("符号相反"));
+    assert!(by("bg_x").correct.eq(&false) && by("bg_x").note.en.contains("rad/s"));
+    assert!(by("bg_z").correct);
+    assert_eq!(by(moved).cause, Some(Cause::AccNotCalibrated), "{:?}", by(moved).note);
+    assert!(
+        by(moved).note.en.contains("calibrate the accelerometer first")
+            && by(moved).note.zh.contains("先标定加速度计")
+    );
+    assert_eq!(g.score, 1);
+}
+
+#[test]
+fn each_student_has_an_imu_of_their_own() {
+    let exercise = builtin_exercise("gyro-basic");
+    let a = student_data(&exercise, "2024001").unwrap();
+    let b = student_data(&exercise, "2024002").unwrap();
+    let (ta, tb) = (a.imu_truth.unwrap(), b.imu_truth.unwrap());
+    assert_ne!(ta, tb);
+    assert_ne!(a.bin, b.bin);
+    assert_eq!(a.bin, student_data(&exercise, "2024001").unwrap().bin);
+    // Within the documented ranges.
+    for t in [ta, tb] {
+        for i in 0..3 {
+            let (k, bias) = ((t.gyro.scale[i] - 1.0).abs(), t.gyro.bias[i].abs());
+            assert!((0.005..=0.03).contains(&k) && (0.005..=0.03).contains(&bias), "{t:?}");
+            assert!(
+                (0.01..=0.04).contains(&(t.acc_scale[i] - 1.0).abs())
+                    && (0.05..=0.35).contains(&t.acc_bias[i].abs())
+            );
+            assert!(t.acc_misalignment[i].abs() <= 0.01);
+            for j in (0..3).filter(|j| *j != i) {
+                assert!(t.gyro.transform[i][j].abs() <= 0.015);
+            }
+        }
+    }
+    // The built-in session keeps its fixed truth.
+    assert_eq!(crate::simulate::ImuSimOptions::default().truth.gyro, crate::simulate::gyro_truth());
 }

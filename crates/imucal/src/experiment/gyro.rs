@@ -85,8 +85,29 @@ pub fn calibrate_imu_tables(
     rate_hz: Option<f64>,
     request: &GyroRequest,
 ) -> Result<GyroOutcome, GyroError> {
+    calibrate_imu_tables_with(acc, gyro, rate_hz, request, Directions::Calibrated)
+}
+
+/// How the gravity direction of each still interval is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Directions {
+    /// Through the accelerometer's fit, `T K (x + b)`: the procedure.
+    Calibrated,
+    /// From the raw readings, the accelerometer's fit skipped for them (still used to choose
+    /// the intervals): the mistake an exercise names.
+    Raw,
+}
+
+/// [`calibrate_imu_tables`] with the gravity directions read as `directions` says.
+pub(crate) fn calibrate_imu_tables_with(
+    acc: &Samples,
+    gyro: Option<&Samples>,
+    rate_hz: Option<f64>,
+    request: &GyroRequest,
+    directions: Directions,
+) -> Result<GyroOutcome, GyroError> {
     let v = imu_vectors(acc, gyro, rate_hz)?;
-    calibrate_imu(&v.acc, &v.gyro, v.rate_hz, request)
+    calibrate_imu_with(&v.acc, &v.gyro, v.rate_hz, request, directions)
 }
 
 /// The accelerometer's and the gyroscope's vectors of tables (as [`calibrate_imu_tables`]
@@ -138,6 +159,16 @@ pub fn calibrate_imu(
     rate_hz: f64,
     request: &GyroRequest,
 ) -> Result<GyroOutcome, GyroError> {
+    calibrate_imu_with(acc, gyro, rate_hz, request, Directions::Calibrated)
+}
+
+fn calibrate_imu_with(
+    acc: &[Vector3<f64>],
+    gyro: &[Vector3<f64>],
+    rate_hz: f64,
+    request: &GyroRequest,
+    directions: Directions,
+) -> Result<GyroOutcome, GyroError> {
     let records = acc.len().min(gyro.len());
     let (acc, gyro) = (&acc[..records], &gyro[..records]);
     let scale = initial_variance_norm(acc, rate_hz, &request.still);
@@ -174,8 +205,12 @@ pub fn calibrate_imu(
             needed: MIN_TURNS,
         });
     };
-    let matrix = nalgebra::Matrix3::from_fn(|r, c| acc_fit.matrix[r][c]);
-    let b = Vector3::from(acc_fit.bias);
+    let (matrix, b) = match directions {
+        Directions::Calibrated => {
+            (nalgebra::Matrix3::from_fn(|r, c| acc_fit.matrix[r][c]), Vector3::from(acc_fit.bias))
+        }
+        Directions::Raw => (nalgebra::Matrix3::identity(), Vector3::zeros()),
+    };
     let direction = |i: &StillInterval| {
         let sum: Vector3<f64> = acc[i.start..=i.end].iter().map(|x| matrix * (x + b)).sum();
         sum.normalize()

@@ -49,6 +49,7 @@ pub use compare::{attitude, compare_attitude, compare_g, AttitudeComparison, Att
 pub use fields::FieldChoice;
 pub use file::{calibrate_acc_file, calibrate_mag_file, compare_g_file};
 pub use gyro::{calibrate_imu, calibrate_imu_tables, GyroOutcome, GyroRequest};
+pub(crate) use gyro::{calibrate_imu_tables_with, Directions};
 pub use gyro_checks::ImuNote;
 pub use imu::{imu_noise, imu_sample, imu_series, ImuError, ImuSample, ImuSeries, ImuTruth};
 pub use inspect::{decimate, inspect_loaded, inspect_with, Decimated, Inspection};
