@@ -172,7 +172,8 @@ pub enum ExerciseCommand {
     /// The built-in exercises: id, experiment, title and the quantities asked.
     List,
     /// A student's recording: FILE.bin (the course logger's layout) and FILE.params (the
-    /// board's CAL_*), the same bytes the page downloads for that student.
+    /// board's CAL_*), or for gyro-basic FILE.csv (time, accelerometer, gyroscope; no
+    /// .params), the same bytes the page downloads for that student.
     Data {
         exercise: String,
         #[arg(long)]

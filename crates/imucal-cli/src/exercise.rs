@@ -131,8 +131,13 @@ pub fn run(command: ExerciseCommand) -> Result<(), Failure> {
         ExerciseCommand::Data { exercise, student, out } => {
             let ex = load(&exercise)?;
             let data = exercise::student_data(&ex, &student)?;
-            let params = params_path(&out);
             write(&out, &data.bin)?;
+            // The whole IMU's session is raw readings: no CAL_*, no .params.
+            if data.params.is_empty() {
+                eprintln!("wrote {} ({} bytes)", out.display(), data.bin.len());
+                return Ok(());
+            }
+            let params = params_path(&out);
             write(&params, data.params.as_bytes())?;
             eprintln!("wrote {} ({} bytes) and {}", out.display(), data.bin.len(), params.display());
             Ok(())

@@ -51,11 +51,11 @@ fn causes(g: &Value) -> Vec<(String, bool, Value)> {
 }
 
 #[test]
-fn list_names_the_three_built_in_exercises() {
+fn list_names_the_built_in_exercises() {
     let out = calib(&["exercise", "list"]);
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
-    for id in ["acc-basic", "acc-g", "mag-design"] {
+    for id in ["acc-basic", "acc-g", "mag-design", "gyro-basic"] {
         assert!(text.contains(id), "{text}");
     }
     assert!(text.contains("K_x K_y K_z b_x b_y b_z"));
@@ -240,4 +240,40 @@ fn a_course_file_exercise_is_graded_against_the_courses_published_fit() {
     let out = calib(&["exercise", "grade", s(&path), s(&csv)]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("uses the course file e_acc1_A.bin"));
+}
+
+#[test]
+fn the_gyroscope_exercise_writes_the_table_fit_gyro_reads_and_names_its_mistakes() {
+    let d = dir("gyro");
+    let csv = d.join("gyro-basic-2024001.csv");
+    let out = calib(&["exercise", "data", "gyro-basic", "--student", "2024001", "--out", s(&csv)]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let tree: imucal::exercise::json::Json =
+        serde_json::from_str(imucal::exercise::builtin("gyro-basic").unwrap()).unwrap();
+    let ex = imucal::exercise::Exercise::from_json(&tree).unwrap();
+    assert_eq!(std::fs::read(&csv).unwrap(), imucal::exercise::student_data(&ex, "2024001").unwrap().bin);
+    // A raw session: no .params beside it.
+    assert!(!csv.with_extension("params").exists() && !d.join("gyro-basic-2024001.csv.params").exists());
+    // The student's answers from `calib fit gyro` on their own file: right, then b in °/s and
+    // with its sign flipped.
+    let f = json_of(&calib(&["fit", "gyro", s(&csv), "--json"]));
+    let (k, b) = (nums(&f["gyro"]["model"]["scale"]), nums(&f["gyro"]["model"]["bias"]));
+    let answers = d.join("answers.csv");
+    let values = |bx: f64, by: f64| {
+        csv_row(
+            "2024001",
+            &[("bg_x", bx), ("bg_y", by), ("bg_z", b[2]), ("Kg_x", k[0]), ("Kg_y", k[1]), ("Kg_z", k[2])],
+        )
+    };
+    let (header, right) = values(b[0], b[1]);
+    let (_, wrong) = values(b[0].to_degrees(), -b[1]);
+    std::fs::write(&answers, format!("{header}\n{right}\n{wrong}\n")).unwrap();
+    let grades = grade_json("gyro-basic", &answers);
+    assert_eq!(grades[0]["score"], 6, "{:?}", causes(&grades[0]));
+    let c = causes(&grades[1]);
+    assert_eq!((c[0].2.clone(), c[1].2.clone()), ("degrees".into(), "sign".into()), "{c:?}");
+    assert_eq!(grades[1]["score"], 4);
+    let text = String::from_utf8_lossy(&calib(&["exercise", "grade", "gyro-basic", s(&answers)]).stdout)
+        .into_owned();
+    assert!(text.contains("degrees per second") && text.contains("CAL_GYRO0_*OFF is −b"), "{text}");
 }
