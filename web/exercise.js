@@ -1,7 +1,8 @@
 // @ts-check
 // The exercise panel: `index.html?exercise=acc-basic&student=ID` (or `exercise=URL` of a JSON
 // file beside the page) opens a course exercise above the tabs: its statement, the student's
-// own data (download, or load into the tab with its CAL values), an answer form whose inputs
+// own data (download, or load into the tab with its CAL values; gyro-basic's raw session
+// into tab 5, through tab-gyro.js's loadSession), an answer form whose inputs
 // are named after the quantities, and a Check button. main.js imports this file only when
 // the address has ?exercise=, so the lab's first visit carries none of it.
 //
@@ -25,8 +26,8 @@ import { selectTab } from './tabs.js';
 
 Object.assign(dict, EXERCISE_DICT);
 
-const BUILT_IN = ['acc-basic', 'acc-g', 'mag-design'];
-const TAB = { 'acc-basic': 'acc', 'acc-g': 'g', 'mag-design': 'mag' };
+const BUILT_IN = ['acc-basic', 'acc-g', 'mag-design', 'gyro-basic'];
+const TAB = { 'acc-basic': 'acc', 'acc-g': 'g', 'mag-design': 'mag', 'gyro-basic': 'gyro' };
 
 // The panel's state lives in the store; `ex` names it here.
 const ex = state.exercise;
@@ -97,6 +98,16 @@ function open() {
 
 async function loadIntoTab() {
   const d = ex.run.data;
+  if (ex.run.exercise.experiment === 'gyro-basic') {
+    // Tab 5's own script takes the session (a raw table: no CAL values).
+    const name = `${stem()}.${d.extension}`;
+    selectTab('gyro');
+    const tab = await import('./tab-gyro.js');
+    await tab.loadSession(name, d.bin.slice().buffer);
+    ex.loaded = name;
+    render();
+    return;
+  }
   const slot = ex.run.exercise.experiment === 'mag-design' ? 'mag' : 'acc';
   const bin = `${stem()}.bin`;
   for (const [name, value] of d.cal) {
@@ -170,20 +181,23 @@ function dataBlock(s) {
     box.append(el('p', {}, el('label', { for: 'ex-course', text: `${t('ex.course_file', { file: s.data.file })} ` }), input));
   }
   if (!ex.run) return box;
-  const bin = `${stem()}.bin`;
+  const ext = ex.run.data.extension;
+  const bin = `${stem()}.${ext}`;
   const params = `${stem()}.params`;
-  box.append(el('p', { class: 'note', text: t('ex.data_note', { bin, params }) }));
+  // The whole IMU's session is raw readings: no .params beside it.
+  const raw = ex.run.data.params === '';
+  box.append(el('p', { class: 'note', text: t(raw ? 'ex.data_note_imu' : 'ex.data_note', { bin, params }) }));
   const actions = el('div', { class: 'actions' });
-  const b1 = el('button', { type: 'button', class: 'btn small', id: 'ex-download-bin', text: t('ex.download_bin') });
+  const b1 = el('button', { type: 'button', class: 'btn small', id: 'ex-download-bin', text: t('ex.download_bin', { ext }) });
   // The module's bytes are a copy out of its memory, never a SharedArrayBuffer's.
   b1.addEventListener('click', () => download(new Blob([/** @type {Uint8Array<ArrayBuffer>} */ (ex.run.data.bin)], { type: 'application/octet-stream' }), bin));
   const b2 = el('button', { type: 'button', class: 'btn small', id: 'ex-download-params', text: t('ex.download_params') });
   b2.addEventListener('click', () => download(new Blob([ex.run.data.params], { type: 'text/plain' }), params));
   const b3 = el('button', { type: 'button', class: 'btn small', id: 'ex-load', text: t('ex.load') });
   b3.addEventListener('click', () => loadIntoTab().catch((e) => message(bilingual(e))));
-  actions.append(b1, b2, b3);
+  actions.append(...(raw ? [b1, b3] : [b1, b2, b3]));
   box.append(actions);
-  if (ex.loaded) box.append(el('p', { class: 'note', role: 'status', text: t('ex.loaded', { file: ex.loaded }) }));
+  if (ex.loaded) box.append(el('p', { class: 'note', role: 'status', text: t(raw ? 'ex.loaded_imu' : 'ex.loaded', { file: ex.loaded }) }));
   return box;
 }
 

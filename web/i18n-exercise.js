@@ -18,10 +18,15 @@ export const EXERCISE_DICT = {
     en: 'Your own recording, made for your id: {bin} (the course logger’s format, read by px4_read_binary_file) and the CAL_* the board applied, {params}.',
     zh: '为你的学号生成的专属记录：{bin}（课程记录器格式，可用 px4_read_binary_file 读取）以及飞控当时应用的 CAL_* 参数 {params}。',
   },
-  'ex.download_bin': { en: 'Download .bin', zh: '下载 .bin' },
+  'ex.data_note_imu': {
+    en: 'Your own session, made for your id: {bin}, raw readings at 100 Hz (time in s, the accelerometer in m/s², the gyroscope in rad/s), as tab 5 and calib fit gyro read them.',
+    zh: '为你的学号生成的专属记录：{bin}，100 Hz 的原始读数（时间 s、加速度计 m/s²、陀螺仪 rad/s），第 5 个标签页和 calib fit gyro 都能读取。',
+  },
+  'ex.download_bin': { en: 'Download .{ext}', zh: '下载 .{ext}' },
   'ex.download_params': { en: 'Download .params', zh: '下载 .params' },
   'ex.load': { en: 'Load into the tab', zh: '载入到实验标签页' },
   'ex.loaded': { en: 'Loaded into the tab with its CAL values: {file}.', zh: '已连同 CAL 参数载入实验标签页：{file}。' },
+  'ex.loaded_imu': { en: 'Loaded into tab 5: {file}.', zh: '已载入第 5 个标签页：{file}。' },
   'ex.course_file': {
     en: 'This exercise uses the course file {file}: choose it from the course’s data folder.',
     zh: '本练习使用课程文件 {file}：请从课程数据文件夹中选择它。',
@@ -48,8 +53,8 @@ export const EXERCISE_DICT = {
     zh: '无法载入练习 {url}（{detail}）。请检查地址；离线时只能打开以前在线打开过的练习。',
   },
   'ex.none': {
-    en: 'The address names no exercise: add ?exercise= and a built-in id (acc-basic, acc-g, mag-design) or the address of an exercise file.',
-    zh: '地址中没有指定练习：请加上 ?exercise= 和内置练习编号（acc-basic、acc-g、mag-design）或练习文件的地址。',
+    en: 'The address names no exercise: add ?exercise= and a built-in id (acc-basic, acc-g, mag-design, gyro-basic) or the address of an exercise file.',
+    zh: '地址中没有指定练习：请加上 ?exercise= 和内置练习编号（acc-basic、acc-g、mag-design、gyro-basic）或练习文件的地址。',
   },
   'ex.other_origin': {
     en: 'The exercise {url} is on another site: the lab reads exercises only from its own site. Put the JSON file beside the page.',

@@ -73,8 +73,34 @@ const PANEL = `
 /** @type {ReturnType<typeof setTimeout> | undefined} */
 let timer;
 
+/** @type {Promise<void> | null} */
+let building = null;
+
+/** Builds the tab once (main.js on its first opening; the exercise panel before it loads a session). */
+export function init() {
+  building ??= build().catch((e) => {
+    building = null;
+    throw e;
+  });
+  return building;
+}
+
+/**
+ * A session handed over by the exercise panel: into the tab's slot, kept for the next visit,
+ * and fitted as a dropped file is.
+ * @param {string} name
+ * @param {ArrayBuffer} bytes
+ */
+export async function loadSession(name, bytes) {
+  await init();
+  dropGyroTable();
+  state.engine.setFile('imu', bytes, { name });
+  state.gyro.file = name;
+  schedule(0);
+}
+
 /** Builds the tab, restores its fields and files (or loads the built-in session) and fits. */
-export async function init() {
+async function build() {
   const lab = await import('./pkg/imucal_wasm_logs.js');
   await lab.default();
   addStrings(strings);

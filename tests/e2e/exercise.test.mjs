@@ -2,8 +2,8 @@
 // downloaded are `calib exercise data`'s bytes; loaded into the tab they fit as `calib fit`
 // fits them; the answers are checked as `calib exercise grade` checks them (right ones and
 // each named mistake), in both languages; a framing course page receives the result by
-// postMessage at the exercise's origin; a bad exercise file is named by its field; and the
-// exercise opens offline once it was opened online.
+// postMessage at the exercise's origin; a bad exercise file is named by its field; the
+// exercise opens offline once it was opened online; and gyro-basic's session goes to tab 5.
 
 import { after, before } from 'node:test';
 import { readFileSync, writeFileSync } from 'node:fs';
@@ -254,6 +254,58 @@ labTest('#8 a course-file exercise: the student loads the file, and the course\'
   await page.click('#ex-check');
   await page.waitForSelector('#ex-score');
   assert.equal(await text(page, '#ex-score'), '7 of 7 correct.');
+});
+
+labTest('#9 gyro-basic: the session loaded into tab 5 fits as calib fit gyro, and the answers read there get their verdicts', async () => {
+  const { page } = lab;
+  await openExercise(page, `exercise=gyro-basic&student=${STUDENT}`);
+  assert.match(await text(page, '#ex-title'), /calibrate your gyroscope/);
+  const labels = await page.$$eval('#exercise .answers label', (ls) => ls.map((l) => l.textContent.trim()));
+  assert.deepEqual(labels.map((l) => l.split(' ')[0]), ['bg_x', 'bg_y', 'bg_z', 'Kg_x', 'Kg_y', 'Kg_z'], 'the quantities the student answers');
+  assert.match(labels[0], /± 0\.0002/);
+  // The data: the session's table alone, calib exercise data's bytes.
+  const out = join(tempDir(), `gyro-basic-${STUDENT}.csv`);
+  const r = calibRun(['exercise', 'data', 'gyro-basic', '--student', STUDENT, '--out', out]);
+  assert.equal(r.status, 0, r.stderr);
+  const csv = await download(page, () => page.click('#ex-download-bin'));
+  assert.equal(csv.name, `gyro-basic-${STUDENT}.csv`);
+  assert.ok(csv.bytes.equals(readFileSync(out)), "the page's .csv is calib exercise data's");
+  assert.equal(await page.$('#ex-download-params'), null, 'a raw session has no .params to download');
+  assert.match(await text(page, '#exercise .ex-data .note'), /raw readings at 100 Hz/);
+  // Loaded into tab 5, it fits as calib fit gyro fits the file.
+  const fit = calibJson(['fit', 'gyro', out]);
+  await page.click('#ex-load');
+  // Tab 5's script loads on its first opening.
+  await page.waitForFunction(() => document.getElementById('panel-gyro').dataset.ready === '1', null, { timeout: 60000 });
+  await waitFit(page, 'imu', `gyro-basic-${STUDENT}.csv`);
+  assert.equal(await page.$eval('#tab-gyro', (b) => b.getAttribute('aria-selected')), 'true');
+  const shown = {};
+  for (let i = 0; i < 3; i++) {
+    shown[`Kg_${'xyz'[i]}`] = await text(page, `#res-imu [data-q="gyro-K${i}"]`);
+    shown[`bg_${'xyz'[i]}`] = await text(page, `#res-imu [data-q="gyro-b${i}"]`);
+    printed(shown[`Kg_${'xyz'[i]}`], fit.gyro.model.scale[i], `K${i}`);
+    printed(shown[`bg_${'xyz'[i]}`], fit.gyro.model.bias[i], `b${i}`);
+  }
+  assert.match(await text(page, '#exercise [role="status"]'), new RegExp(`Loaded into tab 5: gyro-basic-${STUDENT}\\.csv`));
+  // The student types what tab 5 shows, with two of the named mistakes.
+  const answers = { ...shown, bg_y: (Number(shown.bg_y) * 180 / Math.PI).toFixed(5), bg_z: String(-Number(shown.bg_z)) };
+  for (const [name, value] of Object.entries(answers)) await page.fill(`#exercise input[name="${name}"]`, value);
+  await page.click('#ex-check');
+  await page.waitForSelector('#ex-score');
+  const v = await verdicts(page);
+  const want = { bg_x: null, bg_y: 'degrees', bg_z: 'sign', Kg_x: null, Kg_y: null, Kg_z: null };
+  for (const [q, cause] of Object.entries(want)) {
+    assert.equal(v[q].correct, cause === null, `${q}: ${v[q].text}`);
+    assert.equal(v[q].cause, cause, `${q}: ${v[q].text}`);
+  }
+  assert.match(v.bg_x.text, /^✓ correct: .* is within 0\.0002 of the lab's fit of your data/);
+  assert.match(v.bg_y.text, /^✗ wrong: .* is the bias in degrees per second: give it in rad\/s/);
+  assert.match(v.bg_z.text, /opposite sign: the model is ω = T K \(x \+ b\).*CAL_GYRO0_\*OFF is −b/);
+  assert.equal(await text(page, '#ex-score'), '4 of 6 correct.');
+  // calib exercise grade on the same answers: the same verdicts.
+  const file = artifact('exercise-gyro-answers.csv', `student,${Object.keys(answers).join(',')}\n${STUDENT},${Object.values(answers).join(',')}\n`);
+  const [graded] = calibJson(['exercise', 'grade', 'gyro-basic', file]);
+  for (const a of graded.answers) assert.deepEqual([a.correct, a.cause], [v[a.quantity].correct, v[a.quantity].cause], a.quantity);
 });
 
 pageChecksTest();
