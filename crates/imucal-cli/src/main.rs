@@ -278,7 +278,14 @@ fn info(
     ulog: &UlogArgs,
 ) -> Result<(), Failure> {
     let bytes = read(file)?;
-    match input::load_with(&bytes, &topic_choice(ulog, false)) {
+    let mut loaded = input::load_with(&bytes, &topic_choice(ulog, false));
+    // A ULog with a magnetometer and no accelerometer topic is described by its magnetometer.
+    if ulog.topic.is_none()
+        && matches!(loaded, Err(input::LoadError::Ulog(imucal::io::ulog::UlogError::TopicMissing { .. })))
+    {
+        loaded = input::load_with(&bytes, &topic_choice(ulog, true)).or(loaded);
+    }
+    match loaded {
         Ok(loaded) => {
             let inspection = if fields.is_some() || points_fields.is_some() {
                 experiment::inspect_with(&loaded, fields, points_fields)?

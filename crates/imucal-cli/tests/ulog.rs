@@ -167,3 +167,19 @@ fn an_ardupilot_dataflash_log_is_read_and_its_correction_undone() {
     let v = json_of(&calib(&["info", &f, "--json", "--instance", "1"]));
     assert_eq!(v["ulog"]["instance"], 1);
 }
+
+#[test]
+fn info_describes_a_log_with_a_magnetometer_and_no_accelerometer() {
+    let out = calib(&["info", &fixture("ulog-mag-only.ulg"), "--json"]);
+    let info = json_of(&out);
+    assert_eq!(info["kind"], "mag", "{info}");
+    assert_eq!(info["records"], 40);
+    // A topic asked for by name is still refused when the log lacks it.
+    let out = calib(&["info", &fixture("ulog-mag-only.ulg"), "--topic", "sensor_accel"]);
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("no sensor_accel data"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
