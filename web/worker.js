@@ -78,7 +78,8 @@ const lastFull = new Map();
 /** An error as the page's one message shape: the module's Note fields, or a plain Error's. */
 function errorOf(e) {
   if (e && typeof e === 'object') {
-    const message = String(e.message ?? e);
+    // An Error has a message; a Note thrown as it is (a core message) has its en.
+    const message = String(e.message ?? e.en ?? e);
     return {
       message,
       en: e.en ? String(e.en) : message,
