@@ -1,6 +1,7 @@
 //! A live capture session: bytes from the serial port in, the course's feature points or
-//! magnetometer samples out. One [`LiveSession`] joins the MAVLink [`FrameDecoder`], the
-//! choice of IMU stream and the capture state machines ([`AccCapture`], [`MagCapture`]), so the page's
+//! magnetometer samples or the gyroscope's turns out. One [`LiveSession`] joins the MAVLink
+//! [`FrameDecoder`], the choice of IMU stream and the capture state machines ([`AccCapture`],
+//! [`MagCapture`], [`GyroCapture`]), so the page's
 //! "Connect Pixhawk" and `calib capture` over a recording run the same code.
 //!
 //! The session is a pure function of what was done to it: the bytes pushed and the redos,
@@ -22,11 +23,12 @@ use ts_rs::TS;
 use crate::capture::acc::{AccCapture, CaptureEvent, CaptureState, DetectorOptions};
 use crate::capture::error::CaptureError;
 use crate::capture::guide::{acc_coverage, link_healthy, mag_coverage, match_poses, Coverage, PoseMatch};
+use crate::capture::gyro::{GyroCapture, GyroCaptureOptions, GyroEvent, GyroProgress};
 use crate::capture::link::{BoardError, BoardLink, BoardStatus, PlanRow};
 use crate::capture::mag::{MagCapture, MagCaptureOptions, MagEvent};
 use crate::capture::points::FeaturePoint;
 use crate::capture::stream::{StreamChoice, StreamStep};
-use crate::capture::write::write_log;
+use crate::capture::write::{imu_table, write_log};
 use crate::io::mwlog::MwlogError;
 use crate::mavlink::{
     Calibration, DecoderStats, Encoder, Frame, FrameDecoder, ImuSample, Message, STANDARD_GRAVITY,
@@ -41,6 +43,8 @@ pub enum Sensor {
     Acc,
     /// 40 samples on each of 6 faces.
     Mag,
+    /// Both sensors through an initial still period and turns between holds (the whole IMU).
+    Gyro,
 }
 
 /// HIGHRES_IMU's message id, the stream the session asks for.
@@ -59,6 +63,8 @@ pub enum LiveEvent {
     Acc(CaptureEvent),
     /// The magnetometer machine's event.
     Mag(MagEvent),
+    /// The gyroscope capture's event.
+    Gyro(GyroEvent),
 }
 
 /// Where the session is, for the page's panel.
@@ -78,13 +84,14 @@ pub struct LiveStatus {
     pub link_healthy: bool,
     /// Accelerometer: where the machine is.
     pub state: Option<CaptureState>,
-    /// Accelerometer: the points so far.
+    /// Accelerometer: the points so far; gyroscope: the mean accelerometer of each hold.
     pub points: Vec<FeaturePoint>,
     /// Accelerometer: the points in units of standard gravity, for the 3D view.
     pub points_g: Vec<[f64; 3]>,
     /// Accelerometer: which point stands for which course pose ([`match_poses`]).
     pub poses: PoseMatch,
-    /// Points (accelerometer) or accepted samples (magnetometer) so far.
+    /// Points (accelerometer), accepted samples (magnetometer) or turns recorded (gyroscope)
+    /// so far.
     pub captured: usize,
     /// The axis directions reached ([`acc_coverage`], [`mag_coverage`]).
     pub coverage: Coverage,
@@ -99,6 +106,8 @@ pub struct LiveStatus {
     pub done: bool,
     /// The board's parameters (`None` before its first HEARTBEAT).
     pub board: Option<BoardStatus>,
+    /// Gyroscope: where the capture is and its counts.
+    pub gyro: Option<GyroProgress>,
 }
 
 /// A capture over a MAVLink byte stream.
@@ -111,6 +120,7 @@ pub struct LiveSession {
     stream: StreamChoice,
     acc: AccCapture,
     mag: MagCapture,
+    gyro: GyroCapture,
     samples: usize,
     /// Message times of the last samples, µs, for the rate.
     recent_us: Vec<u64>,
@@ -140,6 +150,7 @@ impl LiveSession {
             stream: StreamChoice::default(),
             acc: AccCapture::new(DetectorOptions::default())?,
             mag: MagCapture::new(MagCaptureOptions::default())?,
+            gyro: GyroCapture::new(GyroCaptureOptions::default())?,
             samples: 0,
             recent_us: Vec::with_capacity(RATE_WINDOW),
             latest_acc: None,
@@ -226,6 +237,15 @@ impl LiveSession {
                 }
                 if !was_done && self.mag.is_done() {
                     events.push(LiveEvent::Mag(MagEvent::Done));
+                }
+            }
+            Sensor::Gyro => {
+                let was_done = self.gyro.is_done();
+                if let Some(e) = self.gyro.push(s.time_us, s.acc, s.gyro) {
+                    events.push(LiveEvent::Gyro(e));
+                }
+                if !was_done && self.gyro.is_done() {
+                    events.push(LiveEvent::Gyro(GyroEvent::Done));
                 }
             }
         }
@@ -338,8 +358,14 @@ impl LiveSession {
             _ => None,
         };
         let acc = self.sensor == Sensor::Acc;
+        let gyro = self.sensor == Sensor::Gyro;
         let in_g = |v: &Vector3<f64>| [v.x, v.y, v.z].map(|x| x / STANDARD_GRAVITY);
-        let points: Vec<FeaturePoint> = if acc { self.acc.points().to_vec() } else { Vec::new() };
+        let points: Vec<FeaturePoint> = match self.sensor {
+            Sensor::Acc => self.acc.points().to_vec(),
+            Sensor::Gyro => self.gyro.holds().to_vec(),
+            Sensor::Mag => Vec::new(),
+        };
+        let progress = gyro.then(|| self.gyro.progress());
         let counts = self.mag.counts();
         let link = self.decoder.stats().clone();
         LiveStatus {
@@ -353,28 +379,52 @@ impl LiveSession {
             state: acc.then(|| self.acc.state()),
             points_g: points.iter().map(|p| in_g(&p.value)).collect(),
             poses: if acc { match_poses(&points) } else { PoseMatch::default() },
-            captured: if acc { points.len() } else { self.mag.samples().len() },
-            coverage: if acc { acc_coverage(&points) } else { mag_coverage(&counts, self.mag.per_face()) },
-            points,
-            faces: (!acc).then_some(counts),
-            mag_samples: if acc {
-                Vec::new()
+            captured: match (self.sensor, progress) {
+                (Sensor::Acc, _) => points.len(),
+                (_, Some(p)) => p.turns,
+                _ => self.mag.samples().len(),
+            },
+            coverage: if acc || gyro {
+                acc_coverage(&points)
             } else {
+                mag_coverage(&counts, self.mag.per_face())
+            },
+            points,
+            faces: (self.sensor == Sensor::Mag).then_some(counts),
+            mag_samples: if self.sensor == Sensor::Mag {
                 self.mag.samples().iter().map(|s| [s.value.x, s.value.y, s.value.z]).collect()
+            } else {
+                Vec::new()
             },
             latest_acc: self.latest_acc.map(|v| [v.x, v.y, v.z]),
             latest_acc_g: self.latest_acc.as_ref().map(in_g),
-            done: if acc { self.acc.is_done() } else { self.mag.is_done() },
+            done: match self.sensor {
+                Sensor::Acc => self.acc.is_done(),
+                Sensor::Mag => self.mag.is_done(),
+                Sensor::Gyro => self.gyro.is_done(),
+            },
             board: self.board.as_ref().map(BoardLink::status),
+            gyro: progress,
         }
     }
 
     /// The capture in the course logger's layout: 6 fields with the points in rows 4–6
-    /// (accelerometer), or one 3-field record per accepted sample (magnetometer).
+    /// (accelerometer), one 3-field record per accepted sample (magnetometer), or every
+    /// reading of both sensors with its time (gyroscope: the whole-IMU tab's table).
     pub fn log(&self) -> Samples {
         match self.sensor {
             Sensor::Acc => self.acc.log(),
             Sensor::Mag => self.mag.log(),
+            Sensor::Gyro => self.gyro.log(),
+        }
+    }
+
+    /// [`LiveSession::log`] as a CSV table; the gyroscope's with its header and times
+    /// ([`imu_table`]), the table the whole-IMU tab and `calib fit gyro` read.
+    pub fn log_csv(&self) -> String {
+        match self.sensor {
+            Sensor::Gyro => imu_table(&self.gyro.log()),
+            _ => crate::io::csv::write(&self.log(), None),
         }
     }
 
@@ -469,11 +519,49 @@ mod tests {
     }
 
     #[test]
+    fn a_gyroscope_session_counts_its_turns_through_garbage_and_any_chunking() {
+        let (tlog, _) = crate::simulate::imu_session_tlog(2);
+        let mut stream = crate::io::tlog::serial_bytes(&crate::io::tlog::read(&tlog));
+        let mut whole = LiveSession::new(Sensor::Gyro).unwrap();
+        let events = whole.push(&stream);
+        let turns: Vec<usize> = events
+            .iter()
+            .filter_map(|e| match e {
+                LiveEvent::Gyro(GyroEvent::TurnRecorded { turn, .. }) => Some(*turn),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(turns, (1..=crate::capture::TURNS_WANTED).collect::<Vec<_>>(), "{events:?}");
+        let done = events.iter().filter(|e| matches!(e, LiveEvent::Gyro(GyroEvent::Done))).count();
+        assert_eq!(done, 1);
+        let status = whole.status();
+        let progress = status.gyro.unwrap();
+        assert_eq!((status.captured, progress.turns, progress.wanted), (12, 12, 12));
+        assert_eq!(progress.state, crate::capture::GyroState::Done);
+        assert!(status.done && status.faces.is_none() && status.mag_samples.is_empty());
+        // The initial hold and one per turn but the last's, which the capture ends in.
+        assert_eq!(status.points.len(), 13);
+        assert!(whole.log_csv().starts_with("time,ax,ay,az,gx,gy,gz\n0.000000,"));
+        // Garbage between frames changes nothing.
+        let at = stream.len() / 3;
+        stream.splice(at..at, b"\xfe\x09garbage\xfd\xff".iter().copied());
+        for chunk in [7, 1000] {
+            let mut s = LiveSession::new(Sensor::Gyro).unwrap();
+            for c in stream.chunks(chunk) {
+                s.push(c);
+            }
+            assert_eq!(s.status().gyro.map(|p| p.turns), Some(12), "chunk {chunk}");
+        }
+    }
+
+    #[test]
     fn events_name_their_source_beside_the_machines_kind() {
         let json = serde_json::to_string(&LiveEvent::Acc(CaptureEvent::Done)).unwrap();
         assert_eq!(json, r#"{"source":"acc","kind":"done"}"#);
         let json = serde_json::to_string(&LiveEvent::Mag(MagEvent::Done)).unwrap();
         assert_eq!(json, r#"{"source":"mag","kind":"done"}"#);
+        let json = serde_json::to_string(&LiveEvent::Gyro(GyroEvent::Done)).unwrap();
+        assert_eq!(json, r#"{"source":"gyro","kind":"done"}"#);
     }
 
     #[test]

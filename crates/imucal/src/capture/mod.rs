@@ -11,8 +11,11 @@
 //!   ([`DetectorOptions`]);
 //! - `detect.rs`: the same machine run over a recorded stream ([`detect()`]);
 //! - `mag.rs`: the magnetometer's machine [`MagCapture`], samples filed by [`Face`];
+//! - `gyro.rs`: the gyroscope's live capture [`GyroCapture`]: the initial still period,
+//!   then turns between holds, counted as they are recorded (imu_tk's session);
 //! - `stream.rs`: which IMU stream of a MAVLink link is used ([`StreamChoice`]);
-//! - `write.rs`: the one writer of a capture's `.bin` ([`write_log`]);
+//! - `write.rs`: the one writer of a capture's `.bin` ([`write_log`]) and of a gyroscope
+//!   capture's table ([`imu_table`]);
 //! - `guide.rs`: what the live panel shows, decided ([`LiveCourse`], [`match_poses`],
 //!   [`Coverage`], [`link_healthy`]);
 //! - `link.rs`: the board's parameters beside a live stream ([`BoardLink`]: read on
@@ -28,6 +31,7 @@ mod board;
 mod detect;
 mod error;
 mod guide;
+mod gyro;
 mod link;
 mod live;
 mod mag;
@@ -44,10 +48,14 @@ pub use guide::{
     acc_coverage, link_healthy, mag_coverage, match_poses, CourseFace, Coverage, LiveCourse, PoseMatch,
     COURSE_POSES, COVERAGE_DEG, LINK_BAD_SHARE, POSE_MATCH_DEG, TILTED_DEG,
 };
+pub use gyro::{
+    GyroCapture, GyroCaptureOptions, GyroEvent, GyroProgress, GyroState, MAX_STEP_DEG, MOTION_M_S2,
+    MOTION_RAD_S, TURNS_WANTED,
+};
 pub use link::{calibration_names, BoardError, BoardLink, BoardStatus, PlanRow};
 pub use live::{LiveEvent, LiveSession, LiveStatus, Sensor};
 pub use mag::{Face, MagCapture, MagCaptureOptions, MagEvent, MagSample};
 pub use points::{logged_points, nonzero_records, FeaturePoint, LOGGED_POINT_FIELD};
 pub use still::{initial_variance_norm, still_intervals, variance_norm, StillInterval, StillRule};
 pub use stream::{StreamChoice, StreamStep};
-pub use write::write_log;
+pub use write::{imu_table, write_log};

@@ -104,8 +104,10 @@ pub fn still_intervals(values: &[Vector3<f64>], threshold: f64, rule: &StillRule
 }
 
 /// Running sums of a window's values, taken from a reference value so that an
-/// accelerometer's 9.8 m/s² does not drown its noise in rounding.
-struct WindowSums {
+/// accelerometer's 9.8 m/s² does not drown its noise in rounding (also the live gyroscope
+/// capture's, [`super::gyro`]).
+#[derive(Debug, Clone)]
+pub(super) struct WindowSums {
     origin: Vector3<f64>,
     n: usize,
     sum: Vector3<f64>,
@@ -113,25 +115,25 @@ struct WindowSums {
 }
 
 impl WindowSums {
-    fn new(origin: Vector3<f64>) -> Self {
+    pub(super) fn new(origin: Vector3<f64>) -> Self {
         WindowSums { origin, n: 0, sum: Vector3::zeros(), squares: Vector3::zeros() }
     }
 
-    fn add(&mut self, v: &Vector3<f64>) {
+    pub(super) fn add(&mut self, v: &Vector3<f64>) {
         let d = v - self.origin;
         self.n += 1;
         self.sum += d;
         self.squares += d.component_mul(&d);
     }
 
-    fn remove(&mut self, v: &Vector3<f64>) {
+    pub(super) fn remove(&mut self, v: &Vector3<f64>) {
         let d = v - self.origin;
         self.n -= 1;
         self.sum -= d;
         self.squares -= d.component_mul(&d);
     }
 
-    fn variance_norm(&self) -> f64 {
+    pub(super) fn variance_norm(&self) -> f64 {
         if self.n < 2 {
             return f64::NAN;
         }

@@ -22,8 +22,8 @@ use crate::lang::Note;
 
 /// Records in a row at an axis's extreme that make a turn saturated.
 pub const SATURATED_RUN: usize = 3;
-/// The most a turn may rotate between two records (°).
-pub const MAX_STEP_DEG: f64 = 5.0;
+/// The most a turn may rotate between two records (°), the live capture's rule too.
+pub use crate::capture::MAX_STEP_DEG;
 /// How close the scale must be to 1 or π/180 (relative) to name the unit.
 const UNIT_TOLERANCE: f64 = 0.1;
 

@@ -55,7 +55,8 @@ pub use inspect::{decimate, inspect_loaded, inspect_with, Decimated, Inspection}
 pub use mag::calibrate_mag;
 pub use outcome::{per_point_csv, signal_problem, ExperimentError, Outcome, PerPoint, TruthComparison};
 pub use recording::{
-    capture_bytes, capture_recording, read_recording, sample, CaptureSummary, Recording, Sample,
+    capture_bytes, capture_recording, capture_session, read_recording, sample, CaptureSummary, Recording,
+    Sample,
 };
 pub use request::{JacobianChoice, KnownAnswer, PointSource, Request};
 

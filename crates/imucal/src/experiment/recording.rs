@@ -1,6 +1,7 @@
 //! Recordings: the built-in simulated logs ([`sample`]), a MAVLink recording's IMU stream
-//! ([`read_recording`]), and the live capture run over one ([`capture_recording`]), so
-//! `calib capture` and the page capture the same points.
+//! ([`read_recording`]), and the live capture run over one ([`capture_recording`],
+//! [`capture_session`] for any sensor), so `calib capture` and the page capture the same
+//! points.
 
 use serde::Serialize;
 use ts_rs::TS;
@@ -73,7 +74,8 @@ fn recording(read: &tlog::TlogRead) -> Recording {
 #[derive(Debug, Clone, Serialize, TS)]
 pub struct CaptureSummary {
     pub recording: Recording,
-    /// Points (accelerometer) or samples (magnetometer) kept.
+    pub sensor: Sensor,
+    /// Points (accelerometer), samples (magnetometer) or turns (gyroscope) kept.
     pub kept: usize,
     pub done: bool,
     /// Magnetometer: samples per face (+x, −x, +y, −y, +z, −z).
@@ -85,9 +87,14 @@ pub struct CaptureSummary {
 /// Runs the page's live session ([`LiveSession`]) over a recording's frames: the same
 /// stream choice, capture machine and log as a live capture of the same bytes.
 pub fn capture_recording(bytes: &[u8], mag: bool) -> Result<CaptureSummary, ExperimentError> {
+    capture_session(bytes, if mag { Sensor::Mag } else { Sensor::Acc })
+}
+
+/// [`capture_recording`] for any sensor: the gyroscope's keeps every reading of both sensors.
+pub fn capture_session(bytes: &[u8], sensor: Sensor) -> Result<CaptureSummary, ExperimentError> {
     let read = tlog::decode(bytes);
     let recording = recording(&read);
-    let mut session = LiveSession::new(if mag { Sensor::Mag } else { Sensor::Acc })?;
+    let mut session = LiveSession::new(sensor)?;
     for timed in &read.frames {
         session.push_frame(&timed.frame);
     }
@@ -95,12 +102,58 @@ pub fn capture_recording(bytes: &[u8], mag: bool) -> Result<CaptureSummary, Expe
     if status.samples == 0 {
         return Err(ExperimentError::NoImuMessages { frames: recording.stats.good_frames });
     }
-    let kept = if mag { status.mag_samples.len() } else { status.points.len() };
-    Ok(CaptureSummary { recording, kept, done: status.done, faces: status.faces, log: session.log() })
+    let kept = if sensor == Sensor::Acc { status.points.len() } else { status.captured };
+    Ok(CaptureSummary { recording, sensor, kept, done: status.done, faces: status.faces, log: session.log() })
 }
 
 /// The capture's log as the course logger writes it, by the live session's writer
-/// ([`crate::capture::write_log`]).
+/// ([`crate::capture::write_log`]); a gyroscope capture as its timed table
+/// ([`crate::capture::imu_table`]), which the whole-IMU fit reads.
 pub fn capture_bytes(summary: &CaptureSummary) -> Result<Vec<u8>, ExperimentError> {
+    if summary.sensor == Sensor::Gyro {
+        return Ok(crate::capture::imu_table(&summary.log).into_bytes());
+    }
     Ok(crate::capture::write_log(&summary.log)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::{calibrate_imu_tables, GyroRequest};
+    use crate::io::input;
+
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn a_live_gyroscope_capture_is_the_table_the_whole_imu_fit_recovers_the_truth_from() {
+        let (tlog, session) = simulate::imu_session_tlog(1);
+        let summary = capture_session(&tlog, Sensor::Gyro).unwrap();
+        assert_eq!((summary.kept, summary.done), (crate::capture::TURNS_WANTED, true));
+        let table = capture_bytes(&summary).unwrap();
+        let loaded = input::load(&table).unwrap();
+        assert_eq!(loaded.samples.fields, 6);
+        assert_eq!(loaded.samples.rate_hz(), Some(100.0));
+        // The capture ends with the hold after its twelfth turn (the session has 14).
+        let n = loaded.samples.len();
+        assert!(n < session.acc.len(), "{n}");
+        let request = GyroRequest::default();
+        let out = calibrate_imu_tables(&loaded.samples, None, None, &request).unwrap();
+        assert!(out.intervals.len() > crate::capture::TURNS_WANTED, "{:?}", out.intervals);
+        // The same numbers as the simulated readings themselves (float32 and the table's
+        // digits apart), and the truth within 3σ.
+        let direct =
+            crate::experiment::calibrate_imu(&session.acc[..n], &session.gyro[..n], 100.0, &request).unwrap();
+        let (fit, truth) = (&out.gyro, session.gyro_truth.values());
+        for (i, name) in fit.param_names.iter().enumerate() {
+            let s = fit.sigma[i].unwrap();
+            assert!(
+                (fit.params[i] - direct.gyro.params[i]).abs() < 0.05 * s,
+                "{name}: {} vs {}",
+                fit.params[i],
+                direct.gyro.params[i]
+            );
+            assert!((fit.params[i] - truth[i]).abs() < 3.0 * s.max(1e-4), "{name}: {} ± {s}", fit.params[i]);
+        }
+    }
 }

@@ -37,7 +37,8 @@
 //! A simulated capture session, the autopilot's side as a `.tlog` with the board's parameters
 //! ([`board_params`]), is [`session_tlog`]; the same board answering a ground station
 //! interactively (the parameter protocol, its CAL_* applied to the stream, lost and
-//! reordered replies, a pulled cable) is [`SimBoard`]. Logs in other layouts, for the field roles:
+//! reordered replies, a pulled cable) is [`SimBoard`]; the whole IMU's session as a `.tlog`
+//! is [`imu_session_tlog`]. Logs in other layouts, for the field roles:
 //! [`nine_field_log`] (the course's 9-field log: accelerometer, gyroscope, two angles, a time
 //! counter) and [`counts_table`] (an imu_tk-like table of raw ADC counts with a time column).
 
@@ -55,6 +56,6 @@ pub use board::{BoardOptions, SimBoard};
 pub use imu::{gyro_truth, simulate_imu, ImuSession, ImuSimOptions};
 pub use mag::{simulate_mag, MagSimOptions};
 pub use rng::Rng;
-pub use session::{board_params, session_tlog};
+pub use session::{board_params, imu_session_tlog, session_tlog};
 pub use tables::{counts_table, nine_field_log, CountsTable, COUNTS_ROWS};
 pub use truth::{simulate_stream, Px4Cal, SimulateError, Simulated, Truth};

@@ -11,6 +11,7 @@ use crate::mavlink::{
 };
 use crate::px4::{AccCal, MagCal};
 use crate::simulate::acc::{simulate_acc, AccSimOptions};
+use crate::simulate::imu::{simulate_imu, ImuSession, ImuSimOptions};
 use crate::simulate::mag::{simulate_mag, MagSimOptions};
 use crate::simulate::rng::Rng;
 use crate::simulate::truth::Px4Cal;
@@ -168,4 +169,35 @@ pub fn session_tlog(seed: u64, mag: bool) -> Result<(Vec<u8>, Truth), SimulateEr
         out.extend(autopilot.encode(&Message::HighresImu(imu)));
     }
     Ok((out, truth))
+}
+
+/// The autopilot's side of a whole-IMU session ([`simulate_imu`] of `seed`, its defaults): a
+/// QGroundControl `.tlog` of HIGHRES_IMU at the session's rate with a HEARTBEAT each second,
+/// while the board is held still, then turned between holds. It drives the live capture's
+/// gyroscope mode in the tests (`calib simulate gyro`).
+pub fn imu_session_tlog(seed: u64) -> (Vec<u8>, ImuSession) {
+    let session = simulate_imu(seed, &ImuSimOptions::default());
+    let mut autopilot = Encoder { seq: 0, sysid: 1, compid: 1 };
+    // 2026-01-01T00:00:00Z, in µs, as session_tlog's.
+    let start_us: u64 = 1_767_225_600_000_000;
+    let period_us = (1e6 / session.rate_hz).round() as u64;
+    let per_second = session.rate_hz.round().max(1.0) as usize;
+    let mut out = Vec::with_capacity(session.acc.len() * 90);
+    let zero = Vector3::zeros();
+    for (k, (a, w)) in session.acc.iter().zip(&session.gyro).enumerate() {
+        let t = start_us + k as u64 * period_us;
+        if k % per_second == 0 {
+            out.extend_from_slice(&t.to_be_bytes());
+            out.extend(autopilot.encode(&Message::Heartbeat(Heartbeat::px4_quadrotor())));
+        }
+        out.extend_from_slice(&t.to_be_bytes());
+        out.extend(autopilot.encode(&Message::HighresImu(highres_imu(
+            k as u64 * period_us,
+            a,
+            w,
+            &zero,
+            false,
+        ))));
+    }
+    (out, session)
 }
