@@ -68,7 +68,8 @@ pub enum Command {
     /// The noise of a still recording: each axis's overlapping Allan deviation and the white
     /// noise, bias instability and random walk fitted to it.
     Allan(AllanArgs),
-    /// Run the capture state machine over a MAVLink recording (.tlog or raw bytes).
+    /// Run the capture state machine over a MAVLink recording (.tlog or raw bytes); `gyro`
+    /// writes the recorded session as the table `fit gyro` reads.
     Capture {
         sensor: SensorArg,
         recording: PathBuf,
@@ -198,6 +199,9 @@ pub enum ExerciseCommand {
 pub enum SensorArg {
     Acc,
     Mag,
+    /// The whole IMU: an initial still period, then turns between holds (the gyroscope
+    /// mode; its capture is the table `fit gyro` reads; no logger .bin, no --board-serve).
+    Gyro,
 }
 
 #[derive(Debug, Subcommand)]

@@ -178,6 +178,15 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
             )
             .exit();
     }
+    if matches!(args.sensor, SensorArg::Gyro) && args.board_serve {
+        use clap::CommandFactory;
+        Cli::command()
+            .error(
+                clap::error::ErrorKind::ArgumentConflict,
+                "--board-serve simulates an acc or mag session, not gyro",
+            )
+            .exit();
+    }
     if args.board_serve {
         serve_board(args)
     } else {
@@ -200,9 +209,12 @@ fn serve_board(args: &SimulateArgs) -> Result<(), Failure> {
 }
 
 /// `simulate --out`: the logger's .bin, or the session as a .tlog (`--tlog`) or as serial
-/// bytes (`--serial`).
+/// bytes (`--serial`); `gyro`: the whole IMU's session as a table, a .tlog or serial bytes.
 fn write_session(args: &SimulateArgs) -> Result<(), Failure> {
     let Some(out) = &args.out else { unreachable!("clap requires --out without --board-serve") };
+    if matches!(args.sensor, SensorArg::Gyro) {
+        return write_imu_session(args, out);
+    }
     let (seed, mag) = (args.seed, matches!(args.sensor, SensorArg::Mag));
     let (bytes, known) = if args.tlog {
         simulate::session_tlog(seed, mag)?
@@ -215,6 +227,28 @@ fn write_session(args: &SimulateArgs) -> Result<(), Failure> {
     };
     write(out, &bytes)?;
     write_truth(args.truth.as_deref(), &known)?;
+    eprintln!("wrote {} ({} bytes)", out.display(), bytes.len());
+    Ok(())
+}
+
+/// `simulate gyro --out`: [`experiment::imu_sample`]'s table, or its session as a .tlog or
+/// serial bytes; `--truth` is the session's truth.
+fn write_imu_session(args: &SimulateArgs, out: &Path) -> Result<(), Failure> {
+    let sample = experiment::imu_sample(args.seed);
+    let bytes = if args.tlog || args.serial {
+        let (recording, _) = simulate::imu_session_tlog(args.seed);
+        if args.tlog {
+            recording
+        } else {
+            imucal::io::tlog::serial_bytes(&imucal::io::tlog::decode(&recording))
+        }
+    } else {
+        sample.bytes
+    };
+    write(out, &bytes)?;
+    if let Some(path) = &args.truth {
+        write(path, serde_json::to_string_pretty(&sample.truth).unwrap_or_default().as_bytes())?;
+    }
     eprintln!("wrote {} ({} bytes)", out.display(), bytes.len());
     Ok(())
 }
@@ -239,7 +273,12 @@ fn params(recording: &Path) -> Result<(), Failure> {
 }
 
 fn capture(sensor: SensorArg, recording: &Path, out: &Path, as_json: bool) -> Result<(), Failure> {
-    let summary = experiment::capture_recording(&read(recording)?, matches!(sensor, SensorArg::Mag))?;
+    let sensor = match sensor {
+        SensorArg::Acc => imucal::capture::Sensor::Acc,
+        SensorArg::Mag => imucal::capture::Sensor::Mag,
+        SensorArg::Gyro => imucal::capture::Sensor::Gyro,
+    };
+    let summary = experiment::capture_session(&read(recording)?, sensor)?;
     write(out, &experiment::capture_bytes(&summary)?)?;
     if as_json {
         json(&summary)

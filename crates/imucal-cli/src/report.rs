@@ -256,7 +256,11 @@ pub fn recording(file: &Path, r: &Recording) {
 
 /// `calib capture` summary.
 pub fn capture(s: &CaptureSummary, out: &Path) {
-    let what = if s.faces.is_some() { "magnetometer samples" } else { "feature points" };
+    let what = match s.sensor {
+        imucal::capture::Sensor::Mag => "magnetometer samples",
+        imucal::capture::Sensor::Gyro => "turns",
+        imucal::capture::Sensor::Acc => "feature points",
+    };
     outln!(
         "{} {what} captured{}; wrote {}",
         s.kept,
