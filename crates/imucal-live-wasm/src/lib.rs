@@ -22,15 +22,17 @@ pub struct LiveCapture(imucal::capture::LiveSession);
 
 #[wasm_bindgen]
 impl LiveCapture {
-    /// A session for `"acc"` (10 poses) or `"mag"` (6 faces).
+    /// A session for `"acc"` (10 poses), `"mag"` (6 faces) or `"gyro"` (the whole IMU: an
+    /// initial still period, then turns between holds).
     #[wasm_bindgen(constructor)]
     pub fn new(sensor: &str) -> Result<LiveCapture, JsValue> {
         let sensor = match sensor {
             "acc" => imucal::capture::Sensor::Acc,
             "mag" => imucal::capture::Sensor::Mag,
+            "gyro" => imucal::capture::Sensor::Gyro,
             _ => {
-                let en = format!("unknown sensor {sensor:?}: choose \"acc\" or \"mag\"");
-                let zh = format!("未知的传感器 {sensor:?}：请选择 \"acc\" 或 \"mag\"");
+                let en = format!("unknown sensor {sensor:?}: choose \"acc\", \"mag\" or \"gyro\"");
+                let zh = format!("未知的传感器 {sensor:?}：请选择 \"acc\"、\"mag\" 或 \"gyro\"");
                 return Err(js_error("live.unknown_sensor", &en, &zh));
             }
         };
@@ -71,9 +73,9 @@ impl LiveCapture {
         self.0.log_bytes().map_err(|e| bilingual(&e))
     }
 
-    /// The capture as CSV.
+    /// The capture as CSV; a gyroscope capture as the whole-IMU tab's timed table.
     pub fn csv(&self) -> String {
-        imucal::io::csv::write(&self.0.log(), None)
+        self.0.log_csv()
     }
 
     /// Bytes that start reading the board's parameters (empty before its HEARTBEAT: they

@@ -179,6 +179,37 @@ index: number,
 value: [number, number, number], };
 
 /**
+ * What one sample caused.
+ */
+export type GyroEvent = { "kind": "initial_done", seconds: number, rate_hz: number, } | { "kind": "initial_restarted", seconds: number, } | { "kind": "turn_recorded", turn: number, wanted: number, degrees: number, } | { "kind": "turn_too_fast", degrees: number, max: number, } | { "kind": "turn_too_small", degrees: number, min: number, } | { "kind": "hold_too_short", seconds: number, wanted_s: number, } | { "kind": "done" };
+
+/**
+ * The capture's counts, for the panel.
+ */
+export type GyroProgress = { state: GyroState, 
+/**
+ * Turns recorded and turns wanted.
+ */
+turns: number, wanted: number, 
+/**
+ * Turns rejected (too fast or too small); they stay in the recording.
+ */
+rejected: number, 
+/**
+ * Records kept and their length (s).
+ */
+records: number, seconds: number, 
+/**
+ * The shortest hold (s) and the initial period (s) asked for.
+ */
+hold_s: number, initial_s: number, };
+
+/**
+ * Where the capture is, for the panel.
+ */
+export type GyroState = { "state": "initial", progress: number, } | { "state": "holding", progress: number, } | { "state": "held" } | { "state": "moving" } | { "state": "done" };
+
+/**
  * Where one parameter of the write is.
  */
 export type ItemState = { "state": "pending" } | { "state": "sending", tries: number, } | { "state": "written", stored: number, } | { "state": "failed", tries: number, echo: number | null, } | { "state": "unconfirmed", tries: number, };
@@ -208,7 +239,7 @@ per_face: number, };
  * Something the student should see. In JSON `source` names the variant; the capture
  * machines' events keep their own `kind` beside it (`{"source": "acc", "kind": "done"}`).
  */
-export type LiveEvent = { "source": "autopilot", sysid: number, compid: number, autopilot: number, } | { "source": "stream", name: string, calibration: Calibration, } | { "source": "acc" } & CaptureEvent | { "source": "mag" } & MagEvent;
+export type LiveEvent = { "source": "autopilot", sysid: number, compid: number, autopilot: number, } | { "source": "stream", name: string, calibration: Calibration, } | { "source": "acc" } & CaptureEvent | { "source": "mag" } & MagEvent | { "source": "gyro" } & GyroEvent;
 
 /**
  * Where the session is, for the page's panel.
@@ -239,7 +270,7 @@ link_healthy: boolean,
  */
 state: CaptureState | null, 
 /**
- * Accelerometer: the points so far.
+ * Accelerometer: the points so far; gyroscope: the mean accelerometer of each hold.
  */
 points: Array<FeaturePoint>, 
 /**
@@ -251,7 +282,8 @@ points_g: Array<[number, number, number]>,
  */
 poses: PoseMatch, 
 /**
- * Points (accelerometer) or accepted samples (magnetometer) so far.
+ * Points (accelerometer), accepted samples (magnetometer) or turns recorded (gyroscope)
+ * so far.
  */
 captured: number, 
 /**
@@ -277,7 +309,11 @@ latest_acc_g: [number, number, number] | null, done: boolean,
 /**
  * The board's parameters (`None` before its first HEARTBEAT).
  */
-board: BoardStatus | null, };
+board: BoardStatus | null, 
+/**
+ * Gyroscope: where the capture is and its counts.
+ */
+gyro: GyroProgress | null, };
 
 /**
  * What one magnetometer sample caused.
@@ -375,7 +411,7 @@ export type RejectReason = { "kind": "too_close", nearest: number, distance: num
 /**
  * Which sensor the session captures.
  */
-export type Sensor = "acc" | "mag";
+export type Sensor = "acc" | "mag" | "gyro";
 
 /**
  * A value a message quotes: a number or a piece of text.

@@ -49,3 +49,20 @@ fn a_live_capture_of_a_replayed_session_captures_ten_points_in_any_chunking() {
     let hb = whole.heartbeat();
     assert_eq!((hb[0], hb[5]), (0xFD, 255));
 }
+
+#[wasm_bindgen_test]
+fn a_gyroscope_capture_counts_its_turns_and_is_calib_capture_s_table() {
+    let (recording, _) = imucal::simulate::imu_session_tlog(2);
+    let stream = imucal::io::tlog::serial_bytes(&imucal::io::tlog::decode(&recording));
+    let mut cap = LiveCapture::new("gyro").unwrap();
+    let events = Array::from(&cap.push(&stream).unwrap());
+    let kinds: Vec<String> = events.iter().filter_map(|e| get(&e, "kind").as_string()).collect();
+    assert_eq!(kinds.iter().filter(|k| *k == "turn_recorded").count(), 12);
+    assert_eq!(kinds.last().map(String::as_str), Some("done"));
+    let status = cap.status().unwrap();
+    assert_eq!((num(&status, "gyro.turns"), num(&status, "captured")), (12.0, 12.0));
+    assert_eq!(get(&status, "gyro.state.state").as_string().unwrap(), "done");
+    let summary = imucal::experiment::capture_session(&recording, imucal::capture::Sensor::Gyro).unwrap();
+    assert_eq!(cap.csv().into_bytes(), imucal::experiment::capture_bytes(&summary).unwrap());
+    assert!(LiveCapture::new("gyroscope").is_err());
+}
