@@ -179,6 +179,31 @@ index: number,
 value: [number, number, number], };
 
 /**
+ * How the live gyroscope capture tells holds and turns apart.
+ */
+export type GyroCaptureOptions = { 
+/**
+ * The variance window and the initial still period (imu_tk's: 101 records, 30 s).
+ */
+still: StillRule, 
+/**
+ * The still threshold as a multiple of the initial period's variance norm.
+ */
+multiple: number, 
+/**
+ * The shortest hold that ends a turn (s).
+ */
+hold_s: number, 
+/**
+ * The least change of the gravity direction a turn must make (°).
+ */
+min_turn_deg: number, 
+/**
+ * Turns to record.
+ */
+turns: number, };
+
+/**
  * What one sample caused.
  */
 export type GyroEvent = { "kind": "initial_done", seconds: number, rate_hz: number, } | { "kind": "initial_restarted", seconds: number, } | { "kind": "turn_recorded", turn: number, wanted: number, degrees: number, } | { "kind": "turn_too_fast", degrees: number, max: number, } | { "kind": "turn_too_small", degrees: number, min: number, } | { "kind": "hold_too_short", seconds: number, wanted_s: number, } | { "kind": "done" };
@@ -233,7 +258,11 @@ points: number,
 /**
  * Magnetometer: the samples wanted on each face.
  */
-per_face: number, };
+per_face: number, 
+/**
+ * Gyroscope: the initial period, the holds and the turns asked for.
+ */
+gyro: GyroCaptureOptions, };
 
 /**
  * Something the student should see. In JSON `source` names the variant; the capture
@@ -412,6 +441,19 @@ export type RejectReason = { "kind": "too_close", nearest: number, distance: num
  * Which sensor the session captures.
  */
 export type Sensor = "acc" | "mag" | "gyro";
+
+/**
+ * How still intervals are told apart from motion.
+ */
+export type StillRule = { 
+/**
+ * Records in the variance window (made odd and at least 11, as imu_tk does).
+ */
+window: number, 
+/**
+ * The first still period whose variance sets the scale (s).
+ */
+initial_s: number, };
 
 /**
  * A value a message quotes: a number or a piece of text.

@@ -11,6 +11,7 @@ use serde::Serialize;
 use ts_rs::TS;
 
 use crate::capture::acc::DetectorOptions;
+use crate::capture::gyro::GyroCaptureOptions;
 use crate::capture::mag::{Face, MagCaptureOptions};
 use crate::capture::points::FeaturePoint;
 use crate::mavlink::DecoderStats;
@@ -60,6 +61,8 @@ pub struct LiveCourse {
     pub points: usize,
     /// Magnetometer: the samples wanted on each face.
     pub per_face: usize,
+    /// Gyroscope: the initial period, the holds and the turns asked for.
+    pub gyro: GyroCaptureOptions,
 }
 
 impl Default for LiveCourse {
@@ -75,6 +78,7 @@ impl Default for LiveCourse {
             faces: Face::ALL.iter().map(|&face| CourseFace { face, direction: direction(face) }).collect(),
             points: DetectorOptions::default().max_points,
             per_face: MagCaptureOptions::default().per_face,
+            gyro: GyroCaptureOptions::default(),
         }
     }
 }
