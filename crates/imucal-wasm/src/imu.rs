@@ -1,6 +1,6 @@
 //! The whole IMU (feature `imu`, in the `imucal_wasm_logs` build only, which the page fetches
-//! when the gyroscope tab first opens): `calib fit gyro`'s experiment, the sensors' noise,
-//! the built-in session, and their figures. A session is one table whose fields 1–3 are the
+//! when the gyroscope tab first opens): `calib fit gyro`'s experiment, the sensors' noise
+//! and Kalibr's `imu.yaml` of it, the built-in session, and their figures. A session is one table whose fields 1–3 are the
 //! accelerometer and 4–6 the gyroscope, or the accelerometer's table and the gyroscope's
 //! (`gyroBytes`); the rate is `rateHz`, else the timestamps'.
 
@@ -54,6 +54,17 @@ pub fn imu_noise(
     let initial_s = gyro_request(request)?.still.initial_s;
     let (acc, gyro) = tables(bytes, gyro_bytes)?;
     to_js(&experiment::imu_noise(&acc, gyro.as_ref(), rate_hz, initial_s).map_err(|e| bilingual(&e))?)
+}
+
+/// Kalibr's `imu.yaml` of an `ImuNoise`'s `kalibr` figures (`calib allan --kalibr`'s file),
+/// naming the ROS topic `topic` (`/imu0` when none).
+#[wasm_bindgen(js_name = kalibrYaml)]
+pub fn kalibr_yaml(
+    #[wasm_bindgen(unchecked_param_type = "KalibrImu")] kalibr: JsValue,
+    topic: Option<String>,
+) -> Result<String, JsValue> {
+    let kalibr: imucal::noise::KalibrImu = from_js(kalibr, "kalibr")?;
+    Ok(kalibr.yaml(topic.as_deref().unwrap_or(imucal::noise::KALIBR_TOPIC)))
 }
 
 /// Both sensors thinned to at most `maxPoints` records, as typed arrays.

@@ -714,7 +714,8 @@ accepted: boolean, };
 export type JacobianChoice = "analytic" | "finite_difference";
 
 /**
- * Kalibr's `imu.yaml` figures (continuous-time densities); `None` where not shown.
+ * Kalibr's `imu.yaml` figures (continuous-time densities); `None` where not shown. The page
+ * hands them back for the file ([`KalibrImu::yaml`]).
  */
 export type KalibrImu = { 
 /**

@@ -3,7 +3,7 @@
 #![cfg(all(target_arch = "wasm32", feature = "imu"))]
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use imucal_wasm::{fit_imu, imu_noise, imu_series, simulate_imu};
+use imucal_wasm::{fit_imu, imu_noise, imu_series, kalibr_yaml, simulate_imu};
 use js_sys::{Array, Float64Array, Uint8Array};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -41,6 +41,12 @@ fn the_simulated_session_gives_back_its_gyroscope_within_3_sigma() {
     assert_eq!(num(&noise, "records"), 3000.0);
     let white = num(&noise, "gyro.0.figures.white");
     assert!((white / 0.0003 - 1.0).abs() < 0.15, "the gyroscope's white noise {white}");
+    // The noise's Kalibr figures, handed back, are `calib allan --kalibr`'s file.
+    let yaml = kalibr_yaml(get(&noise, "kalibr"), None).unwrap();
+    let density = num(&noise, "kalibr.gyroscope_noise_density");
+    assert!(yaml.contains(&format!("gyroscope_noise_density: {density:.6e}")), "{yaml}");
+    assert!(yaml.contains("rostopic: /imu0\nupdate_rate: 100.0"), "{yaml}");
+    assert!(kalibr_yaml(JsValue::from_str("no"), None).is_err());
 
     let series = imu_series(&bytes, None, 500).unwrap();
     let index = get(&series, "index").dyn_into::<Float64Array>().unwrap().length();

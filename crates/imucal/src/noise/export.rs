@@ -20,13 +20,16 @@
 //! filter's model leaves out. A value below the sensor's own makes the filter overconfident.
 
 use nalgebra::Vector3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use ts_rs::TS;
 
 use crate::noise::allan::{vector_noise, AxisNoise, NoiseError, NoiseFigures};
 
 /// EKF2's prediction period, `EKF2_PREDICT_US`'s default (s).
 pub const EKF2_PREDICT_S: f64 = 0.01;
+
+/// The ROS topic `imu.yaml` names when none is given (Kalibr's examples' `/imu0`).
+pub const KALIBR_TOPIC: &str = "/imu0";
 
 /// One EKF2 parameter suggested from the recording.
 #[derive(Debug, Clone, PartialEq, Serialize, TS)]
@@ -42,8 +45,9 @@ pub struct Ekf2Param {
     pub px4_default: f64,
 }
 
-/// Kalibr's `imu.yaml` figures (continuous-time densities); `None` where not shown.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
+/// Kalibr's `imu.yaml` figures (continuous-time densities); `None` where not shown. The page
+/// hands them back for the file ([`KalibrImu::yaml`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
 pub struct KalibrImu {
     /// m/s²/√Hz.
     pub accelerometer_noise_density: Option<f64>,
@@ -178,8 +182,11 @@ mod tests {
         let out = imu_noise(&acc, &gyro, RATE).unwrap();
         assert_eq!(out.kalibr.gyroscope_random_walk, None);
         assert_eq!(out.ekf2[2].value, None);
-        let yaml = out.kalibr.yaml("/imu0");
+        let yaml = out.kalibr.yaml(KALIBR_TOPIC);
         assert!(yaml.contains("# gyroscope_random_walk: not shown"), "{yaml}");
+        // The page hands the figures back as JSON for the file: the same figures.
+        let back: KalibrImu = serde_json::from_str(&serde_json::to_string(&out.kalibr).unwrap()).unwrap();
+        assert_eq!(back, out.kalibr);
         let density = yaml.lines().find(|l| l.starts_with("gyroscope_noise_density: ")).unwrap();
         let value: f64 = density.split_whitespace().nth(1).unwrap().parse().unwrap();
         assert!((value / out.kalibr.gyroscope_noise_density.unwrap() - 1.0).abs() < 1e-6);

@@ -45,4 +45,4 @@ pub use allan::{
     allan_deviation, noise_figures, vector_noise, AllanCurve, AxisNoise, NoiseError, NoiseFigures,
     POINTS_PER_DECADE,
 };
-pub use export::{imu_noise, Ekf2Param, ImuNoise, KalibrImu, EKF2_PREDICT_S};
+pub use export::{imu_noise, Ekf2Param, ImuNoise, KalibrImu, EKF2_PREDICT_S, KALIBR_TOPIC};
