@@ -10,6 +10,7 @@ import { state } from './state.js';
 import * as board from './board.js';
 import { startSession, flush, handOver, refreshOffers } from './live-session.js';
 import { render, renderButtons, selectedSensor } from './live-view.js';
+import { gyroNote } from './live-gyro.js';
 
 /** @typedef {import('./pkg/imucal_live_wasm.js').LiveEvent} LiveEvent */
 
@@ -96,10 +97,11 @@ function onClose({ lost, error }) {
   flush();
   const st = S.cap ? S.cap.status() : null;
   const n = st ? st.captured : 0;
+  const turns = S.meta?.sensor === 'gyro' ? '_gyro' : '';
   if (lost && !(st && st.done)) {
     const detail = error ? `(${pick(bilingual(error))})` : '';
-    setMsg('live-msg', both('live.lost', { n, detail }), 'error');
-  } else setMsg('live-msg', both('live.disconnected', { n }), 'info');
+    setMsg('live-msg', both(`live.lost${turns}`, { n, detail }), 'error');
+  } else setMsg('live-msg', both(`live.disconnected${turns}`, { n }), 'info');
   S.dirty = true;
   refreshOffers();
   renderButtons();
@@ -109,6 +111,7 @@ function onClose({ lost, error }) {
 function event(e) {
   const now = performance.now();
   const course = S.course;
+  if (e.source === 'gyro') return gyroEvent(e);
   // `source` is autopilot, stream, acc or mag; the capture machines' events add `kind`.
   switch (e.source === 'acc' || e.source === 'mag' ? e.kind : e.source) {
     case 'autopilot': {
@@ -147,6 +150,27 @@ function event(e) {
       break;
     default:
       break;
+  }
+}
+
+/**
+ * A gyroscope capture's event: the note the core's event makes, a turn tile's flash; at the
+ * end, the hand-over to tab 5.
+ * @param {Extract<LiveEvent, {source: 'gyro'}>} e
+ */
+function gyroEvent(e) {
+  if (e.kind === 'done') {
+    cue('done');
+    flush();
+    handOver();
+    return;
+  }
+  const note = gyroNote(e);
+  if (!note) return;
+  S.note = { key: note.key, vars: note.vars };
+  if (note.turn >= 0) {
+    S.flash = { pose: note.turn, face: -1, until: performance.now() + 1500 };
+    cue('point');
   }
 }
 

@@ -4,7 +4,8 @@
 // (tab-live.js) the operations since the last write are appended to IndexedDB
 // (persist.js, 'live-chunks'); kept sessions are offered for resuming (replaying the
 // operations into a fresh LiveCapture) or download. A finished capture is handed to the
-// accelerometer's or magnetometer's tab as if its .bin were dropped there.
+// accelerometer's or magnetometer's tab as if its .bin were dropped there, a gyroscope
+// capture to tab 5 as its timed table (.csv).
 
 import { both, pick } from './i18n.js';
 import * as persist from './persist.js';
@@ -19,7 +20,7 @@ import { buildGuide, renderOffers, renderLive, setSensorRadio } from './live-vie
 const S = state.live;
 const KEEP_FINISHED = 3; // sessions already handed to a tab that are kept for download
 
-/** @param {'acc' | 'mag'} sensor */
+/** @param {import('./types.js').LiveSensor} sensor */
 export function startSession(sensor) {
   S.sensor = sensor;
   S.cap = new S.lab.LiveCapture(sensor);
@@ -145,21 +146,22 @@ export async function refreshOffers({ prune = false } = {}) {
   renderOffers();
 }
 
-/** Hands the capture to the accelerometer or magnetometer tab, as if its .bin were dropped there. */
+/** Hands the capture to its tab, as if its .bin (a gyroscope capture: its .csv) were dropped there. */
 export function handOver() {
   if (!S.cap) return;
+  const gyro = S.meta.sensor === 'gyro';
   let bytes;
   try {
-    bytes = S.cap.log();
+    bytes = gyro ? new TextEncoder().encode(S.cap.csv()) : S.cap.log();
   } catch (e) {
     return setMsg('live-msg', bilingual(e), 'error');
   }
   const st = S.cap.status();
   const buf = bytes.slice().buffer;
-  S.deliver(S.meta.sensor, liveFileName('bin', S.meta), buf, { stream: st.stream, board: board.applied(st) ?? S.meta.board ?? null });
+  S.deliver(S.meta.sensor, liveFileName(gyro ? 'csv' : 'bin', S.meta), buf, { stream: st.stream, board: board.applied(st) ?? S.meta.board ?? null });
   S.meta.delivered = true;
   S.meta.done = !!st.done;
-  S.note = { key: S.meta.sensor === 'mag' ? 'live.sent_mag' : 'live.sent_acc' };
+  S.note = { key: `live.sent_${S.meta.sensor}` };
   persist.liveSaveMeta({ ...S.meta });
   S.dirty = true;
 }

@@ -1,6 +1,6 @@
 // @ts-check
 // Tab 4's panel as the store holds it: the buttons, the link's facts, the stream, the guide
-// (pose tiles or face bars, with the coverage), the state line, the 3D view and the kept
+// (pose tiles, face bars or turn tiles (live-gyro.js), with the coverage), the state line, the 3D view and the kept
 // sessions. What the guide shows is decided by the core (LiveStatus: which point stands for
 // which pose, the coverage, the link's health, readings in g); this file lays it out.
 
@@ -11,20 +11,24 @@ import { $, bilingual, renderMsg, setMsg } from './dom.js';
 import { state } from './state.js';
 import * as board from './board.js';
 import { poseIcon } from './live-pose.js';
+import { buildGyroGuide, renderGyroGuide, gyroStateText } from './live-gyro.js';
 
 /** @typedef {import('./pkg/imucal_live_wasm.js').LiveStatus} LiveStatus */
 /** @typedef {import('./pkg/imucal_live_wasm.js').DecoderStats} DecoderStats */
+/** @typedef {import('./types.js').LiveSensor} LiveSensor */
 
 const S = state.live;
 const SPHERE_MS = 250;
 const TRAIL = 120; // live readings kept for the 3D view
 const NO_COVERAGE = { reached: [false, false, false, false, false, false], tilted: 0, full: [false, false, false, false, false, false] };
 
+/** @returns {LiveSensor} */
 export function selectedSensor() {
-  return /** @type {HTMLInputElement | null} */ (document.querySelector('input[name="live-sensor"]:checked'))?.value === 'mag' ? 'mag' : 'acc';
+  const v = /** @type {HTMLInputElement | null} */ (document.querySelector('input[name="live-sensor"]:checked'))?.value;
+  return v === 'mag' || v === 'gyro' ? v : 'acc';
 }
 
-/** @param {'acc' | 'mag'} sensor */
+/** @param {LiveSensor} sensor */
 export function setSensorRadio(sensor) {
   for (const r of /** @type {NodeListOf<HTMLInputElement>} */ (document.querySelectorAll('input[name="live-sensor"]'))) r.checked = r.value === sensor;
   S.sensor = sensor;
@@ -171,6 +175,9 @@ export function buildGuide() {
     extra.className = 'pose-extra';
     extra.id = 'live-extra';
     guide.append(ol, extra);
+  } else if (S.sensor === 'gyro') {
+    $('live-guide-h').textContent = t('live.gyro_h');
+    buildGyroGuide(guide);
   } else {
     $('live-guide-h').textContent = t('live.faces_h');
     const ul = document.createElement('ul');
@@ -245,6 +252,12 @@ function renderGuide(st) {
     prog.value = n;
     count.textContent = t('live.count_acc', { n, total: course.points });
     renderCoverage(cov, dirs, t('live.coverage_acc', { k: coverage.reached.filter(Boolean).length, tilted: coverage.tilted }));
+  } else if (S.sensor === 'gyro') {
+    renderGyroGuide(st);
+    prog.max = course.gyro.turns;
+    prog.value = n;
+    count.textContent = t('live.count_gyro', { n, total: course.gyro.turns });
+    renderCoverage(cov, dirs, t('live.coverage_gyro', { k: coverage.reached.filter(Boolean).length }));
   } else {
     const faces = st && st.faces ? st.faces : [0, 0, 0, 0, 0, 0];
     for (const li of guide.querySelectorAll('li.face')) {
@@ -287,6 +300,7 @@ function renderState(st) {
   if (!st) text = t(serial.support() === 'ok' ? 'live.idle' : 'live.idle_files');
   else if (st.done) text = t('live.done');
   else if (!st.stream) text = t(S.link ? 'live.waiting_stream' : 'live.idle_resume');
+  else if (S.sensor === 'gyro') text = st.gyro ? gyroStateText(st.gyro) : t('live.waiting_stream');
   else if (S.sensor === 'mag') text = t('live.guide_mag');
   else {
     const s = st.state;
@@ -301,7 +315,7 @@ function renderState(st) {
   }
   const note = S.note ? t(S.note.key, S.note.vars) : '';
   line.textContent = note ? `${note} ${text}` : text;
-  line.dataset.state = st ? (st.done ? 'done' : st.state?.state ?? (st.stream ? 'streaming' : 'waiting')) : 'idle';
+  line.dataset.state = st ? (st.done ? 'done' : (st.state?.state ?? st.gyro?.state.state ?? (st.stream ? 'streaming' : 'waiting'))) : 'idle';
 }
 
 /**
@@ -318,8 +332,8 @@ function renderSphere(st, force) {
   S.lastSphere = now;
   if (!st) return figures.clear(canvas);
   const onError = (e) => setMsg('live-msg', bilingual(e), 'error');
-  if (S.sensor === 'acc') {
-    // The live reading's trail and the captured points, in units of g.
+  if (S.sensor !== 'mag') {
+    // The live reading's trail and the captured points (or the holds), in units of g.
     figures.sphere(canvas, Float64Array.from(S.trail.flat()), Float64Array.from(st.points_g.flat()), onError);
   } else {
     const poses = Float64Array.from(st.mag_samples.flat());
@@ -341,7 +355,7 @@ export function renderOffers() {
     li.dataset.sid = m.sid;
     li.dataset.state = m.delivered ? 'delivered' : 'unfinished';
     const when = new Date(m.started).toLocaleString(document.documentElement.lang);
-    const what = t(m.sensor === 'mag' ? 'live.offer_mag' : 'live.offer_acc', { n: m.points ?? 0 });
+    const what = t(`live.offer_${m.sensor}`, { n: m.points ?? 0 });
     const kept = t(m.delivered ? 'live.offer_delivered' : m.done ? 'live.offer_done' : 'live.offer_unfinished');
     const text = document.createElement('span');
     text.textContent = `${when} · ${what} · ${Math.max(1, Math.round(m.bytes / 1024))} KB · ${kept} `;

@@ -179,7 +179,7 @@ function openCapture() {
   state.liveLoading ??= Promise.all([import('./tab-live.js'), import('./pkg/imucal_live_wasm.js')])
     .then(async ([tab, live]) => {
       await live.default();
-      await tab.init({ lab: live, deliver: deliverCapture });
+      await tab.init({ lab: live, deliver: deliverLive });
       state.liveTab = tab;
       $('live-unavailable').hidden = true;
       $('panel-live').dataset.ready = '1';
@@ -193,15 +193,30 @@ function openCapture() {
   return state.liveLoading;
 }
 
-/** Tab 5's script, loading or loaded on its first opening. */
-let gyroLoading = /** @type {Promise<void> | null} */ (null);
+/** Tab 5's script, loading or loaded on its first opening; the tab once it has (null: it failed). */
+let gyroLoading = /** @type {Promise<typeof import('./tab-gyro.js') | null> | null} */ (null);
 function openGyro() {
   gyroLoading ??= import('./tab-gyro.js')
-    .then((tab) => tab.init())
+    .then(async (tab) => {
+      await tab.init();
+      return tab;
+    })
     .catch((e) => {
       gyroLoading = null;
       banner(both('err.unknown', { detail: e.message }));
+      return null;
     });
+  return gyroLoading;
+}
+
+/**
+ * A finished live capture to its tab: tab 5 takes a gyroscope capture's table.
+ * @type {import('./types.js').Deliver}
+ */
+function deliverLive(sensor, name, buf, opts) {
+  if (sensor !== 'gyro') return deliverCapture(sensor, name, buf, opts);
+  selectTab('gyro');
+  openGyro().then((tab) => tab?.receive(name, buf));
 }
 
 async function main() {

@@ -70,7 +70,7 @@ export const state = {
     course: null,
     /** @type {Deliver | null} */
     deliver: null,
-    /** @type {'acc' | 'mag'} */
+    /** @type {import('./types.js').LiveSensor} */
     sensor: 'acc',
     /** @type {LiveCapture | null} */
     cap: null,

@@ -3,7 +3,8 @@
 // strings and the module's second build, which has the whole IMU's exports and figures. The
 // student drops a session (both sensors in one table, or the accelerometer's and the
 // gyroscope's), sets g, the rate and the initial still period; the worker runs the core's
-// calibrate_imu_tables and the Allan deviation, and gyro-view.js shows what comes back.
+// calibrate_imu_tables and the Allan deviation, and gyro-view.js shows what comes back. A
+// live gyroscope capture arrives through receive (tab 4).
 
 import { addStrings, translate } from './i18n.js';
 import { strings } from './i18n-gyro.js';
@@ -130,6 +131,18 @@ function loadFile(slot, file) {
   state.engine.setFile(slot, file, { name: file.name });
   if (slot === 'imu') state.gyro.file = file.name;
   else state.gyro.gyroFile = file.name;
+  schedule(0);
+}
+
+/**
+ * A live gyroscope capture's table (tab 4), loaded as if dropped here.
+ * @param {string} name
+ * @param {ArrayBuffer} bytes
+ */
+export function receive(name, bytes) {
+  dropGyroTable();
+  state.engine.setFile('imu', bytes, { name });
+  state.gyro.file = name;
   schedule(0);
 }
 

@@ -3,7 +3,7 @@
 // file wires the panel and runs its clock; the concerns are apart: live-session.js (the
 // session, kept in IndexedDB and replayed), live-link.js (the serial link and the
 // session's events), live-view.js (the panel drawn from the store), live-pose.js (the
-// pose pictures), board.js (the board's parameters and the write). The tab's scripts,
+// pose pictures), live-gyro.js (the gyroscope mode's guide), board.js (the board's parameters and the write). The tab's scripts,
 // strings (i18n-live.js) and module load when it first opens (main.js). The DOM is redrawn
 // at most every RENDER_MS, whatever the byte rate.
 

@@ -86,12 +86,16 @@ export type FitResult = FitReply & { fileName: string };
 /** The analysis experiment's reply as kept, with the slot its attitude recording came from. */
 export type GResult = CompareReply & { attSource: 'att' | 'acc' };
 
+/** What a live capture records: tab 1's poses, tab 3's faces, or tab 5's turns. */
+export type LiveSensor = 'acc' | 'mag' | 'gyro';
+
 /**
- * Hands a finished capture's .bin to the tab of its sensor (files.js's deliverCapture): its
- * IMU stream, and the calibration the board applied as [[name, value]].
+ * Hands a finished capture's .bin (a gyroscope capture: its .csv) to the tab of its sensor
+ * (main.js: files.js's deliverCapture, or tab 5's receive): its IMU stream, and the
+ * calibration the board applied as [[name, value]].
  */
 export type Deliver = (
-  sensor: 'acc' | 'mag',
+  sensor: LiveSensor,
   name: string,
   buf: ArrayBuffer,
   opts: { stream: LiveStatus['stream']; board: Array<[string, number]> | null },
@@ -100,7 +104,7 @@ export type Deliver = (
 /** A kept live session's record (persist.js, 'live'). */
 export type LiveMeta = {
   sid: string;
-  sensor: 'acc' | 'mag';
+  sensor: LiveSensor;
   started: number;
   updated: number;
   bytes: number;

@@ -159,7 +159,7 @@ labTest('offline: the first visit caches what it shows, the next one the capture
       return Promise.all(paths.map(async (p) => Boolean(await cache.match(new URL(p, location.href).href))));
     }, paths);
   const FIRST = ['index.html', 'web/main.js', 'web/worker.js', 'web/pkg/imucal_wasm_bg.wasm'];
-  const LATER = ['web/tab-live.js', 'web/live-session.js', 'web/live-link.js', 'web/live-view.js', 'web/live-pose.js', 'web/live-files.js', 'web/serial.js', 'web/i18n-live.js', 'web/board.js', 'web/pkg/imucal_live_wasm.js', 'web/pkg/imucal_live_wasm_bg.wasm'];
+  const LATER = ['web/tab-live.js', 'web/live-session.js', 'web/live-link.js', 'web/live-view.js', 'web/live-pose.js', 'web/live-gyro.js', 'web/live-files.js', 'web/serial.js', 'web/i18n-live.js', 'web/board.js', 'web/pkg/imucal_live_wasm.js', 'web/pkg/imucal_live_wasm_bg.wasm'];
   try {
     const page = lab.watch(await context.newPage(), 'offline');
     lab.shot = page;
