@@ -81,6 +81,7 @@ function renderResult(o) {
 function renderNoise(noise) {
   const body = $('body-imu-noise');
   body.textContent = '';
+  $('imu-kalibr').disabled = !noise;
   if (!noise) return;
   body.append(el('p', { class: 'note', text: t('imu.noise_records', { n: noise.records, rate: noise.rate_hz }) }));
   const rows = [];

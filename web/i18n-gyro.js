@@ -59,10 +59,11 @@ export const strings = {
   'imu.unit': { en: 'unit', zh: '单位' },
   'imu.px4_default': { en: 'PX4 default', zh: 'PX4 默认值' },
   'imu.ekf2_note': {
-    en: 'The sensor\'s own noise (the largest axis) at EKF2\'s 10 ms prediction step: a floor. PX4\'s defaults are larger on purpose, to cover vibration; a value below the sensor\'s own makes the filter overconfident. — where the recording does not show that noise (record a longer still period). calib allan --kalibr writes Kalibr\'s imu.yaml.',
-    zh: '传感器自身的噪声（取最大的一轴），按 EKF2 的 10 ms 预测步长换算：这是下限。PX4 的默认值有意取得更大，以涵盖振动；低于传感器自身噪声的值会使滤波器过于自信。记录未显示该噪声时为 —（请记录更长的静止期）。calib allan --kalibr 可写出 Kalibr 的 imu.yaml。',
+    en: 'The sensor\'s own noise (the largest axis) at EKF2\'s 10 ms prediction step: a floor. PX4\'s defaults are larger on purpose, to cover vibration; a value below the sensor\'s own makes the filter overconfident. — where the recording does not show that noise (record a longer still period). The button below downloads Kalibr\'s imu.yaml (calib allan --kalibr writes the same file).',
+    zh: '传感器自身的噪声（取最大的一轴），按 EKF2 的 10 ms 预测步长换算：这是下限。PX4 的默认值有意取得更大，以涵盖振动；低于传感器自身噪声的值会使滤波器过于自信。记录未显示该噪声时为 —（请记录更长的静止期）。下方按钮可下载 Kalibr 的 imu.yaml（calib allan --kalibr 写出同一文件）。',
   },
   'imu.allan_alt': { en: 'Allan deviation of the gyroscope per axis, log-log, with the fitted slopes', zh: '陀螺仪各轴的 Allan 标准差（双对数坐标）及拟合斜率' },
   'imu.allan_acc_alt': { en: 'Allan deviation of the accelerometer per axis, log-log, with the fitted slopes', zh: '加速度计各轴的 Allan 标准差（双对数坐标）及拟合斜率' },
+  'imu.kalibr': { en: 'Download Kalibr\'s imu.yaml', zh: '下载 Kalibr 的 imu.yaml' },
   'imu.running': { en: 'Calibrating the gyroscope…', zh: '正在标定陀螺仪…' },
 };

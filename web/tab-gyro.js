@@ -4,12 +4,13 @@
 // student drops a session (both sensors in one table, or the accelerometer's and the
 // gyroscope's), sets g, the rate and the initial still period; the worker runs the core's
 // calibrate_imu_tables and the Allan deviation, and gyro-view.js shows what comes back. A
-// live gyroscope capture arrives through receive (tab 4).
+// live gyroscope capture arrives through receive (tab 4). Kalibr's imu.yaml is written by
+// the core from the reply's figures.
 
 import { addStrings, translate } from './i18n.js';
 import { strings } from './i18n-gyro.js';
 import * as persist from './persist.js';
-import { $, bilingual, setMsg } from './dom.js';
+import { $, bilingual, setMsg, download } from './dom.js';
 import { state } from './state.js';
 import { refreshBusy } from './fits.js';
 import { renderGyro } from './gyro-view.js';
@@ -65,6 +66,7 @@ const PANEL = `
   <h2 data-i18n="imu.noise_h"></h2>
   <div class="msg error" id="err-imu-noise" role="alert" hidden></div>
   <div id="body-imu-noise"></div>
+  <div class="exports"><button type="button" class="btn small" id="imu-kalibr" disabled data-i18n="imu.kalibr"></button></div>
   <div class="grid2">
     <figure class="plot"><canvas id="plot-imu-allan" role="img" data-i18n-aria-label="imu.allan_alt"></canvas><figcaption data-i18n="imu.sensor_gyro"></figcaption></figure>
     <figure class="plot"><canvas id="plot-imu-allan-acc" role="img" data-i18n-aria-label="imu.allan_acc_alt"></canvas><figcaption data-i18n="imu.sensor_acc"></figcaption></figure>
@@ -104,6 +106,7 @@ export async function init() {
     });
   }
   $('sample-imu').addEventListener('click', loadSample);
+  $('imu-kalibr').addEventListener('click', downloadKalibr);
   $('imu-gyro-clear').addEventListener('click', () => {
     dropGyroTable();
     schedule(0);
@@ -182,6 +185,17 @@ function request() {
     return s === '' ? undefined : Number(s);
   };
   return { request: { g: num('imu-g'), still: { initial_s: num('imu-initial') } }, rate: num('imu-rate') };
+}
+
+/** Kalibr's imu.yaml of the last reply's noise, written by the core. */
+function downloadKalibr() {
+  const noise = state.gyro.reply?.noise;
+  if (!noise) return;
+  try {
+    download(new Blob([state.gyro.lab.kalibrYaml(noise.kalibr)], { type: 'text/yaml' }), 'imu.yaml');
+  } catch (e) {
+    setMsg('err-imu-noise', bilingual(e));
+  }
 }
 
 function clearBoxes() {

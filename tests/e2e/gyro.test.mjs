@@ -1,14 +1,15 @@
 // Tab 5, the whole IMU: the built-in session opens the tab with the gyroscope's and the
 // accelerometer's calibration, PX4's offsets and the noise; calib fit gyro on the same
 // session written as a file is the reference. A table without the gyroscope is named in
-// the file's box, and the tab's fields come back after a reload.
+// the file's box; imu_tk's two tables dropped give calib's numbers and its imu.yaml; the
+// fields come back after a reload.
 
 import { after, before } from 'node:test';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { readFileSync, writeFileSync } from 'node:fs';
 import {
-  assert, calibJson, idle, labTest, notBlank, openLab, pageChecksTest, printed, root, setFile, tempDir, text, visible, waitFit, waitReady,
+  assert, calibJson, download, dropFile, idle, labTest, notBlank, openLab, pageChecksTest, printed, root, setFile, tempDir, text, visible, waitFit, waitReady,
 } from './helpers.mjs';
 
 const SAMPLE = 'sample-imu-1.csv';
@@ -94,6 +95,51 @@ labTest('an accelerometer-only table says the gyroscope is missing, in the file 
   await page.click('#lang-toggle');
   assert.match(await text(page, '#err-imu-file'), /陀螺仪/, 'in Chinese too');
   await page.click('#lang-toggle');
+});
+
+/** The built-in session as imu_tk's two tables, `time ax ay az` and `time gx gy gz` (the first `records` only, if given). */
+function imuTkTables(path, records = Infinity) {
+  const rows = readFileSync(path, 'utf8').trim().split('\n').slice(1, 1 + records).map((l) => l.split(','));
+  const table = (cols) => `${rows.map((v) => cols.map((c) => v[c]).join(' ')).join('\n')}\n`;
+  return { acc: table([0, 1, 2, 3]), gyro: table([0, 4, 5, 6]) };
+}
+
+labTest('two imu_tk tables dropped on tab 5: the numbers a student reads are calib fit gyro\'s, and Kalibr\'s imu.yaml is calib allan\'s', async () => {
+  const { page } = lab;
+  const dir = tempDir();
+  const session = await sessionFile();
+  const { acc, gyro } = imuTkTables(session);
+  const [accPath, gyroPath] = [join(dir, 'acc.txt'), join(dir, 'gyro.txt')];
+  writeFileSync(accPath, acc);
+  writeFileSync(gyroPath, gyro);
+  const ref = calibJson(['fit', 'gyro', accPath, gyroPath]);
+  const since = await page.$eval('#res-imu', (e) => Number(e.dataset.count));
+  await dropFile(page, '#drop-imu', 'acc.txt', acc);
+  await dropFile(page, '#drop-imu-gyro', 'gyro.txt', gyro);
+  await waitFit(page, 'imu', 'acc.txt', { since });
+  assert.equal(await page.$eval('#name-imu', (o) => o.value), 'acc.txt');
+  assert.equal(await page.$eval('#name-imu-gyro', (o) => o.value), 'gyro.txt');
+  assert.ok(await page.$eval('#err-imu-file', (e) => e.hidden), 'no file error once both tables are in');
+  const intervals = await page.$eval('#res-imu [data-q="intervals"]', (e) => Number(e.dataset.intervals));
+  assert.equal(intervals, ref.intervals.length, 'the still intervals as calib finds them');
+  for (let i = 0; i < 3; i++) {
+    printed(await text(page, `#res-imu [data-q="gyro-K${i}"]`), ref.gyro.model.scale[i], `gyroscope K${i}`);
+    printed(await text(page, `#res-imu [data-q="gyro-b${i}"]`), ref.gyro.model.bias[i], `gyroscope b${i}`);
+    printed(await text(page, `#res-imu [data-q="acc-K${i}"]`), ref.acc.scale[i], `accelerometer K${i}`);
+    printed(await text(page, `#res-imu [data-q="acc-b${i}"]`), ref.acc.bias[i], `accelerometer b${i}`);
+  }
+  for (const [param, value] of [...ref.px4_params, ...ref.ardupilot_params]) printed(await text(page, `#res-imu [data-q="${param}"]`), value, param);
+  for (const [i, n] of ref.gyro.param_names.entries()) printed(await text(page, `#res-imu [data-q="gyro-p-${n}"]`), ref.gyro.params[i], n);
+
+  // The noise is the initial 30 s: calib allan on those records writes the same imu.yaml.
+  const first = imuTkTables(session, 3000);
+  const [acc30, gyro30, yamlPath] = [join(dir, 'acc30.txt'), join(dir, 'gyro30.txt'), join(dir, 'imu.yaml')];
+  writeFileSync(acc30, first.acc);
+  writeFileSync(gyro30, first.gyro);
+  calibJson(['allan', acc30, gyro30, '--kalibr', yamlPath]);
+  const yaml = await download(page, () => page.click('#imu-kalibr'));
+  assert.equal(yaml.name, 'imu.yaml');
+  assert.equal(yaml.bytes.toString('utf8'), readFileSync(yamlPath, 'utf8'), 'the page\'s imu.yaml is calib allan --kalibr\'s');
 });
 
 labTest('the tab\'s fields come back after a reload', async () => {
