@@ -2,12 +2,12 @@
 // Tab 5, the whole IMU (gyroscope): loaded when the tab first opens (main.js), with its
 // strings and the module's second build, which has the whole IMU's exports and figures. The
 // student drops a session (both sensors in one table, or the accelerometer's and the
-// gyroscope's), sets g, the rate and the initial still period; the worker runs the core's
-// calibrate_imu_tables and the Allan deviation, and gyro-view.js shows what comes back. A
-// live gyroscope capture arrives through receive (tab 4). Kalibr's imu.yaml is written by
-// the core from the reply's figures.
+// gyroscope's), sets g, the rate and the initial still period (a field that is not a number
+// stops the run with its message); the worker runs the core's calibrate_imu_tables and the
+// Allan deviation, and gyro-view.js shows what comes back. A live gyroscope capture arrives
+// through receive (tab 4). Kalibr's imu.yaml is written by the core from the reply's figures.
 
-import { addStrings, translate } from './i18n.js';
+import { addStrings, translate, both } from './i18n.js';
 import { strings } from './i18n-gyro.js';
 import * as persist from './persist.js';
 import { $, bilingual, setMsg, download } from './dom.js';
@@ -178,13 +178,32 @@ function schedule(delay = DEBOUNCE_MS) {
   renderGyro();
 }
 
-/** The request and rate from the fields, as the core's GyroRequest takes them. */
+/**
+ * The request and rate from the fields, as the core's GyroRequest takes them (an empty field:
+ * the core's default); null, with the message shown and the field marked, when one is not a
+ * number.
+ */
 function request() {
+  /** @type {{en: string, zh: string} | null} */
+  let bad = null;
   const num = (/** @type {string} */ id) => {
-    const s = $(id).value.trim();
-    return s === '' ? undefined : Number(s);
+    const input = /** @type {HTMLInputElement} */ ($(id));
+    const s = input.value.trim().replace(/^−/, '-').replace(',', '.');
+    const v = s === '' ? undefined : Number(s);
+    const ok = v === undefined || Number.isFinite(v);
+    if (ok) input.removeAttribute('aria-invalid');
+    else input.setAttribute('aria-invalid', 'true');
+    if (!ok && !bad) {
+      // The field's name in each language, from its label's string.
+      const key = /** @type {HTMLElement | null} */ (document.querySelector(`label[for="${id}"] span`))?.dataset.i18n;
+      const field = key ? both(key) : { en: id, zh: id };
+      bad = { en: both('err.number', { field: field.en, value: input.value }).en, zh: both('err.number', { field: field.zh, value: input.value }).zh };
+    }
+    return v;
   };
-  return { request: { g: num('imu-g'), still: { initial_s: num('imu-initial') } }, rate: num('imu-rate') };
+  const out = { request: { g: num('imu-g'), still: { initial_s: num('imu-initial') } }, rate: num('imu-rate') };
+  setMsg('err-imu-options', bad);
+  return bad ? null : out;
 }
 
 /** Kalibr's imu.yaml of the last reply's noise, written by the core. */
@@ -206,7 +225,14 @@ async function run() {
   const g = state.gyro;
   if (!g.file) return;
   const gen = ++g.gen;
-  const { request: req, rate } = request();
+  const fields = request();
+  if (!fields) {
+    // No run with a field that is not a number: the last reply stays, marked stale.
+    Object.assign(g, { stale: !!g.reply, running: false });
+    renderGyro();
+    return;
+  }
+  const { request: req, rate } = fields;
   g.running = true;
   renderGyro();
   try {

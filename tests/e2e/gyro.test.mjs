@@ -1,8 +1,8 @@
 // Tab 5, the whole IMU: the built-in session opens the tab with the gyroscope's and the
 // accelerometer's calibration, PX4's offsets and the noise; calib fit gyro on the same
 // session written as a file is the reference. A table without the gyroscope is named in
-// the file's box; imu_tk's two tables dropped give calib's numbers and its imu.yaml; the
-// fields come back after a reload.
+// the file's box; imu_tk's two tables dropped give calib's numbers and its imu.yaml; a field
+// that is not a number stops the fit with its message; the fields come back after a reload.
 
 import { after, before } from 'node:test';
 import { join } from 'node:path';
@@ -140,6 +140,29 @@ labTest('two imu_tk tables dropped on tab 5: the numbers a student reads are cal
   const yaml = await download(page, () => page.click('#imu-kalibr'));
   assert.equal(yaml.name, 'imu.yaml');
   assert.equal(yaml.bytes.toString('utf8'), readFileSync(yamlPath, 'utf8'), 'the page\'s imu.yaml is calib allan --kalibr\'s');
+});
+
+labTest('a field of tab 5 that is not a number is named in English and Chinese, and nothing is fitted with it', async () => {
+  const { page } = lab;
+  const since = await page.$eval('#res-imu', (e) => Number(e.dataset.count));
+  await page.fill('#imu-g', '9.8x');
+  await page.waitForFunction(() => !document.getElementById('err-imu-options').hidden, null, { timeout: 10000 });
+  await idle(page);
+  assert.match(await text(page, '#err-imu-options'), /Local gravity g is not a number \("9\.8x"\)/);
+  assert.equal(await page.getAttribute('#imu-g', 'aria-invalid'), 'true', 'the field is marked');
+  assert.equal(await page.$eval('#res-imu', (e) => Number(e.dataset.count)), since, 'no fit ran');
+  assert.ok(await visible(page, '#stale-imu'), 'the last result is marked stale');
+  await page.click('#lang-toggle');
+  assert.match(await text(page, '#err-imu-options'), /当地重力加速度 g 不是数字/, 'in Chinese too');
+  await page.click('#lang-toggle');
+  await page.fill('#imu-initial', 'abc');
+  await idle(page);
+  assert.match(await text(page, '#err-imu-options'), /not a number/);
+  await page.fill('#imu-g', '9.80665');
+  await page.fill('#imu-initial', '30');
+  await waitFit(page, 'imu', 'acc.txt', { since });
+  assert.ok(await page.$eval('#err-imu-options', (e) => e.hidden), 'the message goes once the fields are numbers');
+  assert.equal(await page.getAttribute('#imu-g', 'aria-invalid'), null);
 });
 
 labTest('the tab\'s fields come back after a reload', async () => {
