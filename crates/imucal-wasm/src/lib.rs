@@ -25,7 +25,7 @@ mod canvas;
 #[cfg(feature = "imu")]
 mod imu;
 #[cfg(feature = "imu")]
-pub use imu::{fit_imu, imu_noise, imu_series, simulate_imu};
+pub use imu::{fit_imu, imu_noise, imu_series, kalibr_yaml, simulate_imu};
 
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
