@@ -55,6 +55,34 @@ fn a_capture_session_tlog_becomes_a_course_log_that_fits_to_the_truth() {
 }
 
 #[test]
+fn a_gyroscope_session_becomes_the_table_fit_gyro_recovers_the_offsets_from() {
+    let (tlog, truth, table) = (temp("imu.tlog"), temp("imu.json"), temp("imu.csv"));
+    let args = ["simulate", "gyro", "--tlog", "--seed", "7", "--out", tlog.to_str().unwrap()];
+    assert!(calib(&[&args[..], &["--truth", truth.to_str().unwrap()]].concat()).status.success());
+    let summary = json_of(&calib(&[
+        "capture",
+        "gyro",
+        tlog.to_str().unwrap(),
+        "--out",
+        table.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!((summary["sensor"].as_str(), summary["kept"].as_u64()), (Some("gyro"), Some(12)));
+    assert_eq!(summary["done"], true);
+    let text = std::fs::read_to_string(&table).unwrap();
+    assert!(text.starts_with("time,ax,ay,az,gx,gy,gz\n0.000000,"), "{}", &text[..80]);
+    let v = json_of(&calib(&["fit", "gyro", table.to_str().unwrap(), "--json"]));
+    let t: Value = serde_json::from_slice(&std::fs::read(&truth).unwrap()).unwrap();
+    for i in 0..3 {
+        let (offset, bias) =
+            (v["px4_params"][i][1].as_f64().unwrap(), t["gyro"]["bias"][i].as_f64().unwrap());
+        assert!((offset + bias).abs() < 1e-3, "CAL_GYRO0 offset {i}: {offset} against −b = {}", -bias);
+    }
+    // The simulated board serves the accelerometer's and magnetometer's sessions only.
+    assert_eq!(calib(&["simulate", "gyro", "--board-serve"]).status.code(), Some(2));
+}
+
+#[test]
 fn a_stream_without_logged_points_is_searched_for_still_periods() {
     let (bin, truth) = (temp("stream.bin"), temp("stream.json"));
     assert!(calib(&[
