@@ -33,6 +33,10 @@ export const strings = {
     en: 'Hold it still for {hold} s, until the tab says the turn is recorded; then turn again.',
     zh: '保持静止 {hold} 秒，直到页面提示本次转动已记录；然后再转动。',
   },
+  'live.gyro_calibrated': {
+    en: 'PX4 has already applied its CAL_GYRO0_* and CAL_ACC0_* to HIGHRES_IMU: for this capture, the gyroscope offsets tab 5 gives are what is left, to add to the board\'s current CAL_GYRO0_* values.',
+    zh: 'PX4 已对 HIGHRES_IMU 应用了 CAL_GYRO0_* 与 CAL_ACC0_*：对于这次采集，第 5 页给出的陀螺仪零偏是剩余部分，应加到飞控当前的 CAL_GYRO0_* 值上。',
+  },
   'live.gyro_hold_aria': { en: 'The current hold', zh: '当前的静止' },
   'live.gyro_rejected': { en: '{n} turns not counted (too fast or too small); they stay in the recording.', zh: '{n} 次转动未计入（太快或幅度太小）；它们仍保留在记录中。' },
   'live.count_gyro': { en: '{n} of {total} turns', zh: '{n} / {total} 次转动' },

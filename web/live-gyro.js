@@ -40,7 +40,10 @@ export function buildGyroGuide(guide) {
   const rejected = document.createElement('p');
   rejected.className = 'hint';
   rejected.id = 'live-rejected';
-  guide.append(steps, hold, turns, rejected);
+  const calibrated = document.createElement('p');
+  calibrated.className = 'note';
+  calibrated.textContent = t('live.gyro_calibrated');
+  guide.append(steps, hold, turns, rejected, calibrated);
 }
 
 /**

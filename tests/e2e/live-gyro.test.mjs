@@ -27,6 +27,7 @@ labTest('live capture, gyroscope mode: hold, turn, hold; each turn is counted an
     await page.waitForFunction(() => document.querySelectorAll('#live-turns li.turn').length === 12, null, { timeout: 5000 });
     const steps = await text(page, '#live-guide .gyro-steps');
     assert.ok(/30 s/.test(steps) && /2 s/.test(steps) && /30°/.test(steps), `the steps give the core's hold times and tilt: ${steps}`);
+    assert.match(await text(page, '#live-guide'), /to add to the board's current CAL_GYRO0_\* values/, 'the guide says the stream is already calibrated');
 
     // Half the stream, then the cable is pulled: the turns so far are shown and kept.
     const half = Math.floor(session.stream.length / 2);
