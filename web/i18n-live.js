@@ -5,8 +5,8 @@
 export const strings = {
   'live.h': { en: 'Connect Pixhawk (live capture)', zh: '连接 Pixhawk（实时采集）' },
   'live.note': {
-    en: 'Plug the Pixhawk into this computer with USB and capture the course\'s data here, instead of flashing the logger model and pulling the SD card. When the capture is complete, it goes straight to tab 1 or tab 3.',
-    zh: '用 USB 线把 Pixhawk 接到这台计算机，直接在这里采集课程数据，无需烧写记录模型、取出 SD 卡。采集完成后，数据直接送到第 1 页或第 3 页。',
+    en: 'Plug the Pixhawk into this computer with USB and capture the course\'s data here, instead of flashing the logger model and pulling the SD card. When the capture is complete, it goes straight to tab 1, 3 or 5.',
+    zh: '用 USB 线把 Pixhawk 接到这台计算机，直接在这里采集课程数据，无需烧写记录模型、取出 SD 卡。采集完成后，数据直接送到第 1、3 或 5 页。',
   },
   'live.unsupported': {
     en: 'This browser has no Web Serial, so it cannot talk to a Pixhawk over USB (Firefox and Safari do not offer it). Use Chrome, Edge or Opera on a computer, or take the file route: record with the course\'s logger model, copy e_acc1_A.bin or e3_m_A.bin from the SD card, and drop it on tab 1 or tab 3.',
@@ -19,6 +19,44 @@ export const strings = {
   'live.sensor': { en: 'What to capture', zh: '采集内容' },
   'live.sensor_acc': { en: 'Accelerometer: the 10 poses of experiment 1', zh: '加速度计：实验 1 的 10 个姿态' },
   'live.sensor_mag': { en: 'Magnetometer: 40 samples on each of the 6 faces (experiment 3)', zh: '磁力计：6 个面各 40 个采样（实验 3）' },
+  'live.sensor_gyro': { en: 'Gyroscope and accelerometer: hold, turn, hold (the whole IMU, tab 5)', zh: '陀螺仪与加速度计：静止、转动、静止（整个 IMU，第 5 页）' },
+  'live.gyro_h': { en: 'Hold, turn, hold', zh: '静止、转动、静止' },
+  'live.gyro_step_initial': {
+    en: 'Hold the board still for {s} s: this first period sets the noise scale. Moving restarts it.',
+    zh: '让飞控保持静止 {s} 秒：这段初始静止期决定噪声的尺度。期间移动会重新开始计时。',
+  },
+  'live.gyro_step_turn': {
+    en: 'Turn it slowly to a new pose, tilting it by at least {deg}°, about a different axis each time.',
+    zh: '缓慢把它转到一个新姿态，倾斜至少 {deg}°，每次绕不同的轴转动。',
+  },
+  'live.gyro_step_hold': {
+    en: 'Hold it still for {hold} s, until the tab says the turn is recorded; then turn again.',
+    zh: '保持静止 {hold} 秒，直到页面提示本次转动已记录；然后再转动。',
+  },
+  'live.gyro_calibrated': {
+    en: 'PX4 has already applied its CAL_GYRO0_* and CAL_ACC0_* to HIGHRES_IMU: for this capture, the gyroscope offsets tab 5 gives are what is left, to add to the board\'s current CAL_GYRO0_* values.',
+    zh: 'PX4 已对 HIGHRES_IMU 应用了 CAL_GYRO0_* 与 CAL_ACC0_*：对于这次采集，第 5 页给出的陀螺仪零偏是剩余部分，应加到飞控当前的 CAL_GYRO0_* 值上。',
+  },
+  'live.gyro_hold_aria': { en: 'The current hold', zh: '当前的静止' },
+  'live.gyro_rejected': { en: '{n} turns not counted (too fast or too small); they stay in the recording.', zh: '{n} 次转动未计入（太快或幅度太小）；它们仍保留在记录中。' },
+  'live.count_gyro': { en: '{n} of {total} turns', zh: '{n} / {total} 次转动' },
+  'live.coverage_gyro': { en: '{k} of 6 axis directions held', zh: '已静止保持 6 个轴向中的 {k} 个' },
+  'live.gyro_initial': { en: 'Hold still: the initial period, {p} % of {s} s.', zh: '请保持静止：初始静止期，已完成 {s} 秒中的 {p}%。' },
+  'live.gyro_holding': { en: 'Hold still… {p} %', zh: '请保持静止… {p}%' },
+  'live.gyro_held': { en: 'Held long enough: turn the board to the next pose.', zh: '静止时间已足够：请把飞控转到下一个姿态。' },
+  'live.gyro_moving': { en: 'Turning… hold still at the new pose.', zh: '正在转动… 到达新姿态后请保持静止。' },
+  'live.gyro_initial_done': { en: 'Initial period recorded ({s} s at {hz} Hz).', zh: '初始静止期已记录（{s} 秒，{hz} Hz）。' },
+  'live.gyro_restarted': { en: 'The board moved after {s} s: the initial period starts again.', zh: '飞控在 {s} 秒后移动了：初始静止期重新开始。' },
+  'live.gyro_turn': { en: 'Turn recorded: {n} of {total} ({deg}°).', zh: '转动已记录：第 {n} / {total} 次（{deg}°）。' },
+  'live.gyro_too_fast': {
+    en: 'That turn was too fast ({deg}° between two readings, more than {max}°): not counted. Turn more slowly.',
+    zh: '这次转动太快（相邻两次读数之间转过 {deg}°，超过 {max}°）：未计入。请转得慢一些。',
+  },
+  'live.gyro_too_small': {
+    en: 'That turn tilted the board by only {deg}° (at least {min}° is needed): not counted. Tilt it further; a turn about the vertical does not show.',
+    zh: '这次转动只使飞控倾斜了 {deg}°（至少需要 {min}°）：未计入。请倾斜得更多；绕竖直轴的转动无法体现。',
+  },
+  'live.gyro_short_hold': { en: 'That hold lasted {s} s, less than {want} s: the turn goes on to the next hold.', zh: '这次静止只持续了 {s} 秒，不足 {want} 秒：本次转动延续到下一次静止。' },
   'live.connect': { en: 'Connect Pixhawk', zh: '连接 Pixhawk' },
   'live.disconnect': { en: 'Disconnect', zh: '断开连接' },
   'live.any': { en: 'List every serial device, not only autopilots', zh: '列出所有串口设备，而不只是飞控' },
@@ -78,6 +116,11 @@ export const strings = {
     zh: 'Pixhawk 已断开连接 {detail}。数据没有丢失：已采集的 {n} 个点都已保存。重新插上并连接即可继续，或者下载已有的数据。',
   },
   'live.disconnected': { en: 'Disconnected. The capture ({n} points) is kept.', zh: '已断开连接。采集的数据（{n} 个点）已保存。' },
+  'live.lost_gyro': {
+    en: 'The Pixhawk was disconnected {detail}. Nothing is lost: the recording and its {n} turns are kept. Plug it in, hold the board still and connect again to continue.',
+    zh: 'Pixhawk 已断开连接 {detail}。数据没有丢失：记录及其中的 {n} 次转动都已保存。重新插上，保持飞控静止，再次连接即可继续。',
+  },
+  'live.disconnected_gyro': { en: 'Disconnected. The recording ({n} turns) is kept.', zh: '已断开连接。记录（{n} 次转动）已保存。' },
   'live.save_failed': {
     en: 'The browser refused to store the capture (private window or full storage). It is still here until you close the page: download it to keep it.',
     zh: '浏览器拒绝保存采集数据（隐私窗口或存储空间已满）。关闭页面前数据仍在：请下载保存。',
@@ -113,6 +156,7 @@ export const strings = {
   'live.face_full': { en: 'Face {face} is complete.', zh: '{face} 面已采满。' },
   'live.sent_acc': { en: 'Sent to tab 1.', zh: '已送到第 1 页。' },
   'live.sent_mag': { en: 'Sent to tab 3.', zh: '已送到第 3 页。' },
+  'live.sent_gyro': { en: 'Sent to tab 5.', zh: '已送到第 5 页。' },
   'live.redo': { en: 'Point {n} dropped: put the board in that pose again.', zh: '已删除第 {n} 个点：请重新摆放该姿态。' },
   'live.redo_btn': { en: 'Redo', zh: '重做' },
   'live.redo_aria': { en: 'Redo point {n} ({pose})', zh: '重做第 {n} 个点（{pose}）' },
@@ -141,6 +185,7 @@ export const strings = {
   'live.offers_h_done': { en: 'Earlier captures', zh: '之前的采集' },
   'live.offer_acc': { en: 'accelerometer, {n} points', zh: '加速度计，{n} 个点' },
   'live.offer_mag': { en: 'magnetometer, {n} samples', zh: '磁力计，{n} 个采样' },
+  'live.offer_gyro': { en: 'gyroscope, {n} turns', zh: '陀螺仪，{n} 次转动' },
   'live.offer_unfinished': { en: 'unfinished', zh: '未完成' },
   'live.offer_done': { en: 'complete', zh: '已完成' },
   'live.offer_delivered': { en: 'sent to its tab', zh: '已送到标定页' },

@@ -179,6 +179,62 @@ index: number,
 value: [number, number, number], };
 
 /**
+ * How the live gyroscope capture tells holds and turns apart.
+ */
+export type GyroCaptureOptions = { 
+/**
+ * The variance window and the initial still period (imu_tk's: 101 records, 30 s).
+ */
+still: StillRule, 
+/**
+ * The still threshold as a multiple of the initial period's variance norm.
+ */
+multiple: number, 
+/**
+ * The shortest hold that ends a turn (s).
+ */
+hold_s: number, 
+/**
+ * The least change of the gravity direction a turn must make (°).
+ */
+min_turn_deg: number, 
+/**
+ * Turns to record.
+ */
+turns: number, };
+
+/**
+ * What one sample caused.
+ */
+export type GyroEvent = { "kind": "initial_done", seconds: number, rate_hz: number, } | { "kind": "initial_restarted", seconds: number, } | { "kind": "turn_recorded", turn: number, wanted: number, degrees: number, } | { "kind": "turn_too_fast", degrees: number, max: number, } | { "kind": "turn_too_small", degrees: number, min: number, } | { "kind": "hold_too_short", seconds: number, wanted_s: number, } | { "kind": "done" };
+
+/**
+ * The capture's counts, for the panel.
+ */
+export type GyroProgress = { state: GyroState, 
+/**
+ * Turns recorded and turns wanted.
+ */
+turns: number, wanted: number, 
+/**
+ * Turns rejected (too fast or too small); they stay in the recording.
+ */
+rejected: number, 
+/**
+ * Records kept and their length (s).
+ */
+records: number, seconds: number, 
+/**
+ * The shortest hold (s) and the initial period (s) asked for.
+ */
+hold_s: number, initial_s: number, };
+
+/**
+ * Where the capture is, for the panel.
+ */
+export type GyroState = { "state": "initial", progress: number, } | { "state": "holding", progress: number, } | { "state": "held" } | { "state": "moving" } | { "state": "done" };
+
+/**
  * Where one parameter of the write is.
  */
 export type ItemState = { "state": "pending" } | { "state": "sending", tries: number, } | { "state": "written", stored: number, } | { "state": "failed", tries: number, echo: number | null, } | { "state": "unconfirmed", tries: number, };
@@ -202,13 +258,17 @@ points: number,
 /**
  * Magnetometer: the samples wanted on each face.
  */
-per_face: number, };
+per_face: number, 
+/**
+ * Gyroscope: the initial period, the holds and the turns asked for.
+ */
+gyro: GyroCaptureOptions, };
 
 /**
  * Something the student should see. In JSON `source` names the variant; the capture
  * machines' events keep their own `kind` beside it (`{"source": "acc", "kind": "done"}`).
  */
-export type LiveEvent = { "source": "autopilot", sysid: number, compid: number, autopilot: number, } | { "source": "stream", name: string, calibration: Calibration, } | { "source": "acc" } & CaptureEvent | { "source": "mag" } & MagEvent;
+export type LiveEvent = { "source": "autopilot", sysid: number, compid: number, autopilot: number, } | { "source": "stream", name: string, calibration: Calibration, } | { "source": "acc" } & CaptureEvent | { "source": "mag" } & MagEvent | { "source": "gyro" } & GyroEvent;
 
 /**
  * Where the session is, for the page's panel.
@@ -239,7 +299,7 @@ link_healthy: boolean,
  */
 state: CaptureState | null, 
 /**
- * Accelerometer: the points so far.
+ * Accelerometer: the points so far; gyroscope: the mean accelerometer of each hold.
  */
 points: Array<FeaturePoint>, 
 /**
@@ -251,7 +311,8 @@ points_g: Array<[number, number, number]>,
  */
 poses: PoseMatch, 
 /**
- * Points (accelerometer) or accepted samples (magnetometer) so far.
+ * Points (accelerometer), accepted samples (magnetometer) or turns recorded (gyroscope)
+ * so far.
  */
 captured: number, 
 /**
@@ -277,7 +338,11 @@ latest_acc_g: [number, number, number] | null, done: boolean,
 /**
  * The board's parameters (`None` before its first HEARTBEAT).
  */
-board: BoardStatus | null, };
+board: BoardStatus | null, 
+/**
+ * Gyroscope: where the capture is and its counts.
+ */
+gyro: GyroProgress | null, };
 
 /**
  * What one magnetometer sample caused.
@@ -375,7 +440,20 @@ export type RejectReason = { "kind": "too_close", nearest: number, distance: num
 /**
  * Which sensor the session captures.
  */
-export type Sensor = "acc" | "mag";
+export type Sensor = "acc" | "mag" | "gyro";
+
+/**
+ * How still intervals are told apart from motion.
+ */
+export type StillRule = { 
+/**
+ * Records in the variance window (made odd and at least 11, as imu_tk does).
+ */
+window: number, 
+/**
+ * The first still period whose variance sets the scale (s).
+ */
+initial_s: number, };
 
 /**
  * A value a message quotes: a number or a piece of text.
