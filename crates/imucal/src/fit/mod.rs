@@ -230,9 +230,14 @@ fn check_input(points: &[Vector3<f64>], options: &FitOptions, init: &[f64]) -> R
     // A NaN or infinite coordinate makes the sum of norms non-finite.
     let at_init =
         Evaluator::new(&ErrorModel::new(kind, init.to_vec()).unwrap_or_else(|_| ErrorModel::identity(kind)));
+    // At the identity (the usual init) the residual is the norm less the target, the same
+    // bits as the model's, without a second norm per point.
+    let at_identity = init == ErrorModel::identity_params(kind).as_slice();
     let sums = by_chunks(points, |chunk| {
         chunk.iter().fold((0.0, 0.0), |(norms, cost), p| {
-            (norms + p.norm(), cost + at_init.residual(p, target).powi(2))
+            let norm = p.norm();
+            let r = if at_identity { norm - target } else { at_init.residual(p, target) };
+            (norms + norm, cost + r * r)
         })
     });
     let (norm_sum, cost) =
