@@ -73,7 +73,7 @@ pub(crate) fn map_records<T: Clone + Default + Send>(
 }
 
 /// `f` of every run of `width` items, in order (a partial run at the end is none).
-fn map_runs<I: Sync, T: Clone + Default + Send>(
+pub(crate) fn map_runs<I: Sync, T: Clone + Default + Send>(
     items: &[I],
     width: usize,
     f: impl Fn(&[I]) -> T + Sync,

@@ -143,22 +143,40 @@ impl ValueType {
     /// Appends the values in `bytes` (a whole number of them) to `out`, choosing the decoder
     /// once for all of them rather than once per value.
     pub(super) fn decode_into(self, bytes: &[u8], out: &mut Vec<f64>) {
-        fn each<const N: usize>(bytes: &[u8], out: &mut Vec<f64>, f: impl Fn([u8; N]) -> f64) {
-            out.extend(bytes.chunks_exact(N).map(|b| {
-                let mut a = [0u8; N];
-                a.copy_from_slice(b);
-                f(a)
-            }));
+        struct Append<'a>(&'a [u8], &'a mut Vec<f64>);
+        impl Decode for Append<'_> {
+            type Out = ();
+            fn each<const N: usize>(self, f: impl Fn([u8; N]) -> f64 + Sync) {
+                self.1.extend(self.0.chunks_exact(N).map(|b| value(b, &f)));
+            }
         }
+        self.decode_with(Append(bytes, out));
+    }
+
+    /// The values in `bytes` (a whole number of them), decoded on every core natively: a
+    /// 1e6-record log is 3e6 values, and each thread writes (and faults in) its own part.
+    pub(super) fn decode(self, bytes: &[u8]) -> Vec<f64> {
+        struct Map<'a>(&'a [u8]);
+        impl Decode for Map<'_> {
+            type Out = Vec<f64>;
+            fn each<const N: usize>(self, f: impl Fn([u8; N]) -> f64 + Sync) -> Vec<f64> {
+                crate::par::map_runs(self.0, N, |b| value(b, &f))
+            }
+        }
+        self.decode_with(Map(bytes))
+    }
+
+    /// `sink` run with this type's decoder, chosen once.
+    fn decode_with<D: Decode>(self, sink: D) -> D::Out {
         match self {
-            ValueType::Double => each(bytes, out, f64::from_le_bytes),
-            ValueType::Single => each(bytes, out, |a| f64::from(f32::from_le_bytes(a))),
-            ValueType::Int32 => each(bytes, out, |a| f64::from(i32::from_le_bytes(a))),
-            ValueType::Uint32 => each(bytes, out, |a| f64::from(u32::from_le_bytes(a))),
-            ValueType::Int16 => each(bytes, out, |a| f64::from(i16::from_le_bytes(a))),
-            ValueType::Uint16 => each(bytes, out, |a| f64::from(u16::from_le_bytes(a))),
-            ValueType::Int8 => each(bytes, out, |a| f64::from(i8::from_le_bytes(a))),
-            ValueType::Uint8 | ValueType::Logical => each(bytes, out, |[b]: [u8; 1]| f64::from(b)),
+            ValueType::Double => sink.each(f64::from_le_bytes),
+            ValueType::Single => sink.each(|a| f64::from(f32::from_le_bytes(a))),
+            ValueType::Int32 => sink.each(|a| f64::from(i32::from_le_bytes(a))),
+            ValueType::Uint32 => sink.each(|a| f64::from(u32::from_le_bytes(a))),
+            ValueType::Int16 => sink.each(|a| f64::from(i16::from_le_bytes(a))),
+            ValueType::Uint16 => sink.each(|a| f64::from(u16::from_le_bytes(a))),
+            ValueType::Int8 => sink.each(|a| f64::from(i8::from_le_bytes(a))),
+            ValueType::Uint8 | ValueType::Logical => sink.each(|[b]: [u8; 1]| f64::from(b)),
         }
     }
 
@@ -357,4 +375,17 @@ crate::messages! {
             en: "the timestamped layout needs one timestamp per record: {records} records, {timestamps} timestamps",
             zh: "带时间戳的格式要求每条记录一个时间戳：共 {records} 条记录，{timestamps} 个时间戳";
     }
+}
+
+/// What is done with a run of values once their decoder is known ([`ValueType::decode_with`]):
+/// the decoder is a generic argument, so it is inlined into the loop.
+trait Decode {
+    type Out;
+    fn each<const N: usize>(self, f: impl Fn([u8; N]) -> f64 + Sync) -> Self::Out;
+}
+
+/// One value of `N` bytes (every chunk handed over has exactly `N`).
+#[inline(always)]
+fn value<const N: usize>(bytes: &[u8], f: &impl Fn([u8; N]) -> f64) -> f64 {
+    bytes.try_into().map_or(f64::NAN, f)
 }

@@ -124,7 +124,7 @@ fn decode(bytes: &[u8], header: Header) -> MwLog {
     let mut warnings = Vec::new();
     match header.layout {
         // Records of values alone: the body is one run of values.
-        Layout::V01 => header.value_type.decode_into(body.get(..n * record_len).unwrap_or(&[]), &mut values),
+        Layout::V01 => values = header.value_type.decode(body.get(..n * record_len).unwrap_or(&[])),
         Layout::Timestamped => {
             let mut ts: Vec<u64> = Vec::with_capacity(n);
             for (k, rec) in records.enumerate() {
