@@ -141,3 +141,35 @@ fn fit_gyro_plot_writes_the_session_the_turns_and_the_noise() {
     assert_eq!(svg("turns.svg").matches("<circle").count(), 2 * turns, "a circle per turn, before and after");
     assert!(svg("allan.svg").contains("cluster time τ (s)"));
 }
+
+#[test]
+fn fit_gyro_reads_the_same_session_from_an_ardupilot_dataflash_log() {
+    // A student's session as its table, and as the IMU messages of a DataFlash log written
+    // by the generator (float32 values, TimeUS stamps, no calibration applied).
+    let dir = std::env::temp_dir().join(format!("imucal-imu-df-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, bin) = (dir.join("session.csv"), dir.join("session.bin"));
+    let out = calib(&["exercise", "data", "gyro-basic", "--student", "df-1", "--out", csv.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let generator = concat!(env!("CARGO_MANIFEST_DIR"), "/../imucal/tests/fixtures/gen_dataflash.py");
+    let status = std::process::Command::new("python3")
+        .args([generator, "--imu-session", csv.to_str().unwrap(), bin.to_str().unwrap()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let from_table = json_of(&calib(&["fit", "gyro", csv.to_str().unwrap(), "--json"]));
+    let from_log = json_of(&calib(&["fit", "gyro", bin.to_str().unwrap(), "--json"]));
+    assert_eq!(
+        from_log["intervals"].as_array().unwrap().len(),
+        from_table["intervals"].as_array().unwrap().len()
+    );
+    // The log's float32 values move the fit by rounding only.
+    for (a, b) in nums(&from_log["gyro"]["params"]).iter().zip(nums(&from_table["gyro"]["params"])) {
+        assert!((a - b).abs() < 1e-6, "{a} against {b}");
+    }
+    for (a, b) in
+        nums(&from_log["gyro"]["model"]["bias"]).iter().zip(nums(&from_table["gyro"]["model"]["bias"]))
+    {
+        assert!((a - b).abs() < 1e-8, "bias {a} against {b}");
+    }
+}
