@@ -44,6 +44,21 @@ function calForNewLog(sensor, log) {
   setCalFrom(sensor, { source: 'none', log });
 }
 
+/**
+ * A flight log whose topic PX4 had calibrated: the core undoes the log's own CAL_* unless
+ * other values are given, so the fields show those, marked as the log's.
+ * @param {'acc' | 'mag'} sensor
+ * @param {import('./pkg/imucal_wasm.js').Inspection} info
+ */
+function calFromLog(sensor, info) {
+  const read = info.ulog;
+  if (!read?.calibrated || !Object.keys(read.calibration).length || state.calFrom[sensor].source !== 'none') return;
+  for (const f of lab.calFields(sensor)) {
+    /** @type {HTMLInputElement} */ (document.querySelector(`[name="${f.name}"]`)).value = String(read.calibration[f.name] ?? f.identity);
+  }
+  setCalFrom(sensor, { source: 'log', log: state.files[sensor].name, topic: read.topic });
+}
+
 /** The line beside the CAL fields: where their values came from, and what they must undo. */
 export function renderCalFrom(sensor) {
   const box = $(`cal-from-${sensor}`);
@@ -57,6 +72,7 @@ export function renderCalFrom(sensor) {
   else if (from.source === 'board') parts.push(t('cal.from_board', { log: from.log }));
   else if (from.source === 'params') parts.push(t('cal.from_params', { file: from.file }));
   else if (from.source === 'typed') parts.push(t('cal.from_typed'));
+  else if (from.source === 'log') parts.push(t('cal.from_log', { log: from.log, topic: from.topic, prefix }));
   else if (f?.stream) parts.push(t('cal.none_calibrated', { log, stream: f.stream, prefix }));
   else parts.push(t('cal.none', { log, prefix }));
   if ((from.source === 'typed' || from.source === 'params') && from.log && from.log !== log) parts.push(t('cal.other_log', { other: from.log, log }));
@@ -118,6 +134,7 @@ async function inspect(slot) {
     const info = await state.engine.call('inspect', { slot }, { tag });
     if (gen !== state.gen[tag]) return;
     state.files[slot].info = info;
+    if (slot !== 'att') calFromLog(slot, info);
     renderFile(slot);
   } catch (e) {
     if (gen !== state.gen[tag] || e.code === 'cancelled') return;

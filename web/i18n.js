@@ -58,6 +58,10 @@ export const dict = {
     en: '{log} was captured from {stream}, which PX4 had already calibrated: these must be the {prefix}* values the board used.',
     zh: '{log} 采集自 {stream}，PX4 已对其做过标定：这些必须是飞控当时使用的 {prefix}* 参数值。',
   },
+  'cal.from_log': {
+    en: 'Values from {log} itself: PX4 calibrated its {topic} with these {prefix}*, and the fit undoes them (PX4\'s exact inverse). Change them only if the board used others.',
+    zh: '数值来自 {log} 本身：PX4 用这些 {prefix}* 参数标定了其中的 {topic}，拟合前按 PX4 的精确逆运算撤销它们。只有飞控用了别的参数时才需修改。',
+  },
   'cal.none': {
     en: 'No {prefix}* values are known for {log}: the fit assumes PX4 applied none (OFF 0, SCALE 1). Enter the board\'s values, or load its .params file.',
     zh: '{log} 没有已知的 {prefix}* 参数：拟合按 PX4 未做标定处理（OFF 为 0，SCALE 为 1）。请填入飞控上的参数值，或载入其 .params 文件。',

@@ -38,7 +38,7 @@ export const state = {
   fitBox: {}, // experiment → the message box its last fit error went to
   warnings: { acc: [], mag: [], att: [] },
   // Where each sensor's CAL_* values came from: {source: 'none' | 'sample' | 'typed' |
-  // 'params' | 'board', file (the sample or .params file), log (the log they were set for),
+  // 'params' | 'board' | 'log' (a flight log's own, PX4 having calibrated its topic), file (the sample or .params file), log (the log they were set for),
   // stream (a live capture's IMU stream, when PX4 had calibrated it)}.
   calFrom: { acc: { source: 'none' }, mag: { source: 'none' } },
   /**

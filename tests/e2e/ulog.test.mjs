@@ -78,6 +78,11 @@ labTest("a ULog with only sensor_combined: PX4's calibration undone with the log
   await drop(page, 'acc', calibrated);
   assert.match(await text(page, '#hdr-acc [data-q="ulog_topic"]'), /^read sensor_combined instance 0 .*calibrated by PX4/, 'the topic row');
   assert.ok((await warnings(page, 'acc')).some((w) => /CAL_ACC0_\* \(XOFF=0\.12, XSCALE=1\.004/.test(w)), 'the panel says which calibration is undone');
+  // The fields hold the log's own values, marked as the log's, and nothing says none are known.
+  assert.equal(await page.$eval('[name="CAL_ACC0_XOFF"]', (e) => e.value), '0.12', "CAL_ACC0_XOFF is the log's");
+  assert.equal(await page.$eval('[name="CAL_ACC0_ZSCALE"]', (e) => e.value), '0.991', "CAL_ACC0_ZSCALE is the log's");
+  assert.equal(await page.$eval('#cal-from-acc', (e) => e.dataset.source), 'log');
+  assert.match(await text(page, '#cal-from-acc'), /^Values from calibrated-only\.ulg itself: PX4 calibrated its sensor_combined/);
   const fit = calibJson(['fit', 'acc', calibrated]);
   assert.equal(fit.warnings[1].code, 'ulog.calibration');
   await sameAsCalib(page, 'acc', fit);

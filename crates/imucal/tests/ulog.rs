@@ -290,6 +290,12 @@ fn the_sensor_topics_come_with_their_instances_and_calibration() {
     let (kept, notes) = given.clone().with_file(&combined).expect("kept");
     assert_eq!((kept.cal, kept.undo), (given.cal, Undo::Course));
     assert!(notes.iter().all(|n| n.code != "ulog.calibration"));
+    // The log's own values given back (the page fills its fields with them): the log's undo.
+    let mut same = Request::default();
+    same.cal.acc = request.cal.acc;
+    let (as_log, notes) = same.with_file(&combined).expect("the log's");
+    assert_eq!((as_log.cal, as_log.undo), (request.cal, Undo::Px4));
+    assert!(notes.iter().any(|n| n.code == "ulog.calibration"));
     // vehicle_magnetometer's device id is CAL_MAG1_ID's: CAL_MAG1_* become the undo's CAL_MAG0_*.
     let choice =
         TopicChoice { sensor: Sensor::Mag, topic: Some("vehicle_magnetometer".into()), instance: None };

@@ -145,8 +145,9 @@ impl Request {
     /// The request for a loaded file, and the file's notes for the fit's warnings. A ULog
     /// gives its notes (the topic read, then what the reader noticed); a calibrated ULog
     /// topic also gives its own calibration ([`TopicRead::calibration`], `CAL_ACC0_*` or
-    /// `CAL_MAG0_*`) to undo, unless the request already holds that sensor's calibration
-    /// (other than the identity: what the page's fields hold for a new log). PX4 applied that
+    /// `CAL_MAG0_*`) to undo, unless the request already holds another calibration of that
+    /// sensor (not the identity, which the page's fields hold for a new log, nor the log's own
+    /// values, which the page fills in from the inspection and marks as the log's). PX4 applied that
     /// calibration itself, so it is undone by PX4's exact inverse ([`Undo::Px4`]), whatever
     /// the request's convention. Any other file: the request as it is, no notes.
     ///
@@ -157,14 +158,15 @@ impl Request {
         };
         let mut notes = vec![read.note.clone()];
         let mag = read.sensor == Sensor::Mag;
+        let calibrated = read.calibrated && !read.calibration.is_empty();
+        let log = calibrated.then(|| Calibration::from_params(&read.calibration)).transpose()?;
         let given = if mag {
-            self.cal.mag.is_some_and(|c| !c.is_identity())
+            self.cal.mag.is_some_and(|c| !c.is_identity() && Some(c) != log.and_then(|l| l.mag))
         } else {
-            self.cal.acc.is_some_and(|c| !c.is_identity())
+            self.cal.acc.is_some_and(|c| !c.is_identity() && Some(c) != log.and_then(|l| l.acc))
         };
-        let undone = read.calibrated && !read.calibration.is_empty() && !given;
-        if undone {
-            let log = Calibration::from_params(&read.calibration)?;
+        let undone = log.is_some() && !given;
+        if let Some(log) = log.filter(|_| undone) {
             if mag {
                 self.cal.mag = log.mag;
             } else {
