@@ -36,7 +36,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ARG = next((a for a in sys.argv[1:] if not a.startswith("-")), None)
 ROOT = ARG or os.path.join(HERE, "..", "crates", "imucal", "src")
 WEB_ROOT = ARG or os.path.join(HERE, "..", "web")
-ORDER = ["lang", "par", "samples", "mavlink", "io", "capture", "fit", "px4", "ardupilot", "attitude", "noise", "simulate", "experiment", "exercise"]
+ORDER = ["lang", "par", "samples", "mavlink", "io", "capture", "fit", "px4", "ardupilot", "attitude", "noise", "inflight", "simulate", "experiment", "exercise"]
 SHARED = {"lang", "par", "samples"}
 
 

@@ -68,6 +68,20 @@ pub enum Command {
     /// The noise of a still recording: each axis's overlapping Allan deviation and the white
     /// noise, bias instability and random walk fitted to it.
     Allan(AllanArgs),
+    /// The Earth's field a magnetometer should read at a place and date (NOAA's World
+    /// Magnetic Model): north, east and down components, intensity, declination, inclination.
+    Field {
+        /// WGS 84 latitude and longitude in degrees (north and east positive), and optionally
+        /// the height above the ellipsoid in metres: LAT,LON[,HEIGHT].
+        #[arg(long, value_parser = location, allow_hyphen_values = true)]
+        location: [f64; 3],
+        /// The UTC date, YYYY-MM-DD.
+        #[arg(long, value_parser = date)]
+        date: (u16, u8, u8),
+        /// One JSON object instead of lines.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run the capture state machine over a MAVLink recording (.tlog or raw bytes); `gyro`
     /// writes the recorded session as the table `fit gyro` reads.
     Capture {
@@ -390,6 +404,23 @@ fn triple(s: &str) -> Result<[f64; 3], String> {
         p.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| format!("{p:?} is not a finite number"))
     };
     Ok([num(x)?, num(y)?, num(z)?])
+}
+
+/// `LAT,LON` or `LAT,LON,HEIGHT` (height 0 when absent).
+fn location(s: &str) -> Result<[f64; 3], String> {
+    match s.split(',').count() {
+        2 => triple(&format!("{s},0")),
+        3 => triple(s),
+        _ => Err(format!("expected LAT,LON or LAT,LON,HEIGHT, got {s:?}")),
+    }
+}
+
+/// `YYYY-MM-DD`, checked as a calendar date by the model.
+fn date(s: &str) -> Result<(u16, u8, u8), String> {
+    let parts: Vec<&str> = s.trim().split('-').collect();
+    let bad = || format!("expected a date YYYY-MM-DD, got {s:?}");
+    let [y, m, d] = parts.as_slice() else { return Err(bad()) };
+    Ok((y.parse().map_err(|_| bad())?, m.parse().map_err(|_| bad())?, d.parse().map_err(|_| bad())?))
 }
 
 /// `A-B` (1-based, three fields: `1-3`, `4-6`) or just `A`, as the 0-based first field.

@@ -132,10 +132,35 @@ fn run(command: Command) -> Result<(), Failure> {
         Command::Exercise { command } => exercise::run(command),
         Command::Params { recording } => params(&recording),
         Command::Allan(args) => imu::allan(&args),
+        Command::Field { location, date, json: as_json } => field(location, date, as_json),
         Command::Capture { sensor, recording, out, json: as_json } => {
             capture(sensor, &recording, &out, as_json)
         }
     }
+}
+
+/// `calib field`: the World Magnetic Model's field at a place and date.
+fn field(
+    [lat, lon, height]: [f64; 3],
+    (year, month, day): (u16, u8, u8),
+    as_json: bool,
+) -> Result<(), Failure> {
+    let place =
+        imucal::inflight::Place { latitude_deg: lat, longitude_deg: lon, height_m: height, year, month, day };
+    let f = imucal::inflight::earth_field(&place).map_err(|e| Failure(Note::of(&e)))?;
+    if as_json {
+        return json(&f);
+    }
+    let [n, e, d] = f.ned_gauss;
+    outln!("WMM at {lat}°, {lon}°, {height} m on {year}-{month:02}-{day:02}:");
+    outln!("  north {n:.5} gauss, east {e:.5} gauss, down {d:.5} gauss");
+    outln!(
+        "  intensity {:.5} ± {:.5} gauss (1σ, NOAA's error model)",
+        f.intensity_gauss,
+        f.intensity_sigma_gauss
+    );
+    outln!("  declination {:.2}°, inclination {:.2}°", f.declination_deg, f.inclination_deg);
+    Ok(())
 }
 
 /// Says the reader's warnings on stderr.

@@ -159,3 +159,24 @@ fn a_reader_that_stops_early_ends_calib_quietly() {
     assert!(out.status.success(), "status {:?}, stderr: {stderr}", out.status);
     assert!(stderr.is_empty(), "stderr: {stderr}");
 }
+
+#[test]
+fn field_gives_the_world_magnetic_model_and_says_why_it_cannot() {
+    // NOAA's WMM2025 test value: 2025.0, 65 km, 43° N 93° E: X 24299.85, Y 210.52, Z 50037.92 nT.
+    let f = json_of(&calib(&["field", "--location", "43,93,65000", "--date", "2025-01-01", "--json"]));
+    let ned = nums(&f["ned_gauss"]);
+    for (got, nt) in ned.iter().zip([24299.852822, 210.517066, 50037.923998]) {
+        assert!((got * 1e5 - nt).abs() < 0.5, "{} nT against {nt}", got * 1e5);
+    }
+    let text = calib(&["field", "--location", "30.5,114.4", "--date", "2026-12-24"]);
+    assert!(
+        String::from_utf8_lossy(&text.stdout).contains("inclination 47."),
+        "{}",
+        String::from_utf8_lossy(&text.stdout)
+    );
+    let late = calib(&["field", "--location", "30.5,114.4", "--date", "2035-01-01"]);
+    assert_eq!(late.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&late.stderr).contains("covers 2020 to 2029, not 2035"));
+    let bad = calib(&["field", "--location", "30.5,114.4", "--date", "2026-02-30"]);
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("2026-02-30 is not a date"));
+}

@@ -28,6 +28,7 @@
 //! | [`capture`] | feature points (logged, detected), the acc and mag capture machines, the live session, the stream choice, the `.bin` writer |
 //! | [`fit`] | `model`, `lm`, `ellipsoid` (the closed-form start), the report, identifiability, coverage, verdict, the fit |
 //! | [`px4`], [`attitude`], [`noise`] | PX4's calibration (undo, export); pitch and roll under a fitted model; the Allan deviation and the noise figures of a still recording |
+//! | `inflight` | the compass from a flight log (with `logs`): the Earth's field at the log's place and date |
 //! | [`simulate`] | synthetic logs and sessions with a known truth, and the one seeded [`Rng`](simulate::Rng) |
 //! | [`experiment`] | the course's experiments and their checks: bytes in, plain data out |
 //! | [`exercise`] | exercises for a course website: the task, each student's data, the answers checked |
@@ -56,6 +57,8 @@ pub mod fit;
 
 pub mod ardupilot;
 pub mod attitude;
+#[cfg(feature = "logs")]
+pub mod inflight;
 pub mod noise;
 pub mod px4;
 
