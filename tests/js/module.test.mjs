@@ -140,9 +140,12 @@ function outcome(o, what, { target, n, mag }) {
   assert.equal(o.indices.length, n);
   assert.ok(o.indices.every((i, k) => k === 0 || i > o.indices[k - 1]), `${what}.indices rise`);
   o.warnings.forEach((w, i) => note(w, `${what}.warnings[${i}]`));
-  assert.ok(o.px4_params.length >= 6);
   if (o.px4_unwritable !== null) note(o.px4_unwritable, `${what}.px4_unwritable`);
-  if (o.report.verdict.level === 'fail') assert.ok(o.px4_unwritable !== null, `${what}: a failing fit is never writable`);
+  if (o.report.verdict.level === 'fail') {
+    // A failing fit offers no values at all, and says why instead.
+    assert.equal(o.px4_unwritable?.code, 'board.verdict_fail', `${what}: a failing fit is never writable`);
+    assert.equal(o.px4_params.length, 0, `${what}: a failing fit offers no PX4 values`);
+  } else assert.ok(o.px4_params.length >= 6, `${what}: PX4's values`);
   const prefix = mag ? 'CAL_MAG0_' : 'CAL_ACC0_';
   for (const [name, v] of o.px4_params) {
     assert.ok(name.startsWith(prefix), name);
@@ -382,7 +385,7 @@ test('simulate, readParams and LiveCapture', { skip: !built && 'web/pkg is not b
   assert.equal(new TextDecoder().decode(log.subarray(0, 8)), 'MWLOGV01');
   // The board's unset clock, as `calib capture` writes it (never 0).
   assert.equal(new DataView(log.buffer, log.byteOffset).getUint32(8, true), 946699690);
-  const unknown = throws(() => new LiveCapture('gyro'), 'LiveCapture of an unknown sensor');
+  const unknown = throws(() => new LiveCapture('baro'), 'LiveCapture of an unknown sensor');
   assert.equal(unknown.code, 'live.unknown_sensor');
   assert.match(unknown.zh, /未知的传感器/);
 
