@@ -36,12 +36,23 @@ labTest('live capture, gyroscope mode: hold, turn, hold; each turn is counted an
     }, half);
     await page.click('#live-connect');
     await page.waitForFunction(() => /disconnected|断开/.test(document.getElementById('live-msg').textContent), null, { timeout: 60000 });
-    await page.waitForFunction(() => Number(document.getElementById('live-count').dataset.n) > 0, null, { timeout: 5000 });
-    const n = Number(await page.$eval('#live-count', (o) => o.dataset.n));
+    // The message is set as the cable goes, the panel on the view's next tick: wait until
+    // the count shows the turns the message says were kept, then read all three at once.
+    await page.waitForFunction(() => {
+      const kept = /its (\d+) turns are kept/.exec(document.getElementById('live-msg').textContent);
+      return kept !== null && document.getElementById('live-count').dataset.n === kept[1];
+    }, null, { timeout: 15000 });
+    const seen = await page.evaluate(() => ({
+      n: Number(document.getElementById('live-count').dataset.n),
+      count: document.getElementById('live-count').textContent.trim(),
+      lit: document.querySelectorAll('#live-turns li.turn.lit').length,
+      msg: document.getElementById('live-msg').textContent,
+    }));
+    const n = seen.n;
     assert.ok(n >= 2 && n < 12, `some turns before the cable was pulled: ${n}`);
-    assert.match(await text(page, '#live-count'), new RegExp(`^${n} of 12 turns$`));
-    assert.equal((await page.$$('#live-turns li.turn.lit')).length, n, 'one tile lit per turn recorded');
-    assert.match(await text(page, "#live-msg"), new RegExp(`its ${n} turns are kept`), "the loss says what was kept");
+    assert.match(seen.count, new RegExp(`^${n} of 12 turns$`));
+    assert.equal(seen.lit, n, 'one tile lit per turn recorded');
+    assert.match(seen.msg, new RegExp(`its ${n} turns are kept`), 'the loss says what was kept');
 
     // Plugged in again: the stream goes on, and the session ends with its twelfth turn.
     await page.evaluate((from) => {
