@@ -6,8 +6,9 @@ import { after, before } from 'node:test';
 import {
   MAG_CAL, MAG_CAL_ARGS, assert, calibJson, calibRun, course, courseDataTest, coursePath, draws, dropFile, en, firstSentence, fitCount,
   haveCourse, idle, kb, labTest, near, newSample, notBlank, num, openLab, pageChecksTest, pixels, printed, redrawn, screenshot, setFile, text, waitFit,
-  COURSE_FILES, needs, labModule,
+  COURSE_FILES, needs, labModule, repo,
 } from './helpers.mjs';
+import { readFileSync as readFixture } from 'node:fs';
 
 let lab;
 before(async () => {
@@ -136,3 +137,18 @@ labTest("a new log after the sample puts the sample's CAL_MAG0_* back to the ide
 });
 
 pageChecksTest();
+
+labTest("a flight's one cap of the sphere: LM stops early, the page says why, as calib does", async () => {
+  const { page } = lab;
+  const cap = `${repo}/crates/imucal/tests/fixtures/flight-mag-cap.txt`;
+  await page.click('#tab-mag');
+  await idle(page);
+  const since = await fitCount(page, 'mag');
+  await setFile(page, '#file-mag', 'flight-mag-cap.txt', readFixture(cap));
+  await waitFit(page, 'mag', 'flight-mag-cap.txt', { since });
+  const fit = calibJson(['fit', 'mag', cap]);
+  assert.equal(fit.report.termination, 'undetermined');
+  assert.equal(await text(page, '#res-mag [data-q="termination"]'), 'stopped early: the points leave parameters undetermined');
+  assert.equal(await text(page, '#res-mag [data-q="iterations"]'), String(fit.report.iterations), 'the iterations calib reports');
+  assert.match(await text(page, '#res-mag .verdict'), /do not use/);
+});
