@@ -4,7 +4,16 @@
 //! - `wmm.rs`: the Earth's field at a place and date ([`earth_field`]), NOAA's World
 //!   Magnetic Model (WMM2025, and WMM2020 before 2025) through the `world_magnetic_model`
 //!   crate, in gauss, north-east-down, with the model's own uncertainty.
+//! - `rotation.rs`: the mounting rotations of PX4 and ArduPilot ([`Mounting`]).
+//! - `aligned.rs`: each sample beside the expected field, the attitude coverage's weights
+//!   ([`align`]).
+//! - `vector.rs`: the vector fit's model, cost and stages ([`vector::fit`]).
 
+mod aligned;
+mod rotation;
+pub mod vector;
 mod wmm;
 
+pub use aligned::{align, angle_difference, coverage_weights, magnetic_heading, Aligned};
+pub use rotation::Mounting;
 pub use wmm::{earth_field, EarthField, Place, WmmError};

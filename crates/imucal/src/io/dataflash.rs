@@ -364,7 +364,11 @@ pub fn sensor_samples(
 /// The `base` messages (`IMU`, `MAG`) that hold `first_label`, each with its instance.
 /// Newer logs give the instance in an `I` column of `IMU`/`MAG`; older ones log `IMU2`,
 /// `IMU3` (`MAG2`, `MAG3`) for the others. With an `I` column, only that message is read.
-fn sensor_rows<'l>(log: &'l DataFlash<'_>, base: &str, first_label: &str) -> Vec<(u8, &'l Format, &'l [u8])> {
+pub(crate) fn sensor_rows<'l>(
+    log: &'l DataFlash<'_>,
+    base: &str,
+    first_label: &str,
+) -> Vec<(u8, &'l Format, &'l [u8])> {
     let with_column =
         log.formats.iter().flatten().any(|f| f.name == base && f.labels.iter().any(|l| l == "I"));
     let mut rows: Vec<(u8, &Format, &[u8])> = Vec::new();

@@ -9,6 +9,8 @@
 //!   [`crate::mavlink`];
 //! - [`ulog`]: PX4's ULog (`.ulg`): its messages, and the sensor topics the lab fits;
 //! - [`dataflash`]: ArduPilot's DataFlash `.bin` (`IMU`, `MAG`, `PARM`);
+//! - [`flight`]: a flight log's attitude, GPS fixes, current and throttle, beside its
+//!   magnetometer (for the compass calibrated in flight);
 //! - [`input`]: which of the log formats some bytes are, and loading them;
 //! - [`roles`]: what each field of the samples is (accelerometer, gyroscope, time, logged
 //!   points, …), read from its statistics.
@@ -18,6 +20,7 @@
 
 pub mod csv;
 pub mod dataflash;
+pub mod flight;
 pub mod input;
 pub mod matfile;
 pub mod mwlog;
