@@ -358,6 +358,22 @@ fn search(autopilot: Autopilot, moments: &Moments, configured: Mounting) -> (Ori
     (search, used)
 }
 
+/// What the mounting search says when its best is not the configured rotation.
+fn orientation_note(orientation: &OrientationSearch, configured: u8, internal: bool) -> Option<Note> {
+    if orientation.best == configured {
+        return None;
+    }
+    let (configured, best, ratio) =
+        (orientation.configured_name.clone(), orientation.best_name.clone(), orientation.ratio);
+    Some(if internal && orientation.confident {
+        Note::of(&FlightNote::InternalRotation { best })
+    } else if orientation.used == orientation.best {
+        Note::of(&FlightNote::OrientationWrong { configured, best, ratio })
+    } else {
+        Note::of(&FlightNote::OrientationKept { configured, best, ratio })
+    })
+}
+
 /// The variants fitted, in the order the proposal reads them (fewest parameters first).
 fn variants(interference: bool) -> Vec<Variant> {
     let mut v: Vec<Variant> =
@@ -508,6 +524,29 @@ fn board_params(
     (px4, ap)
 }
 
+/// What the alignment left out, and which interference series is fitted.
+fn alignment_notes(
+    aligned: &Aligned,
+    unit: Option<&str>,
+    options: &FlightOptions,
+    source: &str,
+) -> Vec<Note> {
+    let mut notes = Vec::new();
+    if aligned.without_attitude + aligned.without_interference + aligned.not_finite > 0 {
+        notes.push(Note::of(&FlightNote::LeftOut {
+            without_attitude: aligned.without_attitude,
+            without_interference: aligned.without_interference,
+            not_finite: aligned.not_finite,
+        }));
+    }
+    match unit {
+        None if !options.no_interference => notes.push(Note::of(&FlightNote::NoInterference)),
+        Some("throttle") => notes.push(Note::of(&FlightNote::Throttle { source: source.to_string() })),
+        _ => {}
+    }
+    notes
+}
+
 /// Calibrates the flight's compass against the World Magnetic Model ([module docs](self)).
 pub fn calibrate_flight(
     series: &FlightSeries,
@@ -539,18 +578,7 @@ pub fn calibrate_flight(
             minimum: MIN_SAMPLES,
         });
     }
-    if aligned.without_attitude + aligned.without_interference + aligned.not_finite > 0 {
-        notes.push(Note::of(&FlightNote::LeftOut {
-            without_attitude: aligned.without_attitude,
-            without_interference: aligned.without_interference,
-            not_finite: aligned.not_finite,
-        }));
-    }
-    match unit {
-        None if !options.no_interference => notes.push(Note::of(&FlightNote::NoInterference)),
-        Some("throttle") => notes.push(Note::of(&FlightNote::Throttle { source: u_series.source.clone() })),
-        _ => {}
-    }
+    notes.extend(alignment_notes(&aligned, unit, options, &u_series.source));
     let moments = Moments::gather(&aligned.raw, &aligned.expected, &aligned.interference, &aligned.weight);
     let (mut orientation, mut mounting) = search(series.autopilot, &moments, configured);
     if options.keep_orientation || (internal && orientation.used != configured.id) {
@@ -558,17 +586,7 @@ pub fn calibrate_flight(
         orientation.used = configured.id;
         orientation.used_name = orientation.configured_name.clone();
     }
-    if orientation.best != configured.id {
-        let (configured_name, best, ratio) =
-            (orientation.configured_name.clone(), orientation.best_name.clone(), orientation.ratio);
-        notes.push(if internal && orientation.confident {
-            Note::of(&FlightNote::InternalRotation { best })
-        } else if orientation.used == orientation.best {
-            Note::of(&FlightNote::OrientationWrong { configured: configured_name, best, ratio })
-        } else {
-            Note::of(&FlightNote::OrientationKept { configured: configured_name, best, ratio })
-        });
-    }
+    notes.extend(orientation_note(&orientation, configured.id, internal));
     let sensor_moments = moments.in_sensor_frame(&mounting.matrix());
     let fits = fit_all(&sensor_moments, unit.is_some());
     let data = FlightData {
@@ -579,31 +597,7 @@ pub fn calibrate_flight(
     };
     let proposed = propose(&fits);
     let shown = proposed.unwrap_or(0);
-    let (rms_before, incl_before, heading_before) = errors(&data, &field, &before(&data));
-    let (rms_after, incl_after, heading_after) = errors(&data, &field, &calibrated(&data, &fits[shown]));
-    let scale_fit = fits.iter().find(|f| f.variant == Variant { stage: Stage::Scale, interference: false });
-    let field_ratio = scale_fit.map_or(f64::NAN, |f| 1.0 / f.params[3]);
-    let interference_correlation = (!data.aligned.interference.is_empty()).then(|| {
-        let offsets = &fits[0];
-        let h = calibrated(&data, offsets);
-        (0..3)
-            .map(|i| {
-                let error: Vec<f64> = (0..h.len()).map(|k| h[k][i] - data.aligned.expected[k][i]).collect();
-                correlation(&error, &data.aligned.interference).abs()
-            })
-            .fold(0.0, f64::max)
-    });
-    let checks = FlightChecks {
-        field_ratio,
-        inclination_error_before_deg: incl_before,
-        inclination_error_after_deg: incl_after,
-        heading_rms_before_deg: heading_before,
-        heading_rms_after_deg: heading_after,
-        coverage: data.aligned.coverage,
-        interference_correlation,
-        rms_before_gauss: rms_before,
-        rms_after_gauss: rms_after,
-    };
+    let checks = checks(&data, &field, &fits, shown);
     let verdict = verdict(&checks, &fits, proposed, field.intensity_gauss);
     let (px4_params, ardupilot_params, withheld) = if verdict.level == Level::Fail {
         (Vec::new(), Vec::new(), Some(verdict.reason.clone()))
@@ -612,10 +606,7 @@ pub fn calibrate_flight(
         (p, a, None)
     };
     let calibration = FlightCalibration {
-        autopilot: match series.autopilot {
-            Autopilot::Px4 => "px4".into(),
-            Autopilot::ArduPilot => "ardupilot".into(),
-        },
+        autopilot: if series.autopilot == Autopilot::Px4 { "px4" } else { "ardupilot" }.into(),
         topic: series.mag.topic.clone(),
         instance: series.mag.instance,
         attitude_source: series.attitude_source.clone(),
@@ -637,6 +628,35 @@ pub fn calibrate_flight(
         withheld,
     };
     Ok((calibration, data))
+}
+
+/// The verdict's numbers for the fit `shown` ([module docs](self), step 5).
+fn checks(data: &FlightData, field: &EarthField, fits: &[VectorFit], shown: usize) -> FlightChecks {
+    let (rms_before, incl_before, heading_before) = errors(data, field, &before(data));
+    let (rms_after, incl_after, heading_after) = errors(data, field, &calibrated(data, &fits[shown]));
+    let scale_fit = fits.iter().find(|f| f.variant == Variant { stage: Stage::Scale, interference: false });
+    let field_ratio = scale_fit.map_or(f64::NAN, |f| 1.0 / f.params[3]);
+    let interference_correlation = (!data.aligned.interference.is_empty()).then(|| {
+        let offsets = &fits[0];
+        let h = calibrated(data, offsets);
+        (0..3)
+            .map(|i| {
+                let error: Vec<f64> = (0..h.len()).map(|k| h[k][i] - data.aligned.expected[k][i]).collect();
+                correlation(&error, &data.aligned.interference).abs()
+            })
+            .fold(0.0, f64::max)
+    });
+    FlightChecks {
+        field_ratio,
+        inclination_error_before_deg: incl_before,
+        inclination_error_after_deg: incl_after,
+        heading_rms_before_deg: heading_before,
+        heading_rms_after_deg: heading_after,
+        coverage: data.aligned.coverage,
+        interference_correlation,
+        rms_before_gauss: rms_before,
+        rms_after_gauss: rms_after,
+    }
 }
 
 /// Pass, warn or fail, the first reason that applies.
