@@ -35,6 +35,10 @@ use crate::io::flight::{Autopilot, FlightSeries, Series};
 use crate::lang::Note;
 use crate::px4::MagCal;
 
+/// Below this coverage (4 of the 80 bins) the flight shows the sensor too few directions to
+/// tell its offsets from the field: a log recorded on the ground.
+pub const MIN_COVERAGE: f64 = 0.05;
+
 /// Fewer samples with attitude than this cannot carry the 12 parameters of the largest fit.
 pub const MIN_SAMPLES: usize = 50;
 
@@ -93,6 +97,9 @@ crate::messages! {
         PoorFit { rms_percent: f64 } => "flight.poor_fit",
             en: "the calibrated field still differs from the model's by {rms_percent:.1}% RMS: the attitude, the place, or a disturbance does not match",
             zh: "校准后的磁场与模型仍相差 {rms_percent:.1}%（均方根）：姿态、地点或干扰与之不符";
+        NoCoverage { percent: f64 } => "flight.no_coverage",
+            en: "the flight covers only {percent:.0}% of the attitudes (5% at least, 30% or more is good): the vehicle hardly turned, so the offsets cannot be told from the field; fly turns, climbs and banks, or calibrate on the ground",
+            zh: "飞行只覆盖了 {percent:.0}% 的姿态（至少 5%，30% 以上为好）：飞行器几乎没有转动，无法区分偏置与地磁场；请飞转弯、爬升和倾斜，或在地面校准";
         LowCoverage { percent: f64 } => "flight.low_coverage",
             en: "the flight covers {percent:.0}% of the attitudes (30% or more is good): the scales and soft iron are weakly determined",
             zh: "飞行只覆盖了 {percent:.0}% 的姿态（30% 以上为好）：比例因子和软磁参数的约束较弱";
@@ -141,8 +148,9 @@ pub struct OrientationSearch {
 /// The checks of the verdict, with their numbers.
 #[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct FlightChecks {
-    /// The measured field's strength over WMM's (the one-scale fit's `1/k`).
-    pub field_ratio: f64,
+    /// The measured field's strength over WMM's (the one-scale fit's `1/k`), when that fit
+    /// determines it.
+    pub field_ratio: Option<f64>,
     /// The calibrated field's mean inclination minus WMM's (degrees), before and after.
     pub inclination_error_before_deg: f64,
     pub inclination_error_after_deg: f64,
@@ -389,9 +397,11 @@ fn variants(interference: bool) -> Vec<Variant> {
 fn fit_all(moments: &Moments, interference: bool) -> Vec<VectorFit> {
     let mut fits: Vec<VectorFit> = Vec::new();
     for variant in variants(interference) {
-        let previous = fits.iter().rev().find(|f| {
-            (f.variant.interference <= variant.interference) && f.variant.params() < variant.params()
-        });
+        // The best fit nested in this one: its optimum is a point of this one's space.
+        let previous = fits
+            .iter()
+            .filter(|f| f.variant.interference <= variant.interference && f.variant.stage <= variant.stage)
+            .min_by(|a, b| a.rms_gauss.total_cmp(&b.rms_gauss));
         let start = previous.map(|f| vector::start_from(f, variant));
         fits.push(vector::fit(moments, variant, start.as_deref()));
     }
@@ -635,7 +645,7 @@ fn checks(data: &FlightData, field: &EarthField, fits: &[VectorFit], shown: usiz
     let (rms_before, incl_before, heading_before) = errors(data, field, &before(data));
     let (rms_after, incl_after, heading_after) = errors(data, field, &calibrated(data, &fits[shown]));
     let scale_fit = fits.iter().find(|f| f.variant == Variant { stage: Stage::Scale, interference: false });
-    let field_ratio = scale_fit.map_or(f64::NAN, |f| 1.0 / f.params[3]);
+    let field_ratio = scale_fit.filter(|f| f.undetermined.is_empty()).map(|f| 1.0 / f.params[3]);
     let interference_correlation = (!data.aligned.interference.is_empty()).then(|| {
         let offsets = &fits[0];
         let h = calibrated(data, offsets);
@@ -669,8 +679,11 @@ fn verdict(checks: &FlightChecks, fits: &[VectorFit], proposed: Option<usize>, i
         names.dedup();
         return fail(FlightNote::Undetermined { parameters: names.join(", ") });
     }
-    if !(1.0 / 1.5..=1.5).contains(&checks.field_ratio) {
-        return fail(FlightNote::FieldStrength { ratio: checks.field_ratio });
+    if checks.coverage < MIN_COVERAGE {
+        return fail(FlightNote::NoCoverage { percent: 100.0 * checks.coverage });
+    }
+    if let Some(ratio) = checks.field_ratio.filter(|r| !(1.0 / 1.5..=1.5).contains(r)) {
+        return fail(FlightNote::FieldStrength { ratio });
     }
     let rms_percent = 100.0 * checks.rms_after_gauss / intensity;
     if rms_percent > 15.0 {
@@ -812,7 +825,7 @@ mod tests {
         assert!((Vector3::from(f.interference) - t.c).norm() < 1e-8);
         assert_eq!(cal.verdict.level, Level::Pass, "{:?}", cal.verdict);
         assert!(cal.checks.heading_rms_after_deg < 0.01 && cal.checks.heading_rms_before_deg > 30.0);
-        assert!((cal.checks.field_ratio - 1.0).abs() < 0.1);
+        assert!((cal.checks.field_ratio.unwrap() - 1.0).abs() < 0.1);
         assert!(cal.checks.interference_correlation.unwrap() > 0.3);
         assert_eq!(cal.fits.len(), 8);
     }

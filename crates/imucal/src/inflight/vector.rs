@@ -66,7 +66,7 @@ impl Moments {
 }
 
 /// How much of `M` is fitted ([module docs](self)).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Stage {
     Offsets,
@@ -235,6 +235,11 @@ impl LeastSquares for VectorProblem<'_> {
 /// parameters undetermined (the norm fit's threshold).
 const NULL_THRESHOLD: f64 = 1e-10;
 
+/// σ beyond which a parameter counts as undetermined: a flight that shows the sensor one
+/// direction gives an answer for every parameter, but one that moves by more than the
+/// parameter itself. Offsets (gauss), the matrix's entries, the interference per unit.
+const WEAK_SIGMA: [f64; 3] = [0.05, 0.05, 0.005];
+
 /// The parameters loading on the null directions of the unit-diagonal `JᵀJ`.
 fn undetermined(normal: &Normal) -> Vec<usize> {
     let n = normal.jtj.nrows();
@@ -263,13 +268,14 @@ pub struct VectorFit {
     pub variant: Variant,
     pub param_names: Vec<String>,
     pub params: Vec<f64>,
-    /// 1σ of each parameter (`None`: undetermined).
+    /// 1σ of each parameter (`None`: a null direction of `JᵀJ`).
     pub sigma: Vec<Option<f64>>,
     /// Weighted RMS of `‖h − e‖` (gauss) over the samples.
     pub rms_gauss: f64,
     pub iterations: usize,
     pub termination: Termination,
-    /// The parameters the data cannot determine, by name.
+    /// The parameters the data cannot determine (a null direction, or σ above the limit), by
+    /// name.
     pub undetermined: Vec<String>,
     /// The offsets `b`, the matrix `M` (rows) and the interference `c`, from `params`.
     pub offsets: [f64; 3],
@@ -300,15 +306,23 @@ pub fn fit(moments: &Moments, variant: Variant, start: Option<&[f64]>) -> Vector
     };
     let weight_sum = moments.y[(3, 3)].max(f64::MIN_POSITIVE);
     let rms_gauss = (normal.cost / weight_sum).sqrt();
-    let lost = undetermined(&normal);
+    let mut lost = undetermined(&normal);
     let dof = (3 * moments.samples).saturating_sub(params.len()).max(1) as f64;
     let covariance = normal.jtj.clone().cholesky().map(|c| c.inverse() * (normal.cost / dof));
-    let sigma = (0..params.len())
+    let sigma: Vec<Option<f64>> = (0..params.len())
         .map(|j| {
             let v = covariance.as_ref()?[(j, j)];
             (!lost.contains(&j) && v >= 0.0 && v.is_finite()).then(|| v.sqrt())
         })
         .collect();
+    let matrix_params = 3 + variant.stage.matrix_names().len();
+    for (j, s) in sigma.iter().enumerate() {
+        let limit = WEAK_SIGMA[usize::from(j >= 3) + usize::from(j >= matrix_params)];
+        if s.is_some_and(|s| s > limit) && !lost.contains(&j) {
+            lost.push(j);
+        }
+    }
+    lost.sort_unstable();
     let names = variant.param_names();
     let (b, m, c) = variant.unpack(&params);
     VectorFit {
