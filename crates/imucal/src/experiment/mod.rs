@@ -12,6 +12,8 @@
 //!   [`compare_attitude`]: the g = 9.8 and g = 1 fits applied to it, and how far apart.
 //! - [`calibrate_imu`]: the whole IMU from a recording of still poses and turns: the still
 //!   intervals, the accelerometer on them, the gyroscope between them (imu_tk's procedure).
+//! - `calibrate_flight_file` (with `logs`): the compass of a flight log calibrated against
+//!   the World Magnetic Model ([`crate::inflight`]).
 //! - [`capture_recording`]: the live capture ([`crate::capture::LiveSession`]) run over a
 //!   recorded `.tlog`, so `calib capture` and the page capture the same points.
 //!
@@ -26,7 +28,8 @@
 //! comparison and attitude), `inspect.rs`, `recording.rs` (built-in samples, MAVLink
 //! recordings, capture over one), `file.rs` (the experiments on a loaded file, with its
 //! notes), `gyro_checks.rs` (the rates' unit, saturation, turns too fast), `gyro.rs` (the whole
-//! IMU), `imu.rs` (its noise, series and built-in session for the page). Each file uses only
+//! IMU), `imu.rs` (its noise, series and built-in session for the page), `flight.rs` (the
+//! compass in flight). Each file uses only
 //! those listed before it.
 
 mod acc;
@@ -35,6 +38,8 @@ mod checks;
 mod compare;
 mod fields;
 mod file;
+#[cfg(feature = "logs")]
+mod flight;
 mod gyro;
 mod gyro_checks;
 mod imu;
@@ -48,6 +53,8 @@ pub use acc::calibrate_acc;
 pub use compare::{attitude, compare_attitude, compare_g, AttitudeComparison, AttitudeSeries, Comparison};
 pub use fields::FieldChoice;
 pub use file::{calibrate_acc_file, calibrate_mag_file, compare_g_file};
+#[cfg(feature = "logs")]
+pub use flight::{calibrate_flight_file, flight_per_point_csv, flight_series, FlightFileError};
 pub use gyro::{calibrate_imu, calibrate_imu_tables, GyroOutcome, GyroRequest};
 pub(crate) use gyro::{calibrate_imu_tables_with, Directions};
 pub use gyro_checks::ImuNote;
