@@ -233,6 +233,12 @@ pub enum FitSensor {
     /// procedure): the still intervals found, the accelerometer fitted on them, the
     /// gyroscope's T, K and b fitted to the turns.
     Gyro(GyroArgs),
+    /// The compass from a flight log (PX4 .ulg, ArduPilot DataFlash .bin) against the World
+    /// Magnetic Model: the attitude turns the Earth's field into the body frame at every
+    /// sample; the mounting rotation is searched, the offsets, scale, soft iron and the
+    /// current's interference fitted side by side. A log without attitude falls back to the
+    /// norm fit, saying why.
+    Flight(FlightArgs),
     /// The magnetometer: normalised by the mean norm, target ‖h‖ = 1.
     Mag {
         #[command(flatten)]
@@ -241,6 +247,36 @@ pub enum FitSensor {
         #[arg(long, value_parser = triple, allow_hyphen_values = true)]
         cal_odiag: Option<[f64; 3]>,
     },
+}
+
+/// `calib fit flight`'s arguments.
+#[derive(Debug, Args)]
+pub struct FlightArgs {
+    pub file: PathBuf,
+    /// Where the log was flown, when it has no GPS fix: LAT,LON[,HEIGHT] (degrees, metres).
+    #[arg(long, value_parser = location, allow_hyphen_values = true, requires = "date")]
+    pub location: Option<[f64; 3]>,
+    /// The UTC date of the flight, YYYY-MM-DD (with --location).
+    #[arg(long, value_parser = date, requires = "location")]
+    pub date: Option<(u16, u8, u8)>,
+    /// The magnetometer's instance; default: the first with data.
+    #[arg(long)]
+    pub instance: Option<u8>,
+    /// Keep the configured mounting rotation even when the data say otherwise.
+    #[arg(long)]
+    pub keep_orientation: bool,
+    /// Do not fit the current's (or throttle's) interference.
+    #[arg(long)]
+    pub no_interference: bool,
+    /// One JSON object instead of tables.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write each sample's expected and calibrated field (body frame, gauss) as CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    pub per_point: Option<PathBuf>,
+    /// Also write ArduPilot's parameters for the proposed fit (NAME,VALUE).
+    #[arg(long, value_name = "FILE.parm")]
+    pub ardupilot: Option<PathBuf>,
 }
 
 /// `calib fit gyro`'s arguments.

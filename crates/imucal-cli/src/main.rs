@@ -43,6 +43,7 @@ pub(crate) fn stdout_failed(e: std::io::Error) -> ! {
 
 mod args;
 mod exercise;
+mod flight;
 mod hint;
 mod imu;
 mod messages;
@@ -120,7 +121,7 @@ pub(crate) fn json(value: &impl serde::Serialize) -> Result<(), Failure> {
     Ok(())
 }
 
-fn run(command: Command) -> Result<(), Failure> {
+pub(crate) fn run(command: Command) -> Result<(), Failure> {
     match command {
         Command::Info { file, json: as_json, all, fields, points_fields, ulog } => {
             info(&file, as_json, all, fields, points_fields, &ulog)
@@ -476,6 +477,7 @@ fn fit(sensor: FitSensor) -> Result<(), Failure> {
     let no_progress = &mut |_: &imucal::fit::lm::Iteration| ControlFlow::Continue(());
     let (args, outcome, mag, loaded) = match sensor {
         FitSensor::Gyro(args) => return imu::fit_gyro(&args),
+        FitSensor::Flight(args) => return flight::fit_flight(&args),
         FitSensor::Acc { fit, g } => {
             let loaded = load(&fit.file, &fit.ulog, false)?;
             let req = request(&fit, g, calibration(&fit, false, None)?);
