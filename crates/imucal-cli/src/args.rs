@@ -277,6 +277,10 @@ pub struct FlightArgs {
     /// Also write ArduPilot's parameters for the proposed fit (NAME,VALUE).
     #[arg(long, value_name = "FILE.parm")]
     pub ardupilot: Option<PathBuf>,
+    /// Also write the figures as SVG into this folder: field-error.svg, heading.svg,
+    /// field-current.svg (with a current or throttle), coverage.svg.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
 }
 
 /// `calib fit gyro`'s arguments.

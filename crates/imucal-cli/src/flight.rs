@@ -10,6 +10,9 @@ use imucal::lang::Note;
 use crate::args::{Cli, FlightArgs};
 use crate::{hint, json, read, run, write, Failure};
 
+/// Samples the figures are drawn from (each figure thins them further).
+const FIGURE_POINTS: usize = 20_000;
+
 /// The fit's name as the table shows it.
 fn variant_name(f: &imucal::inflight::vector::VectorFit) -> String {
     use imucal::inflight::vector::Stage;
@@ -48,6 +51,10 @@ pub fn fit_flight(args: &FlightArgs) -> Result<(), Failure> {
         }
         Err(e) => return Err(Failure(Note::of(&e))),
     };
+    if let Some(dir) = &args.plot {
+        let figures = experiment::flight_figures(&cal, &data, FIGURE_POINTS);
+        crate::plot::write_flight(dir, &figures, &cal, crate::chinese())?;
+    }
     if let Some(path) = &args.per_point {
         write(path, experiment::flight_per_point_csv(&cal, &data).as_bytes())?;
     }

@@ -9,14 +9,16 @@
 use std::path::{Path, PathBuf};
 
 use crate::messages::CliMessage;
-use imucal::experiment::{GyroOutcome, ImuSeries, Outcome, PointSource};
+use imucal::experiment::{FlightFigures, GyroOutcome, ImuSeries, Outcome, PointSource};
+use imucal::inflight::FlightCalibration;
 use imucal::noise::ImuNoise;
 use imucal::noise::{AllanCurve, NoiseFigures};
 use imucal::Samples;
 use imucal_plot::{
-    draw_allan, draw_cloud, draw_index, draw_residuals, draw_series, draw_still_series, draw_turn_angles,
-    AllanAxis, Area, CharWidths, Cloud, CostHistory, Lang, Measured, PlotError, Residuals, Series,
-    StillSeries, TurnAngles, Unit, View,
+    draw_allan, draw_cloud, draw_field_current, draw_flight_coverage, draw_flight_series, draw_index,
+    draw_residuals, draw_series, draw_still_series, draw_turn_angles, AllanAxis, Area, CharWidths, Cloud,
+    CostHistory, FieldCurrent, FlightCoverage, FlightQuantity, FlightSeries, Lang, Measured, PlotError,
+    Residuals, Series, StillSeries, TurnAngles, Unit, View,
 };
 use plotters::drawing::IntoDrawingArea;
 use plotters_svg::SVGBackend;
@@ -154,4 +156,45 @@ fn allan_axis<'a>(curve: &'a AllanCurve, f: &NoiseFigures) -> AllanAxis<'a> {
         deviation: &curve.deviation,
         figures: [f.white, f.bias_instability, f.random_walk],
     }
+}
+
+/// Writes the in-flight calibration's figures (`calib fit flight --plot`) into `dir`,
+/// creating it: the field error and the heading error over time, the field's strength
+/// against the current (when there is one) and the attitude coverage.
+pub fn write_flight(
+    dir: &Path,
+    figures: &FlightFigures,
+    calibration: &FlightCalibration,
+    chinese: bool,
+) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir).map_err(|e| io_failure(dir, e, true))?;
+    let lang = if chinese { Lang::Zh } else { Lang::En };
+    let f = figures;
+    let mut written = Vec::new();
+    for (name, before, after, quantity) in [
+        ("field-error.svg", &f.error_before_mgauss, &f.error_after_mgauss, FlightQuantity::FieldError),
+        ("heading.svg", &f.heading_before_deg, &f.heading_after_deg, FlightQuantity::Heading),
+    ] {
+        let fig = FlightSeries { t_s: &f.t_s, before, after, quantity };
+        written.push(dir.join(name));
+        svg(&dir.join(name), |area| draw_flight_series(area, &fig, lang))?;
+    }
+    if !f.interference.is_empty() {
+        let fig = FieldCurrent {
+            interference: &f.interference,
+            throttle: calibration.interference_unit.as_deref() == Some("throttle"),
+            before: &f.strength_before_gauss,
+            after: &f.strength_after_gauss,
+            expected: calibration.field.intensity_gauss,
+        };
+        written.push(dir.join("field-current.svg"));
+        svg(&dir.join("field-current.svg"), |area| draw_field_current(area, &fig, lang))?;
+    }
+    let fig = FlightCoverage { azimuth_deg: &f.azimuth_deg, elevation_deg: &f.elevation_deg };
+    written.push(dir.join("coverage.svg"));
+    svg(&dir.join("coverage.svg"), |area| draw_flight_coverage(area, &fig, lang))?;
+    for path in &written {
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
 }

@@ -16,6 +16,9 @@
 //! | [`draw_still_series`] | [`StillSeries`] | the whole IMU: both sensors over the records, the still intervals shaded |
 //! | [`draw_turn_angles`] | [`TurnAngles`] | the angle left after each turn, at the fit's start and after it |
 //! | [`draw_allan`] | [`AllanAxis`] | the Allan deviation per axis, log-log, with the fitted −½, 0 and +½ slopes |
+//! | [`draw_flight_series`] | [`FlightSeries`] | in flight: the field error or the heading error over time, the log's calibration and the fit's |
+//! | [`draw_field_current`] | [`FieldCurrent`] | in flight: ‖h‖ against the current or throttle, before and after, the model's intensity |
+//! | [`draw_flight_coverage`] | [`FlightCoverage`] | in flight: the expected field's direction in the body frame (the attitude coverage) |
 //!
 //! Long inputs are thinned here, before drawing ([`thin`]): residuals by an envelope (the
 //! minimum and maximum of each bucket, so every outlier stays visible), series by
@@ -33,6 +36,7 @@
 
 mod cost;
 mod error;
+mod flight;
 mod frame;
 mod imu;
 mod label;
@@ -44,6 +48,10 @@ pub mod thin;
 
 pub use cost::{draw_index, CostHistory};
 pub use error::PlotError;
+pub use flight::{
+    draw_field_current, draw_flight_coverage, draw_flight_series, FieldCurrent, FlightCoverage,
+    FlightQuantity, FlightSeries,
+};
 pub use imu::{draw_allan, draw_still_series, draw_turn_angles, AllanAxis, StillSeries, TurnAngles};
 pub use label::{Lang, Unit};
 pub use residuals::{draw_residuals, Residuals};

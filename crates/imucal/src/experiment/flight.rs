@@ -5,6 +5,9 @@
 
 use std::fmt::Write;
 
+use serde::Serialize;
+use ts_rs::TS;
+
 use crate::inflight::{
     self, angle_difference, magnetic_heading, FlightCalibration, FlightData, FlightError, FlightOptions,
 };
@@ -52,6 +55,55 @@ pub fn calibrate_flight_file(
 ) -> Result<(FlightCalibration, FlightData), FlightFileError> {
     let series = flight_series(bytes, instance)?;
     Ok(inflight::calibrate_flight(&series, options)?)
+}
+
+/// What the flight's figures show, per sample (at most `max` samples, evenly spaced): the
+/// field error's norm (milligauss) and the heading error (degrees) with the log's own
+/// calibration and with the proposed fit, the interference series, the field's strength
+/// (gauss) before and after, and the expected field's direction in the body frame (azimuth
+/// and elevation, degrees: the attitude coverage).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, TS)]
+pub struct FlightFigures {
+    pub t_s: Vec<f64>,
+    pub error_before_mgauss: Vec<f64>,
+    pub error_after_mgauss: Vec<f64>,
+    pub heading_before_deg: Vec<f64>,
+    pub heading_after_deg: Vec<f64>,
+    /// Empty without an interference series.
+    pub interference: Vec<f64>,
+    pub strength_before_gauss: Vec<f64>,
+    pub strength_after_gauss: Vec<f64>,
+    pub azimuth_deg: Vec<f64>,
+    pub elevation_deg: Vec<f64>,
+}
+
+/// The figures' data ([`FlightFigures`]).
+pub fn flight_figures(calibration: &FlightCalibration, data: &FlightData, max: usize) -> FlightFigures {
+    let a = &data.aligned;
+    let n = a.raw.len();
+    let step = n.div_ceil(max.max(1)).max(1);
+    let kept: Vec<usize> = (0..n).step_by(step).collect();
+    let after = inflight::calibrated(data, &calibration.fits[calibration.proposed]);
+    let before = inflight::before(data);
+    let heading = |h: &nalgebra::Vector3<f64>, k: usize| {
+        let yaw = a.attitude[k].euler_angles().2;
+        angle_difference(magnetic_heading(h, &a.attitude[k], data.declination_rad), yaw).to_degrees()
+    };
+    let mut f = FlightFigures::default();
+    for &k in &kept {
+        let e = a.expected[k];
+        f.t_s.push(a.t_s[k]);
+        f.error_before_mgauss.push(1000.0 * (before[k] - e).norm());
+        f.error_after_mgauss.push(1000.0 * (after[k] - e).norm());
+        f.heading_before_deg.push(heading(&before[k], k));
+        f.heading_after_deg.push(heading(&after[k], k));
+        f.interference.extend(a.interference.get(k));
+        f.strength_before_gauss.push(before[k].norm());
+        f.strength_after_gauss.push(after[k].norm());
+        f.azimuth_deg.push(e.y.atan2(e.x).to_degrees());
+        f.elevation_deg.push((-e.z / e.norm()).asin().to_degrees());
+    }
+    f
 }
 
 /// One row per sample: time (s), the expected field, the proposed fit's calibrated field and

@@ -54,7 +54,10 @@ pub use compare::{attitude, compare_attitude, compare_g, AttitudeComparison, Att
 pub use fields::FieldChoice;
 pub use file::{calibrate_acc_file, calibrate_mag_file, compare_g_file};
 #[cfg(feature = "logs")]
-pub use flight::{calibrate_flight_file, flight_per_point_csv, flight_series, FlightFileError};
+pub use flight::{
+    calibrate_flight_file, flight_figures, flight_per_point_csv, flight_series, FlightFigures,
+    FlightFileError,
+};
 pub use gyro::{calibrate_imu, calibrate_imu_tables, GyroOutcome, GyroRequest};
 pub(crate) use gyro::{calibrate_imu_tables_with, Directions};
 pub use gyro_checks::ImuNote;
