@@ -13,12 +13,13 @@ export function allFormInputs() {
 }
 
 export function collectSettings() {
-  // Tab 5's fields are on the page once it has opened; until then, as saved.
+  // Tabs 5's and 6's fields are on the page once they have opened; until then, as saved.
   const fields = { ...persist.loadSettings()?.fields };
   for (const input of allFormInputs()) {
     if (input.type === 'radio') {
       if (input.checked) fields[input.name] = input.value;
-    } else fields[input.name] = input.value;
+    } else if (input.type === 'checkbox') fields[input.name] = input.checked ? input.value : '';
+    else fields[input.name] = input.value;
   }
   return { lang: lang(), tab: state.tab, large: state.large, fields, seed: state.nextSeed, calFrom: state.calFrom };
 }
@@ -39,7 +40,7 @@ export function applySettings(s) {
   if (s.fields) {
     for (const input of allFormInputs()) {
       if (!(input.name in s.fields)) continue;
-      if (input.type === 'radio') input.checked = input.value === s.fields[input.name];
+      if (input.type === 'radio' || input.type === 'checkbox') input.checked = input.value === s.fields[input.name];
       else input.value = s.fields[input.name];
     }
   }
