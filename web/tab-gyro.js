@@ -7,17 +7,15 @@
 // Allan deviation, and gyro-view.js shows what comes back. A live gyroscope capture arrives
 // through receive (tab 4). Kalibr's imu.yaml is written by the core from the reply's figures.
 
-import { addStrings, translate, both } from './i18n.js';
 import { strings } from './i18n-gyro.js';
 import * as persist from './persist.js';
 import { $, bilingual, setMsg, download } from './dom.js';
 import { state } from './state.js';
-import { refreshBusy } from './fits.js';
 import { renderGyro } from './gyro-view.js';
+import { once, buildPanel, fileZone, debouncer, numberReader } from './tab-parts.js';
 
 /** The seed of the built-in session: the same session on every visit. */
 const SAMPLE_SEED = 1;
-const DEBOUNCE_MS = 300;
 
 const PANEL = `
 <div class="grid">
@@ -73,20 +71,10 @@ const PANEL = `
   </div>
 </div>`;
 
-/** @type {ReturnType<typeof setTimeout> | undefined} */
-let timer;
-
-/** @type {Promise<void> | null} */
-let building = null;
-
 /** Builds the tab once (main.js on its first opening; the exercise panel before it loads a session). */
-export function init() {
-  building ??= build().catch((e) => {
-    building = null;
-    throw e;
-  });
-  return building;
-}
+export const init = once(build);
+
+const schedule = debouncer('imu', run, renderGyro);
 
 /**
  * A session handed over by the exercise panel: into the tab's slot, kept for the next visit,
@@ -106,30 +94,11 @@ export async function loadSession(name, bytes) {
 async function build() {
   const lab = await import('./pkg/imucal_wasm_logs.js');
   await lab.default();
-  addStrings(strings);
   state.gyro = { lab, render: renderGyro, file: null, gyroFile: null, reply: null, stale: false, running: false, gen: 0 };
-  const panel = $('panel-gyro');
-  panel.innerHTML = PANEL;
-  translate(panel);
-  const saved = persist.loadSettings()?.fields ?? {};
-  for (const input of panel.querySelectorAll('input[name]')) if (input.name in saved) input.value = saved[input.name];
-  for (const zone of panel.querySelectorAll('.drop')) {
-    for (const type of ['dragenter', 'dragover', 'dragleave', 'drop']) {
-      zone.addEventListener(type, (/** @type {DragEvent} */ e) => {
-        e.preventDefault();
-        zone.classList.toggle('over', type === 'dragenter' || type === 'dragover');
-        const file = type === 'drop' && e.dataTransfer?.files?.[0];
-        if (file) loadFile(/** @type {'imu' | 'imu-gyro'} */ (zone.dataset.imu), file);
-      });
-    }
-  }
-  for (const [id, slot] of /** @type {const} */ ([['file-imu', 'imu'], ['file-imu-gyro', 'imu-gyro']])) {
-    $(id).addEventListener('change', (/** @type {Event} */ e) => {
-      const input = /** @type {HTMLInputElement} */ (e.target);
-      const file = input.files?.[0];
-      input.value = '';
-      if (file) loadFile(slot, file);
-    });
+  const panel = buildPanel('panel-gyro', PANEL, strings);
+  for (const zone of /** @type {NodeListOf<HTMLElement>} */ (panel.querySelectorAll('.drop'))) {
+    const slot = /** @type {'imu' | 'imu-gyro'} */ (zone.dataset.imu);
+    fileZone(zone, `file-${slot}`, (file) => loadFile(slot, file));
   }
   $('sample-imu').addEventListener('click', loadSample);
   $('imu-kalibr').addEventListener('click', downloadKalibr);
@@ -192,42 +161,18 @@ function dropGyroTable() {
   state.gyro.gyroFile = null;
 }
 
-function schedule(delay = DEBOUNCE_MS) {
-  clearTimeout(timer);
-  state.timers.waiting.add('imu');
-  refreshBusy();
-  timer = setTimeout(() => {
-    state.timers.waiting.delete('imu');
-    refreshBusy();
-    run();
-  }, delay);
-  renderGyro();
-}
-
 /**
  * The request and rate from the fields, as the core's GyroRequest takes them (an empty field:
  * the core's default); null, with the message shown and the field marked, when one is not a
  * number.
  */
 function request() {
-  /** @type {{en: string, zh: string} | null} */
-  let bad = null;
-  const num = (/** @type {string} */ id) => {
-    const input = /** @type {HTMLInputElement} */ ($(id));
-    const s = input.value.trim().replace(/^−/, '-').replace(',', '.');
-    const v = s === '' ? undefined : Number(s);
-    const ok = v === undefined || Number.isFinite(v);
-    if (ok) input.removeAttribute('aria-invalid');
-    else input.setAttribute('aria-invalid', 'true');
-    if (!ok && !bad) {
-      // The field's name in each language, from its label's string.
-      const key = /** @type {HTMLElement | null} */ (document.querySelector(`label[for="${id}"] span`))?.dataset.i18n;
-      const field = key ? both(key) : { en: id, zh: id };
-      bad = { en: both('err.number', { field: field.en, value: input.value }).en, zh: both('err.number', { field: field.zh, value: input.value }).zh };
-    }
-    return v;
+  const fields = numberReader();
+  const out = {
+    request: { g: fields.read('imu-g'), still: { initial_s: fields.read('imu-initial') } },
+    rate: fields.read('imu-rate'),
   };
-  const out = { request: { g: num('imu-g'), still: { initial_s: num('imu-initial') } }, rate: num('imu-rate') };
+  const bad = fields.problem();
   setMsg('err-imu-options', bad);
   return bad ? null : out;
 }
