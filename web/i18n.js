@@ -27,6 +27,7 @@ export const dict = {
   'tab.g': { en: '2 · g comparison and attitude (analysis)', zh: '2 · g 值对比与姿态（分析实验）' },
   'tab.mag': { en: '3 · Magnetometer (design)', zh: '3 · 磁力计标定（设计实验）' },
   'tab.gyro': { en: '5 · Gyroscope and noise (whole IMU)', zh: '5 · 陀螺仪与噪声（整个 IMU）' },
+  'tab.flight': { en: '6 · Compass in flight (flight logs)', zh: '6 · 飞行中的罗盘（飞行日志）' },
 
   'file.drop': { en: 'Drop a log here or choose a file', zh: '把日志文件拖到这里，或选择文件' },
   'file.loaded': { en: 'Loaded:', zh: '已载入：' },

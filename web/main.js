@@ -60,6 +60,7 @@ function renderAll() {
   for (const exp of ['acc', 'g', 'mag']) renderStatus(exp);
   state.liveTab?.render();
   state.gyro?.render();
+  state.flight?.render();
   figures.redrawAll();
 }
 
@@ -193,21 +194,33 @@ function openCapture() {
   return state.liveLoading;
 }
 
-/** Tab 5's script, loading or loaded on its first opening; the tab once it has (null: it failed). */
-let gyroLoading = /** @type {Promise<typeof import('./tab-gyro.js') | null> | null} */ (null);
-function openGyro() {
-  gyroLoading ??= import('./tab-gyro.js')
-    .then(async (tab) => {
-      await tab.init();
-      return tab;
-    })
-    .catch((e) => {
-      gyroLoading = null;
-      banner(both('err.unknown', { detail: e.message }));
-      return null;
-    });
-  return gyroLoading;
+/**
+ * A tab's script, loaded and built on its first opening; the tab once it has (null: it
+ * failed, and the next opening tries again).
+ * @template {{init: () => Promise<void>}} T
+ * @param {() => Promise<T>} load
+ */
+function tabLoader(load) {
+  /** @type {Promise<T | null> | null} */
+  let loading = null;
+  return () => {
+    loading ??= load()
+      .then(async (tab) => {
+        await tab.init();
+        return tab;
+      })
+      .catch((e) => {
+        loading = null;
+        banner(both('err.unknown', { detail: e.message }));
+        return null;
+      });
+    return loading;
+  };
 }
+
+/** Tabs 5 and 6. */
+const openGyro = tabLoader(() => import('./tab-gyro.js'));
+const openFlight = tabLoader(() => import('./tab-flight.js'));
 
 /**
  * A finished live capture to its tab: tab 5 takes a gyroscope capture's table.
@@ -229,6 +242,7 @@ async function main() {
   applySettings(saved);
   onOpen('live', openCapture);
   onOpen('gyro', openGyro);
+  onOpen('flight', openFlight);
   wire();
   selectTab(saved?.tab ?? 'acc');
   renderAll();
@@ -248,6 +262,7 @@ async function main() {
   state.engine.onActivity = () => setTimeout(refreshBusy, 0);
   if (state.tab === 'live') openCapture();
   if (state.tab === 'gyro') openGyro();
+  if (state.tab === 'flight') openFlight();
   // A course exercise (?exercise=): its panel and module are loaded only then.
   if (new URLSearchParams(location.search).has('exercise')) {
     import('./exercise.js').then((m) => m.start()).catch((e) => banner(both('err.unknown', { detail: e.message })));

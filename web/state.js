@@ -62,6 +62,8 @@ export const state = {
   liveTab: null,
   /** @type {import('./types.js').GyroTab | null} */
   gyro: null,
+  /** @type {import('./types.js').FlightTab | null} */
+  flight: null,
   /** The capture tab (tab-live.js and its live-*.js). */
   live: {
     /** @type {LiveModule | null} */

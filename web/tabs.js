@@ -1,5 +1,5 @@
 // @ts-check
-// The five tabs: which one is open. Opening tab 4 or 5 also loads its script, through the
+// The six tabs: which one is open. Opening tab 4, 5 or 6 also loads its script, through the
 // hook main.js gives (onOpen), so this file imports none of it.
 
 import * as figures from './figures.js';
@@ -7,7 +7,7 @@ import { $ } from './dom.js';
 import { state } from './state.js';
 import { saveSoon } from './settings.js';
 
-export const TABS = ['acc', 'g', 'mag', 'live', 'gyro'];
+export const TABS = ['acc', 'g', 'mag', 'live', 'gyro', 'flight'];
 
 /** @type {Record<string, () => void>} */
 const opens = {};
@@ -33,7 +33,7 @@ export function selectTab(name, focus = false) {
     if (on && focus) b.focus();
   }
   // The fit options concern the three experiments of tabs 1–3 only.
-  $('options').hidden = name === 'live' || name === 'gyro';
+  $('options').hidden = name === 'live' || name === 'gyro' || name === 'flight';
   if (state.engine) opens[name]?.();
   figures.redrawAll($(`panel-${name}`));
   saveSoon();

@@ -2,7 +2,7 @@
 // carry code only: the JS refers to them as import('./types.js').X, and `make check`'s tsc
 // reads this file (tsconfig.json). The module's own types are web/pkg/*.d.ts, generated.
 
-import type { About, Comparison, GyroOutcome, ImuNoise, ImuSeries, ImuTruth, Inspection, Outcome, Truth } from './pkg/imucal_wasm.js';
+import type { About, Comparison, FlightReply, GyroOutcome, ImuNoise, ImuSeries, ImuTruth, Inspection, Outcome, Truth } from './pkg/imucal_wasm.js';
 import type { LiveStatus } from './pkg/imucal_live_wasm.js';
 
 /** A message in both languages, as the page keeps it to show again after a language switch. */
@@ -61,6 +61,8 @@ export interface Replies {
   simulate: SimulateReply;
   fitImu: ImuReply;
   simulateImu: { bytes: ArrayBuffer; truth: ImuTruth };
+  calibrateFlight: FlightReply;
+  flightCsv: string;
   /** The text of the export. */
   export: string;
 }
@@ -112,6 +114,20 @@ export type LiveMeta = {
   done: boolean;
   delivered: boolean;
   board?: Array<[string, number]> | null;
+};
+
+/** Tab 6's state (tab-flight.js): the module it draws with, its file, the last good reply. */
+export type FlightTab = {
+  render: () => void;
+  lab: typeof import('./pkg/imucal_wasm_logs.js');
+  file: string | null;
+  /** The last good reply, its file, the run (`gen`) and the arguments that gave it. */
+  reply: (FlightReply & { fileName: string; gen: number; args: object }) | null;
+  /** The fit the student chose instead of the proposed one (an index into `fits`). */
+  chosen: number | null;
+  stale: boolean;
+  running: boolean;
+  gen: number;
 };
 
 /** Tab 5's state (tab-gyro.js): the module it draws with, its files, the last good reply. */

@@ -27,6 +27,10 @@
 //   {id, op: 'simulate', kind: 'acc'|'mag', seed}
 //                                                → result {bytes: ArrayBuffer (transferred), truth}.
 //   fitImu, simulateImu                          tab 5's: worker-imu.js
+//   {id, op: 'calibrateFlight', slot, args: Partial<FlightArgs>}
+//                                                → result: FlightReply (calib fit flight --json's
+//                                                  object and the figures' data), tab 6's.
+//   {id, op: 'flightCsv', slot, args}            → result: the per-point CSV's text.
 //   {id, op: 'export', exp: 'acc'|'mag', of: jobId, format: 'params'|'matlab'|'json'|'csv'}
 //                                                → result: the text, made from the full result of fit job
 //                                                  `of` if it is still the last one kept here (otherwise
@@ -69,6 +73,9 @@ function loadLogsModule() {
     throw e;
   });
 }
+
+/** The module once loadLogsModule has resolved: the second build, with the flight calls. */
+const logsLab = () => /** @type {typeof import('./pkg/imucal_wasm_logs.js')} */ (/** @type {unknown} */ (lab));
 
 const imu = (msg) => loadLogsModule().then(() => import('./worker-imu.js')).then((m) => m[msg.op](lab, msg, bytesOf, errorOf));
 
@@ -202,6 +209,8 @@ const ops = {
   },
   fitImu: imu,
   simulateImu: imu,
+  calibrateFlight: (msg) => loadLogsModule().then(() => logsLab().calibrateFlight(bytesOf(msg.slot), msg.args)),
+  flightCsv: (msg) => loadLogsModule().then(() => logsLab().flightPerPointCsv(bytesOf(msg.slot), msg.args)),
   export(msg) {
     const kept = lastFull.get(msg.exp);
     const res = kept && kept.id === msg.of ? kept.res : null;

@@ -22,6 +22,10 @@
 //! figures, in `imu.rs`), which the gyroscope tab loads it for.
 
 mod canvas;
+#[cfg(feature = "logs")]
+mod flight;
+#[cfg(feature = "logs")]
+pub use flight::{calibrate_flight, flight_per_point_csv};
 #[cfg(feature = "imu")]
 mod imu;
 #[cfg(feature = "imu")]
@@ -408,7 +412,7 @@ pub fn thin_points(points: &[f64], max: usize) -> Vec<f64> {
 
 /// This module's declarations: every type its exports take or return.
 pub fn declarations() -> imucal_bridge::types::Declarations {
-    imucal_bridge::types::Declarations::default()
+    let declarations = imucal_bridge::types::Declarations::default()
         .add::<experiment::Inspection>()
         .add::<Outcome>()
         .add::<experiment::Comparison>()
@@ -424,7 +428,12 @@ pub fn declarations() -> imucal_bridge::types::Declarations {
         .add::<experiment::GyroRequest>()
         .add::<imucal::noise::ImuNoise>()
         .add::<experiment::ImuSeries>()
-        .add::<experiment::ImuSample>()
+        .add::<experiment::ImuSample>();
+    // The flight tab's types need the flight-log readers; the declarations are written with
+    // them (`cargo test --features logs`), one file for both builds.
+    #[cfg(feature = "logs")]
+    let declarations = declarations.add::<flight::FlightArgs>().add::<flight::FlightReply>();
+    declarations
 }
 
 // The figures (imucal-plot), drawn on the page's canvases: see `canvas.rs`. Each takes the
@@ -527,4 +536,5 @@ pub fn draw_coverage(
     canvas::coverage(canvas, poses, faces, target, yaw, pitch, lang, pixel_ratio)
 }
 
+#[cfg(feature = "logs")]
 imucal_bridge::types_test!(declarations());

@@ -262,6 +262,23 @@ g: number,
 tilt_seconds: number, };
 
 /**
+ * The field the model gives at a [`Place`].
+ */
+export type EarthField = { 
+/**
+ * North, east and down components (gauss).
+ */
+ned_gauss: [number, number, number], 
+/**
+ * `|B|` (gauss) and its 1σ from NOAA's error model.
+ */
+intensity_gauss: number, intensity_sigma_gauss: number, 
+/**
+ * Declination (east of true north) and inclination (below the horizontal), degrees.
+ */
+declination_deg: number, inclination_deg: number, };
+
+/**
  * One EKF2 parameter suggested from the recording.
  */
 export type Ekf2Param = { 
@@ -346,6 +363,11 @@ count: number, role: Role,
  * Why, with the statistics quoted.
  */
 reason: Note, };
+
+/**
+ * One fit's parameters for both autopilots.
+ */
+export type FitParams = { px4: Array<[string, number]>, ardupilot: Array<[string, number]>, };
 
 /**
  * Everything a fit found.
@@ -486,6 +508,91 @@ warnings: Array<Note>,
  * Overall judgement.
  */
 verdict: Verdict, };
+
+/**
+ * What the page's fields ask: the place and date when the log has no fix, and the two
+ * choices `calib fit flight` offers.
+ */
+export type FlightArgs = { place: Place | null, keep_orientation: boolean, no_interference: boolean, instance: number | null, };
+
+/**
+ * What the in-flight calibration found.
+ */
+export type FlightCalibration = { autopilot: string, 
+/**
+ * The magnetometer read (topic or message) and its instance.
+ */
+topic: string, instance: number, attitude_source: string, place: Place, 
+/**
+ * `gps` or `given`.
+ */
+place_source: string, field: EarthField, samples_total: number, samples_used: number, 
+/**
+ * The interference series fitted against (`battery_status.current_a`, …) and its unit.
+ */
+interference_source: string | null, interference_unit: string | null, orientation: OrientationSearch, fits: Array<VectorFit>, 
+/**
+ * Index into `fits`.
+ */
+proposed: number, checks: FlightChecks, verdict: Verdict, notes: Array<Note>, 
+/**
+ * The board parameters for the proposed fit (empty on a Fail, `withheld` says why).
+ */
+px4_params: Array<[string, number]>, ardupilot_params: Array<[string, number]>, 
+/**
+ * Every fit's parameters, in the order of `fits`, for a user who picks another one
+ * (empty on a Fail).
+ */
+params_by_fit: Array<FitParams>, withheld: Note | null, };
+
+/**
+ * The checks of the verdict, with their numbers.
+ */
+export type FlightChecks = { 
+/**
+ * The measured field's strength over WMM's (the one-scale fit's `1/k`), when that fit
+ * determines it.
+ */
+field_ratio: number | null, 
+/**
+ * The calibrated field's mean inclination minus WMM's (degrees), before and after.
+ */
+inclination_error_before_deg: number, inclination_error_after_deg: number, 
+/**
+ * RMS of the compass heading minus the log's yaw (degrees), before and after.
+ */
+heading_rms_before_deg: number, heading_rms_after_deg: number, 
+/**
+ * Fraction of the 80 attitude bins with samples.
+ */
+coverage: number, 
+/**
+ * The largest correlation of a field error component (offsets fitted, no
+ * interference term) with the current or throttle.
+ */
+interference_correlation: number | null, 
+/**
+ * Weighted RMS field error (gauss) with the log's calibration and with the proposed fit.
+ */
+rms_before_gauss: number, rms_after_gauss: number, };
+
+/**
+ * What the flight's figures show, per sample (at most `max` samples, evenly spaced): the
+ * field error's norm (milligauss) and the heading error (degrees) with the log's own
+ * calibration and with the proposed fit, the interference series, the field's strength
+ * (gauss) before and after, and the expected field's direction in the body frame (azimuth
+ * and elevation, degrees: the attitude coverage).
+ */
+export type FlightFigures = { t_s: Array<number>, error_before_mgauss: Array<number>, error_after_mgauss: Array<number>, heading_before_deg: Array<number>, heading_after_deg: Array<number>, 
+/**
+ * Empty without an interference series.
+ */
+interference: Array<number>, strength_before_gauss: Array<number>, strength_after_gauss: Array<number>, azimuth_deg: Array<number>, elevation_deg: Array<number>, };
+
+/**
+ * `calibrateFlight`'s reply: `calib fit flight --json`'s object and the figures' data.
+ */
+export type FlightReply = { result: FlightCalibration, figures: FlightFigures, };
 
 /**
  * The format a file was read as.
@@ -822,6 +929,31 @@ zh: string,
 params: { [key in string]: Value }, };
 
 /**
+ * The mounting search ([module docs](self)).
+ */
+export type OrientationSearch = { configured: number, configured_name: string, best: number, best_name: string, second: number, second_name: string, 
+/**
+ * The next rotation's cost over the best's.
+ */
+ratio: number, 
+/**
+ * The best right-angle rotation's margin over the next right-angle one.
+ */
+right_angle_ratio: number, 
+/**
+ * The best beats the others by ArduPilot's margins.
+ */
+confident: boolean, 
+/**
+ * The rotation the fits use.
+ */
+used: number, used_name: string, 
+/**
+ * Each rotation tried and the RMS of its fit (gauss), best first.
+ */
+tried: Array<[number, number]>, };
+
+/**
  * What a calibration found, with the data behind it for the plots: the one result of a fit,
  * serialised the same way by `calib --json` and the wasm module (whose per-point arrays are
  * `Float64Array`s of the same layout). Without per-point data ([`Request::per_point_max`],
@@ -882,6 +1014,12 @@ px4_unwritable: Note | null,
  * The fit beside a simulated sample's truth, when the request carried one.
  */
 truth: TruthComparison | null, };
+
+/**
+ * Where and when: WGS 84 latitude and longitude (degrees, north and east positive), height
+ * above the ellipsoid (m), and the UTC date.
+ */
+export type Place = { latitude_deg: number, longitude_deg: number, height_m: number, year: number, month: number, day: number, };
 
 /**
  * Where the accelerometer's points come from.
@@ -967,6 +1105,11 @@ export type Simulated = {
  * Set as a `Uint8Array` after serialising the rest (one copy, not one number each).
  */
 bytes: Uint8Array, truth: Truth, };
+
+/**
+ * How much of `M` is fitted ([module docs](self)).
+ */
+export type Stage = "offsets" | "scale" | "diagonal" | "soft_iron";
 
 /**
  * Where LM starts.
@@ -1119,6 +1262,34 @@ reason: Note, };
  * A value a message quotes: a number or a piece of text.
  */
 export type Value = number | string;
+
+/**
+ * A stage with or without the interference term: the parameter layout
+ * `b_x b_y b_z, M's part, [c_x c_y c_z]`.
+ */
+export type Variant = { stage: Stage, interference: boolean, };
+
+/**
+ * One variant fitted.
+ */
+export type VectorFit = { variant: Variant, param_names: Array<string>, params: Array<number>, 
+/**
+ * 1σ of each parameter (`None`: a null direction of `JᵀJ`).
+ */
+sigma: Array<number | null>, 
+/**
+ * Weighted RMS of `‖h − e‖` (gauss) over the samples.
+ */
+rms_gauss: number, iterations: number, termination: Termination, 
+/**
+ * The parameters the data cannot determine (a null direction, or σ above the limit), by
+ * name.
+ */
+undetermined: Array<string>, 
+/**
+ * The offsets `b`, the matrix `M` (rows) and the interference `c`, from `params`.
+ */
+offsets: [number, number, number], matrix: [[number, number, number], [number, number, number], [number, number, number]], interference: [number, number, number], };
 
 /**
  * The verdict with its reason.

@@ -194,7 +194,17 @@ pub struct FlightCalibration {
     /// The board parameters for the proposed fit (empty on a Fail, `withheld` says why).
     pub px4_params: Vec<(String, f64)>,
     pub ardupilot_params: Vec<(String, f64)>,
+    /// Every fit's parameters, in the order of `fits`, for a user who picks another one
+    /// (empty on a Fail).
+    pub params_by_fit: Vec<FitParams>,
     pub withheld: Option<Note>,
+}
+
+/// One fit's parameters for both autopilots.
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
+pub struct FitParams {
+    pub px4: Vec<(String, f64)>,
+    pub ardupilot: Vec<(String, f64)>,
 }
 
 /// The flight's samples prepared for the fits, kept for the per-point output and figures.
@@ -467,18 +477,15 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
     sab / (saa * sbb).sqrt().max(f64::MIN_POSITIVE)
 }
 
-/// Parameter names and values, in the order a board lists them.
-type BoardParams = Vec<(String, f64)>;
-
-/// PX4's and ArduPilot's parameters for `fit` under `mounting` (`None`: an internal
-/// magnetometer's rotation is not proposed).
+/// PX4's and ArduPilot's parameters for `fit` under `mounting`; no rotation for an
+/// internal magnetometer, which follows the board's.
 fn board_params(
     series: &FlightSeries,
     fit: &VectorFit,
     mounting: &Mounting,
     internal: bool,
     unit: Option<&str>,
-) -> (BoardParams, BoardParams) {
+) -> FitParams {
     let (b, m, c) = fit.variant.unpack(&fit.params);
     let r = mounting.matrix();
     let mag = &series.mag;
@@ -531,7 +538,7 @@ fn board_params(
     if !internal {
         ap.push((format!("COMPASS_ORIENT{s}"), f64::from(mounting.id)));
     }
-    (px4, ap)
+    FitParams { px4, ardupilot: ap }
 }
 
 /// What the alignment left out, and which interference series is fitted.
@@ -609,12 +616,13 @@ pub fn calibrate_flight(
     let shown = proposed.unwrap_or(0);
     let checks = checks(&data, &field, &fits, shown);
     let verdict = verdict(&checks, &fits, proposed, field.intensity_gauss);
-    let (px4_params, ardupilot_params, withheld) = if verdict.level == Level::Fail {
-        (Vec::new(), Vec::new(), Some(verdict.reason.clone()))
+    let (params_by_fit, withheld) = if verdict.level == Level::Fail {
+        (Vec::new(), Some(verdict.reason.clone()))
     } else {
-        let (p, a) = board_params(series, &fits[shown], &mounting, internal, unit);
-        (p, a, None)
+        (fits.iter().map(|f| board_params(series, f, &mounting, internal, unit)).collect(), None)
     };
+    let (px4_params, ardupilot_params) =
+        params_by_fit.get(shown).map_or((Vec::new(), Vec::new()), |p| (p.px4.clone(), p.ardupilot.clone()));
     let calibration = FlightCalibration {
         autopilot: if series.autopilot == Autopilot::Px4 { "px4" } else { "ardupilot" }.into(),
         topic: series.mag.topic.clone(),
@@ -635,6 +643,7 @@ pub fn calibrate_flight(
         notes,
         px4_params,
         ardupilot_params,
+        params_by_fit,
         withheld,
     };
     Ok((calibration, data))

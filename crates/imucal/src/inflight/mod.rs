@@ -20,7 +20,7 @@ mod wmm;
 
 pub use aligned::{align, angle_difference, coverage_weights, magnetic_heading, Aligned};
 pub use calibrate::{
-    before, calibrate_flight, calibrated, param_map, FlightCalibration, FlightChecks, FlightData,
+    before, calibrate_flight, calibrated, param_map, FitParams, FlightCalibration, FlightChecks, FlightData,
     FlightError, FlightNote, FlightOptions, OrientationSearch, MIN_SAMPLES,
 };
 pub use rotation::Mounting;

@@ -3,7 +3,7 @@
 //! model's own error (about 150 nT in intensity, NOAA's error model), which the result
 //! carries as `intensity_sigma_gauss`.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use ts_rs::TS;
 use world_magnetic_model::time::{Date, Month};
 use world_magnetic_model::uom::si::angle::degree;
@@ -17,7 +17,7 @@ const NT_PER_GAUSS: f64 = 1e5;
 
 /// Where and when: WGS 84 latitude and longitude (degrees, north and east positive), height
 /// above the ellipsoid (m), and the UTC date.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, TS)]
 pub struct Place {
     pub latitude_deg: f64,
     pub longitude_deg: f64,
