@@ -8,6 +8,7 @@ export const strings = {
     en: 'A PX4 ULog (.ulg) or an ArduPilot DataFlash log (.bin) with the magnetometer, the attitude and, ideally, a GPS fix and the battery current',
     zh: 'PX4 ULog（.ulg）或 ArduPilot DataFlash 日志（.bin），含磁力计、姿态，最好还有 GPS 定位和电池电流',
   },
+  'flight.sample': { en: 'Load the simulated flight', zh: '载入仿真飞行' },
   'flight.place_h': { en: 'Where and when (only without a GPS fix)', zh: '地点与日期（仅在没有 GPS 定位时）' },
   'flight.lat': { en: 'Latitude', zh: '纬度' },
   'flight.lon': { en: 'Longitude', zh: '经度' },

@@ -2,8 +2,9 @@
 // Tab 6, the compass in flight: loaded when the tab first opens (main.js), with its strings
 // and the module's second build, which reads flight logs. The student drops a PX4 ULog or an
 // ArduPilot DataFlash log; the worker runs the core's calibrate_flight_file (what `calib fit
-// flight` runs) and flight-view.js shows what comes back. The place and date are typed only
-// for a log without a GPS fix; a field that is not a number stops the run with its message.
+// flight` runs) and flight-view.js shows what comes back; the tab opens with a simulated
+// flight (the core's simulate_flight). The place and date are typed only for a log without a
+// GPS fix; a field that is not a number stops the run with its message.
 
 import { both } from './i18n.js';
 import { strings } from './i18n-flight.js';
@@ -12,6 +13,9 @@ import { $, bilingual, setMsg, download } from './dom.js';
 import { state } from './state.js';
 import { renderFlight } from './flight-view.js';
 import { once, buildPanel, fileZone, debouncer, numberReader, mark } from './tab-parts.js';
+
+/** The seed of the built-in flight. */
+const SAMPLE_SEED = 1;
 
 const PANEL = `
 <div class="grid">
@@ -22,6 +26,7 @@ const PANEL = `
       <input type="file" id="file-flight" accept=".ulg,.bin">
     </div>
     <p class="file-name"><span data-i18n="file.loaded"></span> <output id="name-flight">–</output></p>
+    <p><button type="button" class="btn" id="sample-flight" data-i18n="flight.sample"></button></p>
     <div class="msg error" id="err-flight-file" role="alert" hidden></div>
   </div>
   <div class="card">
@@ -72,6 +77,7 @@ async function build() {
   state.flight = { lab, render: renderFlight, file: null, reply: null, chosen: null, stale: false, running: false, gen: 0 };
   const panel = buildPanel('panel-flight', PANEL, strings);
   fileZone($('drop-flight'), 'file-flight', loadFile);
+  $('sample-flight').addEventListener('click', loadSample);
   $('flight-px4').addEventListener('click', () => downloadParams('px4'));
   $('flight-ardupilot').addEventListener('click', () => downloadParams('ardupilot'));
   $('flight-csv').addEventListener('click', downloadCsv);
@@ -90,8 +96,18 @@ async function build() {
     state.engine.setFile('flight', kept.bytes);
     state.flight.file = kept.name;
     schedule(0);
-  }
+  } else await loadSample();
   panel.dataset.ready = '1';
+}
+
+/** The built-in flight: the same simulated flight on every visit, not kept. */
+async function loadSample() {
+  const sample = await state.engine.call('simulateFlight', { seed: SAMPLE_SEED }, { tag: 'flight' });
+  const name = `sample-flight-${SAMPLE_SEED}.ulg`;
+  state.engine.setFile('flight', sample.bytes);
+  persist.deleteFile('flight');
+  if (state.flight) Object.assign(state.flight, { file: name, chosen: null });
+  schedule(0);
 }
 
 /** A dropped or chosen log, kept for the next visit. @param {File} file */

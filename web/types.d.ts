@@ -2,7 +2,7 @@
 // carry code only: the JS refers to them as import('./types.js').X, and `make check`'s tsc
 // reads this file (tsconfig.json). The module's own types are web/pkg/*.d.ts, generated.
 
-import type { About, Comparison, FlightReply, GyroOutcome, ImuNoise, ImuSeries, ImuTruth, Inspection, Outcome, Truth } from './pkg/imucal_wasm.js';
+import type { About, Comparison, FlightReply, FlightTruth, GyroOutcome, ImuNoise, ImuSeries, ImuTruth, Inspection, Outcome, Truth } from './pkg/imucal_wasm.js';
 import type { LiveStatus } from './pkg/imucal_live_wasm.js';
 
 /** A message in both languages, as the page keeps it to show again after a language switch. */
@@ -63,6 +63,7 @@ export interface Replies {
   simulateImu: { bytes: ArrayBuffer; truth: ImuTruth };
   calibrateFlight: FlightReply;
   flightCsv: string;
+  simulateFlight: { bytes: ArrayBuffer; truth: FlightTruth };
   /** The text of the export. */
   export: string;
 }

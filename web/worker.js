@@ -31,6 +31,7 @@
 //                                                → result: FlightReply (calib fit flight --json's
 //                                                  object and the figures' data), tab 6's.
 //   {id, op: 'flightCsv', slot, args}            → result: the per-point CSV's text.
+//   {id, op: 'simulateFlight', seed}             → result {bytes: ArrayBuffer (transferred), truth}.
 //   {id, op: 'export', exp: 'acc'|'mag', of: jobId, format: 'params'|'matlab'|'json'|'csv'}
 //                                                → result: the text, made from the full result of fit job
 //                                                  `of` if it is still the last one kept here (otherwise
@@ -211,6 +212,11 @@ const ops = {
   simulateImu: imu,
   calibrateFlight: (msg) => loadLogsModule().then(() => logsLab().calibrateFlight(bytesOf(msg.slot), msg.args)),
   flightCsv: (msg) => loadLogsModule().then(() => logsLab().flightPerPointCsv(bytesOf(msg.slot), msg.args)),
+  simulateFlight: (msg) =>
+    loadLogsModule().then(() => {
+      const s = logsLab().simulateFlight(msg.seed);
+      return { bytes: s.bytes.slice().buffer, truth: s.truth };
+    }),
   export(msg) {
     const kept = lastFull.get(msg.exp);
     const res = kept && kept.id === msg.of ? kept.res : null;

@@ -1,4 +1,4 @@
-// Tab 6, the compass in flight: the generated PX4 flight (crates/imucal/tests/fixtures,
+// Tab 6, the compass in flight: it opens with the simulated flight; the generated PX4 flight (crates/imucal/tests/fixtures,
 // gen_flight.py) dropped on the tab gives what `calib fit flight --json` gives, to the
 // printed digits: the mounting found, the fits' RMS, the proposed fit's parameters and PX4's
 // and ArduPilot's; another fit chosen shows its own parameters; the downloads are the
@@ -8,7 +8,7 @@
 import { after, before } from 'node:test';
 import { join } from 'node:path';
 import { readFileSync } from 'node:fs';
-import { assert, calibJson, download, labTest, notBlank, openLab, printed, repo, screenshot, setFile, text, waitFit, idle, refit } from './helpers.mjs';
+import { assert, calibJson, calibRun, download, labTest, notBlank, openLab, printed, repo, screenshot, setFile, tempDir, text, waitFit, idle, refit } from './helpers.mjs';
 
 const FIXTURES = join(repo, 'crates/imucal/tests/fixtures');
 const FLIGHT = 'flight-px4.ulg';
@@ -24,9 +24,22 @@ async function openFlight(page) {
   await page.waitForFunction(() => document.getElementById('panel-flight')?.dataset.ready === '1', null, { timeout: 60000 });
 }
 
-labTest('tab 6 calibrates a flight log as calib fit flight does: mounting, fits, parameters, figures', async () => {
+labTest('tab 6 opens with the simulated flight: its mounting and offsets as calib finds them in calib simulate flight', async () => {
   const { page } = lab;
   await openFlight(page);
+  await waitFit(page, 'flight', 'sample-flight-1.ulg');
+  const path = join(tempDir(), 'sample-flight-1.ulg');
+  calibRun(['simulate', 'flight', '--seed', '1', '--out', path, '--truth', `${path}.json`]);
+  const ref = calibJson(['fit', 'flight', path]);
+  const truth = JSON.parse(readFileSync(`${path}.json`, 'utf8'));
+  assert.equal(ref.orientation.used, truth.mounting, 'calib finds the simulated mounting');
+  assert.match(await text(page, '#res-flight [data-q="mounting"]'), new RegExp(`used ${truth.mounting} \\(`));
+  for (const [n, v] of ref.px4_params.slice(0, 3)) printed(await text(page, `#res-flight [data-q="${n}"]`), v, n);
+  assert.equal(await page.$eval('#res-flight [data-q="verdict"]', (e) => e.dataset.level), ref.verdict.level);
+});
+
+labTest('tab 6 calibrates a flight log as calib fit flight does: mounting, fits, parameters, figures', async () => {
+  const { page } = lab;
   await setFile(page, '#file-flight', FLIGHT, readFileSync(join(FIXTURES, FLIGHT)));
   await waitFit(page, 'flight', FLIGHT);
   const ref = calibJson(['fit', 'flight', join(FIXTURES, FLIGHT)]);

@@ -217,6 +217,9 @@ pub enum SensorArg {
     /// The whole IMU: an initial still period, then turns between holds (the gyroscope
     /// mode; its capture is the table `fit gyro` reads; no logger .bin, no --board-serve).
     Gyro,
+    /// `simulate` only: a two-minute flight as a PX4 ULog (.ulg) with a known compass
+    /// (mounting, offsets, soft iron, interference), the input of `fit flight`.
+    Flight,
 }
 
 #[derive(Debug, Subcommand)]

@@ -204,14 +204,19 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
             )
             .exit();
     }
-    if matches!(args.sensor, SensorArg::Gyro) && args.board_serve {
+    if matches!(args.sensor, SensorArg::Gyro | SensorArg::Flight)
+        && (args.board_serve || args.tlog || args.serial)
+    {
         use clap::CommandFactory;
-        Cli::command()
-            .error(
-                clap::error::ErrorKind::ArgumentConflict,
-                "--board-serve simulates an acc or mag session, not gyro",
-            )
-            .exit();
+        let flag = if args.board_serve { "--board-serve" } else { "--tlog and --serial" };
+        let message = if matches!(args.sensor, SensorArg::Flight) {
+            format!("{flag}: a simulated flight is a ULog only")
+        } else {
+            "--board-serve simulates an acc or mag session, not gyro".to_string()
+        };
+        if matches!(args.sensor, SensorArg::Flight) || args.board_serve {
+            Cli::command().error(clap::error::ErrorKind::ArgumentConflict, message).exit();
+        }
     }
     if args.board_serve {
         serve_board(args)
@@ -240,6 +245,16 @@ fn write_session(args: &SimulateArgs) -> Result<(), Failure> {
     let Some(out) = &args.out else { unreachable!("clap requires --out without --board-serve") };
     if matches!(args.sensor, SensorArg::Gyro) {
         return write_imu_session(args, out);
+    }
+    if matches!(args.sensor, SensorArg::Flight) {
+        let (bytes, truth) = simulate::simulate_flight(args.seed);
+        write(out, &bytes)?;
+        if let Some(path) = &args.truth {
+            let text = serde_json::to_string_pretty(&truth).map_err(json_failure)?;
+            write(path, text.as_bytes())?;
+        }
+        eprintln!("wrote {} ({} bytes)", out.display(), bytes.len());
+        return Ok(());
     }
     let (seed, mag) = (args.seed, matches!(args.sensor, SensorArg::Mag));
     let (bytes, known) = if args.tlog {
@@ -303,6 +318,11 @@ fn capture(sensor: SensorArg, recording: &Path, out: &Path, as_json: bool) -> Re
         SensorArg::Acc => imucal::capture::Sensor::Acc,
         SensorArg::Mag => imucal::capture::Sensor::Mag,
         SensorArg::Gyro => imucal::capture::Sensor::Gyro,
+        SensorArg::Flight => {
+            use clap::CommandFactory;
+            let message = "capture takes acc, mag or gyro: a flight is simulated, not captured";
+            Cli::command().error(clap::error::ErrorKind::InvalidValue, message).exit()
+        }
     };
     let summary = experiment::capture_session(&read(recording)?, sensor)?;
     write(out, &experiment::capture_bytes(&summary)?)?;

@@ -57,3 +57,25 @@ fn a_log_without_attitude_says_why_and_runs_the_norm_fit() {
     let out = calib(&["fit", "flight", FLIGHT, "--location", "63.4,10.4"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn a_simulated_flight_is_calibrated_back_to_its_mounting() {
+    let (log, truth) = (temp("sim-flight.ulg"), temp("sim-flight.json"));
+    let out = calib(&[
+        "simulate",
+        "flight",
+        "--seed",
+        "2",
+        "--out",
+        log.to_str().unwrap(),
+        "--truth",
+        truth.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let truth: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&truth).unwrap()).unwrap();
+    let j = json_of(&calib(&["fit", "flight", log.to_str().unwrap(), "--json"]));
+    assert_eq!(j["orientation"]["used"], truth["mounting"]);
+    assert_eq!(j["verdict"]["level"], "pass");
+    let out = calib(&["simulate", "flight", "--out", log.to_str().unwrap(), "--tlog"]);
+    assert_eq!(out.status.code(), Some(2), "a flight is a ULog only");
+}

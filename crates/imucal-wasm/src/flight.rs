@@ -133,3 +133,23 @@ pub fn flight_ardupilot_text(names: Vec<String>, values: &[f64]) -> String {
     let params: Vec<(String, f64)> = names.into_iter().zip(values.iter().copied()).collect();
     imucal::ardupilot::param_file(&params)
 }
+
+/// `simulateFlight`'s reply: the simulated flight's ULog and its truth.
+#[derive(Debug, Clone, Serialize, TS)]
+pub struct SimulatedFlight {
+    /// Set as a `Uint8Array` after serialising the rest (one copy, not one number each).
+    #[ts(type = "Uint8Array")]
+    #[serde(skip_serializing)]
+    pub bytes: Vec<u8>,
+    pub truth: imucal::simulate::FlightTruth,
+}
+
+/// The built-in flight of `seed` (`calib simulate flight`'s): `{bytes: Uint8Array, truth}`.
+#[wasm_bindgen(js_name = simulateFlight, unchecked_return_type = "SimulatedFlight")]
+pub fn simulate_flight(seed: u32) -> Result<JsValue, JsValue> {
+    let (bytes, truth) = imucal::simulate::simulate_flight(u64::from(seed));
+    let sample = SimulatedFlight { bytes, truth };
+    let out = to_js(&sample)?;
+    crate::set(&out, "bytes", &js_sys::Uint8Array::from(sample.bytes.as_slice()))?;
+    Ok(out)
+}

@@ -25,7 +25,7 @@ mod canvas;
 #[cfg(feature = "logs")]
 mod flight;
 #[cfg(feature = "logs")]
-pub use flight::{calibrate_flight, flight_per_point_csv};
+pub use flight::{calibrate_flight, flight_per_point_csv, simulate_flight};
 #[cfg(feature = "imu")]
 mod imu;
 #[cfg(feature = "imu")]
@@ -432,7 +432,10 @@ pub fn declarations() -> imucal_bridge::types::Declarations {
     // The flight tab's types need the flight-log readers; the declarations are written with
     // them (`cargo test --features logs`), one file for both builds.
     #[cfg(feature = "logs")]
-    let declarations = declarations.add::<flight::FlightArgs>().add::<flight::FlightReply>();
+    let declarations = declarations
+        .add::<flight::FlightArgs>()
+        .add::<flight::FlightReply>()
+        .add::<flight::SimulatedFlight>();
     declarations
 }
 

@@ -595,6 +595,19 @@ interference: Array<number>, strength_before_gauss: Array<number>, strength_afte
 export type FlightReply = { result: FlightCalibration, figures: FlightFigures, };
 
 /**
+ * What the simulated compass is.
+ */
+export type FlightTruth = { 
+/**
+ * PX4's rotation id of the real mounting.
+ */
+mounting: number, 
+/**
+ * Offsets (gauss), soft iron (rows), interference (gauss per ampere).
+ */
+b: [number, number, number], m: [[number, number, number], [number, number, number], [number, number, number]], c: [number, number, number], noise_gauss: number, place: Place, };
+
+/**
  * The format a file was read as.
  */
 export type Format = "MWLOGV01" | "MWLOG" | "MAT" | "CSV" | "ULOG" | "DATAFLASH";
@@ -1105,6 +1118,15 @@ export type Simulated = {
  * Set as a `Uint8Array` after serialising the rest (one copy, not one number each).
  */
 bytes: Uint8Array, truth: Truth, };
+
+/**
+ * `simulateFlight`'s reply: the simulated flight's ULog and its truth.
+ */
+export type SimulatedFlight = { 
+/**
+ * Set as a `Uint8Array` after serialising the rest (one copy, not one number each).
+ */
+bytes: Uint8Array, truth: FlightTruth, };
 
 /**
  * How much of `M` is fitted ([module docs](self)).

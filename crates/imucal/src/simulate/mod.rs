@@ -38,12 +38,15 @@
 //! ([`board_params`]), is [`session_tlog`]; the same board answering a ground station
 //! interactively (the parameter protocol, its CAL_* applied to the stream, lost and
 //! reordered replies, a pulled cable) is [`SimBoard`]; the whole IMU's session as a `.tlog`
-//! is [`imu_session_tlog`]. Logs in other layouts, for the field roles:
+//! is [`imu_session_tlog`]; a flight over a known place with a known compass, as a PX4 ULog,
+//! is `simulate_flight` (with `logs`). Logs in other layouts, for the field roles:
 //! [`nine_field_log`] (the course's 9-field log: accelerometer, gyroscope, two angles, a time
 //! counter) and [`counts_table`] (an imu_tk-like table of raw ADC counts with a time column).
 
 mod acc;
 mod board;
+#[cfg(feature = "logs")]
+mod flight;
 mod imu;
 mod mag;
 mod rng;
@@ -53,6 +56,8 @@ mod truth;
 
 pub use acc::{simulate_acc, AccSimOptions, COURSE_POSES};
 pub use board::{BoardOptions, SimBoard};
+#[cfg(feature = "logs")]
+pub use flight::{simulate_flight, FlightTruth, FLIGHT_PLACE};
 pub use imu::{gyro_truth, imu_table, simulate_imu, ImuSession, ImuSimOptions, ImuSimTruth};
 pub use mag::{simulate_mag, MagSimOptions};
 pub use rng::Rng;
