@@ -108,6 +108,12 @@ impl Format {
         })
     }
 
+    /// The field `label` is a whole number as logged (`b B h H i I q Q M`, unscaled).
+    pub fn is_integer(&self, label: &str) -> bool {
+        let k = self.labels.iter().position(|l| l == label);
+        k.and_then(|k| self.format.get(k)).is_some_and(|c| b"bBhHiIqQM".contains(c))
+    }
+
     /// The text field `label` (`n`, `N`, `Z`), up to its first NUL.
     pub fn text(&self, body: &[u8], label: &str) -> Option<String> {
         let k = self.labels.iter().position(|l| l == label)?;

@@ -5,7 +5,7 @@
 //!
 //! | | ULog | DataFlash |
 //! |---|---|---|
-//! | magnetometer | `sensor_mag` (raw) or `vehicle_magnetometer` (undone later) | `MAG` (`I` column, or `MAG2`, `MAG3`), its motor offsets `MOX, MOY, MOZ` removed |
+//! | magnetometer | `sensor_mag` (raw) or `vehicle_magnetometer` (undone later) | `MAG` (`I` column, or `MAG2`, `MAG3`), its motor offsets `MOX, MOY, MOZ` removed, the int16 casts' half milligauss given back |
 //! | attitude | `vehicle_attitude` `q[0..3]` (body → NED) | `XKQ` `Q1..Q4` (the first core), else `ATT` `Roll, Pitch, Yaw` (degrees) |
 //! | fix | `vehicle_gps_position` or `sensor_gps`: `latitude_deg`/`lat` (1e-7 °), `altitude_msl_m`/`alt` (mm), `time_utc_usec`, `fix_type` ≥ 3 | `GPS` `Lat, Lng, Alt, Status ≥ 3`, the UTC time from `GWk, GMS` |
 //! | current (A) | `battery_status` `current_a` | `BAT` `Curr` (the first instance) |
@@ -231,14 +231,70 @@ pub fn dataflash_flight(log: &DataFlash<'_>, instance: Option<u8>) -> Result<Fli
 /// ArduPilot adds its motor compensation to the logged field after the calibration (`MOX`,
 /// `MOY`, `MOZ`, milligauss, each message's own): taken off here, so what is undone is the
 /// calibration alone.
+///
+/// Both are logged as `(int16_t)` casts of floats, which cut the fraction off towards zero:
+/// each whole milligauss stands for values up to 1 mG further from zero, on average 0.5 mG,
+/// a bias of the field's sign on every axis and of the motor offset's sign, as large as the
+/// offsets' σ of a minute's flight. Half a milligauss is given back to every non-zero
+/// integer value (a zero stands for −1 … 1, on average 0).
 fn remove_motor_offsets(log: &DataFlash<'_>, mag: &mut TopicRead) {
     let rows = dataflash::sensor_rows(log, "MAG", "MagX");
     let own = rows.iter().filter(|(i, _, _)| *i == mag.instance);
+    let value = |f: &dataflash::Format, body: &[u8], label: &str| {
+        let v = f.number(body, label)?;
+        let truncated = f.is_integer(label) && v != 0.0;
+        Some(if truncated { v + 0.5 * v.signum() } else { v })
+    };
     for ((_, f, body), row) in own.zip(mag.samples.values.chunks_exact_mut(3)) {
-        for (v, label) in row.iter_mut().zip(["MOX", "MOY", "MOZ"]) {
-            if let Some(mo) = f.number(body, label) {
-                *v -= mo * 1e-3;
-            }
+        for (v, (field, motor)) in row.iter_mut().zip([("MagX", "MOX"), ("MagY", "MOY"), ("MagZ", "MOZ")]) {
+            let logged = value(f, body, field).map_or(f64::NAN, |x| x * 1e-3);
+            *v = logged - value(f, body, motor).unwrap_or(0.0) * 1e-3;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// A `FMT` message of type `kind`.
+    fn fmt(kind: u8, name: &str, format: &str, labels: &str, length: u8) -> Vec<u8> {
+        let mut out = vec![0xa3, 0x95, 0x80, kind, length];
+        for (text, size) in [(name, 4), (format, 16), (labels, 64)] {
+            let mut field = text.as_bytes().to_vec();
+            field.resize(size, 0);
+            out.extend(field);
+        }
+        out
+    }
+
+    #[test]
+    fn the_motor_offsets_come_off_and_the_int16_casts_get_their_half_milligauss_back() {
+        let labels = "TimeUS,I,MagX,MagY,MagZ,OfsX,OfsY,OfsZ,MOX,MOY,MOZ,Health,S";
+        let mut bytes = fmt(65, "MAG", "QBhhhhhhhhhBI", labels, 35);
+        // MagX 300 (300.0 … 301.0 before the cast), MagY −41, MagZ 0 (−1 … 1); MOX 12,
+        // MOY 0, MOZ −7.
+        for t in [1_000u64, 2_000] {
+            bytes.extend([0xa3, 0x95, 65]);
+            bytes.extend(t.to_le_bytes());
+            bytes.push(0);
+            for v in [300i16, -41, 0, 0, 0, 0, 12, 0, -7] {
+                bytes.extend(v.to_le_bytes());
+            }
+            bytes.push(1);
+            bytes.extend(0u32.to_le_bytes());
+        }
+        let log = dataflash::read(&bytes).unwrap();
+        let series = dataflash_flight(&log, None).unwrap();
+        let values = &series.mag.samples.values;
+        let expected = [(300.5 - 12.5) * 1e-3, -41.5e-3, 7.5e-3];
+        assert_eq!(values.len(), 6);
+        for (v, e) in values.iter().zip(expected.iter().cycle()) {
+            assert!((v - e).abs() < 1e-15, "{v} {e}");
+        }
+        assert!(series.attitude_t_us.is_empty() && series.fixes.is_empty());
     }
 }
