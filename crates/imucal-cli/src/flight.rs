@@ -8,6 +8,7 @@ use imucal::inflight::{FlightCalibration, FlightError, FlightOptions, Place};
 use imucal::lang::Note;
 
 use crate::args::{Cli, FlightArgs};
+use crate::messages::CliMessage;
 use crate::{hint, json, read, run, write, Failure};
 
 /// The fit's name as the table shows it.
@@ -43,7 +44,7 @@ pub fn fit_flight(args: &FlightArgs) -> Result<(), Failure> {
         Ok(v) => v,
         Err(FlightFileError::Flight(e @ (FlightError::NoAttitude { .. } | FlightError::NoFix))) => {
             eprintln!("calib: {}", hint::text(&Note::of(&e)));
-            eprintln!("calib: running the norm fit instead (calib fit mag)");
+            eprintln!("calib: {}", hint::text(&Note::of(&CliMessage::NormFitInstead)));
             return norm_fit(args);
         }
         Err(e) => return Err(Failure(Note::of(&e))),

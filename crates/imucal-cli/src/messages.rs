@@ -31,6 +31,10 @@ imucal::messages! {
             en: "{n} points: the JSON holds no per-point arrays above {max} points; write them with --per-point FILE.csv",
             zh: "共 {n} 个点：超过 {max} 个点时 JSON 不含逐点数组；请用 --per-point FILE.csv 输出",
             params {};
+        /// `calib fit flight` cannot calibrate in flight and runs the norm fit.
+        NormFitInstead => "cli.norm_fit_instead",
+            en: "running the norm fit instead (calib fit mag)",
+            zh: "改为运行模长拟合（calib fit mag）";
         /// Neither a built-in exercise nor a file.
         UnknownExercise { exercise: String, list: String } => "cli.unknown_exercise" about Exercise,
             let name = exercise;
