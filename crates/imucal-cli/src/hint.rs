@@ -14,7 +14,10 @@ fn flag(code: &str) -> Option<(&'static str, &'static str)> {
         }
         "ulog.instance_missing" | "dataflash.instance_missing" => ("--instance N", "--instance N"),
         "experiment.fields_out_of_range" => ("--fields 1-3", "--fields 1-3"),
-        "check.acc_looks_like_mag" => ("calib fit mag", "calib fit mag"),
+        "check.acc_looks_like_mag" | "flight.no_attitude" | "flight.not_flight_log" => {
+            ("calib fit mag", "calib fit mag")
+        }
+        "flight.no_fix" => ("--location LAT,LON --date YYYY-MM-DD", "--location 纬度,经度 --date YYYY-MM-DD"),
         "check.mag_looks_like_acc" => ("calib fit acc", "calib fit acc"),
         "gyro.no_rate" => ("--rate HZ", "--rate HZ"),
         "gyro.no_gyroscope" | "gyro.not_gyroscope" => ("calib fit gyro ACC GYRO", "calib fit gyro ACC GYRO"),

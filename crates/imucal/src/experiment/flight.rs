@@ -18,8 +18,8 @@ crate::messages! {
     #[derive(Debug, Clone, PartialEq)]
     pub enum FlightFileError about File impl Error {
         NotFlightLog => "flight.not_flight_log",
-            en: "this is not a flight log (PX4 .ulg or ArduPilot DataFlash .bin): the in-flight calibration needs the attitude a flight log holds; use the norm fit (calib fit mag) for the course's recordings",
-            zh: "这不是飞行日志（PX4 .ulg 或 ArduPilot DataFlash .bin）：在飞校准需要飞行日志中的姿态；课程的记录请使用模长拟合（calib fit mag）";
+            en: "this is not a flight log (PX4 .ulg or ArduPilot DataFlash .bin): the in-flight calibration needs the attitude a flight log holds; use the norm fit for the course's recordings",
+            zh: "这不是飞行日志（PX4 .ulg 或 ArduPilot DataFlash .bin）：在飞校准需要飞行日志中的姿态；课程的记录请使用模长拟合";
         Empty(LoadError),
         Ulog(UlogError),
         DataFlash(DataFlashError),

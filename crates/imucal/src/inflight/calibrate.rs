@@ -47,11 +47,11 @@ crate::messages! {
     #[derive(Debug, Clone, PartialEq)]
     pub enum FlightError about File impl Error {
         NoAttitude { topic: String } => "flight.no_attitude",
-            en: "the log has no attitude ({topic}): without it the Earth's field in the body frame is unknown, so only the norm fit (calib fit mag) can be run",
-            zh: "日志中没有姿态（{topic}）：没有姿态就无法知道机体系下的地磁场，只能进行模长拟合（calib fit mag）";
+            en: "the log has no attitude ({topic}): without it the Earth's field in the body frame is unknown, so only the norm fit can be run",
+            zh: "日志中没有姿态（{topic}）：没有姿态就无法知道机体系下的地磁场，只能进行模长拟合";
         NoFix => "flight.no_fix",
-            en: "the log has no GPS fix with a date: give the place and date where it was flown (--location LAT,LON and --date YYYY-MM-DD, or the page's fields)",
-            zh: "日志中没有带日期的 GPS 定位：请给出飞行的地点和日期（--location 纬度,经度 和 --date YYYY-MM-DD，或页面上的输入框）";
+            en: "the log has no GPS fix with a date: give the place and date where it was flown",
+            zh: "日志中没有带日期的 GPS 定位：请给出飞行的地点和日期";
         TooFewSamples { kept: usize, total: usize, without_attitude: usize, minimum: usize } => "flight.too_few",
             en: "only {kept} of {total} magnetometer samples have an attitude beside them ({without_attitude} fall in attitude gaps); at least {minimum} are needed: log vehicle_attitude (or ATT) for the whole flight",
             zh: "{total} 个磁力计样本中只有 {kept} 个有对应姿态（{without_attitude} 个落在姿态缺口中）；至少需要 {minimum} 个：请在整个飞行中记录 vehicle_attitude（或 ATT）";
@@ -565,7 +565,7 @@ pub fn calibrate_flight(
     if series.attitude_t_us.is_empty() {
         let topic = match series.autopilot {
             Autopilot::Px4 => "vehicle_attitude",
-            Autopilot::ArduPilot => "ATT or XKQ",
+            Autopilot::ArduPilot => "ATT / XKQ",
         };
         return Err(FlightError::NoAttitude { topic: topic.into() });
     }
