@@ -1,7 +1,9 @@
 //! The catalogue of failures (FAILURES.md): `calib` on every committed fixture, in English
 //! and in Chinese, with the exit code, the exact message and what is kept. The expected
 //! values live in `crates/imucal/tests/fixtures/catalogue/cases.json`, from which
-//! FAILURES.md is rendered; the last test checks that the table says the same.
+//! FAILURES.md is rendered; the last test checks that the table says the same. A row marked
+//! `stderr` gives its message on stderr and another command's JSON on stdout (calib fit
+//! flight falling back to the norm fit).
 #![allow(clippy::unwrap_used, clippy::panic)]
 
 use std::path::{Path, PathBuf};
@@ -72,19 +74,11 @@ fn check(case: &Value, out_path: &Path) {
             continue;
         }
         let json: Value = serde_json::from_slice(&o.stdout).unwrap();
-        let code = s(case, "code");
-        if let Some(level) = code.strip_prefix("verdict ") {
-            let verdict = &json["report"]["verdict"];
-            assert_eq!(verdict["level"], level, "{name}");
-            assert_eq!(verdict["reason"][key], want, "{name} ({lang})");
-            assert!(verdict["reason"]["params"].is_object(), "{name}: a verdict is a note");
+        if case["stderr"] == true {
+            // A reason on stderr, then another command's report (calib fit flight's norm fit).
+            assert!(stderr.starts_with(&format!("calib: {want}\n")), "{name} ({lang}): {stderr}");
         } else {
-            let mut found = Vec::new();
-            notes(&json, &mut found);
-            assert!(
-                found.iter().any(|n| n["code"] == code && n[key] == want),
-                "{name} ({lang}): no note {code} saying {want:?} in {found:?}"
-            );
+            check_json_message(case, &json, want, key);
         }
         for (pointer, value) in case["keep"].as_object().unwrap() {
             assert_eq!(json.pointer(pointer), Some(value), "{name}: {pointer}");
@@ -105,6 +99,25 @@ fn check(case: &Value, out_path: &Path) {
         }
     }
     assert_eq!(std::fs::read(&fixture).unwrap(), before, "{name}: the input file was changed");
+}
+
+/// The verdict (`code` "verdict LEVEL", in `report` or, for calib fit flight, at the top) or
+/// a note with `code` in the JSON says `want` in the language `key`.
+fn check_json_message(case: &Value, json: &Value, want: &str, key: &str) {
+    let (name, code) = (s(case, "case"), s(case, "code"));
+    if let Some(level) = code.strip_prefix("verdict ") {
+        let verdict = json.get("report").map_or(&json["verdict"], |r| &r["verdict"]);
+        assert_eq!(verdict["level"], level, "{name}");
+        assert_eq!(verdict["reason"][key], want, "{name} ({key})");
+        assert!(verdict["reason"]["params"].is_object(), "{name}: a verdict is a note");
+    } else {
+        let mut found = Vec::new();
+        notes(json, &mut found);
+        assert!(
+            found.iter().any(|n| n["code"] == code && n[key] == want),
+            "{name} ({key}): no note {code} saying {want:?} in {found:?}"
+        );
+    }
 }
 
 #[test]
