@@ -47,6 +47,8 @@ fn every_target(bytes: &[u8]) {
             let _ = dataflash::sensor_samples(&log, sensor, None);
         }
     }
+    #[cfg(feature = "logs")]
+    flight_target(bytes);
     if let Ok(mut log) = ulog::read(bytes) {
         let _ = (log.info(), log.info_multiple(), log.default_parameters(), log.logging());
         for sensor in [Sensor::Acc, Sensor::Mag] {
@@ -85,6 +87,22 @@ fn every_target(bytes: &[u8]) {
             if let Ok(r) = fit(&points, &options) {
                 assert!(r.params.iter().all(|p| p.is_finite()), "{model:?}: {:?}", r.params);
             }
+        }
+    }
+}
+
+/// The flight target: the in-flight calibration with the log's fixes and with a place given,
+/// and its per-point table.
+#[cfg(feature = "logs")]
+fn flight_target(bytes: &[u8]) {
+    use imucal::experiment::{calibrate_flight_file, flight_per_point_csv};
+    use imucal::inflight::{FlightOptions, Place};
+    let place =
+        Place { latitude_deg: 63.43, longitude_deg: 10.4, height_m: 50.0, year: 2025, month: 6, day: 1 };
+    for place in [None, Some(place)] {
+        let options = FlightOptions { place, ..FlightOptions::default() };
+        if let Ok((cal, data)) = calibrate_flight_file(bytes, None, &options) {
+            assert_eq!(flight_per_point_csv(&cal, &data).lines().count(), 1 + cal.samples_used);
         }
     }
 }
@@ -137,4 +155,16 @@ fn headers_claiming_huge_sizes_are_refused_not_allocated() {
     }
     let e = ulog::read(&fixture("ulog-format-contains-itself.ulg")).unwrap_err();
     assert_eq!(e, UlogError::FormatTooLarge { name: "loop".into() });
+}
+
+#[cfg(feature = "logs")]
+#[test]
+fn a_gps_week_and_time_of_week_beyond_any_date_give_no_date() {
+    use imucal::experiment::flight_series;
+    // GWk typed uint32 and 4e9, GMS a double and 1e300: the UTC time overflowed u64. Such a
+    // fix has no date; the place is still read.
+    let series = flight_series(&fixture("flight-gps-week-overflows.bin"), None).unwrap();
+    assert_eq!(series.fixes.len(), 2);
+    assert!(series.fixes.iter().all(|f| f.utc_us.is_none()), "{:?}", series.fixes);
+    assert!((series.fixes[0].latitude_deg - 63.43).abs() < 1e-9);
 }

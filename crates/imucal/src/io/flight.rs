@@ -149,6 +149,19 @@ pub fn ulog_flight(log: &mut Ulog<'_>, instance: Option<u8>) -> Result<FlightSer
 const GPS_EPOCH_UNIX_S: u64 = 315_964_800;
 const GPS_LEAP_SECONDS: u64 = 18;
 
+/// UTC (µs since 1970) of a GPS week and time of week (ms); `None` for week 0 (no time yet)
+/// and for a week or time of week no receiver gives (ArduPilot logs `GWk` as uint16 and `GMS`
+/// as uint32 ms below a week's 604,800,000; a log that types them otherwise is taken at its
+/// word only within those ranges, so the sum cannot overflow).
+fn gps_utc_us(week: f64, ms: f64) -> Option<u64> {
+    let week_ok = (1.0..=f64::from(u16::MAX)).contains(&week);
+    if !week_ok || !(0.0..604_800_000.0).contains(&ms) {
+        return None;
+    }
+    let seconds = GPS_EPOCH_UNIX_S + week as u64 * 604_800 - GPS_LEAP_SECONDS;
+    Some(seconds * 1_000_000 + (ms * 1000.0) as u64)
+}
+
 /// `name`'s messages (the first instance, when the format has one of `instance_labels`):
 /// each message's time (µs) and `labels`.
 fn dataflash_columns(log: &DataFlash<'_>, name: &str, labels: &[&str]) -> Vec<(u64, Vec<f64>)> {
@@ -200,10 +213,7 @@ pub fn dataflash_flight(log: &DataFlash<'_>, instance: Option<u8>) -> Result<Fli
         .into_iter()
         .filter(|(_, v)| v[3] >= 3.0)
         .map(|(t, v)| {
-            let utc = (v[4] > 0.0 && v[5].is_finite()).then(|| {
-                (GPS_EPOCH_UNIX_S + v[4] as u64 * 604_800 - GPS_LEAP_SECONDS) * 1_000_000
-                    + (v[5] * 1000.0) as u64
-            });
+            let utc = gps_utc_us(v[4], v[5]);
             Fix { t_us: t, latitude_deg: v[0], longitude_deg: v[1], height_m: v[2], utc_us: utc }
         })
         .collect();
@@ -269,6 +279,15 @@ mod tests {
             out.extend(field);
         }
         out
+    }
+
+    #[test]
+    fn gps_weeks_and_times_of_week_that_no_receiver_gives_have_no_date() {
+        // 2025-06-01 12:00:18 GPS time is week 2369, 12 h into Sunday.
+        assert_eq!(gps_utc_us(2369.0, 43_218_000.0), Some(1_748_779_200_000_000));
+        for (week, ms) in [(0.0, 1000.0), (4e9, 0.0), (2369.0, 1e300), (2369.0, -1.0), (f64::NAN, 0.0)] {
+            assert_eq!(gps_utc_us(week, ms), None, "{week} {ms}");
+        }
     }
 
     #[test]
