@@ -11,7 +11,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 RUNS=${RUNS:-10000000}
 MAX_TIME=${MAX_TIME:-300}
-ALL=(mwlog matfile csv params mavlink tlog input fit exercise ulog dataflash imu)
+ALL=(mwlog matfile csv params mavlink tlog input fit exercise ulog dataflash imu flight)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=("${ALL[@]}")
 mkdir -p fuzz/logs
