@@ -152,7 +152,8 @@ pub(crate) fn mag(outcome: &mut Outcome, normalised: &[Vector3<f64>], mean_norm:
     // The field's size in gauss: the fit maps ‖x/m + b‖ ≈ 1/k onto 1, so the sphere of the raw
     // samples has radius m/k (k the mean scale). With a large offset the mean norm m itself
     // is not the field; but a fit that leaves a scale undetermined (no σ) says nothing of the
-    // radius (a cap of the sphere fits any), so then the data's own mean norm is the field.
+    // radius (a cap of the sphere fits any), so then the data's own mean norm is the field,
+    // and the units are judged from the data whenever a parameter is weakly determined too.
     let r = &outcome.report;
     let k = r.scale.iter().map(|s| s.abs()).sum::<f64>() / 3.0;
     let scale_determined = r.scale_sigma.iter().all(Option::is_some);
@@ -163,15 +164,17 @@ pub(crate) fn mag(outcome: &mut Outcome, normalised: &[Vector3<f64>], mean_norm:
     } else {
         f64::NAN
     };
+    let geometric = |u: &crate::fit::Unidentifiable| u.indices.iter().any(|&j| !r.model.is_angle(j));
+    let units_field = if r.unidentifiable.iter().any(geometric) { mean_norm } else { m };
     let (g_lo, g_hi) = ACC_G_RANGE;
     if (g_lo..=g_hi).contains(&mean_norm) {
         // Named before anything else: µT is a possible reading of a norm near 10 too, but
         // a magnitude of g is the likelier cause on a course bench.
         blame(outcome, Note::of(&CheckNote::MagLooksLikeAcc { mean_norm }));
-    } else if m.is_finite() && m > 0.0 {
+    } else if units_field.is_finite() && units_field > 0.0 {
         let (lo, hi) = MAG_FIELD_GAUSS;
-        if m < lo || m > hi {
-            let note = CheckNote::MagUnits { field_gauss: m, min_gauss: lo, max_gauss: hi };
+        if units_field < lo || units_field > hi {
+            let note = CheckNote::MagUnits { field_gauss: units_field, min_gauss: lo, max_gauss: hi };
             judge(outcome, Level::Fail, Note::of(&note));
         } else if scale_determined {
             mag_rms(outcome, m);
