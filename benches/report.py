@@ -116,6 +116,37 @@ def targets(by):
             f"{sum(x.get('over_50ms', 0) for x in b['runs'])} tasks over 50 ms in all)",
             met(b["longest_max_ms"] <= 50),
         ))
+    for r in by.get("magfit", []):
+        if r.get("measured") is False:
+            rows.append(("the lab's tab 6 ≥ 10× faster than MAGFit", f"not measured: {r['reason']}", "**not measured**"))
+            continue
+        lab, mf = r.get("lab"), r.get("magfit")
+        what = f"{r['minutes']:g}-minute DataFlash flight ({r['mag_samples']:,} MAG samples)"
+        if lab and mf:
+            rows.append((
+                f"the lab's tab 6 ≥ 10× faster than MAGFit, file → parameters, {what}",
+                f"{r['ratio']:.1f}× ({lab['params_ms'] / 1e3:.2f} s against {mf['params_ms'] / 1e3:.2f} s, medians of {r['repeats']})",
+                met(r["ratio"] >= 10),
+            ))
+        if lab and r["mag_samples"] >= 180_000:
+            rows.append((
+                f"the lab's page ≤ 2 s from file to parameters, {what}",
+                f"{lab['params_ms'] / 1e3:.2f} s, median of {r['repeats']} (slowest {lab['slowest_params_ms'] / 1e3:.2f} s; figures {lab['figures_ms'] / 1e3:.2f} s)",
+                met(lab["params_ms"] <= 2000),
+            ))
+        if lab:
+            rows.append((
+                f"no main-thread task > 50 ms on the lab's page, {what}",
+                f"longest {lab['longest_task_ms']:.0f} ms; long tasks per run {', '.join(str(x) for x in lab['longtasks'])}",
+                met(lab["longest_task_ms"] <= 50),
+            ))
+    for r in by.get("flight_calib", []):
+        if r["minutes"] >= 30:
+            rows.append((
+                f"`calib fit flight` ≤ 1 s, whole process, {r['minutes']:g}-minute DataFlash flight",
+                f"{r['calib']['wall_s']:.3f} s (peak {r['calib']['peak_kb'] / 1024:.0f} MB)",
+                met(r["calib"]["wall_s"] <= 1.0),
+            ))
     out = ["### Against the targets", "", "| target | this run | |", "|---|---|---|"]
     out += [f"| {t} | {v} | {ok} |" for t, v, ok in rows]
     out.append("")
@@ -307,7 +338,96 @@ def main():
             f"{b['longtasks']:g} | **{b['longest_ms']:.0f}** | {b['longest_max_ms']:.0f} | {b.get('frame_gap_ms', 0):.0f} | {runs} |"
         )
         out.append("")
+    if by.get("magfit") or by.get("flight_calib"):
+        out += magfit_tables(by)
     print("\n".join(out))
+
+
+def magfit_tables(by):
+    """The compass in flight: calib, the lab's tab 6 and MAGFit on the same DataFlash logs."""
+    out = []
+    if by.get("flight_calib"):
+        out.append("### `calib fit flight` on the DataFlash flights, whole process")
+        out.append("")
+        out.append("| log | minutes | MB | wall s | peak MB | samples used | proposed fit |")
+        out.append("|---|---:|---:|---:|---:|---:|---|")
+        for r in by["flight_calib"]:
+            v = r["result"]["proposed"]
+            fit = v["stage"].replace("_", " ") + (" + interference" if v.get("interference") else "")
+            out.append(
+                f"| `{r['log']}` | {r['minutes']:g} | {r['bytes'] / 1e6:.1f} | {r['calib']['wall_s']:.3f} | "
+                f"{r['calib']['peak_kb'] / 1024:.0f} | {r['result']['samples_used']:,} | {fit} |"
+            )
+        out.append("")
+    rows = [r for r in by.get("magfit", []) if r.get("measured") is not False]
+    if not rows:
+        return out
+    r0 = rows[0]
+    t = r0.get("magfit_tree") or {}
+    out.append(f"### The lab's tab 6 and MAGFit, the same log in headless Chromium {r0['chromium']}")
+    out.append("")
+    if t:
+        out.append(
+            f"MAGFit: ArduPilot/WebTools {t['webtools'][:10]}, JsDataflashParser {t['parser'][:10]}, "
+            + ", ".join(f"{k} {v}" for k, v in t["npm"].items()) + "."
+        )
+        out.append("")
+    out.append(
+        "| log | MAG samples | MB | MAGFit → fits s | MAGFit → parameters s | lab → parameters s | lab → figures s | "
+        "MAGFit ÷ lab | lab: worker's calibrateFlight s | lab: long tasks per run | lab: longest ms | MAGFit: longest task s | load (1 min) |"
+    )
+    out.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---|")
+    for r in rows:
+        lab, mf = r.get("lab") or {}, r.get("magfit") or {}
+        calls = lab.get("worker_calls") or []
+        worker = next((c[2] - c[1] for c in calls if c[0] == "calibrateFlight"), None)
+        f = lambda x: f"{x / 1e3:.2f}" if x is not None else "—"
+        out.append(
+            f"| `{r['log']}` | {r['mag_samples']:,} | {r['bytes'] / 1e6:.1f} | {f(mf.get('fits_ms'))} | **{f(mf.get('params_ms'))}** | "
+            f"**{f(lab.get('params_ms'))}** | {f(lab.get('figures_ms'))} | **{r['ratio']:.1f}×** | {f(worker)} | "
+            f"{', '.join(str(x) for x in lab.get('longtasks', []))} | {lab.get('longest_task_ms', 0):.0f} | "
+            f"{f(mf.get('longest_task_ms'))} | {', '.join(f'{x:.1f}' for x in r['load'])} |"
+        )
+    out.append("")
+    out.append("The same file chosen again on the same page (the lab's flight-log module already loaded):")
+    out.append("")
+    out.append("| log | MAGFit → parameters s | lab → parameters s | lab → figures s | MAGFit ÷ lab | lab: long tasks per run | lab: longest ms |")
+    out.append("|---|---:|---:|---:|---:|---|---:|")
+    for r in rows:
+        a = r.get("again") or {}
+        lab, mf = a.get("lab") or {}, a.get("magfit") or {}
+        if not lab or not mf:
+            continue
+        out.append(
+            f"| `{r['log']}` | {mf['params_ms'] / 1e3:.2f} | {lab['params_ms'] / 1e3:.2f} | {lab['figures_ms'] / 1e3:.2f} | "
+            f"**{a['ratio']:.1f}×** | {', '.join(str(x) for x in lab['longtasks'])} | {lab['longest_task_ms']:.0f} |"
+        )
+    out.append("")
+    out.append("| log | parameter | truth | lab | MAGFit |")
+    out.append("|---|---|---:|---:|---:|")
+    for r in rows:
+        truth, lab, mf = r.get("truth") or {}, (r.get("lab") or {}).get("values", {}), (r.get("magfit") or {}).get("values", {})
+        def num(d, k):
+            try:
+                return float(d[k])
+            except (KeyError, TypeError, ValueError):
+                return None
+
+        def cell(x):
+            return "—" if x is None else f"{x:.3f}"
+
+        # Both tools split the soft iron's diagonal into COMPASS_SCALE × COMPASS_DIA_*; the
+        # truth is the product (its COMPASS_SCALE is 1).
+        for k in ("COMPASS_OFS_X", "COMPASS_OFS_Y", "COMPASS_OFS_Z", "COMPASS_DIA_X", "COMPASS_DIA_Y", "COMPASS_DIA_Z",
+                  "COMPASS_ODI_X", "COMPASS_ODI_Y", "COMPASS_ODI_Z", "COMPASS_MOT_X", "COMPASS_MOT_Y", "COMPASS_MOT_Z"):
+            vals = [num(lab, k), num(mf, k)]
+            name = k
+            if k.startswith("COMPASS_DIA"):
+                vals = [v * num(d, "COMPASS_SCALE") if v is not None and num(d, "COMPASS_SCALE") else v for v, d in zip(vals, (lab, mf))]
+                name = f"{k} × COMPASS_SCALE"
+            out.append(f"| `{r['log']}` | {name} | {cell(truth.get(k))} | {cell(vals[0])} | {cell(vals[1])} |")
+    out.append("")
+    return out
 
 
 if __name__ == "__main__":

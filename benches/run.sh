@@ -7,10 +7,13 @@
 # Environment: BENCH_SIZES ("1000 10000 100000 1000000"), BENCH_REPEATS (3), BENCH_OUT
 # (target/bench), BENCH_READ_MB (100), BENCH_PAGE_REPEATS (7 drops of each course file;
 # the large log for the page is the largest size, dropped BENCH_REPEATS times), CHROMIUM,
-# BENCH_PARTS (all of "fit memory read ulog size first-visit page"; e.g. BENCH_PARTS=page
+# BENCH_PARTS (all of "fit memory read ulog size first-visit page magfit"; e.g. BENCH_PARTS=page
 # reruns only the page when the machine is quiet). Every measurement is repeated and its median kept;
 # the machine and its load are recorded with the results, since other work on the machine
-# moves absolute times; the ratios come from the same run.
+# moves absolute times; the ratios come from the same run. BENCH_NO_BUILD=1 skips the cargo
+# build (CALIB=path and BENCH=path then name the binaries to time). BENCH_MAGFIT_REPEATS (5):
+# the runs of each page on each flight log in the magfit part (benches/magfit.mjs, which
+# also says where MAGFit's sources come from).
 #
 # Results: $BENCH_OUT/results.jsonl (one JSON object per measurement) and
 # $BENCH_OUT/results.md (the table, as in BENCHMARKS.md).
@@ -22,13 +25,13 @@ SIZES=${BENCH_SIZES:-"1000 10000 100000 1000000"}
 REPEATS=${BENCH_REPEATS:-3}
 READ_MB=${BENCH_READ_MB:-100}
 if [ -n "${BENCH_SMOKE:-}" ]; then SIZES=1000; REPEATS=1; READ_MB=1; fi
-PARTS=${BENCH_PARTS:-"fit memory read ulog size first-visit page"}
+PARTS=${BENCH_PARTS:-"fit memory read ulog size first-visit page magfit"}
 part() { [[ " $PARTS " == *" $1 "* ]]; }
 MODELS="sym diag"
 CAL_OFF=0.064,0.014,-0.053 # the course's CAL_MAG0_*OFF, applied by the simulated autopilot
 PKG=web/pkg
-CALIB=target/release/calib
-BENCH=target/release/examples/bench
+CALIB=${CALIB:-target/release/calib}
+BENCH=${BENCH:-target/release/examples/bench}
 RESULTS=$OUT/results.jsonl
 
 command -v /usr/bin/time >/dev/null || {
@@ -44,7 +47,7 @@ mkdir -p "$OUT"
 : >"$RESULTS"
 
 # The same profile as the shipped wasm and `make cli`, so native and wasm compare like for like.
-cargo build -q -p imucal-cli --release --bin calib --example bench
+[ -n "${BENCH_NO_BUILD:-}" ] || cargo build -q -p imucal-cli --release --bin calib --example bench
 
 record() { echo "$1" >>"$RESULTS"; }
 # The load average (1, 5, 15 min) when a part of the run starts: other work on the 2 cores
@@ -165,6 +168,35 @@ else
   no='"measured":false,"reason":"no Chromium (/usr/bin/chromium or $CHROMIUM) or no node_modules/playwright-core"'
   part first-visit && record "{\"kind\":\"first_visit\",$no}"
   part page && record "{\"kind\":\"page\",$no}"
+  part magfit && record "{\"kind\":\"magfit\",$no}"
+fi
+
+# The compass in flight against ArduPilot's MAGFit: DataFlash flights of 10 minutes (MAG
+# 50 Hz, MAGFit's 30,000-sample example) and 30 minutes (MAG 100 Hz, 180,000 samples) from
+# benches/gen_flight_dataflash.py; `calib fit flight` on each, whole process (goal ≤ 1 s on the
+# long one), then both pages in headless Chromium (benches/magfit.mjs).
+if part magfit; then
+  MAGFIT_REPEATS=${BENCH_MAGFIT_REPEATS:-5}
+  FLIGHTS="$OUT/flight-df-10min.bin:10:50:25 $OUT/flight-df-30min.bin:30:100:50"
+  if [ -n "${BENCH_SMOKE:-}" ]; then MAGFIT_REPEATS=1; FLIGHTS="$OUT/flight-df-1min.bin:1:50:25"; fi
+  logs=()
+  for spec in $FLIGHTS; do
+    IFS=: read -r log minutes mag_hz att_hz <<<"$spec"
+    [ -f "$log" ] || python3 benches/gen_flight_dataflash.py "$log" "$minutes" "$mag_hz" "$att_hz"
+    echo "calib fit flight on $log" >&2
+    load_mark "calib fit flight $minutes min"
+    t=$(timed $CALIB fit flight "$log" --json)
+    verdict=$(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(json.dumps({"samples_used": d["samples_used"], "proposed": d["fits"][d["proposed"]]["variant"], "ardupilot_params": dict(d["ardupilot_params"])}))' "$OUT/last.out")
+    record "{\"kind\":\"flight_calib\",\"log\":\"$(basename "$log")\",\"minutes\":$minutes,\"bytes\":$(stat -c %s "$log"),\"calib\":$t,\"result\":$verdict}"
+    logs+=("$log")
+  done
+  if [ -x "${CHROMIUM:-/usr/bin/chromium}" ] && [ -d node_modules/playwright-core ]; then
+    echo "the lab's tab 6 and MAGFit in headless Chromium" >&2
+    load_mark "magfit"
+    node benches/magfit.mjs "${logs[@]}" "$MAGFIT_REPEATS" >"$OUT/magfit.jsonl" ||
+      echo '{"kind":"magfit","measured":false,"reason":"benches/magfit.mjs failed (its messages are above)"}' >>"$OUT/magfit.jsonl"
+    cat "$OUT/magfit.jsonl" >>"$RESULTS"
+  fi
 fi
 
 record "$(machine end)"
