@@ -61,17 +61,32 @@
 //! (0.003 rad/s over about 7000 still records: 3.5·10⁻⁵; the fit does not fit b, so reports
 //! no σ for it).
 //!
+//! # A class
+//! [`answers_csv`] and [`answers_results`] read a class's answers (each problem naming its
+//! row or file); [`grade_class`] grades them all into one [`ClassReport`]: the grades, the
+//! score histogram, per quantity the right answers and the named mistakes, and the copies
+//! (the rule is in `class.rs`); [`moodle_csv`] and [`canvas_csv`] write the grades for the
+//! course platform's gradebook import.
+//!
 //! # Files
 //! `json.rs` (the tree), `spec.rs` (the exercise), `builtin.rs` (the four built in),
-//! `data.rs` (the student's data), `grade.rs` (the checking).
+//! `data.rs` (the student's data), `grade.rs` (the checking), `answers.rs` (a class's
+//! answers), `class.rs` (the class's report and gradebooks).
 
+mod answers;
 mod builtin;
+mod class;
 mod data;
 mod grade;
 pub mod json;
 mod spec;
 
+pub use answers::{answers_csv, answers_results, AnswersError, StudentAnswers};
 pub use builtin::{builtin, BUILTIN};
+pub use class::{
+    canvas_csv, copy_threshold, grade_class, grade_student, moodle_csv, ClassReport, Copy, MistakeCount,
+    QuantitySummary, StudentReport,
+};
 pub use data::{course_data, student_data, student_seed, ExerciseRunError, StudentData};
 pub use grade::{expected, grade, grade_with, Cause, Expected, Grade, Verdict};
 pub use spec::{DataSource, Exercise, ExerciseError, Experiment, Quantity, Text, EXPERIMENTS};

@@ -11,7 +11,7 @@ fn parse_text(text: &str) -> Result<Exercise, ExerciseError> {
     Exercise::from_json(&tree)
 }
 
-fn builtin_exercise(id: &str) -> Exercise {
+pub(super) fn builtin_exercise(id: &str) -> Exercise {
     parse_text(builtin(id).unwrap()).unwrap()
 }
 
