@@ -16,6 +16,8 @@
 //! | [`draw_still_series`] | [`StillSeries`] | the whole IMU: both sensors over the records, the still intervals shaded |
 //! | [`draw_turn_angles`] | [`TurnAngles`] | the angle left after each turn, at the fit's start and after it |
 //! | [`draw_allan`] | [`AllanAxis`] | the Allan deviation per axis, log-log, with the fitted −½, 0 and +½ slopes |
+//! | [`draw_scores`] | [`Scores`] | an exercise's class: how many students got each score |
+//! | [`draw_mistakes`] | [`Mistakes`] | an exercise's class: per quantity right, each named mistake, other wrong, unanswered |
 //!
 //! Long inputs are thinned here, before drawing ([`thin`]): residuals by an envelope (the
 //! minimum and maximum of each bucket, so every outlier stays visible), series by
@@ -31,6 +33,7 @@
 //! Sizes are in the backend's pixels; the figures are laid out for CSS pixels (12–13 px
 //! text). The page draws at CSS size and scales the canvas by the device pixel ratio.
 
+mod class;
 mod cost;
 mod error;
 mod frame;
@@ -42,6 +45,7 @@ mod sphere;
 mod text;
 pub mod thin;
 
+pub use class::{draw_mistakes, draw_scores, Mistakes, QuantityBar, Scores};
 pub use cost::{draw_index, CostHistory};
 pub use error::PlotError;
 pub use imu::{draw_allan, draw_still_series, draw_turn_angles, AllanAxis, StillSeries, TurnAngles};

@@ -4,9 +4,9 @@
 #![allow(clippy::unwrap_used, clippy::panic)]
 
 use imucal_plot::{
-    draw_attitude, draw_cloud, draw_coverage, draw_index, draw_residuals, draw_series, thin, Angles,
-    Attitude, CharWidths, Cloud, CostHistory, Coverage, Faces, Lang, Measured, PlotError, Residuals, Series,
-    Unit, View,
+    draw_attitude, draw_cloud, draw_coverage, draw_index, draw_mistakes, draw_residuals, draw_scores,
+    draw_series, thin, Angles, Attitude, CharWidths, Cloud, CostHistory, Coverage, Faces, Lang, Measured,
+    Mistakes, PlotError, QuantityBar, Residuals, Scores, Series, Unit, View,
 };
 use plotters::prelude::*;
 use plotters_svg::SVGBackend;
@@ -354,4 +354,53 @@ fn svg_err(
     let mut out = String::new();
     let area = Measured::new(SVGBackend::with_string(&mut out, (640, 400)), CharWidths).into_drawing_area();
     draw(&area).unwrap_err()
+}
+
+/// The heights of the bars filled in `color`, in pixels, left to right.
+fn bar_heights(svg: &str, color: &str) -> Vec<f64> {
+    let mut bars: Vec<(f64, f64)> = tags(svg, "rect")
+        .iter()
+        .filter(|t| attr(t, "fill") == color)
+        .filter(|t| attr(t, "width").parse::<f64>().unwrap() > 10.0) // not the legend's swatch
+        .map(|t| (attr(t, "x").parse().unwrap(), attr(t, "height").parse().unwrap()))
+        .collect();
+    bars.sort_by(|a, b| a.0.total_cmp(&b.0));
+    bars.into_iter().map(|b| b.1).collect()
+}
+
+#[test]
+fn the_score_histogram_has_a_bar_per_score_as_tall_as_its_count() {
+    let counts = [1, 0, 4, 2, 8];
+    let out = svg(|area| draw_scores(area, &Scores { counts: &counts }, Lang::En));
+    let heights = bar_heights(&out, AFTER);
+    // No bar for a score nobody got; the others in proportion.
+    assert_eq!(heights.len(), 4, "{heights:?}");
+    let unit = heights[3] / 8.0;
+    for (h, n) in heights.iter().zip([1.0, 4.0, 2.0, 8.0]) {
+        assert!((h - n * unit).abs() < 1.5, "{heights:?}");
+    }
+    assert!(has_text(&out, "score") && has_text(&out, "students"));
+    let zh = svg(|area| draw_scores(area, &Scores { counts: &counts }, Lang::Zh));
+    assert!(has_text(&zh, "得分"));
+}
+
+#[test]
+fn the_mistakes_figure_stacks_right_named_and_other_answers() {
+    let bars = vec![
+        QuantityBar { quantity: "K_x", right: 6, mistakes: vec![("g_one", 2)], other: 1, unanswered: 1 },
+        QuantityBar {
+            quantity: "b_x",
+            right: 3,
+            mistakes: vec![("sign", 5), ("g_one", 1)],
+            other: 0,
+            unanswered: 1,
+        },
+    ];
+    let out = svg(|area| draw_mistakes(area, &Mistakes { bars }, Lang::En));
+    let right = bar_heights(&out, "#4D9221");
+    assert_eq!(right.len(), 2);
+    assert!((right[0] / right[1] - 2.0).abs() < 0.05, "{right:?}");
+    for text in ["K_x", "b_x", "g_one", "sign", "right", "other wrong", "no answer"] {
+        assert!(has_text(&out, text), "{text}");
+    }
 }
