@@ -124,7 +124,7 @@ labTest('#3 right answers pass and each named mistake is recognised, as calib ex
   assert.equal(await text(page, '#ex-score'), '3 of 7 correct.');
   // calib exercise grade on the same answers: the same verdicts.
   const csv = artifact('exercise-answers.csv', `student,${Object.keys(answers).join(',')}\n${STUDENT},${Object.values(answers).join(',')}\n`);
-  const [graded] = calibJson(['exercise', 'grade', 'acc-basic', csv]);
+  const [graded] = calibJson(['exercise', 'grade', 'acc-basic', csv]).students;
   assert.equal(graded.score, 3);
   for (const a of graded.answers) assert.deepEqual([a.correct, a.cause], [shown[a.quantity].correct, shown[a.quantity].cause], a.quantity);
   // The result downloaded: exercise, student, answers, verdicts.
@@ -304,7 +304,7 @@ labTest('#9 gyro-basic: the session loaded into tab 5 fits as calib fit gyro, an
   assert.equal(await text(page, '#ex-score'), '4 of 6 correct.');
   // calib exercise grade on the same answers: the same verdicts.
   const file = artifact('exercise-gyro-answers.csv', `student,${Object.keys(answers).join(',')}\n${STUDENT},${Object.values(answers).join(',')}\n`);
-  const [graded] = calibJson(['exercise', 'grade', 'gyro-basic', file]);
+  const [graded] = calibJson(['exercise', 'grade', 'gyro-basic', file]).students;
   for (const a of graded.answers) assert.deepEqual([a.correct, a.cause], [v[a.quantity].correct, v[a.quantity].cause], a.quantity);
 });
 

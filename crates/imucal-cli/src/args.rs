@@ -197,16 +197,24 @@ pub enum ExerciseCommand {
         out: PathBuf,
     },
     /// Check a class's answers: ANSWERS.csv has the header student,K_x,… (the quantities'
-    /// names); each student's verdict per quantity and score, with what the page says.
+    /// names), or ANSWERS.json holds the results students downloaded; each student's
+    /// verdict per quantity and score, with what the page says, then the class.
     Grade {
         exercise: String,
         answers: PathBuf,
-        /// A list of {student, score, total, answers: [{quantity, value, expected, correct, cause, …}]}.
+        /// The class's report: {exercise, quantities, total, students: [{row, student, score,
+        /// answers: [{quantity, value, expected, correct, cause, …}], copy}], histogram,
+        /// mean, per_quantity, copies}.
         #[arg(long)]
         json: bool,
         /// The course file of an exercise whose data are a course file.
         #[arg(long)]
         data: Option<PathBuf>,
+        /// Writes the class's report into DIR: index.html (the table, the figures as SVG,
+        /// the copies; no script), scores.svg, mistakes.svg, moodle.csv, canvas.csv and
+        /// report.json.
+        #[arg(long, value_name = "DIR")]
+        report: Option<PathBuf>,
     },
 }
 

@@ -1,11 +1,10 @@
 //! `calib exercise list | data | grade`: the same exercise files, student data and checking
 //! as the page (`imucal::exercise`).
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::messages::CliMessage;
-use imucal::exercise::{self, json::Json, DataSource, Exercise, Grade, StudentData, BUILTIN};
+use imucal::exercise::{self, json::Json, ClassReport, DataSource, Exercise, Grade, StudentAnswers, BUILTIN};
 
 use crate::args::ExerciseCommand;
 use crate::{chinese, json, read, write, Failure};
@@ -38,13 +37,6 @@ fn load(name: &str) -> Result<Exercise, Failure> {
     Ok(Exercise::from_json(&tree)?)
 }
 
-fn data_for(ex: &Exercise, student: &str, course: Option<&Path>) -> Result<StudentData, Failure> {
-    match (&ex.data, course) {
-        (DataSource::Course { .. }, Some(path)) => Ok(exercise::course_data(ex, student, &read(path)?)?),
-        _ => Ok(exercise::student_data(ex, student)?),
-    }
-}
-
 /// FILE.bin → FILE.params (any other name: `.params` appended).
 fn params_path(out: &Path) -> PathBuf {
     if out.extension().is_some_and(|e| e.eq_ignore_ascii_case("bin")) {
@@ -56,55 +48,25 @@ fn params_path(out: &Path) -> PathBuf {
     }
 }
 
-/// One CSV cell: surrounding spaces and one pair of double quotes removed.
-fn cell(text: &str) -> String {
-    let t = text.trim();
-    t.strip_prefix('"').and_then(|t| t.strip_suffix('"')).unwrap_or(t).replace("\"\"", "\"")
-}
-
-/// A student's id and answers by quantity name.
-type Answers = (String, BTreeMap<String, String>);
-
-/// ANSWERS.csv: `student,K_x,…`, one row per student.
-fn answers(text: &str, ex: &Exercise) -> Result<Vec<Answers>, Failure> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let header: Vec<String> = lines.next().unwrap_or("").split(',').map(cell).collect();
-    if header.first().map(String::as_str) != Some("student") {
-        return Err(Failure::from(CliMessage::AnswersHeader));
+/// The class's answers: the answers file (`student,K_x,…`), or the results students
+/// downloaded (a `.json` file: one result or a list).
+fn class_answers(path: &Path, ex: &Exercise) -> Result<Vec<StudentAnswers>, Failure> {
+    let text = String::from_utf8_lossy(&read(path)?).into_owned();
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
+        let tree: Json = serde_json::from_str(&text).map_err(|e| {
+            Failure::from(CliMessage::BadJson { line: e.line(), column: e.column(), error: e.to_string() })
+        })?;
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        return Ok(exercise::answers_results(&[(name, tree)], ex)?);
     }
-    if let Some(unknown) = header.iter().skip(1).find(|h| ex.quantity(h).is_none()) {
-        let names: Vec<&str> = ex.quantities.iter().map(|q| q.name.as_str()).collect();
-        let list = names.join(", ");
-        let (column, exercise) = (unknown.clone(), ex.id.clone());
-        return Err(Failure::from(CliMessage::AnswersColumn { column, exercise, list }));
-    }
-    Ok(lines
-        .map(|line| {
-            let cells: Vec<String> = line.split(',').map(cell).collect();
-            let student = cells.first().cloned().unwrap_or_default();
-            let given = header.iter().skip(1).cloned().zip(cells.into_iter().skip(1)).collect();
-            (student, given)
-        })
-        .collect())
+    Ok(exercise::answers_csv(&text, ex)?)
 }
 
 fn print_grade(g: &Grade) {
     outln!("{}: {}/{}", g.student, g.score, g.total);
     for v in &g.answers {
         let mark = if v.correct { say("correct", "正确") } else { say("wrong", "错误") };
-        let cause = v
-            .cause
-            .map(|c| {
-                format!(
-                    " ({})",
-                    serde_json::to_value(c)
-                        .ok()
-                        .and_then(|s| s.as_str().map(String::from))
-                        .unwrap_or_default()
-                )
-            })
-            .unwrap_or_default();
+        let cause = v.cause.map(|c| format!(" ({})", c.id())).unwrap_or_default();
         outln!(
             "  {:<12} {:>14}  {} {:<14.6} {mark}{cause}: {}",
             v.quantity,
@@ -113,6 +75,36 @@ fn print_grade(g: &Grade) {
             v.expected,
             if chinese() { &v.note.zh } else { &v.note.en }
         );
+    }
+}
+
+/// The class in a few lines: the histogram, the mean, the copies.
+fn print_class(r: &ClassReport) {
+    let counts: Vec<String> = r.histogram.iter().enumerate().map(|(s, n)| format!("{s}: {n}")).collect();
+    outln!(
+        "{} {} · {} {:.2}/{}",
+        r.students.len(),
+        say("students", "名学生"),
+        say("mean", "平均"),
+        r.mean,
+        r.total
+    );
+    outln!("{} {}", say("scores", "得分分布"), counts.join(", "));
+    for s in r.students.iter().filter(|s| s.copy.is_some()) {
+        if let Some(c) = &s.copy {
+            let of = &c.of;
+            outln!(
+                "{}",
+                if chinese() {
+                    format!("疑似抄袭：{}（第 {} 行）有 {} 个答案与 {of}（第 {} 行）相符，与自己的数据相符的只有 {} 个", s.grade.student, s.row, c.matches, c.of_row, c.own)
+                } else {
+                    format!(
+                        "copy? {} (row {}): {} answers fit {of} (row {}), {} their own data",
+                        s.grade.student, s.row, c.matches, c.of_row, c.own
+                    )
+                }
+            );
+        }
     }
 }
 
@@ -142,20 +134,24 @@ pub fn run(command: ExerciseCommand) -> Result<(), Failure> {
             eprintln!("wrote {} ({} bytes) and {}", out.display(), data.bin.len(), params.display());
             Ok(())
         }
-        ExerciseCommand::Grade { exercise, answers: path, json: as_json, data } => {
+        ExerciseCommand::Grade { exercise, answers: path, json: as_json, data, report: dir } => {
             let ex = load(&exercise)?;
-            let text = String::from_utf8_lossy(&read(&path)?).into_owned();
-            let mut grades = Vec::new();
-            for (student, given) in answers(&text, &ex)? {
-                let student_data = data_for(&ex, &student, data.as_deref())?;
-                grades.push(exercise::grade(&ex, &student_data, &given)?);
+            let course = data.as_deref().map(read).transpose()?;
+            let class = class_answers(&path, &ex)?;
+            let report = exercise::grade_class(&ex, &class, |student| match (&ex.data, &course) {
+                (DataSource::Course { .. }, Some(bytes)) => exercise::course_data(&ex, student, bytes),
+                _ => exercise::student_data(&ex, student),
+            })?;
+            if let Some(dir) = &dir {
+                crate::class_report::write_report(dir, &ex, &report, chinese())?;
             }
             if as_json {
-                json(&grades)
+                json(&report)
             } else {
-                for g in &grades {
-                    print_grade(g);
+                for s in &report.students {
+                    print_grade(&s.grade);
                 }
+                print_class(&report);
                 Ok(())
             }
         }

@@ -42,6 +42,7 @@ pub(crate) fn stdout_failed(e: std::io::Error) -> ! {
 }
 
 mod args;
+mod class_report;
 mod exercise;
 mod hint;
 mod imu;
@@ -83,7 +84,7 @@ impl<E: Bilingual> From<E> for Failure {
     }
 }
 
-fn io_failure(path: &Path, e: std::io::Error, writing: bool) -> Failure {
+pub(crate) fn io_failure(path: &Path, e: std::io::Error, writing: bool) -> Failure {
     let (path, error) = (path.display().to_string(), e.to_string());
     Failure::from(if writing { CliMessage::Write { path, error } } else { CliMessage::Read { path, error } })
 }
@@ -445,7 +446,7 @@ fn model_kind(model: ModelArg) -> ModelKind {
     }
 }
 
-fn json_failure(e: serde_json::Error) -> Failure {
+pub(crate) fn json_failure(e: serde_json::Error) -> Failure {
     Failure::from(CliMessage::Json { error: e.to_string() })
 }
 

@@ -42,15 +42,5 @@ imucal::messages! {
             en: "the exercise file is not valid JSON (line {line}, column {column}): {error}",
             zh: "练习文件不是有效的 JSON（第 {line} 行第 {column} 列）：{error}",
             params { "line" => *line, "column" => *column };
-        /// The answers file does not start with `student`.
-        AnswersHeader => "cli.answers_header" about Exercise,
-            en: "the answers file must start with the header student,K_x,… (the quantities' names): its first column is not \"student\"",
-            zh: "答案文件的第一行应为表头 student,K_x,…（各量的名称）：第一列不是 \"student\"";
-        /// A column of the answers file the exercise does not ask for.
-        AnswersColumn { column: String, exercise: String, list: String } => "cli.answers_column" about Exercise,
-            let (unknown, id) = (column, exercise);
-            en: "the answers file has a column {unknown:?}, which the exercise {id} does not ask for; its quantities are {list}",
-            zh: "答案文件中的列 {unknown:?} 不是练习 {id} 要求的量；应为 {list}",
-            params { "column" => column.as_str() };
     }
 }

@@ -36,7 +36,10 @@ fn csv_row(student: &str, values: &[(&str, f64)]) -> (String, String) {
 }
 
 fn grade_json(exercise: &str, csv: &Path) -> Vec<Value> {
-    json_of(&calib(&["exercise", "grade", exercise, s(csv), "--json"])).as_array().unwrap().clone()
+    json_of(&calib(&["exercise", "grade", exercise, s(csv), "--json"]))["students"]
+        .as_array()
+        .unwrap()
+        .clone()
 }
 
 fn causes(g: &Value) -> Vec<(String, bool, Value)> {
@@ -232,7 +235,7 @@ fn a_course_file_exercise_is_graded_against_the_courses_published_fit() {
     )
     .unwrap();
     let out = calib(&["exercise", "grade", s(&path), s(&csv), "--json", "--data", s(&log)]);
-    let grades = json_of(&out);
+    let grades = &json_of(&out)["students"];
     assert_eq!(grades[0]["score"], 7, "{:?}", causes(&grades[0]));
     assert_eq!(grades[1]["score"], 4);
     assert!(causes(&grades[1]).iter().filter(|c| c.0.starts_with('b')).all(|c| c.2 == "sign"));
@@ -267,13 +270,169 @@ fn the_gyroscope_exercise_writes_the_table_fit_gyro_reads_and_names_its_mistakes
     };
     let (header, right) = values(b[0], b[1]);
     let (_, wrong) = values(b[0].to_degrees(), -b[1]);
-    std::fs::write(&answers, format!("{header}\n{right}\n{wrong}\n")).unwrap();
+    // One row per student: the two attempts are two files.
+    std::fs::write(&answers, format!("{header}\n{right}\n")).unwrap();
     let grades = grade_json("gyro-basic", &answers);
     assert_eq!(grades[0]["score"], 6, "{:?}", causes(&grades[0]));
-    let c = causes(&grades[1]);
+    std::fs::write(&answers, format!("{header}\n{wrong}\n")).unwrap();
+    let grades = grade_json("gyro-basic", &answers);
+    let c = causes(&grades[0]);
     assert_eq!((c[0].2.clone(), c[1].2.clone()), ("degrees".into(), "sign".into()), "{c:?}");
-    assert_eq!(grades[1]["score"], 4);
+    assert_eq!(grades[0]["score"], 4);
     let text = String::from_utf8_lossy(&calib(&["exercise", "grade", "gyro-basic", s(&answers)]).stdout)
         .into_owned();
     assert!(text.contains("degrees per second") && text.contains("CAL_GYRO0_*OFF is −b"), "{text}");
+}
+
+/// The lab's values for a student (`calib fit` on their files): K and b, then cost_after.
+fn right_row(student: &str, d: &Path) -> Vec<(&'static str, f64)> {
+    let bin = data("acc-basic", student, d);
+    let params = bin.with_extension("params");
+    let f = json_of(&calib(&["fit", "acc", s(&bin), "--params", s(&params), "--json"]));
+    let (k, b) = (nums(&f["report"]["scale"]), nums(&f["report"]["bias"]));
+    let cost = f["report"]["cost_after"].as_f64().unwrap();
+    vec![
+        ("K_x", k[0]),
+        ("K_y", k[1]),
+        ("K_z", k[2]),
+        ("b_x", b[0]),
+        ("b_y", b[1]),
+        ("b_z", b[2]),
+        ("cost_after", cost),
+    ]
+}
+
+#[test]
+fn grade_report_writes_the_class_page_the_figures_and_the_gradebooks() {
+    let d = dir("report");
+    let (header, a) = csv_row("a", &right_row("a", &d));
+    // b hands in a's answers; c the sign of b wrong; d nothing.
+    let (_, b) = csv_row("b", &right_row("a", &d));
+    let mut sign = right_row("c", &d);
+    for v in &mut sign[3..6] {
+        v.1 = -v.1;
+    }
+    let (_, c) = csv_row("c", &sign);
+    let csv = d.join("answers.csv");
+    std::fs::write(&csv, format!("{header}\n{a}\n{b}\n{c}\nd,,,,,,,\n")).unwrap();
+    let out_dir = d.join("report");
+    let out = calib(&["exercise", "grade", "acc-basic", s(&csv), "--report", s(&out_dir), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report = json_of(&out);
+    assert_eq!(report["copies"], serde_json::json!(["b"]));
+    assert_eq!(report["students"][1]["copy"]["of"], "a");
+    let scores: Vec<u64> =
+        report["students"].as_array().unwrap().iter().map(|s| s["score"].as_u64().unwrap()).collect();
+    assert_eq!((scores[0], scores[2], scores[3]), (7, 4, 0));
+    for name in ["index.html", "scores.svg", "mistakes.svg", "moodle.csv", "canvas.csv", "report.json"] {
+        assert!(out_dir.join(name).exists(), "{name}");
+    }
+    let saved: Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(saved, report);
+    // The page's table holds the numbers of the JSON, with no script.
+    let html = std::fs::read_to_string(out_dir.join("index.html")).unwrap();
+    assert!(!html.contains("<script"));
+    assert!(html.contains("<span id=\"count\">4</span>") && html.contains("<span id=\"copies\">1</span>"));
+    assert!(html.contains(&format!("<span id=\"mean\">{:.2}</span>", report["mean"].as_f64().unwrap())));
+    for (student, score) in ["a", "b", "c", "d"].iter().zip(&scores) {
+        let row = html
+            .split(&format!("<tr data-student=\"{student}\">"))
+            .nth(1)
+            .or_else(|| html.split(&format!("<tr class=\"copy\" data-student=\"{student}\">")).nth(1));
+        let row = row.unwrap().split("</tr>").next().unwrap();
+        assert!(row.contains(&format!("<td class=\"score\">{score}</td>")), "{row}");
+    }
+    assert!(html.contains("<tr class=\"copy\" data-student=\"b\">"));
+    let b_x = &report["per_quantity"][3];
+    assert_eq!((b_x["quantity"].as_str(), b_x["mistakes"][0]["cause"].as_str()), (Some("b_x"), Some("sign")));
+    assert!(html.contains(&format!(
+        "<tr data-quantity=\"b_x\"><td>b_x</td><td>{}</td><td>{}</td><td>{}</td><td>sign × 1</td></tr>",
+        b_x["right"], b_x["wrong"], b_x["unanswered"]
+    )));
+    assert!(html.matches("<svg").count() == 2 && html.contains("quantity"));
+    assert!(std::fs::read_to_string(out_dir.join("mistakes.svg")).unwrap().contains("sign"));
+    // In Chinese.
+    let zh = Command::new(env!("CARGO_BIN_EXE_calib"))
+        .args(["exercise", "grade", "acc-basic", s(&csv), "--report", s(&d.join("zh"))])
+        .env("LANG", "zh_CN.UTF-8")
+        .output()
+        .unwrap();
+    assert!(zh.status.success());
+    let html = std::fs::read_to_string(d.join("zh/index.html")).unwrap();
+    assert!(html.contains("<html lang=\"zh\">") && html.contains("疑似抄袭") && html.contains("得分"));
+    assert!(String::from_utf8_lossy(&zh.stdout).contains("疑似抄袭：b（第 3 行）"));
+}
+
+#[test]
+fn a_bad_answers_file_is_refused_naming_the_row() {
+    let d = dir("bad-answers");
+    let csv = d.join("answers.csv");
+    for (text, en, zh) in [
+        (
+            "student,K_x\na,1\na,2\n",
+            "row 3 of the answers file is the student \"a\" again (first in row 2)",
+            "第 3 行的学生 \"a\" 重复出现",
+        ),
+        (
+            "student,K_x\na,one\n",
+            "row 2 of the answers file has \"one\" in the column K_x",
+            "第 2 行 K_x 列的 \"one\" 不是数字",
+        ),
+        (
+            "student,K_x,b_x\na,1\n",
+            "row 2 of the answers file has 2 cells, the header 3",
+            "第 2 行有 2 个单元格",
+        ),
+    ] {
+        std::fs::write(&csv, text).unwrap();
+        let out = calib(&["exercise", "grade", "acc-basic", s(&csv)]);
+        assert_eq!(out.status.code(), Some(1));
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(en),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let out = Command::new(env!("CARGO_BIN_EXE_calib"))
+            .args(["exercise", "grade", "acc-basic", s(&csv)])
+            .env("LANG", "zh_CN.UTF-8")
+            .output()
+            .unwrap();
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(zh),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+#[test]
+fn the_gradebooks_are_read_back_as_moodle_and_canvas_read_them() {
+    let d = dir("gradebooks");
+    let (header, a) = csv_row("x", &right_row("2024,001", &d));
+    let csv = d.join("answers.csv");
+    // A student id with a comma and one with a quote: their cells are quoted.
+    let a = a.replacen('x', "\"2024,001\"", 1);
+    std::fs::write(&csv, format!("{header}\n{a}\n\"b\"\"q\",1,1,1,,,,\nc,,,,,,,\n")).unwrap();
+    let out_dir = d.join("report");
+    let report =
+        json_of(&calib(&["exercise", "grade", "acc-basic", s(&csv), "--report", s(&out_dir), "--json"]));
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gradebook.py");
+    let out = Command::new("python3")
+        .arg(&script)
+        .args([s(&out_dir.join("moodle.csv")), s(&out_dir.join("canvas.csv")), "acc-basic"])
+        .output()
+        .expect("python3 reads the gradebooks");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let read: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(read["points"], 7.0);
+    let students = report["students"].as_array().unwrap();
+    assert_eq!(students.len(), 3);
+    for st in students {
+        let (id, score) = (st["student"].as_str().unwrap(), st["score"].as_f64().unwrap());
+        assert_eq!(read["moodle"][id].as_f64(), Some(score), "{id}");
+        assert_eq!(read["canvas"][id].as_f64(), Some(score), "{id}");
+    }
+    assert_eq!(read["moodle"]["2024,001"], 7.0);
+    assert!(read["canvas"].get("b\"q").is_some());
 }

@@ -42,6 +42,24 @@ pub enum Cause {
     AccNotCalibrated,
 }
 
+impl Cause {
+    /// The name in JSON (`"sign"`, `"g_one"`, …).
+    pub fn id(self) -> &'static str {
+        match self {
+            Cause::Sign => "sign",
+            Cause::Swapped => "swapped",
+            Cause::GOne => "g_one",
+            Cause::GNine => "g_nine",
+            Cause::Gauss => "gauss",
+            Cause::NotUndone => "not_undone",
+            Cause::CourseSign => "course_sign",
+            Cause::Radians => "radians",
+            Cause::Degrees => "degrees",
+            Cause::AccNotCalibrated => "acc_not_calibrated",
+        }
+    }
+}
+
 /// The lab's values for a student's data, and what each known mistake gives instead.
 #[derive(Debug, Clone, Default, Serialize, TS)]
 pub struct Expected {
