@@ -3,6 +3,8 @@
 //! an exercise) share. This crate
 //! exports nothing to JavaScript itself, so each module links only what it uses.
 
+#[cfg(feature = "canvas")]
+pub mod canvas;
 pub mod types;
 
 use imucal::{Bilingual, Note};
