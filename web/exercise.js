@@ -19,6 +19,7 @@ import { $, el, bilingual, download } from './dom.js';
 import { state } from './state.js';
 import { loadBytes, setCalFrom } from './files.js';
 import { selectTab } from './tabs.js';
+import { fetchSpec, specUrl } from './exercise-spec.js';
 
 /** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').ExerciseResult} ExerciseResult */
 /** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').Exercise} Exercise */
@@ -26,7 +27,6 @@ import { selectTab } from './tabs.js';
 
 Object.assign(dict, EXERCISE_DICT);
 
-const BUILT_IN = ['acc-basic', 'acc-g', 'mag-design', 'gyro-basic'];
 const TAB = { 'acc-basic': 'acc', 'acc-g': 'g', 'mag-design': 'mag', 'gyro-basic': 'gyro' };
 
 // The panel's state lives in the store; `ex` names it here.
@@ -55,23 +55,9 @@ function message(msg, kind = 'error') {
 }
 
 async function loadSpec(param) {
-  if (!param) throw both('ex.none');
-  const url = new URL(BUILT_IN.includes(param) ? `./exercises/${param}.json` : param, BUILT_IN.includes(param) ? import.meta.url : document.baseURI);
+  const url = specUrl(param);
   ex.url = url.href;
-  if (url.origin !== location.origin) throw both('ex.other_origin', { url: url.href });
-  let response;
-  try {
-    response = await fetch(url);
-  } catch (e) {
-    throw both('ex.fetch', { url: url.href, detail: e.message });
-  }
-  if (!response.ok) throw both('ex.fetch', { url: url.href, detail: `HTTP ${response.status}` });
-  const text = await response.text();
-  try {
-    return JSON.parse(text);
-  } catch (e) {
-    throw both('ex.bad_json', { url: url.href, detail: e.message });
-  }
+  return fetchSpec(url);
 }
 
 /**

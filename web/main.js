@@ -252,6 +252,10 @@ async function main() {
   if (new URLSearchParams(location.search).has('exercise')) {
     import('./exercise.js').then((m) => m.start()).catch((e) => banner(both('err.unknown', { detail: e.message })));
   }
+  // The teacher's view of an exercise's class (?teach=): likewise.
+  if (new URLSearchParams(location.search).has('teach')) {
+    import('./teach.js').then((m) => m.start()).catch((e) => banner(both('err.unknown', { detail: e.message })));
+  }
 
   const restored = await restoreFiles();
   if (!restored) {

@@ -140,4 +140,27 @@ export const state = {
     /** @type {string | null} */
     loaded: null,
   },
+  /** The teacher view (teach.js), with ?teach= only. */
+  teach: {
+    spec: null,
+    /** @type {import('./pkg-exercise/imucal_exercise_wasm.js').Exercise | null} the exercise as read */
+    exercise: null,
+    /** @type {Uint8Array | null} the course file of an exercise on one */
+    course: null,
+    /** @type {import('./pkg-exercise/imucal_exercise_wasm.js').ClassReport | null} */
+    report: null,
+    /** @type {import('./pkg-exercise/imucal_exercise_wasm.js').StudentReport[]} the report's students as they arrive */
+    incoming: [],
+    moodle: '',
+    canvas: '',
+    ms: 0,
+    /** @type {{done: number, total: number} | null} */
+    progress: null,
+    /** @type {{msg: {en: string, zh: string}, kind: string, code: string | null} | null} */
+    msg: null,
+    /** The table's order: a column ('row', 'student', 'score', 'copy' or a quantity) and 1 or -1. */
+    sort: { key: 'row', dir: 1 },
+    filter: '',
+    copiesOnly: false,
+  },
 };

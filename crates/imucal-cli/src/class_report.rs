@@ -25,12 +25,9 @@ pub fn figures(report: &ClassReport) -> (Scores<'_>, Mistakes<'_>) {
     let bars = report
         .per_quantity
         .iter()
-        .map(|q| QuantityBar {
-            quantity: &q.quantity,
-            right: q.right,
-            mistakes: q.mistakes.iter().map(|m| (m.cause.id(), m.count)).collect(),
-            other: q.other_wrong(),
-            unanswered: q.unanswered,
+        .map(|q| {
+            let mistakes = q.mistakes.iter().map(|m| (m.cause.id(), m.count)).collect();
+            QuantityBar::new(&q.quantity, q.right, q.wrong, q.unanswered, mistakes)
         })
         .collect();
     (Scores { counts: &report.histogram }, Mistakes { bars })

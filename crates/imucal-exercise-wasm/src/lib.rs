@@ -14,12 +14,21 @@
 //! `exercise.unknown_field` or `exercise.bad_value`, with `params.field` the path of the
 //! field (`quantities[2].tolerance`).
 //!
+//! # `new Class(spec, courseBytes?)`, `drawClass(canvas, figure, report, lang, ratio)`
+//! The teacher's view (`class.rs`): `readCsv(text)` or `readResults([{name, value}])` (the
+//! number of students; a bad file throws its error naming the row), `grade(count)` (the
+//! next `count` students; the number graded), `report() → ClassReport` (what `calib
+//! exercise grade --json` prints), `moodleCsv()`, `canvasCsv()` (the gradebooks, after
+//! `report()`); `drawClass` draws `"scores"` or `"mistakes"` from a `ClassReport`.
+//!
 //! # `exercise(spec, student: string, answers?, courseBytes?) → ExerciseResult`
 //! `spec` is the exercise's JSON as `JSON.parse` returns it; `answers` `{quantity: text as
 //! typed}` or `null`; `courseBytes` (Uint8Array) the course file the student loaded, for an
 //! exercise whose `data.source` is `"course"`. `data` is `null` when `student` is empty (the
 //! exercise is only read and checked), `grade` without answers. The types are declared in
 //! TypeScript from the Rust types (`types.d.ts`, in the `.d.ts` beside the module).
+
+mod class;
 
 use std::collections::BTreeMap;
 
@@ -92,9 +101,24 @@ pub fn exercise(
     Ok(out)
 }
 
+pub use class::Class;
+
+/// Draws a class's figure, `"scores"` or `"mistakes"`, on `canvas` from the report
+/// `Class.report()` returned (the teacher's view).
+#[wasm_bindgen(js_name = drawClass)]
+pub fn draw_class(
+    canvas: web_sys::HtmlCanvasElement,
+    figure: &str,
+    #[wasm_bindgen(unchecked_param_type = "ClassReport")] report: JsValue,
+    lang: &str,
+    pixel_ratio: f64,
+) -> Result<(), JsValue> {
+    class::draw_class(canvas, figure, report, lang, pixel_ratio)
+}
+
 /// This module's declarations.
 pub fn declarations() -> imucal_bridge::types::Declarations {
-    imucal_bridge::types::Declarations::default().add::<Out<'static>>()
+    imucal_bridge::types::Declarations::default().add::<Out<'static>>().add::<ex::ClassReport>()
 }
 
 imucal_bridge::types_test!(declarations());

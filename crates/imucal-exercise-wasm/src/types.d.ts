@@ -13,6 +13,53 @@ export type About = "file" | "calibration" | "options" | "fit" | "link" | "exerc
 export type Cause = "sign" | "swapped" | "g_one" | "g_nine" | "gauss" | "not_undone" | "course_sign" | "radians" | "degrees" | "acc_not_calibrated";
 
 /**
+ * The class's results: what `calib exercise grade --json` prints, the report's page and
+ * the teacher's view show.
+ */
+export type ClassReport = { exercise: string, 
+/**
+ * The quantities asked, in the exercise's order.
+ */
+quantities: Array<string>, 
+/**
+ * The number of quantities (the highest score).
+ */
+total: number, students: Array<StudentReport>, 
+/**
+ * `histogram[s]`: how many students scored `s`, for `s` from 0 to `total`.
+ */
+histogram: Array<number>, 
+/**
+ * The mean score.
+ */
+mean: number, per_quantity: Array<QuantitySummary>, 
+/**
+ * The flagged students' names, in the answers' order.
+ */
+copies: Array<string>, };
+
+/**
+ * Why a student is flagged as a copy.
+ */
+export type Copy = { 
+/**
+ * The student whose data or answers theirs fit.
+ */
+of: string, 
+/**
+ * That student's row.
+ */
+of_row: number, 
+/**
+ * How many of the answers fit the other student's data or answers.
+ */
+matches: number, 
+/**
+ * How many fit the student's own data (the score).
+ */
+own: number, };
+
+/**
  * Where a student's data come from.
  */
 export type DataSource = { "source": "simulator" } | { "source": "course", file: string, cal: { [key in string]: number }, };
@@ -76,6 +123,11 @@ bias: [number, number, number], };
 export type ImuSimTruth = { acc_scale: [number, number, number], acc_bias: [number, number, number], acc_misalignment: [number, number, number], gyro: GyroModel, };
 
 /**
+ * How often a named mistake was made on one quantity.
+ */
+export type MistakeCount = { cause: Cause, count: number, };
+
+/**
  * A message in both languages with its stable code and the values it quotes, as plain
  * data for reports, JSON and the page (which cannot call [`Bilingual`] methods on a value
  * they receive).
@@ -120,6 +172,23 @@ tolerance: number,
 record: number | null, };
 
 /**
+ * One quantity over the class.
+ */
+export type QuantitySummary = { quantity: string, right: number, 
+/**
+ * Wrong answers (a number, but not the right one; named mistakes included).
+ */
+wrong: number, 
+/**
+ * Empty, or not a number.
+ */
+unanswered: number, 
+/**
+ * The named mistakes among the wrong answers, the most frequent first.
+ */
+mistakes: Array<MistakeCount>, };
+
+/**
  * The student's data with the recording itself.
  */
 export type StudentRecording = { 
@@ -158,6 +227,27 @@ truth: Truth | null,
  * The whole IMU's simulated truth (`gyro-basic`).
  */
 imu_truth: ImuSimTruth | null, };
+
+/**
+ * One student's line of the class.
+ */
+export type StudentReport = { 
+/**
+ * The row of the answers file (or the result's index), from 1.
+ */
+row: number, 
+/**
+ * The flagged copy, if any.
+ */
+copy: Copy | null, exercise: string, student: string, 
+/**
+ * Answers within tolerance.
+ */
+score: number, 
+/**
+ * Quantities asked.
+ */
+total: number, answers: Array<Verdict>, };
 
 /**
  * A text in both languages.

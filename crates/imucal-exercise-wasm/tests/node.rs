@@ -4,7 +4,7 @@
 #![cfg(target_arch = "wasm32")]
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use imucal_exercise_wasm::exercise;
+use imucal_exercise_wasm::{exercise, Class};
 use js_sys::{Reflect, Uint8Array, JSON};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -41,4 +41,23 @@ fn answers_are_graded_and_a_bad_exercise_names_its_field() {
     let err = exercise(bad, "1", JsValue::NULL, None).unwrap_err();
     assert_eq!(get(&err, "code").as_string().as_deref(), Some("exercise.bad_value"));
     assert_eq!(get(&err, "params.field").as_string().as_deref(), Some("experiment"));
+}
+
+#[wasm_bindgen_test]
+fn a_class_is_graded_in_steps_and_reported() {
+    let mut class = Class::new(spec("acc-basic"), None).unwrap();
+    assert_eq!(class.read_csv("student,K_x\na,1.0\nb,\nc,0.99\n").unwrap(), 3);
+    assert_eq!(class.grade(2).unwrap(), 2);
+    assert_eq!(class.grade(2).unwrap(), 3);
+    let report = class.report().unwrap();
+    assert_eq!(get(&report, "total").as_f64(), Some(7.0));
+    assert_eq!(Reflect::get_u32(&get(&report, "histogram"), 0).unwrap().as_f64(), Some(3.0));
+    let b = Reflect::get_u32(&get(&report, "students"), 1).unwrap();
+    assert_eq!((get(&b, "student").as_string().as_deref(), get(&b, "row").as_f64()), (Some("b"), Some(3.0)));
+    assert!(class.moodle_csv().starts_with("ID number,acc-basic\r\na,0\r\n"));
+    assert!(class.canvas_csv().contains("    Points Possible,,,,,7\r\n"));
+    // A bad file names its row.
+    let err = class.read_csv("student,K_x\na,1\na,2\n").unwrap_err();
+    assert_eq!(get(&err, "code").as_string().as_deref(), Some("answers.twice"));
+    assert_eq!(get(&err, "params.row").as_f64(), Some(3.0));
 }

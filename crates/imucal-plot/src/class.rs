@@ -28,6 +28,20 @@ pub struct QuantityBar<'a> {
     pub unanswered: usize,
 }
 
+impl<'a> QuantityBar<'a> {
+    /// The bar of a quantity with `wrong` wrong answers, `mistakes` of them named.
+    pub fn new(
+        quantity: &'a str,
+        right: usize,
+        wrong: usize,
+        unanswered: usize,
+        mistakes: Vec<(&'a str, usize)>,
+    ) -> QuantityBar<'a> {
+        let other = wrong.saturating_sub(mistakes.iter().map(|m| m.1).sum());
+        QuantityBar { quantity, right, mistakes, other, unanswered }
+    }
+}
+
 /// Per quantity, its bar.
 #[derive(Debug, Clone, Default)]
 pub struct Mistakes<'a> {

@@ -152,13 +152,6 @@ fn summary(exercise: &Exercise, grades: &[&Grade]) -> Vec<QuantitySummary> {
         .collect()
 }
 
-impl QuantitySummary {
-    /// The wrong answers that are no named mistake.
-    pub fn other_wrong(&self) -> usize {
-        self.wrong - self.mistakes.iter().map(|m| m.count).sum::<usize>()
-    }
-}
-
 impl ClassReport {
     /// The report of a class's grades, each with its row (the order is kept).
     pub fn new(exercise: &Exercise, graded: Vec<(usize, Grade)>) -> ClassReport {
