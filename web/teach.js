@@ -96,7 +96,7 @@ async function gradeFiles(files) {
 }
 
 /** What a verdict's cell shows: ✓, the named mistake, ✗, or – for no answer. @param {Verdict} v */
-const mark = (v) => (v.correct ? '✓' : v.cause ?? (v.value == null ? '–' : '✗'));
+const mark = (v) => (v.correct ? '✓' : v.mistake ?? v.cause ?? (v.value == null ? '–' : '✗'));
 
 /** The value a column sorts by. @param {StudentReport} s @param {string} key */
 function sortValue(s, key) {
@@ -111,7 +111,7 @@ function sortValue(s, key) {
 function shown(r) {
   const f = tv.filter.trim().toLowerCase();
   const kept = r.students.filter(
-    (s) => (!tv.copiesOnly || s.copy) && (!f || s.student.toLowerCase().includes(f) || s.answers.some((a) => a.cause === f)),
+    (s) => (!tv.copiesOnly || s.copy) && (!f || s.student.toLowerCase().includes(f) || s.answers.some((a) => a.cause === f || a.mistake === f)),
   );
   const { key, dir } = tv.sort;
   return kept.sort((a, b) => {
@@ -128,7 +128,7 @@ let tableJob = 0;
 /** One student's row. @param {StudentReport} s */
 function studentRow(s) {
   const cells = s.answers.map((v) =>
-    el('td', { class: v.correct ? 'right' : 'wrong', 'data-quantity': v.quantity, 'data-cause': v.cause ?? null, title: pick(v.note), text: mark(v) }),
+    el('td', { class: v.correct ? 'right' : 'wrong', 'data-quantity': v.quantity, 'data-cause': v.cause ?? null, 'data-mistake': v.mistake ?? null, title: pick(v.note), text: mark(v) }),
   );
   const copy = s.copy ? t('teach.copy_cell', { matches: s.copy.matches, of: s.copy.of }) : '';
   return el('tr', { 'data-student': s.student, class: s.copy ? 'copy' : null }, el('td', { text: String(s.row) }), el('th', { scope: 'row', text: s.student }), el('td', { class: 'score', text: String(s.score) }), ...cells, el('td', { class: 'copy-of', text: copy }));
@@ -188,7 +188,7 @@ function quantities(r) {
       el('td', { 'data-n': 'right', text: String(q.right) }),
       el('td', { 'data-n': 'wrong', text: String(q.wrong) }),
       el('td', { 'data-n': 'unanswered', text: String(q.unanswered) }),
-      el('td', { 'data-n': 'mistakes', text: q.mistakes.map((m) => `${m.cause} × ${m.count}`).join(', ') }),
+      el('td', { 'data-n': 'mistakes', text: q.mistakes.map((m) => `${m.mistake ?? m.cause} × ${m.count}`).join(', ') }),
     ),
   );
   return el('table', { id: 'teach-quantities', class: 'teach-table' }, el('thead', {}, head), el('tbody', {}, ...rows));

@@ -6,13 +6,22 @@
 // class of 1,000 students graded with the main thread free.
 
 import { after, before } from 'node:test';
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { assert, artifact, calibJson, calibRun, download, labTest, notBlank, openLab, pageChecksTest, tempDir, text, waitReady } from './helpers.mjs';
+import { assert, artifact, calibJson, calibRun, download, labTest, notBlank, openLab, pageChecksTest, root, tempDir, text, waitReady } from './helpers.mjs';
 
+// acc-basic with a mistake of its own: K fitted to g = 10.
+const own = {
+  ...JSON.parse(readFileSync(join(root, 'web/exercises/acc-basic.json'), 'utf8')),
+  id: 'own-acc',
+  mistakes: [{ id: 'g_ten', text: { en: 'the fit to g = 10: fit to 9.8 m/s²', zh: '以 g = 10 拟合的结果：请以 9.8 m/s² 拟合' }, g: 10, quantities: ['K_x', 'K_y', 'K_z'] }],
+};
+let ownPath;
 let lab;
 before(async () => {
-  lab = await openLab({ visit: false });
+  ownPath = join(tempDir(), 'own-acc.json');
+  writeFileSync(ownPath, JSON.stringify(own));
+  lab = await openLab({ visit: false, extra: { '/course/own-acc.json': JSON.stringify(own) } });
 });
 after(async () => {
   await lab?.close();
@@ -98,7 +107,7 @@ async function sameAsCalib(page, ref, lang) {
   for (const q of ref.per_quantity) {
     const c = counts[q.quantity];
     assert.deepEqual([Number(c.right), Number(c.wrong), Number(c.unanswered)], [q.right, q.wrong, q.unanswered], q.quantity);
-    assert.equal(c.mistakes, q.mistakes.map((m) => `${m.cause} × ${m.count}`).join(', '), `${q.quantity}'s mistakes`);
+    assert.equal(c.mistakes, q.mistakes.map((m) => `${m.mistake ?? m.cause} × ${m.count}`).join(', '), `${q.quantity}'s mistakes`);
   }
 }
 
@@ -202,7 +211,26 @@ labTest('#5 a bad answers file is named by its row, in both languages', async ()
   assert.match(await text(page, '#teach-msg'), /第 3 行 K_x 列的 "one" 不是数字/);
 });
 
-labTest('#6 bench: 1,000 students graded in the worker, the main thread never busy over 50 ms', async () => {
+labTest('#6 an exercise’s own mistake is named in the table and counted, as calib names it', async () => {
+  const { page } = lab;
+  const empty = artifact('teach-own-empty.csv', `student,${Q.join(',')}\nw1${','.repeat(Q.length)}\n`);
+  const [e] = calibJson(['exercise', 'grade', ownPath, empty]).students;
+  const right = Object.fromEntries(e.answers.map((a) => [a.quantity, a.expected]));
+  const csv = artifact('teach-own.csv', toCsv({ w1: { ...right, K_x: (right.K_x * 10) / 9.8 } }));
+  const ref = calibJson(['exercise', 'grade', ownPath, csv]);
+  const kx = ref.students[0].answers.find((a) => a.quantity === 'K_x');
+  assert.deepEqual([kx.cause, kx.mistake], ['exercise', 'g_ten'], 'calib names the exercise’s own mistake');
+  await openTeach(page, 'teach=course/own-acc.json&lang=en');
+  await page.setInputFiles('#teach-file', csv);
+  await graded(page, 1);
+  await sameAsCalib(page, ref, 'en');
+  const cell = await page.$eval('#teach-table tr[data-student="w1"] td[data-quantity="K_x"]', (td) => [td.textContent, td.dataset.mistake, td.title]);
+  assert.equal(cell[0], 'g_ten');
+  assert.equal(cell[1], 'g_ten');
+  assert.match(cell[2], /: the fit to g = 10: fit to 9\.8 m\/s²$/);
+});
+
+labTest('#7 bench: 1,000 students graded in the worker, the main thread never busy over 50 ms', async () => {
   const { page } = lab;
   const n = 1000;
   const lines = [`student,${Q.join(',')}`];

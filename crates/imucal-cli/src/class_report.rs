@@ -26,7 +26,7 @@ pub fn figures(report: &ClassReport) -> (Scores<'_>, Mistakes<'_>) {
         .per_quantity
         .iter()
         .map(|q| {
-            let mistakes = q.mistakes.iter().map(|m| (m.cause.id(), m.count)).collect();
+            let mistakes = q.mistakes.iter().map(|m| (m.name(), m.count)).collect();
             QuantityBar::new(&q.quantity, q.right, q.wrong, q.unanswered, mistakes)
         })
         .collect();
@@ -133,7 +133,7 @@ fn student_row(s: &StudentReport, w: &Words, zh: bool) -> String {
     for v in &s.grade.answers {
         let mark = match (v.correct, v.cause, v.value) {
             (true, ..) => "✓".to_string(),
-            (false, Some(c), _) => c.id().to_string(),
+            (false, Some(c), _) => v.mistake.clone().unwrap_or_else(|| c.id().to_string()),
             (false, None, Some(_)) => "✗".to_string(),
             (false, None, None) => "–".to_string(),
         };

@@ -66,7 +66,8 @@ fn print_grade(g: &Grade) {
     outln!("{}: {}/{}", g.student, g.score, g.total);
     for v in &g.answers {
         let mark = if v.correct { say("correct", "正确") } else { say("wrong", "错误") };
-        let cause = v.cause.map(|c| format!(" ({})", c.id())).unwrap_or_default();
+        let cause =
+            v.cause.map(|c| format!(" ({})", v.mistake.as_deref().unwrap_or(c.id()))).unwrap_or_default();
         outln!(
             "  {:<12} {:>14}  {} {:<14.6} {mark}{cause}: {}",
             v.quantity,

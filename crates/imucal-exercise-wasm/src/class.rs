@@ -122,6 +122,7 @@ struct QuantityCounts {
 #[derive(Debug, Deserialize)]
 struct MistakeCount {
     cause: String,
+    mistake: Option<String>,
     count: usize,
 }
 
@@ -148,7 +149,11 @@ pub fn draw_class(
                 .per_quantity
                 .iter()
                 .map(|q| {
-                    let mistakes = q.mistakes.iter().map(|m| (m.cause.as_str(), m.count)).collect();
+                    let mistakes = q
+                        .mistakes
+                        .iter()
+                        .map(|m| (m.mistake.as_deref().unwrap_or(&m.cause), m.count))
+                        .collect();
                     QuantityBar::new(&q.quantity, q.right, q.wrong, q.unanswered, mistakes)
                 })
                 .collect();

@@ -10,7 +10,7 @@ export type About = "file" | "calibration" | "options" | "fit" | "link" | "exerc
 /**
  * A known mistake, recognised when the answer equals what that mistake gives.
  */
-export type Cause = "sign" | "swapped" | "g_one" | "g_nine" | "gauss" | "not_undone" | "course_sign" | "radians" | "degrees" | "acc_not_calibrated";
+export type Cause = "sign" | "swapped" | "g_one" | "g_nine" | "gauss" | "not_undone" | "course_sign" | "radians" | "degrees" | "acc_not_calibrated" | "exercise";
 
 /**
  * The class's results: what `calib exercise grade --json` prints, the report's page and
@@ -74,6 +74,10 @@ export type Exercise = { id: string, title: Text, statement: Text, experiment: E
  */
 undo: Undo, quantities: Array<Quantity>, hints: Array<Text>, 
 /**
+ * The exercise's own mistakes, checked after the built-in ones.
+ */
+mistakes: Array<Mistake>, 
+/**
  * The embedding course site's origin (`https://course.example.edu`) the page sends the
  * result to with `postMessage`; none: the result is only shown and downloadable.
  */
@@ -123,9 +127,35 @@ bias: [number, number, number], };
 export type ImuSimTruth = { acc_scale: [number, number, number], acc_bias: [number, number, number], acc_misalignment: [number, number, number], gyro: GyroModel, };
 
 /**
+ * A mistake the exercise names besides the built-in ones: the one its class keeps making.
+ */
+export type Mistake = { 
+/**
+ * Its name in the verdicts and the class's counts (letters, digits, `_`).
+ */
+id: string, 
+/**
+ * What the student reads after the answer given.
+ */
+text: Text, rule: MistakeRule, 
+/**
+ * The quantities it concerns (every one asked when the file names none).
+ */
+quantities: Array<string>, };
+
+/**
  * How often a named mistake was made on one quantity.
  */
-export type MistakeCount = { cause: Cause, count: number, };
+export type MistakeCount = { cause: Cause, 
+/**
+ * The exercise's own mistake's id (`cause` is `exercise`).
+ */
+mistake: string | null, count: number, };
+
+/**
+ * How an exercise's own mistake computes the answers it gives from the student's data.
+ */
+export type MistakeRule = { "g": number } | { "undo": Undo | null } | { "factor": number };
 
 /**
  * A message in both languages with its stable code and the values it quotes, as plain
@@ -313,6 +343,10 @@ expected: number, tolerance: number, correct: boolean,
  * The likely cause of a wrong answer, when one is known.
  */
 cause: Cause | null, 
+/**
+ * The exercise's own mistake's id, when the cause is one (`cause` is `exercise`).
+ */
+mistake: string | null, 
 /**
  * What the student reads.
  */

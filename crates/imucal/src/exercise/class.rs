@@ -52,7 +52,16 @@ pub struct Copy {
 #[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct MistakeCount {
     pub cause: Cause,
+    /// The exercise's own mistake's id (`cause` is `exercise`).
+    pub mistake: Option<String>,
     pub count: usize,
+}
+
+impl MistakeCount {
+    /// Its name: the exercise's own mistake's id, or the built-in cause's.
+    pub fn name(&self) -> &str {
+        self.mistake.as_deref().unwrap_or(self.cause.id())
+    }
 }
 
 /// One quantity over the class.
@@ -134,10 +143,11 @@ fn summary(exercise: &Exercise, grades: &[&Grade]) -> Vec<QuantitySummary> {
             let right = verdicts.iter().filter(|v| v.correct).count();
             let unanswered = verdicts.iter().filter(|v| v.value.is_none()).count();
             let mut mistakes: Vec<MistakeCount> = Vec::new();
-            for cause in verdicts.iter().filter_map(|v| v.cause) {
-                match mistakes.iter_mut().find(|m| m.cause == cause) {
+            for v in verdicts.iter().filter(|v| v.cause.is_some()) {
+                let (cause, mistake) = (v.cause.unwrap_or(Cause::Exercise), v.mistake.clone());
+                match mistakes.iter_mut().find(|m| m.cause == cause && m.mistake == mistake) {
                     Some(m) => m.count += 1,
-                    None => mistakes.push(MistakeCount { cause, count: 1 }),
+                    None => mistakes.push(MistakeCount { cause, mistake, count: 1 }),
                 }
             }
             mistakes.sort_by_key(|m| std::cmp::Reverse(m.count));
@@ -350,7 +360,11 @@ mod tests {
             );
             assert_eq!(q.right, (if bias { 1 } else { 2 }) + s2, "{q:?}");
             assert_eq!((q.right + q.wrong, q.unanswered), (5, 1), "{q:?}");
-            let want = if bias { vec![MistakeCount { cause: Cause::Sign, count: 1 }] } else { vec![] };
+            let want = if bias {
+                vec![MistakeCount { cause: Cause::Sign, mistake: None, count: 1 }]
+            } else {
+                vec![]
+            };
             assert_eq!(q.mistakes, want, "{q:?}");
         }
     }

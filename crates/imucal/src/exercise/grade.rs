@@ -10,10 +10,11 @@ use serde::Serialize;
 
 use crate::attitude::BiasSign;
 use crate::exercise::data::{ExerciseRunError, StudentData};
+use crate::exercise::spec::MistakeRule;
 use crate::exercise::spec::{Exercise, Experiment};
 use crate::experiment::{self, Directions, ExperimentError, GyroRequest, Outcome, Request};
 use crate::lang::Note;
-use crate::px4::Calibration;
+use crate::px4::{Calibration, Undo};
 
 /// A known mistake, recognised when the answer equals what that mistake gives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
@@ -40,6 +41,8 @@ pub enum Cause {
     /// The gyroscope fitted to the gravity directions of the raw accelerometer, not
     /// calibrated first.
     AccNotCalibrated,
+    /// One of the exercise's own mistakes (the verdict's `mistake` names it).
+    Exercise,
 }
 
 impl Cause {
@@ -56,6 +59,7 @@ impl Cause {
             Cause::Radians => "radians",
             Cause::Degrees => "degrees",
             Cause::AccNotCalibrated => "acc_not_calibrated",
+            Cause::Exercise => "exercise",
         }
     }
 }
@@ -67,6 +71,8 @@ pub struct Expected {
     pub values: BTreeMap<String, f64>,
     /// Per mistake, the answers it gives (the same names).
     pub mistakes: Vec<(Cause, BTreeMap<String, f64>)>,
+    /// Per mistake of the exercise's own (by its id), the answers it gives.
+    pub declared: Vec<(String, BTreeMap<String, f64>)>,
 }
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -102,8 +108,20 @@ fn values(
     cal: &[(String, f64)],
     sign: BiasSign,
 ) -> Result<BTreeMap<String, f64>, ExerciseRunError> {
+    values_with(exercise, data, cal, sign, Request::default().g, exercise.undo)
+}
+
+/// [`values`] with the accelerometer fitted to `g` and PX4 undone by `undo`.
+fn values_with(
+    exercise: &Exercise,
+    data: &StudentData,
+    cal: &[(String, f64)],
+    sign: BiasSign,
+    g: f64,
+    undo: Undo,
+) -> Result<BTreeMap<String, f64>, ExerciseRunError> {
     let cal = Calibration::from_params(&cal.iter().cloned().collect()).map_err(ExperimentError::from)?;
-    let request = Request { cal, undo: exercise.undo, ..Request::default() };
+    let request = Request { cal, undo, g, ..Request::default() };
     let mut out = BTreeMap::new();
     match exercise.experiment {
         Experiment::AccBasic => {
@@ -220,7 +238,20 @@ pub fn expected(exercise: &Exercise, data: &StudentData) -> Result<Expected, Exe
         values.retain(|k, _| exercise.quantity(k).is_some());
     }
     mistakes.retain(|(_, values)| !values.is_empty());
-    Ok(Expected { values: right, mistakes })
+    let mut declared = Vec::new();
+    for m in &exercise.mistakes {
+        let mut values = match m.rule {
+            MistakeRule::G(g) => values_with(exercise, data, &data.cal, BiasSign::Fit, g, exercise.undo)?,
+            MistakeRule::Undo(None) => values(exercise, data, &[], BiasSign::Fit)?,
+            MistakeRule::Undo(Some(undo)) => {
+                values_with(exercise, data, &data.cal, BiasSign::Fit, Request::default().g, undo)?
+            }
+            MistakeRule::Factor(f) => derived(&|_, v| Some(v * f)),
+        };
+        values.retain(|k, _| m.quantities.contains(k));
+        declared.push((m.id.clone(), values));
+    }
+    Ok(Expected { values: right, mistakes, declared })
 }
 
 /// The verdict on one answer.
@@ -237,6 +268,8 @@ pub struct Verdict {
     pub correct: bool,
     /// The likely cause of a wrong answer, when one is known.
     pub cause: Option<Cause>,
+    /// The exercise's own mistake's id, when the cause is one (`cause` is `exercise`).
+    pub mistake: Option<String>,
     /// What the student reads.
     pub note: Note,
 }
@@ -283,6 +316,8 @@ fn cause_note(cause: Cause, name: &str, value: f64, expected: &Expected) -> Note
         Cause::Radians => GradeNote::Radians { quantity, value },
         Cause::Degrees => GradeNote::Degrees { quantity, value },
         Cause::AccNotCalibrated => GradeNote::AccNotCalibrated { quantity, value },
+        // The exercise's own mistakes have their own note (judge).
+        Cause::Exercise => GradeNote::Wrong { quantity, value, tolerance: 0.0 },
     })
 }
 
@@ -348,6 +383,13 @@ crate::messages! {
             let v = show(*value);
             en: "{v} is what the gyroscope's fit gives with the gravity directions of the raw accelerometer: calibrate the accelerometer first, T K (x + b) on the still poses, and fit the gyroscope's turns to the calibrated directions",
             zh: "{v} 是用未标定的加速度计读数作为重力方向时陀螺仪拟合的结果：请先标定加速度计（在静止姿态上用 T K (x + b)），再用标定后的重力方向拟合陀螺仪的转动";
+        /// One of the exercise's own mistakes, in the words of the exercise file.
+        Declared { quantity: String, value: f64, mistake: String, en: String, zh: String } => "exercise.cause.declared",
+            let v = show(*value);
+            let (text_en, text_zh) = (en, zh);
+            en: "{v}: {text_en}",
+            zh: "{v}：{text_zh}",
+            params { "quantity" => quantity.as_str(), "value" => *value, "mistake" => mistake.as_str() };
         /// Nothing typed.
         NoAnswer { quantity: String } => "exercise.no_answer",
             en: "no answer given",
@@ -370,7 +412,7 @@ crate::messages! {
     }
 }
 
-fn judge(name: &str, text: &str, tolerance: f64, expected: &Expected) -> Verdict {
+fn judge(exercise: &Exercise, name: &str, text: &str, tolerance: f64, expected: &Expected) -> Verdict {
     let e = expected.values.get(name).copied().unwrap_or(f64::NAN);
     let trimmed = text.trim();
     let parsed = trimmed.parse::<f64>().ok().filter(|v| v.is_finite());
@@ -382,6 +424,7 @@ fn judge(name: &str, text: &str, tolerance: f64, expected: &Expected) -> Verdict
         tolerance,
         correct,
         cause,
+        mistake: None,
         note,
     };
     let Some(v) = parsed else {
@@ -412,6 +455,19 @@ fn judge(name: &str, text: &str, tolerance: f64, expected: &Expected) -> Verdict
             return verdict(Some(v), false, Some(*cause), cause_note(*cause, name, v, expected));
         }
     }
+    for ((id, values), m) in expected.declared.iter().zip(&exercise.mistakes) {
+        let Some(&a) = values.get(name) else { continue };
+        let scaled = if e != 0.0 { tolerance * (a / e).abs().max(1.0) } else { tolerance };
+        if (v - a).abs() <= scaled && (a - e).abs() > tolerance {
+            let (quantity, mistake, en, zh) =
+                (name.to_string(), id.clone(), m.text.en.clone(), m.text.zh.clone());
+            let note = Note::of(&GradeNote::Declared { quantity, value: v, mistake, en, zh });
+            return Verdict {
+                mistake: Some(id.clone()),
+                ..verdict(Some(v), false, Some(Cause::Exercise), note)
+            };
+        }
+    }
     let note = GradeNote::Wrong { quantity: name.to_string(), value: v, tolerance };
     verdict(Some(v), false, None, Note::of(&note))
 }
@@ -437,7 +493,9 @@ pub fn grade_with(
     let verdicts: Vec<Verdict> = exercise
         .quantities
         .iter()
-        .map(|q| judge(&q.name, answers.get(&q.name).map_or("", String::as_str), q.tolerance, expected))
+        .map(|q| {
+            judge(exercise, &q.name, answers.get(&q.name).map_or("", String::as_str), q.tolerance, expected)
+        })
         .collect();
     Grade {
         exercise: exercise.id.clone(),

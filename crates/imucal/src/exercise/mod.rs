@@ -13,6 +13,7 @@
 //! | `undo` | optional, `"course"` (default: `(x + OFF) ./ SCALE`) or `"px4"`: how the lab's own fit undoes PX4 |
 //! | `quantities` | `[{name, tolerance, record?}]`: the answers asked for (below), each accepted within ±`tolerance` of the lab's value, in its unit |
 //! | `hints` | optional `[{en, zh}]` |
+//! | `mistakes` | optional `[{id, text: {en, zh}, g \| undo \| factor, quantities?}]`: the exercise's own mistakes (below) |
 //! | `origin` | optional: the course site's origin (`https://course.example.edu`) the page sends the result to with `postMessage` |
 //!
 //! Quantities: `acc-basic`: `K_x K_y K_z b_x b_y b_z` (m/s²) `cost_before cost_after`;
@@ -89,7 +90,9 @@ pub use class::{
 };
 pub use data::{course_data, student_data, student_seed, ExerciseRunError, StudentData};
 pub use grade::{expected, grade, grade_with, Cause, Expected, Grade, Verdict};
-pub use spec::{DataSource, Exercise, ExerciseError, Experiment, Quantity, Text, EXPERIMENTS};
+pub use spec::{
+    DataSource, Exercise, ExerciseError, Experiment, Mistake, MistakeRule, Quantity, Text, EXPERIMENTS,
+};
 
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]

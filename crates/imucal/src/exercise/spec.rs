@@ -123,6 +123,30 @@ pub struct Quantity {
     pub record: Option<usize>,
 }
 
+/// How an exercise's own mistake computes the answers it gives from the student's data.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, TS)]
+#[serde(rename_all = "snake_case")]
+pub enum MistakeRule {
+    /// The accelerometer fitted to this g (m/s²) instead of 9.8 (`acc-basic`).
+    G(f64),
+    /// PX4's calibration undone with this convention (`null`: not undone at all).
+    Undo(Option<Undo>),
+    /// The right value times this factor (a unit mistaken: degrees for radians, …).
+    Factor(f64),
+}
+
+/// A mistake the exercise names besides the built-in ones: the one its class keeps making.
+#[derive(Debug, Clone, PartialEq, Serialize, TS)]
+pub struct Mistake {
+    /// Its name in the verdicts and the class's counts (letters, digits, `_`).
+    pub id: String,
+    /// What the student reads after the answer given.
+    pub text: Text,
+    pub rule: MistakeRule,
+    /// The quantities it concerns (every one asked when the file names none).
+    pub quantities: Vec<String>,
+}
+
 /// An exercise: what the page shows, what the student answers, how it is checked.
 #[derive(Debug, Clone, PartialEq, Serialize, TS)]
 pub struct Exercise {
@@ -136,6 +160,8 @@ pub struct Exercise {
     pub undo: Undo,
     pub quantities: Vec<Quantity>,
     pub hints: Vec<Text>,
+    /// The exercise's own mistakes, checked after the built-in ones.
+    pub mistakes: Vec<Mistake>,
     /// The embedding course site's origin (`https://course.example.edu`) the page sends the
     /// result to with `postMessage`; none: the result is only shown and downloadable.
     pub origin: Option<String>,
@@ -362,7 +388,165 @@ fn data_source(value: &Json, field: &str) -> Result<DataSource, ExerciseError> {
 }
 
 const TOP: &[&str] =
-    &["id", "title", "statement", "experiment", "data", "undo", "quantities", "hints", "origin"];
+    &["id", "title", "statement", "experiment", "data", "undo", "quantities", "hints", "mistakes", "origin"];
+
+/// The built-in mistakes' names, which an exercise's own may not take.
+const BUILT_IN_CAUSES: &[&str] = &[
+    "sign",
+    "swapped",
+    "g_one",
+    "g_nine",
+    "gauss",
+    "not_undone",
+    "course_sign",
+    "radians",
+    "degrees",
+    "acc_not_calibrated",
+    "exercise",
+];
+
+/// The way a mistake computes its answers: `key` is `g`, `undo` or `factor`, `at` its path.
+fn rule(value: &Json, at: &str, key: &str, ex: &Exercise) -> Result<MistakeRule, ExerciseError> {
+    let rule = match (key, value.get(key)) {
+        ("g", Some(g)) => {
+            let g = number(g, at)?;
+            if ex.experiment != Experiment::AccBasic || g <= 0.0 {
+                return Err(bad(
+                    at,
+                    "another g is a mistake of the acc-basic experiment only, and a positive number (m/s²)",
+                    "另一个 g 只适用于 acc-basic 实验，且应为正数（m/s²）",
+                ));
+            }
+            MistakeRule::G(g)
+        }
+        ("undo", Some(Json::Null)) => MistakeRule::Undo(None),
+        ("undo", Some(u)) => MistakeRule::Undo(Some(convention(u, at)?)),
+        (_, Some(f)) => {
+            let f = number(f, at)?;
+            if f == 0.0 || f == 1.0 {
+                return Err(bad(at, "a factor of 0 or 1 is no mistake; give the factor the mistake multiplies the right value by", "因子为 0 或 1 不构成错误；请给出该错误使正确值乘以的因子"));
+            }
+            MistakeRule::Factor(f)
+        }
+        _ => return Err(ExerciseError::Missing { field: at.to_string() }),
+    };
+    Ok(rule)
+}
+
+/// One of the exercise's own mistakes, `mistakes[i]`: an id, a text, exactly one of `g`,
+/// `undo`, `factor`, and optionally the quantities it concerns.
+fn mistake(value: &Json, field: &str, ex: &Exercise) -> Result<Mistake, ExerciseError> {
+    object(value, field, &["id", "text", "g", "undo", "factor", "quantities"])?;
+    let id = string(value, field, "id")?;
+    if !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        || id.len() > 32
+        || BUILT_IN_CAUSES.contains(&id.as_str())
+    {
+        return Err(bad(
+            &path(field, "id"),
+            format!(
+                "{id:?} must be letters, digits and _ (at most 32), and not a built-in mistake's name ({})",
+                BUILT_IN_CAUSES.join(", ")
+            ),
+            format!(
+                "{id:?} 只能包含字母、数字和 _（最多 32 个），且不能与内置错误同名（{}）",
+                BUILT_IN_CAUSES.join("、")
+            ),
+        ));
+    }
+    let text = bilingual(member(value, field, "text")?, &path(field, "text"))?;
+    let rules: Vec<&str> = ["g", "undo", "factor"].into_iter().filter(|k| value.get(k).is_some()).collect();
+    if rules.len() != 1 {
+        return Err(bad(
+            field,
+            "say how the mistake computes its answers with exactly one of \"g\" (another g), \"undo\" (\"course\", \"px4\" or null: not undone) or \"factor\" (the right value times it)",
+            "请用且只用 \"g\"（另一个 g）、\"undo\"（\"course\"、\"px4\" 或 null：未撤销）或 \"factor\"（正确值乘以它）之一说明该错误如何得出答案",
+        ));
+    }
+    let (key, at) = (rules[0], path(field, rules[0]));
+    let rule = rule(value, &at, key, ex)?;
+    if matches!(rule, MistakeRule::Undo(_)) && (ex.experiment == Experiment::GyroBasic) {
+        return Err(bad(
+            &at,
+            "the whole IMU's session is raw: there is no PX4 calibration to undo",
+            "整个 IMU 的数据是原始读数：没有需要撤销的 PX4 标定",
+        ));
+    }
+    let quantities = match value.get("quantities") {
+        None => ex.quantities.iter().map(|q| q.name.clone()).collect(),
+        Some(Json::Array(items)) => {
+            let mut names = Vec::new();
+            for (i, item) in items.iter().enumerate() {
+                let at = format!("{field}.quantities[{i}]");
+                let name = text_of(item, &at)?;
+                if ex.quantity(&name).is_none() {
+                    return Err(bad(
+                        &at,
+                        format!("{name:?} is not a quantity this exercise asks for"),
+                        format!("{name:?} 不是本练习要求的量"),
+                    ));
+                }
+                names.push(name);
+            }
+            names
+        }
+        Some(other) => return Err(wrong(&path(field, "quantities"), other, ("a list", "列表"))),
+    };
+    Ok(Mistake { id, text, rule, quantities })
+}
+
+/// The convention of `undo` (optional; the course's by default).
+fn undo_of(value: &Json) -> Result<Undo, ExerciseError> {
+    value.get("undo").map_or(Ok(Undo::Course), |u| convention(u, "undo"))
+}
+
+/// `"course"` or `"px4"`, at `field`.
+fn convention(value: &Json, field: &str) -> Result<Undo, ExerciseError> {
+    match text_of(value, field)?.as_str() {
+        "course" => Ok(Undo::Course),
+        "px4" => Ok(Undo::Px4),
+        other => Err(bad(
+            field,
+            format!("{other:?} is not a convention; choose \"course\" or \"px4\""),
+            format!("{other:?} 不是撤销约定；请选择 \"course\" 或 \"px4\""),
+        )),
+    }
+}
+
+/// The entries of the list `name`, each read as `name[i]`; an entry whose `key` (the field
+/// `key_field`) an earlier one has is refused with `twice`'s words after it.
+fn unique<T>(
+    items: &[Json],
+    name: &str,
+    key_field: &str,
+    read: impl Fn(&Json, &str) -> Result<T, ExerciseError>,
+    key: impl Fn(&T) -> &String,
+    twice: (&str, &str),
+) -> Result<Vec<T>, ExerciseError> {
+    let mut out: Vec<T> = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let field = format!("{name}[{i}]");
+        let entry = read(item, &field)?;
+        let k = key(&entry);
+        if out.iter().any(|p| key(p) == k) {
+            let (en, zh) = twice;
+            return Err(bad(&format!("{field}.{key_field}"), format!("{k} {en}"), format!("{k} {zh}")));
+        }
+        out.push(entry);
+    }
+    Ok(out)
+}
+
+/// The exercise's own mistakes (`mistakes`, optional), each named once.
+fn mistakes(value: &Json, ex: &Exercise) -> Result<Vec<Mistake>, ExerciseError> {
+    let items = match value.get("mistakes") {
+        None => return Ok(Vec::new()),
+        Some(Json::Array(items)) => items,
+        Some(other) => return Err(wrong("mistakes", other, ("a list", "列表"))),
+    };
+    let read = |item: &Json, field: &str| mistake(item, field, ex);
+    unique(items, "mistakes", "id", read, |m| &m.id, ("is named twice", "重复出现"))
+}
 
 impl Exercise {
     /// Reads and checks an exercise (the schema is in the module docs).
@@ -400,20 +584,7 @@ impl Exercise {
             }
         };
         let data = data_source(member(value, "", "data")?, "data")?;
-        let undo = match value.get("undo") {
-            None => Undo::Course,
-            Some(u) => match text_of(u, "undo")?.as_str() {
-                "course" => Undo::Course,
-                "px4" => Undo::Px4,
-                other => {
-                    return Err(bad(
-                        "undo",
-                        format!("{other:?} is not a convention; choose \"course\" or \"px4\""),
-                        format!("{other:?} 不是撤销约定；请选择 \"course\" 或 \"px4\""),
-                    ))
-                }
-            },
-        };
+        let undo = undo_of(value)?;
         let list = member(value, "", "quantities")?;
         let Json::Array(items) = list else { return Err(wrong("quantities", list, ("a list", "列表"))) };
         if items.is_empty() {
@@ -423,19 +594,9 @@ impl Exercise {
                 "列表为空；至少要求一个量",
             ));
         }
-        let mut quantities: Vec<Quantity> = Vec::with_capacity(items.len());
-        for (i, item) in items.iter().enumerate() {
-            let field = format!("quantities[{i}]");
-            let q = quantity(item, &field, experiment)?;
-            if quantities.iter().any(|p| p.name == q.name) {
-                return Err(bad(
-                    &format!("{field}.name"),
-                    format!("{} is asked for twice; each answer has one input", q.name),
-                    format!("{} 出现了两次；每个答案只有一个输入框", q.name),
-                ));
-            }
-            quantities.push(q);
-        }
+        let read = |item: &Json, field: &str| quantity(item, field, experiment);
+        let twice = ("is asked for twice; each answer has one input", "出现了两次；每个答案只有一个输入框");
+        let quantities = unique(items, "quantities", "name", read, |q| &q.name, twice)?;
         let hints = match value.get("hints") {
             None => Vec::new(),
             Some(Json::Array(items)) => items
@@ -446,7 +607,20 @@ impl Exercise {
             Some(other) => return Err(wrong("hints", other, ("a list", "列表"))),
         };
         let origin = value.get("origin").map(|o| origin(o, "origin")).transpose()?;
-        Ok(Exercise { id, title, statement, experiment, data, undo, quantities, hints, origin })
+        let mut ex = Exercise {
+            id,
+            title,
+            statement,
+            experiment,
+            data,
+            undo,
+            quantities,
+            hints,
+            mistakes: Vec::new(),
+            origin,
+        };
+        ex.mistakes = mistakes(value, &ex)?;
+        Ok(ex)
     }
 
     /// The quantity named `name`, if asked for.

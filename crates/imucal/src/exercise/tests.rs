@@ -335,3 +335,70 @@ fn each_student_has_an_imu_of_their_own() {
     // The built-in session keeps its fixed truth.
     assert_eq!(crate::simulate::ImuSimOptions::default().truth.gyro, crate::simulate::gyro_truth());
 }
+
+/// acc-basic with the exercise's own mistakes: K fitted to g = 10, b_x in mm/s².
+fn with_own_mistakes() -> Exercise {
+    let mut tree: serde_json::Value = serde_json::from_str(builtin("acc-basic").unwrap()).unwrap();
+    tree["mistakes"] = serde_json::json!([
+        {"id": "g_ten", "text": {"en": "the fit to g = 10: use 9.8", "zh": "以 g = 10 拟合：请用 9.8"}, "g": 10, "quantities": ["K_x", "K_y", "K_z"]},
+        {"id": "milli", "text": {"en": "b in mm/s²", "zh": "b 的单位是 mm/s²"}, "factor": 1000, "quantities": ["b_x"]},
+        {"id": "px4_way", "text": {"en": "undone as PX4 does", "zh": "按 PX4 的方式撤销"}, "undo": "px4"}
+    ]);
+    parse_text(&tree.to_string()).unwrap()
+}
+
+#[test]
+fn an_exercise_names_its_own_mistakes() {
+    let ex = with_own_mistakes();
+    assert_eq!(ex.mistakes.len(), 3);
+    assert_eq!(ex.mistakes[0].rule, MistakeRule::G(10.0));
+    assert_eq!(ex.mistakes[2].quantities.len(), ex.quantities.len());
+    let data = student_data(&ex, "2024001").unwrap();
+    let e = expected(&ex, &data).unwrap();
+    let mut answers: BTreeMap<String, String> = ["K_x", "K_y", "K_z", "b_x", "b_y", "b_z"]
+        .iter()
+        .map(|q| (q.to_string(), format!("{}", e.values[*q])))
+        .collect();
+    answers.insert("K_x".into(), format!("{}", e.values["K_x"] * 10.0 / 9.8));
+    answers.insert("b_x".into(), format!("{}", e.values["b_x"] * 1000.0));
+    let g = grade_with(&ex, &data, &e, &answers);
+    let by = |q: &str| g.answers.iter().find(|v| v.quantity == q).unwrap();
+    assert_eq!((by("K_x").cause, by("K_x").mistake.as_deref()), (Some(Cause::Exercise), Some("g_ten")));
+    assert!(by("K_x").note.en.ends_with(": the fit to g = 10: use 9.8"), "{}", by("K_x").note.en);
+    assert!(by("K_x").note.zh.ends_with("：以 g = 10 拟合：请用 9.8"));
+    assert_eq!(by("K_x").note.code, "exercise.cause.declared");
+    assert_eq!(by("b_x").mistake.as_deref(), Some("milli"));
+    assert!(by("K_y").correct && by("b_y").correct);
+    // The class counts them by name.
+    let report = ClassReport::new(&ex, vec![(2, g)]);
+    let k_x = &report.per_quantity[0];
+    assert_eq!((k_x.mistakes[0].name(), k_x.mistakes[0].count), ("g_ten", 1));
+}
+
+#[test]
+fn a_bad_own_mistake_is_named_by_its_field() {
+    use serde_json::json;
+    let cases = [
+        (json!([{"id": "sign", "text": {"en": "a", "zh": "b"}, "factor": 2}]), "mistakes[0].id"),
+        (json!([{"id": "m", "text": {"en": "a", "zh": "b"}, "factor": 2, "g": 9}]), "mistakes[0]"),
+        (
+            json!([{"id": "m", "text": {"en": "a", "zh": "b"}, "factor": 2, "quantities": ["pitch"]}]),
+            "mistakes[0].quantities[0]",
+        ),
+        (json!([{"id": "m", "text": {"en": "a"}, "factor": 2}]), "mistakes[0].text.zh"),
+        (json!([{"id": "m", "text": {"en": "a", "zh": "b"}, "undo": "later"}]), "mistakes[0].undo"),
+        (
+            json!([{"id": "m", "text": {"en": "a", "zh": "b"}, "factor": 2}, {"id": "m", "text": {"en": "a", "zh": "b"}, "factor": 3}]),
+            "mistakes[1].id",
+        ),
+    ];
+    for (mistakes, field) in cases {
+        let e = altered("acc-basic", &["mistakes"], mistakes).unwrap_err();
+        assert_eq!(e.field(), field, "{e}");
+        assert!(e.to_string().contains(field) && e.zh().contains(field), "{e}");
+    }
+    let e =
+        altered("mag-design", &["mistakes"], json!([{"id": "m", "text": {"en": "a", "zh": "b"}, "g": 10}]))
+            .unwrap_err();
+    assert_eq!(e.field(), "mistakes[0].g");
+}
