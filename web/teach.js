@@ -121,8 +121,8 @@ function shown(r) {
   });
 }
 
-/** Rows laid out per task: a class of 1,000 is laid out over twenty tasks of a few ms. */
-const ROWS_PER_TASK = 50;
+/** Rows laid out per task: a class of 1,000 is laid out over forty tasks of a few ms. */
+const ROWS_PER_TASK = 25;
 let tableJob = 0;
 
 /** One student's row. @param {StudentReport} s */

@@ -25,7 +25,7 @@ import init, { Class } from './pkg-exercise/imucal_exercise_wasm.js';
 /** Students per step: one step stays well under 50 ms on a laptop. */
 const STEP = 4;
 /** Students per message of the report. */
-const PART = 50;
+const PART = 25;
 const scope = /** @type {DedicatedWorkerGlobalScope} */ (/** @type {unknown} */ (self));
 let job = 0;
 
