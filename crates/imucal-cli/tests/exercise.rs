@@ -436,3 +436,26 @@ fn the_gradebooks_are_read_back_as_moodle_and_canvas_read_them() {
     assert_eq!(read["moodle"]["2024,001"], 7.0);
     assert!(read["canvas"].get("b\"q").is_some());
 }
+
+#[test]
+fn grade_reads_the_results_students_downloaded() {
+    let d = dir("results");
+    let right = right_row("r1", &d);
+    let answers: serde_json::Map<String, Value> =
+        right.iter().map(|(q, v)| (q.to_string(), Value::String(format!("{v}")))).collect();
+    let result = |student: &str| {
+        serde_json::json!({"type": "imucal-exercise-result", "exercise": "acc-basic", "student": student,
+            "answers": answers, "verdicts": [], "score": 7, "total": 7})
+    };
+    // r2 hands in r1's result as their own.
+    let path = d.join("results.json");
+    std::fs::write(&path, Value::Array(vec![result("r1"), result("r2")]).to_string()).unwrap();
+    let report = json_of(&calib(&["exercise", "grade", "acc-basic", s(&path), "--json"]));
+    assert_eq!(report["students"][0]["score"], 7);
+    assert_eq!(report["copies"], serde_json::json!(["r2"]));
+    std::fs::write(&path, Value::Array(vec![result("r1"), result("r1")]).to_string()).unwrap();
+    let out = calib(&["exercise", "grade", "acc-basic", s(&path)]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("results.json[1] is the student \"r1\" again (first in results.json[0])"), "{err}");
+}
