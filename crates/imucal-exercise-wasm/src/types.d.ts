@@ -10,7 +10,54 @@ export type About = "file" | "calibration" | "options" | "fit" | "link" | "exerc
 /**
  * A known mistake, recognised when the answer equals what that mistake gives.
  */
-export type Cause = "sign" | "swapped" | "g_one" | "g_nine" | "gauss" | "not_undone" | "course_sign" | "radians" | "degrees" | "acc_not_calibrated";
+export type Cause = "sign" | "swapped" | "g_one" | "g_nine" | "gauss" | "not_undone" | "course_sign" | "radians" | "degrees" | "acc_not_calibrated" | "exercise";
+
+/**
+ * The class's results: what `calib exercise grade --json` prints, the report's page and
+ * the teacher's view show.
+ */
+export type ClassReport = { exercise: string, 
+/**
+ * The quantities asked, in the exercise's order.
+ */
+quantities: Array<string>, 
+/**
+ * The number of quantities (the highest score).
+ */
+total: number, students: Array<StudentReport>, 
+/**
+ * `histogram[s]`: how many students scored `s`, for `s` from 0 to `total`.
+ */
+histogram: Array<number>, 
+/**
+ * The mean score.
+ */
+mean: number, per_quantity: Array<QuantitySummary>, 
+/**
+ * The flagged students' names, in the answers' order.
+ */
+copies: Array<string>, };
+
+/**
+ * Why a student is flagged as a copy.
+ */
+export type Copy = { 
+/**
+ * The student whose data or answers theirs fit.
+ */
+of: string, 
+/**
+ * That student's row.
+ */
+of_row: number, 
+/**
+ * How many of the answers fit the other student's data or answers.
+ */
+matches: number, 
+/**
+ * How many fit the student's own data (the score).
+ */
+own: number, };
 
 /**
  * Where a student's data come from.
@@ -26,6 +73,10 @@ export type Exercise = { id: string, title: Text, statement: Text, experiment: E
  * the exercise says `"px4"`.
  */
 undo: Undo, quantities: Array<Quantity>, hints: Array<Text>, 
+/**
+ * The exercise's own mistakes, checked after the built-in ones.
+ */
+mistakes: Array<Mistake>, 
 /**
  * The embedding course site's origin (`https://course.example.edu`) the page sends the
  * result to with `postMessage`; none: the result is only shown and downloadable.
@@ -76,6 +127,37 @@ bias: [number, number, number], };
 export type ImuSimTruth = { acc_scale: [number, number, number], acc_bias: [number, number, number], acc_misalignment: [number, number, number], gyro: GyroModel, };
 
 /**
+ * A mistake the exercise names besides the built-in ones: the one its class keeps making.
+ */
+export type Mistake = { 
+/**
+ * Its name in the verdicts and the class's counts (letters, digits, `_`).
+ */
+id: string, 
+/**
+ * What the student reads after the answer given.
+ */
+text: Text, rule: MistakeRule, 
+/**
+ * The quantities it concerns (every one asked when the file names none).
+ */
+quantities: Array<string>, };
+
+/**
+ * How often a named mistake was made on one quantity.
+ */
+export type MistakeCount = { cause: Cause, 
+/**
+ * The exercise's own mistake's id (`cause` is `exercise`).
+ */
+mistake: string | null, count: number, };
+
+/**
+ * How an exercise's own mistake computes the answers it gives from the student's data.
+ */
+export type MistakeRule = { "g": number } | { "undo": Undo | null } | { "factor": number };
+
+/**
  * A message in both languages with its stable code and the values it quotes, as plain
  * data for reports, JSON and the page (which cannot call [`Bilingual`] methods on a value
  * they receive).
@@ -120,6 +202,23 @@ tolerance: number,
 record: number | null, };
 
 /**
+ * One quantity over the class.
+ */
+export type QuantitySummary = { quantity: string, right: number, 
+/**
+ * Wrong answers (a number, but not the right one; named mistakes included).
+ */
+wrong: number, 
+/**
+ * Empty, or not a number.
+ */
+unanswered: number, 
+/**
+ * The named mistakes among the wrong answers, the most frequent first.
+ */
+mistakes: Array<MistakeCount>, };
+
+/**
  * The student's data with the recording itself.
  */
 export type StudentRecording = { 
@@ -158,6 +257,27 @@ truth: Truth | null,
  * The whole IMU's simulated truth (`gyro-basic`).
  */
 imu_truth: ImuSimTruth | null, };
+
+/**
+ * One student's line of the class.
+ */
+export type StudentReport = { 
+/**
+ * The row of the answers file (or the result's index), from 1.
+ */
+row: number, 
+/**
+ * The flagged copy, if any.
+ */
+copy: Copy | null, exercise: string, student: string, 
+/**
+ * Answers within tolerance.
+ */
+score: number, 
+/**
+ * Quantities asked.
+ */
+total: number, answers: Array<Verdict>, };
 
 /**
  * A text in both languages.
@@ -223,6 +343,10 @@ expected: number, tolerance: number, correct: boolean,
  * The likely cause of a wrong answer, when one is known.
  */
 cause: Cause | null, 
+/**
+ * The exercise's own mistake's id, when the cause is one (`cause` is `exercise`).
+ */
+mistake: string | null, 
 /**
  * What the student reads.
  */

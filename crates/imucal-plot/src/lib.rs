@@ -19,6 +19,8 @@
 //! | [`draw_flight_series`] | [`FlightSeries`] | in flight: the field error or the heading error over time, the log's calibration and the fit's |
 //! | [`draw_field_current`] | [`FieldCurrent`] | in flight: ‖h‖ against the current or throttle, before and after, the model's intensity |
 //! | [`draw_flight_coverage`] | [`FlightCoverage`] | in flight: the expected field's direction in the body frame (the attitude coverage) |
+//! | [`draw_scores`] | [`Scores`] | an exercise's class: how many students got each score |
+//! | [`draw_mistakes`] | [`Mistakes`] | an exercise's class: per quantity right, each named mistake, other wrong, unanswered |
 //!
 //! Long inputs are thinned here, before drawing ([`thin`]): residuals by an envelope (the
 //! minimum and maximum of each bucket, so every outlier stays visible), series by
@@ -34,6 +36,7 @@
 //! Sizes are in the backend's pixels; the figures are laid out for CSS pixels (12–13 px
 //! text). The page draws at CSS size and scales the canvas by the device pixel ratio.
 
+mod class;
 mod cost;
 mod error;
 mod flight;
@@ -46,6 +49,7 @@ mod sphere;
 mod text;
 pub mod thin;
 
+pub use class::{draw_mistakes, draw_scores, Mistakes, QuantityBar, Scores};
 pub use cost::{draw_index, CostHistory};
 pub use error::PlotError;
 pub use flight::{
