@@ -11,8 +11,9 @@ use wasm_bindgen::prelude::*;
 
 use crate::canvas::draw;
 
-/// Samples the figures get (each figure thins them further).
-const FIGURE_POINTS: usize = 4000;
+/// Samples the figures get: as many as a curve draws ([`imucal_plot::thin::MAX_CURVE`]), so
+/// the reply is small and each scatter plot a short task on the main thread.
+const FIGURE_POINTS: usize = imucal_plot::thin::MAX_CURVE;
 
 /// What the page's fields ask: the place and date when the log has no fix, and the two
 /// choices `calib fit flight` offers.
