@@ -942,7 +942,7 @@ zh: string,
 params: { [key in string]: Value }, };
 
 /**
- * The mounting search ([module docs](self)).
+ * The mounting search: each rotation tried, the best, its margin over the next, the one used.
  */
 export type OrientationSearch = { configured: number, configured_name: string, best: number, best_name: string, second: number, second_name: string, 
 /**

@@ -8,20 +8,28 @@
 //! - `aligned.rs`: each sample beside the expected field, the attitude coverage's weights
 //!   ([`align`]).
 //! - `vector.rs`: the vector fit's model, cost and stages ([`vector::fit`]).
-//! - `calibrate.rs`: a flight log's compass calibrated: the raw field, the place, the
-//!   mounting search, the fits side by side, the checks, PX4's and ArduPilot's parameters
-//!   ([`calibrate_flight`]).
+//! - `calibrate.rs`: a flight log's compass calibrated: the fits side by side and the
+//!   proposal ([`calibrate_flight`]), from `source.rs` (the raw field, the place, the
+//!   interference series, the options), `notes.rs` (its messages), `orientation.rs` (the mounting search), `checks.rs` (the verdict's
+//!   numbers) and `outputs.rs` (PX4's and ArduPilot's parameters).
 
 mod aligned;
 mod calibrate;
+mod checks;
+mod notes;
+mod orientation;
+mod outputs;
 mod rotation;
+mod source;
 pub mod vector;
 mod wmm;
 
 pub use aligned::{align, angle_difference, coverage_weights, magnetic_heading, Aligned};
-pub use calibrate::{
-    before, calibrate_flight, calibrated, param_map, FitParams, FlightCalibration, FlightChecks, FlightData,
-    FlightError, FlightNote, FlightOptions, OrientationSearch, MIN_SAMPLES,
-};
+pub use calibrate::{calibrate_flight, FlightCalibration, MIN_SAMPLES};
+pub use checks::{before, calibrated, FlightChecks, FlightData, MIN_COVERAGE};
+pub use notes::{FlightError, FlightNote};
+pub use orientation::OrientationSearch;
+pub use outputs::{param_map, FitParams};
 pub use rotation::Mounting;
+pub use source::FlightOptions;
 pub use wmm::{earth_field, EarthField, Place, WmmError};
