@@ -141,7 +141,7 @@ pub fn run(command: ExerciseCommand) -> Result<(), Failure> {
             let class = class_answers(&path, &ex)?;
             let report = exercise::grade_class(&ex, &class, |student| match (&ex.data, &course) {
                 (DataSource::Course { .. }, Some(bytes)) => exercise::course_data(&ex, student, bytes),
-                _ => exercise::student_data(&ex, student),
+                _ => exercise::student_data_to_grade(&ex, student),
             })?;
             if let Some(dir) = &dir {
                 crate::class_report::write_report(dir, &ex, &report, chinese())?;

@@ -10,7 +10,9 @@ pub(crate) const CHUNK: usize = 1 << 15;
 fn threads() -> usize {
     #[cfg(not(target_arch = "wasm32"))]
     {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
+        // Asked once: on Linux each answer reads the cgroup's files.
+        static THREADS: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+        *THREADS.get_or_init(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
     }
     #[cfg(target_arch = "wasm32")]
     {
@@ -59,6 +61,13 @@ pub(crate) fn by_records<T: Send>(values: &[f64], width: usize, f: impl Fn(&[f64
 /// value depends on its item alone, so the result does not depend on the threads.
 pub(crate) fn map<I: Sync, T: Clone + Default + Send>(items: &[I], f: impl Fn(&I) -> T + Sync) -> Vec<T> {
     map_runs(items, 1, |one| f(&one[0]))
+}
+
+/// `f` of every item, in order, the items split evenly over the threads: for items that
+/// are each a long piece of work (a student's data simulated and fitted).
+pub(crate) fn map_each<I: Sync, T: Send>(items: &[I], f: impl Fn(&I) -> T + Sync) -> Vec<T> {
+    let run = items.len().div_ceil(threads());
+    chunked(items, run, |run| run.iter().map(&f).collect::<Vec<T>>()).into_iter().flatten().collect()
 }
 
 /// `f` of every record of `width` values (a [`Samples`] table's `values`), in order.

@@ -21,7 +21,7 @@ use ts_rs::TS;
 
 use crate::exercise::answers::StudentAnswers;
 use crate::exercise::data::{ExerciseRunError, StudentData};
-use crate::exercise::grade::{expected, grade_with, Cause, Expected, Grade};
+use crate::exercise::grade::{expected, expected_for, grade_with, Cause, Expected, Grade};
 use crate::exercise::spec::{DataSource, Exercise};
 
 /// One student's line of the class.
@@ -207,13 +207,17 @@ impl ClassReport {
 pub fn grade_class(
     exercise: &Exercise,
     answers: &[StudentAnswers],
-    mut data_for: impl FnMut(&str) -> Result<StudentData, ExerciseRunError>,
+    data_for: impl Fn(&str) -> Result<StudentData, ExerciseRunError> + Sync,
 ) -> Result<ClassReport, ExerciseRunError> {
-    let mut shared: Option<Expected> = None;
-    let mut graded = Vec::with_capacity(answers.len());
-    for a in answers {
-        graded.push((a.row, grade_student(exercise, a, &mut data_for, &mut shared)?));
-    }
+    let mut data_for = &data_for;
+    let grades = if matches!(exercise.data, DataSource::Course { .. }) {
+        let mut shared = None;
+        answers.iter().map(|a| grade_student(exercise, a, &mut data_for, &mut shared)).collect()
+    } else {
+        // Each student's own data: the students are independent, spread over the cores.
+        crate::par::map_each(answers, |a| grade_student(exercise, a, &mut &data_for, &mut None))
+    };
+    let graded = answers.iter().zip(grades).map(|(a, g)| g.map(|g| (a.row, g))).collect::<Result<_, _>>()?;
     Ok(ClassReport::new(exercise, graded))
 }
 
@@ -230,7 +234,11 @@ pub fn grade_student(
     let values = match shared {
         Some(values) if course => &*values,
         _ => {
-            own = expected(exercise, &data)?;
+            own = if course {
+                expected(exercise, &data)?
+            } else {
+                expected_for(exercise, &data, &answers.answers)?
+            };
             if course {
                 &*shared.insert(own)
             } else {

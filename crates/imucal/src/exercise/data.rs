@@ -195,6 +195,17 @@ fn params_text(truth: &Truth) -> String {
 /// session ([`simulate::simulate_imu`]) of raw readings, the `.csv` tab 5 reads. A course-file exercise is
 /// [`ExerciseRunError::CourseFileNeeded`].
 pub fn student_data(exercise: &Exercise, student: &str) -> Result<StudentData, ExerciseRunError> {
+    simulated_data(exercise, student, true)
+}
+
+/// [`student_data`] as grading reads it: the same `samples`, without writing the `.bin`
+/// (`bin` is empty), which only a download needs. The whole IMU's samples are read from its
+/// `.csv`, so that one is still written.
+pub fn student_data_to_grade(exercise: &Exercise, student: &str) -> Result<StudentData, ExerciseRunError> {
+    simulated_data(exercise, student, false)
+}
+
+fn simulated_data(exercise: &Exercise, student: &str, file: bool) -> Result<StudentData, ExerciseRunError> {
     let student = student.trim();
     if student.is_empty() {
         return Err(ExerciseRunError::NoStudent);
@@ -222,9 +233,12 @@ pub fn student_data(exercise: &Exercise, student: &str) -> Result<StudentData, E
         )
     }
     .map_err(ExperimentError::from)?;
-    let bin =
+    let bin = if file {
         mwlog::write(mwlog::Layout::V01, mwlog::UNSET_CLOCK_S, mwlog::ValueType::Single, &simulated.samples)
-            .map_err(ExperimentError::from)?;
+            .map_err(ExperimentError::from)?
+    } else {
+        Vec::new()
+    };
     Ok(StudentData {
         exercise: exercise.id.clone(),
         student: student.to_string(),

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 use ts_rs::TS;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::attitude::BiasSign;
 use crate::exercise::data::{ExerciseRunError, StudentData};
@@ -17,7 +17,7 @@ use crate::lang::Note;
 use crate::px4::{Calibration, Undo};
 
 /// A known mistake, recognised when the answer equals what that mistake gives.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, TS)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, TS)]
 #[serde(rename_all = "snake_case")]
 pub enum Cause {
     /// b with the opposite sign (PX4's OFF is −b).
@@ -64,8 +64,9 @@ impl Cause {
     }
 }
 
-/// The lab's values for a student's data, and what each known mistake gives instead.
-#[derive(Debug, Clone, Default, Serialize, TS)]
+/// The lab's values for a student's data, and what each known mistake gives instead; in
+/// JSON as the teacher's view moves it between its workers.
+#[derive(Debug, Clone, Default, Serialize, Deserialize, TS)]
 pub struct Expected {
     /// The right answers, by quantity name.
     pub values: BTreeMap<String, f64>,
@@ -178,8 +179,38 @@ fn gyro_values(
 
 /// The lab's values for `data`, and the known mistakes' (the module docs).
 pub fn expected(exercise: &Exercise, data: &StudentData) -> Result<Expected, ExerciseRunError> {
-    let gyro = exercise.experiment == Experiment::GyroBasic;
+    with_mistakes(exercise, data, values(exercise, data, &data.cal, BiasSign::Fit)?)
+}
+
+/// [`expected`] for these answers: the mistakes' values, which take fits of their own, only
+/// when an answer is a number the lab's value does not accept (no other answer is compared
+/// with them), so a right answer sheet costs one fit.
+pub fn expected_for(
+    exercise: &Exercise,
+    data: &StudentData,
+    answers: &BTreeMap<String, String>,
+) -> Result<Expected, ExerciseRunError> {
     let right = values(exercise, data, &data.cal, BiasSign::Fit)?;
+    let wrong = exercise.quantities.iter().any(|q| {
+        let given = answers.get(&q.name).and_then(|t| t.trim().parse::<f64>().ok()).filter(|v| v.is_finite());
+        let e = right.get(&q.name).copied().unwrap_or(f64::NAN);
+        let accepted = |v: f64| (v - e).abs() <= q.tolerance;
+        given.is_some_and(|v| !accepted(v))
+    });
+    if wrong {
+        with_mistakes(exercise, data, right)
+    } else {
+        Ok(Expected { values: right, ..Expected::default() })
+    }
+}
+
+/// The known mistakes' values beside the lab's `right` ones.
+fn with_mistakes(
+    exercise: &Exercise,
+    data: &StudentData,
+    right: BTreeMap<String, f64>,
+) -> Result<Expected, ExerciseRunError> {
+    let gyro = exercise.experiment == Experiment::GyroBasic;
     let mut mistakes = Vec::new();
     let derived = |f: &dyn Fn(&str, f64) -> Option<f64>| -> BTreeMap<String, f64> {
         right.iter().filter_map(|(k, &v)| Some((k.clone(), f(k, v)?))).collect()
@@ -490,6 +521,17 @@ pub fn grade_with(
     expected: &Expected,
     answers: &BTreeMap<String, String>,
 ) -> Grade {
+    grade_answers(exercise, &data.student, expected, answers)
+}
+
+/// [`grade_with`] by the student's id alone: the values were worked out elsewhere (another
+/// worker of the teacher's view).
+pub fn grade_answers(
+    exercise: &Exercise,
+    student: &str,
+    expected: &Expected,
+    answers: &BTreeMap<String, String>,
+) -> Grade {
     let verdicts: Vec<Verdict> = exercise
         .quantities
         .iter()
@@ -499,7 +541,7 @@ pub fn grade_with(
         .collect();
     Grade {
         exercise: exercise.id.clone(),
-        student: data.student.clone(),
+        student: student.trim().to_string(),
         score: verdicts.iter().filter(|v| v.correct).count(),
         total: verdicts.len(),
         answers: verdicts,

@@ -88,8 +88,10 @@ pub use class::{
     canvas_csv, copy_threshold, grade_class, grade_student, moodle_csv, ClassReport, Copy, MistakeCount,
     QuantitySummary, StudentReport,
 };
-pub use data::{course_data, student_data, student_seed, ExerciseRunError, StudentData};
-pub use grade::{expected, grade, grade_with, Cause, Expected, Grade, Verdict};
+pub use data::{
+    course_data, student_data, student_data_to_grade, student_seed, ExerciseRunError, StudentData,
+};
+pub use grade::{expected, expected_for, grade, grade_answers, grade_with, Cause, Expected, Grade, Verdict};
 pub use spec::{
     DataSource, Exercise, ExerciseError, Experiment, Mistake, MistakeRule, Quantity, Text, EXPERIMENTS,
 };

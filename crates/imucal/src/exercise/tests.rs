@@ -402,3 +402,33 @@ fn a_bad_own_mistake_is_named_by_its_field() {
             .unwrap_err();
     assert_eq!(e.field(), "mistakes[0].g");
 }
+
+#[test]
+fn grading_works_out_only_what_the_answers_need_and_says_the_same() {
+    let exercise = builtin_exercise("acc-basic");
+    let data = student_data(&exercise, "2024007").unwrap();
+    // Grading reads the same samples without writing the .bin.
+    let light = student_data_to_grade(&exercise, "2024007").unwrap();
+    assert!(light.bin.is_empty() && !data.bin.is_empty());
+    assert_eq!(light.samples, data.samples);
+    let full = expected(&exercise, &data).unwrap();
+    let text = |v: f64| format!("{v}");
+    let right: BTreeMap<String, String> = full.values.iter().map(|(k, &v)| (k.clone(), text(v))).collect();
+    let mut not_undone = right.clone();
+    let logged = &full.mistakes.iter().find(|(c, _)| *c == Cause::NotUndone).unwrap().1;
+    not_undone.insert("b_x".to_string(), text(logged["b_x"]));
+    let mut blank = BTreeMap::new();
+    blank.insert("K_x".to_string(), "abc".to_string());
+    for answers in [right.clone(), not_undone, blank] {
+        let lazy = expected_for(&exercise, &light, &answers).unwrap();
+        let (a, b) =
+            (grade_with(&exercise, &data, &full, &answers), grade_with(&exercise, &light, &lazy, &answers));
+        assert_eq!(format!("{a:?}"), format!("{b:?}"));
+        if answers.get("b_x") != right.get("b_x") && answers.len() > 1 {
+            assert_eq!(b.answers.iter().find(|v| v.quantity == "b_x").unwrap().cause, Some(Cause::NotUndone));
+        }
+    }
+    // A right sheet (or one with no numbers) needs no mistake's fit.
+    assert!(expected_for(&exercise, &light, &right).unwrap().mistakes.is_empty());
+    assert_eq!(grade_with(&exercise, &data, &full, &right).score, exercise.quantities.len());
+}
