@@ -338,6 +338,17 @@ def main():
             f"{b['longtasks']:g} | **{b['longest_ms']:.0f}** | {b['longest_max_ms']:.0f} | {b.get('frame_gap_ms', 0):.0f} | {runs} |"
         )
         out.append("")
+    for r in by.get("teach", []):
+        if r.get("measured") is False:
+            out.append(f"The teacher's view: not measured ({r.get('reason')}).")
+            continue
+        out.append("| the teacher's view | students | cores | load | graded s (median) | long tasks | longest ms |")
+        out.append("|---|---:|---:|---|---:|---:|---:|")
+        at = ", ".join(f"{x:g}" for x in r["load"])
+        out.append(
+            f"| {r['exercise']} | {r['students']:,} | {r['cores']} | {at} | **{r['s']:.2f}** | {r['longtasks']} | {r['longest_ms']} |"
+        )
+        out.append("")
     if by.get("magfit") or by.get("flight_calib"):
         out += magfit_tables(by)
     print("\n".join(out))

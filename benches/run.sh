@@ -7,7 +7,7 @@
 # Environment: BENCH_SIZES ("1000 10000 100000 1000000"), BENCH_REPEATS (3), BENCH_OUT
 # (target/bench), BENCH_READ_MB (100), BENCH_PAGE_REPEATS (7 drops of each course file;
 # the large log for the page is the largest size, dropped BENCH_REPEATS times), CHROMIUM,
-# BENCH_PARTS (all of "fit memory read ulog size first-visit page magfit"; e.g. BENCH_PARTS=page
+# BENCH_PARTS (all of "fit memory read ulog size first-visit page teach magfit"; e.g. BENCH_PARTS=page
 # reruns only the page when the machine is quiet). Every measurement is repeated and its median kept;
 # the machine and its load are recorded with the results, since other work on the machine
 # moves absolute times; the ratios come from the same run. BENCH_NO_BUILD=1 skips the cargo
@@ -25,7 +25,7 @@ SIZES=${BENCH_SIZES:-"1000 10000 100000 1000000"}
 REPEATS=${BENCH_REPEATS:-3}
 READ_MB=${BENCH_READ_MB:-100}
 if [ -n "${BENCH_SMOKE:-}" ]; then SIZES=1000; REPEATS=1; READ_MB=1; fi
-PARTS=${BENCH_PARTS:-"fit memory read ulog size first-visit page magfit"}
+PARTS=${BENCH_PARTS:-"fit memory read ulog size first-visit page teach magfit"}
 part() { [[ " $PARTS " == *" $1 "* ]]; }
 MODELS="sym diag"
 CAL_OFF=0.064,0.014,-0.053 # the course's CAL_MAG0_*OFF, applied by the simulated autopilot
@@ -164,10 +164,20 @@ if [ -x "${CHROMIUM:-/usr/bin/chromium}" ] && [ -d node_modules/playwright-core 
       page='{"kind":"page","measured":false,"reason":"benches/page.mjs failed (its messages are above)"}'
     record "$page"
   fi
+  # The teacher's view grading a class of 1,000 (benches/teach.mjs; 100 in the smoke run).
+  if part teach; then
+    echo "the teacher's view in headless Chromium" >&2
+    load_mark "teach"
+    if [ -n "${BENCH_SMOKE:-}" ]; then class=(1 100); else class=(5 1000); fi
+    teach=$(CALIB=$CALIB node benches/teach.mjs "${class[@]}") ||
+      teach='{"kind":"teach","measured":false,"reason":"benches/teach.mjs failed (its messages are above)"}'
+    record "$teach"
+  fi
 else
   no='"measured":false,"reason":"no Chromium (/usr/bin/chromium or $CHROMIUM) or no node_modules/playwright-core"'
   part first-visit && record "{\"kind\":\"first_visit\",$no}"
   part page && record "{\"kind\":\"page\",$no}"
+  part teach && record "{\"kind\":\"teach\",$no}"
   part magfit && record "{\"kind\":\"magfit\",$no}"
 fi
 

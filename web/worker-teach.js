@@ -1,6 +1,10 @@
 // @ts-check
 // The teacher view's worker (teach.js): grades a class with the exercise module off the main
 // thread, a few students at a time, so the page stays responsive and shows how far it is.
+// When each student has data of their own (the module's `independent`), the students are
+// split with helper workers (this same script, one per further core, at most HELPERS): each
+// works out its students' lab values (the simulation and the fits, nearly all the time) and
+// sends them here, where every student is graded and the class reported.
 //
 // Message protocol (plain objects).
 //
@@ -19,6 +23,10 @@
 //                                                gradebooks, the time taken.
 //   {type: 'error', error: {en, zh, code, params}}  a bad exercise or answers file.
 // A new 'grade' message while one runs starts over (the last one wins).
+//
+// worker → helper: {op: 'expect', job, spec, course, csv | results, from, to}
+// helper → worker: {type: 'done', job, done} after each step; {type: 'expected', job, from,
+//   values} (Expected[] of students from..to) at the end; {type: 'error', job, error}.
 
 import init, { Class } from './pkg-exercise/imucal_exercise_wasm.js';
 
@@ -26,27 +34,102 @@ import init, { Class } from './pkg-exercise/imucal_exercise_wasm.js';
 const STEP = 4;
 /** Students per message of the report. */
 const PART = 25;
+/** Helper workers at most, besides this one: one per further core. */
+const HELPERS = 3;
+/** Fewer students than this per worker are not worth a helper's start. */
+const MIN_SHARE = 40;
 const scope = /** @type {DedicatedWorkerGlobalScope} */ (/** @type {unknown} */ (self));
 let job = 0;
 
 /** @param {any} e */
 const plain = (e) => ({ en: e?.en ?? String(e?.message ?? e), zh: e?.zh ?? String(e?.message ?? e), code: e?.code ?? null, params: e?.params ?? {} });
 
+// Yields to this worker's message queue (a newer request) without a timer's clamping.
+const channel = new MessageChannel();
+/** @type {(() => void)[]} */
+const waking = [];
+channel.port1.onmessage = () => waking.shift()?.();
+const pause = () => new Promise((resolve) => { waking.push(() => resolve(undefined)); channel.port2.postMessage(0); });
+
+/** @param {any} msg */
+function classOf(msg) {
+  const cls = new Class(msg.spec, msg.course ? new Uint8Array(msg.course) : undefined);
+  const total = msg.csv != null ? cls.readCsv(msg.csv) : cls.readResults(msg.results);
+  return { cls, total };
+}
+
+/** A helper's part: students msg.from..msg.to worked out, in steps. @param {any} msg */
+async function expect(msg) {
+  const { cls } = classOf(msg);
+  try {
+    for (let i = msg.from; i < msg.to; i += STEP) {
+      cls.expect(i, Math.min(i + STEP, msg.to));
+      scope.postMessage({ type: 'done', job: msg.job, done: Math.min(i + STEP, msg.to) - msg.from });
+      await pause();
+      if (msg.job !== job) return;
+    }
+    scope.postMessage({ type: 'expected', job: msg.job, from: msg.from, values: cls.expectedRange(msg.from, msg.to) });
+  } finally {
+    cls.free();
+  }
+}
+
+/** @type {Worker[]} */
+const helpers = [];
+function helper(k) {
+  helpers[k] ??= new Worker(new URL(import.meta.url), { type: 'module' });
+  return helpers[k];
+}
+
+/**
+ * Hands students `cuts[k]..cuts[k+1]` to helper k − 1 (k ≥ 1); resolves with their values,
+ * reporting each helper's count done through `onDone`.
+ * @param {any} msg @param {number} id @param {number[]} cuts @param {(k: number, done: number) => void} onDone
+ * @returns {Promise<{from: number, values: (import('./pkg-exercise/imucal_exercise_wasm.js').Expected | null)[]}[]>}
+ */
+function farmOut(msg, id, cuts, onDone) {
+  const parts = [];
+  for (let k = 1; k + 1 < cuts.length; k++) {
+    const w = helper(k - 1);
+    parts.push(new Promise((resolve, reject) => {
+      w.onmessage = ({ data }) => {
+        if (data.job !== id) return;
+        if (data.type === 'done') onDone(k, data.done);
+        else if (data.type === 'expected') resolve({ from: data.from, values: data.values });
+        else if (data.type === 'error') reject(data.error);
+      };
+      w.onerror = (e) => reject(plain(e));
+      w.postMessage({ ...msg, op: 'expect', job: id, from: cuts[k], to: cuts[k + 1] });
+    }));
+  }
+  return Promise.all(parts);
+}
+
 /** @param {any} msg */
 async function grade(msg) {
   const id = ++job;
   const t0 = performance.now();
-  const cls = new Class(msg.spec, msg.course ? new Uint8Array(msg.course) : undefined);
+  const { cls, total } = classOf(msg);
   try {
-    const total = msg.csv != null ? cls.readCsv(msg.csv) : cls.readResults(msg.results);
-    let done = 0;
-    while (done < total) {
-      done = cls.grade(STEP);
-      scope.postMessage({ type: 'progress', done, total });
+    const workers = cls.independent ? Math.min(1 + Math.min(HELPERS, (navigator.hardwareConcurrency || 1) - 1), Math.floor(total / MIN_SHARE)) : 1;
+    const cuts = Array.from({ length: Math.max(workers, 1) + 1 }, (_, k) => Math.round((k * total) / Math.max(workers, 1)));
+    const done = cuts.slice(0, -1).map(() => 0);
+    const progress = () => scope.postMessage({ type: 'progress', done: done.reduce((a, b) => a + b, 0), total });
+    const farmed = farmOut(msg, id, cuts, (k, n) => { done[k] = n; progress(); });
+    farmed.catch(() => {});
+    // A course file's class is graded in order (its values are worked out once).
+    const step = cls.independent ? (/** @type {number} */ i, /** @type {number} */ j) => cls.expect(i, j) : (/** @type {number} */ i, /** @type {number} */ j) => cls.grade(j - i);
+    for (let i = 0; i < cuts[1]; i += STEP) {
+      step(i, Math.min(i + STEP, cuts[1]));
+      done[0] = Math.min(i + STEP, cuts[1]);
+      progress();
       // Let a newer request in between steps.
-      await new Promise((r) => setTimeout(r, 0));
+      await pause();
       if (id !== job) return;
     }
+    for (const part of await farmed) cls.setExpected(part.from, part.values);
+    if (id !== job) return;
+    cls.grade(total);
     const report = cls.report();
     for (let i = 0; i < report.students.length; i += PART) scope.postMessage({ type: 'students', students: report.students.slice(i, i + PART) });
     report.students = [];
@@ -63,9 +146,11 @@ const ready = init().then(
 
 scope.onmessage = async (event) => {
   await ready;
+  const msg = event.data;
+  if (msg.op === 'expect') job = msg.job;
   try {
-    await grade(event.data);
+    await (msg.op === 'expect' ? expect(msg) : grade(msg));
   } catch (e) {
-    scope.postMessage({ type: 'error', error: plain(e) });
+    scope.postMessage(msg.op === 'expect' ? { type: 'error', job: msg.job, error: plain(e) } : { type: 'error', error: plain(e) });
   }
 };

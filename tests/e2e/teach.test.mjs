@@ -3,7 +3,8 @@
 // scores, verdicts, per-quantity counts and copies, in both languages, from the answers file
 // or from the results the students downloaded; the figures drawn; the Moodle and Canvas
 // files the ones `calib exercise grade --report` writes; a bad file named by its row; and a
-// class of 1,000 students graded with the main thread free.
+// class of 1,000 students, split over the workers, graded as calib grades it with the main
+// thread free.
 
 import { after, before } from 'node:test';
 import { readFileSync, writeFileSync } from 'node:fs';
@@ -230,14 +231,21 @@ labTest('#6 an exercise’s own mistake is named in the table and counted, as ca
   assert.match(cell[2], /: the fit to g = 10: fit to 9\.8 m\/s²$/);
 });
 
-labTest('#7 bench: 1,000 students graded in the worker, the main thread never busy over 50 ms', async () => {
+labTest('#7 1,000 students graded in workers as calib grades them, the main thread never busy over 50 ms', async () => {
   const { page } = lab;
   const n = 1000;
-  const lines = [`student,${Q.join(',')}`];
-  // Each student's own (wrong) answers, as a class hands in: no two alike.
-  for (let i = 0; i < n; i++) lines.push(`b${i},${Q.map((_, k) => (k < 3 ? 1 + (i - 500) * 1e-4 : 0.1 + k * 0.01 + i * 1e-4).toFixed(6)).join(',')}`);
-  const csv = artifact('teach-1000.csv', `${lines.join('\n')}\n`);
+  const students = Array.from({ length: n }, (_, i) => `b${i}`);
+  const e = expected(students);
+  // A class's mix: right, b's sign, K fitted to g = 1, numbers of their own (no two alike).
+  const rows = Object.fromEntries(students.map((s, i) => {
+    const v = e[s];
+    const kind = i % 4;
+    return [s, Object.fromEntries(Q.map((q, k) => [q, kind === 0 ? v[q] : kind === 1 && q.startsWith('b') ? -v[q] : kind === 2 && q.startsWith('K') ? v[q] / 9.8 : kind === 3 ? 1 + k * 0.01 + i * 1e-4 : v[q]]))];
+  }));
+  const csv = artifact('teach-1000.csv', toCsv(rows));
+  const ref = calibJson(['exercise', 'grade', 'acc-basic', csv]);
   await openTeach(page, 'teach=acc-basic&lang=en');
+  const cores = await page.evaluate(() => navigator.hardwareConcurrency);
   await page.evaluate(() => {
     window.longTasks = [];
     new PerformanceObserver((list) => window.longTasks.push(...list.getEntries().map((e) => e.duration))).observe({ type: 'longtask', buffered: false });
@@ -248,9 +256,9 @@ labTest('#7 bench: 1,000 students graded in the worker, the main thread never bu
   const wall = Date.now() - t0;
   const worker = await page.$eval('#teach-time', (e) => e.textContent);
   const longTasks = await page.evaluate(() => window.longTasks);
-  console.log(`# teach bench: ${n} students in ${wall} ms (${worker}); main-thread tasks over 50 ms: ${JSON.stringify(longTasks.map(Math.round))}`);
-  const rows = await page.$$eval('#teach-table tbody tr', (trs) => trs.length);
-  assert.equal(rows, n);
+  console.log(`# teach: ${n} students in ${wall} ms (${worker}), ${cores} cores; main-thread tasks over 50 ms: ${JSON.stringify(longTasks.map(Math.round))}`);
+  // The students split over the workers come back whole and in order: calib's report, to the cell.
+  await sameAsCalib(page, ref, 'en');
   assert.ok(longTasks.every((d) => d <= 50), `main-thread tasks over 50 ms: ${longTasks.map(Math.round).join(', ')}`);
 });
 

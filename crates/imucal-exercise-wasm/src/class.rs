@@ -19,6 +19,8 @@ pub struct Class {
     answers: Vec<StudentAnswers>,
     graded: Vec<(usize, ex::Grade)>,
     shared: Option<Expected>,
+    /// Each student's lab values, when worked out ahead (`expect`, `setExpected`).
+    ahead: Vec<Option<Expected>>,
     report: Option<ex::ClassReport>,
 }
 
@@ -37,8 +39,8 @@ impl Class {
     pub fn new(spec: JsValue, course_bytes: Option<Vec<u8>>) -> Result<Class, JsValue> {
         let tree: Json = from_js(spec, "exercise")?;
         let exercise = ex::Exercise::from_json(&tree).map_err(|e| bilingual(&e))?;
-        let (answers, graded, shared, report) = (Vec::new(), Vec::new(), None, None);
-        Ok(Class { exercise, course: course_bytes, answers, graded, shared, report })
+        let (answers, graded, shared, ahead, report) = (Vec::new(), Vec::new(), None, Vec::new(), None);
+        Ok(Class { exercise, course: course_bytes, answers, graded, shared, ahead, report })
     }
 
     /// Reads the answers file (`student,K_x,…`); the number of students.
@@ -61,21 +63,67 @@ impl Class {
     }
 
     fn start(&mut self, answers: Vec<StudentAnswers>) -> usize {
+        self.ahead = vec![None; answers.len()];
         (self.answers, self.graded, self.report) = (answers, Vec::new(), None);
         self.answers.len()
     }
 
-    /// Grades the next `count` students; the number graded so far.
+    /// Whether each student has data of their own (simulated), so that students can be
+    /// worked out in separate workers (`expect`); a course file's values are computed once.
+    #[wasm_bindgen(getter)]
+    pub fn independent(&self) -> bool {
+        matches!(self.exercise.data, ex::DataSource::Simulator)
+    }
+
+    /// Works out the lab's values of students `from..to` (the expensive part: each
+    /// student's data simulated and fitted), for `expectedRange` or `grade`.
+    pub fn expect(&mut self, from: usize, to: usize) -> Result<(), JsValue> {
+        let exercise = &self.exercise;
+        for (a, slot) in self.answers.iter().zip(&mut self.ahead).take(to).skip(from) {
+            if slot.is_none() {
+                let data = ex::student_data_to_grade(exercise, &a.student).map_err(|e| bilingual(&e))?;
+                *slot = Some(ex::expected_for(exercise, &data, &a.answers).map_err(|e| bilingual(&e))?);
+            }
+        }
+        Ok(())
+    }
+
+    /// The values `expect` worked out for students `from..to`, for another worker's
+    /// `setExpected`.
+    #[wasm_bindgen(js_name = expectedRange, unchecked_return_type = "(Expected | null)[]")]
+    pub fn expected_range(&self, from: usize, to: usize) -> Result<JsValue, JsValue> {
+        to_js(&self.ahead.get(from..to.min(self.ahead.len())).unwrap_or_default())
+    }
+
+    /// Takes the values another worker worked out for students `from..`.
+    #[wasm_bindgen(js_name = setExpected)]
+    pub fn set_expected(
+        &mut self,
+        from: usize,
+        #[wasm_bindgen(unchecked_param_type = "(Expected | null)[]")] values: JsValue,
+    ) -> Result<(), JsValue> {
+        let values: Vec<Option<Expected>> = from_js(values, "expected")?;
+        for (slot, value) in self.ahead.iter_mut().skip(from).zip(values) {
+            *slot = value.or(slot.take());
+        }
+        Ok(())
+    }
+
+    /// Grades the next `count` students (with the values worked out ahead, where there
+    /// are); the number graded so far.
     pub fn grade(&mut self, count: usize) -> Result<usize, JsValue> {
         let (exercise, course) = (&self.exercise, &self.course);
         let mut data_for = |student: &str| match course {
             Some(bytes) => ex::course_data(exercise, student, bytes),
-            None => ex::student_data(exercise, student),
+            None => ex::student_data_to_grade(exercise, student),
         };
         let from = self.graded.len();
-        for a in self.answers.iter().skip(from).take(count) {
-            let grade =
-                ex::grade_student(exercise, a, &mut data_for, &mut self.shared).map_err(|e| bilingual(&e))?;
+        for (a, ahead) in self.answers.iter().zip(&self.ahead).skip(from).take(count) {
+            let grade = match ahead {
+                Some(values) => ex::grade_answers(exercise, &a.student, values, &a.answers),
+                None => ex::grade_student(exercise, a, &mut data_for, &mut self.shared)
+                    .map_err(|e| bilingual(&e))?,
+            };
             self.graded.push((a.row, grade));
         }
         Ok(self.graded.len())

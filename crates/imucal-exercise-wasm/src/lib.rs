@@ -118,7 +118,10 @@ pub fn draw_class(
 
 /// This module's declarations.
 pub fn declarations() -> imucal_bridge::types::Declarations {
-    imucal_bridge::types::Declarations::default().add::<Out<'static>>().add::<ex::ClassReport>()
+    imucal_bridge::types::Declarations::default()
+        .add::<Out<'static>>()
+        .add::<ex::ClassReport>()
+        .add::<ex::Expected>()
 }
 
 imucal_bridge::types_test!(declarations());

@@ -89,6 +89,24 @@ origin: string | null, };
 export type ExerciseResult = { exercise: Exercise, data: StudentRecording | null, grade: Grade | null, };
 
 /**
+ * The lab's values for a student's data, and what each known mistake gives instead; in
+ * JSON as the teacher's view moves it between its workers.
+ */
+export type Expected = { 
+/**
+ * The right answers, by quantity name.
+ */
+values: { [key in string]: number }, 
+/**
+ * Per mistake, the answers it gives (the same names).
+ */
+mistakes: Array<[Cause, { [key in string]: number }]>, 
+/**
+ * Per mistake of the exercise's own (by its id), the answers it gives.
+ */
+declared: Array<[string, { [key in string]: number }]>, };
+
+/**
  * The experiment of the lecture an exercise belongs to.
  */
 export type Experiment = "acc-basic" | "acc-g" | "mag-design" | "gyro-basic";
