@@ -6,14 +6,17 @@
 // first, the write's progress, what was and was not written, and Restore.
 //
 // Safety: the write is offered only for a fit of this capture that the core says may be
-// written (`px4_unwritable` null: not a failing verdict, a model PX4 stores), and only
-// after the student confirms the table of old → new values.
+// written (`px4_unwritable` null: not a failing verdict, a model PX4 stores), or for tab 6's
+// chosen compass calibration of a flight log when the core gave its parameters (none after
+// a Fail: `withheld` says why), and only after the student confirms the table of old → new
+// values.
 
 import { paramsText } from './pkg/imucal_wasm.js';
 import { t, pick } from './i18n.js';
 import { $, download, el } from './dom.js';
 import { state } from './state.js';
 import { liveFileName } from './live-files.js';
+import { fitName } from './flight-view.js';
 
 /** @typedef {import('./pkg/imucal_live_wasm.js').LiveStatus} LiveStatus */
 /** @typedef {import('./pkg/imucal_live_wasm.js').PlanRow} PlanRow */
@@ -35,6 +38,7 @@ export function init() {
     if (cap) save(cap.paramsText(), 'board');
   });
   $('board-write').addEventListener('click', () => propose('write'));
+  $('board-write-flight').addEventListener('click', () => propose('flight'));
   $('board-restore').addEventListener('click', () => propose('restore'));
   $('board-old').addEventListener('click', () => {
     const rows = B.confirm?.rows ?? [];
@@ -95,12 +99,34 @@ function fitOfCapture() {
   return out;
 }
 
-/** @param {'write' | 'restore'} mode */
+/**
+ * Tab 6's chosen fit of a flight log, as this board's parameters: PX4's set, or
+ * ArduPilot's when the board lists those names and not PX4's; null when tab 6 holds none.
+ * @param {Set<string>} names the board's parameters
+ * @returns {{file: string, fit: string, pairs: Array<[string, number]> | null, withheld: any} | null}
+ */
+function flightOffer(names) {
+  const f = state.flight;
+  const r = f?.reply?.result;
+  if (!f || !r || f.stale || f.running) return null;
+  const k = f.chosen ?? r.proposed;
+  const set = r.params_by_fit[k];
+  const offer = { file: f.reply.fileName, fit: r.fits[k] ? fitName(r.fits[k]) : '', withheld: r.withheld };
+  if (!set) return { ...offer, pairs: null };
+  const listed = (/** @type {Array<[string, number]>} */ pairs) => pairs.every(([n]) => names.has(n));
+  return { ...offer, pairs: !listed(set.px4) && listed(set.ardupilot) ? set.ardupilot : set.px4 };
+}
+
+/** The board's parameter names. @param {LiveStatus | null | undefined} st */
+const boardNames = (st) => new Set((st?.board?.values ?? []).map((p) => p.name));
+
+/** @param {'write' | 'restore' | 'flight'} mode */
 function propose(mode) {
   const { cap } = live();
   B.error = null;
   let pairs;
   if (mode === 'restore') pairs = B.old;
+  else if (mode === 'flight') pairs = flightOffer(boardNames(cap?.status()))?.pairs;
   else {
     const out = fitOfCapture();
     if (!out || out.result.px4_unwritable) return render();
@@ -122,7 +148,7 @@ function go() {
   try {
     const bytes = cap.beginWrite(c.rows.map((r) => r.name), Float64Array.from(c.rows, (r) => r.new), now());
     // What Restore writes back: the values before the first write of these parameters.
-    if (c.mode === 'write') B.old = c.rows.map((r) => [r.name, r.old]);
+    if (c.mode !== 'restore') B.old = c.rows.map((r) => [r.name, r.old]);
     B.mode = c.mode;
     B.confirm = null;
     link.send(bytes);
@@ -178,6 +204,17 @@ export function render(st = state.live.cap?.status()) {
   why.dataset.code = out?.result.px4_unwritable?.code ?? (reason ? 'none' : 'ok');
   $('board-write').disabled = !!reason || running || !!B.confirm;
   $('board-write').hidden = !!out?.result.px4_unwritable;
+
+  // Tab 6's compass calibration.
+  const offer = flightOffer(boardNames(st));
+  let flightWhy = null;
+  if (!offer?.pairs) flightWhy = offer?.withheld ? pick(offer.withheld) : t('brd.flight_none');
+  else if (!link) flightWhy = t('brd.need_link');
+  else if (!b.values.length) flightWhy = t(b.state.state === 'no_answer' ? 'brd.no_params' : 'brd.need_params');
+  const fwhy = $('board-flight-why');
+  fwhy.textContent = flightWhy ?? t('brd.flight_can', { n: offer?.pairs?.length ?? 0, fit: offer?.fit ?? '', file: offer?.file ?? '' });
+  fwhy.dataset.code = offer?.withheld?.code ?? (flightWhy ? 'none' : 'ok');
+  $('board-write-flight').disabled = !!flightWhy || running || !!B.confirm;
 
   const confirm = $('board-confirm');
   confirm.hidden = !B.confirm;

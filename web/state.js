@@ -111,11 +111,11 @@ export const state = {
   },
   /** The board's card in tab 4 (board.js). */
   board: {
-    /** @type {{mode: 'write' | 'restore', rows: PlanRow[]} | null} */
+    /** @type {{mode: 'write' | 'restore' | 'flight', rows: PlanRow[]} | null} */
     confirm: null,
     /** @type {Array<[string, number]> | null} the last write replaced: what Restore writes back */
     old: null,
-    /** @type {'write' | 'restore' | null} the running or last write's mode */
+    /** @type {'write' | 'restore' | 'flight' | null} the running or last write's mode */
     mode: null,
     /** @type {Note | NoteError | null} what the last click caused */
     error: null,

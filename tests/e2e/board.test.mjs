@@ -5,10 +5,11 @@
 // typed by hand, writing sets exactly the fitted values (read back from the board), Restore
 // writes the old ones back, the magnetometer's sym fit writes ODIAG, a failing verdict offers
 // no write, a pulled cable mid-write says which were written, and a board that never answers
-// leaves the capture working.
+// leaves the capture working; tab 6's compass calibration of a flight log is written the same way.
 
 import { after, before } from 'node:test';
-import { LIVE_SEED, assert, boardContext, checkLiveFit, download, fill, firstVisit, idle, labTest, liveTruth, openLab, openLive, pageChecksTest, screenshot, text, waitFit, waitReady } from './helpers.mjs';
+import { join } from 'node:path';
+import { LIVE_SEED, assert, boardContext, calibJson, calibRun, checkLiveFit, download, fill, firstVisit, idle, labTest, liveTruth, openLab, openLive, pageChecksTest, screenshot, tempDir, text, waitFit, waitReady } from './helpers.mjs';
 
 let lab;
 before(async () => {
@@ -153,6 +154,42 @@ labTest('the magnetometer: the board\'s CAL_MAG0_* go to tab 3, and a sym fit wr
     await idle(page);
   } finally {
     lab.shot = null;
+    board.close();
+    await context.close();
+  }
+});
+
+labTest("tab 6's compass calibration of a flight log is written to the board: the chosen fit's PX4 parameters, read back", async () => {
+  const { context, board } = await boardContext(lab);
+  try {
+    const page = await connect(context, 'board-flight', 'mag');
+    await page.waitForFunction(() => document.getElementById('board-progress').dataset.state === 'complete', null, { timeout: 30000, polling: 50 });
+    assert.match(await text(page, '#board-flight-why'), /^Tab 6 holds no compass calibration from a flight log/);
+    assert.ok(await page.$eval('#board-write-flight', (b) => b.disabled), 'nothing to write before tab 6 has a result');
+
+    // Tab 6 opens with the simulated flight; calib fits the same log.
+    await page.click('#tab-flight');
+    await page.waitForFunction(() => document.getElementById('panel-flight')?.dataset.ready === '1', null, { timeout: 60000 });
+    await waitFit(page, 'flight', 'sample-flight-1.ulg');
+    const path = join(tempDir(), 'sample-flight-1.ulg');
+    calibRun(['simulate', 'flight', '--seed', '1', '--out', path]);
+    const ref = calibJson(['fit', 'flight', path]);
+    const fit = await page.$eval('#res-flight input[name="flight_fit"]:checked', (e) => e.getAttribute('aria-label'));
+
+    await openLive(page);
+    await page.waitForFunction(() => !document.getElementById('board-write-flight').disabled, null, { timeout: 15000 });
+    assert.equal(await text(page, '#board-flight-why'), `The fit “${fit}” of sample-flight-1.ulg (tab 6) gives ${ref.px4_params.length} parameters for the board.`);
+    const { rows } = await confirmAndWrite(page, '#board-write-flight');
+    assert.deepEqual(rows.map((r) => r.name), ref.px4_params.map(([n]) => n), "the plan is calib's PX4 parameters for the flight");
+    const before = board.params();
+    rows.forEach((r, i) => assert.equal(f32(r.new), f32(ref.px4_params[i][1]), `${r.name}: new is calib's value`));
+    assert.match((await writeState(page)).text, new RegExp(`${rows.length} of ${rows.length} parameters written`));
+    const back = board.params();
+    for (const r of rows) assert.equal(f32(back[r.name]), f32(r.new), `${r.name} read back from the board is the flight's value`);
+    assert.ok(Object.keys(before).length === Object.keys(back).length, 'no parameter added or lost');
+    // Restore offers the values the board had before.
+    assert.ok(await page.$eval('#board-restore', (b) => !b.hidden && !b.disabled), 'Restore is offered after the write');
+  } finally {
     board.close();
     await context.close();
   }

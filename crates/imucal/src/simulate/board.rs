@@ -66,6 +66,18 @@ pub struct SimBoard {
     pulled: bool,
 }
 
+/// `params` with PX4's power compensation of the magnetometer, off, as a board lists it
+/// since PX4 1.11 (CAL_MAG_COMP_TYP 0, CAL_MAG0_*COMP 0): what a flight log's calibration
+/// writes. The students' `.params` files keep [`board_params`]'s list.
+fn with_compensation(mut params: Vec<(String, f64, ParamType)>) -> Vec<(String, f64, ParamType)> {
+    params.push(("CAL_MAG_COMP_TYP".to_string(), 0.0, ParamType::Int32));
+    for axis in ["X", "Y", "Z"] {
+        params.push((format!("CAL_MAG0_{axis}COMP"), 0.0, ParamType::Real32));
+    }
+    params.sort_by(|a, b| a.0.cmp(&b.0));
+    params
+}
+
 impl SimBoard {
     /// The board of the capture session with `seed` (accelerometer or magnetometer poses).
     pub fn new(seed: u64, mag: bool, options: BoardOptions) -> Result<Self, SimulateError> {
@@ -77,7 +89,7 @@ impl SimBoard {
         let mag_raw = if mag { undo_mag(&field, &mag_cal, Undo::Px4).unwrap_or(field) } else { field };
         let raw = readings.iter().zip(acc_raw).zip(mag_raw).map(|((r, a), m)| [a, r[1], m]).collect();
         Ok(SimBoard {
-            params: board_params(&truth),
+            params: with_compensation(board_params(&truth)),
             truth,
             mag,
             raw,
