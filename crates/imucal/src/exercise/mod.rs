@@ -22,7 +22,9 @@
 //! `mag-design`: `K_*`, `b_*` (normalised), `b_gauss_*` (gauss), `mean_norm` (gauss),
 //! `cost_before cost_after cost_px4`; `gyro-basic`: the gyroscope's `bg_x bg_y bg_z` (rad/s)
 //! and `Kg_x Kg_y Kg_z`. [`Exercise::from_json`] reads the tree
-//! ([`json::Json`]) and names the field of any problem by its path ([`ExerciseError`]).
+//! ([`json::Json`]) and names the field of any problem by its path ([`ExerciseError`]);
+//! [`Exercise::to_json_text`] writes it back in the one layout of the built-in files (the
+//! page's exercise form downloads it, `calib exercise check --print` prints it).
 //!
 //! # Each student's data
 //! [`student_data`]: FNV-1a 64 of `exercise id + "\n" + student id` ([`student_seed`])
@@ -70,7 +72,8 @@
 //! course platform's gradebook import.
 //!
 //! # Files
-//! `json.rs` (the tree), `spec.rs` (the exercise), `builtin.rs` (the four built in),
+//! `json.rs` (the tree), `spec.rs` (the exercise), `write.rs` (its canonical text,
+//! [`Exercise::to_json_text`]), `builtin.rs` (the four built in),
 //! `data.rs` (the student's data), `grade.rs` (the checking), `answers.rs` (a class's
 //! answers), `class.rs` (the class's report and gradebooks).
 
@@ -81,6 +84,7 @@ mod data;
 mod grade;
 pub mod json;
 mod spec;
+mod write;
 
 pub use answers::{answers_csv, answers_results, AnswersError, StudentAnswers};
 pub use builtin::{builtin, BUILTIN};
