@@ -186,6 +186,15 @@ impl SimulateArgs {
 pub enum ExerciseCommand {
     /// The built-in exercises: id, experiment, title and the quantities asked.
     List,
+    /// Read and check an exercise as the page does: its problem named by its field path
+    /// (exit 1), or what it asks; and whether its text is the canonical layout (the one the
+    /// page's exercise form downloads).
+    Check {
+        exercise: String,
+        /// Print the exercise's canonical text instead (the bytes the page's form downloads).
+        #[arg(long)]
+        print: bool,
+    },
     /// A student's recording: FILE.bin (the course logger's layout) and FILE.params (the
     /// board's CAL_*), or for gyro-basic FILE.csv (time, accelerometer, gyroscope; no
     /// .params), the same bytes the page downloads for that student.

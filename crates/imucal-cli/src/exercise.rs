@@ -1,4 +1,4 @@
-//! `calib exercise list | data | grade`: the same exercise files, student data and checking
+//! `calib exercise list | check | data | grade`: the same exercise files, student data and checking
 //! as the page (`imucal::exercise`).
 
 use std::path::{Path, PathBuf};
@@ -19,6 +19,11 @@ fn say<'a>(en: &'a str, zh: &'a str) -> &'a str {
 
 /// A built-in id, or the path of an exercise's JSON file.
 fn load(name: &str) -> Result<Exercise, Failure> {
+    Ok(load_text(name)?.0)
+}
+
+/// The exercise and its file's text.
+fn load_text(name: &str) -> Result<(Exercise, String), Failure> {
     let text = match exercise::builtin(name) {
         Some(text) => text.to_string(),
         None => {
@@ -34,7 +39,39 @@ fn load(name: &str) -> Result<Exercise, Failure> {
     let tree: Json = serde_json::from_str(&text).map_err(|e| {
         Failure::from(CliMessage::BadJson { line: e.line(), column: e.column(), error: e.to_string() })
     })?;
-    Ok(Exercise::from_json(&tree)?)
+    Ok((Exercise::from_json(&tree)?, text))
+}
+
+/// `check`: the exercise read as the page reads it, then what it asks, or its canonical text.
+fn check(name: &str, print: bool) -> Result<(), Failure> {
+    let (ex, text) = load_text(name)?;
+    let canonical = ex.to_json_text();
+    if print {
+        out!("{canonical}");
+        return Ok(());
+    }
+    let names: Vec<&str> = ex.quantities.iter().map(|q| q.name.as_str()).collect();
+    outln!(
+        "{}: {} {} ({}), {}: {}",
+        ex.id,
+        say("a valid exercise of", "有效的练习，实验"),
+        ex.experiment.id(),
+        if chinese() { &ex.title.zh } else { &ex.title.en },
+        say("asks", "要求"),
+        names.join(" ")
+    );
+    outln!(
+        "{}",
+        if text == canonical {
+            say("its text is the canonical layout", "其文本为规范格式")
+        } else {
+            say(
+                "its text is not the canonical layout: calib exercise check --print writes it",
+                "其文本不是规范格式：calib exercise check --print 可输出规范格式",
+            )
+        }
+    );
+    Ok(())
 }
 
 /// FILE.bin → FILE.params (any other name: `.params` appended).
@@ -121,6 +158,7 @@ pub fn run(command: ExerciseCommand) -> Result<(), Failure> {
             }
             Ok(())
         }
+        ExerciseCommand::Check { exercise, print } => check(&exercise, print),
         ExerciseCommand::Data { exercise, student, out } => {
             let ex = load(&exercise)?;
             let data = exercise::student_data(&ex, &student)?;

@@ -459,3 +459,46 @@ fn grade_reads_the_results_students_downloaded() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("results.json[1] is the student \"r1\" again (first in results.json[0])"), "{err}");
 }
+
+#[test]
+fn check_reads_an_exercise_as_the_page_does_and_prints_its_canonical_text() {
+    let d = dir("check");
+    // Each built-in file is the canonical text: check says so, and --print gives its bytes.
+    for (id, text) in imucal::exercise::BUILTIN {
+        let out = calib(&["exercise", "check", id]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let said = String::from_utf8_lossy(&out.stdout);
+        assert!(said.starts_with(&format!("{id}: a valid exercise of {id}")), "{said}");
+        assert!(said.contains("its text is the canonical layout"), "{said}");
+        assert_eq!(calib(&["exercise", "check", id, "--print"]).stdout, text.as_bytes(), "{id}");
+    }
+    // The same exercise in another layout (compact, keys sorted): valid, not canonical, and
+    // --print writes the built-in file's bytes again.
+    let mut tree: Value = serde_json::from_str(imucal::exercise::builtin("acc-g").unwrap()).unwrap();
+    let path = d.join("compact.json");
+    std::fs::write(&path, tree.to_string()).unwrap();
+    let out = calib(&["exercise", "check", s(&path)]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout)
+        .contains("not the canonical layout: calib exercise check --print"));
+    let printed = calib(&["exercise", "check", s(&path), "--print"]).stdout;
+    assert_eq!(printed, imucal::exercise::builtin("acc-g").unwrap().as_bytes());
+    // A problem is named by its field path, in both languages, with exit status 1.
+    tree["quantities"][0]["tolerance"] = serde_json::json!(-1);
+    std::fs::write(&path, tree.to_string()).unwrap();
+    for args in [vec!["exercise", "check", s(&path)], vec!["exercise", "check", s(&path), "--print"]] {
+        let out = calib(&args);
+        assert_eq!(out.status.code(), Some(1));
+        assert!(out.stdout.is_empty());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("field \"quantities[0].tolerance\" is invalid: -1 is not a tolerance"), "{err}");
+    }
+    let zh = Command::new(env!("CARGO_BIN_EXE_calib"))
+        .args(["exercise", "check", s(&path)])
+        .env("LANG", "zh_CN.UTF-8")
+        .output()
+        .unwrap();
+    assert!(
+        String::from_utf8_lossy(&zh.stderr).contains("字段“quantities[0].tolerance”无效：-1 不是有效的容差")
+    );
+}
