@@ -106,3 +106,17 @@ test('a bad exercise throws a Note naming the field', { skip }, async () => {
   const course = { ...spec('acc-basic'), data: { source: 'course', file: 'e_acc1_A.bin', cal: { CAL_ACC0_XOFF: -0.006 } } };
   assert.throws(() => exercise(course, '1', null), (e) => e.code === 'exercise.course_file_needed' && e.params.file === 'e_acc1_A.bin');
 });
+
+test('exerciseText gives the canonical file text, or the problem naming the field; experiments gives the choices', { skip }, async () => {
+  const { exerciseText, experiments } = await lab();
+  for (const id of ['acc-basic', 'acc-g', 'mag-design', 'gyro-basic']) {
+    assert.equal(exerciseText(spec(id)), readFileSync(join(repo, 'web/exercises', `${id}.json`), 'utf8'), `${id}: the built-in file's bytes`);
+  }
+  const bad = spec('acc-basic');
+  bad.quantities[0].tolerance = -1;
+  assert.throws(() => exerciseText(bad), (e) => e.code === 'exercise.bad_value' && e.params.field === 'quantities[0].tolerance' && /quantities\[0\]\.tolerance/.test(e.zh));
+  const all = experiments();
+  assert.deepEqual(all.map(([id]) => id), ['acc-basic', 'acc-g', 'mag-design', 'gyro-basic']);
+  assert.deepEqual(all[3][1], ['bg_x', 'bg_y', 'bg_z', 'Kg_x', 'Kg_y', 'Kg_z']);
+  assert.ok(all.every(([, names]) => names.length && names.every((n) => typeof n === 'string')));
+});

@@ -27,6 +27,12 @@
 //! exercise whose `data.source` is `"course"`. `data` is `null` when `student` is empty (the
 //! exercise is only read and checked), `grade` without answers. The types are declared in
 //! TypeScript from the Rust types (`types.d.ts`, in the `.d.ts` beside the module).
+//!
+//! # `exerciseText(spec) → string`, `experiments() → [[name, quantities]]`
+//! The exercise form (`web/exercise-form.js`, `?write`): `spec` read and checked as
+//! `exercise()` reads it (the same errors), and its file's canonical text returned, the
+//! bytes `calib exercise check --print` prints (`Exercise::to_json_text`); and each
+//! experiment with the quantities an exercise of it may ask, the form's choices.
 
 mod class;
 
@@ -99,6 +105,24 @@ pub fn exercise(
     let data_js = js_sys::Reflect::get(&out, &"data".into())?;
     js_sys::Reflect::set(&data_js, &"bin".into(), &bin)?;
     Ok(out)
+}
+
+/// The exercise's file in its canonical text, or its first problem (module docs).
+#[wasm_bindgen(js_name = exerciseText)]
+pub fn exercise_text(spec: JsValue) -> Result<String, JsValue> {
+    let tree: Json = serde_wasm_bindgen::from_value(spec).map_err(|e| bad_argument("exercise", e))?;
+    Ok(ex::Exercise::from_json(&tree).map_err(|e| bilingual(&e))?.to_json_text())
+}
+
+/// Each experiment's name and the quantities an exercise of it may ask, in the schema's
+/// order: the exercise form's choices.
+#[wasm_bindgen(unchecked_return_type = "Array<[string, string[]]>")]
+pub fn experiments() -> Result<JsValue, JsValue> {
+    use ex::Experiment::{AccBasic, AccG, GyroBasic, MagDesign};
+    let all: Vec<(&str, &[&str])> =
+        [AccBasic, AccG, MagDesign, GyroBasic].iter().map(|e| (e.id(), e.quantities())).collect();
+    all.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| bad_argument("experiments", e))
 }
 
 pub use class::Class;
