@@ -256,3 +256,20 @@ export async function start() {
   // Offline from the next visit on: the service worker keeps the exercise's files.
   navigator.serviceWorker?.ready.then((r) => r.active?.postMessage('cache-later')).catch(() => {});
 }
+
+let observed = false;
+
+/**
+ * The panel as the student `student` sees the exercise `spec` (its JSON tree): the
+ * exercise form's preview (exercise-form.js, ?write), laid out again on every call.
+ * @param {any} spec
+ * @param {string} student
+ */
+export async function preview(spec, student) {
+  await init();
+  if (!observed) new MutationObserver(render).observe(document.documentElement, { attributes: true, attributeFilter: ['lang'] });
+  observed = true;
+  Object.assign(ex, { spec, student: student.trim(), msg: null, preview: runExercise(spec, '', null).exercise });
+  if (ex.student) open();
+  else render();
+}

@@ -271,6 +271,10 @@ async function main() {
   if (new URLSearchParams(location.search).has('teach')) {
     import('./teach.js').then((m) => m.start()).catch((e) => banner(both('err.unknown', { detail: e.message })));
   }
+  // The exercise form (?write): likewise.
+  if (new URLSearchParams(location.search).has('write')) {
+    import('./exercise-form.js').then((m) => m.start()).catch((e) => banner(both('err.unknown', { detail: e.message })));
+  }
 
   const restored = await restoreFiles();
   if (!restored) {
