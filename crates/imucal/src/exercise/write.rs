@@ -12,8 +12,8 @@
 //! when it is the course's, `hints` and `mistakes` when there are none, `origin` when
 //! none is named, and a mistake's `quantities` when they are all the exercise asks, in its
 //! order. Text is written as it is (UTF-8, only `"`, `\` and control characters escaped);
-//! numbers as JavaScript writes them, the shortest digits that read back to the same value
-//! (`0.000003`, `1e-7`).
+//! numbers in the shortest digits that read back to the same value, positional where
+//! JavaScript's `String(x)` is (`0.000003`), with an exponent elsewhere (`1e-7`, `1e21`).
 
 use std::fmt::Write as _;
 
@@ -43,9 +43,9 @@ fn string(s: &str) -> String {
     out
 }
 
-/// A finite number as JavaScript's `String(x)` chooses the form: the shortest digits that
-/// read back to `x`, positional from 10⁻⁶ to below 10²¹, with an exponent outside; −0
-/// as 0.
+/// A finite number in the shortest digits that read back to `x`: positional from 10⁻⁶ to
+/// below 10²¹, as JavaScript's `String(x)` is, with an exponent outside (`1e21`, where
+/// JavaScript writes `1e+21`); −0 as 0.
 fn number(x: f64) -> String {
     let exp = format!("{x:e}");
     let e: i32 = exp.rsplit_once('e').and_then(|(_, e)| e.parse().ok()).unwrap_or(0);
@@ -199,7 +199,7 @@ mod tests {
     }
 
     #[test]
-    fn numbers_are_written_as_javascript_writes_them() {
+    fn numbers_are_written_in_their_shortest_digits() {
         let cases = [
             (0.002, "0.002"),
             (0.000003, "0.000003"),
