@@ -29,6 +29,17 @@ crate::messages! {
         CourseFileNeeded { file: String } => "exercise.course_file_needed",
             en: "this exercise uses the course file {file}, which is not shipped with the lab: load it (the course's data folder) and try again",
             zh: "本练习使用课程文件 {file}，实验页面不附带该文件：请载入它（课程的数据文件夹）后重试";
+        Log(mwlog::MwlogError),
+        Params(params::ParamsError),
+        RecordingNeeded => "exercise.recording_needed",
+            en: "this exercise grades your own recording: load the .bin the course logger wrote, and the board's .params beside it",
+            zh: "本练习评判你自己的记录：请载入课程记录器写下的 .bin 文件，以及飞控的 .params 文件";
+        NotLoggerFile { found: String } => "exercise.not_logger_file",
+            en: "this is not the course logger's .bin (it starts with {found}): the exercise grades the MWLOGV01 log the logger wrote on the board's SD card; load that file",
+            zh: "这不是课程记录器的 .bin 文件（开头为 {found}）：本练习评判记录器在飞控 SD 卡上写下的 MWLOGV01 日志；请载入该文件";
+        TruncatedRecording { offset: usize, bytes: usize, record_len: usize } => "exercise.truncated_recording",
+            en: "the recording ends inside a record (at byte {offset}, {bytes} of its {record_len} bytes): the file was cut short while copying or uploading; load the whole file as the logger wrote it",
+            zh: "记录在某条记录中途结束（第 {offset} 字节处，只有 {bytes}/{record_len} 字节）：文件在复制或上传时被截断；请载入记录器写下的完整文件";
         RecordOutOfRange { record: usize, records: usize } => "exercise.record_out_of_range",
             en: "the exercise asks for record {record}, but the recording has {records} records: correct the exercise's \"record\"",
             zh: "练习要求第 {record} 条记录，但数据只有 {records} 条记录：请修改练习文件中的 \"record\"";
@@ -193,14 +204,19 @@ fn params_text(truth: &Truth) -> String {
 /// [`student_seed`], the course's 10 poses (accelerometer) or six faces (magnetometer),
 /// PX4's CAL_* applied, noise; the `.bin` and `.params`. The whole IMU: a still-and-turn
 /// session ([`simulate::simulate_imu`]) of raw readings, the `.csv` tab 5 reads. A course-file exercise is
-/// [`ExerciseRunError::CourseFileNeeded`].
+/// [`ExerciseRunError::CourseFileNeeded`], one on the student's own recording
+/// [`ExerciseRunError::RecordingNeeded`] ([`super::recording_data`]).
 pub fn student_data(exercise: &Exercise, student: &str) -> Result<StudentData, ExerciseRunError> {
     let student = student.trim();
     if student.is_empty() {
         return Err(ExerciseRunError::NoStudent);
     }
-    if let DataSource::Course { file, .. } = &exercise.data {
-        return Err(ExerciseRunError::CourseFileNeeded { file: file.clone() });
+    match &exercise.data {
+        DataSource::Course { file, .. } => {
+            return Err(ExerciseRunError::CourseFileNeeded { file: file.clone() })
+        }
+        DataSource::Recording => return Err(ExerciseRunError::RecordingNeeded),
+        DataSource::Simulator => {}
     }
     let seed = student_seed(&exercise.id, student);
     let mut rng = Rng::new(seed);
@@ -252,7 +268,7 @@ pub fn course_data(
     }
     let cal: Vec<(String, f64)> = match &exercise.data {
         DataSource::Course { cal, .. } => cal.iter().map(|(k, v)| (k.clone(), *v)).collect(),
-        DataSource::Simulator => Vec::new(),
+        DataSource::Simulator | DataSource::Recording => Vec::new(),
     };
     let mut set = params::ParamSet::new();
     for (name, value) in &cal {

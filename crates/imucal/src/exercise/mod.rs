@@ -9,7 +9,7 @@
 //! | `id` | letters, digits, `-`, `_` (at most 64); part of each student's seed |
 //! | `title`, `statement` | `{en, zh}`: the task in both languages |
 //! | `experiment` | `"acc-basic"` (accelerometer, g = 9.8), `"acc-g"` (g = 9.8 against g = 1, and the attitude), `"mag-design"` (magnetometer), `"gyro-basic"` (the whole IMU: the gyroscope between still poses) |
-//! | `data` | `{source: "simulator"}` (each student's own recording), or `{source: "course", file, cal: {CAL_…: value}}` (a course file every student loads, with the CAL_* it was recorded with) |
+//! | `data` | `{source: "simulator"}` (each student's own recording), or `{source: "course", file, cal: {CAL_…: value}}` (a course file every student loads, with the CAL_* it was recorded with), or `{source: "recording"}` (the student's own board: the logger's `.bin` and the `.params`, checked first, [`check_recording`]) |
 //! | `undo` | optional, `"course"` (default: `(x + OFF) ./ SCALE`) or `"px4"`: how the lab's own fit undoes PX4 |
 //! | `quantities` | `[{name, tolerance, record?}]`: the answers asked for (below), each accepted within ±`tolerance` of the lab's value, in its unit |
 //! | `hints` | optional `[{en, zh}]` |
@@ -71,7 +71,8 @@
 //!
 //! # Files
 //! `json.rs` (the tree), `spec.rs` (the exercise), `builtin.rs` (the four built in),
-//! `data.rs` (the student's data), `grade.rs` (the checking), `answers.rs` (a class's
+//! `data.rs` (the student's data), `recording.rs` (the student's own recording checked, with
+//! its rules' limits), `grade.rs` (the checking), `answers.rs` (a class's
 //! answers), `class.rs` (the class's report and gradebooks).
 
 mod answers;
@@ -80,6 +81,7 @@ mod class;
 mod data;
 mod grade;
 pub mod json;
+mod recording;
 mod spec;
 
 pub use answers::{answers_csv, answers_results, AnswersError, StudentAnswers};
@@ -90,6 +92,7 @@ pub use class::{
 };
 pub use data::{course_data, student_data, student_seed, ExerciseRunError, StudentData};
 pub use grade::{expected, grade, grade_with, Cause, Expected, Grade, Verdict};
+pub use recording::{check_recording, recording_data, sha256_hex, Bound, Finding, RecordingCheck, Rule};
 pub use spec::{
     DataSource, Exercise, ExerciseError, Experiment, Mistake, MistakeRule, Quantity, Text, EXPERIMENTS,
 };

@@ -110,6 +110,9 @@ pub enum DataSource {
     /// A course file every student loads themselves (it is not shipped with the lab), with
     /// the CAL_* parameters the board had applied.
     Course { file: String, cal: BTreeMap<String, f64> },
+    /// The student's own recording from the course logger, with the board's `.params`: the
+    /// recording is checked first (`recording.rs`), its CAL_* come from the `.params`.
+    Recording,
 }
 
 /// One quantity to answer.
@@ -379,10 +382,14 @@ fn data_source(value: &Json, field: &str) -> Result<DataSource, ExerciseError> {
             }
             Ok(DataSource::Course { file, cal })
         }
+        "recording" => {
+            object(value, field, &["source"])?;
+            Ok(DataSource::Recording)
+        }
         other => Err(bad(
             &path(field, "source"),
-            format!("{other:?} is not a data source; choose \"simulator\" or \"course\""),
-            format!("{other:?} 不是数据来源；请选择 \"simulator\" 或 \"course\""),
+            format!("{other:?} is not a data source; choose \"simulator\", \"course\" or \"recording\""),
+            format!("{other:?} 不是数据来源；请选择 \"simulator\"、\"course\" 或 \"recording\""),
         )),
     }
 }
@@ -584,6 +591,13 @@ impl Exercise {
             }
         };
         let data = data_source(member(value, "", "data")?, "data")?;
+        if data == DataSource::Recording && experiment == Experiment::GyroBasic {
+            return Err(bad(
+                "data.source",
+                "the student's own recording is the course logger's .bin of an accelerometer or magnetometer experiment, not the whole IMU's session",
+                "学生自己的记录是课程记录器为加速度计或磁力计实验写的 .bin，不是整个 IMU 的数据",
+            ));
+        }
         let undo = undo_of(value)?;
         let list = member(value, "", "quantities")?;
         let Json::Array(items) = list else { return Err(wrong("quantities", list, ("a list", "列表"))) };

@@ -66,6 +66,7 @@ fn a_malformed_exercise_names_its_field() {
             "quantities[0].tolerence",
         ),
         (vec!["data", "source"], json!("dropbox"), "exercise.bad_value", "data.source"),
+        (vec!["data"], json!({"source": "recording", "cal": {}}), "exercise.unknown_field", "data.cal"),
         (vec!["origin"], json!("*"), "exercise.bad_value", "origin"),
         (vec!["origin"], json!("https://course.example.edu/lab"), "exercise.bad_value", "origin"),
         (vec!["hints"], json!("read the slides"), "exercise.wrong_type", "hints"),
@@ -76,6 +77,11 @@ fn a_malformed_exercise_names_its_field() {
         assert_eq!((e.code(), e.field()), (code, field), "{e}");
         assert!(e.to_string().contains(field) && e.zh().contains(field), "{e} / {}", e.zh());
     }
+    // The student's own recording: the logger's .bin of an accelerometer or magnetometer.
+    let own = altered("mag-design", &["data"], json!({"source": "recording"})).unwrap();
+    assert_eq!(own.data, DataSource::Recording);
+    let e = altered("gyro-basic", &["data"], json!({"source": "recording"})).unwrap_err();
+    assert_eq!((e.code(), e.field()), ("exercise.bad_value", "data.source"), "{e}");
     // pitch needs its record, and nothing else takes one.
     let e = altered("acc-g", &["quantities", "12", "record"], serde_json::Value::Null).unwrap_err();
     assert_eq!(e.field(), "quantities[12].record");
