@@ -216,6 +216,19 @@ pub enum ExerciseCommand {
         #[arg(long, value_name = "DIR")]
         report: Option<PathBuf>,
     },
+    /// Check a student's own recording for an exercise whose data are the student's
+    /// recording: FILE.bin (the course logger's log) against the logger's rules and the
+    /// experiment's needs, FILE.params for PX4's calibration; each rule's finding (measured,
+    /// limit, verdict) and the file's SHA-256, as the page shows them.
+    Recording {
+        exercise: String,
+        bin: PathBuf,
+        params: Option<PathBuf>,
+        /// The check: {sha256, bytes, records, findings: [{number, rule, name, passed,
+        /// measured, bound, limit, unit, note}], passed, total, accepted, reason}.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]

@@ -1,10 +1,13 @@
-//! `calib exercise list | data | grade`: the same exercise files, student data and checking
+//! `calib exercise list | data | grade | recording`: the same exercise files, student data and checking
 //! as the page (`imucal::exercise`).
 
 use std::path::{Path, PathBuf};
 
 use crate::messages::CliMessage;
-use imucal::exercise::{self, json::Json, ClassReport, DataSource, Exercise, Grade, StudentAnswers, BUILTIN};
+use imucal::exercise::{
+    self, json::Json, Bound, ClassReport, DataSource, Exercise, Grade, RecordingCheck, StudentAnswers,
+    BUILTIN,
+};
 
 use crate::args::ExerciseCommand;
 use crate::{chinese, json, read, write, Failure};
@@ -109,6 +112,46 @@ fn print_class(r: &ClassReport) {
     }
 }
 
+/// A count as an integer, a measurement with at most 4 decimals.
+fn figure(x: f64) -> String {
+    let text = format!("{x:.4}");
+    text.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// The recording's check as a table: number, rule, measured, limit, verdict, then the
+/// reasons of the rules that failed.
+fn print_recording(check: &RecordingCheck) {
+    outln!(
+        "sha256 {}  ({} {}, {} {})",
+        check.sha256,
+        check.bytes,
+        say("bytes", "字节"),
+        check.records,
+        say("records", "条记录")
+    );
+    for f in &check.findings {
+        let bound = match f.bound {
+            Bound::AtLeast => "≥",
+            Bound::AtMost => "≤",
+            Bound::Exactly => "=",
+        };
+        let measured = f.measured.map_or_else(|| "–".to_string(), figure);
+        let mark = if f.passed { say("pass", "通过") } else { say("fail", "未通过") };
+        let name = if chinese() { &f.name.zh } else { &f.name.en };
+        outln!(
+            "{:>2}. {name:<42} {measured:>10} {bound} {:<8} {:<6} {mark}",
+            f.number,
+            figure(f.limit),
+            f.unit
+        );
+    }
+    for f in check.findings.iter().filter(|f| !f.passed) {
+        outln!("{}. {}", f.number, if chinese() { &f.note.zh } else { &f.note.en });
+    }
+    let verdict = if check.accepted { say("accepted", "合格") } else { say("graded down", "不合格") };
+    outln!("{}{verdict} ({}/{})", say("recording: ", "记录："), check.passed, check.total);
+}
+
 pub fn run(command: ExerciseCommand) -> Result<(), Failure> {
     match command {
         ExerciseCommand::List => {
@@ -153,6 +196,18 @@ pub fn run(command: ExerciseCommand) -> Result<(), Failure> {
                     print_grade(&s.grade);
                 }
                 print_class(&report);
+                Ok(())
+            }
+        }
+        ExerciseCommand::Recording { exercise, bin, params, json: as_json } => {
+            let ex = load(&exercise)?;
+            let bytes = read(&bin)?;
+            let params = params.as_deref().map(read).transpose()?;
+            let check = exercise::check_recording(&ex, &bytes, params.as_deref())?;
+            if as_json {
+                json(&check)
+            } else {
+                print_recording(&check);
                 Ok(())
             }
         }

@@ -459,3 +459,77 @@ fn grade_reads_the_results_students_downloaded() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("results.json[1] is the student \"r1\" again (first in results.json[0])"), "{err}");
 }
+
+/// The example exercise on the student's own recording.
+fn recording_exercise() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../imucal/tests/fixtures/exercise-recording.json")
+}
+
+/// The course's CAL_* of `e_acc1_A.bin` (the course data README) as a `.params` file.
+fn course_params(d: &Path) -> PathBuf {
+    let names = ["XOFF", "YOFF", "ZOFF", "XSCALE", "YSCALE", "ZSCALE"];
+    let values = ["-0.006", "-0.265", "-0.136", "0.992", "0.999", "0.994"];
+    let text: String =
+        names.iter().zip(values).map(|(n, v)| format!("1\t1\tCAL_ACC0_{n}\t{v}\t9\n")).collect();
+    let path = d.join("e_acc1_A.params");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn recording_checks_the_students_own_file_as_the_page_does() {
+    let Some(bin) = common::course("e_acc1_A.bin") else { return };
+    let d = dir("recording");
+    let (ex, params) = (recording_exercise(), course_params(&d));
+    let check = json_of(&calib(&["exercise", "recording", s(&ex), s(&bin), s(&params), "--json"]));
+    assert_eq!(check["sha256"], "7c46edaf32c1da6d45469d9ebbbeee0d2b3efbe5fb08c823993a5504df69380e");
+    assert_eq!(
+        (check["accepted"].as_bool(), check["passed"].as_u64(), check["total"].as_u64()),
+        (Some(true), Some(7), Some(7))
+    );
+    let rules: Vec<&str> =
+        check["findings"].as_array().unwrap().iter().map(|f| f["rule"].as_str().unwrap()).collect();
+    assert_eq!(rules, ["layout", "points", "point_means", "distinct", "stillness", "faces", "params"]);
+    // The text: the hash, one line per rule, the verdict; in Chinese too.
+    let out = calib(&["exercise", "recording", s(&ex), s(&bin), s(&params)]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.starts_with("sha256 7c46edaf"), "{text}");
+    assert!(text.contains(" 4. distinct poses (closest two)") && text.contains("5.3993 ≥ 3"), "{text}");
+    assert!(text.ends_with("recording: accepted (7/7)\n"), "{text}");
+    let zh = Command::new(env!("CARGO_BIN_EXE_calib"))
+        .args(["exercise", "recording", s(&ex), s(&bin)])
+        .env("LANG", "zh_CN.UTF-8")
+        .output()
+        .unwrap();
+    let zh = String::from_utf8_lossy(&zh.stdout);
+    assert!(zh.contains("7. 没有 .params 文件") && zh.ends_with("记录：不合格 (6/7)\n"), "{zh}");
+
+    // Pose 8 recorded again as pose 1: graded down, the reason named.
+    let mut bytes = std::fs::read(&bin).unwrap();
+    let points: Vec<usize> = (0..(bytes.len() - 16) / 24)
+        .filter(|k| bytes[16 + k * 24 + 12..16 + k * 24 + 24].iter().any(|&b| b != 0))
+        .collect();
+    let span = 100 * 24;
+    let (src, dst) = (16 + (points[0] + 1) * 24 - span, 16 + (points[7] + 1) * 24 - span);
+    let copy = bytes[src..src + span].to_vec();
+    bytes[dst..dst + span].copy_from_slice(&copy);
+    let same = d.join("same.bin");
+    std::fs::write(&same, &bytes).unwrap();
+    let check = json_of(&calib(&["exercise", "recording", s(&ex), s(&same), s(&params), "--json"]));
+    assert_eq!(check["accepted"], false);
+    assert_eq!(check["reason"]["code"], "recording.same_pose");
+    assert!(check["reason"]["en"].as_str().unwrap().starts_with("points 1 and 8"), "{}", check["reason"]);
+
+    // Cut short: refused with one sentence.
+    let cut = d.join("cut.bin");
+    std::fs::write(&cut, &bytes[..bytes.len() - 7]).unwrap();
+    let out = calib(&["exercise", "recording", s(&ex), s(&cut), s(&params)]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).starts_with("calib: the recording ends inside a record"));
+    // A class's answers file cannot be graded: each student's data are their own upload.
+    let csv = d.join("answers.csv");
+    std::fs::write(&csv, "student,K_x\n2024001,1\n").unwrap();
+    let out = calib(&["exercise", "grade", s(&ex), s(&csv)]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("this exercise grades your own recording"));
+}
