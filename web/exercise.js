@@ -20,6 +20,7 @@ import { state } from './state.js';
 import { loadBytes, setCalFrom } from './files.js';
 import { selectTab } from './tabs.js';
 import { fetchSpec, specUrl } from './exercise-spec.js';
+import { callRecording, recordingBlock, recordingResult } from './exercise-recording.js';
 
 /** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').ExerciseResult} ExerciseResult */
 /** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').Exercise} Exercise */
@@ -65,6 +66,7 @@ async function loadSpec(param) {
  * @param {Record<string, string> | null} [answers]
  */
 function call(answers = null) {
+  if (ex.preview?.data.source === 'recording') return callRecording(answers);
   return runExercise(ex.spec, ex.student, answers, ex.course ?? undefined);
 }
 
@@ -126,7 +128,7 @@ function check() {
 
 function result() {
   const g = ex.grade;
-  return { type: 'imucal-exercise-result', exercise: g.exercise, student: g.student, answers: ex.answers, verdicts: g.answers, score: g.score, total: g.total };
+  return { type: 'imucal-exercise-result', exercise: g.exercise, student: g.student, answers: ex.answers, verdicts: g.answers, score: g.score, total: g.total, ...recordingResult() };
 }
 
 function send() {
@@ -166,13 +168,16 @@ function dataBlock(s) {
     });
     box.append(el('p', {}, el('label', { for: 'ex-course', text: `${t('ex.course_file', { file: s.data.file })} ` }), input));
   }
+  // The student's own recording: its files and what its check found; loaded into the tab as it is.
+  const ownFile = s.data.source === 'recording';
+  if (ownFile) box.append(recordingBlock(open));
   if (!ex.run) return box;
   const ext = ex.run.data.extension;
   const bin = `${stem()}.${ext}`;
   const params = `${stem()}.params`;
   // The whole IMU's session is raw readings: no .params beside it.
-  const raw = ex.run.data.params === '';
-  box.append(el('p', { class: 'note', text: t(raw ? 'ex.data_note_imu' : 'ex.data_note', { bin, params }) }));
+  const raw = !ownFile && ex.run.data.params === '';
+  if (!ownFile) box.append(el('p', { class: 'note', text: t(raw ? 'ex.data_note_imu' : 'ex.data_note', { bin, params }) }));
   const actions = el('div', { class: 'actions' });
   const b1 = el('button', { type: 'button', class: 'btn small', id: 'ex-download-bin', text: t('ex.download_bin', { ext }) });
   // The module's bytes are a copy out of its memory, never a SharedArrayBuffer's.
@@ -181,7 +186,7 @@ function dataBlock(s) {
   b2.addEventListener('click', () => download(new Blob([ex.run.data.params], { type: 'text/plain' }), params));
   const b3 = el('button', { type: 'button', class: 'btn small', id: 'ex-load', text: t('ex.load') });
   b3.addEventListener('click', () => loadIntoTab().catch((e) => message(bilingual(e))));
-  actions.append(...(raw ? [b1, b3] : [b1, b2, b3]));
+  actions.append(...(ownFile ? [b3] : raw ? [b1, b3] : [b1, b2, b3]));
   box.append(actions);
   if (ex.loaded) box.append(el('p', { class: 'note', role: 'status', text: t(raw ? 'ex.loaded_imu' : 'ex.loaded', { file: ex.loaded }) }));
   return box;
@@ -231,7 +236,7 @@ function render() {
     hints.append(el('ul', {}, ...s.hints.map((h) => el('li', { text: pick(h) }))));
     p.append(hints);
   }
-  if (ex.run || (s.data.source === 'course' && ex.student)) p.append(dataBlock(s));
+  if (ex.run || (s.data.source !== 'simulator' && ex.student)) p.append(dataBlock(s));
   if (ex.run) p.append(answerForm(s));
 }
 

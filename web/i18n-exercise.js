@@ -60,4 +60,21 @@ export const EXERCISE_DICT = {
     en: 'The exercise {url} is on another site: the lab reads exercises only from its own site. Put the JSON file beside the page.',
     zh: '练习 {url} 位于其他网站：实验页面只读取本网站上的练习。请把 JSON 文件放在页面旁边。',
   },
+  // The student's own recording (exercise-recording.js).
+  'ex.own_note': {
+    en: 'This exercise grades your own recording: load the .bin the course logger wrote on your board (drop it here or choose it) and the .params QGroundControl saved from the same board. The recording is checked first: ten distinct poses, each still, every face covered, PX4’s calibration in the .params.',
+    zh: '本练习评判你自己的记录：请载入课程记录器在你的飞控上写下的 .bin（拖到这里或选择文件），以及 QGroundControl 从同一块飞控保存的 .params。先检查记录本身：十个不同的姿态、每个都静止、六个面都有、.params 中有 PX4 的标定参数。',
+  },
+  'ex.own_bin': { en: 'Your recording (.bin):', zh: '你的记录（.bin）：' },
+  'ex.own_params': { en: 'The board’s parameters (.params):', zh: '飞控参数（.params）：' },
+  'ex.own_files': { en: 'Loaded: {files}.', zh: '已载入：{files}。' },
+  'ex.rule': { en: 'Rule', zh: '规则' },
+  'ex.measured': { en: 'Measured', zh: '测量值' },
+  'ex.limit': { en: 'Limit', zh: '限值' },
+  'ex.rule_verdict': { en: 'Verdict', zh: '结论' },
+  'ex.rule_pass': { en: 'passed', zh: '通过' },
+  'ex.rule_fail': { en: 'failed', zh: '未通过' },
+  'ex.own_accepted': { en: 'Recording accepted: {passed} of {total} rules passed.', zh: '记录合格：{total} 条规则全部通过（{passed}/{total}）。' },
+  'ex.own_down': { en: 'Recording graded down: {passed} of {total} rules passed.', zh: '记录不合格：{total} 条规则中通过 {passed} 条。' },
+  'ex.sha256': { en: 'SHA-256 of {file} (the result names the graded file by it):', zh: '{file} 的 SHA-256（结果以此标明所评判的文件）：' },
 };

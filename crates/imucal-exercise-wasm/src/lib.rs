@@ -27,8 +27,12 @@
 //! exercise whose `data.source` is `"course"`. `data` is `null` when `student` is empty (the
 //! exercise is only read and checked), `grade` without answers. The types are declared in
 //! TypeScript from the Rust types (`types.d.ts`, in the `.d.ts` beside the module).
+//!
+//! `exerciseRecording(spec, student, answers, bin, params?)`: the same for an exercise on the
+//! student's own recording, with the recording's check (`recording.rs`).
 
 mod class;
+mod recording;
 
 use std::collections::BTreeMap;
 
@@ -63,6 +67,20 @@ pub struct DataOut<'a> {
     bin: &'a [u8],
 }
 
+/// The verdicts on `answers` (`{quantity: text as typed}`), none without answers.
+fn graded(
+    exercise: &ex::Exercise,
+    data: &ex::StudentData,
+    answers: JsValue,
+) -> Result<Option<ex::Grade>, JsValue> {
+    if answers.is_undefined() || answers.is_null() {
+        return Ok(None);
+    }
+    let given: BTreeMap<String, String> =
+        serde_wasm_bindgen::from_value(answers).map_err(|e| bad_argument("answers", e))?;
+    ex::grade(exercise, data, &given).map(Some).map_err(|e| bilingual(&e))
+}
+
 /// The exercise read, the student's data and, with answers, the verdicts (module docs).
 #[wasm_bindgen(unchecked_return_type = "ExerciseResult")]
 pub fn exercise(
@@ -84,13 +102,7 @@ pub fn exercise(
         None => ex::student_data(&exercise, student),
     }
     .map_err(|e| bilingual(&e))?;
-    let grade = if answers.is_undefined() || answers.is_null() {
-        None
-    } else {
-        let given: BTreeMap<String, String> =
-            serde_wasm_bindgen::from_value(answers).map_err(|e| bad_argument("answers", e))?;
-        Some(ex::grade(&exercise, &data, &given).map_err(|e| bilingual(&e))?)
-    };
+    let grade = graded(&exercise, &data, answers)?;
     let recording = DataOut { data: &data, bin: &data.bin };
     let bin = js_sys::Uint8Array::from(recording.bin);
     let out = Out { exercise: &exercise, data: Some(recording), grade: grade.as_ref() }
@@ -102,6 +114,7 @@ pub fn exercise(
 }
 
 pub use class::Class;
+pub use recording::exercise_recording;
 
 /// Draws a class's figure, `"scores"` or `"mistakes"`, on `canvas` from the report
 /// `Class.report()` returned (the teacher's view).
@@ -118,7 +131,10 @@ pub fn draw_class(
 
 /// This module's declarations.
 pub fn declarations() -> imucal_bridge::types::Declarations {
-    imucal_bridge::types::Declarations::default().add::<Out<'static>>().add::<ex::ClassReport>()
+    imucal_bridge::types::Declarations::default()
+        .add::<Out<'static>>()
+        .add::<ex::ClassReport>()
+        .add::<recording::RecordingOut<'static>>()
 }
 
 imucal_bridge::types_test!(declarations());

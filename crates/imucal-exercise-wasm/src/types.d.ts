@@ -8,6 +8,11 @@
 export type About = "file" | "calibration" | "options" | "fit" | "link" | "exercise";
 
 /**
+ * How the measured value is held against the limit.
+ */
+export type Bound = "at_least" | "at_most" | "exactly";
+
+/**
  * A known mistake, recognised when the answer equals what that mistake gives.
  */
 export type Cause = "sign" | "swapped" | "g_one" | "g_nine" | "gauss" | "not_undone" | "course_sign" | "radians" | "degrees" | "acc_not_calibrated" | "exercise";
@@ -62,7 +67,7 @@ own: number, };
 /**
  * Where a student's data come from.
  */
-export type DataSource = { "source": "simulator" } | { "source": "course", file: string, cal: { [key in string]: number }, };
+export type DataSource = { "source": "simulator" } | { "source": "course", file: string, cal: { [key in string]: number }, } | { "source": "recording" };
 
 /**
  * An exercise: what the page shows, what the student answers, how it is checked.
@@ -92,6 +97,31 @@ export type ExerciseResult = { exercise: Exercise, data: StudentRecording | null
  * The experiment of the lecture an exercise belongs to.
  */
 export type Experiment = "acc-basic" | "acc-g" | "mag-design" | "gyro-basic";
+
+/**
+ * One rule's finding on the recording.
+ */
+export type Finding = { 
+/**
+ * 1, 2, … in the order of the module docs.
+ */
+number: number, rule: Rule, 
+/**
+ * The rule in both languages.
+ */
+name: Text, passed: boolean, 
+/**
+ * What was measured, in `unit` (`None`: nothing to measure, e.g. no points).
+ */
+measured: number | null, bound: Bound, limit: number, 
+/**
+ * `""` (a count), `"m/s²"`, `"°"` or `"gauss"`.
+ */
+unit: string, 
+/**
+ * What the finding says: the measurement, and for a failure what to do.
+ */
+note: Note, };
 
 /**
  * A student's verdicts and score.
@@ -217,6 +247,45 @@ unanswered: number,
  * The named mistakes among the wrong answers, the most frequent first.
  */
 mistakes: Array<MistakeCount>, };
+
+/**
+ * The recording's check: the file's hash, each rule's finding, the verdict.
+ */
+export type RecordingCheck = { 
+/**
+ * SHA-256 of the `.bin` as loaded, 64 lowercase hexadecimal digits.
+ */
+sha256: string, 
+/**
+ * The `.bin`'s length in bytes.
+ */
+bytes: number, 
+/**
+ * Records in the log.
+ */
+records: number, findings: Array<Finding>, 
+/**
+ * Findings passed, of `total`.
+ */
+passed: number, total: number, 
+/**
+ * Every finding passed.
+ */
+accepted: boolean, 
+/**
+ * The first failing finding's note.
+ */
+reason: Note | null, };
+
+/**
+ * [`Out`] with the recording's check.
+ */
+export type RecordingResult = { recording: RecordingCheck, exercise: Exercise, data: StudentRecording | null, grade: Grade | null, };
+
+/**
+ * A rule of [`check_recording`] (the module docs).
+ */
+export type Rule = "layout" | "points" | "point_means" | "distinct" | "stillness" | "faces" | "samples" | "spacing" | "coverage" | "params";
 
 /**
  * The student's data with the recording itself.
