@@ -106,3 +106,28 @@ test('a bad exercise throws a Note naming the field', { skip }, async () => {
   const course = { ...spec('acc-basic'), data: { source: 'course', file: 'e_acc1_A.bin', cal: { CAL_ACC0_XOFF: -0.006 } } };
   assert.throws(() => exercise(course, '1', null), (e) => e.code === 'exercise.course_file_needed' && e.params.file === 'e_acc1_A.bin');
 });
+
+test("exerciseRecording checks the student's own recording and grades it in the documented shapes", { skip }, async () => {
+  const { exerciseRecording } = await lab();
+  const fixtures = join(repo, 'crates/imucal/tests/fixtures');
+  const own = JSON.parse(readFileSync(join(fixtures, 'exercise-recording.json'), 'utf8'));
+  const bin = readFileSync(join(fixtures, 'catalogue/recording-10-poses.bin'));
+  const params = readFileSync(join(fixtures, 'catalogue/recording-cal.params'));
+  const out = exerciseRecording(own, '2024001', { K_x: '1' }, bin, params);
+  const r = out.recording;
+  assert.match(r.sha256, /^[0-9a-f]{64}$/);
+  assert.deepEqual([r.bytes, r.records, r.passed, r.total, r.accepted, r.reason], [bin.length, 1000, 7, 7, true, null]);
+  assert.deepEqual(r.findings.map((f) => [f.number, f.rule]), [[1, 'layout'], [2, 'points'], [3, 'point_means'], [4, 'distinct'], [5, 'stillness'], [6, 'faces'], [7, 'params']]);
+  for (const f of r.findings) {
+    bilingual(f.name, f.rule);
+    note(f.note, f.rule);
+    assert.ok(['at_least', 'at_most', 'exactly'].includes(f.bound) && Number.isFinite(f.limit) && Number.isFinite(f.measured) && typeof f.unit === 'string', f.rule);
+  }
+  assert.ok(out.data.bin instanceof Uint8Array && out.data.bin.length === bin.length);
+  assert.equal(out.data.cal.length, 6);
+  assert.deepEqual([out.grade.score, out.grade.total, out.grade.answers[1].note.code], [0, 7, 'exercise.no_answer']);
+  // Without the .params the params rule fails, naming what is needed; a cut file throws.
+  const none = exerciseRecording(own, '2024001', null, bin, undefined).recording;
+  assert.deepEqual([none.accepted, none.reason.code, none.findings[6].measured], [false, 'recording.no_params', 0]);
+  assert.throws(() => exerciseRecording(own, '1', null, bin.subarray(0, bin.length - 7), params), (e) => e.code === 'exercise.truncated_recording' && /ends inside a record/.test(e.en));
+});
