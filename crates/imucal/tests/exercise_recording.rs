@@ -175,6 +175,24 @@ fn a_cut_or_foreign_file_is_refused_with_a_clear_error() {
             .starts_with("the recording ends inside a record (at byte 440464, 17 of its 24 bytes)"),
         "{cut}"
     );
+    // The accelerometer's fields without points: each rule on the points says it measured nothing.
+    let mut bare = bin.clone();
+    for r in bare[HEADER..].chunks_exact_mut(RECORD) {
+        r[12..].fill(0);
+    }
+    let none = check_recording(&ex, &bare, None).unwrap();
+    let codes: Vec<&str> = none.findings.iter().map(|f| f.note.code).collect();
+    assert_eq!(
+        codes[1..6],
+        [
+            "recording.points_missing",
+            "recording.no_points",
+            "recording.no_points",
+            "recording.no_points",
+            "recording.no_points"
+        ]
+    );
+    assert!(none.findings[2..6].iter().all(|f| f.measured.is_none() && !f.passed));
     let header = check_recording(&ex, &bin[..11], None).unwrap_err();
     assert_eq!(header.code(), "mwlog.truncated");
     let csv = check_recording(&ex, b"ax,ay,az\n0,0,9.8\n", None).unwrap_err();

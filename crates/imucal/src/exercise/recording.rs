@@ -229,6 +229,9 @@ crate::messages! {
         SameSample { a: usize, b: usize, distance: f64, limit: f64 } => "recording.same_sample",
             en: "samples {a} and {b} are {distance:.4} gauss apart, less than {limit} gauss: the same sample twice, which the logger never takes; load the recording as the logger wrote it",
             zh: "第 {a} 和第 {b} 个样本只相差 {distance:.4} 高斯，小于 {limit} 高斯：同一个样本出现两次，记录器不会这样采样；请载入记录器写下的原始文件";
+        NoPoints { points: usize } => "recording.no_points",
+            en: "not measured: {points} feature point(s), too few to measure this on; the rule on the feature points says what to record",
+            zh: "未测量：只有 {points} 个特征点，不足以测量此项；请按特征点那条规则的说明重新记录";
         TooManySamples { samples: usize, limit: usize } => "recording.too_many_samples",
             en: "{samples} samples are more than {limit}: not the logger's recording, whose spacing is not measured",
             zh: "{samples} 个样本多于 {limit} 个：不是记录器的记录，不测量其间距";
@@ -461,13 +464,21 @@ fn faces(points: &[FeaturePoint]) -> Finding {
 fn acc_findings(log: &MwLog) -> Vec<Finding> {
     let acc = log.samples.vectors(0);
     let points = if log.samples.fields >= 6 { logged_points(&log.samples) } else { Vec::new() };
-    vec![
+    let mut out = vec![
         points_finding(&points),
         point_means(&acc, &points),
         distinct(&points),
         stillness(&acc, &points),
         faces(&points),
-    ]
+    ];
+    // Too few points to measure a rule on: it says so, rather than quote a NaN.
+    for f in &mut out[1..] {
+        let needed = if f.rule == Rule::Distinct { 2 } else { 1 };
+        if points.len() < needed {
+            f.note = Note::of(&RecordingNote::NoPoints { points: points.len() });
+        }
+    }
+    out
 }
 
 fn samples_finding(n: usize) -> Finding {
