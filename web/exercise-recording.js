@@ -1,6 +1,7 @@
 // @ts-check
 // An exercise on the student's own recording (data.source "recording"): the panel asks for
-// the .bin the course logger wrote and the board's .params (chosen, or dropped on the box),
+// the .bin the course logger wrote and the board's .params (chosen, or dropped on the box, or
+// the capture of tab 4, which writes the course logger's .bin),
 // the exercise module checks the recording against the logger's rules and the experiment's
 // needs, and this file lays out what it found: a table (rule, measured, limit, verdict, in
 // the chosen language), the reasons of the rules that failed, and the file's SHA-256, which
@@ -12,6 +13,7 @@ import { exerciseRecording } from './pkg-exercise/imucal_exercise_wasm.js';
 import { t, pick } from './i18n.js';
 import { el } from './dom.js';
 import { state } from './state.js';
+import { liveFileName } from './live-files.js';
 
 /** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').RecordingCheck} RecordingCheck */
 /** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').Finding} Finding */
@@ -20,7 +22,7 @@ const ex = state.exercise;
 
 /** The files the student gave. */
 function own() {
-  if (!ex.own) ex.own = { bin: null, binName: '', params: null, paramsName: '', check: null };
+  if (!ex.own) ex.own = { bin: null, binName: '', params: null, paramsName: '', check: null, noCapture: false };
   return ex.own;
 }
 
@@ -91,7 +93,24 @@ async function take(files, changed) {
     if (/\.(params|txt)$/i.test(file.name)) Object.assign(o, { params: bytes, paramsName: file.name });
     else Object.assign(o, { bin: bytes, binName: file.name });
   }
-  o.check = null;
+  Object.assign(o, { check: null, noCapture: false });
+  changed();
+}
+
+/**
+ * Takes tab 4's capture of the experiment's sensor as the recording, its .bin as the tab
+ * downloads it.
+ * @param {() => void} changed
+ */
+function takeCapture(changed) {
+  const o = own();
+  const live = state.live;
+  const sensor = ex.preview?.experiment === 'mag-design' ? 'mag' : 'acc';
+  if (!live.cap || live.meta?.sensor !== sensor) {
+    o.noCapture = true;
+    return changed();
+  }
+  Object.assign(o, { bin: live.cap.log().slice(), binName: liveFileName('bin', live.meta), check: null, noCapture: false });
   changed();
 }
 
@@ -117,6 +136,10 @@ export function recordingBlock(changed) {
   });
   box.append(el('p', { class: 'note', text: t('ex.own_note') }));
   box.append(chooser('ex-own-bin', t('ex.own_bin'), '.bin', changed), chooser('ex-own-params', t('ex.own_params'), '.params,.txt', changed));
+  const capture = el('button', { type: 'button', class: 'btn small', id: 'ex-own-live', text: t('ex.own_live') });
+  capture.addEventListener('click', () => takeCapture(changed));
+  box.append(el('div', { class: 'actions' }, capture));
+  if (o.noCapture) box.append(el('p', { class: 'msg error', role: 'alert', id: 'ex-own-no-capture', text: t('ex.own_no_capture') }));
   const names = [o.binName, o.paramsName].filter(Boolean);
   if (names.length) box.append(el('p', { class: 'note', id: 'ex-own-files', text: t('ex.own_files', { files: names.join(', ') }) }));
   if (o.check) box.append(findings(o.check));

@@ -67,6 +67,11 @@ export const EXERCISE_DICT = {
   },
   'ex.own_bin': { en: 'Your recording (.bin):', zh: '你的记录（.bin）：' },
   'ex.own_params': { en: 'The board’s parameters (.params):', zh: '飞控参数（.params）：' },
+  'ex.own_live': { en: 'Take the capture from tab 4', zh: '使用第 4 个标签页的采集' },
+  'ex.own_no_capture': {
+    en: 'Tab 4 holds no capture of this experiment’s sensor yet: capture it there (Connect), then take it here; the .params is still needed.',
+    zh: '第 4 个标签页中还没有本实验传感器的采集：请先在那里采集（连接），再在这里使用；仍需要 .params 文件。',
+  },
   'ex.own_files': { en: 'Loaded: {files}.', zh: '已载入：{files}。' },
   'ex.rule': { en: 'Rule', zh: '规则' },
   'ex.measured': { en: 'Measured', zh: '测量值' },

@@ -141,7 +141,7 @@ export const state = {
     msg: null,
     /** @type {string | null} */
     loaded: null,
-    /** @type {{bin: Uint8Array | null, binName: string, params: Uint8Array | null, paramsName: string, check: import('./pkg-exercise/imucal_exercise_wasm.js').RecordingCheck | null} | null} the student's own recording (exercise-recording.js) */
+    /** @type {{bin: Uint8Array | null, binName: string, params: Uint8Array | null, paramsName: string, check: import('./pkg-exercise/imucal_exercise_wasm.js').RecordingCheck | null, noCapture: boolean} | null} the student's own recording (exercise-recording.js) */
     own: null,
   },
   /** The teacher view (teach.js), with ?teach= only. */

@@ -4,7 +4,8 @@
 // (computed here with node:crypto), then checks the right answers (calib's fit of the same
 // file) as correct; the result carries the hash and the verdict. The same file with one
 // pose's feature point removed (built here, never committed) is graded down with the
-// failing rule's reason, in English and in Chinese.
+// failing rule's reason, in English and in Chinese; a cut file is refused; and tab 4's capture
+// of a stand-in Pixhawk, taken as the recording, passes every rule.
 
 import { after, before } from 'node:test';
 import { createHash } from 'node:crypto';
@@ -12,7 +13,7 @@ import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import {
   assert, ACC_CAL, course as courseFile, coursePath, calibJson, courseDataTest, needs, setFile, dropFile, download, labTest, openLab, tempDir, text, waitReady,
-  pageChecksTest, repo,
+  pageChecksTest, repo, simulatedSession, pixhawkContext, openLive, truthCal,
 } from './helpers.mjs';
 
 const STUDENT = '2024001';
@@ -156,6 +157,39 @@ labTest('#3 a cut recording is refused with a clear error', needs('e_acc1_A.bin'
   await dropFile(page, '#ex-own', 'cut.bin', bin.subarray(0, bin.length - 7));
   await page.waitForSelector('#ex-msg[data-code="exercise.truncated_recording"]', { timeout: 60000 });
   assert.match(await text(page, '#ex-msg'), /the recording ends inside a record \(at byte 440464, 17 of its 24 bytes\)/);
+});
+
+labTest("#4 the capture of tab 4 is taken as the student's recording", async () => {
+  const session = simulatedSession('acc');
+  const context = await pixhawkContext(lab, session.stream, { chunk: 4096, delayMs: 8, vendor: 0x26ac });
+  const page = lab.watch(await context.newPage(), 'live');
+  lab.shot = page;
+  try {
+    await openExercise(page, 'en');
+    // Nothing captured yet: the panel says where to capture.
+    await page.click('#ex-own-live');
+    assert.match(await text(page, '#ex-own-no-capture'), /Tab 4 holds no capture of this experiment’s sensor yet/);
+    await openLive(page);
+    await page.waitForFunction(() => !document.getElementById('live-connect').disabled, null, { timeout: 15000 });
+    await page.click('#live-connect');
+    // Done: the capture goes to tab 1 by itself.
+    await page.waitForFunction(() => document.getElementById('tab-acc').getAttribute('aria-selected') === 'true', null, { timeout: 90000 });
+    const name = await page.$eval('#name-acc', (o) => o.value);
+    await page.click('#ex-own-live');
+    await page.waitForSelector('#ex-recording', { timeout: 60000 });
+    const cal = truthCal(session.truth, 'acc').names;
+    const params = Object.entries(cal).map(([k, v]) => `1\t1\t${k}\t${v}\t9`).join('\n');
+    await setFile(page, '#ex-own-params', 'board.params', Buffer.from(params));
+    await page.waitForSelector('#ex-recording tr[data-rule="params"].pass', { timeout: 60000 });
+    const shown = await findings(page);
+    assert.deepEqual(Object.entries(shown).filter(([, f]) => !f.passed).map(([rule]) => rule), [], JSON.stringify(shown));
+    assert.equal(shown.points.measured, '10');
+    assert.equal(await text(page, '#ex-recording-verdict'), 'Recording accepted: 7 of 7 rules passed.');
+    assert.match(await text(page, '#ex-sha256'), new RegExp(`SHA-256 of ${name.replace(/\./g, '\\.')}`));
+  } finally {
+    lab.shot = null;
+    await page.close();
+  }
 });
 
 pageChecksTest();
