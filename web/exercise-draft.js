@@ -15,7 +15,7 @@
  * @property {Pair} title
  * @property {Pair} statement
  * @property {string} experiment
- * @property {'simulator' | 'course'} source
+ * @property {'simulator' | 'course' | 'recording'} source
  * @property {string} file the course file's name
  * @property {CalRow[]} cal its CAL_* values
  * @property {'course' | 'px4'} undo
@@ -94,7 +94,7 @@ export function tree(d) {
   t.data =
     d.source === 'course'
       ? { source: 'course', file: d.file, cal: Object.fromEntries(d.cal.filter((c) => c.name.trim() || c.value.trim()).map((c) => [c.name.trim(), num(c.value)])) }
-      : { source: 'simulator' };
+      : { source: d.source === 'recording' ? 'recording' : 'simulator' };
   if (d.undo === 'px4') t.undo = 'px4';
   t.quantities = d.quantities.map((q) => {
     /** @type {Record<string, any>} */
@@ -142,7 +142,7 @@ export function draftOf(t, student = '') {
     title: pairOf(t?.title),
     statement: pairOf(t?.statement),
     experiment: text(t?.experiment) || 'acc-basic',
-    source: data.source === 'course' ? 'course' : 'simulator',
+    source: data.source === 'course' || data.source === 'recording' ? data.source : 'simulator',
     file: text(data.file),
     cal: Object.entries(data.cal && typeof data.cal === 'object' ? data.cal : {}).map(([name, value]) => ({ name, value: text(value) })),
     undo: t?.undo === 'px4' ? 'px4' : 'course',

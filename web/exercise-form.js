@@ -2,8 +2,8 @@
 // The exercise form: `index.html?write` opens, above the tabs, a form for the exercise file
 // a course site hosts (docs/exercises.md, "Writing an exercise on the page"): the id, the
 // title and statement in both languages, the experiment (the quantities offered are its
-// own), the data source (the simulator, or a course file with its CAL values), the undo
-// convention, the quantities with their tolerances (and the record of pitch and roll),
+// own), the data source (the simulator, a course file with its CAL values, or the student's
+// own recording), the undo convention, the quantities with their tolerances (and the record of pitch and roll),
 // hints, the exercise's own mistakes and the course site's origin. `?write=acc-basic` or
 // `?write=URL` starts from an existing exercise (then the address becomes `?write`, so a
 // reload keeps the edits). main.js imports this file only when the address has ?write.
@@ -172,7 +172,7 @@ function rows(box, list, name, tag, cells, addText, make) {
 const langOf = (l) => (l === 'zh' ? 'zh-CN' : 'en');
 
 function dataBox() {
-  const source = control({ id: 'wf-source', path: 'data.source', value: draft.source, layout: true, options: [['simulator', t('wf.source_simulator')], ['course', t('wf.source_course')]], set: (v) => (draft.source = v === 'course' ? 'course' : 'simulator') });
+  const source = control({ id: 'wf-source', path: 'data.source', value: draft.source, layout: true, options: [['simulator', t('wf.source_simulator')], ['course', t('wf.source_course')], ['recording', t('wf.source_recording')]], set: (v) => (draft.source = v === 'course' || v === 'recording' ? v : 'simulator') });
   const undo = control({ id: 'wf-undo', path: 'undo', value: draft.undo, options: [['course', t('wf.undo_course')], ['px4', t('wf.undo_px4')]], set: (v) => (draft.undo = v === 'px4' ? 'px4' : 'course') });
   const box = group(t('wf.data_h'), 'data', field(t('wf.source'), source));
   if (draft.source === 'course') {

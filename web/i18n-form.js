@@ -36,6 +36,7 @@ export const FORM_DICT = {
   'wf.source': { en: 'Source', zh: '来源' },
   'wf.source_simulator': { en: 'the simulator: each student’s own recording', zh: '仿真器：每位学生各自的记录' },
   'wf.source_course': { en: 'a course file every student loads', zh: '每位学生都载入的课程文件' },
+  'wf.source_recording': { en: "the student's own recording (.bin and .params)", zh: '学生自己的记录（.bin 和 .params）' },
   'wf.file': { en: 'Course file', zh: '课程文件' },
   'wf.cal_h': { en: 'The CAL_* values the board had applied', zh: '飞控当时应用的 CAL_* 参数' },
   'wf.cal_name': { en: 'Parameter {n}', zh: '参数 {n}' },

@@ -89,6 +89,7 @@ fn undo(u: Undo) -> &'static str {
 fn data(d: &DataSource) -> String {
     match d {
         DataSource::Simulator => "{ \"source\": \"simulator\" }".to_string(),
+        DataSource::Recording => "{ \"source\": \"recording\" }".to_string(),
         DataSource::Course { file, cal } => {
             let cal = if cal.is_empty() {
                 "{}".to_string()
@@ -353,6 +354,7 @@ mod tests {
     fn data_source() -> impl Strategy<Value = DataSource> {
         prop_oneof![
             Just(DataSource::Simulator),
+            Just(DataSource::Recording),
             (any_text(), prop::collection::btree_map("CAL_[A-Z0-9_]{1,12}", finite(), 0..6))
                 .prop_map(|(file, cal)| DataSource::Course { file, cal }),
         ]
@@ -426,7 +428,11 @@ mod tests {
                         title: title.clone(),
                         statement: statement.clone(),
                         experiment,
-                        data: data.clone(),
+                        // The whole IMU's session is always simulated.
+                        data: match (&data, experiment) {
+                            (DataSource::Recording, Experiment::GyroBasic) => DataSource::Simulator,
+                            _ => data.clone(),
+                        },
                         undo: if px4 { Undo::Px4 } else { Undo::Course },
                         quantities,
                         hints: hints.clone(),
