@@ -72,10 +72,10 @@
 //! course platform's gradebook import.
 //!
 //! # Files
-//! `json.rs` (the tree), `spec.rs` (the exercise), `write.rs` (its canonical text,
-//! [`Exercise::to_json_text`]), `builtin.rs` (the four built in),
-//! `data.rs` (the student's data), `recording.rs` (the student's own recording checked, with
-//! its rules' limits), `grade.rs` (the checking), `answers.rs` (a class's
+//! `json.rs` (the tree), `spec.rs` (the exercise and its errors), `read.rs` (it read from the
+//! tree), `write.rs` (its canonical text, [`Exercise::to_json_text`]), `builtin.rs` (the four
+//! built in), `data.rs` (the student's data), `recording.rs` (the student's own recording
+//! checked, with its rules' limits), `grade.rs` (the checking), `answers.rs` (a class's
 //! answers), `class.rs` (the class's report and gradebooks).
 
 mod answers;
@@ -84,6 +84,7 @@ mod class;
 mod data;
 mod grade;
 pub mod json;
+mod read;
 mod recording;
 mod spec;
 mod write;
