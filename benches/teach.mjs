@@ -73,13 +73,15 @@ try {
       const b = window.__bench;
       const end = performance.now();
       const tasks = b.longtasks.filter((t) => t.start + t.duration >= b.start);
-      return { ms: end - b.start, longtasks: tasks.length, longest: Math.max(0, ...tasks.map((t) => t.duration)) };
+      // The worker's own time, as the view prints it ("… graded in N ms.").
+      const worker = Number(/([\d,]+) ms/.exec(document.getElementById('teach-time')?.textContent ?? '')?.[1].replace(/,/g, '') ?? NaN);
+      return { ms: end - b.start, worker, longtasks: tasks.length, longest: Math.max(0, ...tasks.map((t) => t.duration)) };
     });
     await context.close();
     // The first run warms the browser's code cache, as a teacher's second visit is.
     if (r === 0) continue;
     runs.push(m);
-    log(`  run ${r}: ${N} students in ${(m.ms / 1000).toFixed(2)} s, ${m.longtasks} long tasks (longest ${Math.round(m.longest)} ms)`);
+    log(`  run ${r}: ${N} students in ${(m.ms / 1000).toFixed(2)} s (the worker ${(m.worker / 1000).toFixed(2)} s), ${m.longtasks} long tasks (longest ${Math.round(m.longest)} ms)`);
   }
 } finally {
   await browser.close();
@@ -87,5 +89,5 @@ try {
 }
 console.log(JSON.stringify({
   kind: 'teach', exercise, students: N, repeats: REPEATS, cores: cpus().length, load: loadavg().map((l) => Math.round(l * 100) / 100),
-  s: Math.round(median(runs.map((m) => m.ms))) / 1000, longtasks: Math.max(...runs.map((m) => m.longtasks)), longest_ms: Math.round(Math.max(...runs.map((m) => m.longest))),
+  s: Math.round(median(runs.map((m) => m.ms))) / 1000, worker_s: Math.round(median(runs.map((m) => m.worker))) / 1000, longtasks: Math.max(...runs.map((m) => m.longtasks)), longest_ms: Math.round(Math.max(...runs.map((m) => m.longest))),
 }));
