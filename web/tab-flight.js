@@ -4,7 +4,8 @@
 // ArduPilot DataFlash log; the worker runs the core's calibrate_flight_file (what `calib fit
 // flight` runs) and flight-view.js shows what comes back; the tab opens with a simulated
 // flight (the core's simulate_flight). The place and date are typed only for a log without a
-// GPS fix; a field that is not a number stops the run with its message.
+// GPS fix; the magnetometer instance only to choose another than the log's first; a field
+// that is not a number stops the run with its message.
 
 import { both } from './i18n.js';
 import { strings } from './i18n-flight.js';
@@ -38,6 +39,10 @@ const PANEL = `
       <label for="flight-date"><span data-i18n="flight.date"></span></label><input type="text" id="flight-date" name="flight_date" autocomplete="off">
     </div>
     <p class="explain" data-i18n="flight.place_help"></p>
+    <div class="fields">
+      <label for="flight-instance"><span data-i18n="flight.instance"></span></label><input type="text" inputmode="numeric" id="flight-instance" name="flight_instance" autocomplete="off">
+    </div>
+    <p class="explain" data-i18n="flight.instance_help"></p>
     <p><label><input type="checkbox" id="flight-keep" name="flight_keep" value="1"> <span data-i18n="flight.keep_orientation"></span></label></p>
     <p><label><input type="checkbox" id="flight-no-interference" name="flight_no_interference" value="1"> <span data-i18n="flight.no_interference"></span></label></p>
     <div class="msg error" id="err-flight-options" role="alert" hidden></div>
@@ -131,6 +136,13 @@ function args() {
   const m = /^(\d{4})-(\d{1,2})-(\d{1,2})$/.exec(text);
   mark(dateInput, text === '' || !!m);
   if (text !== '' && !m) fields.report(both('flight.bad_date', { value: text }));
+  // The magnetometer instance: empty for the log's first with data.
+  const instance = fields.read('flight-instance');
+  const whole = instance === undefined || (Number.isInteger(instance) && instance >= 0 && instance <= 255);
+  if (!whole) {
+    mark(/** @type {HTMLInputElement} */ ($('flight-instance')), false);
+    fields.report(both('flight.bad_instance', { value: String(instance) }));
+  }
   const given = [lat, lon, text || undefined].filter((v) => v !== undefined).length;
   if (given > 0 && given < 3) fields.report(both('flight.place_partial'));
   const bad = fields.problem();
@@ -141,6 +153,7 @@ function args() {
     : null;
   return {
     place,
+    instance: instance ?? null,
     keep_orientation: /** @type {HTMLInputElement} */ ($('flight-keep')).checked,
     no_interference: /** @type {HTMLInputElement} */ ($('flight-no-interference')).checked,
   };

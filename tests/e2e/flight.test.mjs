@@ -108,3 +108,26 @@ labTest('tab 6: a place given in part is refused, a log without attitude says wh
   await page.waitForFunction(() => !document.getElementById('err-flight-file').hidden, null, { timeout: 60000 });
   assert.match(await text(page, '#err-flight-file'), /the log has no attitude \(vehicle_attitude\)/);
 });
+
+labTest('tab 6: the magnetometer instance: not a whole number is refused, one the log lacks names those it has, 0 is used and named', async () => {
+  const { page } = lab;
+  await openFlight(page);
+  await setFile(page, '#file-flight', FLIGHT, readFileSync(join(FIXTURES, FLIGHT)));
+  await waitFit(page, 'flight', FLIGHT);
+  await page.fill('#flight-instance', '1.5');
+  await idle(page);
+  assert.equal(await text(page, '#err-flight-options'), 'The magnetometer instance 1.5 is not a whole number from 0 to 255');
+  assert.equal(await page.$eval('#flight-instance', (e) => e.getAttribute('aria-invalid')), 'true');
+  await page.fill('#flight-instance', '1');
+  await page.waitForFunction(() => ['err-flight-file', 'err-flight-fit'].some((id) => !document.getElementById(id).hidden), null, { timeout: 60000 });
+  const shown = await page.$$eval('#err-flight-file, #err-flight-fit', (es) => es.filter((e) => !e.hidden).map((e) => e.textContent).join(' '));
+  const ref = calibRun(['fit', 'flight', join(FIXTURES, FLIGHT), '--instance', '1']);
+  assert.equal(ref.status, 1);
+  assert.match(ref.stderr, /has no instance 1 with data \(instances: 0 \(1200\)\)/);
+  assert.match(shown, /the ULog topic sensor_mag has no instance 1 with data \(instances: 0 \(1200\)\); choose one of those/);
+  assert.ok(!/--instance/.test(shown), 'the page names no command-line flag');
+  await refit(page, 'flight', () => page.fill('#flight-instance', '0'));
+  assert.match(await text(page, '#res-flight [data-q="log"]'), /sensor_mag instance 0: /);
+  assert.equal(await page.$eval('#flight-instance', (e) => e.getAttribute('aria-invalid')), null);
+  await refit(page, 'flight', () => page.fill('#flight-instance', ''));
+});
