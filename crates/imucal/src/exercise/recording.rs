@@ -10,9 +10,9 @@
 //! 1. **layout**: the course logger's MWLOG log with exactly 6 fields (rows 1–3 the
 //!    accelerometer, 4–6 the feature points). A file that is no MWLOG log, or ends inside a
 //!    record, is an error, not a finding: it is not the file the logger wrote.
-//! 2. **points**: exactly [`POINTS`] feature points (the records whose rows 4–6 are not
+//! 2. **points**: exactly 10 feature points (the records whose rows 4–6 are not
 //!    zero): the logger keeps one per pose and stops at ten.
-//! 3. **point_means**: each point is the mean of the [`WINDOW`] records of rows 1–3 ending
+//! 3. **point_means**: each point is the mean of the 100 records of rows 1–3 ending
 //!    at it, within [`POINT_MEAN_TOLERANCE`] (the logger writes that mean: in the course's
 //!    file they agree to float32 rounding, 3·10⁻⁶ m/s² at most); a point that is not was
 //!    written by hand.
@@ -23,8 +23,8 @@
 //!    direction's noise (σ 0.02 m/s² over 100 samples: 0.001°). A board set down twice on
 //!    the same face lands within a degree or so.
 //! 5. **stillness**: around each point the standard deviation (n − 1) of the norms of its
-//!    window's records at most [`STILL_SIGMA`] m/s², the logger's own capture rule
-//!    (0.005·g, g = 9.8); the course file's least still pose (point 10) has 0.0476.
+//!    window's records at most 0.049 m/s², the logger's own capture rule
+//!    (0.005·g, g = 9.8; [`DetectorOptions`]); the course file's least still pose (point 10) has 0.0476.
 //! 6. **faces**: each of ±x, ±y, ±z has a point within [`FACE_DEG`]° of it: the face rule of
 //!    the course's magnetometer logger (the face is the axis with |a| > 0.8·g, acos 0.8 =
 //!    36.9°); the course file's farthest face is 7.1° from its point.
@@ -49,7 +49,7 @@ use sha2::{Digest, Sha256};
 use std::ops::ControlFlow;
 use ts_rs::TS;
 
-use crate::capture::{logged_points, FeaturePoint};
+use crate::capture::{logged_points, DetectorOptions, FeaturePoint};
 use crate::exercise::data::{ExerciseRunError, StudentData};
 use crate::exercise::spec::{Exercise, Text};
 use crate::experiment::{self, Request};
@@ -59,16 +59,16 @@ use crate::lang::Note;
 use crate::px4::{acc_param_names, mag_param_names, Calibration};
 use crate::samples::Samples;
 
-/// Feature points the logger keeps, one per pose.
-pub const POINTS: usize = 10;
-/// Records a feature point is the mean of.
-pub const WINDOW: usize = 100;
+/// The course logger's capture rule ([`DetectorOptions`]' defaults): the points it keeps
+/// (`max_points`, 10), the records each is the mean of (`window`, 100), and its stillness
+/// rule, σ of the norms over a window below `norm_std_factor · g` (0.005 · 9.8 m/s²).
+fn logger() -> DetectorOptions {
+    DetectorOptions::default()
+}
 /// Largest |point − mean of its window| per axis, m/s².
 pub const POINT_MEAN_TOLERANCE: f64 = 1e-3;
 /// Two points closer than this (degrees between their directions) are one pose.
 pub const SAME_POSE_DEG: f64 = 3.0;
-/// The logger's stillness rule: σ of the norms over a window, m/s² (0.005·g).
-pub const STILL_SIGMA: f64 = 0.005 * 9.8;
 /// A face is covered by a point within this angle of its axis, degrees (acos 0.8).
 pub const FACE_DEG: f64 = 36.869_897_645_844_02;
 /// Samples the magnetometer's logger takes: 40 per face over six faces.
@@ -362,10 +362,24 @@ fn params_finding(set: Option<&params::ParamSet>, mag: bool) -> Finding {
     finding(Rule::Params, Some(count as f64), Bound::Exactly, needed as f64, "", pass, fail)
 }
 
-/// The records of rows 1–3 in the window ending at `index` (at most [`WINDOW`]).
+/// The records of rows 1–3 in the logger's window ending at `index` (fewer at the start).
 fn window(acc: &[Vector3<f64>], index: usize) -> &[Vector3<f64>] {
     let end = (index + 1).min(acc.len());
-    &acc[end.saturating_sub(WINDOW)..end]
+    &acc[end.saturating_sub(logger().window)..end]
+}
+
+/// The closest two of `items` by `distance` (their indices, and it); none for fewer than two.
+fn closest_pair<T>(items: &[T], distance: impl Fn(&T, &T) -> f64) -> Option<(usize, usize, f64)> {
+    let mut closest: Option<(usize, usize, f64)> = None;
+    for (i, p) in items.iter().enumerate() {
+        for (j, q) in items.iter().enumerate().skip(i + 1) {
+            let d = distance(p, q);
+            if closest.is_none_or(|c| d < c.2) {
+                closest = Some((i, j, d));
+            }
+        }
+    }
+    closest
 }
 
 fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
@@ -374,14 +388,14 @@ fn angle_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
 }
 
 fn points_finding(points: &[FeaturePoint]) -> Finding {
-    let n = points.len();
+    let (n, needed) = (points.len(), logger().max_points);
     let pass = RecordingNote::PointsOk { points: n };
-    let fail = if n < POINTS {
-        RecordingNote::PointsMissing { points: n, needed: POINTS, missing: POINTS - n }
+    let fail = if n < needed {
+        RecordingNote::PointsMissing { points: n, needed, missing: needed - n }
     } else {
-        RecordingNote::PointsExtra { points: n, needed: POINTS }
+        RecordingNote::PointsExtra { points: n, needed }
     };
-    finding(Rule::Points, Some(n as f64), Bound::Exactly, POINTS as f64, "", pass, fail)
+    finding(Rule::Points, Some(n as f64), Bound::Exactly, needed as f64, "", pass, fail)
 }
 
 fn point_means(acc: &[Vector3<f64>], points: &[FeaturePoint]) -> Finding {
@@ -396,22 +410,15 @@ fn point_means(acc: &[Vector3<f64>], points: &[FeaturePoint]) -> Finding {
         })
         .max_by(|a, b| a.2.total_cmp(&b.2));
     let (point, record, deviation) = worst.unwrap_or((0, 0, f64::NAN));
-    let pass = RecordingNote::PointMeansOk { deviation, window: WINDOW };
+    let window = logger().window;
+    let pass = RecordingNote::PointMeansOk { deviation, window };
     let limit = POINT_MEAN_TOLERANCE;
-    let fail = RecordingNote::PointMeanOff { point, record, deviation, limit, window: WINDOW };
+    let fail = RecordingNote::PointMeanOff { point, record, deviation, limit, window };
     finding(Rule::PointMeans, worst.map(|w| w.2), Bound::AtMost, limit, "m/s²", pass, fail)
 }
 
 fn distinct(points: &[FeaturePoint]) -> Finding {
-    let mut closest: Option<(usize, usize, f64)> = None;
-    for (i, p) in points.iter().enumerate() {
-        for (j, q) in points.iter().enumerate().skip(i + 1) {
-            let angle = angle_deg(&p.value, &q.value);
-            if closest.is_none_or(|c| angle < c.2) {
-                closest = Some((i, j, angle));
-            }
-        }
-    }
+    let closest = closest_pair(points, |p, q| angle_deg(&p.value, &q.value));
     let (a, b, angle) = closest.unwrap_or((0, 0, f64::NAN));
     let (record_a, record_b) =
         (points.get(a).map_or(0, |p| p.index + 1), points.get(b).map_or(0, |p| p.index + 1));
@@ -435,11 +442,13 @@ fn stillness(acc: &[Vector3<f64>], points: &[FeaturePoint]) -> Finding {
         .map(|(i, p)| (i + 1, p.index + 1, norm_sigma(window(acc, p.index))))
         .max_by(|a, b| a.2.total_cmp(&b.2));
     let (point, record, sigma) = worst.unwrap_or((0, 0, f64::NAN));
+    let rule = logger();
+    let limit = rule.norm_std_factor * rule.g;
     let pass = RecordingNote::StillOk { sigma, point };
-    let fail = RecordingNote::Moved { point, record, sigma, limit: STILL_SIGMA, window: WINDOW };
+    let fail = RecordingNote::Moved { point, record, sigma, limit, window: rule.window };
     // A window of one record has no spread to measure.
     let measured = worst.map(|w| w.2).filter(|s| s.is_finite());
-    finding(Rule::Stillness, measured, Bound::AtMost, STILL_SIGMA, "m/s²", pass, fail)
+    finding(Rule::Stillness, measured, Bound::AtMost, limit, "m/s²", pass, fail)
 }
 
 fn faces(points: &[FeaturePoint]) -> Finding {
@@ -493,15 +502,7 @@ fn spacing(mag: &[Vector3<f64>]) -> Finding {
             Note::of(&RecordingNote::TooManySamples { samples: mag.len(), limit: SPACING_MAX_SAMPLES });
         return unmeasured(Rule::Spacing, Bound::AtLeast, SAME_SAMPLE_GAUSS, "gauss", note);
     }
-    let mut closest: Option<(usize, usize, f64)> = None;
-    for (i, p) in mag.iter().enumerate() {
-        for (j, q) in mag.iter().enumerate().skip(i + 1) {
-            let d = (p - q).norm();
-            if closest.is_none_or(|c| d < c.2) {
-                closest = Some((i, j, d));
-            }
-        }
-    }
+    let closest = closest_pair(mag, |p, q| (p - q).norm());
     let (a, b, distance) = closest.unwrap_or((0, 0, f64::NAN));
     let pass = RecordingNote::SpacingOk { distance, a: a + 1, b: b + 1 };
     let fail = RecordingNote::SameSample { a: a + 1, b: b + 1, distance, limit: SAME_SAMPLE_GAUSS };
@@ -581,7 +582,7 @@ pub fn recording_data(
     if student.is_empty() {
         return Err(ExerciseRunError::NoStudent);
     }
-    read_log(bin)?;
+    let log = read_log(bin)?;
     let set = read_params(params)?;
     let cal = cal_of(set.as_ref(), exercise.experiment.is_mag());
     Ok(StudentData {
@@ -593,7 +594,7 @@ pub fn recording_data(
         cal,
         truth: None,
         imu_truth: None,
-        samples: input::load(bin)?.samples,
+        samples: log.samples,
         bin: bin.to_vec(),
     })
 }
