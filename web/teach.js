@@ -16,6 +16,7 @@ import { TEACH_DICT } from './i18n-teach.js';
 import { $, el, bilingual, download } from './dom.js';
 import { state } from './state.js';
 import { fetchSpec, specUrl } from './exercise-spec.js';
+import { nextTask } from './next-task.js';
 
 /** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').ClassReport} ClassReport */
 /** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').StudentReport} StudentReport */
@@ -124,16 +125,6 @@ function shown(r) {
 /** Rows laid out per task: a class of 1,000 is laid out over forty tasks of a few ms. */
 const ROWS_PER_TASK = 25;
 let tableJob = 0;
-// The next task through a message port: a timer's would be clamped to 4 ms after five.
-const channel = new MessageChannel();
-/** @type {(() => void)[]} */
-const queued = [];
-channel.port1.onmessage = () => queued.shift()?.();
-/** @param {() => void} f */
-const nextTask = (f) => {
-  queued.push(f);
-  channel.port2.postMessage(0);
-};
 
 /** One student's row. @param {StudentReport} s */
 function studentRow(s) {
@@ -172,7 +163,7 @@ function table(r, done) {
   const step = (from) => {
     if (job !== tableJob) return;
     body.append(...rows.slice(from, from + ROWS_PER_TASK).map(studentRow));
-    if (from + ROWS_PER_TASK < rows.length) nextTask(() => step(from + ROWS_PER_TASK));
+    if (from + ROWS_PER_TASK < rows.length) nextTask().then(() => step(from + ROWS_PER_TASK));
     else done();
   };
   step(0);

@@ -29,6 +29,7 @@
 //   values} (Expected[] of students from..to) at the end; {type: 'error', job, error}.
 
 import init, { Class } from './pkg-exercise/imucal_exercise_wasm.js';
+import { nextTask } from './next-task.js';
 
 /** Students per step: one step stays well under 50 ms on a laptop. */
 const STEP = 4;
@@ -44,12 +45,6 @@ let job = 0;
 /** @param {any} e */
 const plain = (e) => ({ en: e?.en ?? String(e?.message ?? e), zh: e?.zh ?? String(e?.message ?? e), code: e?.code ?? null, params: e?.params ?? {} });
 
-// Yields to this worker's message queue (a newer request) without a timer's clamping.
-const channel = new MessageChannel();
-/** @type {(() => void)[]} */
-const waking = [];
-channel.port1.onmessage = () => waking.shift()?.();
-const pause = () => new Promise((resolve) => { waking.push(() => resolve(undefined)); channel.port2.postMessage(0); });
 
 /** @param {any} msg */
 function classOf(msg) {
@@ -65,7 +60,7 @@ async function expect(msg) {
     for (let i = msg.from; i < msg.to; i += STEP) {
       cls.expect(i, Math.min(i + STEP, msg.to));
       scope.postMessage({ type: 'done', job: msg.job, done: Math.min(i + STEP, msg.to) - msg.from });
-      await pause();
+      await nextTask();
       if (msg.job !== job) return;
     }
     scope.postMessage({ type: 'expected', job: msg.job, from: msg.from, values: cls.expectedRange(msg.from, msg.to) });
@@ -124,7 +119,7 @@ async function grade(msg) {
       done[0] = Math.min(i + STEP, cuts[1]);
       progress();
       // Let a newer request in between steps.
-      await pause();
+      await nextTask();
       if (id !== job) return;
     }
     for (const part of await farmed) cls.setExpected(part.from, part.values);
