@@ -179,9 +179,9 @@ labTest("tab 6's compass calibration of a flight log is written to the board: th
     await openLive(page);
     await page.waitForFunction(() => !document.getElementById('board-write-flight').disabled, null, { timeout: 15000 });
     assert.equal(await text(page, '#board-flight-why'), `The fit “${fit}” of sample-flight-1.ulg (tab 6) gives ${ref.px4_params.length} parameters for the board.`);
+    const before = board.params();
     const { rows } = await confirmAndWrite(page, '#board-write-flight');
     assert.deepEqual(rows.map((r) => r.name), ref.px4_params.map(([n]) => n), "the plan is calib's PX4 parameters for the flight");
-    const before = board.params();
     rows.forEach((r, i) => assert.equal(f32(r.new), f32(ref.px4_params[i][1]), `${r.name}: new is calib's value`));
     assert.match((await writeState(page)).text, new RegExp(`${rows.length} of ${rows.length} parameters written`));
     const back = board.params();
