@@ -161,7 +161,8 @@ impl MagCapture {
             return None;
         }
         let limit = self.options.min_distance;
-        if self.accepted.iter().any(|s| (s.value - mag).norm() < limit) {
+        // The newest first: a board turning slowly is nearest the last sample kept.
+        if self.accepted.iter().rev().any(|s| (s.value - mag).norm() < limit) {
             return None;
         }
         *slot += 1;
