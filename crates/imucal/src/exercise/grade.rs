@@ -138,16 +138,13 @@ fn values_with(
             put_fit(&mut out, "1", &comparison.g1);
             let angled: Vec<_> =
                 exercise.quantities.iter().filter_map(|q| Some((q.name.as_str(), q.record?))).collect();
-            if !angled.is_empty() {
-                let series = experiment::compare_attitude(&comparison, &data.samples, sign, None)?.g98;
-                for (name, record) in angled {
-                    let k = record - 1;
-                    let angles = if name == "pitch" { &series.pitch } else { &series.roll };
-                    let value = angles
-                        .get(k)
-                        .ok_or(ExerciseRunError::RecordOutOfRange { record, records: series.records })?;
-                    out.insert(name.to_string(), value.to_degrees());
-                }
+            let model = comparison.g98.report.error_model();
+            for (name, record) in angled {
+                let records = data.samples.len();
+                let angles = experiment::attitude_of_record(&data.samples, &model, sign, record - 1)?
+                    .ok_or(ExerciseRunError::RecordOutOfRange { record, records })?;
+                let value = if name == "pitch" { angles.pitch } else { angles.roll };
+                out.insert(name.to_string(), value.to_degrees());
             }
         }
     }

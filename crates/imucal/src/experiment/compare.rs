@@ -2,6 +2,7 @@
 //! the attitude of a slow-rotation recording under a fitted model ([`attitude`]), for both
 //! fits ([`compare_attitude`]).
 
+use nalgebra::Vector3;
 use std::ops::ControlFlow;
 use ts_rs::TS;
 
@@ -87,6 +88,21 @@ pub fn attitude(
     Ok(series(&angles, thinned(angles.len(), max_points)))
 }
 
+/// The attitude of record `k` (0-based) alone, as [`attitude`] gives it for that record;
+/// `None` past the end.
+pub fn attitude_of_record(
+    samples: &Samples,
+    model: &ErrorModel,
+    sign: BiasSign,
+    k: usize,
+) -> Result<Option<att::Attitude>, ExperimentError> {
+    if samples.fields < 3 {
+        return Err(ExperimentError::TooFewFields { fields: samples.fields });
+    }
+    let x = samples.record(k).map(|r| Vector3::new(r[0], r[1], r[2]));
+    Ok(x.and_then(|x| att::attitude(&[x], model, sign).first().copied()))
+}
+
 /// The g = 9.8 and g = 1 fits applied to one attitude recording.
 #[derive(Debug, Clone, Serialize, TS)]
 pub struct AttitudeComparison {
@@ -120,4 +136,29 @@ pub fn compare_attitude(
         g98: series(&a, index.clone()),
         g1: series(&b, index),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    #[test]
+    fn one_records_attitude_is_the_series_value() {
+        let simulated = crate::simulate::simulate_acc(3, &crate::simulate::AccSimOptions::default()).unwrap();
+        let samples = &simulated.samples;
+        let comparison = compare_g(samples, &Request::default()).unwrap();
+        let model = comparison.g98.report.error_model();
+        let series = compare_attitude(&comparison, samples, BiasSign::Fit, None).unwrap().g98;
+        for k in [0, 6250, 7250, samples.len() - 1] {
+            let one = attitude_of_record(samples, &model, BiasSign::Fit, k).unwrap().unwrap();
+            assert_eq!(
+                (one.pitch.to_bits(), one.roll.to_bits()),
+                (series.pitch[k].to_bits(), series.roll[k].to_bits())
+            );
+        }
+        assert_eq!(attitude_of_record(samples, &model, BiasSign::Fit, samples.len()).unwrap(), None);
+    }
 }

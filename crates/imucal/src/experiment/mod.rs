@@ -50,7 +50,9 @@ mod recording;
 mod request;
 
 pub use acc::calibrate_acc;
-pub use compare::{attitude, compare_attitude, compare_g, AttitudeComparison, AttitudeSeries, Comparison};
+pub use compare::{
+    attitude, attitude_of_record, compare_attitude, compare_g, AttitudeComparison, AttitudeSeries, Comparison,
+};
 pub use fields::FieldChoice;
 pub use file::{calibrate_acc_file, calibrate_mag_file, compare_g_file};
 #[cfg(feature = "logs")]
