@@ -210,9 +210,12 @@ pub fn student_data(exercise: &Exercise, student: &str) -> Result<StudentData, E
     simulated_data(exercise, student, true)
 }
 
-/// [`student_data`] as grading reads it: the same `samples`, without writing the `.bin`
-/// (`bin` is empty), which only a download needs. The whole IMU's samples are read from its
-/// `.csv`, so that one is still written.
+/// [`student_data`] as grading reads it, without writing the `.bin` (`bin` is empty), which
+/// only a download needs. An accelerometer's `samples` come from
+/// [`simulate::simulate_acc_to_grade`]: the same feature points and the same records the
+/// quantities name, bit for bit, so every answer is the same; the readings between them
+/// are logged without their noise. The whole IMU's samples are read from its `.csv`, so
+/// that one is still written.
 pub fn student_data_to_grade(exercise: &Exercise, student: &str) -> Result<StudentData, ExerciseRunError> {
     simulated_data(exercise, student, false)
 }
@@ -243,10 +246,14 @@ fn simulated_data(exercise: &Exercise, student: &str, file: bool) -> Result<Stud
             &simulate::MagSimOptions { truth, ..simulate::MagSimOptions::default() },
         )
     } else {
-        simulate::simulate_acc(
-            sim_seed,
-            &simulate::AccSimOptions { truth, ..simulate::AccSimOptions::default() },
-        )
+        let options = simulate::AccSimOptions { truth, ..simulate::AccSimOptions::default() };
+        if file {
+            simulate::simulate_acc(sim_seed, &options)
+        } else {
+            let named: Vec<usize> =
+                exercise.quantities.iter().filter_map(|q| q.record?.checked_sub(1)).collect();
+            simulate::simulate_acc_to_grade(sim_seed, &options, &named)
+        }
     }
     .map_err(ExperimentError::from)?;
     let bin = if file {

@@ -410,13 +410,27 @@ fn a_bad_own_mistake_is_named_by_its_field() {
 }
 
 #[test]
+fn grading_data_give_every_expected_value_and_mistake_bit_for_bit() {
+    for id in ["acc-basic", "acc-g"] {
+        let exercise = builtin_exercise(id);
+        for k in 0..10 {
+            let student = format!("2024{k:03}");
+            let full = expected(&exercise, &student_data(&exercise, &student).unwrap()).unwrap();
+            let light = expected(&exercise, &student_data_to_grade(&exercise, &student).unwrap()).unwrap();
+            assert_eq!(format!("{full:?}"), format!("{light:?}"), "{id} {student}");
+        }
+    }
+}
+
+#[test]
 fn grading_works_out_only_what_the_answers_need_and_says_the_same() {
     let exercise = builtin_exercise("acc-basic");
     let data = student_data(&exercise, "2024007").unwrap();
-    // Grading reads the same samples without writing the .bin.
+    // Grading writes no .bin, and draws only the noise the answers depend on.
     let light = student_data_to_grade(&exercise, "2024007").unwrap();
     assert!(light.bin.is_empty() && !data.bin.is_empty());
-    assert_eq!(light.samples, data.samples);
+    assert_eq!(light.samples.len(), data.samples.len());
+    assert_ne!(light.samples, data.samples);
     let full = expected(&exercise, &data).unwrap();
     let text = |v: f64| format!("{v}");
     let right: BTreeMap<String, String> = full.values.iter().map(|(k, &v)| (k.clone(), text(v))).collect();

@@ -5,8 +5,8 @@ use nalgebra::Vector3;
 use serde::Serialize;
 use ts_rs::TS;
 
-use crate::capture::{AccCapture, DetectorOptions};
-use crate::simulate::rng::Rng;
+use crate::capture::{AccCapture, CaptureState, DetectorOptions};
+use crate::simulate::rng::{Rng, NORMAL_BOUND};
 use crate::simulate::truth::{
     perpendicular, positive, steps, to_f32, SimulateError, Simulated, Truth, MAX_SIMULATED_SAMPLES,
 };
@@ -43,6 +43,35 @@ pub use crate::capture::COURSE_POSES;
 
 /// Simulates the basic accelerometer experiment (see the module docs).
 pub fn simulate_acc(seed: u64, options: &AccSimOptions) -> Result<Simulated, SimulateError> {
+    run(seed, options, Noise::Everywhere)
+}
+
+/// [`simulate_acc`]'s log as grading reads it, several times faster: the same records and,
+/// bit for bit, the same feature points in rows 4–6 and the same readings at the records
+/// `drawn` names (0-based); `truth_vectors` and `gyro` are left empty.
+///
+/// A reading's noise is drawn only where something reads it: a record in `drawn`, a window
+/// the capture averages, or a gyro reading whose noise could decide whether the board is
+/// still. Elsewhere the capture's next state is the same whatever the noise (no normal
+/// exceeds [`NORMAL_BOUND`]), so the reading is logged without noise and the generator moves
+/// on past its six normals: every later draw is the one [`simulate_acc`] makes.
+pub fn simulate_acc_to_grade(
+    seed: u64,
+    options: &AccSimOptions,
+    drawn: &[usize],
+) -> Result<Simulated, SimulateError> {
+    run(seed, options, Noise::WhereRead(drawn))
+}
+
+/// Where [`run`] draws the readings' noise.
+#[derive(Clone, Copy)]
+enum Noise<'a> {
+    Everywhere,
+    /// Where the capture reads it and at these records.
+    WhereRead(&'a [usize]),
+}
+
+fn run(seed: u64, options: &AccSimOptions, noise: Noise) -> Result<Simulated, SimulateError> {
     let rate = options.detector.rate_hz;
     let hold = steps("hold_seconds", options.hold_seconds, rate)?;
     let turn = steps("turn_seconds", options.turn_seconds, rate)?;
@@ -58,14 +87,35 @@ pub fn simulate_acc(seed: u64, options: &AccSimOptions) -> Result<Simulated, Sim
     let mut capture = AccCapture::new(options.detector)?;
     let mut rng = Rng::new(seed);
     let (mut gyro, mut truth_vectors) = (Vec::new(), Vec::new());
+    let threshold = options.detector.gyro_threshold;
+    // The most the gyro's noise moves its norm, with room for the float32 rounding.
+    let gyro_reach = 3f64.sqrt() * NORMAL_BOUND * options.gyro_noise;
+    let mut record = 0;
     let mut emit = |d: Vector3<f64>, w: Vector3<f64>, rng: &mut Rng| {
         let v = d * truth.magnitude;
-        let x = inverse * v - bias + rng.normal3() * truth.noise;
-        let logged = to_f32(truth.px4(x));
-        let w = to_f32(w + rng.normal3() * options.gyro_noise);
-        capture.push(logged, Some(w));
-        gyro.push(w);
-        truth_vectors.push(v);
+        let read = match noise {
+            Noise::Everywhere => true,
+            Noise::WhereRead(drawn) => {
+                drawn.contains(&record)
+                    || match capture.state() {
+                        CaptureState::Done => false,
+                        CaptureState::Averaging { .. } => true,
+                        _ => (w.norm() - threshold).abs() <= gyro_reach + 1e-6 * (w.norm() + 1.0),
+                    }
+            }
+        };
+        record += 1;
+        let (x, w) = if read {
+            (inverse * v - bias + rng.normal3() * truth.noise, to_f32(w + rng.normal3() * options.gyro_noise))
+        } else {
+            rng.skip_normals(6);
+            (inverse * v - bias, to_f32(w))
+        };
+        capture.push(to_f32(truth.px4(x)), Some(w));
+        if let Noise::Everywhere = noise {
+            gyro.push(w);
+            truth_vectors.push(v);
+        }
     };
 
     let poses: Vec<Vector3<f64>> = COURSE_POSES.iter().map(|p| Vector3::from(*p).normalize()).collect();
@@ -136,6 +186,39 @@ mod tests {
         let total: f64 =
             (0..n).map(|k| turn_step(from, to, (k as f64 + 0.5) / n as f64, duration).1.norm()).sum();
         assert!((total * duration / n as f64 - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_log_to_grade_has_the_same_points_and_the_named_records() {
+        let noisy_gyro = AccSimOptions { gyro_noise: 0.01, ..AccSimOptions::default() };
+        for (seed, options) in (0..40).map(|s| (s, AccSimOptions::default())).chain([(7, noisy_gyro)]) {
+            let full = simulate_acc(seed, &options).unwrap();
+            let drawn = [6250, 7250];
+            let light = simulate_acc_to_grade(seed, &options, &drawn).unwrap();
+            assert_eq!(full.points, light.points, "seed {seed}");
+            assert_eq!(full.points.len(), 10);
+            let (f, l) = (&full.samples, &light.samples);
+            assert_eq!((f.len(), f.fields), (l.len(), l.fields));
+            for r in 0..f.len() {
+                assert_eq!(
+                    f.record(r).map(|v| &v[3..]),
+                    l.record(r).map(|v| &v[3..]),
+                    "seed {seed}, record {r}"
+                );
+            }
+            for r in drawn {
+                assert_eq!(f.record(r), l.record(r), "seed {seed}, record {r}");
+            }
+            // With the course's gyro most readings are not drawn; with one 3× noisier, whose
+            // noise could make even a still board move, they all are, and it takes longer.
+            let differ = (0..f.len()).filter(|&r| f.record(r) != l.record(r)).count();
+            let noisy = options.gyro_noise > 0.005;
+            assert!(
+                if noisy { differ < f.len() / 2 } else { differ > f.len() * 3 / 4 },
+                "{differ} of {}",
+                f.len()
+            );
+        }
     }
 
     #[test]

@@ -54,7 +54,7 @@ mod session;
 mod tables;
 mod truth;
 
-pub use acc::{simulate_acc, AccSimOptions, COURSE_POSES};
+pub use acc::{simulate_acc, simulate_acc_to_grade, AccSimOptions, COURSE_POSES};
 pub use board::{BoardOptions, SimBoard};
 #[cfg(feature = "logs")]
 pub use flight::{simulate_flight, FlightTruth, FLIGHT_PLACE};

@@ -44,7 +44,27 @@ impl Rng {
     pub fn normal3(&mut self) -> Vector3<f64> {
         Vector3::new(self.normal(), self.normal(), self.normal())
     }
+
+    /// Moves on past `n` normals without computing them: every later draw is the one
+    /// `n` calls of [`Rng::normal`] would have left. A whole pair costs two uniforms and
+    /// no logarithm.
+    pub fn skip_normals(&mut self, mut n: usize) {
+        if n > 0 && self.spare.take().is_some() {
+            n -= 1;
+        }
+        for _ in 0..n / 2 {
+            self.next_u64();
+            self.next_u64();
+        }
+        if n % 2 == 1 {
+            self.normal();
+        }
+    }
 }
+
+/// No normal of [`Rng::normal`] exceeds this in size: its uniforms are at least 2⁻⁵³, so
+/// `√(−2 ln u) ≤ √(106 ln 2) = 8.5719…`.
+pub const NORMAL_BOUND: f64 = 8.572;
 
 #[cfg(test)]
 mod tests {
@@ -68,6 +88,32 @@ mod tests {
                 16408922859458223821
             ]
         );
+    }
+
+    #[test]
+    fn skipped_normals_leave_the_stream_as_drawn_ones_do() {
+        for start in 0..3 {
+            for n in 0..7 {
+                let (mut drawn, mut skipped) = (Rng::new(11), Rng::new(11));
+                for _ in 0..start {
+                    drawn.normal();
+                    skipped.normal();
+                }
+                for _ in 0..n {
+                    drawn.normal();
+                }
+                skipped.skip_normals(n);
+                let next = |r: &mut Rng| [r.normal(), r.normal(), r.normal()].map(f64::to_bits);
+                assert_eq!(next(&mut drawn), next(&mut skipped), "start {start}, n {n}");
+            }
+        }
+    }
+
+    #[test]
+    fn no_normal_exceeds_the_bound() {
+        // The largest possible draw: the smallest uniform, with cos = 1.
+        let r = (-2.0 * libm::log(1.0 / (1u64 << 53) as f64)).sqrt();
+        assert!(r < NORMAL_BOUND && NORMAL_BOUND - r < 1e-3, "{r}");
     }
 
     #[test]
