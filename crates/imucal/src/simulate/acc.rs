@@ -91,6 +91,7 @@ fn run(seed: u64, options: &AccSimOptions, noise: Noise) -> Result<Simulated, Si
     // The most the gyro's noise moves its norm, with room for the float32 rounding.
     let gyro_reach = 3f64.sqrt() * NORMAL_BOUND * options.gyro_noise;
     let mut record = 0;
+    let mut quiet: Option<(Vector3<f64>, Vector3<f64>, Vector3<f64>)> = None;
     let mut emit = |d: Vector3<f64>, w: Vector3<f64>, rng: &mut Rng| {
         let v = d * truth.magnitude;
         let read = match noise {
@@ -105,13 +106,20 @@ fn run(seed: u64, options: &AccSimOptions, noise: Noise) -> Result<Simulated, Si
             }
         };
         record += 1;
-        let (x, w) = if read {
-            (inverse * v - bias + rng.normal3() * truth.noise, to_f32(w + rng.normal3() * options.gyro_noise))
+        let (logged, w) = if read {
+            let x = inverse * v - bias + rng.normal3() * truth.noise;
+            (to_f32(truth.px4(x)), to_f32(w + rng.normal3() * options.gyro_noise))
         } else {
             rng.skip_normals(6);
-            (inverse * v - bias, to_f32(w))
+            // A pose held: the same reading as the last one, without working it out again.
+            let logged = match quiet {
+                Some((d0, w0, logged)) if (d0, w0) == (d, w) => logged,
+                _ => to_f32(truth.px4(inverse * v - bias)),
+            };
+            quiet = Some((d, w, logged));
+            (logged, to_f32(w))
         };
-        capture.push(to_f32(truth.px4(x)), Some(w));
+        capture.push(logged, Some(w));
         if let Noise::Everywhere = noise {
             gyro.push(w);
             truth_vectors.push(v);
