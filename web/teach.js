@@ -27,6 +27,8 @@ Object.assign(dict, EXERCISE_DICT, TEACH_DICT);
 const tv = state.teach;
 /** @type {Worker | null} */
 let worker = null;
+/** Resolves at the worker's first message ('ready' or 'fatal'). */
+let workerReady = Promise.resolve();
 
 function panel() {
   let p = $('teach');
@@ -48,6 +50,7 @@ function message(msg, kind = 'error') {
 function grader() {
   if (worker) return worker;
   worker = new Worker(new URL('./worker-teach.js', import.meta.url), { type: 'module' });
+  workerReady = new Promise((resolve) => worker?.addEventListener('message', () => resolve(), { once: true }));
   worker.onmessage = ({ data }) => {
     if (data.type === 'progress') {
       tv.progress = { done: data.done, total: data.total };
@@ -330,7 +333,9 @@ export async function start() {
     // Read here once: a bad exercise file is named before any answers are dropped.
     tv.exercise = readExercise(spec, '', null).exercise;
     tv.msg = null;
+    // Ready once the worker's module is loaded: a class dropped then is graded at once.
     grader();
+    await workerReady;
   } catch (e) {
     message(e);
   }

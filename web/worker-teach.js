@@ -13,9 +13,9 @@
 //   {op: 'grade', spec, course: ArrayBuffer | null, results: [{name, value}]}
 //                                                the results students downloaded (parsed JSON)
 // worker → main
-//   {type: 'ready'}                              the module is loaded.
+//   {type: 'ready'}                              the module is loaded, in the helpers too.
 //   {type: 'fatal', error}                       it could not be.
-//   {type: 'progress', done, total}              after each step of STEP students.
+//   {type: 'progress', done, total}              at most every REPORT_MS, and when done.
 //   {type: 'students', students}                 the report's students, PART at a time (a
 //                                                part is a short task for the page to receive).
 //   {type: 'result', report, moodle, canvas, ms} then the ClassReport (calib exercise grade
@@ -25,7 +25,7 @@
 // A new 'grade' message while one runs starts over (the last one wins).
 //
 // worker → helper: {op: 'expect', job, spec, course, csv | results, from, to}
-// helper → worker: {type: 'done', job, done} after each step; {type: 'expected', job, from,
+// helper → worker: {type: 'done', job, done} as 'progress'; {type: 'expected', job, from,
 //   values} (Expected[] of students from..to) at the end; {type: 'error', job, error}.
 
 import init, { Class } from './pkg-exercise/imucal_exercise_wasm.js';
@@ -33,6 +33,8 @@ import { nextTask } from './next-task.js';
 
 /** Students per step: one step stays well under 50 ms on a laptop. */
 const STEP = 4;
+/** Progress messages at most this often (ms). */
+const REPORT_MS = 50;
 /** Students per message of the report. */
 const PART = 25;
 /** Helper workers at most, besides this one: one per further core. */
@@ -53,13 +55,32 @@ function classOf(msg) {
   return { cls, total };
 }
 
+/**
+ * `send` as often as a progress bar needs it: at most every REPORT_MS, and always when called
+ * with `last` true. More messages would only keep the page's thread busy beside the workers.
+ * @param {() => void} send @returns {(last?: boolean) => void}
+ */
+function throttled(send) {
+  let sent = -Infinity;
+  return (last = false) => {
+    const now = performance.now();
+    if (last || now - sent >= REPORT_MS) {
+      sent = now;
+      send();
+    }
+  };
+}
+
 /** A helper's part: students msg.from..msg.to worked out, in steps. @param {any} msg */
 async function expect(msg) {
   const { cls } = classOf(msg);
+  let done = 0;
+  const report = throttled(() => scope.postMessage({ type: 'done', job: msg.job, done }));
   try {
     for (let i = msg.from; i < msg.to; i += STEP) {
       cls.expect(i, Math.min(i + STEP, msg.to));
-      scope.postMessage({ type: 'done', job: msg.job, done: Math.min(i + STEP, msg.to) - msg.from });
+      done = Math.min(i + STEP, msg.to) - msg.from;
+      report(i + STEP >= msg.to);
       await nextTask();
       if (msg.job !== job) return;
     }
@@ -69,12 +90,17 @@ async function expect(msg) {
   }
 }
 
+/** The name a helper is started with: it starts no helpers of its own. */
+const HELPER_NAME = 'teach-helper';
 /** @type {Worker[]} */
 const helpers = [];
 function helper(k) {
-  helpers[k] ??= new Worker(new URL(import.meta.url), { type: 'module' });
+  helpers[k] ??= new Worker(new URL(import.meta.url), { type: 'module', name: HELPER_NAME });
   return helpers[k];
 }
+
+/** Resolves at the worker's first message: its module is loaded (or failed). @param {Worker} w */
+const started = (w) => new Promise((resolve) => w.addEventListener('message', resolve, { once: true }));
 
 /**
  * Hands students `cuts[k]..cuts[k+1]` to helper k − 1 (k ≥ 1); resolves with their values,
@@ -109,7 +135,7 @@ async function grade(msg) {
     const workers = cls.independent ? Math.min(1 + Math.min(HELPERS, (navigator.hardwareConcurrency || 1) - 1), Math.floor(total / MIN_SHARE)) : 1;
     const cuts = Array.from({ length: Math.max(workers, 1) + 1 }, (_, k) => Math.round((k * total) / Math.max(workers, 1)));
     const done = cuts.slice(0, -1).map(() => 0);
-    const progress = () => scope.postMessage({ type: 'progress', done: done.reduce((a, b) => a + b, 0), total });
+    const progress = throttled(() => scope.postMessage({ type: 'progress', done: done.reduce((a, b) => a + b, 0), total }));
     const farmed = farmOut(msg, id, cuts, (k, n) => { done[k] = n; progress(); });
     farmed.catch(() => {});
     // A course file's class is graded in order (its values are worked out once).
@@ -117,7 +143,7 @@ async function grade(msg) {
     for (let i = 0; i < cuts[1]; i += STEP) {
       step(i, Math.min(i + STEP, cuts[1]));
       done[0] = Math.min(i + STEP, cuts[1]);
-      progress();
+      progress(done[0] === cuts[1]);
       // Let a newer request in between steps.
       await nextTask();
       if (id !== job) return;
@@ -134,8 +160,13 @@ async function grade(msg) {
   }
 }
 
+// The helpers load with this worker, while the teacher finds the answers file.
+const spares = scope.name === HELPER_NAME ? 0 : Math.min(HELPERS, (navigator.hardwareConcurrency || 1) - 1);
 const ready = init().then(
-  () => scope.postMessage({ type: 'ready' }),
+  async () => {
+    await Promise.all(Array.from({ length: spares }, (_, k) => started(helper(k))));
+    scope.postMessage({ type: 'ready' });
+  },
   (e) => scope.postMessage({ type: 'fatal', error: plain(e) }),
 );
 
