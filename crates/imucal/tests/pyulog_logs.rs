@@ -253,31 +253,38 @@ fn the_flight_compass_answers_every_log() {
 #[test]
 fn the_norm_fit_of_a_log_covering_one_face_fails_and_offers_no_parameters() {
     // Issue #20's first example: vehicle_magnetometer (319 samples; sensor_mag has 6, below
-    // 5 Hz), PX4's CAL_MAG0_* undone, every sample on one face.
+    // 5 Hz), every sample in one direction. PX4 1.11's topic has no device_id: its calibration is
+    // the primary magnetometer's (CAL_MAG_PRIME = CAL_MAG1_ID), not the disabled CAL_MAG0; its
+    // samples are sensor_mag's of device 592905 (CAL_MAG1_ID), value for value (pyulog).
     let data = bytes("sample_log_small.ulg");
     let choice = TopicChoice { sensor: Sensor::Mag, ..TopicChoice::default() };
     let loaded = input::load_with(&data, &choice).expect("the magnetometer");
     let read = loaded.ulog.as_ref().expect("ulog");
     assert_eq!((read.topic.as_str(), loaded.samples.len()), ("vehicle_magnetometer", 319));
+    assert_eq!(read.calibration_instance, Some(1));
     let request = Request { g: 1.0, ..Request::default() };
     let outcome = experiment::calibrate_mag_file(&loaded, &request, &mut |_| ControlFlow::Continue(()))
         .expect("answered");
     let verdict = &outcome.report.verdict;
     assert_eq!((verdict.level, verdict.reason.code), (Level::Fail, "fit.undetermined"), "{verdict:?}");
     let coverage = &outcome.report.coverage;
-    assert_eq!(coverage.faces.iter().filter(|&&n| n > 0).count(), 1, "{coverage:?}");
-    assert_eq!(coverage.missing_faces.len(), 5);
+    // Every sample points the same way (on the edge of two faces, so a few fall on a third).
+    assert!(coverage.mean_direction > 0.9999, "{coverage:?}");
+    assert_eq!(coverage.missing_faces.len(), 3);
     // After a Fail: no PX4 parameters, and the reason instead.
     assert!(outcome.px4_params.is_empty());
     assert_eq!(outcome.px4_unwritable.as_ref().map(|n| n.code), Some("board.verdict_fail"));
-    // The undone samples' mean norm is a field in gauss: no unit warning (a "µT" from the
-    // degenerate fit's scale would be wrong).
+    // The undone samples' mean norm is a field in gauss (the calibrated 0.450 with CAL_MAG1's
+    // offsets of up to 0.56 gauss back): no unit warning (a "µT" from the degenerate fit's
+    // scale would be wrong).
     let mean = outcome.mean_norm.expect("mean norm");
-    assert!((mean - 0.548).abs() < 5e-4, "{mean}");
+    assert!((mean - 0.778).abs() < 5e-4, "{mean}");
     let codes: Vec<&str> = outcome.warnings.iter().map(|n| n.code).collect();
     assert!(
         !codes.iter().any(|c| c.starts_with("check.mag_units") || *c == "check.mag_looks_like_acc"),
         "{codes:?}"
     );
-    assert_eq!(&codes[..3], ["ulog.topic", "ulog.calibration", "ulog.not_undone"]);
+    // CAL_MAG1_ROT is 0 (an external compass, not turned): nothing is left not undone.
+    assert_eq!(&codes[..3], ["ulog.topic", "ulog.calibration", "ulog.dropouts"]);
+    assert!(!codes.contains(&"ulog.not_undone"), "{codes:?}");
 }

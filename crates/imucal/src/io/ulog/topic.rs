@@ -5,7 +5,7 @@
 //! | `sensor_accel` | `x, y, z` (m/s²) | not applied (raw) |
 //! | `sensor_combined` | `accelerometer_m_s2[0..3]`, `gyro_rad[0..3]` | applied: `CAL_ACC0_*` |
 //! | `sensor_mag` | `x, y, z` (gauss) | not applied (raw) |
-//! | `vehicle_magnetometer` | `magnetometer_ga[0..3]` | applied: the `CAL_MAGn_*` whose `CAL_MAGn_ID` is the topic's `device_id` |
+//! | `vehicle_magnetometer` | `magnetometer_ga[0..3]` | applied: the `CAL_MAGn_*` whose `CAL_MAGn_ID` is the topic's `device_id` (before PX4 1.12, `CAL_MAG_PRIME`) |
 //!
 //! Without `--topic`, the raw topic is read when it was logged at 5 Hz or more, else the
 //! calibrated one when it has data, else the raw one (PX4's default profile logs the raw
@@ -353,15 +353,18 @@ fn read_note(topic: Known, instance: u8, n: usize, rate_text: &str, others: &[u8
 }
 
 /// The `CAL_*n_` instance a calibrated topic's samples went through: for the magnetometer
-/// the one whose `CAL_MAGn_ID` is the topic's `device_id` (else the topic's instance), for
-/// the accelerometer 0.
+/// the one whose `CAL_MAGn_ID` is the topic's `device_id`. Before PX4 1.12 the topic had no
+/// `device_id` and one instance, the primary magnetometer's, which `CAL_MAG_PRIME` names
+/// (pyulog's `sample_log_small.ulg`: CAL_MAG0 is disabled, the primary is CAL_MAG1). Else
+/// the topic's instance. For the accelerometer 0.
 fn calibration_instance(log: &Ulog<'_>, sensor: Sensor, device_id: Option<f64>, instance: u8) -> u8 {
-    match (sensor, device_id) {
-        (Sensor::Mag, Some(id)) => {
-            (0..4u8).find(|k| log.parameters.get(&format!("CAL_MAG{k}_ID")) == Some(&id)).unwrap_or(instance)
-        }
-        _ => 0,
+    if sensor == Sensor::Acc {
+        return 0;
     }
+    let primary = || log.parameters.get("CAL_MAG_PRIME").copied().filter(|&id| id != 0.0 && instance == 0);
+    let id = device_id.or_else(primary);
+    id.and_then(|id| (0..4u8).find(|k| log.parameters.get(&format!("CAL_MAG{k}_ID")) == Some(&id)))
+        .unwrap_or(instance)
 }
 
 /// The log's calibration of instance `cal_instance`, named for instance 0
