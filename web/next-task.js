@@ -1,7 +1,7 @@
 // @ts-check
 // The next task, through a message port: a timer's would wait 4 ms once five are nested (the
-// HTML standard's clamping), which the forty steps of a class's grading or table add up. The
-// teacher's view and its workers yield with it.
+// HTML standard's clamping), which the hundreds of steps of a class's grading add up. The
+// teacher view's worker and its helpers yield with it.
 
 const channel = new MessageChannel();
 /** @type {(() => void)[]} */

@@ -166,5 +166,7 @@ export const state = {
     sort: { key: 'row', dir: 1 },
     filter: '',
     copiesOnly: false,
+    /** The table's page (0-based), of the students the filter keeps in that order. */
+    page: 0,
   },
 };

@@ -5,7 +5,7 @@
 // in a worker (worker-teach.js, the core's ClassReport, what `calib exercise grade --json`
 // prints) and this file lays out what it decided: the summary, the score histogram and the
 // per-quantity mistakes (drawn by the module's plotters code on canvases, as `--report`
-// draws its SVG), the copies, a sortable and filterable table, and the gradebooks (Moodle,
+// draws its SVG), the copies, a sortable and filterable table in pages, and the gradebooks (Moodle,
 // Canvas) and the full JSON as downloads. Nothing leaves the browser. main.js imports this
 // file only when the address has ?teach=.
 
@@ -16,7 +16,6 @@ import { TEACH_DICT } from './i18n-teach.js';
 import { $, el, bilingual, download } from './dom.js';
 import { state } from './state.js';
 import { fetchSpec, specUrl } from './exercise-spec.js';
-import { nextTask } from './next-task.js';
 
 /** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').ClassReport} ClassReport */
 /** @typedef {import('./pkg-exercise/imucal_exercise_wasm.js').StudentReport} StudentReport */
@@ -60,7 +59,7 @@ function grader() {
       tv.incoming.push(...data.students);
     } else if (data.type === 'result') {
       const report = { ...data.report, students: tv.incoming };
-      Object.assign(tv, { report, incoming: [], moodle: data.moodle, canvas: data.canvas, ms: data.ms, progress: null, msg: null });
+      Object.assign(tv, { report, incoming: [], moodle: data.moodle, canvas: data.canvas, ms: data.ms, progress: null, msg: null, page: 0 });
       render();
     } else if (data.type === 'error' || data.type === 'fatal') {
       Object.assign(tv, { report: null, progress: null });
@@ -125,9 +124,9 @@ function shown(r) {
   });
 }
 
-/** Rows laid out per task: a class of 1,000 is laid out over forty tasks of a few ms. */
-const ROWS_PER_TASK = 25;
-let tableJob = 0;
+/** Students a page of the table shows. The browser lays a table out again whole after each
+ * change: 1,000 rows of 17 cells took it 100–190 ms a frame, 100 take a few. */
+const PAGE_ROWS = 100;
 
 /** One student's row. @param {StudentReport} s */
 function studentRow(s) {
@@ -139,11 +138,10 @@ function studentRow(s) {
 }
 
 /**
- * The table's head now and its rows in tasks of ROWS_PER_TASK (the first at once); `done`
- * is called when every row is in.
- * @param {ClassReport} r @param {() => void} done
+ * The table of the students on page `tv.page` of those the filter keeps.
+ * @param {ClassReport} r @param {StudentReport[]} rows
  */
-function table(r, done) {
+function table(r, rows) {
   const columns = [
     ['row', t('teach.row')],
     ['student', t('teach.student')],
@@ -160,25 +158,34 @@ function table(r, done) {
       return el('th', { scope: 'col', 'aria-sort': sorted ? (tv.sort.dir > 0 ? 'ascending' : 'descending') : null }, b);
     }),
   );
-  const rows = shown(r);
-  const body = el('tbody');
-  const job = ++tableJob;
-  const step = (from) => {
-    if (job !== tableJob) return;
-    body.append(...rows.slice(from, from + ROWS_PER_TASK).map(studentRow));
-    if (from + ROWS_PER_TASK < rows.length) nextTask().then(() => step(from + ROWS_PER_TASK));
-    else done();
-  };
-  step(0);
+  const body = el('tbody', {}, ...rows.slice(tv.page * PAGE_ROWS, (tv.page + 1) * PAGE_ROWS).map(studentRow));
   const tbl = el('table', { id: 'teach-table', class: 'teach-table' }, el('thead', {}, head), body);
   tbl.addEventListener('click', (e) => {
     const b = /** @type {HTMLElement} */ (e.target).closest('button.sort');
     if (!(b instanceof HTMLElement)) return;
     const key = b.dataset.sort;
     tv.sort = { key, dir: tv.sort.key === key ? -tv.sort.dir : 1 };
+    tv.page = 0;
     renderTable();
   });
-  return { tbl, count: rows.length };
+  return tbl;
+}
+
+/** The pages' buttons: the previous and the next page, and which students are shown.
+ * @param {number} count the students the filter keeps */
+function pager(count) {
+  const pages = Math.max(1, Math.ceil(count / PAGE_ROWS));
+  const go = (/** @type {number} */ to) => () => {
+    tv.page = to;
+    renderTable();
+  };
+  const prev = el('button', { type: 'button', id: 'teach-prev', text: t('teach.prev') });
+  const next = el('button', { type: 'button', id: 'teach-next', text: t('teach.next') });
+  Object.assign(prev, { disabled: tv.page === 0, onclick: go(tv.page - 1) });
+  Object.assign(next, { disabled: tv.page >= pages - 1, onclick: go(tv.page + 1) });
+  const from = count ? tv.page * PAGE_ROWS + 1 : 0;
+  const to = Math.min(count, (tv.page + 1) * PAGE_ROWS);
+  return el('p', { class: 'teach-pages', id: 'teach-pages' }, prev, ' ', el('span', { id: 'teach-page', text: t('teach.page', { from, to, count, page: tv.page + 1, pages }) }), ' ', next);
 }
 
 /** @param {ClassReport} r */
@@ -286,41 +293,40 @@ function render() {
   );
   const filter = el('input', { type: 'search', id: 'teach-filter', value: tv.filter, placeholder: t('teach.filter_hint'), autocomplete: 'off' });
   filter.addEventListener('input', () => {
-    tv.filter = filter.value;
+    Object.assign(tv, { filter: filter.value, page: 0 });
     renderTable();
   });
   const only = el('input', { type: 'checkbox', id: 'teach-copies-only', checked: tv.copiesOnly });
   only.addEventListener('change', () => {
-    tv.copiesOnly = only.checked;
+    Object.assign(tv, { copiesOnly: only.checked, page: 0 });
     renderTable();
   });
   p.append(
     el('h3', { text: t('teach.students_h') }),
     el('p', { class: 'teach-filter' }, el('label', { for: 'teach-filter', text: `${t('teach.filter')} ` }), filter, ' ', only, el('label', { for: 'teach-copies-only', text: ` ${t('teach.copies_only')}` }), ' ', el('span', { id: 'teach-shown' })),
+    el('div', { id: 'teach-pages-box' }),
     el('div', { id: 'teach-table-box', class: 'teach-scroll' }),
     downloads(),
   );
-  // The figures, then the table's rows, in tasks of their own: the view is laid out once
-  // between them, and no task of a class of 1,000 takes 50 ms.
+  // The figures, then the table, in tasks of their own: the view is laid out between them.
   setTimeout(() => {
     drawFigures();
     renderTable();
   }, 0);
 }
 
-/** The table alone (a filter or a sort keeps the input's focus); the view's `data-graded`
- * says how many students were graded once every row is laid out. */
+/** The table and its pages alone (a filter or a sort keeps the input's focus); the view's
+ * `data-graded` says how many students were graded once the table is laid out. */
 function renderTable() {
   const r = tv.report;
   const box = $('teach-table-box');
   if (!r || !box) return;
-  const p = $('teach');
-  p.dataset.graded = '';
-  const { tbl, count } = table(r, () => {
-    p.dataset.graded = String(r.students.length);
-  });
-  box.replaceChildren(tbl);
-  $('teach-shown').textContent = t('teach.shown', { shown: count, n: r.students.length });
+  const rows = shown(r);
+  tv.page = Math.min(tv.page, Math.max(0, Math.ceil(rows.length / PAGE_ROWS) - 1));
+  box.replaceChildren(table(r, rows));
+  $('teach-pages-box').replaceChildren(pager(rows.length));
+  $('teach-shown').textContent = t('teach.shown', { shown: rows.length, n: r.students.length });
+  $('teach').dataset.graded = String(r.students.length);
 }
 
 /** Opens the view of the address's exercise (main.js calls this with ?teach=). */

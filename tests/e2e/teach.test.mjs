@@ -63,8 +63,25 @@ async function graded(page, n, timeout = 120000) {
   await page.waitForFunction((n) => document.getElementById('teach')?.dataset.graded === String(n), n, { timeout, polling: 50 });
 }
 
-/** The table as a teacher reads it: per student the row, score, each cell's mark and cause, the copy cell. */
-function table(page) {
+/** The table as a teacher reads it, page after page from the first: per student the row,
+ * score, each cell's mark and cause, the copy cell. */
+async function table(page) {
+  const turn = async (id) => {
+    const label = await page.$eval('#teach-page', (e) => e.textContent);
+    await page.click(id);
+    await page.waitForFunction((s) => document.getElementById('teach-page')?.textContent !== s, label);
+  };
+  while (!(await page.$eval('#teach-prev', (b) => b.disabled))) await turn('#teach-prev');
+  const all = {};
+  for (;;) {
+    Object.assign(all, await tablePage(page));
+    if (await page.$eval('#teach-next', (b) => b.disabled)) return all;
+    await turn('#teach-next');
+  }
+}
+
+/** The rows of the table's page on screen (see `table`). */
+function tablePage(page) {
   return page.$$eval('#teach-table tbody tr', (trs) =>
     Object.fromEntries(
       trs.map((tr) => [
@@ -257,6 +274,9 @@ labTest('#7 1,000 students graded in workers as calib grades them, the main thre
   const worker = await page.$eval('#teach-time', (e) => e.textContent);
   const longTasks = await page.evaluate(() => window.longTasks);
   console.log(`# teach: ${n} students in ${wall} ms (${worker}), ${cores} cores; main-thread tasks over 50 ms: ${JSON.stringify(longTasks.map(Math.round))}`);
+  // A page of 100 at a time, the filter's students in the table's order.
+  assert.equal(await page.$eval('#teach-page', (e) => e.textContent), 'students 1–100 of 1000 (page 1 of 10)');
+  assert.equal(await page.$$eval('#teach-table tbody tr', (trs) => trs.length), 100);
   // The students split over the workers come back whole and in order: calib's report, to the cell.
   await sameAsCalib(page, ref, 'en');
   assert.ok(longTasks.every((d) => d <= 50), `main-thread tasks over 50 ms: ${longTasks.map(Math.round).join(', ')}`);
