@@ -342,11 +342,11 @@ def main():
         if r.get("measured") is False:
             out.append(f"The teacher's view: not measured ({r.get('reason')}).")
             continue
-        out.append("| the teacher's view | students | cores | load | graded s (median) | of which the worker s | long tasks | longest ms |")
-        out.append("|---|---:|---:|---|---:|---:|---:|---:|")
+        out.append("| the teacher's view | students | cores | load | graded s (median) | of which the worker s | long tasks | longest ms | frames over 50 ms | longest frame ms |")
+        out.append("|---|---:|---:|---|---:|---:|---:|---:|---:|---:|")
         at = ", ".join(f"{x:g}" for x in r["load"])
         out.append(
-            f"| {r['exercise']} | {r['students']:,} | {r['cores']} | {at} | **{r['s']:.2f}** | {r.get('worker_s', float('nan')):.2f} | {r['longtasks']} | {r['longest_ms']} |"
+            f"| {r['exercise']} | {r['students']:,} | {r['cores']} | {at} | **{r['s']:.2f}** | {r.get('worker_s', float('nan')):.2f} | {r['longtasks']} | {r['longest_ms']} | {r.get('long_frames', '?')} | {r.get('longest_frame_ms', '?')} |"
         )
         out.append("")
     if by.get("magfit") or by.get("flight_calib"):

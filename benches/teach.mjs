@@ -1,6 +1,7 @@
 // The teacher's view in headless Chromium: a class of N students (default 1,000) graded on
-// the page, from the answers file's change event to every row of the table laid out, and
-// every main-thread task over 50 ms (PerformanceObserver 'longtask') in between.
+// the page, from the answers file's change event to the frame painted after the view marks
+// every row of the table in (its data-graded), and
+// every main-thread task and frame over 50 ms ('longtask', 'long-animation-frame') in between.
 //
 //   node benches/teach.mjs [REPEATS] [STUDENTS]      (defaults 5 and 1000)
 //
@@ -61,27 +62,37 @@ try {
     const context = await browser.newContext();
     const page = await context.newPage();
     await page.addInitScript(() => {
-      const b = (window.__bench = { longtasks: [], start: 0 });
+      const b = (window.__bench = { longtasks: [], frames: [], start: 0 });
       new PerformanceObserver((list) => b.longtasks.push(...list.getEntries().map((e) => ({ start: e.startTime, duration: e.duration })))).observe({ type: 'longtask', buffered: true });
+      // A task's rendering (style, layout, paint) is not in its 'longtask' entry: frames over
+      // 50 ms are counted apart ('long-animation-frame').
+      new PerformanceObserver((list) => b.frames.push(...list.getEntries().map((e) => ({ start: e.startTime, duration: e.duration })))).observe({ type: 'long-animation-frame', buffered: true });
       addEventListener('change', () => { b.start = performance.now(); }, true);
+      // The end: the frame after the view marks the table whole (data-graded), once painted;
+      // not when a poll of the bench's notices it, which adds its own latency.
+      new MutationObserver((changes) => {
+        if (changes.some((c) => c.target instanceof HTMLElement && c.target.dataset.graded)) requestAnimationFrame(() => setTimeout(() => { b.end = performance.now(); }));
+      }).observe(document, { subtree: true, attributes: true, attributeFilter: ['data-graded'] });
     });
     await page.goto(`${server.url}?teach=${exercise}&lang=en`);
     await page.waitForFunction(() => document.documentElement.dataset.teach === 'ready', null, { timeout: 60000 });
     await page.setInputFiles('#teach-file', csv);
     await page.waitForFunction((n) => document.getElementById('teach')?.dataset.graded === String(n), N, { timeout: 600000, polling: 20 });
+    await page.waitForFunction(() => window.__bench.end > window.__bench.start, null, { timeout: 10000, polling: 20 });
     const m = await page.evaluate(() => {
       const b = window.__bench;
-      const end = performance.now();
+      const end = b.end;
       const tasks = b.longtasks.filter((t) => t.start + t.duration >= b.start);
+      const frames = b.frames.filter((t) => t.start + t.duration >= b.start);
       // The worker's own time, as the view prints it ("… graded in N ms.").
       const worker = Number(/([\d,]+) ms/.exec(document.getElementById('teach-time')?.textContent ?? '')?.[1].replace(/,/g, '') ?? NaN);
-      return { ms: end - b.start, worker, longtasks: tasks.length, longest: Math.max(0, ...tasks.map((t) => t.duration)) };
+      return { ms: end - b.start, worker, longtasks: tasks.length, longest: Math.max(0, ...tasks.map((t) => t.duration)), frames: frames.length, longestFrame: Math.max(0, ...frames.map((t) => t.duration)) };
     });
     await context.close();
     // The first run warms the browser's code cache, as a teacher's second visit is.
     if (r === 0) continue;
     runs.push(m);
-    log(`  run ${r}: ${N} students in ${(m.ms / 1000).toFixed(2)} s (the worker ${(m.worker / 1000).toFixed(2)} s), ${m.longtasks} long tasks (longest ${Math.round(m.longest)} ms)`);
+    log(`  run ${r}: ${N} students in ${(m.ms / 1000).toFixed(2)} s (the worker ${(m.worker / 1000).toFixed(2)} s), ${m.longtasks} long tasks (longest ${Math.round(m.longest)} ms), ${m.frames} frames over 50 ms (longest ${Math.round(m.longestFrame)} ms)`);
   }
 } finally {
   await browser.close();
@@ -89,5 +100,5 @@ try {
 }
 console.log(JSON.stringify({
   kind: 'teach', exercise, students: N, repeats: REPEATS, cores: cpus().length, load: loadavg().map((l) => Math.round(l * 100) / 100),
-  s: Math.round(median(runs.map((m) => m.ms))) / 1000, worker_s: Math.round(median(runs.map((m) => m.worker))) / 1000, longtasks: Math.max(...runs.map((m) => m.longtasks)), longest_ms: Math.round(Math.max(...runs.map((m) => m.longest))),
+  s: Math.round(median(runs.map((m) => m.ms))) / 1000, worker_s: Math.round(median(runs.map((m) => m.worker))) / 1000, longtasks: Math.max(...runs.map((m) => m.longtasks)), longest_ms: Math.round(Math.max(...runs.map((m) => m.longest))), long_frames: Math.max(...runs.map((m) => m.frames)), longest_frame_ms: Math.round(Math.max(...runs.map((m) => m.longestFrame))),
 }));
