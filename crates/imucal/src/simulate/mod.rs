@@ -18,7 +18,8 @@
 //!   board held still for `hold_seconds` in each of the course's 10 poses and turned
 //!   smoothly (smoothstep along the great circle) in between, with a simulated gyro;
 //!   rows 4–6 come from [`AccCapture`](crate::capture::AccCapture) run on the stream, as
-//!   the logger does.
+//!   the logger does. [`simulate_acc_to_grade`] is that log as grading reads it: the same
+//!   feature points, bit for bit, with only the noise they depend on drawn.
 //! * [`simulate_mag`]: the design experiment, like `e3_m_A.bin`: the board lies on each of
 //!   its six faces in turn, yawing and rocking, and
 //!   [`MagCapture`](crate::capture::MagCapture) keeps 40 samples per face; 3 fields
