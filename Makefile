@@ -146,6 +146,7 @@ fixtures:
 	python3 crates/imucal/tests/fixtures/gen_mavlink.py
 	python3 crates/imucal/tests/fixtures/gen_ulog.py
 	python3 crates/imucal/tests/fixtures/gen_pyulog_reference.py
+	python3 crates/imucal/tests/fixtures/gen_pymavlink_reference.py
 	python3 crates/imucal/tests/fixtures/gen_flight.py
 	python3 crates/imucal/tests/fixtures/gen_dataflash.py
 	python3 crates/imucal/tests/fixtures/gen_mat_reference.py

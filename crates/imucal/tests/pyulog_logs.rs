@@ -15,9 +15,8 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 mod common;
 
 use std::collections::BTreeMap;
-use std::ops::ControlFlow;
 
-use imucal::experiment::{self, FlightFileError, Request};
+use imucal::experiment::{self, FlightFileError};
 use imucal::fit::Level;
 use imucal::inflight::FlightOptions;
 use imucal::io::input;
@@ -256,15 +255,10 @@ fn the_norm_fit_of_a_log_covering_one_face_fails_and_offers_no_parameters() {
     // 5 Hz), every sample in one direction. PX4 1.11's topic has no device_id: its calibration is
     // the primary magnetometer's (CAL_MAG_PRIME = CAL_MAG1_ID), not the disabled CAL_MAG0; its
     // samples are sensor_mag's of device 592905 (CAL_MAG1_ID), value for value (pyulog).
-    let data = bytes("sample_log_small.ulg");
-    let choice = TopicChoice { sensor: Sensor::Mag, ..TopicChoice::default() };
-    let loaded = input::load_with(&data, &choice).expect("the magnetometer");
+    let (loaded, outcome) = common::mag_norm_fit(&bytes("sample_log_small.ulg"));
     let read = loaded.ulog.as_ref().expect("ulog");
     assert_eq!((read.topic.as_str(), loaded.samples.len()), ("vehicle_magnetometer", 319));
     assert_eq!(read.calibration_instance, Some(1));
-    let request = Request { g: 1.0, ..Request::default() };
-    let outcome = experiment::calibrate_mag_file(&loaded, &request, &mut |_| ControlFlow::Continue(()))
-        .expect("answered");
     let verdict = &outcome.report.verdict;
     assert_eq!((verdict.level, verdict.reason.code), (Level::Fail, "fit.undetermined"), "{verdict:?}");
     let coverage = &outcome.report.coverage;

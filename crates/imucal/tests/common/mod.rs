@@ -127,6 +127,20 @@ pub fn fixture(name: &str) -> Vec<u8> {
     read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// What `calib fit mag` makes of a log's magnetometer (its default topic and instance, the
+/// field normalised, g = 1): the file as loaded and the outcome.
+pub fn mag_norm_fit(bytes: &[u8]) -> (imucal::io::input::Loaded, imucal::experiment::Outcome) {
+    use imucal::io::ulog::{Sensor, TopicChoice};
+    let choice = TopicChoice { sensor: Sensor::Mag, ..TopicChoice::default() };
+    let loaded = imucal::io::input::load_with(bytes, &choice).expect("the magnetometer");
+    let request = imucal::experiment::Request { g: 1.0, ..Default::default() };
+    let outcome = imucal::experiment::calibrate_mag_file(&loaded, &request, &mut |_| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .expect("answered");
+    (loaded, outcome)
+}
+
 /// The course-data folder: `$COURSE_DATA`, else `../shared/course-data` beside the checkout.
 pub fn course_data_dir() -> PathBuf {
     if let Some(dir) = env("COURSE_DATA") {
