@@ -52,8 +52,8 @@ crate::messages! {
             en: "the {what} {value} is outside the World Magnetic Model's range (latitude −90…90°, longitude −180…180°, height −1…850 km)",
             zh: "{what_zh} {value} 超出世界地磁模型的范围（纬度 −90…90°，经度 −180…180°，高度 −1…850 km）";
         OutsideEpochs { year: u16 } => "wmm.outside_epochs",
-            en: "the World Magnetic Model covers 2020 to 2029, not {year}: give the date the log was recorded",
-            zh: "世界地磁模型覆盖 2020 至 2029 年，不含 {year} 年：请给出日志的记录日期";
+            en: "the World Magnetic Model covers 2020 to 2029, not {year}: check the date (the log's GPS time, or the one given); a flight from another year cannot be compared with the model, but the magnetometer's norm fit does not need it",
+            zh: "世界地磁模型覆盖 2020 至 2029 年，不含 {year} 年：请检查日期（日志的 GPS 时间或所给日期）；其他年份的飞行无法与该模型比较，但磁力计的范数拟合不需要它";
     }
 }
 
