@@ -65,7 +65,7 @@ wasm:
 	@# asks for them or on the next visit (web/sw.js). Its own scripts (sw.js, web/sw.js)
 	@# name the build but are not cached: the browser keeps them.
 	@later="web/tab-live.js web/live-session.js web/live-link.js web/live-view.js web/live-pose.js web/live-gyro.js web/live-files.js web/serial.js web/i18n-live.js web/board.js web/tab-gyro.js web/gyro-view.js web/i18n-gyro.js web/worker-imu.js web/tab-flight.js web/flight-view.js web/i18n-flight.js web/tab-parts.js $(PKG)/imucal_live_wasm.js $(PKG)/imucal_live_wasm_bg.wasm $(PKG)/imucal_wasm_logs.js $(PKG)/imucal_wasm_logs_bg.wasm \
-	    $$(ls web/exercise.js web/exercise-spec.js web/exercise-recording.js web/teach.js web/worker-teach.js web/next-task.js web/i18n-teach.js web/exercise-form.js web/exercise-draft.js web/i18n-form.js web/exercise-form.css web/exercise.css web/i18n-exercise.js web/exercises/*.json $(EXERCISE_PKG)/*.js $(EXERCISE_PKG)/*.wasm)"; \
+	    $$(ls web/exercise.js web/exercise-spec.js web/exercise-recording.js web/teach.js web/worker-teach.js web/i18n-teach.js web/exercise-form.js web/exercise-draft.js web/i18n-form.js web/exercise-form.css web/exercise.css web/i18n-exercise.js web/exercises/*.json $(EXERCISE_PKG)/*.js $(EXERCISE_PKG)/*.wasm)"; \
 	  files=$$(ls index.html sw.js web/*.js web/*.css $(PKG)/*.js $(PKG)/*.wasm | grep -vx '$(PKG)/build.js'); \
 	  first=$$(for f in $$files; do [[ " $$(echo $$later) " == *" $$f "* ]] || echo $$f; done); \
 	  cached=$$(for f in $$first; do [[ $$f == sw.js || $$f == web/sw.js ]] || echo $$f; done); \

@@ -29,7 +29,6 @@
 //   values} (Expected[] of students from..to) at the end; {type: 'error', job, error}.
 
 import init, { Class } from './pkg-exercise/imucal_exercise_wasm.js';
-import { nextTask } from './next-task.js';
 
 /** Students per step: one step stays well under 50 ms on a laptop. */
 const STEP = 4;
@@ -47,6 +46,14 @@ let job = 0;
 /** @param {any} e */
 const plain = (e) => ({ en: e?.en ?? String(e?.message ?? e), zh: e?.zh ?? String(e?.message ?? e), code: e?.code ?? null, params: e?.params ?? {} });
 
+// The next task, through a message port: a timer's would wait 4 ms once five are nested (the
+// HTML standard's clamping), which the hundreds of steps of a class's grading add up.
+const channel = new MessageChannel();
+/** @type {(() => void)[]} */
+const queued = [];
+channel.port1.onmessage = () => queued.shift()?.();
+/** Resolves in a task of its own, after those already queued. @returns {Promise<void>} */
+const nextTask = () => new Promise((resolve) => { queued.push(() => resolve()); channel.port2.postMessage(0); });
 
 /** @param {any} msg */
 function classOf(msg) {
@@ -132,7 +139,7 @@ async function grade(msg) {
   const t0 = performance.now();
   const { cls, total } = classOf(msg);
   try {
-    const workers = cls.independent ? Math.min(1 + Math.min(HELPERS, (navigator.hardwareConcurrency || 1) - 1), Math.floor(total / MIN_SHARE)) : 1;
+    const workers = cls.independent ? Math.min(1 + spares, Math.floor(total / MIN_SHARE)) : 1;
     const cuts = Array.from({ length: Math.max(workers, 1) + 1 }, (_, k) => Math.round((k * total) / Math.max(workers, 1)));
     const done = cuts.slice(0, -1).map(() => 0);
     const progress = throttled(() => scope.postMessage({ type: 'progress', done: done.reduce((a, b) => a + b, 0), total }));
@@ -160,7 +167,8 @@ async function grade(msg) {
   }
 }
 
-// The helpers load with this worker, while the teacher finds the answers file.
+// The helpers (one per further core; none of a helper's own) load with this worker, while
+// the teacher finds the answers file; grade() shares the students among them.
 const spares = scope.name === HELPER_NAME ? 0 : Math.min(HELPERS, (navigator.hardwareConcurrency || 1) - 1);
 const ready = init().then(
   async () => {
