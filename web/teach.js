@@ -124,8 +124,8 @@ function shown(r) {
   });
 }
 
-/** Students a page of the table shows. The browser lays a table out again whole after each
- * change: 1,000 rows of 17 cells took it 100–190 ms a frame, 100 take a few. */
+/** Students a page of the table shows: the browser lays a table out again whole after each
+ * change, so a page is kept small enough for a frame. */
 const PAGE_ROWS = 100;
 
 /** One student's row. @param {StudentReport} s */
@@ -308,7 +308,7 @@ function render() {
     el('div', { id: 'teach-table-box', class: 'teach-scroll' }),
     downloads(),
   );
-  // The figures, then the table, in tasks of their own: the view is laid out between them.
+  // The figures and the table in the next task: the canvases are laid out first.
   setTimeout(() => {
     drawFigures();
     renderTable();

@@ -101,7 +101,10 @@ fn run(seed: u64, options: &AccSimOptions, noise: Noise) -> Result<Simulated, Si
                     || match capture.state() {
                         CaptureState::Done => false,
                         CaptureState::Averaging { .. } => true,
-                        _ => (w.norm() - threshold).abs() <= gyro_reach + 1e-6 * (w.norm() + 1.0),
+                        _ => {
+                            let speed = w.norm();
+                            (speed - threshold).abs() <= gyro_reach + 1e-6 * (speed + 1.0)
+                        }
                     }
             }
         };
@@ -218,7 +221,7 @@ mod tests {
                 assert_eq!(f.record(r), l.record(r), "seed {seed}, record {r}");
             }
             // With the course's gyro most readings are not drawn; with one 3× noisier, whose
-            // noise could make even a still board move, they all are, and it takes longer.
+            // noise could make even a still board move, every still reading is.
             let differ = (0..f.len()).filter(|&r| f.record(r) != l.record(r)).count();
             let noisy = options.gyro_noise > 0.005;
             assert!(
