@@ -6,7 +6,8 @@
 //   node benches/teach.mjs [REPEATS] [STUDENTS]      (defaults 5 and 1000)
 //
 // env: CALIB (target/release/calib), CHROMIUM, LAB_ROOT (the page served, default this
-// checkout; another build's folder compares the two), EXERCISE (acc-basic).
+// checkout; another build's folder compares the two), EXERCISE (acc-basic), CALIB_BEFORE
+// (another build's calib, timed alternately with CALIB on the same class).
 // Prints one JSON object ({"kind": "teach", …}) on stdout; progress on stderr.
 //
 // The class is what a class hands in: calib works out each student's right answers (it
@@ -52,8 +53,33 @@ function classCsv(dir) {
   return path;
 }
 
+/**
+ * `calib exercise grade` on the class, whole processes, median of REPEATS; with CALIB_BEFORE
+ * (another build's calib) the two alternate and must print the same report.
+ */
+function calibTimes(csv) {
+  const grade = (bin) => {
+    const t0 = performance.now();
+    const out = execFileSync(bin, ['exercise', 'grade', exercise, csv, '--json'], { encoding: 'utf8', maxBuffer: 1 << 28 });
+    return { s: (performance.now() - t0) / 1000, out };
+  };
+  const now = [];
+  const before = [];
+  for (let r = 0; r < REPEATS; r++) {
+    const a = grade(calib);
+    now.push(a.s);
+    if (!process.env.CALIB_BEFORE) continue;
+    const b = grade(process.env.CALIB_BEFORE);
+    if (b.out !== a.out) throw new Error('CALIB_BEFORE grades the class differently');
+    before.push(b.s);
+  }
+  return { calib_s: Math.round(median(now) * 1000) / 1000, ...(before.length ? { calib_before_s: Math.round(median(before) * 1000) / 1000 } : {}) };
+}
+
 const dir = mkdtempSync(join(tmpdir(), 'imucal-teach-bench-'));
 const csv = classCsv(dir);
+const calibRun = calibTimes(csv);
+log(`  calib exercise grade: ${JSON.stringify(calibRun)}`);
 const server = await serve(root);
 const browser = await chromium.launch({ executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run'] });
 const runs = [];
@@ -99,6 +125,6 @@ try {
   await server.close();
 }
 console.log(JSON.stringify({
-  kind: 'teach', exercise, students: N, repeats: REPEATS, cores: cpus().length, load: loadavg().map((l) => Math.round(l * 100) / 100),
+  kind: 'teach', exercise, students: N, repeats: REPEATS, cores: cpus().length, load: loadavg().map((l) => Math.round(l * 100) / 100), ...calibRun,
   s: Math.round(median(runs.map((m) => m.ms))) / 1000, worker_s: Math.round(median(runs.map((m) => m.worker))) / 1000, longtasks: Math.max(...runs.map((m) => m.longtasks)), longest_ms: Math.round(Math.max(...runs.map((m) => m.longest))), long_frames: Math.max(...runs.map((m) => m.frames)), longest_frame_ms: Math.round(Math.max(...runs.map((m) => m.longestFrame))),
 }));
